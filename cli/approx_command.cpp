@@ -1,0 +1,168 @@
+#include "approx_command.hpp"
+
+#include "commands.hpp"
+
+#include "certnav/lib/atomic_file.hpp"
+#include "certnav/lib/disc_cover.hpp"
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/scene.hpp"
+#include "certnav/lib/world.hpp"
+#include "certnav/reports/approx_figure.hpp"
+#include "certnav/version.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+namespace certnav::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+bool is_map_yaml(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".yaml" || ext == ".yml";
+}
+
+nlohmann::json rings_json(const std::vector<Polygon>& polygons) {
+  const auto ring = [](const Ring& r) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& p : r) out.push_back({p.x(), p.y()});
+    return out;
+  };
+  nlohmann::json out = nlohmann::json::array();
+  for (const Polygon& p : polygons) {
+    nlohmann::json holes = nlohmann::json::array();
+    for (const Ring& h : p.holes) holes.push_back(ring(h));
+    out.push_back({{"outer", ring(p.outer)}, {"holes", holes}});
+  }
+  return out;
+}
+
+}  // namespace
+
+int run_approx(const ApproxRequest& request) {
+  const auto t0 = Clock::now();
+  Scene scene = is_map_yaml(request.input) ? scene_from_ros_map(request.input) : load_scene(request.input);
+  if (request.epsilon_m) {
+    if (!(*request.epsilon_m > 0.0) || *request.epsilon_m > 10.0) {
+      throw InputError("(command line)", "--epsilon", "a number in (0, 10] metres", fmt::format("{}", *request.epsilon_m));
+    }
+    scene.parameters.approx.epsilon_m = *request.epsilon_m;
+  }
+  if (request.max_depth_m) {
+    if (!(*request.max_depth_m > 0.0)) throw InputError("(command line)", "--max-depth", "a number > 0 metres");
+    scene.parameters.approx.max_disc_depth_m = *request.max_depth_m;
+  }
+  if (request.robot_radius_m && !(*request.robot_radius_m > 0.0)) {
+    throw InputError("(command line)", "--robot-radius", "a number > 0 metres", fmt::format("{}", *request.robot_radius_m));
+  }
+
+  progress("importing " + request.input);
+  const World world = build_world(scene);
+  const double import_s = seconds_since(t0);
+  progress(fmt::format("{} boundary segments; placing discs (epsilon = {} m)", world.geometry.segments().size(),
+                       scene.parameters.approx.epsilon_m));
+
+  const auto t1 = Clock::now();
+  const DiscCover cover = build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m,
+                                                            scene.parameters.approx.max_disc_depth_m});
+  const double place_s = seconds_since(t1);
+  progress(fmt::format("{} discs; certifying coverage and error bound with exact arithmetic", cover.discs.size()));
+  const auto t2 = Clock::now();
+  const CoverCertificate cert = certify_disc_cover(world.geometry, cover);
+  const double certify_s = seconds_since(t2);
+  const double spacing = world.geometry.map() ? (world.geometry.map()->mask.xs[1] - world.geometry.map()->mask.xs[0]) / 4.0
+                                              : scene.parameters.approx.epsilon_m / 8.0;
+  const double area_lost = free_area_lost_estimate(world.geometry, cover, spacing);
+
+  std::optional<double> robot_radius = request.robot_radius_m;
+  if (!robot_radius && !scene.robots.empty()) {
+    robot_radius = 0.0;
+    for (const RobotSpec& r : scene.robots) robot_radius = std::max(*robot_radius, r.radius_m);
+  }
+
+  nlohmann::json out;
+  out["format"] = "certnav-approx/1";
+  out["input"] = request.input;
+  out["scene"] = scene.name;
+  out["epsilon_m"] = cover.epsilon_m;
+  out["max_disc_depth_m"] = scene.parameters.approx.max_disc_depth_m;
+  out["disc_count"] = cover.discs.size();
+  out["exact_circle_count"] = cover.exact_circle_count;
+  out["naive_disc_count"] = cover.naive_disc_count;
+  out["naive_definition"] = world.geometry.map() ? "one disc per boundary pixel (+ one per scene-polygon piece)"
+                                                 : "one disc per boundary piece";
+  out["hausdorff_bound_m"] = cert.hausdorff_bound_m;
+  out["hausdorff_bound_holds"] = cert.hausdorff_bound_m <= cover.epsilon_m;
+  out["hausdorff_method"] =
+      "per disc r - depth(c), depth = exact distance from the centre (inside O) to the boundary, outward-rounded";
+  if (cert.coverage_certified) {
+    out["coverage"] = "certified";
+  } else {
+    const CoverFailure& f = *cert.failure;
+    out["coverage"] = {{"segment", f.segment}, {"piece", f.piece}, {"disc", f.disc}, {"reason", f.reason}};
+  }
+  out["coverage_method"] =
+      "each boundary segment split into equal pieces (exact rational split points); both endpoints of every piece "
+      "inside its claimed disc, by exact comparison (CGAL Epeck)";
+  out["pieces_checked"] = cert.pieces_checked;
+  out["free_area_lost_m2"] = area_lost;
+  out["free_area_lost_method"] = fmt::format("lattice count, spacing {} m (an estimate)", spacing);
+  out["sigma_o_m2"] = scene.parameters.field.sigma_o_m2;
+  if (robot_radius) {
+    out["robot_radius_m"] = *robot_radius;
+    out["sigma_tilde_o_m"] = sigma_tilde_o(cover, *robot_radius, scene.parameters.field.sigma_o_m2);
+  }
+  nlohmann::json discs = nlohmann::json::array();
+  for (const Disc& d : cover.discs) discs.push_back({d.center.x(), d.center.y(), d.radius_m});
+  out["discs"] = discs;
+  out["disc_bounds_m"] = cert.disc_bound_m;
+  out["worst_disc"] = cert.worst_disc;
+  nlohmann::json pieces = nlohmann::json::array();
+  for (std::size_t s = 0; s < cover.pieces_per_segment.size(); ++s) pieces.push_back(cover.pieces_per_segment[s]);
+  out["pieces_per_segment"] = pieces;
+  out["piece_disc"] = cover.piece_disc;
+  out["obstacles"] = rings_json(world.geometry.polygons());
+  out["world"] = world_to_json(world);
+  out["versions"] = {{"certnav", kVersion}, {"cgal", cgal_version()}};
+  out["timing_s"] = {{"import", import_s}, {"placement", place_s}, {"certification", certify_s},
+                     {"total", seconds_since(t0)}};
+
+  const std::filesystem::path dir(request.out_dir);
+  nlohmann::json resolved = scene_to_json(scene);
+  resolved["resolved"] = world_to_json(world);
+  write_file_atomically(dir / "scene.resolved.json", resolved.dump(2) + "\n");
+  write_file_atomically(dir / "approx.json", out.dump(1) + "\n");
+  const std::string subtitle =
+      fmt::format("epsilon = {} m, certified bound h <= {:.4g} m, coverage {}, {} discs (naive {})", cover.epsilon_m,
+                  cert.hausdorff_bound_m, cert.coverage_certified ? "certified" : "FAILED", cover.discs.size(),
+                  cover.naive_disc_count);
+  write_file_atomically(dir / "approx.svg", approx_svg(world, cover, scene.robots, {"certnav approx: " + scene.name, subtitle}));
+
+  std::cout << fmt::format("{}: {} discs (naive {}, {:.1f}x fewer), coverage {}, hausdorff bound {:.6g} m <= epsilon {} m: {}\n",
+                           scene.name, cover.discs.size(), cover.naive_disc_count,
+                           static_cast<double>(cover.naive_disc_count) / static_cast<double>(std::max<std::size_t>(1, cover.discs.size())),
+                           cert.coverage_certified ? "certified" : "NOT certified", cert.hausdorff_bound_m,
+                           cover.epsilon_m, cert.hausdorff_bound_m <= cover.epsilon_m ? "yes" : "NO");
+  std::cout << fmt::format("free area lost ~{:.4g} m2; wrote {}/approx.json, approx.svg ({:.2f} s)\n", area_lost,
+                           dir.string(), seconds_since(t0));
+  return cert.coverage_certified && cert.hausdorff_bound_m <= cover.epsilon_m ? 0 : 1;
+}
+
+Runner add_approx_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("approx", "Certified disc cover of a scene's or a ROS map's obstacles");
+  auto request = std::make_shared<ApproxRequest>();
+  request->out_dir = "certnav-approx";
+  cmd->add_option("INPUT", request->input, "Scene .json or ROS map_server .yaml")->required();
+  cmd->add_option("--epsilon", request->epsilon_m, "Target Hausdorff error epsilon [m] (default: the scene's, 0.05)");
+  cmd->add_option("--robot-radius", request->robot_radius_m, "Robot radius [m] for sigma~_o (default: the scene's largest)");
+  cmd->add_option("--max-depth", request->max_depth_m, "Deepest disc centre inside an obstacle [m] (default 2)");
+  cmd->add_option("--out", request->out_dir, "Output folder (created if missing)")->capture_default_str();
+  return [request] { return run_approx(*request); };
+}
+
+}  // namespace certnav::cli

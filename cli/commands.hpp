@@ -1,0 +1,26 @@
+#pragma once
+// The certnav subcommands. Each registers its options on the CLI11 app and returns the exit code of
+// DESIGN §5: 0 all held, 1 a verification failure, 2 bad input (thrown as InputError), 3 internal.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace certnav::cli {
+
+/// \brief A registered subcommand: run() is called when it was selected on the command line.
+using Runner = std::function<int()>;
+
+Runner add_approx_command(CLI::App& app);
+Runner add_scene_command(CLI::App& app);
+Runner add_demo_command(CLI::App& app);
+
+/// \brief The folder of the bundled scenes: $CERTNAV_SCENES, else the source tree's scenes/.
+std::string scenes_dir();
+
+/// \brief Progress lines on stderr (silenced by --quiet).
+void progress(const std::string& line);
+void set_quiet(bool quiet);
+
+}  // namespace certnav::cli

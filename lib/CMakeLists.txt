@@ -1,0 +1,20 @@
+# lib/: scene model and I/O, map import, exact geometry (CGAL), disc covers. CGAL is included only by
+# src/obstacle_geometry.cpp and src/cover_certifier.cpp (slow to compile: keep it that way).
+add_library(certnav_lib STATIC
+  src/atomic_file.cpp
+  src/cover_certifier.cpp
+  src/disc_cover.cpp
+  src/input_error.cpp
+  src/json_reader.cpp
+  src/map_obstacles.cpp
+  src/obstacle_geometry.cpp
+  src/occupancy_map.cpp
+  src/parameters.cpp
+  src/scene.cpp
+  src/scene_sampler.cpp
+  src/world.cpp)
+target_include_directories(certnav_lib PUBLIC include PRIVATE src)
+target_link_libraries(certnav_lib
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL yaml-cpp certnav_stb fmt::fmt)
+certnav_warnings(certnav_lib)

@@ -1,0 +1,67 @@
+#pragma once
+// Typed, path-tracking access to a parsed JSON document, so that every error names the file, the
+// field (as a JSON path such as robots[2].radius_m) and what was expected.
+
+#include "certnav/lib/types.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <set>
+#include <string>
+
+namespace certnav {
+
+/// \brief Parses a whole JSON file; a syntax error becomes an InputError with line and column.
+nlohmann::json parse_json_file(const std::string& path);
+
+/// \brief Reads the members of one JSON object. Every member read is remembered, and finish()
+/// rejects the ones never read, so a mistyped key is an error rather than silently ignored.
+class JsonObjectReader {
+ public:
+  /// \pre `value` outlives the reader.
+  JsonObjectReader(const nlohmann::json& value, std::string file, std::string path);
+
+  [[nodiscard]] bool has(const std::string& key) const;
+  /// \brief A finite number.
+  double number(const std::string& key);
+  /// \brief A finite number > 0.
+  double positive(const std::string& key);
+  /// \brief A finite number in [lo, hi].
+  double number_in(const std::string& key, double lo, double hi);
+  /// \brief An integer in [lo, hi].
+  long integer_in(const std::string& key, long lo, long hi);
+  bool boolean(const std::string& key);
+  std::string string(const std::string& key);
+  /// \brief A point given as [x, y] with finite coordinates.
+  Vec2 point(const std::string& key);
+  /// \brief A ring: an array of at least three points.
+  Ring ring(const std::string& key);
+  /// \brief A box given as {"min": [x, y], "max": [x, y]} with min < max componentwise.
+  Box box(const std::string& key);
+  /// \brief A nested object.
+  JsonObjectReader object(const std::string& key);
+  /// \brief A nested array (checked to be one); elements are read with element_path().
+  const nlohmann::json& array(const std::string& key);
+  [[nodiscard]] std::string element_path(const std::string& key, std::size_t index) const;
+
+  /// \brief Fails on any member that was never read.
+  void finish() const;
+
+  [[nodiscard]] const std::string& file() const { return file_; }
+  [[nodiscard]] const std::string& path() const { return path_; }
+  [[nodiscard]] std::string field(const std::string& key) const;
+
+  /// \brief Checks a JSON value is a finite [x, y] pair (shared by point() and ring()).
+  static Vec2 to_point(const nlohmann::json& value, const std::string& file, const std::string& field);
+
+ private:
+  const nlohmann::json& required(const std::string& key);
+
+  const nlohmann::json& value_;
+  std::string file_;
+  std::string path_;
+  std::set<std::string> read_;
+};
+
+}  // namespace certnav

@@ -1,0 +1,91 @@
+#pragma once
+// Every tunable of the method (DESIGN.md §1–2), one plain struct per module with the paper's defaults.
+// Units are in the field names. parameters_from_json / parameters_to_json are the one place that maps
+// them to and from the scene file's "parameters" object (docs/scene-format.md lists them all).
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace certnav {
+
+class JsonObjectReader;
+
+/// \brief Potential-field policy of DESIGN §1.1–1.2 (paper §II-A1). Margins are on squared distances.
+struct FieldParameters {
+  double k_goal = 0.01;               ///< k_i [1/s]: goal attraction gain (paper default 0.01).
+  double k_velocity = 10.0;           ///< k_vi [1/s]: velocity-error gain (paper default 10).
+  double beta_bar = 1.0;              ///< β̄ [m²]: saturation value of the switch ϑ.
+  double sigma_m2 = 0.05;             ///< σ [m²]: robot–robot margin in d_ij. Too low means unsafe.
+  double sigma_o_m2 = 0.05;           ///< σ_o [m²]: robot–obstacle-disc margin in d_ik.
+  double sensing_m2 = 0.5;            ///< s̲ [m²]: d_ij beyond which robots ignore each other.
+  double sensing_obstacle_m2 = 0.3;   ///< s̲_o [m²]: d_ik beyond which a robot ignores a disc.
+};
+
+/// \brief Prescribed Performance path tracking of DESIGN §1.3 (paper eqs. 7–8).
+struct PpcParameters {
+  double k = 0.5;                     ///< k [1/s]: funnel gain (paper default 0.5).
+  double k_v = 0.5;                   ///< k_v [1/s]: velocity-error gain (paper default 0.5).
+  double rho_m = 0.0;                 ///< ρ [m] per component; 0 = choose from σ̃, σ̃_o (DESIGN §1.4).
+  double rho_safety_factor = 0.9;     ///< ρ = factor · largest ρ that DESIGN §1.4 allows, in (0, 1).
+  double path_speed_m_s = 0.5;        ///< peak speed of the rest-to-rest timing of escape segments.
+};
+
+/// \brief Disturbance f_i of paper eq. 1 (the simulator's truth; controllers never read it).
+struct DisturbanceParameters {
+  std::string model = "sinusoidal";   ///< "none" or "sinusoidal": f = A‖v‖ sin(ωt+φ)[q, p]ᵀ.
+  double amplitude_max = 0.5;         ///< upper bound of A_i [1/s]; ‖f_i‖ ≤ A_i‖v_i‖ ≤ λ‖v_i‖.
+  double omega_min_rad_s = 0.5;       ///< ω_i drawn uniformly in [omega_min, omega_max].
+  double omega_max_rad_s = 2.0;
+  double lambda = 0.5;                ///< λ [1/s]: the assumed bound ‖f_i‖ ≤ λ‖v_i‖ the monitors check.
+};
+
+/// \brief SUNDIALS CVODE settings (error control).
+struct IntegratorParameters {
+  double rtol = 1e-6;                 ///< relative tolerance.
+  double atol = 1e-8;                 ///< absolute tolerance.
+  double max_step_s = 0.5;            ///< largest internal step [s].
+  double output_interval_s = 0.05;    ///< trace.csv row spacing [s]; 0 = every accepted step.
+};
+
+/// \brief The hybrid executive of DESIGN §2 (paper Alg. 1–2).
+struct ExecutiveParameters {
+  double goal_tolerance_m = 0.05;     ///< arrival: ‖γ_i‖ ≤ tolerance.
+  double deadlock_speed_m_s = 0.01;   ///< δ: deadlock when every speed is below δ ...
+  double deadlock_dwell_s = 1.0;      ///< ... for this long (so the start at rest is not a deadlock).
+  double timeout_s = 600.0;           ///< total simulated-time budget of a run.
+  double planner_initial_robots = 1;  ///< NRobMP at the first call (paper: 1).
+  double planner_initial_timeout_s = 2.0;  ///< MPTimeout at the first call (paper: 2 s).
+  double est_range_m = 0.0;           ///< EST range; 0 = OMPL's default (0.2 × space extent).
+};
+
+/// \brief Certified disc approximation of the obstacles (DESIGN §1.5).
+struct ApproxParameters {
+  double epsilon_m = 0.05;            ///< target one-sided Hausdorff error ε of the disc cover.
+  double max_disc_depth_m = 2.0;      ///< deepest disc centre tried inside an obstacle [m].
+};
+
+/// \brief The paper's separation assumptions on goals (§II): ‖g_i−g_j‖ > r_i+r_j+ν, dist(g_i,O) > r_i+ν_o.
+struct AssumptionParameters {
+  double nu_m = 0.1;                  ///< ν [m].
+  double nu_o_m = 0.1;                ///< ν_o [m].
+};
+
+/// \brief All parameters of a run.
+struct Parameters {
+  FieldParameters field;
+  PpcParameters ppc;
+  DisturbanceParameters disturbance;
+  IntegratorParameters integrator;
+  ExecutiveParameters executive;
+  ApproxParameters approx;
+  AssumptionParameters assumptions;
+};
+
+/// \brief Reads the "parameters" object; absent fields keep their defaults, unknown ones are errors.
+Parameters parameters_from_json(JsonObjectReader& reader);
+
+/// \brief Every parameter value, grouped as in the scene file.
+nlohmann::json parameters_to_json(const Parameters& parameters);
+
+}  // namespace certnav

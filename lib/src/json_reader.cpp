@@ -1,0 +1,177 @@
+#include "certnav/lib/json_reader.hpp"
+
+#include "certnav/lib/input_error.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+namespace certnav {
+namespace {
+
+std::string describe(const nlohmann::json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return std::string(value.type_name()) + " " + text;
+}
+
+// Line and column (1-based) of a byte offset, for syntax errors.
+std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::size_t byte) {
+  std::size_t line = 1;
+  std::size_t column = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
+}  // namespace
+
+nlohmann::json parse_json_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "(file)", "a readable JSON file", "it cannot be opened");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    const auto [line, column] = line_column(text, e.byte == 0 ? 0 : e.byte - 1);
+    throw InputError(path, "(syntax) line " + std::to_string(line) + " column " + std::to_string(column),
+                     "well-formed JSON", e.what());
+  }
+}
+
+JsonObjectReader::JsonObjectReader(const nlohmann::json& value, std::string file, std::string path)
+    : value_(value), file_(std::move(file)), path_(std::move(path)) {
+  if (!value_.is_object()) {
+    throw InputError(file_, path_.empty() ? "(document)" : path_, "an object", describe(value_));
+  }
+}
+
+std::string JsonObjectReader::field(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+std::string JsonObjectReader::element_path(const std::string& key, std::size_t index) const {
+  return field(key) + "[" + std::to_string(index) + "]";
+}
+
+bool JsonObjectReader::has(const std::string& key) const { return value_.contains(key); }
+
+const nlohmann::json& JsonObjectReader::required(const std::string& key) {
+  read_.insert(key);
+  if (!value_.contains(key)) throw InputError(file_, field(key), "a value (the field is missing)");
+  return value_.at(key);
+}
+
+double JsonObjectReader::number(const std::string& key) {
+  const auto& v = required(key);
+  if (!v.is_number()) throw InputError(file_, field(key), "a number", describe(v));
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) throw InputError(file_, field(key), "a finite number", describe(v));
+  return x;
+}
+
+double JsonObjectReader::positive(const std::string& key) {
+  const double x = number(key);
+  if (!(x > 0.0)) throw InputError(file_, field(key), "a number > 0", std::to_string(x));
+  return x;
+}
+
+double JsonObjectReader::number_in(const std::string& key, double lo, double hi) {
+  const double x = number(key);
+  if (x < lo || x > hi) {
+    std::ostringstream range;
+    range << "a number in [" << lo << ", " << hi << "]";
+    throw InputError(file_, field(key), range.str(), std::to_string(x));
+  }
+  return x;
+}
+
+long JsonObjectReader::integer_in(const std::string& key, long lo, long hi) {
+  const auto& v = required(key);
+  if (!v.is_number_integer()) throw InputError(file_, field(key), "an integer", describe(v));
+  const long x = v.get<long>();
+  if (x < lo || x > hi) {
+    throw InputError(file_, field(key),
+                     "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+                     std::to_string(x));
+  }
+  return x;
+}
+
+bool JsonObjectReader::boolean(const std::string& key) {
+  const auto& v = required(key);
+  if (!v.is_boolean()) throw InputError(file_, field(key), "true or false", describe(v));
+  return v.get<bool>();
+}
+
+std::string JsonObjectReader::string(const std::string& key) {
+  const auto& v = required(key);
+  if (!v.is_string()) throw InputError(file_, field(key), "a string", describe(v));
+  return v.get<std::string>();
+}
+
+Vec2 JsonObjectReader::to_point(const nlohmann::json& value, const std::string& file,
+                                const std::string& field) {
+  if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number()) {
+    throw InputError(file, field, "a point [x, y] of two numbers (metres)", describe(value));
+  }
+  const Vec2 p{value[0].get<double>(), value[1].get<double>()};
+  if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
+    throw InputError(file, field, "finite coordinates", describe(value));
+  }
+  return p;
+}
+
+Vec2 JsonObjectReader::point(const std::string& key) { return to_point(required(key), file_, field(key)); }
+
+Ring JsonObjectReader::ring(const std::string& key) {
+  const auto& v = required(key);
+  if (!v.is_array() || v.size() < 3) {
+    throw InputError(file_, field(key), "an array of at least 3 points [x, y]", describe(v));
+  }
+  Ring ring;
+  ring.reserve(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) ring.push_back(to_point(v[i], file_, element_path(key, i)));
+  return ring;
+}
+
+Box JsonObjectReader::box(const std::string& key) {
+  JsonObjectReader reader = object(key);
+  Box b{reader.point("min"), reader.point("max")};
+  reader.finish();
+  if (!(b.min.x() < b.max.x() && b.min.y() < b.max.y())) {
+    throw InputError(file_, field(key), "min < max in both coordinates");
+  }
+  return b;
+}
+
+JsonObjectReader JsonObjectReader::object(const std::string& key) {
+  const auto& v = required(key);
+  if (!v.is_object()) throw InputError(file_, field(key), "an object", describe(v));
+  return JsonObjectReader(v, file_, field(key));
+}
+
+const nlohmann::json& JsonObjectReader::array(const std::string& key) {
+  const auto& v = required(key);
+  if (!v.is_array()) throw InputError(file_, field(key), "an array", describe(v));
+  return v;
+}
+
+void JsonObjectReader::finish() const {
+  for (const auto& [key, unused] : value_.items()) {
+    if (read_.count(key) == 0) {
+      throw InputError(file_, field(key), "no such field here (misspelt or misplaced?)");
+    }
+  }
+}
+
+}  // namespace certnav

@@ -1,0 +1,309 @@
+// One of the few translation units that include CGAL (compile cost: see DEPENDENCIES.md).
+#include "certnav/lib/obstacle_geometry.hpp"
+
+#include "outward_rounding.hpp"
+
+#include <CGAL/AABB_segment_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2_algorithms.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/version.h>
+
+#include <algorithm>
+#include <limits>
+
+namespace certnav {
+namespace {
+
+using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
+using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
+// CGAL 5.5's AABB tree is 3-D only: segments live in the plane z = 0.
+using Approx = CGAL::Simple_cartesian<double>;
+using ApproxSegments = std::vector<Approx::Segment_3>;
+using Primitive = CGAL::AABB_segment_primitive<Approx, ApproxSegments::const_iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Approx, Primitive>>;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Epeck::Point_2 exact(const Vec2& p) { return {p.x(), p.y()}; }
+Epick::Point_2 filtered(const Vec2& p) { return {p.x(), p.y()}; }
+
+struct ExactRings {
+  std::vector<Epick::Point_2> outer;
+  std::vector<std::vector<Epick::Point_2>> holes;
+};
+
+// Keeps the obstacle on the left of every ring: outer counter-clockwise, holes clockwise.
+void orient(Ring& ring, CGAL::Orientation wanted) {
+  std::vector<Epick::Point_2> pts;
+  for (const auto& p : ring) pts.push_back(filtered(p));
+  if (CGAL::orientation_2(pts.begin(), pts.end(), Epick()) != wanted) std::reverse(ring.begin(), ring.end());
+}
+
+// Tightest enclosure over several: the minimum of reals is bracketed by the minima of the brackets.
+void keep_min(DistanceBound& best, const DistanceBound& candidate) {
+  if (candidate.upper_m < best.upper_m ||
+      (candidate.upper_m == best.upper_m && candidate.lower_m < best.lower_m)) {
+    const double lower = std::min(best.lower_m, candidate.lower_m);
+    best = candidate;
+    best.lower_m = lower;
+  } else {
+    best.lower_m = std::min(best.lower_m, candidate.lower_m);
+  }
+}
+
+DistanceBound from_squared(const Epeck::FT& squared) {
+  const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(squared));
+  return {lo, hi, -1, -1};
+}
+
+}  // namespace
+
+struct ObstacleGeometry::Impl {
+  std::vector<Polygon> polygons;          // scene polygons first, then the map's (for output)
+  std::size_t scene_polygon_count = 0;    // only these answer inside tests; the map's mask does the rest
+  std::vector<ExactRings> rings;
+  std::vector<Disc> circles;
+  std::optional<MapObstacles> map;
+  std::vector<Segment> segments;
+  std::vector<Epeck::Segment_2> exact_segments;
+  ApproxSegments approx_segments;
+  Tree tree;
+  Box bounds{{kInf, kInf}, {-kInf, -kInf}};
+
+  void add_segment(const Vec2& a, const Vec2& b) {
+    segments.push_back({a, b});
+    exact_segments.emplace_back(exact(a), exact(b));
+    approx_segments.emplace_back(Approx::Point_3(a.x(), a.y(), 0.0), Approx::Point_3(b.x(), b.y(), 0.0));
+  }
+
+  void grow(const Vec2& lo, const Vec2& hi) {
+    bounds.min = bounds.min.cwiseMin(lo);
+    bounds.max = bounds.max.cwiseMax(hi);
+  }
+
+  [[nodiscard]] bool raster_contains(const Vec2& p) const {
+    const RasterMask& m = map->mask;
+    if (p.x() < m.xs.front() || p.x() > m.xs.back() || p.y() < m.ys.front() || p.y() > m.ys.back()) return true;
+    // Cells whose closed square holds p: one, or two per axis when p lies exactly on a grid line.
+    const auto cells = [](const std::vector<double>& lines, double v, int count) {
+      int i = static_cast<int>(std::upper_bound(lines.begin(), lines.end(), v) - lines.begin()) - 1;
+      i = std::clamp(i, 0, count - 1);
+      const bool on_line = lines[static_cast<std::size_t>(i)] == v && i > 0;
+      return std::pair<int, int>{on_line ? i - 1 : i, i};
+    };
+    const auto [i0, i1] = cells(m.xs, p.x(), m.width);
+    const auto [j0, j1] = cells(m.ys, p.y(), m.height);
+    for (int i = i0; i <= i1; ++i) {
+      for (int j = j0; j <= j1; ++j) {
+        if (m.obstacle_at(i, j)) return true;
+      }
+    }
+    // A point on the window's top or right edge belongs to the last cells; handled by clamping.
+    return false;
+  }
+
+  [[nodiscard]] bool polygon_contains(std::size_t k, const Vec2& p) const {
+    const auto q = filtered(p);
+    const ExactRings& r = rings[k];
+    if (CGAL::bounded_side_2(r.outer.begin(), r.outer.end(), q, Epick()) == CGAL::ON_UNBOUNDED_SIDE) return false;
+    for (const auto& hole : r.holes) {
+      if (CGAL::bounded_side_2(hole.begin(), hole.end(), q, Epick()) == CGAL::ON_BOUNDED_SIDE) return false;
+    }
+    return true;
+  }
+
+  [[nodiscard]] bool circle_contains(const Disc& c, const Vec2& p) const {
+    const Epeck::FT r(c.radius_m);
+    return CGAL::squared_distance(exact(p), exact(c.center)) <= r * r;
+  }
+
+  // Exact nearest boundary segment among those whose box meets `query`; returns −1 when none.
+  [[nodiscard]] std::pair<int, Epeck::FT> nearest_in_box(const Approx::Iso_cuboid_3& query,
+                                                        const auto& squared_distance_to) const {
+    std::vector<Primitive::Id> hits;
+    tree.all_intersected_primitives(query, std::back_inserter(hits));
+    int best = -1;
+    Epeck::FT best_d2(0);
+    for (const auto& id : hits) {
+      const auto index = static_cast<int>(id - approx_segments.begin());
+      Epeck::FT d2 = squared_distance_to(exact_segments[static_cast<std::size_t>(index)]);
+      if (best < 0 || d2 < best_d2) {
+        best = index;
+        best_d2 = d2;
+      }
+    }
+    return {best, best_d2};
+  }
+
+  static Approx::Iso_cuboid_3 box_around(const Vec2& lo, const Vec2& hi, double radius) {
+    // Outward by a relative 2^-40 and one ulp so that rounding never excludes a candidate.
+    const double r = detail::up(radius * (1.0 + 0x1p-40) + std::numeric_limits<double>::min());
+    return {Approx::Point_3(detail::down(lo.x() - r), detail::down(lo.y() - r), -1.0),
+            Approx::Point_3(detail::up(hi.x() + r), detail::up(hi.y() + r), 1.0)};
+  }
+
+  [[nodiscard]] DistanceBound segments_boundary_distance(const Vec2& p) const {
+    DistanceBound best{kInf, kInf, -1, -1};
+    if (segments.empty()) return best;
+    const Epeck::Point_2 q = exact(p);
+    const auto hint = tree.closest_point_and_primitive(Approx::Point_3(p.x(), p.y(), 0.0));
+    const auto hint_index = static_cast<std::size_t>(hint.second - approx_segments.begin());
+    const DistanceBound upper = from_squared(CGAL::squared_distance(q, exact_segments[hint_index]));
+    const auto [index, d2] = nearest_in_box(box_around(p, p, upper.upper_m),
+                                            [&](const Epeck::Segment_2& s) { return CGAL::squared_distance(q, s); });
+    best = from_squared(d2);
+    best.segment = index;
+    return best;
+  }
+};
+
+ObstacleGeometry::ObstacleGeometry(std::vector<Polygon> polygons, std::vector<Disc> circles,
+                                   std::optional<MapObstacles> map)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.scene_polygon_count = polygons.size();
+  for (Polygon& polygon : polygons) {
+    orient(polygon.outer, CGAL::COUNTERCLOCKWISE);
+    for (Ring& hole : polygon.holes) orient(hole, CGAL::CLOCKWISE);
+    ExactRings rings;
+    for (const auto& p : polygon.outer) rings.outer.push_back(filtered(p));
+    for (const Ring& hole : polygon.holes) {
+      rings.holes.emplace_back();
+      for (const auto& p : hole) rings.holes.back().push_back(filtered(p));
+    }
+    m.rings.push_back(std::move(rings));
+    const auto add_ring = [&](const Ring& ring) {
+      for (std::size_t k = 0; k < ring.size(); ++k) {
+        m.add_segment(ring[k], ring[(k + 1) % ring.size()]);
+        m.grow(ring[k], ring[k]);
+      }
+    };
+    add_ring(polygon.outer);
+    for (const Ring& hole : polygon.holes) add_ring(hole);
+  }
+  m.polygons = std::move(polygons);
+  for (const Disc& c : circles) {
+    m.grow(c.center.array() - c.radius_m, c.center.array() + c.radius_m);
+  }
+  m.circles = std::move(circles);
+  if (map) {
+    for (const Segment& s : map->segments) m.add_segment(s.a, s.b);
+    const Box b = map->mask.bounds();
+    m.grow(b.min, b.max);
+    m.polygons.insert(m.polygons.end(), map->polygons.begin(), map->polygons.end());
+    m.map = std::move(map);
+  }
+  if (!m.approx_segments.empty()) {
+    m.tree.insert(m.approx_segments.begin(), m.approx_segments.end());
+    m.tree.build();
+    m.tree.accelerate_distance_queries();
+  }
+}
+
+ObstacleGeometry::~ObstacleGeometry() = default;
+ObstacleGeometry::ObstacleGeometry(ObstacleGeometry&&) noexcept = default;
+ObstacleGeometry& ObstacleGeometry::operator=(ObstacleGeometry&&) noexcept = default;
+
+bool ObstacleGeometry::contains(const Vec2& p) const {
+  const Impl& m = *impl_;
+  if (m.map && m.raster_contains(p)) return true;
+  for (std::size_t k = 0; k < m.scene_polygon_count; ++k) {
+    if (m.polygon_contains(k, p)) return true;
+  }
+  return std::any_of(m.circles.begin(), m.circles.end(), [&](const Disc& c) { return m.circle_contains(c, p); });
+}
+
+DistanceBound ObstacleGeometry::boundary_distance(const Vec2& p) const {
+  const Impl& m = *impl_;
+  DistanceBound best = m.segments_boundary_distance(p);
+  for (std::size_t k = 0; k < m.circles.size(); ++k) {
+    const Disc& c = m.circles[k];
+    const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(p), exact(c.center))));
+    // |‖p − c‖ − r| from the enclosure [lo, hi] of ‖p − c‖.
+    const double a = detail::down(lo - c.radius_m);
+    const double b = detail::up(hi - c.radius_m);
+    DistanceBound rim{0.0, std::max(std::fabs(a), std::fabs(b)), -1, static_cast<int>(k)};
+    if (a > 0.0) rim.lower_m = a;
+    if (b < 0.0) rim.lower_m = -b;
+    keep_min(best, rim);
+  }
+  return best;
+}
+
+double ObstacleGeometry::approx_boundary_distance(const Vec2& p) const {
+  const Impl& m = *impl_;
+  double best = kInf;
+  if (!m.approx_segments.empty()) {
+    best = std::sqrt(m.tree.squared_distance(Approx::Point_3(p.x(), p.y(), 0.0)));
+  }
+  for (const Disc& c : m.circles) best = std::min(best, std::fabs((p - c.center).norm() - c.radius_m));
+  return best;
+}
+
+DistanceBound ObstacleGeometry::distance(const Vec2& p) const {
+  if (contains(p)) return {0.0, 0.0, -1, -1};
+  // Outside O, the nearest point of O lies on its boundary.
+  return boundary_distance(p);
+}
+
+DistanceBound ObstacleGeometry::segment_distance(const Vec2& a, const Vec2& b) const {
+  if (contains(a) || contains(b)) return {0.0, 0.0, -1, -1};
+  const Impl& m = *impl_;
+  const Epeck::Segment_2 path(exact(a), exact(b));
+  DistanceBound best{kInf, kInf, -1, -1};
+  if (!m.segments.empty()) {
+    // Any obstacle point within min(dist(a), dist(b)) of the path lies in the path's box so expanded.
+    const double reach = std::min(distance(a).upper_m, distance(b).upper_m);
+    const auto [index, d2] = m.nearest_in_box(Impl::box_around(a.cwiseMin(b), a.cwiseMax(b), reach),
+                                              [&](const Epeck::Segment_2& s) { return CGAL::squared_distance(path, s); });
+    if (index >= 0) {
+      best = from_squared(d2);
+      best.segment = index;
+    }
+  }
+  for (std::size_t k = 0; k < m.circles.size(); ++k) {
+    const Disc& c = m.circles[k];
+    const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(c.center), path)));
+    keep_min(best, {std::max(0.0, detail::down(lo - c.radius_m)), std::max(0.0, detail::up(hi - c.radius_m)), -1,
+                    static_cast<int>(k)});
+  }
+  return best;
+}
+
+DistanceBound ObstacleGeometry::disc_clearance(const Disc& robot) const {
+  DistanceBound d = distance(robot.center);
+  d.lower_m = detail::down(d.lower_m - robot.radius_m);
+  d.upper_m = detail::up(d.upper_m - robot.radius_m);
+  return d;
+}
+
+DistanceBound ObstacleGeometry::swept_disc_clearance(const Vec2& a, const Vec2& b, double radius_m) const {
+  DistanceBound d = segment_distance(a, b);
+  d.lower_m = detail::down(d.lower_m - radius_m);
+  d.upper_m = detail::up(d.upper_m - radius_m);
+  return d;
+}
+
+const std::vector<Segment>& ObstacleGeometry::segments() const { return impl_->segments; }
+const std::vector<Disc>& ObstacleGeometry::circles() const { return impl_->circles; }
+const std::vector<Polygon>& ObstacleGeometry::polygons() const { return impl_->polygons; }
+const std::optional<MapObstacles>& ObstacleGeometry::map() const { return impl_->map; }
+Box ObstacleGeometry::bounds() const { return impl_->bounds; }
+
+}  // namespace certnav
+
+namespace certnav {
+bool ring_is_simple(const Ring& ring) {
+  std::vector<Epick::Point_2> pts;
+  for (const auto& p : ring) pts.push_back(filtered(p));
+  return pts.size() >= 3 && CGAL::is_simple_2(pts.begin(), pts.end(), Epick());
+}
+}  // namespace certnav
+
+namespace certnav {
+const char* cgal_version() { return CGAL_VERSION_STR; }
+}  // namespace certnav

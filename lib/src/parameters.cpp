@@ -1,0 +1,152 @@
+#include "certnav/lib/parameters.hpp"
+
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
+
+#include <limits>
+#include <vector>
+
+namespace certnav {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTiny = std::numeric_limits<double>::min();  // "strictly positive"
+
+// One numeric knob: its JSON name, the member it maps to and its valid closed range.
+template <class Group>
+struct NumberSpec {
+  const char* name;
+  double Group::*member;
+  double lo;
+  double hi;
+};
+
+template <class Group>
+void read_group(JsonObjectReader& parent, const char* key, Group& group,
+                const std::vector<NumberSpec<Group>>& specs) {
+  if (!parent.has(key)) return;
+  JsonObjectReader reader = parent.object(key);
+  for (const auto& spec : specs) {
+    if (reader.has(spec.name)) group.*spec.member = reader.number_in(spec.name, spec.lo, spec.hi);
+  }
+  reader.finish();
+}
+
+template <class Group>
+nlohmann::json write_group(const Group& group, const std::vector<NumberSpec<Group>>& specs) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& spec : specs) out[spec.name] = group.*spec.member;
+  return out;
+}
+
+const std::vector<NumberSpec<FieldParameters>>& field_specs() {
+  static const std::vector<NumberSpec<FieldParameters>> specs{
+      {"k_goal", &FieldParameters::k_goal, kTiny, kInf},
+      {"k_velocity", &FieldParameters::k_velocity, kTiny, kInf},
+      {"beta_bar", &FieldParameters::beta_bar, kTiny, kInf},
+      {"sigma_m2", &FieldParameters::sigma_m2, kTiny, kInf},
+      {"sigma_o_m2", &FieldParameters::sigma_o_m2, kTiny, kInf},
+      {"sensing_m2", &FieldParameters::sensing_m2, kTiny, kInf},
+      {"sensing_obstacle_m2", &FieldParameters::sensing_obstacle_m2, kTiny, kInf}};
+  return specs;
+}
+
+const std::vector<NumberSpec<PpcParameters>>& ppc_specs() {
+  static const std::vector<NumberSpec<PpcParameters>> specs{
+      {"k", &PpcParameters::k, kTiny, kInf},
+      {"k_v", &PpcParameters::k_v, kTiny, kInf},
+      {"rho_m", &PpcParameters::rho_m, 0.0, kInf},
+      {"rho_safety_factor", &PpcParameters::rho_safety_factor, kTiny, 1.0},
+      {"path_speed_m_s", &PpcParameters::path_speed_m_s, kTiny, kInf}};
+  return specs;
+}
+
+const std::vector<NumberSpec<DisturbanceParameters>>& disturbance_specs() {
+  static const std::vector<NumberSpec<DisturbanceParameters>> specs{
+      {"amplitude_max", &DisturbanceParameters::amplitude_max, 0.0, kInf},
+      {"omega_min_rad_s", &DisturbanceParameters::omega_min_rad_s, 0.0, kInf},
+      {"omega_max_rad_s", &DisturbanceParameters::omega_max_rad_s, 0.0, kInf},
+      {"lambda", &DisturbanceParameters::lambda, 0.0, kInf}};
+  return specs;
+}
+
+const std::vector<NumberSpec<IntegratorParameters>>& integrator_specs() {
+  static const std::vector<NumberSpec<IntegratorParameters>> specs{
+      {"rtol", &IntegratorParameters::rtol, 1e-14, 1e-1},
+      {"atol", &IntegratorParameters::atol, 1e-16, 1e-1},
+      {"max_step_s", &IntegratorParameters::max_step_s, kTiny, kInf},
+      {"output_interval_s", &IntegratorParameters::output_interval_s, 0.0, kInf}};
+  return specs;
+}
+
+const std::vector<NumberSpec<ExecutiveParameters>>& executive_specs() {
+  static const std::vector<NumberSpec<ExecutiveParameters>> specs{
+      {"goal_tolerance_m", &ExecutiveParameters::goal_tolerance_m, kTiny, kInf},
+      {"deadlock_speed_m_s", &ExecutiveParameters::deadlock_speed_m_s, kTiny, kInf},
+      {"deadlock_dwell_s", &ExecutiveParameters::deadlock_dwell_s, kTiny, kInf},
+      {"timeout_s", &ExecutiveParameters::timeout_s, kTiny, kInf},
+      {"planner_initial_robots", &ExecutiveParameters::planner_initial_robots, 1.0, 1e6},
+      {"planner_initial_timeout_s", &ExecutiveParameters::planner_initial_timeout_s, kTiny, kInf},
+      {"est_range_m", &ExecutiveParameters::est_range_m, 0.0, kInf}};
+  return specs;
+}
+
+const std::vector<NumberSpec<ApproxParameters>>& approx_specs() {
+  static const std::vector<NumberSpec<ApproxParameters>> specs{
+      {"epsilon_m", &ApproxParameters::epsilon_m, 1e-6, 10.0},
+      {"max_disc_depth_m", &ApproxParameters::max_disc_depth_m, kTiny, kInf}};
+  return specs;
+}
+
+const std::vector<NumberSpec<AssumptionParameters>>& assumption_specs() {
+  static const std::vector<NumberSpec<AssumptionParameters>> specs{
+      {"nu_m", &AssumptionParameters::nu_m, 0.0, kInf},
+      {"nu_o_m", &AssumptionParameters::nu_o_m, 0.0, kInf}};
+  return specs;
+}
+
+}  // namespace
+
+Parameters parameters_from_json(JsonObjectReader& reader) {
+  Parameters p;
+  read_group(reader, "field", p.field, field_specs());
+  read_group(reader, "ppc", p.ppc, ppc_specs());
+  if (reader.has("disturbance")) {
+    JsonObjectReader d = reader.object("disturbance");
+    if (d.has("model")) {
+      p.disturbance.model = d.string("model");
+      if (p.disturbance.model != "none" && p.disturbance.model != "sinusoidal") {
+        throw InputError(d.file(), d.field("model"), "\"none\" or \"sinusoidal\"",
+                         "\"" + p.disturbance.model + "\"");
+      }
+    }
+    for (const auto& spec : disturbance_specs()) {
+      if (d.has(spec.name)) p.disturbance.*spec.member = d.number_in(spec.name, spec.lo, spec.hi);
+    }
+    d.finish();
+    if (p.disturbance.omega_min_rad_s > p.disturbance.omega_max_rad_s) {
+      throw InputError(d.file(), d.field("omega_min_rad_s"), "omega_min_rad_s <= omega_max_rad_s");
+    }
+  }
+  read_group(reader, "integrator", p.integrator, integrator_specs());
+  read_group(reader, "executive", p.executive, executive_specs());
+  read_group(reader, "approx", p.approx, approx_specs());
+  read_group(reader, "assumptions", p.assumptions, assumption_specs());
+  reader.finish();
+  return p;
+}
+
+nlohmann::json parameters_to_json(const Parameters& p) {
+  nlohmann::json out;
+  out["field"] = write_group(p.field, field_specs());
+  out["ppc"] = write_group(p.ppc, ppc_specs());
+  out["disturbance"] = write_group(p.disturbance, disturbance_specs());
+  out["disturbance"]["model"] = p.disturbance.model;
+  out["integrator"] = write_group(p.integrator, integrator_specs());
+  out["executive"] = write_group(p.executive, executive_specs());
+  out["approx"] = write_group(p.approx, approx_specs());
+  out["assumptions"] = write_group(p.assumptions, assumption_specs());
+  return out;
+}
+
+}  // namespace certnav

@@ -1,0 +1,166 @@
+#include "svg_writer.hpp"
+
+#include <stb/stb_image_write.h>
+
+#include <array>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace certnav {
+namespace {
+
+std::string base64(const std::vector<unsigned char>& data) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((data.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < data.size(); i += 3) {
+    const unsigned n = (static_cast<unsigned>(data[i]) << 16U) |
+                       (i + 1 < data.size() ? static_cast<unsigned>(data[i + 1]) << 8U : 0U) |
+                       (i + 2 < data.size() ? static_cast<unsigned>(data[i + 2]) : 0U);
+    out += kAlphabet[(n >> 18U) & 63U];
+    out += kAlphabet[(n >> 12U) & 63U];
+    out += i + 1 < data.size() ? kAlphabet[(n >> 6U) & 63U] : '=';
+    out += i + 2 < data.size() ? kAlphabet[n & 63U] : '=';
+  }
+  return out;
+}
+
+void append_png(void* context, void* data, int size) {
+  auto* out = static_cast<std::vector<unsigned char>*>(context);
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  out->insert(out->end(), bytes, bytes + size);
+}
+
+}  // namespace
+
+SvgWriter::SvgWriter(const Box& view, double width_px) : view_(view), width_px_(width_px) {
+  scale_ = width_px / view.size().x();
+  height_px_ = view.size().y() * scale_;
+}
+
+std::string SvgWriter::escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string SvgWriter::palette(std::size_t i) {
+  static const std::array<const char*, 10> colours{"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#8c564b",
+                                                   "#e377c2", "#17becf", "#bcbd22", "#ff7f0e", "#7f7f7f"};
+  return colours[i % colours.size()];
+}
+
+void SvgWriter::title(const std::string& title, const std::string& subtitle) {
+  body_ << fmt::format(R"svg(<text x="8" y="20" font-family="sans-serif" font-size="16" font-weight="bold">{}</text>)svg",
+                       escape(title))
+        << '\n'
+        << fmt::format(R"svg(<text x="8" y="40" font-family="sans-serif" font-size="12">{}</text>)svg", escape(subtitle))
+        << '\n';
+}
+
+void SvgWriter::begin_world() {
+  // World (x right, y up) to screen: x' = (x − minx)·s, y' = top + (maxy − y)·s.
+  body_ << fmt::format(R"svg(<g transform="translate(0 {:.3f}) scale({:.6f} {:.6f}) translate({:.6f} {:.6f})">)svg",
+                       top_margin_px_, scale_, -scale_, -view_.min.x(), -view_.max.y())
+        << '\n';
+}
+
+void SvgWriter::end_world() { body_ << "</g>\n"; }
+
+void SvgWriter::raster(const MapObstacles& map) {
+  const RasterMask& m = map.mask;
+  std::vector<unsigned char> rgb(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height) * 3U);
+  for (int j = 0; j < m.height; ++j) {
+    for (int i = 0; i < m.width; ++i) {
+      const std::size_t src = static_cast<std::size_t>(j) * static_cast<std::size_t>(m.width) + static_cast<std::size_t>(i);
+      // PNG rows run top to bottom; our rows bottom to top.
+      const std::size_t dst = (static_cast<std::size_t>(m.height - 1 - j) * static_cast<std::size_t>(m.width) +
+                               static_cast<std::size_t>(i)) * 3U;
+      std::array<unsigned char, 3> c{255, 255, 255};
+      switch (map.window_states[src]) {
+        case CellState::kOccupied: c = {0, 0, 0}; break;
+        case CellState::kUnknown: c = {205, 205, 205}; break;
+        case CellState::kFree:
+          if (m.obstacle[src] != 0) c = {224, 102, 102};
+          break;
+      }
+      std::copy(c.begin(), c.end(), rgb.begin() + static_cast<std::ptrdiff_t>(dst));
+    }
+  }
+  std::vector<unsigned char> png;
+  stbi_write_png_to_func(append_png, &png, m.width, m.height, 3, rgb.data(), m.width * 3);
+  const Box b = m.bounds();
+  // The image is drawn upright in its own un-flipped frame.
+  body_ << fmt::format(
+               R"svg(<image x="{:.6f}" y="{:.6f}" width="{:.6f}" height="{:.6f}" transform="scale(1 -1)" )svg"
+               R"svg(image-rendering="pixelated" preserveAspectRatio="none" href="data:image/png;base64,{}"/>)svg",
+               b.min.x(), -b.max.y(), b.size().x(), b.size().y(), base64(png))
+        << '\n';
+}
+
+void SvgWriter::polygons(const std::vector<Polygon>& polygons, const std::string& fill, double opacity,
+                         const std::string& stroke) {
+  body_ << fmt::format(R"svg(<path fill="{}" fill-opacity="{}" fill-rule="evenodd" stroke="{}" stroke-width="1" )svg"
+                       R"svg(vector-effect="non-scaling-stroke" d=")svg",
+                       fill, opacity, stroke);
+  const auto ring = [&](const Ring& r) {
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      body_ << (k == 0 ? "M" : "L") << fmt::format("{:.6g} {:.6g}", r[k].x(), r[k].y());
+    }
+    body_ << 'Z';
+  };
+  for (const Polygon& p : polygons) {
+    ring(p.outer);
+    for (const Ring& h : p.holes) ring(h);
+  }
+  body_ << "\"/>\n";
+}
+
+void SvgWriter::circle(const Disc& disc, const std::string& fill, double opacity, const std::string& stroke) {
+  body_ << fmt::format(R"svg(<circle cx="{:.6g}" cy="{:.6g}" r="{:.6g}" fill="{}" fill-opacity="{}" stroke="{}" )svg"
+                       R"svg(stroke-width="0.8" vector-effect="non-scaling-stroke"/>)svg",
+                       disc.center.x(), disc.center.y(), disc.radius_m, fill, opacity, stroke)
+        << '\n';
+}
+
+void SvgWriter::star(const Vec2& centre, double radius, const std::string& fill) {
+  body_ << fmt::format(R"svg(<path fill="{}" stroke="#000" stroke-width="0.6" vector-effect="non-scaling-stroke" d=")svg", fill);
+  for (int k = 0; k < 10; ++k) {
+    const double angle = M_PI / 2.0 + k * M_PI / 5.0;
+    const double r = (k % 2 == 0) ? radius : 0.45 * radius;
+    body_ << (k == 0 ? "M" : "L")
+          << fmt::format("{:.6g} {:.6g}", centre.x() + r * std::cos(angle), centre.y() + r * std::sin(angle));
+  }
+  body_ << "Z\"/>\n";
+}
+
+void SvgWriter::legend(const std::vector<std::pair<std::string, std::string>>& entries) {
+  double x = 8.0;
+  const double y = top_margin_px_ + height_px_ + 18.0;
+  for (const auto& [colour, text] : entries) {
+    body_ << fmt::format(R"svg(<rect x="{:.1f}" y="{:.1f}" width="12" height="12" fill="{}"/>)svg", x, y - 10.0, colour)
+          << fmt::format(R"svg(<text x="{:.1f}" y="{:.1f}" font-family="sans-serif" font-size="12">{}</text>)svg", x + 16.0, y,
+                         escape(text))
+          << '\n';
+    x += 28.0 + 7.0 * static_cast<double>(text.size());
+  }
+}
+
+std::string SvgWriter::finish() {
+  const double total_height = top_margin_px_ + height_px_ + 30.0;
+  return fmt::format(R"svg(<?xml version="1.0" encoding="UTF-8"?>)svg"
+                     "\n"
+                     R"svg(<svg xmlns="http://www.w3.org/2000/svg" width="{:.0f}" height="{:.0f}" viewBox="0 0 {:.0f} {:.0f}">)svg"
+                     "\n<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n{}</svg>\n",
+                     width_px_, total_height, width_px_, total_height, body_.str());
+}
+
+}  // namespace certnav

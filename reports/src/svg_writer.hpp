@@ -1,0 +1,42 @@
+#pragma once
+// A small SVG builder for certnav's figures: world coordinates (metres, y up) inside a flipped group,
+// captions and legends in screen coordinates. Strokes do not scale with the world.
+
+#include "certnav/lib/map_obstacles.hpp"
+#include "certnav/lib/types.hpp"
+
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace certnav {
+
+class SvgWriter {
+ public:
+  SvgWriter(const Box& view, double width_px);
+
+  void title(const std::string& title, const std::string& subtitle);
+  void begin_world();
+  void end_world();
+  /// \brief The window's cells as an embedded PNG (one pixel per cell).
+  void raster(const MapObstacles& map);
+  void polygons(const std::vector<Polygon>& polygons, const std::string& fill, double opacity, const std::string& stroke);
+  void circle(const Disc& disc, const std::string& fill, double opacity, const std::string& stroke);
+  void star(const Vec2& centre, double radius, const std::string& fill);
+  void legend(const std::vector<std::pair<std::string, std::string>>& entries);
+  std::string finish();
+
+  static std::string palette(std::size_t i);
+  static std::string escape(const std::string& text);
+
+ private:
+  Box view_;
+  double width_px_;
+  double height_px_;
+  double scale_;
+  double top_margin_px_ = 48.0;
+  std::ostringstream body_;
+};
+
+}  // namespace certnav
