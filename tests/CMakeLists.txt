@@ -1,8 +1,20 @@
 find_package(GTest 1.12 REQUIRED CONFIG)
 include(GoogleTest)
 add_executable(certnav_tests
-  lib/clearance_test.cpp)
+  lib/clearance_test.cpp
+  lib/disc_cover_test.cpp
+  lib/map_import_test.cpp)
 target_link_libraries(certnav_tests PRIVATE certnav_lib GTest::gtest_main)
 target_include_directories(certnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 certnav_warnings(certnav_tests)
 gtest_discover_tests(certnav_tests DISCOVERY_TIMEOUT 60)
+
+# End-to-end tests of the certnav command line.
+add_executable(certnav_cli_tests cli/bad_input_test.cpp cli/approx_command_test.cpp)
+target_link_libraries(certnav_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(certnav_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(certnav_cli_tests PRIVATE CERTNAV_BINARY="$<TARGET_FILE:certnav>"
+                                                     CERTNAV_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+add_dependencies(certnav_cli_tests certnav)
+certnav_warnings(certnav_cli_tests)
+gtest_discover_tests(certnav_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)

@@ -45,6 +45,9 @@ nlohmann::json parse_json_file(const std::string& path) {
     const auto [line, column] = line_column(text, e.byte == 0 ? 0 : e.byte - 1);
     throw InputError(path, "(syntax) line " + std::to_string(line) + " column " + std::to_string(column),
                      "well-formed JSON", e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. out_of_range 406: a number literal such as 1e999 that overflows a double.
+    throw InputError(path, "(number)", "well-formed JSON with finite numbers", e.what());
   }
 }
 
