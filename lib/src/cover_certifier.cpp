@@ -5,6 +5,9 @@
 #include "outward_rounding.hpp"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Interval_nt.h>
+
+#include <limits>
 
 namespace certnav {
 namespace {
@@ -15,6 +18,83 @@ K::Point_2 split_point(const Segment& s, int i, int n) {
   const K::FT t = K::FT(i) / K::FT(n);
   const K::FT ax(s.a.x()), ay(s.a.y()), bx(s.b.x()), by(s.b.y());
   return {ax + (bx - ax) * t, ay + (by - ay) * t};
+}
+
+using I = CGAL::Interval_nt<false>;  // rigorous interval arithmetic (needs the FPU protector in scope)
+
+// Upper bound of the squared distance from p to segment s: the endpoint distances always bound it;
+// the perpendicular distance does when the projection provably falls inside the segment.
+double squared_distance_upper(const Vec2& p, const Segment& s) {
+  const I px(p.x()), py(p.y()), ax(s.a.x()), ay(s.a.y()), bx(s.b.x()), by(s.b.y());
+  const I dxa = px - ax, dya = py - ay, dxb = px - bx, dyb = py - by;
+  const I to_a = dxa * dxa + dya * dya;
+  const I to_b = dxb * dxb + dyb * dyb;
+  double best = std::min(to_a.sup(), to_b.sup());
+  const I ux = bx - ax, uy = by - ay;
+  const I length2 = ux * ux + uy * uy;
+  const I dot = dxa * ux + dya * uy;
+  if (length2.inf() > 0.0 && dot.inf() >= 0.0 && (dot - length2).sup() <= 0.0) {
+    const I perp = to_a - dot * dot / length2;
+    best = std::min(best, std::max(0.0, perp.sup()));
+  }
+  return best;
+}
+
+// Upper bound of the squared distance from p to a closed disc (a circular obstacle).
+double squared_distance_upper(const Vec2& p, const Disc& c) {
+  const I dx = I(p.x()) - I(c.center.x()), dy = I(p.y()) - I(c.center.y());
+  const I gap = CGAL::sqrt(dx * dx + dy * dy) - I(c.radius_m);
+  if (gap.sup() <= 0.0) return 0.0;
+  return (I(gap.sup()) * I(gap.sup())).sup();
+}
+
+// Rigorous upper bound of sup_{p ∈ D} dist(p, O) by adaptive subdivision of D's bounding box. A box Q
+// is settled when it misses D, lies inside O, or some single segment (or circle) is within ε of all
+// four corners — dist(·, s) is convex, so its maximum over Q is at a corner. Boxes that stay unsettled
+// down to `min_half` contribute their best corner bound, which then exceeds ε.
+double subdivision_bound(const ObstacleGeometry& g, const Disc& d, double eps, double min_half, long max_boxes) {
+  const double eps2 = (I(eps) * I(eps)).inf();
+  const double r2 = (I(d.radius_m) * I(d.radius_m)).sup();
+  double worst2 = 0.0;
+  std::vector<Box> stack{Box{d.center.array() - d.radius_m, d.center.array() + d.radius_m}};
+  long boxes = 0;
+  while (!stack.empty()) {
+    const Box q = stack.back();
+    stack.pop_back();
+    if (++boxes > max_boxes) return std::numeric_limits<double>::infinity();
+    // Misses D? (a lower bound of dist(c, Q)² above r²)
+    const double gx = std::max({0.0, (I(q.min.x()) - I(d.center.x())).inf(), (I(d.center.x()) - I(q.max.x())).inf()});
+    const double gy = std::max({0.0, (I(q.min.y()) - I(d.center.y())).inf(), (I(d.center.y()) - I(q.max.y())).inf()});
+    if ((I(gx) * I(gx) + I(gy) * I(gy)).inf() > r2) continue;
+    const std::array<Vec2, 4> corners{q.min, Vec2{q.max.x(), q.min.y()}, q.max, Vec2{q.min.x(), q.max.y()}};
+    double best = std::numeric_limits<double>::infinity();
+    const auto consider = [&](const auto& feature) {
+      double u = 0.0;
+      for (const Vec2& v : corners) u = std::max(u, squared_distance_upper(v, feature));
+      best = std::min(best, u);
+    };
+    for (int k : g.segments_near(q, eps)) {
+      consider(g.segments()[static_cast<std::size_t>(k)]);
+      if (best <= eps2) break;
+    }
+    for (const Disc& c : g.circles()) consider(c);
+    if (best <= eps2) {
+      worst2 = std::max(worst2, best);
+      continue;
+    }
+    if (g.box_inside(q)) continue;
+    const double half = 0.5 * std::max(q.size().x(), q.size().y());
+    if (half < min_half) {
+      worst2 = std::max(worst2, best);
+      continue;
+    }
+    const Vec2 mid = 0.5 * (q.min + q.max);  // rounded, but children tile q exactly
+    stack.push_back({q.min, mid});
+    stack.push_back({{mid.x(), q.min.y()}, {q.max.x(), mid.y()}});
+    stack.push_back({{q.min.x(), mid.y()}, {mid.x(), q.max.y()}});
+    stack.push_back({mid, q.max});
+  }
+  return std::isfinite(worst2) ? CGAL::sqrt(I(worst2)).sup() : worst2;
 }
 
 bool in_disc(const K::Point_2& p, const Disc& d) {
@@ -60,8 +140,10 @@ CoverCertificate certify_disc_cover(const ObstacleGeometry& geometry, const Disc
     }
   }
 
-  // Error: sup_{p∈D} dist(p, O) ≤ r − depth(c) when c ∈ O, else ≤ r + dist(c, O).
+  // Error: sup_{p∈D} dist(p, O) ≤ r − depth(c) when c ∈ O (the inscribed disc B(c, depth) ⊆ O), else
+  // ≤ r + dist(c, O); when that exceeds ε, the subdivision bound may still prove ≤ ε.
   cert.disc_bound_m.assign(cover.discs.size(), 0.0);
+  const CGAL::Interval_nt<false>::Protector protect_rounding;
   for (std::size_t k = cover.exact_circle_count; k < cover.discs.size(); ++k) {
     const Disc& d = cover.discs[k];
     double bound = 0.0;
@@ -69,6 +151,10 @@ CoverCertificate certify_disc_cover(const ObstacleGeometry& geometry, const Disc
       bound = std::max(0.0, detail::up(d.radius_m - geometry.boundary_distance(d.center).lower_m));
     } else {
       bound = detail::up(d.radius_m + geometry.distance(d.center).upper_m);
+    }
+    if (bound > cover.epsilon_m) {
+      ++cert.subdivided_discs;
+      bound = std::min(bound, subdivision_bound(geometry, d, cover.epsilon_m, cover.epsilon_m / 64.0, 200'000));
     }
     cert.disc_bound_m[k] = bound;
     if (cert.worst_disc < 0 || bound > cert.hausdorff_bound_m) {

@@ -13,6 +13,7 @@
 #include <CGAL/version.h>
 
 #include <algorithm>
+#include <array>
 #include <limits>
 
 namespace certnav {
@@ -140,8 +141,10 @@ struct ObstacleGeometry::Impl {
   }
 
   static Approx::Iso_cuboid_3 box_around(const Vec2& lo, const Vec2& hi, double radius) {
-    // Outward by a relative 2^-40 and one ulp so that rounding never excludes a candidate.
-    const double r = detail::up(radius * (1.0 + 0x1p-40) + std::numeric_limits<double>::min());
+    // Outward by a relative 2^-40 plus 1e-9 of the coordinates' magnitude, far more than the rounding of
+    // the tree's double-precision box tests, so that a candidate is never excluded.
+    const double magnitude = std::max({1.0, std::fabs(lo.x()), std::fabs(lo.y()), std::fabs(hi.x()), std::fabs(hi.y())});
+    const double r = detail::up(radius * (1.0 + 0x1p-40) + 1e-9 * magnitude);
     return {Approx::Point_3(detail::down(lo.x() - r), detail::down(lo.y() - r), -1.0),
             Approx::Point_3(detail::up(hi.x() + r), detail::up(hi.y() + r), 1.0)};
   }
@@ -286,6 +289,40 @@ DistanceBound ObstacleGeometry::swept_disc_clearance(const Vec2& a, const Vec2& 
   d.lower_m = detail::down(d.lower_m - radius_m);
   d.upper_m = detail::up(d.upper_m - radius_m);
   return d;
+}
+
+std::vector<int> ObstacleGeometry::segments_near(const Box& b, double margin_m) const {
+  const Impl& m = *impl_;
+  std::vector<int> out;
+  if (m.segments.empty()) return out;
+  std::vector<Primitive::Id> hits;
+  m.tree.all_intersected_primitives(Impl::box_around(b.min, b.max, margin_m), std::back_inserter(hits));
+  out.reserve(hits.size());
+  for (const auto& id : hits) out.push_back(static_cast<int>(id - m.approx_segments.begin()));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool ObstacleGeometry::box_inside(const Box& b) const {
+  const Impl& m = *impl_;
+  const std::array<Vec2, 4> corners{b.min, Vec2{b.max.x(), b.min.y()}, b.max, Vec2{b.min.x(), b.max.y()}};
+  for (const Disc& c : m.circles) {
+    if (std::all_of(corners.begin(), corners.end(), [&](const Vec2& p) { return m.circle_contains(c, p); })) return true;
+  }
+  if (!contains(0.5 * (b.min + b.max))) return false;
+  // No boundary inside the box: candidate segments from the tree, decided by exact predicates.
+  const Epick::Iso_rectangle_2 box(filtered(b.min), filtered(b.max));
+  for (int k : segments_near(b, 0.0)) {
+    const Segment& s = m.segments[static_cast<std::size_t>(k)];
+    if (CGAL::do_intersect(Epick::Segment_2(filtered(s.a), filtered(s.b)), box)) return false;
+  }
+  for (const Disc& c : m.circles) {
+    // The rim meets the box unless the box is wholly inside or wholly outside the circle; a box wholly
+    // inside was handled above, so require it wholly outside: the nearest box point beyond the radius.
+    const Vec2 nearest = c.center.cwiseMax(b.min).cwiseMin(b.max);
+    if (m.circle_contains(c, nearest)) return false;
+  }
+  return true;
 }
 
 const std::vector<Segment>& ObstacleGeometry::segments() const { return impl_->segments; }

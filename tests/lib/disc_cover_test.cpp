@@ -114,3 +114,28 @@ TEST(DiscCover, SigmaTildeOFollowsDesign14) {
 
 }  // namespace
 }  // namespace certnav
+
+namespace certnav {
+namespace {
+
+// Two unit squares 2 cm apart: a disc sitting in the gap is far bigger than depth + ε allows, yet
+// every point of it is within 1 cm of the obstacles. The subdivision proof must see that; and must
+// report a disc that sticks out above the squares.
+TEST(CoverCertifier, SubdivisionProvesADiscInANarrowGap) {
+  const ObstacleGeometry g({Polygon{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {}}, Polygon{{{1.02, 0}, {2, 0}, {2, 1}, {1.02, 1}}, {}}},
+                           {}, std::nullopt);
+  DiscCover cover = build_disc_cover(g, {0.05, 2.0});
+  const std::size_t inside = cover.discs.size();
+  cover.discs.push_back({{1.01, 0.5}, 0.3});   // within 0.01 of O everywhere
+  cover.discs.push_back({{1.01, 1.2}, 0.3});   // its top point (1.01, 1.5) is 0.5 from O
+  const CoverCertificate cert = certify_disc_cover(g, cover);
+  ASSERT_TRUE(cert.coverage_certified);
+  EXPECT_GE(cert.subdivided_discs, 2);
+  EXPECT_LE(cert.disc_bound_m[inside], 0.05);
+  EXPECT_GE(cert.disc_bound_m[inside], 0.01);
+  EXPECT_GE(cert.disc_bound_m[inside + 1], 0.5 - 1e-9);
+  EXPECT_EQ(cert.worst_disc, static_cast<int>(inside + 1));
+}
+
+}  // namespace
+}  // namespace certnav

@@ -7,10 +7,15 @@
 // that contains both of its endpoints — by convexity of the disc, the whole piece. The certifier
 // re-checks every claim with exact arithmetic.
 //
-// Error h = sup_{p ∈ ∪D} dist(p, O) is bounded per disc: if the centre c lies in O at depth
-// δ = dist(c, ∂O), the disc B(c, δ) ⊆ O, so every p ∈ D(c, r) has dist(p, O) ≤ ‖p − c‖ − δ ≤ r − δ.
-// Placement therefore puts centres inside obstacles and gives each disc radius r = δ + ε, which
-// makes h ≤ ε by construction; the certifier recomputes δ exactly and reports max_k (r_k − δ_k).
+// Error h = sup_{p ∈ ∪D} dist(p, O) is bounded per disc, rigorously, in one of two ways:
+//  * inscribed disc: if the centre c lies in O at depth δ = dist(c, ∂O), then B(c, δ) ⊆ O, so every
+//    p ∈ D(c, r) has dist(p, O) ≤ ‖p − c‖ − δ ≤ r − δ;
+//  * subdivision, when r − δ > ε (jagged scans: a disc may swallow 1-pixel notches and bumps and still
+//    stay within ε of O): D's box is split until every piece misses D, lies in O, or has one boundary
+//    segment within ε of its four corners (distance to a segment is convex: its maximum over a box is
+//    at a corner). Interval arithmetic (CGAL::Interval_nt) makes every comparison rigorous.
+// Placement gives each candidate centre c ∈ O the radius δ + ε, so h ≤ ε holds by the first argument;
+// the second lets the certifier prove covers placed otherwise (fallback discs, covers from elsewhere).
 //
 // Placement is a greedy set cover (lazy, largest number of uncovered pieces first) over candidate
 // centres along the inward normals of the pieces at several depths — the medial-axis-like points
@@ -60,6 +65,7 @@ struct CoverCertificate {
   int worst_disc = -1;                   ///< the disc attaining that bound
   std::vector<double> disc_bound_m;      ///< per disc: rigorous upper bound of sup_{p∈D} dist(p, O)
   long pieces_checked = 0;
+  long subdivided_discs = 0;             ///< discs whose bound needed the subdivision proof
 };
 
 /// \brief Proves coverage and bounds h with exact arithmetic (CGAL), independently of the placement.

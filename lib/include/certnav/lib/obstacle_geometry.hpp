@@ -60,6 +60,14 @@ class ObstacleGeometry {
   /// \brief Clearance of a disc swept along [a, b]: dist([a, b], O) − radius.
   [[nodiscard]] DistanceBound swept_disc_clearance(const Vec2& a, const Vec2& b, double radius_m) const;
 
+  /// \brief Indices of every boundary segment that may come within `margin_m` of box `b` (a superset:
+  /// callers test the candidates themselves).
+  [[nodiscard]] std::vector<int> segments_near(const Box& b, double margin_m) const;
+
+  /// \brief Exact: is the closed box b contained in O? (Its centre in O, and no part of the boundary
+  /// — segment or circle rim — meets b; or b inside one circle.)
+  [[nodiscard]] bool box_inside(const Box& b) const;
+
   [[nodiscard]] const std::vector<Segment>& segments() const;
   [[nodiscard]] const std::vector<Disc>& circles() const;
   /// \brief Every exact polygon: the scene's, then the map's (frame with holes, then islands).
