@@ -13,10 +13,11 @@ std::string approx_svg(const World& world, const DiscCover& cover, const std::ve
   svg.title(caption.title, caption.subtitle);
   svg.begin_world();
   if (world.geometry.map()) svg.raster(*world.geometry.map());
-  svg.polygons(world.geometry.polygons(), "#3b6fb6", 0.28, "#1d3f73");
+  // Light fills and thin outlines: thousands of overlapping discs must not hide the map beneath.
+  svg.polygons(world.geometry.polygons(), "#3b6fb6", 0.18, "#1d3f73");
   for (std::size_t k = 0; k < cover.discs.size(); ++k) {
     const bool exact = k < cover.exact_circle_count;
-    svg.circle(cover.discs[k], exact ? "#7a7a7a" : "#f28e2b", exact ? 0.5 : 0.22, exact ? "#555555" : "#c85a00");
+    svg.circle(cover.discs[k], exact ? "#7a7a7a" : "#f28e2b", exact ? 0.5 : 0.06, exact ? "#555555" : "#d9480f");
   }
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const std::string colour = SvgWriter::palette(i);

@@ -68,12 +68,15 @@ void SvgWriter::title(const std::string& title, const std::string& subtitle) {
 
 void SvgWriter::begin_world() {
   // World (x right, y up) to screen: x' = (x − minx)·s, y' = top + (maxy − y)·s.
-  body_ << fmt::format(R"svg(<g transform="translate(0 {:.3f}) scale({:.6f} {:.6f}) translate({:.6f} {:.6f})">)svg",
+  // Clipped to the view: discs centred in the obstacle frame may reach beyond the workspace.
+  body_ << fmt::format(R"svg(<clipPath id="view"><rect x="0" y="{:.3f}" width="{:.3f}" height="{:.3f}"/></clipPath>)svg",
+                       top_margin_px_, width_px_, height_px_)
+        << fmt::format(R"svg(<g clip-path="url(#view)"><g transform="translate(0 {:.3f}) scale({:.6f} {:.6f}) translate({:.6f} {:.6f})">)svg",
                        top_margin_px_, scale_, -scale_, -view_.min.x(), -view_.max.y())
         << '\n';
 }
 
-void SvgWriter::end_world() { body_ << "</g>\n"; }
+void SvgWriter::end_world() { body_ << "</g></g>\n"; }
 
 void SvgWriter::raster(const MapObstacles& map) {
   const RasterMask& m = map.mask;
@@ -108,9 +111,8 @@ void SvgWriter::raster(const MapObstacles& map) {
 
 void SvgWriter::polygons(const std::vector<Polygon>& polygons, const std::string& fill, double opacity,
                          const std::string& stroke) {
-  body_ << fmt::format(R"svg(<path fill="{}" fill-opacity="{}" fill-rule="evenodd" stroke="{}" stroke-width="1" )svg"
-                       R"svg(vector-effect="non-scaling-stroke" d=")svg",
-                       fill, opacity, stroke);
+  body_ << fmt::format(R"svg(<path fill="{}" fill-opacity="{}" fill-rule="evenodd" stroke="{}" stroke-width="{:.4g}" d=")svg",
+                       fill, opacity, stroke, world_px(1.0));
   const auto ring = [&](const Ring& r) {
     for (std::size_t k = 0; k < r.size(); ++k) {
       body_ << (k == 0 ? "M" : "L") << fmt::format("{:.6g} {:.6g}", r[k].x(), r[k].y());
@@ -125,14 +127,13 @@ void SvgWriter::polygons(const std::vector<Polygon>& polygons, const std::string
 }
 
 void SvgWriter::circle(const Disc& disc, const std::string& fill, double opacity, const std::string& stroke) {
-  body_ << fmt::format(R"svg(<circle cx="{:.6g}" cy="{:.6g}" r="{:.6g}" fill="{}" fill-opacity="{}" stroke="{}" )svg"
-                       R"svg(stroke-width="0.8" vector-effect="non-scaling-stroke"/>)svg",
-                       disc.center.x(), disc.center.y(), disc.radius_m, fill, opacity, stroke)
+  body_ << fmt::format(R"svg(<circle cx="{:.6g}" cy="{:.6g}" r="{:.6g}" fill="{}" fill-opacity="{}" stroke="{}" stroke-width="{:.4g}"/>)svg",
+                       disc.center.x(), disc.center.y(), disc.radius_m, fill, opacity, stroke, world_px(0.6))
         << '\n';
 }
 
 void SvgWriter::star(const Vec2& centre, double radius, const std::string& fill) {
-  body_ << fmt::format(R"svg(<path fill="{}" stroke="#000" stroke-width="0.6" vector-effect="non-scaling-stroke" d=")svg", fill);
+  body_ << fmt::format(R"svg(<path fill="{}" stroke="#000" stroke-width="{:.4g}" d=")svg", fill, world_px(0.6));
   for (int k = 0; k < 10; ++k) {
     const double angle = M_PI / 2.0 + k * M_PI / 5.0;
     const double r = (k % 2 == 0) ? radius : 0.45 * radius;

@@ -1,6 +1,6 @@
 #pragma once
 // A small SVG builder for certnav's figures: world coordinates (metres, y up) inside a flipped group,
-// captions and legends in screen coordinates. Strokes do not scale with the world.
+// captions and legends in screen coordinates. Stroke widths are given in screen pixels.
 
 #include "certnav/lib/map_obstacles.hpp"
 #include "certnav/lib/types.hpp"
@@ -31,6 +31,9 @@ class SvgWriter {
   static std::string escape(const std::string& text);
 
  private:
+  /// \brief A length of `px` screen pixels in world units (strokes inside the world group).
+  [[nodiscard]] double world_px(double px) const { return px / scale_; }
+
   Box view_;
   double width_px_;
   double height_px_;
