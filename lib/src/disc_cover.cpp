@@ -1,6 +1,8 @@
 #include "certnav/lib/disc_cover.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <optional>
 #include <cmath>
 #include <queue>
 #include <unordered_map>
@@ -66,6 +68,118 @@ double map_piece_length(double resolution, double epsilon) {
   return resolution / std::ceil(0.25 * resolution / epsilon - 1e-12);
 }
 
+// Placement aid for maps (no part of the proof): an exact lower bound on how large a disc centred at a
+// vertex of a sub-pixel lattice may be so that all its points stay within ε of the obstacle cells.
+// A free sub-cell (side ≤ ε'/2) is "safe" when one obstacle pixel lies within ε' ≤ ε of its four corners
+// (distance to a square is convex, so then of all its points); the far set F_ε = {p : dist(p, O) > ε}
+// lies in the unsafe sub-cells. The nearest point of a lattice-aligned box to a lattice vertex is a box
+// corner, so a Euclidean distance transform from the unsafe sub-cells' corners gives, at every vertex,
+// exactly its distance to their union. ε' < ε leaves the certifier's subdivision a margin.
+class SubcellReach {
+ public:
+  SubcellReach(const RasterMask& mask, double epsilon_m) : mask_(mask) {
+    res_ = mask.xs[1] - mask.xs[0];
+    const double reach = 0.95 * epsilon_m / res_;  // ε' in pixel units
+    // Sub-cells of side ≤ ε'/2 so that those touching a wall can be safe.
+    k_ = std::clamp(static_cast<long>(std::ceil(2.0 / reach)), 2L, 8L);
+    const double side = 1.0 / static_cast<double>(k_);
+    nx_ = k_ * mask.width + 1;
+    ny_ = k_ * mask.height + 1;
+    const double reach2 = reach * reach;
+    const int span = static_cast<int>(std::ceil(reach));
+    const auto obstacle = [&](int i, int j) {
+      return i < 0 || j < 0 || i >= mask.width || j >= mask.height || mask.obstacle_at(i, j);
+    };
+    std::vector<double> grid(static_cast<std::size_t>(nx_ * ny_), std::numeric_limits<double>::infinity());
+    for (int pj = 0; pj < mask.height; ++pj) {
+      for (int pi = 0; pi < mask.width; ++pi) {
+        if (obstacle(pi, pj)) continue;
+        bool near = false;  // an obstacle pixel within `span`: otherwise every sub-cell is unsafe
+        for (int j = pj - span; j <= pj + span && !near; ++j) {
+          for (int i = pi - span; i <= pi + span && !near; ++i) near = obstacle(i, j);
+        }
+        for (long b = 0; b < k_; ++b) {
+          for (long a = 0; a < k_; ++a) {
+            const double x0 = pi + side * static_cast<double>(a), y0 = pj + side * static_cast<double>(b);
+            bool safe = false;
+            for (int j = pj - span; j <= pj + span && near && !safe; ++j) {
+              for (int i = pi - span; i <= pi + span && !safe; ++i) {
+                if (!obstacle(i, j)) continue;
+                double worst = 0.0;
+                for (const double cx : {x0, x0 + side}) {
+                  for (const double cy : {y0, y0 + side}) {
+                    const double dx = std::max({0.0, i - cx, cx - (i + 1)});
+                    const double dy = std::max({0.0, j - cy, cy - (j + 1)});
+                    worst = std::max(worst, dx * dx + dy * dy);
+                  }
+                }
+                safe = worst <= reach2;
+              }
+            }
+            if (safe) continue;
+            const long u0 = k_ * pi + a, v0 = k_ * pj + b;
+            for (long v = v0; v <= v0 + 1; ++v) {
+              for (long u = u0; u <= u0 + 1; ++u) grid[static_cast<std::size_t>(v * nx_ + u)] = 0.0;
+            }
+          }
+        }
+      }
+    }
+    squared_distance_transform(grid, nx_, ny_);
+    reach_.resize(grid.size());
+    for (std::size_t n = 0; n < grid.size(); ++n) reach_[n] = std::sqrt(grid[n]) * side * res_;
+  }
+
+  // The lattice vertex nearest c, and a radius that keeps a disc there within ε of O.
+  [[nodiscard]] Disc disc_near(const Vec2& c) const {
+    const double step = res_ / static_cast<double>(k_);
+    const long u = std::clamp(std::lround((c.x() - mask_.xs[0]) / step), 0L, nx_ - 1);
+    const long v = std::clamp(std::lround((c.y() - mask_.ys[0]) / step), 0L, ny_ - 1);
+    const Vec2 centre{mask_.xs[0] + step * static_cast<double>(u), mask_.ys[0] + step * static_cast<double>(v)};
+    return {centre, std::max(0.0, reach_[static_cast<std::size_t>(v * nx_ + u)] * (1.0 - 1e-9) - 1e-9)};
+  }
+
+ private:
+  // Felzenszwalb–Huttenlocher squared distance transform, rows then columns.
+  static void squared_distance_transform(std::vector<double>& f, long nx, long ny) {
+    std::vector<double> line;
+    const auto pass = [&](long n, long stride, long offset) {
+      line.assign(static_cast<std::size_t>(n), 0.0);
+      std::vector<long> v(static_cast<std::size_t>(n));
+      std::vector<double> z(static_cast<std::size_t>(n) + 1);
+      const auto at = [&](long q) { return f[static_cast<std::size_t>(offset + q * stride)]; };
+      long k = -1;
+      const auto meet = [&](long q, long p) {
+        return ((at(q) + static_cast<double>(q * q)) - (at(p) + static_cast<double>(p * p))) / (2.0 * static_cast<double>(q - p));
+      };
+      for (long q = 0; q < n; ++q) {
+        if (!std::isfinite(at(q))) continue;
+        while (k >= 0 && meet(q, v[static_cast<std::size_t>(k)]) <= z[static_cast<std::size_t>(k)]) --k;
+        ++k;
+        v[static_cast<std::size_t>(k)] = q;
+        z[static_cast<std::size_t>(k)] = k == 0 ? -std::numeric_limits<double>::infinity() : meet(q, v[static_cast<std::size_t>(k - 1)]);
+        z[static_cast<std::size_t>(k) + 1] = std::numeric_limits<double>::infinity();
+      }
+      if (k < 0) return;
+      for (long q = 0, j = 0; q < n; ++q) {
+        while (z[static_cast<std::size_t>(j) + 1] < static_cast<double>(q)) ++j;
+        const long p = v[static_cast<std::size_t>(j)];
+        line[static_cast<std::size_t>(q)] = static_cast<double>((q - p) * (q - p)) + at(p);
+      }
+      for (long q = 0; q < n; ++q) f[static_cast<std::size_t>(offset + q * stride)] = line[static_cast<std::size_t>(q)];
+    };
+    for (long j = 0; j < ny; ++j) pass(nx, 1, j * nx);
+    for (long i = 0; i < nx; ++i) pass(ny, nx, i);
+  }
+
+  const RasterMask& mask_;
+  double res_ = 0.0;
+  long k_ = 2;  // sub-cells per pixel side
+  long nx_ = 0;
+  long ny_ = 0;
+  std::vector<double> reach_;
+};
+
 long boundary_pixels(const RasterMask& mask) {
   long count = 0;
   for (int j = 0; j < mask.height; ++j) {
@@ -112,8 +226,9 @@ DiscCover build_disc_cover(const ObstacleGeometry& geometry, const DiscCoverOpti
     longest_piece = std::max(longest_piece, length / count);
   }
   cover.piece_disc.assign(pieces.size(), -1);
-  cover.naive_disc_count = geometry.map() ? boundary_pixels(geometry.map()->mask) + static_cast<long>(map_first)
-                                          : static_cast<long>(pieces.size());
+  cover.naive_disc_count = static_cast<long>(cover.exact_circle_count) +
+                           (geometry.map() ? boundary_pixels(geometry.map()->mask) + static_cast<long>(map_first)
+                                           : static_cast<long>(pieces.size()));
 
   // Pieces already inside a circular obstacle are claimed by that (exact) disc.
   std::vector<bool> covered(pieces.size(), false);
@@ -131,6 +246,8 @@ DiscCover build_disc_cover(const ObstacleGeometry& geometry, const DiscCoverOpti
 
   // 2. Candidate discs along each piece's inward normal at depths (ℓ/2)·{1, 2, 3, 4, 6, 8, ...}.
   const Box bounds = geometry.bounds();
+  std::optional<SubcellReach> reach;
+  if (geometry.map() && options.wide_discs) reach.emplace(geometry.map()->mask, eps);
   const double cell = std::max(4.0 * longest_piece, 0.25);
   PieceGrid grid(pieces, bounds, cell);
   std::vector<double> depths;
@@ -154,7 +271,13 @@ DiscCover build_disc_cover(const ObstacleGeometry& geometry, const DiscCoverOpti
       const auto qy = static_cast<std::int64_t>(std::llround((c.y() - bounds.min.y()) / quantum));
       if (!seen.insert((static_cast<std::uint64_t>(qx) << 32U) ^ static_cast<std::uint64_t>(qy)).second) continue;
       const double depth = geometry.approx_boundary_distance(c);
-      const Disc disc{c, depth + eps - slack};
+      Disc disc{c, depth + eps - slack};
+      if (reach) {
+        // A disc that swallows notches and bumps of the scan yet stays within ε of O (proven by the
+        // certifier's subdivision); kept when it beats the inscribed-disc radius.
+        const Disc wide = reach->disc_near(c);
+        if (wide.radius_m > disc.radius_m + 0.25 * eps && geometry.contains(wide.center)) disc = wide;
+      }
       grid.covered(disc, scratch);
       if (scratch.empty()) continue;
       candidates.push_back(disc);

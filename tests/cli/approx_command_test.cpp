@@ -107,3 +107,42 @@ TEST(ApproxCommand, SameInputSameBytes) {
 
 }  // namespace
 }  // namespace certnav
+
+namespace certnav {
+namespace {
+
+// Every bundled scene is valid with its first 5/10/15 robots (4/8/12 for Scene 1) and its obstacles get
+// a certified cover with bound ≤ ε.
+class BundledScene : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BundledScene, IsValidAndItsCoverIsCertified) {
+  test::TempDir dir;
+  const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/" + GetParam();
+  const bool scene1 = std::string(GetParam()) == "scene1.json";
+  for (const char* n : scene1 ? std::vector<const char*>{"4", "8", "12"} : std::vector<const char*>{"5", "10", "15"}) {
+    const auto check = test::run_certnav({"scene", "check", scene, "--robots", n});
+    EXPECT_EQ(check.exit_code, 0) << n << " robots: " << check.output;
+  }
+  const auto result = test::run_certnav({"approx", scene, "--out", (dir / "out").string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json a = read_json(dir / "out" / "approx.json");
+  EXPECT_EQ(a["coverage"], "certified");
+  EXPECT_LE(a["hausdorff_bound_m"].get<double>(), a["epsilon_m"].get<double>());
+  EXPECT_GT(a["sigma_tilde_o_m"].get<double>(), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, BundledScene,
+                         ::testing::Values("scene1.json", "willow-garage.json", "mit-building31.json",
+                                           "mit-stata-basement.json", "ut-gdc-3ne.json"));
+
+TEST(DemoCommand, WritesACertifiedCoverOfABundledFloorPlan) {
+  test::TempDir dir;
+  const auto result = test::run_certnav({"demo", "--out", (dir / "demo").string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "demo" / "approx.svg"));
+  EXPECT_EQ(read_json(dir / "demo" / "approx.json")["coverage"], "certified");
+  EXPECT_NE(result.output.find("approx.svg"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace certnav

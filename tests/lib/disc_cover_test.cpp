@@ -139,3 +139,36 @@ TEST(CoverCertifier, SubdivisionProvesADiscInANarrowGap) {
 
 }  // namespace
 }  // namespace certnav
+
+#include "certnav/lib/map_obstacles.hpp"
+#include "certnav/lib/occupancy_map.hpp"
+#include "test_utilities/temp_dir.hpp"
+
+namespace certnav {
+namespace {
+
+// A wall with one-pixel notches (a comb): discs that swallow the notches are wider than depth + ε
+// allows, so only the subdivision proof can certify them — and it must, with fewer discs in all.
+TEST(DiscCover, WideDiscsSwallowNotchesAndAreProvenBySubdivision) {
+  test::TempDir dir;
+  std::vector<std::string> rows(24, std::string(40, '#'));
+  for (std::size_t j = 12; j < 23; ++j) rows[j].replace(1, 38, std::string(38, '.'));
+  for (std::size_t i = 2; i < 38; i += 2) rows[11][i] = '.';  // notches into the wall above the room
+  dir.write("comb.pgm", test::pgm_from_rows(rows));
+  const OccupancyMap map = load_ros_map(dir.write("comb.yaml", test::map_yaml("comb.pgm", 0.05)).string());
+  const ObstacleGeometry g({}, {}, extract_map_obstacles(map, std::nullopt, {{{1.01, 0.31}, "seed"}}, "test"));
+  const DiscCover narrow = build_disc_cover(g, {0.05, 2.0, false});
+  const DiscCover wide = build_disc_cover(g, {0.05, 2.0, true});
+  const CoverCertificate narrow_cert = certify_disc_cover(g, narrow);
+  const CoverCertificate wide_cert = certify_disc_cover(g, wide);
+  ASSERT_TRUE(narrow_cert.coverage_certified);
+  ASSERT_TRUE(wide_cert.coverage_certified);
+  EXPECT_LE(narrow_cert.hausdorff_bound_m, 0.05);
+  EXPECT_LE(wide_cert.hausdorff_bound_m, 0.05);
+  EXPECT_EQ(narrow_cert.subdivided_discs, 0);
+  EXPECT_GT(wide_cert.subdivided_discs, 0);
+  EXPECT_LT(wide.discs.size(), narrow.discs.size());
+}
+
+}  // namespace
+}  // namespace certnav

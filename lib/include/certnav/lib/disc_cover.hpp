@@ -14,8 +14,11 @@
 //    stay within ε of O): D's box is split until every piece misses D, lies in O, or has one boundary
 //    segment within ε of its four corners (distance to a segment is convex: its maximum over a box is
 //    at a corner). Interval arithmetic (CGAL::Interval_nt) makes every comparison rigorous.
-// Placement gives each candidate centre c ∈ O the radius δ + ε, so h ≤ ε holds by the first argument;
-// the second lets the certifier prove covers placed otherwise (fallback discs, covers from elsewhere).
+// Placement gives each candidate centre c ∈ O the radius δ + ε (h ≤ ε by the first argument). On maps
+// it also tries "wide" discs that swallow the scan's one-pixel notches: radius = exact distance from a
+// sub-pixel lattice vertex to the sub-cells that may hold points farther than 0.95 ε from O (a distance
+// transform); those are proven by the second argument. Bumps of the scan cannot be swallowed: a disc
+// reaching past a bump's tip leaves points far from O elsewhere, so bumps keep their own small discs.
 //
 // Placement is a greedy set cover (lazy, largest number of uncovered pieces first) over candidate
 // centres along the inward normals of the pieces at several depths — the medial-axis-like points
@@ -34,6 +37,7 @@ namespace certnav {
 struct DiscCoverOptions {
   double epsilon_m = 0.05;       ///< target bound on the one-sided Hausdorff error h.
   double max_depth_m = 2.0;      ///< deepest centre tried; deeper discs are larger (smaller σ̃_o).
+  bool wide_discs = true;         ///< maps: also try discs beyond depth + ε (proven by subdivision)
 };
 
 struct DiscCover {
