@@ -57,11 +57,11 @@ class PgmParser {
     image.width = static_cast<int>(width);
     image.height = static_cast<int>(height);
     const auto count = static_cast<std::size_t>(width * height);
-    image.values.resize(count);
     if (binary) {
       ++pos_;  // exactly one whitespace byte separates the header from the raster
       const std::size_t bytes_per_value = maxval < 256 ? 1 : 2;
       const std::size_t need = count * bytes_per_value;
+      // Checked before allocating, so a lying header costs nothing.
       if (bytes_.size() < pos_ || bytes_.size() - pos_ < need) {
         throw InputError(path_, "(PGM raster)",
                          std::to_string(need) + " bytes of pixel data for " + std::to_string(width) +
@@ -69,6 +69,7 @@ class PgmParser {
                          std::to_string(bytes_.size() > pos_ ? bytes_.size() - pos_ : 0) +
                              " bytes (truncated file)");
       }
+      image.values.resize(count);
       for (std::size_t i = 0; i < count; ++i) {
         const unsigned v = bytes_per_value == 1
                                ? bytes_[pos_ + i]
@@ -76,6 +77,10 @@ class PgmParser {
         image.values[i] = scale(v, maxval);
       }
     } else {
+      if (bytes_.size() - pos_ < count) {  // each ascii value needs at least a digit and a separator
+        throw InputError(path_, "(PGM raster)", std::to_string(count) + " ascii pixel values", "fewer bytes (truncated file)");
+      }
+      image.values.resize(count);
       for (std::size_t i = 0; i < count; ++i) {
         const long v = header_number("pixel " + std::to_string(i));
         if (v > maxval) throw InputError(path_, "(PGM raster) pixel " + std::to_string(i), "a value <= maxval");
