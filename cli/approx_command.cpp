@@ -115,7 +115,7 @@ int run_approx(const ApproxRequest& request) {
   out["sigma_o_m2"] = scene.parameters.field.sigma_o_m2;
   if (robot_radius) {
     out["robot_radius_m"] = *robot_radius;
-    out["sigma_tilde_o_m"] = sigma_tilde_o(cover, *robot_radius, scene.parameters.field.sigma_o_m2);
+    if (!cover.discs.empty()) out["sigma_tilde_o_m"] = sigma_tilde_o(cover, *robot_radius, scene.parameters.field.sigma_o_m2);
   }
   nlohmann::json discs = nlohmann::json::array();
   for (const Disc& d : cover.discs) discs.push_back({d.center.x(), d.center.y(), d.radius_m});

@@ -355,6 +355,7 @@ DiscCover build_disc_cover(const ObstacleGeometry& geometry, const DiscCoverOpti
 }
 
 double free_area_lost_estimate(const ObstacleGeometry& geometry, const DiscCover& cover, double spacing_m) {
+  if (cover.discs.size() == cover.exact_circle_count) return 0.0;  // exact circles lose nothing
   const Box bounds = geometry.bounds();
   const Vec2 lo = bounds.min.array() - 1.0;
   const auto nx = static_cast<std::size_t>(std::ceil((bounds.max.x() + 1.0 - lo.x()) / spacing_m)) + 1;

@@ -92,6 +92,18 @@ TEST(ApproxCommand, CertifiesABareRosMapItHasNeverSeen) {
   EXPECT_TRUE(a.contains("sigma_tilde_o_m"));
 }
 
+TEST(ApproxCommand, AnObstacleFreeSceneNeedsNoDisc) {
+  TempDir dir;
+  const auto scene = dir.write("s.json", R"({"workspace": {"min": [0, 0], "max": [4, 3]},
+      "robots": [{"radius_m": 0.3, "start": [1, 1], "goal": [3, 2]}]})");
+  const auto result = run_certnav({"approx", scene.string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json a = read_json(dir / "out" / "approx.json");
+  EXPECT_EQ(a["disc_count"], 0);
+  EXPECT_EQ(a["coverage"], "certified");
+  EXPECT_EQ(a["free_area_lost_m2"], 0.0);
+}
+
 TEST(ApproxCommand, SameInputSameBytes) {
   TempDir dir;
   const auto scene = dir.write("s.json", kScene);
