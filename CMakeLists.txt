@@ -39,6 +39,7 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(fmt 9 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
 find_package(CGAL 5.5 REQUIRED CONFIG)
+find_package(Ceres 2.1 REQUIRED CONFIG)
 
 # stb (Debian's libstb-dev) ships a compiled libstb plus headers under include/stb.
 find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
@@ -50,6 +51,8 @@ target_link_libraries(certnav_stb INTERFACE ${STB_LIBRARY})
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/certnav/version.hpp @ONLY)
 
 add_subdirectory(lib)
+add_subdirectory(analysis)
+add_subdirectory(sim)
 add_subdirectory(reports)
 add_subdirectory(cli)
 

@@ -15,6 +15,8 @@ using Runner = std::function<int()>;
 Runner add_approx_command(CLI::App& app);
 Runner add_scene_command(CLI::App& app);
 Runner add_demo_command(CLI::App& app);
+Runner add_simulate_command(CLI::App& app);
+Runner add_check_command(CLI::App& app);
 
 /// \brief The folder of the bundled scenes: $CERTNAV_SCENES, else the source tree's scenes/.
 std::string scenes_dir();

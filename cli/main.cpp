@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   };
   add(certnav::cli::add_approx_command);
   add(certnav::cli::add_scene_command);
+  add(certnav::cli::add_simulate_command);
+  add(certnav::cli::add_check_command);
   add(certnav::cli::add_demo_command);
   try {
     app.parse(argc, argv);

@@ -8,6 +8,7 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Interval_nt.h>
 #include <CGAL/Polygon_2_algorithms.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/version.h>
@@ -54,6 +55,28 @@ void keep_min(DistanceBound& best, const DistanceBound& candidate) {
   } else {
     best.lower_m = std::min(best.lower_m, candidate.lower_m);
   }
+}
+
+// Rigorous enclosure of the squared distance from p to segment [a, b] in interval arithmetic (the
+// caller holds the rounding-mode protector). The distance to the supporting line is a lower bound
+// everywhere; the endpoint distances are upper bounds, and exact values where the projection
+// provably falls outside the segment.
+std::pair<double, double> squared_distance_enclosure(const Vec2& p, const Segment& s) {
+  using I = CGAL::Interval_nt<false>;
+  const I px(p.x()), py(p.y()), ax(s.a.x()), ay(s.a.y()), bx(s.b.x()), by(s.b.y());
+  const I dxa = px - ax, dya = py - ay, dxb = px - bx, dyb = py - by;
+  const I to_a = dxa * dxa + dya * dya;
+  const I to_b = dxb * dxb + dyb * dyb;
+  const I ux = bx - ax, uy = by - ay;
+  const I length2 = ux * ux + uy * uy;
+  const I dot = dxa * ux + dya * uy;
+  if (dot.sup() < 0.0) return {to_a.inf(), to_a.sup()};
+  if ((dot - length2).inf() > 0.0) return {to_b.inf(), to_b.sup()};
+  const I perp = to_a - dot * dot / length2;
+  const double lower = std::max(0.0, perp.inf());
+  double upper = std::min(to_a.sup(), to_b.sup());
+  if (dot.inf() >= 0.0 && (dot - length2).sup() <= 0.0) upper = std::min(upper, std::max(0.0, perp.sup()));
+  return {std::min(lower, upper), upper};
 }
 
 DistanceBound from_squared(const Epeck::FT& squared) {
@@ -149,17 +172,27 @@ struct ObstacleGeometry::Impl {
             Approx::Point_3(detail::up(hi.x() + r), detail::up(hi.y() + r), 1.0)};
   }
 
+  // Interval arithmetic, not exact constructions: the minimum of reals is enclosed by the minima of
+  // their enclosures, so no comparison ever needs to be decided exactly (and no GMP number is built).
   [[nodiscard]] DistanceBound segments_boundary_distance(const Vec2& p) const {
     DistanceBound best{kInf, kInf, -1, -1};
     if (segments.empty()) return best;
-    const Epeck::Point_2 q = exact(p);
+    const CGAL::Interval_nt<false>::Protector protect_rounding;
     const auto hint = tree.closest_point_and_primitive(Approx::Point_3(p.x(), p.y(), 0.0));
     const auto hint_index = static_cast<std::size_t>(hint.second - approx_segments.begin());
-    const DistanceBound upper = from_squared(CGAL::squared_distance(q, exact_segments[hint_index]));
-    const auto [index, d2] = nearest_in_box(box_around(p, p, upper.upper_m),
-                                            [&](const Epeck::Segment_2& s) { return CGAL::squared_distance(q, s); });
-    best = from_squared(d2);
-    best.segment = index;
+    const double reach = detail::sqrt_enclosure(squared_distance_enclosure(p, segments[hint_index])).second;
+    std::vector<Primitive::Id> hits;
+    tree.all_intersected_primitives(box_around(p, p, reach), std::back_inserter(hits));
+    std::pair<double, double> d2{kInf, kInf};
+    for (const auto& id : hits) {
+      const auto index = static_cast<std::size_t>(id - approx_segments.begin());
+      const auto e = squared_distance_enclosure(p, segments[index]);
+      if (e.second < d2.second) best.segment = static_cast<int>(index);
+      d2 = {std::min(d2.first, e.first), std::min(d2.second, e.second)};
+    }
+    const auto [lo, hi] = detail::sqrt_enclosure(d2);
+    best.lower_m = lo;
+    best.upper_m = hi;
     return best;
   }
 };

@@ -74,8 +74,7 @@ const std::vector<NumberSpec<IntegratorParameters>>& integrator_specs() {
   static const std::vector<NumberSpec<IntegratorParameters>> specs{
       {"rtol", &IntegratorParameters::rtol, 1e-14, 1e-1},
       {"atol", &IntegratorParameters::atol, 1e-16, 1e-1},
-      {"max_step_s", &IntegratorParameters::max_step_s, kTiny, kInf},
-      {"output_interval_s", &IntegratorParameters::output_interval_s, 0.0, kInf}};
+      {"max_step_s", &IntegratorParameters::max_step_s, kTiny, kInf}};
   return specs;
 }
 
@@ -128,7 +127,20 @@ Parameters parameters_from_json(JsonObjectReader& reader) {
       throw InputError(d.file(), d.field("omega_min_rad_s"), "omega_min_rad_s <= omega_max_rad_s");
     }
   }
-  read_group(reader, "integrator", p.integrator, integrator_specs());
+  if (reader.has("integrator")) {
+    JsonObjectReader g = reader.object("integrator");
+    if (g.has("solver")) {
+      p.integrator.solver = g.string("solver");
+      if (p.integrator.solver != "bdf-dense" && p.integrator.solver != "bdf-spgmr" && p.integrator.solver != "adams") {
+        throw InputError(g.file(), g.field("solver"), "\"bdf-dense\", \"bdf-spgmr\" or \"adams\"",
+                         "\"" + p.integrator.solver + "\"");
+      }
+    }
+    for (const auto& spec : integrator_specs()) {
+      if (g.has(spec.name)) p.integrator.*spec.member = g.number_in(spec.name, spec.lo, spec.hi);
+    }
+    g.finish();
+  }
   read_group(reader, "executive", p.executive, executive_specs());
   read_group(reader, "approx", p.approx, approx_specs());
   read_group(reader, "assumptions", p.assumptions, assumption_specs());
@@ -143,6 +155,7 @@ nlohmann::json parameters_to_json(const Parameters& p) {
   out["disturbance"] = write_group(p.disturbance, disturbance_specs());
   out["disturbance"]["model"] = p.disturbance.model;
   out["integrator"] = write_group(p.integrator, integrator_specs());
+  out["integrator"]["solver"] = p.integrator.solver;
   out["executive"] = write_group(p.executive, executive_specs());
   out["approx"] = write_group(p.approx, approx_specs());
   out["assumptions"] = write_group(p.assumptions, assumption_specs());

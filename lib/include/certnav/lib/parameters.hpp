@@ -42,10 +42,10 @@ struct DisturbanceParameters {
 
 /// \brief SUNDIALS CVODE settings (error control).
 struct IntegratorParameters {
+  std::string solver = "bdf-dense";   ///< "bdf-dense", "bdf-spgmr" (matrix-free, scales to 100 robots) or "adams".
   double rtol = 1e-6;                 ///< relative tolerance.
   double atol = 1e-8;                 ///< absolute tolerance.
   double max_step_s = 0.5;            ///< largest internal step [s].
-  double output_interval_s = 0.05;    ///< trace.csv row spacing [s]; 0 = every accepted step.
 };
 
 /// \brief The hybrid executive of DESIGN §2 (paper Alg. 1–2).

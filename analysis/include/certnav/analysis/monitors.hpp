@@ -1,0 +1,81 @@
+#pragma once
+// Runtime monitors (DESIGN §4). Pure functions of states and outputs: they never call the integrator.
+//
+// Lyapunov (field phases): with V = Φ + ½Σ‖e_vi‖² and the bound of DESIGN §1.2 under the assumed
+// disturbance bound ‖f_i‖ ≤ λ‖v_i‖,
+//   V̇ ≤ B := −Σ_i [ ‖v_ri‖² + (k_vi/2)‖e_vi‖² − λ²‖v_i‖²/(2k_vi) ],
+// the integral Q(t) = ∫B is carried as a quadrature state; every accepted step [t_a, t_b] must satisfy
+//   V(t_b) − V(t_a) ≤ Q(t_b) − Q(t_a) + tol.
+//
+// Safety: at every accepted step, each robot disc's exact clearance to the exact obstacles and to every
+// other robot; between steps, a lower bound from the clearances at both ends and the distance each robot
+// can have travelled: c(t) ≥ (c_a + c_b − D_i − D_j)/2 with D ≤ h(s_a + s_b)/2 + a h²/4 (speeds s at the
+// ends, a a bound on ‖ẍ‖ over the step).
+//
+// Disturbance assumption: ‖f_i‖ ≤ λ‖v_i‖ at every accepted step.
+
+#include "certnav/lib/obstacle_geometry.hpp"
+#include "certnav/lib/types.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace certnav {
+
+/// \brief A monitor finding, one line of events.jsonl.
+struct MonitorEvent {
+  double t = 0.0;
+  std::string type;         ///< e.g. "lyapunov_violation", "unsafe", "disturbance_bound", "arrival"
+  std::vector<int> robots;  ///< robots involved (empty when global)
+  double size = 0.0;        ///< how much (excess of V, negative clearance, ...)
+  std::string detail;
+};
+
+/// \brief Checks V(t_b) − V(t_a) ≤ Q(t_b) − Q(t_a) + tol on each step.
+class LyapunovMonitor {
+ public:
+  /// \param relative_tolerance, absolute_tolerance: tol = rel·(|V_a| + |V_b| + |ΔQ|) + abs.
+  LyapunovMonitor(double relative_tolerance, double absolute_tolerance)
+      : rel_(relative_tolerance), abs_(absolute_tolerance) {}
+
+  /// \brief Returns the excess (ΔV − ΔQ − tol) when positive, i.e. a violation.
+  std::optional<double> step(double v_a, double q_a, double v_b, double q_b);
+  [[nodiscard]] double max_excess() const { return max_excess_; }
+
+ private:
+  double rel_;
+  double abs_;
+  double max_excess_ = -1e300;
+};
+
+/// \brief Exact clearances of every robot at one instant.
+struct ClearanceSnapshot {
+  std::vector<double> obstacle_m;   ///< per robot: rigorous lower bound of dist(A_i, O)
+  std::vector<int> obstacle_witness_segment;
+  double robot_m = 1e300;           ///< min over pairs of ‖x_i − x_j‖ − r_i − r_j (lower bound)
+  int robot_a = -1, robot_b = -1;
+  [[nodiscard]] double min_obstacle() const;
+  [[nodiscard]] int min_obstacle_robot() const;
+};
+
+/// \brief Clearances of the robot discs (centres x, radii r) at one instant, with exact geometry.
+ClearanceSnapshot measure_clearances(const ObstacleGeometry& geometry, const std::vector<Vec2>& x,
+                                     const std::vector<double>& radii);
+
+/// \brief Upper bound on the distance travelled in a step of length h, from the speeds at both ends and
+/// a bound a on the acceleration: h(s_a + s_b)/2 + a h²/4.
+double travel_bound(double h, double speed_a, double speed_b, double acceleration_bound);
+
+/// \brief Lower bounds on the clearances between two steps (min over robots; min over pairs).
+struct BetweenSteps {
+  double obstacle_m;
+  int obstacle_robot;
+  double robot_m;
+  int robot_a, robot_b;
+};
+BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
+                               const std::vector<double>& travel, const std::vector<Vec2>& x_a,
+                               const std::vector<Vec2>& x_b, const std::vector<double>& radii);
+
+}  // namespace certnav

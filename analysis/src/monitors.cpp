@@ -1,0 +1,102 @@
+#include "certnav/analysis/monitors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace certnav {
+
+std::optional<double> LyapunovMonitor::step(double v_a, double q_a, double v_b, double q_b) {
+  const double dq = q_b - q_a;
+  const double tol = rel_ * (std::fabs(v_a) + std::fabs(v_b) + std::fabs(dq)) + abs_;
+  const double excess = (v_b - v_a) - dq - tol;
+  max_excess_ = std::max(max_excess_, excess);
+  if (excess > 0.0) return excess;
+  return std::nullopt;
+}
+
+double ClearanceSnapshot::min_obstacle() const {
+  return obstacle_m.empty() ? std::numeric_limits<double>::infinity()
+                            : *std::min_element(obstacle_m.begin(), obstacle_m.end());
+}
+
+int ClearanceSnapshot::min_obstacle_robot() const {
+  return obstacle_m.empty() ? -1
+                            : static_cast<int>(std::min_element(obstacle_m.begin(), obstacle_m.end()) - obstacle_m.begin());
+}
+
+namespace {
+// ‖p − q‖ − s, rounded down by a relative 4 ulp: a lower bound of the exact real value.
+double pair_clearance_lower(const Vec2& p, const Vec2& q, double s) {
+  const double d = (p - q).norm() - s;
+  return d - 4.0 * std::numeric_limits<double>::epsilon() * ((p - q).norm() + s);
+}
+}  // namespace
+
+ClearanceSnapshot measure_clearances(const ObstacleGeometry& geometry, const std::vector<Vec2>& x,
+                                     const std::vector<double>& radii) {
+  ClearanceSnapshot c;
+  c.obstacle_m.resize(x.size());
+  c.obstacle_witness_segment.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const DistanceBound d = geometry.disc_clearance({x[i], radii[i]});
+    c.obstacle_m[i] = d.lower_m;
+    c.obstacle_witness_segment[i] = d.segment;
+  }
+  // Pairs by increasing x: once the x-gap alone exceeds the best clearance plus radii, stop.
+  std::vector<std::size_t> order(x.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x[a].x() < x[b].x() || (x[a].x() == x[b].x() && a < b); });
+  const double r_max = radii.empty() ? 0.0 : *std::max_element(radii.begin(), radii.end());
+  for (std::size_t a = 0; a < order.size(); ++a) {
+    for (std::size_t b = a + 1; b < order.size(); ++b) {
+      const std::size_t i = order[a], j = order[b];
+      if (x[j].x() - x[i].x() - 2.0 * r_max > c.robot_m) break;
+      const double d = pair_clearance_lower(x[i], x[j], radii[i] + radii[j]);
+      if (d < c.robot_m) {
+        c.robot_m = d;
+        c.robot_a = static_cast<int>(std::min(i, j));
+        c.robot_b = static_cast<int>(std::max(i, j));
+      }
+    }
+  }
+  return c;
+}
+
+double travel_bound(double h, double speed_a, double speed_b, double acceleration_bound) {
+  return h * 0.5 * (speed_a + speed_b) + 0.25 * acceleration_bound * h * h;
+}
+
+BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
+                               const std::vector<double>& travel, const std::vector<Vec2>& x_a,
+                               const std::vector<Vec2>& x_b, const std::vector<double>& radii) {
+  BetweenSteps out{std::numeric_limits<double>::infinity(), -1, std::numeric_limits<double>::infinity(), -1, -1};
+  const std::size_t n = travel.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    // c(t) ≥ c_a − D(t_a→t) and ≥ c_b − D(t→t_b), with D(t_a→t) + D(t→t_b) ≤ D: so c(t) ≥ (c_a + c_b − D)/2.
+    const double lower = 0.5 * (a.obstacle_m[i] + b.obstacle_m[i] - travel[i]);
+    if (lower < out.obstacle_m) {
+      out.obstacle_m = lower;
+      out.obstacle_robot = static_cast<int>(i);
+    }
+  }
+  const double r_max = radii.empty() ? 0.0 : *std::max_element(radii.begin(), radii.end());
+  const double t_max = travel.empty() ? 0.0 : *std::max_element(travel.begin(), travel.end());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      // Skip pairs whose clearance at both ends exceeds what any travel could consume.
+      if ((x_a[i] - x_a[j]).norm() - 2.0 * r_max > 2.0 * t_max + out.robot_m) continue;
+      const double ca = pair_clearance_lower(x_a[i], x_a[j], radii[i] + radii[j]);
+      const double cb = pair_clearance_lower(x_b[i], x_b[j], radii[i] + radii[j]);
+      const double lower = 0.5 * (ca + cb - travel[i] - travel[j]);
+      if (lower < out.robot_m) {
+        out.robot_m = lower;
+        out.robot_a = static_cast<int>(i);
+        out.robot_b = static_cast<int>(j);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace certnav

@@ -1,0 +1,170 @@
+#include "certnav/analysis/run_check.hpp"
+
+#include "certnav/analysis/monitors.hpp"
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
+#include "certnav/lib/scene.hpp"
+#include "certnav/lib/world.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace certnav {
+namespace {
+
+struct Trace {
+  std::vector<double> t;
+  std::vector<std::vector<Vec2>> x;
+  std::vector<std::string> phase;
+};
+
+Trace read_trace(const std::filesystem::path& path, std::size_t robots) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "(file)", "a readable trace.csv");
+  std::string line;
+  std::getline(in, line);
+  std::string expected = "t,phase";
+  for (std::size_t i = 0; i < robots; ++i) expected += fmt::format(",x{0},y{0},vx{0},vy{0}", i);
+  if (line != expected) throw InputError(path.string(), "(header)", "'" + expected.substr(0, 40) + "...' for " + std::to_string(robots) + " robots");
+  Trace trace;
+  std::size_t row = 0;
+  while (std::getline(in, line)) {
+    ++row;
+    std::stringstream ss(line);
+    std::string cell;
+    std::vector<std::string> cells;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (cells.size() != 2 + 4 * robots) {
+      throw InputError(path.string(), fmt::format("row {}", row), fmt::format("{} columns", 2 + 4 * robots), std::to_string(cells.size()));
+    }
+    const auto number = [&](const std::string& text) {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0' || !std::isfinite(v)) {
+        throw InputError(path.string(), fmt::format("row {}", row), "finite numbers", text);
+      }
+      return v;
+    };
+    trace.t.push_back(number(cells[0]));
+    trace.phase.push_back(cells[1]);
+    std::vector<Vec2> x(robots);
+    for (std::size_t i = 0; i < robots; ++i) x[i] = {number(cells[2 + 4 * i]), number(cells[3 + 4 * i])};
+    trace.x.push_back(std::move(x));
+  }
+  return trace;
+}
+
+bool same(double a, double b) { return std::fabs(a - b) <= 1e-12 * (1.0 + std::fabs(a)); }
+
+}  // namespace
+
+bool RunCheckReport::all_hold() const {
+  return std::all_of(verdicts.begin(), verdicts.end(), [](const ClaimVerdict& v) { return v.holds; });
+}
+
+RunCheckReport check_run(const std::filesystem::path& dir) {
+  RunCheckReport report;
+  const auto add = [&](std::string claim, bool holds, std::string detail) {
+    report.verdicts.push_back({std::move(claim), holds, std::move(detail)});
+  };
+  const nlohmann::json summary = parse_json_file((dir / "summary.json").string());
+  nlohmann::json resolved = parse_json_file((dir / "scene.resolved.json").string());
+  resolved.erase("resolved");
+  const Scene scene = scene_from_json(resolved, (dir / "scene.resolved.json").string());
+  const World world = build_world(scene);
+  const std::size_t n = scene.robots.size();
+  std::vector<double> radii;
+  for (const RobotSpec& r : scene.robots) radii.push_back(r.radius_m);
+  const Trace trace = read_trace(dir / "trace.csv", n);
+
+  const auto claimed = [&](const char* key) -> std::optional<double> {
+    if (!summary.contains(key) || !summary[key].is_number()) return std::nullopt;
+    return summary[key].get<double>();
+  };
+
+  add("trace.rows", summary.contains("trace") && summary["trace"].value("rows", -1L) == static_cast<long>(trace.t.size()),
+      fmt::format("{} rows", trace.t.size()));
+  bool increasing = true;
+  for (std::size_t k = 1; k < trace.t.size(); ++k) increasing = increasing && trace.t[k] > trace.t[k - 1];
+  add("trace.time_increasing", increasing, "");
+
+  // Exact clearances at every row.
+  double min_obstacle = std::numeric_limits<double>::infinity();
+  double min_robot = std::numeric_limits<double>::infinity();
+  std::string first_obstacle_violation, first_robot_violation;
+  for (std::size_t k = 0; k < trace.t.size(); ++k) {
+    const ClearanceSnapshot c = measure_clearances(world.geometry, trace.x[k], radii);
+    if (c.min_obstacle() < min_obstacle) min_obstacle = c.min_obstacle();
+    if (c.robot_m < min_robot) min_robot = c.robot_m;
+    if (!(c.min_obstacle() > 0.0) && first_obstacle_violation.empty()) {
+      first_obstacle_violation = fmt::format("robot {} at t = {} has clearance {:.6g} m", c.min_obstacle_robot(), trace.t[k], c.min_obstacle());
+    }
+    if (n > 1 && !(c.robot_m > 0.0) && first_robot_violation.empty()) {
+      first_robot_violation = fmt::format("robots {} and {} at t = {} have clearance {:.6g} m", c.robot_a, c.robot_b, trace.t[k], c.robot_m);
+    }
+  }
+  add("safety.obstacles", first_obstacle_violation.empty(),
+      first_obstacle_violation.empty() ? fmt::format("every row clear, min {:.6g} m", min_obstacle) : first_obstacle_violation);
+  if (n > 1) {
+    add("safety.robots", first_robot_violation.empty(),
+        first_robot_violation.empty() ? fmt::format("every row clear, min {:.6g} m", min_robot) : first_robot_violation);
+  }
+  const auto claim_obstacle = claimed("min_clearance_obstacle_m");
+  add("summary.min_clearance_obstacle_m", claim_obstacle && same(*claim_obstacle, min_obstacle),
+      fmt::format("claimed {}, recomputed {:.17g}", claim_obstacle ? fmt::format("{:.17g}", *claim_obstacle) : "nothing", min_obstacle));
+  if (n > 1) {
+    const auto claim_robot = claimed("min_clearance_robot_m");
+    add("summary.min_clearance_robot_m", claim_robot && same(*claim_robot, min_robot),
+        fmt::format("claimed {}, recomputed {:.17g}", claim_robot ? fmt::format("{:.17g}", *claim_robot) : "nothing", min_robot));
+  }
+
+  // The status against the final row.
+  const std::string status = summary.value("status", "");
+  if (!trace.t.empty()) {
+    std::size_t arrived = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if ((trace.x.back()[i] - scene.robots[i].goal).norm() <= scene.parameters.executive.goal_tolerance_m) ++arrived;
+    }
+    if (status == "success") {
+      add("summary.status", arrived == n, fmt::format("success claimed; {} of {} robots within tolerance at the last row", arrived, n));
+    } else {
+      add("summary.status", arrived < n || status == "unsafe", fmt::format("'{}' claimed; {} of {} robots at their goals", status, arrived, n));
+    }
+  }
+
+  // Safety events against the claimed count and against the recomputation.
+  long safety_events = 0;
+  {
+    std::ifstream in(dir / "events.jsonl");
+    if (!in) throw InputError((dir / "events.jsonl").string(), "(file)", "a readable events.jsonl");
+    std::string line;
+    long number = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      nlohmann::json event;
+      try {
+        event = nlohmann::json::parse(line);
+      } catch (const nlohmann::json::exception&) {
+        throw InputError((dir / "events.jsonl").string(), fmt::format("line {}", number), "one JSON object per line");
+      }
+      const std::string type = event.value("type", "");
+      if (type == "unsafe" || type == "unsafe_between_steps" || type == "margin_zero") ++safety_events;
+    }
+  }
+  const long claimed_safety = summary.value("safety_violations", -1L);
+  add("summary.safety_violations", claimed_safety == safety_events,
+      fmt::format("claimed {}, {} safety events in events.jsonl", claimed_safety, safety_events));
+  const bool recomputed_safe = first_obstacle_violation.empty() && first_robot_violation.empty();
+  add("summary.safety_consistent", !(claimed_safety == 0 && !recomputed_safe),
+      claimed_safety == 0 ? "no violation claimed" : "violations claimed");
+  const long claimed_lyapunov = summary.value("lyapunov_violations", -1L);
+  add("summary.lyapunov_violations", claimed_lyapunov == 0,
+      fmt::format("{} claimed by the run's monitor (V and its bound's quadrature are not in the trace: not recomputed)", claimed_lyapunov));
+  return report;
+}
+
+}  // namespace certnav

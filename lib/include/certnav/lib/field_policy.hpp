@@ -1,0 +1,68 @@
+#pragma once
+// The decentralized potential-field policy of DESIGN §1.1–1.2 (paper §II-A1, eqs. 2–4), in the
+// gradient form that corrects the printed equations.
+//
+//   β(d, y) = ϑ(d) = β̄ (1 − (1 − d/y)³) for 0 ≤ d ≤ y, β̄ for d ≥ y      (C²: ϑ'(y) = ϑ''(y) = 0)
+//   d_ij = ‖x_i − x_j‖² − (r_i + r_j)² − σ,   d_ik = ‖x_i − o_k‖² − (r_i + r_ok)² − σ_o
+//   b_ij = 1/β(d_ij, s̲),  b_ik = 1/β(d_ik, s̲_o)
+//   Φ(x) = Σ_i [ (k_i/2)‖γ_i‖² + Σ_k b_ik ] + Σ_{i<j} b_ij          (each unordered pair once)
+//   v_ri = −∇_{x_i} Φ,   e_vi = ẋ_i − v_ri
+//   u_i = v̇_ri + v_ri − k_vi e_vi,   v̇_ri = Σ_j (∂v_ri/∂x_j) ẋ_j
+// Departures from the printed paper: eq. 2's α_ij = ±1 (which makes robot i attracted by higher-index
+// robots) is replaced by the gradient of Φ; eq. 3's "−v_ri" is "+v_ri", so that the cross terms of V̇
+// cancel and V = Φ + ½Σ‖e_vi‖² satisfies V̇ = −Σ[‖v_ri‖² + k_vi‖e_vi‖² − e_viᵀ f_i].
+// `ControlLaw::kPrinted` keeps the printed u_i = v̇_ri − v_ri − k_vi e_vi so that monitors can show it fails.
+//
+// v̇_r is evaluated exactly by forward-mode automatic differentiation: v_r is computed once with
+// ceres::Jet<double, 1> positions x_j + ẋ_j·δ, whose derivative part is the directional derivative.
+// Neighbours (d_ij < s̲) and obstacle discs (d_ik < s̲_o) come from uniform grids, so one evaluation
+// costs O(N + neighbours) at fixed density. Constants 1/β̄ of far pairs are dropped from Φ.
+
+#include "certnav/lib/parameters.hpp"
+#include "certnav/lib/types.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace certnav {
+
+enum class ControlLaw { kCorrected, kPrinted };
+
+/// \brief The C² switch β(d, y) of DESIGN §1.1 and its first two derivatives in d.
+struct SwitchValue {
+  double value, first, second;
+};
+SwitchValue switch_beta(double d, double y, double beta_bar);
+
+class FieldPolicy {
+ public:
+  FieldPolicy(const FieldParameters& parameters, std::vector<double> radii, std::vector<Vec2> goals,
+              std::vector<Disc> obstacle_discs);
+  ~FieldPolicy();
+  FieldPolicy(FieldPolicy&&) noexcept;
+  FieldPolicy& operator=(FieldPolicy&&) noexcept;
+
+  [[nodiscard]] std::size_t size() const;
+
+  /// \brief v_r(x) and its directional derivative v̇_r = Dv_r(x)[v].
+  void reference_velocity(const std::vector<Vec2>& x, const std::vector<Vec2>& v, std::vector<Vec2>& v_ref,
+                          std::vector<Vec2>& v_ref_dot) const;
+
+  /// \brief The control inputs u_i for positions x and velocities v.
+  void control(ControlLaw law, const std::vector<Vec2>& x, const std::vector<Vec2>& v, std::vector<Vec2>& u) const;
+
+  /// \brief Φ(x) (minus the constant 1/β̄ of every pair out of range).
+  [[nodiscard]] double potential(const std::vector<Vec2>& x) const;
+
+  /// \brief min over robot i's neighbours and discs in range of the margins d (s̲ or s̲_o when none):
+  /// a continuous function that reaches 0 when a margin does (for the integrator's root finding).
+  void min_margins(const std::vector<Vec2>& x, std::vector<double>& margin) const;
+
+  [[nodiscard]] const FieldParameters& parameters() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace certnav

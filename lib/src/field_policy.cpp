@@ -1,0 +1,257 @@
+#include "certnav/lib/field_policy.hpp"
+
+#include <ceres/jet.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace certnav {
+namespace {
+
+using Jet = ceres::Jet<double, 1>;
+template <class T>
+using P2 = Eigen::Matrix<T, 2, 1>;
+
+// β(d, y) of DESIGN §1.1 for double or Jet d.
+template <class T>
+T beta(const T& d, double y, double beta_bar) {
+  if (!(d < T(y))) return T(beta_bar);
+  const T s = T(1.0) - d / y;
+  return beta_bar * (T(1.0) - s * s * s);
+}
+
+// db/dd for b = 1/β: −β'/β², with β' = 3β̄/y·(1 − d/y)²; zero for d ≥ y. Margins ≤ 0 (a collision,
+// which the integrator's root functions stop at) are clamped to keep the arithmetic finite.
+template <class T>
+T barrier_slope(T d, double y, double beta_bar) {
+  if (!(d < T(y))) return T(0.0);
+  if (d < T(1e-12)) d = T(1e-12);
+  const T s = T(1.0) - d / y;
+  const T b = beta(d, y, beta_bar);
+  return -(3.0 * beta_bar / y) * s * s / (b * b);
+}
+
+}  // namespace
+
+SwitchValue switch_beta(double d, double y, double beta_bar) {
+  if (d >= y) return {beta_bar, 0.0, 0.0};
+  const double s = 1.0 - d / y;
+  return {beta_bar * (1.0 - s * s * s), 3.0 * beta_bar / y * s * s, -6.0 * beta_bar / (y * y) * s};
+}
+
+struct FieldPolicy::Impl {
+  FieldParameters p;
+  std::vector<double> radii;
+  std::vector<Vec2> goals;
+  std::vector<Disc> discs;
+  double pair_reach = 0.0;  // largest centre distance at which two robots interact
+
+  // Static grid of the obstacle discs: each disc is listed in every cell its influence can reach.
+  Vec2 grid_origin{0.0, 0.0};
+  double cell = 1.0;
+  long nx = 0, ny = 0;
+  std::vector<std::vector<int>> disc_cells;
+
+  // Scratch, reused across evaluations (one policy per simulation thread).
+  mutable std::vector<std::pair<int, int>> pairs;
+  mutable std::vector<std::pair<long, int>> keyed;
+
+  void build_disc_grid() {
+    const double r_max = radii.empty() ? 0.0 : *std::max_element(radii.begin(), radii.end());
+    if (discs.empty()) return;
+    Vec2 lo = discs[0].center, hi = discs[0].center;
+    std::vector<double> reach(discs.size());
+    for (std::size_t k = 0; k < discs.size(); ++k) {
+      const double s = r_max + discs[k].radius_m;
+      reach[k] = std::sqrt(s * s + p.sigma_o_m2 + p.sensing_obstacle_m2);
+      lo = lo.cwiseMin((discs[k].center.array() - reach[k]).matrix());
+      hi = hi.cwiseMax((discs[k].center.array() + reach[k]).matrix());
+    }
+    grid_origin = lo;
+    nx = static_cast<long>(std::ceil((hi.x() - lo.x()) / cell)) + 1;
+    ny = static_cast<long>(std::ceil((hi.y() - lo.y()) / cell)) + 1;
+    disc_cells.assign(static_cast<std::size_t>(nx * ny), {});
+    for (std::size_t k = 0; k < discs.size(); ++k) {
+      const long i0 = static_cast<long>((discs[k].center.x() - reach[k] - lo.x()) / cell);
+      const long i1 = static_cast<long>((discs[k].center.x() + reach[k] - lo.x()) / cell);
+      const long j0 = static_cast<long>((discs[k].center.y() - reach[k] - lo.y()) / cell);
+      const long j1 = static_cast<long>((discs[k].center.y() + reach[k] - lo.y()) / cell);
+      for (long j = std::max(0L, j0); j <= std::min(ny - 1, j1); ++j) {
+        for (long i = std::max(0L, i0); i <= std::min(nx - 1, i1); ++i) {
+          disc_cells[static_cast<std::size_t>(j * nx + i)].push_back(static_cast<int>(k));
+        }
+      }
+    }
+  }
+
+  [[nodiscard]] const std::vector<int>* discs_near(const Vec2& x) const {
+    if (disc_cells.empty()) return nullptr;
+    const auto i = static_cast<long>(std::floor((x.x() - grid_origin.x()) / cell));
+    const auto j = static_cast<long>(std::floor((x.y() - grid_origin.y()) / cell));
+    if (i < 0 || j < 0 || i >= nx || j >= ny) return nullptr;
+    return &disc_cells[static_cast<std::size_t>(j * nx + i)];
+  }
+
+  [[nodiscard]] double pair_margin(const std::vector<Vec2>& x, int i, int j) const {
+    const double s = radii[static_cast<std::size_t>(i)] + radii[static_cast<std::size_t>(j)];
+    return (x[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(j)]).squaredNorm() - s * s - p.sigma_m2;
+  }
+
+  [[nodiscard]] double disc_margin(const Vec2& x, double r, const Disc& d) const {
+    const double s = r + d.radius_m;
+    return (x - d.center).squaredNorm() - s * s - p.sigma_o_m2;
+  }
+
+  // Robot pairs i < j with d_ij < s̲, through a uniform grid of cell pair_reach (sorted cell keys).
+  void find_pairs(const std::vector<Vec2>& x) const {
+    pairs.clear();
+    keyed.clear();
+    const double c = std::max(pair_reach, 1e-9);
+    const auto cell_of = [&](const Vec2& q) {
+      return std::pair<long, long>{static_cast<long>(std::floor(q.x() / c)), static_cast<long>(std::floor(q.y() / c))};
+    };
+    const auto key = [](long i, long j) { return i * 1'000'003L + j; };
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const auto [i, j] = cell_of(x[k]);
+      keyed.emplace_back(key(i, j), static_cast<int>(k));
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const auto [ci, cj] = cell_of(x[k]);
+      for (long di = -1; di <= 1; ++di) {
+        for (long dj = -1; dj <= 1; ++dj) {
+          const long target = key(ci + di, cj + dj);
+          auto it = std::lower_bound(keyed.begin(), keyed.end(), std::pair<long, int>{target, -1});
+          for (; it != keyed.end() && it->first == target; ++it) {
+            const int other = it->second;
+            if (other <= static_cast<int>(k)) continue;
+            if (pair_margin(x, static_cast<int>(k), other) < p.sensing_m2) pairs.emplace_back(static_cast<int>(k), other);
+          }
+        }
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());  // a fixed summation order: same inputs, same bits
+  }
+
+  // v_r for all robots, with T = double or Jet (positions carry their velocity as derivative).
+  template <class T>
+  void v_ref(const std::vector<P2<T>>& x, const std::vector<Vec2>& x_value, std::vector<P2<T>>& out) const {
+    const std::size_t n = x.size();
+    out.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      out[i] = -p.k_goal * (x[i] - goals[i].cast<T>());
+      if (const auto* near = discs_near(x_value[i])) {
+        for (int k : *near) {
+          const Disc& disc = discs[static_cast<std::size_t>(k)];
+          if (disc_margin(x_value[i], radii[i], disc) >= p.sensing_obstacle_m2) continue;
+          const P2<T> diff = x[i] - disc.center.cast<T>();
+          const double s = radii[i] + disc.radius_m;
+          const T d = diff.squaredNorm() - T(s * s + p.sigma_o_m2);
+          out[i] -= T(2.0) * barrier_slope(d, p.sensing_obstacle_m2, p.beta_bar) * diff;
+        }
+      }
+    }
+    for (const auto& [i, j] : pairs) {
+      const auto a = static_cast<std::size_t>(i);
+      const auto b = static_cast<std::size_t>(j);
+      const P2<T> diff = x[a] - x[b];
+      const double s = radii[a] + radii[b];
+      const T d = diff.squaredNorm() - T(s * s + p.sigma_m2);
+      const P2<T> push = T(2.0) * barrier_slope(d, p.sensing_m2, p.beta_bar) * diff;
+      out[a] -= push;  // −∂b_ij/∂x_i
+      out[b] += push;  // −∂b_ij/∂x_j = +∂b_ij/∂x_i
+    }
+  }
+};
+
+FieldPolicy::FieldPolicy(const FieldParameters& parameters, std::vector<double> radii, std::vector<Vec2> goals,
+                         std::vector<Disc> obstacle_discs)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.p = parameters;
+  m.radii = std::move(radii);
+  m.goals = std::move(goals);
+  m.discs = std::move(obstacle_discs);
+  const double r_max = m.radii.empty() ? 0.0 : *std::max_element(m.radii.begin(), m.radii.end());
+  m.pair_reach = std::sqrt(4.0 * r_max * r_max + m.p.sigma_m2 + m.p.sensing_m2);
+  m.build_disc_grid();
+}
+
+FieldPolicy::~FieldPolicy() = default;
+FieldPolicy::FieldPolicy(FieldPolicy&&) noexcept = default;
+FieldPolicy& FieldPolicy::operator=(FieldPolicy&&) noexcept = default;
+
+std::size_t FieldPolicy::size() const { return impl_->radii.size(); }
+const FieldParameters& FieldPolicy::parameters() const { return impl_->p; }
+
+void FieldPolicy::reference_velocity(const std::vector<Vec2>& x, const std::vector<Vec2>& v, std::vector<Vec2>& v_ref,
+                                     std::vector<Vec2>& v_ref_dot) const {
+  const Impl& m = *impl_;
+  m.find_pairs(x);
+  std::vector<P2<Jet>> xj(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    xj[i] = P2<Jet>(Jet(x[i].x(), 0), Jet(x[i].y(), 0));
+    xj[i].x().v[0] = v[i].x();
+    xj[i].y().v[0] = v[i].y();
+  }
+  std::vector<P2<Jet>> out;
+  m.v_ref(xj, x, out);
+  v_ref.resize(x.size());
+  v_ref_dot.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    v_ref[i] = {out[i].x().a, out[i].y().a};
+    v_ref_dot[i] = {out[i].x().v[0], out[i].y().v[0]};
+  }
+}
+
+void FieldPolicy::control(ControlLaw law, const std::vector<Vec2>& x, const std::vector<Vec2>& v,
+                          std::vector<Vec2>& u) const {
+  std::vector<Vec2> vr, vr_dot;
+  reference_velocity(x, v, vr, vr_dot);
+  u.resize(x.size());
+  const double kv = impl_->p.k_velocity;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Vec2 ev = v[i] - vr[i];
+    u[i] = law == ControlLaw::kCorrected ? Vec2(vr_dot[i] + vr[i] - kv * ev) : Vec2(vr_dot[i] - vr[i] - kv * ev);
+  }
+}
+
+double FieldPolicy::potential(const std::vector<Vec2>& x) const {
+  const Impl& m = *impl_;
+  m.find_pairs(x);
+  const double far = 1.0 / m.p.beta_bar;
+  double phi = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    phi += 0.5 * m.p.k_goal * (x[i] - m.goals[i]).squaredNorm();
+    if (const auto* near = m.discs_near(x[i])) {
+      for (int k : *near) {
+        const double d = m.disc_margin(x[i], m.radii[i], m.discs[static_cast<std::size_t>(k)]);
+        if (d < m.p.sensing_obstacle_m2) phi += 1.0 / beta(std::max(d, 1e-12), m.p.sensing_obstacle_m2, m.p.beta_bar) - far;
+      }
+    }
+  }
+  for (const auto& [i, j] : m.pairs) {
+    phi += 1.0 / beta(std::max(m.pair_margin(x, i, j), 1e-12), m.p.sensing_m2, m.p.beta_bar) - far;
+  }
+  return phi;
+}
+
+void FieldPolicy::min_margins(const std::vector<Vec2>& x, std::vector<double>& margin) const {
+  const Impl& m = *impl_;
+  m.find_pairs(x);
+  const double cap = std::min(m.p.sensing_m2, m.p.sensing_obstacle_m2);
+  margin.assign(x.size(), cap);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (const auto* near = m.discs_near(x[i])) {
+      for (int k : *near) margin[i] = std::min(margin[i], m.disc_margin(x[i], m.radii[i], m.discs[static_cast<std::size_t>(k)]));
+    }
+  }
+  for (const auto& [i, j] : m.pairs) {
+    const double d = m.pair_margin(x, i, j);
+    margin[static_cast<std::size_t>(i)] = std::min(margin[static_cast<std::size_t>(i)], d);
+    margin[static_cast<std::size_t>(j)] = std::min(margin[static_cast<std::size_t>(j)], d);
+  }
+}
+
+}  // namespace certnav

@@ -1,0 +1,32 @@
+#pragma once
+// The disturbance f_i of paper eq. (1), known to the simulator only (controllers never read it).
+// "sinusoidal": f_i = A_i ‖v_i‖ sin(ω_i t + φ_i) [q_i, p_i]ᵀ with q_i² + p_i² = 1, so that
+// ‖f_i‖ ≤ A_i‖v_i‖ and f_i(x, 0, t) = 0 as the paper assumes; A_i ∈ [0, amplitude_max],
+// ω_i ∈ [ω_min, ω_max], φ_i and the direction angle in [0, 2π), all drawn from the run's seed.
+
+#include "certnav/lib/parameters.hpp"
+#include "certnav/lib/types.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace certnav {
+
+class Disturbance {
+ public:
+  Disturbance(const DisturbanceParameters& parameters, std::size_t robots, std::uint64_t seed);
+
+  [[nodiscard]] Vec2 force(std::size_t i, double t, const Vec2& velocity) const;
+
+  struct Constants {
+    double amplitude, omega, phase, q, p;
+  };
+  [[nodiscard]] const std::vector<Constants>& constants() const { return constants_; }
+  [[nodiscard]] bool active() const { return active_; }
+
+ private:
+  bool active_;
+  std::vector<Constants> constants_;
+};
+
+}  // namespace certnav
