@@ -33,6 +33,10 @@ double pair_clearance_lower(const Vec2& p, const Vec2& q, double s) {
 }
 }  // namespace
 
+namespace {
+void robot_pairs(ClearanceSnapshot& c, const std::vector<Vec2>& x, const std::vector<double>& radii);
+}  // namespace
+
 ClearanceSnapshot measure_clearances(const ObstacleGeometry& geometry, const std::vector<Vec2>& x,
                                      const std::vector<double>& radii) {
   ClearanceSnapshot c;
@@ -43,6 +47,37 @@ ClearanceSnapshot measure_clearances(const ObstacleGeometry& geometry, const std
     c.obstacle_m[i] = d.lower_m;
     c.obstacle_witness_segment[i] = d.segment;
   }
+  robot_pairs(c, x, radii);
+  return c;
+}
+
+ClearanceCache::ClearanceCache(const ObstacleGeometry& geometry, std::size_t robots, double skin_m)
+    : geometry_(geometry), skin_m_(skin_m), entries_(robots) {}
+
+ClearanceSnapshot ClearanceCache::measure(const std::vector<Vec2>& x, const std::vector<double>& radii) {
+  ClearanceSnapshot c;
+  c.obstacle_m.resize(x.size());
+  c.obstacle_witness_segment.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    Entry& e = entries_[i];
+    if (!e.valid || (x[i] - e.anchor).norm() > skin_m_) {
+      // Re-anchor: D from a full query, then every segment whose box comes within D + 2m.
+      const double reach = geometry_.distance(x[i]).upper_m;
+      e.anchor = x[i];
+      e.candidates = geometry_.segments_near({x[i], x[i]}, reach + 2.0 * skin_m_);
+      e.valid = true;
+    }
+    DistanceBound d = geometry_.distance_among(x[i], e.candidates);
+    d.lower_m = std::nextafter(d.lower_m - radii[i], -std::numeric_limits<double>::infinity());
+    c.obstacle_m[i] = d.lower_m;
+    c.obstacle_witness_segment[i] = d.segment;
+  }
+  robot_pairs(c, x, radii);
+  return c;
+}
+
+namespace {
+void robot_pairs(ClearanceSnapshot& c, const std::vector<Vec2>& x, const std::vector<double>& radii) {
   // Pairs by increasing x: once the x-gap alone exceeds the best clearance plus radii, stop.
   std::vector<std::size_t> order(x.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -60,8 +95,8 @@ ClearanceSnapshot measure_clearances(const ObstacleGeometry& geometry, const std
       }
     }
   }
-  return c;
 }
+}  // namespace
 
 double travel_bound(double h, double speed_a, double speed_b, double acceleration_bound) {
   return h * 0.5 * (speed_a + speed_b) + 0.25 * acceleration_bound * h * h;

@@ -49,7 +49,7 @@ struct FieldPolicy::Impl {
 
   // Static grid of the obstacle discs: each disc is listed in every cell its influence can reach.
   Vec2 grid_origin{0.0, 0.0};
-  double cell = 1.0;
+  double cell = 0.5;  // [m]: each cell lists the discs whose influence can reach it
   long nx = 0, ny = 0;
   std::vector<std::vector<int>> disc_cells;
 
@@ -107,6 +107,17 @@ struct FieldPolicy::Impl {
   void find_pairs(const std::vector<Vec2>& x) const {
     pairs.clear();
     keyed.clear();
+    if (x.size() <= 48) {
+      // Few robots: the direct double loop beats any index (and yields the pairs already sorted).
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        for (std::size_t j = i + 1; j < x.size(); ++j) {
+          if (pair_margin(x, static_cast<int>(i), static_cast<int>(j)) < p.sensing_m2) {
+            pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
+          }
+        }
+      }
+      return;
+    }
     const double c = std::max(pair_reach, 1e-9);
     const auto cell_of = [&](const Vec2& q) {
       return std::pair<long, long>{static_cast<long>(std::floor(q.x() / c)), static_cast<long>(std::floor(q.y() / c))};

@@ -336,6 +336,30 @@ std::vector<int> ObstacleGeometry::segments_near(const Box& b, double margin_m) 
   return out;
 }
 
+DistanceBound ObstacleGeometry::distance_among(const Vec2& p, const std::vector<int>& candidates) const {
+  if (contains(p)) return {0.0, 0.0, -1, -1};
+  const Impl& m = *impl_;
+  DistanceBound best{kInf, kInf, -1, -1};
+  {
+    const CGAL::Interval_nt<false>::Protector protect_rounding;
+    std::pair<double, double> d2{kInf, kInf};
+    for (int k : candidates) {
+      const auto e = squared_distance_enclosure(p, m.segments[static_cast<std::size_t>(k)]);
+      if (e.second < d2.second) best.segment = k;
+      d2 = {std::min(d2.first, e.first), std::min(d2.second, e.second)};
+    }
+    const auto [lo, hi] = detail::sqrt_enclosure(d2);
+    best.lower_m = lo;
+    best.upper_m = hi;
+  }
+  for (std::size_t k = 0; k < m.circles.size(); ++k) {
+    const Disc& c = m.circles[k];
+    const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(p), exact(c.center))));
+    keep_min(best, {std::max(0.0, detail::down(lo - c.radius_m)), std::max(0.0, detail::up(hi - c.radius_m)), -1, static_cast<int>(k)});
+  }
+  return best;
+}
+
 bool ObstacleGeometry::box_inside(const Box& b) const {
   const Impl& m = *impl_;
   const std::array<Vec2, 4> corners{b.min, Vec2{b.max.x(), b.min.y()}, b.max, Vec2{b.min.x(), b.max.y()}};

@@ -75,10 +75,8 @@ struct Model {
     return b;
   }
 
-  // V = Φ + ½Σ‖e_v‖².
-  double lyapunov(const double* y) {
-    unpack(y);
-    policy->reference_velocity(x, v, vr, vr_dot);
+  // V = Φ + ½Σ‖e_v‖², using v_r from the last derivative() at the same state.
+  double lyapunov_after_derivative() {
     double value = policy->potential(x);
     for (std::size_t i = 0; i < x.size(); ++i) value += 0.5 * (v[i] - vr[i]).squaredNorm();
     return value;
@@ -243,19 +241,21 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   std::vector<Vec2> accel_a(n), accel_b(n);
   std::vector<double> ydot(static_cast<std::size_t>(dim));
   const auto state_row = [&](double t) { return TraceRow{t, std::vector<double>(y, y + dim)}; };
-  const auto accelerations = [&](double t, std::vector<Vec2>& out) {
-    model.derivative(t, y, ydot.data());
+  // ẍ at the current state (and, as a by-product, v_r for V).
+  const auto accelerations = [&](double time, std::vector<Vec2>& out) {
+    model.derivative(time, y, ydot.data());
     for (std::size_t i = 0; i < n; ++i) out[i] = {ydot[4 * i + 2], ydot[4 * i + 3]};
   };
+  ClearanceCache clearances(world.geometry, n);
   const auto note = [&](MonitorEvent e) { result.events.push_back(std::move(e)); };
 
   double t = 0.0;
-  double v_prev = model.lyapunov(y);
+  accelerations(0.0, accel_a);
+  double v_prev = model.lyapunov_after_derivative();
   double q_prev = 0.0;
   std::vector<Vec2> x_prev = positions(y, n);
   std::vector<double> speed_prev(n, 0.0);
-  ClearanceSnapshot clear_prev = measure_clearances(world.geometry, x_prev, radii);
-  accelerations(0.0, accel_a);
+  ClearanceSnapshot clear_prev = clearances.measure(x_prev, radii);
   result.trace.push_back(state_row(0.0));
   const auto record_clearance = [&](const ClearanceSnapshot& c, double time) {
     const double obstacle = c.min_obstacle();
@@ -298,7 +298,8 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
       CVodeGetQuad(cv.mem, &tq, cv.q);
       q = N_VGetArrayPointer(cv.q)[0];
     }
-    const double v_now = model.lyapunov(y);
+    accelerations(t, accel_b);
+    const double v_now = model.lyapunov_after_derivative();
     if (const auto excess = lyapunov.step(v_prev, q_prev, v_now, q)) {
       ++result.lyapunov_violations;
       note({t, "lyapunov_violation", {}, *excess, "V(t_b) - V(t_a) exceeds the integral of its bound"});
@@ -308,9 +309,8 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
 
     // Safety at the step and, soundly, between the steps.
     const std::vector<Vec2> x_now = positions(y, n);
-    const ClearanceSnapshot clear_now = measure_clearances(world.geometry, x_now, radii);
+    const ClearanceSnapshot clear_now = clearances.measure(x_now, radii);
     record_clearance(clear_now, t);
-    accelerations(t, accel_b);
     const double h = result.trace.back().t - result.trace[result.trace.size() - 2].t;
     std::vector<double> travel(n);
     std::vector<double> speed_now(n);

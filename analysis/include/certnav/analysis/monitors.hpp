@@ -63,6 +63,26 @@ struct ClearanceSnapshot {
 ClearanceSnapshot measure_clearances(const ObstacleGeometry& geometry, const std::vector<Vec2>& x,
                                      const std::vector<double>& radii);
 
+/// \brief The same clearances for robots that move a little between calls (one per accepted step):
+/// per robot, a list of the segments within D + 2m of an anchor point p₀, where D bounds dist(p₀, O).
+/// While the robot stays within m of p₀, every segment within dist(p, O) ≤ D + m of p is within
+/// D + 2m of p₀, so the list is complete and the distance over it is exact (a Verlet list).
+class ClearanceCache {
+ public:
+  ClearanceCache(const ObstacleGeometry& geometry, std::size_t robots, double skin_m = 0.1);
+  ClearanceSnapshot measure(const std::vector<Vec2>& x, const std::vector<double>& radii);
+
+ private:
+  struct Entry {
+    bool valid = false;
+    Vec2 anchor{0.0, 0.0};
+    std::vector<int> candidates;
+  };
+  const ObstacleGeometry& geometry_;
+  double skin_m_;
+  std::vector<Entry> entries_;
+};
+
 /// \brief Upper bound on the distance travelled in a step of length h, from the speeds at both ends and
 /// a bound a on the acceleration: h(s_a + s_b)/2 + a h²/4.
 double travel_bound(double h, double speed_a, double speed_b, double acceleration_bound);

@@ -64,6 +64,11 @@ class ObstacleGeometry {
   /// callers test the candidates themselves).
   [[nodiscard]] std::vector<int> segments_near(const Box& b, double margin_m) const;
 
+  /// \brief dist(p, O) like distance(), but searching only `candidates` (segment indices) and the
+  /// circles. Rigorous when `candidates` holds every segment within dist(p, O) of p — the caller's
+  /// promise (see ClearanceCache, which keeps such lists for moving robots).
+  [[nodiscard]] DistanceBound distance_among(const Vec2& p, const std::vector<int>& candidates) const;
+
   /// \brief Exact: is the closed box b contained in O? (Its centre in O, and no part of the boundary
   /// — segment or circle rim — meets b; or b inside one circle.)
   [[nodiscard]] bool box_inside(const Box& b) const;

@@ -42,7 +42,7 @@ struct DisturbanceParameters {
 
 /// \brief SUNDIALS CVODE settings (error control).
 struct IntegratorParameters {
-  std::string solver = "bdf-dense";   ///< "bdf-dense", "bdf-spgmr" (matrix-free, scales to 100 robots) or "adams".
+  std::string solver = "bdf-spgmr";   ///< "bdf-spgmr" (matrix-free, stiff-capable, scales to 100 robots), "bdf-dense" or "adams".
   double rtol = 1e-6;                 ///< relative tolerance.
   double atol = 1e-8;                 ///< absolute tolerance.
   double max_step_s = 0.5;            ///< largest internal step [s].
