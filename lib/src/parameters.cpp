@@ -83,6 +83,8 @@ const std::vector<NumberSpec<ExecutiveParameters>>& executive_specs() {
       {"goal_tolerance_m", &ExecutiveParameters::goal_tolerance_m, kTiny, kInf},
       {"deadlock_speed_m_s", &ExecutiveParameters::deadlock_speed_m_s, kTiny, kInf},
       {"deadlock_dwell_s", &ExecutiveParameters::deadlock_dwell_s, kTiny, kInf},
+      {"progress_window_s", &ExecutiveParameters::progress_window_s, kTiny, kInf},
+      {"progress_min_m", &ExecutiveParameters::progress_min_m, 0.0, kInf},
       {"timeout_s", &ExecutiveParameters::timeout_s, kTiny, kInf},
       {"planner_initial_robots", &ExecutiveParameters::planner_initial_robots, 1.0, 1e6},
       {"planner_initial_timeout_s", &ExecutiveParameters::planner_initial_timeout_s, kTiny, kInf},

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -282,6 +283,15 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   double slow_since = std::numeric_limits<double>::quiet_NaN();
   std::vector<int> found(static_cast<std::size_t>(root_count));
 
+  // Progress record for the second deadlock rule (DESIGN §2.1): goal distances every half second.
+  std::deque<std::pair<double, std::vector<double>>> progress;
+  const auto goal_distances = [&](const std::vector<Vec2>& x) {
+    std::vector<double> d(n);
+    for (std::size_t i = 0; i < n; ++i) d[i] = (x[i] - goals[i]).norm();
+    return d;
+  };
+  progress.emplace_back(0.0, goal_distances(x_prev));
+
   result.status = "timeout";
   while (t < params.executive.timeout_s) {
     const int flag = CVode(cv.mem, params.executive.timeout_s, cv.y, &t, CV_ONE_STEP);
@@ -381,13 +391,28 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     }
     // Alg. 1 line 3, "detect deadlock": not all arrived and every speed below δ for the dwell time.
     if (max_speed >= params.executive.deadlock_speed_m_s) slow_since = std::numeric_limits<double>::quiet_NaN();
-    if (!std::isnan(slow_since) && t - slow_since >= params.executive.deadlock_dwell_s) {
+    if (t - progress.back().first >= 0.5) progress.emplace_back(t, goal_distances(x_now));
+    while (progress.size() > 1 && t - progress[1].first >= params.executive.progress_window_s) progress.pop_front();
+    bool stalled = false;
+    if (t - progress.front().first >= params.executive.progress_window_s) {
+      stalled = true;
+      const std::vector<double> now = goal_distances(x_now);
+      for (std::size_t i = 0; i < n && stalled; ++i) {
+        const bool unarrived = now[i] > params.executive.goal_tolerance_m;
+        stalled = !unarrived || progress.front().second[i] - now[i] < params.executive.progress_min_m;
+      }
+    }
+    const bool slow = !std::isnan(slow_since) && t - slow_since >= params.executive.deadlock_dwell_s;
+    if (slow || stalled) {
       result.status = "deadlock";
       std::vector<int> stuck;
       for (std::size_t i = 0; i < n; ++i) {
         if ((x_now[i] - goals[i]).norm() > params.executive.goal_tolerance_m) stuck.push_back(static_cast<int>(i));
       }
-      note({t, "deadlock", stuck, max_speed, fmt::format("every speed below {} m/s since t = {}", params.executive.deadlock_speed_m_s, slow_since)});
+      note({t, "deadlock", stuck, max_speed,
+            slow ? fmt::format("every speed below {} m/s since t = {}", params.executive.deadlock_speed_m_s, slow_since)
+                 : fmt::format("no unarrived robot got {} m closer to its goal in {} s", params.executive.progress_min_m,
+                               params.executive.progress_window_s)});
       break;
     }
   }

@@ -53,6 +53,8 @@ struct ExecutiveParameters {
   double goal_tolerance_m = 0.05;     ///< arrival: ‖γ_i‖ ≤ tolerance.
   double deadlock_speed_m_s = 0.01;   ///< δ: deadlock when every speed is below δ ...
   double deadlock_dwell_s = 1.0;      ///< ... for this long (so the start at rest is not a deadlock).
+  double progress_window_s = 20.0;    ///< or: no unarrived robot got closer to its goal ...
+  double progress_min_m = 0.05;       ///< ... by this much within the window (robots creeping along walls).
   double timeout_s = 600.0;           ///< total simulated-time budget of a run.
   double planner_initial_robots = 1;  ///< NRobMP at the first call (paper: 1).
   double planner_initial_timeout_s = 2.0;  ///< MPTimeout at the first call (paper: 2 s).

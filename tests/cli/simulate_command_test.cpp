@@ -1,0 +1,149 @@
+// `certnav simulate` and `certnav check` end to end: the run directory's contract, determinism, every
+// bundled scene, and a check that must fail on an edited trace.
+#include "test_utilities/run_certnav.hpp"
+#include "test_utilities/temp_dir.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <sstream>
+
+namespace certnav {
+namespace {
+
+using test::run_certnav;
+using test::TempDir;
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+nlohmann::json read_json(const std::filesystem::path& path) { return nlohmann::json::parse(read_text(path)); }
+
+constexpr const char* kRoom = R"({
+  "name": "room-with-pillar",
+  "workspace": {"min": [0, 0], "max": [10, 6]},
+  "obstacles": {"polygons": [{"outer": [[4.5, 2.5], [5.5, 2.5], [5.5, 3.5], [4.5, 3.5]]}]},
+  "robots": [{"radius_m": 0.3, "start": [1.5, 3.0], "goal": [8.5, 3.2]},
+             {"radius_m": 0.3, "start": [8.5, 1.0], "goal": [1.5, 1.2]}],
+  "parameters": {"field": {"k_goal": 0.2}, "executive": {"timeout_s": 60}}
+})";
+
+TEST(SimulateCommand, WritesTheRunDirectoryAndCheckAgrees) {
+  TempDir dir;
+  const auto scene = dir.write("s.json", kRoom);
+  const auto run = run_certnav({"simulate", scene.string(), "--out", (dir / "run").string(), "--seed", "3"});
+  ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.output;
+  const nlohmann::json s = read_json(dir / "run" / "summary.json");
+  for (const char* key : {"status", "method", "seed", "robots", "sim_time_s", "wall_time_s", "planning_time_s", "escapes",
+                          "min_clearance_obstacle_m", "min_clearance_robot_m", "lyapunov_violations", "funnel_violations",
+                          "min_funnel_margin", "certificates", "versions", "parameters"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  EXPECT_EQ(s["method"], "field");
+  EXPECT_EQ(s["seed"], 3);
+  EXPECT_EQ(s["lyapunov_violations"], 0);
+  EXPECT_EQ(s["safety_violations"], 0);
+  EXPECT_GT(s["min_clearance_obstacle_m"].get<double>(), 0.0);
+  EXPECT_TRUE(s["versions"].contains("sundials"));
+  const std::string trace = read_text(dir / "run" / "trace.csv");
+  EXPECT_EQ(trace.rfind("t,phase,x0,y0,vx0,vy0,x1,y1,vx1,vy1\n", 0), 0U);
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "events.jsonl"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "scene.resolved.json"));
+  const auto check = run_certnav({"check", (dir / "run").string()});
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  EXPECT_NE(check.output.find("every claim holds"), std::string::npos);
+}
+
+TEST(SimulateCommand, SameSceneAndSeedGiveTheSameBytes) {
+  TempDir dir;
+  const auto scene = dir.write("s.json", kRoom);
+  run_certnav({"simulate", scene.string(), "--out", (dir / "a").string()});
+  run_certnav({"simulate", scene.string(), "--out", (dir / "b").string()});
+  EXPECT_EQ(read_text(dir / "a" / "trace.csv"), read_text(dir / "b" / "trace.csv"));
+  EXPECT_EQ(read_text(dir / "a" / "events.jsonl"), read_text(dir / "b" / "events.jsonl"));
+  nlohmann::json a = read_json(dir / "a" / "summary.json");
+  nlohmann::json b = read_json(dir / "b" / "summary.json");
+  for (auto* j : {&a, &b}) {
+    for (const char* wall : {"wall_time_s", "integration_wall_time_s", "real_time_factor"}) j->erase(wall);
+  }
+  EXPECT_EQ(a.dump(), b.dump());
+}
+
+TEST(CheckCommand, FailsWhenTheTracePutsARobotIntoAWall) {
+  TempDir dir;
+  const auto scene = dir.write("s.json", kRoom);
+  run_certnav({"simulate", scene.string(), "--out", (dir / "run").string()});
+  ASSERT_EQ(run_certnav({"check", (dir / "run").string()}).exit_code, 0);
+  // Move robot 0 of row 5 into the pillar [4.5, 5.5] x [2.5, 3.5].
+  std::istringstream in(read_text(dir / "run" / "trace.csv"));
+  std::string line, edited;
+  for (int row = 0; std::getline(in, line); ++row) {
+    if (row == 5) {
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+      cells[2] = "5.0";
+      cells[3] = "3.0";
+      line.clear();
+      for (std::size_t k = 0; k < cells.size(); ++k) line += (k ? "," : "") + cells[k];
+    }
+    edited += line + "\n";
+  }
+  std::ofstream(dir / "run" / "trace.csv", std::ios::binary) << edited;
+  const auto check = run_certnav({"check", (dir / "run").string()});
+  EXPECT_EQ(check.exit_code, 1) << check.output;
+  EXPECT_NE(check.output.find("safety.obstacles"), std::string::npos);
+  EXPECT_NE(check.output.find("FAILS"), std::string::npos);
+}
+
+TEST(CheckCommand, FailsWhenTheSummaryOverstatesTheClearance) {
+  TempDir dir;
+  const auto scene = dir.write("s.json", kRoom);
+  run_certnav({"simulate", scene.string(), "--out", (dir / "run").string()});
+  nlohmann::json s = read_json(dir / "run" / "summary.json");
+  s["min_clearance_obstacle_m"] = s["min_clearance_obstacle_m"].get<double>() + 0.01;
+  std::ofstream(dir / "run" / "summary.json") << s.dump(2);
+  const auto check = run_certnav({"check", (dir / "run").string()});
+  EXPECT_EQ(check.exit_code, 1) << check.output;
+  EXPECT_NE(check.output.find("summary.min_clearance_obstacle_m"), std::string::npos);
+}
+
+TEST(SimulateCommand, BadInputAndUnimplementedMethods) {
+  TempDir dir;
+  const auto scene = dir.write("s.json", kRoom);
+  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--method", "hybrid", "--out", (dir / "x").string()}).exit_code, 2);
+  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--robots", "9", "--out", (dir / "x").string()}).exit_code, 2);
+  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--timeout", "-1", "--out", (dir / "x").string()}).exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "x" / "summary.json"));
+  EXPECT_EQ(run_certnav({"check", (dir / "nothing-here").string()}).exit_code, 2);
+}
+
+// Every bundled scene runs to success or a detected deadlock under the paper's disturbance, with zero
+// safety, Lyapunov and disturbance violations, and the offline check agrees.
+class BundledRun : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};
+
+TEST_P(BundledRun, EndsCleanlyAndCheckAgrees) {
+  TempDir dir;
+  const auto [name, robots] = GetParam();
+  const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/" + name;
+  const auto run = run_certnav({"simulate", scene, "--robots", robots, "--out", (dir / "run").string()});
+  ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.output;
+  const nlohmann::json s = read_json(dir / "run" / "summary.json");
+  EXPECT_TRUE(s["status"] == "success" || s["status"] == "deadlock") << s["status"];
+  EXPECT_EQ(s["safety_violations"], 0);
+  EXPECT_EQ(s["lyapunov_violations"], 0);
+  EXPECT_EQ(s["disturbance_violations"], 0);
+  const auto check = run_certnav({"check", (dir / "run").string()});
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, BundledRun,
+                         ::testing::Values(std::pair{"scene1.json", "4"}, std::pair{"scene1.json", "12"},
+                                           std::pair{"willow-garage.json", "5"}, std::pair{"mit-building31.json", "5"},
+                                           std::pair{"mit-stata-basement.json", "5"}, std::pair{"ut-gdc-3ne.json", "15"}));
+
+}  // namespace
+}  // namespace certnav
