@@ -74,7 +74,8 @@ const std::vector<NumberSpec<IntegratorParameters>>& integrator_specs() {
   static const std::vector<NumberSpec<IntegratorParameters>> specs{
       {"rtol", &IntegratorParameters::rtol, 1e-14, 1e-1},
       {"atol", &IntegratorParameters::atol, 1e-16, 1e-1},
-      {"max_step_s", &IntegratorParameters::max_step_s, kTiny, kInf}};
+      {"max_step_s", &IntegratorParameters::max_step_s, kTiny, kInf},
+      {"max_steps", &IntegratorParameters::max_steps, 1.0, 1e12}};
   return specs;
 }
 

@@ -99,7 +99,15 @@ struct Model {
 };
 
 int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
-  static_cast<Model*>(data)->derivative(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  auto* model = static_cast<Model*>(data);
+  model->derivative(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  const double* d = N_VGetArrayPointer(ydot);
+  for (sunindextype k = 0; k < N_VGetLength(ydot); ++k) {
+    if (!std::isfinite(d[k])) {
+      model->error = "the right-hand side is not finite";
+      return -1;  // unrecoverable: the run ends as integrator_failure, never silently
+    }
+  }
   return 0;
 }
 
@@ -294,7 +302,16 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
 
   result.status = "timeout";
   while (t < params.executive.timeout_s) {
+    const double t_before = t;
     const int flag = CVode(cv.mem, params.executive.timeout_s, cv.y, &t, CV_ONE_STEP);
+    const bool stalled_time = flag >= 0 && !(t > t_before);
+    if (stalled_time || static_cast<double>(result.trace.size()) > params.integrator.max_steps) {
+      result.status = "integrator_failure";
+      result.failure = stalled_time ? fmt::format("time does not advance past t = {} (step size underflow)", t)
+                                    : fmt::format("more than {} steps (CV_TOO_MUCH_WORK) at t = {}", params.integrator.max_steps, t);
+      note({t, "integrator_failure", {}, 0.0, result.failure});
+      break;
+    }
     if (flag < 0) {
       result.status = "integrator_failure";
       result.failure = model.error.empty() ? CVodeGetReturnFlagName(flag) : model.error;

@@ -113,6 +113,17 @@ TEST(DisturbanceMonitor, FlagsADisturbanceLargerThanTheAssumedBound) {
   EXPECT_EQ(within.disturbance_violations, 0);
 }
 
+TEST(FieldSimulation, AnIntegratorFailureEndsTheRunWithItsStatusTimeAndState) {
+  Scene scene = open_scene({{0.3, {4.0, 0.0}, {0.0, 0.0}, ""}});
+  scene.parameters.integrator.max_step_s = 1e-6;  // a million steps a second ...
+  scene.parameters.integrator.max_steps = 1000;   // ... against a budget of a thousand
+  const SimulationResult r = run(scene);
+  EXPECT_EQ(r.status, "integrator_failure");
+  EXPECT_FALSE(r.failure.empty());
+  ASSERT_FALSE(r.trace.empty());
+  EXPECT_TRUE(std::any_of(r.events.begin(), r.events.end(), [](const MonitorEvent& e) { return e.type == "integrator_failure"; }));
+}
+
 TEST(FieldSimulation, SameSeedSameTrajectory) {
   Scene scene = open_scene({{0.3, {4.0, 0.0}, {-4.0, 0.5}, ""}, {0.3, {-4.0, 0.0}, {4.0, -0.5}, ""}});
   scene.parameters.disturbance.model = "sinusoidal";

@@ -46,6 +46,7 @@ struct IntegratorParameters {
   double rtol = 1e-6;                 ///< relative tolerance.
   double atol = 1e-8;                 ///< absolute tolerance.
   double max_step_s = 0.5;            ///< largest internal step [s].
+  double max_steps = 5e6;             ///< more accepted steps than this ends the run as integrator_failure.
 };
 
 /// \brief The hybrid executive of DESIGN §2 (paper Alg. 1–2).
