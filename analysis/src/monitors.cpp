@@ -98,32 +98,39 @@ void robot_pairs(ClearanceSnapshot& c, const std::vector<Vec2>& x, const std::ve
 }
 }  // namespace
 
-double travel_bound(double h, double speed_a, double speed_b, double acceleration_bound) {
-  return h * 0.5 * (speed_a + speed_b) + 0.25 * acceleration_bound * h * h;
+double polynomial_reach(const std::vector<Vec2>& derivatives, double h) {
+  double reach = 0.0;
+  double factor = 1.0;  // hᵏ/k!
+  for (std::size_t k = 0; k < derivatives.size(); ++k) {
+    factor *= h / static_cast<double>(k + 1);
+    reach += derivatives[k].norm() * factor;
+  }
+  return reach * (1.0 + 1e-12) + 1e-15;  // covers the rounding of this sum
 }
 
 BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
-                               const std::vector<double>& travel, const std::vector<Vec2>& x_a,
+                               const std::vector<double>& reach, const std::vector<Vec2>& x_a,
                                const std::vector<Vec2>& x_b, const std::vector<double>& radii) {
   BetweenSteps out{std::numeric_limits<double>::infinity(), -1, std::numeric_limits<double>::infinity(), -1, -1};
-  const std::size_t n = travel.size();
+  const std::size_t n = reach.size();
+  // ‖x(t) − x(t_b)‖ ≤ D and ‖x(t) − x(t_a)‖ ≤ 2D, clearance 1-Lipschitz in each centre.
+  const auto lower_bound = [](double ca, double cb, double d) { return std::max(cb - d, ca - 2.0 * d); };
   for (std::size_t i = 0; i < n; ++i) {
-    // c(t) ≥ c_a − D(t_a→t) and ≥ c_b − D(t→t_b), with D(t_a→t) + D(t→t_b) ≤ D: so c(t) ≥ (c_a + c_b − D)/2.
-    const double lower = 0.5 * (a.obstacle_m[i] + b.obstacle_m[i] - travel[i]);
+    const double lower = lower_bound(a.obstacle_m[i], b.obstacle_m[i], reach[i]);
     if (lower < out.obstacle_m) {
       out.obstacle_m = lower;
       out.obstacle_robot = static_cast<int>(i);
     }
   }
   const double r_max = radii.empty() ? 0.0 : *std::max_element(radii.begin(), radii.end());
-  const double t_max = travel.empty() ? 0.0 : *std::max_element(travel.begin(), travel.end());
+  const double t_max = reach.empty() ? 0.0 : 2.0 * *std::max_element(reach.begin(), reach.end());
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       // Skip pairs whose clearance at both ends exceeds what any travel could consume.
       if ((x_a[i] - x_a[j]).norm() - 2.0 * r_max > 2.0 * t_max + out.robot_m) continue;
       const double ca = pair_clearance_lower(x_a[i], x_a[j], radii[i] + radii[j]);
       const double cb = pair_clearance_lower(x_b[i], x_b[j], radii[i] + radii[j]);
-      const double lower = 0.5 * (ca + cb - travel[i] - travel[j]);
+      const double lower = lower_bound(ca, cb, reach[i] + reach[j]);
       if (lower < out.robot_m) {
         out.robot_m = lower;
         out.robot_a = static_cast<int>(i);

@@ -15,6 +15,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
+#include <type_traits>
 #include <deque>
 #include <cmath>
 #include <limits>
@@ -246,24 +248,35 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   const auto wall_start = std::chrono::steady_clock::now();
   SimulationResult result;
   result.arrived.assign(n, false);
-  LyapunovMonitor lyapunov(1e3 * params.integrator.rtol, 1e3 * params.integrator.atol);
-  std::vector<Vec2> accel_a(n), accel_b(n);
+  LyapunovMonitor lyapunov(100.0 * params.integrator.rtol, 100.0 * params.integrator.atol);
   std::vector<double> ydot(static_cast<std::size_t>(dim));
+  N_Vector dky = N_VNew_Serial(dim, cv.ctx);
+  const std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)> dky_owner(dky, N_VDestroy);
   const auto state_row = [&](double t) { return TraceRow{t, std::vector<double>(y, y + dim)}; };
-  // ẍ at the current state (and, as a by-product, v_r for V).
-  const auto accelerations = [&](double time, std::vector<Vec2>& out) {
-    model.derivative(time, y, ydot.data());
-    for (std::size_t i = 0; i < n; ++i) out[i] = {ydot[4 * i + 2], ydot[4 * i + 3]};
+  // The field at the current state (v_r, kept in the model for V).
+  const auto evaluate_field = [&](double time) { model.derivative(time, y, ydot.data()); };
+  // Proven reach of each robot over [t − h, t] along the integrator's interpolating polynomial, from its
+  // derivatives at t (CVodeGetDky, orders 1..q of the last step).
+  std::vector<std::vector<Vec2>> derivatives(n);
+  const auto reach_over = [&](double time, double h, std::vector<double>& reach) {
+    int order = 0;
+    CVodeGetLastOrder(cv.mem, &order);
+    for (auto& d : derivatives) d.assign(static_cast<std::size_t>(order), Vec2::Zero());
+    for (int k = 1; k <= order; ++k) {
+      check(CVodeGetDky(cv.mem, time, k, dky), "CVodeGetDky");
+      const double* dk = N_VGetArrayPointer(dky);
+      for (std::size_t i = 0; i < n; ++i) derivatives[i][static_cast<std::size_t>(k - 1)] = {dk[4 * i], dk[4 * i + 1]};
+    }
+    for (std::size_t i = 0; i < n; ++i) reach[i] = polynomial_reach(derivatives[i], h);
   };
   ClearanceCache clearances(world.geometry, n);
   const auto note = [&](MonitorEvent e) { result.events.push_back(std::move(e)); };
 
   double t = 0.0;
-  accelerations(0.0, accel_a);
+  evaluate_field(0.0);
   double v_prev = model.lyapunov_after_derivative();
   double q_prev = 0.0;
   std::vector<Vec2> x_prev = positions(y, n);
-  std::vector<double> speed_prev(n, 0.0);
   ClearanceSnapshot clear_prev = clearances.measure(x_prev, radii);
   result.trace.push_back(state_row(0.0));
   const auto record_clearance = [&](const ClearanceSnapshot& c, double time) {
@@ -325,7 +338,7 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
       CVodeGetQuad(cv.mem, &tq, cv.q);
       q = N_VGetArrayPointer(cv.q)[0];
     }
-    accelerations(t, accel_b);
+    evaluate_field(t);
     const double v_now = model.lyapunov_after_derivative();
     if (const auto excess = lyapunov.step(v_prev, q_prev, v_now, q)) {
       ++result.lyapunov_violations;
@@ -338,17 +351,21 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     const std::vector<Vec2> x_now = positions(y, n);
     const ClearanceSnapshot clear_now = clearances.measure(x_now, radii);
     record_clearance(clear_now, t);
-    const double h = result.trace.back().t - result.trace[result.trace.size() - 2].t;
+    const double h = t - t_before;
+    double last_step = 0.0;
+    CVodeGetLastStep(cv.mem, &last_step);
+    if (h > last_step * (1.0 + 1e-9)) {
+      // [t_before, t] should lie within one step (one polynomial); if not, nothing is proven.
+      ++result.safety_violations;
+      note({t, "unsafe_between_steps", {}, h - last_step, "interval spans more than one integrator step"});
+    }
     std::vector<double> travel(n);
-    std::vector<double> speed_now(n);
+    reach_over(t, h, travel);
     double max_speed = 0.0;
+    std::vector<double> speed_now(n);
     for (std::size_t i = 0; i < n; ++i) {
       speed_now[i] = std::hypot(y[4 * i + 2], y[4 * i + 3]);
       max_speed = std::max(max_speed, speed_now[i]);
-      // Acceleration bound over the step: twice the larger of its values at the ends (an assumption
-      // on the step, which CVODE's error control keeps short where the solution changes fast).
-      const double a = 2.0 * std::max(accel_a[i].norm(), accel_b[i].norm());
-      travel[i] = travel_bound(h, speed_prev[i], speed_now[i], a);
       // Disturbance assumption ‖f_i‖ ≤ λ‖v_i‖.
       const Vec2 f = disturbance.force(i, t, {y[4 * i + 2], y[4 * i + 3]});
       if (f.norm() > params.disturbance.lambda * speed_now[i] * (1.0 + 1e-12) + 1e-300) {
@@ -370,8 +387,6 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     }
     clear_prev = clear_now;
     x_prev = x_now;
-    speed_prev = speed_now;
-    accel_a = accel_b;
 
     // Events located by the root functions.
     if (flag == CV_ROOT_RETURN) {

@@ -8,9 +8,11 @@
 //   V(t_b) − V(t_a) ≤ Q(t_b) − Q(t_a) + tol.
 //
 // Safety: at every accepted step, each robot disc's exact clearance to the exact obstacles and to every
-// other robot; between steps, a lower bound from the clearances at both ends and the distance each robot
-// can have travelled: c(t) ≥ (c_a + c_b − D_i − D_j)/2 with D ≤ h(s_a + s_b)/2 + a h²/4 (speeds s at the
-// ends, a a bound on ‖ẍ‖ over the step).
+// other robot; between steps t_a < t_b, a lower bound from the clearances at the ends and a proven bound
+// D_i ≥ sup_{t∈[t_a,t_b]} ‖x_i(t) − x_i(t_b)‖ on the integrator's own trajectory (its interpolating
+// polynomial, from its derivatives at t_b: D_i = Σ_{k≥1} ‖x_i^(k)(t_b)‖ hᵏ/k!). Clearance is
+// 1-Lipschitz in each centre, so c(t) ≥ max(c_b − D, c_a − 2D) with D = D_i (obstacles) or
+// D_i + D_j (pairs).
 //
 // Disturbance assumption: ‖f_i‖ ≤ λ‖v_i‖ at every accepted step.
 
@@ -83,9 +85,9 @@ class ClearanceCache {
   std::vector<Entry> entries_;
 };
 
-/// \brief Upper bound on the distance travelled in a step of length h, from the speeds at both ends and
-/// a bound a on the acceleration: h(s_a + s_b)/2 + a h²/4.
-double travel_bound(double h, double speed_a, double speed_b, double acceleration_bound);
+/// \brief sup over τ ∈ [−h, 0] of ‖p(t_b + τ) − p(t_b)‖ for the polynomial p with derivatives
+/// `derivatives[k-1]` = p^(k)(t_b), k = 1..q: Σ_k ‖p^(k)‖ hᵏ/k!, rounded up.
+double polynomial_reach(const std::vector<Vec2>& derivatives, double h);
 
 /// \brief Lower bounds on the clearances between two steps (min over robots; min over pairs).
 struct BetweenSteps {
@@ -94,8 +96,9 @@ struct BetweenSteps {
   double robot_m;
   int robot_a, robot_b;
 };
+/// \param reach per robot, D_i ≥ sup over the step of ‖x_i(t) − x_i(t_b)‖.
 BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
-                               const std::vector<double>& travel, const std::vector<Vec2>& x_a,
+                               const std::vector<double>& reach, const std::vector<Vec2>& x_a,
                                const std::vector<Vec2>& x_b, const std::vector<double>& radii);
 
 }  // namespace certnav

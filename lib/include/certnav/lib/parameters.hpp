@@ -44,7 +44,7 @@ struct DisturbanceParameters {
 struct IntegratorParameters {
   std::string solver = "bdf-spgmr";   ///< "bdf-spgmr" (matrix-free, stiff-capable, scales to 100 robots), "bdf-dense" or "adams".
   double rtol = 1e-6;                 ///< relative tolerance.
-  double atol = 1e-8;                 ///< absolute tolerance.
+  double atol = 1e-6;                 ///< absolute tolerance (1 µm on positions, 1 µm/s on velocities).
   double max_step_s = 0.5;            ///< largest internal step [s].
   double max_steps = 5e6;             ///< more accepted steps than this ends the run as integrator_failure.
 };
