@@ -51,6 +51,8 @@ target_link_libraries(certnav_stb INTERFACE ${STB_LIBRARY})
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/certnav/version.hpp @ONLY)
 
 add_subdirectory(lib)
+add_subdirectory(planner)
+add_subdirectory(certificates)
 add_subdirectory(analysis)
 add_subdirectory(sim)
 add_subdirectory(reports)

@@ -11,6 +11,7 @@ add_library(certnav_lib STATIC
   src/obstacle_geometry.cpp
   src/occupancy_map.cpp
   src/parameters.cpp
+  src/ppc_law.cpp
   src/scene.cpp
   src/scene_sampler.cpp
   src/world.cpp)

@@ -6,8 +6,11 @@ add_executable(certnav_tests
   lib/map_import_test.cpp
   lib/map_mutation_test.cpp
   lib/field_policy_test.cpp
+  lib/ppc_law_test.cpp
+  planner/timed_path_test.cpp
+  certificates/tube_certificate_test.cpp
   sim/field_simulation_test.cpp)
-target_link_libraries(certnav_tests PRIVATE certnav_sim certnav_lib certnav_stb GTest::gtest_main)
+target_link_libraries(certnav_tests PRIVATE certnav_sim certnav_certificates certnav_planner certnav_lib certnav_stb GTest::gtest_main)
 target_include_directories(certnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 certnav_warnings(certnav_tests)
 gtest_discover_tests(certnav_tests DISCOVERY_TIMEOUT 60)
