@@ -160,7 +160,7 @@ Runner add_approx_command(CLI::App& app) {
   cmd->add_option("INPUT", request->input, "Scene .json or ROS map_server .yaml")->required();
   cmd->add_option("--epsilon", request->epsilon_m, "Target Hausdorff error epsilon [m] (default: the scene's, 0.05)");
   cmd->add_option("--robot-radius", request->robot_radius_m, "Robot radius [m] for sigma~_o (default: the scene's largest)");
-  cmd->add_option("--max-depth", request->max_depth_m, "Deepest disc centre inside an obstacle [m] (default 2)");
+  cmd->add_option("--max-depth", request->max_depth_m, "Deepest disc centre inside an obstacle [m] (default 1)");
   cmd->add_option("--out", request->out_dir, "Output folder (created if missing)")->capture_default_str();
   return [request] { return run_approx(*request); };
 }

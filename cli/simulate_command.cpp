@@ -31,7 +31,8 @@ Runner add_simulate_command(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("SCENE", opt->scene, "Scene .json")->required();
-  cmd->add_option("--method", opt->method, "field (hybrid and centralized come with issue 4)")->capture_default_str();
+  cmd->add_option("--method", opt->method, "field (the policy alone) or hybrid (with certified escapes); centralized: issue 4")
+      ->capture_default_str();
   cmd->add_option("--robots", opt->robots, "Use the scene's first N robots");
   cmd->add_option("--seed", opt->seed, "Seed of the disturbance constants")->capture_default_str();
   cmd->add_option("--timeout", opt->timeout_s, "Simulated-time budget [s] (default: the scene's executive.timeout_s)");
@@ -41,8 +42,8 @@ Runner add_simulate_command(CLI::App& app) {
       ->check(CLI::IsMember({"corrected", "printed"}));
   return [opt]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
-    if (opt->method != "field") {
-      throw InputError("(command line)", "--method", "field (hybrid and centralized arrive with issue 4)", opt->method);
+    if (opt->method != "field" && opt->method != "hybrid") {
+      throw InputError("(command line)", "--method", "field or hybrid (centralized arrives with the rest of issue 4)", opt->method);
     }
     Scene scene = load_scene(opt->scene);
     if (opt->robots > 0) keep_first_robots(scene, opt->robots);
@@ -60,24 +61,26 @@ Runner add_simulate_command(CLI::App& app) {
       throw std::runtime_error("the disc cover could not be certified; run `certnav approx` for the witness");
     }
     check_field_start(scene, cover);
-    progress(fmt::format("simulating {} robots, field policy ({} law), seed {}", scene.robots.size(), opt->law, opt->seed));
+    progress(fmt::format("simulating {} robots, method {} ({} law), seed {}", scene.robots.size(), opt->method, opt->law, opt->seed));
     const SimulationResult result =
-        simulate_field(scene, world, cover, {opt->law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected, opt->seed});
+        simulate_field(scene, world, cover, {opt->law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected, opt->seed, opt->method});
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_run_outputs(opt->out, scene, world, result, {"field", opt->seed, wall, &cover, &certificate});
+    write_run_outputs(opt->out, scene, world, result, {opt->method, opt->seed, wall, &cover, &certificate});
     std::size_t arrived = 0;
     for (bool a : result.arrived) arrived += a ? 1 : 0;
     std::cout << fmt::format(
         "{}: {} after {:.2f} s simulated in {:.3f} s ({:.0f}x real time; {} steps, {:.1f} RHS/step); {}/{} arrived; min clearance {:.4g} m to obstacles, "
-        "{} to robots; {} Lyapunov, {} safety, {} disturbance violations; wrote {}\n",
+        "{} to robots; {} Lyapunov, {} safety, {} disturbance, {} funnel violations; {} escapes, {:.3f} s planning; wrote {}\n",
         scene.name, result.status, result.sim_time_s, result.integration_wall_s,
         result.integration_wall_s > 0.0 ? result.sim_time_s / result.integration_wall_s : 0.0, result.steps,
         result.steps > 0 ? static_cast<double>(result.rhs_evaluations) / static_cast<double>(result.steps) : 0.0, arrived,
         scene.robots.size(), result.min_clearance_obstacle_m,
         scene.robots.size() > 1 ? fmt::format("{:.4g} m", result.min_clearance_robot_m) : std::string("-"),
-        result.lyapunov_violations, result.safety_violations, result.disturbance_violations, opt->out);
+        result.lyapunov_violations, result.safety_violations, result.disturbance_violations, result.funnel_violations,
+        result.escapes, result.planning_time_s, opt->out);
     if (result.status == "integrator_failure") return 3;
-    const bool clean = result.lyapunov_violations == 0 && result.safety_violations == 0 && result.disturbance_violations == 0;
+    const bool clean = result.lyapunov_violations == 0 && result.safety_violations == 0 &&
+                       result.disturbance_violations == 0 && result.funnel_violations == 0;
     return result.status == "success" && clean ? 0 : 1;
   };
 }

@@ -1,5 +1,10 @@
-# planner/: time parameterization of escape paths (OMPL-based escape planning arrives with issue 4).
-add_library(certnav_planner STATIC src/timed_path.cpp)
+# planner/: subset enumeration, EST escapes (OMPL, included only here), time parameterization.
+find_package(ompl 1.5 REQUIRED CONFIG)
+find_package(Boost REQUIRED COMPONENTS filesystem serialization system)
+add_library(certnav_ompl INTERFACE IMPORTED)
+target_include_directories(certnav_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(certnav_ompl INTERFACE ${OMPL_LIBRARIES})
+add_library(certnav_planner STATIC src/timed_path.cpp src/subset_order.cpp src/escape_planner.cpp)
 target_include_directories(certnav_planner PUBLIC include PRIVATE src)
-target_link_libraries(certnav_planner PUBLIC certnav_lib)
+target_link_libraries(certnav_planner PUBLIC certnav_lib PRIVATE certnav_ompl)
 certnav_warnings(certnav_planner)

@@ -2,5 +2,5 @@
 find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvodes)
 add_library(certnav_sim STATIC src/disturbance.cpp src/field_simulation.cpp src/run_outputs.cpp)
 target_include_directories(certnav_sim PUBLIC include PRIVATE src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(certnav_sim PUBLIC certnav_analysis certnav_lib PRIVATE SUNDIALS::cvodes fmt::fmt)
+target_link_libraries(certnav_sim PUBLIC certnav_analysis certnav_certificates certnav_planner certnav_lib PRIVATE SUNDIALS::cvodes fmt::fmt)
 certnav_warnings(certnav_sim)

@@ -79,11 +79,6 @@ std::pair<double, double> squared_distance_enclosure(const Vec2& p, const Segmen
   return {std::min(lower, upper), upper};
 }
 
-DistanceBound from_squared(const Epeck::FT& squared) {
-  const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(squared));
-  return {lo, hi, -1, -1};
-}
-
 }  // namespace
 
 struct ObstacleGeometry::Impl {
@@ -143,24 +138,6 @@ struct ObstacleGeometry::Impl {
   [[nodiscard]] bool circle_contains(const Disc& c, const Vec2& p) const {
     const Epeck::FT r(c.radius_m);
     return CGAL::squared_distance(exact(p), exact(c.center)) <= r * r;
-  }
-
-  // Exact nearest boundary segment among those whose box meets `query`; returns −1 when none.
-  [[nodiscard]] std::pair<int, Epeck::FT> nearest_in_box(const Approx::Iso_cuboid_3& query,
-                                                        const auto& squared_distance_to) const {
-    std::vector<Primitive::Id> hits;
-    tree.all_intersected_primitives(query, std::back_inserter(hits));
-    int best = -1;
-    Epeck::FT best_d2(0);
-    for (const auto& id : hits) {
-      const auto index = static_cast<int>(id - approx_segments.begin());
-      Epeck::FT d2 = squared_distance_to(exact_segments[static_cast<std::size_t>(index)]);
-      if (best < 0 || d2 < best_d2) {
-        best = index;
-        best_d2 = d2;
-      }
-    }
-    return {best, best_d2};
   }
 
   static Approx::Iso_cuboid_3 box_around(const Vec2& lo, const Vec2& hi, double radius) {
@@ -289,18 +266,39 @@ DistanceBound ObstacleGeometry::distance(const Vec2& p) const {
 DistanceBound ObstacleGeometry::segment_distance(const Vec2& a, const Vec2& b) const {
   if (contains(a) || contains(b)) return {0.0, 0.0, -1, -1};
   const Impl& m = *impl_;
-  const Epeck::Segment_2 path(exact(a), exact(b));
   DistanceBound best{kInf, kInf, -1, -1};
   if (!m.segments.empty()) {
     // Any obstacle point within min(dist(a), dist(b)) of the path lies in the path's box so expanded.
     const double reach = std::min(distance(a).upper_m, distance(b).upper_m);
-    const auto [index, d2] = m.nearest_in_box(Impl::box_around(a.cwiseMin(b), a.cwiseMax(b), reach),
-                                              [&](const Epeck::Segment_2& s) { return CGAL::squared_distance(path, s); });
-    if (index >= 0) {
-      best = from_squared(d2);
-      best.segment = index;
+    std::vector<Primitive::Id> hits;
+    m.tree.all_intersected_primitives(Impl::box_around(a.cwiseMin(b), a.cwiseMax(b), reach), std::back_inserter(hits));
+    // Two segments that do not cross are as far apart as the nearest endpoint is from the other
+    // segment; crossing is decided by an exact predicate, the distances enclosed by intervals (the
+    // minimum of the enclosures encloses the minimum: no exact comparison, no GMP number).
+    const Epick::Segment_2 path_f(filtered(a), filtered(b));
+    const CGAL::Interval_nt<false>::Protector protect_rounding;
+    std::pair<double, double> d2{kInf, kInf};
+    for (const auto& id : hits) {
+      const auto k = static_cast<std::size_t>(id - m.approx_segments.begin());
+      const Segment& s = m.segments[k];
+      std::pair<double, double> e{0.0, 0.0};
+      if (!CGAL::do_intersect(path_f, Epick::Segment_2(filtered(s.a), filtered(s.b)))) {
+        e = {kInf, kInf};
+        for (const auto& candidate : {squared_distance_enclosure(a, s), squared_distance_enclosure(b, s),
+                                      squared_distance_enclosure(s.a, {a, b}), squared_distance_enclosure(s.b, {a, b})}) {
+          e = {std::min(e.first, candidate.first), std::min(e.second, candidate.second)};
+        }
+      }
+      if (e.second < d2.second) best.segment = static_cast<int>(k);
+      d2 = {std::min(d2.first, e.first), std::min(d2.second, e.second)};
+    }
+    if (best.segment >= 0) {
+      const auto [lo, hi] = detail::sqrt_enclosure(d2);
+      best.lower_m = lo;
+      best.upper_m = hi;
     }
   }
+  const Epeck::Segment_2 path(exact(a), exact(b));
   for (std::size_t k = 0; k < m.circles.size(); ++k) {
     const Disc& c = m.circles[k];
     const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(c.center), path)));
@@ -308,6 +306,21 @@ DistanceBound ObstacleGeometry::segment_distance(const Vec2& a, const Vec2& b) c
                     static_cast<int>(k)});
   }
   return best;
+}
+
+bool ObstacleGeometry::quick_crossing(const Vec2& a, const Vec2& b) const {
+  const Impl& m = *impl_;
+  if (contains(a) || contains(b)) return true;
+  if (!m.segments.empty() &&
+      m.tree.do_intersect(Approx::Segment_3(Approx::Point_3(a.x(), a.y(), 0.0), Approx::Point_3(b.x(), b.y(), 0.0)))) {
+    return true;
+  }
+  for (const Disc& c : m.circles) {
+    const Vec2 d = b - a;
+    const double t = d.squaredNorm() > 0.0 ? std::clamp((c.center - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+    if ((a + t * d - c.center).norm() <= c.radius_m) return true;
+  }
+  return false;
 }
 
 DistanceBound ObstacleGeometry::disc_clearance(const Disc& robot) const {

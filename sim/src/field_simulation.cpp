@@ -4,6 +4,12 @@
 #include "certnav/lib/input_error.hpp"
 #include "certnav/sim/disturbance.hpp"
 
+#include "certnav/certificates/tube_certificate.hpp"
+#include "certnav/lib/ppc_law.hpp"
+#include "certnav/planner/escape_planner.hpp"
+#include "certnav/planner/subset_order.hpp"
+#include "certnav/planner/timed_path.hpp"
+
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -18,6 +24,8 @@
 #include <memory>
 #include <type_traits>
 #include <deque>
+#include <functional>
+#include <optional>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -35,10 +43,24 @@ struct Model {
   double deadlock_speed_m_s;
   double lambda;
   double k_v;
+  // Escape phase (PPC, DESIGN §1.3): when `escape` is set, every robot tracks a reference inside its
+  // funnel — the robots of S their timed path, the others a constant x_d (holding station).
+  const TimedPath* escape = nullptr;
+  double escape_start = 0.0;
+  std::vector<int> escape_slot;  // per robot: its index in the path, or −1 when holding station
+  std::vector<Vec2> hold;
+  double rho = 0.0;
+  double ppc_k = 0.5;
+  double ppc_kv = 0.5;
   // scratch
   std::vector<Vec2> x, v, vr, vr_dot, margins_x;
   std::vector<double> margins;
   std::string error;
+
+  [[nodiscard]] PpcReference reference(std::size_t i, double t) const {
+    if (escape_slot[i] < 0) return {hold[i], Vec2::Zero(), Vec2::Zero()};
+    return escape->at(static_cast<std::size_t>(escape_slot[i]), t - escape_start);
+  }
 
   void unpack(const double* y) {
     const std::size_t n = goals.size();
@@ -51,8 +73,23 @@ struct Model {
   }
 
   // ẏ = [v, u + f] with u the field law (DESIGN §1.2) and f the disturbance.
-  void derivative(double t, const double* y, double* ydot) {
+  // Returns false where the law is undefined (a tracking error outside its funnel): CVODE then retries
+  // the step smaller (a recoverable RHS failure), so the numerical solution never jumps across.
+  bool derivative(double t, const double* y, double* ydot) {
     unpack(y);
+    if (escape != nullptr) {
+      bool inside = true;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const PpcOutput out = ppc_control(ppc_k, ppc_kv, rho, x[i], v[i], reference(i, t));
+        inside = inside && out.funnel_margin_m > 0.0;
+        const Vec2 a = out.u + disturbance->force(i, t, v[i]);
+        ydot[4 * i] = v[i].x();
+        ydot[4 * i + 1] = v[i].y();
+        ydot[4 * i + 2] = a.x();
+        ydot[4 * i + 3] = a.y();
+      }
+      return inside;
+    }
     policy->reference_velocity(x, v, vr, vr_dot);
     const double kv = policy->parameters().k_velocity;
     for (std::size_t i = 0; i < x.size(); ++i) {
@@ -64,10 +101,12 @@ struct Model {
       ydot[4 * i + 2] = a.x();
       ydot[4 * i + 3] = a.y();
     }
+    return true;
   }
 
   // B = −Σ[‖v_r‖² + (k_v/2)‖e_v‖² − λ²‖v‖²/(2k_v)] (DESIGN §1.2 with the assumed bound ‖f‖ ≤ λ‖v‖).
   double lyapunov_bound(const double* y) {
+    if (escape != nullptr) return 0.0;  // the field's Lyapunov monitor covers field phases only
     unpack(y);
     policy->reference_velocity(x, v, vr, vr_dot);
     const double kv = policy->parameters().k_velocity;
@@ -86,6 +125,16 @@ struct Model {
   }
 
   // Roots: [0, n) arrival ‖γ_i‖² − tol²; n low speed max‖v_i‖² − δ²; [n+1, 2n+1) margins min d.
+  // Escape roots: ρ − |e_ℓ| for every robot and component (the funnel boundary).
+  void funnel_roots(double t, const double* y, double* g) {
+    unpack(y);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const Vec2 e = x[i] - reference(i, t).position;
+      g[2 * i] = rho - std::fabs(e.x());
+      g[2 * i + 1] = rho - std::fabs(e.y());
+    }
+  }
+
   void roots(const double* y, double* g) {
     unpack(y);
     const std::size_t n = x.size();
@@ -102,7 +151,7 @@ struct Model {
 
 int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
   auto* model = static_cast<Model*>(data);
-  model->derivative(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  if (!model->derivative(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot))) return 1;  // recoverable
   const double* d = N_VGetArrayPointer(ydot);
   for (sunindextype k = 0; k < N_VGetLength(ydot); ++k) {
     if (!std::isfinite(d[k])) {
@@ -118,8 +167,13 @@ int quadrature_callback(sunrealtype, N_Vector y, N_Vector q, void* data) {
   return 0;
 }
 
-int root_callback(sunrealtype, N_Vector y, sunrealtype* g, void* data) {
-  static_cast<Model*>(data)->roots(N_VGetArrayPointer(y), g);
+int root_callback(sunrealtype t, N_Vector y, sunrealtype* g, void* data) {
+  auto* model = static_cast<Model*>(data);
+  if (model->escape != nullptr) {
+    model->funnel_roots(t, N_VGetArrayPointer(y), g);
+  } else {
+    model->roots(N_VGetArrayPointer(y), g);
+  }
   return 0;
 }
 
@@ -136,10 +190,12 @@ struct Cvode {
   N_Vector q = nullptr;
   SUNMatrix matrix = nullptr;
   SUNLinearSolver linear = nullptr;
+  SUNLinearSolver escape_linear = nullptr;  // dense, for escape phases when `linear` is SPGMR
   SUNNonlinearSolver nonlinear = nullptr;
   ~Cvode() {
     if (mem != nullptr) CVodeFree(&mem);
     if (linear != nullptr) SUNLinSolFree(linear);
+    if (escape_linear != nullptr) SUNLinSolFree(escape_linear);
     if (nonlinear != nullptr) SUNNonlinSolFree(nonlinear);
     if (matrix != nullptr) SUNMatDestroy(matrix);
     if (q != nullptr) N_VDestroy(q);
@@ -159,6 +215,33 @@ std::vector<Vec2> positions(const double* y, std::size_t n) {
 }
 
 }  // namespace
+
+std::pair<double, double> choose_funnel(const Scene& scene, const DiscCover& cover) {
+  const FieldParameters& f = scene.parameters.field;
+  double sigma_tilde = std::numeric_limits<double>::infinity();    // σ̃ over robot pairs
+  double sigma_tilde_o_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < scene.robots.size(); ++i) {
+    const double ri = scene.robots[i].radius_m;
+    sigma_tilde_o_min = std::min(sigma_tilde_o_min, sigma_tilde_o(cover, ri, f.sigma_o_m2));
+    for (std::size_t j = 0; j < i; ++j) {
+      const double s = ri + scene.robots[j].radius_m;
+      sigma_tilde = std::min(sigma_tilde, f.sigma_m2 / (std::sqrt(s * s + f.sigma_m2) + s));
+    }
+  }
+  const double limit = std::min(sigma_tilde_o_min, 0.5 * sigma_tilde);  // τ < σ̃_o and 2τ < σ̃
+  const PpcParameters& p = scene.parameters.ppc;
+  if (p.rho_m > 0.0) {
+    const double tau = std::sqrt(2.0) * p.rho_m;
+    if (!(tau < limit)) {
+      throw InputError(scene.file, "parameters.ppc.rho_m",
+                       fmt::format("a funnel with tau = sqrt(2) rho < min(sigma~_o, sigma~/2) = {:.6g} m (DESIGN 1.4)", limit),
+                       fmt::format("rho = {} m, tau = {:.6g} m", p.rho_m, tau));
+    }
+    return {tau, p.rho_m};
+  }
+  const double tau = p.rho_safety_factor * limit;
+  return {tau, tau / std::sqrt(2.0)};
+}
 
 void check_field_start(const Scene& scene, const DiscCover& cover) {
   const FieldParameters& p = scene.parameters.field;
@@ -198,9 +281,20 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   }
   const FieldPolicy policy(params.field, radii, goals, cover.discs);
   const Disturbance disturbance(params.disturbance, n, options.seed);
-  Model model{&policy, &disturbance, options.law, goals, params.executive.goal_tolerance_m,
-              params.executive.deadlock_speed_m_s, params.disturbance.lambda, params.field.k_velocity,
-              {}, {}, {}, {}, {}, {}, {}};
+  Model model{};
+  model.policy = &policy;
+  model.disturbance = &disturbance;
+  model.law = options.law;
+  model.goals = goals;
+  model.goal_tolerance_m = params.executive.goal_tolerance_m;
+  model.deadlock_speed_m_s = params.executive.deadlock_speed_m_s;
+  model.lambda = params.disturbance.lambda;
+  model.k_v = params.field.k_velocity;
+  model.ppc_k = params.ppc.k;
+  model.ppc_kv = params.ppc.k_v;
+  const bool hybrid = options.method == "hybrid";
+  const auto [tau, rho] = hybrid ? choose_funnel(scene, cover) : std::pair<double, double>{0.0, 0.0};
+  model.rho = rho;
 
   // --- set up CVODES ---------------------------------------------------------------------------
   Cvode cv;
@@ -229,6 +323,10 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   } else if (solver == "bdf-spgmr") {
     cv.linear = SUNLinSol_SPGMR(cv.y, SUN_PREC_NONE, 0, cv.ctx);
     check(CVodeSetLinearSolver(cv.mem, cv.linear, nullptr), "CVodeSetLinearSolver");
+    // Escapes switch to a dense direct solver: PPC is stiff near the funnel boundary, where
+    // unpreconditioned Krylov iterations stall (measured: 20× more steps).
+    cv.matrix = SUNDenseMatrix(dim, dim, cv.ctx);
+    cv.escape_linear = SUNLinSol_Dense(cv.y, cv.matrix, cv.ctx);
   } else {
     cv.matrix = SUNDenseMatrix(dim, dim, cv.ctx);
     cv.linear = SUNLinSol_Dense(cv.y, cv.matrix, cv.ctx);
@@ -239,10 +337,14 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   check(CVodeQuadInit(cv.mem, quadrature_callback, cv.q), "CVodeQuadInit");
   check(CVodeQuadSStolerances(cv.mem, params.integrator.rtol, params.integrator.atol), "CVodeQuadSStolerances");
   check(CVodeSetQuadErrCon(cv.mem, SUNTRUE), "CVodeSetQuadErrCon");
-  const int root_count = static_cast<int>(2 * n + 1);
-  check(CVodeRootInit(cv.mem, root_count, root_callback), "CVodeRootInit");
-  std::vector<int> directions(static_cast<std::size_t>(root_count), -1);  // all: crossing downward
-  check(CVodeSetRootDirection(cv.mem, directions.data()), "CVodeSetRootDirection");
+  // Field phases: 2n + 1 roots (arrival, low speed, margins); escapes: 2n funnel roots. All downward.
+  const auto root_count = [&] { return static_cast<int>(model.escape != nullptr ? 2 * n : 2 * n + 1); };
+  std::vector<int> directions(2 * n + 1, -1);
+  const auto init_roots = [&] {
+    check(CVodeRootInit(cv.mem, root_count(), root_callback), "CVodeRootInit");
+    check(CVodeSetRootDirection(cv.mem, directions.data()), "CVodeSetRootDirection");
+  };
+  init_roots();
 
   // --- integrate, one accepted step at a time, monitoring each -----------------------------------
   const auto wall_start = std::chrono::steady_clock::now();
@@ -252,7 +354,7 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   std::vector<double> ydot(static_cast<std::size_t>(dim));
   N_Vector dky = N_VNew_Serial(dim, cv.ctx);
   const std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)> dky_owner(dky, N_VDestroy);
-  const auto state_row = [&](double t) { return TraceRow{t, std::vector<double>(y, y + dim)}; };
+  const auto state_row = [&](double time) { return TraceRow{time, std::vector<double>(y, y + dim), model.escape != nullptr}; };
   // The field at the current state (v_r, kept in the model for V).
   const auto evaluate_field = [&](double time) { model.derivative(time, y, ydot.data()); };
   // Proven reach of each robot over [t − h, t] along the integrator's interpolating polynomial, from its
@@ -271,6 +373,32 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   };
   ClearanceCache clearances(world.geometry, n);
   const auto note = [&](MonitorEvent e) { result.events.push_back(std::move(e)); };
+  // Clearance lower bounds over [ta, tb] (one integrator step): from the ends and the polynomial's
+  // reach; where that is inconclusive, bisect on the same polynomial (positions at the midpoint by
+  // CVodeGetDky, exact clearances there) up to `depth` times.
+  std::vector<double> reach_scratch(n);
+  N_Vector mid_state = N_VNew_Serial(dim, cv.ctx);
+  const std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)> mid_owner(mid_state, N_VDestroy);
+  const std::function<BetweenSteps(double, double, const ClearanceSnapshot&, const ClearanceSnapshot&, const std::vector<Vec2>&,
+                                   const std::vector<Vec2>&, int)>
+      prove_between = [&](double ta, double tb, const ClearanceSnapshot& ca, const ClearanceSnapshot& cb,
+                          const std::vector<Vec2>& xa, const std::vector<Vec2>& xb, int depth) -> BetweenSteps {
+    reach_over(tb, tb - ta, reach_scratch);
+    const BetweenSteps whole = clearance_between(ca, cb, reach_scratch, xa, xb, radii);
+    if ((whole.obstacle_m > 0.0 && (n < 2 || whole.robot_m > 0.0)) || depth == 0) return whole;
+    const double tm = 0.5 * (ta + tb);
+    check(CVodeGetDky(cv.mem, tm, 0, mid_state), "CVodeGetDky");
+    const std::vector<Vec2> xm = positions(N_VGetArrayPointer(mid_state), n);
+    const ClearanceSnapshot cm = measure_clearances(world.geometry, xm, radii);
+    const BetweenSteps left = prove_between(ta, tm, ca, cm, xa, xm, depth - 1);
+    const BetweenSteps right = prove_between(tm, tb, cm, cb, xm, xb, depth - 1);
+    BetweenSteps out = left.obstacle_m < right.obstacle_m ? left : right;
+    const BetweenSteps& pairs = left.robot_m < right.robot_m ? left : right;
+    out.robot_m = pairs.robot_m;
+    out.robot_a = pairs.robot_a;
+    out.robot_b = pairs.robot_b;
+    return out;
+  };
 
   double t = 0.0;
   evaluate_field(0.0);
@@ -302,7 +430,7 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   record_clearance(clear_prev, 0.0);
   // Start of the current low-speed spell, when one is running (NaN otherwise).
   double slow_since = std::numeric_limits<double>::quiet_NaN();
-  std::vector<int> found(static_cast<std::size_t>(root_count));
+  std::vector<int> found(2 * n + 1);
 
   // Progress record for the second deadlock rule (DESIGN §2.1): goal distances every half second.
   std::deque<std::pair<double, std::vector<double>>> progress;
@@ -312,6 +440,115 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     return d;
   };
   progress.emplace_back(0.0, goal_distances(x_prev));
+
+  // --- the hybrid executive (paper Alg. 1–2) ------------------------------------------------------
+  result.rho_m = rho;
+  result.tau_m = tau;
+  std::optional<TimedPath> escape_path;
+  double escape_end = 0.0;
+  constexpr double kSettle_s = 1.0;  // PPC keeps tracking the path's end this long before the field resumes
+  constexpr long kMaxEscapes = 50;
+  // Switch the integrator to the current phase at time t: state and time continue; the quadrature
+  // (field phases only), the root functions and the stop time restart.
+  long steps_before = 0, rhs_before = 0, roots_before = 0;  // counters of earlier phases (CVodeReInit resets them)
+  const auto add_counters = [&] {
+    long steps = 0, rhs = 0, groot = 0;
+    CVodeGetNumSteps(cv.mem, &steps);
+    CVodeGetNumRhsEvals(cv.mem, &rhs);
+    CVodeGetNumGEvals(cv.mem, &groot);
+    steps_before += steps;
+    rhs_before += rhs;
+    roots_before += groot;
+  };
+  const auto begin_phase = [&] {
+    add_counters();
+    check(CVodeReInit(cv.mem, t, cv.y), "CVodeReInit");
+    if (cv.escape_linear != nullptr) {
+      check(model.escape != nullptr ? CVodeSetLinearSolver(cv.mem, cv.escape_linear, cv.matrix)
+                                    : CVodeSetLinearSolver(cv.mem, cv.linear, nullptr),
+            "CVodeSetLinearSolver");
+    }
+    N_VGetArrayPointer(cv.q)[0] = 0.0;
+    check(CVodeQuadReInit(cv.mem, cv.q), "CVodeQuadReInit");
+    init_roots();
+    check(CVodeSetStopTime(cv.mem, model.escape != nullptr ? std::min(escape_end, params.executive.timeout_s)
+                                                           : params.executive.timeout_s),
+          "CVodeSetStopTime");
+    evaluate_field(t);
+    v_prev = model.lyapunov_after_derivative();
+    q_prev = 0.0;
+    slow_since = std::numeric_limits<double>::quiet_NaN();
+    progress.clear();
+    progress.emplace_back(t, goal_distances(positions(y, n)));
+  };
+  // Alg. 2: subsets in heuristic order, NRobMP and MPTimeout growing, EST, exact certificate; the first
+  // certified path is executed. Returns false when no subset yields one.
+  const auto try_escape = [&](const std::vector<Vec2>& x_now) {
+    if (result.escapes >= kMaxEscapes) return false;
+    seed_planner(options.seed);
+    std::vector<bool> arrived(n);
+    for (std::size_t i = 0; i < n; ++i) arrived[i] = (x_now[i] - goals[i]).norm() <= params.executive.goal_tolerance_m;
+    EscapeProblem problem;
+    problem.geometry = &world.geometry;
+    problem.field_discs = &cover.discs;
+    problem.field = params.field;
+    problem.positions = x_now;
+    problem.goals = goals;
+    problem.radii = radii;
+    problem.tau_m = tau;
+    problem.workspace = world.workspace;
+    problem.min_progress_m = params.executive.progress_min_m;
+    double time_limit = params.executive.planner_initial_timeout_s;
+    const std::size_t per_level = std::max<std::size_t>(8, 2 * n);
+    for (auto k = static_cast<std::size_t>(params.executive.planner_initial_robots); k <= n; ++k, time_limit *= 2.0) {
+      SubsetOrder order(x_now, goals, arrived, k);
+      for (std::size_t tried = 0; tried < per_level; ++tried) {
+        const auto subset = order.next();
+        if (!subset) break;
+        problem.moving = *subset;
+        const EscapePlan plan = plan_escape(problem, {time_limit, 2e4, params.executive.est_range_m});
+        result.planning_time_s += plan.planning_time_s;
+        PlannerCall call{t, *subset, time_limit, plan.planning_time_s, plan.status, -1, false};
+        if (plan.found) {
+          // Certify before execution (DESIGN §2 step 3); an uncertified path is never run.
+          EscapeRequest request;
+          request.moving = *subset;
+          request.path = plan.path;
+          for (std::size_t j = 0; j < n; ++j) {
+            if (std::find(subset->begin(), subset->end(), static_cast<int>(j)) == subset->end()) {
+              request.stationary.push_back(static_cast<int>(j));
+              request.stationary_positions.push_back(x_now[j]);
+            }
+          }
+          request.radii = radii;
+          request.rho_m = rho;
+          request.tau_m = tau;
+          request.workspace = world.workspace;
+          const TubeCertificate certificate = certify_tube(world.geometry, request);
+          call.certificate = static_cast<int>(result.certificates.size());
+          result.certificates.push_back(certificate_to_json(certificate));
+          note({t, certificate.certified ? "escape_certified" : "escape_rejected", *subset, certificate.min_margin_m,
+                fmt::format("{} waypoints, witness {} robot {} other {}", plan.path.size(), certificate.worst.kind,
+                            certificate.worst.robot, certificate.worst.other)});
+          if (certificate.certified) {
+            call.executed = true;
+            result.planner_calls.push_back(call);
+            escape_path.emplace(plan.path, params.ppc.path_speed_m_s);
+            model.escape = &*escape_path;
+            model.escape_start = t;
+            model.hold = x_now;
+            model.escape_slot.assign(n, -1);
+            for (std::size_t m = 0; m < subset->size(); ++m) model.escape_slot[static_cast<std::size_t>((*subset)[m])] = static_cast<int>(m);
+            escape_end = t + escape_path->duration_s() + kSettle_s;
+            ++result.escapes;
+            return true;
+          }
+        }
+        result.planner_calls.push_back(call);
+      }
+    }
+    return false;
+  };
 
   result.status = "timeout";
   while (t < params.executive.timeout_s) {
@@ -339,13 +576,23 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
       q = N_VGetArrayPointer(cv.q)[0];
     }
     evaluate_field(t);
-    const double v_now = model.lyapunov_after_derivative();
-    if (const auto excess = lyapunov.step(v_prev, q_prev, v_now, q)) {
-      ++result.lyapunov_violations;
-      note({t, "lyapunov_violation", {}, *excess, "V(t_b) - V(t_a) exceeds the integral of its bound"});
+    if (model.escape == nullptr) {
+      const double v_now = model.lyapunov_after_derivative();
+      // The integrator's local error δx moves V by about ∇V·δx: with ∇_x V ≈ −v_r and ∇_v V = e_v, allow
+      // 100 Σ_i (‖v_ri‖ + ‖e_vi‖)(atol + rtol‖x_i‖) on top of the monitor's own tolerance.
+      double propagated = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        propagated += (model.vr[i].norm() + (model.v[i] - model.vr[i]).norm()) *
+                      (params.integrator.atol + params.integrator.rtol * model.x[i].norm());
+      }
+      lyapunov.set_extra_tolerance(100.0 * propagated);
+      if (const auto excess = lyapunov.step(v_prev, q_prev, v_now, q)) {
+        ++result.lyapunov_violations;
+        note({t, "lyapunov_violation", {}, *excess, "V(t_b) - V(t_a) exceeds the integral of its bound"});
+      }
+      v_prev = v_now;
+      q_prev = q;
     }
-    v_prev = v_now;
-    q_prev = q;
 
     // Safety at the step and, soundly, between the steps.
     const std::vector<Vec2> x_now = positions(y, n);
@@ -354,13 +601,11 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     const double h = t - t_before;
     double last_step = 0.0;
     CVodeGetLastStep(cv.mem, &last_step);
-    if (h > last_step * (1.0 + 1e-9)) {
+    if (h > last_step * (1.0 + 1e-9) + 1e-12 * (1.0 + std::fabs(t))) {
       // [t_before, t] should lie within one step (one polynomial); if not, nothing is proven.
       ++result.safety_violations;
       note({t, "unsafe_between_steps", {}, h - last_step, "interval spans more than one integrator step"});
     }
-    std::vector<double> travel(n);
-    reach_over(t, h, travel);
     double max_speed = 0.0;
     std::vector<double> speed_now(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -368,13 +613,14 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
       max_speed = std::max(max_speed, speed_now[i]);
       // Disturbance assumption ‖f_i‖ ≤ λ‖v_i‖.
       const Vec2 f = disturbance.force(i, t, {y[4 * i + 2], y[4 * i + 3]});
-      if (f.norm() > params.disturbance.lambda * speed_now[i] * (1.0 + 1e-12) + 1e-300) {
+      // (a relative 1e-9 and 1e-12 m/s² absolute: below that the comparison is rounding, not physics)
+      if (f.norm() > params.disturbance.lambda * speed_now[i] * (1.0 + 1e-9) + 1e-12) {
         ++result.disturbance_violations;
         note({t, "disturbance_bound", {static_cast<int>(i)}, f.norm() - params.disturbance.lambda * speed_now[i],
               "||f_i|| exceeds lambda ||v_i||"});
       }
     }
-    const BetweenSteps between = clearance_between(clear_prev, clear_now, travel, x_prev, x_now, radii);
+    const BetweenSteps between = prove_between(t_before, t, clear_prev, clear_now, x_prev, x_now, 10);
     result.min_clearance_obstacle_between_m = std::min(result.min_clearance_obstacle_between_m, between.obstacle_m);
     result.min_clearance_robot_between_m = std::min(result.min_clearance_robot_between_m, between.robot_m);
     if (!(between.obstacle_m > 0.0)) {
@@ -387,6 +633,36 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     }
     clear_prev = clear_now;
     x_prev = x_now;
+
+    // An escape: the funnel (its margin at the step, and its boundary as root functions), then its end.
+    if (model.escape != nullptr) {
+      double margin = 1e300;
+      for (std::size_t i = 0; i < n; ++i) {
+        margin = std::min(margin, rho - (x_now[i] - model.reference(i, t).position).cwiseAbs().maxCoeff());
+      }
+      result.min_funnel_margin_m = std::min(result.min_funnel_margin_m, margin);
+      bool exited = !(margin > 0.0);
+      if (flag == CV_ROOT_RETURN) {
+        CVodeGetRootInfo(cv.mem, found.data());
+        exited = exited || std::any_of(found.begin(), found.begin() + static_cast<long>(2 * n), [](int f) { return f != 0; });
+      }
+      if (exited) {
+        ++result.funnel_violations;
+        note({t, "funnel_violation", {}, margin, "a tracking error reached the funnel boundary rho"});
+        result.status = "unsafe";
+        break;
+      }
+      if (result.safety_violations > 0) {
+        result.status = "unsafe";
+        break;
+      }
+      if (t >= escape_end - 1e-12) {
+        note({t, "escape_end", {}, margin, ""});
+        model.escape = nullptr;
+        begin_phase();
+      }
+      continue;
+    }
 
     // Events located by the root functions.
     if (flag == CV_ROOT_RETURN) {
@@ -436,7 +712,6 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     }
     const bool slow = !std::isnan(slow_since) && t - slow_since >= params.executive.deadlock_dwell_s;
     if (slow || stalled) {
-      result.status = "deadlock";
       std::vector<int> stuck;
       for (std::size_t i = 0; i < n; ++i) {
         if ((x_now[i] - goals[i]).norm() > params.executive.goal_tolerance_m) stuck.push_back(static_cast<int>(i));
@@ -445,6 +720,12 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
             slow ? fmt::format("every speed below {} m/s since t = {}", params.executive.deadlock_speed_m_s, slow_since)
                  : fmt::format("no unarrived robot got {} m closer to its goal in {} s", params.executive.progress_min_m,
                                params.executive.progress_window_s)});
+      // Alg. 1 line 8: escape through the planner (hybrid), else the run ends here.
+      if (hybrid && try_escape(x_now)) {
+        begin_phase();
+        continue;
+      }
+      result.status = "deadlock";
       break;
     }
   }
@@ -453,13 +734,10 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   for (std::size_t i = 0; i < n; ++i) {
     result.arrived[i] = (Vec2(y[4 * i], y[4 * i + 1]) - goals[i]).norm() <= params.executive.goal_tolerance_m;
   }
-  long steps = 0, rhs = 0, groot = 0;
-  CVodeGetNumSteps(cv.mem, &steps);
-  CVodeGetNumRhsEvals(cv.mem, &rhs);
-  CVodeGetNumGEvals(cv.mem, &groot);
-  result.steps = steps;
-  result.rhs_evaluations = rhs;
-  result.root_evaluations = groot;
+  add_counters();
+  result.steps = steps_before;
+  result.rhs_evaluations = rhs_before;
+  result.root_evaluations = roots_before;
   result.lyapunov_max_excess = lyapunov.max_excess();
   return result;
 }

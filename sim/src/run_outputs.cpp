@@ -40,8 +40,8 @@ nlohmann::json run_summary(const Scene& scene, const SimulationResult& r, const 
   s["wall_time_s"] = run.wall_time_s;
   s["integration_wall_time_s"] = r.integration_wall_s;
   s["real_time_factor"] = r.integration_wall_s > 0.0 ? r.sim_time_s / r.integration_wall_s : 0.0;
-  s["planning_time_s"] = 0.0;
-  s["escapes"] = 0;
+  s["planning_time_s"] = r.planning_time_s;
+  s["escapes"] = r.escapes;
   s["min_clearance_obstacle_m"] = r.min_clearance_obstacle_m;
   s["min_clearance_obstacle_robot"] = r.min_clearance_obstacle_robot;
   s["min_clearance_robot_m"] = scene.robots.size() > 1 ? nlohmann::json(r.min_clearance_robot_m) : nlohmann::json(nullptr);
@@ -53,9 +53,23 @@ nlohmann::json run_summary(const Scene& scene, const SimulationResult& r, const 
   s["lyapunov_max_excess"] = r.lyapunov_max_excess;
   s["safety_violations"] = r.safety_violations;
   s["disturbance_violations"] = r.disturbance_violations;
-  s["funnel_violations"] = 0;
-  s["min_funnel_margin"] = nullptr;
-  s["certificates"] = nlohmann::json::array();
+  s["funnel_violations"] = r.funnel_violations;
+  s["min_funnel_margin"] = r.min_funnel_margin_m < 1e299 ? nlohmann::json(r.min_funnel_margin_m) : nlohmann::json(nullptr);
+  nlohmann::json certificates = nlohmann::json::array();
+  for (std::size_t k = 0; k < r.certificates.size(); ++k) certificates.push_back(fmt::format("certificates/escape-{:03d}.json", k));
+  s["certificates"] = certificates;
+  if (run.method == "hybrid") {
+    s["rho_m"] = r.rho_m;
+    s["tau_m"] = r.tau_m;
+    nlohmann::json calls = nlohmann::json::array();
+    for (const PlannerCall& c : r.planner_calls) {
+      calls.push_back({{"t", c.t}, {"robots", c.robots}, {"time_limit_s", c.time_limit_s}, {"planning_time_s", c.planning_time_s},
+                       {"status", c.status},
+                       {"certificate", c.certificate >= 0 ? nlohmann::json(certificates[static_cast<std::size_t>(c.certificate)]) : nlohmann::json(nullptr)},
+                       {"executed", c.executed}});
+    }
+    s["planner_calls"] = calls;
+  }
   s["integrator"] = {{"steps", r.steps},
                      {"rhs_evaluations", r.rhs_evaluations},
                      {"rhs_per_step", r.steps > 0 ? static_cast<double>(r.rhs_evaluations) / static_cast<double>(r.steps) : 0.0},
@@ -87,7 +101,7 @@ void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, con
   for (std::size_t i = 0; i < scene.robots.size(); ++i) csv += fmt::format(",x{0},y{0},vx{0},vy{0}", i);
   csv += '\n';
   for (const TraceRow& row : result.trace) {
-    csv += fmt::format("{:.17g},field", row.t);
+    csv += fmt::format("{:.17g},{}", row.t, row.escape ? "escape" : "field");
     for (double v : row.state) csv += fmt::format(",{:.17g}", v);
     csv += '\n';
   }
@@ -98,6 +112,9 @@ void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, con
     events += nlohmann::json{{"t", e.t}, {"type", e.type}, {"robots", e.robots}, {"size", e.size}, {"detail", e.detail}}.dump() + "\n";
   }
   write_file_atomically(dir / "events.jsonl", events);
+  for (std::size_t k = 0; k < result.certificates.size(); ++k) {
+    write_file_atomically(dir / "certificates" / fmt::format("escape-{:03d}.json", k), result.certificates[k].dump(2) + "\n");
+  }
   write_file_atomically(dir / "summary.json", run_summary(scene, result, run).dump(2) + "\n");
 }
 

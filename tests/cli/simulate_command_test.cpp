@@ -114,7 +114,7 @@ TEST(CheckCommand, FailsWhenTheSummaryOverstatesTheClearance) {
 TEST(SimulateCommand, BadInputAndUnimplementedMethods) {
   TempDir dir;
   const auto scene = dir.write("s.json", kRoom);
-  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--method", "hybrid", "--out", (dir / "x").string()}).exit_code, 2);
+  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--method", "centralized", "--out", (dir / "x").string()}).exit_code, 2);
   EXPECT_EQ(run_certnav({"simulate", scene.string(), "--robots", "9", "--out", (dir / "x").string()}).exit_code, 2);
   EXPECT_EQ(run_certnav({"simulate", scene.string(), "--timeout", "-1", "--out", (dir / "x").string()}).exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "x" / "summary.json"));

@@ -34,7 +34,14 @@ TEST(SwitchBeta, IsTwiceContinuouslyDifferentiableAtTheSensingRadius) {
 
 // Three robots close together next to two discs: every barrier is active.
 struct Cluster {
-  FieldParameters p;
+  // Wide barriers (σ = σ_o = 0.05 m², s̲ = 0.5 m², s̲_o = 0.3 m²) so that every barrier below is active.
+  FieldParameters p = [] {
+    FieldParameters q;
+    q.sigma_m2 = q.sigma_o_m2 = 0.05;
+    q.sensing_m2 = 0.5;
+    q.sensing_obstacle_m2 = 0.3;
+    return q;
+  }();
   FieldPolicy policy{p, {0.3, 0.3, 0.2}, {{5, 0}, {-5, 1}, {0, 6}}, {{{0.95, 0.0}, 0.5}, {{-0.5, 1.1}, 0.4}}};
   std::vector<Vec2> x{{0.0, 0.0}, {0.2, 0.75}, {-0.55, 0.1}};
   std::vector<Vec2> v{{0.3, -0.1}, {-0.2, 0.05}, {0.1, 0.4}};

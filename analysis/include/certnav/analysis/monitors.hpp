@@ -43,11 +43,14 @@ class LyapunovMonitor {
 
   /// \brief Returns the excess (ΔV − ΔQ − tol) when positive, i.e. a violation.
   std::optional<double> step(double v_a, double q_a, double v_b, double q_b);
+  /// \brief An additional absolute tolerance for the next steps (the propagated integration error).
+  void set_extra_tolerance(double tolerance) { extra_ = tolerance; }
   [[nodiscard]] double max_excess() const { return max_excess_; }
 
  private:
   double rel_;
   double abs_;
+  double extra_ = 0.0;
   double max_excess_ = -1e300;
 };
 

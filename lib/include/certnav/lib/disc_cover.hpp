@@ -36,7 +36,7 @@ namespace certnav {
 
 struct DiscCoverOptions {
   double epsilon_m = 0.05;       ///< target bound on the one-sided Hausdorff error h.
-  double max_depth_m = 2.0;      ///< deepest centre tried; deeper discs are larger (smaller σ̃_o).
+  double max_depth_m = 1.0;      ///< deepest centre tried; deeper discs are larger (smaller σ̃_o).
   bool wide_discs = true;         ///< maps: also try discs beyond depth + ε (proven by subdivision)
 };
 

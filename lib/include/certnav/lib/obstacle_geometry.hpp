@@ -54,6 +54,11 @@ class ObstacleGeometry {
   /// \brief dist([a, b], O): the clearance of a point moving along the segment, 0 if it touches O.
   [[nodiscard]] DistanceBound segment_distance(const Vec2& a, const Vec2& b) const;
 
+  /// \brief Fast test (double precision) that [a, b] crosses a boundary segment or circle rim, or starts
+  /// inside O: for rejecting motions early. A rounding error can only make it say "crosses" wrongly, which
+  /// costs a valid motion, never admits an invalid one — callers still prove what it lets through.
+  [[nodiscard]] bool quick_crossing(const Vec2& a, const Vec2& b) const;
+
   /// \brief Clearance of a robot disc: dist(center, O) − radius (negative means overlap).
   [[nodiscard]] DistanceBound disc_clearance(const Disc& robot) const;
 

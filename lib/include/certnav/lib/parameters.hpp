@@ -16,10 +16,14 @@ struct FieldParameters {
   double k_goal = 0.01;               ///< k_i [1/s]: goal attraction gain (paper default 0.01).
   double k_velocity = 10.0;           ///< k_vi [1/s]: velocity-error gain (paper default 10).
   double beta_bar = 1.0;              ///< β̄ [m²]: saturation value of the switch ϑ.
-  double sigma_m2 = 0.05;             ///< σ [m²]: robot–robot margin in d_ij. Too low means unsafe.
-  double sigma_o_m2 = 0.05;           ///< σ_o [m²]: robot–obstacle-disc margin in d_ik.
-  double sensing_m2 = 0.5;            ///< s̲ [m²]: d_ij beyond which robots ignore each other.
-  double sensing_obstacle_m2 = 0.3;   ///< s̲_o [m²]: d_ik beyond which a robot ignores a disc.
+  // The paper gives no values for σ, σ_o, s̲, s̲_o. These keep the goals of scenes that satisfy the
+  // paper's separation (ν = ν_o = 0.1 m, discs within ε = 0.05 m of the walls) outside every barrier's
+  // range, so that the goals are equilibria of the field (paper §II-A1), and σ̃_o, hence MinClearance,
+  // of a few millimetres.
+  double sigma_m2 = 0.01;             ///< σ [m²]: robot–robot margin in d_ij. Too low means unsafe.
+  double sigma_o_m2 = 0.01;           ///< σ_o [m²]: robot–obstacle-disc margin in d_ik.
+  double sensing_m2 = 0.05;           ///< s̲ [m²]: d_ij beyond which robots ignore each other.
+  double sensing_obstacle_m2 = 0.02;  ///< s̲_o [m²]: d_ik beyond which a robot ignores a disc.
 };
 
 /// \brief Prescribed Performance path tracking of DESIGN §1.3 (paper eqs. 7–8).
@@ -56,16 +60,16 @@ struct ExecutiveParameters {
   double deadlock_dwell_s = 1.0;      ///< ... for this long (so the start at rest is not a deadlock).
   double progress_window_s = 20.0;    ///< or: no unarrived robot got closer to its goal ...
   double progress_min_m = 0.05;       ///< ... by this much within the window (robots creeping along walls).
-  double timeout_s = 600.0;           ///< total simulated-time budget of a run.
+  double timeout_s = 3000.0;          ///< total simulated-time budget of a run (k_goal = 0.01 is a 100 s time constant).
   double planner_initial_robots = 1;  ///< NRobMP at the first call (paper: 1).
   double planner_initial_timeout_s = 2.0;  ///< MPTimeout at the first call (paper: 2 s).
-  double est_range_m = 0.0;           ///< EST range; 0 = OMPL's default (0.2 × space extent).
+  double est_range_m = 3.0;           ///< EST range [m]; 0 = OMPL's default (0.2 × space extent: 18 m on a 90 m floor).
 };
 
 /// \brief Certified disc approximation of the obstacles (DESIGN §1.5).
 struct ApproxParameters {
   double epsilon_m = 0.05;            ///< target one-sided Hausdorff error ε of the disc cover.
-  double max_disc_depth_m = 2.0;      ///< deepest disc centre tried inside an obstacle [m].
+  double max_disc_depth_m = 1.0;      ///< deepest disc centre tried inside an obstacle [m] (caps r_k, keeps σ̃_o up).
 };
 
 /// \brief The paper's separation assumptions on goals (§II): ‖g_i−g_j‖ > r_i+r_j+ν, dist(g_i,O) > r_i+ν_o.

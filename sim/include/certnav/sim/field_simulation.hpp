@@ -10,6 +10,8 @@
 #include "certnav/lib/scene.hpp"
 #include "certnav/lib/world.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -19,12 +21,25 @@ namespace certnav {
 struct SimulationOptions {
   ControlLaw law = ControlLaw::kCorrected;
   std::uint64_t seed = 1;
+  std::string method = "field";  ///< "field" (no planner) or "hybrid" (paper Alg. 1: escapes on deadlock)
 };
 
 /// \brief One accepted integrator step: time and the state [x0, y0, vx0, vy0, x1, ...].
 struct TraceRow {
   double t = 0.0;
   std::vector<double> state;
+  bool escape = false;  ///< phase: an escape (PPC) or the field
+};
+
+/// \brief One call of the escape planner (Alg. 2 line 8) and what became of its path.
+struct PlannerCall {
+  double t = 0.0;
+  std::vector<int> robots;
+  double time_limit_s = 0.0;
+  double planning_time_s = 0.0;
+  std::string status;
+  int certificate = -1;  ///< index into SimulationResult::certificates, when a path was certified or rejected
+  bool executed = false;
 };
 
 struct SimulationResult {
@@ -46,6 +61,15 @@ struct SimulationResult {
   double lyapunov_max_excess = 0.0;
   long safety_violations = 0;
   long disturbance_violations = 0;
+  // The hybrid executive (empty for method "field").
+  double rho_m = 0.0;
+  double tau_m = 0.0;
+  long escapes = 0;
+  double planning_time_s = 0.0;
+  std::vector<PlannerCall> planner_calls;
+  std::vector<nlohmann::json> certificates;  ///< every certification, in order (certificate file bodies)
+  long funnel_violations = 0;
+  double min_funnel_margin_m = 1e300;
   std::vector<MonitorEvent> events;
   std::vector<TraceRow> trace;
 };
@@ -57,5 +81,9 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
 
 /// \brief The paper's start condition (§II-A1): every margin d_ij, d_ik positive at t = 0.
 void check_field_start(const Scene& scene, const DiscCover& cover);
+
+/// \brief MinClearance τ and the funnel half-width ρ = τ/√2 (DESIGN §1.4): τ < σ̃_o and 2τ < σ̃, with
+/// ppc.rho_m when given (a funnel wider than that is an InputError), else rho_safety_factor × the limit.
+std::pair<double, double> choose_funnel(const Scene& scene, const DiscCover& cover);
 
 }  // namespace certnav

@@ -1,0 +1,64 @@
+#pragma once
+// Escape planning for a robot subset S (paper §II-B, Alg. 2 line 8; DESIGN §1.4, §2): OMPL's EST in
+// R^{2|S|}; the robots outside S hold station. A state is valid when every robot of S has exact
+// clearance ≥ τ to the obstacles, ≥ 2τ (plus radii) to every stationary robot and to each other, and
+// its disc grown by τ lies in the workspace. The motion validator checks each straight motion
+// continuously (swept discs against the exact obstacles; closed-form pair distances over the shared
+// parameter), not by sampling at a resolution. Goals too close to obstacles or robots are moved to the
+// nearest valid point (the field finishes the way, as in the paper); approximate solutions are accepted
+// when they end closer to the goals. The end of every plan must also be a valid start for the field:
+// every margin d_ij, d_ik positive with the funnel's slack τ. OMPL stays inside planner/src.
+//
+// Determinism: EST stops at the first solution or after an iteration budget derived from the time
+// limit (`iterations_per_second`), so the same seed gives the same plan on any machine; the wall
+// clock is only a safety cap, far above the budget.
+
+#include "certnav/lib/obstacle_geometry.hpp"
+#include "certnav/lib/parameters.hpp"
+#include "certnav/lib/types.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace certnav {
+
+struct EscapeProblem {
+  const ObstacleGeometry* geometry = nullptr;
+  const std::vector<Disc>* field_discs = nullptr;  ///< the cover the field policy uses (for the end state)
+  FieldParameters field;
+  std::vector<int> moving;          ///< S
+  std::vector<Vec2> positions;      ///< every robot now (those outside S hold station here)
+  std::vector<Vec2> goals;          ///< every robot's goal
+  std::vector<double> radii;
+  double tau_m = 0.0;
+  Box workspace;
+  double min_progress_m = 0.05;     ///< a plan must cut the summed goal distance of S by this much
+};
+
+struct EscapePlannerOptions {
+  double time_limit_s = 2.0;             ///< MPTimeout
+  double iterations_per_second = 2e4;    ///< the deterministic budget: time_limit_s × this
+  double range_m = 0.0;                  ///< EST range; 0 = OMPL's default (0.2 × the space's extent)
+};
+
+struct EscapePlan {
+  bool found = false;
+  bool exact = false;
+  std::vector<std::vector<Vec2>> path;  ///< path[k][m]: robot moving[m] at waypoint k
+  double planning_time_s = 0.0;         ///< wall time of the planner call
+  std::string status;                   ///< OMPL's status, or why the plan was refused
+};
+
+/// \brief Seeds OMPL's global generator once per process (before any planner exists).
+void seed_planner(std::uint64_t seed);
+
+EscapePlan plan_escape(const EscapeProblem& problem, const EscapePlannerOptions& options);
+
+/// \brief The validity rule of the planner for one joint state (exposed for tests).
+bool escape_state_valid(const EscapeProblem& problem, const std::vector<Vec2>& q);
+
+/// \brief The motion rule of the planner for one straight joint motion (exposed for tests).
+bool escape_motion_valid(const EscapeProblem& problem, const std::vector<Vec2>& a, const std::vector<Vec2>& b);
+
+}  // namespace certnav

@@ -1,0 +1,40 @@
+#pragma once
+// Lazy enumeration of robot subsets for escape planning (paper §II-B, Alg. 2): subsets of size k in
+// order of increasing summed priority score, where unarrived robots score by their distance to goal and
+// arrived robots come after all of them, nearest to an unarrived robot first. Best-first over the lattice
+// of k-combinations of the ranked robots: a subset is generated only when it is about to be tried, so
+// C(N, k) lists are never built.
+
+#include "certnav/lib/types.hpp"
+
+#include <optional>
+#include <queue>
+#include <set>
+#include <vector>
+
+namespace certnav {
+
+class SubsetOrder {
+ public:
+  /// \param positions, goals, arrived: the robots at the deadlock.
+  SubsetOrder(const std::vector<Vec2>& positions, const std::vector<Vec2>& goals, const std::vector<bool>& arrived,
+              std::size_t k);
+
+  /// \brief The next subset (robot indices, ascending), or nothing when all C(N, k) were produced.
+  std::optional<std::vector<int>> next();
+
+ private:
+  struct Node {
+    double score;
+    std::vector<int> ranks;  // ascending positions in ranked_
+    bool operator<(const Node& other) const { return score > other.score || (score == other.score && ranks > other.ranks); }
+  };
+  double score(const std::vector<int>& ranks) const;
+
+  std::vector<int> ranked_;      // robot indices, best first
+  std::vector<double> scores_;   // their scores
+  std::priority_queue<Node> queue_;
+  std::set<std::vector<int>> seen_;
+};
+
+}  // namespace certnav

@@ -1,0 +1,259 @@
+// OMPL is included only in planner/ (DESIGN §3).
+#include "certnav/planner/escape_planner.hpp"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/est/EST.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+namespace certnav {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+constexpr double kSlack = 1e-9;  // the planner's own checks keep a nanometre in hand; the certifier is exact
+
+std::vector<Vec2> unpack(const ob::State* s, std::size_t m) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  std::vector<Vec2> q(m);
+  for (std::size_t k = 0; k < m; ++k) q[k] = {v->values[2 * k], v->values[2 * k + 1]};
+  return q;
+}
+
+// min over s ∈ [0, 1] of ‖d0 + s(d1 − d0)‖ (two robots moving on the shared parameter).
+double closest_approach(const Vec2& d0, const Vec2& d1) {
+  const Vec2 d = d1 - d0;
+  const double len2 = d.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp(-d0.dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (d0 + s * d).norm();
+}
+
+double point_segment(const Vec2& p, const Vec2& a, const Vec2& b) { return closest_approach(a - p, b - p); }
+
+bool stationary(const EscapeProblem& p, std::size_t robot) {
+  return std::find(p.moving.begin(), p.moving.end(), static_cast<int>(robot)) == p.moving.end();
+}
+
+// d_ij > 0 and d_ik > 0 for every point within τ of q (the field can take over after the funnel).
+bool field_safe(const EscapeProblem& p, const std::vector<Vec2>& q) {
+  for (std::size_t m = 0; m < p.moving.size(); ++m) {
+    const auto i = static_cast<std::size_t>(p.moving[m]);
+    const double r = p.radii[i];
+    if (p.field_discs != nullptr) {
+      for (const Disc& d : *p.field_discs) {
+        const double s = r + d.radius_m;
+        if ((q[m] - d.center).norm() - p.tau_m <= std::sqrt(s * s + p.field.sigma_o_m2)) return false;
+      }
+    }
+    for (std::size_t j = 0; j < p.positions.size(); ++j) {
+      if (j == i) continue;
+      const auto it = std::find(p.moving.begin(), p.moving.end(), static_cast<int>(j));
+      const Vec2 other = it == p.moving.end() ? p.positions[j] : q[static_cast<std::size_t>(it - p.moving.begin())];
+      const double s = r + p.radii[j];
+      if ((q[m] - other).norm() - 2.0 * p.tau_m <= std::sqrt(s * s + p.field.sigma_m2)) return false;
+    }
+  }
+  return true;
+}
+
+class Validity : public ob::StateValidityChecker {
+ public:
+  Validity(const ob::SpaceInformationPtr& si, const EscapeProblem& p) : ob::StateValidityChecker(si), p_(p) {}
+  bool isValid(const ob::State* s) const override { return escape_state_valid(p_, unpack(s, p_.moving.size())); }
+
+ private:
+  const EscapeProblem& p_;
+};
+
+class Motion : public ob::MotionValidator {
+ public:
+  Motion(const ob::SpaceInformationPtr& si, const EscapeProblem& p) : ob::MotionValidator(si), p_(p) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    const bool ok = escape_motion_valid(p_, unpack(a, p_.moving.size()), unpack(b, p_.moving.size()));
+    if (ok) {
+      ++valid_;
+    } else {
+      ++invalid_;
+    }
+    return ok;
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last) const override {
+    // Continuous check of the whole motion; on failure report the start as the last valid state.
+    if (checkMotion(a, b)) return true;
+    if (last.first != nullptr) si_->copyState(last.first, a);
+    last.second = 0.0;
+    return false;
+  }
+
+ private:
+  const EscapeProblem& p_;
+};
+
+double goal_distance(const EscapeProblem& p, const std::vector<Vec2>& q) {
+  double sum = 0.0;
+  for (std::size_t m = 0; m < p.moving.size(); ++m) sum += (q[m] - p.goals[static_cast<std::size_t>(p.moving[m])]).norm();
+  return sum;
+}
+
+// The goal of each moving robot, or the nearest valid point on rings around it (paper §II-B).
+std::vector<Vec2> reachable_goals(const EscapeProblem& p) {
+  std::vector<Vec2> q;
+  for (int i : p.moving) q.push_back(p.goals[static_cast<std::size_t>(i)]);
+  if (escape_state_valid(p, q)) return q;
+  for (std::size_t m = 0; m < q.size(); ++m) {
+    const Vec2 g = p.goals[static_cast<std::size_t>(p.moving[m])];
+    EscapeProblem single = p;
+    single.moving = {p.moving[m]};
+    if (escape_state_valid(single, {g})) continue;
+    bool moved = false;
+    for (double ring = p.tau_m; ring <= 1.0 && !moved; ring += std::max(p.tau_m, 0.02)) {
+      for (int a = 0; a < 32 && !moved; ++a) {
+        const Vec2 c = g + ring * Vec2(std::cos(a * M_PI / 16.0), std::sin(a * M_PI / 16.0));
+        if (escape_state_valid(single, {c})) {
+          q[m] = c;
+          moved = true;
+        }
+      }
+    }
+  }
+  return q;
+}
+
+}  // namespace
+
+bool escape_state_valid(const EscapeProblem& p, const std::vector<Vec2>& q) {
+  for (std::size_t m = 0; m < p.moving.size(); ++m) {
+    const auto i = static_cast<std::size_t>(p.moving[m]);
+    const double r = p.radii[i];
+    const double g = r + p.tau_m;
+    if (q[m].x() - g < p.workspace.min.x() || q[m].x() + g > p.workspace.max.x() || q[m].y() - g < p.workspace.min.y() ||
+        q[m].y() + g > p.workspace.max.y()) {
+      return false;
+    }
+    if (p.geometry->disc_clearance({q[m], r}).lower_m < p.tau_m + kSlack) return false;
+    for (std::size_t j = 0; j < p.positions.size(); ++j) {
+      if (j != i && stationary(p, j) && (q[m] - p.positions[j]).norm() < r + p.radii[j] + 2.0 * p.tau_m + kSlack) return false;
+    }
+    for (std::size_t n = m + 1; n < p.moving.size(); ++n) {
+      const double s = r + p.radii[static_cast<std::size_t>(p.moving[n])];
+      if ((q[m] - q[n]).norm() < s + 2.0 * p.tau_m + kSlack) return false;
+    }
+  }
+  return true;
+}
+
+bool escape_motion_valid(const EscapeProblem& p, const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  // The workspace box is convex: the end discs inside means the whole swept disc is.
+  if (!escape_state_valid(p, a) || !escape_state_valid(p, b)) return false;
+  for (std::size_t m = 0; m < p.moving.size(); ++m) {
+    const auto i = static_cast<std::size_t>(p.moving[m]);
+    const double r = p.radii[i];
+    // Most long motions cross a wall: reject those with a cheap test before the rigorous one.
+    if (p.geometry->quick_crossing(a[m], b[m])) return false;
+    if (p.geometry->swept_disc_clearance(a[m], b[m], r).lower_m < p.tau_m + kSlack) return false;
+    for (std::size_t j = 0; j < p.positions.size(); ++j) {
+      if (j != i && stationary(p, j) && point_segment(p.positions[j], a[m], b[m]) < r + p.radii[j] + 2.0 * p.tau_m + kSlack) {
+        return false;
+      }
+    }
+    for (std::size_t n = m + 1; n < p.moving.size(); ++n) {
+      const double s = r + p.radii[static_cast<std::size_t>(p.moving[n])];
+      if (closest_approach(a[m] - a[n], b[m] - b[n]) < s + 2.0 * p.tau_m + kSlack) return false;
+    }
+  }
+  return true;
+}
+
+void seed_planner(std::uint64_t seed) {
+  static std::once_flag once;
+  std::call_once(once, [seed] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed % 4294967291ULL + 1));
+  });
+}
+
+EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& options) {
+  EscapePlan plan;
+  const std::size_t m = p.moving.size();
+  std::vector<Vec2> start;
+  for (int i : p.moving) start.push_back(p.positions[static_cast<std::size_t>(i)]);
+  if (!escape_state_valid(p, start)) {
+    plan.status = "the deadlock configuration is not a valid start (clearance below tau)";
+    return plan;
+  }
+  const std::vector<Vec2> goal = reachable_goals(p);
+
+  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(2 * m));
+  ob::RealVectorBounds bounds(static_cast<unsigned>(2 * m));
+  for (std::size_t k = 0; k < m; ++k) {
+    const double g = p.radii[static_cast<std::size_t>(p.moving[k])] + p.tau_m;
+    bounds.setLow(static_cast<unsigned>(2 * k), p.workspace.min.x() + g);
+    bounds.setHigh(static_cast<unsigned>(2 * k), p.workspace.max.x() - g);
+    bounds.setLow(static_cast<unsigned>(2 * k + 1), p.workspace.min.y() + g);
+    bounds.setHigh(static_cast<unsigned>(2 * k + 1), p.workspace.max.y() - g);
+  }
+  space->setBounds(bounds);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<Validity>(si, p));
+  si->setMotionValidator(std::make_shared<Motion>(si, p));
+  si->setup();
+  ob::ScopedState<> s(space), g(space);
+  for (unsigned k = 0; k < static_cast<unsigned>(m); ++k) {
+    s[2 * k] = start[k].x();
+    s[2 * k + 1] = start[k].y();
+    g[2 * k] = goal[k].x();
+    g[2 * k + 1] = goal[k].y();
+  }
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(s, g, 1e-9);
+  auto est = std::make_shared<og::EST>(si);
+  if (options.range_m > 0.0) est->setRange(options.range_m);
+  est->setProblemDefinition(pdef);
+  est->setup();
+
+  const auto budget = static_cast<long>(options.time_limit_s * options.iterations_per_second);
+  long iterations = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double wall_cap = 20.0 * options.time_limit_s;
+  const ob::PlannerTerminationCondition stop([&] {
+    return ++iterations > budget ||
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > wall_cap;
+  });
+  const ob::PlannerStatus status = est->solve(stop);
+  plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  plan.status = status.asString();
+  if (status != ob::PlannerStatus::EXACT_SOLUTION && status != ob::PlannerStatus::APPROXIMATE_SOLUTION) return plan;
+  auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+  // Shortcut the path (EST's trees wander): every change goes through the motion validator, so the
+  // path stays valid; the simplifier's randomness comes from OMPL's seeded generator.
+  og::PathSimplifier(si).simplifyMax(*path);
+  for (unsigned k = 0; k < static_cast<unsigned>(path->getStateCount()); ++k) plan.path.push_back(unpack(path->getState(k), m));
+  plan.exact = status == ob::PlannerStatus::EXACT_SOLUTION;
+  // Exact or approximate, an escape must bring S closer to its goals (by the field's progress step), or
+  // the executive would replan the same non-move forever.
+  if (!(goal_distance(p, plan.path.back()) < goal_distance(p, start) - p.min_progress_m)) {
+    plan.status = "the path does not bring the robots closer to their goals";
+    plan.path.clear();
+    return plan;
+  }
+  if (!field_safe(p, plan.path.back())) {
+    plan.status = "the plan ends where the field policy cannot take over (a margin d_ij or d_ik within tau)";
+    plan.path.clear();
+    return plan;
+  }
+  plan.found = true;
+  return plan;
+}
+
+}  // namespace certnav

@@ -1,0 +1,65 @@
+#include "certnav/planner/subset_order.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+namespace certnav {
+
+SubsetOrder::SubsetOrder(const std::vector<Vec2>& positions, const std::vector<Vec2>& goals,
+                         const std::vector<bool>& arrived, std::size_t k) {
+  const std::size_t n = positions.size();
+  std::vector<double> score(n);
+  double worst_unarrived = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!arrived[i]) worst_unarrived = std::max(worst_unarrived, (positions[i] - goals[i]).norm());
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!arrived[i]) {
+      score[i] = (positions[i] - goals[i]).norm();
+    } else {
+      // After every unarrived robot: offset by the largest unarrived score, then by proximity.
+      double nearest = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < n; ++j) {
+        if (!arrived[j]) nearest = std::min(nearest, (positions[i] - positions[j]).norm());
+      }
+      score[i] = 1.0 + worst_unarrived + (std::isfinite(nearest) ? nearest : 0.0);
+    }
+  }
+  ranked_.resize(n);
+  std::iota(ranked_.begin(), ranked_.end(), 0);
+  std::stable_sort(ranked_.begin(), ranked_.end(), [&](int a, int b) { return score[static_cast<std::size_t>(a)] < score[static_cast<std::size_t>(b)]; });
+  for (int r : ranked_) scores_.push_back(score[static_cast<std::size_t>(r)]);
+  if (k == 0 || k > n) return;
+  std::vector<int> first(k);
+  std::iota(first.begin(), first.end(), 0);
+  queue_.push({this->score(first), first});
+  seen_.insert(first);
+}
+
+double SubsetOrder::score(const std::vector<int>& ranks) const {
+  double s = 0.0;
+  for (int r : ranks) s += scores_[static_cast<std::size_t>(r)];
+  return s;
+}
+
+std::optional<std::vector<int>> SubsetOrder::next() {
+  if (queue_.empty()) return std::nullopt;
+  const Node node = queue_.top();
+  queue_.pop();
+  // Successors: move one element one rank down when that keeps the combination strictly increasing.
+  const int n = static_cast<int>(ranked_.size());
+  for (std::size_t p = 0; p < node.ranks.size(); ++p) {
+    std::vector<int> succ = node.ranks;
+    ++succ[p];
+    const int limit = p + 1 < succ.size() ? succ[p + 1] : n;
+    if (succ[p] >= limit) continue;
+    if (seen_.insert(succ).second) queue_.push({score(succ), succ});
+  }
+  std::vector<int> robots;
+  for (int r : node.ranks) robots.push_back(ranked_[static_cast<std::size_t>(r)]);
+  std::sort(robots.begin(), robots.end());
+  return robots;
+}
+
+}  // namespace certnav
