@@ -1,6 +1,7 @@
 #include "certnav/analysis/run_check.hpp"
 
 #include "certnav/analysis/monitors.hpp"
+#include "certnav/certificates/tube_certificate.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
 #include "certnav/lib/scene.hpp"
@@ -161,6 +162,28 @@ RunCheckReport check_run(const std::filesystem::path& dir) {
   const bool recomputed_safe = first_obstacle_violation.empty() && first_robot_violation.empty();
   add("summary.safety_consistent", !(claimed_safety == 0 && !recomputed_safe),
       claimed_safety == 0 ? "no violation claimed" : "violations claimed");
+  // Every certificate, re-verified from its own file against the exact obstacles; every executed escape
+  // must have been certified.
+  if (summary.contains("certificates") && summary["certificates"].is_array()) {
+    for (const auto& name : summary["certificates"]) {
+      const std::filesystem::path file = dir / name.get<std::string>();
+      const std::string disagreement = recheck_certificate(world.geometry, file);
+      add("certificate " + name.get<std::string>(), disagreement.empty(), disagreement.empty() ? "re-verified" : disagreement);
+    }
+  }
+  if (summary.contains("planner_calls")) {
+    long executed = 0, executed_certified = 0;
+    for (const auto& call : summary["planner_calls"]) {
+      if (!call.value("executed", false)) continue;
+      ++executed;
+      const nlohmann::json certificate = parse_json_file((dir / call["certificate"].get<std::string>()).string());
+      if (certificate.value("verdict", "") == "certified") ++executed_certified;
+    }
+    add("escapes.certified", executed == executed_certified && executed == summary.value("escapes", -1L),
+        fmt::format("{} escapes executed, {} with a certified certificate", executed, executed_certified));
+  }
+  const long claimed_funnel = summary.value("funnel_violations", 0L);
+  add("summary.funnel_violations", claimed_funnel == 0, fmt::format("{} claimed by the run's funnel monitor", claimed_funnel));
   const long claimed_lyapunov = summary.value("lyapunov_violations", -1L);
   add("summary.lyapunov_violations", claimed_lyapunov == 0,
       fmt::format("{} claimed by the run's monitor (V and its bound's quadrature are not in the trace: not recomputed)", claimed_lyapunov));

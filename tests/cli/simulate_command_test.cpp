@@ -121,6 +121,48 @@ TEST(SimulateCommand, BadInputAndUnimplementedMethods) {
   EXPECT_EQ(run_certnav({"check", (dir / "nothing-here").string()}).exit_code, 2);
 }
 
+// Scene 1 with 4 robots: a symmetric deadlock for the field, solved by the hybrid executive with
+// certified escapes, which `certnav check` re-verifies; an edited certificate makes it fail.
+TEST(HybridRun, SolvesScene1WithCertifiedEscapesAndCheckReverifiesThem) {
+  TempDir dir;
+  const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
+  const auto run = run_certnav({"simulate", scene, "--robots", "4", "--method", "hybrid", "--out", (dir / "run").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json s = read_json(dir / "run" / "summary.json");
+  EXPECT_EQ(s["status"], "success");
+  EXPECT_GE(s["escapes"].get<int>(), 1);
+  EXPECT_EQ(s["funnel_violations"], 0);
+  EXPECT_GT(s["min_funnel_margin"].get<double>(), 0.0);
+  EXPECT_EQ(s["safety_violations"], 0);
+  for (const auto& call : s["planner_calls"]) {
+    if (!call["executed"].get<bool>()) continue;
+    EXPECT_EQ(read_json(dir / "run" / call["certificate"].get<std::string>())["verdict"], "certified");
+  }
+  const auto check = run_certnav({"check", (dir / "run").string()});
+  ASSERT_EQ(check.exit_code, 0) << check.output;
+  EXPECT_NE(check.output.find("escapes.certified"), std::string::npos);
+  // Move a certified path's first vertex onto the central obstacle: the re-check must refuse it.
+  const std::string first = s["certificates"][0].get<std::string>();
+  nlohmann::json cert = read_json(dir / "run" / first);
+  cert["path"][0][0] = nlohmann::json::array({"0.0", "0.0"});
+  std::ofstream(dir / "run" / first) << cert.dump(2);
+  const auto bad = run_certnav({"check", (dir / "run").string()});
+  EXPECT_EQ(bad.exit_code, 1) << bad.output;
+  EXPECT_NE(bad.output.find(first), std::string::npos);
+}
+
+TEST(HybridRun, RefusesAFunnelWiderThanMinClearance) {
+  TempDir dir;
+  std::string text = read_text(std::string(CERTNAV_SCENES_DIR) + "/scene1.json");
+  nlohmann::json scene = nlohmann::json::parse(text);
+  scene["parameters"] = {{"ppc", {{"rho_m", 0.1}}}};
+  const auto file = dir.write("wide.json", scene.dump());
+  const auto run = run_certnav({"simulate", file.string(), "--robots", "4", "--method", "hybrid", "--out", (dir / "run").string()});
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("parameters.ppc.rho_m"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "run" / "summary.json"));
+}
+
 // Every bundled scene runs to success or a detected deadlock under the paper's disturbance, with zero
 // safety, Lyapunov and disturbance violations, and the offline check agrees.
 class BundledRun : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};

@@ -2,7 +2,7 @@
 // `certnav check DIR`: re-checks a run directory offline, independently of the simulator that wrote it.
 // From scene.resolved.json it rebuilds the exact obstacles; from trace.csv it recomputes the exact
 // clearance of every robot at every row; it compares those with the claims of summary.json and the
-// events of events.jsonl. Each claim gets a verdict.
+// events of events.jsonl, and re-verifies every escape certificate from its file. Each claim gets a verdict.
 
 #include <filesystem>
 #include <string>
