@@ -57,7 +57,8 @@ const std::vector<NumberSpec<PpcParameters>>& ppc_specs() {
       {"k_v", &PpcParameters::k_v, kTiny, kInf},
       {"rho_m", &PpcParameters::rho_m, 0.0, kInf},
       {"rho_safety_factor", &PpcParameters::rho_safety_factor, kTiny, 1.0},
-      {"path_speed_m_s", &PpcParameters::path_speed_m_s, kTiny, kInf}};
+      {"path_speed_m_s", &PpcParameters::path_speed_m_s, kTiny, kInf},
+      {"max_step_s", &PpcParameters::max_step_s, kTiny, kInf}};
   return specs;
 }
 

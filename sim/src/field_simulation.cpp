@@ -468,6 +468,9 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
                                     : CVodeSetLinearSolver(cv.mem, cv.linear, nullptr),
             "CVodeSetLinearSolver");
     }
+    check(CVodeSetMaxStep(cv.mem, model.escape != nullptr ? std::min(params.ppc.max_step_s, params.integrator.max_step_s)
+                                                          : params.integrator.max_step_s),
+          "CVodeSetMaxStep");
     N_VGetArrayPointer(cv.q)[0] = 0.0;
     check(CVodeQuadReInit(cv.mem, cv.q), "CVodeQuadReInit");
     init_roots();

@@ -33,6 +33,7 @@ struct PpcParameters {
   double rho_m = 0.0;                 ///< ρ [m] per component; 0 = choose from σ̃, σ̃_o (DESIGN §1.4).
   double rho_safety_factor = 0.9;     ///< ρ = factor · largest ρ that DESIGN §1.4 allows, in (0, 1).
   double path_speed_m_s = 0.5;        ///< peak speed of the rest-to-rest timing of escape segments.
+  double max_step_s = 0.05;           ///< integrator step cap during escapes (millimetre funnels; 0.5 s failed).
 };
 
 /// \brief Disturbance f_i of paper eq. 1 (the simulator's truth; controllers never read it).
