@@ -88,14 +88,12 @@ struct ObstacleGeometry::Impl {
   std::vector<Disc> circles;
   std::optional<MapObstacles> map;
   std::vector<Segment> segments;
-  std::vector<Epeck::Segment_2> exact_segments;
   ApproxSegments approx_segments;
   Tree tree;
   Box bounds{{kInf, kInf}, {-kInf, -kInf}};
 
   void add_segment(const Vec2& a, const Vec2& b) {
     segments.push_back({a, b});
-    exact_segments.emplace_back(exact(a), exact(b));
     approx_segments.emplace_back(Approx::Point_3(a.x(), a.y(), 0.0), Approx::Point_3(b.x(), b.y(), 0.0));
   }
 
