@@ -2,6 +2,7 @@
 // it trusts nothing but the geometry's exact segments and the cover's claims.
 #include "certnav/lib/disc_cover.hpp"
 
+#include "interval_distance.hpp"
 #include "outward_rounding.hpp"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -22,23 +23,8 @@ K::Point_2 split_point(const Segment& s, int i, int n) {
 
 using I = CGAL::Interval_nt<false>;  // rigorous interval arithmetic (needs the FPU protector in scope)
 
-// Upper bound of the squared distance from p to segment s: the endpoint distances always bound it;
-// the perpendicular distance does when the projection provably falls inside the segment.
-double squared_distance_upper(const Vec2& p, const Segment& s) {
-  const I px(p.x()), py(p.y()), ax(s.a.x()), ay(s.a.y()), bx(s.b.x()), by(s.b.y());
-  const I dxa = px - ax, dya = py - ay, dxb = px - bx, dyb = py - by;
-  const I to_a = dxa * dxa + dya * dya;
-  const I to_b = dxb * dxb + dyb * dyb;
-  double best = std::min(to_a.sup(), to_b.sup());
-  const I ux = bx - ax, uy = by - ay;
-  const I length2 = ux * ux + uy * uy;
-  const I dot = dxa * ux + dya * uy;
-  if (length2.inf() > 0.0 && dot.inf() >= 0.0 && (dot - length2).sup() <= 0.0) {
-    const I perp = to_a - dot * dot / length2;
-    best = std::min(best, std::max(0.0, perp.sup()));
-  }
-  return best;
-}
+// Upper bound of the squared distance from p to segment s (the enclosure's upper end).
+double squared_distance_upper(const Vec2& p, const Segment& s) { return detail::squared_distance_enclosure(p, s).second; }
 
 // Upper bound of the squared distance from p to a closed disc (a circular obstacle).
 double squared_distance_upper(const Vec2& p, const Disc& c) {

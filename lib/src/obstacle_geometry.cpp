@@ -1,6 +1,7 @@
 // One of the few translation units that include CGAL (compile cost: see DEPENDENCIES.md).
 #include "certnav/lib/obstacle_geometry.hpp"
 
+#include "interval_distance.hpp"
 #include "outward_rounding.hpp"
 
 #include <CGAL/AABB_segment_primitive.h>
@@ -57,27 +58,6 @@ void keep_min(DistanceBound& best, const DistanceBound& candidate) {
   }
 }
 
-// Rigorous enclosure of the squared distance from p to segment [a, b] in interval arithmetic (the
-// caller holds the rounding-mode protector). The distance to the supporting line is a lower bound
-// everywhere; the endpoint distances are upper bounds, and exact values where the projection
-// provably falls outside the segment.
-std::pair<double, double> squared_distance_enclosure(const Vec2& p, const Segment& s) {
-  using I = CGAL::Interval_nt<false>;
-  const I px(p.x()), py(p.y()), ax(s.a.x()), ay(s.a.y()), bx(s.b.x()), by(s.b.y());
-  const I dxa = px - ax, dya = py - ay, dxb = px - bx, dyb = py - by;
-  const I to_a = dxa * dxa + dya * dya;
-  const I to_b = dxb * dxb + dyb * dyb;
-  const I ux = bx - ax, uy = by - ay;
-  const I length2 = ux * ux + uy * uy;
-  const I dot = dxa * ux + dya * uy;
-  if (dot.sup() < 0.0) return {to_a.inf(), to_a.sup()};
-  if ((dot - length2).inf() > 0.0) return {to_b.inf(), to_b.sup()};
-  const I perp = to_a - dot * dot / length2;
-  const double lower = std::max(0.0, perp.inf());
-  double upper = std::min(to_a.sup(), to_b.sup());
-  if (dot.inf() >= 0.0 && (dot - length2).sup() <= 0.0) upper = std::min(upper, std::max(0.0, perp.sup()));
-  return {std::min(lower, upper), upper};
-}
 
 }  // namespace
 
@@ -155,13 +135,13 @@ struct ObstacleGeometry::Impl {
     const CGAL::Interval_nt<false>::Protector protect_rounding;
     const auto hint = tree.closest_point_and_primitive(Approx::Point_3(p.x(), p.y(), 0.0));
     const auto hint_index = static_cast<std::size_t>(hint.second - approx_segments.begin());
-    const double reach = detail::sqrt_enclosure(squared_distance_enclosure(p, segments[hint_index])).second;
+    const double reach = detail::sqrt_enclosure(detail::squared_distance_enclosure(p, segments[hint_index])).second;
     std::vector<Primitive::Id> hits;
     tree.all_intersected_primitives(box_around(p, p, reach), std::back_inserter(hits));
     std::pair<double, double> d2{kInf, kInf};
     for (const auto& id : hits) {
       const auto index = static_cast<std::size_t>(id - approx_segments.begin());
-      const auto e = squared_distance_enclosure(p, segments[index]);
+      const auto e = detail::squared_distance_enclosure(p, segments[index]);
       if (e.second < d2.second) best.segment = static_cast<int>(index);
       d2 = {std::min(d2.first, e.first), std::min(d2.second, e.second)};
     }
@@ -282,8 +262,8 @@ DistanceBound ObstacleGeometry::segment_distance(const Vec2& a, const Vec2& b) c
       std::pair<double, double> e{0.0, 0.0};
       if (!CGAL::do_intersect(path_f, Epick::Segment_2(filtered(s.a), filtered(s.b)))) {
         e = {kInf, kInf};
-        for (const auto& candidate : {squared_distance_enclosure(a, s), squared_distance_enclosure(b, s),
-                                      squared_distance_enclosure(s.a, {a, b}), squared_distance_enclosure(s.b, {a, b})}) {
+        for (const auto& candidate : {detail::squared_distance_enclosure(a, s), detail::squared_distance_enclosure(b, s),
+                                      detail::squared_distance_enclosure(s.a, {a, b}), detail::squared_distance_enclosure(s.b, {a, b})}) {
           e = {std::min(e.first, candidate.first), std::min(e.second, candidate.second)};
         }
       }
@@ -355,7 +335,7 @@ DistanceBound ObstacleGeometry::distance_among(const Vec2& p, const std::vector<
     const CGAL::Interval_nt<false>::Protector protect_rounding;
     std::pair<double, double> d2{kInf, kInf};
     for (int k : candidates) {
-      const auto e = squared_distance_enclosure(p, m.segments[static_cast<std::size_t>(k)]);
+      const auto e = detail::squared_distance_enclosure(p, m.segments[static_cast<std::size_t>(k)]);
       if (e.second < d2.second) best.segment = k;
       d2 = {std::min(d2.first, e.first), std::min(d2.second, e.second)};
     }
