@@ -62,8 +62,9 @@ Runner add_simulate_command(CLI::App& app) {
     }
     check_field_start(scene, cover);
     progress(fmt::format("simulating {} robots, method {} ({} law), seed {}", scene.robots.size(), opt->method, opt->law, opt->seed));
-    const SimulationResult result =
-        simulate_field(scene, world, cover, {opt->law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected, opt->seed, opt->method});
+    SimulationOptions options{opt->law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected, opt->seed, opt->method, {}};
+    options.progress = [](const std::string& line) { progress(line); };
+    const SimulationResult result = simulate_field(scene, world, cover, options);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_run_outputs(opt->out, scene, world, result, {opt->method, opt->seed, wall, &cover, &certificate});
     std::size_t arrived = 0;

@@ -90,6 +90,8 @@ const std::vector<NumberSpec<ExecutiveParameters>>& executive_specs() {
       {"timeout_s", &ExecutiveParameters::timeout_s, kTiny, kInf},
       {"planner_initial_robots", &ExecutiveParameters::planner_initial_robots, 1.0, 1e6},
       {"planner_initial_timeout_s", &ExecutiveParameters::planner_initial_timeout_s, kTiny, kInf},
+      {"planning_budget_s", &ExecutiveParameters::planning_budget_s, kTiny, kInf},
+      {"est_iterations_per_s", &ExecutiveParameters::est_iterations_per_s, 1.0, 1e9},
       {"est_range_m", &ExecutiveParameters::est_range_m, 0.0, kInf}};
   return specs;
 }

@@ -46,14 +46,18 @@ bool stationary(const EscapeProblem& p, std::size_t robot) {
 }
 
 // d_ij > 0 and d_ik > 0 for every point within τ of q (the field can take over after the funnel).
-bool field_safe(const EscapeProblem& p, const std::vector<Vec2>& q) {
+// With `clear_of_barriers`, d_ij ≥ s̲ and d_ik ≥ s̲_o instead: no barrier acts on the robots of S there, so
+// v_r = −k γ and the field takes over without a stiff transient.
+bool field_safe(const EscapeProblem& p, const std::vector<Vec2>& q, bool clear_of_barriers = false) {
+  const double lower_o = clear_of_barriers ? p.field.sensing_obstacle_m2 : 0.0;
+  const double lower = clear_of_barriers ? p.field.sensing_m2 : 0.0;
   for (std::size_t m = 0; m < p.moving.size(); ++m) {
     const auto i = static_cast<std::size_t>(p.moving[m]);
     const double r = p.radii[i];
     if (p.field_discs != nullptr) {
       for (const Disc& d : *p.field_discs) {
         const double s = r + d.radius_m;
-        if ((q[m] - d.center).norm() - p.tau_m <= std::sqrt(s * s + p.field.sigma_o_m2)) return false;
+        if ((q[m] - d.center).norm() - p.tau_m <= std::sqrt(s * s + p.field.sigma_o_m2 + lower_o)) return false;
       }
     }
     for (std::size_t j = 0; j < p.positions.size(); ++j) {
@@ -61,7 +65,7 @@ bool field_safe(const EscapeProblem& p, const std::vector<Vec2>& q) {
       const auto it = std::find(p.moving.begin(), p.moving.end(), static_cast<int>(j));
       const Vec2 other = it == p.moving.end() ? p.positions[j] : q[static_cast<std::size_t>(it - p.moving.begin())];
       const double s = r + p.radii[j];
-      if ((q[m] - other).norm() - 2.0 * p.tau_m <= std::sqrt(s * s + p.field.sigma_m2)) return false;
+      if ((q[m] - other).norm() - 2.0 * p.tau_m <= std::sqrt(s * s + p.field.sigma_m2 + lower)) return false;
     }
   }
   return true;
@@ -241,16 +245,40 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
   for (unsigned k = 0; k < static_cast<unsigned>(path->getStateCount()); ++k) plan.path.push_back(unpack(path->getState(k), m));
   plan.exact = status == ob::PlannerStatus::EXACT_SOLUTION;
   // Exact or approximate, an escape must bring S closer to its goals (by the field's progress step), or
-  // the executive would replan the same non-move forever.
-  if (!(goal_distance(p, plan.path.back()) < goal_distance(p, start) - p.min_progress_m)) {
+  // the executive would replan the same non-move forever; and it must end where the field can take
+  // over. When the end fails the second rule, the path is cut back to its last point that passes both,
+  // clear of every barrier (a prefix of a valid straight motion is valid; the certifier re-checks
+  // whatever is executed). A cut end inside a barrier's range made the field's first steps so stiff
+  // that the Lyapunov monitor flagged them (Scene 1, 4 robots).
+  const double needed = goal_distance(p, start) - p.min_progress_m;
+  const auto acceptable = [&](const std::vector<Vec2>& q) { return goal_distance(p, q) < needed && field_safe(p, q, true); };
+  if (!(goal_distance(p, plan.path.back()) < needed)) {
     plan.status = "the path does not bring the robots closer to their goals";
     plan.path.clear();
     return plan;
   }
   if (!field_safe(p, plan.path.back())) {
-    plan.status = "the plan ends where the field policy cannot take over (a margin d_ij or d_ik within tau)";
-    plan.path.clear();
-    return plan;
+    plan.exact = false;
+    bool cut = false;
+    for (std::size_t k = plan.path.size() - 1; k >= 1 && !cut; --k) {
+      // Walk back along segment k−1 → k in 1/32 steps, from its end (excluded: already refused).
+      for (int step = 31; step >= 0 && !cut; --step) {
+        const double f = step / 32.0;
+        std::vector<Vec2> q(m);
+        for (std::size_t r = 0; r < m; ++r) q[r] = plan.path[k - 1][r] + f * (plan.path[k][r] - plan.path[k - 1][r]);
+        if (acceptable(q)) {
+          plan.path.resize(k);
+          if (step > 0) plan.path.push_back(q);
+          cut = true;
+        }
+      }
+    }
+    if (!cut || plan.path.size() < 2) {
+      plan.status = "the plan ends where the field policy cannot take over (a margin d_ij or d_ik within tau)";
+      plan.path.clear();
+      return plan;
+    }
+    plan.status += " (cut back to where the field can take over)";
   }
   plan.found = true;
   return plan;

@@ -18,6 +18,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -441,6 +442,11 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   };
   progress.emplace_back(0.0, goal_distances(x_prev));
 
+  const auto say = [&](const std::string& line) {
+    if (options.progress) options.progress(line);
+  };
+  double next_report = 100.0;  // simulated seconds between progress lines
+
   // --- the hybrid executive (paper Alg. 1–2) ------------------------------------------------------
   result.rho_m = rho;
   result.tau_m = tau;
@@ -486,6 +492,7 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   };
   // Alg. 2: subsets in heuristic order, NRobMP and MPTimeout growing, EST, exact certificate; the first
   // certified path is executed. Returns false when no subset yields one.
+  bool planning_exhausted = false;  // the run's planning budget (executive.planning_budget_s) is spent
   const auto try_escape = [&](const std::vector<Vec2>& x_now) {
     if (result.escapes >= kMaxEscapes) return false;
     seed_planner(options.seed);
@@ -509,9 +516,15 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
         const auto subset = order.next();
         if (!subset) break;
         problem.moving = *subset;
-        const EscapePlan plan = plan_escape(problem, {time_limit, 2e4, params.executive.est_range_m});
+        const double remaining = params.executive.planning_budget_s - result.planning_time_s;
+        if (remaining <= 0.0) {
+          planning_exhausted = true;
+          return false;
+        }
+        const EscapePlan plan = plan_escape(problem, {std::min(time_limit, remaining), params.executive.est_iterations_per_s, params.executive.est_range_m});
         result.planning_time_s += plan.planning_time_s;
         PlannerCall call{t, *subset, time_limit, plan.planning_time_s, plan.status, -1, false};
+        if (!plan.found) say(fmt::format("  EST on robots {} ({:g} s budget): {} after {:.2f} s", fmt::join(*subset, ","), time_limit, plan.status, plan.planning_time_s));
         if (plan.found) {
           // Certify before execution (DESIGN §2 step 3); an uncertified path is never run.
           EscapeRequest request;
@@ -544,6 +557,9 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
             for (std::size_t m = 0; m < subset->size(); ++m) model.escape_slot[static_cast<std::size_t>((*subset)[m])] = static_cast<int>(m);
             escape_end = t + escape_path->duration_s() + kSettle_s;
             ++result.escapes;
+            say(fmt::format("t = {:.1f} s: escape {} certified for robots {} ({} waypoints, {:.1f} s of path, planning {:.2f} s so far)",
+                            t, result.escapes, fmt::join(*subset, ","), plan.path.size(), escape_path->duration_s(),
+                            result.planning_time_s));
             return true;
           }
         }
@@ -572,6 +588,12 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
       break;
     }
     result.trace.push_back(state_row(t));
+    if (t >= next_report) {
+      std::size_t within = 0;
+      for (std::size_t i = 0; i < n; ++i) within += (Vec2(y[4 * i], y[4 * i + 1]) - goals[i]).norm() <= params.executive.goal_tolerance_m ? 1U : 0U;
+      say(fmt::format("t = {:.0f} s simulated, {} steps, {}/{} arrived, {} escapes", t, result.trace.size(), within, n, result.escapes));
+      while (next_report <= t) next_report += 100.0;
+    }
     double q = 0.0;
     {
       double tq = t;
@@ -723,12 +745,17 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
             slow ? fmt::format("every speed below {} m/s since t = {}", params.executive.deadlock_speed_m_s, slow_since)
                  : fmt::format("no unarrived robot got {} m closer to its goal in {} s", params.executive.progress_min_m,
                                params.executive.progress_window_s)});
+      say(fmt::format("t = {:.1f} s: deadlock, {}/{} arrived{}", t, n - stuck.size(), n, hybrid ? "; planning an escape" : ""));
       // Alg. 1 line 8: escape through the planner (hybrid), else the run ends here.
       if (hybrid && try_escape(x_now)) {
         begin_phase();
         continue;
       }
-      result.status = "deadlock";
+      result.status = planning_exhausted ? "timeout" : "deadlock";
+      if (planning_exhausted) {
+        note({t, "planning_budget", stuck, result.planning_time_s,
+              fmt::format("the run's planning budget of {} s is spent", params.executive.planning_budget_s)});
+      }
       break;
     }
   }

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,8 @@ struct SimulationOptions {
   ControlLaw law = ControlLaw::kCorrected;
   std::uint64_t seed = 1;
   std::string method = "field";  ///< "field" (no planner) or "hybrid" (paper Alg. 1: escapes on deadlock)
+  /// Progress lines for a person watching (deadlocks, escapes, every 100 s simulated); may be empty.
+  std::function<void(const std::string&)> progress;
 };
 
 /// \brief One accepted integrator step: time and the state [x0, y0, vx0, vy0, x1, ...].
