@@ -26,31 +26,42 @@ Runner add_simulate_command(CLI::App& app) {
     std::size_t robots = 0;
     std::uint64_t seed = 1;
     std::optional<double> timeout_s;
+    std::optional<double> planning_budget_s;
     std::string out = "certnav-run";
     std::string law = "corrected";
+    std::string planner = "est";
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("SCENE", opt->scene, "Scene .json")->required();
-  cmd->add_option("--method", opt->method, "field (the policy alone) or hybrid (with certified escapes); centralized: issue 4")
-      ->capture_default_str();
+  cmd->add_option("--method", opt->method,
+                  "field (the policy alone), hybrid (the paper: certified escapes on deadlock) or centralized (one certified "
+                  "plan for all robots from the start, executive.planning_budget_s as its cap)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"field", "hybrid", "centralized"}));
+  cmd->add_option("--planner", opt->planner, "The centralized baseline's planner: est or rrt-connect (escapes always use EST)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"est", "rrt-connect"}));
   cmd->add_option("--robots", opt->robots, "Use the scene's first N robots");
   cmd->add_option("--seed", opt->seed, "Seed of the disturbance constants")->capture_default_str();
   cmd->add_option("--timeout", opt->timeout_s, "Simulated-time budget [s] (default: the scene's executive.timeout_s)");
+  cmd->add_option("--planning-budget", opt->planning_budget_s,
+                  "Planning time a run may spend [s] (default: executive.planning_budget_s); the centralized baseline's cap");
   cmd->add_option("--out", opt->out, "Run directory (created if missing)")->capture_default_str();
   cmd->add_option("--law", opt->law, "corrected (DESIGN 1.2) or printed (the paper's eq. 3, to see it flagged)")
       ->capture_default_str()
       ->check(CLI::IsMember({"corrected", "printed"}));
   return [opt]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
-    if (opt->method != "field" && opt->method != "hybrid") {
-      throw InputError("(command line)", "--method", "field or hybrid (centralized arrives with the rest of issue 4)", opt->method);
-    }
     Scene scene = load_scene(opt->scene);
     if (opt->robots > 0) keep_first_robots(scene, opt->robots);
     if (scene.robots.empty()) throw InputError(opt->scene, "robots", "at least one robot");
     if (opt->timeout_s) {
       if (!(*opt->timeout_s > 0.0)) throw InputError("(command line)", "--timeout", "a number > 0 seconds");
       scene.parameters.executive.timeout_s = *opt->timeout_s;
+    }
+    if (opt->planning_budget_s) {
+      if (!(*opt->planning_budget_s > 0.0)) throw InputError("(command line)", "--planning-budget", "a number > 0 seconds");
+      scene.parameters.executive.planning_budget_s = *opt->planning_budget_s;
     }
     progress("importing " + opt->scene);
     const World world = build_world(scene);
@@ -62,11 +73,13 @@ Runner add_simulate_command(CLI::App& app) {
     }
     check_field_start(scene, cover);
     progress(fmt::format("simulating {} robots, method {} ({} law), seed {}", scene.robots.size(), opt->method, opt->law, opt->seed));
-    SimulationOptions options{opt->law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected, opt->seed, opt->method, {}};
+    const PlannerAlgorithm planner = opt->planner == "est" ? PlannerAlgorithm::kEst : PlannerAlgorithm::kRrtConnect;
+    SimulationOptions options{opt->law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected, opt->seed, opt->method,
+                              planner, {}};
     options.progress = [](const std::string& line) { progress(line); };
     const SimulationResult result = simulate_field(scene, world, cover, options);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_run_outputs(opt->out, scene, world, result, {opt->method, opt->seed, wall, &cover, &certificate});
+    write_run_outputs(opt->out, scene, world, result, {opt->method, opt->method == "field" ? "" : (opt->method == "hybrid" ? "est" : opt->planner), opt->seed, wall, &cover, &certificate});
     std::size_t arrived = 0;
     for (bool a : result.arrived) arrived += a ? 1 : 0;
     std::cout << fmt::format(

@@ -9,6 +9,7 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/est/EST.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -179,6 +180,8 @@ bool escape_motion_valid(const EscapeProblem& p, const std::vector<Vec2>& a, con
   return true;
 }
 
+const char* planner_name(PlannerAlgorithm algorithm) { return algorithm == PlannerAlgorithm::kEst ? "est" : "rrt-connect"; }
+
 void seed_planner(std::uint64_t seed) {
   static std::once_flag once;
   std::call_once(once, [seed] {
@@ -221,10 +224,18 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
   }
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(s, g, 1e-9);
-  auto est = std::make_shared<og::EST>(si);
-  if (options.range_m > 0.0) est->setRange(options.range_m);
-  est->setProblemDefinition(pdef);
-  est->setup();
+  ob::PlannerPtr planner;
+  if (options.algorithm == PlannerAlgorithm::kEst) {
+    auto est = std::make_shared<og::EST>(si);
+    if (options.range_m > 0.0) est->setRange(options.range_m);
+    planner = est;
+  } else {
+    auto rrt = std::make_shared<og::RRTConnect>(si);
+    if (options.range_m > 0.0) rrt->setRange(options.range_m);
+    planner = rrt;
+  }
+  planner->setProblemDefinition(pdef);
+  planner->setup();
 
   const auto budget = static_cast<long>(options.time_limit_s * options.iterations_per_second);
   long iterations = 0;
@@ -234,7 +245,7 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
     return ++iterations > budget ||
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > wall_cap;
   });
-  const ob::PlannerStatus status = est->solve(stop);
+  const ob::PlannerStatus status = planner->solve(stop);
   plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   plan.status = status.asString();
   if (status != ob::PlannerStatus::EXACT_SOLUTION && status != ob::PlannerStatus::APPROXIMATE_SOLUTION) return plan;

@@ -294,7 +294,8 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   model.ppc_k = params.ppc.k;
   model.ppc_kv = params.ppc.k_v;
   const bool hybrid = options.method == "hybrid";
-  const auto [tau, rho] = hybrid ? choose_funnel(scene, cover) : std::pair<double, double>{0.0, 0.0};
+  const bool centralized = options.method == "centralized";
+  const auto [tau, rho] = hybrid || centralized ? choose_funnel(scene, cover) : std::pair<double, double>{0.0, 0.0};
   model.rho = rho;
 
   // --- set up CVODES ---------------------------------------------------------------------------
@@ -493,11 +494,10 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   // Alg. 2: subsets in heuristic order, NRobMP and MPTimeout growing, EST, exact certificate; the first
   // certified path is executed. Returns false when no subset yields one.
   bool planning_exhausted = false;  // the run's planning budget (executive.planning_budget_s) is spent
-  const auto try_escape = [&](const std::vector<Vec2>& x_now) {
-    if (result.escapes >= kMaxEscapes) return false;
-    seed_planner(options.seed);
-    std::vector<bool> arrived(n);
-    for (std::size_t i = 0; i < n; ++i) arrived[i] = (x_now[i] - goals[i]).norm() <= params.executive.goal_tolerance_m;
+  // One planner call for the robots `subset` from x_now (Alg. 2 line 8), its certificate and, when it is
+  // certified, the start of its execution. Returns true when the escape runs.
+  const auto attempt = [&](const std::vector<Vec2>& x_now, const std::vector<int>& subset, double time_limit,
+                           PlannerAlgorithm algorithm) {
     EscapeProblem problem;
     problem.geometry = &world.geometry;
     problem.field_discs = &cover.discs;
@@ -508,6 +508,63 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     problem.tau_m = tau;
     problem.workspace = world.workspace;
     problem.min_progress_m = params.executive.progress_min_m;
+    problem.moving = subset;
+    const EscapePlan plan =
+        plan_escape(problem, {algorithm, time_limit, params.executive.est_iterations_per_s, params.executive.est_range_m});
+    result.planning_time_s += plan.planning_time_s;
+    PlannerCall call{t, subset, time_limit, plan.planning_time_s, plan.status, -1, false};
+    if (!plan.found) {
+      say(fmt::format("  {} on robots {} ({:g} s budget): {} after {:.2f} s", planner_name(algorithm), fmt::join(subset, ","),
+                      time_limit, plan.status, plan.planning_time_s));
+      result.planner_calls.push_back(call);
+      return false;
+    }
+    // Certify before execution (DESIGN §2 step 3); an uncertified path is never run.
+    EscapeRequest request;
+    request.moving = subset;
+    request.path = plan.path;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (std::find(subset.begin(), subset.end(), static_cast<int>(j)) == subset.end()) {
+        request.stationary.push_back(static_cast<int>(j));
+        request.stationary_positions.push_back(x_now[j]);
+      }
+    }
+    request.radii = radii;
+    request.rho_m = rho;
+    request.tau_m = tau;
+    request.workspace = world.workspace;
+    const TubeCertificate certificate = certify_tube(world.geometry, request);
+    call.certificate = static_cast<int>(result.certificates.size());
+    result.certificates.push_back(certificate_to_json(certificate));
+    note({t, certificate.certified ? "escape_certified" : "escape_rejected", subset, certificate.min_margin_m,
+          fmt::format("{} waypoints, witness {} robot {} other {}", plan.path.size(), certificate.worst.kind,
+                      certificate.worst.robot, certificate.worst.other)});
+    if (!certificate.certified) {
+      result.planner_calls.push_back(call);
+      return false;
+    }
+    call.executed = true;
+    result.planner_calls.push_back(call);
+    escape_path.emplace(plan.path, params.ppc.path_speed_m_s);
+    model.escape = &*escape_path;
+    model.escape_start = t;
+    model.hold = x_now;
+    model.escape_slot.assign(n, -1);
+    for (std::size_t m = 0; m < subset.size(); ++m) model.escape_slot[static_cast<std::size_t>(subset[m])] = static_cast<int>(m);
+    escape_end = t + escape_path->duration_s() + kSettle_s;
+    ++result.escapes;
+    say(fmt::format("t = {:.1f} s: escape {} certified for robots {} ({} waypoints, {:.1f} s of path, planning {:.2f} s so far)",
+                    t, result.escapes, fmt::join(subset, ","), plan.path.size(), escape_path->duration_s(),
+                    result.planning_time_s));
+    return true;
+  };
+  // Alg. 2: subsets in heuristic order, NRobMP and MPTimeout growing, EST, exact certificate; the first
+  // certified path is executed. Returns false when no subset yields one.
+  const auto try_escape = [&](const std::vector<Vec2>& x_now) {
+    if (result.escapes >= kMaxEscapes) return false;
+    seed_planner(options.seed);
+    std::vector<bool> arrived(n);
+    for (std::size_t i = 0; i < n; ++i) arrived[i] = (x_now[i] - goals[i]).norm() <= params.executive.goal_tolerance_m;
     double time_limit = params.executive.planner_initial_timeout_s;
     const std::size_t per_level = std::max<std::size_t>(8, 2 * n);
     for (auto k = static_cast<std::size_t>(params.executive.planner_initial_robots); k <= n; ++k, time_limit *= 2.0) {
@@ -515,62 +572,38 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
       for (std::size_t tried = 0; tried < per_level; ++tried) {
         const auto subset = order.next();
         if (!subset) break;
-        problem.moving = *subset;
         const double remaining = params.executive.planning_budget_s - result.planning_time_s;
         if (remaining <= 0.0) {
           planning_exhausted = true;
           return false;
         }
-        const EscapePlan plan = plan_escape(problem, {std::min(time_limit, remaining), params.executive.est_iterations_per_s, params.executive.est_range_m});
-        result.planning_time_s += plan.planning_time_s;
-        PlannerCall call{t, *subset, time_limit, plan.planning_time_s, plan.status, -1, false};
-        if (!plan.found) say(fmt::format("  EST on robots {} ({:g} s budget): {} after {:.2f} s", fmt::join(*subset, ","), time_limit, plan.status, plan.planning_time_s));
-        if (plan.found) {
-          // Certify before execution (DESIGN §2 step 3); an uncertified path is never run.
-          EscapeRequest request;
-          request.moving = *subset;
-          request.path = plan.path;
-          for (std::size_t j = 0; j < n; ++j) {
-            if (std::find(subset->begin(), subset->end(), static_cast<int>(j)) == subset->end()) {
-              request.stationary.push_back(static_cast<int>(j));
-              request.stationary_positions.push_back(x_now[j]);
-            }
-          }
-          request.radii = radii;
-          request.rho_m = rho;
-          request.tau_m = tau;
-          request.workspace = world.workspace;
-          const TubeCertificate certificate = certify_tube(world.geometry, request);
-          call.certificate = static_cast<int>(result.certificates.size());
-          result.certificates.push_back(certificate_to_json(certificate));
-          note({t, certificate.certified ? "escape_certified" : "escape_rejected", *subset, certificate.min_margin_m,
-                fmt::format("{} waypoints, witness {} robot {} other {}", plan.path.size(), certificate.worst.kind,
-                            certificate.worst.robot, certificate.worst.other)});
-          if (certificate.certified) {
-            call.executed = true;
-            result.planner_calls.push_back(call);
-            escape_path.emplace(plan.path, params.ppc.path_speed_m_s);
-            model.escape = &*escape_path;
-            model.escape_start = t;
-            model.hold = x_now;
-            model.escape_slot.assign(n, -1);
-            for (std::size_t m = 0; m < subset->size(); ++m) model.escape_slot[static_cast<std::size_t>((*subset)[m])] = static_cast<int>(m);
-            escape_end = t + escape_path->duration_s() + kSettle_s;
-            ++result.escapes;
-            say(fmt::format("t = {:.1f} s: escape {} certified for robots {} ({} waypoints, {:.1f} s of path, planning {:.2f} s so far)",
-                            t, result.escapes, fmt::join(*subset, ","), plan.path.size(), escape_path->duration_s(),
-                            result.planning_time_s));
-            return true;
-          }
-        }
-        result.planner_calls.push_back(call);
+        if (attempt(x_now, *subset, std::min(time_limit, remaining), PlannerAlgorithm::kEst)) return true;
       }
     }
     return false;
   };
 
+  // The centralized baseline (DESIGN §2): one planner call for all robots in R^{2N} from the starts,
+  // with the run's planning budget as its time limit; the field finishes what the path leaves.
+  if (centralized) {
+    seed_planner(options.seed);
+    std::vector<int> everyone(n);
+    for (std::size_t i = 0; i < n; ++i) everyone[i] = static_cast<int>(i);
+    say(fmt::format("planning one {} path for all {} robots ({:g} s budget)", planner_name(options.planner), n,
+                    params.executive.planning_budget_s));
+    if (attempt(x_prev, everyone, params.executive.planning_budget_s, options.planner)) {
+      begin_phase();
+    } else {
+      // No certified path within the cap: the baseline failed (the field alone is another method).
+      note({t, "planning_budget", everyone, result.planning_time_s,
+            fmt::format("no certified {} path for all robots within {} s", planner_name(options.planner),
+                        params.executive.planning_budget_s)});
+      planning_exhausted = true;
+    }
+  }
+
   result.status = "timeout";
-  while (t < params.executive.timeout_s) {
+  while (!(centralized && planning_exhausted) && t < params.executive.timeout_s) {
     const double t_before = t;
     const int flag = CVode(cv.mem, params.executive.timeout_s, cv.y, &t, CV_ONE_STEP);
     const bool stalled_time = flag >= 0 && !(t > t_before);

@@ -26,6 +26,7 @@ nlohmann::json run_summary(const Scene& scene, const SimulationResult& r, const 
   s["scene"] = scene.name;
   s["status"] = r.status;
   s["method"] = run.method;
+  s["planner"] = run.planner.empty() ? nlohmann::json(nullptr) : nlohmann::json(run.planner);
   s["seed"] = run.seed;
   nlohmann::json robots = nlohmann::json::array();
   for (std::size_t i = 0; i < scene.robots.size(); ++i) {
@@ -58,7 +59,7 @@ nlohmann::json run_summary(const Scene& scene, const SimulationResult& r, const 
   nlohmann::json certificates = nlohmann::json::array();
   for (std::size_t k = 0; k < r.certificates.size(); ++k) certificates.push_back(fmt::format("certificates/escape-{:03d}.json", k));
   s["certificates"] = certificates;
-  if (run.method == "hybrid") {
+  if (run.method != "field") {
     s["rho_m"] = r.rho_m;
     s["tau_m"] = r.tau_m;
     nlohmann::json calls = nlohmann::json::array();

@@ -111,10 +111,12 @@ TEST(CheckCommand, FailsWhenTheSummaryOverstatesTheClearance) {
   EXPECT_NE(check.output.find("summary.min_clearance_obstacle_m"), std::string::npos);
 }
 
-TEST(SimulateCommand, BadInputAndUnimplementedMethods) {
+TEST(SimulateCommand, BadInput) {
   TempDir dir;
   const auto scene = dir.write("s.json", kRoom);
-  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--method", "centralized", "--out", (dir / "x").string()}).exit_code, 2);
+  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--method", "teleport", "--out", (dir / "x").string()}).exit_code, 2);
+  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--method", "centralized", "--planner", "prm", "--out", (dir / "x").string()}).exit_code, 2);
+  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--planning-budget", "0", "--out", (dir / "x").string()}).exit_code, 2);
   EXPECT_EQ(run_certnav({"simulate", scene.string(), "--robots", "9", "--out", (dir / "x").string()}).exit_code, 2);
   EXPECT_EQ(run_certnav({"simulate", scene.string(), "--timeout", "-1", "--out", (dir / "x").string()}).exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "x" / "summary.json"));
@@ -149,6 +151,36 @@ TEST(HybridRun, SolvesScene1WithCertifiedEscapesAndCheckReverifiesThem) {
   const auto bad = run_certnav({"check", (dir / "run").string()});
   EXPECT_EQ(bad.exit_code, 1) << bad.output;
   EXPECT_NE(bad.output.find(first), std::string::npos);
+}
+
+// The centralized baseline: one certified plan for all robots from the start, tracked with PPC, with
+// each planner; `certnav check` re-verifies its certificate. With a budget too small for any plan it
+// fails as a time-out (exit 1), having moved no robot.
+TEST(CentralizedRun, SolvesScene1WithFourRobotsWithEitherPlanner) {
+  const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
+  for (const char* planner : {"est", "rrt-connect"}) {
+    TempDir dir;
+    const auto run = run_certnav({"simulate", scene, "--robots", "4", "--method", "centralized", "--planner", planner, "--out",
+                                  (dir / "run").string()});
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const nlohmann::json s = read_json(dir / "run" / "summary.json");
+    EXPECT_EQ(s["method"], "centralized");
+    EXPECT_EQ(s["planner"], planner);
+    EXPECT_EQ(s["escapes"], 1);
+    ASSERT_EQ(s["planner_calls"].size(), 1U);
+    EXPECT_EQ(s["planner_calls"][0]["robots"].size(), 4U);
+    EXPECT_EQ(read_json(dir / "run" / s["certificates"][0].get<std::string>())["verdict"], "certified");
+    const auto check = run_certnav({"check", (dir / "run").string()});
+    EXPECT_EQ(check.exit_code, 0) << check.output;
+  }
+  TempDir dir;
+  const auto starved = run_certnav({"simulate", scene, "--robots", "12", "--method", "centralized", "--planning-budget", "0.0001",
+                                    "--out", (dir / "run").string()});
+  EXPECT_EQ(starved.exit_code, 1) << starved.output;
+  const nlohmann::json s = read_json(dir / "run" / "summary.json");
+  EXPECT_EQ(s["status"], "timeout");
+  EXPECT_EQ(s["escapes"], 0);
+  EXPECT_EQ(s["sim_time_s"], 0.0);
 }
 
 TEST(HybridRun, RefusesAFunnelWiderThanMinClearance) {

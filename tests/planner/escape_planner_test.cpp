@@ -1,5 +1,5 @@
-// Escape planning: the subset order of Alg. 2 and EST paths that the exact certifier accepts.
-#include "certnav/certificates/tube_certificate.hpp"
+// Escape planning: the subset order of Alg. 2 and the planner's continuous motion rule (the planners'
+// contract is in planner_contract_test.cpp).
 #include "certnav/planner/escape_planner.hpp"
 #include "certnav/planner/subset_order.hpp"
 
@@ -37,35 +37,6 @@ TEST(SubsetOrder, EnumeratesEveryCombinationOnceLazilyAndInNonDecreasingScore) {
     last = score;
   }
   EXPECT_EQ(seen.size(), 84U);  // C(9, 3)
-}
-
-TEST(EscapePlanner, FindsAPathAroundAWallThatTheCertifierAccepts) {
-  // A wall [4, 5] x [-3, 3] between the robot and its goal; a second robot holds station.
-  const ObstacleGeometry g({Polygon{{{4, -3}, {5, -3}, {5, 3}, {4, 3}}, {}}}, {}, std::nullopt);
-  EscapeProblem p;
-  p.geometry = &g;
-  p.moving = {0};
-  p.positions = {{1, 0}, {8, -4}};
-  p.goals = {{8, 0}, {8, -4}};
-  p.radii = {0.3, 0.3};
-  p.tau_m = 0.05;
-  p.workspace = {{0, -5}, {10, 5}};
-  seed_planner(1);
-  const EscapePlan plan = plan_escape(p, {2.0, 2e4, 3.0});
-  ASSERT_TRUE(plan.found) << plan.status;
-  EXPECT_TRUE(plan.exact);
-  EXPECT_GE(plan.path.size(), 3U);  // it cannot go straight
-  for (std::size_t k = 0; k + 1 < plan.path.size(); ++k) EXPECT_TRUE(escape_motion_valid(p, plan.path[k], plan.path[k + 1]));
-  EscapeRequest request;
-  request.moving = p.moving;
-  request.path = plan.path;
-  request.stationary = {1};
-  request.stationary_positions = {p.positions[1]};
-  request.radii = p.radii;
-  request.tau_m = p.tau_m;
-  request.rho_m = p.tau_m / std::sqrt(2.0);
-  request.workspace = p.workspace;
-  EXPECT_TRUE(certify_tube(g, request).certified);
 }
 
 TEST(EscapePlanner, TheMotionValidatorIsContinuousNotSampled) {

@@ -27,7 +27,7 @@ SimulationResult run(const Scene& scene, ControlLaw law = ControlLaw::kCorrected
   const World world = build_world(scene);
   const DiscCover cover = build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m, 2.0});
   check_field_start(scene, cover);
-  return simulate_field(scene, world, cover, {law, seed, "field", {}});
+  return simulate_field(scene, world, cover, {law, seed, "field", PlannerAlgorithm::kEst, {}});
 }
 
 // One robot, no obstacles, no disturbance: with v_r = −kγ the closed loop is linear,

@@ -36,10 +36,17 @@ struct EscapeProblem {
   double min_progress_m = 0.05;     ///< a plan must cut the summed goal distance of S by this much
 };
 
+/// \brief The sampling-based planner: EST (the paper's) or RRT-Connect (a second centralized baseline).
+enum class PlannerAlgorithm { kEst, kRrtConnect };
+
+/// \brief "est" or "rrt-connect" (the names of the command line and of summary.json).
+const char* planner_name(PlannerAlgorithm algorithm);
+
 struct EscapePlannerOptions {
+  PlannerAlgorithm algorithm = PlannerAlgorithm::kEst;
   double time_limit_s = 2.0;             ///< MPTimeout
   double iterations_per_second = 2e4;    ///< the deterministic budget: time_limit_s × this
-  double range_m = 0.0;                  ///< EST range; 0 = OMPL's default (0.2 × the space's extent)
+  double range_m = 0.0;                  ///< the planner's range; 0 = OMPL's default (0.2 × the space's extent)
 };
 
 struct EscapePlan {

@@ -9,6 +9,7 @@
 #include "certnav/lib/field_policy.hpp"
 #include "certnav/lib/scene.hpp"
 #include "certnav/lib/world.hpp"
+#include "certnav/planner/escape_planner.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -22,7 +23,8 @@ namespace certnav {
 struct SimulationOptions {
   ControlLaw law = ControlLaw::kCorrected;
   std::uint64_t seed = 1;
-  std::string method = "field";  ///< "field" (no planner) or "hybrid" (paper Alg. 1: escapes on deadlock)
+  std::string method = "field";  ///< "field" (no planner), "hybrid" (paper Alg. 1) or "centralized" (one plan for all)
+  PlannerAlgorithm planner = PlannerAlgorithm::kEst;  ///< the centralized baseline's planner (escapes use EST)
   /// Progress lines for a person watching (deadlocks, escapes, every 100 s simulated); may be empty.
   std::function<void(const std::string&)> progress;
 };

@@ -16,6 +16,7 @@ namespace certnav {
 
 struct RunDescription {
   std::string method;
+  std::string planner;  ///< "est" or "rrt-connect" for the planning methods; empty for "field"
   std::uint64_t seed = 0;
   double wall_time_s = 0.0;
   const DiscCover* cover = nullptr;
