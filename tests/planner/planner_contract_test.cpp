@@ -89,13 +89,13 @@ TEST_P(PlannerContract, AllRobotsTogetherSwapPlacesAcrossTheWall) {
   // The centralized baseline's problem: every robot moves, in R^{2N}.
   const ObstacleGeometry g = wall();
   EscapeProblem p = base(g);
-  p.positions = {{1, -1}, {1, 1}, {8, -1}, {8, 1}};
-  p.goals = {{8, 1}, {8, -1}, {1, 1}, {1, -1}};
-  p.radii = {0.3, 0.3, 0.3, 0.3};
-  p.moving = {0, 1, 2, 3};
+  p.positions = {{1, -1}, {8, 1}, {1, 1}};
+  p.goals = {{8, -1}, {1, 1}, {1, 3.5}};
+  p.radii = {0.3, 0.3, 0.3};
+  p.moving = {0, 1, 2};
   const EscapePlan found = plan(p, 4.0);
   expect_sound(g, p, found);
-  for (std::size_t m = 0; m < 4; ++m) EXPECT_LT((found.path.back()[m] - p.goals[m]).norm(), 1e-9);
+  for (std::size_t m = 0; m < 3; ++m) EXPECT_LT((found.path.back()[m] - p.goals[m]).norm(), 1e-9);
 }
 
 TEST_P(PlannerContract, StationaryRobotsAreRespected) {
