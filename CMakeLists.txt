@@ -40,6 +40,7 @@ find_package(fmt 9 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
 find_package(CGAL 5.5 REQUIRED CONFIG)
 find_package(Ceres 2.1 REQUIRED CONFIG)
+find_package(TBB REQUIRED CONFIG)  # the bench command's task arena
 
 # stb (Debian's libstb-dev) ships a compiled libstb plus headers under include/stb.
 find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)

@@ -1,6 +1,10 @@
 #include "commands.hpp"
 
+#include "certnav/lib/input_error.hpp"
+
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <iostream>
 
 namespace certnav::cli {
@@ -18,5 +22,11 @@ void progress(const std::string& line) {
 }
 
 void set_quiet(bool quiet) { g_quiet = quiet; }
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "(file)", "a readable file");
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 }  // namespace certnav::cli

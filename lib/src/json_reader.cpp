@@ -68,6 +68,12 @@ std::string JsonObjectReader::element_path(const std::string& key, std::size_t i
 
 bool JsonObjectReader::has(const std::string& key) const { return value_.contains(key); }
 
+bool JsonObjectReader::null(const std::string& key) {
+  if (!value_.contains(key) || !value_.at(key).is_null()) return false;
+  read_.insert(key);
+  return true;
+}
+
 const nlohmann::json& JsonObjectReader::required(const std::string& key) {
   read_.insert(key);
   if (!value_.contains(key)) throw InputError(file_, field(key), "a value (the field is missing)");

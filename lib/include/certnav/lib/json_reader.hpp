@@ -23,6 +23,8 @@ class JsonObjectReader {
   JsonObjectReader(const nlohmann::json& value, std::string file, std::string path);
 
   [[nodiscard]] bool has(const std::string& key) const;
+  /// \brief True when the member is present and null (it then counts as read).
+  bool null(const std::string& key);
   /// \brief A finite number.
   double number(const std::string& key);
   /// \brief A finite number > 0.

@@ -1,0 +1,74 @@
+#pragma once
+// Experiment statistics for `certnav bench` (DESIGN §3: analysis/ owns them): one record per finished
+// run (a line of runs.jsonl), grouped by scene × robot count × method into the paper's tables — success
+// rate, median total planning time (the paper's Alg. 2 line 8 time), median wall time, violations —
+// and the cactus data (planning times of the solved runs, sorted). A run counts as solved only when it
+// reached `success` with zero violations of any monitor and `certnav check` accepted it; runs that hit
+// a cap count as failures, as in the paper.
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace certnav {
+
+/// \brief What one bench run is: the sweep's coordinates.
+struct BenchRunSpec {
+  std::string scene;  ///< the scene's file stem (e.g. "scene1")
+  std::size_t robots = 0;
+  std::string method;  ///< hybrid, centralized or field
+  std::uint64_t seed = 1;
+  /// Stable identifier, also the run's directory name: scene-N-method-sSEED.
+  std::string id() const;
+};
+
+/// \brief A finished run: its spec and the fields of its summary.json and check that the tables use.
+struct BenchRecord {
+  BenchRunSpec spec;
+  std::string status;  ///< summary.json's status, or "cap" (wall cap hit) or "crash" (no summary)
+  bool check_holds = false;
+  bool solved = false;
+  double planning_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double sim_time_s = 0.0;
+  double verification_time_s = 0.0;
+  long escapes = 0;
+  long violations = 0;  ///< Lyapunov + safety + disturbance + funnel
+  double min_clearance_obstacle_m = 0.0;
+  double min_clearance_robot_m = 0.0;
+  double min_funnel_margin_m = 0.0;  ///< NaN when the run had no escape
+};
+
+nlohmann::json record_to_json(const BenchRecord& record);
+/// \throws InputError naming `source` and the field when a line is malformed.
+BenchRecord record_from_json(const nlohmann::json& j, const std::string& source);
+
+/// \brief One row of the tables: a scene × robot count × method.
+struct BenchRow {
+  std::string scene;
+  std::size_t robots = 0;
+  std::string method;
+  std::size_t runs = 0;
+  std::size_t solved = 0;
+  std::size_t capped = 0;
+  double median_planning_s = 0.0;  ///< over solved runs (NaN when none)
+  double median_wall_s = 0.0;      ///< over solved runs (NaN when none)
+  long violations = 0;             ///< summed over all runs
+  std::size_t check_failures = 0;
+  long escapes = 0;                ///< executed escapes, summed over all runs
+  std::vector<double> solved_planning_s;  ///< cactus data: sorted planning times of solved runs
+};
+
+/// \brief Groups records into rows, in a fixed order (scene, robots, method) whatever the order of
+/// the records; duplicates of one run id are an error (a merge of overlapping shards).
+std::vector<BenchRow> summarize(const std::vector<BenchRecord>& records);
+
+/// \brief The table as GitHub-flavoured Markdown and as CSV (the same numbers).
+std::string rows_to_markdown(const std::vector<BenchRow>& rows);
+std::string rows_to_csv(const std::vector<BenchRow>& rows);
+
+double median(std::vector<double> values);
+
+}  // namespace certnav

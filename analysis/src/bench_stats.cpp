@@ -1,0 +1,138 @@
+#include "certnav/analysis/bench_stats.hpp"
+
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <tuple>
+
+namespace certnav {
+
+std::string BenchRunSpec::id() const { return fmt::format("{}-{}-{}-s{}", scene, robots, method, seed); }
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+}  // namespace
+
+nlohmann::json record_to_json(const BenchRecord& r) {
+  return {{"id", r.spec.id()},
+          {"scene", r.spec.scene},
+          {"robots", r.spec.robots},
+          {"method", r.spec.method},
+          {"seed", r.spec.seed},
+          {"status", r.status},
+          {"check_holds", r.check_holds},
+          {"solved", r.solved},
+          {"planning_time_s", r.planning_time_s},
+          {"wall_time_s", r.wall_time_s},
+          {"sim_time_s", r.sim_time_s},
+          {"verification_time_s", r.verification_time_s},
+          {"escapes", r.escapes},
+          {"violations", r.violations},
+          {"min_clearance_obstacle_m", number_or_null(r.min_clearance_obstacle_m)},
+          {"min_clearance_robot_m", number_or_null(r.min_clearance_robot_m)},
+          {"min_funnel_margin_m", number_or_null(r.min_funnel_margin_m)}};
+}
+
+BenchRecord record_from_json(const nlohmann::json& j, const std::string& source) {
+  JsonObjectReader in(j, source, "");
+  BenchRecord r;
+  const std::string id = in.string("id");
+  r.spec.scene = in.string("scene");
+  r.spec.robots = static_cast<std::size_t>(in.integer_in("robots", 1, 1000000));
+  r.spec.method = in.string("method");
+  r.spec.seed = static_cast<std::uint64_t>(in.integer_in("seed", 0, std::numeric_limits<long>::max()));
+  if (r.spec.id() != id) throw InputError(source, "id", "scene-robots-method-sSEED matching the other fields", id);
+  r.status = in.string("status");
+  r.check_holds = in.boolean("check_holds");
+  r.solved = in.boolean("solved");
+  r.planning_time_s = in.number("planning_time_s");
+  r.wall_time_s = in.number("wall_time_s");
+  r.sim_time_s = in.number("sim_time_s");
+  r.verification_time_s = in.number("verification_time_s");
+  r.escapes = in.integer_in("escapes", 0, std::numeric_limits<long>::max());
+  r.violations = in.integer_in("violations", 0, std::numeric_limits<long>::max());
+  const auto optional_number = [&](const std::string& key) {
+    return in.null(key) ? kNaN : in.number(key);
+  };
+  r.min_clearance_obstacle_m = optional_number("min_clearance_obstacle_m");
+  r.min_clearance_robot_m = optional_number("min_clearance_robot_m");
+  r.min_funnel_margin_m = optional_number("min_funnel_margin_m");
+  in.finish();
+  return r;
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return kNaN;
+  std::sort(values.begin(), values.end());
+  const std::size_t k = values.size() / 2;
+  return values.size() % 2 == 1 ? values[k] : 0.5 * (values[k - 1] + values[k]);
+}
+
+std::vector<BenchRow> summarize(const std::vector<BenchRecord>& records) {
+  std::set<std::string> ids;
+  std::map<std::tuple<std::string, std::size_t, std::string>, std::vector<const BenchRecord*>> groups;
+  for (const BenchRecord& r : records) {
+    if (!ids.insert(r.spec.id()).second) throw InputError(r.spec.id(), "id", "each run once (overlapping shards?)");
+    groups[{r.spec.scene, r.spec.robots, r.spec.method}].push_back(&r);
+  }
+  std::vector<BenchRow> rows;
+  for (const auto& [key, group] : groups) {
+    BenchRow row;
+    std::tie(row.scene, row.robots, row.method) = key;
+    std::vector<double> walls;
+    for (const BenchRecord* r : group) {
+      ++row.runs;
+      row.violations += r->violations;
+      row.escapes += r->escapes;
+      if (r->status == "cap") ++row.capped;
+      if (!r->check_holds && r->status != "cap" && r->status != "crash") ++row.check_failures;
+      if (r->solved) {
+        ++row.solved;
+        row.solved_planning_s.push_back(r->planning_time_s);
+        walls.push_back(r->wall_time_s);
+      }
+    }
+    std::sort(row.solved_planning_s.begin(), row.solved_planning_s.end());
+    row.median_planning_s = median(row.solved_planning_s);
+    row.median_wall_s = median(walls);
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+namespace {
+std::string seconds(double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v) : std::string("–"); }
+}  // namespace
+
+std::string rows_to_markdown(const std::vector<BenchRow>& rows) {
+  std::string out =
+      "| scene | robots | method | solved | capped | median planning [s] | median wall [s] | escapes | violations | check failures |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const BenchRow& r : rows) {
+    out += fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} |\n", r.scene, r.robots, r.method, r.solved, r.runs,
+                       r.capped, seconds(r.median_planning_s), seconds(r.median_wall_s), r.escapes, r.violations,
+                       r.check_failures);
+  }
+  return out;
+}
+
+std::string rows_to_csv(const std::vector<BenchRow>& rows) {
+  std::string out = "scene,robots,method,runs,solved,capped,median_planning_s,median_wall_s,escapes,violations,check_failures\n";
+  for (const BenchRow& r : rows) {
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.scene, r.robots, r.method, r.runs, r.solved, r.capped,
+                       std::isfinite(r.median_planning_s) ? fmt::format("{:.17g}", r.median_planning_s) : "",
+                       std::isfinite(r.median_wall_s) ? fmt::format("{:.17g}", r.median_wall_s) : "", r.escapes,
+                       r.violations, r.check_failures);
+  }
+  return out;
+}
+
+}  // namespace certnav

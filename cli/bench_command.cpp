@@ -1,0 +1,335 @@
+// `certnav bench` (DESIGN §5): experiment sweeps, scenes × robot counts × methods × seeds.
+// Each run is a child `certnav simulate` process (isolation: a crash or a wall-cap kill costs that run
+// only, and OMPL's process-wide seed stays per run, so results do not depend on the scheduling); the
+// parent re-checks it with `check_run`, then appends its record to runs.jsonl by rewriting the file
+// atomically, so a sweep killed at any moment resumes from the last finished run with nothing lost.
+#include "commands.hpp"
+
+#include "certnav/analysis/bench_stats.hpp"
+#include "certnav/analysis/run_check.hpp"
+#include "certnav/lib/atomic_file.hpp"
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
+#include "certnav/version.hpp"
+
+#include <fmt/format.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
+
+extern char** environ;
+
+namespace certnav::cli {
+namespace fs = std::filesystem;
+namespace {
+
+struct BenchOptions {
+  std::vector<std::string> scenes;
+  std::vector<std::size_t> robots;
+  std::vector<std::string> methods{"hybrid", "centralized"};
+  std::size_t seeds = 20;
+  std::uint64_t first_seed = 1;
+  std::size_t jobs = 0;
+  std::string shard;
+  std::string out = "certnav-bench";
+  double centralized_budget_s = 10.0;
+  double wall_cap_s = 600.0;
+  bool keep_traces = false;
+  std::vector<std::string> merge;
+};
+
+const std::vector<std::string> kPaperScenes{"scene1", "willow-garage", "mit-building31", "mit-stata-basement", "ut-gdc-3ne"};
+
+// A scene argument is a bundled name or a path to a .json; the record keeps the file stem.
+fs::path scene_path(const std::string& scene) {
+  if (scene.size() > 5 && scene.ends_with(".json")) return fs::absolute(scene);
+  return fs::absolute(fs::path(scenes_dir()) / (scene + ".json"));
+}
+
+std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  std::size_t k = 0, n = 0;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    k = std::stoul(text.substr(0, slash));
+    n = std::stoul(text.substr(slash + 1));
+  } catch (const std::exception&) {
+    throw InputError("(command line)", "--shard", "K/N with 1 <= K <= N, e.g. 2/8", text);
+  }
+  if (n == 0 || k == 0 || k > n) throw InputError("(command line)", "--shard", "K/N with 1 <= K <= N, e.g. 2/8", text);
+  return {k, n};
+}
+
+// The sweep in its fixed order; a shard K/N keeps the runs whose index is K−1 mod N.
+std::vector<BenchRunSpec> sweep(const BenchOptions& o) {
+  std::vector<BenchRunSpec> runs;
+  const auto [k, n] = o.shard.empty() ? std::pair<std::size_t, std::size_t>{1, 1} : parse_shard(o.shard);
+  std::size_t index = 0;
+  for (const std::string& scene : o.scenes) {
+    std::vector<std::size_t> counts = o.robots;
+    if (counts.empty()) counts = scene == "scene1" ? std::vector<std::size_t>{4, 8, 12} : std::vector<std::size_t>{5, 10, 15};
+    for (std::size_t robots : counts) {
+      for (const std::string& method : o.methods) {
+        for (std::uint64_t s = o.first_seed; s < o.first_seed + o.seeds; ++s, ++index) {
+          if (index % n == k - 1) runs.push_back({fs::path(scene).stem().string(), robots, method, s});
+        }
+      }
+    }
+  }
+  return runs;
+}
+
+nlohmann::json sweep_description(const BenchOptions& o) {
+  nlohmann::json scenes = nlohmann::json::array();
+  for (const std::string& s : o.scenes) scenes.push_back(scene_path(s).string());
+  return {{"format", "certnav-bench/1"},     {"scenes", scenes},           {"robots", o.robots},
+          {"methods", o.methods},            {"seeds", o.seeds},           {"first_seed", o.first_seed},
+          {"shard", o.shard},                {"centralized_planning_budget_s", o.centralized_budget_s},
+          {"wall_cap_s", o.wall_cap_s}};
+}
+
+std::vector<BenchRecord> read_records(const fs::path& file) {
+  std::vector<BenchRecord> records;
+  std::ifstream in(file);
+  if (!in) return records;
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    const std::string where = fmt::format("{}:{}", file.string(), number);
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::parse_error&) {
+      throw InputError(where, "(line)", "one JSON object per line, as certnav bench writes them");
+    }
+    if (!j.is_object()) throw InputError(where, "(line)", "a JSON object");
+    records.push_back(record_from_json(j, where));
+  }
+  return records;
+}
+
+// Spawns `certnav -q simulate ...`, output to dir/simulate.log; kills it after the wall cap.
+// Returns the exit code, or −1 when the cap was hit.
+int run_child(const std::vector<std::string>& args, const fs::path& log, double cap_s) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) throw std::runtime_error(fmt::format("cannot start {}: {}", args[0], std::strerror(spawned)));
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > cap_s) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::path& runs_dir) {
+  const fs::path dir = runs_dir / spec.id();
+  fs::remove_all(dir);  // what a killed sweep left of this run
+  fs::create_directories(dir);
+  std::vector<std::string> args{fs::canonical("/proc/self/exe").string(), "-q", "simulate", scene_path(spec.scene).string(),
+                                "--robots", std::to_string(spec.robots), "--method", spec.method, "--seed",
+                                std::to_string(spec.seed), "--out", dir.string()};
+  if (spec.method == "centralized") {
+    args.push_back("--planning-budget");
+    args.push_back(fmt::format("{}", o.centralized_budget_s));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const int code = run_child(args, dir / "simulate.log", o.wall_cap_s);
+  BenchRecord r;
+  r.spec = spec;
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.min_clearance_obstacle_m = r.min_clearance_robot_m = r.min_funnel_margin_m = std::nan("");
+  if (code == -1 || !fs::exists(dir / "summary.json")) {
+    r.status = code == -1 ? "cap" : "crash";
+    return r;
+  }
+  const nlohmann::json s = parse_json_file((dir / "summary.json").string());
+  r.status = s.at("status").get<std::string>();
+  r.planning_time_s = s.at("planning_time_s").get<double>();
+  r.sim_time_s = s.at("sim_time_s").get<double>();
+  r.escapes = s.at("escapes").get<long>();
+  r.violations = s.at("lyapunov_violations").get<long>() + s.at("safety_violations").get<long>() +
+                 s.at("disturbance_violations").get<long>() + s.at("funnel_violations").get<long>();
+  const auto number = [&](const char* key) { return s.at(key).is_number() ? s.at(key).get<double>() : std::nan(""); };
+  r.min_clearance_obstacle_m = number("min_clearance_obstacle_m");
+  r.min_clearance_robot_m = number("min_clearance_robot_m");
+  r.min_funnel_margin_m = number("min_funnel_margin");
+  const auto c0 = std::chrono::steady_clock::now();
+  try {
+    r.check_holds = check_run(dir).all_hold();
+  } catch (const std::exception&) {
+    r.check_holds = false;
+  }
+  r.verification_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+  r.solved = r.status == "success" && r.violations == 0 && r.check_holds;
+  if (!o.keep_traces) fs::remove(dir / "trace.csv");  // ~1 KB per step; summaries and certificates stay
+  return r;
+}
+
+void write_tables(const fs::path& out, std::vector<BenchRecord> records) {
+  std::sort(records.begin(), records.end(), [](const BenchRecord& a, const BenchRecord& b) {
+    return std::tie(a.spec.scene, a.spec.robots, a.spec.method, a.spec.seed) <
+           std::tie(b.spec.scene, b.spec.robots, b.spec.method, b.spec.seed);
+  });
+  const std::vector<BenchRow> rows = summarize(records);
+  write_file_atomically(out / "tables.md", rows_to_markdown(rows));
+  write_file_atomically(out / "tables.csv", rows_to_csv(rows));
+}
+
+std::string records_text(const std::vector<BenchRecord>& records) {
+  std::string text;
+  for (const BenchRecord& r : records) text += record_to_json(r).dump() + "\n";
+  return text;
+}
+
+// Progress: a bar with counts and ETA on a terminal, plain lines otherwise.
+class Progress {
+ public:
+  Progress(std::size_t total, std::size_t done) : total_(total), done_(done), tty_(isatty(STDERR_FILENO) != 0) {}
+  void finished(const BenchRecord& r) {
+    ++done_;
+    ++this_session_;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    const double eta = elapsed / static_cast<double>(this_session_) * static_cast<double>(total_ - done_);
+    if (tty_) {
+      const std::size_t width = 30, filled = total_ > 0 ? width * done_ / total_ : width;
+      std::cerr << fmt::format("\r[{}{}] {}/{} runs, ETA {:.0f} s, last {} {}   ", std::string(filled, '#'),
+                               std::string(width - filled, '.'), done_, total_, eta, r.spec.id(), r.status)
+                << std::flush;
+      if (done_ == total_) std::cerr << '\n';
+    } else {
+      progress(fmt::format("{}/{} {} {} ({:.1f} s, planning {:.2f} s){} ETA {:.0f} s", done_, total_, r.spec.id(), r.status,
+                           r.wall_time_s, r.planning_time_s, r.solved ? "" : " NOT SOLVED", eta));
+    }
+  }
+
+ private:
+  std::size_t total_, done_, this_session_ = 0;
+  bool tty_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+Runner add_bench_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("bench",
+                                 "Experiment sweep (scenes x robot counts x methods x seeds; default: the paper's study), "
+                                 "parallel, resumable, shardable; or --merge shard directories");
+  auto o = std::make_shared<BenchOptions>();
+  cmd->add_option("--scene", o->scenes, "Bundled scene name or a scene .json (repeatable; default: the paper's five)");
+  cmd->add_option("--robots", o->robots, "Robot counts for every scene (default: 4 8 12 on scene1, 5 10 15 on floor plans)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--method", o->methods, "Methods (repeatable): hybrid, centralized, field")
+      ->check(CLI::IsMember({"hybrid", "centralized", "field"}))
+      ->capture_default_str();
+  cmd->add_option("--seeds", o->seeds, "Seeds per configuration")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--first-seed", o->first_seed, "First seed")->capture_default_str();
+  cmd->add_option("--jobs", o->jobs, "Runs in parallel (default: the machine's cores)");
+  cmd->add_option("--shard", o->shard, "K/N: run only the K-th of N interleaved parts (cluster arrays)");
+  cmd->add_option("--centralized-budget", o->centralized_budget_s, "Planning cap of the centralized baseline [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--wall-cap", o->wall_cap_s, "Wall-clock cap per run [s]; a run that hits it counts as failed")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--keep-traces", o->keep_traces, "Keep every run's trace.csv (large) after its check");
+  cmd->add_option("--merge", o->merge, "Merge these bench directories (e.g. shards) into --out instead of running");
+  cmd->add_option("--out", o->out, "Bench directory (created if missing; an existing sweep resumes)")->capture_default_str();
+  return [o]() -> int {
+    const fs::path out(o->out);
+    if (!o->merge.empty()) {
+      std::vector<BenchRecord> all;
+      for (const std::string& dir : o->merge) {
+        if (!fs::exists(fs::path(dir) / "runs.jsonl")) throw InputError(dir, "runs.jsonl", "a bench directory (runs.jsonl missing)");
+        for (BenchRecord& r : read_records(fs::path(dir) / "runs.jsonl")) all.push_back(std::move(r));
+      }
+      fs::create_directories(out);
+      write_tables(out, all);  // throws on a run present in two inputs
+      std::sort(all.begin(), all.end(), [](const BenchRecord& a, const BenchRecord& b) { return a.spec.id() < b.spec.id(); });
+      write_file_atomically(out / "runs.jsonl", records_text(all));
+      progress(fmt::format("merged {} runs from {} directories into {}", all.size(), o->merge.size(), out.string()));
+      std::cout << read_text_file((out / "tables.md").string());
+      return 0;
+    }
+    if (o->scenes.empty()) o->scenes = kPaperScenes;
+    for (const std::string& s : o->scenes) {
+      if (!fs::exists(scene_path(s))) throw InputError("(command line)", "--scene", "a bundled scene name or a scene .json file", s);
+    }
+    const std::size_t jobs = o->jobs > 0 ? o->jobs : std::max(1U, std::thread::hardware_concurrency());
+    const std::vector<BenchRunSpec> runs = sweep(*o);
+    fs::create_directories(out / "runs");
+    const nlohmann::json description = sweep_description(*o);
+    if (fs::exists(out / "sweep.json")) {
+      if (parse_json_file((out / "sweep.json").string()) != description) {
+        throw InputError((out / "sweep.json").string(), "(sweep)", "the same sweep options as the run that wrote it (or a new --out)");
+      }
+    } else {
+      write_file_atomically(out / "sweep.json", description.dump(2) + "\n");
+    }
+    std::vector<BenchRecord> records = read_records(out / "runs.jsonl");
+    std::set<std::string> finished;
+    for (const BenchRecord& r : records) finished.insert(r.spec.id());
+    std::vector<BenchRunSpec> todo;
+    for (const BenchRunSpec& r : runs) {
+      if (finished.count(r.id()) == 0) todo.push_back(r);
+    }
+    progress(fmt::format("{} runs in the sweep, {} already done, {} to run with {} jobs; writing {}", runs.size(),
+                         runs.size() - todo.size(), todo.size(), jobs, (out / "runs.jsonl").string()));
+    Progress bar(runs.size(), runs.size() - todo.size());
+    std::mutex mutex;
+    tbb::task_arena arena(static_cast<int>(jobs));
+    arena.execute([&] {
+      tbb::task_group group;
+      for (const BenchRunSpec& spec : todo) {
+        group.run([&, spec] {
+          const BenchRecord r = execute(spec, *o, out / "runs");
+          const std::lock_guard<std::mutex> lock(mutex);
+          records.push_back(r);
+          write_file_atomically(out / "runs.jsonl", records_text(records));
+          bar.finished(r);
+        });
+      }
+      group.wait();
+    });
+    write_tables(out, records);
+    std::cout << read_text_file((out / "tables.md").string());
+    for (const BenchRecord& r : records) {
+      if (r.violations > 0 || (!r.check_holds && r.status != "cap" && r.status != "crash")) return 1;
+    }
+    return 0;
+  };
+}
+
+}  // namespace certnav::cli
