@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -198,7 +199,7 @@ BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::p
   return r;
 }
 
-void write_tables(const fs::path& out, std::vector<BenchRecord> records) {
+void write_tables(const fs::path& out, std::vector<BenchRecord> records, double limit_s) {
   std::sort(records.begin(), records.end(), [](const BenchRecord& a, const BenchRecord& b) {
     return std::tie(a.spec.scene, a.spec.robots, a.spec.method, a.spec.seed) <
            std::tie(b.spec.scene, b.spec.robots, b.spec.method, b.spec.seed);
@@ -206,6 +207,27 @@ void write_tables(const fs::path& out, std::vector<BenchRecord> records) {
   const std::vector<BenchRow> rows = summarize(records);
   write_file_atomically(out / "tables.md", rows_to_markdown(rows));
   write_file_atomically(out / "tables.csv", rows_to_csv(rows));
+  // One OMPL benchmark log per scene × robot count (ompl_benchmark_statistics, Planner Arena).
+  std::map<std::pair<std::string, std::size_t>, std::vector<BenchRecord>> experiments;
+  for (const BenchRecord& r : records) experiments[{r.spec.scene, r.spec.robots}].push_back(r);
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  const std::time_t now = std::time(nullptr);
+  char date[32] = {};
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
+  fs::create_directories(out / "ompl");
+  for (const auto& [key, group] : experiments) {
+    OmplLogHeader header;
+    header.experiment = fmt::format("{}-{}", key.first, key.second);
+    header.host = host;
+    header.date = date;
+    header.versions = fmt::format("certnav {} (bench of certnav simulate runs)", kVersion);
+    double total = 0.0;
+    for (const BenchRecord& r : group) total += r.wall_time_s;
+    header.total_time_s = total;
+    header.time_limit_s = limit_s;
+    write_file_atomically(out / "ompl" / (header.experiment + ".log"), ompl_benchmark_log(header, group));
+  }
 }
 
 std::string records_text(const std::vector<BenchRecord>& records) {
@@ -276,7 +298,7 @@ Runner add_bench_command(CLI::App& app) {
         for (BenchRecord& r : read_records(fs::path(dir) / "runs.jsonl")) all.push_back(std::move(r));
       }
       fs::create_directories(out);
-      write_tables(out, all);  // throws on a run present in two inputs
+      write_tables(out, all, 0.0);  // throws on a run present in two inputs
       std::sort(all.begin(), all.end(), [](const BenchRecord& a, const BenchRecord& b) { return a.spec.id() < b.spec.id(); });
       write_file_atomically(out / "runs.jsonl", records_text(all));
       progress(fmt::format("merged {} runs from {} directories into {}", all.size(), o->merge.size(), out.string()));
@@ -323,7 +345,7 @@ Runner add_bench_command(CLI::App& app) {
       }
       group.wait();
     });
-    write_tables(out, records);
+    write_tables(out, records, o->wall_cap_s);
     std::cout << read_text_file((out / "tables.md").string());
     for (const BenchRecord& r : records) {
       if (r.violations > 0 || (!r.check_holds && r.status != "cap" && r.status != "crash")) return 1;

@@ -61,6 +61,21 @@ TEST(BenchCommand, WritesRecordsAndTablesAndJobsDoNotChangeResults) {
   EXPECT_NE(one.output.find("| scene1 | 4 | hybrid | 3/3 |"), std::string::npos) << one.output;
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "j1" / "tables.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "j1" / "runs" / "scene1-4-hybrid-s1" / "summary.json"));
+  // OMPL's own ompl_benchmark_statistics (Debian's ompl-demos) loads the log into its database, with
+  // certnav's extra fields as columns.
+  const auto db = dir.path() / "bench.db";
+  const std::string load = "cd " + test::shell_quote((dir.path() / "j1").string()) +
+                           " && ompl_benchmark_statistics ompl/scene1-4.log -d " + test::shell_quote(db.string()) + " > /dev/null";
+  ASSERT_EQ(std::system(load.c_str()), 0) << load;
+  const std::string query =
+      "python3 -c \"import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); "
+      "print(c.execute('select count(*), sum(solved), min(certified_clearance_obstacle) > 0 from runs').fetchone())\" " +
+      test::shell_quote(db.string()) + " > " + test::shell_quote((dir.path() / "q.txt").string());
+  ASSERT_EQ(std::system(query.c_str()), 0);
+  std::ifstream q(dir.path() / "q.txt");
+  std::string answer;
+  std::getline(q, answer);
+  EXPECT_EQ(answer, "(6, 6, 1)");
 }
 
 TEST(BenchCommand, AKilledSweepResumesWithNothingLostOrRepeated) {

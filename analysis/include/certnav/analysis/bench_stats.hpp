@@ -71,4 +71,20 @@ std::string rows_to_csv(const std::vector<BenchRow>& rows);
 
 double median(std::vector<double> values);
 
+/// \brief Context of an OMPL benchmark log: what `ompl_benchmark_statistics` stores per experiment.
+struct OmplLogHeader {
+  std::string experiment;  ///< e.g. "scene1-4"
+  std::string host;
+  std::string date;        ///< ISO 8601
+  std::string versions;    ///< certnav and library versions (the log's setup block)
+  double time_limit_s = 0.0;
+  double total_time_s = 0.0;
+};
+
+/// \brief One experiment (a scene × robot count) in OMPL's benchmark log format, one "planner" per
+/// method, one run per record: OMPL's `time` (total planning time) and `solved`, plus certnav's
+/// fields — status (enum), certified clearances, funnel margin, escapes, violations, verification
+/// time — so `ompl_benchmark_statistics` loads it into its database and Planner Arena plots it.
+std::string ompl_benchmark_log(const OmplLogHeader& header, const std::vector<BenchRecord>& records);
+
 }  // namespace certnav
