@@ -14,6 +14,7 @@ add_library(certnav_lib STATIC
   src/ppc_law.cpp
   src/scene.cpp
   src/scene_sampler.cpp
+  src/timed_path.cpp
   src/world.cpp)
 target_include_directories(certnav_lib PUBLIC include PRIVATE src)
 target_link_libraries(certnav_lib

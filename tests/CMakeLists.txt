@@ -7,7 +7,7 @@ add_executable(certnav_tests
   lib/map_mutation_test.cpp
   lib/field_policy_test.cpp
   lib/ppc_law_test.cpp
-  planner/timed_path_test.cpp
+  lib/timed_path_test.cpp
   planner/escape_planner_test.cpp
   planner/planner_contract_test.cpp
   certificates/tube_certificate_test.cpp

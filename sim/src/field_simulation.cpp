@@ -8,7 +8,7 @@
 #include "certnav/lib/ppc_law.hpp"
 #include "certnav/planner/escape_planner.hpp"
 #include "certnav/planner/subset_order.hpp"
-#include "certnav/planner/timed_path.hpp"
+#include "certnav/lib/timed_path.hpp"
 
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>

@@ -1,7 +1,7 @@
 // PPC tracking (paper eqs. 7–8): the funnel |e_ℓ| < ρ holds under the paper's disturbance, V_ppc
 // decreases without disturbance, and an error outside the funnel is reported, not silently tracked.
 #include "certnav/lib/ppc_law.hpp"
-#include "certnav/planner/timed_path.hpp"
+#include "certnav/lib/timed_path.hpp"
 
 #include <gtest/gtest.h>
 

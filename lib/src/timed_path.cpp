@@ -1,4 +1,4 @@
-#include "certnav/planner/timed_path.hpp"
+#include "certnav/lib/timed_path.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,5 +1,5 @@
 // Rest-to-rest quintic timing: C², zero speed at every waypoint, peak speed v_max, same geometry.
-#include "certnav/planner/timed_path.hpp"
+#include "certnav/lib/timed_path.hpp"
 
 #include <gtest/gtest.h>
 
