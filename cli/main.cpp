@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   add(certnav::cli::add_check_command);
   add(certnav::cli::add_demo_command);
   add(certnav::cli::add_bench_command);
+  add(certnav::cli::add_report_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

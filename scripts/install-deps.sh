@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libtbb-dev
   libyaml-cpp-dev libstb-dev
-  python3 ompl-demos
+  python3 ompl-demos gnuplot-nox chromium
 )
 
 missing=()

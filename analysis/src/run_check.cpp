@@ -1,4 +1,5 @@
 #include "certnav/analysis/run_check.hpp"
+#include "certnav/analysis/run_trace.hpp"
 
 #include "certnav/analysis/monitors.hpp"
 #include "certnav/certificates/tube_certificate.hpp"
@@ -16,48 +17,6 @@
 
 namespace certnav {
 namespace {
-
-struct Trace {
-  std::vector<double> t;
-  std::vector<std::vector<Vec2>> x;
-  std::vector<std::string> phase;
-};
-
-Trace read_trace(const std::filesystem::path& path, std::size_t robots) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "(file)", "a readable trace.csv");
-  std::string line;
-  std::getline(in, line);
-  std::string expected = "t,phase";
-  for (std::size_t i = 0; i < robots; ++i) expected += fmt::format(",x{0},y{0},vx{0},vy{0}", i);
-  if (line != expected) throw InputError(path.string(), "(header)", "'" + expected.substr(0, 40) + "...' for " + std::to_string(robots) + " robots");
-  Trace trace;
-  std::size_t row = 0;
-  while (std::getline(in, line)) {
-    ++row;
-    std::stringstream ss(line);
-    std::string cell;
-    std::vector<std::string> cells;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (cells.size() != 2 + 4 * robots) {
-      throw InputError(path.string(), fmt::format("row {}", row), fmt::format("{} columns", 2 + 4 * robots), std::to_string(cells.size()));
-    }
-    const auto number = [&](const std::string& text) {
-      char* end = nullptr;
-      const double v = std::strtod(text.c_str(), &end);
-      if (end == text.c_str() || *end != '\0' || !std::isfinite(v)) {
-        throw InputError(path.string(), fmt::format("row {}", row), "finite numbers", text);
-      }
-      return v;
-    };
-    trace.t.push_back(number(cells[0]));
-    trace.phase.push_back(cells[1]);
-    std::vector<Vec2> x(robots);
-    for (std::size_t i = 0; i < robots; ++i) x[i] = {number(cells[2 + 4 * i]), number(cells[3 + 4 * i])};
-    trace.x.push_back(std::move(x));
-  }
-  return trace;
-}
 
 bool same(double a, double b) { return std::fabs(a - b) <= 1e-12 * (1.0 + std::fabs(a)); }
 
@@ -80,7 +39,7 @@ RunCheckReport check_run(const std::filesystem::path& dir) {
   const std::size_t n = scene.robots.size();
   std::vector<double> radii;
   for (const RobotSpec& r : scene.robots) radii.push_back(r.radius_m);
-  const Trace trace = read_trace(dir / "trace.csv", n);
+  const RunTrace trace = read_trace(dir / "trace.csv", n);
 
   const auto claimed = [&](const char* key) -> std::optional<double> {
     if (!summary.contains(key) || !summary[key].is_number()) return std::nullopt;

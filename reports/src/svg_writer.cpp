@@ -69,10 +69,10 @@ void SvgWriter::title(const std::string& title, const std::string& subtitle) {
 void SvgWriter::begin_world() {
   // World (x right, y up) to screen: x' = (x − minx)·s, y' = top + (maxy − y)·s.
   // Clipped to the view: discs centred in the obstacle frame may reach beyond the workspace.
-  body_ << fmt::format(R"svg(<clipPath id="view"><rect x="0" y="{:.3f}" width="{:.3f}" height="{:.3f}"/></clipPath>)svg",
-                       top_margin_px_, width_px_, height_px_)
-        << fmt::format(R"svg(<g clip-path="url(#view)"><g transform="translate(0 {:.3f}) scale({:.6f} {:.6f}) translate({:.6f} {:.6f})">)svg",
-                       top_margin_px_, scale_, -scale_, -view_.min.x(), -view_.max.y())
+  body_ << fmt::format(R"svg(<clipPath id="{}view"><rect x="0" y="{:.3f}" width="{:.3f}" height="{:.3f}"/></clipPath>)svg",
+                       id_prefix_, top_margin_px_, width_px_, height_px_)
+        << fmt::format(R"svg(<g clip-path="url(#{}view)"><g transform="translate(0 {:.3f}) scale({:.6f} {:.6f}) translate({:.6f} {:.6f})">)svg",
+                       id_prefix_, top_margin_px_, scale_, -scale_, -view_.min.x(), -view_.max.y())
         << '\n';
 }
 
@@ -141,6 +141,29 @@ void SvgWriter::star(const Vec2& centre, double radius, const std::string& fill)
           << fmt::format("{:.6g} {:.6g}", centre.x() + r * std::cos(angle), centre.y() + r * std::sin(angle));
   }
   body_ << "Z\"/>\n";
+}
+
+namespace {
+void path_data(std::ostringstream& out, const std::vector<Vec2>& points) {
+  for (std::size_t k = 0; k < points.size(); ++k) out << (k == 0 ? "M" : "L") << fmt::format("{:.6g} {:.6g}", points[k].x(), points[k].y());
+}
+}  // namespace
+
+void SvgWriter::polyline(const std::vector<Vec2>& points, const std::string& stroke, double width_px, double opacity, bool dashed) {
+  if (points.size() < 2) return;
+  body_ << fmt::format(R"svg(<path fill="none" stroke="{}" stroke-opacity="{}" stroke-width="{:.4g}" stroke-linejoin="round"{} d=")svg",
+                       stroke, opacity, world_px(width_px),
+                       dashed ? fmt::format(R"svg( stroke-dasharray="{:.4g} {:.4g}")svg", world_px(6.0), world_px(4.0)) : std::string());
+  path_data(body_, points);
+  body_ << "\"/>\n";
+}
+
+void SvgWriter::tube(const std::vector<Vec2>& points, const std::string& stroke, double width_m, double opacity) {
+  if (points.empty()) return;
+  body_ << fmt::format(R"svg(<path fill="none" stroke="{}" stroke-opacity="{}" stroke-width="{:.6g}" stroke-linecap="round" stroke-linejoin="round" d=")svg",
+                       stroke, opacity, width_m);
+  path_data(body_, points.size() == 1 ? std::vector<Vec2>{points[0], points[0]} : points);
+  body_ << "\"/>\n";
 }
 
 void SvgWriter::legend(const std::vector<std::pair<std::string, std::string>>& entries) {

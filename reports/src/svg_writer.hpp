@@ -24,6 +24,12 @@ class SvgWriter {
   void polygons(const std::vector<Polygon>& polygons, const std::string& fill, double opacity, const std::string& stroke);
   void circle(const Disc& disc, const std::string& fill, double opacity, const std::string& stroke);
   void star(const Vec2& centre, double radius, const std::string& fill);
+  /// \brief A polyline `width_px` screen pixels wide (dashed: a planned path).
+  void polyline(const std::vector<Vec2>& points, const std::string& stroke, double width_px, double opacity, bool dashed = false);
+  /// \brief A polyline `width_m` metres wide with round ends: the area a disc sweeps along it.
+  void tube(const std::vector<Vec2>& points, const std::string& stroke, double width_m, double opacity);
+  /// \brief Ids inside the SVG get this prefix (several figures inlined in one HTML page).
+  void set_id_prefix(const std::string& prefix) { id_prefix_ = prefix; }
   void legend(const std::vector<std::pair<std::string, std::string>>& entries);
   std::string finish();
 
@@ -40,6 +46,7 @@ class SvgWriter {
   double scale_;
   double top_margin_px_ = 48.0;
   std::ostringstream body_;
+  std::string id_prefix_;
 };
 
 }  // namespace certnav

@@ -1,0 +1,23 @@
+#pragma once
+// trace.csv of a run directory (DESIGN §5): header t,phase,x0,y0,vx0,vy0,... and one row per accepted
+// integrator step; read by `certnav check` and by the reports.
+
+#include "certnav/lib/types.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace certnav {
+
+struct RunTrace {
+  std::vector<double> t;
+  std::vector<std::string> phase;        ///< field, escape or hold
+  std::vector<std::vector<Vec2>> x;      ///< x[row][robot]
+  std::vector<std::vector<Vec2>> v;      ///< v[row][robot]
+};
+
+/// \throws InputError naming the file, the row and what was expected.
+RunTrace read_trace(const std::filesystem::path& path, std::size_t robots);
+
+}  // namespace certnav

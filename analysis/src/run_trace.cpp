@@ -1,0 +1,57 @@
+#include "certnav/analysis/run_trace.hpp"
+
+#include "certnav/lib/input_error.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace certnav {
+
+RunTrace read_trace(const std::filesystem::path& path, std::size_t robots) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "(file)", "a readable trace.csv");
+  std::string line;
+  std::getline(in, line);
+  std::string expected = "t,phase";
+  for (std::size_t i = 0; i < robots; ++i) expected += fmt::format(",x{0},y{0},vx{0},vy{0}", i);
+  if (line != expected) {
+    throw InputError(path.string(), "(header)", "'" + expected.substr(0, 40) + "...' for " + std::to_string(robots) + " robots");
+  }
+  RunTrace trace;
+  std::size_t row = 0;
+  std::vector<std::string> cells;
+  while (std::getline(in, line)) {
+    ++row;
+    std::stringstream ss(line);
+    std::string cell;
+    cells.clear();
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (cells.size() != 2 + 4 * robots) {
+      throw InputError(path.string(), fmt::format("row {}", row), fmt::format("{} columns", 2 + 4 * robots), std::to_string(cells.size()));
+    }
+    const auto number = [&](const std::string& text) {
+      char* end = nullptr;
+      const double value = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0' || !std::isfinite(value)) {
+        throw InputError(path.string(), fmt::format("row {}", row), "finite numbers", text);
+      }
+      return value;
+    };
+    trace.t.push_back(number(cells[0]));
+    trace.phase.push_back(cells[1]);
+    std::vector<Vec2> x(robots), v(robots);
+    for (std::size_t i = 0; i < robots; ++i) {
+      x[i] = {number(cells[2 + 4 * i]), number(cells[3 + 4 * i])};
+      v[i] = {number(cells[4 + 4 * i]), number(cells[5 + 4 * i])};
+    }
+    trace.x.push_back(std::move(x));
+    trace.v.push_back(std::move(v));
+  }
+  return trace;
+}
+
+}  // namespace certnav

@@ -1,0 +1,28 @@
+#pragma once
+// `certnav report DIR... --out OUT` (DESIGN §5, issue 5): one self-contained index.html (no fetches: the
+// figures are embedded as data URIs) plus every figure as an SVG file in OUT/figures.
+//  - a run directory (summary.json): the scene with exact polygons, discs, starts and goals, each
+//    robot's trajectory and every escape path with its certified tube; V(t) against its bound; funnel
+//    margins; minimum clearance over time; the offline check's verdicts with their witnesses; the
+//    certificates; events; every parameter and version;
+//  - a bench directory (runs.jsonl): the paper's cactus plots (solved runs against total planning
+//    time, log axis) per scene and robot count, one line per method, and the tables.
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace certnav {
+
+struct ReportSummary {
+  std::size_t runs = 0;
+  std::size_t benches = 0;
+  std::size_t figures = 0;
+};
+
+/// \throws InputError when an input is neither a run nor a bench directory (or is damaged).
+ReportSummary write_report(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out,
+                           const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace certnav

@@ -1,0 +1,34 @@
+#pragma once
+// Plots through gnuplot (Debian's gnuplot-nox), the plotting tool of choice here: a script and its
+// data series go to a temporary folder, gnuplot renders SVG, the SVG text comes back. Nothing is
+// fetched at view time: the SVG is self-contained.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace certnav {
+
+/// \brief One data series: a name for the legend and rows of numbers (x, y, ...).
+struct PlotSeries {
+  std::string title;
+  std::vector<std::pair<double, double>> points;
+  std::string style = "lines";  ///< gnuplot's `with` clause, e.g. "lines lw 2", "steps lw 2", "points pt 7 ps 0.4"
+};
+
+struct PlotSpec {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  bool log_x = false;
+  bool log_y = false;
+  int width_px = 760;
+  int height_px = 340;
+  std::string extra;  ///< more gnuplot commands (ranges, keys) placed before `plot`
+  std::vector<PlotSeries> series;
+};
+
+/// \brief The SVG of the plot. \throws std::runtime_error when gnuplot is missing or fails.
+std::string gnuplot_svg(const PlotSpec& spec);
+
+}  // namespace certnav

@@ -1,0 +1,416 @@
+#include "certnav/reports/report.hpp"
+
+#include "certnav/analysis/bench_stats.hpp"
+#include "certnav/analysis/monitors.hpp"
+#include "certnav/analysis/run_check.hpp"
+#include "certnav/analysis/run_trace.hpp"
+#include "certnav/lib/atomic_file.hpp"
+#include "certnav/lib/disc_cover.hpp"
+#include "certnav/lib/field_policy.hpp"
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
+#include "certnav/lib/scene.hpp"
+#include "certnav/lib/timed_path.hpp"
+#include "certnav/lib/world.hpp"
+#include "gnuplot.hpp"
+#include "svg_writer.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace certnav {
+namespace fs = std::filesystem;
+namespace {
+
+std::string html(const std::string& text) { return SvgWriter::escape(text); }
+
+std::string base64(const std::string& data) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((data.size() + 2) / 3 * 4);
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned>(static_cast<unsigned char>(data[i])); };
+  for (std::size_t i = 0; i < data.size(); i += 3) {
+    const unsigned n = (byte(i) << 16U) | (i + 1 < data.size() ? byte(i + 1) << 8U : 0U) | (i + 2 < data.size() ? byte(i + 2) : 0U);
+    out += kAlphabet[(n >> 18U) & 63U];
+    out += kAlphabet[(n >> 12U) & 63U];
+    out += i + 1 < data.size() ? kAlphabet[(n >> 6U) & 63U] : '=';
+    out += i + 2 < data.size() ? kAlphabet[n & 63U] : '=';
+  }
+  return out;
+}
+
+// Collects figures: each is written to OUT/figures/NAME.svg and embedded in the page.
+class Figures {
+ public:
+  explicit Figures(fs::path dir) : dir_(std::move(dir)) { fs::create_directories(dir_); }
+  std::string add(const std::string& name, const std::string& svg, const std::string& caption) {
+    write_file_atomically(dir_ / (name + ".svg"), svg);
+    ++count_;
+    return fmt::format(R"(<figure><img class="figure" alt="{0}" src="data:image/svg+xml;base64,{1}"><figcaption>{0} )"
+                       R"((<a href="figures/{2}.svg">{2}.svg</a>)</figcaption></figure>)",
+                       html(caption), base64(svg), html(name));
+  }
+  [[nodiscard]] std::size_t count() const { return count_; }
+
+ private:
+  fs::path dir_;
+  std::size_t count_ = 0;
+};
+
+// Every k-th row so a plot has at most `limit` points (the last row always kept).
+std::vector<std::size_t> sample_rows(std::size_t rows, std::size_t limit) {
+  std::vector<std::size_t> out;
+  if (rows == 0) return out;
+  const std::size_t step = std::max<std::size_t>(1, rows / limit);
+  for (std::size_t k = 0; k < rows; k += step) out.push_back(k);
+  if (out.back() != rows - 1) out.push_back(rows - 1);
+  return out;
+}
+
+double decimal(const nlohmann::json& j) { return j.is_string() ? std::stod(j.get<std::string>()) : j.get<double>(); }
+
+struct Escape {
+  std::string file;
+  double t_start = 0.0;
+  std::vector<int> moved;
+  std::vector<std::vector<Vec2>> path;
+  std::map<int, Vec2> stationary;
+  nlohmann::json certificate;
+};
+
+std::string verdict_badge(bool ok, const std::string& yes, const std::string& no) {
+  return fmt::format(R"(<span class="badge {}">{}</span>)", ok ? "ok" : "bad", html(ok ? yes : no));
+}
+
+std::string run_section(const fs::path& dir, std::size_t index, Figures& figures,
+                        const std::function<void(const std::string&)>& say) {
+  const nlohmann::json summary = parse_json_file((dir / "summary.json").string());
+  nlohmann::json resolved = parse_json_file((dir / "scene.resolved.json").string());
+  resolved.erase("resolved");
+  const Scene scene = scene_from_json(resolved, (dir / "scene.resolved.json").string());
+  const Parameters& params = scene.parameters;
+  const World world = build_world(scene);
+  const std::size_t n = scene.robots.size();
+  std::vector<double> radii;
+  std::vector<Vec2> goals;
+  for (const RobotSpec& r : scene.robots) {
+    radii.push_back(r.radius_m);
+    goals.push_back(r.goal);
+  }
+  say(fmt::format("report: {} ({} robots)", dir.string(), n));
+  const DiscCover cover = build_disc_cover(world.geometry, {params.approx.epsilon_m, params.approx.max_disc_depth_m});
+  const bool has_trace = fs::exists(dir / "trace.csv");
+  RunTrace trace;
+  if (has_trace) trace = read_trace(dir / "trace.csv", n);
+
+  // Escapes: certificate files and when each started (the executed planner calls).
+  std::vector<Escape> escapes;
+  if (summary.contains("planner_calls")) {
+    for (const auto& call : summary["planner_calls"]) {
+      if (!call.value("executed", false) || !call["certificate"].is_string()) continue;
+      Escape e;
+      e.file = call["certificate"].get<std::string>();
+      e.t_start = call["t"].get<double>();
+      e.certificate = parse_json_file((dir / e.file).string());
+      for (const auto& r : e.certificate["robots_moved"]) e.moved.push_back(r.get<int>());
+      for (const auto& waypoint : e.certificate["path"]) {
+        std::vector<Vec2> q;
+        for (const auto& p : waypoint) q.emplace_back(decimal(p[0]), decimal(p[1]));
+        e.path.push_back(std::move(q));
+      }
+      for (const auto& s : e.certificate["stationary"]) {
+        e.stationary[s["robot"].get<int>()] = {decimal(s["position"][0]), decimal(s["position"][1])};
+      }
+      escapes.push_back(std::move(e));
+    }
+  }
+  const std::string prefix = fmt::format("run{}-", index);
+  std::string out;
+  const std::string status = summary.value("status", "?");
+  const long violations = summary.value("lyapunov_violations", 0L) + summary.value("safety_violations", 0L) +
+                          summary.value("disturbance_violations", 0L) + summary.value("funnel_violations", 0L);
+  RunCheckReport check;
+  if (has_trace) check = check_run(dir);
+  out += fmt::format("<section><h2>Run {} — {} ({} robots, method {}, seed {})</h2>\n", html(dir.filename().string()),
+                     html(scene.name), n, html(summary.value("method", "?")), summary.value("seed", 0UL));
+  out += "<p>" + verdict_badge(status == "success", "solved", "status: " + status) + " " +
+         verdict_badge(violations == 0, "no monitor violation", fmt::format("{} monitor violations", violations)) + " " +
+         (has_trace ? verdict_badge(check.all_hold(), "certnav check: every claim holds", "certnav check: a claim FAILS")
+                    : std::string(R"(<span class="badge">trace not kept: offline check not re-run</span>)")) +
+         "</p>\n";
+  out += fmt::format(
+      "<table class=\"facts\"><tr><th>simulated</th><td>{:.1f} s</td><th>wall</th><td>{:.2f} s</td><th>planning</th><td>{:.3f} s</td></tr>"
+      "<tr><th>escapes</th><td>{}</td><th>min clearance to obstacles</th><td>{:.4g} m</td><th>min clearance between robots</th><td>{}</td></tr>"
+      "<tr><th>min funnel margin</th><td>{}</td><th>&rho; / &tau;</th><td>{}</td><th>integrator steps</th><td>{}</td></tr></table>\n",
+      summary.value("sim_time_s", 0.0), summary.value("wall_time_s", 0.0), summary.value("planning_time_s", 0.0), escapes.size(),
+      summary.value("min_clearance_obstacle_m", 0.0),
+      summary["min_clearance_robot_m"].is_number() ? fmt::format("{:.4g} m", summary["min_clearance_robot_m"].get<double>()) : "–",
+      summary["min_funnel_margin"].is_number() ? fmt::format("{:.4g} m", summary["min_funnel_margin"].get<double>()) : "–",
+      summary.contains("rho_m") ? fmt::format("{:.4g} m / {:.4g} m", summary["rho_m"].get<double>(), summary["tau_m"].get<double>()) : "–",
+      summary.contains("integrator") ? std::to_string(summary["integrator"].value("steps", 0L)) : "–");
+
+  // The scene.
+  {
+    SvgWriter svg(world.workspace, 1100.0);
+    svg.set_id_prefix(prefix);
+    svg.title(scene.name, fmt::format("{} robots, {} discs (epsilon {} m), {} escapes", n, cover.discs.size(),
+                                      params.approx.epsilon_m, escapes.size()));
+    svg.begin_world();
+    if (world.geometry.map()) svg.raster(*world.geometry.map());
+    svg.polygons(world.geometry.polygons(), "#3b6fb6", 0.18, "#1d3f73");
+    for (std::size_t k = 0; k < cover.discs.size(); ++k) {
+      const bool exact = k < cover.exact_circle_count;  // circular obstacles are their own discs
+      svg.circle(cover.discs[k], exact ? "#7a7a7a" : "#f28e2b", exact ? 0.5 : 0.05, exact ? "#555555" : "#e8a065");
+    }
+    const double tau = summary.value("tau_m", 0.0);
+    for (const Escape& e : escapes) {
+      for (std::size_t m = 0; m < e.moved.size(); ++m) {
+        std::vector<Vec2> line;
+        for (const auto& q : e.path) line.push_back(q[m]);
+        const auto robot = static_cast<std::size_t>(e.moved[m]);
+        svg.tube(line, SvgWriter::palette(robot), 2.0 * (radii[robot] + tau), 0.18);
+        svg.polyline(line, "#000000", 1.0, 0.8, true);
+      }
+    }
+    if (has_trace) {
+      const auto rows = sample_rows(trace.t.size(), 3000);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::vector<Vec2> line;
+        for (std::size_t k : rows) line.push_back(trace.x[k][i]);
+        svg.polyline(line, SvgWriter::palette(i), 1.4, 0.95);
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      svg.circle({scene.robots[i].start, radii[i]}, SvgWriter::palette(i), 0.35, "#000000");
+      svg.star(goals[i], radii[i], SvgWriter::palette(i));
+      if (has_trace) svg.circle({trace.x.back()[i], radii[i]}, SvgWriter::palette(i), 0.9, "#000000");
+    }
+    svg.end_world();
+    svg.legend({{"#3b6fb6", "exact obstacles"}, {"#f28e2b", "cover discs"}, {"#888888", "escape tube: 2(r + tau) wide, dashed centre"},
+                {"#1f77b4", "trajectories; circles start/end, stars goals"}});
+    out += figures.add(prefix + "scene", svg.finish(), "The scene: exact obstacles, discs, trajectories, certified escape tubes");
+  }
+
+  if (has_trace) {
+    // V(t) and, in each field phase, V(t_a) + ∫ B dt (trapezoid over trace rows; DESIGN §1.2).
+    FieldPolicy policy(params.field, radii, goals, cover.discs);
+    std::vector<double> v_of(trace.t.size(), std::nan("")), bound_of(trace.t.size(), std::nan(""));
+    std::vector<Vec2> vr, vr_dot;
+    double bound = 0.0, b_prev = 0.0;
+    for (std::size_t k = 0; k < trace.t.size(); ++k) {
+      if (trace.phase[k] != "field") continue;
+      policy.reference_velocity(trace.x[k], trace.v[k], vr, vr_dot);
+      double e2 = 0.0, b = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double ev = (trace.v[k][i] - vr[i]).squaredNorm();
+        e2 += ev;
+        b -= vr[i].squaredNorm() + 0.5 * params.field.k_velocity * ev -
+             params.disturbance.lambda * params.disturbance.lambda * trace.v[k][i].squaredNorm() / (2.0 * params.field.k_velocity);
+      }
+      v_of[k] = policy.potential(trace.x[k]) + 0.5 * e2;
+      const bool phase_start = k == 0 || trace.phase[k - 1] != "field";
+      bound = phase_start ? v_of[k] : bound + 0.5 * (b + b_prev) * (trace.t[k] - trace.t[k - 1]);
+      bound_of[k] = bound;
+      b_prev = b;
+    }
+    PlotSpec lyapunov{"Lyapunov function in field phases", "t [s]", "V", false, true, 760, 340, "", {}};
+    PlotSeries vs{"V(t)", {}, "lines lw 2 lc rgb '#1f77b4'"}, bs{"V(t_a) + integral of its bound", {}, "lines lw 1.5 dt 2 lc rgb '#d62728'"};
+    for (std::size_t k : sample_rows(trace.t.size(), 2000)) {
+      if (std::isnan(v_of[k])) continue;
+      vs.points.emplace_back(trace.t[k], std::max(v_of[k], 1e-12));
+      bs.points.emplace_back(trace.t[k], std::max(bound_of[k], 1e-12));
+    }
+    lyapunov.series = {vs, bs};
+    out += figures.add(prefix + "lyapunov", gnuplot_svg(lyapunov),
+                       fmt::format("V(t) stays below its bound; the run's monitor counted {} violations",
+                                   summary.value("lyapunov_violations", 0L)));
+
+    // Minimum clearance over time (exact geometry, sampled rows).
+    PlotSpec clearance{"Minimum clearance (exact geometry)", "t [s]", "clearance [m]", false, true, 760, 340, "", {}};
+    PlotSeries co{"to obstacles", {}, "lines lw 2 lc rgb '#1d3f73'"}, cr{"between robots", {}, "lines lw 1.5 lc rgb '#2ca02c'"};
+    for (std::size_t k : sample_rows(trace.t.size(), 1500)) {
+      const ClearanceSnapshot c = measure_clearances(world.geometry, trace.x[k], radii);
+      co.points.emplace_back(trace.t[k], c.min_obstacle());
+      if (n > 1) cr.points.emplace_back(trace.t[k], c.robot_m);
+    }
+    clearance.series = {co, cr};
+    out += figures.add(prefix + "clearance", gnuplot_svg(clearance), "Minimum clearance at the trace rows (the check covers every row)");
+
+    // Funnel margin ρ − max_i ‖x_i − x_d,i‖_∞ during escapes.
+    if (!escapes.empty()) {
+      const double rho = summary.value("rho_m", 0.0);
+      PlotSpec funnel{"Funnel margin during escapes", "t [s]", "rho - |e|_inf [m]", false, false, 760, 300, "", {}};
+      PlotSeries fm{"margin (must stay > 0)", {}, "points pt 7 ps 0.3 lc rgb '#9467bd'"};
+      std::vector<TimedPath> timed;
+      for (const Escape& e : escapes) timed.emplace_back(e.path, params.ppc.path_speed_m_s);
+      for (std::size_t k : sample_rows(trace.t.size(), 20000)) {
+        if (trace.phase[k] != "escape") continue;
+        std::size_t active = 0;
+        for (std::size_t j = 0; j < escapes.size(); ++j) {
+          if (escapes[j].t_start <= trace.t[k]) active = j;
+        }
+        const Escape& e = escapes[active];
+        double worst = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+          const auto it = std::find(e.moved.begin(), e.moved.end(), static_cast<int>(i));
+          const Vec2 reference = it != e.moved.end()
+                                     ? timed[active].at(static_cast<std::size_t>(it - e.moved.begin()), trace.t[k] - e.t_start).position
+                                     : e.stationary.at(static_cast<int>(i));
+          worst = std::max(worst, (trace.x[k][i] - reference).cwiseAbs().maxCoeff());
+        }
+        fm.points.emplace_back(trace.t[k], rho - worst);
+      }
+      funnel.series = {fm};
+      funnel.extra = fmt::format("set yrange [0:{}]", 1.05 * rho);
+      out += figures.add(prefix + "funnel", gnuplot_svg(funnel), fmt::format("Funnel margins (rho = {:.4g} m)", rho));
+    }
+
+    out += "<h3>Offline check (certnav check)</h3><table><tr><th>claim</th><th>verdict</th><th>witness / detail</th></tr>\n";
+    for (const ClaimVerdict& v : check.verdicts) {
+      out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", html(v.claim),
+                         verdict_badge(v.holds, "holds", "FAILS"), html(v.detail));
+    }
+    out += "</table>\n";
+  }
+
+  out += "<h3>Certificates</h3>";
+  if (summary["certificates"].empty()) out += "<p>No escape was planned.</p>";
+  else {
+    out += "<table><tr><th>file</th><th>robots moved</th><th>waypoints</th><th>verdict</th><th>min margin [m]</th><th>witness</th></tr>\n";
+    for (const auto& name : summary["certificates"]) {
+      const nlohmann::json c = parse_json_file((dir / name.get<std::string>()).string());
+      const auto& w = c["witness"];
+      out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{} (robot {}, other {})</td></tr>\n",
+                         html(name.get<std::string>()), html(c["robots_moved"].dump()), c["path"].size(),
+                         verdict_badge(c["verdict"] == "certified", "certified", c["verdict"].get<std::string>()),
+                         c.value("min_margin_m", 0.0), html(w.value("kind", "")), w.value("robot", -1), w.value("other", -1));
+    }
+    out += "</table>\n";
+  }
+
+  // Events (the first 200).
+  {
+    std::ifstream in(dir / "events.jsonl");
+    std::string line;
+    std::size_t count = 0;
+    std::string rows;
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      if (++count > 200) continue;
+      const nlohmann::json e = nlohmann::json::parse(line, nullptr, false);
+      if (e.is_discarded()) continue;
+      rows += fmt::format("<tr><td>{:.3f}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{}</td></tr>\n", e.value("t", 0.0),
+                          html(e.value("type", "")), html(e.value("robots", nlohmann::json::array()).dump()), e.value("size", 0.0),
+                          html(e.value("detail", "")));
+    }
+    out += fmt::format("<details><summary>Events ({}{})</summary><table><tr><th>t [s]</th><th>type</th><th>robots</th><th>size</th>"
+                       "<th>detail</th></tr>\n{}</table></details>\n",
+                       count, count > 200 ? ", the first 200 shown" : "", rows);
+  }
+  out += "<details><summary>Parameters and versions</summary><pre>" + html(summary.value("parameters", nlohmann::json::object()).dump(2)) +
+         "\n" + html(summary.value("versions", nlohmann::json::object()).dump(2)) + "</pre></details>\n</section>\n";
+  return out;
+}
+
+std::string bench_section(const fs::path& dir, std::size_t index, Figures& figures) {
+  std::vector<BenchRecord> records;
+  {
+    std::ifstream in(dir / "runs.jsonl");
+    std::string line;
+    for (std::size_t number = 1; std::getline(in, line); ++number) {
+      if (line.empty()) continue;
+      const std::string where = fmt::format("{}:{}", (dir / "runs.jsonl").string(), number);
+      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_discarded() || !j.is_object()) throw InputError(where, "(line)", "one JSON object per line");
+      records.push_back(record_from_json(j, where));
+    }
+  }
+  const std::vector<BenchRow> rows = summarize(records);
+  std::string out = fmt::format("<section><h2>Experiment {} — {} runs</h2>\n", html(dir.filename().string()), records.size());
+  out += "<table><tr><th>scene</th><th>robots</th><th>method</th><th>solved</th><th>capped</th><th>median planning [s]</th>"
+         "<th>median wall [s]</th><th>escapes</th><th>violations</th><th>check failures</th></tr>\n";
+  const auto seconds = [](double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v) : std::string("–"); };
+  for (const BenchRow& r : rows) {
+    out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}/{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                       html(r.scene), r.robots, html(r.method), r.solved, r.runs, r.capped, seconds(r.median_planning_s),
+                       seconds(r.median_wall_s), r.escapes, verdict_badge(r.violations == 0, "0", std::to_string(r.violations)),
+                       verdict_badge(r.check_failures == 0, "0", std::to_string(r.check_failures)));
+  }
+  out += "</table>\n";
+  // Cactus plots: for each scene × robots, solved runs (y) within a total planning time (x, log).
+  std::map<std::pair<std::string, std::size_t>, std::vector<const BenchRow*>> panels;
+  for (const BenchRow& r : rows) panels[{r.scene, r.robots}].push_back(&r);
+  for (const auto& [key, group] : panels) {
+    PlotSpec cactus{fmt::format("{}, {} robots", key.first, key.second), "total planning time [s]", "solved runs", true, false, 520, 300,
+                    "set yrange [0:*]\nset xrange [1e-4:*]", {}};
+    for (const BenchRow* r : group) {
+      PlotSeries s{fmt::format("{} ({}/{})", r->method, r->solved, r->runs), {}, "steps lw 2"};
+      std::size_t k = 0;
+      for (double t : r->solved_planning_s) s.points.emplace_back(std::max(t, 1e-4), static_cast<double>(++k));
+      cactus.series.push_back(std::move(s));
+    }
+    out += figures.add(fmt::format("bench{}-cactus-{}-{}", index, key.first, key.second), gnuplot_svg(cactus),
+                       fmt::format("Cactus plot: {} with {} robots", key.first, key.second));
+  }
+  return out + "</section>\n";
+}
+
+constexpr const char* kStyle = R"(body{font-family:sans-serif;max-width:1180px;margin:1em auto;padding:0 1em;color:#222}
+h1{font-size:1.6em}h2{border-bottom:2px solid #ccc;padding-bottom:.2em;margin-top:2em}
+table{border-collapse:collapse;margin:.6em 0}td,th{border:1px solid #ccc;padding:.2em .5em;font-size:.9em;text-align:left}
+.badge{display:inline-block;padding:.1em .5em;border-radius:.6em;background:#eee}.ok{background:#cdeccd}.bad{background:#f6c6c6}
+figure{margin:1em 0}img.figure{max-width:100%;border:1px solid #ddd}figcaption{font-size:.85em;color:#555}
+pre{background:#f6f6f6;padding:.6em;overflow-x:auto;font-size:.8em})";
+
+// Marks the page as checked: every figure decoded (natural size > 0) and no script error seen.
+constexpr const char* kCheckScript = R"(<script>
+window.addEventListener('load', function () {
+  var images = document.querySelectorAll('img.figure'), broken = 0;
+  images.forEach(function (img) { if (!(img.complete && img.naturalWidth > 0)) { broken++; console.error('figure failed to load: ' + img.alt); } });
+  document.body.setAttribute('data-figures', String(images.length));
+  document.body.setAttribute('data-figures-broken', String(broken));
+});
+</script>)";
+
+}  // namespace
+
+ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& out,
+                           const std::function<void(const std::string&)>& progress) {
+  const auto say = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
+  for (const fs::path& dir : inputs) {
+    if (!fs::exists(dir / "summary.json") && !fs::exists(dir / "runs.jsonl")) {
+      throw InputError(dir.string(), "(directory)", "a run directory (summary.json) or a bench directory (runs.jsonl)");
+    }
+  }
+  fs::create_directories(out);
+  Figures figures(out / "figures");
+  ReportSummary summary;
+  std::string body;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    if (fs::exists(inputs[k] / "summary.json")) {
+      body += run_section(inputs[k], k, figures, say);
+      ++summary.runs;
+    } else {
+      say("report: experiment " + inputs[k].string());
+      body += bench_section(inputs[k], k, figures);
+      ++summary.benches;
+    }
+  }
+  summary.figures = figures.count();
+  const std::string page = fmt::format(
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>certnav verification report</title>"
+      "<style>{}</style></head>\n<body>\n<h1>certnav verification report</h1>\n<p>{} run(s), {} experiment(s), {} figures. "
+      "Everything on this page is embedded; the figures are also in <code>figures/</code>.</p>\n{}{}\n</body></html>\n",
+      kStyle, summary.runs, summary.benches, summary.figures, body, kCheckScript);
+  write_file_atomically(out / "index.html", page);
+  return summary;
+}
+
+}  // namespace certnav
