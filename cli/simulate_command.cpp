@@ -1,5 +1,6 @@
 // `certnav simulate SCENE --method field` and `certnav check DIR` (issue 3).
 #include "commands.hpp"
+#include "simulate_command.hpp"
 
 #include "certnav/analysis/run_check.hpp"
 #include "certnav/lib/disc_cover.hpp"
@@ -18,20 +19,58 @@
 
 namespace certnav::cli {
 
+int run_simulate(const SimulateRequest& request) {
+  const SimulateRequest* opt = &request;
+  const auto t0 = std::chrono::steady_clock::now();
+  Scene scene = load_scene(opt->scene);
+  if (opt->robots > 0) keep_first_robots(scene, opt->robots);
+  if (scene.robots.empty()) throw InputError(opt->scene, "robots", "at least one robot");
+  if (opt->timeout_s) {
+    if (!(*opt->timeout_s > 0.0)) throw InputError("(command line)", "--timeout", "a number > 0 seconds");
+    scene.parameters.executive.timeout_s = *opt->timeout_s;
+  }
+  if (opt->planning_budget_s) {
+    if (!(*opt->planning_budget_s > 0.0)) throw InputError("(command line)", "--planning-budget", "a number > 0 seconds");
+    scene.parameters.executive.planning_budget_s = *opt->planning_budget_s;
+  }
+  progress("importing " + opt->scene);
+  const World world = build_world(scene);
+  progress("certified disc cover (epsilon = " + fmt::format("{}", scene.parameters.approx.epsilon_m) + " m)");
+  const DiscCover cover = build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m, scene.parameters.approx.max_disc_depth_m});
+  const CoverCertificate certificate = certify_disc_cover(world.geometry, cover);
+  if (!certificate.coverage_certified || certificate.hausdorff_bound_m > cover.epsilon_m) {
+    throw std::runtime_error("the disc cover could not be certified; run `certnav approx` for the witness");
+  }
+  check_field_start(scene, cover);
+  progress(fmt::format("simulating {} robots, method {} ({} law), seed {}", scene.robots.size(), opt->method, opt->law, opt->seed));
+  const PlannerAlgorithm planner = opt->planner == "est" ? PlannerAlgorithm::kEst : PlannerAlgorithm::kRrtConnect;
+  SimulationOptions options{opt->law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected, opt->seed, opt->method,
+                            planner, {}};
+  options.progress = [](const std::string& line) { progress(line); };
+  const SimulationResult result = simulate_field(scene, world, cover, options);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_run_outputs(opt->out, scene, world, result, {opt->method, opt->method == "field" ? "" : (opt->method == "hybrid" ? "est" : opt->planner), opt->seed, wall, &cover, &certificate});
+  std::size_t arrived = 0;
+  for (bool a : result.arrived) arrived += a ? 1 : 0;
+  std::cout << fmt::format(
+      "{}: {} after {:.2f} s simulated in {:.3f} s ({:.0f}x real time; {} steps, {:.1f} RHS/step); {}/{} arrived; min clearance {:.4g} m to obstacles, "
+      "{} to robots; {} Lyapunov, {} safety, {} disturbance, {} funnel violations; {} escapes, {:.3f} s planning; wrote {}\n",
+      scene.name, result.status, result.sim_time_s, result.integration_wall_s,
+      result.integration_wall_s > 0.0 ? result.sim_time_s / result.integration_wall_s : 0.0, result.steps,
+      result.steps > 0 ? static_cast<double>(result.rhs_evaluations) / static_cast<double>(result.steps) : 0.0, arrived,
+      scene.robots.size(), result.min_clearance_obstacle_m,
+      scene.robots.size() > 1 ? fmt::format("{:.4g} m", result.min_clearance_robot_m) : std::string("-"),
+      result.lyapunov_violations, result.safety_violations, result.disturbance_violations, result.funnel_violations,
+      result.escapes, result.planning_time_s, opt->out);
+  if (result.status == "integrator_failure") return 3;
+  const bool clean = result.lyapunov_violations == 0 && result.safety_violations == 0 &&
+                     result.disturbance_violations == 0 && result.funnel_violations == 0;
+  return result.status == "success" && clean ? 0 : 1;
+}
+
 Runner add_simulate_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("simulate", "One closed-loop run with monitors (field policy; escapes: issue 4)");
-  struct Options {
-    std::string scene;
-    std::string method = "field";
-    std::size_t robots = 0;
-    std::uint64_t seed = 1;
-    std::optional<double> timeout_s;
-    std::optional<double> planning_budget_s;
-    std::string out = "certnav-run";
-    std::string law = "corrected";
-    std::string planner = "est";
-  };
-  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("simulate", "One closed-loop run with monitors: the field policy, the hybrid method or the centralized baseline");
+  auto opt = std::make_shared<SimulateRequest>();
   cmd->add_option("SCENE", opt->scene, "Scene .json")->required();
   cmd->add_option("--method", opt->method,
                   "field (the policy alone), hybrid (the paper: certified escapes on deadlock) or centralized (one certified "
@@ -50,53 +89,7 @@ Runner add_simulate_command(CLI::App& app) {
   cmd->add_option("--law", opt->law, "corrected (DESIGN 1.2) or printed (the paper's eq. 3, to see it flagged)")
       ->capture_default_str()
       ->check(CLI::IsMember({"corrected", "printed"}));
-  return [opt]() -> int {
-    const auto t0 = std::chrono::steady_clock::now();
-    Scene scene = load_scene(opt->scene);
-    if (opt->robots > 0) keep_first_robots(scene, opt->robots);
-    if (scene.robots.empty()) throw InputError(opt->scene, "robots", "at least one robot");
-    if (opt->timeout_s) {
-      if (!(*opt->timeout_s > 0.0)) throw InputError("(command line)", "--timeout", "a number > 0 seconds");
-      scene.parameters.executive.timeout_s = *opt->timeout_s;
-    }
-    if (opt->planning_budget_s) {
-      if (!(*opt->planning_budget_s > 0.0)) throw InputError("(command line)", "--planning-budget", "a number > 0 seconds");
-      scene.parameters.executive.planning_budget_s = *opt->planning_budget_s;
-    }
-    progress("importing " + opt->scene);
-    const World world = build_world(scene);
-    progress("certified disc cover (epsilon = " + fmt::format("{}", scene.parameters.approx.epsilon_m) + " m)");
-    const DiscCover cover = build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m, scene.parameters.approx.max_disc_depth_m});
-    const CoverCertificate certificate = certify_disc_cover(world.geometry, cover);
-    if (!certificate.coverage_certified || certificate.hausdorff_bound_m > cover.epsilon_m) {
-      throw std::runtime_error("the disc cover could not be certified; run `certnav approx` for the witness");
-    }
-    check_field_start(scene, cover);
-    progress(fmt::format("simulating {} robots, method {} ({} law), seed {}", scene.robots.size(), opt->method, opt->law, opt->seed));
-    const PlannerAlgorithm planner = opt->planner == "est" ? PlannerAlgorithm::kEst : PlannerAlgorithm::kRrtConnect;
-    SimulationOptions options{opt->law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected, opt->seed, opt->method,
-                              planner, {}};
-    options.progress = [](const std::string& line) { progress(line); };
-    const SimulationResult result = simulate_field(scene, world, cover, options);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_run_outputs(opt->out, scene, world, result, {opt->method, opt->method == "field" ? "" : (opt->method == "hybrid" ? "est" : opt->planner), opt->seed, wall, &cover, &certificate});
-    std::size_t arrived = 0;
-    for (bool a : result.arrived) arrived += a ? 1 : 0;
-    std::cout << fmt::format(
-        "{}: {} after {:.2f} s simulated in {:.3f} s ({:.0f}x real time; {} steps, {:.1f} RHS/step); {}/{} arrived; min clearance {:.4g} m to obstacles, "
-        "{} to robots; {} Lyapunov, {} safety, {} disturbance, {} funnel violations; {} escapes, {:.3f} s planning; wrote {}\n",
-        scene.name, result.status, result.sim_time_s, result.integration_wall_s,
-        result.integration_wall_s > 0.0 ? result.sim_time_s / result.integration_wall_s : 0.0, result.steps,
-        result.steps > 0 ? static_cast<double>(result.rhs_evaluations) / static_cast<double>(result.steps) : 0.0, arrived,
-        scene.robots.size(), result.min_clearance_obstacle_m,
-        scene.robots.size() > 1 ? fmt::format("{:.4g} m", result.min_clearance_robot_m) : std::string("-"),
-        result.lyapunov_violations, result.safety_violations, result.disturbance_violations, result.funnel_violations,
-        result.escapes, result.planning_time_s, opt->out);
-    if (result.status == "integrator_failure") return 3;
-    const bool clean = result.lyapunov_violations == 0 && result.safety_violations == 0 &&
-                       result.disturbance_violations == 0 && result.funnel_violations == 0;
-    return result.status == "success" && clean ? 0 : 1;
-  };
+  return [opt]() -> int { return run_simulate(*opt); };
 }
 
 Runner add_check_command(CLI::App& app) {

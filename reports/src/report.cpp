@@ -360,6 +360,25 @@ std::string bench_section(const fs::path& dir, std::size_t index, Figures& figur
   return out + "</section>\n";
 }
 
+// An approx directory (certnav approx): the cover's figures and its certificate's headline numbers.
+std::string approx_section(const fs::path& dir, std::size_t index, Figures& figures) {
+  const nlohmann::json a = parse_json_file((dir / "approx.json").string());
+  std::string out = fmt::format("<section><h2>Disc cover — {}</h2>\n<p>{} ", html(dir.string()),
+                                verdict_badge(a.value("coverage", nlohmann::json()) == "certified", "coverage certified",
+                                              "coverage NOT certified"));
+  const double bound = a.value("hausdorff_bound_m", 0.0), epsilon = a.value("epsilon_m", 0.0);
+  out += verdict_badge(bound <= epsilon, fmt::format("error bound {:.4g} m <= epsilon {:.4g} m", bound, epsilon),
+                       fmt::format("error bound {:.4g} m > epsilon {:.4g} m", bound, epsilon));
+  out += fmt::format("</p><table class=\"facts\"><tr><th>discs</th><td>{}</td><th>free area lost</th><td>{:.3g} m&sup2;</td></tr></table>\n",
+                     a.value("disc_count", 0L), a.value("free_area_lost_m2", 0.0));
+  if (fs::exists(dir / "approx.svg")) {
+    std::ifstream in(dir / "approx.svg", std::ios::binary);
+    const std::string svg{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    out += figures.add(fmt::format("approx{}-cover", index), svg, "The map as classified, the exact obstacles and the certified cover");
+  }
+  return out + "</section>\n";
+}
+
 constexpr const char* kStyle = R"(body{font-family:sans-serif;max-width:1180px;margin:1em auto;padding:0 1em;color:#222}
 h1{font-size:1.6em}h2{border-bottom:2px solid #ccc;padding-bottom:.2em;margin-top:2em}
 table{border-collapse:collapse;margin:.6em 0}td,th{border:1px solid #ccc;padding:.2em .5em;font-size:.9em;text-align:left}
@@ -385,8 +404,9 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
     if (progress) progress(line);
   };
   for (const fs::path& dir : inputs) {
-    if (!fs::exists(dir / "summary.json") && !fs::exists(dir / "runs.jsonl")) {
-      throw InputError(dir.string(), "(directory)", "a run directory (summary.json) or a bench directory (runs.jsonl)");
+    if (!fs::exists(dir / "summary.json") && !fs::exists(dir / "runs.jsonl") && !fs::exists(dir / "approx.json")) {
+      throw InputError(dir.string(), "(directory)",
+                       "a run directory (summary.json), a bench directory (runs.jsonl) or an approx directory (approx.json)");
     }
   }
   fs::create_directories(out);
@@ -397,6 +417,8 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
     if (fs::exists(inputs[k] / "summary.json")) {
       body += run_section(inputs[k], k, figures, say);
       ++summary.runs;
+    } else if (fs::exists(inputs[k] / "approx.json")) {
+      body += approx_section(inputs[k], k, figures);
     } else {
       say("report: experiment " + inputs[k].string());
       body += bench_section(inputs[k], k, figures);

@@ -4,6 +4,8 @@
 #include "test_utilities/temp_dir.hpp"
 
 #include <gtest/gtest.h>
+
+#include <regex>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -147,13 +149,22 @@ INSTANTIATE_TEST_SUITE_P(Scenes, BundledScene,
                          ::testing::Values("scene1.json", "willow-garage.json", "mit-building31.json",
                                            "mit-stata-basement.json", "ut-gdc-3ne.json"));
 
-TEST(DemoCommand, WritesACertifiedCoverOfABundledFloorPlan) {
+// The embedded default: a certified cover, a solved hybrid run with at least one certified escape that
+// the offline check accepts, and the report that shows both; it prints where the report is.
+TEST(DemoCommand, CoverHybridRunCheckAndReportOfABundledFloorPlan) {
   test::TempDir dir;
   const auto result = test::run_certnav({"demo", "--out", (dir / "demo").string()});
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  EXPECT_TRUE(std::filesystem::exists(dir / "demo" / "approx.svg"));
-  EXPECT_EQ(read_json(dir / "demo" / "approx.json")["coverage"], "certified");
-  EXPECT_NE(result.output.find("approx.svg"), std::string::npos);
+  EXPECT_EQ(read_json(dir / "demo" / "approx" / "approx.json")["coverage"], "certified");
+  const auto summary = read_json(dir / "demo" / "run" / "summary.json");
+  EXPECT_EQ(summary["status"], "success");
+  EXPECT_EQ(summary["method"], "hybrid");
+  ASSERT_GE(summary["escapes"].get<int>(), 1);
+  EXPECT_EQ(read_json(dir / "demo" / "run" / summary["certificates"][0].get<std::string>())["verdict"], "certified");
+  EXPECT_TRUE(std::regex_search(result.output, std::regex(R"(check: (\d+) of \1 claims hold)"))) << result.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "demo" / "report" / "figures" / "approx0-cover.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "demo" / "report" / "figures" / "run1-scene.svg"));
+  EXPECT_NE(result.output.find("report/index.html"), std::string::npos);
 }
 
 }  // namespace
