@@ -257,10 +257,12 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
   plan.exact = status == ob::PlannerStatus::EXACT_SOLUTION;
   // Exact or approximate, an escape must bring S closer to its goals (by the field's progress step), or
   // the executive would replan the same non-move forever; and it must end where the field can take
-  // over. When the end fails the second rule, the path is cut back to its last point that passes both,
-  // clear of every barrier (a prefix of a valid straight motion is valid; the certifier re-checks
-  // whatever is executed). A cut end inside a barrier's range made the field's first steps so stiff
-  // that the Lyapunov monitor flagged them (Scene 1, 4 robots).
+  // over. When the end lies within a barrier's range, the path is cut back to its last point that
+  // makes progress clear of every barrier (a prefix of a valid straight motion is valid; the certifier
+  // re-checks whatever is executed): the field then takes over from rest where only the goal term acts.
+  // Ends inside a barrier's range made the field's first steps so stiff that the Lyapunov monitor
+  // flagged them (Scene 1, 4 robots, seeds 12 and 18: a robot left 1 cm² from a stationary one got
+  // v_r ≈ 100 m/s from the barrier's gradient). Without such a point the plan is refused.
   const double needed = goal_distance(p, start) - p.min_progress_m;
   const auto acceptable = [&](const std::vector<Vec2>& q) { return goal_distance(p, q) < needed && field_safe(p, q, true); };
   if (!(goal_distance(p, plan.path.back()) < needed)) {
@@ -268,8 +270,7 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
     plan.path.clear();
     return plan;
   }
-  if (!field_safe(p, plan.path.back())) {
-    plan.exact = false;
+  if (!field_safe(p, plan.path.back(), true)) {
     bool cut = false;
     for (std::size_t k = plan.path.size() - 1; k >= 1 && !cut; --k) {
       // Walk back along segment k−1 → k in 1/32 steps, from its end (excluded: already refused).
@@ -284,12 +285,14 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
         }
       }
     }
-    if (!cut || plan.path.size() < 2) {
-      plan.status = "the plan ends where the field policy cannot take over (a margin d_ij or d_ik within tau)";
+    if (cut && plan.path.size() >= 2) {
+      plan.exact = false;
+      plan.status += " (cut back to a point clear of every barrier)";
+    } else {
+      plan.status = "the plan ends within a barrier's range and no earlier point with progress is clear of every barrier";
       plan.path.clear();
       return plan;
     }
-    plan.status += " (cut back to where the field can take over)";
   }
   plan.found = true;
   return plan;

@@ -50,7 +50,7 @@ struct IntegratorParameters {
   std::string solver = "bdf-spgmr";   ///< "bdf-spgmr" (matrix-free, stiff-capable, scales to 100 robots), "bdf-dense" or "adams".
   double rtol = 1e-8;                 ///< relative tolerance (1e-6 let ~1e-4 m of error per step on maps 100 m from
                                       ///< their origin: Lyapunov violations near steep barriers; bench/simulate.sh uses 1e-6).
-  double atol = 1e-6;                 ///< absolute tolerance (1 µm on positions, 1 µm/s on velocities).
+  double atol = 1e-8;                 ///< absolute tolerance (10 nm, 10 nm/s): 1e-6 let V rise ~1e-4 near steep barriers.
   double max_step_s = 0.5;            ///< largest internal step [s].
   double max_steps = 5e6;             ///< more accepted steps than this ends the run as integrator_failure.
 };
