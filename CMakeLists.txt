@@ -15,6 +15,7 @@ endif()
 option(CERTNAV_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(CERTNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CERTNAV_BUILD_TESTS "Build the test suite" ON)
+option(CERTNAV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; see scripts/fuzz.sh)" OFF)
 
 set(CERTNAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
     -Wunused -Woverloaded-virtual -Wconversion -Wsign-conversion -Wdouble-promotion
@@ -22,6 +23,11 @@ set(CERTNAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-
     -Wno-restrict)
 if(CERTNAV_WERROR)
   list(APPEND CERTNAV_WARNINGS -Werror)
+endif()
+if(CERTNAV_FUZZ)
+  # Coverage instrumentation everywhere, the fuzzer's main only in the fuzz targets.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 if(CERTNAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -1,9 +1,18 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds certnav with warnings as errors and runs the whole test suite.
-# This is the README's test command; .ci/run calls it verbatim.
+# Installs what is missing, builds certnav with warnings as errors and runs the whole test suite, then
+# the same suite again built with AddressSanitizer + UndefinedBehaviorSanitizer (the CLI tests then run
+# the sanitized certnav too). This is the README's test command; .ci/run calls it verbatim.
+# CERTNAV_SANITIZERS=0 skips the sanitizer pass (a quicker local run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCERTNAV_WERROR=ON
 cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2
+if [ "${CERTNAV_SANITIZERS:-1}" != "0" ]; then
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCERTNAV_SANITIZE=ON -DCERTNAV_WERROR=ON
+  cmake --build build-asan -j2
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j2
+fi

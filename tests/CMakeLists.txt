@@ -1,3 +1,9 @@
+if(CERTNAV_FUZZ)
+  add_subdirectory(fuzz)  # the libFuzzer binaries only
+  return()
+endif()
+add_subdirectory(fuzz)  # corpus replays
+
 find_package(GTest 1.12 REQUIRED CONFIG)
 include(GoogleTest)
 add_executable(certnav_tests

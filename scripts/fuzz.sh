@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Runs the libFuzzer targets of tests/fuzz (issue 6): the scene parser, the ROS map importer and the
+# certificate reader, each for SECONDS (default 600 = 10 CPU-minutes), built with clang, ASan and UBSan
+# into build-fuzz/. New inputs go to build-fuzz/corpus-TARGET (seeded from tests/fuzz/corpus/TARGET);
+# crashes, leaks and time-outs to build-fuzz/findings-TARGET/. Turn each finding into a regression
+# test by copying it into tests/fuzz/corpus/TARGET/ (ctest replays that folder) and fixing the cause.
+# Usage: bash scripts/fuzz.sh [SECONDS] [TARGET...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-600}
+shift || true
+targets=("${@:-scene certificate ros_map}")
+read -r -a targets <<< "${targets[*]}"
+command -v clang++ > /dev/null || { echo "fuzz: clang++ is missing (apt-get install clang)" >&2; exit 2; }
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCERTNAV_FUZZ=ON > /dev/null
+for t in "${targets[@]}"; do
+  cmake --build build-fuzz -j2 --target "certnav_fuzz_$t"
+  mkdir -p "build-fuzz/corpus-$t" "build-fuzz/findings-$t"
+  echo "fuzz: $t for $seconds s" >&2
+  ./build-fuzz/tests/fuzz/"certnav_fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="build-fuzz/findings-$t/" "build-fuzz/corpus-$t" "tests/fuzz/corpus/$t" 2>&1 | tail -n 12
+done
