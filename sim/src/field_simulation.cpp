@@ -451,6 +451,9 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   // --- the hybrid executive (paper Alg. 1–2) ------------------------------------------------------
   result.rho_m = rho;
   result.tau_m = tau;
+  if (hybrid || centralized) {
+    say(fmt::format("funnel: MinClearance tau = {:.6g} m, rho = tau/sqrt(2) = {:.6g} m (DESIGN 1.4: tau < sigma~_o, 2 tau < sigma~)", tau, rho));
+  }
   std::optional<TimedPath> escape_path;
   double escape_end = 0.0;
   constexpr double kSettle_s = 1.0;  // PPC keeps tracking the path's end this long before the field resumes
