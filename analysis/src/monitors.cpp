@@ -6,12 +6,16 @@
 
 namespace certnav {
 
-std::optional<double> LyapunovMonitor::step(double v_a, double q_a, double v_b, double q_b) {
+double LyapunovMonitor::excess(double v_a, double q_a, double v_b, double q_b) const {
   const double dq = q_b - q_a;
   const double tol = rel_ * (std::fabs(v_a) + std::fabs(v_b) + std::fabs(dq)) + abs_ + extra_;
-  const double excess = (v_b - v_a) - dq - tol;
-  max_excess_ = std::max(max_excess_, excess);
-  if (excess > 0.0) return excess;
+  return (v_b - v_a) - dq - tol;
+}
+
+std::optional<double> LyapunovMonitor::step(double v_a, double q_a, double v_b, double q_b) {
+  const double e = excess(v_a, q_a, v_b, q_b);
+  max_excess_ = std::max(max_excess_, e);
+  if (e > 0.0) return e;
   return std::nullopt;
 }
 

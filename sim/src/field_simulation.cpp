@@ -639,14 +639,29 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     evaluate_field(t);
     if (model.escape == nullptr) {
       const double v_now = model.lyapunov_after_derivative();
-      // The integrator's local error δx moves V by about ∇V·δx: with ∇_x V ≈ −v_r and ∇_v V = e_v, allow
-      // 100 Σ_i (‖v_ri‖ + ‖e_vi‖)(atol + rtol‖x_i‖) on top of the monitor's own tolerance.
+      // The integrator's local error δ (per component about atol + rtol|y_k|, CVODE's error test) moves V
+      // by ∇V·δ. ∇_v V = e_v and ∇_x V = −v_r − (∂v_r/∂x)ᵀ e_v. First the cheap bound without the Hessian
+      // term; where it would flag a step, the full one: ∂v_r/∂x = −∇²Φ is symmetric, so (∂v_r/∂x)ᵀ e_v =
+      // Dv_r[e_v], one more forward-mode AD evaluation. Beside a steep barrier that term dominates (Stata,
+      // 15 robots: excesses of 1e-5 against a cheap tolerance of 1e-7). 100 covers the WRMS norm of the
+      // error test (components up to √(4N) times their weight) and CVODE's error being an estimate.
+      const double atol = params.integrator.atol, rtol = params.integrator.rtol;
       double propagated = 0.0;
       for (std::size_t i = 0; i < n; ++i) {
-        propagated += (model.vr[i].norm() + (model.v[i] - model.vr[i]).norm()) *
-                      (params.integrator.atol + params.integrator.rtol * model.x[i].norm());
+        propagated += (model.vr[i].norm() + (model.v[i] - model.vr[i]).norm()) * (atol + rtol * model.x[i].norm());
       }
       lyapunov.set_extra_tolerance(100.0 * propagated);
+      if (lyapunov.excess(v_prev, q_prev, v_now, q) > 0.0) {
+        std::vector<Vec2> ev(n), unused, hessian_ev;
+        for (std::size_t i = 0; i < n; ++i) ev[i] = model.v[i] - model.vr[i];
+        policy.reference_velocity(model.x, ev, unused, hessian_ev);
+        double full = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+          full += std::sqrt(2.0) * ((model.vr[i] + hessian_ev[i]).norm() * (atol + rtol * model.x[i].norm()) +
+                                    ev[i].norm() * (atol + rtol * model.v[i].norm()));
+        }
+        lyapunov.set_extra_tolerance(100.0 * std::max(propagated, full));
+      }
       if (const auto excess = lyapunov.step(v_prev, q_prev, v_now, q)) {
         ++result.lyapunov_violations;
         note({t, "lyapunov_violation", {}, *excess, "V(t_b) - V(t_a) exceeds the integral of its bound"});

@@ -43,6 +43,8 @@ class LyapunovMonitor {
 
   /// \brief Returns the excess (ΔV − ΔQ − tol) when positive, i.e. a violation.
   std::optional<double> step(double v_a, double q_a, double v_b, double q_b);
+  /// \brief The excess step() would report (negative when none), without recording anything.
+  [[nodiscard]] double excess(double v_a, double q_a, double v_b, double q_b) const;
   /// \brief An additional absolute tolerance for the next steps (the propagated integration error).
   void set_extra_tolerance(double tolerance) { extra_ = tolerance; }
   [[nodiscard]] double max_excess() const { return max_excess_; }
