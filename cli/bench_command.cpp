@@ -50,7 +50,7 @@ struct BenchOptions {
   std::size_t jobs = 0;
   std::string shard;
   std::string out = "certnav-bench";
-  double centralized_budget_s = 10.0;
+  double centralized_budget_s = 2.0;  // = 2e5 EST iterations at the default est_iterations_per_s
   double wall_cap_s = 600.0;
   bool keep_traces = false;
   std::vector<std::string> merge;
@@ -280,7 +280,8 @@ Runner add_bench_command(CLI::App& app) {
   cmd->add_option("--first-seed", o->first_seed, "First seed")->capture_default_str();
   cmd->add_option("--jobs", o->jobs, "Runs in parallel (default: the machine's cores)");
   cmd->add_option("--shard", o->shard, "K/N: run only the K-th of N interleaved parts (cluster arrays)");
-  cmd->add_option("--centralized-budget", o->centralized_budget_s, "Planning cap of the centralized baseline [s]")
+  cmd->add_option("--centralized-budget", o->centralized_budget_s,
+                  "Planning cap of the centralized baseline [s of MPTimeout: x executive.est_iterations_per_s EST iterations]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--wall-cap", o->wall_cap_s, "Wall-clock cap per run [s]; a run that hits it counts as failed")

@@ -10,7 +10,9 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCERTNAV_WERROR=ON
 cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2
 if [ "${CERTNAV_SANITIZERS:-1}" != "0" ]; then
-  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCERTNAV_SANITIZE=ON -DCERTNAV_WERROR=ON
+  # (no -Werror here: GCC 12 reports false -Wmaybe-uninitialized inside std::regex under ASan; the
+  # Release build above enforces the warnings)
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCERTNAV_SANITIZE=ON -DCERTNAV_WERROR=OFF
   cmake --build build-asan -j2
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

@@ -45,7 +45,7 @@ const char* planner_name(PlannerAlgorithm algorithm);
 struct EscapePlannerOptions {
   PlannerAlgorithm algorithm = PlannerAlgorithm::kEst;
   double time_limit_s = 2.0;             ///< MPTimeout
-  double iterations_per_second = 2e4;    ///< the deterministic budget: time_limit_s × this
+  double iterations_per_second = 1e5;    ///< the deterministic budget: time_limit_s × this (executive.est_iterations_per_s)
   double range_m = 0.0;                  ///< the planner's range; 0 = OMPL's default (0.2 × the space's extent)
 };
 
