@@ -20,7 +20,8 @@ cp "$scratch/all/tables.md" "$scratch/all/tables.csv" "$scratch/all/runs.jsonl" 
 cp "$scratch/all/ompl/"*.log "$dest/ompl/"
 cp "$scratch/report/figures/"*.svg "$dest/figures/"
 cp "$scratch/report/index.html" "$dest/report.html"
-first_summary=$(ls "$1"/runs/*/summary.json | head -n 1)
+for d in "$@"; do cp "$d/sweep.json" "$dest/sweep-$(basename "$d").json"; done  # to resume a sweep elsewhere
+first_summary=$(find "$1/runs" -name summary.json -print -quit)
 versions=$(python3 -c "import json,sys; print(', '.join(f'{k} {v}' for k, v in json.load(open(sys.argv[1]))['versions'].items()))" "$first_summary")
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
 {
@@ -37,7 +38,7 @@ cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
     echo "- wall time: hybrid sweep ${wh} s, centralized sweep ${wc} s, total $((wh + wc)) s ($(( (wh + wc) / 60 )) min) with --jobs 2"
   fi
   echo "- caps: simulated time 3000 s per run (executive.timeout_s), planning 120 s per hybrid run,"
-  echo "  10 s per centralized run (= 2e5 EST iterations; deterministic, so its wall time grows with N), 600 s wall per run."
+  echo "  2 s MPTimeout per centralized run (= 2e5 EST iterations; deterministic, so its wall time grows with N), 600 s wall per run."
   echo "  Runs that hit a cap count as failures. \"solved\" = status success, zero monitor violations, and"
   echo "  \`certnav check\` accepting the run and every certificate."
   echo
@@ -49,3 +50,13 @@ cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
   echo "Figures: \`figures/\` (cactus plots: solved runs against total planning time, log axis), the full page \`report.html\`."
 } > "$dest/README.md"
 echo "publish-study: wrote $dest"
+# The same table in the README and docs/benchmarks.md, between their <!-- study-table --> markers.
+python3 - "$dest/tables.md" README.md docs/benchmarks.md <<'PY'
+import re, sys
+table = open(sys.argv[1]).read().strip()
+for path in sys.argv[2:]:
+    text = open(path).read()
+    text = re.sub(r"<!-- study-table -->.*?<!-- /study-table -->", lambda m: "<!-- study-table -->\n" + table + "\n<!-- /study-table -->",
+                  text, flags=re.S)
+    open(path, "w").write(text)
+PY
