@@ -106,26 +106,6 @@ nlohmann::json sweep_description(const BenchOptions& o) {
           {"wall_cap_s", o.wall_cap_s}};
 }
 
-std::vector<BenchRecord> read_records(const fs::path& file) {
-  std::vector<BenchRecord> records;
-  std::ifstream in(file);
-  if (!in) return records;
-  std::string line;
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    const std::string where = fmt::format("{}:{}", file.string(), number);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::parse_error&) {
-      throw InputError(where, "(line)", "one JSON object per line, as certnav bench writes them");
-    }
-    if (!j.is_object()) throw InputError(where, "(line)", "a JSON object");
-    records.push_back(record_from_json(j, where));
-  }
-  return records;
-}
-
 // Spawns `certnav -q simulate ...`, output to dir/simulate.log; kills it after the wall cap.
 // Returns the exit code, or −1 when the cap was hit.
 int run_child(const std::vector<std::string>& args, const fs::path& log, double cap_s) {
@@ -296,7 +276,7 @@ Runner add_bench_command(CLI::App& app) {
       std::vector<BenchRecord> all;
       for (const std::string& dir : o->merge) {
         if (!fs::exists(fs::path(dir) / "runs.jsonl")) throw InputError(dir, "runs.jsonl", "a bench directory (runs.jsonl missing)");
-        for (BenchRecord& r : read_records(fs::path(dir) / "runs.jsonl")) all.push_back(std::move(r));
+        for (BenchRecord& r : read_bench_records(fs::path(dir) / "runs.jsonl")) all.push_back(std::move(r));
       }
       fs::create_directories(out);
       write_tables(out, all, 0.0);  // throws on a run present in two inputs
@@ -321,7 +301,7 @@ Runner add_bench_command(CLI::App& app) {
     } else {
       write_file_atomically(out / "sweep.json", description.dump(2) + "\n");
     }
-    std::vector<BenchRecord> records = read_records(out / "runs.jsonl");
+    std::vector<BenchRecord> records = read_bench_records(out / "runs.jsonl");
     std::set<std::string> finished;
     for (const BenchRecord& r : records) finished.insert(r.spec.id());
     std::vector<BenchRunSpec> todo;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
@@ -67,6 +68,21 @@ BenchRecord record_from_json(const nlohmann::json& j, const std::string& source)
   r.min_funnel_margin_m = optional_number("min_funnel_margin_m");
   in.finish();
   return r;
+}
+
+std::vector<BenchRecord> read_bench_records(const std::filesystem::path& file) {
+  std::vector<BenchRecord> records;
+  std::ifstream in(file);
+  if (!in) return records;
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    const std::string where = fmt::format("{}:{}", file.string(), number);
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) throw InputError(where, "(line)", "one JSON object per line, as certnav bench writes them");
+    records.push_back(record_from_json(j, where));
+  }
+  return records;
 }
 
 double median(std::vector<double> values) {

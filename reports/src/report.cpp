@@ -29,21 +29,6 @@ namespace {
 
 std::string html(const std::string& text) { return SvgWriter::escape(text); }
 
-std::string base64(const std::string& data) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((data.size() + 2) / 3 * 4);
-  const auto byte = [&](std::size_t i) { return static_cast<unsigned>(static_cast<unsigned char>(data[i])); };
-  for (std::size_t i = 0; i < data.size(); i += 3) {
-    const unsigned n = (byte(i) << 16U) | (i + 1 < data.size() ? byte(i + 1) << 8U : 0U) | (i + 2 < data.size() ? byte(i + 2) : 0U);
-    out += kAlphabet[(n >> 18U) & 63U];
-    out += kAlphabet[(n >> 12U) & 63U];
-    out += i + 1 < data.size() ? kAlphabet[(n >> 6U) & 63U] : '=';
-    out += i + 2 < data.size() ? kAlphabet[n & 63U] : '=';
-  }
-  return out;
-}
-
 // Collects figures: each is written to OUT/figures/NAME.svg and embedded in the page.
 class Figures {
  public:
@@ -53,7 +38,7 @@ class Figures {
     ++count_;
     return fmt::format(R"(<figure><img class="figure" alt="{0}" src="data:image/svg+xml;base64,{1}"><figcaption>{0} )"
                        R"((<a href="figures/{2}.svg">{2}.svg</a>)</figcaption></figure>)",
-                       html(caption), base64(svg), html(name));
+                       html(caption), SvgWriter::base64(svg), html(name));
   }
   [[nodiscard]] std::size_t count() const { return count_; }
 
@@ -318,18 +303,7 @@ std::string run_section(const fs::path& dir, std::size_t index, Figures& figures
 }
 
 std::string bench_section(const fs::path& dir, std::size_t index, Figures& figures) {
-  std::vector<BenchRecord> records;
-  {
-    std::ifstream in(dir / "runs.jsonl");
-    std::string line;
-    for (std::size_t number = 1; std::getline(in, line); ++number) {
-      if (line.empty()) continue;
-      const std::string where = fmt::format("{}:{}", (dir / "runs.jsonl").string(), number);
-      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-      if (j.is_discarded() || !j.is_object()) throw InputError(where, "(line)", "one JSON object per line");
-      records.push_back(record_from_json(j, where));
-    }
-  }
+  const std::vector<BenchRecord> records = read_bench_records(dir / "runs.jsonl");
   const std::vector<BenchRow> rows = summarize(records);
   std::string out = fmt::format("<section><h2>Experiment {} — {} runs</h2>\n", html(dir.filename().string()), records.size());
   out += "<table><tr><th>scene</th><th>robots</th><th>method</th><th>solved</th><th>capped</th><th>median planning [s]</th>"

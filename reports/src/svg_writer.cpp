@@ -9,22 +9,6 @@
 namespace certnav {
 namespace {
 
-std::string base64(const std::vector<unsigned char>& data) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((data.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < data.size(); i += 3) {
-    const unsigned n = (static_cast<unsigned>(data[i]) << 16U) |
-                       (i + 1 < data.size() ? static_cast<unsigned>(data[i + 1]) << 8U : 0U) |
-                       (i + 2 < data.size() ? static_cast<unsigned>(data[i + 2]) : 0U);
-    out += kAlphabet[(n >> 18U) & 63U];
-    out += kAlphabet[(n >> 12U) & 63U];
-    out += i + 1 < data.size() ? kAlphabet[(n >> 6U) & 63U] : '=';
-    out += i + 2 < data.size() ? kAlphabet[n & 63U] : '=';
-  }
-  return out;
-}
-
 void append_png(void* context, void* data, int size) {
   auto* out = static_cast<std::vector<unsigned char>*>(context);
   const auto* bytes = static_cast<const unsigned char*>(data);
@@ -32,6 +16,21 @@ void append_png(void* context, void* data, int size) {
 }
 
 }  // namespace
+
+std::string SvgWriter::base64(std::string_view data) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((data.size() + 2) / 3 * 4);
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned>(static_cast<unsigned char>(data[i])); };
+  for (std::size_t i = 0; i < data.size(); i += 3) {
+    const unsigned n = (byte(i) << 16U) | (i + 1 < data.size() ? byte(i + 1) << 8U : 0U) | (i + 2 < data.size() ? byte(i + 2) : 0U);
+    out += kAlphabet[(n >> 18U) & 63U];
+    out += kAlphabet[(n >> 12U) & 63U];
+    out += i + 1 < data.size() ? kAlphabet[(n >> 6U) & 63U] : '=';
+    out += i + 2 < data.size() ? kAlphabet[n & 63U] : '=';
+  }
+  return out;
+}
 
 SvgWriter::SvgWriter(const Box& view, double width_px) : view_(view), width_px_(width_px) {
   scale_ = width_px / view.size().x();
@@ -105,7 +104,7 @@ void SvgWriter::raster(const MapObstacles& map) {
   body_ << fmt::format(
                R"svg(<image x="{:.6f}" y="{:.6f}" width="{:.6f}" height="{:.6f}" transform="scale(1 -1)" )svg"
                R"svg(image-rendering="pixelated" preserveAspectRatio="none" href="data:image/png;base64,{}"/>)svg",
-               b.min.x(), -b.max.y(), b.size().x(), b.size().y(), base64(png))
+               b.min.x(), -b.max.y(), b.size().x(), b.size().y(), base64({reinterpret_cast<const char*>(png.data()), png.size()}))
         << '\n';
 }
 

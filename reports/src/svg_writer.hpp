@@ -7,6 +7,7 @@
 
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -35,6 +36,8 @@ class SvgWriter {
 
   static std::string palette(std::size_t i);
   static std::string escape(const std::string& text);
+  /// \brief RFC 4648 base64 (embedded PNGs here, data-URI figures in the HTML report).
+  static std::string base64(std::string_view data);
 
  private:
   /// \brief A length of `px` screen pixels in world units (strokes inside the world group).

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,10 @@ struct BenchRecord {
 nlohmann::json record_to_json(const BenchRecord& record);
 /// \throws InputError naming `source` and the field when a line is malformed.
 BenchRecord record_from_json(const nlohmann::json& j, const std::string& source);
+
+/// \brief Every record of a runs.jsonl (none when the file does not exist yet).
+/// \throws InputError naming FILE:LINE for a line that is not a record.
+std::vector<BenchRecord> read_bench_records(const std::filesystem::path& file);
 
 /// \brief One row of the tables: a scene × robot count × method.
 struct BenchRow {
