@@ -24,10 +24,7 @@ using test::run_certnav;
 using test::shell_quote;
 using test::TempDir;
 
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using test::read_text;
 
 std::string scene1() { return std::string(CERTNAV_SCENES_DIR) + "/scene1.json"; }
 

@@ -17,10 +17,7 @@ using test::run_certnav;
 using test::shell_quote;
 using test::TempDir;
 
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using test::read_text;
 
 // Loads the page in headless Chromium; returns the DOM after load and, separately, its stderr log.
 std::pair<std::string, std::string> load_in_browser(const std::filesystem::path& page, const std::filesystem::path& scratch) {
