@@ -13,10 +13,19 @@ targets=("${@:-scene certificate ros_map}")
 read -r -a targets <<< "${targets[*]}"
 command -v clang++ > /dev/null || { echo "fuzz: clang++ is missing (apt-get install clang)" >&2; exit 2; }
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCERTNAV_FUZZ=ON > /dev/null
+# A target that finds something does not stop the others; the script fails at the end if any did.
+found=0
 for t in "${targets[@]}"; do
   cmake --build build-fuzz -j2 --target "certnav_fuzz_$t"
   mkdir -p "build-fuzz/corpus-$t" "build-fuzz/findings-$t"
   echo "fuzz: $t for $seconds s" >&2
+  status=0
   ./build-fuzz/tests/fuzz/"certnav_fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="build-fuzz/findings-$t/" "build-fuzz/corpus-$t" "tests/fuzz/corpus/$t" 2>&1 | tail -n 12
+    -artifact_prefix="build-fuzz/findings-$t/" "build-fuzz/corpus-$t" "tests/fuzz/corpus/$t" > "build-fuzz/fuzz-$t.log" 2>&1 || status=$?
+  tail -n 12 "build-fuzz/fuzz-$t.log"
+  if [ "$status" -ne 0 ]; then
+    echo "fuzz: $t FOUND an input that fails (exit $status): see build-fuzz/fuzz-$t.log and build-fuzz/findings-$t/" >&2
+    found=1
+  fi
 done
+exit "$found"

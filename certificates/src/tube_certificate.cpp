@@ -158,22 +158,21 @@ TubeCertificate certificate_from_json(const nlohmann::json& document, const std:
     if (!m.is_number_integer()) throw InputError(file, "robots_moved", "robot indices");
     r.moving.push_back(m.get<int>());
   }
-  r.rho_m = parse_decimal(document.at("rho_m"), file, "rho_m");
-  r.tau_m = parse_decimal(document.at("tau_m"), file, "tau_m");
+  // Every member is checked for presence and type by the reader before it is parsed (a fuzzed
+  // certificate without "tau_m" once escaped as nlohmann's out_of_range instead of an InputError).
   root.string("rho_m");
   root.string("tau_m");
+  r.rho_m = parse_decimal(document.at("rho_m"), file, "rho_m");
+  r.tau_m = parse_decimal(document.at("tau_m"), file, "tau_m");
   const auto& radii = root.array("radii_m");
   for (std::size_t k = 0; k < radii.size(); ++k) r.radii.push_back(parse_decimal(radii[k], file, fmt::format("radii_m[{}]", k)));
   JsonObjectReader ws = root.object("workspace");
-  r.workspace = {read_point(document["workspace"]["min"], "workspace.min"), read_point(document["workspace"]["max"], "workspace.max")};
-  ws.array("min");
-  ws.array("max");
+  r.workspace = {read_point(ws.array("min"), "workspace.min"), read_point(ws.array("max"), "workspace.max")};
   const auto& stationary = root.array("stationary");
   for (std::size_t s = 0; s < stationary.size(); ++s) {
     JsonObjectReader e(stationary[s], file, fmt::format("stationary[{}]", s));
     r.stationary.push_back(static_cast<int>(e.integer_in("robot", 0, 1'000'000)));
-    r.stationary_positions.push_back(read_point(stationary[s]["position"], e.field("position")));
-    e.array("position");
+    r.stationary_positions.push_back(read_point(e.array("position"), e.field("position")));
   }
   const auto& path = root.array("path");
   for (std::size_t k = 0; k < path.size(); ++k) {
@@ -193,7 +192,8 @@ TubeCertificate certificate_from_json(const nlohmann::json& document, const std:
   TubeCertificate c;
   c.request = std::move(r);
   c.certified = root.string("verdict") == "certified";
-  c.min_margin_m = document.value("min_margin_m", 0.0);
+  // A certificate without checks has an infinite minimum, which JSON writes as null.
+  c.min_margin_m = root.null("min_margin_m") ? std::numeric_limits<double>::infinity() : root.number("min_margin_m");
   return c;
 }
 

@@ -1,6 +1,7 @@
 // Tube certificates: hand-computed margins, the right witness for a path that enters a wall by 1 mm,
 // crossing robots with an analytic closest approach, and the independent re-check of a certificate file.
 #include "certnav/certificates/tube_certificate.hpp"
+#include "certnav/lib/input_error.hpp"
 #include "test_utilities/temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -97,6 +98,36 @@ TEST(TubeCertificate, TheFileRoundTripsAndItsRecheckCatchesAnEditedVertex) {
   const TubeCertificate back = certificate_from_json(certificate_to_json(c), "(memory)");
   EXPECT_EQ(back.request.path[1][0], c.request.path[1][0]);
   EXPECT_EQ(back.request.tau_m, c.request.tau_m);
+}
+
+TEST(TubeCertificate, AMissingOrMistypedMemberIsAnInputErrorNamingIt) {
+  // Fuzzing found a certificate without "tau_m" escaping as nlohmann's out_of_range (a crash of
+  // `certnav check`); every member the reader needs must fail as an InputError that names it.
+  const ObstacleGeometry g = unit_square();
+  const nlohmann::json good = certificate_to_json(certify_tube(g, one_robot({-1.0, 1.5}, {2.0, 1.5})));
+  const auto fails_on = [&](const nlohmann::json& document, const std::string& field) {
+    try {
+      certificate_from_json(document, "escape-000.json");
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << "accepted a certificate with a bad " << field;
+  };
+  for (const char* key : {"tau_m", "rho_m", "radii_m", "workspace", "stationary", "path", "verdict", "min_margin_m"}) {
+    nlohmann::json missing = good;
+    missing.erase(key);
+    fails_on(missing, key);
+  }
+  nlohmann::json no_min = good;
+  no_min["workspace"].erase("min");
+  fails_on(no_min, "workspace.min");
+  nlohmann::json text_margin = good;
+  text_margin["min_margin_m"] = "small";
+  fails_on(text_margin, "min_margin_m");
+  nlohmann::json null_margin = good;
+  null_margin["min_margin_m"] = nullptr;  // how JSON writes an infinite minimum
+  EXPECT_TRUE(std::isinf(certificate_from_json(null_margin, "escape-000.json").min_margin_m));
 }
 
 }  // namespace
