@@ -92,7 +92,8 @@ const std::vector<NumberSpec<ExecutiveParameters>>& executive_specs() {
       {"planner_initial_timeout_s", &ExecutiveParameters::planner_initial_timeout_s, kTiny, kInf},
       {"planning_budget_s", &ExecutiveParameters::planning_budget_s, kTiny, kInf},
       {"est_iterations_per_s", &ExecutiveParameters::est_iterations_per_s, 1.0, 1e9},
-      {"est_range_m", &ExecutiveParameters::est_range_m, 0.0, kInf}};
+      {"est_range_m", &ExecutiveParameters::est_range_m, 0.0, kInf},
+      {"centralized_range_m", &ExecutiveParameters::centralized_range_m, 0.0, kInf}};
   return specs;
 }
 

@@ -2,6 +2,7 @@
 #include "certnav/planner/escape_planner.hpp"
 
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
@@ -13,8 +14,10 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 
 namespace certnav {
@@ -135,6 +138,47 @@ std::vector<Vec2> reachable_goals(const EscapeProblem& p) {
   return q;
 }
 
+// The planner's tree as a path source: among the vertices reachable from the start along the tree's
+// edges (each one a motion the validator accepted), the one nearest the goals that `acceptable`
+// admits, and the tree path to it (empty when none). At most `max_checks` candidates are tested, in
+// order of goal distance, because `acceptable` scans every disc of the field.
+template <class Acceptable>
+std::vector<std::vector<Vec2>> best_tree_path(const ob::PlannerData& data, const EscapeProblem& p, const Acceptable& acceptable,
+                                              std::size_t max_checks) {
+  const std::size_t m = p.moving.size();
+  const unsigned count = data.numVertices();
+  if (count == 0 || data.numStartVertices() == 0) return {};
+  constexpr unsigned kNone = std::numeric_limits<unsigned>::max();
+  std::vector<unsigned> parent(count, kNone);
+  std::vector<unsigned> order{data.getStartIndex(0)};
+  parent[order.front()] = order.front();
+  std::vector<unsigned> out;
+  for (std::size_t head = 0; head < order.size(); ++head) {
+    data.getEdges(order[head], out);
+    for (unsigned next : out) {
+      if (parent[next] == kNone) {
+        parent[next] = order[head];
+        order.push_back(next);
+      }
+    }
+  }
+  std::vector<std::pair<double, unsigned>> candidates;
+  for (unsigned v : order) candidates.emplace_back(goal_distance(p, unpack(data.getVertex(v).getState(), m)), v);
+  std::sort(candidates.begin(), candidates.end());
+  for (std::size_t k = 0; k < candidates.size() && k < max_checks; ++k) {
+    const unsigned v = candidates[k].second;
+    if (!acceptable(unpack(data.getVertex(v).getState(), m))) continue;
+    std::vector<std::vector<Vec2>> path;
+    for (unsigned u = v;; u = parent[u]) {
+      path.push_back(unpack(data.getVertex(u).getState(), m));
+      if (parent[u] == u) break;
+    }
+    std::reverse(path.begin(), path.end());
+    return path;
+  }
+  return {};
+}
+
 }  // namespace
 
 bool escape_state_valid(const EscapeProblem& p, const std::vector<Vec2>& q) {
@@ -246,56 +290,93 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > wall_cap;
   });
   const ob::PlannerStatus status = planner->solve(stop);
-  plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   plan.status = status.asString();
-  if (status != ob::PlannerStatus::EXACT_SOLUTION && status != ob::PlannerStatus::APPROXIMATE_SOLUTION) return plan;
+  const auto finish = [&] {
+    plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return plan;
+  };
+  if (status != ob::PlannerStatus::EXACT_SOLUTION && status != ob::PlannerStatus::APPROXIMATE_SOLUTION) return finish();
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
   // Shortcut the path (EST's trees wander): every change goes through the motion validator, so the
   // path stays valid; the simplifier's randomness comes from OMPL's seeded generator.
-  og::PathSimplifier(si).simplifyMax(*path);
+  og::PathSimplifier simplifier(si);
+  simplifier.simplifyMax(*path);
   for (unsigned k = 0; k < static_cast<unsigned>(path->getStateCount()); ++k) plan.path.push_back(unpack(path->getState(k), m));
   plan.exact = status == ob::PlannerStatus::EXACT_SOLUTION;
   // Exact or approximate, an escape must bring S closer to its goals (by the field's progress step), or
   // the executive would replan the same non-move forever; and it must end where the field can take
-  // over. When the end lies within a barrier's range, the path is cut back to its last point that
-  // makes progress clear of every barrier (a prefix of a valid straight motion is valid; the certifier
-  // re-checks whatever is executed): the field then takes over from rest where only the goal term acts.
-  // Ends inside a barrier's range made the field's first steps so stiff that the Lyapunov monitor
-  // flagged them (Scene 1, 4 robots, seeds 12 and 18: a robot left 1 cm² from a stationary one got
-  // v_r ≈ 100 m/s from the barrier's gradient). Without such a point the plan is refused.
+  // over: clear of every barrier (d_ij ≥ s̲, d_ik ≥ s̲_o with the funnel's slack), so that only the goal
+  // term acts and the field starts from rest without a stiff transient. Ends inside a barrier's range
+  // made the field's first steps so stiff that the Lyapunov monitor flagged them (Scene 1, 4 robots,
+  // seeds 12 and 18: a robot left 1 cm² from a stationary one got v_r ≈ 100 m/s from the barrier's
+  // gradient). When the solution's end is not such a point, two prefixes qualify (a prefix of a valid
+  // straight motion is valid; the certifier re-checks whatever is executed): the solution cut back
+  // along its last segments to its last such point, and the tree path to the tree's vertex nearest the
+  // goals that is such a point (approximate solutions end at the vertex nearest the goals, often beside
+  // a parked robot in a corridor, while the tree holds many others). The one nearer the goals is taken.
   const double needed = goal_distance(p, start) - p.min_progress_m;
   const auto acceptable = [&](const std::vector<Vec2>& q) { return goal_distance(p, q) < needed && field_safe(p, q, true); };
-  if (!(goal_distance(p, plan.path.back()) < needed)) {
-    plan.status = "the path does not bring the robots closer to their goals";
-    plan.path.clear();
-    return plan;
+  if (acceptable(plan.path.back())) {
+    plan.found = true;
+    return finish();
   }
-  if (!field_safe(p, plan.path.back(), true)) {
-    bool cut = false;
-    for (std::size_t k = plan.path.size() - 1; k >= 1 && !cut; --k) {
-      // Walk back along segment k−1 → k in 1/32 steps, from its end (excluded: already refused).
-      for (int step = 31; step >= 0 && !cut; --step) {
-        const double f = step / 32.0;
-        std::vector<Vec2> q(m);
-        for (std::size_t r = 0; r < m; ++r) q[r] = plan.path[k - 1][r] + f * (plan.path[k][r] - plan.path[k - 1][r]);
-        if (acceptable(q)) {
-          plan.path.resize(k);
-          if (step > 0) plan.path.push_back(q);
-          cut = true;
-        }
+  std::vector<std::vector<Vec2>> cut_back;
+  for (std::size_t k = plan.path.size() - 1; k >= 1 && cut_back.empty(); --k) {
+    // Walk back along segment k−1 → k in 1/32 steps, from its end (excluded: already refused); then
+    // bisect between the acceptable step and the refused one after it, so that a long segment does
+    // not give up up to 1/32 of its length.
+    const auto at = [&](double f) {
+      std::vector<Vec2> q(m);
+      for (std::size_t r = 0; r < m; ++r) q[r] = plan.path[k - 1][r] + f * (plan.path[k][r] - plan.path[k - 1][r]);
+      return q;
+    };
+    for (int step = 31; step >= 0 && cut_back.empty(); --step) {
+      double good = step / 32.0, bad = (step + 1) / 32.0;
+      if (!acceptable(at(good))) continue;
+      for (int halving = 0; halving < 20; ++halving) {
+        const double mid = 0.5 * (good + bad);
+        (acceptable(at(mid)) ? good : bad) = mid;
       }
+      cut_back.assign(plan.path.begin(), plan.path.begin() + static_cast<std::ptrdiff_t>(k));
+      if (good > 0.0) cut_back.push_back(at(good));
     }
-    if (cut && plan.path.size() >= 2) {
-      plan.exact = false;
-      plan.status += " (cut back to a point clear of every barrier)";
-    } else {
-      plan.status = "the plan ends within a barrier's range and no earlier point with progress is clear of every barrier";
-      plan.path.clear();
-      return plan;
+  }
+  ob::PlannerData data(si);
+  planner->getPlannerData(data);
+  std::vector<std::vector<Vec2>> from_tree = best_tree_path(data, p, acceptable, 4096);
+  if (from_tree.size() >= 2) {
+    og::PathGeometric shortcut(si);
+    for (const auto& q : from_tree) {
+      ob::ScopedState<> state(space);
+      for (unsigned k = 0; k < static_cast<unsigned>(m); ++k) {
+        state[2 * k] = q[k].x();
+        state[2 * k + 1] = q[k].y();
+      }
+      shortcut.append(state.get());
     }
+    simplifier.simplifyMax(shortcut);  // keeps both ends
+    from_tree.clear();
+    for (unsigned k = 0; k < static_cast<unsigned>(shortcut.getStateCount()); ++k) from_tree.push_back(unpack(shortcut.getState(k), m));
+  }
+  const auto end_distance = [&](const std::vector<std::vector<Vec2>>& candidate) {
+    return candidate.size() >= 2 ? goal_distance(p, candidate.back()) : std::numeric_limits<double>::infinity();
+  };
+  plan.exact = false;
+  if (std::isfinite(end_distance(cut_back)) && end_distance(cut_back) <= end_distance(from_tree)) {
+    plan.path = std::move(cut_back);
+    plan.status += " (cut back to a point clear of every barrier)";
+  } else if (std::isfinite(end_distance(from_tree))) {
+    plan.path = std::move(from_tree);
+    plan.status += " (the tree's vertex nearest the goals clear of every barrier)";
+  } else {
+    plan.status = goal_distance(p, plan.path.back()) < needed
+                      ? "the plan ends within a barrier's range and no point of the plan or the tree with progress is clear of every barrier"
+                      : "the path does not bring the robots closer to their goals, and no point of the tree with progress is clear of every barrier";
+    plan.path.clear();
+    return finish();
   }
   plan.found = true;
-  return plan;
+  return finish();
 }
 
 }  // namespace certnav

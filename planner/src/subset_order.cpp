@@ -30,7 +30,8 @@ SubsetOrder::SubsetOrder(const std::vector<Vec2>& positions, const std::vector<V
   std::iota(ranked_.begin(), ranked_.end(), 0);
   std::stable_sort(ranked_.begin(), ranked_.end(), [&](int a, int b) { return score[static_cast<std::size_t>(a)] < score[static_cast<std::size_t>(b)]; });
   for (int r : ranked_) scores_.push_back(score[static_cast<std::size_t>(r)]);
-  if (k == 0 || k > n) return;
+  unarrived_ = static_cast<int>(std::count(arrived.begin(), arrived.end(), false));
+  if (k == 0 || k > n || unarrived_ == 0) return;
   std::vector<int> first(k);
   std::iota(first.begin(), first.end(), 0);
   queue_.push({this->score(first), first});
@@ -54,6 +55,9 @@ std::optional<std::vector<int>> SubsetOrder::next() {
     ++succ[p];
     const int limit = p + 1 < succ.size() ? succ[p + 1] : n;
     if (succ[p] >= limit) continue;
+    // The unarrived robots hold the first ranks; a combination whose first rank is past them (and all
+    // its successors) has no unarrived robot and could not bring S closer to its goals: never produced.
+    if (succ[0] >= unarrived_) continue;
     if (seen_.insert(succ).second) queue_.push({score(succ), succ});
   }
   std::vector<int> robots;

@@ -11,13 +11,42 @@ namespace certnav {
 namespace {
 
 TEST(SubsetOrder, UnarrivedNearestToGoalFirstThenArrivedNearestToThem) {
-  // Robot 2 is unarrived and nearest its goal, then robot 0; robots 1 and 3 have arrived, 3 is nearer.
+  // Robot 2 is unarrived and nearest its goal, then robot 0; robots 1 and 3 have arrived, 3 is nearer
+  // to an unarrived robot (scores 1, 4, then 5 + √2 for robot 3 and 5 + √50 for robot 1).
   const std::vector<Vec2> x{{0, 0}, {10, 0}, {5, 5}, {1, 1}};
   const std::vector<Vec2> g{{4, 0}, {10, 0}, {5, 6}, {1, 1}};
-  SubsetOrder singles(x, g, {false, true, false, true}, 1);
+  const std::vector<bool> arrived{false, true, false, true};
+  SubsetOrder singles(x, g, arrived, 1);
   std::vector<int> order;
   while (auto s = singles.next()) order.push_back(s->front());
-  EXPECT_EQ(order, (std::vector<int>{2, 0, 3, 1}));
+  EXPECT_EQ(order, (std::vector<int>{2, 0}));  // an arrived robot alone cannot make progress
+  SubsetOrder pairs(x, g, arrived, 2);
+  std::vector<std::vector<int>> pair_order;
+  while (auto s = pairs.next()) pair_order.push_back(*s);
+  // Summed scores 5, 6.4, 10.4, 13.1, 16.1; {1, 3} (both arrived) is never produced.
+  EXPECT_EQ(pair_order, (std::vector<std::vector<int>>{{0, 2}, {2, 3}, {0, 3}, {1, 2}, {0, 1}}));
+}
+
+TEST(SubsetOrder, EverySubsetWithAnUnarrivedRobotExactlyOnce) {
+  std::vector<Vec2> x, g;
+  for (int i = 0; i < 6; ++i) {
+    x.emplace_back(i, 0);
+    g.emplace_back(i, i < 2 ? 3.0 : 0.0);
+  }
+  const std::vector<bool> arrived{false, false, true, true, true, true};
+  for (std::size_t k = 1; k <= 3; ++k) {
+    SubsetOrder order(x, g, arrived, k);
+    std::set<std::vector<int>> seen;
+    while (auto s = order.next()) {
+      EXPECT_TRUE(seen.insert(*s).second);
+      EXPECT_TRUE(s->front() < 2) << "a subset of arrived robots only";
+    }
+    // C(6, k) − C(4, k): 2, 9, 16.
+    const std::size_t expected[] = {0, 2, 9, 16};
+    EXPECT_EQ(seen.size(), expected[k]) << "k = " << k;
+  }
+  SubsetOrder none(x, g, std::vector<bool>(6, true), 1);
+  EXPECT_FALSE(none.next().has_value());
 }
 
 TEST(SubsetOrder, EnumeratesEveryCombinationOnceLazilyAndInNonDecreasingScore) {

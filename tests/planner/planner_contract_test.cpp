@@ -2,7 +2,8 @@
 // baseline's — and RRT-Connect, the second centralized baseline), on subsets and on all robots:
 //  1. a returned path starts at the start, every motion passes the planner's own continuous rule, and
 //     the exact certifier (separate code) accepts it;
-//  2. it ends at the goals, or closer to them by the progress step, where the field can take over;
+//  2. it ends at the goals, or closer to them by the progress step, where the field can take over
+//     (clear of every barrier, even when the goal is not);
 //  3. robots outside the moving set are obstacles it respects;
 //  4. an invalid start or an enclosed goal gives no path and says why — never an invalid one;
 //  5. the iteration budget ends a hopeless search (deterministic, not a wall-clock race).
@@ -153,6 +154,26 @@ TEST_P(PlannerContract, AnEnclosedGoalEndsWithinTheBudgetWithoutAnInvalidPath) {
     EXPECT_FALSE(result.status.empty());
   }
   EXPECT_LT(result.planning_time_s, 20 * 0.2);  // the wall-clock cap is never what stops it
+}
+
+TEST_P(PlannerContract, APlanEndsClearOfEveryBarrierEvenWhenItsGoalIsInOne) {
+  // Robot 0's goal is 0.62 m from the parked robot 1 (d = 0.62² − 0.6² − σ = 0.0144 m² < s̲ = 0.05 m²):
+  // valid for the planner, but the field would start there with a steep barrier. The plan must be
+  // cut back (or taken from the tree) to a point with d ≥ s̲ and the funnel's slack, still progressing.
+  const ObstacleGeometry g({}, {}, std::nullopt);
+  EscapeProblem p = base(g);
+  p.tau_m = 0.005;
+  p.moving = {0};
+  p.positions = {{1, 0}, {9, 0}};
+  p.goals = {{8.38, 0}, {9, 0}};
+  p.radii = {0.3, 0.3};
+  const EscapePlan found = plan(p);
+  expect_sound(g, p, found);
+  EXPECT_FALSE(found.exact) << "it ended at the goal, inside the barrier";
+  const double s = p.radii[0] + p.radii[1];
+  const double clear = std::sqrt(s * s + p.field.sigma_m2 + p.field.sensing_m2) + 2.0 * p.tau_m;
+  EXPECT_GT((found.path.back()[0] - p.positions[1]).norm(), clear) << found.status;
+  EXPECT_LT((found.path.back()[0] - p.goals[0]).norm(), 0.1) << "it gave up more than it had to";
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryPlanner, PlannerContract,

@@ -1,9 +1,11 @@
 #pragma once
 // Lazy enumeration of robot subsets for escape planning (paper §II-B, Alg. 2): subsets of size k in
 // order of increasing summed priority score, where unarrived robots score by their distance to goal and
-// arrived robots come after all of them, nearest to an unarrived robot first. Best-first over the lattice
-// of k-combinations of the ranked robots: a subset is generated only when it is about to be tried, so
-// C(N, k) lists are never built.
+// arrived robots come after all of them, nearest to an unarrived robot first. Every subset holds at least
+// one unarrived robot (the paper adds arrived robots to unarrived ones; a subset of arrived robots alone,
+// each within the goal tolerance, cannot make the progress an escape must make). Best-first over the
+// lattice of k-combinations of the ranked robots: a subset is generated only when it is about to be
+// tried, so C(N, k) lists are never built.
 
 #include "certnav/lib/types.hpp"
 
@@ -20,7 +22,8 @@ class SubsetOrder {
   SubsetOrder(const std::vector<Vec2>& positions, const std::vector<Vec2>& goals, const std::vector<bool>& arrived,
               std::size_t k);
 
-  /// \brief The next subset (robot indices, ascending), or nothing when all C(N, k) were produced.
+  /// \brief The next subset (robot indices, ascending), or nothing when every k-combination with an
+  /// unarrived robot was produced.
   std::optional<std::vector<int>> next();
 
  private:
@@ -33,6 +36,7 @@ class SubsetOrder {
 
   std::vector<int> ranked_;      // robot indices, best first
   std::vector<double> scores_;   // their scores
+  int unarrived_ = 0;            // the unarrived robots are ranked_[0, unarrived_)
   std::priority_queue<Node> queue_;
   std::set<std::vector<int>> seen_;
 };
