@@ -37,6 +37,8 @@ namespace {
 // Everything the CVODE callbacks need; they receive it as user data.
 struct Model {
   const FieldPolicy* policy;
+  double rhs_wall_s = 0.0;  // wall time inside the right-hand side (the scale table's RHS cost) ...
+  long rhs_calls = 0;       // ... over this many calls (the integrator's and its linear solver's)
   const Disturbance* disturbance;
   ControlLaw law;
   std::vector<Vec2> goals;
@@ -152,7 +154,11 @@ struct Model {
 
 int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
   auto* model = static_cast<Model*>(data);
-  if (!model->derivative(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot))) return 1;  // recoverable
+  const auto start = std::chrono::steady_clock::now();
+  const bool ok = model->derivative(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  model->rhs_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ++model->rhs_calls;
+  if (!ok) return 1;  // recoverable
   const double* d = N_VGetArrayPointer(ydot);
   for (sunindextype k = 0; k < N_VGetLength(ydot); ++k) {
     if (!std::isfinite(d[k])) {
@@ -820,6 +826,8 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   add_counters();
   result.steps = steps_before;
   result.rhs_evaluations = rhs_before;
+  result.rhs_wall_s = model.rhs_wall_s;
+  result.rhs_calls = model.rhs_calls;
   result.root_evaluations = roots_before;
   result.lyapunov_max_excess = lyapunov.max_excess();
   return result;

@@ -75,6 +75,9 @@ nlohmann::json run_summary(const Scene& scene, const SimulationResult& r, const 
                      {"rhs_evaluations", r.rhs_evaluations},
                      {"rhs_per_step", r.steps > 0 ? static_cast<double>(r.rhs_evaluations) / static_cast<double>(r.steps) : 0.0},
                      {"root_evaluations", r.root_evaluations},
+                     {"rhs_calls", r.rhs_calls},
+                     {"rhs_wall_time_s", r.rhs_wall_s},
+                     {"rhs_cost_us", r.rhs_calls > 0 ? 1e6 * r.rhs_wall_s / static_cast<double>(r.rhs_calls) : 0.0},
                      {"failure", r.failure}};
   s["trace"] = {{"file", "trace.csv"}, {"rows", r.trace.size()}, {"sampling", "every accepted integrator step"}};
   if (run.cover != nullptr) {

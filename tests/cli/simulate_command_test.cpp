@@ -54,19 +54,55 @@ TEST(SimulateCommand, WritesTheRunDirectoryAndCheckAgrees) {
   EXPECT_NE(check.output.find("every claim holds"), std::string::npos);
 }
 
+// A summary.json without its wall-clock measurements (at any depth: the planner calls carry theirs).
+nlohmann::json without_wall_times(nlohmann::json j) {
+  if (j.is_object()) {
+    for (const char* wall : {"wall_time_s", "integration_wall_time_s", "real_time_factor", "planning_time_s", "rhs_wall_time_s",
+                             "rhs_cost_us"}) {
+      j.erase(wall);
+    }
+    for (auto& [key, value] : j.items()) value = without_wall_times(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) value = without_wall_times(value);
+  }
+  return j;
+}
+
+// Every file of two run directories, byte for byte, summary.json without its wall times.
+void expect_same_run(const std::filesystem::path& a, const std::filesystem::path& b) {
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(a)) {
+    if (!entry.is_regular_file()) continue;
+    const auto relative = std::filesystem::relative(entry.path(), a);
+    ASSERT_TRUE(std::filesystem::exists(b / relative)) << relative;
+    if (relative == "summary.json") {
+      EXPECT_EQ(without_wall_times(read_json(a / relative)).dump(), without_wall_times(read_json(b / relative)).dump());
+    } else {
+      EXPECT_EQ(read_text(a / relative), read_text(b / relative)) << relative;
+    }
+    ++files;
+  }
+  EXPECT_GE(files, 4U);
+}
+
 TEST(SimulateCommand, SameSceneAndSeedGiveTheSameBytes) {
   TempDir dir;
   const auto scene = dir.write("s.json", kRoom);
   run_certnav({"simulate", scene.string(), "--out", (dir / "a").string()});
   run_certnav({"simulate", scene.string(), "--out", (dir / "b").string()});
-  EXPECT_EQ(read_text(dir / "a" / "trace.csv"), read_text(dir / "b" / "trace.csv"));
-  EXPECT_EQ(read_text(dir / "a" / "events.jsonl"), read_text(dir / "b" / "events.jsonl"));
-  nlohmann::json a = read_json(dir / "a" / "summary.json");
-  nlohmann::json b = read_json(dir / "b" / "summary.json");
-  for (auto* j : {&a, &b}) {
-    for (const char* wall : {"wall_time_s", "integration_wall_time_s", "real_time_factor"}) j->erase(wall);
+  expect_same_run(dir / "a", dir / "b");
+}
+
+TEST(SimulateCommand, AHybridRunWithEscapesIsByteForByteRepeatable) {
+  // Planner calls, certificates, trace and events: the same seed gives the same bytes (issue 6).
+  TempDir dir;
+  const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
+  for (const char* out : {"a", "b"}) {
+    const auto run = run_certnav({"-q", "simulate", scene, "--method", "hybrid", "--robots", "4", "--seed", "3", "--out", (dir / out).string()});
+    ASSERT_EQ(run.exit_code, 0) << run.output;
   }
-  EXPECT_EQ(a.dump(), b.dump());
+  ASSERT_TRUE(std::filesystem::exists(dir / "a" / "certificates" / "escape-000.json")) << "no escape: the test would show little";
+  expect_same_run(dir / "a", dir / "b");
 }
 
 TEST(CheckCommand, FailsWhenTheTracePutsARobotIntoAWall) {

@@ -55,6 +55,8 @@ struct SimulationResult {
   std::vector<bool> arrived;
   long steps = 0;
   long rhs_evaluations = 0;
+  long rhs_calls = 0;               ///< every call of the right-hand side (with the linear solver's)
+  double rhs_wall_s = 0.0;          ///< wall time spent in them (varies run to run)
   long root_evaluations = 0;
   double min_clearance_obstacle_m = 1e300;
   int min_clearance_obstacle_robot = -1;
