@@ -139,7 +139,9 @@ BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::p
   const fs::path dir = runs_dir / spec.id();
   fs::remove_all(dir);  // what a killed sweep left of this run
   fs::create_directories(dir);
-  std::vector<std::string> args{fs::canonical("/proc/self/exe").string(), "-q", "simulate", scene_path(spec.scene).string(),
+  // The children execute this very program (/proc/self/exe), even when its file is rebuilt or deleted
+  // during the sweep: one sweep, one binary (resolving the path instead failed once the file was replaced).
+  std::vector<std::string> args{"/proc/self/exe", "-q", "simulate", scene_path(spec.scene).string(),
                                 "--robots", std::to_string(spec.robots), "--method", spec.method, "--seed",
                                 std::to_string(spec.seed), "--out", dir.string()};
   if (spec.method == "centralized") {
