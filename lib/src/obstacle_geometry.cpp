@@ -301,6 +301,54 @@ bool ObstacleGeometry::quick_crossing(const Vec2& a, const Vec2& b) const {
   return false;
 }
 
+bool ObstacleGeometry::disc_clear(const Vec2& c, double reach_m) const {
+  if (contains(c)) return false;
+  const Impl& m = *impl_;
+  if (!m.segments.empty()) {
+    // A segment outside the box around c grown by reach_m is farther than reach_m (box_around rounds outward).
+    std::vector<Primitive::Id> hits;
+    m.tree.all_intersected_primitives(Impl::box_around(c, c, reach_m), std::back_inserter(hits));
+    const CGAL::Interval_nt<false>::Protector protect_rounding;
+    for (const auto& id : hits) {
+      const Segment& s = m.segments[static_cast<std::size_t>(id - m.approx_segments.begin())];
+      if (detail::sqrt_enclosure(detail::squared_distance_enclosure(c, s)).first < reach_m) return false;
+    }
+  }
+  for (const Disc& circle : m.circles) {
+    const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(c), exact(circle.center))));
+    if (detail::down(lo - circle.radius_m) < reach_m) return false;  // c is outside: its distance to the disc is ‖c − o‖ − r
+  }
+  return true;
+}
+
+bool ObstacleGeometry::swept_clear(const Vec2& a, const Vec2& b, double reach_m) const {
+  if (contains(a) || contains(b)) return false;
+  const Impl& m = *impl_;
+  if (!m.segments.empty()) {
+    std::vector<Primitive::Id> hits;
+    m.tree.all_intersected_primitives(Impl::box_around(a.cwiseMin(b), a.cwiseMax(b), reach_m), std::back_inserter(hits));
+    // As in segment_distance(): crossing by an exact predicate, else the nearest endpoint distances.
+    const Epick::Segment_2 path_f(filtered(a), filtered(b));
+    const CGAL::Interval_nt<false>::Protector protect_rounding;
+    for (const auto& id : hits) {
+      const Segment& s = m.segments[static_cast<std::size_t>(id - m.approx_segments.begin())];
+      if (CGAL::do_intersect(path_f, Epick::Segment_2(filtered(s.a), filtered(s.b)))) return false;
+      for (const auto& candidate : {detail::squared_distance_enclosure(a, s), detail::squared_distance_enclosure(b, s),
+                                    detail::squared_distance_enclosure(s.a, {a, b}), detail::squared_distance_enclosure(s.b, {a, b})}) {
+        if (detail::sqrt_enclosure(candidate).first < reach_m) return false;
+      }
+    }
+  }
+  if (!m.circles.empty()) {
+    const Epeck::Segment_2 path(exact(a), exact(b));
+    for (const Disc& c : m.circles) {
+      const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(c.center), path)));
+      if (detail::down(lo - c.radius_m) < reach_m) return false;
+    }
+  }
+  return true;
+}
+
 DistanceBound ObstacleGeometry::disc_clearance(const Disc& robot) const {
   DistanceBound d = distance(robot.center);
   d.lower_m = detail::down(d.lower_m - robot.radius_m);

@@ -190,7 +190,7 @@ bool escape_state_valid(const EscapeProblem& p, const std::vector<Vec2>& q) {
         q[m].y() + g > p.workspace.max.y()) {
       return false;
     }
-    if (p.geometry->disc_clearance({q[m], r}).lower_m < p.tau_m + kSlack) return false;
+    if (!p.geometry->disc_clear(q[m], r + p.tau_m + kSlack)) return false;
     for (std::size_t j = 0; j < p.positions.size(); ++j) {
       if (j != i && stationary(p, j) && (q[m] - p.positions[j]).norm() < r + p.radii[j] + 2.0 * p.tau_m + kSlack) return false;
     }
@@ -210,7 +210,7 @@ bool escape_motion_valid(const EscapeProblem& p, const std::vector<Vec2>& a, con
     const double r = p.radii[i];
     // Most long motions cross a wall: reject those with a cheap test before the rigorous one.
     if (p.geometry->quick_crossing(a[m], b[m])) return false;
-    if (p.geometry->swept_disc_clearance(a[m], b[m], r).lower_m < p.tau_m + kSlack) return false;
+    if (!p.geometry->swept_clear(a[m], b[m], r + p.tau_m + kSlack)) return false;
     for (std::size_t j = 0; j < p.positions.size(); ++j) {
       if (j != i && stationary(p, j) && point_segment(p.positions[j], a[m], b[m]) < r + p.radii[j] + 2.0 * p.tau_m + kSlack) {
         return false;

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace certnav {
 namespace {
@@ -66,6 +68,49 @@ TEST(ObstacleGeometry, CircleObstacles) {
   EXPECT_TRUE(g.contains({0.6, 0.7}));
   expect_encloses(g.boundary_distance({0.0, 0.25}), 0.75);
   expect_encloses(g.segment_distance({-5.0, 2.0}, {5.0, 2.0}), 1.0);
+}
+
+TEST(ObstacleGeometry, ThePlannersClearTestsAgreeWithTheDistances) {
+  // disc_clear and swept_clear (the planner's fast tests) must decide exactly what distance() and
+  // segment_distance() prove, on a scene with a hole, a thin wall and a circle, at random points and
+  // reaches — and be exact at a known boundary case.
+  Polygon frame{{{0, 0}, {6, 0}, {6, 6}, {0, 6}}, {{{1, 1}, {1, 5}, {5, 5}, {5, 1}}}};
+  Polygon wall{{{2.9, 1}, {3.1, 1}, {3.1, 3.5}, {2.9, 3.5}}, {}};
+  const ObstacleGeometry g({frame, wall}, {Disc{{4.0, 4.0}, 0.3}}, std::nullopt);
+  std::uint64_t state = 12345;
+  const auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) * 0x1p-53;
+  };
+  int clear = 0, blocked = 0, swept_clear = 0, swept_blocked = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Vec2 c(uniform(0.8, 5.2), uniform(0.8, 5.2));
+    const double reach = uniform(0.0, 0.6);
+    const DistanceBound d = g.distance(c);
+    if (d.lower_m >= reach + 1e-12) {
+      EXPECT_TRUE(g.disc_clear(c, reach)) << c.transpose() << " reach " << reach;
+      ++clear;
+    } else if (d.upper_m < reach - 1e-12) {
+      EXPECT_FALSE(g.disc_clear(c, reach)) << c.transpose() << " reach " << reach;
+      ++blocked;
+    }
+    const Vec2 e = c + Vec2(uniform(-1.0, 1.0), uniform(-1.0, 1.0));
+    const DistanceBound s = g.segment_distance(c, e);
+    if (s.lower_m >= reach + 1e-12) {
+      EXPECT_TRUE(g.swept_clear(c, e, reach)) << c.transpose() << " → " << e.transpose() << " reach " << reach;
+      ++swept_clear;
+    } else if (s.upper_m < reach - 1e-12) {
+      EXPECT_FALSE(g.swept_clear(c, e, reach)) << c.transpose() << " → " << e.transpose() << " reach " << reach;
+      ++swept_blocked;
+    }
+  }
+  // Both answers occur often enough for the comparison to mean something.
+  EXPECT_GT(std::min({clear, blocked, swept_clear, swept_blocked}), 200) << clear << " " << blocked << " " << swept_clear << " " << swept_blocked;
+  // Exactly 0.4 from the wall's face x = 2.9: clear at 0.4 − 1e-9, not at 0.4 + 1e-9.
+  EXPECT_TRUE(g.disc_clear({2.5, 2.0}, 0.4 - 1e-9));
+  EXPECT_FALSE(g.disc_clear({2.5, 2.0}, 0.4 + 1e-9));
+  EXPECT_FALSE(g.swept_clear({2.0, 2.0}, {4.0, 2.0}, 0.01));  // through the wall
+  EXPECT_TRUE(g.swept_clear({2.0, 4.0}, {4.0, 4.0 - 0.8}, 0.05));  // above the wall's top, clear of the circle
 }
 
 }  // namespace

@@ -59,6 +59,14 @@ class ObstacleGeometry {
   /// costs a valid motion, never admits an invalid one — callers still prove what it lets through.
   [[nodiscard]] bool quick_crossing(const Vec2& a, const Vec2& b) const;
 
+  /// \brief Proven dist(c, O) ≥ reach_m (false when not proven): the planner's validity test. Only the
+  /// segments whose boxes come within reach_m are examined, so it is much cheaper than distance().
+  [[nodiscard]] bool disc_clear(const Vec2& c, double reach_m) const;
+
+  /// \brief Proven dist([a, b], O) ≥ reach_m (false when not proven): the planner's motion test, without
+  /// the two point distances that segment_distance() needs to bound its search.
+  [[nodiscard]] bool swept_clear(const Vec2& a, const Vec2& b, double reach_m) const;
+
   /// \brief Clearance of a robot disc: dist(center, O) − radius (negative means overlap).
   [[nodiscard]] DistanceBound disc_clearance(const Disc& robot) const;
 
