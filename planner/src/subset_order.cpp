@@ -66,4 +66,38 @@ std::optional<std::vector<int>> SubsetOrder::next() {
   return robots;
 }
 
+EscapeSchedule::EscapeSchedule(std::vector<Vec2> positions, std::vector<Vec2> goals, std::vector<bool> arrived,
+                               std::size_t initial_robots, double initial_timeout_s, std::size_t per_level)
+    : positions_(std::move(positions)),
+      goals_(std::move(goals)),
+      arrived_(std::move(arrived)),
+      per_level_(per_level),
+      first_level_(std::max<std::size_t>(1, initial_robots)),
+      level_(first_level_),
+      time_limit_s_(initial_timeout_s) {}
+
+std::optional<EscapeSchedule::Attempt> EscapeSchedule::next() {
+  const std::size_t n = positions_.size();
+  while (level_ <= n) {
+    if (!order_) order_.emplace(positions_, goals_, arrived_, singles_ ? 1 : level_);
+    if (singles_ || offered_ < per_level_) {
+      if (auto robots = order_->next()) {
+        if (!singles_) ++offered_;
+        return Attempt{std::move(*robots), time_limit_s_};
+      }
+    }
+    order_.reset();
+    if (singles_) {
+      singles_ = false;  // then the subsets of exactly level_ robots
+      continue;
+    }
+    // The next level: one more robot allowed, twice the time, the single robots first.
+    ++level_;
+    offered_ = 0;
+    time_limit_s_ *= 2.0;
+    singles_ = level_ > 1;
+  }
+  return std::nullopt;
+}
+
 }  // namespace certnav

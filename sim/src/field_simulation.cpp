@@ -574,21 +574,16 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     seed_planner(options.seed);
     std::vector<bool> arrived(n);
     for (std::size_t i = 0; i < n; ++i) arrived[i] = (x_now[i] - goals[i]).norm() <= params.executive.goal_tolerance_m;
-    double time_limit = params.executive.planner_initial_timeout_s;
-    const std::size_t per_level = std::max<std::size_t>(8, 2 * n);
-    for (auto k = static_cast<std::size_t>(params.executive.planner_initial_robots); k <= n; ++k, time_limit *= 2.0) {
-      SubsetOrder order(x_now, goals, arrived, k);
-      for (std::size_t tried = 0; tried < per_level; ++tried) {
-        const auto subset = order.next();
-        if (!subset) break;
-        const double remaining = params.executive.planning_budget_s - result.planning_time_s;
-        if (remaining <= 0.0) {
-          planning_exhausted = true;
-          return false;
-        }
-        if (attempt(x_now, *subset, std::min(time_limit, remaining), PlannerAlgorithm::kEst, params.executive.est_range_m)) {
-          return true;
-        }
+    EscapeSchedule schedule(x_now, goals, arrived, static_cast<std::size_t>(params.executive.planner_initial_robots),
+                            params.executive.planner_initial_timeout_s, std::max<std::size_t>(8, 2 * n));
+    while (const auto next = schedule.next()) {
+      const double remaining = params.executive.planning_budget_s - result.planning_time_s;
+      if (remaining <= 0.0) {
+        planning_exhausted = true;
+        return false;
+      }
+      if (attempt(x_now, next->robots, std::min(next->time_limit_s, remaining), PlannerAlgorithm::kEst, params.executive.est_range_m)) {
+        return true;
       }
     }
     return false;

@@ -68,6 +68,22 @@ TEST(SubsetOrder, EnumeratesEveryCombinationOnceLazilyAndInNonDecreasingScore) {
   EXPECT_EQ(seen.size(), 84U);  // C(9, 3)
 }
 
+TEST(EscapeSchedule, EachLevelRetriesTheSingleRobotsThenOffersLargerSubsetsWithDoublingTime) {
+  // Robots 0 and 1 unarrived (0 nearer its goal), 2 and 3 arrived (2 nearer robot 0).
+  const std::vector<Vec2> x{{0, 0}, {5, 0}, {1, 0}, {9, 0}};
+  const std::vector<Vec2> g{{1, 1}, {5, 3}, {1, 0}, {9, 0}};
+  EscapeSchedule schedule(x, g, {false, false, true, true}, 1, 2.0, 3);
+  std::vector<std::pair<std::vector<int>, double>> got;
+  while (auto a = schedule.next()) got.emplace_back(a->robots, a->time_limit_s);
+  using V = std::vector<int>;
+  const std::vector<std::pair<V, double>> expected{
+      {V{0}, 2.0},  {V{1}, 2.0},                                        // level 1: the unarrived robots alone
+      {V{0}, 4.0},  {V{1}, 4.0},  {V{0, 1}, 4.0}, {V{0, 2}, 4.0}, {V{1, 2}, 4.0},  // level 2: singles, 3 pairs
+      {V{0}, 8.0},  {V{1}, 8.0},  {V{0, 1, 2}, 8.0}, {V{0, 1, 3}, 8.0}, {V{0, 2, 3}, 8.0},
+      {V{0}, 16.0}, {V{1}, 16.0}, {V{0, 1, 2, 3}, 16.0}};                // level 4: every robot, reached
+  EXPECT_EQ(got, expected);
+}
+
 TEST(EscapePlanner, TheMotionValidatorIsContinuousNotSampled) {
   // A 1 cm thin wall between two valid states: any sampling coarser than 1 cm would miss it.
   const ObstacleGeometry g({Polygon{{{4.995, -3}, {5.005, -3}, {5.005, 3}, {4.995, 3}}, {}}}, {}, std::nullopt);

@@ -41,4 +41,33 @@ class SubsetOrder {
   std::set<std::vector<int>> seen_;
 };
 
+/// \brief Alg. 2's schedule of planner calls at one deadlock: level k = NRobMP (from `initial_robots`)
+/// with MPTimeout = initial_timeout_s · 2^(k − initial_robots). The paper's list at level k holds every
+/// subset of *up to* k robots; certnav's offers, at each level after the first, the unarrived robots
+/// alone again (with the doubled time: a robot that needs a long detour gets it before anyone else is
+/// moved), then at most `per_level` subsets of exactly k robots in SubsetOrder's order (so that
+/// larger subsets are reached at all). Lazy like SubsetOrder; ends after the level of all robots.
+class EscapeSchedule {
+ public:
+  struct Attempt {
+    std::vector<int> robots;
+    double time_limit_s;
+  };
+  EscapeSchedule(std::vector<Vec2> positions, std::vector<Vec2> goals, std::vector<bool> arrived, std::size_t initial_robots,
+                 double initial_timeout_s, std::size_t per_level);
+
+  std::optional<Attempt> next();
+
+ private:
+  std::vector<Vec2> positions_, goals_;
+  std::vector<bool> arrived_;
+  std::size_t per_level_;
+  std::size_t first_level_;
+  std::size_t level_;        // NRobMP
+  bool singles_ = false;     // offering the unarrived robots alone again (levels after the first)
+  std::size_t offered_ = 0;  // subsets of exactly level_ robots offered in this level
+  double time_limit_s_;
+  std::optional<SubsetOrder> order_;
+};
+
 }  // namespace certnav
