@@ -290,7 +290,8 @@ Runner add_bench_command(CLI::App& app) {
     }
     if (o->scenes.empty()) o->scenes = kPaperScenes;
     for (const std::string& s : o->scenes) {
-      if (!fs::exists(scene_path(s))) throw InputError("(command line)", "--scene", "a bundled scene name or a scene .json file", s);
+      std::error_code error;  // a name the file system refuses is bad input too
+      if (!fs::exists(scene_path(s), error)) throw InputError("(command line)", "--scene", "a bundled scene name or a scene .json file", s);
     }
     const std::size_t jobs = o->jobs > 0 ? o->jobs : std::max(1U, std::thread::hardware_concurrency());
     const std::vector<BenchRunSpec> runs = sweep(*o);

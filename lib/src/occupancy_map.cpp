@@ -236,9 +236,13 @@ RosMapHeader read_ros_map_header(const std::string& yaml_path) {
 OccupancyMap load_ros_map(const std::string& yaml_path, const MapLimits& limits) {
   OccupancyMap map;
   map.header = read_ros_map_header(yaml_path);
-  if (!std::filesystem::is_regular_file(map.header.image_file)) {
+  // The error_code overload: a name the file system refuses (a fuzzed 300-byte name: "File name too
+  // long") is bad input, not a filesystem_error escaping the importer.
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(map.header.image_file, error)) {
     throw InputError(yaml_path, "image", "an existing image file",
-                     "'" + map.header.image_field + "' (" + map.header.image_file + ") does not exist");
+                     "'" + map.header.image_field + "' (" + map.header.image_file + ") " +
+                         (error ? "cannot be opened: " + error.message() : "does not exist"));
   }
   const GreyImage image = read_grey_image(map.header.image_file, limits);
   map.width = image.width;

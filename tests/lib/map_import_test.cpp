@@ -21,6 +21,19 @@ OccupancyMap load(const TempDir& dir, const std::vector<std::string>& rows, doub
   return load_ros_map(dir.write("m.yaml", map_yaml("m.pgm", resolution)).string());
 }
 
+TEST(OccupancyMap, AnImageNameTheFileSystemRefusesIsAnInputErrorNamingTheImageField) {
+  // Fuzzing found a 300-byte image name: std::filesystem threw "File name too long" past the importer.
+  TempDir dir;
+  const auto yaml = dir.write("m.yaml", map_yaml(std::string(300, 'x') + ".pgm", 1.0));
+  try {
+    load_ros_map(yaml.string());
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("image"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("File name too long"), std::string::npos) << e.what();
+  }
+}
+
 TEST(OccupancyMap, ClassifiesAsMapServerAndPutsRowZeroAtTheBottom) {
   TempDir dir;
   const OccupancyMap map = load(dir, {"#.?", "..."});
