@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The paper's study (issues 4 and 5): Scene 1 with 4/8/12 robots and the four floor plans with 5/10/15,
-# 20 seeds, hybrid and the centralized baseline (EST, 10 s planning cap), on this machine; then the
+# 20 seeds, hybrid and the centralized baseline (EST, 2 s MPTimeout = 2e5 iterations cap), on this machine; then the
 # merged tables, the report with the cactus plots, and the summary committed under reports/paper-study/.
 # It runs the hybrid sweep first and the centralized one second (their merge equals one default
 # `certnav bench` sweep; tests/cli/bench_command_test.cpp checks that merging works that way), so the
@@ -18,4 +18,4 @@ t1=$(date +%s)
 "$certnav" bench --method centralized --jobs 2 --out "$work/centralized"
 t2=$(date +%s)
 echo "$((t1 - t0)) $((t2 - t1))" > "$work/wall-seconds.txt"
-bash bench/publish-study.sh "$work/hybrid" "$work/centralized"
+WALL="$((t1 - t0)) $((t2 - t1))" bash bench/publish-study.sh "$work/hybrid" "$work/centralized"

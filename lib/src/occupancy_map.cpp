@@ -162,6 +162,14 @@ double yaml_number(const YAML::Node& node, const std::string& file, const std::s
   }
 }
 
+std::string yaml_string(const YAML::Node& node, const std::string& file, const std::string& field, const std::string& expected) {
+  try {
+    return node.as<std::string>();
+  } catch (const YAML::Exception&) {  // a list or a mapping where a scalar belongs
+    throw InputError(file, field, expected, YAML::Dump(node));
+  }
+}
+
 const YAML::Node required(const YAML::Node& root, const std::string& key, const std::string& file) {
   const YAML::Node node = root[key];
   if (!node) throw InputError(file, key, "a value (the field is missing)");
@@ -195,11 +203,7 @@ RosMapHeader read_ros_map_header(const std::string& yaml_path) {
 
   RosMapHeader h;
   h.yaml_file = yaml_path;
-  try {
-    h.image_field = required(root, "image", yaml_path).as<std::string>();
-  } catch (const YAML::Exception&) {
-    throw InputError(yaml_path, "image", "a file name");
-  }
+  h.image_field = yaml_string(required(root, "image", yaml_path), yaml_path, "image", "a file name");
   const std::filesystem::path image(h.image_field);
   h.image_file = image.is_absolute() ? image.string()
                                      : (std::filesystem::path(yaml_path).parent_path() / image).string();
@@ -225,7 +229,8 @@ RosMapHeader read_ros_map_header(const std::string& yaml_path) {
     throw InputError(yaml_path, "free_thresh", "a number in [0, occupied_thresh]");
   }
   if (root["mode"]) {
-    h.mode = root["mode"].as<std::string>();
+    // Fuzzing found a mapping here: as<std::string>() threw YAML's bad conversion past the importer.
+    h.mode = yaml_string(root["mode"], yaml_path, "mode", "\"trinary\" or \"scale\"");
     if (h.mode != "trinary" && h.mode != "scale") {
       throw InputError(yaml_path, "mode", "\"trinary\" or \"scale\" (\"raw\" is not supported)", h.mode);
     }

@@ -93,6 +93,7 @@ const std::vector<NumberSpec<ExecutiveParameters>>& executive_specs() {
       {"planning_budget_s", &ExecutiveParameters::planning_budget_s, kTiny, kInf},
       {"est_iterations_per_s", &ExecutiveParameters::est_iterations_per_s, 1.0, 1e9},
       {"est_range_m", &ExecutiveParameters::est_range_m, 0.0, kInf},
+      {"est_min_step_fraction", &ExecutiveParameters::est_min_step_fraction, kTiny, 1.0},
       {"centralized_range_m", &ExecutiveParameters::centralized_range_m, 0.0, kInf}};
   return specs;
 }

@@ -6,6 +6,7 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/ValidStateSampler.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
@@ -74,6 +75,38 @@ bool field_safe(const EscapeProblem& p, const std::vector<Vec2>& q, bool clear_o
   }
   return true;
 }
+
+// EST grows its tree by sampling a valid state near a tree node, within its range (sampleNear). With
+// one fixed range the planner is either good at long detours through a building (3 m) or at threading
+// the few-centimetre gaps beside parked robots (1 m: Willow Garage's five hand-chosen robots planned
+// 10–30× faster), not both. This sampler draws the radius of each near sample log-uniformly between
+// `min_fraction` × range and the range, so every scale is tried; its randomness is OMPL's seeded RNG.
+class MultiScaleSampler : public ob::ValidStateSampler {
+ public:
+  MultiScaleSampler(const ob::SpaceInformation* si, double min_fraction)
+      : ob::ValidStateSampler(si), sampler_(si->allocStateSampler()), min_fraction_(min_fraction) {
+    name_ = "multi-scale uniform";
+  }
+  bool sample(ob::State* state) override {
+    for (unsigned k = 0; k < attempts_; ++k) {
+      sampler_->sampleUniform(state);
+      if (si_->isValid(state)) return true;
+    }
+    return false;
+  }
+  bool sampleNear(ob::State* state, const ob::State* near, double distance) override {
+    for (unsigned k = 0; k < attempts_; ++k) {
+      sampler_->sampleUniformNear(state, near, distance * std::pow(min_fraction_, rng_.uniform01()));
+      if (si_->isValid(state)) return true;
+    }
+    return false;
+  }
+
+ private:
+  ob::StateSamplerPtr sampler_;
+  ompl::RNG rng_;
+  double min_fraction_;
+};
 
 class Validity : public ob::StateValidityChecker {
  public:
@@ -258,6 +291,11 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<Validity>(si, p));
   si->setMotionValidator(std::make_shared<Motion>(si, p));
+  if (options.min_step_fraction < 1.0) {
+    const double fraction = options.min_step_fraction;
+    si->setValidStateSamplerAllocator(
+        [fraction](const ob::SpaceInformation* s) { return std::make_shared<MultiScaleSampler>(s, fraction); });
+  }
   si->setup();
   ob::ScopedState<> s(space), g(space);
   for (unsigned k = 0; k < static_cast<unsigned>(m); ++k) {

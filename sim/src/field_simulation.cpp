@@ -506,7 +506,7 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   // One planner call for the robots `subset` from x_now (Alg. 2 line 8), its certificate and, when it is
   // certified, the start of its execution. Returns true when the escape runs.
   const auto attempt = [&](const std::vector<Vec2>& x_now, const std::vector<int>& subset, double time_limit,
-                           PlannerAlgorithm algorithm, double range_m) {
+                           PlannerAlgorithm algorithm, double range_m, double min_step_fraction) {
     EscapeProblem problem;
     problem.geometry = &world.geometry;
     problem.field_discs = &cover.discs;
@@ -519,7 +519,7 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     problem.min_progress_m = params.executive.progress_min_m;
     problem.moving = subset;
     const EscapePlan plan =
-        plan_escape(problem, {algorithm, time_limit, params.executive.est_iterations_per_s, range_m});
+        plan_escape(problem, {algorithm, time_limit, params.executive.est_iterations_per_s, range_m, min_step_fraction});
     result.planning_time_s += plan.planning_time_s;
     PlannerCall call{t, subset, time_limit, plan.planning_time_s, plan.status, -1, false};
     if (!plan.found) {
@@ -582,7 +582,8 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
         planning_exhausted = true;
         return false;
       }
-      if (attempt(x_now, next->robots, std::min(next->time_limit_s, remaining), PlannerAlgorithm::kEst, params.executive.est_range_m)) {
+      if (attempt(x_now, next->robots, std::min(next->time_limit_s, remaining), PlannerAlgorithm::kEst, params.executive.est_range_m,
+                  params.executive.est_min_step_fraction)) {
         return true;
       }
     }
@@ -597,7 +598,8 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     for (std::size_t i = 0; i < n; ++i) everyone[i] = static_cast<int>(i);
     say(fmt::format("planning one {} path for all {} robots ({:g} s budget)", planner_name(options.planner), n,
                     params.executive.planning_budget_s));
-    if (attempt(x_prev, everyone, params.executive.planning_budget_s, options.planner, params.executive.centralized_range_m)) {
+    // The baseline keeps OMPL's own sampler, tuned as DESIGN §2 measured (range only).
+    if (attempt(x_prev, everyone, params.executive.planning_budget_s, options.planner, params.executive.centralized_range_m, 1.0)) {
       begin_phase();
     } else {
       // No certified path within the cap: the baseline failed (the field alone is another method).

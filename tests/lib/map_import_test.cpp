@@ -34,6 +34,22 @@ TEST(OccupancyMap, AnImageNameTheFileSystemRefusesIsAnInputErrorNamingTheImageFi
   }
 }
 
+TEST(OccupancyMap, AModeOrImageThatIsNotAScalarIsAnInputErrorNamingIt) {
+  // Fuzzing found "mode:" holding a mapping: yaml-cpp's bad conversion escaped the importer.
+  TempDir dir;
+  dir.write("m.pgm", pgm_from_rows({"..", ".."}));
+  for (const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
+           {map_yaml("m.pgm", 1.0) + "mode: {a: 1}\n", "mode"}, {"image: [1, 2]\nresolution: 1\norigin: [0, 0, 0]\n", "image"}}) {
+    const auto yaml = dir.write("m.yaml", text);
+    try {
+      load_ros_map(yaml.string());
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(OccupancyMap, ClassifiesAsMapServerAndPutsRowZeroAtTheBottom) {
   TempDir dir;
   const OccupancyMap map = load(dir, {"#.?", "..."});

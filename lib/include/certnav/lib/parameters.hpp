@@ -68,8 +68,10 @@ struct ExecutiveParameters {
   double planning_budget_s = 120.0;   ///< wall-clock planning time a run may spend in all; then it ends as a timeout.
   double est_iterations_per_s = 1e5;  ///< EST's deterministic budget: MPTimeout × this many iterations (measured
                                       ///< 0.7–2e5 per second on 1–2-robot subsets here; 2e4 starved Willow's escapes).
-  double est_range_m = 1.0;           ///< EST range of the escapes [m]; 0 = OMPL's default (0.2 × space extent: 18 m
-                                      ///< on a 90 m floor). 1 m threads the gaps beside parked robots (see docs/benchmarks.md).
+  double est_range_m = 3.0;           ///< EST range of the escapes [m]; 0 = OMPL's default (0.2 × space extent: 18 m
+                                      ///< on a 90 m floor).
+  double est_min_step_fraction = 1.0 / 12.0;  ///< escapes' near samples within a log-uniform radius in [this × range,
+                                              ///< range]: 0.25–3 m, long detours and centimetre gaps alike.
   double centralized_range_m = 3.0;   ///< EST / RRT-Connect range of the centralized baseline [m], tuned for it (DESIGN §2).
 };
 

@@ -47,6 +47,9 @@ struct EscapePlannerOptions {
   double time_limit_s = 2.0;             ///< MPTimeout
   double iterations_per_second = 1e5;    ///< the deterministic budget: time_limit_s × this (executive.est_iterations_per_s)
   double range_m = 0.0;                  ///< the planner's range; 0 = OMPL's default (0.2 × the space's extent)
+  /// EST's near samples fall within a radius drawn log-uniformly in [this × range, range] (1 = OMPL's
+  /// uniform sampler within the range; RRT-Connect does not sample near states).
+  double min_step_fraction = 1.0;
 };
 
 struct EscapePlan {
