@@ -94,7 +94,8 @@ const std::vector<NumberSpec<ExecutiveParameters>>& executive_specs() {
       {"est_iterations_per_s", &ExecutiveParameters::est_iterations_per_s, 1.0, 1e9},
       {"est_range_m", &ExecutiveParameters::est_range_m, 0.0, kInf},
       {"est_min_step_fraction", &ExecutiveParameters::est_min_step_fraction, kTiny, 1.0},
-      {"centralized_range_m", &ExecutiveParameters::centralized_range_m, 0.0, kInf}};
+      {"centralized_range_m", &ExecutiveParameters::centralized_range_m, 0.0, kInf},
+      {"max_escapes", &ExecutiveParameters::max_escapes, 1.0, 1e6}};
   return specs;
 }
 

@@ -463,7 +463,6 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   std::optional<TimedPath> escape_path;
   double escape_end = 0.0;
   constexpr double kSettle_s = 1.0;  // PPC keeps tracking the path's end this long before the field resumes
-  constexpr long kMaxEscapes = 50;
   // Switch the integrator to the current phase at time t: state and time continue; the quadrature
   // (field phases only), the root functions and the stop time restart.
   long steps_before = 0, rhs_before = 0, roots_before = 0;  // counters of earlier phases (CVodeReInit resets them)
@@ -503,6 +502,7 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   // Alg. 2: subsets in heuristic order, NRobMP and MPTimeout growing, EST, exact certificate; the first
   // certified path is executed. Returns false when no subset yields one.
   bool planning_exhausted = false;  // the run's planning budget (executive.planning_budget_s) is spent
+  bool escapes_exhausted = false;   // the run executed executive.max_escapes escapes
   // One planner call for the robots `subset` from x_now (Alg. 2 line 8), its certificate and, when it is
   // certified, the start of its execution. Returns true when the escape runs.
   const auto attempt = [&](const std::vector<Vec2>& x_now, const std::vector<int>& subset, double time_limit,
@@ -570,7 +570,10 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   // Alg. 2: subsets in heuristic order, NRobMP and MPTimeout growing, EST, exact certificate; the first
   // certified path is executed. Returns false when no subset yields one.
   const auto try_escape = [&](const std::vector<Vec2>& x_now) {
-    if (result.escapes >= kMaxEscapes) return false;
+    if (static_cast<double>(result.escapes) >= params.executive.max_escapes) {
+      escapes_exhausted = true;
+      return false;
+    }
     seed_planner(options.seed);
     std::vector<bool> arrived(n);
     for (std::size_t i = 0; i < n; ++i) arrived[i] = (x_now[i] - goals[i]).norm() <= params.executive.goal_tolerance_m;
@@ -807,7 +810,11 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
         begin_phase();
         continue;
       }
-      result.status = planning_exhausted ? "timeout" : "deadlock";
+      result.status = planning_exhausted || escapes_exhausted ? "timeout" : "deadlock";
+      if (escapes_exhausted) {
+        note({t, "escape_cap", stuck, static_cast<double>(result.escapes),
+              fmt::format("the run's {} escapes (executive.max_escapes) are spent", params.executive.max_escapes)});
+      }
       if (planning_exhausted) {
         note({t, "planning_budget", stuck, result.planning_time_s,
               fmt::format("the run's planning budget of {} s is spent", params.executive.planning_budget_s)});

@@ -72,6 +72,23 @@ TEST(Faults, ThePlannerRunningOutOfBudgetEndsTheRunAsATimeoutThatCheckAccepts) {
   EXPECT_EQ(run_certnav({"check", out.string()}).exit_code, 0);
 }
 
+TEST(Faults, TheEscapeCapEndsTheRunAsATimeoutWithItsEventNotAsADeadlock) {
+  // Scene 1 with 8 robots needs several escapes; with executive.max_escapes = 2 the run must stop after
+  // two, say why, and not call it a deadlock of the method (a 100-robot run once ended so, silently).
+  TempDir dir;
+  nlohmann::json scene = nlohmann::json::parse(read_text(scene1()));
+  scene["parameters"]["executive"]["max_escapes"] = 2;
+  const auto file = dir.write("scene1-capped.json", scene.dump());
+  const auto out = dir.path() / "run";
+  const auto run = run_certnav({"-q", "simulate", file.string(), "--robots", "8", "--method", "hybrid", "--out", out.string()});
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(s["status"], "timeout");
+  EXPECT_EQ(s["escapes"], 2);
+  EXPECT_NE(read_text(out / "events.jsonl").find("\"escape_cap\""), std::string::npos);
+  EXPECT_EQ(run_certnav({"check", out.string()}).exit_code, 0);
+}
+
 TEST(Faults, AnIntegratorFailureIsReportedWithExitCode3AndAReadableRun) {
   TempDir dir;
   nlohmann::json scene = nlohmann::json::parse(read_text(scene1()));

@@ -66,6 +66,7 @@ struct ExecutiveParameters {
   double planner_initial_robots = 1;  ///< NRobMP at the first call (paper: 1).
   double planner_initial_timeout_s = 2.0;  ///< MPTimeout at the first call (paper: 2 s).
   double planning_budget_s = 120.0;   ///< wall-clock planning time a run may spend in all; then it ends as a timeout.
+  double max_escapes = 50;            ///< escapes a run may execute; then it ends as a timeout (event escape_cap).
   double est_iterations_per_s = 1e5;  ///< EST's deterministic budget: MPTimeout × this many iterations (measured
                                       ///< 0.7–2e5 per second on 1–2-robot subsets here; 2e4 starved Willow's escapes).
   double est_range_m = 3.0;           ///< EST range of the escapes [m]; 0 = OMPL's default (0.2 × space extent: 18 m
