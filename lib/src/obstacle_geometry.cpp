@@ -150,6 +150,47 @@ struct ObstacleGeometry::Impl {
     best.upper_m = hi;
     return best;
   }
+
+  // dist([a, b], O) for a and b outside O, searching only the segments `hits` (in the tree's order, which
+  // fixes the witness among equal distances) and every circle. Two segments that do not cross are as
+  // far apart as the nearest endpoint is from the other segment; crossing is decided by an exact
+  // predicate, the distances enclosed by intervals (the minimum of the enclosures encloses the minimum:
+  // no exact comparison, no GMP number).
+  [[nodiscard]] DistanceBound path_distance_among(const Vec2& a, const Vec2& b, const std::vector<Primitive::Id>& hits) const {
+    DistanceBound best{kInf, kInf, -1, -1};
+    if (!hits.empty()) {
+      const Epick::Segment_2 path_f(filtered(a), filtered(b));
+      const CGAL::Interval_nt<false>::Protector protect_rounding;
+      std::pair<double, double> d2{kInf, kInf};
+      for (const auto& id : hits) {
+        const auto k = static_cast<std::size_t>(id - approx_segments.begin());
+        const Segment& s = segments[k];
+        std::pair<double, double> e{0.0, 0.0};
+        if (!CGAL::do_intersect(path_f, Epick::Segment_2(filtered(s.a), filtered(s.b)))) {
+          e = {kInf, kInf};
+          for (const auto& candidate : {detail::squared_distance_enclosure(a, s), detail::squared_distance_enclosure(b, s),
+                                        detail::squared_distance_enclosure(s.a, {a, b}), detail::squared_distance_enclosure(s.b, {a, b})}) {
+            e = {std::min(e.first, candidate.first), std::min(e.second, candidate.second)};
+          }
+        }
+        if (e.second < d2.second) best.segment = static_cast<int>(k);
+        d2 = {std::min(d2.first, e.first), std::min(d2.second, e.second)};
+      }
+      const auto [lo, hi] = detail::sqrt_enclosure(d2);
+      best.lower_m = lo;
+      best.upper_m = hi;
+    }
+    if (!circles.empty()) {
+      const Epeck::Segment_2 path(exact(a), exact(b));
+      for (std::size_t k = 0; k < circles.size(); ++k) {
+        const Disc& c = circles[k];
+        const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(c.center), path)));
+        keep_min(best, {std::max(0.0, detail::down(lo - c.radius_m)), std::max(0.0, detail::up(hi - c.radius_m)), -1,
+                        static_cast<int>(k)});
+      }
+    }
+    return best;
+  }
 };
 
 ObstacleGeometry::ObstacleGeometry(std::vector<Polygon> polygons, std::vector<Disc> circles,
@@ -244,46 +285,13 @@ DistanceBound ObstacleGeometry::distance(const Vec2& p) const {
 DistanceBound ObstacleGeometry::segment_distance(const Vec2& a, const Vec2& b) const {
   if (contains(a) || contains(b)) return {0.0, 0.0, -1, -1};
   const Impl& m = *impl_;
-  DistanceBound best{kInf, kInf, -1, -1};
+  std::vector<Primitive::Id> hits;
   if (!m.segments.empty()) {
     // Any obstacle point within min(dist(a), dist(b)) of the path lies in the path's box so expanded.
     const double reach = std::min(distance(a).upper_m, distance(b).upper_m);
-    std::vector<Primitive::Id> hits;
     m.tree.all_intersected_primitives(Impl::box_around(a.cwiseMin(b), a.cwiseMax(b), reach), std::back_inserter(hits));
-    // Two segments that do not cross are as far apart as the nearest endpoint is from the other
-    // segment; crossing is decided by an exact predicate, the distances enclosed by intervals (the
-    // minimum of the enclosures encloses the minimum: no exact comparison, no GMP number).
-    const Epick::Segment_2 path_f(filtered(a), filtered(b));
-    const CGAL::Interval_nt<false>::Protector protect_rounding;
-    std::pair<double, double> d2{kInf, kInf};
-    for (const auto& id : hits) {
-      const auto k = static_cast<std::size_t>(id - m.approx_segments.begin());
-      const Segment& s = m.segments[k];
-      std::pair<double, double> e{0.0, 0.0};
-      if (!CGAL::do_intersect(path_f, Epick::Segment_2(filtered(s.a), filtered(s.b)))) {
-        e = {kInf, kInf};
-        for (const auto& candidate : {detail::squared_distance_enclosure(a, s), detail::squared_distance_enclosure(b, s),
-                                      detail::squared_distance_enclosure(s.a, {a, b}), detail::squared_distance_enclosure(s.b, {a, b})}) {
-          e = {std::min(e.first, candidate.first), std::min(e.second, candidate.second)};
-        }
-      }
-      if (e.second < d2.second) best.segment = static_cast<int>(k);
-      d2 = {std::min(d2.first, e.first), std::min(d2.second, e.second)};
-    }
-    if (best.segment >= 0) {
-      const auto [lo, hi] = detail::sqrt_enclosure(d2);
-      best.lower_m = lo;
-      best.upper_m = hi;
-    }
   }
-  const Epeck::Segment_2 path(exact(a), exact(b));
-  for (std::size_t k = 0; k < m.circles.size(); ++k) {
-    const Disc& c = m.circles[k];
-    const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(c.center), path)));
-    keep_min(best, {std::max(0.0, detail::down(lo - c.radius_m)), std::max(0.0, detail::up(hi - c.radius_m)), -1,
-                    static_cast<int>(k)});
-  }
-  return best;
+  return m.path_distance_among(a, b, hits);
 }
 
 bool ObstacleGeometry::quick_crossing(const Vec2& a, const Vec2& b) const {
@@ -302,51 +310,18 @@ bool ObstacleGeometry::quick_crossing(const Vec2& a, const Vec2& b) const {
 }
 
 bool ObstacleGeometry::disc_clear(const Vec2& c, double reach_m) const {
-  if (contains(c)) return false;
-  const Impl& m = *impl_;
-  if (!m.segments.empty()) {
-    // A segment outside the box around c grown by reach_m is farther than reach_m (box_around rounds outward).
-    std::vector<Primitive::Id> hits;
-    m.tree.all_intersected_primitives(Impl::box_around(c, c, reach_m), std::back_inserter(hits));
-    const CGAL::Interval_nt<false>::Protector protect_rounding;
-    for (const auto& id : hits) {
-      const Segment& s = m.segments[static_cast<std::size_t>(id - m.approx_segments.begin())];
-      if (detail::sqrt_enclosure(detail::squared_distance_enclosure(c, s)).first < reach_m) return false;
-    }
-  }
-  for (const Disc& circle : m.circles) {
-    const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(c), exact(circle.center))));
-    if (detail::down(lo - circle.radius_m) < reach_m) return false;  // c is outside: its distance to the disc is ‖c − o‖ − r
-  }
-  return true;
+  // A segment outside the box around c grown by reach_m is farther than reach_m (the box rounds outward).
+  return distance_among(c, segments_near({c, c}, reach_m)).lower_m >= reach_m;
 }
 
 bool ObstacleGeometry::swept_clear(const Vec2& a, const Vec2& b, double reach_m) const {
   if (contains(a) || contains(b)) return false;
   const Impl& m = *impl_;
+  std::vector<Primitive::Id> hits;
   if (!m.segments.empty()) {
-    std::vector<Primitive::Id> hits;
     m.tree.all_intersected_primitives(Impl::box_around(a.cwiseMin(b), a.cwiseMax(b), reach_m), std::back_inserter(hits));
-    // As in segment_distance(): crossing by an exact predicate, else the nearest endpoint distances.
-    const Epick::Segment_2 path_f(filtered(a), filtered(b));
-    const CGAL::Interval_nt<false>::Protector protect_rounding;
-    for (const auto& id : hits) {
-      const Segment& s = m.segments[static_cast<std::size_t>(id - m.approx_segments.begin())];
-      if (CGAL::do_intersect(path_f, Epick::Segment_2(filtered(s.a), filtered(s.b)))) return false;
-      for (const auto& candidate : {detail::squared_distance_enclosure(a, s), detail::squared_distance_enclosure(b, s),
-                                    detail::squared_distance_enclosure(s.a, {a, b}), detail::squared_distance_enclosure(s.b, {a, b})}) {
-        if (detail::sqrt_enclosure(candidate).first < reach_m) return false;
-      }
-    }
   }
-  if (!m.circles.empty()) {
-    const Epeck::Segment_2 path(exact(a), exact(b));
-    for (const Disc& c : m.circles) {
-      const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(c.center), path)));
-      if (detail::down(lo - c.radius_m) < reach_m) return false;
-    }
-  }
-  return true;
+  return m.path_distance_among(a, b, hits).lower_m >= reach_m;
 }
 
 DistanceBound ObstacleGeometry::disc_clearance(const Disc& robot) const {

@@ -36,6 +36,15 @@ std::vector<Vec2> unpack(const ob::State* s, std::size_t m) {
   return q;
 }
 
+// The inverse of unpack: the joint state of the positions q in R^{2|q|}.
+void pack(const std::vector<Vec2>& q, ob::State* s) {
+  auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    v->values[2 * k] = q[k].x();
+    v->values[2 * k + 1] = q[k].y();
+  }
+}
+
 // min over s ∈ [0, 1] of ‖d0 + s(d1 − d0)‖ (two robots moving on the shared parameter).
 double closest_approach(const Vec2& d0, const Vec2& d1) {
   const Vec2 d = d1 - d0;
@@ -298,12 +307,8 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
   }
   si->setup();
   ob::ScopedState<> s(space), g(space);
-  for (unsigned k = 0; k < static_cast<unsigned>(m); ++k) {
-    s[2 * k] = start[k].x();
-    s[2 * k + 1] = start[k].y();
-    g[2 * k] = goal[k].x();
-    g[2 * k + 1] = goal[k].y();
-  }
+  pack(start, s.get());
+  pack(goal, g.get());
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(s, g, 1e-9);
   ob::PlannerPtr planner;
@@ -384,13 +389,10 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
   std::vector<std::vector<Vec2>> from_tree = best_tree_path(data, p, acceptable, 4096);
   if (from_tree.size() >= 2) {
     og::PathGeometric shortcut(si);
+    ob::ScopedState<> state(space);
     for (const auto& q : from_tree) {
-      ob::ScopedState<> state(space);
-      for (unsigned k = 0; k < static_cast<unsigned>(m); ++k) {
-        state[2 * k] = q[k].x();
-        state[2 * k + 1] = q[k].y();
-      }
-      shortcut.append(state.get());
+      pack(q, state.get());
+      shortcut.append(state.get());  // appends a copy
     }
     simplifier.simplifyMax(shortcut);  // keeps both ends
     from_tree.clear();
