@@ -4,8 +4,9 @@
 # check`, with its wall time, real-time factor, integrator steps, right-hand-side (RHS) cost and
 # planning time. Writes reports/scale/README.md and reports/scale/scale.csv.
 # Usage: bash bench/scale.sh [SCENE]   (default scenes/scale/mit-stata-basement-100.json; BUILD=build,
-#        NS="10 25 50 100", SEED=1, TIMEOUT=simulated-time cap [s] (default 15000: escapes run one at a
-#        time while everyone else holds station, so 100 robots need far more than the study's 3000 s),
+#        NS="10 25 50 100", SEED=1, TIMEOUT=simulated-time cap [s] (default 20000: escapes run one at a
+#        time while everyone else holds station, so 100 robots need far more than the study's 3000 s:
+#        seed 1 needs 15291 s),
 #        PLANNING_BUDGET=the run's planning budget [s] (default 600; the study's 120 s ran out at 100
 #        robots after 44 escapes), OUT=a directory to keep the runs in, TABLE_ONLY=1 to only tabulate OUT)
 # The scene was made with
@@ -17,7 +18,7 @@ certnav="$build/cli/certnav"
 scene=${1:-scenes/scale/mit-stata-basement-100.json}
 ns=${NS:-10 25 50 100}
 seed=${SEED:-1}
-timeout_s=${TIMEOUT:-15000}
+timeout_s=${TIMEOUT:-20000}
 budget_s=${PLANNING_BUDGET:-600}
 out=${OUT:-$(mktemp -d)}
 [ -n "${OUT:-}" ] || trap 'rm -rf "$out"' EXIT
@@ -45,6 +46,7 @@ for n in ns:
     steps = it["steps"]
     rows.append({
         "robots": int(n), "status": s["status"], "escapes": s.get("escapes", 0), "sim_time_s": round(s["sim_time_s"], 1),
+        "sim_cap_s": s["parameters"]["executive"]["timeout_s"], "planning_budget_s": s["parameters"]["executive"]["planning_budget_s"],
         "wall_time_s": round(float(open(os.path.join(d, "process_wall_s")).read()), 1),
         "integration_wall_s": round(s["integration_wall_time_s"], 1), "real_time_factor": round(s["real_time_factor"], 1),
         "steps": steps, "rhs_calls": it["rhs_calls"], "rhs_cost_us": round(it["rhs_cost_us"], 2),
@@ -56,9 +58,9 @@ with open(os.path.join(dest, "scale.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0]))
     w.writeheader()
     w.writerows(rows)
-head = ["robots", "status", "escapes", "sim [s]", "wall [s]", "RTF", "steps", "RHS calls", "RHS cost [µs]",
+head = ["robots", "status", "escapes", "sim [s]", "sim cap [s]", "planning budget [s]", "wall [s]", "RTF", "steps", "RHS calls", "RHS cost [µs]",
         "RHS cost / robot [µs]", "wall / step [µs]", "planning [s]", "violations", "check"]
-keys = ["robots", "status", "escapes", "sim_time_s", "wall_time_s", "real_time_factor", "steps", "rhs_calls", "rhs_cost_us",
+keys = ["robots", "status", "escapes", "sim_time_s", "sim_cap_s", "planning_budget_s", "wall_time_s", "real_time_factor", "steps", "rhs_calls", "rhs_cost_us",
         "rhs_cost_per_robot_us", "wall_per_step_us", "planning_time_s", "violations", "check"]
 table = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
 for r in rows:
@@ -77,7 +79,7 @@ with open(os.path.join(dest, "README.md"), "w") as f:
     f.write("wall / step = integration wall time without the planner calls (RHS, Krylov solves, monitors, root\n")
     f.write("finding, certificates, trace) per accepted step. Simulated-time cap TIMEOUT, planning budget\n")
     f.write("PLANNING_BUDGET (the study's caps, 3000 s and 120 s, are too small for 100 robots: escapes run one\n")
-    f.write("at a time while everyone else holds station).\n\n")
+    f.write("at a time while everyone else holds station); the caps each run had are in its row.\n\n")
     f.write(f"- machine: {os.cpu_count()} cores, {cpu}\n- versions: {versions}\n\n")
     f.write("\n".join(table) + "\n")
 print("\n".join(table))
