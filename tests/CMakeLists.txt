@@ -16,6 +16,7 @@ add_executable(certnav_tests
   lib/timed_path_test.cpp
   planner/escape_planner_test.cpp
   planner/planner_contract_test.cpp
+  planner/route_blockers_test.cpp
   certificates/tube_certificate_test.cpp
   sim/field_simulation_test.cpp)
 target_link_libraries(certnav_tests PRIVATE certnav_sim certnav_certificates certnav_planner certnav_lib certnav_stb GTest::gtest_main)

@@ -95,6 +95,7 @@ const std::vector<NumberSpec<ExecutiveParameters>>& executive_specs() {
       {"est_range_m", &ExecutiveParameters::est_range_m, 0.0, kInf},
       {"est_min_step_fraction", &ExecutiveParameters::est_min_step_fraction, kTiny, 1.0},
       {"centralized_range_m", &ExecutiveParameters::centralized_range_m, 0.0, kInf},
+      {"route_cell_m", &ExecutiveParameters::route_cell_m, 0.0, kInf},
       {"max_escapes", &ExecutiveParameters::max_escapes, 1.0, 1e6}};
   return specs;
 }

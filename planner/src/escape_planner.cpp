@@ -181,12 +181,12 @@ std::vector<Vec2> reachable_goals(const EscapeProblem& p) {
 }
 
 // The planner's tree as a path source: among the vertices reachable from the start along the tree's
-// edges (each one a motion the validator accepted), the one nearest the goals that `acceptable`
-// admits, and the tree path to it (empty when none). At most `max_checks` candidates are tested, in
+// edges (each one a motion the validator accepted), the one nearest the goals by `metric` that
+// `acceptable` admits, and the tree path to it (empty when none). At most `max_checks` candidates are tested, in
 // order of goal distance, because `acceptable` scans every disc of the field.
-template <class Acceptable>
-std::vector<std::vector<Vec2>> best_tree_path(const ob::PlannerData& data, const EscapeProblem& p, const Acceptable& acceptable,
-                                              std::size_t max_checks) {
+template <class Metric, class Acceptable>
+std::vector<std::vector<Vec2>> best_tree_path(const ob::PlannerData& data, const EscapeProblem& p, const Metric& metric,
+                                              const Acceptable& acceptable, std::size_t max_checks) {
   const std::size_t m = p.moving.size();
   const unsigned count = data.numVertices();
   if (count == 0 || data.numStartVertices() == 0) return {};
@@ -205,7 +205,7 @@ std::vector<std::vector<Vec2>> best_tree_path(const ob::PlannerData& data, const
     }
   }
   std::vector<std::pair<double, unsigned>> candidates;
-  for (unsigned v : order) candidates.emplace_back(goal_distance(p, unpack(data.getVertex(v).getState(), m)), v);
+  for (unsigned v : order) candidates.emplace_back(metric(unpack(data.getVertex(v).getState(), m)), v);
   std::sort(candidates.begin(), candidates.end());
   for (std::size_t k = 0; k < candidates.size() && k < max_checks; ++k) {
     const unsigned v = candidates[k].second;
@@ -357,9 +357,25 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
   // along its last segments to its last such point, and the tree path to the tree's vertex nearest the
   // goals that is such a point (approximate solutions end at the vertex nearest the goals, often beside
   // a parked robot in a corridor, while the tree holds many others). The one nearer the goals is taken.
-  const double needed = goal_distance(p, start) - p.min_progress_m;
-  const auto acceptable = [&](const std::vector<Vec2>& q) { return goal_distance(p, q) < needed && field_safe(p, q, true); };
-  if (acceptable(plan.path.back())) {
+  //
+  // "Nearer the goals" is the summed route distance (EscapeProblem::route_distance) when the problem
+  // has one that is finite at the start, else the summed Euclidean distance. An exact plan ends at the
+  // goals, nearest in either sense: it is judged without building the route distances.
+  if (plan.exact && goal_distance(p, plan.path.back()) < goal_distance(p, start) - p.min_progress_m &&
+      field_safe(p, plan.path.back(), true)) {
+    plan.found = true;
+    return finish();
+  }
+  const auto route_sum = [&](const std::vector<Vec2>& q) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < m; ++k) sum += p.route_distance(k, q[k]);
+    return sum;
+  };
+  const bool by_route = p.route_distance && std::isfinite(route_sum(start));
+  const auto metric = [&](const std::vector<Vec2>& q) { return by_route ? route_sum(q) : goal_distance(p, q); };
+  const double needed = metric(start) - p.min_progress_m;
+  const auto acceptable = [&](const std::vector<Vec2>& q) { return metric(q) < needed && field_safe(p, q, true); };
+  if (!plan.exact && acceptable(plan.path.back())) {
     plan.found = true;
     return finish();
   }
@@ -386,7 +402,7 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
   }
   ob::PlannerData data(si);
   planner->getPlannerData(data);
-  std::vector<std::vector<Vec2>> from_tree = best_tree_path(data, p, acceptable, 4096);
+  std::vector<std::vector<Vec2>> from_tree = best_tree_path(data, p, metric, acceptable, 4096);
   if (from_tree.size() >= 2) {
     og::PathGeometric shortcut(si);
     ob::ScopedState<> state(space);
@@ -399,7 +415,7 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
     for (unsigned k = 0; k < static_cast<unsigned>(shortcut.getStateCount()); ++k) from_tree.push_back(unpack(shortcut.getState(k), m));
   }
   const auto end_distance = [&](const std::vector<std::vector<Vec2>>& candidate) {
-    return candidate.size() >= 2 ? goal_distance(p, candidate.back()) : std::numeric_limits<double>::infinity();
+    return candidate.size() >= 2 ? metric(candidate.back()) : std::numeric_limits<double>::infinity();
   };
   plan.exact = false;
   if (std::isfinite(end_distance(cut_back)) && end_distance(cut_back) <= end_distance(from_tree)) {
@@ -409,7 +425,7 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
     plan.path = std::move(from_tree);
     plan.status += " (the tree's vertex nearest the goals clear of every barrier)";
   } else {
-    plan.status = goal_distance(p, plan.path.back()) < needed
+    plan.status = metric(plan.path.back()) < needed
                       ? "the plan ends within a barrier's range and no point of the plan or the tree with progress is clear of every barrier"
                       : "the path does not bring the robots closer to their goals, and no point of the tree with progress is clear of every barrier";
     plan.path.clear();

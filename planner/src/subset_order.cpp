@@ -7,7 +7,7 @@
 namespace certnav {
 
 SubsetOrder::SubsetOrder(const std::vector<Vec2>& positions, const std::vector<Vec2>& goals,
-                         const std::vector<bool>& arrived, std::size_t k) {
+                         const std::vector<bool>& arrived, std::size_t k, const std::vector<int>& blockers) {
   const std::size_t n = positions.size();
   std::vector<double> score(n);
   double worst_unarrived = 0.0;
@@ -17,13 +17,16 @@ SubsetOrder::SubsetOrder(const std::vector<Vec2>& positions, const std::vector<V
   for (std::size_t i = 0; i < n; ++i) {
     if (!arrived[i]) {
       score[i] = (positions[i] - goals[i]).norm();
+    } else if (const auto b = std::find(blockers.begin(), blockers.end(), static_cast<int>(i)); b != blockers.end()) {
+      // After every unarrived robot, before every other arrived one: a blocker, in the given order.
+      score[i] = 1.0 + worst_unarrived + 1e-3 * static_cast<double>(b - blockers.begin() + 1) / static_cast<double>(n + 1);
     } else {
-      // After every unarrived robot: offset by the largest unarrived score, then by proximity.
+      // After every unarrived robot and every blocker: offset by the largest unarrived score, then by proximity.
       double nearest = std::numeric_limits<double>::infinity();
       for (std::size_t j = 0; j < n; ++j) {
         if (!arrived[j]) nearest = std::min(nearest, (positions[i] - positions[j]).norm());
       }
-      score[i] = 1.0 + worst_unarrived + (std::isfinite(nearest) ? nearest : 0.0);
+      score[i] = 1.0 + worst_unarrived + (blockers.empty() ? 0.0 : 1.0) + (std::isfinite(nearest) ? nearest : 0.0);
     }
   }
   ranked_.resize(n);
@@ -67,19 +70,25 @@ std::optional<std::vector<int>> SubsetOrder::next() {
 }
 
 EscapeSchedule::EscapeSchedule(std::vector<Vec2> positions, std::vector<Vec2> goals, std::vector<bool> arrived,
-                               std::size_t initial_robots, double initial_timeout_s, std::size_t per_level)
+                               std::size_t initial_robots, double initial_timeout_s, std::size_t per_level,
+                               std::function<std::vector<int>()> blockers)
     : positions_(std::move(positions)),
       goals_(std::move(goals)),
       arrived_(std::move(arrived)),
       per_level_(per_level),
       first_level_(std::max<std::size_t>(1, initial_robots)),
       level_(first_level_),
-      time_limit_s_(initial_timeout_s) {}
+      time_limit_s_(initial_timeout_s),
+      blockers_of_(std::move(blockers)) {}
 
 std::optional<EscapeSchedule::Attempt> EscapeSchedule::next() {
   const std::size_t n = positions_.size();
   while (level_ <= n) {
-    if (!order_) order_.emplace(positions_, goals_, arrived_, singles_ ? 1 : level_);
+    if (!order_) {
+      const std::size_t k = singles_ ? 1 : level_;
+      if (k > 1 && !blockers_) blockers_ = blockers_of_ ? blockers_of_() : std::vector<int>{};
+      order_.emplace(positions_, goals_, arrived_, k, k > 1 ? *blockers_ : std::vector<int>{});
+    }
     if (singles_ || offered_ < per_level_) {
       if (auto robots = order_->next()) {
         if (!singles_) ++offered_;

@@ -7,6 +7,7 @@
 #include "certnav/certificates/tube_certificate.hpp"
 #include "certnav/lib/ppc_law.hpp"
 #include "certnav/planner/escape_planner.hpp"
+#include "certnav/planner/route_blockers.hpp"
 #include "certnav/planner/subset_order.hpp"
 #include "certnav/lib/timed_path.hpp"
 
@@ -29,6 +30,7 @@
 #include <optional>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 namespace certnav {
@@ -503,6 +505,52 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   // certified path is executed. Returns false when no subset yields one.
   bool planning_exhausted = false;  // the run's planning budget (executive.planning_budget_s) is spent
   bool escapes_exhausted = false;   // the run executed executive.max_escapes escapes
+  // The arrived robots in the unarrived robots' way (route_blockers.hpp), for the subset order once single
+  // robots have failed: the routes of the kRouted unarrived robots nearest their goals (the ones the
+  // order's first subsets hold), blockers of the nearest first. Its time counts as planning time.
+  constexpr std::size_t kRouted = 3;
+  std::map<double, RouteGrid> route_grids;  // by the robots' reach r + τ
+  const auto route_grid = [&](std::size_t robot) -> const RouteGrid& {
+    const double reach = radii[robot] + tau;
+    auto grid = route_grids.find(reach);
+    if (grid == route_grids.end()) {
+      grid = route_grids.try_emplace(reach, world.geometry, world.workspace, reach, params.executive.route_cell_m).first;
+    }
+    return grid->second;
+  };
+  const auto route_blockers = [&](const std::vector<Vec2>& x_now, const std::vector<bool>& arrived) {
+    std::vector<int> blockers;
+    if (!(params.executive.route_cell_m > 0.0)) return blockers;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<int> unarrived;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!arrived[i]) unarrived.push_back(static_cast<int>(i));
+    }
+    const auto goal_distance = [&](int i) { return (x_now[static_cast<std::size_t>(i)] - goals[static_cast<std::size_t>(i)]).norm(); };
+    std::stable_sort(unarrived.begin(), unarrived.end(), [&](int a, int b) { return goal_distance(a) < goal_distance(b); });
+    if (unarrived.size() > kRouted) unarrived.resize(kRouted);
+    for (int u : unarrived) {
+      const auto ui = static_cast<std::size_t>(u);
+      const RouteGrid& grid = route_grid(ui);
+      RouteObstacles others;
+      std::vector<int> robot_of;
+      for (std::size_t j = 0; j < n; ++j) {
+        if (j == ui) continue;
+        others.centres.push_back(x_now[j]);
+        others.reach_m.push_back(radii[ui] + radii[j] + 2.0 * tau);
+        robot_of.push_back(static_cast<int>(j));
+      }
+      for (int k : grid.blockers(x_now[ui], goals[ui], others)) {
+        const int j = robot_of[static_cast<std::size_t>(k)];
+        if (arrived[static_cast<std::size_t>(j)] && std::find(blockers.begin(), blockers.end(), j) == blockers.end()) blockers.push_back(j);
+      }
+    }
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.planning_time_s += elapsed;
+    say(fmt::format("  arrived robots in the way of robots {}: {} ({:.2f} s)", fmt::join(unarrived, ","),
+                    blockers.empty() ? std::string("none") : fmt::format("{}", fmt::join(blockers, ",")), elapsed));
+    return blockers;
+  };
   // One planner call for the robots `subset` from x_now (Alg. 2 line 8), its certificate and, when it is
   // certified, the start of its execution. Returns true when the escape runs.
   const auto attempt = [&](const std::vector<Vec2>& x_now, const std::vector<int>& subset, double time_limit,
@@ -518,6 +566,26 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     problem.workspace = world.workspace;
     problem.min_progress_m = params.executive.progress_min_m;
     problem.moving = subset;
+    if (hybrid && params.executive.route_cell_m > 0.0) {
+      // "Closer to the goals" for approximate escapes: the route distance around the stationary robots,
+      // one field per moving robot, built when the planner first asks (exact plans never do). The
+      // centralized baseline keeps the Euclidean judgement (it plans once, from the starts).
+      auto fields = std::make_shared<std::vector<std::optional<RouteDistance>>>(subset.size());
+      problem.route_distance = [&, fields, subset](std::size_t m, const Vec2& p) {
+        auto& field = (*fields)[m];
+        if (!field) {
+          const auto i = static_cast<std::size_t>(subset[m]);
+          RouteObstacles stationary;
+          for (std::size_t j = 0; j < n; ++j) {
+            if (std::find(subset.begin(), subset.end(), static_cast<int>(j)) != subset.end()) continue;
+            stationary.centres.push_back(x_now[j]);
+            stationary.reach_m.push_back(radii[i] + radii[j] + 2.0 * tau);
+          }
+          field = route_grid(i).distance_field(goals[i], stationary);
+        }
+        return field->at(p);
+      };
+    }
     const EscapePlan plan =
         plan_escape(problem, {algorithm, time_limit, params.executive.est_iterations_per_s, range_m, min_step_fraction});
     result.planning_time_s += plan.planning_time_s;
@@ -578,7 +646,8 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     std::vector<bool> arrived(n);
     for (std::size_t i = 0; i < n; ++i) arrived[i] = (x_now[i] - goals[i]).norm() <= params.executive.goal_tolerance_m;
     EscapeSchedule schedule(x_now, goals, arrived, static_cast<std::size_t>(params.executive.planner_initial_robots),
-                            params.executive.planner_initial_timeout_s, std::max<std::size_t>(8, 2 * n));
+                            params.executive.planner_initial_timeout_s, std::max<std::size_t>(8, 2 * n),
+                            [&] { return route_blockers(x_now, arrived); });
     while (const auto next = schedule.next()) {
       const double remaining = params.executive.planning_budget_s - result.planning_time_s;
       if (remaining <= 0.0) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <set>
 
 namespace certnav {
@@ -99,6 +100,35 @@ TEST(EscapePlanner, TheMotionValidatorIsContinuousNotSampled) {
   EXPECT_TRUE(escape_state_valid(p, {{9, 0}}));
   EXPECT_FALSE(escape_motion_valid(p, {{1, 0}}, {{9, 0}}));
   EXPECT_TRUE(escape_motion_valid(p, {{1, 4}}, {{9, 4}}));
+}
+
+TEST(EscapePlanner, ApproximatePlansAreJudgedByTheRouteDistanceWhenOneIsGiven) {
+  // A wall across the whole workspace: no exact plan. As the crow flies, progress is towards the wall
+  // (x grows); a route distance that grows with x (say the way round went west) makes progress west.
+  seed_planner(1);
+  const ObstacleGeometry g({Polygon{{{4.5, -5}, {5.5, -5}, {5.5, 5}, {4.5, 5}}, {}}}, {}, std::nullopt);
+  EscapeProblem p;
+  p.geometry = &g;
+  p.moving = {0};
+  p.positions = {{2, 0}};
+  p.goals = {{9, 0}};
+  p.radii = {0.3};
+  p.tau_m = 0.05;
+  p.workspace = {{0, -5}, {10, 5}};
+  const EscapePlannerOptions options{PlannerAlgorithm::kEst, 0.2, 2e4, 3.0};
+  const EscapePlan euclidean = plan_escape(p, options);
+  ASSERT_TRUE(euclidean.found) << euclidean.status;
+  EXPECT_FALSE(euclidean.exact);
+  EXPECT_GT(euclidean.path.back()[0].x(), 2.05);
+  p.route_distance = [](std::size_t, const Vec2& q) { return 100.0 + q.x(); };
+  const EscapePlan by_route = plan_escape(p, options);
+  ASSERT_TRUE(by_route.found) << by_route.status;
+  EXPECT_LT(by_route.path.back()[0].x(), 1.95);
+  // A route distance unknown (infinite) at the start leaves the Euclidean judgement.
+  p.route_distance = [](std::size_t, const Vec2&) { return std::numeric_limits<double>::infinity(); };
+  const EscapePlan unknown = plan_escape(p, options);
+  ASSERT_TRUE(unknown.found) << unknown.status;
+  EXPECT_GT(unknown.path.back()[0].x(), 2.05);
 }
 
 }  // namespace

@@ -2,8 +2,9 @@
 // baseline's — and RRT-Connect, the second centralized baseline), on subsets and on all robots:
 //  1. a returned path starts at the start, every motion passes the planner's own continuous rule, and
 //     the exact certifier (separate code) accepts it;
-//  2. it ends at the goals, or closer to them by the progress step, where the field can take over
-//     (clear of every barrier, even when the goal is not);
+//  2. it ends at the goals, or closer to them by the progress step (as the crow flies: these problems
+//     give no route distance, see escape_planner_test.cpp for one that does), where the field can take
+//     over (clear of every barrier, even when the goal is not);
 //  3. robots outside the moving set are obstacles it respects;
 //  4. an invalid start or an enclosed goal gives no path and says why — never an invalid one;
 //  5. the iteration budget ends a hopeless search (deterministic, not a wall-clock race).

@@ -74,6 +74,8 @@ struct ExecutiveParameters {
   double est_min_step_fraction = 1.0 / 12.0;  ///< escapes' near samples within a log-uniform radius in [this × range,
                                               ///< range]: 0.25–3 m, long detours and centimetre gaps alike.
   double centralized_range_m = 3.0;   ///< EST / RRT-Connect range of the centralized baseline [m], tuned for it (DESIGN §2).
+  double route_cell_m = 0.1;          ///< cell of the grid on which the arrived robots in a stuck robot's way are found
+                                      ///< (planner/route_blockers.hpp); 0 = the Euclidean order only.
 };
 
 /// \brief Certified disc approximation of the obstacles (DESIGN §1.5).

@@ -18,6 +18,7 @@
 #include "certnav/lib/types.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ struct EscapeProblem {
   double tau_m = 0.0;
   Box workspace;
   double min_progress_m = 0.05;     ///< a plan must cut the summed goal distance of S by this much
+  /// Optional: robot moving[m]'s distance to its goal along the way it has to go (route_blockers.hpp),
+  /// infinite where unknown. When set, approximate plans are judged by it ("closer to the goals" along
+  /// the route, not as the crow flies); exact plans end at the goals either way.
+  std::function<double(std::size_t m, const Vec2& p)> route_distance;
 };
 
 /// \brief The sampling-based planner: EST (the paper's) or RRT-Connect (a second centralized baseline).

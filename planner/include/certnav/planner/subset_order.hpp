@@ -5,10 +5,12 @@
 // one unarrived robot (the paper adds arrived robots to unarrived ones; a subset of arrived robots alone,
 // each within the goal tolerance, cannot make the progress an escape must make). Best-first over the
 // lattice of k-combinations of the ranked robots: a subset is generated only when it is about to be
-// tried, so C(N, k) lists are never built.
+// tried, so C(N, k) lists are never built. Arrived robots known to stand in an unarrived robot's way
+// (route_blockers.hpp) rank first among the arrived, in the order given.
 
 #include "certnav/lib/types.hpp"
 
+#include <functional>
 #include <optional>
 #include <queue>
 #include <set>
@@ -19,8 +21,10 @@ namespace certnav {
 class SubsetOrder {
  public:
   /// \param positions, goals, arrived: the robots at the deadlock.
+  /// \param blockers arrived robots in an unarrived robot's way, most urgent first: they rank before the
+  /// other arrived robots (which follow by their distance to the nearest unarrived robot).
   SubsetOrder(const std::vector<Vec2>& positions, const std::vector<Vec2>& goals, const std::vector<bool>& arrived,
-              std::size_t k);
+              std::size_t k, const std::vector<int>& blockers = {});
 
   /// \brief The next subset (robot indices, ascending), or nothing when every k-combination with an
   /// unarrived robot was produced.
@@ -47,6 +51,8 @@ class SubsetOrder {
 /// alone again (with the doubled time: a robot that needs a long detour gets it before anyone else is
 /// moved), then at most `per_level` subsets of exactly k robots in SubsetOrder's order (so that
 /// larger subsets are reached at all). Lazy like SubsetOrder; ends after the level of all robots.
+/// `blockers` (optional) names the arrived robots in the unarrived robots' way; it is asked once, when
+/// the first level of subsets with more than one robot begins (most deadlocks end before).
 class EscapeSchedule {
  public:
   struct Attempt {
@@ -54,7 +60,7 @@ class EscapeSchedule {
     double time_limit_s;
   };
   EscapeSchedule(std::vector<Vec2> positions, std::vector<Vec2> goals, std::vector<bool> arrived, std::size_t initial_robots,
-                 double initial_timeout_s, std::size_t per_level);
+                 double initial_timeout_s, std::size_t per_level, std::function<std::vector<int>()> blockers = {});
 
   std::optional<Attempt> next();
 
@@ -68,6 +74,8 @@ class EscapeSchedule {
   std::size_t offered_ = 0;  // subsets of exactly level_ robots offered in this level
   double time_limit_s_;
   std::optional<SubsetOrder> order_;
+  std::function<std::vector<int>()> blockers_of_;
+  std::optional<std::vector<int>> blockers_;
 };
 
 }  // namespace certnav

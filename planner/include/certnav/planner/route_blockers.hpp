@@ -1,0 +1,95 @@
+#pragma once
+// Routes on a grid of the floor plan, for two heuristics of the escapes (never part of a certificate):
+//
+// 1. Which arrived robots stand in a stuck robot's way (the "nearest arrived robots" of the paper's
+//    subset heuristic, §II-B, measured along the way the stuck robot has to go rather than as the crow
+//    flies). A floor plan's corridors make Euclidean nearness a poor guide: on Willow Garage a robot
+//    parked 0.4 m off a 1.2 m corridor's centre line blocks everyone who has to pass it, while a robot
+//    3 m away in a wide hall blocks no one, and the planner spent most of its time on pairs with robots
+//    of the second kind (measured: 646 of 1021 s of a 20-seed sweep with 10 robots went to refused
+//    pairs). The cheapest route, paying its length plus a prohibitive toll for every cell inside
+//    another robot's disc (grown by the clearance the planner requires), passes robots only where no
+//    way around them exists; the robots it passes, in order along it, are the blockers.
+// 2. How far a robot still is from its goal along such a route (the route distance): what "closer to
+//    the goals" means for an approximate escape. As the crow flies, a robot in a pocket beside its goal
+//    (a parallel corridor, a room across a wall) is nearer than anywhere on the long way round, so an
+//    approximate plan that went part of that way was refused or, worse, one that squeezed towards the
+//    goal from the wrong side was taken.
+//
+// Free cells are decided by ObstacleGeometry::disc_clear at the cell centres (lazily, remembered), so
+// a gap narrower than the grid can resolve may be missed: the blockers then keep the Euclidean order,
+// and the route distance is infinite where no route exists (callers fall back to Euclidean).
+
+#include "certnav/lib/obstacle_geometry.hpp"
+#include "certnav/lib/types.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace certnav {
+
+/// \brief The other robots a route must not pass: centres and how close a robot centre may come to
+/// each (radii plus 2τ). Passing one with less than one grid cell to spare counts as passing through
+/// it (EST seldom threads a centimetre gap past a parked robot).
+struct RouteObstacles {
+  std::vector<Vec2> centres;
+  std::vector<double> reach_m;
+};
+
+/// \brief The route distance to one goal over the whole grid (see RouteGrid::distance_field).
+class RouteDistance {
+ public:
+  /// \brief The route distance of p: over the free cells around p's, the least route distance of the
+  /// cell plus the straight way from p to its centre; infinite when none reaches the goal.
+  double at(const Vec2& p) const;
+
+ private:
+  friend class RouteGrid;
+  Box workspace_;
+  double cell_m_ = 1.0;
+  int width_ = 0, height_ = 0;
+  std::vector<float> cost_;
+};
+
+class RouteGrid {
+ public:
+  /// \param reach_m the clearance a robot centre needs from the obstacles (its radius + τ).
+  /// \param cell_m the grid's cell size.
+  RouteGrid(const ObstacleGeometry& geometry, const Box& workspace, double reach_m, double cell_m);
+
+  /// \brief The robots (indices into `others`) that the cheapest route from `start` to `goal` passes
+  /// through, in order along the route. Empty when the route passes no robot or when no route exists.
+  std::vector<int> blockers(const Vec2& start, const Vec2& goal, const RouteObstacles& others) const;
+
+  /// \brief The cost of the cheapest route from every cell to `goal`: its length plus the toll of
+  /// every cell it passes inside one of `others` (larger than any toll-free route, so that a route that
+  /// must pass one robot is farther than any that need not).
+  RouteDistance distance_field(const Vec2& goal, const RouteObstacles& others) const;
+
+  /// \brief Cells tested against the obstacles so far (they are decided lazily and remembered).
+  std::size_t cells_tested() const { return tested_; }
+
+ private:
+  struct Search {
+    std::vector<double> cost;
+    std::vector<int> parent;
+  };
+  bool free(int i, int j) const;
+  int index(int i, int j) const { return j * width_ + i; }
+  int cell_of(const Vec2& p) const;
+  Vec2 centre(int k) const;
+  std::vector<std::uint8_t> tolls(const RouteObstacles& others) const;
+  bool in_toll(int k, const RouteObstacles& others, std::size_t r) const;
+  /// Dijkstra from `source` over the free cells (and `source`, `target` themselves), stopping when
+  /// `target` (−1: none) is settled.
+  Search search(int source, int target, const std::vector<std::uint8_t>& toll) const;
+
+  const ObstacleGeometry* geometry_;
+  Box workspace_;
+  double reach_m_, cell_m_;
+  int width_ = 0, height_ = 0;
+  mutable std::vector<std::int8_t> free_;  // −1 undecided, 0 blocked, 1 free
+  mutable std::size_t tested_ = 0;
+};
+
+}  // namespace certnav

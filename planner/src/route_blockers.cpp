@@ -1,0 +1,136 @@
+#include "certnav/planner/route_blockers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <utility>
+
+namespace certnav {
+
+RouteGrid::RouteGrid(const ObstacleGeometry& geometry, const Box& workspace, double reach_m, double cell_m)
+    : geometry_(&geometry), workspace_(workspace), reach_m_(reach_m), cell_m_(cell_m) {
+  width_ = std::max(1, static_cast<int>(std::ceil(workspace.size().x() / cell_m)));
+  height_ = std::max(1, static_cast<int>(std::ceil(workspace.size().y() / cell_m)));
+  free_.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_), -1);
+}
+
+bool RouteGrid::free(int i, int j) const {
+  std::int8_t& state = free_[static_cast<std::size_t>(index(i, j))];
+  if (state < 0) {
+    const Vec2 c = centre(index(i, j));
+    const bool inside = c.x() - reach_m_ >= workspace_.min.x() && c.x() + reach_m_ <= workspace_.max.x() &&
+                        c.y() - reach_m_ >= workspace_.min.y() && c.y() + reach_m_ <= workspace_.max.y();
+    state = inside && geometry_->disc_clear(c, reach_m_) ? 1 : 0;
+    ++tested_;
+  }
+  return state == 1;
+}
+
+int RouteGrid::cell_of(const Vec2& p) const {
+  const Vec2 f = (p - workspace_.min) / cell_m_;
+  return index(std::clamp(static_cast<int>(std::floor(f.x())), 0, width_ - 1),
+               std::clamp(static_cast<int>(std::floor(f.y())), 0, height_ - 1));
+}
+
+Vec2 RouteGrid::centre(int k) const { return workspace_.min + cell_m_ * Vec2(k % width_ + 0.5, k / width_ + 0.5); }
+
+bool RouteGrid::in_toll(int k, const RouteObstacles& others, std::size_t r) const {
+  return (centre(k) - others.centres[r]).norm() < others.reach_m[r] + cell_m_;
+}
+
+std::vector<std::uint8_t> RouteGrid::tolls(const RouteObstacles& others) const {
+  std::vector<std::uint8_t> toll(free_.size(), 0);
+  for (std::size_t r = 0; r < others.centres.size(); ++r) {
+    const Vec2 grow = Vec2::Constant(others.reach_m[r] + cell_m_);
+    const int lo = cell_of(others.centres[r] - grow), hi = cell_of(others.centres[r] + grow);
+    for (int j = lo / width_; j <= hi / width_; ++j) {
+      for (int i = lo % width_; i <= hi % width_; ++i) {
+        if (in_toll(index(i, j), others, r)) toll[static_cast<std::size_t>(index(i, j))] = 1;
+      }
+    }
+  }
+  return toll;
+}
+
+RouteGrid::Search RouteGrid::search(int source, int target, const std::vector<std::uint8_t>& toll) const {
+  // A toll larger than any toll-free route: a route passes a robot only where it cannot go around.
+  const double toll_m = 4.0 * (workspace_.size().x() + workspace_.size().y());
+  Search s{std::vector<double>(free_.size(), std::numeric_limits<double>::infinity()), std::vector<int>(free_.size(), -1)};
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  s.cost[static_cast<std::size_t>(source)] = 0.0;
+  open.emplace(0.0, source);
+  // The source and target cells count as free (their centres may sit nearer a wall than the robot does).
+  const auto passable = [&](int i, int j) { return index(i, j) == target || index(i, j) == source || free(i, j); };
+  while (!open.empty()) {
+    const auto [c, k] = open.top();
+    open.pop();
+    if (c > s.cost[static_cast<std::size_t>(k)]) continue;
+    if (k == target) break;
+    const int i = k % width_, j = k / width_;
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const int ni = i + di, nj = j + dj;
+        if ((di == 0 && dj == 0) || ni < 0 || nj < 0 || ni >= width_ || nj >= height_ || !passable(ni, nj)) continue;
+        // Diagonal steps only between passable side cells (no corner cutting through a wall).
+        if (di != 0 && dj != 0 && (!passable(i + di, j) || !passable(i, j + dj))) continue;
+        const int nk = index(ni, nj);
+        const double next = c + cell_m_ * (di != 0 && dj != 0 ? std::sqrt(2.0) : 1.0) +
+                            (toll[static_cast<std::size_t>(nk)] != 0 ? toll_m : 0.0);
+        if (next < s.cost[static_cast<std::size_t>(nk)]) {
+          s.cost[static_cast<std::size_t>(nk)] = next;
+          s.parent[static_cast<std::size_t>(nk)] = k;
+          open.emplace(next, nk);
+        }
+      }
+    }
+  }
+  return s;
+}
+
+std::vector<int> RouteGrid::blockers(const Vec2& start, const Vec2& goal, const RouteObstacles& others) const {
+  const std::vector<std::uint8_t> toll = tolls(others);
+  const int source = cell_of(start), target = cell_of(goal);
+  const Search s = search(source, target, toll);
+  if (!std::isfinite(s.cost[static_cast<std::size_t>(target)])) return {};
+  std::vector<int> route;
+  for (int k = target; k != -1; k = s.parent[static_cast<std::size_t>(k)]) route.push_back(k);
+  std::reverse(route.begin(), route.end());
+  std::vector<int> passed;
+  for (int k : route) {
+    if (toll[static_cast<std::size_t>(k)] == 0) continue;
+    for (std::size_t r = 0; r < others.centres.size(); ++r) {
+      const int robot = static_cast<int>(r);
+      if (in_toll(k, others, r) && std::find(passed.begin(), passed.end(), robot) == passed.end()) passed.push_back(robot);
+    }
+  }
+  return passed;
+}
+
+RouteDistance RouteGrid::distance_field(const Vec2& goal, const RouteObstacles& others) const {
+  const Search s = search(cell_of(goal), -1, tolls(others));
+  RouteDistance field;
+  field.workspace_ = workspace_;
+  field.cell_m_ = cell_m_;
+  field.width_ = width_;
+  field.height_ = height_;
+  field.cost_.assign(s.cost.begin(), s.cost.end());  // float: half the memory, centimetres are plenty here
+  return field;
+}
+
+double RouteDistance::at(const Vec2& p) const {
+  const Vec2 f = (p - workspace_.min) / cell_m_;
+  const int ci = static_cast<int>(std::floor(f.x())), cj = static_cast<int>(std::floor(f.y()));
+  double best = std::numeric_limits<double>::infinity();
+  for (int j = std::max(0, cj - 1); j <= std::min(height_ - 1, cj + 1); ++j) {
+    for (int i = std::max(0, ci - 1); i <= std::min(width_ - 1, ci + 1); ++i) {
+      const double c = static_cast<double>(cost_[static_cast<std::size_t>(j * width_ + i)]);
+      if (std::isfinite(c)) best = std::min(best, c + (p - workspace_.min - cell_m_ * Vec2(i + 0.5, j + 0.5)).norm());
+    }
+  }
+  return best;
+}
+
+}  // namespace certnav
