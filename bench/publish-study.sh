@@ -2,7 +2,8 @@
 # Merges bench directories, renders their report and writes the committed summary of the paper's study
 # to reports/paper-study/: tables (Markdown, CSV), runs.jsonl, OMPL benchmark logs, cactus plots (SVG),
 # and README.md with the machine, the date, the versions and the commands.
-# Usage: bash bench/publish-study.sh BENCH_DIR...   (BUILD=build; WALL="hybrid_s centralized_s" optional)
+# Usage: bash bench/publish-study.sh BENCH_DIR...   (BUILD=build; WALL="hybrid_s centralized_s" and NOTE="..."
+#        (a provenance line for the README) optional)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD:-build}
@@ -37,6 +38,7 @@ cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
     read -r wh wc <<< "$WALL"
     echo "- wall time: hybrid sweep ${wh} s, centralized sweep ${wc} s, total $((wh + wc)) s ($(( (wh + wc) / 60 )) min) with --jobs 2"
   fi
+  if [ -n "${NOTE:-}" ]; then echo "- note: ${NOTE}"; fi
   echo "- caps: simulated time 3000 s per run (executive.timeout_s), planning 120 s per hybrid run,"
   echo "  2 s MPTimeout per centralized run (= 2e5 EST iterations; deterministic, so its wall time grows with N), 600 s wall per run."
   echo "  Runs that hit a cap count as failures. \"solved\" = status success, zero monitor violations, and"
