@@ -518,6 +518,19 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     }
     return grid->second;
   };
+  // The robots that a route of `robot` must not pass: every robot outside `moving` (which holds `robot`),
+  // with the clearance the planner requires; `robot_of` maps their indices back to robots.
+  const auto route_obstacles = [&](const std::vector<Vec2>& x_now, std::size_t robot, const std::vector<int>& moving,
+                                   std::vector<int>* robot_of = nullptr) {
+    RouteObstacles others;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (std::find(moving.begin(), moving.end(), static_cast<int>(j)) != moving.end()) continue;
+      others.centres.push_back(x_now[j]);
+      others.reach_m.push_back(radii[robot] + radii[j] + 2.0 * tau);
+      if (robot_of != nullptr) robot_of->push_back(static_cast<int>(j));
+    }
+    return others;
+  };
   const auto route_blockers = [&](const std::vector<Vec2>& x_now, const std::vector<bool>& arrived) {
     std::vector<int> blockers;
     if (!(params.executive.route_cell_m > 0.0)) return blockers;
@@ -531,16 +544,9 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     if (unarrived.size() > kRouted) unarrived.resize(kRouted);
     for (int u : unarrived) {
       const auto ui = static_cast<std::size_t>(u);
-      const RouteGrid& grid = route_grid(ui);
-      RouteObstacles others;
       std::vector<int> robot_of;
-      for (std::size_t j = 0; j < n; ++j) {
-        if (j == ui) continue;
-        others.centres.push_back(x_now[j]);
-        others.reach_m.push_back(radii[ui] + radii[j] + 2.0 * tau);
-        robot_of.push_back(static_cast<int>(j));
-      }
-      for (int k : grid.blockers(x_now[ui], goals[ui], others)) {
+      const RouteObstacles others = route_obstacles(x_now, ui, {u}, &robot_of);
+      for (int k : route_grid(ui).blockers(x_now[ui], goals[ui], others)) {
         const int j = robot_of[static_cast<std::size_t>(k)];
         if (arrived[static_cast<std::size_t>(j)] && std::find(blockers.begin(), blockers.end(), j) == blockers.end()) blockers.push_back(j);
       }
@@ -575,13 +581,7 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
         auto& field = (*fields)[m];
         if (!field) {
           const auto i = static_cast<std::size_t>(subset[m]);
-          RouteObstacles stationary;
-          for (std::size_t j = 0; j < n; ++j) {
-            if (std::find(subset.begin(), subset.end(), static_cast<int>(j)) != subset.end()) continue;
-            stationary.centres.push_back(x_now[j]);
-            stationary.reach_m.push_back(radii[i] + radii[j] + 2.0 * tau);
-          }
-          field = route_grid(i).distance_field(goals[i], stationary);
+          field = route_grid(i).distance_field(goals[i], route_obstacles(x_now, i, subset));
         }
         return field->at(p);
       };
