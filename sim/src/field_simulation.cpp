@@ -305,6 +305,21 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
   const bool centralized = options.method == "centralized";
   const auto [tau, rho] = hybrid || centralized ? choose_funnel(scene, cover) : std::pair<double, double>{0.0, 0.0};
   model.rho = rho;
+  if (hybrid && params.executive.route_cell_m > 0.0) {
+    // The route grid (route_blockers.hpp) holds a cell per route_cell_m² of the workspace, and each
+    // route search a cost and a parent per cell: a cell size that would need more memory than a
+    // workstation has is bad input, not a crash.
+    constexpr double kMaxRouteCells = 2e7;
+    const Vec2 size = world.workspace.size();
+    const double c = params.executive.route_cell_m;
+    if (std::ceil(size.x() / c) * std::ceil(size.y() / c) > kMaxRouteCells) {
+      throw InputError(scene.file, "parameters.executive.route_cell_m",
+                       fmt::format("0 (no routes) or a cell of at least {:.3g} m for this {:.4g} m x {:.4g} m workspace "
+                                   "(at most {:g} grid cells)",
+                                   std::sqrt(size.x() * size.y() / kMaxRouteCells), size.x(), size.y(), kMaxRouteCells),
+                       fmt::format("{} m", c));
+    }
+  }
 
   // --- set up CVODES ---------------------------------------------------------------------------
   Cvode cv;

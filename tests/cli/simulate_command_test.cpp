@@ -156,6 +156,24 @@ TEST(SimulateCommand, BadInput) {
   EXPECT_EQ(run_certnav({"check", (dir / "nothing-here").string()}).exit_code, 2);
 }
 
+TEST(SimulateCommand, ARouteGridTooFineForTheWorkspaceIsBadInput) {
+  // 1 µm cells on Scene 1 would need ~1e14 of them: refused before anything runs, naming the field.
+  TempDir dir;
+  nlohmann::json scene = nlohmann::json::parse(read_text(std::string(CERTNAV_SCENES_DIR) + "/scene1.json"));
+  scene["parameters"]["executive"]["route_cell_m"] = 1e-6;
+  const auto file = dir.write("fine.json", scene.dump());
+  const auto run = run_certnav({"simulate", file.string(), "--robots", "4", "--method", "hybrid", "--out", (dir / "run").string()});
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("parameters.executive.route_cell_m"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("fine.json"), std::string::npos) << run.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "run" / "summary.json"));
+  // 0 turns the routes off: the run works (Euclidean order and judgement only).
+  scene["parameters"]["executive"]["route_cell_m"] = 0;
+  const auto off = dir.write("off.json", scene.dump());
+  const auto plain = run_certnav({"simulate", off.string(), "--robots", "4", "--method", "hybrid", "--out", (dir / "plain").string()});
+  EXPECT_EQ(plain.exit_code, 0) << plain.output;
+}
+
 // Scene 1 with 4 robots: a symmetric deadlock for the field, solved by the hybrid executive with
 // certified escapes, which `certnav check` re-verifies; an edited certificate makes it fail.
 TEST(HybridRun, SolvesScene1WithCertifiedEscapesAndCheckReverifiesThem) {
