@@ -9,11 +9,19 @@
 
 namespace certnav {
 
+namespace {
+double cells_along(double length_m, double cell_m) { return std::max(1.0, std::ceil(length_m / cell_m)); }
+}  // namespace
+
 RouteGrid::RouteGrid(const ObstacleGeometry& geometry, const Box& workspace, double reach_m, double cell_m)
     : geometry_(&geometry), workspace_(workspace), reach_m_(reach_m), cell_m_(cell_m) {
-  width_ = std::max(1, static_cast<int>(std::ceil(workspace.size().x() / cell_m)));
-  height_ = std::max(1, static_cast<int>(std::ceil(workspace.size().y() / cell_m)));
+  width_ = static_cast<int>(cells_along(workspace.size().x(), cell_m));
+  height_ = static_cast<int>(cells_along(workspace.size().y(), cell_m));
   free_.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_), -1);
+}
+
+double RouteGrid::cell_count(const Box& workspace, double cell_m) {
+  return cells_along(workspace.size().x(), cell_m) * cells_along(workspace.size().y(), cell_m);
 }
 
 bool RouteGrid::free(int i, int j) const {

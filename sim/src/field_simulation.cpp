@@ -312,7 +312,7 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
     constexpr double kMaxRouteCells = 2e7;
     const Vec2 size = world.workspace.size();
     const double c = params.executive.route_cell_m;
-    if (std::ceil(size.x() / c) * std::ceil(size.y() / c) > kMaxRouteCells) {
+    if (RouteGrid::cell_count(world.workspace, c) > kMaxRouteCells) {
       throw InputError(scene.file, "parameters.executive.route_cell_m",
                        fmt::format("0 (no routes) or a cell of at least {:.3g} m for this {:.4g} m x {:.4g} m workspace "
                                    "(at most {:g} grid cells)",
@@ -572,6 +572,10 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
                     blockers.empty() ? std::string("none") : fmt::format("{}", fmt::join(blockers, ",")), elapsed));
     return blockers;
   };
+  // The route distances of the current deadlock, by subset (one per moving robot, built when the planner
+  // first asks): the schedule offers a subset again with a doubled time, around the same stationary robots.
+  using RouteFields = std::vector<std::optional<RouteDistance>>;
+  std::map<std::vector<int>, std::shared_ptr<RouteFields>> deadlock_route_fields;
   // One planner call for the robots `subset` from x_now (Alg. 2 line 8), its certificate and, when it is
   // certified, the start of its execution. Returns true when the escape runs.
   const auto attempt = [&](const std::vector<Vec2>& x_now, const std::vector<int>& subset, double time_limit,
@@ -591,7 +595,8 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
       // "Closer to the goals" for approximate escapes: the route distance around the stationary robots,
       // one field per moving robot, built when the planner first asks (exact plans never do). The
       // centralized baseline keeps the Euclidean judgement (it plans once, from the starts).
-      auto fields = std::make_shared<std::vector<std::optional<RouteDistance>>>(subset.size());
+      auto& fields = deadlock_route_fields[subset];
+      if (!fields) fields = std::make_shared<RouteFields>(subset.size());
       problem.route_distance = [&, fields, subset](std::size_t m, const Vec2& p) {
         auto& field = (*fields)[m];
         if (!field) {
@@ -658,6 +663,7 @@ SimulationResult simulate_field(const Scene& scene, const World& world, const Di
       return false;
     }
     seed_planner(options.seed);
+    deadlock_route_fields.clear();  // the robots stand elsewhere now
     std::vector<bool> arrived(n);
     for (std::size_t i = 0; i < n; ++i) arrived[i] = (x_now[i] - goals[i]).norm() <= params.executive.goal_tolerance_m;
     EscapeSchedule schedule(x_now, goals, arrived, static_cast<std::size_t>(params.executive.planner_initial_robots),

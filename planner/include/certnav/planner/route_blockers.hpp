@@ -57,6 +57,9 @@ class RouteGrid {
   /// \param cell_m the grid's cell size.
   RouteGrid(const ObstacleGeometry& geometry, const Box& workspace, double reach_m, double cell_m);
 
+  /// \brief The number of cells of a grid over `workspace` with cells of `cell_m` (what it allocates per cell).
+  static double cell_count(const Box& workspace, double cell_m);
+
   /// \brief The robots (indices into `others`) that the cheapest route from `start` to `goal` passes
   /// through, in order along the route. Empty when the route passes no robot or when no route exists.
   std::vector<int> blockers(const Vec2& start, const Vec2& goal, const RouteObstacles& others) const;
