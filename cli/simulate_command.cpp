@@ -1,13 +1,11 @@
-// `certnav simulate SCENE --method field` and `certnav check DIR` (issue 3).
+// `certnav simulate SCENE`: one closed-loop run with its monitors, written as a run directory.
 #include "commands.hpp"
 #include "simulate_command.hpp"
 
-#include "certnav/analysis/run_check.hpp"
-#include "certnav/lib/disc_cover.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/scene.hpp"
-#include "certnav/lib/world.hpp"
-#include "certnav/sim/field_simulation.hpp"
+#include "certnav/lib/prepared_scene.hpp"
+#include "certnav/sim/simulation.hpp"
 #include "certnav/sim/run_outputs.hpp"
 
 #include <fmt/format.h>
@@ -15,57 +13,60 @@
 #include <chrono>
 #include <iostream>
 #include <memory>
-#include <optional>
 
 namespace certnav::cli {
 
-int run_simulate(const SimulateRequest& request) {
-  const SimulateRequest* opt = &request;
-  const auto t0 = std::chrono::steady_clock::now();
-  Scene scene = load_scene(opt->scene);
-  if (opt->robots > 0) keep_first_robots(scene, opt->robots);
-  if (scene.robots.empty()) throw InputError(opt->scene, "robots", "at least one robot");
-  if (opt->timeout_s) {
-    if (!(*opt->timeout_s > 0.0)) throw InputError("(command line)", "--timeout", "a number > 0 seconds");
-    scene.parameters.executive.timeout_s = *opt->timeout_s;
-  }
-  if (opt->planning_budget_s) {
-    if (!(*opt->planning_budget_s > 0.0)) throw InputError("(command line)", "--planning-budget", "a number > 0 seconds");
-    scene.parameters.executive.planning_budget_s = *opt->planning_budget_s;
-  }
-  progress("importing " + opt->scene);
-  const World world = build_world(scene);
-  progress("certified disc cover (epsilon = " + fmt::format("{}", scene.parameters.approx.epsilon_m) + " m)");
-  const DiscCover cover = build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m, scene.parameters.approx.max_disc_depth_m});
-  const CoverCertificate certificate = certify_disc_cover(world.geometry, cover);
-  if (!certificate.coverage_certified || certificate.hausdorff_bound_m > cover.epsilon_m) {
-    throw std::runtime_error("the disc cover could not be certified; run `certnav approx` for the witness");
-  }
-  check_field_start(scene, cover);
-  progress(fmt::format("simulating {} robots, method {} ({} law), seed {}", scene.robots.size(), opt->method, opt->law, opt->seed));
-  const PlannerAlgorithm planner = opt->planner == "est" ? PlannerAlgorithm::kEst : PlannerAlgorithm::kRrtConnect;
-  SimulationOptions options{opt->law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected, opt->seed, opt->method,
-                            planner, {}};
-  options.progress = [](const std::string& line) { progress(line); };
-  const SimulationResult result = simulate_field(scene, world, cover, options);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_run_outputs(opt->out, scene, world, result, {opt->method, opt->method == "field" ? "" : (opt->method == "hybrid" ? "est" : opt->planner), opt->seed, wall, &cover, &certificate});
+namespace {
+
+// One line for a person: what ended the run, how fast, what the monitors found.
+void print_run_line(const Scene& scene, const SimulationResult& result, const std::string& out) {
   std::size_t arrived = 0;
   for (bool a : result.arrived) arrived += a ? 1 : 0;
+  const IntegratorStats& integ = result.integrator;
+  const MonitorSummary& m = result.monitors;
   std::cout << fmt::format(
       "{}: {} after {:.2f} s simulated in {:.3f} s ({:.0f}x real time; {} steps, {:.1f} RHS/step); {}/{} arrived; min clearance {:.4g} m to obstacles, "
       "{} to robots; {} Lyapunov, {} safety, {} disturbance, {} funnel violations; {} escapes, {:.3f} s planning; wrote {}\n",
-      scene.name, result.status, result.sim_time_s, result.integration_wall_s,
-      result.integration_wall_s > 0.0 ? result.sim_time_s / result.integration_wall_s : 0.0, result.steps,
-      result.steps > 0 ? static_cast<double>(result.rhs_evaluations) / static_cast<double>(result.steps) : 0.0, arrived,
-      scene.robots.size(), result.min_clearance_obstacle_m,
-      scene.robots.size() > 1 ? fmt::format("{:.4g} m", result.min_clearance_robot_m) : std::string("-"),
-      result.lyapunov_violations, result.safety_violations, result.disturbance_violations, result.funnel_violations,
-      result.escapes, result.planning_time_s, opt->out);
-  if (result.status == "integrator_failure") return 3;
-  const bool clean = result.lyapunov_violations == 0 && result.safety_violations == 0 &&
-                     result.disturbance_violations == 0 && result.funnel_violations == 0;
-  return result.status == "success" && clean ? 0 : 1;
+      scene.name, to_string(result.status), result.sim_time_s, integ.integration_wall_s,
+      integ.integration_wall_s > 0.0 ? result.sim_time_s / integ.integration_wall_s : 0.0, integ.steps,
+      integ.steps > 0 ? static_cast<double>(integ.rhs_evaluations) / static_cast<double>(integ.steps) : 0.0, arrived,
+      scene.robots.size(), m.min_clearance_obstacle_m,
+      scene.robots.size() > 1 ? fmt::format("{:.4g} m", m.min_clearance_robot_m) : std::string("-"), m.lyapunov_violations,
+      m.safety_violations, m.disturbance_violations, m.funnel_violations, result.executive.escapes, result.executive.planning_time_s, out);
+}
+
+}  // namespace
+
+int run_simulate(const SimulateRequest& request) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Scene scene = load_scene(request.scene);
+  if (request.robots > 0) keep_first_robots(scene, request.robots);
+  if (scene.robots.empty()) throw InputError(request.scene, "robots", "at least one robot");
+  if (request.timeout_s) {
+    if (!(*request.timeout_s > 0.0)) throw InputError("(command line)", "--timeout", "a number > 0 seconds");
+    scene.parameters.executive.timeout_s = *request.timeout_s;
+  }
+  if (request.planning_budget_s) {
+    if (!(*request.planning_budget_s > 0.0)) throw InputError("(command line)", "--planning-budget", "a number > 0 seconds");
+    scene.parameters.executive.planning_budget_s = *request.planning_budget_s;
+  }
+  const PreparedScene prepared = prepare_scene(std::move(scene), [](const std::string& line) { progress(line); });
+  progress(fmt::format("simulating {} robots, method {} ({} law), seed {}", prepared.scene.robots.size(), request.method, request.law,
+                       request.seed));
+  SimulationOptions options;
+  options.method = *method_from_string(request.method);  // CLI11 admits only the three names
+  options.law = request.law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected;
+  options.seed = request.seed;
+  options.planner = request.planner == "est" ? PlannerAlgorithm::kEst : PlannerAlgorithm::kRrtConnect;
+  options.progress = [](const std::string& line) { progress(line); };
+  const SimulationResult result = simulate(prepared, options);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string planner = options.method == Method::kField ? "" : (options.method == Method::kHybrid ? "est" : request.planner);
+  write_run_outputs(request.out, prepared.scene, prepared.world, result,
+                    {options.method, planner, request.seed, wall, &prepared.cover, &prepared.cover_certificate});
+  print_run_line(prepared.scene, result, request.out);
+  if (result.status == RunStatus::kIntegratorFailure) return 3;
+  return result.status == RunStatus::kSuccess && result.monitors.clean() ? 0 : 1;
 }
 
 Runner add_simulate_command(CLI::App& app) {
@@ -90,20 +91,6 @@ Runner add_simulate_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({"corrected", "printed"}));
   return [opt]() -> int { return run_simulate(*opt); };
-}
-
-Runner add_check_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("check", "Re-check a run directory offline: exact clearances, claims, events");
-  auto dir = std::make_shared<std::string>();
-  cmd->add_option("DIR", *dir, "A run directory written by certnav simulate")->required();
-  return [dir]() -> int {
-    const RunCheckReport report = check_run(*dir);
-    for (const ClaimVerdict& v : report.verdicts) {
-      std::cout << fmt::format("{:<40} {}  {}\n", v.claim, v.holds ? "holds" : "FAILS", v.detail);
-    }
-    std::cout << (report.all_hold() ? "check: every claim holds\n" : "check: VIOLATION or MISMATCH\n");
-    return report.all_hold() ? 0 : 1;
-  };
 }
 
 }  // namespace certnav::cli

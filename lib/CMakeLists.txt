@@ -12,6 +12,7 @@ add_library(certnav_lib STATIC
   src/occupancy_map.cpp
   src/parameters.cpp
   src/ppc_law.cpp
+  src/prepared_scene.cpp
   src/scene.cpp
   src/scene_sampler.cpp
   src/timed_path.cpp

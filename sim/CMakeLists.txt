@@ -1,6 +1,13 @@
 # sim/: closed-loop integration with SUNDIALS CVODES (included only here), disturbances, run outputs.
 find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvodes)
-add_library(certnav_sim STATIC src/disturbance.cpp src/field_simulation.cpp src/run_outputs.cpp)
+add_library(certnav_sim STATIC
+  src/closed_loop.cpp
+  src/cvode_stepper.cpp
+  src/deadlock_detector.cpp
+  src/disturbance.cpp
+  src/escape_search.cpp
+  src/hybrid_executive.cpp
+  src/run_outputs.cpp)
 target_include_directories(certnav_sim PUBLIC include PRIVATE src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(certnav_sim PUBLIC certnav_analysis certnav_certificates certnav_planner certnav_lib PRIVATE SUNDIALS::cvodes fmt::fmt)
 certnav_warnings(certnav_sim)

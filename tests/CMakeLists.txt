@@ -18,7 +18,7 @@ add_executable(certnav_tests
   planner/planner_contract_test.cpp
   planner/route_blockers_test.cpp
   certificates/tube_certificate_test.cpp
-  sim/field_simulation_test.cpp)
+  sim/simulation_test.cpp)
 target_link_libraries(certnav_tests PRIVATE certnav_sim certnav_certificates certnav_planner certnav_lib certnav_stb GTest::gtest_main)
 target_include_directories(certnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 certnav_warnings(certnav_tests)

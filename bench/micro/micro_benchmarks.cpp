@@ -59,10 +59,10 @@ void FieldControl(benchmark::State& state) {
     v.emplace_back(0.1, -0.05);
   }
   const FieldPolicy policy(f.scene.parameters.field, radii, goals, f.cover.discs);
-  std::vector<Vec2> u;
+  FieldPolicy::Control control;
   for (auto _ : state) {
-    policy.control(ControlLaw::kCorrected, x, v, u);
-    benchmark::DoNotOptimize(u.data());
+    policy.control(ControlLaw::kCorrected, x, v, control);
+    benchmark::DoNotOptimize(control.u.data());
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }

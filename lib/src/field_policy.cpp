@@ -216,16 +216,30 @@ void FieldPolicy::reference_velocity(const std::vector<Vec2>& x, const std::vect
   }
 }
 
-void FieldPolicy::control(ControlLaw law, const std::vector<Vec2>& x, const std::vector<Vec2>& v,
-                          std::vector<Vec2>& u) const {
-  std::vector<Vec2> vr, vr_dot;
-  reference_velocity(x, v, vr, vr_dot);
-  u.resize(x.size());
+void FieldPolicy::control(ControlLaw law, const std::vector<Vec2>& x, const std::vector<Vec2>& v, Control& out) const {
+  reference_velocity(x, v, out.v_ref, out.v_ref_dot);
+  out.u.resize(x.size());
   const double kv = impl_->p.k_velocity;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    const Vec2 ev = v[i] - vr[i];
-    u[i] = law == ControlLaw::kCorrected ? Vec2(vr_dot[i] + vr[i] - kv * ev) : Vec2(vr_dot[i] - vr[i] - kv * ev);
+    const Vec2 ev = v[i] - out.v_ref[i];
+    out.u[i] = law == ControlLaw::kCorrected ? Vec2(out.v_ref_dot[i] + out.v_ref[i] - kv * ev)
+                                             : Vec2(out.v_ref_dot[i] - out.v_ref[i] - kv * ev);
   }
+}
+
+double FieldPolicy::lyapunov(const std::vector<Vec2>& x, const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref) const {
+  double value = potential(x);
+  for (std::size_t i = 0; i < x.size(); ++i) value += 0.5 * (v[i] - v_ref[i]).squaredNorm();
+  return value;
+}
+
+double FieldPolicy::lyapunov_rate_bound(const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref, double lambda) const {
+  const double kv = impl_->p.k_velocity;
+  double b = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    b -= v_ref[i].squaredNorm() + 0.5 * kv * (v[i] - v_ref[i]).squaredNorm() - lambda * lambda * v[i].squaredNorm() / (2.0 * kv);
+  }
+  return b;
 }
 
 double FieldPolicy::potential(const std::vector<Vec2>& x) const {

@@ -1,109 +1,44 @@
 #pragma once
-// Runtime monitors (DESIGN §4). Pure functions of states and outputs: they never call the integrator.
-//
-// Lyapunov (field phases): with V = Φ + ½Σ‖e_vi‖² and the bound of DESIGN §1.2 under the assumed
-// disturbance bound ‖f_i‖ ≤ λ‖v_i‖,
-//   V̇ ≤ B := −Σ_i [ ‖v_ri‖² + (k_vi/2)‖e_vi‖² − λ²‖v_i‖²/(2k_vi) ],
-// the integral Q(t) = ∫B is carried as a quadrature state; every accepted step [t_a, t_b] must satisfy
-//   V(t_b) − V(t_a) ≤ Q(t_b) − Q(t_a) + tol.
-//
-// Safety: at every accepted step, each robot disc's exact clearance to the exact obstacles and to every
-// other robot; between steps t_a < t_b, a lower bound from the clearances at the ends and a proven bound
-// D_i ≥ sup_{t∈[t_a,t_b]} ‖x_i(t) − x_i(t_b)‖ on the integrator's own trajectory (its interpolating
-// polynomial, from its derivatives at t_b: D_i = Σ_{k≥1} ‖x_i^(k)(t_b)‖ hᵏ/k!). Clearance is
-// 1-Lipschitz in each centre, so c(t) ≥ max(c_b − D, c_a − 2D) with D = D_i (obstacles) or
-// D_i + D_j (pairs).
-//
-// Disturbance assumption: ‖f_i‖ ≤ λ‖v_i‖ at every accepted step.
+// The runtime monitors of DESIGN §4, bundled as a run feeds them: safety (every step and between
+// steps), Lyapunov (field phases), funnel (escape phases), the disturbance assumption. Each is a
+// function of states and outputs; none calls the integrator (dense output reaches the safety monitor
+// through the StepPolynomial interface).
 
-#include "certnav/lib/obstacle_geometry.hpp"
-#include "certnav/lib/types.hpp"
+#include "certnav/analysis/disturbance_monitor.hpp"
+#include "certnav/analysis/funnel_monitor.hpp"
+#include "certnav/analysis/lyapunov_monitor.hpp"
+#include "certnav/analysis/safety_monitor.hpp"
 
-#include <optional>
-#include <string>
-#include <vector>
+#include <array>
 
 namespace certnav {
 
-/// \brief A monitor finding, one line of events.jsonl.
-struct MonitorEvent {
-  double t = 0.0;
-  std::string type;         ///< e.g. "lyapunov_violation", "unsafe", "disturbance_bound", "arrival"
-  std::vector<int> robots;  ///< robots involved (empty when global)
-  double size = 0.0;        ///< how much (excess of V, negative clearance, ...)
-  std::string detail;
+/// \brief What the monitors found over a run (the summary's monitor fields).
+struct MonitorSummary {
+  double min_clearance_obstacle_m = 1e300;
+  int min_clearance_obstacle_robot = -1;
+  double min_clearance_robot_m = 1e300;
+  std::array<int, 2> min_clearance_robot_pair{-1, -1};
+  double min_clearance_obstacle_between_m = 1e300;
+  double min_clearance_robot_between_m = 1e300;
+  long lyapunov_violations = 0;
+  double lyapunov_max_excess = 0.0;
+  long safety_violations = 0;
+  long disturbance_violations = 0;
+  long funnel_violations = 0;
+  double min_funnel_margin_m = 1e300;  ///< 1e300 when no escape ran
+  /// \brief No monitor found a violation.
+  [[nodiscard]] bool clean() const {
+    return lyapunov_violations == 0 && safety_violations == 0 && disturbance_violations == 0 && funnel_violations == 0;
+  }
 };
 
-/// \brief Checks V(t_b) − V(t_a) ≤ Q(t_b) − Q(t_a) + tol on each step.
-class LyapunovMonitor {
- public:
-  /// \param relative_tolerance, absolute_tolerance: tol = rel·(|V_a| + |V_b| + |ΔQ|) + abs.
-  LyapunovMonitor(double relative_tolerance, double absolute_tolerance)
-      : rel_(relative_tolerance), abs_(absolute_tolerance) {}
-
-  /// \brief Returns the excess (ΔV − ΔQ − tol) when positive, i.e. a violation.
-  std::optional<double> step(double v_a, double q_a, double v_b, double q_b);
-  /// \brief The excess step() would report (negative when none), without recording anything.
-  [[nodiscard]] double excess(double v_a, double q_a, double v_b, double q_b) const;
-  /// \brief An additional absolute tolerance for the next steps (the propagated integration error).
-  void set_extra_tolerance(double tolerance) { extra_ = tolerance; }
-  [[nodiscard]] double max_excess() const { return max_excess_; }
-
- private:
-  double rel_;
-  double abs_;
-  double extra_ = 0.0;
-  double max_excess_ = -1e300;
+struct RunMonitors {
+  SafetyMonitor safety;
+  LyapunovMonitor lyapunov;
+  FunnelMonitor funnel;
+  DisturbanceMonitor disturbance;
+  [[nodiscard]] MonitorSummary summary() const;
 };
-
-/// \brief Exact clearances of every robot at one instant.
-struct ClearanceSnapshot {
-  std::vector<double> obstacle_m;   ///< per robot: rigorous lower bound of dist(A_i, O)
-  std::vector<int> obstacle_witness_segment;
-  double robot_m = 1e300;           ///< min over pairs of ‖x_i − x_j‖ − r_i − r_j (lower bound)
-  int robot_a = -1, robot_b = -1;
-  [[nodiscard]] double min_obstacle() const;
-  [[nodiscard]] int min_obstacle_robot() const;
-};
-
-/// \brief Clearances of the robot discs (centres x, radii r) at one instant, with exact geometry.
-ClearanceSnapshot measure_clearances(const ObstacleGeometry& geometry, const std::vector<Vec2>& x,
-                                     const std::vector<double>& radii);
-
-/// \brief The same clearances for robots that move a little between calls (one per accepted step):
-/// per robot, a list of the segments within D + 2m of an anchor point p₀, where D bounds dist(p₀, O).
-/// While the robot stays within m of p₀, every segment within dist(p, O) ≤ D + m of p is within
-/// D + 2m of p₀, so the list is complete and the distance over it is exact (a Verlet list).
-class ClearanceCache {
- public:
-  ClearanceCache(const ObstacleGeometry& geometry, std::size_t robots, double skin_m = 0.1);
-  ClearanceSnapshot measure(const std::vector<Vec2>& x, const std::vector<double>& radii);
-
- private:
-  struct Entry {
-    bool valid = false;
-    Vec2 anchor{0.0, 0.0};
-    std::vector<int> candidates;
-  };
-  const ObstacleGeometry& geometry_;
-  double skin_m_;
-  std::vector<Entry> entries_;
-};
-
-/// \brief sup over τ ∈ [−h, 0] of ‖p(t_b + τ) − p(t_b)‖ for the polynomial p with derivatives
-/// `derivatives[k-1]` = p^(k)(t_b), k = 1..q: Σ_k ‖p^(k)‖ hᵏ/k!, rounded up.
-double polynomial_reach(const std::vector<Vec2>& derivatives, double h);
-
-/// \brief Lower bounds on the clearances between two steps (min over robots; min over pairs).
-struct BetweenSteps {
-  double obstacle_m;
-  int obstacle_robot;
-  double robot_m;
-  int robot_a, robot_b;
-};
-/// \param reach per robot, D_i ≥ sup over the step of ‖x_i(t) − x_i(t_b)‖.
-BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
-                               const std::vector<double>& reach, const std::vector<Vec2>& x_a,
-                               const std::vector<Vec2>& x_b, const std::vector<double>& radii);
 
 }  // namespace certnav

@@ -48,8 +48,18 @@ class FieldPolicy {
   void reference_velocity(const std::vector<Vec2>& x, const std::vector<Vec2>& v, std::vector<Vec2>& v_ref,
                           std::vector<Vec2>& v_ref_dot) const;
 
-  /// \brief The control inputs u_i for positions x and velocities v.
-  void control(ControlLaw law, const std::vector<Vec2>& x, const std::vector<Vec2>& v, std::vector<Vec2>& u) const;
+  /// \brief The law at one state: u_i with the v_ri and v̇_ri it was made of (vectors reused across calls).
+  struct Control {
+    std::vector<Vec2> u, v_ref, v_ref_dot;
+  };
+  /// \brief u_i = v̇_ri + v_ri − k_vi e_vi (kPrinted: v̇_ri − v_ri − k_vi e_vi) for positions x and velocities v.
+  void control(ControlLaw law, const std::vector<Vec2>& x, const std::vector<Vec2>& v, Control& out) const;
+
+  /// \brief V = Φ(x) + ½ Σ_i ‖v_i − v_ri‖² (DESIGN §1.2), given v_r at x.
+  [[nodiscard]] double lyapunov(const std::vector<Vec2>& x, const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref) const;
+
+  /// \brief The bound of V̇ under ‖f_i‖ ≤ λ‖v_i‖: B = −Σ_i [‖v_ri‖² + (k_v/2)‖e_vi‖² − λ²‖v_i‖²/(2k_v)].
+  [[nodiscard]] double lyapunov_rate_bound(const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref, double lambda) const;
 
   /// \brief Φ(x) (minus the constant 1/β̄ of every pair out of range).
   [[nodiscard]] double potential(const std::vector<Vec2>& x) const;

@@ -1,11 +1,12 @@
 #pragma once
-// The run directory of DESIGN §5: summary.json, trace.csv, events.jsonl, scene.resolved.json, each
-// written atomically. Field names are the contract that `certnav check` and other tools read.
+// The run directory of DESIGN §5: summary.json, trace.csv, events.jsonl, scene.resolved.json and the
+// certificates, each written atomically, in the schema of analysis/run_record.hpp that `certnav check`,
+// `report` and `bench` read.
 
 #include "certnav/lib/disc_cover.hpp"
 #include "certnav/lib/scene.hpp"
 #include "certnav/lib/world.hpp"
-#include "certnav/sim/field_simulation.hpp"
+#include "certnav/sim/simulation.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -15,7 +16,7 @@
 namespace certnav {
 
 struct RunDescription {
-  std::string method;
+  Method method = Method::kField;
   std::string planner;  ///< "est" or "rrt-connect" for the planning methods; empty for "field"
   std::uint64_t seed = 0;
   double wall_time_s = 0.0;

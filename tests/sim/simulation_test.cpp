@@ -1,9 +1,8 @@
 // Closed-loop runs with known answers, and monitors that must fail when they should.
-#include "certnav/lib/disc_cover.hpp"
 #include "certnav/lib/field_policy.hpp"
+#include "certnav/lib/prepared_scene.hpp"
 #include "certnav/lib/scene.hpp"
-#include "certnav/lib/world.hpp"
-#include "certnav/sim/field_simulation.hpp"
+#include "certnav/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,11 +22,13 @@ Scene open_scene(std::vector<RobotSpec> robots) {
   return s;
 }
 
-SimulationResult run(const Scene& scene, ControlLaw law = ControlLaw::kCorrected, std::uint64_t seed = 1) {
-  const World world = build_world(scene);
-  const DiscCover cover = build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m, 2.0});
-  check_field_start(scene, cover);
-  return simulate_field(scene, world, cover, {law, seed, "field", PlannerAlgorithm::kEst, {}});
+SimulationResult run(Scene scene, ControlLaw law = ControlLaw::kCorrected, std::uint64_t seed = 1) {
+  scene.parameters.approx.max_disc_depth_m = 2.0;
+  const PreparedScene prepared = prepare_scene(std::move(scene));
+  SimulationOptions options;
+  options.law = law;
+  options.seed = seed;
+  return simulate(prepared, options);
 }
 
 // One robot, no obstacles, no disturbance: with v_r = −kγ the closed loop is linear,
@@ -36,7 +37,7 @@ TEST(FieldSimulation, SingleRobotMatchesTheLinearClosedLoopAndVNeverIncreases) {
   Scene scene = open_scene({{0.3, {10.0, -4.0}, {0.0, 0.0}, ""}});
   scene.parameters.executive.timeout_s = 30.0;
   const SimulationResult r = run(scene);
-  ASSERT_EQ(r.status, "timeout");  // k = 0.01: it takes ~600 s to arrive
+  ASSERT_EQ(r.status, RunStatus::kTimeout);  // k = 0.01: it takes ~600 s to arrive
   const double k = scene.parameters.field.k_goal, kv = scene.parameters.field.k_velocity;
   const double b = k + kv, c = k * (1.0 + kv);
   const double disc = std::sqrt(b * b - 4.0 * c);
@@ -55,7 +56,7 @@ TEST(FieldSimulation, SingleRobotMatchesTheLinearClosedLoopAndVNeverIncreases) {
     EXPECT_LE(v, v_prev + 1e-9) << "V increased at t = " << row.t;
     v_prev = v;
   }
-  EXPECT_EQ(r.lyapunov_violations, 0);
+  EXPECT_EQ(r.monitors.lyapunov_violations, 0);
 }
 
 TEST(FieldSimulation, TwoRobotsHeadOnStopInADetectedSymmetricDeadlock) {
@@ -63,14 +64,14 @@ TEST(FieldSimulation, TwoRobotsHeadOnStopInADetectedSymmetricDeadlock) {
   scene.parameters.field.k_goal = 0.2;
   scene.parameters.executive.timeout_s = 300.0;
   const SimulationResult r = run(scene);
-  EXPECT_EQ(r.status, "deadlock");
-  EXPECT_EQ(r.safety_violations, 0);
-  EXPECT_EQ(r.lyapunov_violations, 0);
+  EXPECT_EQ(r.status, RunStatus::kDeadlock);
+  EXPECT_EQ(r.monitors.safety_violations, 0);
+  EXPECT_EQ(r.monitors.lyapunov_violations, 0);
   const auto& last = r.trace.back().state;
   EXPECT_NEAR(last[0], -last[4], 1e-6);  // symmetric about the origin
   EXPECT_NEAR(last[1], 0.0, 1e-9);
   EXPECT_GT(last[4] - last[0], 0.6);     // apart, each short of its goal
-  const auto deadlock = std::find_if(r.events.begin(), r.events.end(), [](const MonitorEvent& e) { return e.type == "deadlock"; });
+  const auto deadlock = std::find_if(r.events.begin(), r.events.end(), [](const MonitorEvent& e) { return e.type == EventType::kDeadlock; });
   ASSERT_NE(deadlock, r.events.end());
   EXPECT_EQ(deadlock->robots.size(), 2U);
 }
@@ -80,7 +81,7 @@ TEST(FieldSimulation, ArrivesWhenNothingIsInTheWay) {
   scene.parameters.field.k_goal = 0.5;
   scene.parameters.executive.timeout_s = 100.0;
   const SimulationResult r = run(scene);
-  EXPECT_EQ(r.status, "success");
+  EXPECT_EQ(r.status, RunStatus::kSuccess);
   EXPECT_TRUE(r.arrived[0]);
 }
 
@@ -92,11 +93,11 @@ TEST(LyapunovMonitor, FlagsThePrintedLawAndAcceptsTheCorrectedOne) {
   scene.parameters.field.k_velocity = 0.5;
   scene.parameters.executive.timeout_s = 5.0;
   const SimulationResult printed = run(scene, ControlLaw::kPrinted);
-  EXPECT_GT(printed.lyapunov_violations, 0);
+  EXPECT_GT(printed.monitors.lyapunov_violations, 0);
   EXPECT_TRUE(std::any_of(printed.events.begin(), printed.events.end(),
-                          [](const MonitorEvent& e) { return e.type == "lyapunov_violation" && e.size > 0.0; }));
+                          [](const MonitorEvent& e) { return e.type == EventType::kLyapunovViolation && e.size > 0.0; }));
   const SimulationResult corrected = run(scene, ControlLaw::kCorrected);
-  EXPECT_EQ(corrected.lyapunov_violations, 0);
+  EXPECT_EQ(corrected.monitors.lyapunov_violations, 0);
 }
 
 TEST(DisturbanceMonitor, FlagsADisturbanceLargerThanTheAssumedBound) {
@@ -107,10 +108,10 @@ TEST(DisturbanceMonitor, FlagsADisturbanceLargerThanTheAssumedBound) {
   scene.parameters.disturbance.lambda = 0.5;         // ... while the monitors assume ‖f‖ ≤ 0.5‖v‖
   scene.parameters.executive.timeout_s = 10.0;
   const SimulationResult flagged = run(scene, ControlLaw::kCorrected, 3);
-  EXPECT_GT(flagged.disturbance_violations, 0);
+  EXPECT_GT(flagged.monitors.disturbance_violations, 0);
   scene.parameters.disturbance.amplitude_max = 0.5;
   const SimulationResult within = run(scene, ControlLaw::kCorrected, 3);
-  EXPECT_EQ(within.disturbance_violations, 0);
+  EXPECT_EQ(within.monitors.disturbance_violations, 0);
 }
 
 TEST(FieldSimulation, AnIntegratorFailureEndsTheRunWithItsStatusTimeAndState) {
@@ -118,10 +119,10 @@ TEST(FieldSimulation, AnIntegratorFailureEndsTheRunWithItsStatusTimeAndState) {
   scene.parameters.integrator.max_step_s = 1e-6;  // a million steps a second ...
   scene.parameters.integrator.max_steps = 1000;   // ... against a budget of a thousand
   const SimulationResult r = run(scene);
-  EXPECT_EQ(r.status, "integrator_failure");
-  EXPECT_FALSE(r.failure.empty());
+  EXPECT_EQ(r.status, RunStatus::kIntegratorFailure);
+  EXPECT_FALSE(r.integrator.failure.empty());
   ASSERT_FALSE(r.trace.empty());
-  EXPECT_TRUE(std::any_of(r.events.begin(), r.events.end(), [](const MonitorEvent& e) { return e.type == "integrator_failure"; }));
+  EXPECT_TRUE(std::any_of(r.events.begin(), r.events.end(), [](const MonitorEvent& e) { return e.type == EventType::kIntegratorFailure; }));
 }
 
 TEST(FieldSimulation, SameSeedSameTrajectory) {

@@ -1,0 +1,69 @@
+#pragma once
+// Clearance tools of the safety monitor and of `certnav check` (DESIGN §4): exact clearances of the
+// robot discs at one instant, a Verlet-list cache for robots that move a little between calls, and
+// rigorous lower bounds between two steps.
+//
+// Between steps t_a < t_b: a lower bound from the clearances at the ends and a proven bound
+// D_i ≥ sup_{t∈[t_a,t_b]} ‖x_i(t) − x_i(t_b)‖ on the integrator's own trajectory (its interpolating
+// polynomial, from its derivatives at t_b: D_i = Σ_{k≥1} ‖x_i^(k)(t_b)‖ hᵏ/k!). Clearance is
+// 1-Lipschitz in each centre, so c(t) ≥ max(c_b − D, c_a − 2D) with D = D_i (obstacles) or
+// D_i + D_j (pairs).
+
+#include "certnav/lib/obstacle_geometry.hpp"
+#include "certnav/lib/types.hpp"
+
+#include <vector>
+
+namespace certnav {
+
+/// \brief Exact clearances of every robot at one instant.
+struct ClearanceSnapshot {
+  std::vector<double> obstacle_m;   ///< per robot: rigorous lower bound of dist(A_i, O)
+  std::vector<int> obstacle_witness_segment;
+  double robot_m = 1e300;           ///< min over pairs of ‖x_i − x_j‖ − r_i − r_j (lower bound)
+  int robot_a = -1, robot_b = -1;
+  [[nodiscard]] double min_obstacle() const;
+  [[nodiscard]] int min_obstacle_robot() const;
+};
+
+/// \brief Clearances of the robot discs (centres x, radii r) at one instant, with exact geometry.
+ClearanceSnapshot measure_clearances(const ObstacleGeometry& geometry, const std::vector<Vec2>& x,
+                                     const std::vector<double>& radii);
+
+/// \brief The same clearances for robots that move a little between calls (one per accepted step):
+/// per robot, a list of the segments within D + 2m of an anchor point p₀, where D bounds dist(p₀, O).
+/// While the robot stays within m of p₀, every segment within dist(p, O) ≤ D + m of p is within
+/// D + 2m of p₀, so the list is complete and the distance over it is exact (a Verlet list).
+class ClearanceCache {
+ public:
+  ClearanceCache(const ObstacleGeometry& geometry, std::size_t robots, double skin_m = 0.1);
+  ClearanceSnapshot measure(const std::vector<Vec2>& x, const std::vector<double>& radii);
+
+ private:
+  struct Entry {
+    bool valid = false;
+    Vec2 anchor{0.0, 0.0};
+    std::vector<int> candidates;
+  };
+  const ObstacleGeometry& geometry_;
+  double skin_m_;
+  std::vector<Entry> entries_;
+};
+
+/// \brief sup over τ ∈ [−h, 0] of ‖p(t_b + τ) − p(t_b)‖ for the polynomial p with derivatives
+/// `derivatives[k-1]` = p^(k)(t_b), k = 1..q: Σ_k ‖p^(k)‖ hᵏ/k!, rounded up.
+double polynomial_reach(const std::vector<Vec2>& derivatives, double h);
+
+/// \brief Lower bounds on the clearances between two steps (min over robots; min over pairs).
+struct BetweenSteps {
+  double obstacle_m;
+  int obstacle_robot;
+  double robot_m;
+  int robot_a, robot_b;
+};
+/// \param reach per robot, D_i ≥ sup over the step of ‖x_i(t) − x_i(t_b)‖.
+BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
+                               const std::vector<double>& reach, const std::vector<Vec2>& x_a,
+                               const std::vector<Vec2>& x_b, const std::vector<double>& radii);
+
+}  // namespace certnav

@@ -1,0 +1,119 @@
+#pragma once
+// The run directory of DESIGN §5, as one schema that the writer (sim/run_outputs) and every reader
+// (`certnav check`, `report`, `bench`) share, so they cannot drift: file names, the run status and
+// method, the event types of events.jsonl, the trace's columns and phases, the summary's field names.
+
+#include "certnav/lib/types.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace certnav {
+
+/// \brief How a run ended (summary.json "status").
+enum class RunStatus { kSuccess, kDeadlock, kTimeout, kUnsafe, kIntegratorFailure };
+std::string_view to_string(RunStatus status);
+std::optional<RunStatus> run_status_from_string(std::string_view text);
+
+/// \brief What ran (summary.json "method"): the field policy alone, the paper's hybrid method, or
+/// the centralized baseline.
+enum class Method { kField, kHybrid, kCentralized };
+std::string_view to_string(Method method);
+std::optional<Method> method_from_string(std::string_view text);
+
+/// \brief The "type" of an events.jsonl line.
+enum class EventType {
+  kArrival,             ///< a robot came within the goal tolerance
+  kDeadlock,            ///< Alg. 1 line 3
+  kUnsafe,              ///< a robot disc meets the exact obstacles or another robot at a step
+  kUnsafeBetweenSteps,  ///< clearance not proven between two steps
+  kMarginZero,          ///< a barrier margin d_ij or d_ik reached zero (root function)
+  kLyapunovViolation,
+  kDisturbanceBound,    ///< ‖f_i‖ > λ‖v_i‖
+  kFunnelViolation,
+  kEscapeCertified,
+  kEscapeRejected,
+  kEscapeEnd,
+  kPlanningBudget,      ///< the run's planning budget is spent
+  kEscapeCap,           ///< the run's executive.max_escapes escapes are spent
+  kIntegratorFailure,
+};
+std::string_view to_string(EventType type);
+std::optional<EventType> event_type_from_string(std::string_view text);
+/// \brief The events that summary.json's safety_violations counts.
+bool is_safety_event(EventType type);
+
+/// \brief A monitor or executive finding, one line of events.jsonl.
+struct MonitorEvent {
+  double t = 0.0;
+  EventType type = EventType::kArrival;
+  std::vector<int> robots;  ///< robots involved (empty when global)
+  double size = 0.0;        ///< how much (excess of V, negative clearance, ...)
+  std::string detail;
+};
+nlohmann::json event_to_json(const MonitorEvent& event);
+/// \brief Every line of an events.jsonl; InputError naming FILE and the line for a malformed one.
+std::vector<MonitorEvent> read_events(const std::filesystem::path& file);
+
+/// \brief The files of a run directory.
+namespace run_files {
+inline constexpr const char* kSummary = "summary.json";
+inline constexpr const char* kTrace = "trace.csv";
+inline constexpr const char* kEvents = "events.jsonl";
+inline constexpr const char* kResolvedScene = "scene.resolved.json";
+/// \brief "certificates/escape-NNN.json", relative to the run directory.
+std::string certificate(std::size_t index);
+}  // namespace run_files
+
+/// \brief trace.csv: "t,phase,x0,y0,vx0,vy0,x1,..." and one row per accepted integrator step.
+namespace trace_columns {
+inline constexpr const char* kField = "field";
+inline constexpr const char* kEscape = "escape";
+std::string header(std::size_t robots);
+}  // namespace trace_columns
+
+/// \brief summary.json's field names (DESIGN §5; more may be added, none renamed).
+namespace summary_fields {
+inline constexpr const char* kFormat = "format";
+inline constexpr const char* kFormatVersion = "certnav-run/1";
+inline constexpr const char* kScene = "scene";
+inline constexpr const char* kStatus = "status";
+inline constexpr const char* kMethod = "method";
+inline constexpr const char* kPlanner = "planner";
+inline constexpr const char* kSeed = "seed";
+inline constexpr const char* kRobots = "robots";
+inline constexpr const char* kSimTime = "sim_time_s";
+inline constexpr const char* kWallTime = "wall_time_s";
+inline constexpr const char* kIntegrationWallTime = "integration_wall_time_s";
+inline constexpr const char* kRealTimeFactor = "real_time_factor";
+inline constexpr const char* kPlanningTime = "planning_time_s";
+inline constexpr const char* kEscapes = "escapes";
+inline constexpr const char* kMinClearanceObstacle = "min_clearance_obstacle_m";
+inline constexpr const char* kMinClearanceObstacleRobot = "min_clearance_obstacle_robot";
+inline constexpr const char* kMinClearanceRobot = "min_clearance_robot_m";
+inline constexpr const char* kMinClearanceRobotPair = "min_clearance_robot_pair";
+inline constexpr const char* kMinClearanceObstacleBetween = "min_clearance_obstacle_between_steps_m";
+inline constexpr const char* kMinClearanceRobotBetween = "min_clearance_robot_between_steps_m";
+inline constexpr const char* kLyapunovViolations = "lyapunov_violations";
+inline constexpr const char* kLyapunovMaxExcess = "lyapunov_max_excess";
+inline constexpr const char* kSafetyViolations = "safety_violations";
+inline constexpr const char* kDisturbanceViolations = "disturbance_violations";
+inline constexpr const char* kFunnelViolations = "funnel_violations";
+inline constexpr const char* kMinFunnelMargin = "min_funnel_margin";
+inline constexpr const char* kCertificates = "certificates";
+inline constexpr const char* kRho = "rho_m";
+inline constexpr const char* kTau = "tau_m";
+inline constexpr const char* kPlannerCalls = "planner_calls";
+inline constexpr const char* kIntegrator = "integrator";
+inline constexpr const char* kTrace = "trace";
+inline constexpr const char* kDiscCover = "disc_cover";
+inline constexpr const char* kVersions = "versions";
+inline constexpr const char* kParameters = "parameters";
+}  // namespace summary_fields
+
+}  // namespace certnav

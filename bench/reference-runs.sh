@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Writes a fixed sample of run directories (every method, Scene 1 and every floor plan, the printed law)
+# with the certnav binary BIN into OUT; `compare` then diffs two such sets file by file, wall-clock
+# fields aside. A restructured program must reproduce a previous build's set exactly:
+#   bash bench/reference-runs.sh write OLD_BIN old/ && bash bench/reference-runs.sh write NEW_BIN new/
+#   bash bench/reference-runs.sh compare old/ new/
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+runs=(
+  "scene1-4-field|scenes/scene1.json --robots 4 --method field"
+  "scene1-4-printed|scenes/scene1.json --robots 4 --method field --law printed --timeout 200"
+  "scene1-8-hybrid|scenes/scene1.json --robots 8 --method hybrid --seed 3"
+  "scene1-12-hybrid|scenes/scene1.json --robots 12 --method hybrid"
+  "scene1-4-centralized|scenes/scene1.json --robots 4 --method centralized --planning-budget 2"
+  "scene1-4-rrt|scenes/scene1.json --robots 4 --method centralized --planner rrt-connect --planning-budget 5"
+  "willow-15-hybrid|scenes/willow-garage.json --robots 15 --method hybrid --seed 2"
+  "willow-5-centralized|scenes/willow-garage.json --robots 5 --method centralized --planning-budget 2"
+  "building31-10-hybrid|scenes/mit-building31.json --robots 10 --method hybrid"
+  "stata-5-hybrid|scenes/mit-stata-basement.json --robots 5 --method hybrid --seed 4"
+  "gdc-10-hybrid|scenes/ut-gdc-3ne.json --robots 10 --method hybrid"
+  "gdc-5-field|scenes/ut-gdc-3ne.json --robots 5 --method field"
+)
+
+# The fields that measure the machine, not the run.
+normalize() {
+  python3 - "$1" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+for k in ("wall_time_s", "integration_wall_time_s", "real_time_factor", "planning_time_s"):
+    s.pop(k, None)
+for k in ("rhs_wall_time_s", "rhs_cost_us"):
+    s.get("integrator", {}).pop(k, None)
+for c in s.get("planner_calls", []):
+    c.pop("planning_time_s", None)
+print(json.dumps(s, indent=1, sort_keys=True))
+PY
+}
+
+case "${1:-}" in
+  write)
+    bin=$2 out=$3
+    mkdir -p "$out"
+    for r in "${runs[@]}"; do
+      name=${r%%|*} args=${r#*|}
+      # shellcheck disable=SC2086
+      "$bin" --quiet simulate $args --out "$out/$name" >/dev/null 2>&1 || true
+      echo "$name: $(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['status'])" "$out/$name/summary.json")"
+    done
+    ;;
+  compare)
+    a=$2 b=$3 failed=0
+    for r in "${runs[@]}"; do
+      name=${r%%|*}
+      for f in $(cd "$a/$name" && find . -type f | sort); do
+        if [ "$f" = "./summary.json" ]; then
+          cmp -s <(normalize "$a/$name/$f") <(normalize "$b/$name/$f") || { echo "DIFFERS $name/$f"; failed=1; }
+        else
+          cmp -s "$a/$name/$f" "$b/$name/$f" || { echo "DIFFERS $name/$f"; failed=1; }
+        fi
+      done
+      [ "$(cd "$a/$name" && find . -type f | sort)" = "$(cd "$b/$name" && find . -type f | sort)" ] || { echo "FILES DIFFER $name"; failed=1; }
+    done
+    [ $failed = 0 ] && echo "every file of every run is the same"
+    exit $failed
+    ;;
+  *) echo "usage: $0 write BIN OUT | compare A B" >&2; exit 2 ;;
+esac

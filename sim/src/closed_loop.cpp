@@ -1,0 +1,97 @@
+#include "closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace certnav {
+
+ClosedLoop::ClosedLoop(const FieldPolicy& policy, const Disturbance& disturbance, ControlLaw law, const Parameters& parameters,
+                       std::vector<Vec2> goals, double rho_m)
+    : policy_(policy),
+      disturbance_(disturbance),
+      law_(law),
+      goals_(std::move(goals)),
+      goal_tolerance_m_(parameters.executive.goal_tolerance_m),
+      deadlock_speed_m_s_(parameters.executive.deadlock_speed_m_s),
+      lambda_(parameters.disturbance.lambda),
+      rho_m_(rho_m),
+      ppc_k_(parameters.ppc.k),
+      ppc_kv_(parameters.ppc.k_v) {}
+
+void ClosedLoop::unpack(const double* y) {
+  const std::size_t n = goals_.size();
+  x_.resize(n);
+  v_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x_[i] = {y[4 * i], y[4 * i + 1]};
+    v_[i] = {y[4 * i + 2], y[4 * i + 3]};
+  }
+}
+
+void ClosedLoop::begin_escape(EscapeMotion motion) {
+  slot_.assign(goals_.size(), -1);
+  for (std::size_t m = 0; m < motion.moving.size(); ++m) slot_[static_cast<std::size_t>(motion.moving[m])] = static_cast<int>(m);
+  escape_.emplace(std::move(motion));
+}
+
+PpcReference ClosedLoop::reference(std::size_t i, double t) const {
+  if (slot_[i] < 0) return {escape_->hold[i], Vec2::Zero(), Vec2::Zero()};
+  return escape_->path.at(static_cast<std::size_t>(slot_[i]), t - escape_->start_s);
+}
+
+// ẏ = [v, u + f]. Returns false where the law is undefined (a tracking error outside its funnel): CVODE
+// then retries the step smaller (a recoverable failure), so the numerical solution never jumps across.
+bool ClosedLoop::derivative(double t, const double* y, double* ydot) {
+  unpack(y);
+  const auto write = [&](std::size_t i, const Vec2& u) {
+    const Vec2 a = u + disturbance_.force(i, t, v_[i]);
+    ydot[4 * i] = v_[i].x();
+    ydot[4 * i + 1] = v_[i].y();
+    ydot[4 * i + 2] = a.x();
+    ydot[4 * i + 3] = a.y();
+  };
+  if (escape_) {
+    bool inside = true;
+    for (std::size_t i = 0; i < x_.size(); ++i) {
+      const PpcOutput out = ppc_control(ppc_k_, ppc_kv_, rho_m_, x_[i], v_[i], reference(i, t));
+      inside = inside && out.funnel_margin_m > 0.0;
+      write(i, out.u);
+    }
+    return inside;
+  }
+  policy_.control(law_, x_, v_, control_);
+  for (std::size_t i = 0; i < x_.size(); ++i) write(i, control_.u[i]);
+  return true;
+}
+
+double ClosedLoop::quadrature(double /*t*/, const double* y) {
+  if (escape_) return 0.0;  // the field's Lyapunov monitor covers field phases only
+  unpack(y);
+  policy_.reference_velocity(x_, v_, control_.v_ref, control_.v_ref_dot);
+  return policy_.lyapunov_rate_bound(v_, control_.v_ref, lambda_);
+}
+
+int ClosedLoop::root_count() const { return static_cast<int>(escape_ ? 2 * goals_.size() : 2 * goals_.size() + 1); }
+
+void ClosedLoop::roots(double t, const double* y, double* g) {
+  unpack(y);
+  const std::size_t n = x_.size();
+  if (escape_) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 e = x_[i] - reference(i, t).position;
+      g[2 * i] = rho_m_ - std::fabs(e.x());
+      g[2 * i + 1] = rho_m_ - std::fabs(e.y());
+    }
+    return;
+  }
+  double speed2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    g[i] = (x_[i] - goals_[i]).squaredNorm() - goal_tolerance_m_ * goal_tolerance_m_;
+    speed2 = std::max(speed2, v_[i].squaredNorm());
+  }
+  g[n] = speed2 - deadlock_speed_m_s_ * deadlock_speed_m_s_;
+  policy_.min_margins(x_, margins_);
+  for (std::size_t i = 0; i < n; ++i) g[n + 1 + i] = margins_[i];
+}
+
+}  // namespace certnav

@@ -1,0 +1,78 @@
+#pragma once
+// The closed loop ẍ_i = u_i + f_i of paper eq. (1) as an OdeSystem over y = [x0, y0, vx0, vy0, x1, ...]:
+// in field phases u is the field law (DESIGN §1.2) with the Lyapunov bound B as the quadrature and
+// root functions for arrival, low speed and the barrier margins; in an escape every robot tracks a
+// reference with PPC (DESIGN §1.3) — the moving robots their timed path, the others a constant x_d
+// (holding station) — and the roots are the funnel boundary ρ − |e_ℓ|.
+
+#include "certnav/lib/field_policy.hpp"
+#include "certnav/lib/parameters.hpp"
+#include "certnav/lib/ppc_law.hpp"
+#include "certnav/lib/timed_path.hpp"
+#include "certnav/lib/types.hpp"
+#include "certnav/sim/disturbance.hpp"
+#include "cvode_stepper.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace certnav {
+
+/// \brief An escape being executed: the certified path from its start time, who moves, who holds.
+struct EscapeMotion {
+  TimedPath path;
+  std::vector<int> moving;   ///< robot of each path slot
+  std::vector<Vec2> hold;    ///< every robot's position at the start (the stationary ones hold it)
+  double start_s = 0.0;
+  double end_s = 0.0;        ///< the path's end plus the settling time
+};
+
+class ClosedLoop final : public OdeSystem {
+ public:
+  ClosedLoop(const FieldPolicy& policy, const Disturbance& disturbance, ControlLaw law, const Parameters& parameters,
+             std::vector<Vec2> goals, double rho_m);
+
+  bool derivative(double t, const double* y, double* ydot) override;
+  /// \brief B of DESIGN §1.2 (field phases; 0 in escapes, whose monitor is the funnel).
+  double quadrature(double t, const double* y) override;
+  [[nodiscard]] int root_count() const override;
+  /// \brief Field: [0, n) arrival ‖γ_i‖² − tol²; n low speed max‖v_i‖² − δ²; [n+1, 2n+1) the margins
+  /// min d. Escape: ρ − |e_ℓ| for every robot and component.
+  void roots(double t, const double* y, double* g) override;
+
+  void begin_escape(EscapeMotion motion);
+  void end_escape() { escape_.reset(); }
+  [[nodiscard]] const std::optional<EscapeMotion>& escape() const { return escape_; }
+  /// \brief x_d, ẋ_d, ẍ_d of robot i at time t of the current escape.
+  [[nodiscard]] PpcReference reference(std::size_t i, double t) const;
+
+  /// \brief Evaluates the law at (t, y), keeping x, v and v_r for what follows.
+  void evaluate(double t, const double* y, std::vector<double>& ydot) { derivative(t, y, ydot.data()); }
+  /// \brief V = Φ + ½Σ‖e_v‖² at the state of the last evaluation (field phases).
+  [[nodiscard]] double lyapunov() const { return policy_.lyapunov(x_, v_, control_.v_ref); }
+  [[nodiscard]] const std::vector<Vec2>& positions() const { return x_; }
+  [[nodiscard]] const std::vector<Vec2>& velocities() const { return v_; }
+  [[nodiscard]] const std::vector<Vec2>& reference_velocities() const { return control_.v_ref; }
+
+ private:
+  void unpack(const double* y);
+
+  const FieldPolicy& policy_;
+  const Disturbance& disturbance_;
+  ControlLaw law_;
+  std::vector<Vec2> goals_;
+  double goal_tolerance_m_;
+  double deadlock_speed_m_s_;
+  double lambda_;
+  double rho_m_;
+  double ppc_k_;
+  double ppc_kv_;
+  std::optional<EscapeMotion> escape_;
+  std::vector<int> slot_;  // per robot: its slot in the escape path, or −1 when holding station
+  // scratch of the last evaluation
+  std::vector<Vec2> x_, v_;
+  FieldPolicy::Control control_;
+  std::vector<double> margins_;
+};
+
+}  // namespace certnav

@@ -1,0 +1,235 @@
+#include "escape_search.hpp"
+
+#include "certnav/lib/input_error.hpp"
+#include "certnav/planner/subset_order.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace certnav {
+namespace {
+
+constexpr double kSettle_s = 1.0;  // PPC keeps tracking the path's end this long before the field resumes
+// Blockers are looked for on the routes of the kRouted unarrived robots nearest their goals (the ones
+// the order's first subsets hold), blockers of the nearest first.
+constexpr std::size_t kRouted = 3;
+// The route grid holds a cell per route_cell_m² of the workspace, and each route search a cost and a
+// parent per cell: a cell size that would need more memory than a workstation has is bad input.
+constexpr double kMaxRouteCells = 2e7;
+
+bool contains(const std::vector<int>& robots, std::size_t robot) {
+  return std::find(robots.begin(), robots.end(), static_cast<int>(robot)) != robots.end();
+}
+
+}  // namespace
+
+EscapeSearch::EscapeSearch(const PreparedScene& prepared, Funnel funnel, bool routes, std::uint64_t seed,
+                           std::vector<MonitorEvent>& events, Progress say)
+    : prepared_(prepared),
+      params_(prepared.scene.parameters),
+      funnel_(funnel),
+      routes_(routes && prepared.scene.parameters.executive.route_cell_m > 0.0),
+      seed_(seed),
+      radii_(prepared.radii()),
+      goals_(prepared.goals()),
+      events_(events),
+      say_(std::move(say)) {
+  record_.funnel = funnel;
+  if (!routes_) return;
+  const Box& workspace = prepared.world.workspace;
+  const Vec2 size = workspace.size();
+  const double c = params_.executive.route_cell_m;
+  if (RouteGrid::cell_count(workspace, c) > kMaxRouteCells) {
+    throw InputError(prepared.scene.file, "parameters.executive.route_cell_m",
+                     fmt::format("0 (no routes) or a cell of at least {:.3g} m for this {:.4g} m x {:.4g} m workspace "
+                                 "(at most {:g} grid cells)",
+                                 std::sqrt(size.x() * size.y() / kMaxRouteCells), size.x(), size.y(), kMaxRouteCells),
+                     fmt::format("{} m", c));
+  }
+}
+
+const RouteGrid& EscapeSearch::route_grid(std::size_t robot) {
+  const double reach = radii_[robot] + funnel_.tau_m;
+  auto grid = route_grids_.find(reach);
+  if (grid == route_grids_.end()) {
+    grid = route_grids_.try_emplace(reach, prepared_.world.geometry, prepared_.world.workspace, reach, params_.executive.route_cell_m).first;
+  }
+  return grid->second;
+}
+
+// The robots that a route of `robot` must not pass: every robot outside `moving` (which holds `robot`),
+// with the clearance the planner requires; `robot_of` maps their indices back to robots.
+RouteObstacles EscapeSearch::route_obstacles(const std::vector<Vec2>& x, std::size_t robot, const std::vector<int>& moving,
+                                             std::vector<int>* robot_of) const {
+  RouteObstacles others;
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    if (contains(moving, j)) continue;
+    others.centres.push_back(x[j]);
+    others.reach_m.push_back(radii_[robot] + radii_[j] + 2.0 * funnel_.tau_m);
+    if (robot_of != nullptr) robot_of->push_back(static_cast<int>(j));
+  }
+  return others;
+}
+
+// The arrived robots in the unarrived robots' way, for the subset order once single robots have
+// failed. Its time counts as planning time.
+std::vector<int> EscapeSearch::route_blockers(const std::vector<Vec2>& x, const std::vector<bool>& arrived) {
+  std::vector<int> blockers;
+  if (!routes_) return blockers;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<int> unarrived;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!arrived[i]) unarrived.push_back(static_cast<int>(i));
+  }
+  const auto goal_distance = [&](int i) { return (x[static_cast<std::size_t>(i)] - goals_[static_cast<std::size_t>(i)]).norm(); };
+  std::stable_sort(unarrived.begin(), unarrived.end(), [&](int a, int b) { return goal_distance(a) < goal_distance(b); });
+  if (unarrived.size() > kRouted) unarrived.resize(kRouted);
+  for (int u : unarrived) {
+    const auto ui = static_cast<std::size_t>(u);
+    std::vector<int> robot_of;
+    const RouteObstacles others = route_obstacles(x, ui, {u}, &robot_of);
+    for (int k : route_grid(ui).blockers(x[ui], goals_[ui], others)) {
+      const int j = robot_of[static_cast<std::size_t>(k)];
+      if (arrived[static_cast<std::size_t>(j)] && std::find(blockers.begin(), blockers.end(), j) == blockers.end()) blockers.push_back(j);
+    }
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  record_.planning_time_s += elapsed;
+  say(fmt::format("  arrived robots in the way of robots {}: {} ({:.2f} s)", fmt::join(unarrived, ","),
+                  blockers.empty() ? std::string("none") : fmt::format("{}", fmt::join(blockers, ",")), elapsed));
+  return blockers;
+}
+
+EscapeProblem EscapeSearch::problem_for(const std::vector<Vec2>& x, const std::vector<int>& subset) const {
+  EscapeProblem problem;
+  problem.geometry = &prepared_.world.geometry;
+  problem.field_discs = &prepared_.cover.discs;
+  problem.field = params_.field;
+  problem.positions = x;
+  problem.goals = goals_;
+  problem.radii = radii_;
+  problem.tau_m = funnel_.tau_m;
+  problem.workspace = prepared_.world.workspace;
+  problem.min_progress_m = params_.executive.progress_min_m;
+  problem.moving = subset;
+  return problem;
+}
+
+// The certifier's view of a plan: the moving robots' path, everyone else holding station where they stand.
+EscapeRequest EscapeSearch::certification_request(const std::vector<Vec2>& x, const std::vector<int>& subset,
+                                                  const EscapePlan& plan) const {
+  EscapeRequest request;
+  request.moving = subset;
+  request.path = plan.path;
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    if (!contains(subset, j)) {
+      request.stationary.push_back(static_cast<int>(j));
+      request.stationary_positions.push_back(x[j]);
+    }
+  }
+  request.radii = radii_;
+  request.rho_m = funnel_.rho_m;
+  request.tau_m = funnel_.tau_m;
+  request.workspace = prepared_.world.workspace;
+  return request;
+}
+
+std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Vec2>& x, const Call& c) {
+  EscapeProblem problem = problem_for(x, c.subset);
+  if (routes_) {
+    // "Closer to the goals" for approximate escapes: the route distance around the stationary robots,
+    // one field per moving robot, built when the planner first asks (exact plans never do).
+    auto& fields = route_fields_[c.subset];
+    if (fields.empty()) fields.resize(c.subset.size());
+    problem.route_distance = [this, &fields, &x, subset = c.subset](std::size_t m, const Vec2& p) {
+      auto& field = fields[m];
+      if (!field) {
+        const auto i = static_cast<std::size_t>(subset[m]);
+        field = route_grid(i).distance_field(goals_[i], route_obstacles(x, i, subset));
+      }
+      return field->at(p);
+    };
+  }
+  const EscapePlan plan =
+      plan_escape(problem, {c.algorithm, c.time_limit_s, params_.executive.est_iterations_per_s, c.range_m, c.min_step_fraction});
+  record_.planning_time_s += plan.planning_time_s;
+  PlannerCall call{t, c.subset, c.time_limit_s, plan.planning_time_s, plan.status, -1, false};
+  if (!plan.found) {
+    say(fmt::format("  {} on robots {} ({:g} s budget): {} after {:.2f} s", planner_name(c.algorithm), fmt::join(c.subset, ","),
+                    c.time_limit_s, plan.status, plan.planning_time_s));
+    record_.planner_calls.push_back(call);
+    return std::nullopt;
+  }
+  // Certify before execution (DESIGN §2 step 3); an uncertified path is never run.
+  TubeCertificate certificate = certify_tube(prepared_.world.geometry, certification_request(x, c.subset, plan));
+  call.certificate = static_cast<int>(record_.certificates.size());
+  events_.push_back({t, certificate.certified ? EventType::kEscapeCertified : EventType::kEscapeRejected, c.subset,
+                     certificate.min_margin_m,
+                     fmt::format("{} waypoints, witness {} robot {} other {}", plan.path.size(), certificate.worst.kind,
+                                 certificate.worst.robot, certificate.worst.other)});
+  const bool certified = certificate.certified;
+  record_.certificates.push_back(std::move(certificate));
+  if (!certified) {
+    record_.planner_calls.push_back(call);
+    return std::nullopt;
+  }
+  call.executed = true;
+  record_.planner_calls.push_back(call);
+  TimedPath path(plan.path, params_.ppc.path_speed_m_s);
+  const double duration = path.duration_s();
+  EscapeMotion motion{std::move(path), c.subset, x, t, t + duration + kSettle_s};
+  ++record_.escapes;
+  say(fmt::format("t = {:.1f} s: escape {} certified for robots {} ({} waypoints, {:.1f} s of path, planning {:.2f} s so far)", t,
+                  record_.escapes, fmt::join(c.subset, ","), plan.path.size(), duration, record_.planning_time_s));
+  return motion;
+}
+
+std::optional<EscapeMotion> EscapeSearch::after_deadlock(double t, const std::vector<Vec2>& x) {
+  if (static_cast<double>(record_.escapes) >= params_.executive.max_escapes) {
+    escapes_exhausted_ = true;
+    return std::nullopt;
+  }
+  seed_planner(seed_);
+  route_fields_.clear();  // the robots stand elsewhere now
+  const std::size_t n = x.size();
+  std::vector<bool> arrived(n);
+  for (std::size_t i = 0; i < n; ++i) arrived[i] = (x[i] - goals_[i]).norm() <= params_.executive.goal_tolerance_m;
+  EscapeSchedule schedule(x, goals_, arrived, static_cast<std::size_t>(params_.executive.planner_initial_robots),
+                          params_.executive.planner_initial_timeout_s, std::max<std::size_t>(8, 2 * n),
+                          [&] { return route_blockers(x, arrived); });
+  while (const auto next = schedule.next()) {
+    const double remaining = params_.executive.planning_budget_s - record_.planning_time_s;
+    if (remaining <= 0.0) {
+      planning_exhausted_ = true;
+      return std::nullopt;
+    }
+    auto motion = attempt(t, x, {next->robots, std::min(next->time_limit_s, remaining), PlannerAlgorithm::kEst,
+                                 params_.executive.est_range_m, params_.executive.est_min_step_fraction});
+    if (motion) return motion;
+  }
+  return std::nullopt;
+}
+
+std::optional<EscapeMotion> EscapeSearch::for_all_robots(double t, const std::vector<Vec2>& x, PlannerAlgorithm algorithm) {
+  seed_planner(seed_);
+  std::vector<int> everyone(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) everyone[i] = static_cast<int>(i);
+  say(fmt::format("planning one {} path for all {} robots ({:g} s budget)", planner_name(algorithm), x.size(),
+                  params_.executive.planning_budget_s));
+  // The baseline keeps OMPL's own sampler, tuned as DESIGN §2 measured (range only).
+  auto motion = attempt(t, x, {everyone, params_.executive.planning_budget_s, algorithm, params_.executive.centralized_range_m, 1.0});
+  if (!motion) {
+    // No certified path within the cap: the baseline failed (the field alone is another method).
+    events_.push_back({t, EventType::kPlanningBudget, everyone, record_.planning_time_s,
+                       fmt::format("no certified {} path for all robots within {} s", planner_name(algorithm),
+                                   params_.executive.planning_budget_s)});
+    planning_exhausted_ = true;
+  }
+  return motion;
+}
+
+}  // namespace certnav

@@ -1,0 +1,83 @@
+#pragma once
+// The paper's Alg. 2 (DESIGN §2 steps 2–3): on a deadlock, robot subsets in the schedule's order
+// (EscapeSchedule: NRobMP and MPTimeout growing), one EST call each, every path certified against the
+// MinClearance tube with exact arithmetic before it may run; the first certified path is executed.
+// Also the centralized baseline (one call for all robots from the starts). Owns the run's planning
+// budget, its escape cap, the floor plan's route grids (route_blockers.hpp) and the record of every
+// planner call and certificate.
+
+#include "certnav/analysis/run_record.hpp"
+#include "certnav/lib/prepared_scene.hpp"
+#include "certnav/planner/escape_planner.hpp"
+#include "certnav/planner/route_blockers.hpp"
+#include "certnav/sim/simulation.hpp"
+#include "closed_loop.hpp"
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace certnav {
+
+class EscapeSearch {
+ public:
+  using Progress = std::function<void(const std::string&)>;
+  /// \param routes judge approximate escapes by route distance and move blockers first (the hybrid
+  /// method; the centralized baseline keeps the Euclidean judgement).
+  /// \throws InputError when executive.route_cell_m would need an unreasonably large grid.
+  EscapeSearch(const PreparedScene& prepared, Funnel funnel, bool routes, std::uint64_t seed, std::vector<MonitorEvent>& events,
+               Progress say);
+
+  /// \brief Alg. 2 at a deadlock at time t with the robots at x: the escape to run, or none.
+  std::optional<EscapeMotion> after_deadlock(double t, const std::vector<Vec2>& x);
+  /// \brief The centralized baseline: one planner call for every robot, the planning budget its cap.
+  std::optional<EscapeMotion> for_all_robots(double t, const std::vector<Vec2>& x, PlannerAlgorithm algorithm);
+
+  [[nodiscard]] bool planning_exhausted() const { return planning_exhausted_; }
+  [[nodiscard]] bool escapes_exhausted() const { return escapes_exhausted_; }
+  [[nodiscard]] const ExecutiveRecord& record() const { return record_; }
+  ExecutiveRecord take_record() { return std::move(record_); }
+
+ private:
+  struct Call {
+    std::vector<int> subset;
+    double time_limit_s;
+    PlannerAlgorithm algorithm;
+    double range_m;
+    double min_step_fraction;
+  };
+  /// One planner call (Alg. 2 line 8) and its certificate; the escape when it is certified.
+  std::optional<EscapeMotion> attempt(double t, const std::vector<Vec2>& x, const Call& call);
+  [[nodiscard]] EscapeProblem problem_for(const std::vector<Vec2>& x, const std::vector<int>& subset) const;
+  [[nodiscard]] EscapeRequest certification_request(const std::vector<Vec2>& x, const std::vector<int>& subset,
+                                                    const EscapePlan& plan) const;
+  const RouteGrid& route_grid(std::size_t robot);
+  [[nodiscard]] RouteObstacles route_obstacles(const std::vector<Vec2>& x, std::size_t robot, const std::vector<int>& moving,
+                                               std::vector<int>* robot_of = nullptr) const;
+  std::vector<int> route_blockers(const std::vector<Vec2>& x, const std::vector<bool>& arrived);
+  void say(const std::string& line) const {
+    if (say_) say_(line);
+  }
+
+  const PreparedScene& prepared_;
+  const Parameters& params_;
+  Funnel funnel_;
+  bool routes_;
+  std::uint64_t seed_;
+  std::vector<double> radii_;
+  std::vector<Vec2> goals_;
+  std::vector<MonitorEvent>& events_;
+  Progress say_;
+  ExecutiveRecord record_;
+  bool planning_exhausted_ = false;  // the run's planning budget (executive.planning_budget_s) is spent
+  bool escapes_exhausted_ = false;   // the run executed executive.max_escapes escapes
+  std::map<double, RouteGrid> route_grids_;  // by the robots' reach r + τ
+  // The route distances of the current deadlock, by subset (one per moving robot, built when the
+  // planner first asks): the schedule offers a subset again with a doubled time, around the same
+  // stationary robots.
+  std::map<std::vector<int>, std::vector<std::optional<RouteDistance>>> route_fields_;
+};
+
+}  // namespace certnav

@@ -1,0 +1,65 @@
+#pragma once
+// The hybrid executive (paper Alg. 1; DESIGN §2): integrate the closed loop one accepted step at a
+// time, feed every monitor, switch between field and escape phases, detect deadlocks and hand them to
+// the escape search. Each room it drives has its own file: cvode_stepper (SUNDIALS), closed_loop (the
+// ODE), deadlock_detector (Alg. 1 line 3), escape_search (Alg. 2), analysis/ monitors.
+
+#include "certnav/analysis/monitors.hpp"
+#include "certnav/sim/disturbance.hpp"
+#include "certnav/sim/simulation.hpp"
+#include "closed_loop.hpp"
+#include "cvode_stepper.hpp"
+#include "deadlock_detector.hpp"
+#include "escape_search.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace certnav {
+
+class HybridExecutive {
+ public:
+  HybridExecutive(const PreparedScene& prepared, const SimulationOptions& options);
+  SimulationResult run();
+
+ private:
+  void start();
+  void begin_phase();
+  [[nodiscard]] std::optional<std::string> integrator_failure(const StepOutcome& step, double t_before) const;
+  void record_row();
+  void monitor_step(double t_before);
+  bool escape_step(const StepOutcome& step);
+  bool field_step(const StepOutcome& step);
+  bool escape_from(const Deadlock& deadlock);
+  SimulationResult finish(double wall_s);
+  void say(const std::string& line) const {
+    if (options_.progress) options_.progress(line);
+  }
+  void note(MonitorEvent event) { result_.events.push_back(std::move(event)); }
+  [[nodiscard]] std::vector<Vec2> positions() const;
+  [[nodiscard]] bool within_goal(std::size_t i, const Vec2& x) const;
+
+  const PreparedScene& prepared_;
+  const Parameters& params_;
+  SimulationOptions options_;
+  std::size_t n_;
+  std::vector<double> radii_;
+  std::vector<Vec2> goals_;
+  Funnel funnel_;
+  FieldPolicy policy_;
+  Disturbance disturbance_;
+  SimulationResult result_;
+  EscapeSearch search_;
+  ClosedLoop loop_;
+  CvodeStepper stepper_;
+  RunMonitors monitors_;
+  DeadlockDetector deadlock_;
+  double t_ = 0.0;
+  double next_report_s_ = 100.0;  // simulated seconds between progress lines
+  std::vector<double> ydot_;      // scratch of evaluations outside the integrator
+  std::vector<Vec2> x_now_;       // positions at the current step
+  double max_speed_ = 0.0;        // max_i ‖v_i‖ at the current step
+};
+
+}  // namespace certnav
