@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmark of `certnav approx` (issue 2): wall time and disc count against the naive cover (one disc
+# Benchmark of `certnav approx`: wall time and disc count against the naive cover (one disc
 # per boundary pixel) on the bundled floor plans at epsilon = 0.05 m. Wall time is the median of 5
 # runs on an idle machine. Usage: bash bench/approx.sh [BUILD_DIR]. Results: docs/benchmarks.md.
 set -euo pipefail

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Hybrid runs (issue 4, in progress): `certnav simulate --method hybrid` on Scene 1 (4/8/12 robots) and
-# the floor plans (5/10/15), for the given seeds (default: seed 1 only; the issue's study wants 20),
+# Hybrid runs: `certnav simulate --method hybrid` on Scene 1 (4/8/12 robots) and the floor plans
+# (5/10/15), for the given seeds (default: seed 1 only; the 20-seed study is bench/paper-study.sh),
 # each with a wall-clock cap. Prints one table row per run and `certnav check`'s verdict.
 # Usage: bash bench/hybrid.sh [BUILD_DIR] [SEEDS...] ; CAP_S=120 by default.
 set -euo pipefail

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The paper's study (issues 4 and 5): Scene 1 with 4/8/12 robots and the four floor plans with 5/10/15,
+# The paper's study: Scene 1 with 4/8/12 robots and the four floor plans with 5/10/15,
 # 20 seeds, hybrid and the centralized baseline (EST, 2 s MPTimeout = 2e5 iterations cap), on this machine; then the
-# merged tables, the report with the cactus plots, and the summary committed under reports/paper-study/.
+# merged tables, the report with the cactus plots, and the summary committed under results/paper-study/.
 # It runs the hybrid sweep first and the centralized one second (their merge equals one default
 # `certnav bench` sweep; tests/cli/bench_command_test.cpp checks that merging works that way), so the
 # hybrid figures are available early. Each sweep resumes if interrupted.

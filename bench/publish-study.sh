@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Merges bench directories, renders their report and writes the committed summary of the paper's study
-# to reports/paper-study/: tables (Markdown, CSV), runs.jsonl, OMPL benchmark logs, cactus plots (SVG),
+# to results/paper-study/: tables (Markdown, CSV), runs.jsonl, OMPL benchmark logs, cactus plots (SVG),
 # and README.md with the machine, the date, the versions and the commands.
 # Usage: bash bench/publish-study.sh BENCH_DIR...   (BUILD=build; WALL="hybrid_s centralized_s" and NOTE="..."
 #        (a provenance line for the README) optional)
@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD:-build}
 certnav="$build/cli/certnav"
-dest=reports/paper-study
+dest=results/paper-study
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 merge=()

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The scale table of issue 6: one hybrid run (seed 1) of a floor plan with N = 10, 25, 50, 100 robots
+# The scale table: one hybrid run (seed 1) of a floor plan with N = 10, 25, 50, 100 robots
 # (the first N robots of a scene with 100 generated starts and goals), each re-verified by `certnav
 # check`, with its wall time, real-time factor, integrator steps, right-hand-side (RHS) cost and
-# planning time. Writes reports/scale/README.md and reports/scale/scale.csv.
+# planning time. Writes results/scale/README.md and results/scale/scale.csv.
 # Usage: bash bench/scale.sh [SCENE]   (default scenes/scale/mit-stata-basement-100.json; BUILD=build,
 #        NS="10 25 50 100", SEED=1, TIMEOUT=simulated-time cap [s] (default 20000: escapes run one at a
 #        time while everyone else holds station, so 100 robots need far more than the study's 3000 s:
@@ -22,7 +22,7 @@ timeout_s=${TIMEOUT:-20000}
 budget_s=${PLANNING_BUDGET:-600}
 out=${OUT:-$(mktemp -d)}
 [ -n "${OUT:-}" ] || trap 'rm -rf "$out"' EXIT
-dest=reports/scale
+dest=results/scale
 mkdir -p "$dest" "$out"
 for n in $ns; do
   [ -z "${TABLE_ONLY:-}" ] || break

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmark of `certnav simulate --method field` (issue 3): real-time factor (simulated seconds per wall
+# Benchmark of `certnav simulate --method field`: real-time factor (simulated seconds per wall
 # second of the integration loop with all its monitors), steps and RHS evaluations per step, for the
 # bundled floor plans with 15 robots and for 50 robots sampled on the GDC floor (seed 50), at rtol 1e-6,
 # for each CVODES solver. Usage: bash bench/simulate.sh [BUILD_DIR]. Results: docs/benchmarks.md.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the libFuzzer targets of tests/fuzz (issue 6): the scene parser, the ROS map importer and the
+# Runs the libFuzzer targets of tests/fuzz: the scene parser, the ROS map importer and the
 # certificate reader, each for SECONDS (default 600 = 10 CPU-minutes), built with clang, ASan and UBSan
 # into build-fuzz/. New inputs go to build-fuzz/corpus-TARGET (seeded from tests/fuzz/corpus/TARGET);
 # crashes, leaks and time-outs to build-fuzz/findings-TARGET/. Turn each finding into a regression

@@ -7,6 +7,8 @@ add_subdirectory(fuzz)  # corpus replays
 find_package(GTest 1.12 REQUIRED CONFIG)
 include(GoogleTest)
 add_executable(certnav_tests
+  analysis/monitors_test.cpp
+  analysis/run_record_test.cpp
   lib/clearance_test.cpp
   lib/disc_cover_test.cpp
   lib/map_import_test.cpp
@@ -18,9 +20,13 @@ add_executable(certnav_tests
   planner/planner_contract_test.cpp
   planner/route_blockers_test.cpp
   certificates/tube_certificate_test.cpp
+  sim/cvode_stepper_test.cpp
+  sim/deadlock_detector_test.cpp
+  sim/escape_search_test.cpp
   sim/simulation_test.cpp)
 target_link_libraries(certnav_tests PRIVATE certnav_sim certnav_certificates certnav_planner certnav_lib certnav_stb GTest::gtest_main)
-target_include_directories(certnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The tests of sim/'s rooms include their internal headers (sim/src).
+target_include_directories(certnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/sim/src)
 certnav_warnings(certnav_tests)
 gtest_discover_tests(certnav_tests DISCOVERY_TIMEOUT 60)
 

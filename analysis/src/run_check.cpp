@@ -1,7 +1,8 @@
 #include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_trace.hpp"
 
-#include "certnav/analysis/monitors.hpp"
+#include "certnav/analysis/clearance.hpp"
+#include "certnav/analysis/run_record.hpp"
 #include "certnav/certificates/tube_certificate.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
@@ -31,15 +32,13 @@ RunCheckReport check_run(const std::filesystem::path& dir) {
   const auto add = [&](std::string claim, bool holds, std::string detail) {
     report.verdicts.push_back({std::move(claim), holds, std::move(detail)});
   };
-  const nlohmann::json summary = parse_json_file((dir / "summary.json").string());
-  nlohmann::json resolved = parse_json_file((dir / "scene.resolved.json").string());
-  resolved.erase("resolved");
-  const Scene scene = scene_from_json(resolved, (dir / "scene.resolved.json").string());
+  const nlohmann::json summary = parse_json_file((dir / run_files::kSummary).string());
+  const Scene scene = load_resolved_scene(dir);
   const World world = build_world(scene);
   const std::size_t n = scene.robots.size();
   std::vector<double> radii;
   for (const RobotSpec& r : scene.robots) radii.push_back(r.radius_m);
-  const RunTrace trace = read_trace(dir / "trace.csv", n);
+  const RunTrace trace = read_trace(dir / run_files::kTrace, n);
 
   const auto claimed = [&](const char* key) -> std::optional<double> {
     if (!summary.contains(key) || !summary[key].is_number()) return std::nullopt;
@@ -98,23 +97,7 @@ RunCheckReport check_run(const std::filesystem::path& dir) {
 
   // Safety events against the claimed count and against the recomputation.
   long safety_events = 0;
-  {
-    std::ifstream in(dir / "events.jsonl");
-    if (!in) throw InputError((dir / "events.jsonl").string(), "(file)", "a readable events.jsonl");
-    std::string line;
-    long number = 0;
-    while (std::getline(in, line)) {
-      ++number;
-      nlohmann::json event;
-      try {
-        event = nlohmann::json::parse(line);
-      } catch (const nlohmann::json::exception&) {
-        throw InputError((dir / "events.jsonl").string(), fmt::format("line {}", number), "one JSON object per line");
-      }
-      const std::string type = event.value("type", "");
-      if (type == "unsafe" || type == "unsafe_between_steps" || type == "margin_zero") ++safety_events;
-    }
-  }
+  for (const MonitorEvent& e : read_events(dir / run_files::kEvents)) safety_events += is_safety_event(e.type) ? 1 : 0;
   const long claimed_safety = summary.value("safety_violations", -1L);
   add("summary.safety_violations", claimed_safety == safety_events,
       fmt::format("claimed {}, {} safety events in events.jsonl", claimed_safety, safety_events));

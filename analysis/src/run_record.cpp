@@ -1,6 +1,7 @@
 #include "certnav/analysis/run_record.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
 
 #include <fmt/format.h>
 
@@ -110,6 +111,13 @@ std::vector<MonitorEvent> read_events(const std::filesystem::path& file) {
     events.push_back(std::move(e));
   }
   return events;
+}
+
+Scene load_resolved_scene(const std::filesystem::path& run_dir) {
+  const std::string file = (run_dir / run_files::kResolvedScene).string();
+  nlohmann::json resolved = parse_json_file(file);
+  if (resolved.is_object()) resolved.erase("resolved");  // import figures, written for readers, not read back
+  return scene_from_json(resolved, file);
 }
 
 namespace run_files {

@@ -1,4 +1,4 @@
-# Google Benchmark micro-benchmarks (issue 6): build/bench/micro/certnav_micro.
+# Google Benchmark micro-benchmarks: build/bench/micro/certnav_micro.
 find_package(benchmark REQUIRED CONFIG)
 add_executable(certnav_micro micro_benchmarks.cpp)
 target_link_libraries(certnav_micro PRIVATE certnav_analysis certnav_certificates certnav_lib benchmark::benchmark)

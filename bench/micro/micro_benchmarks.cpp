@@ -1,4 +1,4 @@
-// Micro-benchmarks (issue 6, Google Benchmark from Debian): the costs behind a run's wall time, on the
+// Micro-benchmarks (Google Benchmark from Debian): the costs behind a run's wall time, on the
 // UT GDC floor (its 15 robots, more sampled with a fixed seed for 50 and 100):
 //  - FieldControl/N: the control law u (v_r, and v̇_r by forward-mode AD) for N robots — one RHS;
 //  - ClearanceSnapshot/N: the exact clearance of every robot disc to the walls and to each other;

@@ -1,7 +1,8 @@
 #include "certnav/reports/report.hpp"
 
 #include "certnav/analysis/bench_stats.hpp"
-#include "certnav/analysis/monitors.hpp"
+#include "certnav/analysis/clearance.hpp"
+#include "certnav/analysis/run_record.hpp"
 #include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/atomic_file.hpp"
@@ -74,10 +75,8 @@ std::string verdict_badge(bool ok, const std::string& yes, const std::string& no
 
 std::string run_section(const fs::path& dir, std::size_t index, Figures& figures,
                         const std::function<void(const std::string&)>& say) {
-  const nlohmann::json summary = parse_json_file((dir / "summary.json").string());
-  nlohmann::json resolved = parse_json_file((dir / "scene.resolved.json").string());
-  resolved.erase("resolved");
-  const Scene scene = scene_from_json(resolved, (dir / "scene.resolved.json").string());
+  const nlohmann::json summary = parse_json_file((dir / run_files::kSummary).string());
+  const Scene scene = load_resolved_scene(dir);
   const Parameters& params = scene.parameters;
   const World world = build_world(scene);
   const std::size_t n = scene.robots.size();
@@ -188,17 +187,11 @@ std::string run_section(const fs::path& dir, std::size_t index, Figures& figures
     std::vector<Vec2> vr, vr_dot;
     double bound = 0.0, b_prev = 0.0;
     for (std::size_t k = 0; k < trace.t.size(); ++k) {
-      if (trace.phase[k] != "field") continue;
+      if (trace.phase[k] != trace_columns::kField) continue;
       policy.reference_velocity(trace.x[k], trace.v[k], vr, vr_dot);
-      double e2 = 0.0, b = 0.0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double ev = (trace.v[k][i] - vr[i]).squaredNorm();
-        e2 += ev;
-        b -= vr[i].squaredNorm() + 0.5 * params.field.k_velocity * ev -
-             params.disturbance.lambda * params.disturbance.lambda * trace.v[k][i].squaredNorm() / (2.0 * params.field.k_velocity);
-      }
-      v_of[k] = policy.potential(trace.x[k]) + 0.5 * e2;
-      const bool phase_start = k == 0 || trace.phase[k - 1] != "field";
+      const double b = policy.lyapunov_rate_bound(trace.v[k], vr, params.disturbance.lambda);
+      v_of[k] = policy.lyapunov(trace.x[k], trace.v[k], vr);
+      const bool phase_start = k == 0 || trace.phase[k - 1] != trace_columns::kField;
       bound = phase_start ? v_of[k] : bound + 0.5 * (b + b_prev) * (trace.t[k] - trace.t[k - 1]);
       bound_of[k] = bound;
       b_prev = b;

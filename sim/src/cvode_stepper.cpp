@@ -88,7 +88,7 @@ struct CvodeStepper::Impl {
     std::vector<int> directions(static_cast<std::size_t>(count), -1);  // downward crossings only
     found.assign(static_cast<std::size_t>(count), 0);
     check(CVodeRootInit(mem, count, roots), "CVodeRootInit");
-    check(CVodeSetRootDirection(mem, directions.data()), "CVodeSetRootDirection");
+    if (count > 0) check(CVodeSetRootDirection(mem, directions.data()), "CVodeSetRootDirection");
   }
   void add_counters() {
     long steps = 0, evaluations = 0, groot = 0;

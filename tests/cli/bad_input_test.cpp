@@ -1,5 +1,5 @@
 // Bad input through the command line: exit code 2, a message naming the file and the field, and no
-// output file written (DESIGN §5). One test per case of issue 2 §7.
+// output file written (DESIGN §5).
 #include "test_utilities/run_certnav.hpp"
 #include "test_utilities/temp_dir.hpp"
 

@@ -1,4 +1,4 @@
-// Faults end with a clear status and no corrupt file (issue 6): the disk filling up while a run writes
+// Faults end with a clear status and no corrupt file: the disk filling up while a run writes
 // its outputs, the planner's budget running out, the integrator failing, and a run killed at arbitrary
 // moments while it writes.
 #include "test_utilities/run_certnav.hpp"

@@ -94,7 +94,7 @@ TEST(SimulateCommand, SameSceneAndSeedGiveTheSameBytes) {
 }
 
 TEST(SimulateCommand, AHybridRunWithEscapesIsByteForByteRepeatable) {
-  // Planner calls, certificates, trace and events: the same seed gives the same bytes (issue 6).
+  // Planner calls, certificates, trace and events: the same seed gives the same bytes.
   TempDir dir;
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
   for (const char* out : {"a", "b"}) {

@@ -1,4 +1,4 @@
-# Fuzz targets (issue 6). With CERTNAV_FUZZ=ON and clang: libFuzzer binaries (scripts/fuzz.sh runs
+# Fuzz targets. With CERTNAV_FUZZ=ON and clang: libFuzzer binaries (scripts/fuzz.sh runs
 # them). Always: a replay test per target that runs its corpus (seeds and past findings) in ctest.
 set(CERTNAV_FUZZ_TARGETS scene certificate ros_map)
 # How many files of each corpus/<target> the parser must at least accept (its valid seeds).

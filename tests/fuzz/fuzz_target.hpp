@@ -1,5 +1,5 @@
 #pragma once
-// The fuzz targets of issue 6 share one entry point, LLVMFuzzerTestOneInput. Built with clang's
+// The fuzz targets share one entry point, LLVMFuzzerTestOneInput. Built with clang's
 // -fsanitize=fuzzer it is a libFuzzer binary (tests/fuzz/CMakeLists.txt, scripts/fuzz.sh); built
 // with the normal tool chain, replay_main.cpp feeds it every file of its corpus, so the seeds and
 // every finding are regression tests in ctest.

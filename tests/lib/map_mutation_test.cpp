@@ -1,5 +1,5 @@
 // Seeded mutations of valid PGM/PNG maps and YAML headers: loading either succeeds or throws an
-// InputError — never a crash, a hang or another exception (issue 2 §7; fuzzing proper is issue 6).
+// InputError — never a crash, a hang or another exception (fuzzing proper: tests/fuzz).
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/occupancy_map.hpp"
 #include "test_utilities/temp_dir.hpp"

@@ -3,6 +3,7 @@
 // (`certnav check`, `report`, `bench`) share, so they cannot drift: file names, the run status and
 // method, the event types of events.jsonl, the trace's columns and phases, the summary's field names.
 
+#include "certnav/lib/scene.hpp"
 #include "certnav/lib/types.hpp"
 
 #include <nlohmann/json.hpp>
@@ -69,6 +70,10 @@ inline constexpr const char* kResolvedScene = "scene.resolved.json";
 /// \brief "certificates/escape-NNN.json", relative to the run directory.
 std::string certificate(std::size_t index);
 }  // namespace run_files
+
+/// \brief The scene of a run directory, read from its scene.resolved.json (the run's own copy of every
+/// parameter it used; the map by absolute path). InputError for a missing or malformed file.
+Scene load_resolved_scene(const std::filesystem::path& run_dir);
 
 /// \brief trace.csv: "t,phase,x0,y0,vx0,vy0,x1,..." and one row per accepted integrator step.
 namespace trace_columns {

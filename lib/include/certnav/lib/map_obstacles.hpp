@@ -1,5 +1,5 @@
 #pragma once
-// From a classified occupancy grid to exact obstacles (issue 2, "import of real scans"):
+// From a classified occupancy grid to exact obstacles (the import of real scans):
 //  * the free space is the 4-connected region of FREE cells that contains the seeds (the robots'
 //    starts, or a given seed point; with no seed, the largest free component) inside the crop window; every other cell — occupied, unknown,
 //    free specks not connected to the seeds, and the window's one-cell border — is obstacle;

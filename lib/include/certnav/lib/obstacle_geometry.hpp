@@ -1,5 +1,5 @@
 #pragma once
-// Exact geometry of the obstacle set O (issue 2 §4): inside tests and clearances computed with
+// Exact geometry of the obstacle set O: inside tests and clearances computed with
 // CGAL's exact predicates and exact constructions (Epeck), behind this CGAL-free header.
 //
 // O is the union of closed polygons with holes, closed discs ("circles" of a scene) and, for map

@@ -1,5 +1,5 @@
 #pragma once
-// `certnav report DIR... --out OUT` (DESIGN §5, issue 5): one self-contained index.html (no fetches: the
+// `certnav report DIR... --out OUT` (DESIGN §5): one self-contained index.html (no fetches: the
 // figures are embedded as data URIs) plus every figure as an SVG file in OUT/figures.
 //  - a run directory (summary.json): the scene with exact polygons, discs, starts and goals, each
 //    robot's trajectory and every escape path with its certified tube; V(t) against its bound; funnel

@@ -1,0 +1,58 @@
+// The run directory's schema: every name round-trips, and a reader refuses what is not in it.
+#include "certnav/analysis/run_record.hpp"
+#include "certnav/lib/input_error.hpp"
+
+#include "test_utilities/temp_dir.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace certnav {
+namespace {
+
+TEST(RunRecord, EveryNameRoundTrips) {
+  for (RunStatus s : {RunStatus::kSuccess, RunStatus::kDeadlock, RunStatus::kTimeout, RunStatus::kUnsafe, RunStatus::kIntegratorFailure}) {
+    EXPECT_EQ(run_status_from_string(to_string(s)), s);
+  }
+  for (Method m : {Method::kField, Method::kHybrid, Method::kCentralized}) EXPECT_EQ(method_from_string(to_string(m)), m);
+  for (int k = 0; k <= static_cast<int>(EventType::kIntegratorFailure); ++k) {
+    const auto type = static_cast<EventType>(k);
+    EXPECT_NE(to_string(type), "?");
+    EXPECT_EQ(event_type_from_string(to_string(type)), type);
+  }
+  EXPECT_FALSE(run_status_from_string("banana"));
+  EXPECT_EQ(to_string(RunStatus::kIntegratorFailure), "integrator_failure");
+  EXPECT_EQ(run_files::certificate(7), "certificates/escape-007.json");
+  EXPECT_EQ(trace_columns::header(2), "t,phase,x0,y0,vx0,vy0,x1,y1,vx1,vy1");
+  EXPECT_TRUE(is_safety_event(EventType::kMarginZero));
+  EXPECT_FALSE(is_safety_event(EventType::kArrival));
+}
+
+TEST(RunRecord, EventsRoundTripAndAnUnknownTypeIsRefused) {
+  test::TempDir dir;
+  const MonitorEvent e{1.5, EventType::kEscapeCertified, {0, 3}, 0.02, "3 waypoints"};
+  {
+    std::ofstream out(dir.path() / "events.jsonl");
+    out << event_to_json(e).dump() << "\n";
+  }
+  const std::vector<MonitorEvent> read = read_events(dir.path() / "events.jsonl");
+  ASSERT_EQ(read.size(), 1U);
+  EXPECT_EQ(read[0].type, e.type);
+  EXPECT_EQ(read[0].robots, e.robots);
+  EXPECT_EQ(read[0].t, e.t);
+  EXPECT_EQ(read[0].detail, e.detail);
+  {
+    std::ofstream out(dir.path() / "events.jsonl", std::ios::app);
+    out << R"({"t":2,"type":"banana","robots":[],"size":0,"detail":""})" << "\n";
+  }
+  try {
+    (void)read_events(dir.path() / "events.jsonl");
+    FAIL() << "an unknown event type was accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("line 2"), std::string::npos) << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace certnav
