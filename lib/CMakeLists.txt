@@ -3,7 +3,9 @@
 add_library(certnav_lib STATIC
   src/atomic_file.cpp
   src/cover_certifier.cpp
+  src/closed_loop.cpp
   src/disc_cover.cpp
+  src/disturbance.cpp
   src/field_policy.cpp
   src/input_error.cpp
   src/json_reader.cpp

@@ -1,10 +1,8 @@
 # sim/: closed-loop integration with SUNDIALS CVODES (included only here), disturbances, run outputs.
 find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvodes)
 add_library(certnav_sim STATIC
-  src/closed_loop.cpp
   src/cvode_stepper.cpp
   src/deadlock_detector.cpp
-  src/disturbance.cpp
   src/escape_search.cpp
   src/hybrid_executive.cpp
   src/run_outputs.cpp)

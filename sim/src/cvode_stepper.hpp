@@ -4,6 +4,7 @@
 // downward crossings) and dense output (the step's interpolating polynomial and its derivatives).
 // The SUNDIALS objects are owned here (RAII); nothing of SUNDIALS appears in this header.
 
+#include "certnav/lib/ode_system.hpp"
 #include "certnav/lib/parameters.hpp"
 
 #include <memory>
@@ -11,17 +12,6 @@
 #include <vector>
 
 namespace certnav {
-
-/// \brief ẏ = F(t, y) with a quadrature q̇ = Q(t, y) and root functions g(t, y).
-class OdeSystem {
- public:
-  virtual ~OdeSystem() = default;
-  /// \brief Writes F(t, y). Returns false where F is undefined: CVODE retries the step smaller.
-  virtual bool derivative(double t, const double* y, double* ydot) = 0;
-  [[nodiscard]] virtual double quadrature(double t, const double* y) = 0;
-  [[nodiscard]] virtual int root_count() const = 0;
-  virtual void roots(double t, const double* y, double* g) = 0;
-};
 
 /// \brief What changes between phases: the linear solver (an escape's PPC is stiff near the funnel
 /// boundary, where unpreconditioned Krylov iterations stall), the step cap and the stop time.

@@ -11,7 +11,7 @@
 #include "certnav/planner/escape_planner.hpp"
 #include "certnav/planner/route_blockers.hpp"
 #include "certnav/sim/simulation.hpp"
-#include "closed_loop.hpp"
+#include "certnav/lib/closed_loop.hpp"
 
 #include <functional>
 #include <map>

@@ -1,4 +1,4 @@
-#include "certnav/sim/disturbance.hpp"
+#include "certnav/lib/disturbance.hpp"
 
 #include "certnav/lib/scene_sampler.hpp"
 

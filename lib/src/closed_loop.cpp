@@ -1,4 +1,4 @@
-#include "closed_loop.hpp"
+#include "certnav/lib/closed_loop.hpp"
 
 #include <algorithm>
 #include <cmath>

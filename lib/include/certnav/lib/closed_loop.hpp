@@ -10,8 +10,8 @@
 #include "certnav/lib/ppc_law.hpp"
 #include "certnav/lib/timed_path.hpp"
 #include "certnav/lib/types.hpp"
-#include "certnav/sim/disturbance.hpp"
-#include "cvode_stepper.hpp"
+#include "certnav/lib/disturbance.hpp"
+#include "certnav/lib/ode_system.hpp"
 
 #include <optional>
 #include <vector>
