@@ -1,15 +1,18 @@
 # analysis/: runtime monitors and offline checks; functions of states and outputs (no integrator).
 add_library(certnav_analysis STATIC
   src/bench_stats.cpp
+  src/check_inputs.cpp
   src/clearance.cpp
   src/disturbance_monitor.cpp
+  src/escape_claims.cpp
   src/funnel_monitor.cpp
   src/lyapunov_monitor.cpp
   src/monitors.cpp
   src/run_check.cpp
   src/run_record.cpp
   src/run_trace.cpp
-  src/safety_monitor.cpp)
+  src/safety_monitor.cpp
+  src/trace_replay.cpp)
 target_include_directories(certnav_analysis PUBLIC include PRIVATE src)
 target_link_libraries(certnav_analysis PUBLIC certnav_certificates certnav_lib PRIVATE fmt::fmt)
 certnav_warnings(certnav_analysis)

@@ -59,7 +59,8 @@ case "${1:-}" in
           cmp -s "$a/$name/$f" "$b/$name/$f" || { echo "DIFFERS $name/$f"; failed=1; }
         fi
       done
-      [ "$(cd "$a/$name" && find . -type f | sort)" = "$(cd "$b/$name" && find . -type f | sort)" ] || { echo "FILES DIFFER $name"; failed=1; }
+      # (files new in B, such as a manifest a newer certnav writes, are listed, not counted as differences)
+      for f in $(cd "$b/$name" && find . -type f | sort); do [ -e "$a/$name/$f" ] || echo "new in $b: $name/$f"; done
     done
     [ $failed = 0 ] && echo "every file of every run is the same"
     exit $failed

@@ -42,11 +42,9 @@ nlohmann::json rings_json(const std::vector<Polygon>& polygons) {
   return out;
 }
 
-}  // namespace
-
-int run_approx(const ApproxRequest& request) {
-  const auto t0 = Clock::now();
-  Scene scene = is_map_yaml(request.input) ? scene_from_ros_map(request.input) : load_scene(request.input);
+// The command line's overrides of the scene's approximation parameters, each range-checked first, so
+// that a bad flag is an InputError naming it rather than a silent nonsense cover.
+void apply_overrides(const ApproxRequest& request, Scene& scene) {
   if (request.epsilon_m) {
     if (!(*request.epsilon_m > 0.0) || *request.epsilon_m > 10.0) {
       throw InputError("(command line)", "--epsilon", "a number in (0, 10] metres", fmt::format("{}", *request.epsilon_m));
@@ -60,31 +58,53 @@ int run_approx(const ApproxRequest& request) {
   if (request.robot_radius_m && !(*request.robot_radius_m > 0.0)) {
     throw InputError("(command line)", "--robot-radius", "a number > 0 metres", fmt::format("{}", *request.robot_radius_m));
   }
+}
 
-  progress("importing " + request.input);
-  const World world = build_world(scene);
-  const double import_s = seconds_since(t0);
-  progress(fmt::format("{} boundary segments; placing discs (epsilon = {} m)", world.geometry.segments().size(),
-                       scene.parameters.approx.epsilon_m));
-
-  const auto t1 = Clock::now();
-  const DiscCover cover = build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m,
-                                                            scene.parameters.approx.max_disc_depth_m});
-  const double place_s = seconds_since(t1);
-  progress(fmt::format("{} discs; certifying coverage and error bound with exact arithmetic", cover.discs.size()));
-  const auto t2 = Clock::now();
-  const CoverCertificate cert = certify_disc_cover(world.geometry, cover);
-  const double certify_s = seconds_since(t2);
-  const double spacing = world.geometry.map() ? (world.geometry.map()->mask.xs[1] - world.geometry.map()->mask.xs[0]) / 4.0
-                                              : scene.parameters.approx.epsilon_m / 8.0;
-  const double area_lost = free_area_lost_estimate(world.geometry, cover, spacing);
-
+// The robot radius for σ̃_o: the command line's, else the scene's largest robot, else none (a bare map).
+std::optional<double> robot_radius_of(const ApproxRequest& request, const Scene& scene) {
   std::optional<double> robot_radius = request.robot_radius_m;
   if (!robot_radius && !scene.robots.empty()) {
     robot_radius = 0.0;
     for (const RobotSpec& r : scene.robots) robot_radius = std::max(*robot_radius, r.radius_m);
   }
+  return robot_radius;
+}
 
+// The cover, its certificate and the free-area estimate, with the wall times the report prints.
+struct ApproxResult {
+  DiscCover cover;
+  CoverCertificate cert;
+  double spacing = 0.0;    // of the free-area lattice
+  double area_lost = 0.0;
+  double import_s = 0.0, place_s = 0.0, certify_s = 0.0;
+};
+
+// Places the discs and certifies them independently (the two stages are timed apart: placement is
+// heuristic and cheap, certification exact and the expensive part).
+ApproxResult place_and_certify(const World& world, const Scene& scene) {
+  ApproxResult r;
+  const auto t1 = Clock::now();
+  r.cover = build_disc_cover(world.geometry,
+                             {scene.parameters.approx.epsilon_m, scene.parameters.approx.max_disc_depth_m});
+  r.place_s = seconds_since(t1);
+  progress(fmt::format("{} discs; certifying coverage and error bound with exact arithmetic", r.cover.discs.size()));
+  const auto t2 = Clock::now();
+  r.cert = certify_disc_cover(world.geometry, r.cover);
+  r.certify_s = seconds_since(t2);
+  // A quarter pixel on maps, ε/8 on polygon scenes: fine enough to see the area the discs eat.
+  r.spacing = world.geometry.map() ? (world.geometry.map()->mask.xs[1] - world.geometry.map()->mask.xs[0]) / 4.0
+                                   : scene.parameters.approx.epsilon_m / 8.0;
+  r.area_lost = free_area_lost_estimate(world.geometry, r.cover, r.spacing);
+  return r;
+}
+
+// approx.json: the cover, its certificate with how each claim was proven, the inputs and the timings
+// (`total` measured now, from t0).
+nlohmann::json approx_json(const ApproxRequest& request, const Scene& scene, const World& world, const ApproxResult& r,
+                           Clock::time_point t0) {
+  const DiscCover& cover = r.cover;
+  const CoverCertificate& cert = r.cert;
+  const std::optional<double> robot_radius = robot_radius_of(request, scene);
   nlohmann::json out;
   out["format"] = "certnav-approx/1";
   out["input"] = request.input;
@@ -110,8 +130,8 @@ int run_approx(const ApproxRequest& request) {
       "each boundary segment split into equal pieces (exact rational split points); both endpoints of every piece "
       "inside its claimed disc, by exact comparison (CGAL Epeck)";
   out["pieces_checked"] = cert.pieces_checked;
-  out["free_area_lost_m2"] = area_lost;
-  out["free_area_lost_method"] = fmt::format("lattice count, spacing {} m (an estimate)", spacing);
+  out["free_area_lost_m2"] = r.area_lost;
+  out["free_area_lost_method"] = fmt::format("lattice count, spacing {} m (an estimate)", r.spacing);
   out["sigma_o_m2"] = scene.parameters.field.sigma_o_m2;
   if (robot_radius) {
     out["robot_radius_m"] = *robot_radius;
@@ -129,28 +149,61 @@ int run_approx(const ApproxRequest& request) {
   out["obstacles"] = rings_json(world.geometry.polygons());
   out["world"] = world_to_json(world);
   out["versions"] = {{"certnav", kVersion}, {"cgal", cgal_version()}};
-  out["timing_s"] = {{"import", import_s}, {"placement", place_s}, {"certification", certify_s},
+  out["timing_s"] = {{"import", r.import_s}, {"placement", r.place_s}, {"certification", r.certify_s},
                      {"total", seconds_since(t0)}};
+  return out;
+}
 
-  const std::filesystem::path dir(request.out_dir);
+// The output folder: the resolved scene, approx.json and the figure (each written atomically).
+void write_approx_outputs(const std::filesystem::path& dir, const Scene& scene, const World& world,
+                          const ApproxResult& r, const nlohmann::json& out) {
   nlohmann::json resolved = scene_to_json(scene);
   resolved["resolved"] = world_to_json(world);
   write_file_atomically(dir / "scene.resolved.json", resolved.dump(2) + "\n");
   write_file_atomically(dir / "approx.json", out.dump(1) + "\n");
   const std::string subtitle =
-      fmt::format("epsilon = {} m, certified bound h <= {:.4g} m, coverage {}, {} discs (naive {})", cover.epsilon_m,
-                  cert.hausdorff_bound_m, cert.coverage_certified ? "certified" : "FAILED", cover.discs.size(),
-                  cover.naive_disc_count);
-  write_file_atomically(dir / "approx.svg", approx_svg(world, cover, scene.robots, {"certnav approx: " + scene.name, subtitle}));
+      fmt::format("epsilon = {} m, certified bound h <= {:.4g} m, coverage {}, {} discs (naive {})", r.cover.epsilon_m,
+                  r.cert.hausdorff_bound_m, r.cert.coverage_certified ? "certified" : "FAILED", r.cover.discs.size(),
+                  r.cover.naive_disc_count);
+  write_file_atomically(dir / "approx.svg", approx_svg(world, r.cover, scene.robots, {"certnav approx: " + scene.name, subtitle}));
+}
 
+// The two summary lines on stdout.
+void print_summary(const Scene& scene, const ApproxResult& r, const std::filesystem::path& dir, Clock::time_point t0) {
+  const DiscCover& cover = r.cover;
+  const CoverCertificate& cert = r.cert;
   std::cout << fmt::format("{}: {} discs (naive {}, {:.1f}x fewer), coverage {}, hausdorff bound {:.6g} m <= epsilon {} m: {}\n",
                            scene.name, cover.discs.size(), cover.naive_disc_count,
                            static_cast<double>(cover.naive_disc_count) / static_cast<double>(std::max<std::size_t>(1, cover.discs.size())),
                            cert.coverage_certified ? "certified" : "NOT certified", cert.hausdorff_bound_m,
                            cover.epsilon_m, cert.hausdorff_bound_m <= cover.epsilon_m ? "yes" : "NO");
-  std::cout << fmt::format("free area lost ~{:.4g} m2; wrote {}/approx.json, approx.svg ({:.2f} s)\n", area_lost,
+  std::cout << fmt::format("free area lost ~{:.4g} m2; wrote {}/approx.json, approx.svg ({:.2f} s)\n", r.area_lost,
                            dir.string(), seconds_since(t0));
-  return cert.coverage_certified && cert.hausdorff_bound_m <= cover.epsilon_m ? 0 : 1;
+}
+
+}  // namespace
+
+int run_approx(const ApproxRequest& request) {
+  const auto t0 = Clock::now();
+  // The scene (or a bare map) with the command line's overrides.
+  Scene scene = is_map_yaml(request.input) ? scene_from_ros_map(request.input) : load_scene(request.input);
+  apply_overrides(request, scene);
+
+  // Import, then placement and certification.
+  progress("importing " + request.input);
+  const World world = build_world(scene);
+  const double import_s = seconds_since(t0);
+  progress(fmt::format("{} boundary segments; placing discs (epsilon = {} m)", world.geometry.segments().size(),
+                       scene.parameters.approx.epsilon_m));
+  ApproxResult result = place_and_certify(world, scene);
+  result.import_s = import_s;
+
+  // The outputs, then the verdict: 0 only when coverage is certified and the bound is within ε.
+  const nlohmann::json out = approx_json(request, scene, world, result, t0);
+  const std::filesystem::path dir(request.out_dir);
+  write_approx_outputs(dir, scene, world, result, out);
+  print_summary(scene, result, dir, t0);
+  return result.cert.coverage_certified && result.cert.hausdorff_bound_m <= result.cover.epsilon_m ? 0 : 1;
 }
 
 Runner add_approx_command(CLI::App& app) {

@@ -7,6 +7,7 @@
 
 #include "certnav/analysis/bench_stats.hpp"
 #include "certnav/analysis/run_check.hpp"
+#include "certnav/analysis/run_record.hpp"
 #include "certnav/lib/atomic_file.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
@@ -106,7 +107,8 @@ nlohmann::json sweep_description(const BenchOptions& o) {
           {"wall_cap_s", o.wall_cap_s}};
 }
 
-// Spawns `certnav -q simulate ...`, output to dir/simulate.log; kills it after the wall cap.
+// Spawns `certnav -q simulate ...`, output to a log beside the run directory (the run directory holds only
+// what its manifest lists); kills it after the wall cap.
 // Returns the exit code, or −1 when the cap was hit.
 int run_child(const std::vector<std::string>& args, const fs::path& log, double cap_s) {
   std::vector<char*> argv;
@@ -149,26 +151,27 @@ BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::p
     args.push_back(fmt::format("{}", o.centralized_budget_s));
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const int code = run_child(args, dir / "simulate.log", o.wall_cap_s);
+  const int code = run_child(args, fs::path(dir.string() + ".log"), o.wall_cap_s);
   BenchRecord r;
   r.spec = spec;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.min_clearance_obstacle_m = r.min_clearance_robot_m = r.min_funnel_margin_m = std::nan("");
-  if (code == -1 || !fs::exists(dir / "summary.json")) {
+  namespace f = summary_fields;
+  if (code == -1 || !fs::exists(dir / run_files::kSummary)) {
     r.status = code == -1 ? "cap" : "crash";
     return r;
   }
-  const nlohmann::json s = parse_json_file((dir / "summary.json").string());
-  r.status = s.at("status").get<std::string>();
-  r.planning_time_s = s.at("planning_time_s").get<double>();
-  r.sim_time_s = s.at("sim_time_s").get<double>();
-  r.escapes = s.at("escapes").get<long>();
-  r.violations = s.at("lyapunov_violations").get<long>() + s.at("safety_violations").get<long>() +
-                 s.at("disturbance_violations").get<long>() + s.at("funnel_violations").get<long>();
+  const nlohmann::json s = parse_json_file((dir / run_files::kSummary).string());
+  r.status = s.at(f::kStatus).get<std::string>();
+  r.planning_time_s = s.at(f::kPlanningTime).get<double>();
+  r.sim_time_s = s.at(f::kSimTime).get<double>();
+  r.escapes = s.at(f::kEscapes).get<long>();
+  r.violations = s.at(f::kLyapunovViolations).get<long>() + s.at(f::kSafetyViolations).get<long>() +
+                 s.at(f::kDisturbanceViolations).get<long>() + s.at(f::kFunnelViolations).get<long>();
   const auto number = [&](const char* key) { return s.at(key).is_number() ? s.at(key).get<double>() : std::nan(""); };
-  r.min_clearance_obstacle_m = number("min_clearance_obstacle_m");
-  r.min_clearance_robot_m = number("min_clearance_robot_m");
-  r.min_funnel_margin_m = number("min_funnel_margin");
+  r.min_clearance_obstacle_m = number(f::kMinClearanceObstacle);
+  r.min_clearance_robot_m = number(f::kMinClearanceRobot);
+  r.min_funnel_margin_m = number(f::kMinFunnelMargin);
   const auto c0 = std::chrono::steady_clock::now();
   try {
     r.check_holds = check_run(dir).all_hold();
@@ -245,6 +248,124 @@ class Progress {
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
 };
 
+// The sweep's options on the command line (into `o`, which the runner reads when the command runs).
+void add_bench_options(CLI::App* cmd, BenchOptions& o) {
+  cmd->add_option("--scene", o.scenes, "Bundled scene name or a scene .json (repeatable; default: the paper's five)");
+  cmd->add_option("--robots", o.robots, "Robot counts for every scene (default: 4 8 12 on scene1, 5 10 15 on floor plans)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--method", o.methods, "Methods (repeatable): hybrid, centralized, field")
+      ->check(CLI::IsMember({"hybrid", "centralized", "field"}))
+      ->capture_default_str();
+  cmd->add_option("--seeds", o.seeds, "Seeds per configuration")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--first-seed", o.first_seed, "First seed")->capture_default_str();
+  cmd->add_option("--jobs", o.jobs, "Runs in parallel (default: the machine's cores)");
+  cmd->add_option("--shard", o.shard, "K/N: run only the K-th of N interleaved parts (cluster arrays)");
+  cmd->add_option("--centralized-budget", o.centralized_budget_s,
+                  "Planning cap of the centralized baseline [s of MPTimeout: x executive.est_iterations_per_s EST iterations]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--wall-cap", o.wall_cap_s, "Wall-clock cap per run [s]; a run that hits it counts as failed")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--keep-traces", o.keep_traces, "Keep every run's trace.csv (large) after its check");
+  cmd->add_option("--merge", o.merge, "Merge these bench directories (e.g. shards) into --out instead of running");
+  cmd->add_option("--out", o.out, "Bench directory (created if missing; an existing sweep resumes)")->capture_default_str();
+}
+
+// --merge: the records of several bench directories (e.g. the shards of one sweep) in one, with its tables.
+int merge_benches(const BenchOptions& o) {
+  const fs::path out(o.out);
+  std::vector<BenchRecord> all;
+  for (const std::string& dir : o.merge) {
+    if (!fs::exists(fs::path(dir) / "runs.jsonl")) throw InputError(dir, "runs.jsonl", "a bench directory (runs.jsonl missing)");
+    for (BenchRecord& r : read_bench_records(fs::path(dir) / "runs.jsonl")) all.push_back(std::move(r));
+  }
+  fs::create_directories(out);
+  write_tables(out, all, 0.0);  // throws on a run present in two inputs
+  std::sort(all.begin(), all.end(), [](const BenchRecord& a, const BenchRecord& b) { return a.spec.id() < b.spec.id(); });
+  write_file_atomically(out / "runs.jsonl", records_text(all));
+  progress(fmt::format("merged {} runs from {} directories into {}", all.size(), o.merge.size(), out.string()));
+  std::cout << read_text_file((out / "tables.md").string());
+  return 0;
+}
+
+// Every scene must exist before a sweep of hours starts, not fail run by run.
+void check_scenes(const BenchOptions& o) {
+  for (const std::string& s : o.scenes) {
+    std::error_code error;  // a name the file system refuses is bad input too
+    if (!fs::exists(scene_path(s), error)) throw InputError("(command line)", "--scene", "a bundled scene name or a scene .json file", s);
+  }
+}
+
+// sweep.json pins the options of the sweep in --out: the first run writes it, and a resumed sweep must
+// match it, or runs.jsonl would mix the records of two different sweeps.
+void pin_sweep(const fs::path& out, const BenchOptions& o) {
+  const nlohmann::json description = sweep_description(o);
+  if (fs::exists(out / "sweep.json")) {
+    if (parse_json_file((out / "sweep.json").string()) != description) {
+      throw InputError((out / "sweep.json").string(), "(sweep)", "the same sweep options as the run that wrote it (or a new --out)");
+    }
+  } else {
+    write_file_atomically(out / "sweep.json", description.dump(2) + "\n");
+  }
+}
+
+// The runs of the sweep that runs.jsonl does not hold yet, in sweep order (what a resumed sweep does).
+std::vector<BenchRunSpec> pending_runs(const std::vector<BenchRunSpec>& runs, const std::vector<BenchRecord>& records) {
+  std::set<std::string> finished;
+  for (const BenchRecord& r : records) finished.insert(r.spec.id());
+  std::vector<BenchRunSpec> todo;
+  for (const BenchRunSpec& r : runs) {
+    if (finished.count(r.id()) == 0) todo.push_back(r);
+  }
+  return todo;
+}
+
+// Runs `todo` with `jobs` in parallel; each finished run's record joins `records` and runs.jsonl at once,
+// under one lock, so that a sweep killed at any moment loses no finished run.
+void run_all(const std::vector<BenchRunSpec>& todo, const BenchOptions& o, const fs::path& out, std::size_t jobs,
+             Progress& bar, std::vector<BenchRecord>& records) {
+  std::mutex mutex;
+  tbb::task_arena arena(static_cast<int>(jobs));
+  arena.execute([&] {
+    tbb::task_group group;
+    for (const BenchRunSpec& spec : todo) {
+      group.run([&, spec] {
+        const BenchRecord r = execute(spec, o, out / "runs");
+        const std::lock_guard<std::mutex> lock(mutex);
+        records.push_back(r);
+        write_file_atomically(out / "runs.jsonl", records_text(records));
+        bar.finished(r);
+      });
+    }
+    group.wait();
+  });
+}
+
+// The sweep (default: the paper's study), resumed from runs.jsonl; exit code 1 when a run broke a
+// monitor or failed its check (runs that hit the wall cap or crashed are failures, not violations).
+int run_sweep(BenchOptions& o) {
+  const fs::path out(o.out);
+  if (o.scenes.empty()) o.scenes = kPaperScenes;
+  check_scenes(o);
+  const std::size_t jobs = o.jobs > 0 ? o.jobs : std::max(1U, std::thread::hardware_concurrency());
+  const std::vector<BenchRunSpec> runs = sweep(o);
+  fs::create_directories(out / "runs");
+  pin_sweep(out, o);
+  std::vector<BenchRecord> records = read_bench_records(out / "runs.jsonl");
+  const std::vector<BenchRunSpec> todo = pending_runs(runs, records);
+  progress(fmt::format("{} runs in the sweep, {} already done, {} to run with {} jobs; writing {}", runs.size(),
+                       runs.size() - todo.size(), todo.size(), jobs, (out / "runs.jsonl").string()));
+  Progress bar(runs.size(), runs.size() - todo.size());
+  run_all(todo, o, out, jobs, bar, records);
+  write_tables(out, records, o.wall_cap_s);
+  std::cout << read_text_file((out / "tables.md").string());
+  for (const BenchRecord& r : records) {
+    if (r.violations > 0 || (!r.check_holds && r.status != "cap" && r.status != "crash")) return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 Runner add_bench_command(CLI::App& app) {
@@ -252,90 +373,8 @@ Runner add_bench_command(CLI::App& app) {
                                  "Experiment sweep (scenes x robot counts x methods x seeds; default: the paper's study), "
                                  "parallel, resumable, shardable; or --merge shard directories");
   auto o = std::make_shared<BenchOptions>();
-  cmd->add_option("--scene", o->scenes, "Bundled scene name or a scene .json (repeatable; default: the paper's five)");
-  cmd->add_option("--robots", o->robots, "Robot counts for every scene (default: 4 8 12 on scene1, 5 10 15 on floor plans)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--method", o->methods, "Methods (repeatable): hybrid, centralized, field")
-      ->check(CLI::IsMember({"hybrid", "centralized", "field"}))
-      ->capture_default_str();
-  cmd->add_option("--seeds", o->seeds, "Seeds per configuration")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--first-seed", o->first_seed, "First seed")->capture_default_str();
-  cmd->add_option("--jobs", o->jobs, "Runs in parallel (default: the machine's cores)");
-  cmd->add_option("--shard", o->shard, "K/N: run only the K-th of N interleaved parts (cluster arrays)");
-  cmd->add_option("--centralized-budget", o->centralized_budget_s,
-                  "Planning cap of the centralized baseline [s of MPTimeout: x executive.est_iterations_per_s EST iterations]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_option("--wall-cap", o->wall_cap_s, "Wall-clock cap per run [s]; a run that hits it counts as failed")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_flag("--keep-traces", o->keep_traces, "Keep every run's trace.csv (large) after its check");
-  cmd->add_option("--merge", o->merge, "Merge these bench directories (e.g. shards) into --out instead of running");
-  cmd->add_option("--out", o->out, "Bench directory (created if missing; an existing sweep resumes)")->capture_default_str();
-  return [o]() -> int {
-    const fs::path out(o->out);
-    if (!o->merge.empty()) {
-      std::vector<BenchRecord> all;
-      for (const std::string& dir : o->merge) {
-        if (!fs::exists(fs::path(dir) / "runs.jsonl")) throw InputError(dir, "runs.jsonl", "a bench directory (runs.jsonl missing)");
-        for (BenchRecord& r : read_bench_records(fs::path(dir) / "runs.jsonl")) all.push_back(std::move(r));
-      }
-      fs::create_directories(out);
-      write_tables(out, all, 0.0);  // throws on a run present in two inputs
-      std::sort(all.begin(), all.end(), [](const BenchRecord& a, const BenchRecord& b) { return a.spec.id() < b.spec.id(); });
-      write_file_atomically(out / "runs.jsonl", records_text(all));
-      progress(fmt::format("merged {} runs from {} directories into {}", all.size(), o->merge.size(), out.string()));
-      std::cout << read_text_file((out / "tables.md").string());
-      return 0;
-    }
-    if (o->scenes.empty()) o->scenes = kPaperScenes;
-    for (const std::string& s : o->scenes) {
-      std::error_code error;  // a name the file system refuses is bad input too
-      if (!fs::exists(scene_path(s), error)) throw InputError("(command line)", "--scene", "a bundled scene name or a scene .json file", s);
-    }
-    const std::size_t jobs = o->jobs > 0 ? o->jobs : std::max(1U, std::thread::hardware_concurrency());
-    const std::vector<BenchRunSpec> runs = sweep(*o);
-    fs::create_directories(out / "runs");
-    const nlohmann::json description = sweep_description(*o);
-    if (fs::exists(out / "sweep.json")) {
-      if (parse_json_file((out / "sweep.json").string()) != description) {
-        throw InputError((out / "sweep.json").string(), "(sweep)", "the same sweep options as the run that wrote it (or a new --out)");
-      }
-    } else {
-      write_file_atomically(out / "sweep.json", description.dump(2) + "\n");
-    }
-    std::vector<BenchRecord> records = read_bench_records(out / "runs.jsonl");
-    std::set<std::string> finished;
-    for (const BenchRecord& r : records) finished.insert(r.spec.id());
-    std::vector<BenchRunSpec> todo;
-    for (const BenchRunSpec& r : runs) {
-      if (finished.count(r.id()) == 0) todo.push_back(r);
-    }
-    progress(fmt::format("{} runs in the sweep, {} already done, {} to run with {} jobs; writing {}", runs.size(),
-                         runs.size() - todo.size(), todo.size(), jobs, (out / "runs.jsonl").string()));
-    Progress bar(runs.size(), runs.size() - todo.size());
-    std::mutex mutex;
-    tbb::task_arena arena(static_cast<int>(jobs));
-    arena.execute([&] {
-      tbb::task_group group;
-      for (const BenchRunSpec& spec : todo) {
-        group.run([&, spec] {
-          const BenchRecord r = execute(spec, *o, out / "runs");
-          const std::lock_guard<std::mutex> lock(mutex);
-          records.push_back(r);
-          write_file_atomically(out / "runs.jsonl", records_text(records));
-          bar.finished(r);
-        });
-      }
-      group.wait();
-    });
-    write_tables(out, records, o->wall_cap_s);
-    std::cout << read_text_file((out / "tables.md").string());
-    for (const BenchRecord& r : records) {
-      if (r.violations > 0 || (!r.check_holds && r.status != "cap" && r.status != "crash")) return 1;
-    }
-    return 0;
-  };
+  add_bench_options(cmd, *o);
+  return [o]() -> int { return o->merge.empty() ? run_sweep(*o) : merge_benches(*o); };
 }
 
 }  // namespace certnav::cli

@@ -62,8 +62,18 @@ int run_simulate(const SimulateRequest& request) {
   const SimulationResult result = simulate(prepared, options);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string planner = options.method == Method::kField ? "" : (options.method == Method::kHybrid ? "est" : request.planner);
-  write_run_outputs(request.out, prepared.scene, prepared.world, result,
-                    {options.method, planner, request.seed, wall, &prepared.cover, &prepared.cover_certificate});
+  RunDescription run;
+  run.method = options.method;
+  run.law = options.law;
+  run.planner = planner;
+  run.seed = request.seed;
+  run.wall_time_s = wall;
+  run.cover = &prepared.cover;
+  run.cover_certificate = &prepared.cover_certificate;
+  run.robots = request.robots;
+  run.timeout_s = request.timeout_s;
+  run.planning_budget_s = request.planning_budget_s;
+  write_run_outputs(request.out, prepared.scene, prepared.world, result, run);
   print_run_line(prepared.scene, result, request.out);
   if (result.status == RunStatus::kIntegratorFailure) return 3;
   return result.status == RunStatus::kSuccess && result.monitors.clean() ? 0 : 1;

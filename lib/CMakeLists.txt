@@ -4,12 +4,15 @@ add_library(certnav_lib STATIC
   src/atomic_file.cpp
   src/cover_certifier.cpp
   src/closed_loop.cpp
+  src/disc_candidates.cpp
   src/disc_cover.cpp
   src/disturbance.cpp
   src/field_policy.cpp
+  src/file_digest.cpp
   src/input_error.cpp
   src/json_reader.cpp
   src/map_obstacles.cpp
+  src/obstacle_clearance.cpp
   src/obstacle_geometry.cpp
   src/occupancy_map.cpp
   src/parameters.cpp
@@ -22,7 +25,7 @@ add_library(certnav_lib STATIC
 target_include_directories(certnav_lib PUBLIC include PRIVATE src)
 target_link_libraries(certnav_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL yaml-cpp certnav_stb fmt::fmt)
+  PRIVATE CGAL::CGAL yaml-cpp certnav_stb fmt::fmt OpenSSL::Crypto)
 # ceres::Jet (forward-mode AD in field_policy.cpp) is header-only: its include path, not libceres.
 target_include_directories(certnav_lib SYSTEM PRIVATE $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 certnav_warnings(certnav_lib)

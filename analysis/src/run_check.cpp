@@ -1,135 +1,206 @@
 #include "certnav/analysis/run_check.hpp"
-#include "certnav/analysis/run_trace.hpp"
 
-#include "certnav/analysis/clearance.hpp"
-#include "certnav/analysis/run_record.hpp"
-#include "certnav/certificates/tube_certificate.hpp"
+#include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
-#include "certnav/lib/scene.hpp"
-#include "certnav/lib/world.hpp"
+#include "check_inputs.hpp"
+#include "escape_claims.hpp"
+#include "trace_replay.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 namespace certnav {
 namespace {
 
-bool same(double a, double b) { return std::fabs(a - b) <= 1e-12 * (1.0 + std::fabs(a)); }
+class Checker {
+ public:
+  explicit Checker(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  RunCheckReport run();
+
+ private:
+  void add(std::string claim, bool holds, std::string detail, bool checked = true) {
+    report_.verdicts.push_back({std::move(claim), holds, std::move(detail), checked});
+  }
+  void add_all(const std::vector<ClaimVerdict>& verdicts) { report_.verdicts.insert(report_.verdicts.end(), verdicts.begin(), verdicts.end()); }
+  [[nodiscard]] std::optional<double> claimed(const char* key) const {
+    if (!summary_.contains(key) || !summary_[key].is_number()) return std::nullopt;
+    return summary_[key].get<double>();
+  }
+  [[nodiscard]] long claimed_count(const char* key) const { return summary_.contains(key) && summary_[key].is_number_integer() ? summary_[key].get<long>() : -1; }
+  void check_trace_shape(const PreparedScene& prepared);
+  void check_replay(const ReplayFindings& f, std::size_t robots);
+  void check_status(const PreparedScene& prepared, const ReplayFindings& f);
+
+  std::filesystem::path dir_;
+  RunCheckReport report_;
+  nlohmann::json summary_;
+  RunTrace trace_;
+  std::vector<MonitorEvent> events_;
+};
+
+// The trace as an object of its own: rows as claimed, time increasing, the scene's starts at rest, phases of the documented set.
+void Checker::check_trace_shape(const PreparedScene& prepared) {
+  const long rows = summary_.contains(summary_fields::kTrace) && summary_[summary_fields::kTrace].is_object()
+                        ? summary_[summary_fields::kTrace].value("rows", -1L)
+                        : -1L;
+  add("trace.rows", rows == static_cast<long>(trace_.t.size()), fmt::format("{} rows, {} claimed", trace_.t.size(), rows));
+  bool increasing = !trace_.t.empty() && trace_.t[0] == 0.0;
+  for (std::size_t k = 1; k < trace_.t.size() && increasing; ++k) increasing = trace_.t[k] > trace_.t[k - 1];
+  add("trace.time", increasing, "starts at t = 0 and increases row by row");
+  bool at_start = !trace_.t.empty();
+  for (std::size_t i = 0; at_start && i < prepared.scene.robots.size(); ++i) {
+    at_start = trace_.x[0][i] == prepared.scene.robots[i].start && trace_.v[0][i] == Vec2::Zero();
+  }
+  add("trace.start", at_start, "row 0 is every robot at its start in the scene, at rest");
+  std::size_t bad = 0;
+  for (const std::string& phase : trace_.phase) bad += phase == trace_columns::kField || phase == trace_columns::kEscape ? 0U : 1U;
+  add("trace.phases", bad == 0 && (trace_.phase.empty() || trace_.phase[0] == trace_columns::kField),
+      bad == 0 ? "every row is field or escape; row 0 is field" : fmt::format("{} rows with a phase that is neither field nor escape", bad));
+}
+
+void Checker::check_replay(const ReplayFindings& f, std::size_t robots) {
+  const MonitorSummary& m = f.monitors;
+  const auto defect = [&](const char* claim, const StepDefect& d, double bound, const char* what) {
+    add(claim, d.max <= bound, fmt::format("largest {} defect {:.3g} tolerances per step (bound {:g}) at row {}", what, d.max, bound, d.row));
+  };
+  defect("replay.positions", f.position, DefectBounds::kPosition, "position (x' = v)");
+  defect("replay.field_law", f.velocity_field, DefectBounds::kVelocityField, "velocity, field steps");
+  defect("replay.escape_law", f.velocity_escape, DefectBounds::kVelocityEscape, "velocity, escape steps");
+  add("replay.defined", f.undefined_steps == 0, fmt::format("{} steps where the law is undefined (outside a funnel)", f.undefined_steps));
+  add("safety.obstacles", m.min_clearance_obstacle_m > 0.0 && m.min_clearance_obstacle_between_m > 0.0,
+      fmt::format("min exact clearance {:.6g} m at the rows, {:.6g} m proven between them (robot {})", m.min_clearance_obstacle_m,
+                  m.min_clearance_obstacle_between_m, m.min_clearance_obstacle_robot));
+  if (robots > 1) {
+    add("safety.robots", m.min_clearance_robot_m > 0.0 && m.min_clearance_robot_between_m > 0.0,
+        fmt::format("min clearance {:.6g} m at the rows, {:.6g} m proven between them", m.min_clearance_robot_m, m.min_clearance_robot_between_m));
+  }
+  add("safety.steps", m.safety_violations == 0, fmt::format("{} safety findings (clearance, steps longer than the integrator's cap)", m.safety_violations));
+  add("workspace", f.workspace_violations == 0, f.workspace_violations == 0 ? "every disc inside the workspace at every row" : f.first_workspace_violation);
+  add("barrier_margins", f.min_barrier_margin > 0.0,
+      fmt::format("min d_ij, d_ik {:.6g} over the field rows and phase switches (row {})", f.min_barrier_margin, f.min_barrier_row));
+  add("lyapunov", m.lyapunov_violations == 0,
+      fmt::format("{} steps where V(t_b) - V(t_a) exceeds the integral of its bound with the actual disturbance (largest excess {:.3g})",
+                  m.lyapunov_violations, m.lyapunov_max_excess));
+  add("disturbance", m.disturbance_violations == 0, fmt::format("{} rows where ||f_i|| > lambda ||v_i||", m.disturbance_violations));
+  add("funnel", m.funnel_violations == 0,
+      m.min_funnel_margin_m < 1e299 ? fmt::format("min margin rho - |e| {:.6g} m over the escape rows", m.min_funnel_margin_m) : "no escape rows");
+  // The run's claims against what the replay found.
+  const auto same = [](std::optional<double> a, double b) { return a && (*a == b || std::fabs(*a - b) <= 1e-12 * (1.0 + std::fabs(b))); };
+  add("summary.min_clearance_obstacle_m", same(claimed(summary_fields::kMinClearanceObstacle), m.min_clearance_obstacle_m),
+      fmt::format("claimed {}, recomputed {:.17g}", summary_.value(summary_fields::kMinClearanceObstacle, nlohmann::json()).dump(), m.min_clearance_obstacle_m));
+  if (robots > 1) {
+    add("summary.min_clearance_robot_m", same(claimed(summary_fields::kMinClearanceRobot), m.min_clearance_robot_m),
+        fmt::format("claimed {}, recomputed {:.17g}", summary_.value(summary_fields::kMinClearanceRobot, nlohmann::json()).dump(), m.min_clearance_robot_m));
+  }
+  const bool escapes = m.min_funnel_margin_m < 1e299;
+  add("summary.min_funnel_margin", escapes ? same(claimed(summary_fields::kMinFunnelMargin), m.min_funnel_margin_m)
+                                           : summary_.value(summary_fields::kMinFunnelMargin, nlohmann::json(0)).is_null(),
+      fmt::format("claimed {}, recomputed {}", summary_.value(summary_fields::kMinFunnelMargin, nlohmann::json()).dump(),
+                  escapes ? fmt::format("{:.17g}", m.min_funnel_margin_m) : "none"));
+  // Claimed violations: the summary's counts, the events, and the replay must all say zero.
+  const auto count_events = [&](auto predicate) { return std::count_if(events_.begin(), events_.end(), predicate); };
+  struct Count {
+    const char* key;
+    long found;
+    long events;
+  };
+  const Count counts[] = {
+      {summary_fields::kSafetyViolations, m.safety_violations, count_events([](const MonitorEvent& e) { return is_safety_event(e.type); })},
+      {summary_fields::kLyapunovViolations, m.lyapunov_violations, count_events([](const MonitorEvent& e) { return e.type == EventType::kLyapunovViolation; })},
+      {summary_fields::kDisturbanceViolations, m.disturbance_violations, count_events([](const MonitorEvent& e) { return e.type == EventType::kDisturbanceBound; })},
+      {summary_fields::kFunnelViolations, m.funnel_violations, count_events([](const MonitorEvent& e) { return e.type == EventType::kFunnelViolation; })},
+  };
+  for (const Count& c : counts) {
+    const long claim = claimed_count(c.key);
+    add(std::string("summary.") + c.key, claim == 0 && c.events == 0 && c.found == 0,
+        fmt::format("claimed {}, {} in events.jsonl, {} recomputed", claim, c.events, c.found));
+  }
+}
+
+// The status against the last row and the events that end a run.
+void Checker::check_status(const PreparedScene& prepared, const ReplayFindings& f) {
+  const std::string text = summary_.value(summary_fields::kStatus, "");
+  report_.status = run_status_from_string(text);
+  if (!report_.status || trace_.t.empty()) {
+    add("status", false, fmt::format("'{}' is not a run status of DESIGN §5", text));
+    return;
+  }
+  const double t_last = trace_.t.back();
+  std::size_t arrived = 0;
+  for (std::size_t i = 0; i < prepared.scene.robots.size(); ++i) {
+    arrived += (trace_.x.back()[i] - prepared.scene.robots[i].goal).norm() <= prepared.scene.parameters.executive.goal_tolerance_m ? 1U : 0U;
+  }
+  const auto ended_by = [&](EventType type) {
+    return std::any_of(events_.begin(), events_.end(), [&](const MonitorEvent& e) { return e.type == type && e.t == t_last; });
+  };
+  const std::size_t n = prepared.scene.robots.size();
+  bool consistent = false;
+  switch (*report_.status) {
+    case RunStatus::kSuccess: consistent = arrived == n; break;
+    case RunStatus::kDeadlock: consistent = arrived < n && ended_by(EventType::kDeadlock); break;
+    case RunStatus::kTimeout:
+      consistent = arrived < n && (t_last >= prepared.scene.parameters.executive.timeout_s * (1 - 1e-12) ||
+                                   ended_by(EventType::kPlanningBudget) || ended_by(EventType::kEscapeCap));
+      break;
+    case RunStatus::kUnsafe: consistent = !f.monitors.clean() || f.workspace_violations > 0; break;
+    case RunStatus::kIntegratorFailure:  // (the failed step is not a row: its event is at or after the last row)
+      consistent = std::any_of(events_.begin(), events_.end(), [&](const MonitorEvent& e) { return e.type == EventType::kIntegratorFailure && e.t >= t_last; });
+      break;
+  }
+  add("status", consistent,
+      fmt::format("'{}' claimed; {} of {} robots within tolerance at the last row (t = {}); {}", text, arrived, n, t_last,
+                  consistent ? "the trace and events bear it out" : "the trace and events do not bear it out"));
+}
+
+RunCheckReport Checker::run() {
+  summary_ = parse_json_file((dir_ / run_files::kSummary).string());
+  const Scene scene = load_resolved_scene(dir_);
+  InputClaims inputs = check_inputs(dir_, scene);
+  add_all(inputs.verdicts);
+  std::optional<PreparedScene> prepared;
+  try {
+    prepared.emplace(prepare_scene(scene));
+  } catch (const InputError& e) {
+    add("scene", false, std::string("scene.resolved.json does not prepare: ") + e.what());
+    return report_;
+  }
+  add("scene.disc_cover", summary_.contains(summary_fields::kDiscCover) &&
+                              summary_[summary_fields::kDiscCover].value("disc_count", 0UL) == prepared->cover.discs.size(),
+      fmt::format("rebuilt and certified: {} discs, error bound {:.3g} m", prepared->cover.discs.size(), prepared->cover_certificate.hausdorff_bound_m));
+  const auto method = method_from_string(summary_.value(summary_fields::kMethod, ""));
+  const std::string law = inputs.manifest ? inputs.manifest->law : "corrected";
+  const bool invocation = method && (law == "corrected" || law == "printed") &&
+                          (!inputs.manifest || (inputs.manifest->method == *method && inputs.manifest->law == law &&
+                                                inputs.manifest->seed == summary_.value(summary_fields::kSeed, 0UL)));
+  add("invocation", invocation, "method, law and seed as the manifest has them");
+  if (!invocation) return report_;
+  Funnel funnel;
+  if (*method != Method::kField) {
+    funnel = choose_funnel(prepared->scene, prepared->cover);
+    add("funnel", claimed(summary_fields::kTau) == funnel.tau_m && claimed(summary_fields::kRho) == funnel.rho_m,
+        fmt::format("tau = {:.6g} m, rho = {:.6g} m recomputed from the scene (DESIGN 1.4)", funnel.tau_m, funnel.rho_m));
+  }
+  trace_ = read_trace(dir_ / run_files::kTrace, prepared->scene.robots.size());
+  events_ = read_events(dir_ / run_files::kEvents);
+  check_trace_shape(*prepared);
+  const EscapeClaims escapes = check_escapes(dir_, summary_, *prepared, funnel, trace_, events_);
+  add_all(escapes.verdicts);
+  const ReplayFindings findings = replay_trace(*prepared, funnel, law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected,
+                                               summary_.value(summary_fields::kSeed, 0UL), trace_, escapes.escapes);
+  check_replay(findings, prepared->scene.robots.size());
+  check_status(*prepared, findings);
+  return report_;
+}
 
 }  // namespace
 
 bool RunCheckReport::all_hold() const {
-  return std::all_of(verdicts.begin(), verdicts.end(), [](const ClaimVerdict& v) { return v.holds; });
+  return std::all_of(verdicts.begin(), verdicts.end(), [](const ClaimVerdict& v) { return v.holds && v.checked; });
 }
 
-RunCheckReport check_run(const std::filesystem::path& dir) {
-  RunCheckReport report;
-  const auto add = [&](std::string claim, bool holds, std::string detail) {
-    report.verdicts.push_back({std::move(claim), holds, std::move(detail)});
-  };
-  const nlohmann::json summary = parse_json_file((dir / run_files::kSummary).string());
-  const Scene scene = load_resolved_scene(dir);
-  const World world = build_world(scene);
-  const std::size_t n = scene.robots.size();
-  std::vector<double> radii;
-  for (const RobotSpec& r : scene.robots) radii.push_back(r.radius_m);
-  const RunTrace trace = read_trace(dir / run_files::kTrace, n);
-
-  const auto claimed = [&](const char* key) -> std::optional<double> {
-    if (!summary.contains(key) || !summary[key].is_number()) return std::nullopt;
-    return summary[key].get<double>();
-  };
-
-  add("trace.rows", summary.contains("trace") && summary["trace"].value("rows", -1L) == static_cast<long>(trace.t.size()),
-      fmt::format("{} rows", trace.t.size()));
-  bool increasing = true;
-  for (std::size_t k = 1; k < trace.t.size(); ++k) increasing = increasing && trace.t[k] > trace.t[k - 1];
-  add("trace.time_increasing", increasing, "");
-
-  // Exact clearances at every row.
-  double min_obstacle = std::numeric_limits<double>::infinity();
-  double min_robot = std::numeric_limits<double>::infinity();
-  std::string first_obstacle_violation, first_robot_violation;
-  for (std::size_t k = 0; k < trace.t.size(); ++k) {
-    const ClearanceSnapshot c = measure_clearances(world.geometry, trace.x[k], radii);
-    if (c.min_obstacle() < min_obstacle) min_obstacle = c.min_obstacle();
-    if (c.robot_m < min_robot) min_robot = c.robot_m;
-    if (!(c.min_obstacle() > 0.0) && first_obstacle_violation.empty()) {
-      first_obstacle_violation = fmt::format("robot {} at t = {} has clearance {:.6g} m", c.min_obstacle_robot(), trace.t[k], c.min_obstacle());
-    }
-    if (n > 1 && !(c.robot_m > 0.0) && first_robot_violation.empty()) {
-      first_robot_violation = fmt::format("robots {} and {} at t = {} have clearance {:.6g} m", c.robot_a, c.robot_b, trace.t[k], c.robot_m);
-    }
-  }
-  add("safety.obstacles", first_obstacle_violation.empty(),
-      first_obstacle_violation.empty() ? fmt::format("every row clear, min {:.6g} m", min_obstacle) : first_obstacle_violation);
-  if (n > 1) {
-    add("safety.robots", first_robot_violation.empty(),
-        first_robot_violation.empty() ? fmt::format("every row clear, min {:.6g} m", min_robot) : first_robot_violation);
-  }
-  const auto claim_obstacle = claimed("min_clearance_obstacle_m");
-  add("summary.min_clearance_obstacle_m", claim_obstacle && same(*claim_obstacle, min_obstacle),
-      fmt::format("claimed {}, recomputed {:.17g}", claim_obstacle ? fmt::format("{:.17g}", *claim_obstacle) : "nothing", min_obstacle));
-  if (n > 1) {
-    const auto claim_robot = claimed("min_clearance_robot_m");
-    add("summary.min_clearance_robot_m", claim_robot && same(*claim_robot, min_robot),
-        fmt::format("claimed {}, recomputed {:.17g}", claim_robot ? fmt::format("{:.17g}", *claim_robot) : "nothing", min_robot));
-  }
-
-  // The status against the final row.
-  const std::string status = summary.value("status", "");
-  if (!trace.t.empty()) {
-    std::size_t arrived = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if ((trace.x.back()[i] - scene.robots[i].goal).norm() <= scene.parameters.executive.goal_tolerance_m) ++arrived;
-    }
-    if (status == "success") {
-      add("summary.status", arrived == n, fmt::format("success claimed; {} of {} robots within tolerance at the last row", arrived, n));
-    } else {
-      add("summary.status", arrived < n || status == "unsafe", fmt::format("'{}' claimed; {} of {} robots at their goals", status, arrived, n));
-    }
-  }
-
-  // Safety events against the claimed count and against the recomputation.
-  long safety_events = 0;
-  for (const MonitorEvent& e : read_events(dir / run_files::kEvents)) safety_events += is_safety_event(e.type) ? 1 : 0;
-  const long claimed_safety = summary.value("safety_violations", -1L);
-  add("summary.safety_violations", claimed_safety == safety_events,
-      fmt::format("claimed {}, {} safety events in events.jsonl", claimed_safety, safety_events));
-  const bool recomputed_safe = first_obstacle_violation.empty() && first_robot_violation.empty();
-  add("summary.safety_consistent", !(claimed_safety == 0 && !recomputed_safe),
-      claimed_safety == 0 ? "no violation claimed" : "violations claimed");
-  // Every certificate, re-verified from its own file against the exact obstacles; every executed escape
-  // must have been certified.
-  if (summary.contains("certificates") && summary["certificates"].is_array()) {
-    for (const auto& name : summary["certificates"]) {
-      const std::filesystem::path file = dir / name.get<std::string>();
-      const std::string disagreement = recheck_certificate(world.geometry, file);
-      add("certificate " + name.get<std::string>(), disagreement.empty(), disagreement.empty() ? "re-verified" : disagreement);
-    }
-  }
-  if (summary.contains("planner_calls")) {
-    long executed = 0, executed_certified = 0;
-    for (const auto& call : summary["planner_calls"]) {
-      if (!call.value("executed", false)) continue;
-      ++executed;
-      const nlohmann::json certificate = parse_json_file((dir / call["certificate"].get<std::string>()).string());
-      if (certificate.value("verdict", "") == "certified") ++executed_certified;
-    }
-    add("escapes.certified", executed == executed_certified && executed == summary.value("escapes", -1L),
-        fmt::format("{} escapes executed, {} with a certified certificate", executed, executed_certified));
-  }
-  const long claimed_funnel = summary.value("funnel_violations", 0L);
-  add("summary.funnel_violations", claimed_funnel == 0, fmt::format("{} claimed by the run's funnel monitor", claimed_funnel));
-  const long claimed_lyapunov = summary.value("lyapunov_violations", -1L);
-  add("summary.lyapunov_violations", claimed_lyapunov == 0,
-      fmt::format("{} claimed by the run's monitor (V and its bound's quadrature are not in the trace: not recomputed)", claimed_lyapunov));
-  return report;
-}
+RunCheckReport check_run(const std::filesystem::path& dir) { return Checker(dir).run(); }
 
 }  // namespace certnav

@@ -120,6 +120,65 @@ Scene load_resolved_scene(const std::filesystem::path& run_dir) {
   return scene_from_json(resolved, file);
 }
 
+nlohmann::json resolved_scene_json(const Scene& scene) {
+  nlohmann::json j = scene_to_json(scene);
+  if (scene.map) j["map"]["yaml"] = std::filesystem::absolute(scene.map->yaml_path).lexically_normal().string();
+  return j;
+}
+
+nlohmann::json manifest_to_json(const RunManifest& m) {
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const RunManifest::Input& in : m.inputs) inputs.push_back({{"role", in.role}, {"path", in.path}, {"sha256", in.sha256}});
+  nlohmann::json outputs = nlohmann::json::object();
+  for (const auto& [file, digest] : m.outputs) outputs[file] = digest;
+  const auto optional = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  return {{"format", "certnav-manifest/1"},
+          {"certnav", m.certnav_version},
+          {"inputs", inputs},
+          {"invocation",
+           {{"method", std::string(to_string(m.method))},
+            {"law", m.law},
+            {"planner", m.planner},
+            {"seed", m.seed},
+            {"robots", m.robots},
+            {"timeout_s", optional(m.timeout_s)},
+            {"planning_budget_s", optional(m.planning_budget_s)}}},
+          {"outputs", outputs}};
+}
+
+RunManifest manifest_from_json(const nlohmann::json& j, const std::string& file) {
+  RunManifest m;
+  const auto field = [&](const nlohmann::json& parent, const char* key, const char* where) -> const nlohmann::json& {
+    if (!parent.is_object() || !parent.contains(key)) throw InputError(file, std::string(where) + key, "present (certnav-manifest/1)");
+    return parent[key];
+  };
+  try {
+    m.certnav_version = field(j, "certnav", "").get<std::string>();
+    for (const auto& in : field(j, "inputs", "").get<std::vector<nlohmann::json>>()) {
+      m.inputs.push_back({field(in, "role", "inputs[].").get<std::string>(), field(in, "path", "inputs[].").get<std::string>(),
+                          field(in, "sha256", "inputs[].").get<std::string>()});
+    }
+    const nlohmann::json& call = field(j, "invocation", "");
+    const auto method = method_from_string(field(call, "method", "invocation.").get<std::string>());
+    if (!method) throw InputError(file, "invocation.method", "field, hybrid or centralized");
+    m.method = *method;
+    m.law = field(call, "law", "invocation.").get<std::string>();
+    m.planner = field(call, "planner", "invocation.").get<std::string>();
+    m.seed = field(call, "seed", "invocation.").get<std::uint64_t>();
+    m.robots = field(call, "robots", "invocation.").get<std::size_t>();
+    const auto optional = [&](const char* key) -> std::optional<double> {
+      const nlohmann::json& v = field(call, key, "invocation.");
+      return v.is_null() ? std::nullopt : std::optional<double>(v.get<double>());
+    };
+    m.timeout_s = optional("timeout_s");
+    m.planning_budget_s = optional("planning_budget_s");
+    for (const auto& [name, digest] : field(j, "outputs", "").items()) m.outputs.emplace_back(name, digest.get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file, "(manifest)", "certnav-manifest/1 fields of the documented types", e.what());
+  }
+  return m;
+}
+
 namespace run_files {
 std::string certificate(std::size_t index) { return fmt::format("certificates/escape-{:03d}.json", index); }
 }  // namespace run_files

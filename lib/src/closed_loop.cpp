@@ -18,6 +18,13 @@ ClosedLoop::ClosedLoop(const FieldPolicy& policy, const Disturbance& disturbance
       ppc_k_(parameters.ppc.k),
       ppc_kv_(parameters.ppc.k_v) {}
 
+EscapeMotion escape_motion(std::vector<std::vector<Vec2>> path, std::vector<int> moving, std::vector<Vec2> positions, double t,
+                           double path_speed_m_s) {
+  TimedPath timed(std::move(path), path_speed_m_s);
+  const double end = t + timed.duration_s() + EscapeMotion::kSettle_s;
+  return {std::move(timed), std::move(moving), std::move(positions), t, end};
+}
+
 void ClosedLoop::unpack(const double* y) {
   const std::size_t n = goals_.size();
   x_.resize(n);

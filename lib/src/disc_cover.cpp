@@ -1,66 +1,17 @@
 #include "certnav/lib/disc_cover.hpp"
 
+#include "disc_candidates.hpp"
+
 #include <algorithm>
 #include <limits>
-#include <optional>
 #include <cmath>
 #include <queue>
-#include <unordered_map>
-#include <unordered_set>
 
 namespace certnav {
 namespace {
 
-// A piece of a boundary segment, in doubles (placement only; the certifier redoes it exactly).
-struct Piece {
-  Vec2 p0, p1, mid, inward;
-};
-
-// Buckets pieces by midpoint on a uniform grid, for "which pieces lie near c" queries.
-class PieceGrid {
- public:
-  PieceGrid(const std::vector<Piece>& pieces, const Box& bounds, double cell)
-      : pieces_(pieces), origin_(bounds.min), cell_(cell) {
-    for (std::size_t k = 0; k < pieces.size(); ++k) buckets_[key(pieces[k].mid)].push_back(static_cast<int>(k));
-  }
-
-  // Pieces whose two endpoints lie in the disc (with a relative safety margin of 1e-10 on r², so
-  // that the exact certifier, which has no margin, agrees).
-  void covered(const Disc& d, std::vector<int>& out) const {
-    out.clear();
-    const double r2 = d.radius_m * d.radius_m * (1.0 - 1e-10);
-    const auto [i0, j0] = index(d.center.array() - d.radius_m);
-    const auto [i1, j1] = index(d.center.array() + d.radius_m);
-    for (long i = i0; i <= i1; ++i) {
-      for (long j = j0; j <= j1; ++j) {
-        const auto it = buckets_.find(pack(i, j));
-        if (it == buckets_.end()) continue;
-        for (int k : it->second) {
-          const Piece& p = pieces_[static_cast<std::size_t>(k)];
-          if ((p.p0 - d.center).squaredNorm() <= r2 && (p.p1 - d.center).squaredNorm() <= r2) out.push_back(k);
-        }
-      }
-    }
-  }
-
- private:
-  [[nodiscard]] std::pair<long, long> index(const Vec2& p) const {
-    return {static_cast<long>(std::floor((p.x() - origin_.x()) / cell_)),
-            static_cast<long>(std::floor((p.y() - origin_.y()) / cell_))};
-  }
-  static std::uint64_t pack(long i, long j) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) << 32U) | static_cast<std::uint32_t>(j);
-  }
-  [[nodiscard]] std::uint64_t key(const Vec2& p) const {
-    const auto [i, j] = index(p);
-    return pack(i, j);
-  }
-
-  const std::vector<Piece>& pieces_;
-  Vec2 origin_;
-  double cell_;
-  std::unordered_map<std::uint64_t, std::vector<int>> buckets_;
-};
+using detail::CandidateDiscs;
+using detail::Piece;
 
 // Length of the pieces: pixel edges on maps when ε ≥ res/4 (then a disc of radius δ + ε reaches a
 // convex pixel corner; see the header), a fraction of a pixel below; ε on polygon boundaries.
@@ -68,118 +19,8 @@ double map_piece_length(double resolution, double epsilon) {
   return resolution / std::ceil(0.25 * resolution / epsilon - 1e-12);
 }
 
-// Placement aid for maps (no part of the proof): an exact lower bound on how large a disc centred at a
-// vertex of a sub-pixel lattice may be so that all its points stay within ε of the obstacle cells.
-// A free sub-cell (side ≤ ε'/2) is "safe" when one obstacle pixel lies within ε' ≤ ε of its four corners
-// (distance to a square is convex, so then of all its points); the far set F_ε = {p : dist(p, O) > ε}
-// lies in the unsafe sub-cells. The nearest point of a lattice-aligned box to a lattice vertex is a box
-// corner, so a Euclidean distance transform from the unsafe sub-cells' corners gives, at every vertex,
-// exactly its distance to their union. ε' < ε leaves the certifier's subdivision a margin.
-class SubcellReach {
- public:
-  SubcellReach(const RasterMask& mask, double epsilon_m) : mask_(mask) {
-    res_ = mask.xs[1] - mask.xs[0];
-    const double reach = 0.95 * epsilon_m / res_;  // ε' in pixel units
-    // Sub-cells of side ≤ ε'/2 so that those touching a wall can be safe.
-    k_ = std::clamp(static_cast<long>(std::ceil(2.0 / reach)), 2L, 8L);
-    const double side = 1.0 / static_cast<double>(k_);
-    nx_ = k_ * mask.width + 1;
-    ny_ = k_ * mask.height + 1;
-    const double reach2 = reach * reach;
-    const int span = static_cast<int>(std::ceil(reach));
-    const auto obstacle = [&](int i, int j) {
-      return i < 0 || j < 0 || i >= mask.width || j >= mask.height || mask.obstacle_at(i, j);
-    };
-    std::vector<double> grid(static_cast<std::size_t>(nx_ * ny_), std::numeric_limits<double>::infinity());
-    for (int pj = 0; pj < mask.height; ++pj) {
-      for (int pi = 0; pi < mask.width; ++pi) {
-        if (obstacle(pi, pj)) continue;
-        bool near = false;  // an obstacle pixel within `span`: otherwise every sub-cell is unsafe
-        for (int j = pj - span; j <= pj + span && !near; ++j) {
-          for (int i = pi - span; i <= pi + span && !near; ++i) near = obstacle(i, j);
-        }
-        for (long b = 0; b < k_; ++b) {
-          for (long a = 0; a < k_; ++a) {
-            const double x0 = pi + side * static_cast<double>(a), y0 = pj + side * static_cast<double>(b);
-            bool safe = false;
-            for (int j = pj - span; j <= pj + span && near && !safe; ++j) {
-              for (int i = pi - span; i <= pi + span && !safe; ++i) {
-                if (!obstacle(i, j)) continue;
-                double worst = 0.0;
-                for (const double cx : {x0, x0 + side}) {
-                  for (const double cy : {y0, y0 + side}) {
-                    const double dx = std::max({0.0, i - cx, cx - (i + 1)});
-                    const double dy = std::max({0.0, j - cy, cy - (j + 1)});
-                    worst = std::max(worst, dx * dx + dy * dy);
-                  }
-                }
-                safe = worst <= reach2;
-              }
-            }
-            if (safe) continue;
-            const long u0 = k_ * pi + a, v0 = k_ * pj + b;
-            for (long v = v0; v <= v0 + 1; ++v) {
-              for (long u = u0; u <= u0 + 1; ++u) grid[static_cast<std::size_t>(v * nx_ + u)] = 0.0;
-            }
-          }
-        }
-      }
-    }
-    squared_distance_transform(grid, nx_, ny_);
-    reach_.resize(grid.size());
-    for (std::size_t n = 0; n < grid.size(); ++n) reach_[n] = std::sqrt(grid[n]) * side * res_;
-  }
-
-  // The lattice vertex nearest c, and a radius that keeps a disc there within ε of O.
-  [[nodiscard]] Disc disc_near(const Vec2& c) const {
-    const double step = res_ / static_cast<double>(k_);
-    const long u = std::clamp(std::lround((c.x() - mask_.xs[0]) / step), 0L, nx_ - 1);
-    const long v = std::clamp(std::lround((c.y() - mask_.ys[0]) / step), 0L, ny_ - 1);
-    const Vec2 centre{mask_.xs[0] + step * static_cast<double>(u), mask_.ys[0] + step * static_cast<double>(v)};
-    return {centre, std::max(0.0, reach_[static_cast<std::size_t>(v * nx_ + u)] * (1.0 - 1e-9) - 1e-9)};
-  }
-
- private:
-  // Felzenszwalb–Huttenlocher squared distance transform, rows then columns.
-  static void squared_distance_transform(std::vector<double>& f, long nx, long ny) {
-    std::vector<double> line;
-    const auto pass = [&](long n, long stride, long offset) {
-      line.assign(static_cast<std::size_t>(n), 0.0);
-      std::vector<long> v(static_cast<std::size_t>(n));
-      std::vector<double> z(static_cast<std::size_t>(n) + 1);
-      const auto at = [&](long q) { return f[static_cast<std::size_t>(offset + q * stride)]; };
-      long k = -1;
-      const auto meet = [&](long q, long p) {
-        return ((at(q) + static_cast<double>(q * q)) - (at(p) + static_cast<double>(p * p))) / (2.0 * static_cast<double>(q - p));
-      };
-      for (long q = 0; q < n; ++q) {
-        if (!std::isfinite(at(q))) continue;
-        while (k >= 0 && meet(q, v[static_cast<std::size_t>(k)]) <= z[static_cast<std::size_t>(k)]) --k;
-        ++k;
-        v[static_cast<std::size_t>(k)] = q;
-        z[static_cast<std::size_t>(k)] = k == 0 ? -std::numeric_limits<double>::infinity() : meet(q, v[static_cast<std::size_t>(k - 1)]);
-        z[static_cast<std::size_t>(k) + 1] = std::numeric_limits<double>::infinity();
-      }
-      if (k < 0) return;
-      for (long q = 0, j = 0; q < n; ++q) {
-        while (z[static_cast<std::size_t>(j) + 1] < static_cast<double>(q)) ++j;
-        const long p = v[static_cast<std::size_t>(j)];
-        line[static_cast<std::size_t>(q)] = static_cast<double>((q - p) * (q - p)) + at(p);
-      }
-      for (long q = 0; q < n; ++q) f[static_cast<std::size_t>(offset + q * stride)] = line[static_cast<std::size_t>(q)];
-    };
-    for (long j = 0; j < ny; ++j) pass(nx, 1, j * nx);
-    for (long i = 0; i < nx; ++i) pass(ny, nx, i);
-  }
-
-  const RasterMask& mask_;
-  double res_ = 0.0;
-  long k_ = 2;  // sub-cells per pixel side
-  long nx_ = 0;
-  long ny_ = 0;
-  std::vector<double> reach_;
-};
-
+// Obstacle pixels with a free 4-neighbour: the naive cover's one disc per boundary pixel, the baseline
+// the placement's disc count is reported against.
 long boundary_pixels(const RasterMask& mask) {
   long count = 0;
   for (int j = 0; j < mask.height; ++j) {
@@ -193,21 +34,25 @@ long boundary_pixels(const RasterMask& mask) {
   return count;
 }
 
-}  // namespace
-
-DiscCover build_disc_cover(const ObstacleGeometry& geometry, const DiscCoverOptions& options) {
-  DiscCover cover;
-  cover.epsilon_m = options.epsilon_m;
-  const double eps = options.epsilon_m;
-  cover.discs = geometry.circles();
-  cover.exact_circle_count = cover.discs.size();
-
-  // 1. Split every boundary segment into pieces.
+// The index of the first map segment: the geometry lists the scene polygons' segments first, then the
+// map's, and the two kinds get different piece lengths.
+std::size_t first_map_segment(const ObstacleGeometry& geometry) {
   const auto& segments = geometry.segments();
-  const std::size_t map_first = geometry.map() ? segments.size() - geometry.map()->segments.size() : segments.size();
-  const double map_length = geometry.map() ? map_piece_length(geometry.map()->mask.xs[1] - geometry.map()->mask.xs[0], eps) : eps;
+  return geometry.map() ? segments.size() - geometry.map()->segments.size() : segments.size();
+}
+
+struct SplitBoundary {
   std::vector<Piece> pieces;
   double longest_piece = 0.0;
+};
+
+// Step 1: every boundary segment split into `count` equal pieces, no longer than its target length.
+// The split is recorded in `cover` (pieces_per_segment, first_piece) because the certifier re-derives
+// the same split points exactly from it rather than trusting these doubles.
+SplitBoundary split_segments(const ObstacleGeometry& geometry, double eps, std::size_t map_first, DiscCover& cover) {
+  const auto& segments = geometry.segments();
+  const double map_length = geometry.map() ? map_piece_length(geometry.map()->mask.xs[1] - geometry.map()->mask.xs[0], eps) : eps;
+  SplitBoundary out;
   for (std::size_t s = 0; s < segments.size(); ++s) {
     const Vec2 a = segments[s].a;
     const Vec2 b = segments[s].b;
@@ -215,22 +60,31 @@ DiscCover build_disc_cover(const ObstacleGeometry& geometry, const DiscCoverOpti
     const double target = s >= map_first ? map_length : eps;
     const int count = std::max(1, static_cast<int>(std::ceil(length / target - 1e-9)));
     cover.pieces_per_segment.push_back(count);
-    cover.first_piece.push_back(pieces.size());
+    cover.first_piece.push_back(out.pieces.size());
     const Vec2 dir = (b - a) / length;
     const Vec2 inward{-dir.y(), dir.x()};  // the obstacle is on the left of a→b
     for (int i = 0; i < count; ++i) {
       const Vec2 p0 = a + (b - a) * (static_cast<double>(i) / count);
       const Vec2 p1 = a + (b - a) * (static_cast<double>(i + 1) / count);
-      pieces.push_back({p0, p1, 0.5 * (p0 + p1), inward});
+      out.pieces.push_back({p0, p1, 0.5 * (p0 + p1), inward});
     }
-    longest_piece = std::max(longest_piece, length / count);
+    out.longest_piece = std::max(out.longest_piece, length / count);
   }
-  cover.piece_disc.assign(pieces.size(), -1);
-  cover.naive_disc_count = static_cast<long>(cover.exact_circle_count) +
-                           (geometry.map() ? boundary_pixels(geometry.map()->mask) + static_cast<long>(map_first)
-                                           : static_cast<long>(pieces.size()));
+  return out;
+}
 
-  // Pieces already inside a circular obstacle are claimed by that (exact) disc.
+// The naive count the report compares against: the exact circles, plus one disc per boundary pixel and
+// per scene-polygon segment on maps, or one per piece on polygon scenes.
+long naive_disc_count(const ObstacleGeometry& geometry, const DiscCover& cover, std::size_t map_first,
+                      std::size_t piece_count) {
+  return static_cast<long>(cover.exact_circle_count) +
+         (geometry.map() ? boundary_pixels(geometry.map()->mask) + static_cast<long>(map_first)
+                         : static_cast<long>(piece_count));
+}
+
+// Pieces already inside a circular obstacle are claimed by that (exact, error-free) disc, so no placed
+// disc needs to cover them; returns which pieces are so covered.
+std::vector<bool> claim_by_circles(const std::vector<Piece>& pieces, DiscCover& cover) {
   std::vector<bool> covered(pieces.size(), false);
   for (std::size_t k = 0; k < pieces.size(); ++k) {
     for (std::size_t c = 0; c < cover.exact_circle_count; ++c) {
@@ -243,62 +97,29 @@ DiscCover build_disc_cover(const ObstacleGeometry& geometry, const DiscCoverOpti
       }
     }
   }
+  return covered;
+}
 
-  // 2. Candidate discs along each piece's inward normal at depths (ℓ/2)·{1, 2, 3, 4, 6, 8, ...}.
-  const Box bounds = geometry.bounds();
-  std::optional<SubcellReach> reach;
-  if (geometry.map() && options.wide_discs) reach.emplace(geometry.map()->mask, eps);
-  const double cell = std::max(4.0 * longest_piece, 0.25);
-  PieceGrid grid(pieces, bounds, cell);
-  std::vector<double> depths;
-  for (double m = 1.0; m * 0.5 * longest_piece <= options.max_depth_m; m = (m < 4.0) ? m + 1.0 : m * 1.5) {
-    depths.push_back(m);
-  }
-  std::vector<Disc> candidates;
-  std::vector<std::size_t> offsets{0};
-  std::vector<int> lists;
-  std::unordered_set<std::uint64_t> seen;
-  const double quantum = 0.125 * std::min(longest_piece, eps);
-  std::vector<int> scratch;
-  const double slack = 1e-9;  // keeps r − δ ≤ ε after the exact recomputation of δ
-  for (std::size_t k = 0; k < pieces.size(); ++k) {
-    if (covered[k]) continue;
-    const double base = 0.5 * (pieces[k].p1 - pieces[k].p0).norm();
-    for (double m : depths) {
-      const Vec2 c = pieces[k].mid + pieces[k].inward * (m * base);
-      if (m * base > options.max_depth_m || !geometry.contains(c)) break;
-      const auto qx = static_cast<std::int64_t>(std::llround((c.x() - bounds.min.x()) / quantum));
-      const auto qy = static_cast<std::int64_t>(std::llround((c.y() - bounds.min.y()) / quantum));
-      if (!seen.insert((static_cast<std::uint64_t>(qx) << 32U) ^ static_cast<std::uint64_t>(qy)).second) continue;
-      const double depth = geometry.approx_boundary_distance(c);
-      Disc disc{c, depth + eps - slack};
-      if (reach) {
-        // A disc that swallows notches and bumps of the scan yet stays within ε of O (proven by the
-        // certifier's subdivision); kept when it beats the inscribed-disc radius.
-        const Disc wide = reach->disc_near(c);
-        if (wide.radius_m > disc.radius_m + 0.25 * eps && geometry.contains(wide.center)) disc = wide;
-      }
-      grid.covered(disc, scratch);
-      if (scratch.empty()) continue;
-      candidates.push_back(disc);
-      lists.insert(lists.end(), scratch.begin(), scratch.end());
-      offsets.push_back(lists.size());
-    }
-  }
-  cover.candidates = static_cast<long>(candidates.size());
-
-  // 3. Lazy greedy set cover: take the candidate covering most still-uncovered pieces.
+// Step 3: lazy greedy set cover, the candidate covering most still-uncovered pieces first. Lazy: a
+// queued count is only an upper bound, re-evaluated when it reaches the top, which avoids rescoring
+// every candidate after each pick. Marks the pieces covered; returns the candidates in the order taken.
+std::vector<std::size_t> greedy_cover(const CandidateDiscs& candidates, std::vector<bool>& covered) {
+  const auto& offsets = candidates.offsets;
+  const auto& lists = candidates.lists;
   const auto uncovered_count = [&](std::size_t c) {
     long n = 0;
     for (std::size_t i = offsets[c]; i < offsets[c + 1]; ++i) n += covered[static_cast<std::size_t>(lists[i])] ? 0 : 1;
     return n;
   };
   std::priority_queue<std::pair<long, std::size_t>> queue;
-  for (std::size_t c = 0; c < candidates.size(); ++c) queue.push({static_cast<long>(offsets[c + 1] - offsets[c]), c});
+  for (std::size_t c = 0; c < candidates.discs.size(); ++c) {
+    queue.push({static_cast<long>(offsets[c + 1] - offsets[c]), c});
+  }
   std::vector<std::size_t> chosen;
   while (!queue.empty()) {
     const auto [count, c] = queue.top();
     queue.pop();
+    // A stale count goes back with its current value; a current one is the best: take it.
     const long now = uncovered_count(c);
     if (now == 0) continue;
     if (now < count) {
@@ -308,9 +129,18 @@ DiscCover build_disc_cover(const ObstacleGeometry& geometry, const DiscCoverOpti
     chosen.push_back(c);
     for (std::size_t i = offsets[c]; i < offsets[c + 1]; ++i) covered[static_cast<std::size_t>(lists[i])] = true;
   }
+  return chosen;
+}
 
-  // 4. Drop discs whose every piece another chosen disc also covers (smallest first).
-  std::vector<int> multiplicity(pieces.size(), 0);
+// Step 4: the greedy's early picks can become redundant once later ones cover their pieces; drops the
+// chosen discs whose every piece another chosen disc (or an exact circle) also covers, smallest first
+// so that large discs survive. Returns the kept candidates in placement order (deterministic).
+std::vector<std::size_t> drop_redundant(std::vector<std::size_t> chosen, const CandidateDiscs& candidates,
+                                        const DiscCover& cover, std::size_t piece_count) {
+  const auto& offsets = candidates.offsets;
+  const auto& lists = candidates.lists;
+  // How many chosen discs cover each piece.
+  std::vector<int> multiplicity(piece_count, 0);
   for (std::size_t c : chosen) {
     for (std::size_t i = offsets[c]; i < offsets[c + 1]; ++i) ++multiplicity[static_cast<std::size_t>(lists[i])];
   }
@@ -328,6 +158,7 @@ DiscCover build_disc_cover(const ObstacleGeometry& geometry, const DiscCoverOpti
                       ? true
                       : multiplicity[k] >= 2;
     }
+    // A dropped disc no longer counts for its pieces.
     if (redundant) {
       for (std::size_t i = offsets[c]; i < offsets[c + 1]; ++i) --multiplicity[static_cast<std::size_t>(lists[i])];
     } else {
@@ -335,22 +166,62 @@ DiscCover build_disc_cover(const ObstacleGeometry& geometry, const DiscCoverOpti
     }
   }
   std::sort(kept.begin(), kept.end());  // deterministic, placement order
+  return kept;
+}
+
+// Appends the kept candidates to the cover's discs; each claims the pieces it covers that nothing has
+// claimed yet (the first claim wins, so claims follow placement order).
+void adopt_discs(const std::vector<std::size_t>& kept, const CandidateDiscs& candidates, DiscCover& cover) {
   for (std::size_t c : kept) {
     const int index = static_cast<int>(cover.discs.size());
-    cover.discs.push_back(candidates[c]);
-    for (std::size_t i = offsets[c]; i < offsets[c + 1]; ++i) {
-      const auto k = static_cast<std::size_t>(lists[i]);
+    cover.discs.push_back(candidates.discs[c]);
+    for (std::size_t i = candidates.offsets[c]; i < candidates.offsets[c + 1]; ++i) {
+      const auto k = static_cast<std::size_t>(candidates.lists[i]);
       if (cover.piece_disc[k] < 0) cover.piece_disc[k] = index;
     }
   }
+}
 
-  // 5. A piece no candidate reached (e.g. a sliver thinner than the depth grid) gets the smallest
-  //    disc holding it; its error r − δ may exceed ε, which the certificate then reports.
+// Step 5: every piece must be claimed for the coverage proof. A piece no candidate reached (e.g. a
+// sliver thinner than the depth grid) gets the smallest disc holding it; its error r − δ may exceed ε,
+// which the certificate then reports.
+void add_fallback_discs(const std::vector<Piece>& pieces, DiscCover& cover) {
   for (std::size_t k = 0; k < pieces.size(); ++k) {
     if (cover.piece_disc[k] >= 0) continue;
     cover.piece_disc[k] = static_cast<int>(cover.discs.size());
     cover.discs.push_back({pieces[k].mid, 0.5 * (pieces[k].p1 - pieces[k].p0).norm() * (1.0 + 1e-9) + 1e-12});
   }
+}
+
+}  // namespace
+
+DiscCover build_disc_cover(const ObstacleGeometry& geometry, const DiscCoverOptions& options) {
+  DiscCover cover;
+  cover.epsilon_m = options.epsilon_m;
+  const double eps = options.epsilon_m;
+  cover.discs = geometry.circles();
+  cover.exact_circle_count = cover.discs.size();
+
+  // 1. Split every boundary segment into pieces.
+  const std::size_t map_first = first_map_segment(geometry);
+  const SplitBoundary split = split_segments(geometry, eps, map_first, cover);
+  const std::vector<Piece>& pieces = split.pieces;
+  cover.piece_disc.assign(pieces.size(), -1);
+  cover.naive_disc_count = naive_disc_count(geometry, cover, map_first, pieces.size());
+  std::vector<bool> covered = claim_by_circles(pieces, cover);
+
+  // 2. Candidate discs along each piece's inward normal at depths (ℓ/2)·{1, 2, 3, 4, 6, 9, ...}.
+  const CandidateDiscs candidates = detail::candidate_discs(geometry, options, pieces, covered, split.longest_piece);
+  cover.candidates = static_cast<long>(candidates.discs.size());
+
+  // 3. Lazy greedy set cover: take the candidate covering most still-uncovered pieces.
+  const std::vector<std::size_t> chosen = greedy_cover(candidates, covered);
+
+  // 4. Drop discs whose every piece another chosen disc also covers (smallest first); adopt the rest.
+  adopt_discs(drop_redundant(chosen, candidates, cover, pieces.size()), candidates, cover);
+
+  // 5. A piece no candidate reached gets the smallest disc holding it.
+  add_fallback_discs(pieces, cover);
   return cover;
 }
 

@@ -242,6 +242,16 @@ double FieldPolicy::lyapunov_rate_bound(const std::vector<Vec2>& v, const std::v
   return b;
 }
 
+double FieldPolicy::lyapunov_rate_bound(const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref,
+                                        const std::vector<Vec2>& force) const {
+  const double kv = impl_->p.k_velocity;
+  double b = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    b -= v_ref[i].squaredNorm() + 0.5 * kv * (v[i] - v_ref[i]).squaredNorm() - force[i].squaredNorm() / (2.0 * kv);
+  }
+  return b;
+}
+
 double FieldPolicy::potential(const std::vector<Vec2>& x) const {
   const Impl& m = *impl_;
   m.find_pairs(x);

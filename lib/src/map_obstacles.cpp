@@ -124,21 +124,26 @@ long long twice_signed_area(const std::vector<std::array<int, 2>>& ring) {
   return area;
 }
 
-}  // namespace
+using CellQueue = std::deque<std::array<int, 2>>;
 
-MapObstacles extract_map_obstacles(const OccupancyMap& map, const std::optional<Box>& crop,
-                                   const std::vector<MapSeed>& seeds, const std::string& scene_file) {
-  const Window w = window_of(map, crop, scene_file);
+// Cell (i, j) of the window in row-major order, the layout of RasterMask::obstacle and window_states.
+std::size_t cell_index(const Window& w, int i, int j) {
+  return static_cast<std::size_t>(j) * static_cast<std::size_t>(w.width) + static_cast<std::size_t>(i);
+}
+
+// The mask's size and grid lines: the window's, in world coordinates from grid_line(), so that every
+// consumer of the mask computes the same doubles for the same pixel edges.
+void set_mask_grid(RasterMask& mask, const OccupancyMap& map, const Window& w) {
   const auto& h = map.header;
-  MapObstacles out;
-  RasterMask& mask = out.mask;
   mask.width = w.width;
   mask.height = w.height;
   for (int i = 0; i <= w.width; ++i) mask.xs.push_back(grid_line(h.origin.x(), h.resolution_m, w.col0 + i));
   for (int j = 0; j <= w.height; ++j) mask.ys.push_back(grid_line(h.origin.y(), h.resolution_m, w.row0 + j));
-  const auto index = [&](int i, int j) {
-    return static_cast<std::size_t>(j) * static_cast<std::size_t>(w.width) + static_cast<std::size_t>(i);
-  };
+}
+
+// The window and the map's classification inside it, cell by cell and counted, for the reports (the
+// import's statistics describe what the scan said before the flood decided what is free space).
+void record_window(const OccupancyMap& map, const Window& w, MapObstacles& out) {
   MapImportStats& stats = out.stats;
   stats.window_col0 = w.col0;
   stats.window_row0 = w.row0;
@@ -155,10 +160,43 @@ MapObstacles extract_map_obstacles(const OccupancyMap& map, const std::optional<
       }
     }
   }
+}
 
-  // Flood the free region from the seeds (4-connected, never onto the window's border cells).
-  mask.obstacle.assign(static_cast<std::size_t>(w.width) * static_cast<std::size_t>(w.height), 1);
-  std::deque<std::array<int, 2>> queue;
+// The 4-connected flood over the window's FREE cells that defines the free space; it never enters the
+// window's one-cell border, which therefore stays obstacle and closes every boundary loop.
+class WindowFlood {
+ public:
+  WindowFlood(const OccupancyMap& map, const Window& w) : map_(map), w_(w) {}
+
+  // Marks the 4-connected free cells reachable from the queue with `label`; returns how many.
+  long flood(CellQueue& q, std::vector<std::uint8_t>& marks, std::uint8_t label) const {
+    long cells = 0;
+    while (!q.empty()) {
+      const auto [i, j] = q.front();
+      q.pop_front();
+      ++cells;
+      for (const auto& d : kDir) {
+        const int a = i + d[0];
+        const int b = j + d[1];
+        if (a < 1 || b < 1 || a >= w_.width - 1 || b >= w_.height - 1) continue;
+        if (marks[cell_index(w_, a, b)] == label || map_.at(w_.col0 + a, w_.row0 + b) != CellState::kFree) continue;
+        marks[cell_index(w_, a, b)] = label;
+        q.push_back({a, b});
+      }
+    }
+    return cells;
+  }
+
+ private:
+  const OccupancyMap& map_;
+  Window w_;
+};
+
+// Starts the flood at the seeds' cells (cleared in the mask). A seed outside the window's interior or in
+// a cell that is not FREE is an error of the scene, named by the seed's field, not a silent drop.
+void queue_seeds(const OccupancyMap& map, const Window& w, const std::vector<MapSeed>& seeds,
+                 const std::string& scene_file, RasterMask& mask, CellQueue& queue) {
+  const auto& h = map.header;
   for (const MapSeed& seed : seeds) {
     const int i = static_cast<int>(std::floor((seed.point.x() - h.origin.x()) / h.resolution_m)) - w.col0;
     const int j = static_cast<int>(std::floor((seed.point.y() - h.origin.y()) / h.resolution_m)) - w.row0;
@@ -172,55 +210,43 @@ MapObstacles extract_map_obstacles(const OccupancyMap& map, const std::optional<
                        fmt::format("[{}, {}] is in a cell classified {}", seed.point.x(), seed.point.y(),
                                    state_name(state)));
     }
-    if (mask.obstacle[index(i, j)] != 0) {
-      mask.obstacle[index(i, j)] = 0;
+    if (mask.obstacle[cell_index(w, i, j)] != 0) {
+      mask.obstacle[cell_index(w, i, j)] = 0;
       queue.push_back({i, j});
     }
   }
-  // Marks the 4-connected free cells reachable from the queue with `label`; returns how many.
-  const auto flood = [&](std::deque<std::array<int, 2>>& q, std::vector<std::uint8_t>& marks, std::uint8_t label) {
-    long cells = 0;
-    while (!q.empty()) {
-      const auto [i, j] = q.front();
-      q.pop_front();
-      ++cells;
-      for (const auto& d : kDir) {
-        const int a = i + d[0];
-        const int b = j + d[1];
-        if (a < 1 || b < 1 || a >= w.width - 1 || b >= w.height - 1) continue;
-        if (marks[index(a, b)] == label || map.at(w.col0 + a, w.row0 + b) != CellState::kFree) continue;
-        marks[index(a, b)] = label;
-        q.push_back({a, b});
-      }
-    }
-    return cells;
-  };
-  if (seeds.empty()) {
-    // No seeds (a bare map): the free space is the largest free component of the window.
-    std::vector<std::uint8_t> seen(mask.obstacle.size(), 1);
-    long best = 0;
-    std::array<int, 2> best_cell{-1, -1};
-    for (int j = 1; j < w.height - 1; ++j) {
-      for (int i = 1; i < w.width - 1; ++i) {
-        if (seen[index(i, j)] == 0 || map.at(w.col0 + i, w.row0 + j) != CellState::kFree) continue;
-        seen[index(i, j)] = 0;
-        queue.push_back({i, j});
-        const long cells = flood(queue, seen, 0);
-        if (cells > best) {
-          best = cells;
-          best_cell = {i, j};
-        }
-      }
-    }
-    if (best == 0) throw InputError(scene_file, "map", "a map with at least one free cell inside the window");
-    mask.obstacle[index(best_cell[0], best_cell[1])] = 0;
-    queue.push_back(best_cell);
-  }
-  stats.free_region_cells = flood(queue, mask.obstacle, 0);
-  stats.free_cells_dropped = stats.cells_free - stats.free_region_cells;
-  stats.free_area_m2 = static_cast<double>(stats.free_region_cells) * h.resolution_m * h.resolution_m;
+}
 
-  // Trace the boundary and turn each loop into world-coordinate segments and rings.
+// No seeds (a bare map): the free space is the largest free component of the window (the first one
+// found in scan order among equals); queues one of its cells, cleared in the mask, as the seed.
+void queue_largest_component(const OccupancyMap& map, const Window& w, const WindowFlood& region,
+                             const std::string& scene_file, RasterMask& mask, CellQueue& queue) {
+  std::vector<std::uint8_t> seen(mask.obstacle.size(), 1);
+  long best = 0;
+  std::array<int, 2> best_cell{-1, -1};
+  for (int j = 1; j < w.height - 1; ++j) {
+    for (int i = 1; i < w.width - 1; ++i) {
+      if (seen[cell_index(w, i, j)] == 0 || map.at(w.col0 + i, w.row0 + j) != CellState::kFree) continue;
+      seen[cell_index(w, i, j)] = 0;
+      queue.push_back({i, j});
+      const long cells = region.flood(queue, seen, 0);
+      if (cells > best) {
+        best = cells;
+        best_cell = {i, j};
+      }
+    }
+  }
+  if (best == 0) throw InputError(scene_file, "map", "a map with at least one free cell inside the window");
+  mask.obstacle[cell_index(w, best_cell[0], best_cell[1])] = 0;
+  queue.push_back(best_cell);
+}
+
+// Traces the mask's boundary and turns each loop into world-coordinate segments and rings: a loop
+// around obstacle is an island polygon, one around free space a hole of the window frame, which becomes
+// the first polygon (the frame with holes is what makes everything outside the free region obstacle).
+void trace_boundary(const Window& w, MapObstacles& out) {
+  const RasterMask& mask = out.mask;
+  MapImportStats& stats = out.stats;
   BoundaryTracer tracer(mask);
   stats.boundary_unit_edges = tracer.unit_edges();
   const auto to_world = [&](const std::array<int, 2>& v) {
@@ -242,6 +268,32 @@ MapObstacles extract_map_obstacles(const OccupancyMap& map, const std::optional<
   }
   out.polygons.insert(out.polygons.begin(), std::move(frame));
   stats.boundary_segments = static_cast<long>(out.segments.size());
+}
+
+}  // namespace
+
+MapObstacles extract_map_obstacles(const OccupancyMap& map, const std::optional<Box>& crop,
+                                   const std::vector<MapSeed>& seeds, const std::string& scene_file) {
+  const Window w = window_of(map, crop, scene_file);
+  const auto& h = map.header;
+  MapObstacles out;
+  RasterMask& mask = out.mask;
+  set_mask_grid(mask, map, w);
+  record_window(map, w, out);
+  MapImportStats& stats = out.stats;
+
+  // Flood the free region from the seeds (4-connected, never onto the window's border cells).
+  mask.obstacle.assign(static_cast<std::size_t>(w.width) * static_cast<std::size_t>(w.height), 1);
+  CellQueue queue;
+  queue_seeds(map, w, seeds, scene_file, mask, queue);
+  const WindowFlood region(map, w);
+  if (seeds.empty()) queue_largest_component(map, w, region, scene_file, mask, queue);
+  stats.free_region_cells = region.flood(queue, mask.obstacle, 0);
+  stats.free_cells_dropped = stats.cells_free - stats.free_region_cells;
+  stats.free_area_m2 = static_cast<double>(stats.free_region_cells) * h.resolution_m * h.resolution_m;
+
+  // Trace the boundary and turn each loop into world-coordinate segments and rings.
+  trace_boundary(w, out);
   return out;
 }
 

@@ -276,12 +276,6 @@ double ObstacleGeometry::approx_boundary_distance(const Vec2& p) const {
   return best;
 }
 
-DistanceBound ObstacleGeometry::distance(const Vec2& p) const {
-  if (contains(p)) return {0.0, 0.0, -1, -1};
-  // Outside O, the nearest point of O lies on its boundary.
-  return boundary_distance(p);
-}
-
 DistanceBound ObstacleGeometry::segment_distance(const Vec2& a, const Vec2& b) const {
   if (contains(a) || contains(b)) return {0.0, 0.0, -1, -1};
   const Impl& m = *impl_;
@@ -309,11 +303,6 @@ bool ObstacleGeometry::quick_crossing(const Vec2& a, const Vec2& b) const {
   return false;
 }
 
-bool ObstacleGeometry::disc_clear(const Vec2& c, double reach_m) const {
-  // A segment outside the box around c grown by reach_m is farther than reach_m (the box rounds outward).
-  return distance_among(c, segments_near({c, c}, reach_m)).lower_m >= reach_m;
-}
-
 bool ObstacleGeometry::swept_clear(const Vec2& a, const Vec2& b, double reach_m) const {
   if (contains(a) || contains(b)) return false;
   const Impl& m = *impl_;
@@ -322,20 +311,6 @@ bool ObstacleGeometry::swept_clear(const Vec2& a, const Vec2& b, double reach_m)
     m.tree.all_intersected_primitives(Impl::box_around(a.cwiseMin(b), a.cwiseMax(b), reach_m), std::back_inserter(hits));
   }
   return m.path_distance_among(a, b, hits).lower_m >= reach_m;
-}
-
-DistanceBound ObstacleGeometry::disc_clearance(const Disc& robot) const {
-  DistanceBound d = distance(robot.center);
-  d.lower_m = detail::down(d.lower_m - robot.radius_m);
-  d.upper_m = detail::up(d.upper_m - robot.radius_m);
-  return d;
-}
-
-DistanceBound ObstacleGeometry::swept_disc_clearance(const Vec2& a, const Vec2& b, double radius_m) const {
-  DistanceBound d = segment_distance(a, b);
-  d.lower_m = detail::down(d.lower_m - radius_m);
-  d.upper_m = detail::up(d.upper_m - radius_m);
-  return d;
 }
 
 std::vector<int> ObstacleGeometry::segments_near(const Box& b, double margin_m) const {

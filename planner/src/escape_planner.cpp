@@ -1,6 +1,8 @@
 // OMPL is included only in planner/ (DESIGN §3).
 #include "certnav/planner/escape_planner.hpp"
 
+#include "escape_solution.hpp"
+
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
@@ -57,32 +59,6 @@ double point_segment(const Vec2& p, const Vec2& a, const Vec2& b) { return close
 
 bool stationary(const EscapeProblem& p, std::size_t robot) {
   return std::find(p.moving.begin(), p.moving.end(), static_cast<int>(robot)) == p.moving.end();
-}
-
-// d_ij > 0 and d_ik > 0 for every point within τ of q (the field can take over after the funnel).
-// With `clear_of_barriers`, d_ij ≥ s̲ and d_ik ≥ s̲_o instead: no barrier acts on the robots of S there, so
-// v_r = −k γ and the field takes over without a stiff transient.
-bool field_safe(const EscapeProblem& p, const std::vector<Vec2>& q, bool clear_of_barriers = false) {
-  const double lower_o = clear_of_barriers ? p.field.sensing_obstacle_m2 : 0.0;
-  const double lower = clear_of_barriers ? p.field.sensing_m2 : 0.0;
-  for (std::size_t m = 0; m < p.moving.size(); ++m) {
-    const auto i = static_cast<std::size_t>(p.moving[m]);
-    const double r = p.radii[i];
-    if (p.field_discs != nullptr) {
-      for (const Disc& d : *p.field_discs) {
-        const double s = r + d.radius_m;
-        if ((q[m] - d.center).norm() - p.tau_m <= std::sqrt(s * s + p.field.sigma_o_m2 + lower_o)) return false;
-      }
-    }
-    for (std::size_t j = 0; j < p.positions.size(); ++j) {
-      if (j == i) continue;
-      const auto it = std::find(p.moving.begin(), p.moving.end(), static_cast<int>(j));
-      const Vec2 other = it == p.moving.end() ? p.positions[j] : q[static_cast<std::size_t>(it - p.moving.begin())];
-      const double s = r + p.radii[j];
-      if ((q[m] - other).norm() - 2.0 * p.tau_m <= std::sqrt(s * s + p.field.sigma_m2 + lower)) return false;
-    }
-  }
-  return true;
 }
 
 // EST grows its tree by sampling a valid state near a tree node, within its range (sampleNear). With
@@ -150,12 +126,6 @@ class Motion : public ob::MotionValidator {
   const EscapeProblem& p_;
 };
 
-double goal_distance(const EscapeProblem& p, const std::vector<Vec2>& q) {
-  double sum = 0.0;
-  for (std::size_t m = 0; m < p.moving.size(); ++m) sum += (q[m] - p.goals[static_cast<std::size_t>(p.moving[m])]).norm();
-  return sum;
-}
-
 // The goal of each moving robot, or the nearest valid point on rings around it (paper §II-B).
 std::vector<Vec2> reachable_goals(const EscapeProblem& p) {
   std::vector<Vec2> q;
@@ -221,6 +191,103 @@ std::vector<std::vector<Vec2>> best_tree_path(const ob::PlannerData& data, const
   return {};
 }
 
+// The joint configuration space R^{2|S|}, each robot's coordinates bounded so that its disc grown by τ
+// stays in the workspace (the planner then never samples a state the validity rule must refuse for it).
+std::shared_ptr<ob::RealVectorStateSpace> joint_space(const EscapeProblem& p) {
+  const std::size_t m = p.moving.size();
+  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(2 * m));
+  ob::RealVectorBounds bounds(static_cast<unsigned>(2 * m));
+  for (std::size_t k = 0; k < m; ++k) {
+    const double g = p.radii[static_cast<std::size_t>(p.moving[k])] + p.tau_m;
+    bounds.setLow(static_cast<unsigned>(2 * k), p.workspace.min.x() + g);
+    bounds.setHigh(static_cast<unsigned>(2 * k), p.workspace.max.x() - g);
+    bounds.setLow(static_cast<unsigned>(2 * k + 1), p.workspace.min.y() + g);
+    bounds.setHigh(static_cast<unsigned>(2 * k + 1), p.workspace.max.y() - g);
+  }
+  space->setBounds(bounds);
+  return space;
+}
+
+// The space information with the planner's own rules: the exact validity test, the continuous motion
+// check and, when asked, the multi-scale near sampler (set up, so that OMPL's objects exist in a fixed order).
+ob::SpaceInformationPtr space_information(const ob::StateSpacePtr& space, const EscapeProblem& p,
+                                          const EscapePlannerOptions& options) {
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<Validity>(si, p));
+  si->setMotionValidator(std::make_shared<Motion>(si, p));
+  if (options.min_step_fraction < 1.0) {
+    const double fraction = options.min_step_fraction;
+    si->setValidStateSamplerAllocator(
+        [fraction](const ob::SpaceInformation* s) { return std::make_shared<MultiScaleSampler>(s, fraction); });
+  }
+  si->setup();
+  return si;
+}
+
+// EST (the paper's) or RRT-Connect, with the configured range (0 keeps OMPL's default), set up on pdef.
+ob::PlannerPtr make_planner(const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
+                            const EscapePlannerOptions& options) {
+  ob::PlannerPtr planner;
+  if (options.algorithm == PlannerAlgorithm::kEst) {
+    auto est = std::make_shared<og::EST>(si);
+    if (options.range_m > 0.0) est->setRange(options.range_m);
+    planner = est;
+  } else {
+    auto rrt = std::make_shared<og::RRTConnect>(si);
+    if (options.range_m > 0.0) rrt->setRange(options.range_m);
+    planner = rrt;
+  }
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  return planner;
+}
+
+// Solves until a solution or the iteration budget derived from the time limit (deterministic: the same
+// seed gives the same plan on any machine); the wall clock since t0 is only a far-off safety cap.
+ob::PlannerStatus solve_within_budget(ob::Planner& planner, const EscapePlannerOptions& options,
+                                      std::chrono::steady_clock::time_point t0) {
+  const auto budget = static_cast<long>(options.time_limit_s * options.iterations_per_second);
+  long iterations = 0;
+  const double wall_cap = 20.0 * options.time_limit_s;
+  const ob::PlannerTerminationCondition stop([&] {
+    return ++iterations > budget ||
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > wall_cap;
+  });
+  return planner.solve(stop);
+}
+
+// The waypoints of an OMPL path of joint states of m robots.
+detail::JointPath waypoints(const og::PathGeometric& path, std::size_t m) {
+  detail::JointPath out;
+  for (unsigned k = 0; k < static_cast<unsigned>(path.getStateCount()); ++k) out.push_back(unpack(path.getState(k), m));
+  return out;
+}
+
+// The second candidate prefix: the tree path to the tree's best acceptable vertex, shortcut with the
+// same simplifier as the solution (its random draws continue in sequence; it keeps both ends, so the end
+// stays acceptable). Empty when no vertex qualifies.
+detail::JointPath tree_prefix(const ob::SpaceInformationPtr& si, const ob::Planner& planner,
+                              og::PathSimplifier& simplifier, const EscapeProblem& p,
+                              const detail::EscapeProgress& progress) {
+  const std::size_t m = p.moving.size();
+  ob::PlannerData data(si);
+  planner.getPlannerData(data);
+  const auto metric = [&](const std::vector<Vec2>& q) { return progress.metric(q); };
+  const auto acceptable = [&](const std::vector<Vec2>& q) { return progress.acceptable(q); };
+  detail::JointPath from_tree = best_tree_path(data, p, metric, acceptable, 4096);
+  if (from_tree.size() >= 2) {
+    og::PathGeometric shortcut(si);
+    ob::ScopedState<> state(si->getStateSpace());
+    for (const auto& q : from_tree) {
+      pack(q, state.get());
+      shortcut.append(state.get());  // appends a copy
+    }
+    simplifier.simplifyMax(shortcut);  // keeps both ends
+    from_tree = waypoints(shortcut, m);
+  }
+  return from_tree;
+}
+
 }  // namespace
 
 bool escape_state_valid(const EscapeProblem& p, const std::vector<Vec2>& q) {
@@ -279,6 +346,7 @@ void seed_planner(std::uint64_t seed) {
 EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& options) {
   EscapePlan plan;
   const std::size_t m = p.moving.size();
+  // The start must be valid; the goals are moved off obstacles and robots where needed.
   std::vector<Vec2> start;
   for (int i : p.moving) start.push_back(p.positions[static_cast<std::size_t>(i)]);
   if (!escape_state_valid(p, start)) {
@@ -287,52 +355,17 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
   }
   const std::vector<Vec2> goal = reachable_goals(p);
 
-  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(2 * m));
-  ob::RealVectorBounds bounds(static_cast<unsigned>(2 * m));
-  for (std::size_t k = 0; k < m; ++k) {
-    const double g = p.radii[static_cast<std::size_t>(p.moving[k])] + p.tau_m;
-    bounds.setLow(static_cast<unsigned>(2 * k), p.workspace.min.x() + g);
-    bounds.setHigh(static_cast<unsigned>(2 * k), p.workspace.max.x() - g);
-    bounds.setLow(static_cast<unsigned>(2 * k + 1), p.workspace.min.y() + g);
-    bounds.setHigh(static_cast<unsigned>(2 * k + 1), p.workspace.max.y() - g);
-  }
-  space->setBounds(bounds);
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker(std::make_shared<Validity>(si, p));
-  si->setMotionValidator(std::make_shared<Motion>(si, p));
-  if (options.min_step_fraction < 1.0) {
-    const double fraction = options.min_step_fraction;
-    si->setValidStateSamplerAllocator(
-        [fraction](const ob::SpaceInformation* s) { return std::make_shared<MultiScaleSampler>(s, fraction); });
-  }
-  si->setup();
+  // The planning problem in R^{2|S|}, then the planner's run within its budget.
+  const auto space = joint_space(p);
+  const ob::SpaceInformationPtr si = space_information(space, p, options);
   ob::ScopedState<> s(space), g(space);
   pack(start, s.get());
   pack(goal, g.get());
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(s, g, 1e-9);
-  ob::PlannerPtr planner;
-  if (options.algorithm == PlannerAlgorithm::kEst) {
-    auto est = std::make_shared<og::EST>(si);
-    if (options.range_m > 0.0) est->setRange(options.range_m);
-    planner = est;
-  } else {
-    auto rrt = std::make_shared<og::RRTConnect>(si);
-    if (options.range_m > 0.0) rrt->setRange(options.range_m);
-    planner = rrt;
-  }
-  planner->setProblemDefinition(pdef);
-  planner->setup();
-
-  const auto budget = static_cast<long>(options.time_limit_s * options.iterations_per_second);
-  long iterations = 0;
+  const ob::PlannerPtr planner = make_planner(si, pdef, options);
   const auto t0 = std::chrono::steady_clock::now();
-  const double wall_cap = 20.0 * options.time_limit_s;
-  const ob::PlannerTerminationCondition stop([&] {
-    return ++iterations > budget ||
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > wall_cap;
-  });
-  const ob::PlannerStatus status = planner->solve(stop);
+  const ob::PlannerStatus status = solve_within_budget(*planner, options, t0);
   plan.status = status.asString();
   const auto finish = [&] {
     plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -344,94 +377,23 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
   // path stays valid; the simplifier's randomness comes from OMPL's seeded generator.
   og::PathSimplifier simplifier(si);
   simplifier.simplifyMax(*path);
-  for (unsigned k = 0; k < static_cast<unsigned>(path->getStateCount()); ++k) plan.path.push_back(unpack(path->getState(k), m));
+  plan.path = waypoints(*path, m);
   plan.exact = status == ob::PlannerStatus::EXACT_SOLUTION;
-  // Exact or approximate, an escape must bring S closer to its goals (by the field's progress step), or
-  // the executive would replan the same non-move forever; and it must end where the field can take
-  // over: clear of every barrier (d_ij ≥ s̲, d_ik ≥ s̲_o with the funnel's slack), so that only the goal
-  // term acts and the field starts from rest without a stiff transient. Ends inside a barrier's range
-  // made the field's first steps so stiff that the Lyapunov monitor flagged them (Scene 1, 4 robots,
-  // seeds 12 and 18: a robot left 1 cm² from a stationary one got v_r ≈ 100 m/s from the barrier's
-  // gradient). When the solution's end is not such a point, two prefixes qualify (a prefix of a valid
-  // straight motion is valid; the certifier re-checks whatever is executed): the solution cut back
-  // along its last segments to its last such point, and the tree path to the tree's vertex nearest the
-  // goals that is such a point (approximate solutions end at the vertex nearest the goals, often beside
-  // a parked robot in a corridor, while the tree holds many others). The one nearer the goals is taken.
-  //
-  // "Nearer the goals" is the summed route distance (EscapeProblem::route_distance) when the problem
-  // has one that is finite at the start, else the summed Euclidean distance. An exact plan ends at the
-  // goals, nearest in either sense: it is judged without building the route distances.
-  if (plan.exact && goal_distance(p, plan.path.back()) < goal_distance(p, start) - p.min_progress_m &&
-      field_safe(p, plan.path.back(), true)) {
+
+  // Accept the solution when its end makes progress and is clear of every barrier; otherwise take the
+  // better of two prefixes that do (escape_solution.hpp gives the reasons).
+  if (plan.exact && detail::exact_end_accepted(p, plan.path.back(), start)) {
     plan.found = true;
     return finish();
   }
-  const auto route_sum = [&](const std::vector<Vec2>& q) {
-    double sum = 0.0;
-    for (std::size_t k = 0; k < m; ++k) sum += p.route_distance(k, q[k]);
-    return sum;
-  };
-  const bool by_route = p.route_distance && std::isfinite(route_sum(start));
-  const auto metric = [&](const std::vector<Vec2>& q) { return by_route ? route_sum(q) : goal_distance(p, q); };
-  const double needed = metric(start) - p.min_progress_m;
-  const auto acceptable = [&](const std::vector<Vec2>& q) { return metric(q) < needed && field_safe(p, q, true); };
-  if (!plan.exact && acceptable(plan.path.back())) {
+  const detail::EscapeProgress progress(p, start);
+  if (!plan.exact && progress.acceptable(plan.path.back())) {
     plan.found = true;
     return finish();
   }
-  std::vector<std::vector<Vec2>> cut_back;
-  for (std::size_t k = plan.path.size() - 1; k >= 1 && cut_back.empty(); --k) {
-    // Walk back along segment k−1 → k in 1/32 steps, from its end (excluded: already refused); then
-    // bisect between the acceptable step and the refused one after it, so that a long segment does
-    // not give up up to 1/32 of its length.
-    const auto at = [&](double f) {
-      std::vector<Vec2> q(m);
-      for (std::size_t r = 0; r < m; ++r) q[r] = plan.path[k - 1][r] + f * (plan.path[k][r] - plan.path[k - 1][r]);
-      return q;
-    };
-    for (int step = 31; step >= 0 && cut_back.empty(); --step) {
-      double good = step / 32.0, bad = (step + 1) / 32.0;
-      if (!acceptable(at(good))) continue;
-      for (int halving = 0; halving < 20; ++halving) {
-        const double mid = 0.5 * (good + bad);
-        (acceptable(at(mid)) ? good : bad) = mid;
-      }
-      cut_back.assign(plan.path.begin(), plan.path.begin() + static_cast<std::ptrdiff_t>(k));
-      if (good > 0.0) cut_back.push_back(at(good));
-    }
-  }
-  ob::PlannerData data(si);
-  planner->getPlannerData(data);
-  std::vector<std::vector<Vec2>> from_tree = best_tree_path(data, p, metric, acceptable, 4096);
-  if (from_tree.size() >= 2) {
-    og::PathGeometric shortcut(si);
-    ob::ScopedState<> state(space);
-    for (const auto& q : from_tree) {
-      pack(q, state.get());
-      shortcut.append(state.get());  // appends a copy
-    }
-    simplifier.simplifyMax(shortcut);  // keeps both ends
-    from_tree.clear();
-    for (unsigned k = 0; k < static_cast<unsigned>(shortcut.getStateCount()); ++k) from_tree.push_back(unpack(shortcut.getState(k), m));
-  }
-  const auto end_distance = [&](const std::vector<std::vector<Vec2>>& candidate) {
-    return candidate.size() >= 2 ? metric(candidate.back()) : std::numeric_limits<double>::infinity();
-  };
-  plan.exact = false;
-  if (std::isfinite(end_distance(cut_back)) && end_distance(cut_back) <= end_distance(from_tree)) {
-    plan.path = std::move(cut_back);
-    plan.status += " (cut back to a point clear of every barrier)";
-  } else if (std::isfinite(end_distance(from_tree))) {
-    plan.path = std::move(from_tree);
-    plan.status += " (the tree's vertex nearest the goals clear of every barrier)";
-  } else {
-    plan.status = metric(plan.path.back()) < needed
-                      ? "the plan ends within a barrier's range and no point of the plan or the tree with progress is clear of every barrier"
-                      : "the path does not bring the robots closer to their goals, and no point of the tree with progress is clear of every barrier";
-    plan.path.clear();
-    return finish();
-  }
-  plan.found = true;
+  detail::JointPath cut_back = detail::cut_back_to_acceptable(plan.path, m, progress);
+  detail::JointPath from_tree = tree_prefix(si, *planner, simplifier, p, progress);
+  plan.found = detail::adopt_best_prefix(plan, std::move(cut_back), std::move(from_tree), progress);
   return finish();
 }
 

@@ -13,7 +13,6 @@
 namespace certnav {
 namespace {
 
-constexpr double kSettle_s = 1.0;  // PPC keeps tracking the path's end this long before the field resumes
 // Blockers are looked for on the routes of the kRouted unarrived robots nearest their goals (the ones
 // the order's first subsets hold), blockers of the nearest first.
 constexpr std::size_t kRouted = 3;
@@ -179,9 +178,8 @@ std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Ve
   }
   call.executed = true;
   record_.planner_calls.push_back(call);
-  TimedPath path(plan.path, params_.ppc.path_speed_m_s);
-  const double duration = path.duration_s();
-  EscapeMotion motion{std::move(path), c.subset, x, t, t + duration + kSettle_s};
+  EscapeMotion motion = escape_motion(plan.path, c.subset, x, t, params_.ppc.path_speed_m_s);
+  const double duration = motion.path.duration_s();
   ++record_.escapes;
   say(fmt::format("t = {:.1f} s: escape {} certified for robots {} ({} waypoints, {:.1f} s of path, planning {:.2f} s so far)", t,
                   record_.escapes, fmt::join(c.subset, ","), plan.path.size(), duration, record_.planning_time_s));

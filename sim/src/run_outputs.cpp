@@ -2,6 +2,7 @@
 
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/lib/atomic_file.hpp"
+#include "certnav/lib/file_digest.hpp"
 #include "certnav/lib/obstacle_geometry.hpp"
 #include "certnav/version.hpp"
 
@@ -111,13 +112,38 @@ nlohmann::json run_summary(const Scene& scene, const SimulationResult& r, const 
   return s;
 }
 
+RunManifest run_manifest(const Scene& scene, const World& world, const RunDescription& run) {
+  RunManifest m;
+  m.certnav_version = kVersion;
+  const auto input = [&](const char* role, const std::string& path) {
+    const std::string absolute = std::filesystem::absolute(path).lexically_normal().string();
+    const auto digest = file_sha256(absolute);
+    if (digest) m.inputs.push_back({role, absolute, *digest});
+  };
+  if (!scene.file.empty()) input("scene", scene.file);
+  if (scene.map) input("map_yaml", scene.map->yaml_path);
+  if (world.map_header) input("map_image", world.map_header->image_file);
+  m.method = run.method;
+  m.law = run.law == ControlLaw::kPrinted ? "printed" : "corrected";
+  m.planner = run.method == Method::kCentralized ? run.planner : "";
+  m.seed = run.seed;
+  m.robots = run.robots;
+  m.timeout_s = run.timeout_s;
+  m.planning_budget_s = run.planning_budget_s;
+  return m;
+}
+
 void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, const World& world,
                        const SimulationResult& result, const RunDescription& run) {
+  RunManifest manifest = run_manifest(scene, world, run);
+  const auto write = [&](const std::string& name, const std::string& content) {
+    write_file_atomically(dir / name, content);
+    manifest.outputs.emplace_back(name, sha256_hex(content));
+  };
   // scene.resolved.json: the map referenced by an absolute path so the run can be re-checked anywhere.
-  nlohmann::json resolved = scene_to_json(scene);
-  if (scene.map) resolved["map"]["yaml"] = std::filesystem::absolute(scene.map->yaml_path).lexically_normal().string();
+  nlohmann::json resolved = resolved_scene_json(scene);
   resolved["resolved"] = world_to_json(world);
-  write_file_atomically(dir / run_files::kResolvedScene, resolved.dump(2) + "\n");
+  write(run_files::kResolvedScene, resolved.dump(2) + "\n");
 
   std::string csv = trace_columns::header(scene.robots.size()) + "\n";
   for (const TraceRow& row : result.trace) {
@@ -125,15 +151,17 @@ void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, con
     for (double v : row.state) csv += fmt::format(",{:.17g}", v);
     csv += '\n';
   }
-  write_file_atomically(dir / run_files::kTrace, csv);
+  write(run_files::kTrace, csv);
 
   std::string events;
   for (const MonitorEvent& e : result.events) events += event_to_json(e).dump() + "\n";
-  write_file_atomically(dir / run_files::kEvents, events);
+  write(run_files::kEvents, events);
   for (std::size_t k = 0; k < result.executive.certificates.size(); ++k) {
-    write_file_atomically(dir / run_files::certificate(k), certificate_to_json(result.executive.certificates[k]).dump(2) + "\n");
+    write(run_files::certificate(k), certificate_to_json(result.executive.certificates[k]).dump(2) + "\n");
   }
-  write_file_atomically(dir / run_files::kSummary, run_summary(scene, result, run).dump(2) + "\n");
+  write(run_files::kSummary, run_summary(scene, result, run).dump(2) + "\n");
+  // Last: a directory with a manifest is complete.
+  write_file_atomically(dir / run_files::kManifest, manifest_to_json(manifest).dump(2) + "\n");
 }
 
 }  // namespace certnav

@@ -69,7 +69,8 @@ TEST(Faults, ThePlannerRunningOutOfBudgetEndsTheRunAsATimeoutThatCheckAccepts) {
   EXPECT_EQ(s["status"], "timeout");
   EXPECT_EQ(s["escapes"], 0);
   EXPECT_NE(read_text(out / "events.jsonl").find("\"planning_budget\""), std::string::npos);
-  EXPECT_EQ(run_certnav({"check", out.string()}).exit_code, 0);
+  const auto check = test::expect_check_sound(out.string(), false);  // consistent, and not a success
+  EXPECT_NE(check.exit_code, -100) << check.output;
 }
 
 TEST(Faults, TheEscapeCapEndsTheRunAsATimeoutWithItsEventNotAsADeadlock) {
@@ -86,7 +87,8 @@ TEST(Faults, TheEscapeCapEndsTheRunAsATimeoutWithItsEventNotAsADeadlock) {
   EXPECT_EQ(s["status"], "timeout");
   EXPECT_EQ(s["escapes"], 2);
   EXPECT_NE(read_text(out / "events.jsonl").find("\"escape_cap\""), std::string::npos);
-  EXPECT_EQ(run_certnav({"check", out.string()}).exit_code, 0);
+  const auto check = test::expect_check_sound(out.string(), false);
+  EXPECT_NE(check.exit_code, -100) << check.output;
 }
 
 TEST(Faults, AnIntegratorFailureIsReportedWithExitCode3AndAReadableRun) {
@@ -102,7 +104,8 @@ TEST(Faults, AnIntegratorFailureIsReportedWithExitCode3AndAReadableRun) {
   const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
   EXPECT_EQ(s["status"], "integrator_failure");
   EXPECT_NE(read_text(out / "events.jsonl").find("integrator_failure"), std::string::npos);
-  EXPECT_EQ(run_certnav({"check", out.string()}).exit_code, 0);  // what was written is consistent
+  const auto check = test::expect_check_sound(out.string(), false);  // what was written is consistent
+  EXPECT_NE(check.exit_code, -100) << check.output;
 }
 
 TEST(Faults, ARunKilledWhileItWritesLeavesNoCorruptFile) {
@@ -123,8 +126,11 @@ TEST(Faults, ARunKilledWhileItWritesLeavesNoCorruptFile) {
     waitpid(pid, &status, 0);
     if (std::filesystem::exists(out / "summary.json")) {
       const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));  // complete JSON
-      EXPECT_EQ(run_certnav({"check", out.string()}).exit_code, 0) << "killed after " << delay_ms << " ms";
       (void)s;
+    }
+    if (std::filesystem::exists(out / "manifest.json")) {  // written last: the run is complete
+      const auto check = test::expect_check_sound(out.string(), true);
+      EXPECT_NE(check.exit_code, -100) << "killed after " << delay_ms << " ms\n" << check.output;
     }
     for (const char* name : {"scene.resolved.json", "events.jsonl"}) {
       if (!std::filesystem::exists(out / name)) continue;

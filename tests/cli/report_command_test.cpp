@@ -49,7 +49,7 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   const std::string page = read_text(dir.path() / "report" / "index.html");
   // Self-contained: nothing is fetched (no remote or local src/href but the figure files' links).
   EXPECT_EQ(std::regex_search(page, std::regex(R"(src="(https?:|/|\.))")), false);
-  EXPECT_NE(page.find("every claim holds"), std::string::npos);
+  EXPECT_NE(page.find("certnav check: every claim recomputed and holds"), std::string::npos);
   EXPECT_NE(page.find("certificates/escape-000.json"), std::string::npos);
   EXPECT_NE(page.find("<td>scene1</td><td>4</td><td>hybrid</td><td>2/2</td>"), std::string::npos);
 

@@ -36,3 +36,18 @@ inline RunResult run_certnav(const std::vector<std::string>& args) {
 }
 
 }  // namespace certnav::test
+
+namespace certnav::test {
+
+/// \brief `certnav check DIR` on a genuine run: every claim recomputed and holding; exit 0 when the run
+/// succeeded, 1 otherwise (a run that did not succeed is not evidence of success, however sound).
+inline RunResult expect_check_sound(const std::string& dir, bool succeeded) {
+  RunResult check = run_certnav({"check", dir});
+  const std::string verdict = succeeded ? "check: every claim holds" : "check: FAILED: 0 claims fail, 0 not checked";
+  if (check.exit_code != (succeeded ? 0 : 1) || check.output.find(verdict) == std::string::npos) {
+    check.exit_code = -100;  // the caller's EXPECT shows the output
+  }
+  return check;
+}
+
+}  // namespace certnav::test

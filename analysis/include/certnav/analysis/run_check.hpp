@@ -1,10 +1,17 @@
 #pragma once
-// `certnav check DIR`: re-checks a run directory offline, independently of the simulator that wrote it.
-// From scene.resolved.json it rebuilds the exact obstacles; from trace.csv it recomputes the exact
-// clearance of every robot at every row; it compares those with the claims of summary.json and the
-// events of events.jsonl, and re-verifies every escape certificate from its file. Each claim gets a verdict.
+// `certnav check DIR`: re-checks a run directory offline, trusting none of the run's claims. From the
+// manifest it verifies every output file's bytes and re-reads the scene the run names (its bytes, and
+// the scene it resolves to against scene.resolved.json); it rebuilds the exact obstacles and the
+// certified disc cover; it reconstructs every executed escape from the trace and ties its certificate
+// to the run; it replays the trace through the closed loop of the scene (step defects) and through every
+// monitor (safety at and between rows, Lyapunov with the actual disturbance, funnel, disturbance,
+// workspace, barrier margins); and it compares every claim of summary.json and events.jsonl with what it
+// found. Each claim gets a verdict; a claim it cannot recompute is "not checked", never "holds".
+
+#include "certnav/analysis/run_record.hpp"
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,11 +21,16 @@ struct ClaimVerdict {
   std::string claim;
   bool holds = false;
   std::string detail;
+  bool checked = true;  ///< false: the claim could not be recomputed (it does not hold as evidence)
 };
 
 struct RunCheckReport {
   std::vector<ClaimVerdict> verdicts;
+  std::optional<RunStatus> status;  ///< the run's status, as checked
+  /// \brief Every claim recomputed and holding.
   [[nodiscard]] bool all_hold() const;
+  /// \brief all_hold() and the run succeeded: exit code 0 of `certnav check`.
+  [[nodiscard]] bool passed() const { return all_hold() && status == RunStatus::kSuccess; }
 };
 
 /// \brief Checks the run in `dir`; missing or malformed files are InputErrors (exit code 2).

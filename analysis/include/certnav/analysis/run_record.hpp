@@ -8,10 +8,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace certnav {
@@ -63,6 +65,7 @@ std::vector<MonitorEvent> read_events(const std::filesystem::path& file);
 
 /// \brief The files of a run directory.
 namespace run_files {
+inline constexpr const char* kManifest = "manifest.json";
 inline constexpr const char* kSummary = "summary.json";
 inline constexpr const char* kTrace = "trace.csv";
 inline constexpr const char* kEvents = "events.jsonl";
@@ -74,6 +77,33 @@ std::string certificate(std::size_t index);
 /// \brief The scene of a run directory, read from its scene.resolved.json (the run's own copy of every
 /// parameter it used; the map by absolute path). InputError for a missing or malformed file.
 Scene load_resolved_scene(const std::filesystem::path& run_dir);
+
+/// \brief The scene as scene.resolved.json holds it (without its "resolved" import figures): every
+/// value explicit, the map by its absolute path, so that the scene a run names can be compared with it.
+nlohmann::json resolved_scene_json(const Scene& scene);
+
+/// \brief manifest.json: what a run was made of and what it wrote.
+struct RunManifest {
+  struct Input {
+    std::string role;    ///< "scene", "map_yaml" or "map_image"
+    std::string path;    ///< absolute
+    std::string sha256;
+  };
+  std::string certnav_version;
+  std::vector<Input> inputs;
+  // The invocation: with the scene file, enough to run it again.
+  Method method = Method::kField;
+  std::string law = "corrected";
+  std::string planner;             ///< the centralized baseline's planner ("" for the other methods)
+  std::uint64_t seed = 1;
+  std::size_t robots = 0;          ///< the scene's first N robots (0: all)
+  std::optional<double> timeout_s;
+  std::optional<double> planning_budget_s;
+  std::vector<std::pair<std::string, std::string>> outputs;  ///< file (relative to the run), SHA-256
+};
+nlohmann::json manifest_to_json(const RunManifest& manifest);
+/// \throws InputError naming the file and the field.
+RunManifest manifest_from_json(const nlohmann::json& document, const std::string& file);
 
 /// \brief trace.csv: "t,phase,x0,y0,vx0,vy0,x1,..." and one row per accepted integrator step.
 namespace trace_columns {

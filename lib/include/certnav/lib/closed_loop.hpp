@@ -20,12 +20,19 @@ namespace certnav {
 
 /// \brief An escape being executed: the certified path from its start time, who moves, who holds.
 struct EscapeMotion {
+  /// PPC keeps tracking the path's end this long before the field resumes.
+  static constexpr double kSettle_s = 1.0;
   TimedPath path;
   std::vector<int> moving;   ///< robot of each path slot
   std::vector<Vec2> hold;    ///< every robot's position at the start (the stationary ones hold it)
   double start_s = 0.0;
   double end_s = 0.0;        ///< the path's end plus the settling time
 };
+
+/// \brief The escape of a certified path (path[k][m]: robot moving[m] at waypoint k), timed at
+/// `path_speed_m_s` (DESIGN §1.3), starting at t with every robot at `positions`.
+EscapeMotion escape_motion(std::vector<std::vector<Vec2>> path, std::vector<int> moving, std::vector<Vec2> positions, double t,
+                           double path_speed_m_s);
 
 class ClosedLoop final : public OdeSystem {
  public:

@@ -61,6 +61,11 @@ class FieldPolicy {
   /// \brief The bound of V̇ under ‖f_i‖ ≤ λ‖v_i‖: B = −Σ_i [‖v_ri‖² + (k_v/2)‖e_vi‖² − λ²‖v_i‖²/(2k_v)].
   [[nodiscard]] double lyapunov_rate_bound(const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref, double lambda) const;
 
+  /// \brief The same bound with the actual disturbances f_i instead of λ‖v_i‖ (what `certnav check` uses:
+  /// the disturbance is deterministic from the seed): −Σ_i [‖v_ri‖² + (k_v/2)‖e_vi‖² − ‖f_i‖²/(2k_v)] ≥ V̇.
+  [[nodiscard]] double lyapunov_rate_bound(const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref,
+                                           const std::vector<Vec2>& force) const;
+
   /// \brief Φ(x) (minus the constant 1/β̄ of every pair out of range).
   [[nodiscard]] double potential(const std::vector<Vec2>& x) const;
 

@@ -3,6 +3,7 @@
 // certificates, each written atomically, in the schema of analysis/run_record.hpp that `certnav check`,
 // `report` and `bench` read.
 
+#include "certnav/analysis/run_record.hpp"
 #include "certnav/lib/disc_cover.hpp"
 #include "certnav/lib/scene.hpp"
 #include "certnav/lib/world.hpp"
@@ -11,21 +12,35 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace certnav {
 
 struct RunDescription {
   Method method = Method::kField;
+  ControlLaw law = ControlLaw::kCorrected;
   std::string planner;  ///< "est" or "rrt-connect" for the planning methods; empty for "field"
   std::uint64_t seed = 0;
   double wall_time_s = 0.0;
   const DiscCover* cover = nullptr;
   const CoverCertificate* cover_certificate = nullptr;
+  /// The scene file's robot count was cut to the first `robots` (0: all), and these limits replaced
+  /// the scene's (the command line's --timeout, --planning-budget).
+  std::size_t robots = 0;
+  std::optional<double> timeout_s;
+  std::optional<double> planning_budget_s;
 };
 
 /// \brief summary.json's content (wall_time_s is the only field that varies between identical runs).
 nlohmann::json run_summary(const Scene& scene, const SimulationResult& result, const RunDescription& run);
+
+/// \brief manifest.json: what the run was made of and what it wrote — the SHA-256 of every input byte
+/// (scene file, map YAML, map image) and of every output file, the invocation (method, law, planner,
+/// seed, robots, the limits given on the command line) and certnav's version. `certnav check` verifies
+/// it and re-resolves the scene from it; `certnav check --rerun` re-runs it.
+/// The outputs are filled in by write_run_outputs as it writes them.
+RunManifest run_manifest(const Scene& scene, const World& world, const RunDescription& run);
 
 /// \brief The versions of certnav and of every library it was built with.
 nlohmann::json library_versions();

@@ -1,0 +1,156 @@
+#include "escape_claims.hpp"
+
+#include "certnav/certificates/tube_certificate.hpp"
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace certnav {
+namespace {
+
+struct EscapeRows {
+  std::size_t first, last;  // escape rows [first, last]
+};
+
+std::vector<EscapeRows> escape_segments(const RunTrace& trace) {
+  std::vector<EscapeRows> segments;
+  for (std::size_t k = 0; k < trace.phase.size(); ++k) {
+    if (trace.phase[k] != trace_columns::kEscape) continue;
+    if (segments.empty() || segments.back().last + 1 != k) {
+      segments.push_back({k, k});
+    } else {
+      segments.back().last = k;
+    }
+  }
+  return segments;
+}
+
+// The executed planner calls of the summary, in order: (time, certificate file).
+std::vector<std::pair<double, std::string>> executed_calls(const nlohmann::json& summary) {
+  std::vector<std::pair<double, std::string>> calls;
+  if (!summary.contains(summary_fields::kPlannerCalls) || !summary[summary_fields::kPlannerCalls].is_array()) return calls;
+  for (const auto& call : summary[summary_fields::kPlannerCalls]) {
+    if (!call.is_object() || !call.value("executed", false)) continue;
+    const bool named = call.contains("certificate") && call["certificate"].is_string() && call.contains("t") && call["t"].is_number();
+    calls.emplace_back(named ? call["t"].get<double>() : std::nan(""), named ? call["certificate"].get<std::string>() : std::string());
+  }
+  return calls;
+}
+
+// What ties certificate `c` to the trace row `row` of this run; empty when everything does.
+std::string tie_to_run(const TubeCertificate& c, const PreparedScene& prepared, const Funnel& funnel, const RunTrace& trace,
+                       std::size_t row) {
+  const EscapeRequest& r = c.request;
+  const std::size_t n = prepared.scene.robots.size();
+  if (r.radii != prepared.radii()) return "its radii are not the scene's";
+  if (r.tau_m != funnel.tau_m || r.rho_m != funnel.rho_m) {
+    return fmt::format("tau {} / rho {} m, the scene's funnel is tau {} / rho {} m", r.tau_m, r.rho_m, funnel.tau_m, funnel.rho_m);
+  }
+  const Box& w = prepared.world.workspace;
+  if (r.workspace.min != w.min || r.workspace.max != w.max) return "its workspace is not the scene's";
+  std::set<int> robots(r.moving.begin(), r.moving.end());
+  robots.insert(r.stationary.begin(), r.stationary.end());
+  if (robots.size() != n || r.moving.size() + r.stationary.size() != n || *robots.begin() != 0 || *robots.rbegin() != static_cast<int>(n) - 1) {
+    return "moving and stationary robots are not a partition of the scene's robots";
+  }
+  if (r.path.empty() || r.stationary_positions.size() != r.stationary.size()) return "no path, or held positions missing";
+  for (std::size_t m = 0; m < r.moving.size(); ++m) {
+    const auto i = static_cast<std::size_t>(r.moving[m]);
+    if (r.path.front().size() != r.moving.size() || r.path.front()[m] != trace.x[row][i]) {
+      return fmt::format("robot {}'s path does not start where the trace has it at t = {}", i, trace.t[row]);
+    }
+  }
+  for (std::size_t s = 0; s < r.stationary.size(); ++s) {
+    const auto j = static_cast<std::size_t>(r.stationary[s]);
+    if (r.stationary_positions[s] != trace.x[row][j]) return fmt::format("robot {} holds elsewhere than the trace has it", j);
+  }
+  return {};
+}
+
+bool has_event(const std::vector<MonitorEvent>& events, EventType type, double t) {
+  return std::any_of(events.begin(), events.end(), [&](const MonitorEvent& e) { return e.type == type && e.t == t; });
+}
+
+}  // namespace
+
+EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::json& summary, const PreparedScene& prepared,
+                           const Funnel& funnel, const RunTrace& trace, const std::vector<MonitorEvent>& events) {
+  EscapeClaims out;
+  const auto add = [&](std::string claim, bool holds, std::string detail) { out.verdicts.push_back({std::move(claim), holds, std::move(detail)}); };
+  // Every certificate of the run, re-verified from its file against the exact obstacles.
+  std::size_t certificates = 0, rechecked = 0;
+  if (summary.contains(summary_fields::kCertificates) && summary[summary_fields::kCertificates].is_array()) {
+    for (const auto& name : summary[summary_fields::kCertificates]) {
+      ++certificates;
+      const std::string file = name.is_string() ? name.get<std::string>() : std::string();
+      const std::string disagreement = file.empty() ? "not a file name" : recheck_certificate(prepared.world.geometry, dir / file);
+      rechecked += disagreement.empty() ? 1U : 0U;
+      if (!disagreement.empty()) add("certificate " + file, false, disagreement);
+    }
+  }
+  const auto certifications = std::count_if(events.begin(), events.end(), [](const MonitorEvent& e) {
+    return e.type == EventType::kEscapeCertified || e.type == EventType::kEscapeRejected;
+  });
+  add("certificates.rechecked", rechecked == certificates && static_cast<std::size_t>(certifications) == certificates,
+      fmt::format("{} of {} certificate files re-verified against the exact obstacles; {} certification events", rechecked, certificates,
+                  certifications));
+
+  const std::vector<EscapeRows> segments = escape_segments(trace);
+  const auto calls = executed_calls(summary);
+  const long claimed = summary.value(summary_fields::kEscapes, -1L);
+  add("escapes.executed", segments.size() == calls.size() && static_cast<long>(segments.size()) == claimed,
+      fmt::format("{} runs of escape rows in the trace, {} executed planner calls, {} escapes claimed", segments.size(), calls.size(), claimed));
+  const std::size_t pairs = std::min(segments.size(), calls.size());
+  for (std::size_t j = 0; j < pairs; ++j) {
+    const std::string claim = fmt::format("escape {}", j);
+    const EscapeRows& s = segments[j];
+    if (s.first == 0) {
+      add(claim, false, "the trace starts in an escape");
+      continue;
+    }
+    const std::size_t call_row = s.first - 1;
+    const auto& [t_call, file] = calls[j];
+    TubeCertificate certificate;
+    try {
+      certificate = certificate_from_json(parse_json_file((dir / file).string()), (dir / file).string());
+    } catch (const InputError& e) {
+      add(claim, false, e.what());
+      continue;
+    }
+    std::string problem;
+    if (t_call != trace.t[call_row]) problem = fmt::format("its planner call at t = {} is not the row before its escape rows (t = {})", t_call, trace.t[call_row]);
+    if (problem.empty() && !certificate.certified) problem = file + " is not certified";
+    if (problem.empty()) problem = tie_to_run(certificate, prepared, funnel, trace, call_row);
+    if (!problem.empty()) {
+      add(claim, false, problem);
+      continue;
+    }
+    ReplayEscape e{call_row, s.last,
+                   escape_motion(certificate.request.path, certificate.request.moving, trace.x[call_row], t_call,
+                                 prepared.scene.parameters.ppc.path_speed_m_s)};
+    // It ends where the run ends escapes: at the path's end plus the settling time (or where the run ended).
+    const double end = std::min(e.motion.end_s, prepared.scene.parameters.executive.timeout_s);
+    const bool completed = std::fabs(trace.t[s.last] - end) <= 1e-9 * (1.0 + end);
+    const bool cut_short = s.last + 1 == trace.t.size() && trace.t[s.last] < end;
+    if (!completed && !cut_short) {
+      add(claim, false, fmt::format("its escape rows end at t = {}, its timed path at t = {}", trace.t[s.last], end));
+      continue;
+    }
+    if (completed && !has_event(events, EventType::kEscapeEnd, trace.t[s.last])) {
+      add(claim, false, fmt::format("no escape_end event at t = {}", trace.t[s.last]));
+      continue;
+    }
+    add(claim, true,
+        fmt::format("{}: robots {} from t = {} to {}, certificate re-verified and tied to the trace", file,
+                    nlohmann::json(certificate.request.moving).dump(), t_call, trace.t[s.last]));
+    out.escapes.push_back(std::move(e));
+  }
+  return out;
+}
+
+}  // namespace certnav

@@ -1,0 +1,239 @@
+#include "trace_replay.hpp"
+
+#include "certnav/lib/disturbance.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace certnav {
+namespace {
+
+std::vector<double> state_of(const RunTrace& trace, std::size_t k) {
+  std::vector<double> y;
+  y.reserve(4 * trace.x[k].size());
+  for (std::size_t i = 0; i < trace.x[k].size(); ++i) y.insert(y.end(), {trace.x[k][i].x(), trace.x[k][i].y(), trace.v[k][i].x(), trace.v[k][i].y()});
+  return y;
+}
+
+// The positions of the cubic Hermite interpolant of one step, as the safety monitor reads a step's
+// polynomial: p(τ) = x_b + v_b τ + c₂τ² + c₃τ³ with τ = t − t_b, matching x and v at both rows.
+class HermitePositions final : public StepPolynomial {
+ public:
+  HermitePositions(double ta, double tb, const std::vector<Vec2>& xa, const std::vector<Vec2>& va, const std::vector<Vec2>& xb,
+                   const std::vector<Vec2>& vb)
+      : tb_(tb), xb_(xb), vb_(vb), c2_(xa.size()), c3_(xa.size()) {
+    const double h = tb - ta;
+    for (std::size_t i = 0; i < xa.size(); ++i) {
+      const Vec2 d = xa[i] - xb[i] + vb[i] * h;  // c₂h² − c₃h³
+      const Vec2 e = va[i] - vb[i];               // −2c₂h + 3c₃h²
+      c3_[i] = (e + 2.0 * d / h) / (h * h);
+      c2_[i] = d / (h * h) + c3_[i] * h;
+    }
+  }
+  [[nodiscard]] int order() const override { return 3; }
+  void position_derivative(double t, int k, std::vector<Vec2>& out) const override {
+    const double s = t - tb_;
+    out.resize(xb_.size());
+    for (std::size_t i = 0; i < xb_.size(); ++i) {
+      switch (k) {
+        case 0: out[i] = xb_[i] + s * (vb_[i] + s * (c2_[i] + s * c3_[i])); break;
+        case 1: out[i] = vb_[i] + s * (2.0 * c2_[i] + 3.0 * s * c3_[i]); break;
+        case 2: out[i] = 2.0 * c2_[i] + 6.0 * s * c3_[i]; break;
+        case 3: out[i] = 6.0 * c3_[i]; break;
+        default: out[i] = Vec2::Zero();
+      }
+    }
+  }
+
+ private:
+  double tb_;
+  const std::vector<Vec2>& xb_;
+  const std::vector<Vec2>& vb_;
+  std::vector<Vec2> c2_, c3_;
+};
+
+// The closed loop evaluated at one state: ẏ, and in field phases the Lyapunov bound with the actual
+// disturbance and V.
+struct Evaluation {
+  bool defined = true;
+  std::vector<double> ydot;
+  double bound = 0.0;
+  double v = 0.0;               ///< with_lyapunov only
+  std::vector<Vec2> v_ref;      ///< with_lyapunov only
+};
+
+class Replay {
+ public:
+  Replay(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law, std::uint64_t seed, const RunTrace& trace,
+         const std::vector<ReplayEscape>& escapes)
+      : p_(prepared.scene.parameters),
+        trace_(trace),
+        escapes_(escapes),
+        n_(prepared.scene.robots.size()),
+        policy_(p_.field, prepared.radii(), prepared.goals(), prepared.cover.discs),
+        disturbance_(p_.disturbance, n_, seed),
+        loop_(policy_, disturbance_, law, p_, prepared.goals(), funnel.rho_m),
+        monitors_{SafetyMonitor(prepared.world.geometry, prepared.radii()), LyapunovMonitor(policy_, p_.integrator),
+                  FunnelMonitor(funnel.rho_m), DisturbanceMonitor(p_.disturbance.lambda)},
+        workspace_(prepared.world.workspace),
+        radii_(prepared.radii()) {}
+
+  ReplayFindings run();
+
+ private:
+  std::optional<std::size_t> escape_of_step(std::size_t k) const;
+  void enter_phase(std::optional<std::size_t> escape);
+  Evaluation evaluate(double t, const std::vector<double>& y, bool with_lyapunov = false);
+  void step(std::size_t k);
+  void check_row(std::size_t k, bool field_or_switch);
+  std::vector<Vec2> forces(double t, const std::vector<Vec2>& v) const;
+
+  const Parameters& p_;
+  const RunTrace& trace_;
+  const std::vector<ReplayEscape>& escapes_;
+  std::size_t n_;
+  FieldPolicy policy_;
+  Disturbance disturbance_;
+  ClosedLoop loop_;
+  RunMonitors monitors_;
+  Box workspace_;
+  std::vector<double> radii_;
+  ReplayFindings f_;
+  std::optional<std::size_t> phase_;  // the escape being replayed, if any
+  double q_ = 0.0;                    // ∫ bound over the current field phase
+  std::vector<double> margins_;
+};
+
+std::optional<std::size_t> Replay::escape_of_step(std::size_t k) const {
+  for (std::size_t e = 0; e < escapes_.size(); ++e) {
+    if (escapes_[e].call_row < k && k <= escapes_[e].last_row) return e;
+  }
+  return std::nullopt;
+}
+
+void Replay::enter_phase(std::optional<std::size_t> escape) {
+  phase_ = escape;
+  if (escape) {
+    loop_.begin_escape(escapes_[*escape].motion);
+  } else {
+    loop_.end_escape();
+  }
+}
+
+std::vector<Vec2> Replay::forces(double t, const std::vector<Vec2>& v) const {
+  std::vector<Vec2> f(n_);
+  for (std::size_t i = 0; i < n_; ++i) f[i] = disturbance_.force(i, t, v[i]);
+  return f;
+}
+
+Evaluation Replay::evaluate(double t, const std::vector<double>& y, bool with_lyapunov) {
+  Evaluation e;
+  e.ydot.resize(y.size());
+  e.defined = loop_.derivative(t, y.data(), e.ydot.data());
+  if (!phase_) {
+    e.bound = policy_.lyapunov_rate_bound(loop_.velocities(), loop_.reference_velocities(), forces(t, loop_.velocities()));
+    if (with_lyapunov) {
+      e.v = loop_.lyapunov();
+      e.v_ref = loop_.reference_velocities();
+    }
+  }
+  return e;
+}
+
+// Row checks the run did not monitor: workspace containment, and the barrier margins where the field acts.
+void Replay::check_row(std::size_t k, bool field_or_switch) {
+  const std::vector<Vec2>& x = trace_.x[k];
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double r = radii_[i];
+    const bool inside = x[i].x() - r >= workspace_.min.x() && x[i].x() + r <= workspace_.max.x() && x[i].y() - r >= workspace_.min.y() &&
+                        x[i].y() + r <= workspace_.max.y();
+    if (!inside && f_.workspace_violations++ == 0) {
+      f_.first_workspace_violation = fmt::format("robot {} at [{:.6g}, {:.6g}] (t = {}) leaves the workspace", i, x[i].x(), x[i].y(), trace_.t[k]);
+    }
+  }
+  if (!field_or_switch) return;
+  policy_.min_margins(x, margins_);
+  for (double m : margins_) {
+    if (m < f_.min_barrier_margin) {
+      f_.min_barrier_margin = m;
+      f_.min_barrier_row = k;
+    }
+  }
+}
+
+void Replay::step(std::size_t k) {
+  const auto escape = escape_of_step(k);
+  if (escape != phase_) enter_phase(escape);
+  const double ta = trace_.t[k - 1], tb = trace_.t[k], h = tb - ta;
+  const std::vector<double> ya = state_of(trace_, k - 1), yb = state_of(trace_, k);
+  const Evaluation a = evaluate(ta, ya);
+  const Evaluation b = evaluate(tb, yb, true);
+  std::vector<double> ym(ya.size());
+  std::vector<double> slope(ya.size());
+  for (std::size_t c = 0; c < ya.size(); ++c) {
+    ym[c] = 0.5 * (ya[c] + yb[c]) + h / 8.0 * (a.ydot[c] - b.ydot[c]);
+    slope[c] = 1.5 * (yb[c] - ya[c]) / h - 0.25 * (a.ydot[c] + b.ydot[c]);
+  }
+  const Evaluation m = evaluate(0.5 * (ta + tb), ym);
+  if (!a.defined || !b.defined || !m.defined) ++f_.undefined_steps;
+  // The step's defect, per component in tolerances over the step: positions (ẋ = v, smooth in every
+  // phase) and velocities (the law and the disturbance; stiff near a funnel's boundary) apart.
+  StepDefect& worst_velocity = phase_ ? f_.velocity_escape : f_.velocity_field;
+  for (std::size_t c = 0; c < ya.size(); ++c) {
+    const double scale = p_.integrator.atol + p_.integrator.rtol * std::max(std::fabs(ya[c]), std::fabs(yb[c]));
+    const double defect = std::fabs(slope[c] - m.ydot[c]) * h / scale;
+    StepDefect& worst = c % 4 < 2 ? f_.position : worst_velocity;
+    if (!(defect <= worst.max)) worst = {std::isnan(defect) ? std::numeric_limits<double>::infinity() : defect, k};
+  }
+  // The monitors, fed as the run fed them.
+  const std::vector<Vec2>& xb = trace_.x[k];
+  if (!phase_) {
+    q_ += h / 6.0 * (a.bound + 4.0 * m.bound + b.bound);
+    monitors_.lyapunov.observe(tb, b.v, q_, xb, trace_.v[k], b.v_ref, f_.events);
+  }
+  const double cap = phase_ ? std::min(p_.ppc.max_step_s, p_.integrator.max_step_s) : p_.integrator.max_step_s;
+  monitors_.safety.at_step(ta, tb, xb, cap, f_.events);
+  std::vector<double> speed(n_);
+  for (std::size_t i = 0; i < n_; ++i) speed[i] = std::hypot(trace_.v[k][i].x(), trace_.v[k][i].y());
+  monitors_.disturbance.observe(tb, forces(tb, trace_.v[k]), speed, f_.events);
+  monitors_.safety.between_steps(ta, tb, HermitePositions(ta, tb, trace_.x[k - 1], trace_.v[k - 1], xb, trace_.v[k]), f_.events);
+  if (phase_) {
+    std::vector<Vec2> x_d(n_);
+    for (std::size_t i = 0; i < n_; ++i) x_d[i] = loop_.reference(i, tb).position;
+    monitors_.funnel.observe(tb, xb, x_d, false, f_.events);
+  }
+  const bool switch_row = phase_ && k == escapes_[*phase_].last_row;
+  check_row(k, !phase_ || switch_row);
+  if (switch_row) {  // the field resumes here: V and its integral start afresh
+    enter_phase(std::nullopt);
+    monitors_.lyapunov.restart(evaluate(tb, yb, true).v);
+    q_ = 0.0;
+  }
+}
+
+ReplayFindings Replay::run() {
+  if (trace_.t.empty()) return f_;
+  enter_phase(std::nullopt);
+  monitors_.lyapunov.restart(evaluate(trace_.t[0], state_of(trace_, 0), true).v);
+  monitors_.safety.start(trace_.x[0], f_.events);
+  check_row(0, true);
+  for (std::size_t k = 1; k < trace_.t.size(); ++k) {
+    if (!(trace_.t[k] > trace_.t[k - 1])) continue;  // (time must increase: a verdict of its own)
+    step(k);
+  }
+  f_.monitors = monitors_.summary();
+  return f_;
+}
+
+}  // namespace
+
+ReplayFindings replay_trace(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law, std::uint64_t seed,
+                            const RunTrace& trace, const std::vector<ReplayEscape>& escapes) {
+  return Replay(prepared, funnel, law, seed, trace, escapes).run();
+}
+
+}  // namespace certnav

@@ -1,0 +1,345 @@
+
+#include "certnav/analysis/bench_stats.hpp"
+#include "certnav/analysis/clearance.hpp"
+#include "certnav/analysis/run_record.hpp"
+#include "certnav/analysis/run_check.hpp"
+#include "certnav/analysis/run_trace.hpp"
+#include "certnav/lib/atomic_file.hpp"
+#include "certnav/lib/disc_cover.hpp"
+#include "certnav/lib/field_policy.hpp"
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
+#include "certnav/lib/scene.hpp"
+#include "certnav/lib/timed_path.hpp"
+#include "certnav/lib/world.hpp"
+#include "gnuplot.hpp"
+#include "svg_writer.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "report_parts.hpp"
+
+namespace certnav::report_parts {
+namespace {
+
+double decimal(const nlohmann::json& j) { return j.is_string() ? std::stod(j.get<std::string>()) : j.get<double>(); }
+
+struct Escape {
+  std::string file;
+  double t_start = 0.0;
+  std::vector<int> moved;
+  std::vector<std::vector<Vec2>> path;
+  std::map<int, Vec2> stationary;
+  nlohmann::json certificate;
+};
+
+// Everything a run's section shows, read once.
+struct RunView {
+  nlohmann::json summary;
+  Scene scene;
+  Parameters params;
+  World world;
+  std::size_t n;
+  std::vector<double> radii;
+  std::vector<Vec2> goals;
+  DiscCover cover;
+  bool has_trace;
+  RunTrace trace;
+  std::vector<Escape> escapes;
+  RunCheckReport check;
+  std::string prefix;
+};
+
+RunView load_run(const fs::path& dir, std::size_t index, const std::function<void(const std::string&)>& say) {
+  nlohmann::json summary = parse_json_file((dir / run_files::kSummary).string());
+  Scene scene = load_resolved_scene(dir);
+  const Parameters params = scene.parameters;
+  World world = build_world(scene);
+  const std::size_t n = scene.robots.size();
+  std::vector<double> radii;
+  std::vector<Vec2> goals;
+  for (const RobotSpec& r : scene.robots) {
+    radii.push_back(r.radius_m);
+    goals.push_back(r.goal);
+  }
+  say(fmt::format("report: {} ({} robots)", dir.string(), n));
+  DiscCover cover = build_disc_cover(world.geometry, {params.approx.epsilon_m, params.approx.max_disc_depth_m});
+  const bool has_trace = fs::exists(dir / "trace.csv");
+  RunTrace trace;
+  if (has_trace) trace = read_trace(dir / "trace.csv", n);
+
+  // Escapes: certificate files and when each started (the executed planner calls).
+  std::vector<Escape> escapes;
+  if (summary.contains("planner_calls")) {
+    for (const auto& call : summary["planner_calls"]) {
+      if (!call.value("executed", false) || !call["certificate"].is_string()) continue;
+      Escape e;
+      e.file = call["certificate"].get<std::string>();
+      e.t_start = call["t"].get<double>();
+      e.certificate = parse_json_file((dir / e.file).string());
+      for (const auto& r : e.certificate["robots_moved"]) e.moved.push_back(r.get<int>());
+      for (const auto& waypoint : e.certificate["path"]) {
+        std::vector<Vec2> q;
+        for (const auto& p : waypoint) q.emplace_back(decimal(p[0]), decimal(p[1]));
+        e.path.push_back(std::move(q));
+      }
+      for (const auto& s : e.certificate["stationary"]) {
+        e.stationary[s["robot"].get<int>()] = {decimal(s["position"][0]), decimal(s["position"][1])};
+      }
+      escapes.push_back(std::move(e));
+    }
+  }
+  RunCheckReport check;
+  if (has_trace) check = check_run(dir);
+  return {std::move(summary), std::move(scene), params, std::move(world), n, std::move(radii), std::move(goals), std::move(cover),
+          has_trace, std::move(trace), std::move(escapes), std::move(check),
+          fmt::format("run{}-", index)};
+}
+
+#define CERTNAV_RUN_VIEW \
+  [[maybe_unused]] const auto& [summary, scene, params, world, n, radii, goals, cover, has_trace, trace, escapes, check, prefix] = view
+
+std::string run_header(const fs::path& dir, const RunView& view) {
+  CERTNAV_RUN_VIEW;
+  std::string out;
+  const std::string status = summary.value("status", "?");
+  const long violations = summary.value("lyapunov_violations", 0L) + summary.value("safety_violations", 0L) +
+                          summary.value("disturbance_violations", 0L) + summary.value("funnel_violations", 0L);
+  out += fmt::format("<section><h2>Run {} — {} ({} robots, method {}, seed {})</h2>\n", html(dir.filename().string()),
+                     html(scene.name), n, html(summary.value("method", "?")), summary.value("seed", 0UL));
+  out += "<p>" + verdict_badge(status == "success", "solved", "status: " + status) + " " +
+         verdict_badge(violations == 0, "no monitor violation", fmt::format("{} monitor violations", violations)) + " " +
+         (has_trace ? verdict_badge(check.all_hold(), "certnav check: every claim recomputed and holds", "certnav check: a claim FAILS or is not checked")
+                    : std::string(R"(<span class="badge">trace not kept: offline check not re-run</span>)")) +
+         "</p>\n";
+  out += fmt::format(
+      "<table class=\"facts\"><tr><th>simulated</th><td>{:.1f} s</td><th>wall</th><td>{:.2f} s</td><th>planning</th><td>{:.3f} s</td></tr>"
+      "<tr><th>escapes</th><td>{}</td><th>min clearance to obstacles</th><td>{:.4g} m</td><th>min clearance between robots</th><td>{}</td></tr>"
+      "<tr><th>min funnel margin</th><td>{}</td><th>&rho; / &tau;</th><td>{}</td><th>integrator steps</th><td>{}</td></tr></table>\n",
+      summary.value("sim_time_s", 0.0), summary.value("wall_time_s", 0.0), summary.value("planning_time_s", 0.0), escapes.size(),
+      summary.value("min_clearance_obstacle_m", 0.0),
+      summary["min_clearance_robot_m"].is_number() ? fmt::format("{:.4g} m", summary["min_clearance_robot_m"].get<double>()) : "–",
+      summary["min_funnel_margin"].is_number() ? fmt::format("{:.4g} m", summary["min_funnel_margin"].get<double>()) : "–",
+      summary.contains("rho_m") ? fmt::format("{:.4g} m / {:.4g} m", summary["rho_m"].get<double>(), summary["tau_m"].get<double>()) : "–",
+      summary.contains("integrator") ? std::to_string(summary["integrator"].value("steps", 0L)) : "–");
+
+  return out;
+}
+
+std::string scene_figure(const RunView& view, Figures& figures) {
+  CERTNAV_RUN_VIEW;
+  std::string out;
+  // The scene.
+  {
+    SvgWriter svg(world.workspace, 1100.0);
+    svg.set_id_prefix(prefix);
+    svg.title(scene.name, fmt::format("{} robots, {} discs (epsilon {} m), {} escapes", n, cover.discs.size(),
+                                      params.approx.epsilon_m, escapes.size()));
+    svg.begin_world();
+    if (world.geometry.map()) svg.raster(*world.geometry.map());
+    svg.polygons(world.geometry.polygons(), "#3b6fb6", 0.18, "#1d3f73");
+    for (std::size_t k = 0; k < cover.discs.size(); ++k) {
+      const bool exact = k < cover.exact_circle_count;  // circular obstacles are their own discs
+      svg.circle(cover.discs[k], exact ? "#7a7a7a" : "#f28e2b", exact ? 0.5 : 0.05, exact ? "#555555" : "#e8a065");
+    }
+    const double tau = summary.value("tau_m", 0.0);
+    for (const Escape& e : escapes) {
+      for (std::size_t m = 0; m < e.moved.size(); ++m) {
+        std::vector<Vec2> line;
+        for (const auto& q : e.path) line.push_back(q[m]);
+        const auto robot = static_cast<std::size_t>(e.moved[m]);
+        svg.tube(line, SvgWriter::palette(robot), 2.0 * (radii[robot] + tau), 0.18);
+        svg.polyline(line, "#000000", 1.0, 0.8, true);
+      }
+    }
+    if (has_trace) {
+      const auto rows = sample_rows(trace.t.size(), 3000);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::vector<Vec2> line;
+        for (std::size_t k : rows) line.push_back(trace.x[k][i]);
+        svg.polyline(line, SvgWriter::palette(i), 1.4, 0.95);
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      svg.circle({scene.robots[i].start, radii[i]}, SvgWriter::palette(i), 0.35, "#000000");
+      svg.star(goals[i], radii[i], SvgWriter::palette(i));
+      if (has_trace) svg.circle({trace.x.back()[i], radii[i]}, SvgWriter::palette(i), 0.9, "#000000");
+    }
+    svg.end_world();
+    svg.legend({{"#3b6fb6", "exact obstacles"}, {"#f28e2b", "cover discs"}, {"#888888", "escape tube: 2(r + tau) wide, dashed centre"},
+                {"#1f77b4", "trajectories; circles start/end, stars goals"}});
+    out += figures.add(prefix + "scene", svg.finish(), "The scene: exact obstacles, discs, trajectories, certified escape tubes");
+  }
+
+  return out;
+}
+
+// V(t) and its bound, as `certnav check` recomputed them; the caption says what the check found.
+std::string lyapunov_figure(const RunView& view, Figures& figures) {
+  CERTNAV_RUN_VIEW;
+  std::string out;
+    // V(t) and, in each field phase, V(t_a) + ∫ B dt (trapezoid over trace rows; DESIGN §1.2).
+    FieldPolicy policy(params.field, radii, goals, cover.discs);
+    std::vector<double> v_of(trace.t.size(), std::nan("")), bound_of(trace.t.size(), std::nan(""));
+    std::vector<Vec2> vr, vr_dot;
+    double bound = 0.0, b_prev = 0.0;
+    for (std::size_t k = 0; k < trace.t.size(); ++k) {
+      if (trace.phase[k] != trace_columns::kField) continue;
+      policy.reference_velocity(trace.x[k], trace.v[k], vr, vr_dot);
+      const double b = policy.lyapunov_rate_bound(trace.v[k], vr, params.disturbance.lambda);
+      v_of[k] = policy.lyapunov(trace.x[k], trace.v[k], vr);
+      const bool phase_start = k == 0 || trace.phase[k - 1] != trace_columns::kField;
+      bound = phase_start ? v_of[k] : bound + 0.5 * (b + b_prev) * (trace.t[k] - trace.t[k - 1]);
+      bound_of[k] = bound;
+      b_prev = b;
+    }
+    PlotSpec lyapunov{"Lyapunov function in field phases", "t [s]", "V", false, true, 760, 340, "", {}};
+    PlotSeries vs{"V(t)", {}, "lines lw 2 lc rgb '#1f77b4'"}, bs{"V(t_a) + integral of its bound", {}, "lines lw 1.5 dt 2 lc rgb '#d62728'"};
+    for (std::size_t k : sample_rows(trace.t.size(), 2000)) {
+      if (std::isnan(v_of[k])) continue;
+      vs.points.emplace_back(trace.t[k], std::max(v_of[k], 1e-12));
+      bs.points.emplace_back(trace.t[k], std::max(bound_of[k], 1e-12));
+    }
+    lyapunov.series = {vs, bs};
+    // The caption is the check's finding, not a fixed sentence.
+    const auto verdict = std::find_if(check.verdicts.begin(), check.verdicts.end(), [](const ClaimVerdict& v) { return v.claim == "lyapunov"; });
+    const std::string finding = verdict == check.verdicts.end() ? std::string("certnav check did not recompute it (not checked)")
+                                : verdict->holds ? "certnav check recomputed it step by step and it holds: " + verdict->detail
+                                                 : "certnav check recomputed it and it FAILS: " + verdict->detail;
+    out += figures.add(prefix + "lyapunov", gnuplot_svg(lyapunov),
+                       "V(t) against V(t_a) + the integral of its bound (lambda form, trapezoid over the rows); " + finding);
+
+  return out;
+}
+
+std::string clearance_figure(const RunView& view, Figures& figures) {
+  CERTNAV_RUN_VIEW;
+  std::string out;
+    // Minimum clearance over time (exact geometry, sampled rows).
+    PlotSpec clearance{"Minimum clearance (exact geometry)", "t [s]", "clearance [m]", false, true, 760, 340, "", {}};
+    PlotSeries co{"to obstacles", {}, "lines lw 2 lc rgb '#1d3f73'"}, cr{"between robots", {}, "lines lw 1.5 lc rgb '#2ca02c'"};
+    for (std::size_t k : sample_rows(trace.t.size(), 1500)) {
+      const ClearanceSnapshot c = measure_clearances(world.geometry, trace.x[k], radii);
+      co.points.emplace_back(trace.t[k], c.min_obstacle());
+      if (n > 1) cr.points.emplace_back(trace.t[k], c.robot_m);
+    }
+    clearance.series = {co, cr};
+    out += figures.add(prefix + "clearance", gnuplot_svg(clearance), "Minimum clearance at the trace rows (the check covers every row)");
+
+  return out;
+}
+
+std::string funnel_figure(const RunView& view, Figures& figures) {
+  CERTNAV_RUN_VIEW;
+  std::string out;
+    // Funnel margin ρ − max_i ‖x_i − x_d,i‖_∞ during escapes.
+    if (!escapes.empty()) {
+      const double rho = summary.value("rho_m", 0.0);
+      PlotSpec funnel{"Funnel margin during escapes", "t [s]", "rho - |e|_inf [m]", false, false, 760, 300, "", {}};
+      PlotSeries fm{"margin (must stay > 0)", {}, "points pt 7 ps 0.3 lc rgb '#9467bd'"};
+      std::vector<TimedPath> timed;
+      for (const Escape& e : escapes) timed.emplace_back(e.path, params.ppc.path_speed_m_s);
+      for (std::size_t k : sample_rows(trace.t.size(), 20000)) {
+        if (trace.phase[k] != "escape") continue;
+        std::size_t active = 0;
+        for (std::size_t j = 0; j < escapes.size(); ++j) {
+          if (escapes[j].t_start <= trace.t[k]) active = j;
+        }
+        const Escape& e = escapes[active];
+        double worst = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+          const auto it = std::find(e.moved.begin(), e.moved.end(), static_cast<int>(i));
+          const Vec2 reference = it != e.moved.end()
+                                     ? timed[active].at(static_cast<std::size_t>(it - e.moved.begin()), trace.t[k] - e.t_start).position
+                                     : e.stationary.at(static_cast<int>(i));
+          worst = std::max(worst, (trace.x[k][i] - reference).cwiseAbs().maxCoeff());
+        }
+        fm.points.emplace_back(trace.t[k], rho - worst);
+      }
+      funnel.series = {fm};
+      funnel.extra = fmt::format("set yrange [0:{}]", 1.05 * rho);
+      out += figures.add(prefix + "funnel", gnuplot_svg(funnel), fmt::format("Funnel margins (rho = {:.4g} m)", rho));
+    }
+
+  return out;
+}
+
+std::string check_table(const RunView& view) {
+  CERTNAV_RUN_VIEW;
+  std::string out;
+    out += "<h3>Offline check (certnav check)</h3><table><tr><th>claim</th><th>verdict</th><th>witness / detail</th></tr>\n";
+    for (const ClaimVerdict& v : check.verdicts) {
+      out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", html(v.claim),
+                         verdict_badge(v.holds, "holds", "FAILS"), html(v.detail));
+    }
+    out += "</table>\n";
+  return out;
+}
+
+std::string certificates_table(const fs::path& dir, const RunView& view) {
+  CERTNAV_RUN_VIEW;
+  std::string out;
+  out += "<h3>Certificates</h3>";
+  if (summary["certificates"].empty()) out += "<p>No escape was planned.</p>";
+  else {
+    out += "<table><tr><th>file</th><th>robots moved</th><th>waypoints</th><th>verdict</th><th>min margin [m]</th><th>witness</th></tr>\n";
+    for (const auto& name : summary["certificates"]) {
+      const nlohmann::json c = parse_json_file((dir / name.get<std::string>()).string());
+      const auto& w = c["witness"];
+      out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{} (robot {}, other {})</td></tr>\n",
+                         html(name.get<std::string>()), html(c["robots_moved"].dump()), c["path"].size(),
+                         verdict_badge(c["verdict"] == "certified", "certified", c["verdict"].get<std::string>()),
+                         c.value("min_margin_m", 0.0), html(w.value("kind", "")), w.value("robot", -1), w.value("other", -1));
+    }
+    out += "</table>\n";
+  }
+  return out;
+}
+
+std::string events_table(const fs::path& dir, const RunView& view) {
+  CERTNAV_RUN_VIEW;
+  std::string out;
+  // Events (the first 200).
+  {
+    std::ifstream in(dir / "events.jsonl");
+    std::string line;
+    std::size_t count = 0;
+    std::string rows;
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      if (++count > 200) continue;
+      const nlohmann::json e = nlohmann::json::parse(line, nullptr, false);
+      if (e.is_discarded()) continue;
+      rows += fmt::format("<tr><td>{:.3f}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{}</td></tr>\n", e.value("t", 0.0),
+                          html(e.value("type", "")), html(e.value("robots", nlohmann::json::array()).dump()), e.value("size", 0.0),
+                          html(e.value("detail", "")));
+    }
+    out += fmt::format("<details><summary>Events ({}{})</summary><table><tr><th>t [s]</th><th>type</th><th>robots</th><th>size</th>"
+                       "<th>detail</th></tr>\n{}</table></details>\n",
+                       count, count > 200 ? ", the first 200 shown" : "", rows);
+  }
+  out += "<details><summary>Parameters and versions</summary><pre>" + html(summary.value("parameters", nlohmann::json::object()).dump(2)) +
+         "\n" + html(summary.value("versions", nlohmann::json::object()).dump(2)) + "</pre></details>\n</section>\n";
+  return out;
+}
+
+}  // namespace
+
+std::string run_section(const fs::path& dir, std::size_t index, Figures& figures, const std::function<void(const std::string&)>& say) {
+  const RunView view = load_run(dir, index, say);
+  std::string out = run_header(dir, view) + scene_figure(view, figures);
+  if (view.has_trace) {
+    out += lyapunov_figure(view, figures) + clearance_figure(view, figures);
+    if (!view.escapes.empty()) out += funnel_figure(view, figures);
+    out += check_table(view);
+  }
+  return out + certificates_table(dir, view) + events_table(dir, view);
+}
+
+}  // namespace certnav::report_parts

@@ -1,0 +1,260 @@
+// `certnav check` against a reviewer who edits a genuine run: every class of edit must fail with a
+// verdict that names the claim it breaks — even when the editor also recomputes the manifest's digests
+// (they only catch careless edits; the recomputation catches the rest) — and the untouched run passes.
+#include "certnav/lib/file_digest.hpp"
+#include "test_utilities/run_certnav.hpp"
+#include "test_utilities/temp_dir.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+namespace certnav {
+namespace {
+
+namespace fs = std::filesystem;
+using test::read_text;
+using test::run_certnav;
+using test::TempDir;
+
+void write_text(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(read_text(path)); }
+void write_json(const fs::path& path, const nlohmann::json& j) { write_text(path, j.dump(2) + "\n"); }
+
+std::vector<std::string> lines_of(const fs::path& path) {
+  std::vector<std::string> lines;
+  std::istringstream in(read_text(path));
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+void write_lines(const fs::path& path, const std::vector<std::string>& lines) {
+  std::string text;
+  for (const auto& l : lines) text += l + "\n";
+  write_text(path, text);
+}
+std::vector<std::string> cells_of(const std::string& line) {
+  std::vector<std::string> cells;
+  std::istringstream in(line);
+  for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+  return cells;
+}
+std::string join(const std::vector<std::string>& cells) {
+  std::string s;
+  for (std::size_t k = 0; k < cells.size(); ++k) s += (k ? "," : "") + cells[k];
+  return s;
+}
+
+std::string fmt_shift(const std::string& cell, double by) {
+  std::ostringstream out;
+  out.precision(17);
+  out << std::stod(cell) + by;
+  return out.str();
+}
+
+// A forger's last step: the manifest's digests made to match the edited files.
+void rehash(const fs::path& dir) {
+  nlohmann::json m = read_json(dir / "manifest.json");
+  nlohmann::json outputs = nlohmann::json::object();
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    const std::string name = fs::relative(entry.path(), dir).generic_string();
+    if (entry.is_regular_file() && name != "manifest.json") outputs[name] = *file_sha256(entry.path());
+  }
+  m["outputs"] = outputs;
+  write_json(dir / "manifest.json", m);
+}
+
+void set_trace_rows(const fs::path& dir) {
+  nlohmann::json s = read_json(dir / "summary.json");
+  s["trace"]["rows"] = lines_of(dir / "trace.csv").size() - 1;
+  write_json(dir / "summary.json", s);
+}
+
+class CheckTamper : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    genuine_ = new TempDir;
+    for (const auto& [seed, name] : {std::pair{"3", "run"}, std::pair{"4", "other"}}) {
+      const auto r = run_certnav({"--quiet", "simulate", std::string(CERTNAV_SCENES_DIR) + "/scene1.json", "--robots", "8", "--method",
+                                  "hybrid", "--seed", seed, "--out", (genuine_->path() / name).string()});
+      ASSERT_EQ(r.exit_code, 0) << r.output;
+    }
+  }
+  static void TearDownTestSuite() { delete genuine_; }
+
+  // A copy of the genuine run with `edit` applied and the manifest rehashed; check must exit 1 with
+  // one of `claims` failing.
+  void expect_caught(const std::function<void(const fs::path&)>& edit, const std::vector<std::string>& claims) {
+    TempDir copy;
+    const fs::path dir = copy.path() / "run";
+    fs::copy(genuine_->path() / "run", dir, fs::copy_options::recursive);
+    edit(dir);
+    rehash(dir);
+    const auto r = run_certnav({"check", dir.string()});
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    bool named = false;
+    std::istringstream out(r.output);
+    for (std::string line; std::getline(out, line);) {
+      for (const auto& claim : claims) named = named || (line.rfind(claim + " ", 0) == 0 && line.find("FAILS") != std::string::npos);
+    }
+    EXPECT_TRUE(named) << "none of the expected claims failed:\n" << r.output;
+  }
+  static fs::path other() { return genuine_->path() / "other"; }
+
+  static TempDir* genuine_;
+};
+TempDir* CheckTamper::genuine_ = nullptr;
+
+TEST_F(CheckTamper, TheUntouchedRunPasses) {
+  const auto r = run_certnav({"check", (genuine_->path() / "run").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("every claim holds"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("FAILS"), std::string::npos) << r.output;
+}
+
+TEST_F(CheckTamper, AForgedCertificate) {
+  expect_caught([](const fs::path& dir) {
+    nlohmann::json c = read_json(dir / "certificates/escape-000.json");
+    c["tau_m"] = "0";  // (the certificate's numbers are decimal strings that round-trip exactly)
+    c["rho_m"] = "0";
+    write_json(dir / "certificates/escape-000.json", c);
+  }, {"escape 0", "certificate certificates/escape-000.json", "certificates.rechecked"});
+}
+
+TEST_F(CheckTamper, ACertificateFromAnotherRunOfTheSameScene) {
+  expect_caught([](const fs::path& dir) { fs::copy_file(other() / "certificates/escape-000.json", dir / "certificates/escape-000.json",
+                                                        fs::copy_options::overwrite_existing); },
+                {"escape 0"});
+}
+
+TEST_F(CheckTamper, ARobotJumpsThroughAnObstacleAndBack) {
+  expect_caught([](const fs::path& dir) {
+    auto lines = lines_of(dir / "trace.csv");
+    auto cells = cells_of(lines[200]);
+    cells[2] = "0";  // robot 0 at the central obstacle's centre for one row
+    cells[3] = "0";
+    lines[200] = join(cells);
+    write_lines(dir / "trace.csv", lines);
+  }, {"replay.positions", "safety.obstacles"});
+}
+
+TEST_F(CheckTamper, ATraceWithEvery200thRowKept) {
+  expect_caught([](const fs::path& dir) {
+    const auto lines = lines_of(dir / "trace.csv");
+    std::vector<std::string> kept{lines[0]};
+    for (std::size_t k = 1; k < lines.size(); ++k) {
+      if ((k - 1) % 200 == 0 || k + 1 == lines.size()) kept.push_back(lines[k]);
+    }
+    write_lines(dir / "trace.csv", kept);
+    set_trace_rows(dir);
+  }, {"replay.positions", "safety.steps", "escape 0"});
+}
+
+TEST_F(CheckTamper, AShiftedStart) {
+  expect_caught([](const fs::path& dir) {
+    auto lines = lines_of(dir / "trace.csv");
+    for (std::size_t k = 1; k < lines.size(); ++k) {
+      auto cells = cells_of(lines[k]);
+      cells[2] = fmt_shift(cells[2], 0.01);
+      lines[k] = join(cells);
+    }
+    write_lines(dir / "trace.csv", lines);
+  }, {"trace.start"});
+}
+
+TEST_F(CheckTamper, ForgedVelocities) {
+  expect_caught([](const fs::path& dir) {
+    auto lines = lines_of(dir / "trace.csv");
+    for (std::size_t k = 100; k < 150; ++k) {
+      auto cells = cells_of(lines[k]);
+      cells[4] = fmt_shift(cells[4], 0.002);  // vx0 off by 2 mm/s
+      lines[k] = join(cells);
+    }
+    write_lines(dir / "trace.csv", lines);
+  }, {"replay.positions"});
+}
+
+TEST_F(CheckTamper, ATruncatedTrace) {
+  expect_caught([](const fs::path& dir) {
+    auto lines = lines_of(dir / "trace.csv");
+    lines.resize(lines.size() * 2 / 3);
+    write_lines(dir / "trace.csv", lines);
+    set_trace_rows(dir);
+  }, {"status", "escapes.executed"});
+}
+
+TEST_F(CheckTamper, DeletedCertificatesAndPlannerCalls) {
+  expect_caught([](const fs::path& dir) {
+    fs::remove_all(dir / "certificates");
+    nlohmann::json s = read_json(dir / "summary.json");
+    s["certificates"] = nlohmann::json::array();
+    s["planner_calls"] = nlohmann::json::array();
+    s["escapes"] = 0;
+    write_json(dir / "summary.json", s);
+  }, {"escapes.executed", "certificates.rechecked"});
+}
+
+TEST_F(CheckTamper, AGarbagePhase) {
+  expect_caught([](const fs::path& dir) {
+    auto lines = lines_of(dir / "trace.csv");
+    auto cells = cells_of(lines[300]);
+    cells[1] = "banana";
+    lines[300] = join(cells);
+    write_lines(dir / "trace.csv", lines);
+  }, {"trace.phases"});
+}
+
+TEST_F(CheckTamper, AClaimedViolation) {
+  expect_caught([](const fs::path& dir) {
+    nlohmann::json s = read_json(dir / "summary.json");
+    s["disturbance_violations"] = 7;
+    write_json(dir / "summary.json", s);
+  }, {"summary.disturbance_violations"});
+  expect_caught([](const fs::path& dir) {
+    std::ofstream(dir / "events.jsonl", std::ios::app) << R"({"detail":"","robots":[],"size":0.1,"t":1.0,"type":"lyapunov_violation"})" << "\n";
+  }, {"summary.lyapunov_violations"});
+}
+
+TEST_F(CheckTamper, AClaimedUnsafeOrFailedStatus) {
+  for (const char* status : {"unsafe", "integrator_failure", "deadlock"}) {
+    expect_caught([&](const fs::path& dir) {
+      nlohmann::json s = read_json(dir / "summary.json");
+      s["status"] = status;
+      write_json(dir / "summary.json", s);
+    }, {"status"});
+  }
+}
+
+TEST_F(CheckTamper, AnEditedObstacleInTheResolvedScene) {
+  expect_caught([](const fs::path& dir) {
+    nlohmann::json scene = read_json(dir / "scene.resolved.json");
+    scene["obstacles"]["circles"][0]["radius_m"] = 0.5;  // the central pillar shrinks
+    write_json(dir / "scene.resolved.json", scene);
+  }, {"inputs.resolved_scene"});
+}
+
+TEST_F(CheckTamper, TheTraceOfAnotherSeed) {
+  expect_caught([](const fs::path& dir) {
+    fs::copy_file(other() / "trace.csv", dir / "trace.csv", fs::copy_options::overwrite_existing);
+    set_trace_rows(dir);
+  }, {"replay.field_law", "replay.escape_law", "escape 0", "escapes.executed", "summary.min_clearance_obstacle_m"});
+}
+
+TEST_F(CheckTamper, AnEditedByteIsCaughtByTheManifestToo) {
+  TempDir copy;
+  const fs::path dir = copy.path() / "run";
+  fs::copy(genuine_->path() / "run", dir, fs::copy_options::recursive);
+  auto lines = lines_of(dir / "events.jsonl");
+  nlohmann::json first = nlohmann::json::parse(lines[0]);
+  first["detail"] = "edited";  // a field nothing else recomputes
+  lines[0] = first.dump();
+  write_lines(dir / "events.jsonl", lines);
+  const auto r = run_certnav({"check", dir.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("manifest.outputs"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace certnav
