@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace certnav {
 namespace {
@@ -63,12 +64,16 @@ void Checker::check_trace_shape(const PreparedScene& prepared) {
 
 void Checker::check_replay(const ReplayFindings& f, std::size_t robots) {
   const MonitorSummary& m = f.monitors;
-  const auto defect = [&](const char* claim, const StepDefect& d, double bound, const char* what) {
-    add(claim, d.max <= bound, fmt::format("largest {} defect {:.3g} tolerances per step (bound {:g}) at row {}", what, d.max, bound, d.row));
+  const auto defect = [&](const char* claim, const StepDefect& d, double p90_bound, double max_bound, const char* what) {
+    add(claim, d.quantile(0.9) <= p90_bound && d.max <= max_bound,
+        fmt::format("{} defect per step in tolerances: median {:.3g}, 90% {:.3g} (bound {:g}), largest {:.3g}{} at row {}", what,
+                    d.quantile(0.5), d.quantile(0.9), p90_bound, d.max,
+                    std::isinf(max_bound) ? std::string() : fmt::format(" (bound {:g})", max_bound), d.row));
   };
-  defect("replay.positions", f.position, DefectBounds::kPosition, "position (x' = v)");
-  defect("replay.field_law", f.velocity_field, DefectBounds::kVelocityField, "velocity, field steps");
-  defect("replay.escape_law", f.velocity_escape, DefectBounds::kVelocityEscape, "velocity, escape steps");
+  constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+  defect("replay.positions", f.position, DefectBounds::kPositionP90, DefectBounds::kPositionMax, "position (x' = v)");
+  defect("replay.field_law", f.velocity_field, DefectBounds::kVelocityFieldP90, kUnbounded, "velocity, field steps,");
+  defect("replay.escape_law", f.velocity_escape, DefectBounds::kVelocityEscapeP90, kUnbounded, "velocity, escape steps,");
   add("replay.defined", f.undefined_steps == 0, fmt::format("{} steps where the law is undefined (outside a funnel)", f.undefined_steps));
   add("safety.obstacles", m.min_clearance_obstacle_m > 0.0 && m.min_clearance_obstacle_between_m > 0.0,
       fmt::format("min exact clearance {:.6g} m at the rows, {:.6g} m proven between them (robot {})", m.min_clearance_obstacle_m,

@@ -182,12 +182,21 @@ void Replay::step(std::size_t k) {
   if (!a.defined || !b.defined || !m.defined) ++f_.undefined_steps;
   // The step's defect, per component in tolerances over the step: positions (ẋ = v, smooth in every
   // phase) and velocities (the law and the disturbance; stiff near a funnel's boundary) apart.
-  StepDefect& worst_velocity = phase_ ? f_.velocity_escape : f_.velocity_field;
+  StepDefect& velocity = phase_ ? f_.velocity_escape : f_.velocity_field;
+  double step_position = 0.0, step_velocity = 0.0;
   for (std::size_t c = 0; c < ya.size(); ++c) {
     const double scale = p_.integrator.atol + p_.integrator.rtol * std::max(std::fabs(ya[c]), std::fabs(yb[c]));
-    const double defect = std::fabs(slope[c] - m.ydot[c]) * h / scale;
-    StepDefect& worst = c % 4 < 2 ? f_.position : worst_velocity;
-    if (!(defect <= worst.max)) worst = {std::isnan(defect) ? std::numeric_limits<double>::infinity() : defect, k};
+    double defect = std::fabs(slope[c] - m.ydot[c]) * h / scale;
+    if (std::isnan(defect)) defect = std::numeric_limits<double>::infinity();
+    double& worst = c % 4 < 2 ? step_position : step_velocity;
+    worst = std::max(worst, defect);
+  }
+  for (auto [kind, defect] : {std::pair<StepDefect*, double>{&f_.position, step_position}, {&velocity, step_velocity}}) {
+    kind->steps.push_back(defect);
+    if (!(defect <= kind->max)) {
+      kind->max = defect;
+      kind->row = k;
+    }
   }
   // The monitors, fed as the run fed them.
   const std::vector<Vec2>& xb = trace_.x[k];
@@ -230,6 +239,14 @@ ReplayFindings Replay::run() {
 }
 
 }  // namespace
+
+double StepDefect::quantile(double q) const {
+  if (steps.empty()) return 0.0;
+  std::vector<double> sorted = steps;
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1));
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end());
+  return sorted[k];
+}
 
 ReplayFindings replay_trace(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law, std::uint64_t seed,
                             const RunTrace& trace, const std::vector<ReplayEscape>& escapes) {

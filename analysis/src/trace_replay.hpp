@@ -7,8 +7,8 @@
 //    at the step's midpoint, H'(t_m) − F(t_m, H(t_m)), per component in units of the integrator's
 //    tolerance over the step (|·|·h / (atol + rtol·|y|)). A genuine step's defect comes from the
 //    integrator's local error (≈ its tolerance) and from the interpolant's own error (O(h⁵ y⁽⁵⁾) against
-//    the integrator's order up to 5); a teleport, a dropped row, a forged velocity, another law or
-//    another seed's disturbance moves it by orders of magnitude;
+//    the integrator's order up to 5, larger at the kinks of the acceleration); a teleport, a dropped
+//    row, a forged velocity, another law or another seed's disturbance moves it by orders of magnitude;
 //  - feeds the monitors of analysis/ as the run fed them: safety at every row and between rows (proven
 //    for the interpolant), the step cap, V and its bound with the actual disturbance (Simpson on the
 //    interpolant), the funnel of the certified path, the disturbance assumption;
@@ -33,10 +33,14 @@ struct ReplayEscape {
   EscapeMotion motion;
 };
 
-/// \brief The largest normalized defect of a kind of component, and the row ending its step.
+/// \brief The normalized defects of one kind of component: the largest with the row ending its step,
+/// and every step's (for quantiles).
 struct StepDefect {
   double max = 0.0;
   std::size_t row = 0;
+  std::vector<double> steps;
+  /// \brief The q-quantile of the steps' defects (0 when there are none).
+  [[nodiscard]] double quantile(double q) const;
 };
 
 struct ReplayFindings {
@@ -52,13 +56,20 @@ struct ReplayFindings {
   std::string first_workspace_violation;
 };
 
-/// \brief The normalized defects a step may have and still be a step of the integrator (DESIGN §4):
-/// about 40× the largest measured on genuine runs of every method and scene (positions 26, velocities 7e2
-/// in field steps and 8e4 in escape steps, where PPC is stiff near the funnel boundary).
+/// \brief The normalized defects a genuine trace stays within (DESIGN §4), set against the defects of the
+/// study's runs (one seed of each of its 30 configurations, every method and scene):
+///  - positions (ẋ = v, smooth in every phase): the largest step ≤ 1e4 (measured ≤ 184) and 90% of the
+///    steps ≤ 10 (measured ≤ 0.62). A teleport, a dropped row or a forged velocity exceeds them.
+///  - velocities (the law and the disturbance): 90% of the steps ≤ 300 in field phases (measured ≤ 14)
+///    and ≤ 1e4 in escapes (measured ≤ 705). Single steps are not bounded: the field law is C² in the
+///    barrier margins only, so the acceleration has kinks where a neighbour enters or leaves the sensing
+///    range, and the cubic interpolates them badly (single field steps reached 6e6). Another law, another
+///    seed's disturbance or another run's trace moves the bulk of the steps, not a few.
 struct DefectBounds {
-  static constexpr double kPosition = 1e3;
-  static constexpr double kVelocityField = 3e4;
-  static constexpr double kVelocityEscape = 3e6;
+  static constexpr double kPositionMax = 1e4;
+  static constexpr double kPositionP90 = 10.0;
+  static constexpr double kVelocityFieldP90 = 300.0;
+  static constexpr double kVelocityEscapeP90 = 1e4;
 };
 
 ReplayFindings replay_trace(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law, std::uint64_t seed,

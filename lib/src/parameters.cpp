@@ -120,6 +120,9 @@ Parameters parameters_from_json(JsonObjectReader& reader) {
   Parameters p;
   read_group(reader, "field", p.field, field_specs());
   read_group(reader, "ppc", p.ppc, ppc_specs());
+  if (!(p.ppc.rho_safety_factor < 1.0)) {  // at 1 the funnel would reach MinClearance (DESIGN 1.4 needs τ < σ̃_o)
+    throw InputError(reader.file(), reader.field("ppc") + ".rho_safety_factor", "a number in (0, 1), strictly below 1", "1");
+  }
   if (reader.has("disturbance")) {
     JsonObjectReader d = reader.object("disturbance");
     if (d.has("model")) {

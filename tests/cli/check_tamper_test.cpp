@@ -169,7 +169,7 @@ TEST_F(CheckTamper, ForgedVelocities) {
     auto lines = lines_of(dir / "trace.csv");
     for (std::size_t k = 100; k < 150; ++k) {
       auto cells = cells_of(lines[k]);
-      cells[4] = fmt_shift(cells[4], 0.002);  // vx0 off by 2 mm/s
+      cells[4] = fmt_shift(cells[4], 0.01);  // vx0 off by 1 cm/s (DESIGN §4: about 3 mm/s and more are caught)
       lines[k] = join(cells);
     }
     write_lines(dir / "trace.csv", lines);
