@@ -147,6 +147,14 @@ TEST(BadInput, ParameterOutOfRange) {
                    {"parameters.integrator.rtol", "in ["});
 }
 
+TEST(BadInput, AFunnelSafetyFactorOfOneIsRefused) {
+  // At 1 the funnel would reach MinClearance: DESIGN 1.4 needs tau < sigma~_o strictly.
+  TempDir dir;
+  expect_bad_input(dir, dir.write("s.json", R"({"workspace": {"min": [0, 0], "max": [10, 10]},
+      "parameters": {"ppc": {"rho_safety_factor": 1}}})"),
+                   {"parameters.ppc.rho_safety_factor", "strictly below 1"});
+}
+
 TEST(BadInput, MapYamlNamingAMissingImage) {
   TempDir dir;
   expect_bad_input(dir, dir.write("m.yaml", test::map_yaml("nowhere.pgm")), {"m.yaml", "image", "nowhere.pgm"});

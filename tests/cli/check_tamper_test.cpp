@@ -242,6 +242,19 @@ TEST_F(CheckTamper, TheTraceOfAnotherSeed) {
   }, {"replay.field_law", "replay.escape_law", "escape 0", "escapes.executed", "summary.min_clearance_obstacle_m"});
 }
 
+TEST_F(CheckTamper, ARerunReproducesEveryByteAndAnEditedTraceDoesNot) {
+  const auto r = run_certnav({"check", "--rerun", (genuine_->path() / "run").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("re-run: every one of"), std::string::npos) << r.output;
+  TempDir copy;
+  const fs::path dir = copy.path() / "run";
+  fs::copy(genuine_->path() / "run", dir, fs::copy_options::recursive);
+  fs::copy_file(other() / "trace.csv", dir / "trace.csv", fs::copy_options::overwrite_existing);
+  const auto edited = run_certnav({"check", "--rerun", dir.string()});
+  EXPECT_EQ(edited.exit_code, 1);
+  EXPECT_NE(edited.output.find("re-run differs: trace.csv"), std::string::npos) << edited.output;
+}
+
 TEST_F(CheckTamper, AnEditedByteIsCaughtByTheManifestToo) {
   TempDir copy;
   const fs::path dir = copy.path() / "run";
