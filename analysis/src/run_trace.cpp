@@ -1,5 +1,7 @@
 #include "certnav/analysis/run_trace.hpp"
 
+#include "certnav/analysis/run_record.hpp"
+
 #include "certnav/lib/input_error.hpp"
 
 #include <fmt/format.h>
@@ -16,8 +18,7 @@ RunTrace read_trace(const std::filesystem::path& path, std::size_t robots) {
   if (!in) throw InputError(path.string(), "(file)", "a readable trace.csv");
   std::string line;
   std::getline(in, line);
-  std::string expected = "t,phase";
-  for (std::size_t i = 0; i < robots; ++i) expected += fmt::format(",x{0},y{0},vx{0},vy{0}", i);
+  const std::string expected = trace_columns::header(robots);
   if (line != expected) {
     throw InputError(path.string(), "(header)", "'" + expected.substr(0, 40) + "...' for " + std::to_string(robots) + " robots");
   }

@@ -70,14 +70,14 @@ RunView load_run(const fs::path& dir, std::size_t index, const std::function<voi
   }
   say(fmt::format("report: {} ({} robots)", dir.string(), n));
   DiscCover cover = build_disc_cover(world.geometry, {params.approx.epsilon_m, params.approx.max_disc_depth_m});
-  const bool has_trace = fs::exists(dir / "trace.csv");
+  const bool has_trace = fs::exists(dir / run_files::kTrace);
   RunTrace trace;
-  if (has_trace) trace = read_trace(dir / "trace.csv", n);
+  if (has_trace) trace = read_trace(dir / run_files::kTrace, n);
 
   // Escapes: certificate files and when each started (the executed planner calls).
   std::vector<Escape> escapes;
-  if (summary.contains("planner_calls")) {
-    for (const auto& call : summary["planner_calls"]) {
+  if (summary.contains(summary_fields::kPlannerCalls)) {
+    for (const auto& call : summary[summary_fields::kPlannerCalls]) {
       if (!call.value("executed", false) || !call["certificate"].is_string()) continue;
       Escape e;
       e.file = call["certificate"].get<std::string>();
@@ -108,11 +108,11 @@ RunView load_run(const fs::path& dir, std::size_t index, const std::function<voi
 std::string run_header(const fs::path& dir, const RunView& view) {
   CERTNAV_RUN_VIEW;
   std::string out;
-  const std::string status = summary.value("status", "?");
-  const long violations = summary.value("lyapunov_violations", 0L) + summary.value("safety_violations", 0L) +
-                          summary.value("disturbance_violations", 0L) + summary.value("funnel_violations", 0L);
+  const std::string status = summary.value(summary_fields::kStatus, "?");
+  const long violations = summary.value(summary_fields::kLyapunovViolations, 0L) + summary.value(summary_fields::kSafetyViolations, 0L) +
+                          summary.value(summary_fields::kDisturbanceViolations, 0L) + summary.value(summary_fields::kFunnelViolations, 0L);
   out += fmt::format("<section><h2>Run {} — {} ({} robots, method {}, seed {})</h2>\n", html(dir.filename().string()),
-                     html(scene.name), n, html(summary.value("method", "?")), summary.value("seed", 0UL));
+                     html(scene.name), n, html(summary.value(summary_fields::kMethod, "?")), summary.value(summary_fields::kSeed, 0UL));
   out += "<p>" + verdict_badge(status == "success", "solved", "status: " + status) + " " +
          verdict_badge(violations == 0, "no monitor violation", fmt::format("{} monitor violations", violations)) + " " +
          (has_trace ? verdict_badge(check.all_hold(), "certnav check: every claim recomputed and holds", "certnav check: a claim FAILS or is not checked")
@@ -122,12 +122,12 @@ std::string run_header(const fs::path& dir, const RunView& view) {
       "<table class=\"facts\"><tr><th>simulated</th><td>{:.1f} s</td><th>wall</th><td>{:.2f} s</td><th>planning</th><td>{:.3f} s</td></tr>"
       "<tr><th>escapes</th><td>{}</td><th>min clearance to obstacles</th><td>{:.4g} m</td><th>min clearance between robots</th><td>{}</td></tr>"
       "<tr><th>min funnel margin</th><td>{}</td><th>&rho; / &tau;</th><td>{}</td><th>integrator steps</th><td>{}</td></tr></table>\n",
-      summary.value("sim_time_s", 0.0), summary.value("wall_time_s", 0.0), summary.value("planning_time_s", 0.0), escapes.size(),
-      summary.value("min_clearance_obstacle_m", 0.0),
-      summary["min_clearance_robot_m"].is_number() ? fmt::format("{:.4g} m", summary["min_clearance_robot_m"].get<double>()) : "–",
-      summary["min_funnel_margin"].is_number() ? fmt::format("{:.4g} m", summary["min_funnel_margin"].get<double>()) : "–",
-      summary.contains("rho_m") ? fmt::format("{:.4g} m / {:.4g} m", summary["rho_m"].get<double>(), summary["tau_m"].get<double>()) : "–",
-      summary.contains("integrator") ? std::to_string(summary["integrator"].value("steps", 0L)) : "–");
+      summary.value(summary_fields::kSimTime, 0.0), summary.value(summary_fields::kWallTime, 0.0), summary.value(summary_fields::kPlanningTime, 0.0), escapes.size(),
+      summary.value(summary_fields::kMinClearanceObstacle, 0.0),
+      summary[summary_fields::kMinClearanceRobot].is_number() ? fmt::format("{:.4g} m", summary[summary_fields::kMinClearanceRobot].get<double>()) : "–",
+      summary[summary_fields::kMinFunnelMargin].is_number() ? fmt::format("{:.4g} m", summary[summary_fields::kMinFunnelMargin].get<double>()) : "–",
+      summary.contains(summary_fields::kRho) ? fmt::format("{:.4g} m / {:.4g} m", summary[summary_fields::kRho].get<double>(), summary[summary_fields::kTau].get<double>()) : "–",
+      summary.contains(summary_fields::kIntegrator) ? std::to_string(summary[summary_fields::kIntegrator].value("steps", 0L)) : "–");
 
   return out;
 }
@@ -148,7 +148,7 @@ std::string scene_figure(const RunView& view, Figures& figures) {
       const bool exact = k < cover.exact_circle_count;  // circular obstacles are their own discs
       svg.circle(cover.discs[k], exact ? "#7a7a7a" : "#f28e2b", exact ? 0.5 : 0.05, exact ? "#555555" : "#e8a065");
     }
-    const double tau = summary.value("tau_m", 0.0);
+    const double tau = summary.value(summary_fields::kTau, 0.0);
     for (const Escape& e : escapes) {
       for (std::size_t m = 0; m < e.moved.size(); ++m) {
         std::vector<Vec2> line;
@@ -240,13 +240,13 @@ std::string funnel_figure(const RunView& view, Figures& figures) {
   std::string out;
     // Funnel margin ρ − max_i ‖x_i − x_d,i‖_∞ during escapes.
     if (!escapes.empty()) {
-      const double rho = summary.value("rho_m", 0.0);
+      const double rho = summary.value(summary_fields::kRho, 0.0);
       PlotSpec funnel{"Funnel margin during escapes", "t [s]", "rho - |e|_inf [m]", false, false, 760, 300, "", {}};
       PlotSeries fm{"margin (must stay > 0)", {}, "points pt 7 ps 0.3 lc rgb '#9467bd'"};
       std::vector<TimedPath> timed;
       for (const Escape& e : escapes) timed.emplace_back(e.path, params.ppc.path_speed_m_s);
       for (std::size_t k : sample_rows(trace.t.size(), 20000)) {
-        if (trace.phase[k] != "escape") continue;
+        if (trace.phase[k] != trace_columns::kEscape) continue;
         std::size_t active = 0;
         for (std::size_t j = 0; j < escapes.size(); ++j) {
           if (escapes[j].t_start <= trace.t[k]) active = j;
@@ -286,10 +286,10 @@ std::string certificates_table(const fs::path& dir, const RunView& view) {
   CERTNAV_RUN_VIEW;
   std::string out;
   out += "<h3>Certificates</h3>";
-  if (summary["certificates"].empty()) out += "<p>No escape was planned.</p>";
+  if (summary[summary_fields::kCertificates].empty()) out += "<p>No escape was planned.</p>";
   else {
     out += "<table><tr><th>file</th><th>robots moved</th><th>waypoints</th><th>verdict</th><th>min margin [m]</th><th>witness</th></tr>\n";
-    for (const auto& name : summary["certificates"]) {
+    for (const auto& name : summary[summary_fields::kCertificates]) {
       const nlohmann::json c = parse_json_file((dir / name.get<std::string>()).string());
       const auto& w = c["witness"];
       out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{} (robot {}, other {})</td></tr>\n",
@@ -307,7 +307,7 @@ std::string events_table(const fs::path& dir, const RunView& view) {
   std::string out;
   // Events (the first 200).
   {
-    std::ifstream in(dir / "events.jsonl");
+    std::ifstream in(dir / run_files::kEvents);
     std::string line;
     std::size_t count = 0;
     std::string rows;
@@ -324,8 +324,8 @@ std::string events_table(const fs::path& dir, const RunView& view) {
                        "<th>detail</th></tr>\n{}</table></details>\n",
                        count, count > 200 ? ", the first 200 shown" : "", rows);
   }
-  out += "<details><summary>Parameters and versions</summary><pre>" + html(summary.value("parameters", nlohmann::json::object()).dump(2)) +
-         "\n" + html(summary.value("versions", nlohmann::json::object()).dump(2)) + "</pre></details>\n</section>\n";
+  out += "<details><summary>Parameters and versions</summary><pre>" + html(summary.value(summary_fields::kParameters, nlohmann::json::object()).dump(2)) +
+         "\n" + html(summary.value(summary_fields::kVersions, nlohmann::json::object()).dump(2)) + "</pre></details>\n</section>\n";
   return out;
 }
 
