@@ -7,6 +7,7 @@ add_subdirectory(fuzz)  # corpus replays
 find_package(GTest 1.12 REQUIRED CONFIG)
 include(GoogleTest)
 add_executable(certnav_tests
+  analysis/clearance_test.cpp
   analysis/monitors_test.cpp
   analysis/run_record_test.cpp
   lib/clearance_test.cpp
