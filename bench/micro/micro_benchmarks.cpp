@@ -9,6 +9,7 @@
 #include "certnav/certificates/tube_certificate.hpp"
 #include "certnav/lib/disc_cover.hpp"
 #include "certnav/lib/field_policy.hpp"
+#include "certnav/lib/prepared_scene.hpp"
 #include "certnav/lib/scene.hpp"
 #include "certnav/lib/scene_sampler.hpp"
 #include "certnav/lib/world.hpp"
@@ -21,11 +22,7 @@
 namespace certnav {
 namespace {
 
-struct Floor {
-  Scene scene;
-  World world;
-  DiscCover cover;
-};
+using Floor = PreparedScene;
 
 // The GDC floor with N robots (built once per N).
 const Floor& gdc(std::size_t robots) {
@@ -42,8 +39,7 @@ const Floor& gdc(std::size_t robots) {
       options.seed = 50;
       sample_robots(scene, world, options);
     }
-    DiscCover cover = build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m, scene.parameters.approx.max_disc_depth_m});
-    slot = std::make_unique<Floor>(Floor{std::move(scene), std::move(world), std::move(cover)});
+    slot = std::make_unique<Floor>(prepare_scene(std::move(scene)));
   }
   return *slot;
 }
