@@ -10,6 +10,7 @@
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/lib/atomic_file.hpp"
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/scene.hpp"
 #include "certnav/lib/json_reader.hpp"
 #include "certnav/version.hpp"
 
@@ -55,6 +56,7 @@ struct BenchOptions {
   double wall_cap_s = 600.0;
   bool keep_traces = false;
   std::vector<std::string> merge;
+  std::map<std::string, fs::path> scene_files;  ///< each scene's file, by the name its records carry (check_scenes)
 };
 
 const std::vector<std::string> kPaperScenes{"scene1", "willow-garage", "mit-building31", "mit-stata-basement", "ut-gdc-3ne"};
@@ -86,7 +88,7 @@ std::vector<BenchRunSpec> sweep(const BenchOptions& o) {
   std::size_t index = 0;
   for (const std::string& scene : o.scenes) {
     std::vector<std::size_t> counts = o.robots;
-    if (counts.empty()) counts = scene == "scene1" ? std::vector<std::size_t>{4, 8, 12} : std::vector<std::size_t>{5, 10, 15};
+    if (counts.empty()) counts = fs::path(scene).stem() == "scene1" ? std::vector<std::size_t>{4, 8, 12} : std::vector<std::size_t>{5, 10, 15};
     for (std::size_t robots : counts) {
       for (const std::string& method : o.methods) {
         for (std::uint64_t s = o.first_seed; s < o.first_seed + o.seeds; ++s, ++index) {
@@ -143,7 +145,8 @@ BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::p
   fs::create_directories(dir);
   // The children execute this very program (/proc/self/exe), even when its file is rebuilt or deleted
   // during the sweep: one sweep, one binary (resolving the path instead failed once the file was replaced).
-  std::vector<std::string> args{"/proc/self/exe", "-q", "simulate", scene_path(spec.scene).string(),
+  // The very file the sweep was given (a record keeps only its name).
+  std::vector<std::string> args{"/proc/self/exe", "-q", "simulate", o.scene_files.at(spec.scene).string(),
                                 "--robots", std::to_string(spec.robots), "--method", spec.method, "--seed",
                                 std::to_string(spec.seed), "--out", dir.string()};
   if (spec.method == "centralized") {
@@ -289,11 +292,20 @@ int merge_benches(const BenchOptions& o) {
   return 0;
 }
 
-// Every scene must exist before a sweep of hours starts, not fail run by run.
-void check_scenes(const BenchOptions& o) {
+// Every scene must exist and read before a sweep of hours starts, not fail run by run; two files of one
+// name would share their records.
+void check_scenes(BenchOptions& o) {
   for (const std::string& s : o.scenes) {
     std::error_code error;  // a name the file system refuses is bad input too
-    if (!fs::exists(scene_path(s), error)) throw InputError("(command line)", "--scene", "a bundled scene name or a scene .json file", s);
+    const fs::path file = scene_path(s);
+    if (!fs::exists(file, error)) throw InputError("(command line)", "--scene", "a bundled scene name or a scene .json file", s);
+    (void)load_scene(file.string());  // InputError naming the file and the field
+    const std::string name = file.stem().string();
+    const auto [known, added] = o.scene_files.emplace(name, file);
+    if (!added && known->second != file) {
+      throw InputError("(command line)", "--scene", "scenes with different file names (records are named after the file)",
+                       known->second.string() + " and " + file.string());
+    }
   }
 }
 
@@ -361,7 +373,7 @@ int run_sweep(BenchOptions& o) {
   write_tables(out, records, o.wall_cap_s);
   std::cout << read_text_file((out / "tables.md").string());
   for (const BenchRecord& r : records) {
-    if (r.violations > 0 || (!r.check_holds && r.status != "cap" && r.status != "crash")) return 1;
+    if (r.violations > 0 || r.status == "crash" || (!r.check_holds && r.status != "cap")) return 1;
   }
   return 0;
 }

@@ -78,8 +78,8 @@ std::vector<BenchRecord> read_bench_records(const std::filesystem::path& file) {
   for (std::size_t number = 1; std::getline(in, line); ++number) {
     if (line.empty()) continue;
     const std::string where = fmt::format("{}:{}", file.string(), number);
-    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) throw InputError(where, "(line)", "one JSON object per line, as certnav bench writes them");
+    const nlohmann::json j = parse_json_text(line, where, DocumentLimits::kMaxLineBytes);
+    if (!j.is_object()) throw InputError(where, "(line)", "one JSON object per line, as certnav bench writes them");
     records.push_back(record_from_json(j, where));
   }
   return records;

@@ -86,12 +86,7 @@ std::vector<MonitorEvent> read_events(const std::filesystem::path& file) {
   while (std::getline(in, line)) {
     ++line_number;
     const std::string where = fmt::format("line {}", line_number);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception&) {
-      throw InputError(file.string(), where, "one JSON object per line");
-    }
+    const nlohmann::json j = parse_json_text(line, fmt::format("{}:{}", file.string(), line_number), DocumentLimits::kMaxLineBytes);
     const auto type = j.is_object() && j.contains("type") && j["type"].is_string()
                           ? event_type_from_string(j["type"].get<std::string>())
                           : std::nullopt;

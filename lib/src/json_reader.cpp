@@ -3,6 +3,7 @@
 #include "certnav/lib/input_error.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <utility>
@@ -33,22 +34,59 @@ std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::si
 
 }  // namespace
 
+void check_nesting(std::string_view text, const std::string& source, std::size_t max_bytes, bool quoted_strings) {
+  if (text.size() > max_bytes) {
+    throw InputError(source, "(size)", "at most " + std::to_string(max_bytes) + " bytes", std::to_string(text.size()) + " bytes");
+  }
+  std::size_t depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"' && quoted_strings) {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > DocumentLimits::kMaxDepth) {
+        const auto [line, column] = line_column(std::string(text.substr(0, i + 1)), i);
+        throw InputError(source, "(nesting) line " + std::to_string(line) + " column " + std::to_string(column),
+                         "at most " + std::to_string(DocumentLimits::kMaxDepth) + " nested arrays and objects",
+                         "deeper nesting");
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+nlohmann::json parse_json_text(std::string_view text, const std::string& source, std::size_t max_bytes) {
+  check_nesting(text, source, max_bytes);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    const auto [line, column] = line_column(std::string(text), e.byte == 0 ? 0 : e.byte - 1);
+    throw InputError(source, "(syntax) line " + std::to_string(line) + " column " + std::to_string(column),
+                     "well-formed JSON", e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. out_of_range 406: a number literal such as 1e999 that overflows a double.
+    throw InputError(source, "(number)", "well-formed JSON with finite numbers", e.what());
+  }
+}
+
 nlohmann::json parse_json_file(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > DocumentLimits::kMaxFileBytes) {
+    throw InputError(path, "(size)", "at most " + std::to_string(DocumentLimits::kMaxFileBytes) + " bytes", std::to_string(size) + " bytes");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "(file)", "a readable JSON file", "it cannot be opened");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    const auto [line, column] = line_column(text, e.byte == 0 ? 0 : e.byte - 1);
-    throw InputError(path, "(syntax) line " + std::to_string(line) + " column " + std::to_string(column),
-                     "well-formed JSON", e.what());
-  } catch (const nlohmann::json::exception& e) {
-    // e.g. out_of_range 406: a number literal such as 1e999 that overflows a double.
-    throw InputError(path, "(number)", "well-formed JSON with finite numbers", e.what());
-  }
+  return parse_json_text(buffer.str(), path);
 }
 
 JsonObjectReader::JsonObjectReader(const nlohmann::json& value, std::string file, std::string path)

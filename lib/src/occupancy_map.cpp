@@ -1,6 +1,7 @@
 #include "certnav/lib/occupancy_map.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
 
 #include <stb/stb_image.h>
 #include <yaml-cpp/yaml.h>
@@ -192,10 +193,18 @@ double grid_line(double origin, double resolution, long index) {
 
 RosMapHeader read_ros_map_header(const std::string& yaml_path) {
   YAML::Node root;
+  std::ifstream in(yaml_path, std::ios::binary);
+  if (!in) throw InputError(yaml_path, "(file)", "a readable ROS map YAML file", "it cannot be opened");
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(yaml_path, ec);
+  constexpr std::size_t kMaxYamlBytes = 1UL << 20;  // a map_server header is a few hundred bytes
+  if (!ec && size > kMaxYamlBytes) {
+    throw InputError(yaml_path, "(size)", "at most " + std::to_string(kMaxYamlBytes) + " bytes", std::to_string(size) + " bytes");
+  }
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  check_nesting(text, yaml_path, kMaxYamlBytes, false);  // yaml-cpp recurses once per level too
   try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(yaml_path, "(file)", "a readable ROS map YAML file", "it cannot be opened");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(yaml_path, "(syntax) line " + std::to_string(e.mark.line + 1), "well-formed YAML", e.msg);
   }

@@ -117,21 +117,30 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
                        "a run directory (summary.json), a bench directory (runs.jsonl) or an approx directory (approx.json)");
     }
   }
+  // Bad input found while the sections are made (a malformed file in a run directory) must leave nothing
+  // behind: a folder this call created is removed again.
+  const bool existed = fs::exists(out);
   fs::create_directories(out);
   Figures figures(out / "figures");
   ReportSummary summary;
   std::string body;
-  for (std::size_t k = 0; k < inputs.size(); ++k) {
-    if (fs::exists(inputs[k] / "summary.json")) {
-      body += run_section(inputs[k], k, figures, say);
-      ++summary.runs;
-    } else if (fs::exists(inputs[k] / "approx.json")) {
-      body += approx_section(inputs[k], k, figures);
-    } else {
-      say("report: experiment " + inputs[k].string());
-      body += bench_section(inputs[k], k, figures);
-      ++summary.benches;
+  try {
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      if (fs::exists(inputs[k] / "summary.json")) {
+        body += run_section(inputs[k], k, figures, say);
+        ++summary.runs;
+      } else if (fs::exists(inputs[k] / "approx.json")) {
+        body += approx_section(inputs[k], k, figures);
+      } else {
+        say("report: experiment " + inputs[k].string());
+        body += bench_section(inputs[k], k, figures);
+        ++summary.benches;
+      }
     }
+  } catch (...) {
+    std::error_code ec;
+    if (!existed) fs::remove_all(out, ec);
+    throw;
   }
   summary.figures = figures.count();
   const std::string page = fmt::format(

@@ -307,18 +307,12 @@ std::string events_table(const fs::path& dir, const RunView& view) {
   std::string out;
   // Events (the first 200).
   {
-    std::ifstream in(dir / run_files::kEvents);
-    std::string line;
     std::size_t count = 0;
     std::string rows;
-    while (std::getline(in, line)) {
-      if (line.empty()) continue;
+    for (const MonitorEvent& e : read_events(dir / run_files::kEvents)) {
       if (++count > 200) continue;
-      const nlohmann::json e = nlohmann::json::parse(line, nullptr, false);
-      if (e.is_discarded()) continue;
-      rows += fmt::format("<tr><td>{:.3f}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{}</td></tr>\n", e.value("t", 0.0),
-                          html(e.value("type", "")), html(e.value("robots", nlohmann::json::array()).dump()), e.value("size", 0.0),
-                          html(e.value("detail", "")));
+      rows += fmt::format("<tr><td>{:.3f}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{}</td></tr>\n", e.t, html(std::string(to_string(e.type))),
+                          html(nlohmann::json(e.robots).dump()), e.size, html(e.detail));
     }
     out += fmt::format("<details><summary>Events ({}{})</summary><table><tr><th>t [s]</th><th>type</th><th>robots</th><th>size</th>"
                        "<th>detail</th></tr>\n{}</table></details>\n",

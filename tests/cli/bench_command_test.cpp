@@ -170,3 +170,26 @@ TEST(BenchCommand, BadInputIsRefusedWithNothingWritten) {
 
 }  // namespace
 }  // namespace certnav
+
+namespace certnav {
+namespace {
+
+// A scene outside scenes/ — here a modified copy of a bundled one — is the file every run simulates,
+// not the bundled scene of the same name.
+TEST(BenchCommand, RunsExactlyTheSceneFileItWasGiven) {
+  TempDir dir;
+  nlohmann::json scene = nlohmann::json::parse(test::read_text(std::string(CERTNAV_SCENES_DIR) + "/scene1.json"));
+  for (auto& robot : scene["robots"]) robot["radius_m"] = 0.25;
+  const auto file = dir.write("elsewhere/scene1.json", scene.dump());
+  const auto r = run_certnav({"-q", "bench", "--scene", file.string(), "--robots", "4", "--method", "hybrid", "--seeds", "1", "--keep-traces",
+                              "--out", (dir.path() / "b").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json resolved = nlohmann::json::parse(test::read_text(dir.path() / "b/runs/scene1-4-hybrid-s1/scene.resolved.json"));
+  EXPECT_EQ(resolved["robots"][0]["radius_m"], 0.25);
+  // The same name from two folders would share its records: refused.
+  const auto both = run_certnav({"-q", "bench", "--scene", file.string(), "--scene", "scene1", "--out", (dir.path() / "c").string()});
+  EXPECT_EQ(both.exit_code, 2) << both.output;
+}
+
+}  // namespace
+}  // namespace certnav

@@ -9,10 +9,29 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 
 namespace certnav {
 
-/// \brief Parses a whole JSON file; a syntax error becomes an InputError with line and column.
+/// \brief What any JSON or YAML input may be: nlohmann's and yaml-cpp's parsers recurse once per level,
+/// so a deeply nested document (100 000 '[' in 200 kB) would exhaust the stack; certnav's documents
+/// nest a few levels deep.
+struct DocumentLimits {
+  static constexpr std::size_t kMaxDepth = 256;
+  static constexpr std::size_t kMaxFileBytes = 256UL << 20;  ///< a whole file (scene, certificate, summary)
+  static constexpr std::size_t kMaxLineBytes = 16UL << 20;   ///< one line of a .jsonl file
+};
+
+/// \brief Throws an InputError naming `source` when `text` nests brackets deeper than the limit (or is
+/// larger than `max_bytes`). JSON strings are skipped; with `quoted_strings` false (YAML), every
+/// bracket counts, which can only refuse more.
+void check_nesting(std::string_view text, const std::string& source, std::size_t max_bytes, bool quoted_strings = true);
+
+/// \brief Parses JSON text from `source` (a file, or FILE:LINE) within DocumentLimits; a syntax error
+/// becomes an InputError with line and column.
+nlohmann::json parse_json_text(std::string_view text, const std::string& source, std::size_t max_bytes = DocumentLimits::kMaxFileBytes);
+
+/// \brief Parses a whole JSON file within DocumentLimits (the size is checked before it is read).
 nlohmann::json parse_json_file(const std::string& path);
 
 /// \brief Reads the members of one JSON object. Every member read is remembered, and finish()
