@@ -25,8 +25,14 @@ RunTrace read_trace(const std::filesystem::path& path, std::size_t robots) {
   RunTrace trace;
   std::size_t row = 0;
   std::vector<std::string> cells;
+  // A row holds 2 + 4N cells of at most a %.17g number each: anything far longer is not a trace row.
+  const std::size_t max_line = 64 * (2 + 4 * robots);
   while (std::getline(in, line)) {
     ++row;
+    if (line.size() > max_line) {
+      throw InputError(path.string(), fmt::format("row {}", row), fmt::format("at most {} characters for {} robots", max_line, robots),
+                       fmt::format("{} characters", line.size()));
+    }
     std::stringstream ss(line);
     std::string cell;
     cells.clear();
