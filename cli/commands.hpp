@@ -26,6 +26,11 @@ std::string read_text_file(const std::string& path);
 /// \brief The folder of the bundled scenes: $CERTNAV_SCENES, else the source tree's scenes/.
 std::string scenes_dir();
 
+/// \brief Set by `certnav bench` for its child runs: the parent's pid. A child with it asks the kernel
+/// to kill it when that parent dies (PR_SET_PDEATHSIG), so a killed sweep leaves no run behind.
+inline constexpr const char* kParentVariable = "CERTNAV_PARENT_PID";
+void die_with_parent_if_asked();
+
 /// \brief Progress lines on stderr (silenced by --quiet).
 void progress(const std::string& line);
 void set_quiet(bool quiet);

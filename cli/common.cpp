@@ -1,5 +1,11 @@
 #include "commands.hpp"
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
+
 #include "certnav/lib/input_error.hpp"
 
 #include <cstdlib>
@@ -27,6 +33,14 @@ std::string read_text_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "(file)", "a readable file");
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void die_with_parent_if_asked() {
+  const char* parent = std::getenv(kParentVariable);
+  if (parent == nullptr) return;
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  // The parent may have died before the request: then it is no longer our parent.
+  if (std::to_string(getppid()) != parent) _exit(128 + SIGKILL);
 }
 
 }  // namespace certnav::cli

@@ -8,6 +8,7 @@
 #include <vector>
 
 int main(int argc, char** argv) {
+  certnav::cli::die_with_parent_if_asked();
   CLI::App app{"certnav " + std::string(certnav::kVersion) +
                ": certified multi-robot navigation - disc covers of real floor plans, closed-loop runs "
                "with monitors, certified escapes, reports.\nExit codes: 0 all held, 1 verification "
