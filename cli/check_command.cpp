@@ -26,20 +26,6 @@ std::string bytes_of(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// summary.json without the fields that measure the machine (wall clocks), the only bytes a re-run may change.
-nlohmann::json without_clocks(const fs::path& file) {
-  nlohmann::json s = parse_json_file(file.string());
-  for (const char* key : {"wall_time_s", "integration_wall_time_s", "real_time_factor", "planning_time_s"}) s.erase(key);
-  if (s.contains("integrator")) {
-    s["integrator"].erase("rhs_wall_time_s");
-    s["integrator"].erase("rhs_cost_us");
-  }
-  if (s.contains("planner_calls")) {
-    for (auto& call : s["planner_calls"]) call.erase("planning_time_s");
-  }
-  return s;
-}
-
 // Runs the manifest's invocation into a fresh directory and compares it with `dir`, file by file.
 ClaimVerdict rerun(const fs::path& dir) {
   const RunManifest m = manifest_from_json(parse_json_file((dir / run_files::kManifest).string()), (dir / run_files::kManifest).string());
@@ -60,7 +46,9 @@ ClaimVerdict rerun(const fs::path& dir) {
   (void)run_simulate(request);
   std::string differs;
   for (const auto& [name, digest] : m.outputs) {
-    const bool same = name == run_files::kSummary ? without_clocks(dir / name) == without_clocks(again / name)
+    const bool same = name == run_files::kSummary
+                          ? summary_without_wall_clocks(parse_json_file((dir / name).string())) ==
+                                summary_without_wall_clocks(parse_json_file((again / name).string()))
                       : name == run_files::kManifest ? true
                                                      : bytes_of(dir / name) == bytes_of(again / name);
     if (!same) differs += (differs.empty() ? "" : ", ") + name;

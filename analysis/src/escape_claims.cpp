@@ -72,10 +72,6 @@ std::string tie_to_run(const TubeCertificate& c, const PreparedScene& prepared, 
   return {};
 }
 
-bool has_event(const std::vector<MonitorEvent>& events, EventType type, double t) {
-  return std::any_of(events.begin(), events.end(), [&](const MonitorEvent& e) { return e.type == type && e.t == t; });
-}
-
 }  // namespace
 
 EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::json& summary, const PreparedScene& prepared,

@@ -138,9 +138,7 @@ void Checker::check_status(const PreparedScene& prepared, const ReplayFindings& 
   for (std::size_t i = 0; i < prepared.scene.robots.size(); ++i) {
     arrived += (trace_.x.back()[i] - prepared.scene.robots[i].goal).norm() <= prepared.scene.parameters.executive.goal_tolerance_m ? 1U : 0U;
   }
-  const auto ended_by = [&](EventType type) {
-    return std::any_of(events_.begin(), events_.end(), [&](const MonitorEvent& e) { return e.type == type && e.t == t_last; });
-  };
+  const auto ended_by = [&](EventType type) { return has_event(events_, type, t_last); };
   const std::size_t n = prepared.scene.robots.size();
   bool consistent = false;
   switch (*report_.status) {

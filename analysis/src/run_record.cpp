@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -77,6 +78,10 @@ nlohmann::json event_to_json(const MonitorEvent& e) {
   return {{"t", e.t}, {"type", std::string(to_string(e.type))}, {"robots", e.robots}, {"size", e.size}, {"detail", e.detail}};
 }
 
+bool has_event(const std::vector<MonitorEvent>& events, EventType type, double t) {
+  return std::any_of(events.begin(), events.end(), [&](const MonitorEvent& e) { return e.type == type && e.t == t; });
+}
+
 std::vector<MonitorEvent> read_events(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(file.string(), "(file)", "a readable events.jsonl");
@@ -139,6 +144,19 @@ nlohmann::json manifest_to_json(const RunManifest& m) {
             {"timeout_s", optional(m.timeout_s)},
             {"planning_budget_s", optional(m.planning_budget_s)}}},
           {"outputs", outputs}};
+}
+
+nlohmann::json summary_without_wall_clocks(nlohmann::json j) {
+  if (j.is_object()) {
+    for (const char* key : {summary_fields::kWallTime, summary_fields::kIntegrationWallTime, summary_fields::kRealTimeFactor,
+                            summary_fields::kPlanningTime, "rhs_wall_time_s", "rhs_cost_us"}) {
+      j.erase(key);
+    }
+    for (auto& [key, value] : j.items()) value = summary_without_wall_clocks(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) value = summary_without_wall_clocks(value);
+  }
+  return j;
 }
 
 RunManifest manifest_from_json(const nlohmann::json& j, const std::string& file) {

@@ -148,10 +148,7 @@ Evaluation Replay::evaluate(double t, const std::vector<double>& y, bool with_ly
 void Replay::check_row(std::size_t k, bool field_or_switch) {
   const std::vector<Vec2>& x = trace_.x[k];
   for (std::size_t i = 0; i < n_; ++i) {
-    const double r = radii_[i];
-    const bool inside = x[i].x() - r >= workspace_.min.x() && x[i].x() + r <= workspace_.max.x() && x[i].y() - r >= workspace_.min.y() &&
-                        x[i].y() + r <= workspace_.max.y();
-    if (!inside && f_.workspace_violations++ == 0) {
+    if (!workspace_.contains(x[i], radii_[i]) && f_.workspace_violations++ == 0) {
       f_.first_workspace_violation = fmt::format("robot {} at [{:.6g}, {:.6g}] (t = {}) leaves the workspace", i, x[i].x(), x[i].y(), trace_.t[k]);
     }
   }

@@ -11,7 +11,7 @@ std::string robot_field(std::size_t i, const char* what) { return fmt::format("r
 
 void check_inside_workspace(const Scene& scene, const Box& ws, std::size_t i, const char* what, const Vec2& p,
                             double r) {
-  if (p.x() - r < ws.min.x() || p.x() + r > ws.max.x() || p.y() - r < ws.min.y() || p.y() + r > ws.max.y()) {
+  if (!ws.contains(p, r)) {
     throw InputError(scene.file, robot_field(i, what),
                      fmt::format("a disc of radius {} inside the workspace [{}, {}] x [{}, {}]", r, ws.min.x(),
                                  ws.max.x(), ws.min.y(), ws.max.y()),

@@ -295,10 +295,7 @@ bool escape_state_valid(const EscapeProblem& p, const std::vector<Vec2>& q) {
     const auto i = static_cast<std::size_t>(p.moving[m]);
     const double r = p.radii[i];
     const double g = r + p.tau_m;
-    if (q[m].x() - g < p.workspace.min.x() || q[m].x() + g > p.workspace.max.x() || q[m].y() - g < p.workspace.min.y() ||
-        q[m].y() + g > p.workspace.max.y()) {
-      return false;
-    }
+    if (!p.workspace.contains(q[m], g)) return false;
     if (!p.geometry->disc_clear(q[m], r + p.tau_m + kSlack)) return false;
     for (std::size_t j = 0; j < p.positions.size(); ++j) {
       if (j != i && stationary(p, j) && (q[m] - p.positions[j]).norm() < r + p.radii[j] + 2.0 * p.tau_m + kSlack) return false;

@@ -28,8 +28,7 @@ bool RouteGrid::free(int i, int j) const {
   std::int8_t& state = free_[static_cast<std::size_t>(index(i, j))];
   if (state < 0) {
     const Vec2 c = centre(index(i, j));
-    const bool inside = c.x() - reach_m_ >= workspace_.min.x() && c.x() + reach_m_ <= workspace_.max.x() &&
-                        c.y() - reach_m_ >= workspace_.min.y() && c.y() + reach_m_ <= workspace_.max.y();
+    const bool inside = workspace_.contains(c, reach_m_);
     state = inside && geometry_->disc_clear(c, reach_m_) ? 1 : 0;
     ++tested_;
   }

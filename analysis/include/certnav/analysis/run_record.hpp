@@ -60,6 +60,8 @@ struct MonitorEvent {
   std::string detail;
 };
 nlohmann::json event_to_json(const MonitorEvent& event);
+/// \brief Whether `events` holds one of `type` at exactly time t.
+bool has_event(const std::vector<MonitorEvent>& events, EventType type, double t);
 /// \brief Every line of an events.jsonl; InputError naming FILE and the line for a malformed one.
 std::vector<MonitorEvent> read_events(const std::filesystem::path& file);
 
@@ -102,6 +104,10 @@ struct RunManifest {
   std::vector<std::pair<std::string, std::string>> outputs;  ///< file (relative to the run), SHA-256
 };
 nlohmann::json manifest_to_json(const RunManifest& manifest);
+
+/// \brief summary.json without the fields that measure the machine (wall clocks, at any depth): what
+/// two runs of one invocation must agree on byte for byte.
+nlohmann::json summary_without_wall_clocks(nlohmann::json summary);
 /// \throws InputError naming the file and the field.
 RunManifest manifest_from_json(const nlohmann::json& document, const std::string& file);
 

@@ -17,6 +17,10 @@ struct Box {
   [[nodiscard]] bool contains(const Vec2& p) const {
     return p.x() >= min.x() && p.x() <= max.x() && p.y() >= min.y() && p.y() <= max.y();
   }
+  /// \brief The disc of radius r at p lies inside (touching the boundary counts as inside).
+  [[nodiscard]] bool contains(const Vec2& p, double r) const {
+    return p.x() - r >= min.x() && p.x() + r <= max.x() && p.y() - r >= min.y() && p.y() + r <= max.y();
+  }
   [[nodiscard]] Vec2 size() const { return max - min; }
 };
 
