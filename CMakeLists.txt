@@ -48,6 +48,7 @@ find_package(CGAL 5.5 REQUIRED CONFIG)
 find_package(Ceres 2.1 REQUIRED CONFIG)
 find_package(TBB REQUIRED CONFIG)  # the bench command's task arena
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of the run manifest (lib/src/file_digest.cpp)
+find_package(ZLIB REQUIRED)  # the compressed trace (lib/src/gzip_file.cpp)
 
 # stb (Debian's libstb-dev) ships a compiled libstb plus headers under include/stb.
 find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)

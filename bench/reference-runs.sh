@@ -33,9 +33,24 @@ for k in ("rhs_wall_time_s", "rhs_cost_us"):
     s.get("integrator", {}).pop(k, None)
 for c in s.get("planner_calls", []):
     c.pop("planning_time_s", None)
+s.get("trace", {}).pop("file", None)  # trace.csv or trace.csv.gz: the same rows either way
 print(json.dumps(s, indent=1, sort_keys=True))
 PY
 }
+
+# The manifest without the trace's entry (its bytes depend on compression; the rows are compared apart)
+# and the summary's (wall clocks; the summary is compared apart).
+normalize_manifest() {
+  python3 - "$1" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+m["outputs"] = {f: d for f, d in m.get("outputs", {}).items() if not f.startswith("trace.csv") and f != "summary.json"}  # (the summary holds wall clocks)
+print(json.dumps(m, indent=1, sort_keys=True))
+PY
+}
+
+# A run's trace rows, plain or gzip.
+trace_rows() { if [ -e "$1/trace.csv.gz" ]; then zcat "$1/trace.csv.gz"; else cat "$1/trace.csv"; fi; }
 
 case "${1:-}" in
   write)
@@ -52,15 +67,18 @@ case "${1:-}" in
     a=$2 b=$3 failed=0
     for r in "${runs[@]}"; do
       name=${r%%|*}
-      for f in $(cd "$a/$name" && find . -type f | sort); do
-        if [ "$f" = "./summary.json" ]; then
+      cmp -s <(trace_rows "$a/$name") <(trace_rows "$b/$name") || { echo "DIFFERS $name/trace rows"; failed=1; }
+      for f in $(cd "$a/$name" && find . -type f ! -name 'trace.csv*' | sort); do
+        if [ "$f" = "./manifest.json" ]; then
+          cmp -s <(normalize_manifest "$a/$name/$f") <(normalize_manifest "$b/$name/$f") || { echo "DIFFERS $name/$f"; failed=1; }
+        elif [ "$f" = "./summary.json" ]; then
           cmp -s <(normalize "$a/$name/$f") <(normalize "$b/$name/$f") || { echo "DIFFERS $name/$f"; failed=1; }
         else
           cmp -s "$a/$name/$f" "$b/$name/$f" || { echo "DIFFERS $name/$f"; failed=1; }
         fi
       done
       # (files new in B, such as a manifest a newer certnav writes, are listed, not counted as differences)
-      for f in $(cd "$b/$name" && find . -type f | sort); do [ -e "$a/$name/$f" ] || echo "new in $b: $name/$f"; done
+      for f in $(cd "$b/$name" && find . -type f ! -name 'trace.csv*' | sort); do [ -e "$a/$name/$f" ] || echo "new in $b: $name/$f"; done
     done
     [ $failed = 0 ] && echo "every file of every run is the same"
     exit $failed

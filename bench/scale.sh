@@ -28,11 +28,12 @@ for n in $ns; do
   [ -z "${TABLE_ONLY:-}" ] || break
   dir="$out/n$n"
   echo "scale: $n robots ($scene, seed $seed) -> $dir" >&2
+  rm -rf "$dir"  # (simulate refuses a directory holding files that are not a run's)
   start=$(date +%s.%N)
   "$certnav" -q simulate "$scene" --method hybrid --robots "$n" --seed "$seed" --timeout "$timeout_s" --planning-budget "$budget_s" --out "$dir" > /dev/null 2>&1 || true
   python3 -c "import time,sys; print('%.2f' % (time.time() - float(sys.argv[1])))" "$start" > "$dir/process_wall_s"
   if "$certnav" -q check "$dir" > "$dir/check.txt" 2>&1; then echo holds > "$dir/verdict"; else echo FAILS > "$dir/verdict"; fi
-  rm -f "$dir/trace.csv"  # hundreds of MB at 100 robots; check has read it
+  rm -f "$dir/trace.csv.gz"  # tens of MB at 100 robots; check has read it
 done
 python3 - "$out" "$dest" "$scene" "$seed" "$timeout_s" "$budget_s" $ns <<'PY'
 import csv, json, os, sys

@@ -192,7 +192,7 @@ BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::p
   }
   r.verification_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   r.solved = r.status == "success" && r.violations == 0 && r.check_holds;
-  if (!o.keep_traces) fs::remove(dir / "trace.csv");  // ~1 KB per step; summaries and certificates stay
+  if (!o.keep_traces) fs::remove(run_files::trace_in(dir));  // large; summaries and certificates stay
   return r;
 }
 

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -40,6 +41,7 @@ ClaimVerdict rerun(const fs::path& dir) {
   request.robots = m.robots;
   request.timeout_s = m.timeout_s;
   request.planning_budget_s = m.planning_budget_s;
+  request.plain_trace = std::any_of(m.outputs.begin(), m.outputs.end(), [](const auto& o) { return o.first == run_files::kPlainTrace; });
   const fs::path again = fs::temp_directory_path() / fmt::format("certnav-rerun-{}", std::random_device{}());
   request.out = again.string();
   progress("re-running " + request.scene + " (" + request.method + ", seed " + std::to_string(m.seed) + ") into " + request.out);

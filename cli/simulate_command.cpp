@@ -39,6 +39,7 @@ void print_run_line(const Scene& scene, const SimulationResult& result, const st
 
 int run_simulate(const SimulateRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
+  check_output_directory(request.out);  // before any work
   Scene scene = load_scene(request.scene);
   if (request.robots > 0) keep_first_robots(scene, request.robots);
   if (scene.robots.empty()) throw InputError(request.scene, "robots", "at least one robot");
@@ -73,6 +74,7 @@ int run_simulate(const SimulateRequest& request) {
   run.robots = request.robots;
   run.timeout_s = request.timeout_s;
   run.planning_budget_s = request.planning_budget_s;
+  run.compress_trace = !request.plain_trace;
   write_run_outputs(request.out, prepared.scene, prepared.world, result, run);
   print_run_line(prepared.scene, result, request.out);
   if (result.status == RunStatus::kIntegratorFailure) return 3;
@@ -96,7 +98,9 @@ Runner add_simulate_command(CLI::App& app) {
   cmd->add_option("--timeout", opt->timeout_s, "Simulated-time budget [s] (default: the scene's executive.timeout_s)");
   cmd->add_option("--planning-budget", opt->planning_budget_s,
                   "Planning time a run may spend [s] (default: executive.planning_budget_s); the centralized baseline's cap");
-  cmd->add_option("--out", opt->out, "Run directory (created if missing)")->capture_default_str();
+  cmd->add_option("--out", opt->out, "Run directory: created if missing; a previous run in it is replaced, anything else refused")
+      ->capture_default_str();
+  cmd->add_flag("--plain-trace", opt->plain_trace, "Write trace.csv uncompressed (default: trace.csv.gz, gzip)");
   cmd->add_option("--law", opt->law, "corrected (DESIGN 1.2) or printed (the paper's eq. 3, to see it flagged)")
       ->capture_default_str()
       ->check(CLI::IsMember({"corrected", "printed"}));

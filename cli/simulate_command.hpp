@@ -17,6 +17,7 @@ struct SimulateRequest {
   std::string out = "certnav-run";
   std::string law = "corrected";
   std::string planner = "est";   ///< the centralized baseline's planner
+  bool plain_trace = false;      ///< trace.csv instead of trace.csv.gz
 };
 
 /// \brief Runs, writes the run directory, prints a one-line summary; returns DESIGN §5's exit code.

@@ -9,6 +9,7 @@ add_library(certnav_lib STATIC
   src/disturbance.cpp
   src/field_policy.cpp
   src/file_digest.cpp
+  src/gzip_file.cpp
   src/input_error.cpp
   src/json_reader.cpp
   src/map_obstacles.cpp
@@ -25,7 +26,7 @@ add_library(certnav_lib STATIC
 target_include_directories(certnav_lib PUBLIC include PRIVATE src)
 target_link_libraries(certnav_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL yaml-cpp certnav_stb fmt::fmt OpenSSL::Crypto)
+  PRIVATE CGAL::CGAL yaml-cpp certnav_stb fmt::fmt OpenSSL::Crypto ZLIB::ZLIB)
 # ceres::Jet (forward-mode AD in field_policy.cpp) is header-only: its include path, not libceres.
 target_include_directories(certnav_lib SYSTEM PRIVATE $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 certnav_warnings(certnav_lib)

@@ -9,7 +9,7 @@ packages=(
   libsundials-dev libompl-dev libboost-filesystem-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libtbb-dev
-  libyaml-cpp-dev libstb-dev libssl-dev
+  libyaml-cpp-dev libstb-dev libssl-dev zlib1g-dev
   python3 ompl-demos gnuplot-nox chromium
 )
 

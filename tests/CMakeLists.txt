@@ -15,6 +15,7 @@ add_executable(certnav_tests
   lib/map_import_test.cpp
   lib/map_mutation_test.cpp
   lib/field_policy_test.cpp
+  lib/gzip_file_test.cpp
   lib/ppc_law_test.cpp
   lib/timed_path_test.cpp
   planner/escape_planner_test.cpp

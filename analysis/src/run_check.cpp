@@ -186,7 +186,7 @@ RunCheckReport Checker::run() {
     add("funnel", claimed(summary_fields::kTau) == funnel.tau_m && claimed(summary_fields::kRho) == funnel.rho_m,
         fmt::format("tau = {:.6g} m, rho = {:.6g} m recomputed from the scene (DESIGN 1.4)", funnel.tau_m, funnel.rho_m));
   }
-  trace_ = read_trace(dir_ / run_files::kTrace, prepared->scene.robots.size());
+  trace_ = read_trace(run_files::trace_in(dir_), prepared->scene.robots.size());
   events_ = read_events(dir_ / run_files::kEvents);
   check_trace_shape(*prepared);
   const EscapeClaims escapes = check_escapes(dir_, summary_, *prepared, funnel, trace_, events_);

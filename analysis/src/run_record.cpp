@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include <regex>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -194,6 +196,22 @@ RunManifest manifest_from_json(const nlohmann::json& j, const std::string& file)
 
 namespace run_files {
 std::string certificate(std::size_t index) { return fmt::format("certificates/escape-{:03d}.json", index); }
+
+std::filesystem::path trace_in(const std::filesystem::path& dir) {
+  return !std::filesystem::exists(dir / kTrace) && std::filesystem::exists(dir / kPlainTrace) ? dir / kPlainTrace : dir / kTrace;
+}
+
+bool is_run_file(const std::string& name) {
+  // (what a killed run leaves: a run file's temporary, lib/atomic_file.hpp)
+  static const std::regex temporary(R"(((?:certificates/)?)\.(.+)\.tmp-[0-9]+)");
+  std::smatch m;
+  if (std::regex_match(name, m, temporary)) return is_run_file(m[1].str() + m[2].str());
+  for (const char* file : {kManifest, kSummary, kTrace, kPlainTrace, kEvents, kResolvedScene}) {
+    if (name == file) return true;
+  }
+  static const std::regex certificate_file(R"(certificates/escape-[0-9]{3,}\.json)");
+  return std::regex_match(name, certificate_file);
+}
 }  // namespace run_files
 
 namespace trace_columns {

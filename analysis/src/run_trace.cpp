@@ -2,24 +2,22 @@
 
 #include "certnav/analysis/run_record.hpp"
 
+#include "certnav/lib/gzip_file.hpp"
 #include "certnav/lib/input_error.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 
 namespace certnav {
 
 RunTrace read_trace(const std::filesystem::path& path, std::size_t robots) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "(file)", "a readable trace.csv");
+  LineReader in(path);  // trace.csv.gz or trace.csv
   std::string line;
-  std::getline(in, line);
   const std::string expected = trace_columns::header(robots);
-  if (line != expected) {
+  if (in.next(line, expected.size()) != LineReader::Next::kLine || line != expected) {
     throw InputError(path.string(), "(header)", "'" + expected.substr(0, 40) + "...' for " + std::to_string(robots) + " robots");
   }
   RunTrace trace;
@@ -27,11 +25,11 @@ RunTrace read_trace(const std::filesystem::path& path, std::size_t robots) {
   std::vector<std::string> cells;
   // A row holds 2 + 4N cells of at most a %.17g number each: anything far longer is not a trace row.
   const std::size_t max_line = 64 * (2 + 4 * robots);
-  while (std::getline(in, line)) {
+  for (LineReader::Next next; (next = in.next(line, max_line)) != LineReader::Next::kEnd;) {
     ++row;
-    if (line.size() > max_line) {
+    if (next == LineReader::Next::kTooLong) {
       throw InputError(path.string(), fmt::format("row {}", row), fmt::format("at most {} characters for {} robots", max_line, robots),
-                       fmt::format("{} characters", line.size()));
+                       "a longer row");
     }
     std::stringstream ss(line);
     std::string cell;

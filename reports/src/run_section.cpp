@@ -70,9 +70,9 @@ RunView load_run(const fs::path& dir, std::size_t index, const std::function<voi
   }
   say(fmt::format("report: {} ({} robots)", dir.string(), n));
   DiscCover cover = build_disc_cover(world.geometry, {params.approx.epsilon_m, params.approx.max_disc_depth_m});
-  const bool has_trace = fs::exists(dir / run_files::kTrace);
+  const bool has_trace = fs::exists(run_files::trace_in(dir));
   RunTrace trace;
-  if (has_trace) trace = read_trace(dir / run_files::kTrace, n);
+  if (has_trace) trace = read_trace(run_files::trace_in(dir), n);
 
   // Escapes: certificate files and when each started (the executed planner calls).
   std::vector<Escape> escapes;

@@ -3,6 +3,8 @@
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/lib/atomic_file.hpp"
 #include "certnav/lib/file_digest.hpp"
+#include "certnav/lib/gzip_file.hpp"
+#include "certnav/lib/input_error.hpp"
 #include "certnav/lib/obstacle_geometry.hpp"
 #include "certnav/version.hpp"
 
@@ -98,7 +100,7 @@ nlohmann::json run_summary(const Scene& scene, const SimulationResult& r, const 
     s[f::kPlannerCalls] = planner_calls_json(r.executive, certificates);
   }
   s[f::kIntegrator] = integrator_json(r.integrator);
-  s[f::kTrace] = {{"file", run_files::kTrace}, {"rows", r.trace.size()}, {"sampling", "every accepted integrator step"}};
+  s[f::kTrace] = {{"file", run.compress_trace ? run_files::kTrace : run_files::kPlainTrace}, {"rows", r.trace.size()}, {"sampling", "every accepted integrator step"}};
   if (run.cover != nullptr) {
     nlohmann::json cover{{"disc_count", run.cover->discs.size()}, {"epsilon_m", run.cover->epsilon_m}};
     if (run.cover_certificate != nullptr) {
@@ -133,8 +135,39 @@ RunManifest run_manifest(const Scene& scene, const World& world, const RunDescri
   return m;
 }
 
+namespace {
+
+// Every file below `dir`, relative to it; the first that is not a run's file, if any.
+std::optional<std::string> foreign_file(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return std::nullopt;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    const std::string name = std::filesystem::relative(entry.path(), dir).generic_string();
+    if (entry.is_directory() ? name != "certificates" : !run_files::is_run_file(name)) return name;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+void check_output_directory(const std::filesystem::path& dir) {
+  if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir)) {
+    throw InputError(dir.string(), "--out", "a directory (or a path to create)", "an existing file");
+  }
+  if (const auto name = foreign_file(dir)) {
+    throw InputError(dir.string(), "--out", "an empty directory or a previous run directory", "it holds " + *name);
+  }
+}
+
 void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, const World& world,
                        const SimulationResult& result, const RunDescription& run) {
+  check_output_directory(dir);
+  if (std::filesystem::exists(dir)) {
+    // The previous run goes, manifest first: a directory without one is not a complete run.
+    std::filesystem::remove(dir / run_files::kManifest);
+    std::filesystem::remove_all(dir / "certificates");
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) std::filesystem::remove(entry.path());
+  }
   RunManifest manifest = run_manifest(scene, world, run);
   const auto write = [&](const std::string& name, const std::string& content) {
     write_file_atomically(dir / name, content);
@@ -151,7 +184,12 @@ void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, con
     for (double v : row.state) csv += fmt::format(",{:.17g}", v);
     csv += '\n';
   }
-  write(run_files::kTrace, csv);
+  if (run.compress_trace) {
+    // Level 1: a third of the CSV at ~100 MB/s (level 6 saves another 10% at a quarter of the speed).
+    write(run_files::kTrace, gzip_compress(csv, 1));
+  } else {
+    write(run_files::kPlainTrace, csv);
+  }
 
   std::string events;
   for (const MonitorEvent& e : result.events) events += event_to_json(e).dump() + "\n";

@@ -4,6 +4,7 @@
 #include "certnav/lib/file_digest.hpp"
 #include "test_utilities/run_certnav.hpp"
 #include "test_utilities/temp_dir.hpp"
+#include "test_utilities/trace_text.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -24,17 +25,9 @@ void write_text(const fs::path& path, const std::string& text) { std::ofstream(p
 nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(read_text(path)); }
 void write_json(const fs::path& path, const nlohmann::json& j) { write_text(path, j.dump(2) + "\n"); }
 
-std::vector<std::string> lines_of(const fs::path& path) {
-  std::vector<std::string> lines;
-  std::istringstream in(read_text(path));
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-void write_lines(const fs::path& path, const std::vector<std::string>& lines) {
-  std::string text;
-  for (const auto& l : lines) text += l + "\n";
-  write_text(path, text);
-}
+// (trace.csv.gz decompressed and compressed again, as a forger would)
+std::vector<std::string> lines_of(const fs::path& path) { return test::text_lines(path); }
+void write_lines(const fs::path& path, const std::vector<std::string>& lines) { test::write_text_lines(path, lines); }
 std::vector<std::string> cells_of(const std::string& line) {
   std::vector<std::string> cells;
   std::istringstream in(line);
@@ -68,7 +61,7 @@ void rehash(const fs::path& dir) {
 
 void set_trace_rows(const fs::path& dir) {
   nlohmann::json s = read_json(dir / "summary.json");
-  s["trace"]["rows"] = lines_of(dir / "trace.csv").size() - 1;
+  s["trace"]["rows"] = lines_of(dir / "trace.csv.gz").size() - 1;
   write_json(dir / "summary.json", s);
 }
 
@@ -131,56 +124,56 @@ TEST_F(CheckTamper, ACertificateFromAnotherRunOfTheSameScene) {
 
 TEST_F(CheckTamper, ARobotJumpsThroughAnObstacleAndBack) {
   expect_caught([](const fs::path& dir) {
-    auto lines = lines_of(dir / "trace.csv");
+    auto lines = lines_of(dir / "trace.csv.gz");
     auto cells = cells_of(lines[200]);
     cells[2] = "0";  // robot 0 at the central obstacle's centre for one row
     cells[3] = "0";
     lines[200] = join(cells);
-    write_lines(dir / "trace.csv", lines);
+    write_lines(dir / "trace.csv.gz", lines);
   }, {"replay.positions", "safety.obstacles"});
 }
 
 TEST_F(CheckTamper, ATraceWithEvery200thRowKept) {
   expect_caught([](const fs::path& dir) {
-    const auto lines = lines_of(dir / "trace.csv");
+    const auto lines = lines_of(dir / "trace.csv.gz");
     std::vector<std::string> kept{lines[0]};
     for (std::size_t k = 1; k < lines.size(); ++k) {
       if ((k - 1) % 200 == 0 || k + 1 == lines.size()) kept.push_back(lines[k]);
     }
-    write_lines(dir / "trace.csv", kept);
+    write_lines(dir / "trace.csv.gz", kept);
     set_trace_rows(dir);
   }, {"replay.positions", "safety.steps", "escape 0"});
 }
 
 TEST_F(CheckTamper, AShiftedStart) {
   expect_caught([](const fs::path& dir) {
-    auto lines = lines_of(dir / "trace.csv");
+    auto lines = lines_of(dir / "trace.csv.gz");
     for (std::size_t k = 1; k < lines.size(); ++k) {
       auto cells = cells_of(lines[k]);
       cells[2] = fmt_shift(cells[2], 0.01);
       lines[k] = join(cells);
     }
-    write_lines(dir / "trace.csv", lines);
+    write_lines(dir / "trace.csv.gz", lines);
   }, {"trace.start"});
 }
 
 TEST_F(CheckTamper, ForgedVelocities) {
   expect_caught([](const fs::path& dir) {
-    auto lines = lines_of(dir / "trace.csv");
+    auto lines = lines_of(dir / "trace.csv.gz");
     for (std::size_t k = 100; k < 150; ++k) {
       auto cells = cells_of(lines[k]);
       cells[4] = fmt_shift(cells[4], 0.01);  // vx0 off by 1 cm/s (DESIGN §4: about 3 mm/s and more are caught)
       lines[k] = join(cells);
     }
-    write_lines(dir / "trace.csv", lines);
+    write_lines(dir / "trace.csv.gz", lines);
   }, {"replay.positions"});
 }
 
 TEST_F(CheckTamper, ATruncatedTrace) {
   expect_caught([](const fs::path& dir) {
-    auto lines = lines_of(dir / "trace.csv");
+    auto lines = lines_of(dir / "trace.csv.gz");
     lines.resize(lines.size() * 2 / 3);
-    write_lines(dir / "trace.csv", lines);
+    write_lines(dir / "trace.csv.gz", lines);
     set_trace_rows(dir);
   }, {"status", "escapes.executed"});
 }
@@ -198,11 +191,11 @@ TEST_F(CheckTamper, DeletedCertificatesAndPlannerCalls) {
 
 TEST_F(CheckTamper, AGarbagePhase) {
   expect_caught([](const fs::path& dir) {
-    auto lines = lines_of(dir / "trace.csv");
+    auto lines = lines_of(dir / "trace.csv.gz");
     auto cells = cells_of(lines[300]);
     cells[1] = "banana";
     lines[300] = join(cells);
-    write_lines(dir / "trace.csv", lines);
+    write_lines(dir / "trace.csv.gz", lines);
   }, {"trace.phases"});
 }
 
@@ -237,7 +230,7 @@ TEST_F(CheckTamper, AnEditedObstacleInTheResolvedScene) {
 
 TEST_F(CheckTamper, TheTraceOfAnotherSeed) {
   expect_caught([](const fs::path& dir) {
-    fs::copy_file(other() / "trace.csv", dir / "trace.csv", fs::copy_options::overwrite_existing);
+    fs::copy_file(other() / "trace.csv.gz", dir / "trace.csv.gz", fs::copy_options::overwrite_existing);
     set_trace_rows(dir);
   }, {"replay.field_law", "replay.escape_law", "escape 0", "escapes.executed", "summary.min_clearance_obstacle_m"});
 }
@@ -249,7 +242,7 @@ TEST_F(CheckTamper, ARerunReproducesEveryByteAndAnEditedTraceDoesNot) {
   TempDir copy;
   const fs::path dir = copy.path() / "run";
   fs::copy(genuine_->path() / "run", dir, fs::copy_options::recursive);
-  fs::copy_file(other() / "trace.csv", dir / "trace.csv", fs::copy_options::overwrite_existing);
+  fs::copy_file(other() / "trace.csv.gz", dir / "trace.csv.gz", fs::copy_options::overwrite_existing);
   const auto edited = run_certnav({"check", "--rerun", dir.string()});
   EXPECT_EQ(edited.exit_code, 1);
   EXPECT_NE(edited.output.find("re-run differs: trace.csv"), std::string::npos) << edited.output;

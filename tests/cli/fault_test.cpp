@@ -55,7 +55,7 @@ TEST(Faults, ADiskThatFillsUpGivesAClearErrorAndNoHalfFile) {
   EXPECT_NE(output.find("trace.csv"), std::string::npos) << output;
   EXPECT_NE(output.find("write failed"), std::string::npos) << output;
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));  // written last, never without the rest
-  EXPECT_FALSE(std::filesystem::exists(out / "trace.csv"));
+  EXPECT_FALSE(std::filesystem::exists(out / "trace.csv.gz"));
   EXPECT_FALSE(has_temporary_files(out));
 }
 

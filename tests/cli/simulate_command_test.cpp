@@ -2,6 +2,7 @@
 // bundled scene, and a check that must fail on an edited trace.
 #include "test_utilities/run_certnav.hpp"
 #include "test_utilities/temp_dir.hpp"
+#include "test_utilities/trace_text.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -45,8 +46,11 @@ TEST(SimulateCommand, WritesTheRunDirectoryAndCheckAgrees) {
   EXPECT_EQ(s["safety_violations"], 0);
   EXPECT_GT(s["min_clearance_obstacle_m"].get<double>(), 0.0);
   EXPECT_TRUE(s["versions"].contains("sundials"));
-  const std::string trace = read_text(dir / "run" / "trace.csv");
-  EXPECT_EQ(trace.rfind("t,phase,x0,y0,vx0,vy0,x1,y1,vx1,vy1\n", 0), 0U);
+  const auto trace = test::text_lines(dir / "run" / "trace.csv.gz");
+  ASSERT_GE(trace.size(), 2U);
+  EXPECT_EQ(trace[0], "t,phase,x0,y0,vx0,vy0,x1,y1,vx1,vy1");
+  EXPECT_EQ(trace.size() - 1, s["trace"]["rows"].get<std::size_t>());
+  EXPECT_EQ(s["trace"]["file"], "trace.csv.gz");
   EXPECT_TRUE(std::filesystem::exists(dir / "run" / "events.jsonl"));
   EXPECT_TRUE(std::filesystem::exists(dir / "run" / "scene.resolved.json"));
   const auto check = test::expect_check_sound((dir / "run").string(), s["status"] == "success");
@@ -112,7 +116,9 @@ TEST(SimulateCommand, AHybridRunWithEscapesIsByteForByteRepeatable) {
 TEST(CheckCommand, FailsWhenTheTracePutsARobotIntoAWall) {
   TempDir dir;
   const auto scene = dir.write("s.json", kRoom);
-  run_certnav({"simulate", scene.string(), "--out", (dir / "run").string()});
+  // (a plain trace.csv: check reads either)
+  run_certnav({"simulate", scene.string(), "--out", (dir / "run").string(), "--plain-trace"});
+  ASSERT_TRUE(std::filesystem::exists(dir / "run" / "trace.csv"));
   ASSERT_NE(test::expect_check_sound((dir / "run").string(), false).exit_code, -100);
   // Move robot 0 of row 5 into the pillar [4.5, 5.5] x [2.5, 3.5].
   std::istringstream in(read_text(dir / "run" / "trace.csv"));
@@ -273,6 +279,44 @@ INSTANTIATE_TEST_SUITE_P(Scenes, BundledRun,
                          ::testing::Values(std::pair{"scene1.json", "4"}, std::pair{"scene1.json", "12"},
                                            std::pair{"willow-garage.json", "5"}, std::pair{"mit-building31.json", "5"},
                                            std::pair{"mit-stata-basement.json", "5"}, std::pair{"ut-gdc-3ne.json", "15"}));
+
+}  // namespace
+}  // namespace certnav
+
+namespace certnav {
+namespace {
+
+TEST(SimulateCommand, AFieldRunOverAHybridRunLeavesNothingOfTheHybridRun) {
+  TempDir dir;
+  const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
+  const std::string out = (dir / "run").string();
+  ASSERT_EQ(run_certnav({"-q", "simulate", scene, "--method", "hybrid", "--robots", "4", "--seed", "3", "--out", out}).exit_code, 0);
+  ASSERT_TRUE(std::filesystem::exists(dir / "run" / "certificates" / "escape-000.json"));
+  const auto field = run_certnav({"-q", "simulate", scene, "--method", "field", "--robots", "4", "--out", out, "--plain-trace"});
+  ASSERT_TRUE(field.exit_code == 0 || field.exit_code == 1) << field.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "run" / "certificates"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run" / "trace.csv.gz"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "trace.csv"));
+  // check lists any file that is not the run's; there is none
+  const auto check = run_certnav({"check", out});
+  EXPECT_NE(check.output.find("manifest.outputs"), std::string::npos) << check.output;
+  EXPECT_EQ(check.output.find("not the run's"), std::string::npos) << check.output;
+}
+
+TEST(SimulateCommand, AnOutputDirectoryHoldingOtherFilesIsRefusedBeforeAnyWork) {
+  TempDir dir;
+  const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
+  const auto notes = dir.write("mine/notes.txt", "my notes\n");
+  const auto r = run_certnav({"-q", "simulate", scene, "--robots", "4", "--out", (dir / "mine").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("notes.txt"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
+  EXPECT_EQ(read_text(notes), "my notes\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "mine" / "summary.json"));
+  const auto file = run_certnav({"-q", "simulate", scene, "--robots", "4", "--out", notes.string()});
+  EXPECT_EQ(file.exit_code, 2) << file.output;
+  EXPECT_EQ(read_text(notes), "my notes\n");
+}
 
 }  // namespace
 }  // namespace certnav

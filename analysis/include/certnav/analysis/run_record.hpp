@@ -69,11 +69,16 @@ std::vector<MonitorEvent> read_events(const std::filesystem::path& file);
 namespace run_files {
 inline constexpr const char* kManifest = "manifest.json";
 inline constexpr const char* kSummary = "summary.json";
-inline constexpr const char* kTrace = "trace.csv";
+inline constexpr const char* kTrace = "trace.csv.gz";       ///< the default: gzip of the CSV
+inline constexpr const char* kPlainTrace = "trace.csv";     ///< simulate --plain-trace
 inline constexpr const char* kEvents = "events.jsonl";
 inline constexpr const char* kResolvedScene = "scene.resolved.json";
 /// \brief "certificates/escape-NNN.json", relative to the run directory.
 std::string certificate(std::size_t index);
+/// \brief The run's trace file: trace.csv.gz, else trace.csv when only that exists.
+std::filesystem::path trace_in(const std::filesystem::path& dir);
+/// \brief Whether `name` (relative to a run directory) is one of the files a run writes.
+bool is_run_file(const std::string& name);
 }  // namespace run_files
 
 /// \brief The scene of a run directory, read from its scene.resolved.json (the run's own copy of every

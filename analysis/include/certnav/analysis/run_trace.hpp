@@ -1,6 +1,6 @@
 #pragma once
-// trace.csv of a run directory (DESIGN §5): header t,phase,x0,y0,vx0,vy0,... and one row per accepted
-// integrator step; read by `certnav check` and by the reports.
+// The trace of a run directory (DESIGN §5), trace.csv.gz or trace.csv: header t,phase,x0,y0,vx0,vy0,...
+// and one row per accepted integrator step; read by `certnav check` and by the reports.
 
 #include "certnav/lib/types.hpp"
 

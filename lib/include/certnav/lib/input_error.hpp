@@ -6,7 +6,7 @@
 
 namespace certnav {
 
-/// \brief Bad input: names the file, the field and what was expected (STYLE §6).
+/// \brief Bad input: names the file, the field and what was expected; exit code 2 on the command line.
 ///
 /// what() reads "FILE: FIELD: expected EXPECTED[, got GOT]".
 class InputError : public std::runtime_error {

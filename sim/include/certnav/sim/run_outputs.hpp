@@ -1,5 +1,5 @@
 #pragma once
-// The run directory of DESIGN §5: summary.json, trace.csv, events.jsonl, scene.resolved.json and the
+// The run directory of DESIGN §5: summary.json, trace.csv.gz, events.jsonl, scene.resolved.json and the
 // certificates, each written atomically, in the schema of analysis/run_record.hpp that `certnav check`,
 // `report` and `bench` read.
 
@@ -30,6 +30,7 @@ struct RunDescription {
   std::size_t robots = 0;
   std::optional<double> timeout_s;
   std::optional<double> planning_budget_s;
+  bool compress_trace = true;  ///< trace.csv.gz (default) or trace.csv
 };
 
 /// \brief summary.json's content (wall_time_s is the only field that varies between identical runs).
@@ -45,7 +46,13 @@ RunManifest run_manifest(const Scene& scene, const World& world, const RunDescri
 /// \brief The versions of certnav and of every library it was built with.
 nlohmann::json library_versions();
 
-/// \brief Writes the four files into `dir` (created if missing).
+/// \brief Refuses (InputError naming the directory and a file) an output directory that holds anything
+/// but the files of a run: a run is written only into an empty directory or over a previous run.
+/// Called before any work, so that bad input costs nothing.
+void check_output_directory(const std::filesystem::path& dir);
+
+/// \brief Writes the run's files into `dir` (created if missing). The files of a previous run in `dir`
+/// are removed first, so the directory never mixes two runs.
 void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, const World& world,
                        const SimulationResult& result, const RunDescription& run);
 
