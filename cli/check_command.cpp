@@ -4,6 +4,7 @@
 #include "simulate_command.hpp"
 
 #include "certnav/analysis/run_check.hpp"
+#include "certnav/lib/file_digest.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
 
@@ -27,13 +28,25 @@ std::string bytes_of(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Runs the manifest's invocation into a fresh directory and compares it with `dir`, file by file.
-ClaimVerdict rerun(const fs::path& dir) {
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = 0; (at = text.find(from, at)) != std::string::npos; at += to.size()) text.replace(at, from.size(), to);
+  return text;
+}
+
+// Runs the manifest's invocation into `again` and compares it with `dir`, file by file: a file the
+// directory holds byte for byte, one it lacks (a trace left out to keep a published sample small)
+// against the manifest's SHA-256 of it.
+ClaimVerdict rerun(const fs::path& dir, const fs::path& again, const CheckOptions& options) {
   const RunManifest m = manifest_from_json(parse_json_file((dir / run_files::kManifest).string()), (dir / run_files::kManifest).string());
   SimulateRequest request;
+  std::vector<std::pair<std::string, std::string>> moved;  // recorded path, where it is now
   for (const RunManifest::Input& in : m.inputs) {
-    if (in.role == "scene") request.scene = in.path;
+    const auto now = locate_input(in, options);
+    if (!now) return {"rerun", false, in.path + ": not available with the bytes the run read (check --scenes DIR)", false};
+    if (now->string() != in.path) moved.emplace_back(in.path, now->string());
+    if (in.role == "scene") request.scene = now->string();
   }
+  if (request.scene.empty()) return {"rerun", false, "the manifest names no scene file", false};
   request.method = std::string(to_string(m.method));
   request.law = m.law;
   request.planner = m.planner.empty() ? "est" : m.planner;
@@ -42,24 +55,61 @@ ClaimVerdict rerun(const fs::path& dir) {
   request.timeout_s = m.timeout_s;
   request.planning_budget_s = m.planning_budget_s;
   request.plain_trace = std::any_of(m.outputs.begin(), m.outputs.end(), [](const auto& o) { return o.first == run_files::kPlainTrace; });
-  const fs::path again = fs::temp_directory_path() / fmt::format("certnav-rerun-{}", std::random_device{}());
   request.out = again.string();
   progress("re-running " + request.scene + " (" + request.method + ", seed " + std::to_string(m.seed) + ") into " + request.out);
   (void)run_simulate(request);
   std::string differs;
+  std::size_t regenerated = 0;
   for (const auto& [name, digest] : m.outputs) {
-    const bool same = name == run_files::kSummary
-                          ? summary_without_wall_clocks(parse_json_file((dir / name).string())) ==
-                                summary_without_wall_clocks(parse_json_file((again / name).string()))
-                      : name == run_files::kManifest ? true
-                                                     : bytes_of(dir / name) == bytes_of(again / name);
+    bool same = false;
+    if (name == run_files::kManifest) {
+      same = true;
+    } else if (name == run_files::kSummary) {
+      same = summary_without_wall_clocks(parse_json_file((dir / name).string())) == summary_without_wall_clocks(parse_json_file((again / name).string()));
+    } else if (!fs::exists(dir / name)) {
+      same = file_sha256(again / name) == digest;
+      regenerated += same ? 1 : 0;
+    } else {
+      // (scene.resolved.json names the map by its absolute path: where the inputs are now)
+      std::string original = bytes_of(dir / name);
+      for (const auto& [from, to] : moved) original = replace_all(std::move(original), nlohmann::json(from).dump(), nlohmann::json(to).dump());
+      same = original == bytes_of(again / name);
+    }
     if (!same) differs += (differs.empty() ? "" : ", ") + name;
   }
-  std::error_code ec;
-  fs::remove_all(again, ec);
   return {"rerun", differs.empty(),
-          differs.empty() ? fmt::format("re-run: every one of {} files the same, wall clocks aside", m.outputs.size()) : "re-run differs: " + differs};
+          differs.empty() ? fmt::format("re-run: every one of {} files the same, wall clocks aside{}", m.outputs.size(),
+                                        regenerated > 0 ? fmt::format(" ({} absent from the directory, regenerated with the manifest's SHA-256)", regenerated) : "")
+                          : "re-run differs: " + differs};
 }
+
+bool lacks_outputs(const fs::path& dir) {
+  const RunManifest m = manifest_from_json(parse_json_file((dir / run_files::kManifest).string()), (dir / run_files::kManifest).string());
+  return std::any_of(m.outputs.begin(), m.outputs.end(), [&](const auto& o) { return !fs::exists(dir / o.first); });
+}
+
+// `dir` with the files it lacks taken from the re-run `again` (rerun() has compared their digests):
+// the directory the run wrote, to check whole.
+fs::path completed_copy(const fs::path& dir, const fs::path& again, const fs::path& into) {
+  fs::copy(dir, into, fs::copy_options::recursive);
+  const RunManifest m = manifest_from_json(parse_json_file((dir / run_files::kManifest).string()), (dir / run_files::kManifest).string());
+  for (const auto& [name, digest] : m.outputs) {
+    if (!fs::exists(into / name) && file_sha256(again / name) == digest) {
+      fs::create_directories((into / name).parent_path());
+      fs::copy_file(again / name, into / name);
+    }
+  }
+  return into;
+}
+
+// Temporary directories removed however check ends.
+struct Scratch {
+  fs::path root = fs::temp_directory_path() / fmt::format("certnav-check-{}", std::random_device{}());
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(root, ec);
+  }
+};
 
 }  // namespace
 
@@ -69,11 +119,27 @@ Runner add_check_command(CLI::App& app) {
                                  "exit 0 only when every claim holds and the run succeeded");
   auto dir = std::make_shared<std::string>();
   auto again = std::make_shared<bool>(false);
+  auto scenes = std::make_shared<std::string>();
   cmd->add_option("DIR", *dir, "A run directory written by certnav simulate")->required();
-  cmd->add_flag("--rerun", *again, "Also run the manifest's invocation again and compare every output byte (runs are deterministic)");
-  return [dir, again]() -> int {
-    RunCheckReport report = check_run(*dir);
-    if (*again) report.verdicts.push_back(rerun(*dir));
+  cmd->add_flag("--rerun", *again,
+                "Also run the manifest's invocation again and compare every output byte (runs are deterministic); files the "
+                "directory lacks (a published sample without its traces) are regenerated, compared with the manifest's SHA-256 and checked");
+  cmd->add_option("--scenes", *scenes,
+                  "Where the run's inputs are now, when not at the paths its manifest records (a moved or published run): "
+                  "the recorded path's trailing parts under DIR, accepted only with the recorded SHA-256")
+      ->check(CLI::ExistingDirectory);
+  return [dir, again, scenes]() -> int {
+    CheckOptions options;
+    if (!scenes->empty()) options.inputs_root = fs::path(*scenes);
+    Scratch scratch;
+    fs::path checked = *dir;
+    std::optional<ClaimVerdict> reran;
+    if (*again) {
+      reran = rerun(*dir, scratch.root / "rerun", options);
+      if (reran->holds && lacks_outputs(*dir)) checked = completed_copy(*dir, scratch.root / "rerun", scratch.root / "completed");
+    }
+    RunCheckReport report = check_run(checked, options);
+    if (reran) report.verdicts.push_back(*reran);
     std::size_t failing = 0, unchecked = 0;
     for (const ClaimVerdict& v : report.verdicts) {
       std::cout << fmt::format("{:<40} {}  {}\n", v.claim, !v.checked ? "NOT CHECKED" : (v.holds ? "holds" : "FAILS"), v.detail);

@@ -6,6 +6,7 @@
 #include "certnav/analysis/run_check.hpp"
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -14,8 +15,15 @@ namespace certnav {
 struct InputClaims {
   std::optional<RunManifest> manifest;
   std::vector<ClaimVerdict> verdicts;
+  std::optional<std::string> scene_file;                ///< where the scene is now, when every input has its bytes
+  std::map<std::string, std::string> moved;             ///< recorded path -> where it is now (when it moved)
 };
 
-InputClaims check_inputs(const std::filesystem::path& dir, const Scene& resolved);
+/// \brief The manifest's outputs against the directory and its inputs against their bytes.
+InputClaims check_inputs(const std::filesystem::path& dir, const CheckOptions& options);
+
+/// \brief scene.resolved.json (its map at where it is now, `inputs.moved`) against the scene file
+/// re-resolved with the run's invocation.
+ClaimVerdict check_resolved_scene(const InputClaims& inputs, const Scene& resolved);
 
 }  // namespace certnav

@@ -18,7 +18,7 @@ namespace {
 
 class Checker {
  public:
-  explicit Checker(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  Checker(std::filesystem::path dir, CheckOptions options) : dir_(std::move(dir)), options_(std::move(options)) {}
   RunCheckReport run();
 
  private:
@@ -36,6 +36,7 @@ class Checker {
   void check_status(const PreparedScene& prepared, const ReplayFindings& f);
 
   std::filesystem::path dir_;
+  CheckOptions options_;
   RunCheckReport report_;
   nlohmann::json summary_;
   RunTrace trace_;
@@ -160,9 +161,11 @@ void Checker::check_status(const PreparedScene& prepared, const ReplayFindings& 
 
 RunCheckReport Checker::run() {
   summary_ = parse_json_file((dir_ / run_files::kSummary).string());
-  const Scene scene = load_resolved_scene(dir_);
-  InputClaims inputs = check_inputs(dir_, scene);
+  InputClaims inputs = check_inputs(dir_, options_);
   add_all(inputs.verdicts);
+  Scene scene = load_resolved_scene(dir_);
+  if (scene.map && inputs.moved.contains(scene.map->yaml_path)) scene.map->yaml_path = inputs.moved.at(scene.map->yaml_path);
+  report_.verdicts.push_back(check_resolved_scene(inputs, scene));
   std::optional<PreparedScene> prepared;
   try {
     prepared.emplace(prepare_scene(scene));
@@ -186,7 +189,12 @@ RunCheckReport Checker::run() {
     add("funnel", claimed(summary_fields::kTau) == funnel.tau_m && claimed(summary_fields::kRho) == funnel.rho_m,
         fmt::format("tau = {:.6g} m, rho = {:.6g} m recomputed from the scene (DESIGN 1.4)", funnel.tau_m, funnel.rho_m));
   }
-  trace_ = read_trace(run_files::trace_in(dir_), prepared->scene.robots.size());
+  const std::filesystem::path trace_file = run_files::trace_in(dir_);
+  if (!std::filesystem::exists(trace_file)) {
+    add("trace", false, "no trace in the directory: the trace, the escapes, the replay and the status are not checked (check --rerun regenerates it)", false);
+    return report_;
+  }
+  trace_ = read_trace(trace_file, prepared->scene.robots.size());
   events_ = read_events(dir_ / run_files::kEvents);
   check_trace_shape(*prepared);
   const EscapeClaims escapes = check_escapes(dir_, summary_, *prepared, funnel, trace_, events_);
@@ -204,6 +212,6 @@ bool RunCheckReport::all_hold() const {
   return std::all_of(verdicts.begin(), verdicts.end(), [](const ClaimVerdict& v) { return v.holds && v.checked; });
 }
 
-RunCheckReport check_run(const std::filesystem::path& dir) { return Checker(dir).run(); }
+RunCheckReport check_run(const std::filesystem::path& dir, const CheckOptions& options) { return Checker(dir, options).run(); }
 
 }  // namespace certnav

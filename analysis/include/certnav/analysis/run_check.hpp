@@ -33,7 +33,20 @@ struct RunCheckReport {
   [[nodiscard]] bool passed() const { return all_hold() && status == RunStatus::kSuccess; }
 };
 
-/// \brief Checks the run in `dir`; missing or malformed files are InputErrors (exit code 2).
-RunCheckReport check_run(const std::filesystem::path& dir);
+struct CheckOptions {
+  /// Where to look for the run's inputs when they are no longer at the absolute paths the manifest
+  /// records (a run directory moved to another machine or clone): the recorded path's trailing parts
+  /// under this folder, longest first (for /a/b/scenes/maps/m.yaml: DIR/scenes/maps/m.yaml ...
+  /// DIR/m.yaml). A file found there counts only when its SHA-256 is the recorded one.
+  std::optional<std::filesystem::path> inputs_root;
+};
+
+/// \brief Where the input of `recorded` is now: its recorded path or a file under options.inputs_root,
+/// either with the recorded SHA-256; nothing when neither exists with those bytes.
+std::optional<std::filesystem::path> locate_input(const RunManifest::Input& recorded, const CheckOptions& options);
+
+/// \brief Checks the run in `dir`; missing or malformed files are InputErrors (exit code 2), except the
+/// trace, whose absence leaves every claim that needs it "not checked".
+RunCheckReport check_run(const std::filesystem::path& dir, const CheckOptions& options = {});
 
 }  // namespace certnav
