@@ -243,12 +243,15 @@ ob::PlannerPtr make_planner(const ob::SpaceInformationPtr& si, const ob::Problem
 }
 
 // Solves until a solution or the iteration budget derived from the time limit (deterministic: the same
-// seed gives the same plan on any machine); the wall clock since t0 is only a far-off safety cap.
+// seed gives the same plan on any machine); the wall clock since t0 is only a far-off safety cap. Far
+// enough that a loaded machine does not reach it: the study's Stata 15-robot centralized run needs its
+// whole 2e5-iteration budget, 30 s idle for a 2 s MPTimeout, and a 20x cap (40 s) cut it short under a
+// sweep plus a build, so its record depended on the load.
 ob::PlannerStatus solve_within_budget(ob::Planner& planner, const EscapePlannerOptions& options,
                                       std::chrono::steady_clock::time_point t0) {
   const auto budget = static_cast<long>(options.time_limit_s * options.iterations_per_second);
   long iterations = 0;
-  const double wall_cap = 20.0 * options.time_limit_s;
+  const double wall_cap = 100.0 * options.time_limit_s;
   const ob::PlannerTerminationCondition stop([&] {
     return ++iterations > budget ||
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > wall_cap;
