@@ -185,6 +185,10 @@ void print_summary(const Scene& scene, const ApproxResult& r, const std::filesys
 
 int run_approx(const ApproxRequest& request) {
   const auto t0 = Clock::now();
+  // Before any work: the outputs need a folder.
+  if (std::filesystem::exists(request.out_dir) && !std::filesystem::is_directory(request.out_dir)) {
+    throw InputError(request.out_dir, "--out", "a folder (or a path to create)", "an existing file");
+  }
   // The scene (or a bare map) with the command line's overrides.
   Scene scene = is_map_yaml(request.input) ? scene_from_ros_map(request.input) : load_scene(request.input);
   apply_overrides(request, scene);

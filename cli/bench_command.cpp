@@ -264,22 +264,22 @@ class Progress {
 void add_bench_options(CLI::App* cmd, BenchOptions& o) {
   cmd->add_option("--scene", o.scenes, "Bundled scene name or a scene .json (repeatable; default: the paper's five)");
   cmd->add_option("--robots", o.robots, "Robot counts for every scene (default: 4 8 12 on scene1, 5 10 15 on floor plans)")
-      ->check(CLI::PositiveNumber);
+      ->check(at_least_one());
   cmd->add_option("--method", o.methods, "Methods (repeatable): hybrid, centralized, field")
       ->check(CLI::IsMember({"hybrid", "centralized", "field"}))
       ->capture_default_str();
-  cmd->add_option("--seeds", o.seeds, "Seeds per configuration")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--seeds", o.seeds, "Seeds per configuration")->check(at_least_one())->capture_default_str();
   cmd->add_option("--first-seed", o.first_seed, "First seed")->capture_default_str();
-  cmd->add_option("--jobs", o.jobs, "Runs in parallel (default: the machine's cores)");
+  cmd->add_option("--jobs", o.jobs, "Runs in parallel (default: the machine's cores)")->check(at_least_one());
   cmd->add_option("--shard", o.shard, "K/N: run only the K-th of N interleaved parts (cluster arrays)");
   cmd->add_option("--centralized-budget", o.centralized_budget_s,
                   "Planning cap of the centralized baseline [s of MPTimeout: x executive.est_iterations_per_s EST iterations]")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   cmd->add_option("--wall-cap", o.wall_cap_s, "Wall-clock cap per run [s]; a run that hits it counts as failed")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
-  cmd->add_flag("--keep-traces", o.keep_traces, "Keep every run's trace.csv (large) after its check");
+  cmd->add_flag("--keep-traces", o.keep_traces, "Keep every run's trace (trace.csv.gz, large) after its check");
   cmd->add_option("--merge", o.merge, "Merge these bench directories (e.g. shards) into --out instead of running");
   cmd->add_option("--out", o.out, "Bench directory (created if missing; an existing sweep resumes)")->capture_default_str();
 }

@@ -1,6 +1,6 @@
 #pragma once
 // The certnav subcommands. Each registers its options on the CLI11 app and returns the exit code of
-// DESIGN §5: 0 all held, 1 a verification failure, 2 bad input (thrown as InputError), 3 internal.
+// DESIGN §5: 0 achieved and holding, 1 ran but not achieved, 2 bad input (thrown as InputError), 3 internal.
 
 #include <CLI/CLI.hpp>
 
@@ -30,6 +30,12 @@ std::string scenes_dir();
 /// to kill it when that parent dies (PR_SET_PDEATHSIG), so a killed sweep leaves no run behind.
 inline constexpr const char* kParentVariable = "CERTNAV_PARENT_PID";
 void die_with_parent_if_asked();
+
+/// \brief Option checks whose messages read for people ("expected a number > 0, got 0"), unlike
+/// CLI::PositiveNumber's range of doubles.
+CLI::Validator positive_number();      ///< a finite number > 0
+CLI::Validator non_negative_number();  ///< a finite number >= 0
+CLI::Validator at_least_one();         ///< a whole number >= 1
 
 /// \brief Progress lines on stderr (silenced by --quiet).
 void progress(const std::string& line);

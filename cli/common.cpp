@@ -3,8 +3,10 @@
 #include <sys/prctl.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "certnav/lib/input_error.hpp"
 
@@ -41,6 +43,32 @@ void die_with_parent_if_asked() {
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   // The parent may have died before the request: then it is no longer our parent.
   if (std::to_string(getppid()) != parent) _exit(128 + SIGKILL);
+}
+
+namespace {
+
+CLI::Validator number_check(const std::string& what, bool (*admits)(double)) {
+  return CLI::Validator(
+      [what, admits](std::string& text) -> std::string {
+        std::size_t used = 0;
+        double value = 0.0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != text.size() || used == 0 || !std::isfinite(value) || !admits(value)) return "expected " + what + ", got " + text;
+        return {};
+      },
+      what);
+}
+
+}  // namespace
+
+CLI::Validator positive_number() { return number_check("a number > 0", [](double v) { return v > 0.0; }); }
+CLI::Validator non_negative_number() { return number_check("a number >= 0", [](double v) { return v >= 0.0; }); }
+CLI::Validator at_least_one() {
+  return number_check("a whole number >= 1", [](double v) { return v >= 1.0 && v == std::floor(v) && v < 1e15; });
 }
 
 }  // namespace certnav::cli

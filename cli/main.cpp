@@ -4,15 +4,19 @@
 #include "certnav/lib/input_error.hpp"
 #include "certnav/version.hpp"
 
+#include <algorithm>
 #include <iostream>
+#include <string>
 #include <vector>
 
 int main(int argc, char** argv) {
   certnav::cli::die_with_parent_if_asked();
   CLI::App app{"certnav " + std::string(certnav::kVersion) +
                ": certified multi-robot navigation - disc covers of real floor plans, closed-loop runs "
-               "with monitors, certified escapes, reports.\nExit codes: 0 all held, 1 verification "
-               "failure, 2 bad input or usage, 3 internal failure."};
+               "with monitors, certified escapes, reports.\nExit codes (DESIGN.md 5): 0 everything asked for achieved and holding; "
+               "1 ran but not achieved (a run that did not succeed - a safe deadlock too, see summary.json's status -, a "
+               "violation, a claim failing or not checked, an uncertified cover); 2 bad input or usage; 3 internal or "
+               "integrator failure."};
   app.set_version_flag("--version", std::string(certnav::kVersion));
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "No progress lines on stderr");
@@ -31,8 +35,15 @@ int main(int argc, char** argv) {
   add(certnav::cli::add_demo_command);
   add(certnav::cli::add_bench_command);
   add(certnav::cli::add_report_command);
+  // `certnav help [CMD]` is `certnav [CMD] --help`.
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args[0] == "help") {
+    args.erase(args.begin());
+    args.emplace_back("--help");
+  }
+  std::reverse(args.begin(), args.end());  // (CLI11 takes them last first)
   try {
-    app.parse(argc, argv);
+    app.parse(args);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;

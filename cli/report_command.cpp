@@ -19,7 +19,7 @@ Runner add_report_command(CLI::App& app) {
     std::string out = "certnav-report";
   };
   auto opt = std::make_shared<Options>();
-  cmd->add_option("DIR", opt->inputs, "Run directories (certnav simulate) and bench directories (certnav bench)")->required();
+  cmd->add_option("DIR", opt->inputs, "Run directories (certnav simulate), bench directories (certnav bench) and approx directories (certnav approx)")->required();
   cmd->add_option("--out", opt->out, "Report directory (created if missing)")->capture_default_str();
   return [opt]() -> int {
     const auto t0 = std::chrono::steady_clock::now();

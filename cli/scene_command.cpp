@@ -35,9 +35,9 @@ Runner add_scene_command(CLI::App& app) {
   sample->add_option("SCENE", opt->scene, "Scene .json (its own robots are kept first)")->required();
   sample->add_option("--robots", opt->sample.robots, "Total robot count")->capture_default_str();
   sample->add_option("--seed", opt->sample.seed, "Random seed")->capture_default_str();
-  sample->add_option("--radius", opt->sample.radius_m, "Radius of the new robots [m]")->capture_default_str()->check(CLI::PositiveNumber);
-  sample->add_option("--wall-margin", opt->sample.wall_margin_m, "Extra clearance to walls [m]")->capture_default_str()->check(CLI::NonNegativeNumber);
-  sample->add_option("--min-travel", opt->sample.min_travel_m, "Least start-goal distance [m]")->capture_default_str()->check(CLI::NonNegativeNumber);
+  sample->add_option("--radius", opt->sample.radius_m, "Radius of the new robots [m]")->capture_default_str()->check(positive_number());
+  sample->add_option("--wall-margin", opt->sample.wall_margin_m, "Extra clearance to walls [m]")->capture_default_str()->check(non_negative_number());
+  sample->add_option("--min-travel", opt->sample.min_travel_m, "Least start-goal distance [m]")->capture_default_str()->check(non_negative_number());
   sample->add_option("--out", opt->out, "Write the scene with its robots to this file (default: stdout)");
 
   return [opt, check, sample]() -> int {

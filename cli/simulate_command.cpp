@@ -90,14 +90,15 @@ Runner add_simulate_command(CLI::App& app) {
                   "plan for all robots from the start, executive.planning_budget_s as its cap)")
       ->capture_default_str()
       ->check(CLI::IsMember({"field", "hybrid", "centralized"}));
-  cmd->add_option("--planner", opt->planner, "The centralized baseline's planner: est or rrt-connect (escapes always use EST)")
+  cmd->add_option("--planner", opt->planner, "The centralized baseline's planner: est or rrt-connect (the hybrid's escapes use EST)")
       ->capture_default_str()
       ->check(CLI::IsMember({"est", "rrt-connect"}));
-  cmd->add_option("--robots", opt->robots, "Use the scene's first N robots");
+  cmd->add_option("--robots", opt->robots, "Use the scene's first N robots (default: all)")->check(at_least_one());
   cmd->add_option("--seed", opt->seed, "Seed of the disturbance constants")->capture_default_str();
   cmd->add_option("--timeout", opt->timeout_s, "Simulated-time budget [s] (default: the scene's executive.timeout_s)");
   cmd->add_option("--planning-budget", opt->planning_budget_s,
-                  "Planning time a run may spend [s] (default: executive.planning_budget_s); the centralized baseline's cap");
+                  "Planning time a run may spend [s] (default: executive.planning_budget_s): the hybrid's total over its escapes, the "
+                  "centralized baseline's one plan");
   cmd->add_option("--out", opt->out, "Run directory: created if missing; a previous run in it is replaced, anything else refused")
       ->capture_default_str();
   cmd->add_flag("--plain-trace", opt->plain_trace, "Write trace.csv uncompressed (default: trace.csv.gz, gzip)");

@@ -111,6 +111,9 @@ Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
     JsonObjectReader p = root.object("parameters");
     scene.parameters = parameters_from_json(p);
   }
+  // A scene.resolved.json (of a run or of approx) is a scene too: its "resolved" member holds the
+  // import's figures for readers, recomputed from the rest whenever the scene is prepared.
+  if (root.has("resolved")) (void)root.object("resolved");
   root.finish();
   return scene;
 }

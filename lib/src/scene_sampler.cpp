@@ -22,7 +22,7 @@ void sample_robots(Scene& scene, const World& world, const SampleOptions& option
   while (scene.robots.size() < options.robots) {
     if (++attempts > options.max_attempts) {
       throw InputError(scene.file, "robots",
-                       fmt::format("room for {} robots of radius {} m (placed {} in {} attempts)", options.robots,
+                       fmt::format("room for {} robots of radius {:.6g} m (placed {} in {} attempts)", options.robots,
                                    options.radius_m, scene.robots.size(), options.max_attempts));
     }
     const Vec2 start = draw();

@@ -32,7 +32,7 @@ void check_robots(const Scene& scene, const World& world) {
     const DistanceBound start = world.geometry.disc_clearance({r.start, r.radius_m});
     if (!(start.lower_m > 0.0)) {
       throw InputError(scene.file, robot_field(i, "start"),
-                       fmt::format("a disc of radius {} m clear of every obstacle", r.radius_m),
+                       fmt::format("a disc of radius {:.6g} m clear of every obstacle", r.radius_m),
                        fmt::format("[{}, {}] with clearance {:.4g} m (inside or touching an obstacle)", r.start.x(),
                                    r.start.y(), start.upper_m));
     }
@@ -45,7 +45,7 @@ void check_robots(const Scene& scene, const World& world) {
     const DistanceBound goal = world.geometry.distance(r.goal);
     if (!(goal.lower_m > r.radius_m + nu_o)) {
       throw InputError(scene.file, robot_field(i, "goal"),
-                       fmt::format("dist(goal, obstacles) > r + nu_o = {} m (paper §II)", r.radius_m + nu_o),
+                       fmt::format("dist(goal, obstacles) > r + nu_o = {:.6g} m (paper §II)", r.radius_m + nu_o),
                        fmt::format("[{}, {}] at {:.4g} m", r.goal.x(), r.goal.y(), goal.upper_m));
     }
     for (std::size_t j = 0; j < i; ++j) {
@@ -53,13 +53,13 @@ void check_robots(const Scene& scene, const World& world) {
       const double starts = (r.start - o.start).norm();
       if (!(starts > r.radius_m + o.radius_m)) {
         throw InputError(scene.file, robot_field(i, "start"),
-                         fmt::format("a start not overlapping robot {} (distance > {} m)", j, r.radius_m + o.radius_m),
+                         fmt::format("a start not overlapping robot {} (distance > {:.6g} m)", j, r.radius_m + o.radius_m),
                          fmt::format("distance {:.4g} m", starts));
       }
       const double goals = (r.goal - o.goal).norm();
       if (!(goals > r.radius_m + o.radius_m + nu)) {
         throw InputError(scene.file, robot_field(i, "goal"),
-                         fmt::format("a goal farther than r_i + r_j + nu = {} m from robot {}'s goal (paper §II)",
+                         fmt::format("a goal farther than r_i + r_j + nu = {:.6g} m from robot {}'s goal (paper §II)",
                                      r.radius_m + o.radius_m + nu, j),
                          fmt::format("distance {:.4g} m", goals));
       }

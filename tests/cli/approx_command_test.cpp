@@ -103,6 +103,17 @@ TEST(ApproxCommand, AnObstacleFreeSceneNeedsNoDisc) {
   EXPECT_EQ(a["free_area_lost_m2"], 0.0);
 }
 
+TEST(ApproxCommand, AnOutputPathThatIsAFileIsBadInputRefusedBeforeAnyWork) {
+  TempDir dir;
+  const auto scene = dir.write("s.json", kScene);
+  const auto taken = dir.write("taken", "mine\n");
+  const auto result = run_certnav({"approx", scene.string(), "--out", taken.string()});
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_NE(result.output.find("--out"), std::string::npos) << result.output;
+  EXPECT_EQ(result.output.find("importing"), std::string::npos) << result.output;  // no work was done
+  EXPECT_EQ(read_text(taken), "mine\n");
+}
+
 TEST(ApproxCommand, SameInputSameBytes) {
   TempDir dir;
   const auto scene = dir.write("s.json", kScene);

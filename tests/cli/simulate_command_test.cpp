@@ -320,3 +320,37 @@ TEST(SimulateCommand, AnOutputDirectoryHoldingOtherFilesIsRefusedBeforeAnyWork) 
 
 }  // namespace
 }  // namespace certnav
+
+namespace certnav {
+namespace {
+
+TEST(SimulateCommand, TheResolvedSceneIsAValidSceneThatGivesTheSameRun) {
+  TempDir dir;
+  const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
+  ASSERT_EQ(run_certnav({"-q", "simulate", scene, "--method", "hybrid", "--robots", "4", "--seed", "3", "--out", (dir / "a").string()}).exit_code, 0);
+  const std::string resolved = (dir / "a" / "scene.resolved.json").string();
+  const auto check = run_certnav({"scene", "check", resolved});
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  ASSERT_EQ(run_certnav({"-q", "simulate", resolved, "--method", "hybrid", "--seed", "3", "--out", (dir / "b").string()}).exit_code, 0);
+  for (const char* file : {"trace.csv.gz", "events.jsonl", "scene.resolved.json", "certificates/escape-000.json"}) {
+    EXPECT_EQ(read_text(dir / "a" / file), read_text(dir / "b" / file)) << file;
+  }
+  EXPECT_EQ(without_wall_times(read_json(dir / "a" / "summary.json")).dump(), without_wall_times(read_json(dir / "b" / "summary.json")).dump());
+}
+
+TEST(SimulateCommand, NumbersInOptionErrorsReadForPeople) {
+  const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
+  const auto zero = run_certnav({"simulate", scene, "--robots", "0"});
+  EXPECT_EQ(zero.exit_code, 2) << zero.output;
+  EXPECT_NE(zero.output.find("a whole number >= 1"), std::string::npos) << zero.output;
+  const auto bench = run_certnav({"bench", "--robots", "0"});
+  EXPECT_EQ(bench.exit_code, 2) << bench.output;
+  EXPECT_NE(bench.output.find("a whole number >= 1, got 0"), std::string::npos) << bench.output;
+  EXPECT_EQ(bench.output.find("e-308"), std::string::npos) << bench.output;
+  const auto help = run_certnav({"help", "simulate"});
+  EXPECT_EQ(help.exit_code, 0) << help.output;
+  EXPECT_NE(help.output.find("--planning-budget"), std::string::npos) << help.output;
+}
+
+}  // namespace
+}  // namespace certnav
