@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Re-checks every run of results/paper-study/sample/ with `certnav check --rerun --scenes scenes` (the
+# run again from its manifest, every byte compared, left-out traces regenerated against their digests,
+# every claim recomputed) and writes the verdicts to results/paper-study/sample/recheck.md.
+# Usage: bash bench/recheck-study-sample.sh   (BUILD=build; JOBS=2 runs in parallel)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${BUILD:-build}
+certnav="$(pwd)/$build/cli/certnav"
+sample=results/paper-study/sample
+logs=$(mktemp -d)
+trap 'rm -rf "$logs"' EXIT
+ls -d "$sample"/*/ | xargs -P "${JOBS:-2}" -I{} sh -c \
+  'd={}; id=$(basename "$d"); start=$(date +%s.%N); "$1" -q check "$d" --scenes scenes --rerun > "$2/$id.txt" 2>&1; echo $? > "$2/$id.rc"; echo "$start $(date +%s.%N)" > "$2/$id.time"' _ "$certnav" "$logs"
+{
+  echo "# Re-check of the sample"
+  echo
+  echo "\`bash bench/recheck-study-sample.sh\` at certnav $(git rev-parse --short HEAD), $(date -u +%Y-%m-%d): \`certnav check RUN --scenes scenes --rerun\`."
+  echo
+  echo "| run | exit | claims | failing | not checked | re-run | wall [s] |"
+  echo "|---|---|---|---|---|---|---|"
+  for f in "$logs"/*.txt; do
+    id=$(basename "$f" .txt)
+    claims=$(grep -cE '  (holds|FAILS|NOT CHECKED)  ' "$f" || true)
+    failing=$(grep -cE '  FAILS  ' "$f" || true)
+    unchecked=$(grep -cE '  NOT CHECKED  ' "$f" || true)
+    rerun=$(grep -E '^rerun ' "$f" | sed -E 's/^rerun +//' | cut -c1-90)
+    wall=$(awk '{printf "%.1f", $2 - $1}' "$logs/$id.time")
+    echo "| $id | $(cat "$logs/$id.rc") | $claims | $failing | $unchecked | $rerun | $wall |"
+  done
+} > "$sample/recheck.md"
+cat "$sample/recheck.md"
