@@ -186,7 +186,7 @@ RunCheckReport Checker::run() {
   Funnel funnel;
   if (*method != Method::kField) {
     funnel = choose_funnel(prepared->scene, prepared->cover);
-    add("funnel", claimed(summary_fields::kTau) == funnel.tau_m && claimed(summary_fields::kRho) == funnel.rho_m,
+    add("funnel.size", claimed(summary_fields::kTau) == funnel.tau_m && claimed(summary_fields::kRho) == funnel.rho_m,
         fmt::format("tau = {:.6g} m, rho = {:.6g} m recomputed from the scene (DESIGN 1.4)", funnel.tau_m, funnel.rho_m));
   }
   const std::filesystem::path trace_file = run_files::trace_in(dir_);

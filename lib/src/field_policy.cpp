@@ -1,6 +1,7 @@
 #include "certnav/lib/field_policy.hpp"
 
 #include <ceres/jet.h>
+#include <ceres/version.h>
 
 #include <algorithm>
 #include <cmath>
@@ -289,4 +290,8 @@ void FieldPolicy::min_margins(const std::vector<Vec2>& x, std::vector<double>& m
   }
 }
 
+}  // namespace certnav
+
+namespace certnav {
+const char* ceres_version() { return CERES_VERSION_STRING; }
 }  // namespace certnav

@@ -3,6 +3,7 @@
 
 #include "escape_solution.hpp"
 
+#include <ompl/config.h>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
@@ -334,6 +335,10 @@ bool escape_motion_valid(const EscapeProblem& p, const std::vector<Vec2>& a, con
 }
 
 const char* planner_name(PlannerAlgorithm algorithm) { return algorithm == PlannerAlgorithm::kEst ? "est" : "rrt-connect"; }
+
+std::string ompl_version() {
+  return std::to_string(OMPL_MAJOR_VERSION) + "." + std::to_string(OMPL_MINOR_VERSION) + "." + std::to_string(OMPL_PATCH_VERSION);
+}
 
 void seed_planner(std::uint64_t seed) {
   static std::once_flag once;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -55,15 +57,16 @@ std::string gnuplot_svg(const PlotSpec& spec) {
   script += fmt::format("set output {}\n", quoted((dir.path() / "plot.svg").string()));
   script += fmt::format("set title {} noenhanced\nset xlabel {} noenhanced\nset ylabel {} noenhanced\nset grid\nset key outside right top noenhanced\n",
                         quoted(spec.title), quoted(spec.x_label), quoted(spec.y_label));
-  if (spec.log_x) script += "set logscale x\n";
-  if (spec.log_y) script += "set logscale y\n";
+  if (spec.log_x) script += "set logscale x\nset format x '10^{%L}'\n";
+  if (spec.log_y) script += "set logscale y\nset format y '10^{%L}'\n";
   script += spec.extra + "\n";
   std::string plot;
   for (std::size_t k = 0; k < spec.series.size(); ++k) {
     const PlotSeries& s = spec.series[k];
     const fs::path data = dir.path() / fmt::format("series-{}.dat", k);
     std::ofstream out(data);
-    for (const auto& [x, y] : s.points) out << fmt::format("{:.17g} {:.17g}\n", x, y);
+    // (a point with y = NaN ends a line: gnuplot breaks lines at a blank line)
+    for (const auto& [x, y] : s.points) out << (std::isnan(y) ? std::string("\n") : fmt::format("{:.17g} {:.17g}\n", x, y));
     if (s.points.empty()) out << "NaN NaN\n";
     plot += fmt::format("{}{} using 1:2 with {} title {}", plot.empty() ? "plot " : ", ", quoted(data.string()), s.style, quoted(s.title));
   }

@@ -12,7 +12,7 @@ namespace certnav {
 /// \brief One data series: a name for the legend and rows of numbers (x, y, ...).
 struct PlotSeries {
   std::string title;
-  std::vector<std::pair<double, double>> points;
+  std::vector<std::pair<double, double>> points;  ///< a point with y = NaN breaks the line there
   std::string style = "lines";  ///< gnuplot's `with` clause, e.g. "lines lw 2", "steps lw 2", "points pt 7 ps 0.4"
 };
 

@@ -36,7 +36,10 @@ using report_parts::sample_rows;
 using report_parts::verdict_badge;
 
 
-std::string bench_section(const fs::path& dir, std::size_t index, Figures& figures) {
+using report_parts::Section;
+using report_parts::SectionVerdict;
+
+Section bench_section(const fs::path& dir, std::size_t index, Figures& figures) {
   const std::vector<BenchRecord> records = read_bench_records(dir / "runs.jsonl");
   const std::vector<BenchRow> rows = summarize(records);
   std::string out = fmt::format("<section><h2>Experiment {} — {} runs</h2>\n", html(dir.filename().string()), records.size());
@@ -65,11 +68,20 @@ std::string bench_section(const fs::path& dir, std::size_t index, Figures& figur
     out += figures.add(fmt::format("bench{}-cactus-{}-{}", index, key.first, key.second), gnuplot_svg(cactus),
                        fmt::format("Cactus plot: {} with {} robots", key.first, key.second));
   }
-  return out + "</section>\n";
+  std::size_t runs = 0, solved = 0, check_failures = 0;
+  for (const BenchRow& r : rows) {
+    runs += r.runs;
+    solved += r.solved;
+    check_failures += r.check_failures;
+  }
+  return {out + "</section>\n",
+          {check_failures == 0, fmt::format("experiment {}: {} of {} runs solved; {} check failures (from the sweep's records: its runs "
+                                            "were checked as they finished)",
+                                            dir.lexically_normal().string(), solved, runs, check_failures)}};
 }
 
 // An approx directory (certnav approx): the cover's figures and its certificate's headline numbers.
-std::string approx_section(const fs::path& dir, std::size_t index, Figures& figures) {
+Section approx_section(const fs::path& dir, std::size_t index, Figures& figures) {
   const nlohmann::json a = parse_json_file((dir / "approx.json").string());
   std::string out = fmt::format("<section><h2>Disc cover — {}</h2>\n<p>{} ", html(dir.string()),
                                 verdict_badge(a.value("coverage", nlohmann::json()) == "certified", "coverage certified",
@@ -84,7 +96,21 @@ std::string approx_section(const fs::path& dir, std::size_t index, Figures& figu
     const std::string svg{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     out += figures.add(fmt::format("approx{}-cover", index), svg, "The map as classified, the exact obstacles and the certified cover");
   }
-  return out + "</section>\n";
+  const bool certified = a.value("coverage", nlohmann::json()) == "certified" && bound <= epsilon;
+  return {out + "</section>\n",
+          {certified, fmt::format("disc cover {}: coverage {}, error bound {:.4g} m {} epsilon {:.4g} m (as approx.json records it)",
+                                  dir.lexically_normal().string(), a.value("coverage", nlohmann::json()) == "certified" ? "certified" : "NOT certified",
+                                  bound, bound <= epsilon ? "<=" : ">", epsilon)}};
+}
+
+// The verdict at the top of the page: one line per section, green only when every one holds.
+std::string page_verdict(const std::vector<SectionVerdict>& verdicts) {
+  const bool all = std::all_of(verdicts.begin(), verdicts.end(), [](const SectionVerdict& v) { return v.holds; });
+  std::string out = fmt::format(R"(<div class="verdict {}" id="verdict"><strong>Verdict: {}</strong><ul>)", all ? "ok" : "bad",
+                                all ? "every run recomputed by certnav check, every claim holds, every run succeeded"
+                                    : "NOT everything holds or was checked — see below");
+  for (const SectionVerdict& v : verdicts) out += fmt::format("<li>{} {}</li>", verdict_badge(v.holds, "holds", "does not hold"), html(v.line));
+  return out + "</ul></div>\n";
 }
 
 constexpr const char* kStyle = R"(body{font-family:sans-serif;max-width:1180px;margin:1em auto;padding:0 1em;color:#222}
@@ -92,7 +118,9 @@ h1{font-size:1.6em}h2{border-bottom:2px solid #ccc;padding-bottom:.2em;margin-to
 table{border-collapse:collapse;margin:.6em 0}td,th{border:1px solid #ccc;padding:.2em .5em;font-size:.9em;text-align:left}
 .badge{display:inline-block;padding:.1em .5em;border-radius:.6em;background:#eee}.ok{background:#cdeccd}.bad{background:#f6c6c6}
 figure{margin:1em 0}img.figure{max-width:100%;border:1px solid #ddd}figcaption{font-size:.85em;color:#555}
-pre{background:#f6f6f6;padding:.6em;overflow-x:auto;font-size:.8em})";
+pre{background:#f6f6f6;padding:.6em;overflow-x:auto;font-size:.8em}
+.verdict{border:2px solid #888;border-radius:.4em;padding:.5em 1em;margin:1em 0}.verdict.ok{border-color:#3a9a3a;background:#eef8ee}
+.verdict.bad{border-color:#c43c3c;background:#fbeeee}.verdict ul{margin:.3em 0;padding-left:1.2em})";
 
 // Marks the page as checked: every figure decoded (natural size > 0) and no script error seen.
 constexpr const char* kCheckScript = R"(<script>
@@ -124,18 +152,27 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
   Figures figures(out / "figures");
   ReportSummary summary;
   std::string body;
+  std::vector<SectionVerdict> verdicts;
+  // Runs first, then experiments, then disc covers (the order a reader asks: did it hold, how, on what).
+  std::vector<std::size_t> order(inputs.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  const auto rank = [&](std::size_t k) { return fs::exists(inputs[k] / "summary.json") ? 0 : fs::exists(inputs[k] / "runs.jsonl") ? 1 : 2; };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return rank(a) < rank(b); });
   try {
-    for (std::size_t k = 0; k < inputs.size(); ++k) {
-      if (fs::exists(inputs[k] / "summary.json")) {
-        body += run_section(inputs[k], k, figures, say);
+    for (const std::size_t k : order) {
+      Section section;
+      if (rank(k) == 0) {
+        section = run_section(inputs[k], k, figures, say);
         ++summary.runs;
-      } else if (fs::exists(inputs[k] / "approx.json")) {
-        body += approx_section(inputs[k], k, figures);
+      } else if (rank(k) == 2) {
+        section = approx_section(inputs[k], k, figures);
       } else {
         say("report: experiment " + inputs[k].string());
-        body += bench_section(inputs[k], k, figures);
+        section = bench_section(inputs[k], k, figures);
         ++summary.benches;
       }
+      body += section.html;
+      verdicts.push_back(section.verdict);
     }
   } catch (...) {
     std::error_code ec;
@@ -145,9 +182,10 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
   summary.figures = figures.count();
   const std::string page = fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>certnav verification report</title>"
-      "<style>{}</style></head>\n<body>\n<h1>certnav verification report</h1>\n<p>{} run(s), {} experiment(s), {} figures. "
-      "Everything on this page is embedded; the figures are also in <code>figures/</code>.</p>\n{}{}\n</body></html>\n",
-      kStyle, summary.runs, summary.benches, summary.figures, body, kCheckScript);
+      "<style>{}</style></head>\n<body>\n<h1>certnav verification report</h1>\n{}<p>{} run(s), {} experiment(s), {} figures. "
+      "Everything on this page is embedded; the figures are also in <code>figures/</code>.</p>\n{}{}{}\n</body></html>\n",
+      kStyle, page_verdict(verdicts), summary.runs, summary.benches, summary.figures, body,
+      summary.runs > 0 ? report_parts::glossary() : std::string(), kCheckScript);
   write_file_atomically(out / "index.html", page);
   return summary;
 }

@@ -52,7 +52,21 @@ inline std::string verdict_badge(bool ok, const std::string& yes, const std::str
 }
 
 
+/// \brief What one section contributes to the page-level verdict at the top.
+struct SectionVerdict {
+  bool holds = false;     ///< recomputed and holding (a run: every claim of certnav check and status success)
+  std::string line;       ///< one line for the verdict list, e.g. "run a/b: status deadlock; every claim recomputed and holds"
+};
+
+struct Section {
+  std::string html;
+  SectionVerdict verdict;
+};
+
 /// \brief The section of one run directory (run_section.cpp).
-std::string run_section(const fs::path& dir, std::size_t index, Figures& figures, const std::function<void(const std::string&)>& say);
+Section run_section(const fs::path& dir, std::size_t index, Figures& figures, const std::function<void(const std::string&)>& say);
+
+/// \brief The glossary of the symbols and columns the run sections use (once per page).
+std::string glossary();
 
 }  // namespace certnav::report_parts

@@ -111,7 +111,7 @@ std::string run_header(const fs::path& dir, const RunView& view) {
   const std::string status = summary.value(summary_fields::kStatus, "?");
   const long violations = summary.value(summary_fields::kLyapunovViolations, 0L) + summary.value(summary_fields::kSafetyViolations, 0L) +
                           summary.value(summary_fields::kDisturbanceViolations, 0L) + summary.value(summary_fields::kFunnelViolations, 0L);
-  out += fmt::format("<section><h2>Run {} — {} ({} robots, method {}, seed {})</h2>\n", html(dir.filename().string()),
+  out += fmt::format("<section><h2>Run {} — {} ({} robots, method {}, seed {})</h2>\n", html(dir.lexically_normal().string()),
                      html(scene.name), n, html(summary.value(summary_fields::kMethod, "?")), summary.value(summary_fields::kSeed, 0UL));
   out += "<p>" + verdict_badge(status == "success", "solved", "status: " + status) + " " +
          verdict_badge(violations == 0, "no monitor violation", fmt::format("{} monitor violations", violations)) + " " +
@@ -172,8 +172,16 @@ std::string scene_figure(const RunView& view, Figures& figures) {
       if (has_trace) svg.circle({trace.x.back()[i], radii[i]}, SvgWriter::palette(i), 0.9, "#000000");
     }
     svg.end_world();
-    svg.legend({{"#3b6fb6", "exact obstacles"}, {"#f28e2b", "cover discs"}, {"#888888", "escape tube: 2(r + tau) wide, dashed centre"},
-                {"#1f77b4", "trajectories; circles start/end, stars goals"}});
+    // Robot numbers at starts and goals, as certificates and events name them ("robot 3").
+    // (A goal is often another robot's start: its label sits above the star, marked g.)
+    for (std::size_t i = 0; i < n; ++i) {
+      svg.label(scene.robots[i].start, std::to_string(i), SvgWriter::palette(i));
+      svg.label(goals[i] + Vec2(0.0, 1.6 * radii[i]), "g" + std::to_string(i), SvgWriter::palette(i));
+    }
+    svg.metre_axes();
+    svg.legend({{"#3b6fb6", "exact obstacles"},
+                {"#f28e2b", "cover discs"},
+                {SvgWriter::kRobotColours, "robot i (its colour): trajectory, start circle labelled i, goal star labelled gi, escape tube 2(r + tau) wide (pale, dashed centre)"}});
     out += figures.add(prefix + "scene", svg.finish(), "The scene: exact obstacles, discs, trajectories, certified escape tubes");
   }
 
@@ -235,39 +243,68 @@ std::string clearance_figure(const RunView& view, Figures& figures) {
   return out;
 }
 
+// Each robot's tracking error |e|_inf = |x_i - x_d,i|_inf over rho during the escapes, log scale: the
+// funnel holds while every curve stays below 1.
 std::string funnel_figure(const RunView& view, Figures& figures) {
   CERTNAV_RUN_VIEW;
-  std::string out;
-    // Funnel margin ρ − max_i ‖x_i − x_d,i‖_∞ during escapes.
-    if (!escapes.empty()) {
-      const double rho = summary.value(summary_fields::kRho, 0.0);
-      PlotSpec funnel{"Funnel margin during escapes", "t [s]", "rho - |e|_inf [m]", false, false, 760, 300, "", {}};
-      PlotSeries fm{"margin (must stay > 0)", {}, "points pt 7 ps 0.3 lc rgb '#9467bd'"};
-      std::vector<TimedPath> timed;
-      for (const Escape& e : escapes) timed.emplace_back(e.path, params.ppc.path_speed_m_s);
-      for (std::size_t k : sample_rows(trace.t.size(), 20000)) {
-        if (trace.phase[k] != trace_columns::kEscape) continue;
-        std::size_t active = 0;
-        for (std::size_t j = 0; j < escapes.size(); ++j) {
-          if (escapes[j].t_start <= trace.t[k]) active = j;
-        }
-        const Escape& e = escapes[active];
-        double worst = 0.0;
-        for (std::size_t i = 0; i < n; ++i) {
-          const auto it = std::find(e.moved.begin(), e.moved.end(), static_cast<int>(i));
-          const Vec2 reference = it != e.moved.end()
-                                     ? timed[active].at(static_cast<std::size_t>(it - e.moved.begin()), trace.t[k] - e.t_start).position
-                                     : e.stationary.at(static_cast<int>(i));
-          worst = std::max(worst, (trace.x[k][i] - reference).cwiseAbs().maxCoeff());
-        }
-        fm.points.emplace_back(trace.t[k], rho - worst);
-      }
-      funnel.series = {fm};
-      funnel.extra = fmt::format("set yrange [0:{}]", 1.05 * rho);
-      out += figures.add(prefix + "funnel", gnuplot_svg(funnel), fmt::format("Funnel margins (rho = {:.4g} m)", rho));
+  const double rho = summary.value(summary_fields::kRho, 0.0);
+  if (escapes.empty() || !(rho > 0.0)) return {};
+  std::vector<TimedPath> timed;
+  for (const Escape& e : escapes) timed.emplace_back(e.path, params.ppc.path_speed_m_s);
+  std::vector<PlotSeries> per_robot(n);
+  std::vector<bool> moved_ever(n, false);
+  for (std::size_t i = 0; i < n; ++i) per_robot[i] = {fmt::format("robot {}", i), {}, fmt::format("lines lw 1.2 lc rgb '{}'", SvgWriter::palette(i))};
+  PlotSeries holding{"holding station (largest)", {}, "lines lw 1 lc rgb '#999999'"};
+  const auto break_lines = [&](double t) {
+    for (PlotSeries& s : per_robot) s.points.emplace_back(t, std::nan(""));
+    holding.points.emplace_back(t, std::nan(""));
+  };
+  std::size_t previous_escape = escapes.size();
+  for (std::size_t k : sample_rows(trace.t.size(), 6000)) {
+    if (trace.phase[k] != trace_columns::kEscape) {
+      if (k > 0 && trace.phase[k - 1] == trace_columns::kEscape) break_lines(trace.t[k]);
+      continue;
     }
-
-  return out;
+    std::size_t active = 0;
+    for (std::size_t j = 0; j < escapes.size(); ++j) {
+      if (escapes[j].t_start <= trace.t[k]) active = j;
+    }
+    if (active != previous_escape) break_lines(trace.t[k]);  // (one escape's curves do not join the next's)
+    previous_escape = active;
+    const Escape& e = escapes[active];
+    double hold = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto it = std::find(e.moved.begin(), e.moved.end(), static_cast<int>(i));
+      const bool moving = it != e.moved.end();
+      const Vec2 reference = moving ? timed[active].at(static_cast<std::size_t>(it - e.moved.begin()), trace.t[k] - e.t_start).position
+                                    : e.stationary.at(static_cast<int>(i));
+      const double ratio = std::max((trace.x[k][i] - reference).cwiseAbs().maxCoeff() / rho, 1e-6);
+      if (moving) {
+        per_robot[i].points.emplace_back(trace.t[k], ratio);
+        moved_ever[i] = true;
+      } else {
+        hold = std::max(hold, ratio);
+      }
+    }
+    holding.points.emplace_back(trace.t[k], hold);
+  }
+  PlotSpec funnel{"Tracking error relative to the funnel, during escapes", "t [s]", "|e|_inf / rho", false, true, 760, 320,
+                  "set yrange [1e-6:10]\nset arrow from graph 0, first 1 to graph 1, first 1 nohead lw 2 lc rgb '#d62728'\n"
+                  "set label 'funnel boundary' at graph 0.01, first 1.6 tc rgb '#d62728'\nset key outside right",
+                  {}};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (moved_ever[i]) funnel.series.push_back(std::move(per_robot[i]));
+  }
+  funnel.series.push_back(std::move(holding));
+  const auto verdict = std::find_if(check.verdicts.begin(), check.verdicts.end(), [](const ClaimVerdict& v) { return v.claim == "funnel"; });
+  const std::string finding = verdict == check.verdicts.end() ? "certnav check did not recompute it (not checked)"
+                              : verdict->holds               ? "certnav check recomputed it at every row and it holds: " + verdict->detail
+                                                             : "certnav check recomputed it and it FAILS: " + verdict->detail;
+  return figures.add(prefix + "funnel", gnuplot_svg(funnel),
+                     fmt::format("|e|_inf / rho of each escaping robot and the largest of the robots holding station (rho = {:.4g} m; the funnel "
+                                 "boundary is 1); ",
+                                 rho) +
+                         finding);
 }
 
 std::string check_table(const RunView& view) {
@@ -325,7 +362,24 @@ std::string events_table(const fs::path& dir, const RunView& view) {
 
 }  // namespace
 
-std::string run_section(const fs::path& dir, std::size_t index, Figures& figures, const std::function<void(const std::string&)>& say) {
+// The run's line of the page-level verdict: what certnav check recomputed, and the status.
+SectionVerdict run_verdict(const fs::path& dir, const RunView& view) {
+  const std::string name = "run " + dir.lexically_normal().string();
+  if (!view.has_trace) return {false, name + ": its trace is not in the directory, so it was not checked (certnav check --rerun regenerates it)"};
+  std::string failing, unchecked;
+  for (const ClaimVerdict& v : view.check.verdicts) {
+    if (!v.checked) unchecked += (unchecked.empty() ? "" : ", ") + v.claim;
+    else if (!v.holds) failing += (failing.empty() ? "" : ", ") + v.claim;
+  }
+  const std::string status = view.check.status ? std::string(to_string(*view.check.status)) : "unknown";
+  std::string line = name + ": status " + status + "; ";
+  if (failing.empty() && unchecked.empty()) line += fmt::format("every one of {} claims recomputed and holds", view.check.verdicts.size());
+  if (!failing.empty()) line += "claims that FAIL: " + failing;
+  if (!unchecked.empty()) line += (failing.empty() ? "" : "; ") + std::string("not checked: ") + unchecked;
+  return {view.check.passed(), line};
+}
+
+Section run_section(const fs::path& dir, std::size_t index, Figures& figures, const std::function<void(const std::string&)>& say) {
   const RunView view = load_run(dir, index, say);
   std::string out = run_header(dir, view) + scene_figure(view, figures);
   if (view.has_trace) {
@@ -333,7 +387,25 @@ std::string run_section(const fs::path& dir, std::size_t index, Figures& figures
     if (!view.escapes.empty()) out += funnel_figure(view, figures);
     out += check_table(view);
   }
-  return out + certificates_table(dir, view) + events_table(dir, view);
+  return {out + certificates_table(dir, view) + events_table(dir, view), run_verdict(dir, view)};
+}
+
+std::string glossary() {
+  return R"(<section><h2>Glossary</h2><table>
+<tr><th>&rho;</th><td>the funnel's half-width [m]: during an escape every robot stays within |x_i &minus; x_d,i|<sub>&infin;</sub> &lt; &rho; of its reference (the timed certified path, or its station); &rho; = &tau;/&radic;2 (DESIGN 1.4)</td></tr>
+<tr><th>&tau;</th><td>the tube's clearance margin [m] (MinClearance): the certificate proves every robot's disc grown by &tau; clear of the obstacles and of the other robots' grown discs along the path</td></tr>
+<tr><th>&sigma;&#771;</th><td>the least clearance between robots' discs the field guarantees (barrier term, DESIGN 1.1); the funnel needs 2&tau; &lt; &sigma;&#771;</td></tr>
+<tr><th>&sigma;&#771;<sub>o</sub></th><td>the same for a robot and the obstacle discs of the cover; the funnel needs &tau; &lt; &sigma;&#771;<sub>o</sub></td></tr>
+<tr><th>V(t)</th><td>the field's Lyapunov function (DESIGN 1.2); its bound is V(t<sub>a</sub>) plus the integral of its rate bound since the phase began</td></tr>
+<tr><th>d<sub>ij</sub>, d<sub>ik</sub></th><td>barrier margins between robots i, j and between robot i and cover disc k; they must stay &gt; 0</td></tr>
+<tr><th>clearance</th><td>exact distance between a robot's disc and the real obstacles (or another robot's disc) [m]</td></tr>
+<tr><th>events: t</th><td>simulated time of the event [s]</td></tr>
+<tr><th>events: type</th><td>what happened: arrival, deadlock, escape start and end, a monitor's finding (lyapunov_violation, funnel_violation, disturbance_bound, clearance findings), planning budget, integrator failure</td></tr>
+<tr><th>events: robots</th><td>the robots concerned, numbered as in the figures (0 is the scene's first robot)</td></tr>
+<tr><th>events: size</th><td>the event's magnitude in its own unit (e.g. a clearance in m, an excess of V)</td></tr>
+<tr><th>events: detail</th><td>free text: the witness or the reason</td></tr>
+</table></section>
+)";
 }
 
 }  // namespace certnav::report_parts

@@ -169,12 +169,68 @@ void SvgWriter::legend(const std::vector<std::pair<std::string, std::string>>& e
   double x = 8.0;
   const double y = top_margin_px_ + height_px_ + 18.0;
   for (const auto& [colour, text] : entries) {
-    body_ << fmt::format(R"svg(<rect x="{:.1f}" y="{:.1f}" width="12" height="12" fill="{}"/>)svg", x, y - 10.0, colour)
-          << fmt::format(R"svg(<text x="{:.1f}" y="{:.1f}" font-family="sans-serif" font-size="12">{}</text>)svg", x + 16.0, y,
+    if (colour == kRobotColours) {
+      for (int k = 0; k < 3; ++k) {
+        body_ << fmt::format(R"svg(<rect x="{:.1f}" y="{:.1f}" width="4" height="12" fill="{}"/>)svg", x + 4.0 * k, y - 10.0,
+                             palette(static_cast<std::size_t>(k)));
+      }
+    } else {
+      body_ << fmt::format(R"svg(<rect x="{:.1f}" y="{:.1f}" width="12" height="12" fill="{}"/>)svg", x, y - 10.0, colour);
+    }
+    body_ << fmt::format(R"svg(<text x="{:.1f}" y="{:.1f}" font-family="sans-serif" font-size="12">{}</text>)svg", x + 16.0, y,
                          escape(text))
           << '\n';
     x += 28.0 + 7.0 * static_cast<double>(text.size());
   }
+}
+
+void SvgWriter::label(const Vec2& at, const std::string& text, const std::string& colour, double size_px) {
+  const Vec2 p = to_screen(at);
+  body_ << fmt::format(R"svg(<text x="{:.1f}" y="{:.1f}" text-anchor="middle" dominant-baseline="central" font-family="sans-serif" )svg"
+                       R"svg(font-size="{:.0f}" font-weight="bold" fill="{}" stroke="#ffffff" stroke-width="3" paint-order="stroke">{}</text>)svg",
+                       p.x(), p.y(), size_px, colour, escape(text))
+        << '\n';
+}
+
+namespace {
+
+// A round tick spacing: 1, 2 or 5 times a power of ten, about `span` / `ticks`.
+double nice_step(double span, double ticks) {
+  const double raw = span / ticks, decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0}) {
+    if (m * decade >= raw) return m * decade;
+  }
+  return 10.0 * decade;
+}
+
+std::string metres(double v, double step) { return fmt::format("{:.{}f}", v, step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step)))); }
+
+}  // namespace
+
+void SvgWriter::metre_axes() {
+  const double step = nice_step(std::max(view_.size().x(), view_.size().y()), 8.0);
+  const double bottom = top_margin_px_ + height_px_;
+  const auto tick_text = [&](double x, double y, const std::string& text, const char* anchor) {
+    body_ << fmt::format(R"svg(<text x="{:.1f}" y="{:.1f}" text-anchor="{}" font-family="sans-serif" font-size="10" fill="#333" )svg"
+                         R"svg(stroke="#ffffff" stroke-width="3" paint-order="stroke">{}</text>)svg",
+                         x, y, anchor, escape(text))
+          << '\n';
+  };
+  for (double x = std::ceil(view_.min.x() / step) * step; x <= view_.max.x() + 1e-9; x += step) {
+    const double sx = to_screen({x, view_.min.y()}).x();
+    body_ << fmt::format(R"svg(<line x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}" stroke="#333" stroke-width="1"/>)svg", sx, bottom, bottom - 6.0);
+    tick_text(sx, bottom - 9.0, metres(x, step), "middle");
+  }
+  for (double y = std::ceil(view_.min.y() / step) * step; y <= view_.max.y() + 1e-9; y += step) {
+    const double sy = to_screen({view_.min.x(), y}).y();
+    body_ << fmt::format(R"svg(<line x1="0" y1="{0:.1f}" x2="6" y2="{0:.1f}" stroke="#333" stroke-width="1"/>)svg", sy);
+    tick_text(9.0, sy + 3.5, metres(y, step), "start");
+  }
+  // The scale bar, bottom right: `step` metres.
+  const double bar = step * scale_, right = width_px_ - 12.0, y = bottom - 24.0;
+  body_ << fmt::format(R"svg(<rect x="{:.1f}" y="{:.1f}" width="{:.1f}" height="5" fill="#000" stroke="#fff" stroke-width="1"/>)svg", right - bar, y, bar);
+  tick_text(right - bar / 2.0, y - 4.0, metres(step, step) + " m", "middle");
+  tick_text(width_px_ - 12.0, top_margin_px_ + 14.0, "x, y in metres", "end");
 }
 
 std::string SvgWriter::finish() {

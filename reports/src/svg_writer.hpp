@@ -31,7 +31,14 @@ class SvgWriter {
   void tube(const std::vector<Vec2>& points, const std::string& stroke, double width_m, double opacity);
   /// \brief Ids inside the SVG get this prefix (several figures inlined in one HTML page).
   void set_id_prefix(const std::string& prefix) { id_prefix_ = prefix; }
+  /// \brief Legend entries (swatch colour, text) below the world; the colour kRobotColours draws a
+  /// swatch of the robot palette (for what is drawn in each robot's colour).
   void legend(const std::vector<std::pair<std::string, std::string>>& entries);
+  static constexpr const char* kRobotColours = "robots";
+  /// \brief A text label centred on a world point, with a white halo (call after end_world()).
+  void label(const Vec2& at, const std::string& text, const std::string& colour, double size_px = 11.0);
+  /// \brief Metre ticks and numbers along the view's bottom and left edges and a scale bar (call after end_world()).
+  void metre_axes();
   std::string finish();
 
   static std::string palette(std::size_t i);
@@ -42,6 +49,10 @@ class SvgWriter {
  private:
   /// \brief A length of `px` screen pixels in world units (strokes inside the world group).
   [[nodiscard]] double world_px(double px) const { return px / scale_; }
+  /// \brief x' = (x − min x)·s, y' = top + (max y − y)·s.
+  [[nodiscard]] Vec2 to_screen(const Vec2& p) const {
+    return {(p.x() - view_.min.x()) * scale_, top_margin_px_ + (view_.max.y() - p.y()) * scale_};
+  }
 
   Box view_;
   double width_px_;

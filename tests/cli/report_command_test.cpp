@@ -52,9 +52,30 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   EXPECT_NE(page.find("certnav check: every claim recomputed and holds"), std::string::npos);
   EXPECT_NE(page.find("certificates/escape-000.json"), std::string::npos);
   EXPECT_NE(page.find("<td>scene1</td><td>4</td><td>hybrid</td><td>2/2</td>"), std::string::npos);
+  // The scene figure: metre axes with a scale bar, each robot numbered at its start and its goal.
+  const std::string scene_svg = read_text(dir.path() / "report" / "figures" / "run0-scene.svg");
+  EXPECT_NE(scene_svg.find("x, y in metres"), std::string::npos);
+  EXPECT_NE(scene_svg.find(" m</text>"), std::string::npos);  // the scale bar's length
+  for (const char* label : {">0</text>", ">3</text>", ">g0</text>", ">g3</text>"}) EXPECT_NE(scene_svg.find(label), std::string::npos) << label;
+  EXPECT_EQ(scene_svg.find(">g4</text>"), std::string::npos);  // only the run's 4 robots
+  EXPECT_NE(page.find("<h2>Glossary</h2>"), std::string::npos);
 
   const auto [dom, log] = load_in_browser(dir.path() / "report" / "index.html", dir.path());
   EXPECT_NE(dom.find(R"(data-figures="5")"), std::string::npos) << dom.substr(0, 400);
+  // The page's verdict comes first, before any section, and says what check recomputed.
+  const auto verdict = dom.find(R"(id="verdict")");
+  ASSERT_NE(verdict, std::string::npos) << dom.substr(0, 400);
+  EXPECT_LT(verdict, dom.find("<section>"));
+  EXPECT_NE(dom.find("Verdict: every run recomputed by certnav check, every claim holds, every run succeeded"), std::string::npos);
+  EXPECT_NE(dom.find("claims recomputed and holds"), std::string::npos);
+  // A screenshot of the page as a reader sees it (kept in the test's folder while it runs).
+  const auto shot = dir.path() / "report.png";
+  const std::string screenshot = "timeout 120 chromium --headless=new --no-sandbox --disable-gpu --hide-scrollbars --window-size=1200,1600 --screenshot=" +
+                                 shell_quote(shot.string()) + " " + shell_quote("file://" + (dir.path() / "report" / "index.html").string()) +
+                                 " > /dev/null 2>&1";
+  EXPECT_EQ(std::system(screenshot.c_str()), 0);
+  ASSERT_TRUE(std::filesystem::exists(shot));
+  EXPECT_GT(std::filesystem::file_size(shot), 50000U);  // a rendered page, not a blank one
   EXPECT_NE(dom.find(R"(data-figures-broken="0")"), std::string::npos);
   EXPECT_EQ(log.find("CONSOLE"), std::string::npos) << log;
   EXPECT_EQ(log.find("Uncaught"), std::string::npos) << log;
@@ -77,6 +98,26 @@ TEST(ReportCommand, RefusesADirectoryThatIsNeitherARunNorABench) {
   EXPECT_EQ(report.exit_code, 2);
   EXPECT_NE(report.output.find("empty"), std::string::npos) << report.output;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "report" / "index.html"));
+}
+
+}  // namespace
+}  // namespace certnav
+
+namespace certnav {
+namespace {
+
+TEST(ReportCommand, ThePageVerdictSaysWhenARunDidNotSucceed) {
+  TempDir dir;
+  const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
+  // The field alone deadlocks on Scene 1: every claim holds, but the run did not succeed.
+  ASSERT_EQ(run_certnav({"-q", "simulate", scene, "--robots", "4", "--method", "field", "--out", (dir.path() / "run").string()}).exit_code, 1);
+  const auto report = run_certnav({"-q", "report", (dir.path() / "run").string(), "--out", (dir.path() / "report").string()});
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  const std::string page = read_text(dir.path() / "report" / "index.html");
+  EXPECT_NE(page.find(R"(<div class="verdict bad" id="verdict">)"), std::string::npos);
+  EXPECT_NE(page.find("NOT everything holds or was checked"), std::string::npos);
+  EXPECT_NE(page.find("status deadlock"), std::string::npos);
+  EXPECT_EQ(page.find("every run succeeded"), std::string::npos);
 }
 
 }  // namespace

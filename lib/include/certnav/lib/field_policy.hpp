@@ -80,4 +80,7 @@ class FieldPolicy {
   std::unique_ptr<Impl> impl_;
 };
 
+/// \brief Ceres's version (its Jet type differentiates the field here), for the run's library versions.
+const char* ceres_version();
+
 }  // namespace certnav

@@ -65,6 +65,9 @@ struct EscapePlan {
   std::string status;                   ///< OMPL's status, or why the plan was refused
 };
 
+/// \brief OMPL's version, "MAJOR.MINOR.PATCH" (for the run's list of library versions).
+std::string ompl_version();
+
 /// \brief Seeds OMPL's global generator once per process (before any planner exists).
 void seed_planner(std::uint64_t seed);
 
