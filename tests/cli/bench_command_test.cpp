@@ -1,5 +1,5 @@
 // `certnav bench` end to end: the table it writes, independence from --jobs, resumption after a kill
-// (a real SIGKILL mid-sweep) with nothing lost or done twice, shards that merge to the full sweep, and
+// (a real SIGKILL mid-sweep) with nothing lost or done twice, shards run with GNU parallel that merge to the full sweep, and
 // bad input (exit 2, nothing written).
 #include "test_utilities/run_certnav.hpp"
 #include "test_utilities/temp_dir.hpp"
@@ -111,12 +111,12 @@ TEST(BenchCommand, AKilledSweepResumesWithNothingLostOrRepeated) {
 
 TEST(BenchCommand, ShardsMergeToTheWholeSweepAndOverlapsAreRefused) {
   TempDir dir;
-  for (const char* shard : {"1/2", "2/2"}) {
-    auto args = sweep_args(dir.path() / (std::string("shard") + shard[0]), "1");
-    args.push_back("--shard");
-    args.push_back(shard);
-    ASSERT_EQ(run_certnav(args).exit_code, 0);
-  }
+  // The README's cluster recipe, on this host: GNU parallel (-S : is the local machine through
+  // parallel's remote-execution path) runs the two shards at once, each into its own directory.
+  std::string shard_command = "parallel --will-cite --halt now,fail=1 -S : -j2 " + test::shell_quote(CERTNAV_BINARY);
+  for (const std::string& arg : sweep_args(dir.path() / "shard{}", "1")) shard_command += " " + test::shell_quote(arg);
+  shard_command += " --shard {}/2 ::: 1 2 > " + test::shell_quote((dir.path() / "parallel.log").string()) + " 2>&1";
+  ASSERT_EQ(std::system(shard_command.c_str()), 0) << shard_command << "\n" << test::read_text(dir.path() / "parallel.log");
   const auto s1 = deterministic_records(dir.path() / "shard1" / "runs.jsonl");
   const auto s2 = deterministic_records(dir.path() / "shard2" / "runs.jsonl");
   EXPECT_EQ(s1.size(), 3U);
