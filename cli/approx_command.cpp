@@ -1,6 +1,7 @@
 #include "approx_command.hpp"
 
 #include "commands.hpp"
+#include "warnings.hpp"
 
 #include "certnav/lib/atomic_file.hpp"
 #include "certnav/lib/disc_cover.hpp"
@@ -195,7 +196,7 @@ int run_approx(const ApproxRequest& request) {
 
   // Import, then placement and certification.
   progress("importing " + request.input);
-  const World world = build_world(scene);
+  const World world = build_world(scene, {}, print_warning);
   const double import_s = seconds_since(t0);
   progress(fmt::format("{} boundary segments; placing discs (epsilon = {} m)", world.geometry.segments().size(),
                        scene.parameters.approx.epsilon_m));

@@ -1,5 +1,6 @@
 // `certnav scene check|sample`: validate a scene, or draw random valid starts and goals for it.
 #include "commands.hpp"
+#include "warnings.hpp"
 
 #include "certnav/lib/atomic_file.hpp"
 #include "certnav/lib/json_reader.hpp"
@@ -44,7 +45,7 @@ Runner add_scene_command(CLI::App& app) {
     Scene scene = load_scene(opt->scene);
     if (check->parsed()) {
       if (opt->robots > 0) keep_first_robots(scene, opt->robots);
-      const World world = build_world(scene);
+      const World world = build_world(scene, {}, print_warning);
       std::cout << fmt::format("{}: valid; {} robots, {} boundary segments, workspace [{}, {}] x [{}, {}]\n", opt->scene,
                                scene.robots.size(), world.geometry.segments().size(), world.workspace.min.x(),
                                world.workspace.max.x(), world.workspace.min.y(), world.workspace.max.y());
@@ -55,7 +56,7 @@ Runner add_scene_command(CLI::App& app) {
       }
       return 0;
     }
-    const World world = build_world(scene);
+    const World world = build_world(scene, {}, print_warning);  // the sampled robots are unrotated too
     sample_robots(scene, world, opt->sample);
     check_robots(scene, world);
     // The input document with its robots replaced: everything else stays as the author wrote it.

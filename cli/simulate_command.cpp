@@ -1,6 +1,7 @@
 // `certnav simulate SCENE`: one closed-loop run with its monitors, written as a run directory.
 #include "commands.hpp"
 #include "simulate_command.hpp"
+#include "warnings.hpp"
 
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/scene.hpp"
@@ -51,7 +52,8 @@ int run_simulate(const SimulateRequest& request) {
     if (!(*request.planning_budget_s > 0.0)) throw InputError("(command line)", "--planning-budget", "a number > 0 seconds");
     scene.parameters.executive.planning_budget_s = *request.planning_budget_s;
   }
-  const PreparedScene prepared = prepare_scene(std::move(scene), [](const std::string& line) { progress(line); });
+  const PreparedScene prepared =
+      prepare_scene(std::move(scene), [](const std::string& line) { progress(line); }, {}, print_warning);
   progress(fmt::format("simulating {} robots, method {} ({} law), seed {}", prepared.scene.robots.size(), request.method, request.law,
                        request.seed));
   SimulationOptions options;

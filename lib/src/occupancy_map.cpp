@@ -3,6 +3,7 @@
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
 
+#include <fmt/format.h>
 #include <stb/stb_image.h>
 #include <yaml-cpp/yaml.h>
 
@@ -44,7 +45,7 @@ class PgmParser {
  public:
   PgmParser(const std::vector<std::uint8_t>& bytes, std::string path) : bytes_(bytes), path_(std::move(path)) {}
 
-  GreyImage parse(const MapLimits& limits) {
+  MapImage parse(const MapLimits& limits) {
     const bool binary = bytes_[1] == '5';
     pos_ = 2;
     const long width = header_number("width");
@@ -54,7 +55,7 @@ class PgmParser {
     if (maxval < 1 || maxval > 65535) {
       throw InputError(path_, "(PGM header) maxval", "an integer in [1, 65535]", std::to_string(maxval));
     }
-    GreyImage image;
+    MapImage image;
     image.width = static_cast<int>(width);
     image.height = static_cast<int>(height);
     const auto count = static_cast<std::size_t>(width * height);
@@ -70,22 +71,22 @@ class PgmParser {
                          std::to_string(bytes_.size() > pos_ ? bytes_.size() - pos_ : 0) +
                              " bytes (truncated file)");
       }
-      image.values.resize(count);
+      image.samples.resize(count);
       for (std::size_t i = 0; i < count; ++i) {
         const unsigned v = bytes_per_value == 1
                                ? bytes_[pos_ + i]
                                : (static_cast<unsigned>(bytes_[pos_ + 2 * i]) << 8U) | bytes_[pos_ + 2 * i + 1];
-        image.values[i] = scale(v, maxval);
+        image.samples[i] = scale(v, maxval);
       }
     } else {
       if (bytes_.size() - pos_ < count) {  // each ascii value needs at least a digit and a separator
         throw InputError(path_, "(PGM raster)", std::to_string(count) + " ascii pixel values", "fewer bytes (truncated file)");
       }
-      image.values.resize(count);
+      image.samples.resize(count);
       for (std::size_t i = 0; i < count; ++i) {
         const long v = header_number("pixel " + std::to_string(i));
         if (v > maxval) throw InputError(path_, "(PGM raster) pixel " + std::to_string(i), "a value <= maxval");
-        image.values[i] = scale(static_cast<unsigned>(v), maxval);
+        image.samples[i] = scale(static_cast<unsigned>(v), maxval);
       }
     }
     return image;
@@ -126,7 +127,7 @@ class PgmParser {
   std::size_t pos_ = 0;
 };
 
-GreyImage read_png(const std::vector<std::uint8_t>& bytes, const std::string& path, const MapLimits& limits) {
+MapImage read_png(const std::vector<std::uint8_t>& bytes, const std::string& path, const MapLimits& limits) {
   int width = 0;
   int height = 0;
   int channels = 0;
@@ -135,21 +136,18 @@ GreyImage read_png(const std::vector<std::uint8_t>& bytes, const std::string& pa
     throw InputError(path, "(image)", "a PGM or PNG image", stbi_failure_reason());
   }
   check_size(path, width, height, limits);
+  // The file's own channels (no conversion), alpha included. The count is the load's, not stbi_info's:
+  // a grey or RGB PNG with a tRNS chunk gains its alpha channel only when its pixels are decoded.
   std::unique_ptr<stbi_uc, void (*)(void*)> pixels(
       stbi_load_from_memory(bytes.data(), size, &width, &height, &channels, 0), stbi_image_free);
   if (!pixels) throw InputError(path, "(PNG data)", "a complete, uncorrupted PNG", stbi_failure_reason());
-  GreyImage image;
+  MapImage image;
   image.width = width;
   image.height = height;
-  const auto count = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  image.values.resize(count);
-  const auto n = static_cast<std::size_t>(channels);
-  const std::size_t colour = (n >= 3) ? 3 : 1;  // average R, G, B; ignore alpha
-  for (std::size_t i = 0; i < count; ++i) {
-    unsigned sum = 0;
-    for (std::size_t c = 0; c < colour; ++c) sum += pixels.get()[i * n + c];
-    image.values[i] = static_cast<std::uint8_t>((sum + static_cast<unsigned>(colour) / 2) / colour);
-  }
+  image.channels = channels;
+  const std::size_t count = static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+                            static_cast<std::size_t>(channels);
+  image.samples.assign(pixels.get(), pixels.get() + count);
   return image;
 }
 
@@ -177,9 +175,136 @@ const YAML::Node required(const YAML::Node& root, const std::string& key, const 
   return node;
 }
 
+// nav2 reads negate as an integer, else as a boolean, so maps in the wild carry 0, 1, true or false.
+// Numbers equal to 0 or 1 (0.0, 1.0) keep meaning what they did; the YAML 1.2 spellings of the two
+// booleans are accepted, and nothing else: a "negate: 2" typo must not quietly mean true.
+bool read_negate(const YAML::Node& node, const std::string& file) {
+  constexpr const char* kExpected = "0, 1, true or false";
+  if (!node.IsScalar()) throw InputError(file, "negate", kExpected, YAML::Dump(node));
+  const std::string& text = node.Scalar();
+  if (text == "true" || text == "True" || text == "TRUE") return true;
+  if (text == "false" || text == "False" || text == "FALSE") return false;
+  double value = -1.0;
+  try {
+    value = node.as<double>();
+  } catch (const YAML::Exception&) {
+    throw InputError(file, "negate", kExpected, text);
+  }
+  if (value != 0.0 && value != 1.0) throw InputError(file, "negate", kExpected, text);
+  return value == 1.0;
+}
+
+std::string read_mode(const YAML::Node& node, const std::string& file) {
+  constexpr const char* kExpected = "\"trinary\", \"scale\" or \"raw\"";
+  // Fuzzing found a mapping here: as<std::string>() threw YAML's bad conversion past the importer.
+  const std::string mode = yaml_string(node, file, "mode", kExpected);
+  if (mode != "trinary" && mode != "scale" && mode != "raw") throw InputError(file, "mode", kExpected, mode);
+  return mode;
+}
+
+void read_origin(const YAML::Node& root, const std::string& file, RosMapHeader& h) {
+  const YAML::Node origin = required(root, "origin", file);
+  if (!origin.IsSequence() || origin.size() != 3) {
+    throw InputError(file, "origin", "a list [x, y, yaw]", YAML::Dump(origin));
+  }
+  h.origin = {yaml_number(origin[0], file, "origin[0]"), yaml_number(origin[1], file, "origin[1]")};
+  h.origin_yaw_rad = yaml_number(origin[2], file, "origin[2]");
+}
+
+void read_thresholds(const YAML::Node& root, const std::string& file, RosMapHeader& h) {
+  h.occupied_thresh = yaml_number(required(root, "occupied_thresh", file), file, "occupied_thresh");
+  h.free_thresh = yaml_number(required(root, "free_thresh", file), file, "free_thresh");
+  if (h.occupied_thresh < 0.0 || h.occupied_thresh > 1.0) {
+    throw InputError(file, "occupied_thresh", "a number in [0, 1]");
+  }
+  if (h.free_thresh < 0.0 || h.free_thresh > h.occupied_thresh) {
+    throw InputError(file, "free_thresh", "a number in [0, occupied_thresh]");
+  }
+}
+
+// What the header says that the import does not apply. Said loudly because the map still loads and
+// looks right in certnav's own figures, while RViz (which applies the yaw) shows it turned.
+std::vector<std::string> header_warnings(const RosMapHeader& h) {
+  std::vector<std::string> warnings;
+  if (h.origin_yaw_rad != 0.0) {
+    warnings.push_back(fmt::format(
+        "origin yaw {} rad ignored: certnav uses the map unrotated, as nav2's costmap does; RViz draws it "
+        "rotated, so pick starts and goals in the unrotated frame (x right, y up from origin [{}, {}])",
+        h.origin_yaw_rad, h.origin.x(), h.origin.y()));
+  }
+  if (h.mode == "raw" && h.negate) {
+    warnings.emplace_back(
+        "negate ignored in raw mode, as nav2's map_server ignores it: pixel values are occupancy percentages");
+  }
+  return warnings;
+}
+
+YAML::Node parse_yaml_file(const std::string& yaml_path) {
+  std::ifstream in(yaml_path, std::ios::binary);
+  if (!in) throw InputError(yaml_path, "(file)", "a readable ROS map YAML file", "it cannot be opened");
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(yaml_path, ec);
+  constexpr std::size_t kMaxYamlBytes = 1UL << 20;  // a map_server header is a few hundred bytes
+  if (!ec && size > kMaxYamlBytes) {
+    throw InputError(yaml_path, "(size)", "at most " + std::to_string(kMaxYamlBytes) + " bytes", std::to_string(size) + " bytes");
+  }
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  check_nesting(text, yaml_path, kMaxYamlBytes, false);  // yaml-cpp recurses once per level too
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(yaml_path, "(syntax) line " + std::to_string(e.mark.line + 1), "well-formed YAML", e.msg);
+  }
+  if (!root.IsMap()) throw InputError(yaml_path, "(document)", "a YAML mapping of map_server fields");
+  return root;
+}
+
+enum class MapMode : std::uint8_t { kTrinary, kScale, kRaw };
+
+MapMode map_mode(const std::string& mode) {
+  if (mode == "scale") return MapMode::kScale;
+  return mode == "raw" ? MapMode::kRaw : MapMode::kTrinary;
+}
+
+// nav2 map_io's shade on 0..255: the mean of R, G, B (a grey pixel counts as R = G = B), with alpha
+// as a fourth channel when asked (trinary mode keeps that old map_server behaviour). Not rounded: a
+// mean of 205.33 is free where 205 is not. For grey pixels it is the grey value exactly (3g/3).
+double shade(const std::uint8_t* px, int channels, bool with_alpha) {
+  const double rgb = channels >= 3 ? static_cast<double>(px[0]) + px[1] + px[2] : 3.0 * px[0];
+  if (!with_alpha) return rgb / 3.0;
+  return (rgb + px[channels - 1]) / 4.0;
+}
+
+CellState threshold(double occupancy, const RosMapHeader& h) {
+  if (occupancy > h.occupied_thresh) return CellState::kOccupied;
+  if (occupancy < h.free_thresh) return CellState::kFree;
+  return CellState::kUnknown;
+}
+
+CellState classify(const std::uint8_t* px, int channels, const RosMapHeader& h, MapMode mode) {
+  const bool alpha = channels == 2 || channels == 4;
+  switch (mode) {
+    case MapMode::kTrinary:
+      break;
+    case MapMode::kScale:
+      // nav2: any pixel not fully opaque is unknown. Between the thresholds nav2 scales the occupancy
+      // to 0..100; that is not certainly free either, so threshold's middle case, unknown, serves here.
+      if (alpha && px[channels - 1] != 255) return CellState::kUnknown;
+      break;
+    case MapMode::kRaw: {
+      // nav2: the value is the occupancy in percent, over 100 unknown; alpha and negate play no part.
+      const double percent = std::round(shade(px, channels, false));
+      return percent <= 100.0 ? threshold(percent / 100.0, h) : CellState::kUnknown;
+    }
+  }
+  const double v = shade(px, channels, alpha && mode == MapMode::kTrinary);
+  return threshold(h.negate ? v / 255.0 : (255.0 - v) / 255.0, h);
+}
+
 }  // namespace
 
-GreyImage read_grey_image(const std::string& path, const MapLimits& limits) {
+MapImage read_map_image(const std::string& path, const MapLimits& limits) {
   const std::vector<std::uint8_t> bytes = read_bytes(path, {}, {});
   if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2')) {
     return PgmParser(bytes, path).parse(limits);
@@ -192,24 +317,7 @@ double grid_line(double origin, double resolution, long index) {
 }
 
 RosMapHeader read_ros_map_header(const std::string& yaml_path) {
-  YAML::Node root;
-  std::ifstream in(yaml_path, std::ios::binary);
-  if (!in) throw InputError(yaml_path, "(file)", "a readable ROS map YAML file", "it cannot be opened");
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(yaml_path, ec);
-  constexpr std::size_t kMaxYamlBytes = 1UL << 20;  // a map_server header is a few hundred bytes
-  if (!ec && size > kMaxYamlBytes) {
-    throw InputError(yaml_path, "(size)", "at most " + std::to_string(kMaxYamlBytes) + " bytes", std::to_string(size) + " bytes");
-  }
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  check_nesting(text, yaml_path, kMaxYamlBytes, false);  // yaml-cpp recurses once per level too
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(yaml_path, "(syntax) line " + std::to_string(e.mark.line + 1), "well-formed YAML", e.msg);
-  }
-  if (!root.IsMap()) throw InputError(yaml_path, "(document)", "a YAML mapping of map_server fields");
-
+  const YAML::Node root = parse_yaml_file(yaml_path);
   RosMapHeader h;
   h.yaml_file = yaml_path;
   h.image_field = yaml_string(required(root, "image", yaml_path), yaml_path, "image", "a file name");
@@ -218,32 +326,11 @@ RosMapHeader read_ros_map_header(const std::string& yaml_path) {
                                      : (std::filesystem::path(yaml_path).parent_path() / image).string();
   h.resolution_m = yaml_number(required(root, "resolution", yaml_path), yaml_path, "resolution");
   if (!(h.resolution_m > 0.0)) throw InputError(yaml_path, "resolution", "a number > 0 (metres per cell)");
-  const YAML::Node origin = required(root, "origin", yaml_path);
-  if (!origin.IsSequence() || origin.size() != 3) {
-    throw InputError(yaml_path, "origin", "a list [x, y, yaw]", YAML::Dump(origin));
-  }
-  h.origin = {yaml_number(origin[0], yaml_path, "origin[0]"), yaml_number(origin[1], yaml_path, "origin[1]")};
-  h.origin_yaw_rad = yaml_number(origin[2], yaml_path, "origin[2]");
-  if (root["negate"]) {
-    const double negate = yaml_number(root["negate"], yaml_path, "negate");
-    if (negate != 0.0 && negate != 1.0) throw InputError(yaml_path, "negate", "0 or 1");
-    h.negate = negate == 1.0;
-  }
-  h.occupied_thresh = yaml_number(required(root, "occupied_thresh", yaml_path), yaml_path, "occupied_thresh");
-  h.free_thresh = yaml_number(required(root, "free_thresh", yaml_path), yaml_path, "free_thresh");
-  if (h.occupied_thresh < 0.0 || h.occupied_thresh > 1.0) {
-    throw InputError(yaml_path, "occupied_thresh", "a number in [0, 1]");
-  }
-  if (h.free_thresh < 0.0 || h.free_thresh > h.occupied_thresh) {
-    throw InputError(yaml_path, "free_thresh", "a number in [0, occupied_thresh]");
-  }
-  if (root["mode"]) {
-    // Fuzzing found a mapping here: as<std::string>() threw YAML's bad conversion past the importer.
-    h.mode = yaml_string(root["mode"], yaml_path, "mode", "\"trinary\" or \"scale\"");
-    if (h.mode != "trinary" && h.mode != "scale") {
-      throw InputError(yaml_path, "mode", "\"trinary\" or \"scale\" (\"raw\" is not supported)", h.mode);
-    }
-  }
+  read_origin(root, yaml_path, h);
+  if (root["negate"]) h.negate = read_negate(root["negate"], yaml_path);
+  read_thresholds(root, yaml_path, h);
+  if (root["mode"]) h.mode = read_mode(root["mode"], yaml_path);
+  h.warnings = header_warnings(h);
   return h;
 }
 
@@ -258,24 +345,18 @@ OccupancyMap load_ros_map(const std::string& yaml_path, const MapLimits& limits)
                      "'" + map.header.image_field + "' (" + map.header.image_file + ") " +
                          (error ? "cannot be opened: " + error.message() : "does not exist"));
   }
-  const GreyImage image = read_grey_image(map.header.image_file, limits);
+  const MapImage image = read_map_image(map.header.image_file, limits);
+  const MapMode mode = map_mode(map.header.mode);
   map.width = image.width;
   map.height = image.height;
-  map.cells.resize(image.values.size());
+  map.cells.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
   for (int row = 0; row < image.height; ++row) {
     // Image row 0 is the top of the map; our row 0 is the bottom (world y grows upward).
     const auto src = static_cast<std::size_t>(image.height - 1 - row) * static_cast<std::size_t>(image.width);
     const auto dst = static_cast<std::size_t>(row) * static_cast<std::size_t>(image.width);
     for (int col = 0; col < image.width; ++col) {
-      const double value = image.values[src + static_cast<std::size_t>(col)];
-      const double p = map.header.negate ? value / 255.0 : (255.0 - value) / 255.0;
-      CellState state = CellState::kUnknown;
-      if (p > map.header.occupied_thresh) {
-        state = CellState::kOccupied;
-      } else if (p < map.header.free_thresh) {
-        state = CellState::kFree;
-      }
-      map.cells[dst + static_cast<std::size_t>(col)] = state;
+      const auto c = static_cast<std::size_t>(col);
+      map.cells[dst + c] = classify(image.pixel(src + c), image.channels, map.header, mode);
     }
   }
   return map;

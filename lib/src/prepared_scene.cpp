@@ -22,12 +22,13 @@ std::vector<Vec2> PreparedScene::goals() const {
   return g;
 }
 
-PreparedScene prepare_scene(Scene scene, const std::function<void(const std::string&)>& progress, const MapLimits& limits) {
+PreparedScene prepare_scene(Scene scene, const std::function<void(const std::string&)>& progress,
+                            const MapLimits& limits, const WarningSink& warn) {
   const auto say = [&](const std::string& line) {
     if (progress) progress(line);
   };
   say("importing " + scene.file);
-  World world = build_world(scene, limits);
+  World world = build_world(scene, limits, warn);
   say(fmt::format("certified disc cover (epsilon = {} m)", scene.parameters.approx.epsilon_m));
   DiscCover cover = build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m, scene.parameters.approx.max_disc_depth_m});
   CoverCertificate certificate = certify_disc_cover(world.geometry, cover);

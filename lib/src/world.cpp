@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+
 namespace certnav {
 namespace {
 
@@ -67,13 +69,16 @@ void check_robots(const Scene& scene, const World& world) {
   }
 }
 
-World build_world(const Scene& scene, const MapLimits& limits) {
+World build_world(const Scene& scene, const MapLimits& limits, const WarningSink& warn) {
   std::optional<MapObstacles> map_obstacles;
   std::optional<RosMapHeader> header;
   Box workspace;
   if (scene.map) {
     const OccupancyMap map = load_ros_map(scene.map->yaml_path, limits);
     header = map.header;
+    if (warn) {
+      for (const std::string& warning : header->warnings) warn(warning);
+    }
     std::vector<MapSeed> seeds;
     for (std::size_t i = 0; i < scene.robots.size(); ++i) seeds.push_back({scene.robots[i].start, robot_field(i, "start")});
     if (scene.map->seed_point) seeds.push_back({*scene.map->seed_point, "map.seed_point"});
@@ -86,7 +91,8 @@ World build_world(const Scene& scene, const MapLimits& limits) {
   } else {
     workspace = *scene.workspace;
   }
-  World world{workspace, ObstacleGeometry(scene.polygons, scene.circles, std::move(map_obstacles)), header};
+  World world{workspace, ObstacleGeometry(scene.polygons, scene.circles, std::move(map_obstacles)), header, {}};
+  if (header) world.warnings = header->warnings;
   check_robots(scene, world);
   return world;
 }
@@ -96,9 +102,11 @@ nlohmann::json world_to_json(const World& world) {
   out["workspace"] = {{"min", {world.workspace.min.x(), world.workspace.min.y()}},
                       {"max", {world.workspace.max.x(), world.workspace.max.y()}}};
   out["boundary_segments"] = world.geometry.segments().size();
+  if (!world.warnings.empty()) out["warnings"] = world.warnings;
   if (world.map_header) {
     const RosMapHeader& h = *world.map_header;
-    out["map"] = {{"yaml", h.yaml_file},
+    // (absolute, as scene.resolved.json's top-level map.yaml: a run re-run from elsewhere writes the same bytes)
+    out["map"] = {{"yaml", std::filesystem::absolute(h.yaml_file).lexically_normal().string()},
                   {"image", h.image_field},
                   {"resolution_m", h.resolution_m},
                   {"origin", {h.origin.x(), h.origin.y(), h.origin_yaw_rad}},

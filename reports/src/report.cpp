@@ -120,7 +120,7 @@ table{border-collapse:collapse;margin:.6em 0}td,th{border:1px solid #ccc;padding
 figure{margin:1em 0}img.figure{max-width:100%;border:1px solid #ddd}figcaption{font-size:.85em;color:#555}
 pre{background:#f6f6f6;padding:.6em;overflow-x:auto;font-size:.8em}
 .verdict{border:2px solid #888;border-radius:.4em;padding:.5em 1em;margin:1em 0}.verdict.ok{border-color:#3a9a3a;background:#eef8ee}
-.verdict.bad{border-color:#c43c3c;background:#fbeeee}.verdict ul{margin:.3em 0;padding-left:1.2em})";
+.verdict.bad{border-color:#c43c3c;background:#fbeeee}.warning{background:#fff4d6;border-left:4px solid #e0a800;padding:.3em .6em}.verdict ul{margin:.3em 0;padding-left:1.2em})";
 
 // Marks the page as checked: every figure decoded (natural size > 0) and no script error seen.
 constexpr const char* kCheckScript = R"(<script>

@@ -118,6 +118,12 @@ std::string run_header(const fs::path& dir, const RunView& view) {
          (has_trace ? verdict_badge(check.all_hold(), "certnav check: every claim recomputed and holds", "certnav check: a claim FAILS or is not checked")
                     : std::string(R"(<span class="badge">trace not kept: offline check not re-run</span>)")) +
          "</p>\n";
+  // What the import had to say (e.g. a map yaw it ignored), where a reader sees it.
+  if (summary.contains(summary_fields::kWarnings) && summary[summary_fields::kWarnings].is_array()) {
+    for (const auto& w : summary[summary_fields::kWarnings]) {
+      out += "<p class=\"warning\">warning: " + html(w.is_string() ? w.get<std::string>() : w.dump()) + "</p>\n";
+    }
+  }
   out += fmt::format(
       "<table class=\"facts\"><tr><th>simulated</th><td>{:.1f} s</td><th>wall</th><td>{:.2f} s</td><th>planning</th><td>{:.3f} s</td></tr>"
       "<tr><th>escapes</th><td>{}</td><th>min clearance to obstacles</th><td>{:.4g} m</td><th>min clearance between robots</th><td>{}</td></tr>"

@@ -5,7 +5,9 @@
 #include "certnav/lib/file_digest.hpp"
 #include "certnav/lib/gzip_file.hpp"
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/field_policy.hpp"
 #include "certnav/lib/obstacle_geometry.hpp"
+#include "certnav/planner/escape_planner.hpp"
 #include "certnav/version.hpp"
 
 #include <Eigen/Core>
@@ -62,10 +64,13 @@ nlohmann::json library_versions() {
           {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
           {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
                                         NLOHMANN_JSON_VERSION_PATCH)},
-          {"fmt", FMT_VERSION}};
+          {"fmt", FMT_VERSION},
+          {"ompl", ompl_version()},
+          {"ceres", ceres_version()}};
 }
 
-nlohmann::json run_summary(const Scene& scene, const SimulationResult& r, const RunDescription& run) {
+nlohmann::json run_summary(const Scene& scene, const World& world, const SimulationResult& r,
+                           const RunDescription& run) {
   namespace f = summary_fields;
   nlohmann::json s;
   s[f::kFormat] = f::kFormatVersion;
@@ -100,7 +105,7 @@ nlohmann::json run_summary(const Scene& scene, const SimulationResult& r, const 
     s[f::kPlannerCalls] = planner_calls_json(r.executive, certificates);
   }
   s[f::kIntegrator] = integrator_json(r.integrator);
-  s[f::kTrace] = {{"file", run.compress_trace ? run_files::kTrace : run_files::kPlainTrace}, {"rows", r.trace.size()}, {"sampling", "every accepted integrator step"}};
+  s[f::kTrace] = {{"file", run.compress_trace ? run_files::kTrace : run_files::kPlainTrace}, {"rows", r.trace.size()}, {"sampling", "every accepted integrator step and every root located within one"}};
   if (run.cover != nullptr) {
     nlohmann::json cover{{"disc_count", run.cover->discs.size()}, {"epsilon_m", run.cover->epsilon_m}};
     if (run.cover_certificate != nullptr) {
@@ -111,6 +116,8 @@ nlohmann::json run_summary(const Scene& scene, const SimulationResult& r, const 
   }
   s[f::kVersions] = library_versions();
   s[f::kParameters] = parameters_to_json(scene.parameters);
+  // Only when there are any: a run without warnings keeps the summary it always had, byte for byte.
+  if (!world.warnings.empty()) s[f::kWarnings] = world.warnings;
   return s;
 }
 
@@ -197,7 +204,7 @@ void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, con
   for (std::size_t k = 0; k < result.executive.certificates.size(); ++k) {
     write(run_files::certificate(k), certificate_to_json(result.executive.certificates[k]).dump(2) + "\n");
   }
-  write(run_files::kSummary, run_summary(scene, result, run).dump(2) + "\n");
+  write(run_files::kSummary, run_summary(scene, world, result, run).dump(2) + "\n");
   // Last: a directory with a manifest is complete.
   write_file_atomically(dir / run_files::kManifest, manifest_to_json(manifest).dump(2) + "\n");
 }

@@ -122,3 +122,20 @@ TEST(ReportCommand, ThePageVerdictSaysWhenARunDidNotSucceed) {
 
 }  // namespace
 }  // namespace certnav
+
+namespace certnav {
+namespace {
+
+TEST(ReportCommand, ShowsTheImportsWarnings) {
+  TempDir dir;
+  // A real Stata basement run: its map's origin yaw (3.14 rad) is ignored, and the report says so.
+  const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/mit-stata-basement.json";
+  const auto run = run_certnav({"-q", "simulate", scene, "--robots", "2", "--method", "field", "--timeout", "5", "--out", (dir.path() / "run").string()});
+  EXPECT_NE(run.output.find("warning: origin yaw 3.14 rad ignored"), std::string::npos) << run.output;  // even with -q
+  ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "run").string(), "--out", (dir.path() / "report").string()}).exit_code, 0);
+  const std::string page = read_text(dir.path() / "report" / "index.html");
+  EXPECT_NE(page.find(R"(<p class="warning">warning: origin yaw 3.14 rad ignored)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace certnav

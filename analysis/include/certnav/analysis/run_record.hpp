@@ -116,7 +116,8 @@ nlohmann::json summary_without_wall_clocks(nlohmann::json summary);
 /// \throws InputError naming the file and the field.
 RunManifest manifest_from_json(const nlohmann::json& document, const std::string& file);
 
-/// \brief trace.csv: "t,phase,x0,y0,vx0,vy0,x1,..." and one row per accepted integrator step.
+/// \brief The trace: "t,phase,x0,y0,vx0,vy0,x1,..." and one row per accepted integrator step and per root
+/// located within a step (docs/run-format.md).
 namespace trace_columns {
 inline constexpr const char* kField = "field";
 inline constexpr const char* kEscape = "escape";
@@ -160,6 +161,7 @@ inline constexpr const char* kTrace = "trace";
 inline constexpr const char* kDiscCover = "disc_cover";
 inline constexpr const char* kVersions = "versions";
 inline constexpr const char* kParameters = "parameters";
+inline constexpr const char* kWarnings = "warnings";
 }  // namespace summary_fields
 
 }  // namespace certnav

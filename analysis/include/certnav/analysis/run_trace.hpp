@@ -1,6 +1,7 @@
 #pragma once
 // The trace of a run directory (DESIGN §5), trace.csv.gz or trace.csv: header t,phase,x0,y0,vx0,vy0,...
-// and one row per accepted integrator step; read by `certnav check` and by the reports.
+// and one row per accepted integrator step and per root located within one; read by `certnav check` and
+// by the reports (docs/run-format.md).
 
 #include "certnav/lib/types.hpp"
 

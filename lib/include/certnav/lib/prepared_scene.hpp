@@ -32,9 +32,10 @@ struct PreparedScene {
 /// \brief Scene → world → disc cover (built with the scene's approx parameters and certified) → the
 /// start condition. InputError for a scene that violates an assumption; std::runtime_error when the
 /// cover cannot be certified (an internal failure: `certnav approx` shows the witness).
-/// `progress` (may be empty) hears a line before each of the two slow stages.
+/// `progress` (may be empty) hears a line before each of the two slow stages, `warn` (may be empty)
+/// the world's warnings as build_world finds them.
 PreparedScene prepare_scene(Scene scene, const std::function<void(const std::string&)>& progress = {},
-                            const MapLimits& limits = {});
+                            const MapLimits& limits = {}, const WarningSink& warn = {});
 
 /// \brief The paper's start condition (§II-A1): every margin d_ij, d_ik positive at t = 0.
 void check_field_start(const Scene& scene, const DiscCover& cover);

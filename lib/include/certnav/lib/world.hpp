@@ -8,7 +8,10 @@
 #include "certnav/lib/occupancy_map.hpp"
 #include "certnav/lib/scene.hpp"
 
+#include <functional>
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace certnav {
 
@@ -16,15 +19,24 @@ struct World {
   Box workspace;
   ObstacleGeometry geometry;
   std::optional<RosMapHeader> map_header;
+  /// What the import read but did not apply (the map header's warnings), one line each for a person.
+  /// Empty for most scenes; the commands print them on stderr, the outputs record them.
+  std::vector<std::string> warnings;
 };
 
+/// \brief Hears each of the world's warnings as soon as the map is read, before the robot checks: a
+/// start picked in the frame RViz shows (a yawed map rotated) fails them, and the warning says why.
+using WarningSink = std::function<void(const std::string&)>;
+
 /// \brief Imports and checks; InputError on any violated assumption (naming the robot field).
-World build_world(const Scene& scene, const MapLimits& limits = {});
+/// The warnings are also kept in World::warnings.
+World build_world(const Scene& scene, const MapLimits& limits = {}, const WarningSink& warn = {});
 
 /// \brief The robot checks alone (used again by `certnav scene sample`).
 void check_robots(const Scene& scene, const World& world);
 
-/// \brief Import figures and the map header, for scene.resolved.json and approx.json.
+/// \brief Import figures and the map header, for scene.resolved.json and approx.json; "warnings" only
+/// when there are any, so that a scene without them writes the same bytes as before they existed.
 nlohmann::json world_to_json(const World& world);
 
 }  // namespace certnav

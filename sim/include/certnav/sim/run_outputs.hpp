@@ -33,8 +33,11 @@ struct RunDescription {
   bool compress_trace = true;  ///< trace.csv.gz (default) or trace.csv
 };
 
-/// \brief summary.json's content (wall_time_s is the only field that varies between identical runs).
-nlohmann::json run_summary(const Scene& scene, const SimulationResult& result, const RunDescription& run);
+/// \brief summary.json's content (its wall clocks, summary_without_wall_clocks in run_record.hpp, are the only
+/// fields that vary between identical runs).
+/// "warnings" (the world's: what the map import did not apply) appears only when there are any.
+nlohmann::json run_summary(const Scene& scene, const World& world, const SimulationResult& result,
+                           const RunDescription& run);
 
 /// \brief manifest.json: what the run was made of and what it wrote — the SHA-256 of every input byte
 /// (scene file, map YAML, map image) and of every output file, the invocation (method, law, planner,
