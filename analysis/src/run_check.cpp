@@ -34,6 +34,7 @@ class Checker {
   void check_trace_shape(const PreparedScene& prepared);
   void check_replay(const ReplayFindings& f, std::size_t robots);
   void check_status(const PreparedScene& prepared, const ReplayFindings& f);
+  void check_summary_facts(const PreparedScene& prepared, const ReplayFindings& f);
 
   std::filesystem::path dir_;
   CheckOptions options_;
@@ -159,6 +160,61 @@ void Checker::check_status(const PreparedScene& prepared, const ReplayFindings& 
                   consistent ? "the trace and events bear it out" : "the trace and events do not bear it out"));
 }
 
+// The summary's remaining facts against the scene, the rebuilt cover and the trace. (Its wall clocks,
+// integrator statistics and versions measure the run rather than claim anything of it; the manifest's
+// digest is all that ties them to it.)
+void Checker::check_summary_facts(const PreparedScene& prepared, const ReplayFindings& f) {
+  const Scene& scene = prepared.scene;
+  const double t_last = trace_.t.back();
+  const auto sim = claimed(summary_fields::kSimTime);
+  const bool failed = report_.status == RunStatus::kIntegratorFailure;
+  add("summary.sim_time_s", sim && (failed ? *sim >= t_last : *sim == t_last),
+      fmt::format("claimed {}, the last row at t = {}{}", sim ? fmt::format("{}", *sim) : "nothing", t_last, failed ? " (a failed step may end later)" : ""));
+  // Every robot as the scene has it, and arrived exactly when its last row is within the goal tolerance.
+  std::string robots_wrong;
+  const nlohmann::json& robots = summary_.value(summary_fields::kRobots, nlohmann::json::array());
+  for (std::size_t i = 0; i < scene.robots.size(); ++i) {
+    const RobotSpec& r = scene.robots[i];
+    const bool within = (trace_.x.back()[i] - r.goal).norm() <= scene.parameters.executive.goal_tolerance_m;
+    const bool same = i < robots.size() && robots[i].is_object() && robots[i].value("radius_m", -1.0) == r.radius_m &&
+                      robots[i].value("start", nlohmann::json()) == nlohmann::json{r.start.x(), r.start.y()} &&
+                      robots[i].value("goal", nlohmann::json()) == nlohmann::json{r.goal.x(), r.goal.y()} &&
+                      robots[i].value("arrived", !within) == within;
+    if (!same) robots_wrong += (robots_wrong.empty() ? "" : ", ") + std::to_string(i);
+  }
+  if (robots.size() != scene.robots.size()) robots_wrong += fmt::format(" ({} listed for {} robots)", robots.size(), scene.robots.size());
+  add("summary.robots", robots_wrong.empty(),
+      robots_wrong.empty() ? "every robot's radius, start and goal as the scene has them; arrived exactly where the last row is within tolerance"
+                           : "differs for robots " + robots_wrong);
+  const nlohmann::json cover = summary_.value(summary_fields::kDiscCover, nlohmann::json::object());
+  const bool certified = prepared.cover_certificate.coverage_certified;
+  add("summary.disc_cover",
+      cover.is_object() && cover.value("coverage", "") == (certified ? "certified" : "failed") &&
+          cover.value("hausdorff_bound_m", -1.0) == prepared.cover_certificate.hausdorff_bound_m &&
+          cover.value("epsilon_m", -1.0) == prepared.cover.epsilon_m,
+      fmt::format("claimed {}, recomputed coverage {}, bound {:.17g} m", cover.dump(), certified ? "certified" : "failed",
+                  prepared.cover_certificate.hausdorff_bound_m));
+  add("summary.parameters", summary_.value(summary_fields::kParameters, nlohmann::json()) == parameters_to_json(scene.parameters),
+      "every parameter as scene.resolved.json resolves it");
+  // (The run integrates the bound over its dense output, the check over the rows: the two excesses
+  // differ in their last digits, but they must agree on whether V ever exceeded its bound.)
+  const auto excess = claimed(summary_fields::kLyapunovMaxExcess);
+  add("summary.lyapunov_max_excess", excess && (*excess > 0.0) == (f.monitors.lyapunov_max_excess > 0.0),
+      fmt::format("claimed {}, recomputed {:.6g}: {}", excess ? fmt::format("{:.6g}", *excess) : "nothing", f.monitors.lyapunov_max_excess,
+                  f.monitors.lyapunov_max_excess > 0.0 ? "V exceeds its bound somewhere" : "V never exceeds its bound"));
+  // The run's own between-step bounds (from its dense output) are not the check's (a Hermite
+  // interpolant of the rows, safety.* above): they must be positive and no larger than the row minima.
+  const auto between = [&](const char* key, const char* at_rows) {
+    const auto b = claimed(key), r = claimed(at_rows);
+    return b && r && *b > 0.0 && *b <= *r;
+  };
+  const bool pairs = scene.robots.size() > 1;
+  add("summary.between_steps",
+      between(summary_fields::kMinClearanceObstacleBetween, summary_fields::kMinClearanceObstacle) &&
+          (!pairs || between(summary_fields::kMinClearanceRobotBetween, summary_fields::kMinClearanceRobot)),
+      "the run's own between-step minima are positive and at most its row minima (the check proves its own, safety.*)");
+}
+
 RunCheckReport Checker::run() {
   summary_ = parse_json_file((dir_ / run_files::kSummary).string());
   InputClaims inputs = check_inputs(dir_, options_);
@@ -166,13 +222,14 @@ RunCheckReport Checker::run() {
   Scene scene = load_resolved_scene(dir_);
   if (scene.map && inputs.moved.contains(scene.map->yaml_path)) scene.map->yaml_path = inputs.moved.at(scene.map->yaml_path);
   report_.verdicts.push_back(check_resolved_scene(inputs, scene));
-  std::optional<PreparedScene> prepared;
+  std::shared_ptr<const PreparedScene> prepared;
   try {
-    prepared.emplace(prepare_scene(scene));
+    prepared = std::make_shared<const PreparedScene>(prepare_scene(scene));
   } catch (const InputError& e) {
     add("scene", false, std::string("scene.resolved.json does not prepare: ") + e.what());
     return report_;
   }
+  report_.prepared = prepared;
   add("scene.disc_cover", summary_.contains(summary_fields::kDiscCover) &&
                               summary_[summary_fields::kDiscCover].value("disc_count", 0UL) == prepared->cover.discs.size(),
       fmt::format("rebuilt and certified: {} discs, error bound {:.3g} m", prepared->cover.discs.size(), prepared->cover_certificate.hausdorff_bound_m));
@@ -203,6 +260,7 @@ RunCheckReport Checker::run() {
                                                summary_.value(summary_fields::kSeed, 0UL), trace_, escapes.escapes);
   check_replay(findings, prepared->scene.robots.size());
   check_status(*prepared, findings);
+  check_summary_facts(*prepared, findings);
   return report_;
 }
 

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "report_parts.hpp"
@@ -44,7 +45,8 @@ struct RunView {
   nlohmann::json summary;
   Scene scene;
   Parameters params;
-  World world;
+  std::shared_ptr<const World> world_owner;  ///< the check's (inside its PreparedScene) or built here
+  const World& world;
   std::size_t n;
   std::vector<double> radii;
   std::vector<Vec2> goals;
@@ -60,7 +62,13 @@ RunView load_run(const fs::path& dir, std::size_t index, const std::function<voi
   nlohmann::json summary = parse_json_file((dir / run_files::kSummary).string());
   Scene scene = load_resolved_scene(dir);
   const Parameters params = scene.parameters;
-  World world = build_world(scene);
+  const bool has_trace = fs::exists(run_files::trace_in(dir));
+  // The check first: it rebuilds the world and the certified cover from scene.resolved.json, and the
+  // figures are drawn on what it rebuilt (built here only when it did not get that far).
+  RunCheckReport check;
+  if (has_trace) check = check_run(dir);
+  const std::shared_ptr<const World> world =
+      check.prepared ? std::shared_ptr<const World>(check.prepared, &check.prepared->world) : std::make_shared<const World>(build_world(scene));
   const std::size_t n = scene.robots.size();
   std::vector<double> radii;
   std::vector<Vec2> goals;
@@ -69,8 +77,8 @@ RunView load_run(const fs::path& dir, std::size_t index, const std::function<voi
     goals.push_back(r.goal);
   }
   say(fmt::format("report: {} ({} robots)", dir.string(), n));
-  DiscCover cover = build_disc_cover(world.geometry, {params.approx.epsilon_m, params.approx.max_disc_depth_m});
-  const bool has_trace = fs::exists(run_files::trace_in(dir));
+  DiscCover cover = check.prepared ? check.prepared->cover
+                                   : build_disc_cover(world->geometry, {params.approx.epsilon_m, params.approx.max_disc_depth_m});
   RunTrace trace;
   if (has_trace) trace = read_trace(run_files::trace_in(dir), n);
 
@@ -95,15 +103,13 @@ RunView load_run(const fs::path& dir, std::size_t index, const std::function<voi
       escapes.push_back(std::move(e));
     }
   }
-  RunCheckReport check;
-  if (has_trace) check = check_run(dir);
-  return {std::move(summary), std::move(scene), params, std::move(world), n, std::move(radii), std::move(goals), std::move(cover),
+  return {std::move(summary), std::move(scene), params, world, *world, n, std::move(radii), std::move(goals), std::move(cover),
           has_trace, std::move(trace), std::move(escapes), std::move(check),
           fmt::format("run{}-", index)};
 }
 
 #define CERTNAV_RUN_VIEW \
-  [[maybe_unused]] const auto& [summary, scene, params, world, n, radii, goals, cover, has_trace, trace, escapes, check, prefix] = view
+  [[maybe_unused]] const auto& [summary, scene, params, world_owner, world, n, radii, goals, cover, has_trace, trace, escapes, check, prefix] = view
 
 std::string run_header(const fs::path& dir, const RunView& view) {
   CERTNAV_RUN_VIEW;

@@ -222,7 +222,8 @@ std::optional<EscapeMotion> EscapeSearch::for_all_robots(double t, const std::ve
   auto motion = attempt(t, x, {everyone, params_.executive.planning_budget_s, algorithm, params_.executive.centralized_range_m, 1.0});
   if (!motion) {
     // No certified path within the cap: the baseline failed (the field alone is another method).
-    events_.push_back({t, EventType::kPlanningBudget, everyone, record_.planning_time_s,
+    // (size: the budget, not the wall time spent: events.jsonl holds no wall clock, so a re-run gives its bytes)
+    events_.push_back({t, EventType::kPlanningBudget, everyone, params_.executive.planning_budget_s,
                        fmt::format("no certified {} path for all robots within {} s", planner_name(algorithm),
                                    params_.executive.planning_budget_s)});
     planning_exhausted_ = true;

@@ -241,7 +241,8 @@ bool HybridExecutive::escape_from(const Deadlock& deadlock) {
           fmt::format("the run's {} escapes (executive.max_escapes) are spent", params_.executive.max_escapes)});
   }
   if (search_.planning_exhausted()) {
-    note({t_, EventType::kPlanningBudget, deadlock.stuck, search_.record().planning_time_s,
+    // (size: the budget, not the wall time spent, so that events.jsonl holds no wall clock)
+    note({t_, EventType::kPlanningBudget, deadlock.stuck, params_.executive.planning_budget_s,
           fmt::format("the run's planning budget of {} s is spent", params_.executive.planning_budget_s)});
   }
   return false;

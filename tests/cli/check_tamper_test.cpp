@@ -264,3 +264,27 @@ TEST_F(CheckTamper, AnEditedByteIsCaughtByTheManifestToo) {
 
 }  // namespace
 }  // namespace certnav
+
+namespace certnav {
+namespace {
+
+// The summary's remaining facts, each edited alone (the manifest rehashed): each is recomputed.
+TEST_F(CheckTamper, SummaryFactsEditedOneByOne) {
+  const auto edit_summary = [](std::function<void(nlohmann::json&)> change) {
+    return [change](const fs::path& dir) {
+      nlohmann::json s = read_json(dir / "summary.json");
+      change(s);
+      write_json(dir / "summary.json", s);
+    };
+  };
+  expect_caught(edit_summary([](nlohmann::json& s) { s["sim_time_s"] = s["sim_time_s"].get<double>() - 10.0; }), {"summary.sim_time_s"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["robots"][0]["arrived"] = false; }), {"summary.robots"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["robots"][1]["radius_m"] = 0.1; }), {"summary.robots"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["disc_cover"]["hausdorff_bound_m"] = 1e-6; }), {"summary.disc_cover"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["parameters"]["field"]["k_goal"] = 99.0; }), {"summary.parameters"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["lyapunov_max_excess"] = 0.5; }), {"summary.lyapunov_max_excess"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["min_clearance_obstacle_between_steps_m"] = 0.0; }), {"summary.between_steps"});
+}
+
+}  // namespace
+}  // namespace certnav

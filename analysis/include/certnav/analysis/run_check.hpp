@@ -9,8 +9,10 @@
 // found. Each claim gets a verdict; a claim it cannot recompute is "not checked", never "holds".
 
 #include "certnav/analysis/run_record.hpp"
+#include "certnav/lib/prepared_scene.hpp"
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +29,9 @@ struct ClaimVerdict {
 struct RunCheckReport {
   std::vector<ClaimVerdict> verdicts;
   std::optional<RunStatus> status;  ///< the run's status, as checked
+  /// The scene as the check rebuilt it from scene.resolved.json (world, certified cover), when it got
+  /// that far: the report draws with it instead of building it a second time.
+  std::shared_ptr<const PreparedScene> prepared;
   /// \brief Every claim recomputed and holding.
   [[nodiscard]] bool all_hold() const;
   /// \brief all_hold() and the run succeeded: exit code 0 of `certnav check`.
