@@ -10,6 +10,7 @@
 #include "certnav/sim/run_outputs.hpp"
 
 #include <fmt/format.h>
+#include <oneapi/tbb/version.h>
 
 #include <chrono>
 #include <iostream>
@@ -77,6 +78,7 @@ int run_simulate(const SimulateRequest& request) {
   run.timeout_s = request.timeout_s;
   run.planning_budget_s = request.planning_budget_s;
   run.compress_trace = !request.plain_trace;
+  run.caller_versions = {{"tbb", TBB_VERSION_STRING}};  // (the bench's thread pool: certnav links it)
   write_run_outputs(request.out, prepared.scene, prepared.world, result, run);
   print_run_line(prepared.scene, result, request.out);
   if (result.status == RunStatus::kIntegratorFailure) return 3;

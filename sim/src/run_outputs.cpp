@@ -64,7 +64,7 @@ nlohmann::json library_versions() {
           {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
           {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
                                         NLOHMANN_JSON_VERSION_PATCH)},
-          {"fmt", FMT_VERSION},
+          {"fmt", fmt::format("{}.{}.{}", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100)},
           {"ompl", ompl_version()},
           {"ceres", ceres_version()}};
 }
@@ -115,6 +115,7 @@ nlohmann::json run_summary(const Scene& scene, const World& world, const Simulat
     s[f::kDiscCover] = cover;
   }
   s[f::kVersions] = library_versions();
+  for (const auto& [name, version] : run.caller_versions.items()) s[f::kVersions][name] = version;
   s[f::kParameters] = parameters_to_json(scene.parameters);
   // Only when there are any: a run without warnings keeps the summary it always had, byte for byte.
   if (!world.warnings.empty()) s[f::kWarnings] = world.warnings;

@@ -31,6 +31,9 @@ struct RunDescription {
   std::optional<double> timeout_s;
   std::optional<double> planning_budget_s;
   bool compress_trace = true;  ///< trace.csv.gz (default) or trace.csv
+  /// Versions of libraries the caller links and sim does not (the command line's TBB), added to
+  /// summary.json's `versions`.
+  nlohmann::json caller_versions = nlohmann::json::object();
 };
 
 /// \brief summary.json's content (its wall clocks, summary_without_wall_clocks in run_record.hpp, are the only
