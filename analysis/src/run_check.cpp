@@ -204,9 +204,11 @@ void Checker::check_summary_facts(const PreparedScene& prepared, const ReplayFin
                   f.monitors.lyapunov_max_excess > 0.0 ? "V exceeds its bound somewhere" : "V never exceeds its bound"));
   // The run's own between-step bounds (from its dense output) are not the check's (a Hermite
   // interpolant of the rows, safety.* above): they must be positive and no larger than the row minima.
+  // (A run that ended at its first row has no step: the run writes its "none yet" 1e300 there.)
+  const bool no_step = trace_.t.size() == 1;
   const auto between = [&](const char* key, const char* at_rows) {
     const auto b = claimed(key), r = claimed(at_rows);
-    return b && r && *b > 0.0 && *b <= *r;
+    return b && r && (no_step ? *b >= 1e299 : *b > 0.0 && *b <= *r);
   };
   const bool pairs = scene.robots.size() > 1;
   add("summary.between_steps",
