@@ -350,6 +350,13 @@ TEST(SimulateCommand, NumbersInOptionErrorsReadForPeople) {
   const auto help = run_certnav({"help", "simulate"});
   EXPECT_EQ(help.exit_code, 0) << help.output;
   EXPECT_NE(help.output.find("--planning-budget"), std::string::npos) << help.output;
+  // The one exit-code contract (DESIGN §5), as --help states it: a safe deadlock is a 1.
+  const auto top = run_certnav({"--help"});
+  EXPECT_EQ(top.exit_code, 0);
+  EXPECT_NE(top.output.find("a safe deadlock too"), std::string::npos) << top.output;
+  TempDir dir;
+  const auto deadlock = run_certnav({"-q", "simulate", scene, "--robots", "4", "--method", "field", "--out", (dir / "run").string()});
+  EXPECT_EQ(deadlock.exit_code, 1) << deadlock.output;
 }
 
 }  // namespace
