@@ -80,7 +80,11 @@ RunView load_run(const fs::path& dir, std::size_t index, const std::function<voi
   DiscCover cover = check.prepared ? check.prepared->cover
                                    : build_disc_cover(world->geometry, {params.approx.epsilon_m, params.approx.max_disc_depth_m});
   RunTrace trace;
-  if (has_trace) trace = read_trace(run_files::trace_in(dir), n);
+  if (check.trace) {
+    trace = *check.trace;
+  } else if (has_trace) {
+    trace = read_trace(run_files::trace_in(dir), n);
+  }
 
   // Escapes: certificate files and when each started (the executed planner calls).
   std::vector<Escape> escapes;

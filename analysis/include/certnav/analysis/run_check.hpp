@@ -9,6 +9,7 @@
 // found. Each claim gets a verdict; a claim it cannot recompute is "not checked", never "holds".
 
 #include "certnav/analysis/run_record.hpp"
+#include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/prepared_scene.hpp"
 
 #include <filesystem>
@@ -32,6 +33,8 @@ struct RunCheckReport {
   /// The scene as the check rebuilt it from scene.resolved.json (world, certified cover), when it got
   /// that far: the report draws with it instead of building it a second time.
   std::shared_ptr<const PreparedScene> prepared;
+  /// The trace as the check read it, when it did (the report draws it instead of parsing it again).
+  std::shared_ptr<const RunTrace> trace;
   /// \brief Every claim recomputed and holding.
   [[nodiscard]] bool all_hold() const;
   /// \brief all_hold() and the run succeeded: exit code 0 of `certnav check`.
