@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
                "1 ran but not achieved (a run that did not succeed - a safe deadlock too, see summary.json's status -, a "
                "violation, a claim failing or not checked, an uncertified cover); 2 bad input or usage; 3 internal or "
                "integrator failure."};
+  app.name("certnav");  // (parse() of an argument list does not take it from argv[0])
   app.set_version_flag("--version", std::string(certnav::kVersion));
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "No progress lines on stderr");

@@ -354,6 +354,7 @@ TEST(SimulateCommand, NumbersInOptionErrorsReadForPeople) {
   const auto top = run_certnav({"--help"});
   EXPECT_EQ(top.exit_code, 0);
   EXPECT_NE(top.output.find("a safe deadlock too"), std::string::npos) << top.output;
+  EXPECT_NE(top.output.find("Usage: certnav [OPTIONS] SUBCOMMAND"), std::string::npos) << top.output;
   TempDir dir;
   const auto deadlock = run_certnav({"-q", "simulate", scene, "--robots", "4", "--method", "field", "--out", (dir / "run").string()});
   EXPECT_EQ(deadlock.exit_code, 1) << deadlock.output;
