@@ -263,6 +263,7 @@ RunCheckReport Checker::run() {
   check_replay(findings, prepared->scene.robots.size());
   check_status(*prepared, findings);
   check_summary_facts(*prepared, findings);
+  report_.lyapunov = findings.lyapunov;
   report_.trace = std::make_shared<const RunTrace>(std::move(trace_));
   return report_;
 }

@@ -88,6 +88,13 @@ class Replay {
   std::optional<std::size_t> escape_of_step(std::size_t k) const;
   void enter_phase(std::optional<std::size_t> escape);
   Evaluation evaluate(double t, const std::vector<double>& y, bool with_lyapunov = false);
+  /// A field phase begins at t with V = v: its bound starts from v.
+  void restart_lyapunov(double t, double v) {
+    monitors_.lyapunov.restart(v);
+    q_ = 0.0;
+    v_start_ = v;
+    f_.lyapunov.push_back({t, v, v});
+  }
   void step(std::size_t k);
   void check_row(std::size_t k, bool field_or_switch);
   std::vector<Vec2> forces(double t, const std::vector<Vec2>& v) const;
@@ -105,6 +112,7 @@ class Replay {
   ReplayFindings f_;
   std::optional<std::size_t> phase_;  // the escape being replayed, if any
   double q_ = 0.0;                    // ∫ bound over the current field phase
+  double v_start_ = 0.0;              // V where the current field phase began
   std::vector<double> margins_;
 };
 
@@ -200,6 +208,7 @@ void Replay::step(std::size_t k) {
   if (!phase_) {
     q_ += h / 6.0 * (a.bound + 4.0 * m.bound + b.bound);
     monitors_.lyapunov.observe(tb, b.v, q_, xb, trace_.v[k], b.v_ref, f_.events);
+    f_.lyapunov.push_back({tb, b.v, v_start_ + q_});
   }
   const double cap = phase_ ? std::min(p_.ppc.max_step_s, p_.integrator.max_step_s) : p_.integrator.max_step_s;
   monitors_.safety.at_step(ta, tb, xb, cap, f_.events);
@@ -216,15 +225,14 @@ void Replay::step(std::size_t k) {
   check_row(k, !phase_ || switch_row);
   if (switch_row) {  // the field resumes here: V and its integral start afresh
     enter_phase(std::nullopt);
-    monitors_.lyapunov.restart(evaluate(tb, yb, true).v);
-    q_ = 0.0;
+    restart_lyapunov(tb, evaluate(tb, yb, true).v);
   }
 }
 
 ReplayFindings Replay::run() {
   if (trace_.t.empty()) return f_;
   enter_phase(std::nullopt);
-  monitors_.lyapunov.restart(evaluate(trace_.t[0], state_of(trace_, 0), true).v);
+  restart_lyapunov(trace_.t[0], evaluate(trace_.t[0], state_of(trace_, 0), true).v);
   monitors_.safety.start(trace_.x[0], f_.events);
   check_row(0, true);
   for (std::size_t k = 1; k < trace_.t.size(); ++k) {

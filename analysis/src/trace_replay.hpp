@@ -16,6 +16,7 @@
 //    barrier margin d_ij, d_ik positive at every field row and phase switch.
 
 #include "certnav/analysis/monitors.hpp"
+#include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/closed_loop.hpp"
 #include "certnav/lib/prepared_scene.hpp"
@@ -54,6 +55,7 @@ struct ReplayFindings {
   std::size_t min_barrier_row = 0;
   std::size_t workspace_violations = 0;
   std::string first_workspace_violation;
+  std::vector<LyapunovPoint> lyapunov;  ///< V and V(t_a) + ∫ bound at every field row
 };
 
 /// \brief The normalized defects a genuine trace stays within (DESIGN §4), set against the defects of the

@@ -204,42 +204,31 @@ std::string scene_figure(const RunView& view, Figures& figures) {
   return out;
 }
 
-// V(t) and its bound, as `certnav check` recomputed them; the caption says what the check found.
+// V(t) and its bound exactly as `certnav check` recomputed them (the actual disturbance, Simpson's rule
+// on the interpolant between rows); the caption is the check's finding, not a fixed sentence.
 std::string lyapunov_figure(const RunView& view, Figures& figures) {
   CERTNAV_RUN_VIEW;
-  std::string out;
-    // V(t) and, in each field phase, V(t_a) + ∫ B dt (trapezoid over trace rows; DESIGN §1.2).
-    FieldPolicy policy(params.field, radii, goals, cover.discs);
-    std::vector<double> v_of(trace.t.size(), std::nan("")), bound_of(trace.t.size(), std::nan(""));
-    std::vector<Vec2> vr, vr_dot;
-    double bound = 0.0, b_prev = 0.0;
-    for (std::size_t k = 0; k < trace.t.size(); ++k) {
-      if (trace.phase[k] != trace_columns::kField) continue;
-      policy.reference_velocity(trace.x[k], trace.v[k], vr, vr_dot);
-      const double b = policy.lyapunov_rate_bound(trace.v[k], vr, params.disturbance.lambda);
-      v_of[k] = policy.lyapunov(trace.x[k], trace.v[k], vr);
-      const bool phase_start = k == 0 || trace.phase[k - 1] != trace_columns::kField;
-      bound = phase_start ? v_of[k] : bound + 0.5 * (b + b_prev) * (trace.t[k] - trace.t[k - 1]);
-      bound_of[k] = bound;
-      b_prev = b;
+  if (check.lyapunov.empty()) return {};
+  PlotSpec lyapunov{"Lyapunov function in field phases", "t [s]", "V", false, true, 760, 340, "", {}};
+  PlotSeries vs{"V(t)", {}, "lines lw 2 lc rgb '#1f77b4'"}, bs{"V(t_a) + integral of its bound", {}, "lines lw 1.5 dt 2 lc rgb '#d62728'"};
+  const auto& points = check.lyapunov;
+  for (std::size_t k : sample_rows(points.size(), 2000)) {
+    // (a new field phase starts a new curve: its bound restarts from V there)
+    if (k > 0 && points[k].bound == points[k].v && points[k - 1].t < points[k].t && vs.points.size() > 0) {
+      vs.points.emplace_back(points[k].t, std::nan(""));
+      bs.points.emplace_back(points[k].t, std::nan(""));
     }
-    PlotSpec lyapunov{"Lyapunov function in field phases", "t [s]", "V", false, true, 760, 340, "", {}};
-    PlotSeries vs{"V(t)", {}, "lines lw 2 lc rgb '#1f77b4'"}, bs{"V(t_a) + integral of its bound", {}, "lines lw 1.5 dt 2 lc rgb '#d62728'"};
-    for (std::size_t k : sample_rows(trace.t.size(), 2000)) {
-      if (std::isnan(v_of[k])) continue;
-      vs.points.emplace_back(trace.t[k], std::max(v_of[k], 1e-12));
-      bs.points.emplace_back(trace.t[k], std::max(bound_of[k], 1e-12));
-    }
-    lyapunov.series = {vs, bs};
-    // The caption is the check's finding, not a fixed sentence.
-    const auto verdict = std::find_if(check.verdicts.begin(), check.verdicts.end(), [](const ClaimVerdict& v) { return v.claim == "lyapunov"; });
-    const std::string finding = verdict == check.verdicts.end() ? std::string("certnav check did not recompute it (not checked)")
-                                : verdict->holds ? "certnav check recomputed it step by step and it holds: " + verdict->detail
-                                                 : "certnav check recomputed it and it FAILS: " + verdict->detail;
-    out += figures.add(prefix + "lyapunov", gnuplot_svg(lyapunov),
-                       "V(t) against V(t_a) + the integral of its bound (lambda form, trapezoid over the rows); " + finding);
-
-  return out;
+    vs.points.emplace_back(points[k].t, std::max(points[k].v, 1e-12));
+    bs.points.emplace_back(points[k].t, std::max(points[k].bound, 1e-12));
+  }
+  lyapunov.series = {vs, bs};
+  const auto verdict = std::find_if(check.verdicts.begin(), check.verdicts.end(), [](const ClaimVerdict& v) { return v.claim == "lyapunov"; });
+  const std::string finding = verdict == check.verdicts.end() ? std::string("certnav check did not recompute it (not checked)")
+                              : verdict->holds ? "it holds: " + verdict->detail
+                                               : "it FAILS: " + verdict->detail;
+  return figures.add(prefix + "lyapunov", gnuplot_svg(lyapunov),
+                     "V(t) against V(t_a) + the integral of its bound with the actual disturbance, as certnav check recomputed them "
+                     "(Simpson's rule on the interpolant between rows); " + finding);
 }
 
 std::string clearance_figure(const RunView& view, Figures& figures) {

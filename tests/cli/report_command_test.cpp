@@ -59,6 +59,9 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   for (const char* label : {">0</text>", ">3</text>", ">g0</text>", ">g3</text>"}) EXPECT_NE(scene_svg.find(label), std::string::npos) << label;
   EXPECT_EQ(scene_svg.find(">g4</text>"), std::string::npos);  // only the run's 4 robots
   EXPECT_NE(page.find("<h2>Glossary</h2>"), std::string::npos);
+  // The Lyapunov figure plots the check's own numbers and says what it found.
+  EXPECT_NE(page.find("with the actual disturbance, as certnav check recomputed them"), std::string::npos);
+  EXPECT_NE(page.find("; it holds: 0 steps where"), std::string::npos);
 
   const auto [dom, log] = load_in_browser(dir.path() / "report" / "index.html", dir.path());
   EXPECT_NE(dom.find(R"(data-figures="5")"), std::string::npos) << dom.substr(0, 400);

@@ -27,6 +27,14 @@ struct ClaimVerdict {
   bool checked = true;  ///< false: the claim could not be recomputed (it does not hold as evidence)
 };
 
+/// \brief V at a field row and V(t_a) + ∫ bound since its phase began, as the check's replay computed
+/// them (the actual disturbance; Simpson's rule on the interpolant).
+struct LyapunovPoint {
+  double t = 0.0;
+  double v = 0.0;
+  double bound = 0.0;
+};
+
 struct RunCheckReport {
   std::vector<ClaimVerdict> verdicts;
   std::optional<RunStatus> status;  ///< the run's status, as checked
@@ -35,6 +43,8 @@ struct RunCheckReport {
   std::shared_ptr<const PreparedScene> prepared;
   /// The trace as the check read it, when it did (the report draws it instead of parsing it again).
   std::shared_ptr<const RunTrace> trace;
+  /// V and its bound at every field row, when the replay ran (the report plots these).
+  std::vector<LyapunovPoint> lyapunov;
   /// \brief Every claim recomputed and holding.
   [[nodiscard]] bool all_hold() const;
   /// \brief all_hold() and the run succeeded: exit code 0 of `certnav check`.
