@@ -33,11 +33,23 @@ std::string replace_all(std::string text, const std::string& from, const std::st
   return text;
 }
 
+RunManifest read_manifest(const fs::path& dir) {
+  const std::string file = (dir / run_files::kManifest).string();
+  return manifest_from_json(parse_json_file(file), file);
+}
+
+// The outputs the manifest lists that `dir` lacks (a trace left out to keep a published sample small).
+std::vector<std::string> absent_outputs(const RunManifest& m, const fs::path& dir) {
+  std::vector<std::string> absent;
+  for (const auto& output : m.outputs) {
+    if (!fs::exists(dir / output.first)) absent.push_back(output.first);
+  }
+  return absent;
+}
+
 // Runs the manifest's invocation into `again` and compares it with `dir`, file by file: a file the
-// directory holds byte for byte, one it lacks (a trace left out to keep a published sample small)
-// against the manifest's SHA-256 of it.
-ClaimVerdict rerun(const fs::path& dir, const fs::path& again, const CheckOptions& options) {
-  const RunManifest m = manifest_from_json(parse_json_file((dir / run_files::kManifest).string()), (dir / run_files::kManifest).string());
+// directory holds byte for byte, one it lacks against the manifest's SHA-256 of it.
+ClaimVerdict rerun(const fs::path& dir, const RunManifest& m, const fs::path& again, const CheckOptions& options) {
   SimulateRequest request;
   std::vector<std::pair<std::string, std::string>> moved;  // recorded path, where it is now
   for (const RunManifest::Input& in : m.inputs) {
@@ -83,21 +95,13 @@ ClaimVerdict rerun(const fs::path& dir, const fs::path& again, const CheckOption
                           : "re-run differs: " + differs};
 }
 
-bool lacks_outputs(const fs::path& dir) {
-  const RunManifest m = manifest_from_json(parse_json_file((dir / run_files::kManifest).string()), (dir / run_files::kManifest).string());
-  return std::any_of(m.outputs.begin(), m.outputs.end(), [&](const auto& o) { return !fs::exists(dir / o.first); });
-}
-
-// `dir` with the files it lacks taken from the re-run `again` (rerun() has compared their digests):
-// the directory the run wrote, to check whole.
-fs::path completed_copy(const fs::path& dir, const fs::path& again, const fs::path& into) {
+// `dir` with the files it lacks taken from the re-run `again`, whose digests rerun() found to be the
+// manifest's: the directory the run wrote, to check whole.
+fs::path completed_copy(const fs::path& dir, const std::vector<std::string>& absent, const fs::path& again, const fs::path& into) {
   fs::copy(dir, into, fs::copy_options::recursive);
-  const RunManifest m = manifest_from_json(parse_json_file((dir / run_files::kManifest).string()), (dir / run_files::kManifest).string());
-  for (const auto& [name, digest] : m.outputs) {
-    if (!fs::exists(into / name) && file_sha256(again / name) == digest) {
-      fs::create_directories((into / name).parent_path());
-      fs::copy_file(again / name, into / name);
-    }
+  for (const std::string& name : absent) {
+    fs::create_directories((into / name).parent_path());
+    fs::copy_file(again / name, into / name);
   }
   return into;
 }
@@ -135,8 +139,10 @@ Runner add_check_command(CLI::App& app) {
     fs::path checked = *dir;
     std::optional<ClaimVerdict> reran;
     if (*again) {
-      reran = rerun(*dir, scratch.root / "rerun", options);
-      if (reran->holds && lacks_outputs(*dir)) checked = completed_copy(*dir, scratch.root / "rerun", scratch.root / "completed");
+      const RunManifest manifest = read_manifest(*dir);
+      reran = rerun(*dir, manifest, scratch.root / "rerun", options);
+      const std::vector<std::string> absent = absent_outputs(manifest, *dir);
+      if (reran->holds && !absent.empty()) checked = completed_copy(*dir, absent, scratch.root / "rerun", scratch.root / "completed");
     }
     RunCheckReport report = check_run(checked, options);
     if (reran) report.verdicts.push_back(*reran);

@@ -1,19 +1,17 @@
 #include "commands.hpp"
 
+#include "certnav/lib/input_error.hpp"
+
 #include <sys/prctl.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
-#include <stdexcept>
-
-#include "certnav/lib/input_error.hpp"
-
-#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <iostream>
+#include <stdexcept>
 
 namespace certnav::cli {
 namespace {

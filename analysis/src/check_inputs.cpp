@@ -82,9 +82,11 @@ InputClaims check_inputs(const std::filesystem::path& dir, const CheckOptions& o
   for (const RunManifest::Input& in : m.inputs) {
     const auto now = locate_input(in, options);
     inputs_ok = inputs_ok && now.has_value();
+    // (not found anywhere: a file at the recorded path has other bytes — a finding — or there is none — not checked)
+    const bool changed = !now && file_sha256(in.path).has_value();
     std::string detail;
     if (!now) {
-      detail = file_sha256(in.path) ? in.path + ": changed since the run" : in.path + ": not found (check --scenes DIR looks elsewhere), not checked";
+      detail = changed ? in.path + ": changed since the run" : in.path + ": not found (check --scenes DIR looks elsewhere), not checked";
     } else {
       detail = now->string() + ": the bytes the run read";
       if (now->string() != in.path) {
@@ -92,7 +94,7 @@ InputClaims check_inputs(const std::filesystem::path& dir, const CheckOptions& o
         detail += " (recorded at " + in.path + ")";
       }
     }
-    add("inputs." + in.role, now.has_value(), detail, now.has_value() || file_sha256(in.path).has_value());
+    add("inputs." + in.role, now.has_value(), detail, now.has_value() || changed);
     if (in.role == "scene" && now) scene_file = now->string();
   }
   if (inputs_ok) out.scene_file = scene_file;

@@ -35,6 +35,10 @@ class Checker {
   void check_replay(const ReplayFindings& f, std::size_t robots);
   void check_status(const PreparedScene& prepared, const ReplayFindings& f);
   void check_summary_facts(const PreparedScene& prepared, const ReplayFindings& f);
+  /// \brief Robot i within the goal tolerance at the last row: what "arrived" means to the status and the summary.
+  [[nodiscard]] bool within_goal_at_end(const Scene& scene, std::size_t i) const {
+    return (trace_.x.back()[i] - scene.robots[i].goal).norm() <= scene.parameters.executive.goal_tolerance_m;
+  }
 
   std::filesystem::path dir_;
   CheckOptions options_;
@@ -138,7 +142,7 @@ void Checker::check_status(const PreparedScene& prepared, const ReplayFindings& 
   const double t_last = trace_.t.back();
   std::size_t arrived = 0;
   for (std::size_t i = 0; i < prepared.scene.robots.size(); ++i) {
-    arrived += (trace_.x.back()[i] - prepared.scene.robots[i].goal).norm() <= prepared.scene.parameters.executive.goal_tolerance_m ? 1U : 0U;
+    arrived += within_goal_at_end(prepared.scene, i) ? 1U : 0U;
   }
   const auto ended_by = [&](EventType type) { return has_event(events_, type, t_last); };
   const std::size_t n = prepared.scene.robots.size();
@@ -175,7 +179,7 @@ void Checker::check_summary_facts(const PreparedScene& prepared, const ReplayFin
   const nlohmann::json& robots = summary_.value(summary_fields::kRobots, nlohmann::json::array());
   for (std::size_t i = 0; i < scene.robots.size(); ++i) {
     const RobotSpec& r = scene.robots[i];
-    const bool within = (trace_.x.back()[i] - r.goal).norm() <= scene.parameters.executive.goal_tolerance_m;
+    const bool within = within_goal_at_end(scene, i);
     const bool same = i < robots.size() && robots[i].is_object() && robots[i].value("radius_m", -1.0) == r.radius_m &&
                       robots[i].value("start", nlohmann::json()) == nlohmann::json{r.start.x(), r.start.y()} &&
                       robots[i].value("goal", nlohmann::json()) == nlohmann::json{r.goal.x(), r.goal.y()} &&
@@ -258,12 +262,12 @@ RunCheckReport Checker::run() {
   check_trace_shape(*prepared);
   const EscapeClaims escapes = check_escapes(dir_, summary_, *prepared, funnel, trace_, events_);
   add_all(escapes.verdicts);
-  const ReplayFindings findings = replay_trace(*prepared, funnel, law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected,
+  ReplayFindings findings = replay_trace(*prepared, funnel, law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected,
                                                summary_.value(summary_fields::kSeed, 0UL), trace_, escapes.escapes);
   check_replay(findings, prepared->scene.robots.size());
   check_status(*prepared, findings);
   check_summary_facts(*prepared, findings);
-  report_.lyapunov = findings.lyapunov;
+  report_.lyapunov = std::move(findings.lyapunov);
   report_.trace = std::make_shared<const RunTrace>(std::move(trace_));
   return report_;
 }

@@ -93,7 +93,7 @@ class Replay {
     monitors_.lyapunov.restart(v);
     q_ = 0.0;
     v_start_ = v;
-    f_.lyapunov.push_back({t, v, v});
+    f_.lyapunov.push_back({t, v, v, true});
   }
   void step(std::size_t k);
   void check_row(std::size_t k, bool field_or_switch);
@@ -208,7 +208,7 @@ void Replay::step(std::size_t k) {
   if (!phase_) {
     q_ += h / 6.0 * (a.bound + 4.0 * m.bound + b.bound);
     monitors_.lyapunov.observe(tb, b.v, q_, xb, trace_.v[k], b.v_ref, f_.events);
-    f_.lyapunov.push_back({tb, b.v, v_start_ + q_});
+    f_.lyapunov.push_back({tb, b.v, v_start_ + q_, false});
   }
   const double cap = phase_ ? std::min(p_.ppc.max_step_s, p_.integrator.max_step_s) : p_.integrator.max_step_s;
   monitors_.safety.at_step(ta, tb, xb, cap, f_.events);

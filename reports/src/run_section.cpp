@@ -212,9 +212,16 @@ std::string lyapunov_figure(const RunView& view, Figures& figures) {
   PlotSpec lyapunov{"Lyapunov function in field phases", "t [s]", "V", false, true, 760, 340, "", {}};
   PlotSeries vs{"V(t)", {}, "lines lw 2 lc rgb '#1f77b4'"}, bs{"V(t_a) + integral of its bound", {}, "lines lw 1.5 dt 2 lc rgb '#d62728'"};
   const auto& points = check.lyapunov;
-  for (std::size_t k : sample_rows(points.size(), 2000)) {
-    // (a new field phase starts a new curve: its bound restarts from V there)
-    if (k > 0 && points[k].bound == points[k].v && points[k - 1].t < points[k].t && vs.points.size() > 0) {
+  // Every field phase's first and last points are plotted, however short the phase, and each phase is
+  // a curve of its own (its bound restarts from V at its start).
+  std::vector<std::size_t> rows = sample_rows(points.size(), 2000);
+  for (std::size_t k = 1; k < points.size(); ++k) {
+    if (points[k].phase_start) rows.insert(rows.end(), {k - 1, k});
+  }
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  for (std::size_t k : rows) {
+    if (k > 0 && points[k].phase_start) {
       vs.points.emplace_back(points[k].t, std::nan(""));
       bs.points.emplace_back(points[k].t, std::nan(""));
     }

@@ -105,7 +105,7 @@ nlohmann::json run_summary(const Scene& scene, const World& world, const Simulat
     s[f::kPlannerCalls] = planner_calls_json(r.executive, certificates);
   }
   s[f::kIntegrator] = integrator_json(r.integrator);
-  s[f::kTrace] = {{"file", run.compress_trace ? run_files::kTrace : run_files::kPlainTrace}, {"rows", r.trace.size()}, {"sampling", "every accepted integrator step and every root located within one"}};
+  s[f::kTrace] = {{"file", run.trace_file()}, {"rows", r.trace.size()}, {"sampling", "every accepted integrator step and every root located within one"}};
   if (run.cover != nullptr) {
     nlohmann::json cover{{"disc_count", run.cover->discs.size()}, {"epsilon_m", run.cover->epsilon_m}};
     if (run.cover_certificate != nullptr) {
@@ -192,12 +192,8 @@ void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, con
     for (double v : row.state) csv += fmt::format(",{:.17g}", v);
     csv += '\n';
   }
-  if (run.compress_trace) {
-    // Level 1: a third of the CSV at ~100 MB/s (level 6 saves another 10% at a quarter of the speed).
-    write(run_files::kTrace, gzip_compress(csv, 1));
-  } else {
-    write(run_files::kPlainTrace, csv);
-  }
+  // Level 1: a third of the CSV at ~100 MB/s (level 6 saves another 10% at a quarter of the speed).
+  write(run.trace_file(), run.compress_trace ? gzip_compress(csv, 1) : csv);
 
   std::string events;
   for (const MonitorEvent& e : result.events) events += event_to_json(e).dump() + "\n";

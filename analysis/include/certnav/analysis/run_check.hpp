@@ -33,6 +33,7 @@ struct LyapunovPoint {
   double t = 0.0;
   double v = 0.0;
   double bound = 0.0;
+  bool phase_start = false;  ///< a field phase begins here (the bound restarts from V)
 };
 
 struct RunCheckReport {

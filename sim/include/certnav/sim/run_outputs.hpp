@@ -31,6 +31,7 @@ struct RunDescription {
   std::optional<double> timeout_s;
   std::optional<double> planning_budget_s;
   bool compress_trace = true;  ///< trace.csv.gz (default) or trace.csv
+  [[nodiscard]] const char* trace_file() const { return compress_trace ? run_files::kTrace : run_files::kPlainTrace; }
   /// Versions of libraries the caller links and sim does not (the command line's TBB), added to
   /// summary.json's `versions`.
   nlohmann::json caller_versions = nlohmann::json::object();
