@@ -5,6 +5,7 @@ add_library(certnav_analysis STATIC
   src/clearance.cpp
   src/disturbance_monitor.cpp
   src/escape_claims.cpp
+  src/export_formats.cpp
   src/funnel_monitor.cpp
   src/lyapunov_monitor.cpp
   src/monitors.cpp
@@ -12,7 +13,8 @@ add_library(certnav_analysis STATIC
   src/run_record.cpp
   src/run_trace.cpp
   src/safety_monitor.cpp
+  src/trajectory_export.cpp
   src/trace_replay.cpp)
 target_include_directories(certnav_analysis PUBLIC include PRIVATE src)
-target_link_libraries(certnav_analysis PUBLIC certnav_certificates certnav_lib PRIVATE fmt::fmt)
+target_link_libraries(certnav_analysis PUBLIC certnav_certificates certnav_lib PRIVATE fmt::fmt yaml-cpp)
 certnav_warnings(certnav_analysis)
