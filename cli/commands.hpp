@@ -19,6 +19,7 @@ Runner add_simulate_command(CLI::App& app);
 Runner add_check_command(CLI::App& app);
 Runner add_bench_command(CLI::App& app);
 Runner add_report_command(CLI::App& app);
+Runner add_falsify_command(CLI::App& app);
 Runner add_export_command(CLI::App& app);
 
 /// \brief A whole text file (an InputError naming it when it cannot be read).

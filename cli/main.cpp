@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   add(certnav::cli::add_demo_command);
   add(certnav::cli::add_bench_command);
   add(certnav::cli::add_report_command);
+  add(certnav::cli::add_falsify_command);
   add(certnav::cli::add_export_command);
   // `certnav help [CMD]` is `certnav [CMD] --help`.
   std::vector<std::string> args(argv + 1, argv + argc);

@@ -114,6 +114,63 @@ const std::vector<NumberSpec<AssumptionParameters>>& assumption_specs() {
   return specs;
 }
 
+// "harmonics": one array per robot of terms {"omega_rad_s", "a": [x, y], "b": [x, y]} (docs/scene-format.md).
+std::vector<std::vector<DisturbanceHarmonic>> read_harmonics(JsonObjectReader& d) {
+  std::vector<std::vector<DisturbanceHarmonic>> out;
+  const nlohmann::json& robots = d.array("harmonics");
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const std::string robot_field = d.element_path("harmonics", i);
+    if (!robots[i].is_array()) throw InputError(d.file(), robot_field, "an array of harmonic terms");
+    std::vector<DisturbanceHarmonic> terms;
+    for (std::size_t k = 0; k < robots[i].size(); ++k) {
+      JsonObjectReader t(robots[i][k], d.file(), robot_field + "[" + std::to_string(k) + "]");
+      DisturbanceHarmonic h;
+      h.omega_rad_s = t.number_in("omega_rad_s", 0.0, kInf);
+      const Vec2 a = t.point("a");
+      const Vec2 b = t.point("b");
+      h.a_x = a.x(), h.a_y = a.y(), h.b_x = b.x(), h.b_y = b.y();
+      t.finish();
+      terms.push_back(h);
+    }
+    out.push_back(std::move(terms));
+  }
+  return out;
+}
+
+nlohmann::json harmonics_to_json(const std::vector<std::vector<DisturbanceHarmonic>>& harmonics) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& terms : harmonics) {
+    nlohmann::json robot = nlohmann::json::array();
+    for (const DisturbanceHarmonic& h : terms) {
+      robot.push_back({{"omega_rad_s", h.omega_rad_s}, {"a", {h.a_x, h.a_y}}, {"b", {h.b_x, h.b_y}}});
+    }
+    out.push_back(std::move(robot));
+  }
+  return out;
+}
+
+void read_disturbance(JsonObjectReader& reader, DisturbanceParameters& disturbance) {
+  JsonObjectReader d = reader.object("disturbance");
+  if (d.has("model")) {
+    disturbance.model = d.string("model");
+    if (disturbance.model != "none" && disturbance.model != "sinusoidal" && disturbance.model != "harmonic") {
+      throw InputError(d.file(), d.field("model"), "\"none\", \"sinusoidal\" or \"harmonic\"",
+                       "\"" + disturbance.model + "\"");
+    }
+  }
+  for (const auto& spec : disturbance_specs()) {
+    if (d.has(spec.name)) disturbance.*spec.member = d.number_in(spec.name, spec.lo, spec.hi);
+  }
+  if (d.has("harmonics")) {
+    if (disturbance.model != "harmonic") throw InputError(d.file(), d.field("harmonics"), "only with \"model\": \"harmonic\"");
+    disturbance.harmonics = read_harmonics(d);
+  }
+  d.finish();
+  if (disturbance.omega_min_rad_s > disturbance.omega_max_rad_s) {
+    throw InputError(d.file(), d.field("omega_min_rad_s"), "omega_min_rad_s <= omega_max_rad_s");
+  }
+}
+
 }  // namespace
 
 Parameters parameters_from_json(JsonObjectReader& reader) {
@@ -123,23 +180,7 @@ Parameters parameters_from_json(JsonObjectReader& reader) {
   if (!(p.ppc.rho_safety_factor < 1.0)) {  // at 1 the funnel would reach MinClearance (DESIGN 1.4 needs τ < σ̃_o)
     throw InputError(reader.file(), reader.field("ppc") + ".rho_safety_factor", "a number in (0, 1), strictly below 1", "1");
   }
-  if (reader.has("disturbance")) {
-    JsonObjectReader d = reader.object("disturbance");
-    if (d.has("model")) {
-      p.disturbance.model = d.string("model");
-      if (p.disturbance.model != "none" && p.disturbance.model != "sinusoidal") {
-        throw InputError(d.file(), d.field("model"), "\"none\" or \"sinusoidal\"",
-                         "\"" + p.disturbance.model + "\"");
-      }
-    }
-    for (const auto& spec : disturbance_specs()) {
-      if (d.has(spec.name)) p.disturbance.*spec.member = d.number_in(spec.name, spec.lo, spec.hi);
-    }
-    d.finish();
-    if (p.disturbance.omega_min_rad_s > p.disturbance.omega_max_rad_s) {
-      throw InputError(d.file(), d.field("omega_min_rad_s"), "omega_min_rad_s <= omega_max_rad_s");
-    }
-  }
+  if (reader.has("disturbance")) read_disturbance(reader, p.disturbance);
   if (reader.has("integrator")) {
     JsonObjectReader g = reader.object("integrator");
     if (g.has("solver")) {
@@ -167,6 +208,8 @@ nlohmann::json parameters_to_json(const Parameters& p) {
   out["ppc"] = write_group(p.ppc, ppc_specs());
   out["disturbance"] = write_group(p.disturbance, disturbance_specs());
   out["disturbance"]["model"] = p.disturbance.model;
+  // (only for the model that reads them: every other scene's resolved parameters keep their bytes)
+  if (p.disturbance.model == "harmonic") out["disturbance"]["harmonics"] = harmonics_to_json(p.disturbance.harmonics);
   out["integrator"] = write_group(p.integrator, integrator_specs());
   out["integrator"]["solver"] = p.integrator.solver;
   out["executive"] = write_group(p.executive, executive_specs());

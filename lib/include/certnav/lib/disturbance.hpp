@@ -3,6 +3,9 @@
 // "sinusoidal": f_i = A_i ‖v_i‖ sin(ω_i t + φ_i) [q_i, p_i]ᵀ with q_i² + p_i² = 1, so that
 // ‖f_i‖ ≤ A_i‖v_i‖ and f_i(x, 0, t) = 0 as the paper assumes; A_i ∈ [0, amplitude_max],
 // ω_i ∈ [ω_min, ω_max], φ_i and the direction angle in [0, 2π), all drawn from the run's seed.
+// "harmonic": f_i = ‖v_i‖ sat_A(h_i(t)), h_i(t) = Σ_k a_ik cos(ω_ik t) + b_ik sin(ω_ik t) with the scene's
+// coefficients (nothing drawn), sat_A(h) = h·min(1, A/‖h‖), A = amplitude_max: ‖f_i‖ ≤ A‖v_i‖ and
+// f_i(x, 0, t) = 0 whatever the coefficients, so any coefficient vector is admissible when A ≤ λ.
 
 #include "certnav/lib/parameters.hpp"
 #include "certnav/lib/types.hpp"
@@ -26,7 +29,10 @@ class Disturbance {
 
  private:
   bool active_;
+  bool harmonic_;
+  double amplitude_max_;
   std::vector<Constants> constants_;
+  std::vector<std::vector<DisturbanceHarmonic>> harmonics_;
 };
 
 }  // namespace certnav

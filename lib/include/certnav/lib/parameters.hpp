@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <vector>
 
 namespace certnav {
 
@@ -36,13 +37,24 @@ struct PpcParameters {
   double max_step_s = 0.05;           ///< integrator step cap during escapes (millimetre funnels; 0.5 s failed).
 };
 
+/// \brief One term a cos(ωt) + b sin(ωt) of a robot's "harmonic" disturbance (a, b in 1/s; ω = 0: a constant).
+struct DisturbanceHarmonic {
+  double omega_rad_s = 0.0;
+  double a_x = 0.0, a_y = 0.0;
+  double b_x = 0.0, b_y = 0.0;
+};
+
 /// \brief Disturbance f_i of paper eq. 1 (the simulator's truth; controllers never read it).
 struct DisturbanceParameters {
-  std::string model = "sinusoidal";   ///< "none" or "sinusoidal": f = A‖v‖ sin(ωt+φ)[q, p]ᵀ.
+  std::string model = "sinusoidal";   ///< "none", "sinusoidal": f = A‖v‖ sin(ωt+φ)[q, p]ᵀ, or "harmonic" (below).
   double amplitude_max = 0.5;         ///< upper bound of A_i [1/s]; ‖f_i‖ ≤ A_i‖v_i‖ ≤ λ‖v_i‖.
   double omega_min_rad_s = 0.5;       ///< ω_i drawn uniformly in [omega_min, omega_max].
   double omega_max_rad_s = 2.0;
   double lambda = 0.5;                ///< λ [1/s]: the assumed bound ‖f_i‖ ≤ λ‖v_i‖ the monitors check.
+  /// "harmonic": robot i's terms (none past the list's end). f_i = ‖v_i‖ sat_A(Σ_k a_k cos ω_k t + b_k sin ω_k t)
+  /// with sat_A(h) = h min(1, A/‖h‖) and A = amplitude_max: explicit coefficients instead of seeded draws
+  /// (`certnav falsify` searches them), and ‖f_i‖ ≤ A‖v_i‖ by construction.
+  std::vector<std::vector<DisturbanceHarmonic>> harmonics;
 };
 
 /// \brief SUNDIALS CVODE settings (error control).

@@ -1,0 +1,295 @@
+// `certnav falsify SCENE`: searches the admissible disturbances (sim/falsify.hpp) for the smallest margin
+// of a run. Each searched point is an ordinary scene file (OUT/scenes/run-NNNN.json: the scene with the
+// point's harmonic disturbance in its parameters) run as a child `certnav simulate` process, so the worst
+// case is an ordinary run directory (OUT/worst) that `certnav check` verifies from its recorded inputs
+// alone, and every line of OUT/runs.jsonl can be run again with `certnav simulate`.
+#include "child_process.hpp"
+#include "commands.hpp"
+
+#include "certnav/analysis/run_record.hpp"
+#include "certnav/lib/atomic_file.hpp"
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
+#include "certnav/lib/scene.hpp"
+#include "certnav/sim/falsify.hpp"
+
+#include <fmt/format.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+namespace certnav::cli {
+namespace fs = std::filesystem;
+namespace {
+
+struct FalsifyOptions {
+  std::string scene;
+  std::string method = "hybrid";
+  std::string law = "corrected";
+  std::size_t robots = 0;
+  std::string objective = "clearance";
+  std::size_t budget = 30;
+  std::uint64_t seed = 1;
+  std::string search = "falsify";
+  std::size_t harmonics = 1;
+  double omega_rad_s = 1.0;
+  std::optional<double> lambda;
+  double stress = 1.0;
+  std::optional<double> timeout_s;
+  std::size_t jobs = 0;
+  double wall_cap_s = 600.0;
+  std::string out = "certnav-falsify";
+};
+
+constexpr const char* kFormat = "certnav-falsify/1";
+
+// A bundled scene's name or a .json path, as `certnav bench` reads them.
+fs::path scene_path(const std::string& scene) {
+  if (scene.size() > 5 && scene.ends_with(".json")) return fs::absolute(scene).lexically_normal();
+  return fs::absolute(fs::path(scenes_dir()) / (scene + ".json")).lexically_normal();
+}
+
+// The scene every searched point starts from: cut to its first robots, its map named absolutely (the
+// point's scene file lives elsewhere), λ from the command line.
+Scene base_scene(const FalsifyOptions& o) {
+  Scene scene = load_scene(scene_path(o.scene).string());
+  if (o.robots > 0) keep_first_robots(scene, o.robots);
+  if (scene.robots.empty()) throw InputError(scene.file, "robots", "at least one robot");
+  if (scene.map) scene.map->yaml = fs::absolute(scene.map->yaml_path).lexically_normal().string();
+  if (o.lambda) scene.parameters.disturbance.lambda = *o.lambda;
+  return scene;
+}
+
+// Refuses what would make the search meaningless, before any run (exit 2, the option named).
+void check_options(const FalsifyOptions& o, const Scene& scene) {
+  if (o.objective == "funnel" && o.method != "hybrid") {
+    throw InputError("(command line)", "--objective", "funnel only with --method hybrid (escapes are what run in funnels)", o.objective);
+  }
+  if (!(o.stress >= 1.0)) throw InputError("(command line)", "--stress", "a factor >= 1 on lambda (1: admissible)", fmt::format("{}", o.stress));
+  if (!(scene.parameters.disturbance.lambda > 0.0)) {
+    throw InputError(scene.file, "parameters.disturbance.lambda", "a bound > 0 (with 0 the only admissible disturbance is none)");
+  }
+  if (o.timeout_s && !(*o.timeout_s > 0.0)) throw InputError("(command line)", "--timeout", "a number > 0 seconds");
+  const fs::path out(o.out);
+  if (fs::exists(out) && (!fs::is_directory(out) || (!fs::is_empty(out) && !fs::exists(out / "falsify.json")))) {
+    throw InputError(o.out, "--out", "a new or empty directory, or a previous falsify output (it holds falsify.json)");
+  }
+}
+
+std::string run_name(std::size_t k) { return fmt::format("run-{:04}", k); }
+
+// The searched points run as child `certnav simulate` processes, `jobs` at a time. Only the run directory of
+// the worst margin so far is kept (OUT/work/run-NNNN); the others go once read (their scenes stay).
+class ChildRuns {
+ public:
+  ChildRuns(const FalsifyOptions& o, Scene base, DisturbanceSpace space, FalsifyObjective objective, std::size_t jobs)
+      : o_(o), base_(std::move(base)), space_(space), objective_(objective), jobs_(jobs), out_(o.out) {}
+
+  std::vector<MarginReading> operator()(const std::vector<std::vector<double>>& points) {
+    std::vector<MarginReading> readings(points.size());
+    std::vector<std::size_t> index(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) index[k] = next_++;
+    for (std::size_t k = 0; k < points.size(); ++k) write_scene(index[k], points[k]);
+    tbb::task_arena arena(static_cast<int>(jobs_));
+    arena.execute([&] {
+      tbb::task_group group;
+      for (std::size_t k = 0; k < points.size(); ++k) group.run([&, k] { readings[k] = run(index[k]); });
+      group.wait();
+    });
+    for (std::size_t k = 0; k < points.size(); ++k) keep_if_worst(index[k], readings[k]);  // in order: jobs-independent
+    return readings;
+  }
+
+  [[nodiscard]] std::optional<std::size_t> kept() const { return kept_; }
+
+ private:
+  void write_scene(std::size_t k, const std::vector<double>& z) {
+    Scene scene = base_;
+    scene.parameters.disturbance = space_.apply(z, scene.parameters.disturbance);
+    write_file_atomically(out_ / "scenes" / (run_name(k) + ".json"), scene_to_json(scene).dump(2) + "\n");
+  }
+
+  MarginReading run(std::size_t k) const {
+    const fs::path dir = out_ / "work" / run_name(k);
+    std::vector<std::string> args{"/proc/self/exe", "-q", "simulate", fs::absolute(out_ / "scenes" / (run_name(k) + ".json")).string(),
+                                  "--method", o_.method, "--law", o_.law, "--seed", std::to_string(o_.seed), "--out", dir.string()};
+    if (o_.timeout_s) {
+      args.push_back("--timeout");
+      args.push_back(fmt::format("{}", *o_.timeout_s));
+    }
+    const int code = run_child(args, fs::path(dir.string() + ".log"), o_.wall_cap_s);
+    // 0, 1 and 3 (an integrator failure) are results with a summary; anything else is not a run
+    if ((code != 0 && code != 1 && code != 3) || !fs::exists(dir / run_files::kManifest)) {
+      throw std::runtime_error(fmt::format("falsify: {} did not complete (exit {}); see {}.log", run_name(k), code, dir.string()));
+    }
+    MarginReading r = read_margin(parse_json_file((dir / run_files::kSummary).string()), objective_);
+    if (!r.admissible && !(o_.stress > 1.0)) {  // by construction impossible: a violation must never come from such an input
+      throw std::logic_error(fmt::format("falsify: {} broke the disturbance bound although A <= lambda", run_name(k)));
+    }
+    return r;
+  }
+
+  void keep_if_worst(std::size_t k, const MarginReading& r) {
+    const fs::path dir = out_ / "work" / run_name(k);
+    fs::remove(fs::path(dir.string() + ".log"));
+    if (!kept_ || worse(r, kept_reading_)) {  // the search's own order of the worst case
+      if (kept_) fs::remove_all(out_ / "work" / run_name(*kept_));
+      kept_ = k;
+      kept_reading_ = r;
+    } else {
+      fs::remove_all(dir);
+    }
+  }
+
+  const FalsifyOptions& o_;
+  Scene base_;
+  DisturbanceSpace space_;
+  FalsifyObjective objective_;
+  std::size_t jobs_;
+  fs::path out_;
+  std::size_t next_ = 0;
+  std::optional<std::size_t> kept_;
+  MarginReading kept_reading_;
+};
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json history_line(std::size_t k, const SearchPoint& p) {
+  return {{"run", k},
+          {"phase", phase_name(p.phase)},
+          {"z", p.z},
+          {"margin", number_or_null(p.reading.margin)},
+          {"violation", p.reading.violation},
+          {"admissible", p.reading.admissible},
+          {"status", p.reading.status},
+          {"scene", "scenes/" + run_name(k) + ".json"}};
+}
+
+std::string history_text(const std::vector<SearchPoint>& history) {
+  std::string text;
+  for (std::size_t k = 0; k < history.size(); ++k) text += history_line(k, history[k]).dump() + "\n";
+  return text;
+}
+
+std::string verdict_line(const FalsifySearchResult& r, const FalsifyOptions& o, bool stress) {
+  const SearchPoint& w = r.history[r.worst];
+  const std::string label = stress ? fmt::format("STRESS (inadmissible inputs, A = {} lambda): ", o.stress) : "";
+  const std::string worst = (fs::path(o.out) / "worst").string();
+  if (r.first_violation) {
+    return fmt::format("{}violation found after {} of {} runs: the monitors flagged run {} ({}, {} margin {:.6g}); worst case in {}",
+                       label, *r.first_violation + 1, o.budget, r.worst, w.reading.status, o.objective, w.reading.margin, worst);
+  }
+  return fmt::format("{}no violation in {} runs, worst {} margin {:.6g} (run {}, {}); worst case in {}", label, r.history.size(),
+                     o.objective, w.reading.margin, r.worst, w.reading.status, worst);
+}
+
+nlohmann::json falsify_summary(const FalsifySearchResult& r, const FalsifyOptions& o, const Scene& base,
+                               const DisturbanceSpace& space, double wall_s) {
+  const SearchPoint& w = r.history[r.worst];
+  return {{"format", kFormat},
+          {"scene", scene_path(o.scene).string()},
+          {"method", o.method},
+          {"law", o.law},
+          {"robots", base.robots.size()},
+          {"seed", o.seed},
+          {"objective", o.objective},
+          {"search", o.search},
+          {"budget_runs", o.budget},
+          {"runs", r.history.size()},
+          {"mode", o.stress > 1.0 ? "stress" : "admissible"},
+          {"space", {{"model", "harmonic"}, {"harmonics", space.harmonics}, {"omega_rad_s", space.omega_rad_s},
+                     {"amplitude", space.amplitude}, {"lambda", base.parameters.disturbance.lambda}, {"dimension", space.dimension()}}},
+          {"timeout_s", o.timeout_s ? nlohmann::json(*o.timeout_s) : nlohmann::json(nullptr)},
+          {"violation", r.first_violation.has_value()},
+          {"first_violation_run", r.first_violation ? nlohmann::json(*r.first_violation) : nlohmann::json(nullptr)},
+          {"worst", {{"run", r.worst}, {"margin", number_or_null(w.reading.margin)}, {"status", w.reading.status}, {"dir", "worst"}}},
+          {"verdict", r.first_violation ? "violation found" : "no violation"},
+          {"wall_time_s", wall_s}};
+}
+
+// A previous output is replaced whole (falsify.json first, so a half-replaced directory is never taken
+// for a finished search).
+void prepare_output(const fs::path& out) {
+  if (fs::exists(out / "falsify.json")) fs::remove(out / "falsify.json");
+  for (const char* sub : {"worst", "work", "scenes"}) fs::remove_all(out / sub);
+  fs::remove(out / "runs.jsonl");
+  fs::create_directories(out / "scenes");
+  fs::create_directories(out / "work");
+}
+
+int run_falsify(const FalsifyOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scene base = base_scene(o);
+  check_options(o, base);
+  const FalsifyObjective objective = *objective_from_string(o.objective);  // CLI11 admits only the three names
+  DisturbanceSpace space;
+  space.robots = base.robots.size();
+  space.harmonics = o.harmonics;
+  space.omega_rad_s = o.omega_rad_s;
+  space.amplitude = o.stress * base.parameters.disturbance.lambda;
+  const fs::path out(o.out);
+  prepare_output(out);
+  const std::size_t jobs = o.jobs > 0 ? o.jobs : std::max(1U, std::thread::hardware_concurrency());
+  progress(fmt::format("falsify {} ({} robots, {}, {} law): minimise the {} margin over {} disturbance coefficients, {} runs, {} jobs",
+                       base.name, base.robots.size(), o.method, o.law, o.objective, space.dimension(), o.budget, jobs));
+  ChildRuns runs(o, base, space, objective, jobs);
+  FalsifySearchOptions search;
+  search.budget = o.budget;
+  search.seed = o.seed;
+  search.random_only = o.search == "random";
+  const auto listen = [&](const std::vector<SearchPoint>& history, std::size_t first_new) {
+    write_file_atomically(out / "runs.jsonl", history_text(history));
+    for (std::size_t k = first_new; k < history.size(); ++k) {
+      progress(fmt::format("run {}/{} ({}): {} margin {:.6g}{}", k + 1, o.budget, phase_name(history[k].phase), o.objective,
+                           history[k].reading.margin, history[k].reading.violation ? " VIOLATION" : ""));
+    }
+  };
+  const FalsifySearchResult result =
+      falsify_search(space.dimension(), search, [&](const auto& points) { return runs(points); }, listen);
+  fs::rename(out / "work" / run_name(*runs.kept()), out / "worst");
+  fs::remove_all(out / "work");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_file_atomically(out / "falsify.json", falsify_summary(result, o, base, space, wall).dump(2) + "\n");
+  std::cout << verdict_line(result, o, o.stress > 1.0) << "\n";
+  return result.first_violation ? 1 : 0;
+}
+
+}  // namespace
+
+Runner add_falsify_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("falsify",
+                                 "Search admissible disturbances (||f_i|| <= lambda ||v_i||) for the smallest clearance, funnel or "
+                                 "Lyapunov margin; the worst case is a run directory certnav check verifies");
+  auto o = std::make_shared<FalsifyOptions>();
+  cmd->add_option("SCENE", o->scene, "Scene .json or a bundled scene's name")->required();
+  cmd->add_option("--method", o->method, "field or hybrid")->capture_default_str()->check(CLI::IsMember({"field", "hybrid"}));
+  cmd->add_option("--law", o->law, "corrected or printed (the paper's eq. 3)")->capture_default_str()->check(CLI::IsMember({"corrected", "printed"}));
+  cmd->add_option("--robots", o->robots, "Use the scene's first N robots (default: all)")->check(at_least_one());
+  cmd->add_option("--objective", o->objective, "clearance (min exact clearance), funnel (min rho - |e|) or lyapunov (the slack)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"clearance", "funnel", "lyapunov"}));
+  cmd->add_option("--budget-runs", o->budget, "Simulations in all, numeric differentiation included")->capture_default_str()->check(at_least_one());
+  cmd->add_option("--seed", o->seed, "Seed of the search and of every run")->capture_default_str();
+  cmd->add_option("--search", o->search, "falsify (Latin hypercube, then Ceres) or random (uniform, the baseline)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"falsify", "random"}));
+  cmd->add_option("--harmonics", o->harmonics, "Harmonics per robot above the constant term")->capture_default_str()->check(CLI::Range(0, 8));
+  cmd->add_option("--omega", o->omega_rad_s, "Fundamental frequency of the harmonics [rad/s]")->capture_default_str()->check(positive_number());
+  cmd->add_option("--lambda", o->lambda, "The assumed bound lambda [1/s] (default: the scene's disturbance.lambda)")->check(non_negative_number());
+  cmd->add_option("--stress", o->stress, "STRESS mode: disturbances up to this factor times lambda (> 1: inadmissible, labelled so)")
+      ->capture_default_str();
+  cmd->add_option("--timeout", o->timeout_s, "Simulated-time budget of each run [s] (default: the scene's)");
+  cmd->add_option("--jobs", o->jobs, "Runs at a time (default: the cores); the results do not depend on it");
+  cmd->add_option("--wall-cap", o->wall_cap_s, "Wall seconds after which a run is killed (then the search fails)")->capture_default_str()->check(positive_number());
+  cmd->add_option("--out", o->out, "Output directory: runs.jsonl, falsify.json, scenes/, worst/")->capture_default_str();
+  return [o]() -> int { return run_falsify(*o); };
+}
+
+}  // namespace certnav::cli

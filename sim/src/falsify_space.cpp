@@ -1,0 +1,102 @@
+// The falsification's search space and its reading of a run (falsify.hpp).
+#include "certnav/sim/falsify.hpp"
+
+#include "certnav/analysis/run_record.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace certnav {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A summary number that may be null (one robot, no escape row): +inf, nothing to violate. The writer's
+// "none monitored" sentinels (±1e300) read as infinite too.
+double margin_field(const nlohmann::json& summary, const char* key, double sign = 1.0) {
+  if (!summary.contains(key) || !summary.at(key).is_number()) return kInf;
+  const double value = sign * summary.at(key).get<double>();
+  return value >= 1e299 ? kInf : value;
+}
+
+long count_field(const nlohmann::json& summary, const char* key) { return summary.at(key).get<long>(); }
+
+}  // namespace
+
+const char* objective_name(FalsifyObjective objective) {
+  switch (objective) {
+    case FalsifyObjective::kClearance: return "clearance";
+    case FalsifyObjective::kFunnel: return "funnel";
+    case FalsifyObjective::kLyapunov: return "lyapunov";
+  }
+  return "clearance";
+}
+
+std::optional<FalsifyObjective> objective_from_string(const std::string& name) {
+  for (FalsifyObjective o : {FalsifyObjective::kClearance, FalsifyObjective::kFunnel, FalsifyObjective::kLyapunov}) {
+    if (name == objective_name(o)) return o;
+  }
+  return std::nullopt;
+}
+
+const char* phase_name(SearchPhase phase) {
+  switch (phase) {
+    case SearchPhase::kExplore: return "explore";
+    case SearchPhase::kRefine: return "refine";
+    case SearchPhase::kGradient: return "gradient";
+    case SearchPhase::kLocal: return "local";
+  }
+  return "explore";
+}
+
+MarginReading read_margin(const nlohmann::json& summary, FalsifyObjective objective) {
+  namespace f = summary_fields;
+  MarginReading r;
+  r.status = summary.at(f::kStatus).get<std::string>();
+  r.admissible = count_field(summary, f::kDisturbanceViolations) == 0;
+  switch (objective) {
+    case FalsifyObjective::kClearance:
+      // every clearance the safety monitor proved: at the rows and between them, obstacles and robots
+      r.margin = std::min({margin_field(summary, f::kMinClearanceObstacle), margin_field(summary, f::kMinClearanceRobot),
+                           margin_field(summary, f::kMinClearanceObstacleBetween),
+                           margin_field(summary, f::kMinClearanceRobotBetween)});
+      r.violation = count_field(summary, f::kSafetyViolations) > 0 || r.margin < 0.0;
+      break;
+    case FalsifyObjective::kFunnel:  // ρ − max_ℓ|e_ℓ| over the escape rows
+      r.margin = margin_field(summary, f::kMinFunnelMargin);
+      r.violation = count_field(summary, f::kFunnelViolations) > 0 || r.margin < 0.0;
+      break;
+    case FalsifyObjective::kLyapunov:  // slack = −max over field steps of ΔV − ∫B − tol
+      r.margin = margin_field(summary, f::kLyapunovMaxExcess, -1.0);
+      r.violation = count_field(summary, f::kLyapunovViolations) > 0 || r.margin < 0.0;
+      break;
+  }
+  return r;
+}
+
+DisturbanceParameters DisturbanceSpace::apply(const std::vector<double>& z, DisturbanceParameters base) const {
+  base.model = "harmonic";
+  base.amplitude_max = amplitude;
+  base.harmonics.assign(robots, {});
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < robots; ++i) {
+    // c_i: the constant term (ω = 0, b unused), then a_ik, b_ik at kω
+    DisturbanceHarmonic constant;
+    constant.a_x = amplitude * z.at(j++);
+    constant.a_y = amplitude * z.at(j++);
+    base.harmonics[i].push_back(constant);
+    for (std::size_t k = 1; k <= harmonics; ++k) {
+      DisturbanceHarmonic h;
+      h.omega_rad_s = static_cast<double>(k) * omega_rad_s;
+      h.a_x = amplitude * z.at(j++);
+      h.a_y = amplitude * z.at(j++);
+      h.b_x = amplitude * z.at(j++);
+      h.b_y = amplitude * z.at(j++);
+      base.harmonics[i].push_back(h);
+    }
+  }
+  return base;
+}
+
+}  // namespace certnav

@@ -1,0 +1,201 @@
+// The falsification search (sim/falsify.hpp) on synthetic margins, its search space and the harmonic
+// disturbance it writes into scenes.
+#include "certnav/lib/disturbance.hpp"
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
+#include "certnav/lib/parameters.hpp"
+#include "certnav/sim/falsify.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace certnav {
+namespace {
+
+// A margin with a small violating ball around z* (radius 0.25 in [−1, 1]^P), smooth outside it.
+MarginReading ball_margin(const std::vector<double>& z, double centre) {
+  double d2 = 0.0;
+  for (double v : z) d2 += (v - centre) * (v - centre);
+  MarginReading r;
+  r.margin = std::sqrt(d2) - 0.25;
+  r.violation = r.margin < 0.0;
+  r.status = "success";
+  return r;
+}
+
+BatchEvaluator counting(std::size_t& calls, double centre) {
+  return [&calls, centre](const std::vector<std::vector<double>>& points) {
+    std::vector<MarginReading> out;
+    for (const auto& z : points) {
+      ++calls;
+      out.push_back(ball_margin(z, centre));
+    }
+    return out;
+  };
+}
+
+TEST(FalsifySearch, HonoursTheBudgetExactlyCountingEveryDifference) {
+  for (std::size_t budget : {1U, 5U, 17U, 40U}) {
+    std::size_t calls = 0;
+    FalsifySearchOptions o;
+    o.budget = budget;
+    const FalsifySearchResult r = falsify_search(6, o, counting(calls, 5.0));  // unreachable ball: no violation
+    EXPECT_EQ(calls, r.history.size());
+    EXPECT_EQ(r.history.size(), budget);  // every run used, none beyond
+    EXPECT_FALSE(r.first_violation.has_value());
+  }
+}
+
+TEST(FalsifySearch, RefinementFindsASmallViolatingRegionThatExplorationMisses) {
+  // the ball around (0.6, …, 0.6) in 6 dimensions is ~1e-4 of the box: 40 random points miss it, the
+  // descent from the best explored point reaches it
+  std::size_t calls = 0;
+  FalsifySearchOptions o;
+  o.budget = 40;
+  const FalsifySearchResult r = falsify_search(6, o, counting(calls, 0.6));
+  ASSERT_TRUE(r.first_violation.has_value());
+  EXPECT_LT(r.history[r.worst].reading.margin, 0.0);
+  EXPECT_EQ(r.history.size(), calls);
+  bool refined = false;
+  for (const SearchPoint& p : r.history) refined = refined || p.phase == SearchPhase::kGradient;
+  EXPECT_TRUE(refined);
+  std::size_t random_calls = 0;
+  o.random_only = true;
+  EXPECT_FALSE(falsify_search(6, o, counting(random_calls, 0.6)).first_violation.has_value());
+}
+
+TEST(FalsifySearch, StopsAfterTheBatchOfTheFirstViolation) {
+  std::size_t calls = 0;
+  FalsifySearchOptions o;
+  o.budget = 30;
+  const FalsifySearchResult r = falsify_search(2, o, [&](const std::vector<std::vector<double>>& points) {
+    std::vector<MarginReading> out;
+    for (std::size_t k = 0; k < points.size(); ++k, ++calls) {
+      MarginReading m;
+      m.margin = calls == 1 ? -1.0 : 1.0;
+      m.violation = m.margin < 0.0;
+      out.push_back(m);
+    }
+    return out;
+  });
+  ASSERT_TRUE(r.first_violation.has_value());
+  EXPECT_EQ(*r.first_violation, 1U);
+  EXPECT_EQ(r.worst, 1U);
+  EXPECT_EQ(r.history.size(), o.batch);  // the rest of its batch, nothing after
+}
+
+TEST(FalsifySearch, TheSameSeedGivesTheSameSearchAndAnotherSeedAnother) {
+  const auto points = [](std::uint64_t seed) {
+    std::size_t calls = 0;
+    FalsifySearchOptions o;
+    o.budget = 25;
+    o.seed = seed;
+    std::vector<std::vector<double>> zs;
+    for (const SearchPoint& p : falsify_search(4, o, counting(calls, 5.0)).history) zs.push_back(p.z);
+    return zs;
+  };
+  EXPECT_EQ(points(3), points(3));
+  EXPECT_NE(points(3), points(4));
+}
+
+TEST(FalsifySearch, RefusesAnEmptyBudget) {
+  std::size_t calls = 0;
+  FalsifySearchOptions o;
+  o.budget = 0;
+  EXPECT_THROW(falsify_search(2, o, counting(calls, 0.0)), InputError);
+}
+
+TEST(HarmonicDisturbance, StaysWithinAmplitudeTimesSpeedWhateverTheCoefficients) {
+  DisturbanceSpace space;
+  space.robots = 3;
+  space.harmonics = 2;
+  space.amplitude = 0.7;
+  std::mt19937_64 engine(7);
+  std::uniform_real_distribution<double> u(-40.0, 40.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<double> z(space.dimension());
+    for (double& v : z) v = u(engine);  // far outside the exploration box: saturation must hold anyway
+    const Disturbance d(space.apply(z, DisturbanceParameters{}), space.robots, 1);
+    for (std::size_t i = 0; i < space.robots; ++i) {
+      for (double t = 0.0; t < 20.0; t += 0.37) {
+        const Vec2 v(u(engine) / 10.0, u(engine) / 10.0);
+        EXPECT_LE(d.force(i, t, v).norm(), 0.7 * v.norm() * (1.0 + 1e-15));
+        EXPECT_EQ(d.force(i, t, Vec2::Zero()).norm(), 0.0);  // f(x, 0, t) = 0
+      }
+    }
+  }
+}
+
+TEST(HarmonicDisturbance, IsTheHarmonicSumBelowTheSaturation) {
+  DisturbanceParameters p;
+  p.model = "harmonic";
+  p.amplitude_max = 10.0;
+  p.harmonics = {{{0.0, 0.1, -0.2, 0.0, 0.0}, {2.0, 0.3, 0.0, 0.0, 0.4}}};
+  const Disturbance d(p, 2, 1);
+  const double t = 0.8;
+  const Vec2 h = Vec2(0.1, -0.2) + std::cos(2.0 * t) * Vec2(0.3, 0.0) + std::sin(2.0 * t) * Vec2(0.0, 0.4);
+  EXPECT_NEAR((d.force(0, t, Vec2(3.0, 4.0)) - 5.0 * h).norm(), 0.0, 1e-14);
+  EXPECT_EQ(d.force(1, t, Vec2(3.0, 4.0)).norm(), 0.0);  // past the list: no disturbance
+}
+
+Parameters parse(const nlohmann::json& parameters) {
+  JsonObjectReader reader(parameters, "scene.json", "parameters");
+  return parameters_from_json(reader);
+}
+
+TEST(HarmonicParameters, RoundTripAndAppearOnlyForTheirModel) {
+  EXPECT_FALSE(parameters_to_json(Parameters{})["disturbance"].contains("harmonics"));  // other runs keep their bytes
+  Parameters p;
+  p.disturbance.model = "harmonic";
+  p.disturbance.harmonics = {{{0.0, 0.25, -0.5, 0.0, 0.0}, {1.5, 0.1, 0.2, 0.3, 0.4}}, {}};
+  const nlohmann::json j = parameters_to_json(p);
+  const Parameters back = parse(j);
+  ASSERT_EQ(back.disturbance.harmonics.size(), 2U);
+  ASSERT_EQ(back.disturbance.harmonics[0].size(), 2U);
+  EXPECT_EQ(back.disturbance.harmonics[0][1].omega_rad_s, 1.5);
+  EXPECT_EQ(back.disturbance.harmonics[0][1].b_y, 0.4);
+  EXPECT_EQ(parameters_to_json(back), j);
+}
+
+TEST(HarmonicParameters, BadInputNamesTheField) {
+  const auto message = [](const nlohmann::json& disturbance) {
+    try {
+      parse({{"disturbance", disturbance}});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message({{"harmonics", nlohmann::json::array()}}).find("parameters.disturbance.harmonics"), std::string::npos);
+  const nlohmann::json bad_term = {{"model", "harmonic"}, {"harmonics", {{{{"omega_rad_s", -1.0}, {"a", {0, 0}}, {"b", {0, 0}}}}}}};
+  EXPECT_NE(message(bad_term).find("parameters.disturbance.harmonics[0][0].omega_rad_s"), std::string::npos);
+  EXPECT_NE(message({{"model", "harmonic"}, {"harmonics", {1.0}}}).find("harmonics[0]"), std::string::npos);
+}
+
+TEST(FalsifyMargins, ReadTheSummaryOfEachObjective) {
+  nlohmann::json s = {{"status", "success"},
+                      {"disturbance_violations", 0},
+                      {"min_clearance_obstacle_m", 0.2},
+                      {"min_clearance_robot_m", 0.1},
+                      {"min_clearance_obstacle_between_steps_m", 0.15},
+                      {"min_clearance_robot_between_steps_m", 0.05},
+                      {"safety_violations", 0},
+                      {"min_funnel_margin", nullptr},
+                      {"funnel_violations", 0},
+                      {"lyapunov_max_excess", -0.3},
+                      {"lyapunov_violations", 0}};
+  EXPECT_EQ(read_margin(s, FalsifyObjective::kClearance).margin, 0.05);
+  EXPECT_TRUE(std::isinf(read_margin(s, FalsifyObjective::kFunnel).margin));
+  EXPECT_EQ(read_margin(s, FalsifyObjective::kLyapunov).margin, 0.3);
+  EXPECT_FALSE(read_margin(s, FalsifyObjective::kLyapunov).violation);
+  s["lyapunov_max_excess"] = 0.01;
+  s["lyapunov_violations"] = 2;
+  s["disturbance_violations"] = 1;
+  EXPECT_TRUE(read_margin(s, FalsifyObjective::kLyapunov).violation);
+  EXPECT_FALSE(read_margin(s, FalsifyObjective::kLyapunov).admissible);
+}
+
+}  // namespace
+}  // namespace certnav
