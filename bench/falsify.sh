@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# certnav falsify against uniform random search over the same admissible disturbances, with the same
+# budget: runs to the first violation on must-find cases over several seeds, and the wall time of a
+# 200-run search on Scene 1 with 4 robots (hybrid, both cores). Figures go to docs/benchmarks.md.
+#   bash bench/falsify.sh [BIN] [OUT]     (BIN default build/cli/certnav, OUT default /tmp/certnav-falsify-bench)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=${1:-build/cli/certnav}
+out=${2:-/tmp/certnav-falsify-bench}
+seeds=${SEEDS:-"1 2 3 4 5"}
+budget=${BUDGET:-20}
+mkdir -p "$out"
+
+cases=(
+  "printed-law|--robots 1 --method field --law printed --objective lyapunov --timeout 20"
+  "lambda-25-field|--robots 4 --method field --lambda 25 --harmonics 0 --timeout 60"
+  "lambda-12-field|--robots 4 --method field --lambda 12 --harmonics 0 --timeout 60"
+  "lambda-25-hybrid|--robots 4 --method hybrid --lambda 25 --harmonics 0 --timeout 120"
+)
+
+# runs to the first violation (budget + 1 written as ">budget" when none)
+first() { python3 -c "import json,sys; f=json.load(open(sys.argv[1])); v=f['first_violation_run']; print(v+1 if v is not None else '>'+str(f['budget_runs']))" "$1"; }
+
+echo "| case | search | runs to first violation, seeds $seeds (budget $budget) |"
+echo "|---|---|---|"
+for c in "${cases[@]}"; do
+  name=${c%%|*}; args=${c#*|}
+  for search in falsify random; do
+    row=""
+    for s in $seeds; do
+      dir="$out/$name-$search-$s"
+      # shellcheck disable=SC2086
+      "$bin" -q falsify scenes/scene1.json $args --search "$search" --budget-runs "$budget" --seed "$s" --out "$dir" > /dev/null || true
+      row="$row $(first "$dir/falsify.json")"
+    done
+    echo "| $name | $search |$row |"
+  done
+done
+
+# wall time of 200 runs on Scene 1, 4 robots, hybrid, certified defaults (2 jobs)
+dir="$out/scene1-4-hybrid-200"
+start=$(date +%s.%N)
+"$bin" -q falsify scenes/scene1.json --robots 4 --method hybrid --budget-runs 200 --jobs 2 --out "$dir" || true
+end=$(date +%s.%N)
+python3 -c "import json,sys; f=json.load(open(sys.argv[1])); print(f'scene1 4 robots hybrid, 200 runs: {float(sys.argv[2]):.1f} s wall, verdict {f[\"verdict\"]}, worst margin {f[\"worst\"][\"margin\"]}')" "$dir/falsify.json" "$(echo "$end - $start" | bc)"
