@@ -16,6 +16,14 @@ option(CERTNAV_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(CERTNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CERTNAV_BUILD_TESTS "Build the test suite" ON)
 option(CERTNAV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; see scripts/fuzz.sh)" OFF)
+option(CERTNAV_PYTHON "Build the Python module (python/, pybind11)" ON)
+option(CERTNAV_PACKAGE_TEST "Test the installed package: the example consumer and the Python suite against an install" ON)
+
+include(GNUInstallDirs)
+# The libraries are shared (cmake/certnav_module.cmake): the installed binary, the example consumer and
+# the Python module find them next to themselves, wherever the prefix is.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 set(CERTNAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
     -Wunused -Woverloaded-virtual -Wconversion -Wsign-conversion -Wdouble-promotion
@@ -38,6 +46,7 @@ endif()
 function(certnav_warnings target)
   target_compile_options(${target} PRIVATE ${CERTNAV_WARNINGS})
 endfunction()
+include(cmake/certnav_module.cmake)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(nlohmann_json 3.11 REQUIRED CONFIG)
@@ -66,6 +75,10 @@ add_subdirectory(analysis)
 add_subdirectory(sim)
 add_subdirectory(reports)
 add_subdirectory(cli)
+if(CERTNAV_PYTHON AND NOT CERTNAV_FUZZ)
+  add_subdirectory(python)
+endif()
+include(cmake/package.cmake)  # cmake --install: binary, headers, libraries, scenes, certnavConfig.cmake
 if(NOT CERTNAV_FUZZ)
   add_subdirectory(bench/micro)
 endif()

@@ -1,5 +1,5 @@
 # analysis/: runtime monitors and offline checks; functions of states and outputs (no integrator).
-add_library(certnav_analysis STATIC
+add_library(certnav_analysis SHARED
   src/bench_stats.cpp
   src/check_inputs.cpp
   src/clearance.cpp
@@ -15,6 +15,5 @@ add_library(certnav_analysis STATIC
   src/safety_monitor.cpp
   src/trajectory_export.cpp
   src/trace_replay.cpp)
-target_include_directories(certnav_analysis PUBLIC include PRIVATE src)
 target_link_libraries(certnav_analysis PUBLIC certnav_certificates certnav_lib PRIVATE fmt::fmt yaml-cpp)
-certnav_warnings(certnav_analysis)
+certnav_module(certnav_analysis analysis)

@@ -25,7 +25,8 @@ Runner add_export_command(CLI::App& app);
 /// \brief A whole text file (an InputError naming it when it cannot be read).
 std::string read_text_file(const std::string& path);
 
-/// \brief The folder of the bundled scenes: $CERTNAV_SCENES, else the source tree's scenes/.
+/// \brief The folder of the bundled scenes: $CERTNAV_SCENES, else an installed binary's PREFIX/share/certnav/scenes,
+/// else the source tree's scenes/.
 std::string scenes_dir();
 
 /// \brief Set by `certnav bench` for its child runs: the parent's pid. A child with it asks the kernel

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <iostream>
@@ -20,6 +21,14 @@ bool g_quiet = false;
 
 std::string scenes_dir() {
   if (const char* env = std::getenv("CERTNAV_SCENES"); env != nullptr && *env != '\0') return env;
+  // An installed certnav (cmake --install) has its scenes in PREFIX/share/certnav/scenes beside
+  // PREFIX/bin/certnav; a binary in the build tree uses the source tree's.
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed = self.parent_path().parent_path() / "share" / "certnav" / "scenes";
+    if (std::filesystem::is_directory(installed, error)) return installed.string();
+  }
   return CERTNAV_DEFAULT_SCENES_DIR;
 }
 

@@ -3,16 +3,12 @@
 #include "simulate_command.hpp"
 #include "warnings.hpp"
 
-#include "certnav/lib/input_error.hpp"
 #include "certnav/lib/scene.hpp"
-#include "certnav/lib/prepared_scene.hpp"
 #include "certnav/sim/simulation.hpp"
-#include "certnav/sim/run_outputs.hpp"
 
 #include <fmt/format.h>
 #include <oneapi/tbb/version.h>
 
-#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -40,49 +36,11 @@ void print_run_line(const Scene& scene, const SimulationResult& result, const st
 }  // namespace
 
 int run_simulate(const SimulateRequest& request) {
-  const auto t0 = std::chrono::steady_clock::now();
-  check_output_directory(request.out);  // before any work
-  Scene scene = load_scene(request.scene);
-  if (request.robots > 0) keep_first_robots(scene, request.robots);
-  if (scene.robots.empty()) throw InputError(request.scene, "robots", "at least one robot");
-  if (request.timeout_s) {
-    if (!(*request.timeout_s > 0.0)) throw InputError("(command line)", "--timeout", "a number > 0 seconds");
-    scene.parameters.executive.timeout_s = *request.timeout_s;
-  }
-  if (request.planning_budget_s) {
-    if (!(*request.planning_budget_s > 0.0)) throw InputError("(command line)", "--planning-budget", "a number > 0 seconds");
-    scene.parameters.executive.planning_budget_s = *request.planning_budget_s;
-  }
-  const PreparedScene prepared =
-      prepare_scene(std::move(scene), [](const std::string& line) { progress(line); }, {}, print_warning);
-  progress(fmt::format("simulating {} robots, method {} ({} law), seed {}", prepared.scene.robots.size(), request.method, request.law,
-                       request.seed));
-  SimulationOptions options;
-  options.method = *method_from_string(request.method);  // CLI11 admits only the three names
-  options.law = request.law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected;
-  options.seed = request.seed;
-  options.planner = request.planner == "est" ? PlannerAlgorithm::kEst : PlannerAlgorithm::kRrtConnect;
-  options.progress = [](const std::string& line) { progress(line); };
-  const SimulationResult result = simulate(prepared, options);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string planner = options.method == Method::kField ? "" : (options.method == Method::kHybrid ? "est" : request.planner);
-  RunDescription run;
-  run.method = options.method;
-  run.law = options.law;
-  run.planner = planner;
-  run.seed = request.seed;
-  run.wall_time_s = wall;
-  run.cover = &prepared.cover;
-  run.cover_certificate = &prepared.cover_certificate;
-  run.robots = request.robots;
-  run.timeout_s = request.timeout_s;
-  run.planning_budget_s = request.planning_budget_s;
-  run.compress_trace = !request.plain_trace;
-  run.caller_versions = {{"tbb", TBB_VERSION_STRING}};  // (the bench's thread pool: certnav links it)
-  write_run_outputs(request.out, prepared.scene, prepared.world, result, run);
-  print_run_line(prepared.scene, result, request.out);
-  if (result.status == RunStatus::kIntegratorFailure) return 3;
-  return result.status == RunStatus::kSuccess && result.monitors.clean() ? 0 : 1;
+  SimulateRequest with_versions = request;
+  with_versions.caller_versions = {{"tbb", TBB_VERSION_STRING}};  // (the bench's thread pool: certnav links it)
+  const CompletedRun run = simulate_run(with_versions, [](const std::string& line) { progress(line); }, print_warning);
+  print_run_line(run.scene, run.result, request.out);
+  return run.exit_code();
 }
 
 Runner add_simulate_command(CLI::App& app) {

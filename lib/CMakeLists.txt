@@ -1,6 +1,6 @@
 # lib/: scene model and I/O, map import, exact geometry (CGAL), disc covers. CGAL is included only by
 # src/obstacle_geometry.cpp and src/cover_certifier.cpp (slow to compile: keep it that way).
-add_library(certnav_lib STATIC
+add_library(certnav_lib SHARED
   src/atomic_file.cpp
   src/cover_certifier.cpp
   src/closed_loop.cpp
@@ -23,10 +23,12 @@ add_library(certnav_lib STATIC
   src/scene_sampler.cpp
   src/timed_path.cpp
   src/world.cpp)
-target_include_directories(certnav_lib PUBLIC include PRIVATE src)
 target_link_libraries(certnav_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE CGAL::CGAL yaml-cpp certnav_stb fmt::fmt OpenSSL::Crypto ZLIB::ZLIB)
 # ceres::Jet (forward-mode AD in field_policy.cpp) is header-only: its include path, not libceres.
 target_include_directories(certnav_lib SYSTEM PRIVATE $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
-certnav_warnings(certnav_lib)
+certnav_module(certnav_lib lib)
+# certnav/version.hpp, generated from cmake/version.hpp.in (the version is the CMake project's, in one place).
+target_include_directories(certnav_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
+install(FILES ${CMAKE_BINARY_DIR}/generated/certnav/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/certnav)

@@ -1,14 +1,14 @@
 # sim/: closed-loop integration with SUNDIALS CVODES (included only here), disturbances, run outputs;
 # the falsification search (Ceres' solver, only in src/falsify_search.cpp).
 find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvodes)
-add_library(certnav_sim STATIC
+add_library(certnav_sim SHARED
   src/cvode_stepper.cpp
   src/deadlock_detector.cpp
   src/escape_search.cpp
   src/falsify_search.cpp
   src/falsify_space.cpp
   src/hybrid_executive.cpp
-  src/run_outputs.cpp)
-target_include_directories(certnav_sim PUBLIC include PRIVATE src ${CMAKE_BINARY_DIR}/generated)
+  src/run_outputs.cpp
+  src/simulate_run.cpp)
 target_link_libraries(certnav_sim PUBLIC certnav_analysis certnav_certificates certnav_planner certnav_lib PRIVATE SUNDIALS::cvodes fmt::fmt Ceres::ceres)
-certnav_warnings(certnav_sim)
+certnav_module(certnav_sim sim)

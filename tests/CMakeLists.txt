@@ -47,3 +47,11 @@ target_compile_definitions(certnav_cli_tests PRIVATE CERTNAV_BINARY="$<TARGET_FI
 add_dependencies(certnav_cli_tests certnav)
 certnav_warnings(certnav_cli_tests)
 gtest_discover_tests(certnav_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+
+# The installed package: cmake --install into a fresh prefix, the example consumer built against it, the
+# Python module's suite and example run from it (not under the sanitizers: Python is not built with them).
+if(CERTNAV_PACKAGE_TEST AND CERTNAV_PYTHON AND NOT CERTNAV_SANITIZE)
+  add_test(NAME package.install_and_use
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CERTNAV_PYTHON_EXECUTABLE})
+  set_tests_properties(package.install_and_use PROPERTIES LABELS package TIMEOUT 900)
+endif()

@@ -342,10 +342,10 @@ std::string ompl_version() {
 
 void seed_planner(std::uint64_t seed) {
   static std::once_flag once;
-  std::call_once(once, [seed] {
-    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed % 4294967291ULL + 1));
-  });
+  std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
+  // OMPL 1.5 reseeds its seed generator on every call (after the first RNG it also logs an error, which
+  // LOG_NONE silences), so the RNGs created after this get the seeds they get in a fresh process.
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed % 4294967291ULL + 1));
 }
 
 EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& options) {

@@ -186,12 +186,18 @@ std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Ve
   return motion;
 }
 
+void EscapeSearch::seed_planner_once() {
+  if (planner_seeded_) return;
+  seed_planner(seed_);
+  planner_seeded_ = true;
+}
+
 std::optional<EscapeMotion> EscapeSearch::after_deadlock(double t, const std::vector<Vec2>& x) {
   if (static_cast<double>(record_.escapes) >= params_.executive.max_escapes) {
     escapes_exhausted_ = true;
     return std::nullopt;
   }
-  seed_planner(seed_);
+  seed_planner_once();
   route_fields_.clear();  // the robots stand elsewhere now
   const std::size_t n = x.size();
   std::vector<bool> arrived(n);
@@ -213,7 +219,7 @@ std::optional<EscapeMotion> EscapeSearch::after_deadlock(double t, const std::ve
 }
 
 std::optional<EscapeMotion> EscapeSearch::for_all_robots(double t, const std::vector<Vec2>& x, PlannerAlgorithm algorithm) {
-  seed_planner(seed_);
+  seed_planner_once();
   std::vector<int> everyone(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) everyone[i] = static_cast<int>(i);
   say(fmt::format("planning one {} path for all {} robots ({:g} s budget)", planner_name(algorithm), x.size(),

@@ -60,6 +60,8 @@ class EscapeSearch {
   void say(const std::string& line) const {
     if (say_) say_(line);
   }
+  // OMPL's seed sequence starts from the run's seed before the run's first planner (seed_planner).
+  void seed_planner_once();
 
   const PreparedScene& prepared_;
   const Parameters& params_;
@@ -73,6 +75,7 @@ class EscapeSearch {
   ExecutiveRecord record_;
   bool planning_exhausted_ = false;  // the run's planning budget (executive.planning_budget_s) is spent
   bool escapes_exhausted_ = false;   // the run executed executive.max_escapes escapes
+  bool planner_seeded_ = false;
   std::map<double, RouteGrid> route_grids_;  // by the robots' reach r + τ
   // The route distances of the current deadlock, by subset (one per moving robot, built when the
   // planner first asks): the schedule offers a subset again with a doubled time, around the same

@@ -68,7 +68,11 @@ struct EscapePlan {
 /// \brief OMPL's version, "MAJOR.MINOR.PATCH" (for the run's list of library versions).
 std::string ompl_version();
 
-/// \brief Seeds OMPL's global generator once per process (before any planner exists).
+/// \brief Starts OMPL's process-wide seed sequence from `seed`: every OMPL RNG created afterwards (by
+/// the planners and samplers) gets the seed it gets in a fresh process seeded so. A run calls it once,
+/// before its first planner, so it plans the same whether it is the process's first run or follows
+/// others (the Python module, a search over runs). Runs in parallel threads of one process would share
+/// the sequence: run them in processes (as `certnav bench` does).
 void seed_planner(std::uint64_t seed);
 
 EscapePlan plan_escape(const EscapeProblem& problem, const EscapePlannerOptions& options);

@@ -1,0 +1,190 @@
+// Scenes, ROS maps, worlds with their exact obstacle geometry, certified disc covers and exact tube
+// certificates (lib/ and certificates/), with points, discs and bounds as NumPy arrays.
+#include "arrays.hpp"
+#include "bindings.hpp"
+
+#include "certnav/certificates/tube_certificate.hpp"
+#include "certnav/lib/disc_cover.hpp"
+#include "certnav/lib/prepared_scene.hpp"
+#include "certnav/lib/scene.hpp"
+#include "certnav/lib/world.hpp"
+
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+
+namespace py = pybind11;
+
+namespace certnav::python {
+
+namespace {
+
+// dist(p, O) of each point as rigorous enclosures: (lower, upper), each of shape (n,).
+py::tuple point_distances(const World& world, const py::array_t<double>& points) {
+  const std::vector<Vec2> p = points_from(points, "points");
+  Column lower(p.size()), upper(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const DistanceBound d = world.geometry.distance(p[k]);
+    lower.set(k, d.lower_m);
+    upper.set(k, d.upper_m);
+  }
+  return py::make_tuple(lower.array(), upper.array());
+}
+
+// dist(c_k, O) − r_k of each disc (negative: it overlaps O), as (lower, upper).
+py::tuple disc_clearances(const World& world, const py::array_t<double>& centers, const py::array_t<double>& radii) {
+  const std::vector<Vec2> c = points_from(centers, "centers");
+  const std::vector<double> r = values_from(radii, "radii", c.size());
+  Column lower(c.size()), upper(c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const DistanceBound d = world.geometry.disc_clearance({c[k], r[k]});
+    lower.set(k, d.lower_m);
+    upper.set(k, d.upper_m);
+  }
+  return py::make_tuple(lower.array(), upper.array());
+}
+
+// certify_tube with the path as a (waypoints, |S|, 2) array and the defaults of the command line's escapes.
+TubeCertificate certify_tube_from_python(const World& world, const std::vector<int>& moving, const py::array_t<double>& path,
+                                         const py::array_t<double>& radii, double rho_m, std::optional<double> tau_m,
+                                         const std::vector<int>& stationary, std::optional<py::array_t<double>> stationary_positions,
+                                         std::optional<py::array_t<double>> workspace) {
+  EscapeRequest request;
+  request.moving = moving;
+  const auto p = path.unchecked();
+  if (p.ndim() != 3 || p.shape(1) != static_cast<py::ssize_t>(moving.size()) || p.shape(2) != 2) {
+    throw py::value_error("path: expected an array of shape (waypoints, len(moving), 2)");
+  }
+  for (py::ssize_t k = 0; k < p.shape(0); ++k) {
+    std::vector<Vec2> waypoint;
+    for (py::ssize_t i = 0; i < p.shape(1); ++i) waypoint.emplace_back(p(k, i, 0), p(k, i, 1));
+    request.path.push_back(std::move(waypoint));
+  }
+  request.stationary = stationary;
+  if (stationary_positions) request.stationary_positions = points_from(*stationary_positions, "stationary_positions");
+  if (request.stationary_positions.size() != stationary.size()) {
+    throw py::value_error("stationary_positions: expected one (x, y) per stationary robot");
+  }
+  request.radii = values_from(radii, "radii");
+  request.rho_m = rho_m;
+  request.tau_m = tau_m.value_or(std::sqrt(2.0) * rho_m);
+  request.workspace = world.workspace;
+  if (workspace) {
+    const std::vector<Vec2> corners = points_from(*workspace, "workspace");
+    if (corners.size() != 2) throw py::value_error("workspace: expected [[min x, min y], [max x, max y]]");
+    request.workspace = {corners[0], corners[1]};
+  }
+  return certify_tube(world.geometry, request);
+}
+
+void bind_scene(py::module_& m) {
+  py::class_<Scene>(m, "Scene", "A scene (docs/scene-format.md): workspace, obstacles or a ROS map, robots, parameters")
+      .def_readonly("name", &Scene::name)
+      .def_readonly("file", &Scene::file)
+      .def_property_readonly("robot_count", [](const Scene& s) { return s.robots.size(); })
+      .def_property_readonly("radii", [](const Scene& s) {
+        Column r(s.robots.size());
+        for (std::size_t i = 0; i < s.robots.size(); ++i) r.set(i, s.robots[i].radius_m);
+        return r.array();
+      })
+      .def_property_readonly("starts", [](const Scene& s) { return robot_points(s, &RobotSpec::start); })
+      .def_property_readonly("goals", [](const Scene& s) { return robot_points(s, &RobotSpec::goal); })
+      .def("keep_first_robots", &keep_first_robots, py::arg("n"), "Keeps the first n robots (the command line's --robots N)")
+      .def("to_json", [](const Scene& s) { return to_python(scene_to_json(s)); }, "Every value explicit, as scene.resolved.json");
+  m.def("load_scene", &load_scene, py::arg("path"), "Reads and checks a scene file (InputError naming the field)");
+  m.def("scene_from_map", &scene_from_ros_map, py::arg("yaml"), "A scene that is just a ROS map_server map: no robots, no crop");
+}
+
+void bind_world(py::module_& m) {
+  py::class_<World, std::shared_ptr<World>>(m, "World", "A scene made concrete: its map imported, exact obstacles, robots checked")
+      .def(py::init([](const Scene& scene) { return std::make_shared<World>(build_world(scene)); }), py::arg("scene"))
+      .def_property_readonly("workspace", [](const World& w) { return box_array(w.workspace); })
+      .def_property_readonly("warnings", [](const World& w) { return w.warnings; })
+      .def_property_readonly("segments", [](const World& w) { return segment_array(w.geometry.segments()); },
+                             "(m, 4): every exact boundary segment a→b as ax, ay, bx, by, the obstacle on its left")
+      .def("contains", [](const World& w, double x, double y) { return w.geometry.contains({x, y}); }, py::arg("x"), py::arg("y"),
+           "Exact: is (x, y) in the closed obstacle set?")
+      .def("distance", &point_distances, py::arg("points"), "dist(p, O) of (n, 2) points: (lower, upper) enclosures, exact arithmetic")
+      .def("disc_clearance", &disc_clearances, py::arg("centers"), py::arg("radii"),
+           "dist(c, O) - r of (n, 2) centres and (n,) radii: (lower, upper) enclosures");
+}
+
+void bind_cover(py::module_& m) {
+  py::class_<DiscCover>(m, "DiscCover", "Discs covering the obstacle boundary (DESIGN 1.5): the scene's circles first")
+      .def_readonly("epsilon_m", &DiscCover::epsilon_m)
+      .def_readonly("exact_circle_count", &DiscCover::exact_circle_count)
+      .def_property_readonly("centers", [](const DiscCover& c) { return disc_centers(c.discs); })
+      .def_property_readonly("radii", [](const DiscCover& c) { return disc_radii(c.discs); })
+      .def("__len__", [](const DiscCover& c) { return c.discs.size(); });
+  py::class_<CoverCertificate>(m, "CoverCertificate", "Exact proof of coverage and a rigorous bound of the Hausdorff error")
+      .def_readonly("certified", &CoverCertificate::coverage_certified)
+      .def_readonly("hausdorff_bound_m", &CoverCertificate::hausdorff_bound_m)
+      .def_readonly("worst_disc", &CoverCertificate::worst_disc)
+      .def_readonly("pieces_checked", &CoverCertificate::pieces_checked)
+      .def_readonly("subdivided_discs", &CoverCertificate::subdivided_discs)
+      .def_property_readonly("disc_bounds", [](const CoverCertificate& c) { return Column::of(c.disc_bound_m); })
+      .def_property_readonly("failure", [](const CoverCertificate& c) -> py::object {
+        if (!c.failure) return py::none();
+        py::dict f;
+        f["segment"] = c.failure->segment;
+        f["piece"] = c.failure->piece;
+        f["disc"] = c.failure->disc;
+        f["reason"] = c.failure->reason;
+        return f;
+      });
+  m.def(
+      "build_cover",
+      [](const World& world, double epsilon_m, double max_depth_m, bool wide_discs) {
+        return build_disc_cover(world.geometry, {epsilon_m, max_depth_m, wide_discs});
+      },
+      py::arg("world"), py::arg("epsilon_m") = 0.05, py::arg("max_depth_m") = 1.0, py::arg("wide_discs") = true,
+      "Places discs covering every boundary segment with error <= epsilon (certify with certify_cover)");
+  m.def(
+      "certify_cover", [](const World& world, const DiscCover& cover) { return certify_disc_cover(world.geometry, cover); },
+      py::arg("world"), py::arg("cover"), "Proves coverage and bounds the error with exact arithmetic, independently of the placement");
+}
+
+void bind_prepared(py::module_& m) {
+  py::class_<PreparedScene, std::shared_ptr<PreparedScene>>(m, "PreparedScene",
+                                                            "A scene ready to run: world, certified cover (the scene's approx parameters)")
+      .def(py::init([](Scene scene) { return std::make_shared<PreparedScene>(prepare_scene(std::move(scene))); }), py::arg("scene"))
+      .def_readonly("scene", &PreparedScene::scene)
+      .def_property_readonly("world", [](const std::shared_ptr<PreparedScene>& p) { return std::shared_ptr<World>(p, &p->world); })
+      .def_readonly("cover", &PreparedScene::cover)
+      .def_readonly("cover_certificate", &PreparedScene::cover_certificate)
+      .def("funnel", [](const PreparedScene& p) {
+        const Funnel f = choose_funnel(p.scene, p.cover);
+        py::dict d;
+        d["tau_m"] = f.tau_m;
+        d["rho_m"] = f.rho_m;
+        return d;
+      }, "MinClearance tau and the funnel half-width rho = tau/sqrt(2) (DESIGN 1.4)");
+}
+
+void bind_tube(py::module_& m) {
+  py::class_<TubeCertificate>(m, "TubeCertificate", "Exact tube certificate of an escape path (DESIGN 1.4)")
+      .def_readonly("certified", &TubeCertificate::certified)
+      .def_readonly("min_margin_m", &TubeCertificate::min_margin_m)
+      .def_property_readonly("worst", [](const TubeCertificate& c) { return margin_dict(c.worst); })
+      .def_property_readonly("segment_count", [](const TubeCertificate& c) { return c.segments.size(); })
+      .def("to_json", [](const TubeCertificate& c) { return to_python(certificate_to_json(c)); }, "The certificate file's content");
+  m.def("certify_tube", &certify_tube_from_python, py::arg("world"), py::arg("moving"), py::arg("path"), py::arg("radii"), py::arg("rho_m"),
+        py::arg("tau_m") = py::none(), py::arg("stationary") = std::vector<int>{}, py::arg("stationary_positions") = py::none(),
+        py::arg("workspace") = py::none(),
+        "Certifies a joint polygonal path: path has shape (waypoints, len(moving), 2); radii is every robot's, by robot index; "
+        "tau_m defaults to sqrt(2) rho_m, workspace to the world's");
+}
+
+}  // namespace
+
+void bind_geometry(py::module_& m) {
+  bind_scene(m);
+  bind_world(m);
+  bind_cover(m);
+  bind_prepared(m);
+  bind_tube(m);
+}
+
+}  // namespace certnav::python

@@ -1,0 +1,150 @@
+// Runs: simulate (sim's simulate_run, what `certnav simulate` calls, so the same request writes the
+// same run directory), check (analysis' check_run, the body of `certnav check`) and the trace of a run
+// directory as NumPy arrays.
+#include "bindings.hpp"
+
+#include "certnav/analysis/run_check.hpp"
+#include "certnav/analysis/run_record.hpp"
+#include "certnav/analysis/run_trace.hpp"
+#include "certnav/lib/gzip_file.hpp"
+#include "certnav/lib/input_error.hpp"
+#include "certnav/sim/simulate_run.hpp"
+
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <algorithm>
+#include <memory>
+#include <optional>
+
+namespace py = pybind11;
+
+namespace certnav::python {
+
+namespace {
+
+// A Python callable as a C++ line sink, safe to call, copy and drop while the GIL is released: the
+// sink's copies share one reference to the callable, released with the GIL held.
+LineSink sink_of(const std::optional<py::function>& callable) {
+  if (!callable) return {};
+  std::shared_ptr<py::function> shared(new py::function(*callable), [](py::function* f) {
+    py::gil_scoped_acquire gil;
+    delete f;
+  });
+  return [shared](const std::string& line) {
+    py::gil_scoped_acquire gil;
+    (*shared)(line);
+  };
+}
+
+py::dict simulate_from_python(const std::string& scene, const std::string& out, const std::string& method, std::size_t robots,
+                              std::uint64_t seed, std::optional<double> timeout_s, std::optional<double> planning_budget_s,
+                              const std::string& law, const std::string& planner, bool plain_trace,
+                              const std::optional<py::function>& progress, const std::optional<py::function>& warn) {
+  RunRequest request;
+  request.scene = scene;
+  request.out = out;
+  request.method = method;
+  request.robots = robots;
+  request.seed = seed;
+  request.timeout_s = timeout_s;
+  request.planning_budget_s = planning_budget_s;
+  request.law = law;
+  request.planner = planner;
+  request.plain_trace = plain_trace;
+  const LineSink progress_sink = sink_of(progress), warn_sink = sink_of(warn);
+  int exit_code = 0;
+  std::string status;
+  {
+    py::gil_scoped_release unlocked;  // a run takes seconds to minutes: other Python threads may go on
+    const CompletedRun run = simulate_run(request, progress_sink, warn_sink);
+    exit_code = run.exit_code();
+    status = to_string(run.result.status);
+  }
+  py::dict result;
+  result["exit_code"] = exit_code;
+  result["status"] = status;
+  return result;
+}
+
+// The robots of a trace, from its header t,phase,x0,y0,vx0,vy0,...
+std::size_t trace_robots(const std::filesystem::path& file) {
+  LineReader reader(file);
+  std::string header;
+  if (reader.next(header, 1 << 20) != LineReader::Next::kLine) throw InputError(file.string(), "header", "a CSV header line");
+  const auto columns = static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1;
+  if (columns < 6 || (columns - 2) % 4 != 0) throw InputError(file.string(), "header", "t,phase and four columns per robot");
+  return (columns - 2) / 4;
+}
+
+py::dict trace_from_python(const std::filesystem::path& dir) {
+  const std::filesystem::path file = run_files::trace_in(dir);
+  const std::size_t n = trace_robots(file);
+  RunTrace trace;
+  {
+    py::gil_scoped_release unlocked;
+    trace = read_trace(file, n);
+  }
+  const auto rows = static_cast<py::ssize_t>(trace.t.size());
+  const auto robots = static_cast<py::ssize_t>(n);
+  py::array_t<double> t(rows), x({rows, robots, py::ssize_t{2}}), v({rows, robots, py::ssize_t{2}});
+  auto tt = t.mutable_unchecked<1>();
+  auto xx = x.mutable_unchecked<3>();
+  auto vv = v.mutable_unchecked<3>();
+  for (py::ssize_t k = 0; k < rows; ++k) {
+    const auto row = static_cast<std::size_t>(k);
+    tt(k) = trace.t[row];
+    for (py::ssize_t i = 0; i < robots; ++i) {
+      const auto robot = static_cast<std::size_t>(i);
+      for (py::ssize_t c = 0; c < 2; ++c) {
+        xx(k, i, c) = trace.x[row][robot][c];
+        vv(k, i, c) = trace.v[row][robot][c];
+      }
+    }
+  }
+  py::dict out;
+  out["t"] = t;
+  out["phase"] = py::array(py::cast(trace.phase));
+  out["x"] = x;
+  out["v"] = v;
+  return out;
+}
+
+py::dict check_from_python(const std::filesystem::path& dir, const std::optional<std::filesystem::path>& scenes) {
+  CheckOptions options;
+  options.inputs_root = scenes;
+  RunCheckReport report;
+  {
+    py::gil_scoped_release unlocked;
+    report = check_run(dir, options);
+  }
+  py::list verdicts;
+  for (const ClaimVerdict& v : report.verdicts) {
+    py::dict d;
+    d["claim"] = v.claim;
+    d["holds"] = v.holds;
+    d["checked"] = v.checked;
+    d["detail"] = v.detail;
+    verdicts.append(d);
+  }
+  py::dict out;
+  out["passed"] = report.passed();
+  out["all_hold"] = report.all_hold();
+  out["status"] = report.status ? py::object(py::str(std::string(to_string(*report.status)))) : py::object(py::none());
+  out["verdicts"] = verdicts;
+  return out;
+}
+
+}  // namespace
+
+void bind_runs(py::module_& m) {
+  m.def("_simulate", &simulate_from_python, py::arg("scene"), py::arg("out"), py::arg("method"), py::arg("robots"), py::arg("seed"),
+        py::arg("timeout_s"), py::arg("planning_budget_s"), py::arg("law"), py::arg("planner"), py::arg("plain_trace"),
+        py::arg("progress"), py::arg("warn"));
+  m.def("_read_trace", &trace_from_python, py::arg("run_dir"));
+  m.def("_check", &check_from_python, py::arg("run_dir"), py::arg("scenes"));
+}
+
+}  // namespace certnav::python

@@ -1,0 +1,92 @@
+"""simulate, the trace as arrays and check through the Python module, against the command line."""
+import hashlib
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import certnav
+
+WALL_CLOCKS = ("wall_time_s", "integration_wall_time_s", "real_time_factor", "planning_time_s")
+
+
+def without_machine(summary: dict) -> dict:
+    """summary.json without what measures the machine (wall clocks) and the library versions of the
+    caller (the command line also reports TBB, which the module does not link)."""
+    s = json.loads(json.dumps(summary))
+    for k in WALL_CLOCKS:
+        s.pop(k, None)
+    for k in ("rhs_wall_time_s", "rhs_cost_us"):
+        s.get("integrator", {}).pop(k, None)
+    for call in s.get("planner_calls", []):
+        call.pop("planning_time_s", None)
+    s.get("versions", {}).pop("tbb", None)
+    return s
+
+
+def digest(path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@pytest.mark.parametrize("method,extra", [
+    ("field", {}),
+    ("hybrid", {}),
+    ("centralized", {"planner": "rrt-connect", "planning_budget_s": 5.0}),
+])
+def test_simulate_writes_the_command_lines_run(tmp_path, scenes, binary, method, extra):
+    scene = scenes / "scene1.json"
+    run = certnav.simulate(scene, tmp_path / "py", method=method, robots=4, seed=3, **extra)
+    argv = [binary, "-q", "simulate", str(scene), "--robots", "4", "--seed", "3", "--method", method, "--out", str(tmp_path / "cli")]
+    if "planner" in extra:
+        argv += ["--planner", extra["planner"], "--planning-budget", str(extra["planning_budget_s"])]
+    cli = subprocess.run(argv, capture_output=True, text=True)
+    assert run.exit_code == cli.returncode
+    assert without_machine(run.summary) == without_machine(json.loads((tmp_path / "cli" / "summary.json").read_text()))
+    for name in ("trace.csv.gz", "events.jsonl", "scene.resolved.json"):
+        assert digest(run.path / name) == digest(tmp_path / "cli" / name), name
+    assert run.manifest["invocation"] == json.loads((tmp_path / "cli" / "manifest.json").read_text())["invocation"]
+
+
+def test_trace_arrays_and_check(tmp_path, scenes):
+    run = certnav.simulate(scenes / "scene1.json", tmp_path / "run", method="hybrid", robots=4, seed=1)
+    assert run.status == "success" and run.exit_code == 0
+    trace = run.trace()
+    rows = len(trace.t)
+    assert trace.robots == 4 and trace.x.shape == (rows, 4, 2) and trace.v.shape == (rows, 4, 2)
+    assert np.all(np.diff(trace.t) >= 0.0)
+    np.testing.assert_array_equal(trace.x[0], certnav.load_scene(str(scenes / "scene1.json")).starts[:4])
+    assert set(trace.phase) == {"field", "escape"}  # the hybrid escaped at least once
+    assert any(e["type"] == "escape_certified" for e in run.events())
+    report = run.check()
+    assert report.passed and report.status == "success" and not report.failing()
+    assert any(v.claim.startswith("summary.") for v in report.verdicts)
+
+
+def test_check_rejects_an_edited_claim(tmp_path, scenes):
+    run = certnav.simulate(scenes / "scene1.json", tmp_path / "run", method="field", robots=4, seed=1, timeout_s=3.0)
+    assert run.check().all_hold
+    summary = run.summary
+    summary["min_clearance_obstacle_m"] = summary["min_clearance_obstacle_m"] + 0.25
+    (run.path / "summary.json").write_text(json.dumps(summary, indent=2))
+    report = certnav.check(run.path)
+    assert not report.all_hold and not report.passed
+    assert report.failing()
+
+
+def test_bad_requests_are_input_errors(tmp_path, scenes):
+    with pytest.raises(certnav.InputError, match="method"):
+        certnav.simulate(scenes / "scene1.json", tmp_path / "a", method="teleport")
+    with pytest.raises(certnav.InputError, match="robots"):
+        certnav.simulate(scenes / "scene1.json", tmp_path / "b", robots=13)
+    with pytest.raises(certnav.InputError, match="timeout"):
+        certnav.simulate(scenes / "scene1.json", tmp_path / "c", timeout_s=-1.0)
+    with pytest.raises(certnav.InputError):
+        certnav.Run(tmp_path)  # not a run directory
+    assert not (tmp_path / "a").exists()  # nothing was written
+
+
+def test_progress_lines_reach_python(tmp_path, scenes):
+    lines = []
+    certnav.simulate(scenes / "scene1.json", tmp_path / "run", robots=1, timeout_s=1.0, progress=lines.append)
+    assert any("simulating 1 robots" in line for line in lines)

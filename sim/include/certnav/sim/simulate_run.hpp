@@ -1,0 +1,49 @@
+#pragma once
+// One run from a scene file to its run directory, the way `certnav simulate` does it (DESIGN §5): the
+// scene loaded and cut to its first robots, the command line's limits applied, prepared, simulated and
+// written with its manifest. The command line, `certnav check --rerun`, `certnav demo` and the Python
+// module all call this, so the same request writes the same bytes whichever of them asked.
+
+#include "certnav/sim/simulation.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+namespace certnav {
+
+/// \brief What a run is asked, as the manifest's invocation records it.
+struct RunRequest {
+  std::string scene;             ///< the scene file
+  std::string method = "field";  ///< field, hybrid or centralized
+  std::size_t robots = 0;        ///< 0: all of the scene's robots
+  std::uint64_t seed = 1;
+  std::optional<double> timeout_s;          ///< replaces executive.timeout_s
+  std::optional<double> planning_budget_s;  ///< replaces executive.planning_budget_s
+  std::string out = "certnav-run";          ///< the run directory
+  std::string law = "corrected";            ///< corrected or printed
+  std::string planner = "est";              ///< the centralized baseline's planner: est or rrt-connect
+  bool plain_trace = false;                 ///< trace.csv instead of trace.csv.gz
+  /// Versions of libraries the caller links and sim does not (the command line's TBB), for summary.json.
+  nlohmann::json caller_versions = nlohmann::json::object();
+};
+
+/// \brief A finished run: the scene as it ran (cut, with the limits applied) and what happened.
+struct CompletedRun {
+  Scene scene;
+  SimulationResult result;
+  /// \brief DESIGN §5's exit code: 0 success with every monitor clean, 3 an integrator failure, else 1.
+  [[nodiscard]] int exit_code() const;
+};
+
+/// \brief Hears a line for a person (progress, or a world's warning); may be empty.
+using LineSink = std::function<void(const std::string&)>;
+
+/// \brief Runs `request` and writes its run directory. InputError (before any work where it can) for a
+/// bad scene, a bad name (method, law, planner), a limit ≤ 0 or an output directory holding other files.
+CompletedRun simulate_run(const RunRequest& request, const LineSink& progress = {}, const LineSink& warn = {});
+
+}  // namespace certnav

@@ -1,0 +1,89 @@
+#include "certnav/sim/simulate_run.hpp"
+
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/prepared_scene.hpp"
+#include "certnav/lib/scene.hpp"
+#include "certnav/sim/run_outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <utility>
+
+namespace certnav {
+
+namespace {
+
+void say(const LineSink& sink, const std::string& line) {
+  if (sink) sink(line);
+}
+
+// The names of the request, checked before any work (the command line admits only these already).
+SimulationOptions options_of(const RunRequest& request) {
+  SimulationOptions options;
+  const auto method = method_from_string(request.method);
+  if (!method) throw InputError("(request)", "method", "field, hybrid or centralized, got \"" + request.method + "\"");
+  options.method = *method;
+  if (request.law != "corrected" && request.law != "printed") {
+    throw InputError("(request)", "law", "corrected or printed, got \"" + request.law + "\"");
+  }
+  options.law = request.law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected;
+  if (request.planner != "est" && request.planner != "rrt-connect") {
+    throw InputError("(request)", "planner", "est or rrt-connect, got \"" + request.planner + "\"");
+  }
+  options.planner = request.planner == "est" ? PlannerAlgorithm::kEst : PlannerAlgorithm::kRrtConnect;
+  options.seed = request.seed;
+  return options;
+}
+
+Scene load_requested_scene(const RunRequest& request) {
+  Scene scene = load_scene(request.scene);
+  if (request.robots > 0) keep_first_robots(scene, request.robots);
+  if (scene.robots.empty()) throw InputError(request.scene, "robots", "at least one robot");
+  if (request.timeout_s) {
+    if (!(*request.timeout_s > 0.0)) throw InputError("(command line)", "--timeout", "a number > 0 seconds");
+    scene.parameters.executive.timeout_s = *request.timeout_s;
+  }
+  if (request.planning_budget_s) {
+    if (!(*request.planning_budget_s > 0.0)) throw InputError("(command line)", "--planning-budget", "a number > 0 seconds");
+    scene.parameters.executive.planning_budget_s = *request.planning_budget_s;
+  }
+  return scene;
+}
+
+}  // namespace
+
+int CompletedRun::exit_code() const {
+  if (result.status == RunStatus::kIntegratorFailure) return 3;
+  return result.status == RunStatus::kSuccess && result.monitors.clean() ? 0 : 1;
+}
+
+CompletedRun simulate_run(const RunRequest& request, const LineSink& progress, const LineSink& warn) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SimulationOptions options = options_of(request);
+  check_output_directory(request.out);  // before any work
+  const PreparedScene prepared = prepare_scene(load_requested_scene(request), progress, {}, warn);
+  say(progress, fmt::format("simulating {} robots, method {} ({} law), seed {}", prepared.scene.robots.size(), request.method,
+                            request.law, request.seed));
+  options.progress = progress;
+  SimulationResult result = simulate(prepared, options);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  RunDescription run;
+  run.method = options.method;
+  run.law = options.law;
+  // The hybrid's escapes use EST whatever --planner says; the field method plans nothing.
+  run.planner = options.method == Method::kField ? "" : (options.method == Method::kHybrid ? "est" : request.planner);
+  run.seed = request.seed;
+  run.wall_time_s = wall;
+  run.cover = &prepared.cover;
+  run.cover_certificate = &prepared.cover_certificate;
+  run.robots = request.robots;
+  run.timeout_s = request.timeout_s;
+  run.planning_budget_s = request.planning_budget_s;
+  run.compress_trace = !request.plain_trace;
+  run.caller_versions = request.caller_versions;
+  write_run_outputs(request.out, prepared.scene, prepared.world, result, run);
+  return {prepared.scene, std::move(result)};
+}
+
+}  // namespace certnav
