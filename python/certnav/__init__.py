@@ -139,6 +139,12 @@ class Run:
     def check(self, scenes=None) -> CheckReport:
         return check(self.path, scenes)
 
+    def export(self, format: str = "json", robots=(), every: int = 1) -> str:
+        """``certnav export RUN --format csv|json|yaml``'s text (docs/export-format.md): per robot the
+        time-stamped poses and velocities, each executed escape as a timed path; every number re-reads
+        to the trace's double."""
+        return _certnav._export(self.path, format, list(robots), every)
+
     def __repr__(self) -> str:
         return f"certnav.Run({str(self.path)!r})"
 

@@ -6,6 +6,7 @@
 #include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/analysis/run_trace.hpp"
+#include "certnav/analysis/trajectory_export.hpp"
 #include "certnav/lib/gzip_file.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/sim/simulate_run.hpp"
@@ -137,9 +138,23 @@ py::dict check_from_python(const std::filesystem::path& dir, const std::optional
   return out;
 }
 
+// `certnav export RUN --format F [--robots ...] [--every K]`'s text.
+std::string export_from_python(const std::filesystem::path& dir, const std::string& format, const std::vector<int>& robots,
+                               std::size_t every) {
+  const auto chosen = export_format_from_string(format);
+  if (!chosen) throw InputError("(request)", "format", "csv, json or yaml, got \"" + format + "\"");
+  if (every < 1) throw InputError("(request)", "every", "a whole number >= 1");
+  ExportOptions options;
+  options.robots = robots;
+  options.every = every;
+  py::gil_scoped_release unlocked;
+  return export_text(read_run_export(dir, options), *chosen);
+}
+
 }  // namespace
 
 void bind_runs(py::module_& m) {
+  m.def("_export", &export_from_python, py::arg("run_dir"), py::arg("format"), py::arg("robots"), py::arg("every"));
   m.def("_simulate", &simulate_from_python, py::arg("scene"), py::arg("out"), py::arg("method"), py::arg("robots"), py::arg("seed"),
         py::arg("timeout_s"), py::arg("planning_budget_s"), py::arg("law"), py::arg("planner"), py::arg("plain_trace"),
         py::arg("progress"), py::arg("warn"));

@@ -60,6 +60,14 @@ def test_trace_arrays_and_check(tmp_path, scenes):
     assert any(e["type"] == "escape_certified" for e in run.events())
     report = run.check()
     assert report.passed and report.status == "success" and not report.failing()
+    # The export re-reads to the trace's positions, to the last digit, and is the command line's.
+    exported = json.loads(run.export("json"))
+    samples = exported["robots"][2]["samples"]
+    np.testing.assert_array_equal(np.array(samples["x"]), trace.x[:, 2, 0])
+    np.testing.assert_array_equal(np.array(samples["y"]), trace.x[:, 2, 1])
+    assert len(exported["escapes"]) == run.summary["escapes"]
+    with pytest.raises(certnav.InputError, match="format"):
+        run.export("xml")
     assert any(v.claim.startswith("summary.") for v in report.verdicts)
 
 
