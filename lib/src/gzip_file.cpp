@@ -4,6 +4,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -15,7 +16,10 @@ std::string gzip_compress(std::string_view bytes, int level) {
   // windowBits 15 + 16: a gzip wrapper. deflate writes it with mtime 0, no name and the OS byte zlib
   // was built for (3, Unix, on Debian).
   if (deflateInit2(&z, level, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::runtime_error("zlib: deflateInit2 failed");
-  std::string out(deflateBound(&z, static_cast<uLong>(bytes.size())), '\0');
+  // Room for a third of the input to start (what level 1 makes of a trace), grown by doubling: the
+  // bound for incompressible input would zero a buffer as large as the input. (The stream deflate
+  // writes does not depend on how its output room is handed out.)
+  std::string out(std::max<std::size_t>(bytes.size() / 3, 1U << 16), '\0');
   std::size_t in_done = 0;
   int rc = Z_OK;
   z.next_out = reinterpret_cast<Bytef*>(out.data());
@@ -30,9 +34,10 @@ std::string gzip_compress(std::string_view bytes, int level) {
     }
     if (z.avail_out == 0) {
       const std::size_t used = out.size();
-      out.resize(used + (1U << 20));
+      const std::size_t more = std::min<std::size_t>(used, std::numeric_limits<uInt>::max());
+      out.resize(used + more);
       z.next_out = reinterpret_cast<Bytef*>(out.data() + used);
-      z.avail_out = 1U << 20;
+      z.avail_out = static_cast<uInt>(more);
     }
     rc = deflate(&z, in_done == bytes.size() && z.avail_in == 0 ? Z_FINISH : Z_NO_FLUSH);
     if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR) {

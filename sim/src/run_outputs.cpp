@@ -14,6 +14,8 @@
 #include <fmt/format.h>
 #include <sundials/sundials_config.h>
 
+#include <iterator>
+
 namespace certnav {
 namespace {
 
@@ -187,13 +189,21 @@ void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, con
   write(run_files::kResolvedScene, resolved.dump(2) + "\n");
 
   std::string csv = trace_columns::header(scene.robots.size()) + "\n";
+  // Formatted in place (no string a value) into room for ~24 characters a value: a 100-robot trace is
+  // gigabytes, and growing it by doubling copied it over and over.
+  csv.reserve(csv.size() + result.trace.size() * (4 * scene.robots.size() + 2) * 24);
+  auto out = std::back_inserter(csv);
   for (const TraceRow& row : result.trace) {
-    csv += fmt::format("{:.17g},{}", row.t, row.escape ? trace_columns::kEscape : trace_columns::kField);
-    for (double v : row.state) csv += fmt::format(",{:.17g}", v);
+    fmt::format_to(out, "{:.17g},{}", row.t, row.escape ? trace_columns::kEscape : trace_columns::kField);
+    for (double v : row.state) fmt::format_to(out, ",{:.17g}", v);
     csv += '\n';
   }
   // Level 1: a third of the CSV at ~100 MB/s (level 6 saves another 10% at a quarter of the speed).
-  write(run.trace_file(), run.compress_trace ? gzip_compress(csv, 1) : csv);
+  if (run.compress_trace) {
+    write(run.trace_file(), gzip_compress(csv, 1));
+  } else {
+    write(run.trace_file(), csv);
+  }
 
   std::string events;
   for (const MonitorEvent& e : result.events) events += event_to_json(e).dump() + "\n";
