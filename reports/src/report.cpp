@@ -31,6 +31,7 @@ namespace {
 
 using report_parts::Figures;
 using report_parts::html;
+using report_parts::falsify_section;
 using report_parts::run_section;
 using report_parts::sample_rows;
 using report_parts::verdict_badge;
@@ -142,7 +143,8 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
   for (const fs::path& dir : inputs) {
     if (!fs::exists(dir / "summary.json") && !fs::exists(dir / "runs.jsonl") && !fs::exists(dir / "approx.json")) {
       throw InputError(dir.string(), "(directory)",
-                       "a run directory (summary.json), a bench directory (runs.jsonl) or an approx directory (approx.json)");
+                       "a run directory (summary.json), a bench directory (runs.jsonl), a falsify directory (falsify.json, runs.jsonl) "
+                       "or an approx directory (approx.json)");
     }
   }
   // Bad input found while the sections are made (a malformed file in a run directory) must leave nothing
@@ -153,10 +155,15 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
   ReportSummary summary;
   std::string body;
   std::vector<SectionVerdict> verdicts;
-  // Runs first, then experiments, then disc covers (the order a reader asks: did it hold, how, on what).
+  // Runs first, then falsifications, experiments, disc covers (the order a reader asks: did it hold, can
+  // it be broken, how, on what). A falsify directory holds a runs.jsonl too: falsify.json tells it apart.
   std::vector<std::size_t> order(inputs.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  const auto rank = [&](std::size_t k) { return fs::exists(inputs[k] / "summary.json") ? 0 : fs::exists(inputs[k] / "runs.jsonl") ? 1 : 2; };
+  const auto rank = [&](std::size_t k) {
+    if (fs::exists(inputs[k] / "summary.json")) return 0;
+    if (fs::exists(inputs[k] / "falsify.json")) return 1;
+    return fs::exists(inputs[k] / "runs.jsonl") ? 2 : 3;
+  };
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return rank(a) < rank(b); });
   try {
     for (const std::size_t k : order) {
@@ -164,7 +171,17 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
       if (rank(k) == 0) {
         section = run_section(inputs[k], k, figures, say);
         ++summary.runs;
-      } else if (rank(k) == 2) {
+      } else if (rank(k) == 1) {
+        say("report: falsification " + inputs[k].string());
+        const Section search = falsify_section(inputs[k], k, figures);
+        // its worst run is an ordinary run: its own section and its own line in the page verdict
+        section = run_section(inputs[k] / "worst", k, figures, say);
+        section.verdict.line = "the search's worst run: " + section.verdict.line;
+        section.html = search.html + section.html;
+        verdicts.push_back(search.verdict);
+        ++summary.falsifications;
+        ++summary.runs;
+      } else if (rank(k) == 3) {
         section = approx_section(inputs[k], k, figures);
       } else {
         say("report: experiment " + inputs[k].string());
@@ -182,9 +199,10 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
   summary.figures = figures.count();
   const std::string page = fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>certnav verification report</title>"
-      "<style>{}</style></head>\n<body>\n<h1>certnav verification report</h1>\n{}<p>{} run(s), {} experiment(s), {} figures. "
+      "<style>{}</style></head>\n<body>\n<h1>certnav verification report</h1>\n{}<p>{} run(s), {}{} experiment(s), {} figures. "
       "Everything on this page is embedded; the figures are also in <code>figures/</code>.</p>\n{}{}{}\n</body></html>\n",
-      kStyle, page_verdict(verdicts), summary.runs, summary.benches, summary.figures, body,
+      kStyle, page_verdict(verdicts), summary.runs,
+      summary.falsifications > 0 ? fmt::format("{} falsification(s), ", summary.falsifications) : std::string(), summary.benches, summary.figures, body,
       summary.runs > 0 ? report_parts::glossary() : std::string(), kCheckScript);
   write_file_atomically(out / "index.html", page);
   return summary;

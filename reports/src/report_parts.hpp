@@ -66,6 +66,10 @@ struct Section {
 /// \brief The section of one run directory (run_section.cpp).
 Section run_section(const fs::path& dir, std::size_t index, Figures& figures, const std::function<void(const std::string&)>& say);
 
+/// \brief The section of a falsification directory (falsify.json; falsify_section.cpp), without its
+/// worst run's section (the caller adds run_section of DIR/worst).
+Section falsify_section(const fs::path& dir, std::size_t index, Figures& figures);
+
 /// \brief The glossary of the symbols and columns the run sections use (once per page).
 std::string glossary();
 

@@ -1,6 +1,7 @@
 // `certnav report` end to end: a hybrid run and a bench directory become one self-contained page whose
 // every figure a real browser (Debian's headless Chromium) decodes without a console error; a page
-// with a damaged figure is caught by the same check; bad input is refused.
+// with a damaged figure is caught by the same check; bad input is refused; a falsification directory
+// gets its verdict in words, its convergence plot and its worst run's section.
 #include "test_utilities/run_certnav.hpp"
 #include "test_utilities/temp_dir.hpp"
 
@@ -9,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <regex>
+#include <sstream>
 
 namespace certnav {
 namespace {
@@ -138,6 +140,81 @@ TEST(ReportCommand, ShowsTheImportsWarnings) {
   ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "run").string(), "--out", (dir.path() / "report").string()}).exit_code, 0);
   const std::string page = read_text(dir.path() / "report" / "index.html");
   EXPECT_NE(page.find(R"(<p class="warning">warning: origin yaw 3.14 rad ignored)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace certnav
+
+namespace certnav {
+namespace {
+
+// Rewrites line `number` (from 1) of a text file.
+void replace_line(const std::filesystem::path& file, std::size_t number, const std::string& text) {
+  std::istringstream in(read_text(file));
+  std::string line, out;
+  for (std::size_t k = 1; std::getline(in, line); ++k) out += (k == number ? text : line) + "\n";
+  std::ofstream(file) << out;
+}
+
+TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
+  TempDir dir;
+  const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
+  const auto f = dir.path() / "f";
+  // falsify_command_test's small certified case: no violation, the worst margin reported
+  ASSERT_EQ(run_certnav({"-q", "falsify", scene, "--robots", "2", "--method", "field", "--budget-runs", "4", "--timeout", "20", "--jobs",
+                         "2", "--out", f.string()}).exit_code, 0);
+  const auto report = run_certnav({"-q", "report", f.string(), "--out", (dir.path() / "report").string()});
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  EXPECT_NE(report.output.find("1 falsification(s)"), std::string::npos) << report.output;
+  const std::string page = read_text(dir.path() / "report" / "index.html");
+  EXPECT_NE(page.find("<h2>Falsification "), std::string::npos);
+  EXPECT_NE(page.find("No violation in 4 runs, worst clearance margin"), std::string::npos);
+  EXPECT_NE(page.find("Mode ADMISSIBLE"), std::string::npos);
+  // the page verdict: the search's line holds; its worst run has a line of its own (the field alone
+  // deadlocks on Scene 1, so that one, honestly, does not)
+  EXPECT_NE(page.find(R"(<span class="badge ok">holds</span> falsification )"), std::string::npos);
+  EXPECT_NE(page.find("no violation in 4 runs, worst clearance margin"), std::string::npos);
+  EXPECT_NE(page.find("the search's worst run: run "), std::string::npos);
+  const std::string plot = read_text(dir.path() / "report" / "figures" / "falsify0-convergence.svg");
+  EXPECT_NE(plot.find("<svg"), std::string::npos);
+  EXPECT_NE(plot.find("smallest so far"), std::string::npos);
+  EXPECT_NE(page.find(R"(alt="Convergence: the clearance margin)"), std::string::npos);
+  // the worst run's own section, after the search's, with its figures and check verdicts
+  const auto worst = page.find("<h2>Run " + (f / "worst").lexically_normal().string());
+  ASSERT_NE(worst, std::string::npos);
+  EXPECT_LT(page.find("<h2>Falsification "), worst);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "report" / "figures" / "run0-scene.svg"));
+  EXPECT_NE(page.find("certnav check: every claim recomputed and holds"), std::string::npos);
+
+  // A violation recorded (here written in by hand: the reading of the files is what is tested) turns the
+  // page red and says which run, under which mode.
+  std::filesystem::copy(f, dir.path() / "v", std::filesystem::copy_options::recursive);
+  std::string summary = read_text(dir.path() / "v" / "falsify.json");
+  summary.replace(summary.find("\"violation\": false"), 18, "\"violation\": true");
+  summary.replace(summary.find("\"first_violation_run\": null"), 27, "\"first_violation_run\": 1");
+  summary.replace(summary.find("\"mode\": \"admissible\""), 20, "\"mode\": \"stress\"");
+  std::ofstream(dir.path() / "v" / "falsify.json") << summary;
+  replace_line(dir.path() / "v" / "runs.jsonl", 2,
+               R"({"run":1,"phase":"explore","z":[],"margin":-0.01,"violation":true,"admissible":false,"status":"unsafe","scene":"scenes/run-0001.json"})");
+  ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "v").string(), "--out", (dir.path() / "vr").string()}).exit_code, 0);
+  const std::string red = read_text(dir.path() / "vr" / "index.html");
+  EXPECT_NE(red.find("Violation found at run 1: clearance margin -0.01 &lt; 0"), std::string::npos);
+  EXPECT_NE(red.find("Mode STRESS"), std::string::npos);
+  EXPECT_NE(red.find("STRESS, outside the assumption"), std::string::npos);
+  EXPECT_NE(red.find(R"(<div class="verdict bad" id="verdict">)"), std::string::npos);
+
+  // A malformed line of runs.jsonl: exit 2 naming the file and line, and no report left behind.
+  replace_line(f / "runs.jsonl", 3, R"({"run": 2, "phase": "explore", "margin": )");
+  const auto bad = run_certnav({"report", f.string(), "--out", (dir.path() / "bad").string()});
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("runs.jsonl:3"), std::string::npos) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "bad"));
+  // and a falsify.json that is not what certnav falsify writes
+  std::ofstream(dir.path() / "v" / "falsify.json") << R"({"format": "certnav-falsify-1"})";
+  const auto broken = run_certnav({"report", (dir.path() / "v").string(), "--out", (dir.path() / "bad").string()});
+  EXPECT_EQ(broken.exit_code, 2) << broken.output;
+  EXPECT_NE(broken.output.find("falsify.json"), std::string::npos) << broken.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "bad"));
 }
 
 }  // namespace
