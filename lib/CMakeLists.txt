@@ -19,6 +19,8 @@ add_library(certnav_lib SHARED
   src/parameters.cpp
   src/ppc_law.cpp
   src/prepared_scene.cpp
+  src/reachability.cpp
+  src/reachability_check.cpp
   src/scene.cpp
   src/scene_sampler.cpp
   src/timed_path.cpp

@@ -1,6 +1,7 @@
 #include "certnav/lib/world.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/reachability.hpp"
 
 #include <fmt/format.h>
 
@@ -38,7 +39,7 @@ void check_robots(const Scene& scene, const World& world) {
                        fmt::format("[{}, {}] with clearance {:.4g} m (inside or touching an obstacle)", r.start.x(),
                                    r.start.y(), start.upper_m));
     }
-    if (world.geometry.contains(r.goal)) {
+    if (world.geometry.contains(r.goal)) {  // (on a map, free pockets no start reaches are obstacle)
       throw InputError(scene.file, robot_field(i, "goal"),
                        "a point in the free space connected to the robots' starts",
                        fmt::format("[{}, {}] lies in an obstacle or in a free pocket no start can reach",
@@ -67,6 +68,8 @@ void check_robots(const Scene& scene, const World& world) {
       }
     }
   }
+  // Last, once every start and goal is known to be a valid centre: each goal reachable by its disc.
+  check_goals_reachable(scene, world);
 }
 
 World build_world(const Scene& scene, const MapLimits& limits, const WarningSink& warn) {

@@ -2,7 +2,9 @@
 // A scene made concrete: its map imported, the exact obstacle geometry built, the robots checked
 // against the paper's assumptions (§II): starts clear of obstacles and of each other; goals with
 // dist(g_i, O) > r_i + ν_o and ‖g_i − g_j‖ > r_i + r_j + ν; every disc inside the workspace; each goal
-// in the free region its start is in.
+// outside the obstacles (on a map: in the free region connected to the starts); and each goal reachable
+// by its robot's disc from its start through the obstacles' free space (reachability.hpp: refused only
+// when proven unreachable, other robots ignored).
 
 #include "certnav/lib/obstacle_geometry.hpp"
 #include "certnav/lib/occupancy_map.hpp"
