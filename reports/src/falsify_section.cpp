@@ -116,7 +116,8 @@ std::string verdict_sentence(const Falsification& f) {
   if (f.first_violation) {
     const FalsifyRun& v = f.history[*f.first_violation];
     const std::string how = v.margin < 0.0 ? fmt::format("{} margin {} &lt; 0", html(f.objective), margin_text(v.margin))
-                                           : fmt::format("the monitors flagged it ({} margin {}, not below 0: another margin reached zero first)",
+                                           : fmt::format("the monitors flagged it although its {} margin, {}, is not below 0 (a margin "
+                                                         "they watch, e.g. a barrier margin d<sub>ij</sub>, reached zero first)",
                                                          html(f.objective), margin_text(v.margin));
     return fmt::format("Violation found at run {}: {} (status {}).", v.index, how, html(v.status));
   }
@@ -143,11 +144,12 @@ std::string mode_sentence(const Falsification& f) {
 std::string facts_table(const Falsification& f) {
   return fmt::format(
       "<table class=\"facts\"><tr><th>objective</th><td>{} margin</td><th>mode</th><td>{}</td><th>&lambda;</th><td>{:.4g} 1/s; searched up to A = {:.4g} 1/s</td></tr>"
-      "<tr><th>search</th><td>{}, {} of {} runs, seed {}</td><th>search space</th><td>{} coefficients ({} robots &times; (2 + 4&middot;{} "
+      "<tr><th>search</th><td>{}, {} of {} runs{}, seed {}</td><th>search space</th><td>{} coefficients ({} robot{} &times; (2 + 4&middot;{} "
       "harmonics)), each in [&minus;1, 1]</td><th>&omega;</th><td>{:.4g} rad/s</td></tr>"
       "<tr><th>scene</th><td>{}</td><th>method</th><td>{} ({} law)</td><th>worst run</th><td><code>worst/</code> = run {}</td></tr></table>\n",
-      html(f.objective), f.stress() ? "STRESS" : "ADMISSIBLE", f.lambda, f.amplitude, html(f.search), f.runs, f.budget, f.seed, f.dimension,
-      f.robots, f.harmonics, f.omega, html(f.scene), html(f.method), html(f.law), f.worst);
+      html(f.objective), f.stress() ? "STRESS" : "ADMISSIBLE", f.lambda, f.amplitude, html(f.search), f.runs, f.budget,
+      f.violation && f.runs < f.budget ? " (it stops after the batch of the first violation)" : "", f.seed, f.dimension, f.robots,
+      f.robots == 1 ? "" : "s", f.harmonics, f.omega, html(f.scene), html(f.method), html(f.law), f.worst);
 }
 
 // Convergence: every run's margin (a point coloured by its phase), the best margin so far (a step line)
