@@ -185,6 +185,8 @@ TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
   EXPECT_LT(page.find("<h2>Falsification "), worst);
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "report" / "figures" / "run0-scene.svg"));
   EXPECT_NE(page.find("certnav check: every claim recomputed and holds"), std::string::npos);
+  // (the figures are embedded by the path the first test loads in Chromium; a browser here would cost
+  // more than the rest of this test)
 
   // A violation recorded (here written in by hand: the reading of the files is what is tested) turns the
   // page red and says which run, under which mode.
