@@ -2,10 +2,12 @@
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/reachability.hpp"
 #include "certnav/lib/scene.hpp"
+#include "certnav/lib/scene_sampler.hpp"
 #include "certnav/lib/world.hpp"
 #include "test_utilities/temp_dir.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -153,6 +155,25 @@ TEST(Reachability, AMapWithACorridorNarrowerThanTheDiscIsRefused) {
   EXPECT_GT(x, 1.15) << what;  // in the corridor, x in [1.2, 1.8], y in [0.8, 1.1]
   EXPECT_LT(x, 1.85) << what;
   EXPECT_NEAR(y, 0.95, 0.1) << what;
+}
+
+// Sampled robots are drawn again when no path of their disc joins start and goal: with a door too
+// narrow for them, every sampled robot stays in its own room (uniform draws would cross it half the time).
+TEST(Reachability, SampledRobotsNeverGetAnUnreachableGoal) {
+  TempDir dir;
+  nlohmann::json text = nlohmann::json::parse(two_rooms(0.1));
+  text["robots"] = nlohmann::json::array();
+  Scene scene = load_scene(dir.write("empty.json", text.dump()).string());
+  const World world = build_world(scene);
+  SampleOptions options;
+  options.robots = 12;
+  options.radius_m = kRadius;
+  options.wall_margin_m = 0.05;
+  options.min_travel_m = 3.0;
+  sample_robots(scene, world, options);
+  ASSERT_EQ(scene.robots.size(), 12U);
+  for (const RobotSpec& r : scene.robots) EXPECT_EQ(r.start.x() < 5.0, r.goal.x() < 5.0) << r.start.transpose() << " -> " << r.goal.transpose();
+  EXPECT_NO_THROW(check_goals_reachable(scene, world));
 }
 
 }  // namespace

@@ -32,7 +32,8 @@ class SeededUniform {
 };
 
 /// \brief Appends sampled robots to `scene` until it has options.robots; InputError if the space is too
-/// tight to place them within max_attempts.
+/// tight to place them within max_attempts. A start and goal that no path of the robot's disc joins
+/// (ReachabilityGrid) are drawn again.
 void sample_robots(Scene& scene, const World& world, const SampleOptions& options);
 
 }  // namespace certnav
