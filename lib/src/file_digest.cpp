@@ -1,5 +1,6 @@
 #include "certnav/lib/file_digest.hpp"
 
+#include <openssl/crypto.h>
 #include <openssl/evp.h>
 
 #include <array>
@@ -9,6 +10,14 @@
 #include <stdexcept>
 
 namespace certnav {
+
+namespace {
+// OpenSSL initialises itself at its first use and keeps some of that in the initialising thread's
+// storage. First used on a worker of a pool that outlives main (the bench's TBB workers), that storage
+// is never released and LeakSanitizer reports it; so initialise it when the library is loaded, on the
+// loading thread.
+[[maybe_unused]] const bool g_openssl_initialised = OPENSSL_init_crypto(OPENSSL_INIT_LOAD_CONFIG, nullptr) == 1;
+}  // namespace
 
 std::string sha256_hex(std::string_view bytes) {
   std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
