@@ -13,23 +13,6 @@
 namespace certnav {
 namespace {
 
-struct EscapeRows {
-  std::size_t first, last;  // escape rows [first, last]
-};
-
-std::vector<EscapeRows> escape_segments(const RunTrace& trace) {
-  std::vector<EscapeRows> segments;
-  for (std::size_t k = 0; k < trace.phase.size(); ++k) {
-    if (trace.phase[k] != trace_columns::kEscape) continue;
-    if (segments.empty() || segments.back().last + 1 != k) {
-      segments.push_back({k, k});
-    } else {
-      segments.back().last = k;
-    }
-  }
-  return segments;
-}
-
 // The executed planner calls of the summary, in order: (time, certificate file).
 std::vector<std::pair<double, std::string>> executed_calls(const nlohmann::json& summary) {
   std::vector<std::pair<double, std::string>> calls;
@@ -96,7 +79,7 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::jso
       fmt::format("{} of {} certificate files re-verified against the exact obstacles; {} certification events", rechecked, certificates,
                   certifications));
 
-  const std::vector<EscapeRows> segments = escape_segments(trace);
+  const std::vector<EscapeRows> segments = escape_rows(trace);
   const auto calls = executed_calls(summary);
   const long claimed = summary.value(summary_fields::kEscapes, -1L);
   add("escapes.executed", segments.size() == calls.size() && static_cast<long>(segments.size()) == claimed,

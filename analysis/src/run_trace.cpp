@@ -59,4 +59,17 @@ RunTrace read_trace(const std::filesystem::path& path, std::size_t robots) {
   return trace;
 }
 
+std::vector<EscapeRows> escape_rows(const RunTrace& trace) {
+  std::vector<EscapeRows> runs;
+  for (std::size_t k = 0; k < trace.phase.size(); ++k) {
+    if (trace.phase[k] != trace_columns::kEscape) continue;
+    if (runs.empty() || runs.back().last + 1 != k) {
+      runs.push_back({k, k});
+    } else {
+      runs.back().last = k;
+    }
+  }
+  return runs;
+}
+
 }  // namespace certnav

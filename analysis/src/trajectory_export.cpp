@@ -61,24 +61,6 @@ RobotTrajectory trajectory_of(const RunTrace& trace, int robot, double radius_m,
   return out;
 }
 
-struct EscapeRows {
-  std::size_t first, last;
-};
-
-// Every maximal run of escape rows: one executed escape each (as `certnav check` reconstructs them).
-std::vector<EscapeRows> escape_rows(const RunTrace& trace) {
-  std::vector<EscapeRows> runs;
-  for (std::size_t k = 0; k < trace.phase.size(); ++k) {
-    if (trace.phase[k] != trace_columns::kEscape) continue;
-    if (runs.empty() || runs.back().last + 1 != k) {
-      runs.push_back({k, k});
-    } else {
-      runs.back().last = k;
-    }
-  }
-  return runs;
-}
-
 struct ExecutedCall {
   double t;
   std::string certificate;

@@ -21,4 +21,14 @@ struct RunTrace {
 /// \throws InputError naming the file, the row and what was expected.
 RunTrace read_trace(const std::filesystem::path& path, std::size_t robots);
 
+/// \brief The rows [first, last] of one executed escape: a maximal run of escape rows.
+struct EscapeRows {
+  std::size_t first = 0;
+  std::size_t last = 0;
+};
+
+/// \brief Every executed escape of the trace, in order (`certnav check` ties each to its certificate,
+/// `certnav export` times each).
+std::vector<EscapeRows> escape_rows(const RunTrace& trace);
+
 }  // namespace certnav
