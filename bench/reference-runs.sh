@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Writes a fixed sample of run directories (every method, Scene 1 and every floor plan, the printed law)
+# Writes a fixed sample of run directories (every method, Scene 1 and every floor plan, the printed law;
+# the hybrid as the paper's Alg. 2 with EST, whose committed records must stay reproducible)
 # with the certnav binary BIN into OUT; `compare` then diffs two such sets file by file, wall-clock
 # fields aside. A restructured program must reproduce a previous build's set exactly:
 #   bash bench/reference-runs.sh write OLD_BIN old/ && bash bench/reference-runs.sh write NEW_BIN new/
@@ -10,15 +11,15 @@ cd "$(dirname "$0")/.."
 runs=(
   "scene1-4-field|scenes/scene1.json --robots 4 --method field"
   "scene1-4-printed|scenes/scene1.json --robots 4 --method field --law printed --timeout 200"
-  "scene1-8-hybrid|scenes/scene1.json --robots 8 --method hybrid --seed 3"
-  "scene1-12-hybrid|scenes/scene1.json --robots 12 --method hybrid"
+  "scene1-8-hybrid|scenes/scene1.json --robots 8 --method hybrid --planner est --seed 3"
+  "scene1-12-hybrid|scenes/scene1.json --robots 12 --method hybrid --planner est"
   "scene1-4-centralized|scenes/scene1.json --robots 4 --method centralized --planning-budget 2"
   "scene1-4-rrt|scenes/scene1.json --robots 4 --method centralized --planner rrt-connect --planning-budget 5"
-  "willow-15-hybrid|scenes/willow-garage.json --robots 15 --method hybrid --seed 2"
+  "willow-15-hybrid|scenes/willow-garage.json --robots 15 --method hybrid --planner est --seed 2"
   "willow-5-centralized|scenes/willow-garage.json --robots 5 --method centralized --planning-budget 2"
-  "building31-10-hybrid|scenes/mit-building31.json --robots 10 --method hybrid"
-  "stata-5-hybrid|scenes/mit-stata-basement.json --robots 5 --method hybrid --seed 4"
-  "gdc-10-hybrid|scenes/ut-gdc-3ne.json --robots 10 --method hybrid"
+  "building31-10-hybrid|scenes/mit-building31.json --robots 10 --method hybrid --planner est"
+  "stata-5-hybrid|scenes/mit-stata-basement.json --robots 5 --method hybrid --planner est --seed 4"
+  "gdc-10-hybrid|scenes/ut-gdc-3ne.json --robots 10 --method hybrid --planner est"
   "gdc-5-field|scenes/ut-gdc-3ne.json --robots 5 --method field"
 )
 

@@ -52,9 +52,11 @@ Runner add_simulate_command(CLI::App& app) {
                   "plan for all robots from the start, executive.planning_budget_s as its cap)")
       ->capture_default_str()
       ->check(CLI::IsMember({"field", "hybrid", "centralized"}));
-  cmd->add_option("--planner", opt->planner, "The centralized baseline's planner: est or rrt-connect (the hybrid's escapes use EST)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"est", "rrt-connect"}));
+  cmd->add_option("--planner", opt->planner,
+                  "Escape planner. hybrid: portfolio (default: RRT-Connect on the deadlock's clusters of robots in each "
+                  "other's way, then the paper's subsets with EST), est (the paper's Alg. 2) or rrt-connect (Alg. 2's subsets "
+                  "with RRT-Connect); centralized: est (default, the paper's baseline) or rrt-connect")
+      ->check(CLI::IsMember({"est", "rrt-connect", "portfolio"}));
   cmd->add_option("--robots", opt->robots, "Use the scene's first N robots (default: all)")->check(at_least_one());
   cmd->add_option("--seed", opt->seed, "Seed of the disturbance constants")->capture_default_str();
   cmd->add_option("--timeout", opt->timeout_s, "Simulated-time budget [s] (default: the scene's executive.timeout_s)");

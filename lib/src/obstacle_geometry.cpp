@@ -34,6 +34,33 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 Epeck::Point_2 exact(const Vec2& p) { return {p.x(), p.y()}; }
 Epick::Point_2 filtered(const Vec2& p) { return {p.x(), p.y()}; }
 
+// Distances to the circles in interval arithmetic, the way Epeck's lazy kernel computes its interval
+// approximation (the same functors of Simple_cartesian<Interval_nt<false>> on the same double
+// points), without building a lazy number: the planner asks for them millions of times (a posts
+// scene's RRT-Connect spent 60 µs per motion check allocating them). Where the interval computation
+// cannot decide a branch, the exact kernel does it, as the lazy kernel would: the enclosures are the
+// lazy kernel's, bit for bit. The rounding mode is switched only around the interval computation, as
+// the lazy kernel does (the callers' square roots and outward roundings run to nearest, as before).
+using IntervalKernel = CGAL::Simple_cartesian<CGAL::Interval_nt<false>>;
+IntervalKernel::Point_2 interval_point(const Vec2& p) { return {p.x(), p.y()}; }
+
+std::pair<double, double> squared_distance_interval(const Vec2& p, const Vec2& q) {
+  const CGAL::Interval_nt<false>::Protector protect_rounding;
+  return CGAL::squared_distance(interval_point(p), interval_point(q)).pair();
+}
+
+std::pair<double, double> squared_distance_interval(const Vec2& p, const Vec2& a, const Vec2& b) {
+  {
+    const CGAL::Interval_nt<false>::Protector protect_rounding;
+    try {
+      return CGAL::squared_distance(interval_point(p), IntervalKernel::Segment_2(interval_point(a), interval_point(b))).pair();
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      // undecided by intervals: exactly, below
+    }
+  }
+  return CGAL::to_interval(CGAL::squared_distance(exact(p), Epeck::Segment_2(exact(a), exact(b))));
+}
+
 struct ExactRings {
   std::vector<Epick::Point_2> outer;
   std::vector<std::vector<Epick::Point_2>> holes;
@@ -114,6 +141,14 @@ struct ObstacleGeometry::Impl {
   }
 
   [[nodiscard]] bool circle_contains(const Disc& c, const Vec2& p) const {
+    {
+      // Decided by intervals unless ‖p − c‖² and r² overlap; then exactly.
+      const CGAL::Interval_nt<false>::Protector protect_rounding;
+      const CGAL::Interval_nt<false> r(c.radius_m);
+      const auto d2 = CGAL::squared_distance(interval_point(p), interval_point(c.center));
+      const CGAL::Uncertain<bool> inside = d2 <= r * r;
+      if (CGAL::is_certain(inside)) return CGAL::get_certain(inside);
+    }
     const Epeck::FT r(c.radius_m);
     return CGAL::squared_distance(exact(p), exact(c.center)) <= r * r;
   }
@@ -181,10 +216,9 @@ struct ObstacleGeometry::Impl {
       best.upper_m = hi;
     }
     if (!circles.empty()) {
-      const Epeck::Segment_2 path(exact(a), exact(b));
       for (std::size_t k = 0; k < circles.size(); ++k) {
         const Disc& c = circles[k];
-        const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(c.center), path)));
+        const auto [lo, hi] = detail::sqrt_enclosure(squared_distance_interval(c.center, a, b));
         keep_min(best, {std::max(0.0, detail::down(lo - c.radius_m)), std::max(0.0, detail::up(hi - c.radius_m)), -1,
                         static_cast<int>(k)});
       }
@@ -254,7 +288,7 @@ DistanceBound ObstacleGeometry::boundary_distance(const Vec2& p) const {
   DistanceBound best = m.segments_boundary_distance(p);
   for (std::size_t k = 0; k < m.circles.size(); ++k) {
     const Disc& c = m.circles[k];
-    const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(p), exact(c.center))));
+    const auto [lo, hi] = detail::sqrt_enclosure(squared_distance_interval(p, c.center));
     // |‖p − c‖ − r| from the enclosure [lo, hi] of ‖p − c‖.
     const double a = detail::down(lo - c.radius_m);
     const double b = detail::up(hi - c.radius_m);
@@ -343,7 +377,7 @@ DistanceBound ObstacleGeometry::distance_among(const Vec2& p, const std::vector<
   }
   for (std::size_t k = 0; k < m.circles.size(); ++k) {
     const Disc& c = m.circles[k];
-    const auto [lo, hi] = detail::sqrt_enclosure(CGAL::to_interval(CGAL::squared_distance(exact(p), exact(c.center))));
+    const auto [lo, hi] = detail::sqrt_enclosure(squared_distance_interval(p, c.center));
     keep_min(best, {std::max(0.0, detail::down(lo - c.radius_m)), std::max(0.0, detail::up(hi - c.radius_m)), -1, static_cast<int>(k)});
   }
   return best;

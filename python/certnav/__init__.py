@@ -158,13 +158,14 @@ def simulate(
     timeout_s: Optional[float] = None,
     planning_budget_s: Optional[float] = None,
     law: str = "corrected",
-    planner: str = "est",
+    planner: str = "",
     plain_trace: bool = False,
     progress: Optional[Callable[[str], None]] = None,
 ) -> Run:
     """One closed-loop run, as ``certnav simulate SCENE --out OUT --method ... --seed ...``: writes the
     same run directory (same seed, same bytes) and returns it. ``robots`` 0 keeps all the scene's robots;
-    a map's warnings become Python warnings; ``progress`` hears the command line's progress lines."""
+    ``planner`` "" is the method's default (hybrid: "portfolio", centralized: "est"); "est" with the hybrid
+    is the paper's Alg. 2. A map's warnings become Python warnings; ``progress`` hears the command line's progress lines."""
     result = _certnav._simulate(
         str(scene), str(out), method, robots, seed, timeout_s, planning_budget_s, law, planner, plain_trace,
         progress, lambda line: warnings.warn(line, stacklevel=3),

@@ -1,6 +1,7 @@
 #include "escape_search.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/planner/deadlock_cluster.hpp"
 #include "certnav/planner/subset_order.hpp"
 
 #include <fmt/format.h>
@@ -9,10 +10,20 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 
 namespace certnav {
 namespace {
 
+// The portfolio's clusters: at most this many robots (RRT-Connect solved 6-robot door swaps in
+// milliseconds and 8 robots of Scene 1 in about a second from the starts; 12 not in 60 s), at most this
+// many clusters per deadlock, and this many MPTimeouts of iterations each.
+constexpr std::size_t kClusterMaxRobots = 6;
+constexpr std::size_t kClustersPerDeadlock = 3;
+constexpr double kClusterTimeoutFactor = 8.0;
+// The portfolio's first look at each robot alone: an eighth of MPTimeout (EST finds a single robot's
+// escape in milliseconds when there is one; Alg. 2 gives it the whole MPTimeout later).
+constexpr double kSingleTimeoutFraction = 0.125;
 // Blockers are looked for on the routes of the kRouted unarrived robots nearest their goals (the ones
 // the order's first subsets hold), blockers of the nearest first.
 constexpr std::size_t kRouted = 3;
@@ -27,7 +38,7 @@ bool contains(const std::vector<int>& robots, std::size_t robot) {
 }  // namespace
 
 EscapeSearch::EscapeSearch(const PreparedScene& prepared, Funnel funnel, bool routes, std::uint64_t seed,
-                           std::vector<MonitorEvent>& events, Progress say)
+                           std::vector<MonitorEvent>& events, Progress say, EscapeStrategy strategy)
     : prepared_(prepared),
       params_(prepared.scene.parameters),
       funnel_(funnel),
@@ -36,7 +47,8 @@ EscapeSearch::EscapeSearch(const PreparedScene& prepared, Funnel funnel, bool ro
       radii_(prepared.radii()),
       goals_(prepared.goals()),
       events_(events),
-      say_(std::move(say)) {
+      say_(std::move(say)),
+      strategy_(strategy) {
   record_.funnel = funnel;
   if (!routes_) return;
   const Box& workspace = prepared.world.workspace;
@@ -101,6 +113,68 @@ std::vector<int> EscapeSearch::route_blockers(const std::vector<Vec2>& x, const 
   say(fmt::format("  arrived robots in the way of robots {}: {} ({:.2f} s)", fmt::join(unarrived, ","),
                   blockers.empty() ? std::string("none") : fmt::format("{}", fmt::join(blockers, ",")), elapsed));
   return blockers;
+}
+
+// The portfolio's attempts before Alg. 2 (DESIGN §2). First every unarrived robot alone, briefly, with
+// EST: those whose cheapest route passes no other robot (stuck on the obstacles alone) first, then the
+// others (an escape that makes progress may exist without a way to the goal: a field of posts' robots
+// got theirs in milliseconds). Then the clusters of robots in each other's way (deadlock_cluster.hpp,
+// closed under "on my route"), with RRT-Connect to the goals and a budget of several MPTimeouts (a
+// cluster's joint space is narrow and RRT-Connect's iterations are cheap there: 1.4e6 of them, 1.2 s,
+// crossed a 4-robot junction, where eight single-robot EST calls of Alg. 2 had spent 29 s). Every
+// subset tried is remembered in `tried` with its budget, so Alg. 2 does not repeat it.
+std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<Vec2>& x, const std::vector<bool>& arrived,
+                                                    std::set<Tried>& tried) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::map<std::size_t, std::vector<int>> passes;  // robot → the robots on its cheapest route
+  const auto route_passes = [&](std::size_t i) -> const std::vector<int>& {
+    auto it = passes.find(i);
+    if (it != passes.end()) return it->second;
+    std::vector<int> on_route;
+    if (routes_) {
+      std::vector<int> robot_of;
+      const RouteObstacles others = route_obstacles(x, i, {static_cast<int>(i)}, &robot_of);
+      for (int k : route_grid(i).blockers(x[i], goals_[i], others)) on_route.push_back(robot_of[static_cast<std::size_t>(k)]);
+    }
+    return passes.emplace(i, std::move(on_route)).first->second;
+  };
+  std::vector<int> unarrived;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!arrived[i]) unarrived.push_back(static_cast<int>(i));
+  }
+  const auto goal_distance = [&](int i) { return (x[static_cast<std::size_t>(i)] - goals_[static_cast<std::size_t>(i)]).norm(); };
+  std::stable_sort(unarrived.begin(), unarrived.end(), [&](int a, int b) { return goal_distance(a) < goal_distance(b); });
+  // Free routes first, then the others, each group nearest its goal first.
+  std::vector<int> free_route, singles;
+  for (int i : unarrived) (route_passes(static_cast<std::size_t>(i)).empty() ? free_route : singles).push_back(i);
+  singles.insert(singles.begin(), free_route.begin(), free_route.end());
+  const std::vector<std::vector<int>> clusters = deadlock_clusters(
+      {x, goals_, radii_, arrived, [&](std::size_t i) { return route_passes(i); }}, kClusterMaxRobots, kClustersPerDeadlock);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  record_.planning_time_s += elapsed;
+  say(fmt::format("  robots whose route passes no other robot: {}; clusters in each other's way: {} ({:.2f} s)",
+                  free_route.empty() ? std::string("none") : fmt::format("{}", fmt::join(free_route, ",")),
+                  clusters.empty() ? std::string("none") : fmt::format("{}", fmt::join(clusters, " ")), elapsed));
+
+  const double timeout = params_.executive.planner_initial_timeout_s;
+  const auto run = [&](const std::vector<int>& subset, double limit, PlannerAlgorithm algorithm, double range,
+                       double min_step) -> std::optional<EscapeMotion> {
+    const double remaining = params_.executive.planning_budget_s - record_.planning_time_s;
+    if (remaining <= 0.0) return std::nullopt;
+    tried.insert({subset, limit});
+    return attempt(t, x, {subset, std::min(limit, remaining), algorithm, range, min_step});
+  };
+  for (int i : singles) {
+    if (auto motion = run({i}, kSingleTimeoutFraction * timeout, PlannerAlgorithm::kEst, params_.executive.est_range_m, params_.executive.est_min_step_fraction)) {
+      return motion;
+    }
+  }
+  for (const std::vector<int>& cluster : clusters) {
+    if (auto motion = run(cluster, kClusterTimeoutFactor * timeout, PlannerAlgorithm::kRrtConnect, params_.executive.centralized_range_m, 1.0)) {
+      return motion;
+    }
+  }
+  return std::nullopt;
 }
 
 EscapeProblem EscapeSearch::problem_for(const std::vector<Vec2>& x, const std::vector<int>& subset) const {
@@ -202,6 +276,10 @@ std::optional<EscapeMotion> EscapeSearch::after_deadlock(double t, const std::ve
   const std::size_t n = x.size();
   std::vector<bool> arrived(n);
   for (std::size_t i = 0; i < n; ++i) arrived[i] = (x[i] - goals_[i]).norm() <= params_.executive.goal_tolerance_m;
+  std::set<Tried> tried;
+  if (strategy_.clusters_first) {
+    if (auto motion = portfolio(t, x, arrived, tried)) return motion;
+  }
   EscapeSchedule schedule(x, goals_, arrived, static_cast<std::size_t>(params_.executive.planner_initial_robots),
                           params_.executive.planner_initial_timeout_s, std::max<std::size_t>(8, 2 * n),
                           [&] { return route_blockers(x, arrived); });
@@ -211,7 +289,8 @@ std::optional<EscapeMotion> EscapeSearch::after_deadlock(double t, const std::ve
       planning_exhausted_ = true;
       return std::nullopt;
     }
-    auto motion = attempt(t, x, {next->robots, std::min(next->time_limit_s, remaining), PlannerAlgorithm::kEst,
+    if (tried.contains({next->robots, next->time_limit_s})) continue;  // the portfolio's, already refused
+    auto motion = attempt(t, x, {next->robots, std::min(next->time_limit_s, remaining), strategy_.subsets,
                                  params_.executive.est_range_m, params_.executive.est_min_step_fraction});
     if (motion) return motion;
   }

@@ -16,10 +16,18 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 namespace certnav {
+
+/// \brief How the hybrid plans at a deadlock: Alg. 2's subsets with `subsets` (EST: the paper's), after
+/// the portfolio's attempts when `clusters_first` (EscapeSearch::portfolio).
+struct EscapeStrategy {
+  PlannerAlgorithm subsets = PlannerAlgorithm::kEst;
+  bool clusters_first = false;
+};
 
 class EscapeSearch {
  public:
@@ -27,8 +35,9 @@ class EscapeSearch {
   /// \param routes judge approximate escapes by route distance and move blockers first (the hybrid
   /// method; the centralized baseline keeps the Euclidean judgement).
   /// \throws InputError when executive.route_cell_m would need an unreasonably large grid.
+  /// \param strategy the planner of Alg. 2's subsets, and whether the deadlock's clusters are tried first.
   EscapeSearch(const PreparedScene& prepared, Funnel funnel, bool routes, std::uint64_t seed, std::vector<MonitorEvent>& events,
-               Progress say);
+               Progress say, EscapeStrategy strategy = {});
 
   /// \brief Alg. 2 at a deadlock at time t with the robots at x: the escape to run, or none.
   std::optional<EscapeMotion> after_deadlock(double t, const std::vector<Vec2>& x);
@@ -57,6 +66,11 @@ class EscapeSearch {
   [[nodiscard]] RouteObstacles route_obstacles(const std::vector<Vec2>& x, std::size_t robot, const std::vector<int>& moving,
                                                std::vector<int>* robot_of = nullptr) const;
   std::vector<int> route_blockers(const std::vector<Vec2>& x, const std::vector<bool>& arrived);
+  /// A subset and the budget it was given at this deadlock.
+  using Tried = std::pair<std::vector<int>, double>;
+  /// The portfolio's attempts before Alg. 2: the robots whose route passes no other robot alone (EST),
+  /// then the clusters of robots in each other's way (RRT-Connect); each one tried is added to `tried`.
+  std::optional<EscapeMotion> portfolio(double t, const std::vector<Vec2>& x, const std::vector<bool>& arrived, std::set<Tried>& tried);
   void say(const std::string& line) const {
     if (say_) say_(line);
   }
@@ -72,6 +86,7 @@ class EscapeSearch {
   std::vector<Vec2> goals_;
   std::vector<MonitorEvent>& events_;
   Progress say_;
+  EscapeStrategy strategy_;
   ExecutiveRecord record_;
   bool planning_exhausted_ = false;  // the run's planning budget (executive.planning_budget_s) is spent
   bool escapes_exhausted_ = false;   // the run executed executive.max_escapes escapes

@@ -137,7 +137,9 @@ RunManifest run_manifest(const Scene& scene, const World& world, const RunDescri
   if (world.map_header) input("map_image", world.map_header->image_file);
   m.method = run.method;
   m.law = run.law == ControlLaw::kPrinted ? "printed" : "corrected";
-  m.planner = run.method == Method::kCentralized ? run.planner : "";
+  // The hybrid's planner is written when it is not the paper's EST (whose runs wrote none before the
+  // hybrid had a choice, and `check --rerun` reads none as EST).
+  m.planner = run.method == Method::kCentralized || (run.method == Method::kHybrid && run.planner != "est") ? run.planner : "";
   m.seed = run.seed;
   m.robots = run.robots;
   m.timeout_s = run.timeout_s;

@@ -18,6 +18,13 @@ void say(const LineSink& sink, const std::string& line) {
   if (sink) sink(line);
 }
 
+// The planner a request names, or its method's default: the portfolio for the hybrid, the paper's EST
+// for the centralized baseline.
+std::string planner_of(const RunRequest& request) {
+  if (!request.planner.empty()) return request.planner;
+  return request.method == "hybrid" ? "portfolio" : "est";
+}
+
 // The names of the request, checked before any work (the command line admits only these already).
 SimulationOptions options_of(const RunRequest& request) {
   SimulationOptions options;
@@ -28,10 +35,15 @@ SimulationOptions options_of(const RunRequest& request) {
     throw InputError("(request)", "law", "corrected or printed, got \"" + request.law + "\"");
   }
   options.law = request.law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected;
-  if (request.planner != "est" && request.planner != "rrt-connect") {
-    throw InputError("(request)", "planner", "est or rrt-connect, got \"" + request.planner + "\"");
+  const std::string planner = planner_of(request);
+  if (planner != "est" && planner != "rrt-connect" && planner != "portfolio") {
+    throw InputError("(request)", "planner", "est, rrt-connect or portfolio, got \"" + request.planner + "\"");
   }
-  options.planner = request.planner == "est" ? PlannerAlgorithm::kEst : PlannerAlgorithm::kRrtConnect;
+  if (planner == "portfolio" && options.method == Method::kCentralized) {
+    throw InputError("(request)", "planner", "est or rrt-connect for the centralized baseline (portfolio is the hybrid's), got \"portfolio\"");
+  }
+  options.planner = planner == "rrt-connect" ? PlannerAlgorithm::kRrtConnect : PlannerAlgorithm::kEst;
+  options.clusters_first = planner == "portfolio";
   options.seed = request.seed;
   return options;
 }
@@ -71,8 +83,8 @@ CompletedRun simulate_run(const RunRequest& request, const LineSink& progress, c
   RunDescription run;
   run.method = options.method;
   run.law = options.law;
-  // The hybrid's escapes use EST whatever --planner says; the field method plans nothing.
-  run.planner = options.method == Method::kField ? "" : (options.method == Method::kHybrid ? "est" : request.planner);
+  // The field method plans nothing.
+  run.planner = options.method == Method::kField ? "" : planner_of(request);
   run.seed = request.seed;
   run.wall_time_s = wall;
   run.cover = &prepared.cover;

@@ -25,7 +25,9 @@ struct RunRequest {
   std::optional<double> planning_budget_s;  ///< replaces executive.planning_budget_s
   std::string out = "certnav-run";          ///< the run directory
   std::string law = "corrected";            ///< corrected or printed
-  std::string planner = "est";              ///< the centralized baseline's planner: est or rrt-connect
+  /// est, rrt-connect or portfolio (hybrid only); empty: the method's default (hybrid: portfolio, the
+  /// centralized baseline: est). The hybrid with est is the paper's Alg. 2.
+  std::string planner;
   bool plain_trace = false;                 ///< trace.csv instead of trace.csv.gz
   /// Versions of libraries the caller links and sim does not (the command line's TBB), for summary.json.
   nlohmann::json caller_versions = nlohmann::json::object();

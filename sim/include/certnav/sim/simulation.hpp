@@ -24,7 +24,11 @@ struct SimulationOptions {
   Method method = Method::kField;
   ControlLaw law = ControlLaw::kCorrected;
   std::uint64_t seed = 1;
-  PlannerAlgorithm planner = PlannerAlgorithm::kEst;  ///< the centralized baseline's planner (escapes use EST)
+  /// The centralized baseline's planner, and the planner of the hybrid's subsets (Alg. 2; EST is the paper's).
+  PlannerAlgorithm planner = PlannerAlgorithm::kEst;
+  /// The hybrid's portfolio (`--planner portfolio`): at each deadlock, RRT-Connect first on the clusters of
+  /// robots in each other's way (planner/deadlock_cluster.hpp), then Alg. 2 with `planner`.
+  bool clusters_first = false;
   /// Progress lines for a person watching (deadlocks, escapes, every 100 s simulated); may be empty.
   std::function<void(const std::string&)> progress;
 };
