@@ -47,10 +47,12 @@ struct BenchOptions {
   std::string shard;
   std::string out = "certnav-bench";
   double centralized_budget_s = 2.0;  // = 2e5 EST iterations at the default est_iterations_per_s
+  double rrt_connect_budget_s = 60.0;  // the tuned centralized RRT-Connect's cap
   double wall_cap_s = 600.0;
   bool keep_traces = false;
   std::vector<std::string> merge;
   std::map<std::string, fs::path> scene_files;  ///< each scene's file, by the name its records carry (check_scenes)
+  std::map<std::string, std::size_t> scene_robots;  ///< each scene's robot count, by the same name
 };
 
 const std::vector<std::string> kPaperScenes{"scene1", "willow-garage", "mit-building31", "mit-stata-basement", "ut-gdc-3ne"};
@@ -81,8 +83,12 @@ std::vector<BenchRunSpec> sweep(const BenchOptions& o) {
   const auto [k, n] = o.shard.empty() ? std::pair<std::size_t, std::size_t>{1, 1} : parse_shard(o.shard);
   std::size_t index = 0;
   for (const std::string& scene : o.scenes) {
+    // The paper's counts on the paper's scenes, every robot of any other scene.
+    const std::string name = fs::path(scene).stem().string();
     std::vector<std::size_t> counts = o.robots;
-    if (counts.empty()) counts = fs::path(scene).stem() == "scene1" ? std::vector<std::size_t>{4, 8, 12} : std::vector<std::size_t>{5, 10, 15};
+    if (counts.empty() && name == "scene1") counts = {4, 8, 12};
+    if (counts.empty() && std::find(kPaperScenes.begin(), kPaperScenes.end(), name) != kPaperScenes.end()) counts = {5, 10, 15};
+    if (counts.empty()) counts = {o.scene_robots.at(name)};
     for (std::size_t robots : counts) {
       for (const std::string& method : o.methods) {
         for (std::uint64_t s = o.first_seed; s < o.first_seed + o.seeds; ++s, ++index) {
@@ -100,7 +106,22 @@ nlohmann::json sweep_description(const BenchOptions& o) {
   return {{"format", "certnav-bench/1"},     {"scenes", scenes},           {"robots", o.robots},
           {"methods", o.methods},            {"seeds", o.seeds},           {"first_seed", o.first_seed},
           {"shard", o.shard},                {"centralized_planning_budget_s", o.centralized_budget_s},
+          {"rrt_connect_planning_budget_s", o.rrt_connect_budget_s},
           {"wall_cap_s", o.wall_cap_s}};
+}
+
+// A bench method is a configuration of `certnav simulate`: the hybrid with its default planner (the
+// portfolio) or the paper's EST, the centralized baseline as the paper ran it (EST, a 2 s MPTimeout) or
+// tuned (RRT-Connect, 60 s), or the field alone.
+const std::vector<std::string> kBenchMethods{"hybrid", "hybrid-est", "centralized", "centralized-rrt-connect", "field"};
+
+std::vector<std::string> method_arguments(const std::string& method, const BenchOptions& o) {
+  if (method == "hybrid-est") return {"--method", "hybrid", "--planner", "est"};
+  if (method == "centralized") return {"--method", "centralized", "--planning-budget", fmt::format("{}", o.centralized_budget_s)};
+  if (method == "centralized-rrt-connect") {
+    return {"--method", "centralized", "--planner", "rrt-connect", "--planning-budget", fmt::format("{}", o.rrt_connect_budget_s)};
+  }
+  return {"--method", method};
 }
 
 BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::path& runs_dir) {
@@ -110,13 +131,9 @@ BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::p
   // The children execute this very program (/proc/self/exe), even when its file is rebuilt or deleted
   // during the sweep: one sweep, one binary (resolving the path instead failed once the file was replaced).
   // The very file the sweep was given (a record keeps only its name).
-  std::vector<std::string> args{"/proc/self/exe", "-q", "simulate", o.scene_files.at(spec.scene).string(),
-                                "--robots", std::to_string(spec.robots), "--method", spec.method, "--seed",
-                                std::to_string(spec.seed), "--out", dir.string()};
-  if (spec.method == "centralized") {
-    args.push_back("--planning-budget");
-    args.push_back(fmt::format("{}", o.centralized_budget_s));
-  }
+  std::vector<std::string> args{"/proc/self/exe", "-q", "simulate", o.scene_files.at(spec.scene).string(), "--robots",
+                                std::to_string(spec.robots), "--seed", std::to_string(spec.seed), "--out", dir.string()};
+  for (const std::string& arg : method_arguments(spec.method, o)) args.push_back(arg);
   const auto t0 = std::chrono::steady_clock::now();
   const int code = run_child(args, fs::path(dir.string() + ".log"), o.wall_cap_s);
   BenchRecord r;
@@ -218,10 +235,15 @@ class Progress {
 // The sweep's options on the command line (into `o`, which the runner reads when the command runs).
 void add_bench_options(CLI::App* cmd, BenchOptions& o) {
   cmd->add_option("--scene", o.scenes, "Bundled scene name or a scene .json (repeatable; default: the paper's five)");
-  cmd->add_option("--robots", o.robots, "Robot counts for every scene (default: 4 8 12 on scene1, 5 10 15 on floor plans)")
+  cmd->add_option("--robots", o.robots,
+                  "Robot counts for every scene (default: 4 8 12 on scene1, 5 10 15 on the paper's floor plans, all of any other "
+                  "scene's robots)")
       ->check(at_least_one());
-  cmd->add_option("--method", o.methods, "Methods (repeatable): hybrid, centralized, field")
-      ->check(CLI::IsMember({"hybrid", "centralized", "field"}))
+  cmd->add_option("--method", o.methods,
+                  "Methods (repeatable): hybrid (its default planner, the portfolio), hybrid-est (the paper's Alg. 2 with EST), "
+                  "centralized (the paper's baseline: EST, --centralized-budget), centralized-rrt-connect (RRT-Connect, "
+                  "--rrt-connect-budget), field")
+      ->check(CLI::IsMember(kBenchMethods))
       ->capture_default_str();
   cmd->add_option("--seeds", o.seeds, "Seeds per configuration")->check(at_least_one())->capture_default_str();
   cmd->add_option("--first-seed", o.first_seed, "First seed")->capture_default_str();
@@ -229,6 +251,9 @@ void add_bench_options(CLI::App* cmd, BenchOptions& o) {
   cmd->add_option("--shard", o.shard, "K/N: run only the K-th of N interleaved parts (cluster arrays)");
   cmd->add_option("--centralized-budget", o.centralized_budget_s,
                   "Planning cap of the centralized baseline [s of MPTimeout: x executive.est_iterations_per_s EST iterations]")
+      ->check(positive_number())
+      ->capture_default_str();
+  cmd->add_option("--rrt-connect-budget", o.rrt_connect_budget_s, "Planning cap of centralized-rrt-connect [s of MPTimeout]")
       ->check(positive_number())
       ->capture_default_str();
   cmd->add_option("--wall-cap", o.wall_cap_s, "Wall-clock cap per run [s]; a run that hits it counts as failed")
@@ -263,8 +288,9 @@ void check_scenes(BenchOptions& o) {
     std::error_code error;  // a name the file system refuses is bad input too
     const fs::path file = scene_path(s);
     if (!fs::exists(file, error)) throw InputError("(command line)", "--scene", "a bundled scene name or a scene .json file", s);
-    (void)load_scene(file.string());  // InputError naming the file and the field
+    const Scene scene = load_scene(file.string());  // InputError naming the file and the field
     const std::string name = file.stem().string();
+    o.scene_robots[name] = scene.robots.size();
     const auto [known, added] = o.scene_files.emplace(name, file);
     if (!added && known->second != file) {
       throw InputError("(command line)", "--scene", "scenes with different file names (records are named after the file)",

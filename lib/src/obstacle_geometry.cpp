@@ -42,6 +42,25 @@ Epick::Point_2 filtered(const Vec2& p) { return {p.x(), p.y()}; }
 // lazy kernel's, bit for bit. The rounding mode is switched only around the interval computation, as
 // the lazy kernel does (the callers' square roots and outward roundings run to nearest, as before).
 using IntervalKernel = CGAL::Simple_cartesian<CGAL::Interval_nt<false>>;
+
+// A double-precision distance `approx` (of points whose coordinates are at most `scale` in magnitude) is
+// within this of the real one: 1e-9 m plus 1e-12 relative, far more than its rounding.
+double rounding_margin(double approx, double scale) { return 1e-9 + 1e-12 * (std::fabs(approx) + scale); }
+
+// The obstacle's distance from a query, in double precision, certainly exceeds `bound` (an enclosure's
+// upper end): the circle's enclosure could not change a minimum of enclosures (keep_min), so it is
+// skipped before its interval computation and the result is the same to the bit.
+bool certainly_beyond(double approx, double scale, double bound) { return approx - rounding_margin(approx, scale) > bound; }
+
+double magnitude(const Vec2& p) { return std::max(std::fabs(p.x()), std::fabs(p.y())); }
+
+// min over s in [0, 1] of ‖p − (a + s(b − a))‖ in double precision.
+double approx_point_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double len2 = d.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * d - p).norm();
+}
 IntervalKernel::Point_2 interval_point(const Vec2& p) { return {p.x(), p.y()}; }
 
 std::pair<double, double> squared_distance_interval(const Vec2& p, const Vec2& q) {
@@ -141,6 +160,12 @@ struct ObstacleGeometry::Impl {
   }
 
   [[nodiscard]] bool circle_contains(const Disc& c, const Vec2& p) const {
+    // Far from the rim, double precision decides as the intervals would (a relative 1e-12 is a thousand
+    // times their width); near it, the intervals, and where they overlap, the exact kernel.
+    const double approx_d2 = (p - c.center).squaredNorm();
+    const double approx_r2 = c.radius_m * c.radius_m;
+    if (approx_d2 > approx_r2 * (1.0 + 1e-12)) return false;
+    if (approx_d2 < approx_r2 * (1.0 - 1e-12)) return true;
     {
       // Decided by intervals unless ‖p − c‖² and r² overlap; then exactly.
       const CGAL::Interval_nt<false>::Protector protect_rounding;
@@ -216,8 +241,11 @@ struct ObstacleGeometry::Impl {
       best.upper_m = hi;
     }
     if (!circles.empty()) {
+      const double scale = std::max(magnitude(a), magnitude(b));
       for (std::size_t k = 0; k < circles.size(); ++k) {
         const Disc& c = circles[k];
+        const double approx = approx_point_segment(c.center, a, b) - c.radius_m;
+        if (certainly_beyond(approx, scale + magnitude(c.center) + c.radius_m, best.upper_m)) continue;
         const auto [lo, hi] = detail::sqrt_enclosure(squared_distance_interval(c.center, a, b));
         keep_min(best, {std::max(0.0, detail::down(lo - c.radius_m)), std::max(0.0, detail::up(hi - c.radius_m)), -1,
                         static_cast<int>(k)});
@@ -288,6 +316,8 @@ DistanceBound ObstacleGeometry::boundary_distance(const Vec2& p) const {
   DistanceBound best = m.segments_boundary_distance(p);
   for (std::size_t k = 0; k < m.circles.size(); ++k) {
     const Disc& c = m.circles[k];
+    const double approx = std::fabs((p - c.center).norm() - c.radius_m);
+    if (certainly_beyond(approx, magnitude(p) + magnitude(c.center) + c.radius_m, best.upper_m)) continue;
     const auto [lo, hi] = detail::sqrt_enclosure(squared_distance_interval(p, c.center));
     // |‖p − c‖ − r| from the enclosure [lo, hi] of ‖p − c‖.
     const double a = detail::down(lo - c.radius_m);
@@ -377,6 +407,8 @@ DistanceBound ObstacleGeometry::distance_among(const Vec2& p, const std::vector<
   }
   for (std::size_t k = 0; k < m.circles.size(); ++k) {
     const Disc& c = m.circles[k];
+    const double approx = (p - c.center).norm() - c.radius_m;
+    if (certainly_beyond(approx, magnitude(p) + magnitude(c.center) + c.radius_m, best.upper_m)) continue;
     const auto [lo, hi] = detail::sqrt_enclosure(squared_distance_interval(p, c.center));
     keep_min(best, {std::max(0.0, detail::down(lo - c.radius_m)), std::max(0.0, detail::up(hi - c.radius_m)), -1, static_cast<int>(k)});
   }

@@ -21,6 +21,8 @@ namespace {
 constexpr std::size_t kClusterMaxRobots = 6;
 constexpr std::size_t kClustersPerDeadlock = 3;
 constexpr double kClusterTimeoutFactor = 8.0;
+// The clusters' first, short call: a quarter of MPTimeout (door swaps and corridors crossed within it).
+constexpr double kClusterFirstFraction = 0.25;
 // The portfolio's first look at each robot alone: an eighth of MPTimeout (EST finds a single robot's
 // escape in milliseconds when there is one; Alg. 2 gives it the whole MPTimeout later).
 constexpr double kSingleTimeoutFraction = 0.125;
@@ -115,14 +117,17 @@ std::vector<int> EscapeSearch::route_blockers(const std::vector<Vec2>& x, const 
   return blockers;
 }
 
-// The portfolio's attempts before Alg. 2 (DESIGN §2). First every unarrived robot alone, briefly, with
-// EST: those whose cheapest route passes no other robot (stuck on the obstacles alone) first, then the
-// others (an escape that makes progress may exist without a way to the goal: a field of posts' robots
-// got theirs in milliseconds). Then the clusters of robots in each other's way (deadlock_cluster.hpp,
-// closed under "on my route"), with RRT-Connect to the goals and a budget of several MPTimeouts (a
-// cluster's joint space is narrow and RRT-Connect's iterations are cheap there: 1.4e6 of them, 1.2 s,
-// crossed a 4-robot junction, where eight single-robot EST calls of Alg. 2 had spent 29 s). Every
-// subset tried is remembered in `tried` with its budget, so Alg. 2 does not repeat it.
+// The portfolio's attempts before Alg. 2 (DESIGN §2), cheap ones first, each kind where it is strong:
+// 1. the clusters of robots in each other's way (deadlock_cluster.hpp, closed under "on my route"),
+//    RRT-Connect to their goals with a short budget: a door swap or a corridor crossing is a narrow
+//    joint space where RRT-Connect's iterations are cheap (6 robots through a door: 1.2e4 of them);
+// 2. every unarrived robot alone, briefly, with EST: first those whose cheapest route passes no other
+//    robot (stuck on the obstacles alone), then the others (an escape with progress may exist without
+//    a way to the goal: a field of posts' robots got theirs in milliseconds, where RRT-Connect on the
+//    cluster of six timed out);
+// 3. the clusters again with several MPTimeouts (a 4-robot junction took 1.4e6 iterations, 1.2 s,
+//    where Alg. 2's eight single-robot EST calls had spent 29 s).
+// Every subset tried is remembered in `tried` with its budget, so Alg. 2 does not repeat it.
 std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<Vec2>& x, const std::vector<bool>& arrived,
                                                     std::set<Tried>& tried) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -164,16 +169,21 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
     tried.insert({subset, limit});
     return attempt(t, x, {subset, std::min(limit, remaining), algorithm, range, min_step});
   };
+  const auto clusters_with = [&](double limit) -> std::optional<EscapeMotion> {
+    for (const std::vector<int>& cluster : clusters) {
+      if (tried.contains({cluster, limit})) continue;
+      if (auto motion = run(cluster, limit, PlannerAlgorithm::kRrtConnect, params_.executive.centralized_range_m, 1.0)) return motion;
+    }
+    return std::nullopt;
+  };
+  if (auto motion = clusters_with(kClusterFirstFraction * timeout)) return motion;
   for (int i : singles) {
-    if (auto motion = run({i}, kSingleTimeoutFraction * timeout, PlannerAlgorithm::kEst, params_.executive.est_range_m, params_.executive.est_min_step_fraction)) {
+    if (auto motion = run({i}, kSingleTimeoutFraction * timeout, PlannerAlgorithm::kEst, params_.executive.est_range_m,
+                          params_.executive.est_min_step_fraction)) {
       return motion;
     }
   }
-  for (const std::vector<int>& cluster : clusters) {
-    if (auto motion = run(cluster, kClusterTimeoutFactor * timeout, PlannerAlgorithm::kRrtConnect, params_.executive.centralized_range_m, 1.0)) {
-      return motion;
-    }
-  }
+  if (auto motion = clusters_with(kClusterTimeoutFactor * timeout)) return motion;
   return std::nullopt;
 }
 
