@@ -240,7 +240,8 @@ std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Ve
   const EscapePlan plan =
       plan_escape(problem, {c.algorithm, c.time_limit_s, params_.executive.est_iterations_per_s, c.range_m, c.min_step_fraction});
   record_.planning_time_s += plan.planning_time_s;
-  PlannerCall call{t, c.subset, c.time_limit_s, plan.planning_time_s, plan.status, -1, false};
+  PlannerCall call{t, c.subset, c.time_limit_s, plan.planning_time_s, plan.status, -1, false,
+                   strategy_.clusters_first ? planner_name(c.algorithm) : ""};
   if (!plan.found) {
     say(fmt::format("  {} on robots {} ({:g} s budget): {} after {:.2f} s", planner_name(c.algorithm), fmt::join(c.subset, ","),
                     c.time_limit_s, plan.status, plan.planning_time_s));

@@ -26,6 +26,7 @@ nlohmann::json planner_calls_json(const ExecutiveRecord& e, const nlohmann::json
                      {"status", c.status},
                      {"certificate", c.certificate >= 0 ? nlohmann::json(certificates[static_cast<std::size_t>(c.certificate)]) : nlohmann::json(nullptr)},
                      {"executed", c.executed}});
+    if (!c.planner.empty()) calls.back()["planner"] = c.planner;
   }
   return calls;
 }

@@ -60,6 +60,8 @@ struct PlannerCall {
   std::string status;
   int certificate = -1;  ///< index into ExecutiveRecord::certificates, when a path was certified or rejected
   bool executed = false;
+  /// The call's planner, where a run mixes them (the portfolio); empty where the run's planner made every call.
+  std::string planner;
 };
 
 /// \brief What the executive planned, certified and ran (empty for Method::kField).

@@ -1,0 +1,68 @@
+// `--planner` of the hybrid: the portfolio (the default) plans a junction's crossing as one cluster,
+// the paper's EST schedule stays what it was (its manifests name no planner, as before the choice
+// existed, and `check --rerun` reproduces them), and the choices are bad input where they do not apply.
+#include "test_utilities/run_certnav.hpp"
+#include "test_utilities/temp_dir.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace certnav {
+namespace {
+
+using test::run_certnav;
+using test::TempDir;
+
+nlohmann::json read_json(const std::filesystem::path& path) { return nlohmann::json::parse(test::read_text(path)); }
+
+const std::string kTight = std::string(CERTNAV_SCENES_DIR) + "/tight/";
+
+TEST(EscapePlannerChoice, ThePortfolioCrossesAJunctionWithOneClusterOfAllFourRobots) {
+  TempDir dir;
+  const auto run = run_certnav({"-q", "simulate", kTight + "junction-4.json", "--method", "hybrid", "--out", (dir / "run").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json s = read_json(dir / "run" / "summary.json");
+  EXPECT_EQ(s["planner"], "portfolio");
+  EXPECT_EQ(read_json(dir / "run" / "manifest.json")["invocation"]["planner"], "portfolio");
+  // Every robot's route passes the others: no robot alone can get through, the four together can.
+  nlohmann::json executed;
+  for (const auto& call : s["planner_calls"]) {
+    EXPECT_TRUE(call["planner"] == "est" || call["planner"] == "rrt-connect") << call;
+    if (call["executed"].get<bool>() && executed.is_null()) executed = call;
+  }
+  ASSERT_FALSE(executed.is_null());
+  EXPECT_EQ(executed["robots"], nlohmann::json::array({0, 1, 2, 3}));
+  EXPECT_EQ(executed["planner"], "rrt-connect");
+  // The checker recomputes the run, the portfolio's invocation included.
+  const auto check = run_certnav({"check", (dir / "run").string(), "--rerun"});
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+}
+
+TEST(EscapePlannerChoice, ThePapersEstWritesWhatItWroteBeforeTheChoiceAndRerunsToTheSameBytes) {
+  TempDir dir;
+  const auto run = run_certnav(
+      {"-q", "simulate", kTight + "door-swap-3.json", "--method", "hybrid", "--planner", "est", "--out", (dir / "run").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json s = read_json(dir / "run" / "summary.json");
+  EXPECT_EQ(s["planner"], "est");
+  EXPECT_EQ(read_json(dir / "run" / "manifest.json")["invocation"]["planner"], "");
+  for (const auto& call : s["planner_calls"]) EXPECT_FALSE(call.contains("planner")) << call;
+  const auto check = run_certnav({"check", (dir / "run").string(), "--rerun"});
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+}
+
+TEST(EscapePlannerChoice, ThePortfolioIsTheHybridsOnly) {
+  TempDir dir;
+  const auto run = run_certnav({"simulate", kTight + "door-swap-3.json", "--method", "centralized", "--planner", "portfolio", "--out",
+                                (dir / "run").string()});
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("portfolio is the hybrid's"), std::string::npos) << run.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "run" / "summary.json"));
+  const auto unknown = run_certnav({"simulate", kTight + "door-swap-3.json", "--planner", "prm", "--out", (dir / "run2").string()});
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+}
+
+}  // namespace
+}  // namespace certnav
