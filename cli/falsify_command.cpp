@@ -166,6 +166,7 @@ nlohmann::json history_line(std::size_t k, const SearchPoint& p) {
           {"phase", phase_name(p.phase)},
           {"z", p.z},
           {"margin", number_or_null(p.reading.margin)},
+          {"between_steps_bound", number_or_null(p.reading.between_steps_bound)},
           {"violation", p.reading.violation},
           {"admissible", p.reading.admissible},
           {"status", p.reading.status},
@@ -186,8 +187,11 @@ std::string verdict_line(const FalsifySearchResult& r, const FalsifyOptions& o, 
     return fmt::format("{}violation found after {} of {} runs: the monitors flagged run {} ({}, {} margin {:.6g}); worst case in {}",
                        label, *r.first_violation + 1, o.budget, r.worst, w.reading.status, o.objective, w.reading.margin, worst);
   }
-  return fmt::format("{}no violation in {} runs, worst {} margin {:.6g} (run {}, {}); worst case in {}", label, r.history.size(),
-                     o.objective, w.reading.margin, r.worst, w.reading.status, worst);
+  const std::string bound = std::isfinite(w.reading.between_steps_bound)
+                                ? fmt::format(", its clearance bound between steps {:.6g}", w.reading.between_steps_bound)
+                                : std::string();
+  return fmt::format("{}no violation in {} runs, worst {} margin {:.6g} (run {}, {}{}); worst case in {}", label, r.history.size(),
+                     o.objective, w.reading.margin, r.worst, w.reading.status, bound, worst);
 }
 
 nlohmann::json falsify_summary(const FalsifySearchResult& r, const FalsifyOptions& o, const Scene& base,
@@ -209,7 +213,8 @@ nlohmann::json falsify_summary(const FalsifySearchResult& r, const FalsifyOption
           {"timeout_s", o.timeout_s ? nlohmann::json(*o.timeout_s) : nlohmann::json(nullptr)},
           {"violation", r.first_violation.has_value()},
           {"first_violation_run", r.first_violation ? nlohmann::json(*r.first_violation) : nlohmann::json(nullptr)},
-          {"worst", {{"run", r.worst}, {"margin", number_or_null(w.reading.margin)}, {"status", w.reading.status}, {"dir", "worst"}}},
+          {"worst", {{"run", r.worst}, {"margin", number_or_null(w.reading.margin)},
+                     {"between_steps_bound", number_or_null(w.reading.between_steps_bound)}, {"status", w.reading.status}, {"dir", "worst"}}},
           {"verdict", r.first_violation ? "violation found" : "no violation"},
           {"wall_time_s", wall_s}};
 }
@@ -244,6 +249,7 @@ int run_falsify(const FalsifyOptions& o) {
   search.budget = o.budget;
   search.seed = o.seed;
   search.random_only = o.search == "random";
+  search.block = 2 + 4 * space.harmonics;
   const auto listen = [&](const std::vector<SearchPoint>& history, std::size_t first_new) {
     write_file_atomically(out / "runs.jsonl", history_text(history));
     for (std::size_t k = first_new; k < history.size(); ++k) {

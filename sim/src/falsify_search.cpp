@@ -201,6 +201,23 @@ std::vector<std::vector<double>> latin_hypercube(SeededUniform& uniform, std::si
   return points;
 }
 
+// Every other point (the first, the third, …) with each block of `block` = 2 + 4H coordinates scaled to
+// largest |coordinate| 1 + 2H, the number of vector terms (c_i, a_ik, b_ik) in h_i: then h_i(t) reaches the
+// saturation unless its terms nearly cancel, so ‖f_i‖ = A‖v_i‖ (falsify.hpp: FalsifySearchOptions::block).
+void extremal_points(std::vector<std::vector<double>>& points, std::size_t block) {
+  for (std::size_t k = 0; k < points.size(); k += 2) {
+    std::vector<double>& z = points[k];
+    const std::size_t b = block == 0 ? z.size() : block;
+    const double reach = block == 0 ? 1.0 : 0.5 * static_cast<double>(block);
+    for (std::size_t start = 0; start < z.size(); start += b) {
+      const auto first = z.begin() + static_cast<long>(start), last = z.begin() + static_cast<long>(std::min(z.size(), start + b));
+      double largest = 0.0;
+      for (auto v = first; v != last; ++v) largest = std::max(largest, std::abs(*v));
+      if (largest > 0.0) std::for_each(first, last, [&](double& v) { v *= reach / largest; });
+    }
+  }
+}
+
 // Runs `points` in batches of o.batch, stopping after the batch in which a violation appears.
 void run_batches(Ledger& ledger, const std::vector<std::vector<double>>& points, SearchPhase phase, std::size_t batch) {
   for (std::size_t k = 0; k < points.size() && !ledger.stopped(); k += batch) {
@@ -245,7 +262,9 @@ FalsifySearchResult falsify_search(std::size_t dimension, const FalsifySearchOpt
   }
   const auto explore = std::max<std::size_t>(
       1, std::min(o.budget, static_cast<std::size_t>(std::ceil(o.exploration_fraction * static_cast<double>(o.budget)))));
-  run_batches(ledger, latin_hypercube(uniform, explore, dimension), SearchPhase::kExplore, o.batch);
+  std::vector<std::vector<double>> explored = latin_hypercube(uniform, explore, dimension);
+  if (o.extremal_exploration) extremal_points(explored, o.block);
+  run_batches(ledger, explored, SearchPhase::kExplore, o.batch);
   // restarts from the explored points, best first, while a gradient and a step can be paid for
   std::vector<std::size_t> starts(ledger.history().size());
   std::iota(starts.begin(), starts.end(), 0);

@@ -57,10 +57,14 @@ MarginReading read_margin(const nlohmann::json& summary, FalsifyObjective object
   r.admissible = count_field(summary, f::kDisturbanceViolations) == 0;
   switch (objective) {
     case FalsifyObjective::kClearance:
-      // every clearance the safety monitor proved: at the rows and between them, obstacles and robots
-      r.margin = std::min({margin_field(summary, f::kMinClearanceObstacle), margin_field(summary, f::kMinClearanceRobot),
-                           margin_field(summary, f::kMinClearanceObstacleBetween),
-                           margin_field(summary, f::kMinClearanceRobotBetween)});
+      // the exact clearances at the trace rows, obstacles and robots. The between-steps lower bounds are
+      // kept apart (between_steps_bound): they measure how loose the bound is along a step as much as how
+      // close the robots came, so as the objective they drew the search to long steps (a 200-run search on
+      // Scene 1 ended at a bound of 1.3e-7 m where the rows' clearance was 4.5 mm). A bound that cannot be
+      // proven positive is still a violation: the safety monitor counts it.
+      r.margin = std::min(margin_field(summary, f::kMinClearanceObstacle), margin_field(summary, f::kMinClearanceRobot));
+      r.between_steps_bound =
+          std::min(margin_field(summary, f::kMinClearanceObstacleBetween), margin_field(summary, f::kMinClearanceRobotBetween));
       r.violation = count_field(summary, f::kSafetyViolations) > 0 || r.margin < 0.0;
       break;
     case FalsifyObjective::kFunnel:  // ρ − max_ℓ|e_ℓ| over the escape rows

@@ -80,6 +80,29 @@ TEST(FalsifyCommand, FindsACollisionCourseWhenLambdaExceedsWhatTheGainsTolerate)
   EXPECT_EQ(worst.at("disturbance_violations").get<long>(), 0);  // the input was admissible: the law failed
 }
 
+// runs to the first violation (budget + 1 when none)
+std::size_t runs_to_violation(const fs::path& out) {
+  const nlohmann::json s = read_json(out / "falsify.json");
+  return s.at("first_violation_run").is_null() ? s.at("budget_runs").get<std::size_t>() + 1
+                                               : s.at("first_violation_run").get<std::size_t>() + 1;
+}
+
+TEST(FalsifyCommand, FindsARareRunawayJustAboveTheToleratedLambdaSoonerThanRandomSearch) {
+  // λ = 16 (k_v = 10): two robots run away only under pushes near full strength in some directions (about
+  // one random draw in ten); the extremal half of the exploration puts its pushes there
+  TempDir dir;
+  const std::vector<std::string> args{"--robots", "2", "--method", "field", "--lambda", "16", "--harmonics", "0",
+                                      "--budget-runs", "20", "--timeout", "60", "--seed", "1"};
+  const RunResult r = falsify((dir.path() / "f").string(), args);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  expect_all_admissible(dir.path() / "f");
+  std::vector<std::string> random = args;
+  random.insert(random.end(), {"--search", "random"});
+  falsify((dir.path() / "r").string(), random);
+  EXPECT_LE(runs_to_violation(dir.path() / "f"), 20U);
+  EXPECT_LT(runs_to_violation(dir.path() / "f"), runs_to_violation(dir.path() / "r"));
+}
+
 TEST(FalsifyCommand, StressModeIsLabelledAndBreaksTheAssumptionItDeclares) {
   TempDir dir;
   const RunResult r = falsify((dir.path() / "f").string(), {"--robots", "1", "--method", "field", "--objective", "lyapunov", "--stress",

@@ -66,6 +66,58 @@ TEST(FalsifySearch, RefinementFindsASmallViolatingRegionThatExplorationMisses) {
   EXPECT_FALSE(falsify_search(6, o, counting(random_calls, 0.6)).first_violation.has_value());
 }
 
+// A violation only where every block of 2 coordinates is saturated (largest |z| >= 0.95), as a push must be
+// at full strength to run a robot away: ~1e-4 of the box for 4 blocks.
+MarginReading saturated_margin(const std::vector<double>& z) {
+  double weakest = 1e9;
+  for (std::size_t b = 0; b < z.size(); b += 2) weakest = std::min(weakest, std::max(std::abs(z[b]), std::abs(z[b + 1])));
+  MarginReading r;
+  r.margin = 0.95 - weakest;
+  r.violation = r.margin < 0.0;
+  return r;
+}
+
+TEST(FalsifySearch, ExplorationPutsEveryOtherPointOnTheSurfaceOfEachBlock) {
+  FalsifySearchOptions o;
+  o.budget = 10;
+  o.exploration_fraction = 1.0;
+  o.block = 6;  // H = 1: scaled to largest |coordinate| 1 + 2H = 3
+  const FalsifySearchResult r = falsify_search(12, o, [](const std::vector<std::vector<double>>& points) {
+    return std::vector<MarginReading>(points.size(), MarginReading{1.0, false, true, "success"});
+  });
+  ASSERT_EQ(r.history.size(), 10U);
+  for (std::size_t k = 0; k < r.history.size(); ++k) {
+    for (std::size_t b = 0; b < 12; b += 6) {
+      double largest = 0.0;
+      for (std::size_t j = b; j < b + 6; ++j) largest = std::max(largest, std::abs(r.history[k].z[j]));
+      if (k % 2 == 0) {
+        EXPECT_NEAR(largest, 3.0, 1e-12) << "point " << k;
+      } else {
+        EXPECT_LE(largest, 1.0) << "point " << k;  // the Latin hypercube's own point, inside the box
+      }
+    }
+  }
+}
+
+TEST(FalsifySearch, ExtremalExplorationFindsWhatOnlySaturatedInputsViolate) {
+  const BatchEvaluator evaluate = [](const std::vector<std::vector<double>>& points) {
+    std::vector<MarginReading> out;
+    for (const auto& z : points) out.push_back(saturated_margin(z));
+    return out;
+  };
+  FalsifySearchOptions o;
+  o.budget = 20;
+  o.block = 2;
+  const FalsifySearchResult found = falsify_search(8, o, evaluate);
+  ASSERT_TRUE(found.first_violation.has_value());
+  EXPECT_EQ(*found.first_violation, 0U);  // the first explored point is on every block's surface
+  o.random_only = true;
+  EXPECT_FALSE(falsify_search(8, o, evaluate).first_violation.has_value());
+  o.random_only = false;
+  o.extremal_exploration = false;  // without it the search is as blind as random here
+  EXPECT_FALSE(falsify_search(8, o, evaluate).first_violation.has_value());
+}
+
 TEST(FalsifySearch, StopsAfterTheBatchOfTheFirstViolation) {
   std::size_t calls = 0;
   FalsifySearchOptions o;
@@ -186,7 +238,8 @@ TEST(FalsifyMargins, ReadTheSummaryOfEachObjective) {
                       {"funnel_violations", 0},
                       {"lyapunov_max_excess", -0.3},
                       {"lyapunov_violations", 0}};
-  EXPECT_EQ(read_margin(s, FalsifyObjective::kClearance).margin, 0.05);
+  EXPECT_EQ(read_margin(s, FalsifyObjective::kClearance).margin, 0.1);  // the rows, not the between-steps bound
+  EXPECT_EQ(read_margin(s, FalsifyObjective::kClearance).between_steps_bound, 0.05);
   EXPECT_TRUE(std::isinf(read_margin(s, FalsifyObjective::kFunnel).margin));
   EXPECT_EQ(read_margin(s, FalsifyObjective::kLyapunov).margin, 0.3);
   EXPECT_FALSE(read_margin(s, FalsifyObjective::kLyapunov).violation);
@@ -194,6 +247,13 @@ TEST(FalsifyMargins, ReadTheSummaryOfEachObjective) {
   s["lyapunov_violations"] = 2;
   s["disturbance_violations"] = 1;
   EXPECT_TRUE(read_margin(s, FalsifyObjective::kLyapunov).violation);
+  // a clearance the safety monitor could not prove (between steps) is a violation at a positive row margin
+  EXPECT_FALSE(read_margin(s, FalsifyObjective::kClearance).violation);
+  s["safety_violations"] = 1;
+  s["min_clearance_robot_between_steps_m"] = nullptr;
+  EXPECT_TRUE(read_margin(s, FalsifyObjective::kClearance).violation);
+  EXPECT_EQ(read_margin(s, FalsifyObjective::kClearance).margin, 0.1);
+  EXPECT_EQ(read_margin(s, FalsifyObjective::kClearance).between_steps_bound, 0.15);
   EXPECT_FALSE(read_margin(s, FalsifyObjective::kLyapunov).admissible);
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // Falsification (`certnav falsify`): a search over admissible disturbances for the one that minimises a
-// margin of the run — the smallest exact clearance, the smallest funnel margin ρ − max_ℓ|e_ℓ| or the
+// margin of the run — the smallest exact clearance at the trace rows, the smallest funnel margin ρ − max_ℓ|e_ℓ| or the
 // Lyapunov slack −max(ΔV − ∫B − tol) — where a negative margin is a violation the monitors flag.
 //
 // The search space (DisturbanceSpace): z ∈ R^P, P = N(2 + 4H), sets for robot i the coefficients of the
@@ -24,6 +24,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +43,9 @@ struct MarginReading {
   bool violation = false;    ///< the monitors flagged the objective's kind (margin < 0 or a counted event)
   bool admissible = true;    ///< no disturbance_bound event: the input kept ‖f_i‖ ≤ λ‖v_i‖
   std::string status;        ///< summary.json's status
+  /// clearance objective only: the safety monitor's smallest lower bound between steps (+inf when none was
+  /// proven or monitored); reported beside the margin, not minimised
+  double between_steps_bound = std::numeric_limits<double>::infinity();
 };
 
 /// \brief The order of the worst case: a flagged violation before none, then the smaller margin. (A flagged run
@@ -75,6 +79,12 @@ struct FalsifySearchOptions {
   std::uint64_t seed = 1;
   bool random_only = false;            ///< uniform random search over [−1, 1]^P (the baseline)
   double exploration_fraction = 0.4;   ///< of the budget spent on the Latin hypercube (at least one run)
+  /// Coordinates per disturbed robot (DisturbanceSpace: 2 + 4H), 0 for one block of all. Every other explored
+  /// point has each robot's block scaled onto the surface of the box (largest |coordinate| 1): for H = 0 the
+  /// push then saturates, ‖f_i‖ = A‖v_i‖, the strongest admissible input in its direction, where a bounded
+  /// input's worst case usually lies; the points between keep the interior (weak or cancelling inputs) in view.
+  std::size_t block = 0;
+  bool extremal_exploration = true;
   std::size_t batch = 4;               ///< exploration batch: the granularity of stopping at a violation
   double difference_step = 0.05;       ///< forward-difference step in z
   double first_step = 0.5;             ///< length in z of the first refinement step (sets the cost's scale)
