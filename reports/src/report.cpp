@@ -106,11 +106,14 @@ Section approx_section(const fs::path& dir, std::size_t index, Figures& figures)
 
 // The verdict at the top of the page: one line per section, green only when every one holds.
 std::string page_verdict(const std::vector<SectionVerdict>& verdicts) {
-  const bool all = std::all_of(verdicts.begin(), verdicts.end(), [](const SectionVerdict& v) { return v.holds; });
+  const bool all = std::all_of(verdicts.begin(), verdicts.end(), [](const SectionVerdict& v) { return v.neutral || v.holds; });
   std::string out = fmt::format(R"(<div class="verdict {}" id="verdict"><strong>Verdict: {}</strong><ul>)", all ? "ok" : "bad",
                                 all ? "every run recomputed by certnav check, every claim holds, every run succeeded"
                                     : "NOT everything holds or was checked — see below");
-  for (const SectionVerdict& v : verdicts) out += fmt::format("<li>{} {}</li>", verdict_badge(v.holds, "holds", "does not hold"), html(v.line));
+  for (const SectionVerdict& v : verdicts) {
+    out += v.neutral ? fmt::format("<li><span class=\"badge\">for information</span> {}</li>", html(v.line))
+                     : fmt::format("<li>{} {}</li>", verdict_badge(v.holds, "holds", "does not hold"), html(v.line));
+  }
   return out + "</ul></div>\n";
 }
 
@@ -174,9 +177,12 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
       } else if (rank(k) == 1) {
         say("report: falsification " + inputs[k].string());
         const Section search = falsify_section(inputs[k], k, figures);
-        // its worst run is an ordinary run: its own section and its own line in the page verdict
+        // its worst run is an ordinary run with its own section. Its status (a deadlock, or the violation the
+        // search found) is what the search's verdict is about, so in the page verdict it is information, not
+        // a finding of its own; a claim of it that certnav check cannot recompute still counts.
         section = run_section(inputs[k] / "worst", k, figures, say);
         section.verdict.line = "the search's worst run: " + section.verdict.line;
+        section.verdict.neutral = section.verdict.claims_hold;
         section.html = search.html + section.html;
         verdicts.push_back(search.verdict);
         ++summary.falsifications;

@@ -56,6 +56,8 @@ inline std::string verdict_badge(bool ok, const std::string& yes, const std::str
 struct SectionVerdict {
   bool holds = false;     ///< recomputed and holding (a run: every claim of certnav check and status success)
   std::string line;       ///< one line for the verdict list, e.g. "run a/b: status deadlock; every claim recomputed and holds"
+  bool claims_hold = false;  ///< a run: every claim of certnav check recomputed and holding, whatever the status
+  bool neutral = false;   ///< shown for information, with no badge, and not counted in the page's verdict
 };
 
 struct Section {

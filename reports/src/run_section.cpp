@@ -388,7 +388,7 @@ SectionVerdict run_verdict(const fs::path& dir, const RunView& view) {
   if (failing.empty() && unchecked.empty()) line += fmt::format("every one of {} claims recomputed and holds", view.check.verdicts.size());
   if (!failing.empty()) line += "claims that FAIL: " + failing;
   if (!unchecked.empty()) line += (failing.empty() ? "" : "; ") + std::string("not checked: ") + unchecked;
-  return {view.check.passed(), line};
+  return {view.check.passed(), line, failing.empty() && unchecked.empty()};
 }
 
 Section run_section(const fs::path& dir, std::size_t index, Figures& figures, const std::function<void(const std::string&)>& say) {

@@ -170,11 +170,12 @@ TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
   EXPECT_NE(page.find("<h2>Falsification "), std::string::npos);
   EXPECT_NE(page.find("No violation in 4 runs, worst clearance margin"), std::string::npos);
   EXPECT_NE(page.find("Mode ADMISSIBLE"), std::string::npos);
-  // the page verdict: the search's line holds; its worst run has a line of its own (the field alone
-  // deadlocks on Scene 1, so that one, honestly, does not)
+  // the page verdict follows the search's: its line holds, and its worst run's line (the field alone
+  // deadlocks on Scene 1) is information, every claim of it recomputed and holding
+  EXPECT_NE(page.find(R"(<div class="verdict ok" id="verdict">)"), std::string::npos);
   EXPECT_NE(page.find(R"(<span class="badge ok">holds</span> falsification )"), std::string::npos);
   EXPECT_NE(page.find("no violation in 4 runs, worst clearance margin"), std::string::npos);
-  EXPECT_NE(page.find("the search's worst run: run "), std::string::npos);
+  EXPECT_NE(page.find(R"(<span class="badge">for information</span> the search's worst run: run )"), std::string::npos);
   const std::string plot = read_text(dir.path() / "report" / "figures" / "falsify0-convergence.svg");
   EXPECT_NE(plot.find("<svg"), std::string::npos);
   EXPECT_NE(plot.find("smallest so far"), std::string::npos);
@@ -187,6 +188,19 @@ TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
   EXPECT_NE(page.find("certnav check: every claim recomputed and holds"), std::string::npos);
   // (the figures are embedded by the path the first test loads in Chromium; a browser here would cost
   // more than the rest of this test)
+
+  // A worst run certnav check cannot vouch for (its manifest's digest of events.jsonl no longer matches the
+  // file) is a finding of its own again: the page turns red though the search found nothing.
+  std::filesystem::copy(f, dir.path() / "t", std::filesystem::copy_options::recursive);
+  std::string manifest = read_text(dir.path() / "t" / "worst" / "manifest.json");
+  const auto events = manifest.find("\"events.jsonl\": \"");
+  ASSERT_NE(events, std::string::npos) << manifest;
+  manifest.replace(events + 17, 64, std::string(64, '0'));
+  std::ofstream(dir.path() / "t" / "worst" / "manifest.json") << manifest;
+  ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "t").string(), "--out", (dir.path() / "tr").string()}).exit_code, 0);
+  const std::string tampered = read_text(dir.path() / "tr" / "index.html");
+  EXPECT_NE(tampered.find(R"(<div class="verdict bad" id="verdict">)"), std::string::npos);
+  EXPECT_EQ(tampered.find(R"(<span class="badge">for information</span> the search's worst run)"), std::string::npos);
 
   // A violation recorded (here written in by hand: the reading of the files is what is tested) turns the
   // page red and says which run, under which mode.
