@@ -21,11 +21,9 @@ namespace {
 constexpr std::size_t kClusterMaxRobots = 6;
 constexpr std::size_t kClustersPerDeadlock = 3;
 constexpr double kClusterTimeoutFactor = 8.0;
-// The clusters' first, short call: a quarter of MPTimeout (door swaps and corridors crossed within it).
-constexpr double kClusterFirstFraction = 0.25;
-// The portfolio's first look at each robot alone: an eighth of MPTimeout (EST finds a single robot's
-// escape in milliseconds when there is one; Alg. 2 gives it the whole MPTimeout later).
-constexpr double kSingleTimeoutFraction = 0.125;
+// A glance at each robot alone before anything else: 1/64 of MPTimeout (3e3 iterations; the singles
+// that succeeded in a field of posts needed a few hundred).
+constexpr double kSingleGlanceFraction = 1.0 / 64.0;
 // Blockers are looked for on the routes of the kRouted unarrived robots nearest their goals (the ones
 // the order's first subsets hold), blockers of the nearest first.
 constexpr std::size_t kRouted = 3;
@@ -118,13 +116,13 @@ std::vector<int> EscapeSearch::route_blockers(const std::vector<Vec2>& x, const 
 }
 
 // The portfolio's attempts before Alg. 2 (DESIGN §2), cheap ones first, each kind where it is strong:
-// 1. the clusters of robots in each other's way (deadlock_cluster.hpp, closed under "on my route"),
-//    RRT-Connect to their goals with a short budget: a door swap or a corridor crossing is a narrow
-//    joint space where RRT-Connect's iterations are cheap (6 robots through a door: 1.2e4 of them);
-// 2. every unarrived robot alone, briefly, with EST: first those whose cheapest route passes no other
-//    robot (stuck on the obstacles alone), then the others (an escape with progress may exist without
-//    a way to the goal: a field of posts' robots got theirs in milliseconds, where RRT-Connect on the
-//    cluster of six timed out);
+// 1. every unarrived robot alone, at a glance, with EST: first those whose cheapest route passes no
+//    other robot (stuck on the obstacles alone), then the others (an escape with progress may exist
+//    without a way to the goal: a field of posts' robots got theirs in a few hundred iterations, where
+//    RRT-Connect on the cluster of six timed out);
+// 2. the clusters of robots in each other's way (deadlock_cluster.hpp, closed under "on my route"),
+//    RRT-Connect to their goals within MPTimeout: a door swap or a corridor crossing is a narrow joint
+//    space where RRT-Connect's iterations are cheap (six robots through a door: 1.2e4 of them);
 // 3. the clusters again with several MPTimeouts (a 4-robot junction took 1.4e6 iterations, 1.2 s,
 //    where Alg. 2's eight single-robot EST calls had spent 29 s).
 // Every subset tried is remembered in `tried` with its budget, so Alg. 2 does not repeat it.
@@ -176,13 +174,16 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
     }
     return std::nullopt;
   };
-  if (auto motion = clusters_with(kClusterFirstFraction * timeout)) return motion;
-  for (int i : singles) {
-    if (auto motion = run({i}, kSingleTimeoutFraction * timeout, PlannerAlgorithm::kEst, params_.executive.est_range_m,
-                          params_.executive.est_min_step_fraction)) {
-      return motion;
+  const auto singles_with = [&](double limit) -> std::optional<EscapeMotion> {
+    for (int i : singles) {
+      if (auto motion = run({i}, limit, PlannerAlgorithm::kEst, params_.executive.est_range_m, params_.executive.est_min_step_fraction)) {
+        return motion;
+      }
     }
-  }
+    return std::nullopt;
+  };
+  if (auto motion = singles_with(kSingleGlanceFraction * timeout)) return motion;
+  if (auto motion = clusters_with(timeout)) return motion;
   if (auto motion = clusters_with(kClusterTimeoutFactor * timeout)) return motion;
   return std::nullopt;
 }
