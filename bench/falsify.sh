@@ -8,13 +8,19 @@ cd "$(dirname "$0")/.."
 bin=${1:-build/cli/certnav}
 out=${2:-/tmp/certnav-falsify-bench}
 seeds=${SEEDS:-"1 2 3 4 5"}
-budget=${BUDGET:-20}
+budget=${BUDGET:-40}
 mkdir -p "$out"
 
+# Rare cases first: lambda = 16 just above k_v = 10, where only pushes near full strength in some
+# directions run robots away (lambda = 15 ran none away in 40 random draws with 2 robots); then the
+# common ones (a violation in most of the space).
 cases=(
+  "lambda-16-field-2|--robots 2 --method field --lambda 16 --harmonics 0 --timeout 60"
+  "lambda-16-field-3|--robots 3 --method field --lambda 16 --harmonics 0 --timeout 60"
+  "lambda-16-field-4|--robots 4 --method field --lambda 16 --harmonics 0 --timeout 60"
+  "lambda-16-field-2-h1|--robots 2 --method field --lambda 16 --harmonics 1 --timeout 60"
   "printed-law|--robots 1 --method field --law printed --objective lyapunov --timeout 20"
   "lambda-25-field|--robots 4 --method field --lambda 25 --harmonics 0 --timeout 60"
-  "lambda-12-field|--robots 4 --method field --lambda 12 --harmonics 0 --timeout 60"
   "lambda-25-hybrid|--robots 4 --method hybrid --lambda 25 --harmonics 0 --timeout 120"
 )
 
@@ -30,7 +36,7 @@ for c in "${cases[@]}"; do
     for s in $seeds; do
       dir="$out/$name-$search-$s"
       # shellcheck disable=SC2086
-      "$bin" -q falsify scenes/scene1.json $args --search "$search" --budget-runs "$budget" --seed "$s" --out "$dir" > /dev/null || true
+      nice -n 10 "$bin" -q falsify scenes/scene1.json $args --search "$search" --budget-runs "$budget" --seed "$s" --jobs 2 --out "$dir" > /dev/null || true
       row="$row $(first "$dir/falsify.json")"
     done
     echo "| $name | $search |$row |"
@@ -40,6 +46,6 @@ done
 # wall time of 200 runs on Scene 1, 4 robots, hybrid, certified defaults (2 jobs)
 dir="$out/scene1-4-hybrid-200"
 start=$(date +%s.%N)
-"$bin" -q falsify scenes/scene1.json --robots 4 --method hybrid --budget-runs 200 --jobs 2 --out "$dir" || true
+nice -n 10 "$bin" -q falsify scenes/scene1.json --robots 4 --method hybrid --budget-runs 200 --jobs 2 --out "$dir" || true
 end=$(date +%s.%N)
-python3 -c "import json,sys; f=json.load(open(sys.argv[1])); print(f'scene1 4 robots hybrid, 200 runs: {float(sys.argv[2]):.1f} s wall, verdict {f[\"verdict\"]}, worst margin {f[\"worst\"][\"margin\"]}')" "$dir/falsify.json" "$(echo "$end - $start" | bc)"
+python3 -c "import json,sys; f=json.load(open(sys.argv[1])); print(f'scene1 4 robots hybrid, 200 runs: {float(sys.argv[2]):.1f} s wall, verdict {f[\"verdict\"]}, worst margin {f[\"worst\"][\"margin\"]} (run {f[\"worst\"][\"run\"]}, {f[\"worst\"][\"status\"]}), its between-steps bound {f[\"worst\"][\"between_steps_bound\"]}')" "$dir/falsify.json" "$(echo "$end - $start" | bc)"

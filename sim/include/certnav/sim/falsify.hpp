@@ -9,7 +9,8 @@
 // instant (the paper's assumption, which the disturbance monitor checks at every step), so the optimiser
 // needs no constraints. A > λ is the separately labelled stress mode.
 //
-// The search (falsify_search): Latin-hypercube exploration of [−1, 1]^P, then local refinement from the
+// The search (falsify_search): Latin-hypercube exploration of [−1, 1]^P (every other point with each robot's
+// coefficients scaled to saturation, FalsifySearchOptions::block), then local refinement from the
 // best points with Ceres' line-search solver (steepest descent, Armijo: one run per trial step) on the margin with forward-difference
 // gradients (each a batch of P runs, so a pool evaluates them in parallel); the margin is a min over time
 // and not smooth, which the line search tolerates and a restart from the next-best point covers. Every
