@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The paper's study: Scene 1 with 4/8/12 robots and the four floor plans with 5/10/15,
-# 20 seeds, hybrid and the centralized baseline (EST, 2 s MPTimeout = 2e5 iterations cap), on this machine; then the
+# 20 seeds, the paper's hybrid (Alg. 2 with EST: bench method hybrid-est) and the centralized baseline (EST, 2 s
+# MPTimeout = 2e5 iterations cap), on this machine; then the
 # merged tables, the report with the cactus plots, and the summary committed under results/paper-study/.
 # It runs the hybrid sweep first and the centralized one second (their merge equals one default
 # `certnav bench` sweep; tests/cli/bench_command_test.cpp checks that merging works that way), so the
@@ -13,7 +14,7 @@ work=${1:-study}
 certnav="$build/cli/certnav"
 mkdir -p "$work"
 t0=$(date +%s)
-"$certnav" bench --method hybrid --jobs 2 --out "$work/hybrid"
+"$certnav" bench --method hybrid-est --jobs 2 --out "$work/hybrid"
 t1=$(date +%s)
 "$certnav" bench --method centralized --jobs 2 --out "$work/centralized"
 t2=$(date +%s)

@@ -40,7 +40,7 @@ namespace {
 struct BenchOptions {
   std::vector<std::string> scenes;
   std::vector<std::size_t> robots;
-  std::vector<std::string> methods{"hybrid", "centralized"};
+  std::vector<std::string> methods{"hybrid-est", "centralized"};  // the paper's study
   std::size_t seeds = 20;
   std::uint64_t first_seed = 1;
   std::size_t jobs = 0;
