@@ -384,6 +384,15 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
   simplifier.simplifyMax(*path);
   plan.path = waypoints(*path, m);
   plan.exact = status == ob::PlannerStatus::EXACT_SOLUTION;
+  if (plan.path.front() != start) {
+    // RRT-Connect's approximate solution may be a path of its goal tree, which does not start where
+    // the robots stand (executed, the funnel's first error would be metres): only the start tree's
+    // vertices can serve.
+    plan.exact = false;
+    const detail::EscapeProgress progress(p, start);
+    plan.found = detail::adopt_best_prefix(plan, {}, tree_prefix(si, *planner, simplifier, p, progress), progress);
+    return finish();
+  }
 
   // Accept the solution when its end makes progress and is clear of every barrier; otherwise take the
   // better of two prefixes that do (escape_solution.hpp gives the reasons).

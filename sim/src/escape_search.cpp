@@ -249,6 +249,15 @@ std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Ve
     record_.planner_calls.push_back(call);
     return std::nullopt;
   }
+  // A path runs from where its robots stand, or the funnel starts around the wrong point: refused
+  // (the planner guarantees it; the certificate is of the path alone, so the executive makes sure).
+  for (std::size_t m = 0; m < c.subset.size(); ++m) {
+    if (plan.path.front()[m] != x[static_cast<std::size_t>(c.subset[m])]) {
+      call.status = "the plan does not start where its robots stand";
+      record_.planner_calls.push_back(call);
+      return std::nullopt;
+    }
+  }
   // Certify before execution (DESIGN §2 step 3); an uncertified path is never run.
   TubeCertificate certificate = certify_tube(prepared_.world.geometry, certification_request(x, c.subset, plan));
   call.certificate = static_cast<int>(record_.certificates.size());

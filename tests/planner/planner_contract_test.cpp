@@ -157,6 +157,29 @@ TEST_P(PlannerContract, AnEnclosedGoalEndsWithinTheBudgetWithoutAnInvalidPath) {
   EXPECT_LT(result.planning_time_s, 20 * 0.2);  // the wall-clock cap is never what stops it
 }
 
+TEST_P(PlannerContract, AnApproximatePlanStartsWhereTheRobotsStandWhicheverTreeCameClosest) {
+  // Four robots cross a plus-shaped junction of 1 m corridors, with a budget far too small to connect
+  // them (2e3 iterations): RRT-Connect's approximate solution can be its goal tree's path, which
+  // starts at the goals. A returned plan must start at the start all the same (or there is none).
+  const auto block = [](double x0, double y0, double x1, double y1) { return Polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}}; };
+  const ObstacleGeometry g({block(-3.5, -3.5, -0.5, -0.5), block(0.5, -3.5, 3.5, -0.5), block(-3.5, 0.5, -0.5, 3.5), block(0.5, 0.5, 3.5, 3.5)},
+                           {}, std::nullopt);
+  EscapeProblem p = base(g);
+  p.tau_m = 0.005;
+  p.workspace = {{-3.5, -3.5}, {3.5, 3.5}};
+  p.moving = {0, 1, 2, 3};
+  p.positions = {{2.8, 0}, {0, 2.8}, {-2.8, 0}, {0, -2.8}};
+  p.goals = {{-2.8, 0}, {0, -2.8}, {2.8, 0}, {0, 2.8}};
+  p.radii = {0.2, 0.2, 0.2, 0.2};
+  const EscapePlan result = plan(p, 0.1);
+  EXPECT_FALSE(result.exact);
+  if (result.found) {
+    expect_sound(g, p, result);
+  } else {
+    EXPECT_TRUE(result.path.empty()) << result.status;
+  }
+}
+
 TEST_P(PlannerContract, APlanEndsClearOfEveryBarrierEvenWhenItsGoalIsInOne) {
   // Robot 0's goal is 0.62 m from the parked robot 1 (d = 0.62² − 0.6² − σ = 0.0144 m² < s̲ = 0.05 m²):
   // valid for the planner, but the field would start there with a steep barrier. The plan must be
