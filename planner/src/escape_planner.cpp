@@ -377,6 +377,10 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
     return plan;
   };
   if (status != ob::PlannerStatus::EXACT_SOLUTION && status != ob::PlannerStatus::APPROXIMATE_SOLUTION) return finish();
+  if (options.exact_only && status != ob::PlannerStatus::EXACT_SOLUTION) {
+    plan.status += " (only a plan to the goals was asked for)";
+    return finish();
+  }
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
   // Shortcut the path (EST's trees wander): every change goes through the motion validator, so the
   // path stays valid; the simplifier's randomness comes from OMPL's seeded generator.

@@ -125,7 +125,10 @@ std::vector<int> EscapeSearch::route_blockers(const std::vector<Vec2>& x, const 
 //    space where RRT-Connect's iterations are cheap (six robots through a door: 1.2e4 of them);
 // 3. the clusters again with several MPTimeouts (a 4-robot junction took 1.4e6 iterations, 1.2 s,
 //    where Alg. 2's eight single-robot EST calls had spent 29 s).
-// Every subset tried is remembered in `tried` with its budget, so Alg. 2 does not repeat it.
+// Each call takes only a plan that reaches the goals (exact_only): a short search's approximate plan
+// makes little progress and the next deadlock follows it at once (a GDC run with 15 robots spent its
+// 3000 s on 40 such escapes); approximate escapes are left to Alg. 2's full budgets. Every subset
+// tried is remembered in `tried` with its budget, so Alg. 2 does not repeat it.
 std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<Vec2>& x, const std::vector<bool>& arrived,
                                                     std::set<Tried>& tried) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -165,7 +168,7 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
     const double remaining = params_.executive.planning_budget_s - record_.planning_time_s;
     if (remaining <= 0.0) return std::nullopt;
     tried.insert({subset, limit});
-    return attempt(t, x, {subset, std::min(limit, remaining), algorithm, range, min_step});
+    return attempt(t, x, {subset, std::min(limit, remaining), algorithm, range, min_step, true});
   };
   const auto clusters_with = [&](double limit) -> std::optional<EscapeMotion> {
     for (const std::vector<int>& cluster : clusters) {
@@ -239,7 +242,7 @@ std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Ve
     };
   }
   const EscapePlan plan =
-      plan_escape(problem, {c.algorithm, c.time_limit_s, params_.executive.est_iterations_per_s, c.range_m, c.min_step_fraction});
+      plan_escape(problem, {c.algorithm, c.time_limit_s, params_.executive.est_iterations_per_s, c.range_m, c.min_step_fraction, c.exact_only});
   record_.planning_time_s += plan.planning_time_s;
   PlannerCall call{t, c.subset, c.time_limit_s, plan.planning_time_s, plan.status, -1, false,
                    strategy_.clusters_first ? planner_name(c.algorithm) : ""};

@@ -56,6 +56,7 @@ class EscapeSearch {
     PlannerAlgorithm algorithm;
     double range_m;
     double min_step_fraction;
+    bool exact_only = false;
   };
   /// One planner call (Alg. 2 line 8) and its certificate; the escape when it is certified.
   std::optional<EscapeMotion> attempt(double t, const std::vector<Vec2>& x, const Call& call);

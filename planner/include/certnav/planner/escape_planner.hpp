@@ -55,6 +55,9 @@ struct EscapePlannerOptions {
   /// EST's near samples fall within a radius drawn log-uniformly in [this × range, range] (1 = OMPL's
   /// uniform sampler within the range; RRT-Connect does not sample near states).
   double min_step_fraction = 1.0;
+  /// Only a solution that reaches the goals counts (the escape portfolio's quick calls: a short search's
+  /// approximate plan makes little progress, and a deadlock follows it at once).
+  bool exact_only = false;
 };
 
 struct EscapePlan {
