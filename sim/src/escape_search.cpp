@@ -115,16 +115,18 @@ std::vector<int> EscapeSearch::route_blockers(const std::vector<Vec2>& x, const 
   return blockers;
 }
 
-// The portfolio's attempts before Alg. 2 (DESIGN §2), cheap ones first, each kind where it is strong:
-// 1. every unarrived robot alone, at a glance, with EST: first those whose cheapest route passes no
-//    other robot (stuck on the obstacles alone), then the others (an escape with progress may exist
-//    without a way to the goal: a field of posts' robots got theirs in a few hundred iterations, where
-//    RRT-Connect on the cluster of six timed out);
+// The portfolio's attempts before Alg. 2 (DESIGN §2). When some stuck robot's cheapest route passes no
+// other robot, none: Alg. 2's single-robot EST is at its best there. When every route passes other
+// robots (a door, a junction, a corridor, a knot of robots), Alg. 2 would pay a whole MPTimeout for
+// each subset that cannot move (four robots crossing a junction: eight single-robot calls, 29 s, before
+// the pair that went); instead, cheap calls first, each kind where it is strong:
+// 1. every unarrived robot alone, at a glance (1/64 MPTimeout), with EST (in a field of posts a knot's
+//    robots got theirs in a few hundred iterations, where RRT-Connect on the cluster of six timed out);
 // 2. the clusters of robots in each other's way (deadlock_cluster.hpp, closed under "on my route"),
 //    RRT-Connect to their goals within MPTimeout: a door swap or a corridor crossing is a narrow joint
 //    space where RRT-Connect's iterations are cheap (six robots through a door: 1.2e4 of them);
-// 3. the clusters again with several MPTimeouts (a 4-robot junction took 1.4e6 iterations, 1.2 s,
-//    where Alg. 2's eight single-robot EST calls had spent 29 s).
+// 3. the clusters again with several MPTimeouts (a 4-robot junction from its start: 1.4e6 iterations).
+// Without route grids (route_cell_m = 0) nothing tells the cases apart, and the portfolio always runs.
 // Each call takes only a plan that reaches the goals (exact_only): a short search's approximate plan
 // makes little progress and the next deadlock follows it at once (a GDC run with 15 robots spent its
 // 3000 s on 40 such escapes); approximate escapes are left to Alg. 2's full budgets. Every subset
@@ -150,16 +152,23 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
   }
   const auto goal_distance = [&](int i) { return (x[static_cast<std::size_t>(i)] - goals_[static_cast<std::size_t>(i)]).norm(); };
   std::stable_sort(unarrived.begin(), unarrived.end(), [&](int a, int b) { return goal_distance(a) < goal_distance(b); });
-  // Free routes first, then the others, each group nearest its goal first.
-  std::vector<int> free_route, singles;
-  for (int i : unarrived) (route_passes(static_cast<std::size_t>(i)).empty() ? free_route : singles).push_back(i);
-  singles.insert(singles.begin(), free_route.begin(), free_route.end());
+  // A robot whose cheapest route passes no other robot is stuck on the obstacles alone, where Alg. 2's
+  // single-robot EST is at its best (the floor plans' deadlocks, nearly all of them): Alg. 2 as the
+  // paper has it, the portfolio adds nothing (the routes, a few milliseconds each, are all it costs).
+  for (int i : unarrived) {
+    if (routes_ && route_passes(static_cast<std::size_t>(i)).empty()) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      record_.planning_time_s += elapsed;
+      say(fmt::format("  robot {}'s route passes no other robot: the paper's subsets ({:.2f} s)", i, elapsed));
+      return std::nullopt;
+    }
+  }
+  const std::vector<int>& singles = unarrived;
   const std::vector<std::vector<int>> clusters = deadlock_clusters(
       {x, goals_, radii_, arrived, [&](std::size_t i) { return route_passes(i); }}, kClusterMaxRobots, kClustersPerDeadlock);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   record_.planning_time_s += elapsed;
-  say(fmt::format("  robots whose route passes no other robot: {}; clusters in each other's way: {} ({:.2f} s)",
-                  free_route.empty() ? std::string("none") : fmt::format("{}", fmt::join(free_route, ",")),
+  say(fmt::format("  every robot's route passes another; clusters in each other's way: {} ({:.2f} s)",
                   clusters.empty() ? std::string("none") : fmt::format("{}", fmt::join(clusters, " ")), elapsed));
 
   const double timeout = params_.executive.planner_initial_timeout_s;
