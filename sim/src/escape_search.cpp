@@ -1,6 +1,7 @@
 #include "escape_search.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/timed_path.hpp"
 #include "certnav/planner/deadlock_cluster.hpp"
 #include "certnav/planner/subset_order.hpp"
 
@@ -21,6 +22,10 @@ namespace {
 constexpr std::size_t kClusterMaxRobots = 6;
 constexpr std::size_t kClustersPerDeadlock = 3;
 constexpr double kClusterTimeoutFactor = 8.0;
+// A cluster's plan may take this many times as long as its robots going one after another straight to
+// their goals, plus this slack (the wandering plans on Willow Garage took 4.7–6.4 times).
+constexpr double kClusterDetourFactor = 3.0;
+constexpr double kClusterDetourSlack_s = 10.0;
 // A glance at each robot alone before anything else: 1/64 of MPTimeout (3e3 iterations; the singles
 // that succeeded in a field of posts needed a few hundred).
 constexpr double kSingleGlanceFraction = 1.0 / 64.0;
@@ -200,6 +205,29 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
   return std::nullopt;
 }
 
+// A cluster's RRT-Connect plan moves every robot of the cluster at once, at random, all the way to the
+// goals: through a door or a junction a few metres, fine, but on a floor plan's long way round it wanders
+// (Willow Garage, 15 robots: a robot 35 m from its goal got a 630–860 s escape, and four runs of twenty
+// ran out of simulated time that the paper's subsets had finished in). The reference is the robots
+// going one after another, each straight to its goal at the escapes' peak speed (robots through a door
+// take turns; the route distance would be tighter, but it carries tolls for the stationary robots): a
+// timed path more than kClusterDetourFactor times as long is refused, and Alg. 2's subsets make the
+// progress in shorter steps. The reason, or nothing when the plan is acceptable.
+std::optional<std::string> EscapeSearch::wandering(const std::vector<Vec2>& x, const std::vector<int>& subset,
+                                                   const EscapePlan& plan) const {
+  double one_after_another = 0.0;
+  for (int r : subset) {
+    const auto i = static_cast<std::size_t>(r);
+    one_after_another += (x[i] - goals_[i]).norm();
+  }
+  const double v = params_.ppc.path_speed_m_s;
+  const double reference_s = 15.0 / 8.0 * one_after_another / v;  // the quintic's time over those ways (timed_path.hpp)
+  const double duration_s = TimedPath(plan.path, v).duration_s();
+  if (duration_s <= kClusterDetourFactor * reference_s + kClusterDetourSlack_s) return std::nullopt;
+  return fmt::format("the path takes {:.0f} s; its robots one after another, straight to their goals, {:.0f} s (more than {:g} times)",
+                     duration_s, reference_s, kClusterDetourFactor);
+}
+
 EscapeProblem EscapeSearch::problem_for(const std::vector<Vec2>& x, const std::vector<int>& subset) const {
   EscapeProblem problem;
   problem.geometry = &prepared_.world.geometry;
@@ -260,6 +288,14 @@ std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Ve
                     c.time_limit_s, plan.status, plan.planning_time_s));
     record_.planner_calls.push_back(call);
     return std::nullopt;
+  }
+  if (c.exact_only && c.algorithm == PlannerAlgorithm::kRrtConnect) {
+    if (auto detour = wandering(x, c.subset, plan)) {
+      call.status = *detour;
+      say(fmt::format("  rrt-connect on robots {}: {}", fmt::join(c.subset, ","), *detour));
+      record_.planner_calls.push_back(call);
+      return std::nullopt;
+    }
   }
   // A path runs from where its robots stand, or the funnel starts around the wrong point: refused
   // (the planner guarantees it; the certificate is of the path alone, so the executive makes sure).
