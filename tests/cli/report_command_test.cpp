@@ -53,7 +53,7 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   EXPECT_EQ(std::regex_search(page, std::regex(R"(src="(https?:|/|\.))")), false);
   EXPECT_NE(page.find("certnav check: every claim recomputed and holds"), std::string::npos);
   EXPECT_NE(page.find("certificates/escape-000.json"), std::string::npos);
-  EXPECT_NE(page.find("<td>scene1</td><td>4</td><td>hybrid</td><td>2/2</td>"), std::string::npos);
+  EXPECT_NE(page.find("<td>scene1</td><td>4</td><td>hybrid-est</td><td>2/2</td>"), std::string::npos);
   // The scene figure: metre axes with a scale bar, each robot numbered at its start and its goal.
   const std::string scene_svg = read_text(dir.path() / "report" / "figures" / "run0-scene.svg");
   EXPECT_NE(scene_svg.find("x, y in metres"), std::string::npos);
