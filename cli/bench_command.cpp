@@ -130,6 +130,8 @@ BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::p
   fs::create_directories(dir);
   // The children execute this very program (/proc/self/exe), even when its file is rebuilt or deleted
   // during the sweep: one sweep, one binary (resolving the path instead failed once the file was replaced).
+  // Its shared libraries, though, are loaded by path: rebuilding them during a sweep mixes versions, so
+  // long sweeps run from an installed copy (docs/benchmarks.md).
   // The very file the sweep was given (a record keeps only its name).
   std::vector<std::string> args{"/proc/self/exe", "-q", "simulate", o.scene_files.at(spec.scene).string(), "--robots",
                                 std::to_string(spec.robots), "--seed", std::to_string(spec.seed), "--out", dir.string()};
