@@ -23,8 +23,11 @@ constexpr std::size_t kClusterMaxRobots = 6;
 constexpr std::size_t kClustersPerDeadlock = 3;
 constexpr double kClusterTimeoutFactor = 8.0;
 // A cluster's plan may take this many times as long as its robots going one after another straight to
-// their goals, plus this slack (the wandering plans on Willow Garage took 4.7–6.4 times).
-constexpr double kClusterDetourFactor = 3.0;
+// their goals, plus this slack. The wandering plans on Willow Garage took 4.7–6.4 times and none fitted
+// in the simulated time left (checked as well); a factor of 3 refused plans that would have ended a
+// 15-robot run in time (seed 17: 120 s of path with 250 s left), where the straight line is much
+// shorter than the corridors' way.
+constexpr double kClusterDetourFactor = 6.0;
 constexpr double kClusterDetourSlack_s = 10.0;
 // A glance at each robot alone before anything else: 1/64 of MPTimeout (3e3 iterations; the singles
 // that succeeded in a field of posts needed a few hundred).
@@ -211,9 +214,10 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
 // ran out of simulated time that the paper's subsets had finished in). The reference is the robots
 // going one after another, each straight to its goal at the escapes' peak speed (robots through a door
 // take turns; the route distance would be tighter, but it carries tolls for the stationary robots): a
-// timed path more than kClusterDetourFactor times as long is refused, and Alg. 2's subsets make the
-// progress in shorter steps. The reason, or nothing when the plan is acceptable.
-std::optional<std::string> EscapeSearch::wandering(const std::vector<Vec2>& x, const std::vector<int>& subset,
+// timed path more than kClusterDetourFactor times as long is refused, and so is one that cannot end
+// within the run's simulated time (executive.timeout_s); Alg. 2's subsets then make the progress in
+// shorter steps. The reason, or nothing when the plan is acceptable.
+std::optional<std::string> EscapeSearch::wandering(double t, const std::vector<Vec2>& x, const std::vector<int>& subset,
                                                    const EscapePlan& plan) const {
   double one_after_another = 0.0;
   for (int r : subset) {
@@ -223,6 +227,10 @@ std::optional<std::string> EscapeSearch::wandering(const std::vector<Vec2>& x, c
   const double v = params_.ppc.path_speed_m_s;
   const double reference_s = 15.0 / 8.0 * one_after_another / v;  // the quintic's time over those ways (timed_path.hpp)
   const double duration_s = TimedPath(plan.path, v).duration_s();
+  const double left_s = params_.executive.timeout_s - t;
+  if (duration_s > left_s) {
+    return fmt::format("the path takes {:.0f} s, more than the {:.0f} s of simulated time the run has left", duration_s, left_s);
+  }
   if (duration_s <= kClusterDetourFactor * reference_s + kClusterDetourSlack_s) return std::nullopt;
   return fmt::format("the path takes {:.0f} s; its robots one after another, straight to their goals, {:.0f} s (more than {:g} times)",
                      duration_s, reference_s, kClusterDetourFactor);
@@ -290,7 +298,7 @@ std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Ve
     return std::nullopt;
   }
   if (c.exact_only && c.algorithm == PlannerAlgorithm::kRrtConnect) {
-    if (auto detour = wandering(x, c.subset, plan)) {
+    if (auto detour = wandering(t, x, c.subset, plan)) {
       call.status = *detour;
       say(fmt::format("  rrt-connect on robots {}: {}", fmt::join(c.subset, ","), *detour));
       record_.planner_calls.push_back(call);

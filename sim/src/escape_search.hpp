@@ -72,7 +72,7 @@ class EscapeSearch {
   /// The portfolio's attempts before Alg. 2: the robots whose route passes no other robot alone (EST),
   /// then the clusters of robots in each other's way (RRT-Connect); each one tried is added to `tried`.
   /// Why a cluster's plan wanders too far to be worth running (see the definition), or nothing.
-  [[nodiscard]] std::optional<std::string> wandering(const std::vector<Vec2>& x, const std::vector<int>& subset,
+  [[nodiscard]] std::optional<std::string> wandering(double t, const std::vector<Vec2>& x, const std::vector<int>& subset,
                                                      const EscapePlan& plan) const;
   std::optional<EscapeMotion> portfolio(double t, const std::vector<Vec2>& x, const std::vector<bool>& arrived, std::set<Tried>& tried);
   void say(const std::string& line) const {
