@@ -96,23 +96,35 @@ RouteObstacles EscapeSearch::route_obstacles(const std::vector<Vec2>& x, std::si
 
 // The arrived robots in the unarrived robots' way, for the subset order once single robots have
 // failed. Its time counts as planning time.
-std::vector<int> EscapeSearch::route_blockers(const std::vector<Vec2>& x, const std::vector<bool>& arrived) {
-  std::vector<int> blockers;
-  if (!routes_) return blockers;
-  const auto t0 = std::chrono::steady_clock::now();
+// The unarrived robots, nearest their goals first (the order in which the subsets and clusters seed).
+std::vector<int> EscapeSearch::unarrived_nearest_first(const std::vector<Vec2>& x, const std::vector<bool>& arrived) const {
   std::vector<int> unarrived;
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!arrived[i]) unarrived.push_back(static_cast<int>(i));
   }
   const auto goal_distance = [&](int i) { return (x[static_cast<std::size_t>(i)] - goals_[static_cast<std::size_t>(i)]).norm(); };
   std::stable_sort(unarrived.begin(), unarrived.end(), [&](int a, int b) { return goal_distance(a) < goal_distance(b); });
+  return unarrived;
+}
+
+// The other robots that robot i's cheapest route passes through, in order along it (RouteGrid::blockers
+// around every other robot).
+std::vector<int> EscapeSearch::robots_on_route(const std::vector<Vec2>& x, std::size_t i) {
+  std::vector<int> robot_of;
+  const RouteObstacles others = route_obstacles(x, i, {static_cast<int>(i)}, &robot_of);
+  std::vector<int> on_route;
+  for (int k : route_grid(i).blockers(x[i], goals_[i], others)) on_route.push_back(robot_of[static_cast<std::size_t>(k)]);
+  return on_route;
+}
+
+std::vector<int> EscapeSearch::route_blockers(const std::vector<Vec2>& x, const std::vector<bool>& arrived) {
+  std::vector<int> blockers;
+  if (!routes_) return blockers;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<int> unarrived = unarrived_nearest_first(x, arrived);
   if (unarrived.size() > kRouted) unarrived.resize(kRouted);
   for (int u : unarrived) {
-    const auto ui = static_cast<std::size_t>(u);
-    std::vector<int> robot_of;
-    const RouteObstacles others = route_obstacles(x, ui, {u}, &robot_of);
-    for (int k : route_grid(ui).blockers(x[ui], goals_[ui], others)) {
-      const int j = robot_of[static_cast<std::size_t>(k)];
+    for (int j : robots_on_route(x, static_cast<std::size_t>(u))) {
       if (arrived[static_cast<std::size_t>(j)] && std::find(blockers.begin(), blockers.end(), j) == blockers.end()) blockers.push_back(j);
     }
   }
@@ -142,24 +154,13 @@ std::vector<int> EscapeSearch::route_blockers(const std::vector<Vec2>& x, const 
 std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<Vec2>& x, const std::vector<bool>& arrived,
                                                     std::set<Tried>& tried) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::map<std::size_t, std::vector<int>> passes;  // robot → the robots on its cheapest route
+  std::map<std::size_t, std::vector<int>> passes;  // robot → the robots on its cheapest route, once asked
   const auto route_passes = [&](std::size_t i) -> const std::vector<int>& {
     auto it = passes.find(i);
-    if (it != passes.end()) return it->second;
-    std::vector<int> on_route;
-    if (routes_) {
-      std::vector<int> robot_of;
-      const RouteObstacles others = route_obstacles(x, i, {static_cast<int>(i)}, &robot_of);
-      for (int k : route_grid(i).blockers(x[i], goals_[i], others)) on_route.push_back(robot_of[static_cast<std::size_t>(k)]);
-    }
-    return passes.emplace(i, std::move(on_route)).first->second;
+    if (it == passes.end()) it = passes.emplace(i, routes_ ? robots_on_route(x, i) : std::vector<int>{}).first;
+    return it->second;
   };
-  std::vector<int> unarrived;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!arrived[i]) unarrived.push_back(static_cast<int>(i));
-  }
-  const auto goal_distance = [&](int i) { return (x[static_cast<std::size_t>(i)] - goals_[static_cast<std::size_t>(i)]).norm(); };
-  std::stable_sort(unarrived.begin(), unarrived.end(), [&](int a, int b) { return goal_distance(a) < goal_distance(b); });
+  const std::vector<int> unarrived = unarrived_nearest_first(x, arrived);
   // A robot whose cheapest route passes no other robot is stuck on the obstacles alone, where Alg. 2's
   // single-robot EST is at its best (the floor plans' deadlocks, nearly all of them): Alg. 2 as the
   // paper has it, the portfolio adds nothing (the routes, a few milliseconds each, are all it costs).
@@ -171,7 +172,6 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
       return std::nullopt;
     }
   }
-  const std::vector<int>& singles = unarrived;
   const std::vector<std::vector<int>> clusters = deadlock_clusters(
       {x, goals_, radii_, arrived, [&](std::size_t i) { return route_passes(i); }}, kClusterMaxRobots, kClustersPerDeadlock);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -195,7 +195,7 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
     return std::nullopt;
   };
   const auto singles_with = [&](double limit) -> std::optional<EscapeMotion> {
-    for (int i : singles) {
+    for (int i : unarrived) {
       if (auto motion = run({i}, limit, PlannerAlgorithm::kEst, params_.executive.est_range_m, params_.executive.est_min_step_fraction)) {
         return motion;
       }

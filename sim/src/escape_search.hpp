@@ -67,14 +67,18 @@ class EscapeSearch {
   [[nodiscard]] RouteObstacles route_obstacles(const std::vector<Vec2>& x, std::size_t robot, const std::vector<int>& moving,
                                                std::vector<int>* robot_of = nullptr) const;
   std::vector<int> route_blockers(const std::vector<Vec2>& x, const std::vector<bool>& arrived);
+  [[nodiscard]] std::vector<int> unarrived_nearest_first(const std::vector<Vec2>& x, const std::vector<bool>& arrived) const;
+  std::vector<int> robots_on_route(const std::vector<Vec2>& x, std::size_t robot);
   /// A subset and the budget it was given at this deadlock.
   using Tried = std::pair<std::vector<int>, double>;
-  /// The portfolio's attempts before Alg. 2: the robots whose route passes no other robot alone (EST),
-  /// then the clusters of robots in each other's way (RRT-Connect); each one tried is added to `tried`.
-  /// Why a cluster's plan wanders too far to be worth running (see the definition), or nothing.
+  /// The portfolio's attempts before Alg. 2 (when every stuck robot's route passes another robot): each
+  /// robot alone at a glance (EST), then the clusters of robots in each other's way (RRT-Connect); each
+  /// one tried is added to `tried`.
+  std::optional<EscapeMotion> portfolio(double t, const std::vector<Vec2>& x, const std::vector<bool>& arrived, std::set<Tried>& tried);
+  /// Why a cluster's plan wanders too far, or takes longer than the run has left, to be worth running;
+  /// nothing when it is acceptable.
   [[nodiscard]] std::optional<std::string> wandering(double t, const std::vector<Vec2>& x, const std::vector<int>& subset,
                                                      const EscapePlan& plan) const;
-  std::optional<EscapeMotion> portfolio(double t, const std::vector<Vec2>& x, const std::vector<bool>& arrived, std::set<Tried>& tried);
   void say(const std::string& line) const {
     if (say_) say_(line);
   }
