@@ -1,13 +1,13 @@
 // One of the few translation units that include CGAL (compile cost: see DEPENDENCIES.md).
 #include "certnav/lib/obstacle_geometry.hpp"
 
+#include "circle_distance.hpp"
 #include "interval_distance.hpp"
 #include "outward_rounding.hpp"
 
 #include <CGAL/AABB_segment_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Interval_nt.h>
 #include <CGAL/Polygon_2_algorithms.h>
@@ -21,7 +21,6 @@
 namespace certnav {
 namespace {
 
-using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
 using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
 // CGAL 5.5's AABB tree is 3-D only: segments live in the plane z = 0.
 using Approx = CGAL::Simple_cartesian<double>;
@@ -31,54 +30,7 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Approx, Primitive>>;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Epeck::Point_2 exact(const Vec2& p) { return {p.x(), p.y()}; }
 Epick::Point_2 filtered(const Vec2& p) { return {p.x(), p.y()}; }
-
-// Distances to the circles in interval arithmetic, the way Epeck's lazy kernel computes its interval
-// approximation (the same functors of Simple_cartesian<Interval_nt<false>> on the same double
-// points), without building a lazy number: the planner asks for them millions of times (a posts
-// scene's RRT-Connect spent 60 µs per motion check allocating them). Where the interval computation
-// cannot decide a branch, the exact kernel does it, as the lazy kernel would: the enclosures are the
-// lazy kernel's, bit for bit. The rounding mode is switched only around the interval computation, as
-// the lazy kernel does (the callers' square roots and outward roundings run to nearest, as before).
-using IntervalKernel = CGAL::Simple_cartesian<CGAL::Interval_nt<false>>;
-
-// A double-precision distance `approx` (of points whose coordinates are at most `scale` in magnitude) is
-// within this of the real one: 1e-9 m plus 1e-12 relative, far more than its rounding.
-double rounding_margin(double approx, double scale) { return 1e-9 + 1e-12 * (std::fabs(approx) + scale); }
-
-// The obstacle's distance from a query, in double precision, certainly exceeds `bound` (an enclosure's
-// upper end): the circle's enclosure could not change a minimum of enclosures (keep_min), so it is
-// skipped before its interval computation and the result is the same to the bit.
-bool certainly_beyond(double approx, double scale, double bound) { return approx - rounding_margin(approx, scale) > bound; }
-
-double magnitude(const Vec2& p) { return std::max(std::fabs(p.x()), std::fabs(p.y())); }
-
-// min over s in [0, 1] of ‖p − (a + s(b − a))‖ in double precision.
-double approx_point_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 d = b - a;
-  const double len2 = d.squaredNorm();
-  const double s = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * d - p).norm();
-}
-IntervalKernel::Point_2 interval_point(const Vec2& p) { return {p.x(), p.y()}; }
-
-std::pair<double, double> squared_distance_interval(const Vec2& p, const Vec2& q) {
-  const CGAL::Interval_nt<false>::Protector protect_rounding;
-  return CGAL::squared_distance(interval_point(p), interval_point(q)).pair();
-}
-
-std::pair<double, double> squared_distance_interval(const Vec2& p, const Vec2& a, const Vec2& b) {
-  {
-    const CGAL::Interval_nt<false>::Protector protect_rounding;
-    try {
-      return CGAL::squared_distance(interval_point(p), IntervalKernel::Segment_2(interval_point(a), interval_point(b))).pair();
-    } catch (const CGAL::Uncertain_conversion_exception&) {
-      // undecided by intervals: exactly, below
-    }
-  }
-  return CGAL::to_interval(CGAL::squared_distance(exact(p), Epeck::Segment_2(exact(a), exact(b))));
-}
 
 struct ExactRings {
   std::vector<Epick::Point_2> outer;
@@ -159,25 +111,6 @@ struct ObstacleGeometry::Impl {
     return true;
   }
 
-  [[nodiscard]] bool circle_contains(const Disc& c, const Vec2& p) const {
-    // Far from the rim, double precision decides as the intervals would (a relative 1e-12 is a thousand
-    // times their width); near it, the intervals, and where they overlap, the exact kernel.
-    const double approx_d2 = (p - c.center).squaredNorm();
-    const double approx_r2 = c.radius_m * c.radius_m;
-    if (approx_d2 > approx_r2 * (1.0 + 1e-12)) return false;
-    if (approx_d2 < approx_r2 * (1.0 - 1e-12)) return true;
-    {
-      // Decided by intervals unless ‖p − c‖² and r² overlap; then exactly.
-      const CGAL::Interval_nt<false>::Protector protect_rounding;
-      const CGAL::Interval_nt<false> r(c.radius_m);
-      const auto d2 = CGAL::squared_distance(interval_point(p), interval_point(c.center));
-      const CGAL::Uncertain<bool> inside = d2 <= r * r;
-      if (CGAL::is_certain(inside)) return CGAL::get_certain(inside);
-    }
-    const Epeck::FT r(c.radius_m);
-    return CGAL::squared_distance(exact(p), exact(c.center)) <= r * r;
-  }
-
   static Approx::Iso_cuboid_3 box_around(const Vec2& lo, const Vec2& hi, double radius) {
     // Outward by a relative 2^-40 plus 1e-9 of the coordinates' magnitude, far more than the rounding of
     // the tree's double-precision box tests, so that a candidate is never excluded.
@@ -241,12 +174,12 @@ struct ObstacleGeometry::Impl {
       best.upper_m = hi;
     }
     if (!circles.empty()) {
-      const double scale = std::max(magnitude(a), magnitude(b));
+      const double scale = std::max(detail::magnitude(a), detail::magnitude(b));
       for (std::size_t k = 0; k < circles.size(); ++k) {
         const Disc& c = circles[k];
-        const double approx = approx_point_segment(c.center, a, b) - c.radius_m;
-        if (certainly_beyond(approx, scale + magnitude(c.center) + c.radius_m, best.upper_m)) continue;
-        const auto [lo, hi] = detail::sqrt_enclosure(squared_distance_interval(c.center, a, b));
+        const double approx = detail::approx_point_segment(c.center, a, b) - c.radius_m;
+        if (detail::certainly_beyond(approx, scale + detail::magnitude(c.center) + c.radius_m, best.upper_m)) continue;
+        const auto [lo, hi] = detail::sqrt_enclosure(detail::squared_distance_interval(c.center, a, b));
         keep_min(best, {std::max(0.0, detail::down(lo - c.radius_m)), std::max(0.0, detail::up(hi - c.radius_m)), -1,
                         static_cast<int>(k)});
       }
@@ -308,7 +241,7 @@ bool ObstacleGeometry::contains(const Vec2& p) const {
   for (std::size_t k = 0; k < m.scene_polygon_count; ++k) {
     if (m.polygon_contains(k, p)) return true;
   }
-  return std::any_of(m.circles.begin(), m.circles.end(), [&](const Disc& c) { return m.circle_contains(c, p); });
+  return std::any_of(m.circles.begin(), m.circles.end(), [&](const Disc& c) { return detail::circle_contains(c, p); });
 }
 
 DistanceBound ObstacleGeometry::boundary_distance(const Vec2& p) const {
@@ -317,8 +250,8 @@ DistanceBound ObstacleGeometry::boundary_distance(const Vec2& p) const {
   for (std::size_t k = 0; k < m.circles.size(); ++k) {
     const Disc& c = m.circles[k];
     const double approx = std::fabs((p - c.center).norm() - c.radius_m);
-    if (certainly_beyond(approx, magnitude(p) + magnitude(c.center) + c.radius_m, best.upper_m)) continue;
-    const auto [lo, hi] = detail::sqrt_enclosure(squared_distance_interval(p, c.center));
+    if (detail::certainly_beyond(approx, detail::magnitude(p) + detail::magnitude(c.center) + c.radius_m, best.upper_m)) continue;
+    const auto [lo, hi] = detail::sqrt_enclosure(detail::squared_distance_interval(p, c.center));
     // |‖p − c‖ − r| from the enclosure [lo, hi] of ‖p − c‖.
     const double a = detail::down(lo - c.radius_m);
     const double b = detail::up(hi - c.radius_m);
@@ -408,8 +341,8 @@ DistanceBound ObstacleGeometry::distance_among(const Vec2& p, const std::vector<
   for (std::size_t k = 0; k < m.circles.size(); ++k) {
     const Disc& c = m.circles[k];
     const double approx = (p - c.center).norm() - c.radius_m;
-    if (certainly_beyond(approx, magnitude(p) + magnitude(c.center) + c.radius_m, best.upper_m)) continue;
-    const auto [lo, hi] = detail::sqrt_enclosure(squared_distance_interval(p, c.center));
+    if (detail::certainly_beyond(approx, detail::magnitude(p) + detail::magnitude(c.center) + c.radius_m, best.upper_m)) continue;
+    const auto [lo, hi] = detail::sqrt_enclosure(detail::squared_distance_interval(p, c.center));
     keep_min(best, {std::max(0.0, detail::down(lo - c.radius_m)), std::max(0.0, detail::up(hi - c.radius_m)), -1, static_cast<int>(k)});
   }
   return best;
@@ -419,7 +352,7 @@ bool ObstacleGeometry::box_inside(const Box& b) const {
   const Impl& m = *impl_;
   const std::array<Vec2, 4> corners{b.min, Vec2{b.max.x(), b.min.y()}, b.max, Vec2{b.min.x(), b.max.y()}};
   for (const Disc& c : m.circles) {
-    if (std::all_of(corners.begin(), corners.end(), [&](const Vec2& p) { return m.circle_contains(c, p); })) return true;
+    if (std::all_of(corners.begin(), corners.end(), [&](const Vec2& p) { return detail::circle_contains(c, p); })) return true;
   }
   if (!contains(0.5 * (b.min + b.max))) return false;
   // No boundary inside the box: candidate segments from the tree, decided by exact predicates.
@@ -432,7 +365,7 @@ bool ObstacleGeometry::box_inside(const Box& b) const {
     // The rim meets the box unless the box is wholly inside or wholly outside the circle; a box wholly
     // inside was handled above, so require it wholly outside: the nearest box point beyond the radius.
     const Vec2 nearest = c.center.cwiseMax(b.min).cwiseMin(b.max);
-    if (m.circle_contains(c, nearest)) return false;
+    if (detail::circle_contains(c, nearest)) return false;
   }
   return true;
 }
