@@ -10,10 +10,12 @@
 #include "certnav/lib/atomic_file.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
+#include "certnav/lib/prepared_scene.hpp"
 #include "certnav/lib/scene.hpp"
 #include "certnav/sim/falsify.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
@@ -42,6 +44,9 @@ struct FalsifyOptions {
   double omega_rad_s = 1.0;
   std::optional<double> lambda;
   double stress = 1.0;
+  double stress_funnel = 1.0;
+  double start_radius_m = 0.0;
+  double gain_mismatch = 0.0;
   std::optional<double> timeout_s;
   std::size_t jobs = 0;
   double wall_cap_s = 600.0;
@@ -64,6 +69,7 @@ Scene base_scene(const FalsifyOptions& o) {
   if (scene.robots.empty()) throw InputError(scene.file, "robots", "at least one robot");
   if (scene.map) scene.map->yaml = fs::absolute(scene.map->yaml_path).lexically_normal().string();
   if (o.lambda) scene.parameters.disturbance.lambda = *o.lambda;
+  if (o.stress_funnel != 1.0) scene.parameters.ppc.stress_funnel_factor = o.stress_funnel;
   return scene;
 }
 
@@ -73,6 +79,20 @@ void check_options(const FalsifyOptions& o, const Scene& scene) {
     throw InputError("(command line)", "--objective", "funnel only with --method hybrid (escapes are what run in funnels)", o.objective);
   }
   if (!(o.stress >= 1.0)) throw InputError("(command line)", "--stress", "a factor >= 1 on lambda (1: admissible)", fmt::format("{}", o.stress));
+  if (!(o.stress_funnel >= 1.0 && o.stress_funnel <= 1e6)) {
+    throw InputError("(command line)", "--stress-funnel", "a factor in [1, 1e6] on the certified funnel (1: the certified law)",
+                     fmt::format("{}", o.stress_funnel));
+  }
+  if (o.stress_funnel > 1.0 && o.method != "hybrid") {
+    throw InputError("(command line)", "--stress-funnel", "only with --method hybrid (escapes are what run in funnels)", o.method);
+  }
+  if (!(o.gain_mismatch >= 0.0 && o.gain_mismatch < 1.0)) {
+    throw InputError("(command line)", "--gain-mismatch", "a bound gamma in [0, 1): input gains within 1 +- gamma",
+                     fmt::format("{}", o.gain_mismatch));
+  }
+  if (!(o.start_radius_m >= 0.0) || !std::isfinite(o.start_radius_m)) {
+    throw InputError("(command line)", "--start-perturbation", "a radius >= 0 m", fmt::format("{}", o.start_radius_m));
+  }
   if (!(scene.parameters.disturbance.lambda > 0.0)) {
     throw InputError(scene.file, "parameters.disturbance.lambda", "a bound > 0 (with 0 the only admissible disturbance is none)");
   }
@@ -89,7 +109,7 @@ std::string run_name(std::size_t k) { return fmt::format("run-{:04}", k); }
 // the worst margin so far is kept (OUT/work/run-NNNN); the others go once read (their scenes stay).
 class ChildRuns {
  public:
-  ChildRuns(const FalsifyOptions& o, Scene base, DisturbanceSpace space, FalsifyObjective objective, std::size_t jobs)
+  ChildRuns(const FalsifyOptions& o, Scene base, FalsifySpace space, FalsifyObjective objective, std::size_t jobs)
       : o_(o), base_(std::move(base)), space_(space), objective_(objective), jobs_(jobs), out_(o.out) {}
 
   std::vector<MarginReading> operator()(const std::vector<std::vector<double>>& points) {
@@ -111,8 +131,7 @@ class ChildRuns {
 
  private:
   void write_scene(std::size_t k, const std::vector<double>& z) {
-    Scene scene = base_;
-    scene.parameters.disturbance = space_.apply(z, scene.parameters.disturbance);
+    const Scene scene = space_.apply(z, base_);
     write_file_atomically(out_ / "scenes" / (run_name(k) + ".json"), scene_to_json(scene).dump(2) + "\n");
   }
 
@@ -150,7 +169,7 @@ class ChildRuns {
 
   const FalsifyOptions& o_;
   Scene base_;
-  DisturbanceSpace space_;
+  FalsifySpace space_;
   FalsifyObjective objective_;
   std::size_t jobs_;
   fs::path out_;
@@ -179,9 +198,23 @@ std::string history_text(const std::vector<SearchPoint>& history) {
   return text;
 }
 
-std::string verdict_line(const FalsifySearchResult& r, const FalsifyOptions& o, bool stress) {
+// The two stress modes (falsify.hpp) and the option outside the paper's model, as the verdict names them.
+bool stress_mode(const FalsifyOptions& o, const Scene& base) { return o.stress > 1.0 || base.parameters.ppc.stress_funnel_factor > 1.0; }
+
+std::string search_label(const FalsifyOptions& o, const Scene& base) {
+  std::vector<std::string> stress;
+  if (o.stress > 1.0) stress.push_back(fmt::format("inadmissible inputs, A = {} lambda", o.stress));
+  if (const double k = base.parameters.ppc.stress_funnel_factor; k > 1.0) {
+    stress.push_back(fmt::format("the law's funnel {} x the certified one", k));
+  }
+  std::string label = stress.empty() ? "" : fmt::format("STRESS ({}): ", fmt::join(stress, "; "));
+  if (o.gain_mismatch > 0.0) label += fmt::format("with plant gains within 1 +- {} (outside the paper's model): ", o.gain_mismatch);
+  return label;
+}
+
+std::string verdict_line(const FalsifySearchResult& r, const FalsifyOptions& o, const Scene& base) {
   const SearchPoint& w = r.history[r.worst];
-  const std::string label = stress ? fmt::format("STRESS (inadmissible inputs, A = {} lambda): ", o.stress) : "";
+  const std::string label = search_label(o, base);
   const std::string worst = (fs::path(o.out) / "worst").string();
   if (r.first_violation) {
     return fmt::format("{}violation found after {} of {} runs: the monitors flagged run {} ({}, {} margin {:.6g}); worst case in {}",
@@ -195,7 +228,7 @@ std::string verdict_line(const FalsifySearchResult& r, const FalsifyOptions& o, 
 }
 
 nlohmann::json falsify_summary(const FalsifySearchResult& r, const FalsifyOptions& o, const Scene& base,
-                               const DisturbanceSpace& space, double wall_s) {
+                               const FalsifySpace& space, double wall_s) {
   const SearchPoint& w = r.history[r.worst];
   return {{"format", kFormat},
           {"scene", scene_path(o.scene).string()},
@@ -207,9 +240,11 @@ nlohmann::json falsify_summary(const FalsifySearchResult& r, const FalsifyOption
           {"search", o.search},
           {"budget_runs", o.budget},
           {"runs", r.history.size()},
-          {"mode", o.stress > 1.0 ? "stress" : "admissible"},
+          {"mode", stress_mode(o, base) ? "stress" : "admissible"},
+          {"stress", {{"lambda_factor", o.stress}, {"funnel_factor", base.parameters.ppc.stress_funnel_factor}}},
           {"space", {{"model", "harmonic"}, {"harmonics", space.harmonics}, {"omega_rad_s", space.omega_rad_s},
-                     {"amplitude", space.amplitude}, {"lambda", base.parameters.disturbance.lambda}, {"dimension", space.dimension()}}},
+                     {"amplitude", space.amplitude}, {"lambda", base.parameters.disturbance.lambda}, {"dimension", space.dimension()},
+                     {"start_radius_m", space.start_radius_m}, {"gain_mismatch", space.gain_mismatch}}},
           {"timeout_s", o.timeout_s ? nlohmann::json(*o.timeout_s) : nlohmann::json(nullptr)},
           {"violation", r.first_violation.has_value()},
           {"first_violation_run", r.first_violation ? nlohmann::json(*r.first_violation) : nlohmann::json(nullptr)},
@@ -234,11 +269,16 @@ int run_falsify(const FalsifyOptions& o) {
   const Scene base = base_scene(o);
   check_options(o, base);
   const FalsifyObjective objective = *objective_from_string(o.objective);  // CLI11 admits only the three names
-  DisturbanceSpace space;
+  FalsifySpace space;
   space.robots = base.robots.size();
   space.harmonics = o.harmonics;
   space.omega_rad_s = o.omega_rad_s;
   space.amplitude = o.stress * base.parameters.disturbance.lambda;
+  space.start_radius_m = o.start_radius_m;
+  space.gain_mismatch = o.gain_mismatch;
+  if (o.start_radius_m > 0.0) {  // every start of the discs must be one the run accepts (else a child's exit 2)
+    check_start_radius(prepare_scene(base, {}), o.start_radius_m, "--start-perturbation");
+  }
   const fs::path out(o.out);
   prepare_output(out);
   const std::size_t jobs = o.jobs > 0 ? o.jobs : std::max(1U, std::thread::hardware_concurrency());
@@ -249,7 +289,7 @@ int run_falsify(const FalsifyOptions& o) {
   search.budget = o.budget;
   search.seed = o.seed;
   search.random_only = o.search == "random";
-  search.block = 2 + 4 * space.harmonics;
+  search.blocks = space.blocks();
   const auto listen = [&](const std::vector<SearchPoint>& history, std::size_t first_new) {
     write_file_atomically(out / "runs.jsonl", history_text(history));
     for (std::size_t k = first_new; k < history.size(); ++k) {
@@ -263,7 +303,7 @@ int run_falsify(const FalsifyOptions& o) {
   fs::remove_all(out / "work");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_file_atomically(out / "falsify.json", falsify_summary(result, o, base, space, wall).dump(2) + "\n");
-  std::cout << verdict_line(result, o, o.stress > 1.0) << "\n";
+  std::cout << verdict_line(result, o, base) << "\n";
   return result.first_violation ? 1 : 0;
 }
 
@@ -290,6 +330,16 @@ Runner add_falsify_command(CLI::App& app) {
   cmd->add_option("--omega", o->omega_rad_s, "Fundamental frequency of the harmonics [rad/s]")->capture_default_str()->check(positive_number());
   cmd->add_option("--lambda", o->lambda, "The assumed bound lambda [1/s] (default: the scene's disturbance.lambda)")->check(non_negative_number());
   cmd->add_option("--stress", o->stress, "STRESS mode: disturbances up to this factor times lambda (> 1: inadmissible, labelled so)")
+      ->capture_default_str();
+  cmd->add_option("--stress-funnel", o->stress_funnel,
+                  "STRESS mode (hybrid): the law tracks in a funnel this many times the certified width, the certificate and the "
+                  "funnel monitor keep the certified one (> 1: a deliberately unsound controller, labelled so)")
+      ->capture_default_str();
+  cmd->add_option("--start-perturbation", o->start_radius_m,
+                  "Also search each robot's start within a disc of this radius [m] (refused unless every such start is valid)")
+      ->capture_default_str();
+  cmd->add_option("--gain-mismatch", o->gain_mismatch,
+                  "Also search each robot's plant input gain within 1 +- this bound (a model error outside the paper's assumption)")
       ->capture_default_str();
   cmd->add_option("--timeout", o->timeout_s, "Simulated-time budget of each run [s] (default: the scene's)");
   cmd->add_option("--jobs", o->jobs, "Runs at a time (default: the cores); the results do not depend on it");

@@ -15,6 +15,8 @@ ClosedLoop::ClosedLoop(const FieldPolicy& policy, const Disturbance& disturbance
       deadlock_speed_m_s_(parameters.executive.deadlock_speed_m_s),
       lambda_(parameters.disturbance.lambda),
       rho_m_(rho_m),
+      law_rho_m_(rho_m * parameters.ppc.stress_funnel_factor),
+      input_gain_(parameters.plant.input_gain),
       ppc_k_(parameters.ppc.k),
       ppc_kv_(parameters.ppc.k_v) {}
 
@@ -46,12 +48,12 @@ PpcReference ClosedLoop::reference(std::size_t i, double t) const {
   return escape_->path.at(static_cast<std::size_t>(slot_[i]), t - escape_->start_s);
 }
 
-// ẏ = [v, u + f]. Returns false where the law is undefined (a tracking error outside its funnel): CVODE
+// ẏ = [v, g u + f] (g = 1 unless the plant's input gain is given). Returns false where the law is undefined (a tracking error outside its funnel): CVODE
 // then retries the step smaller (a recoverable failure), so the numerical solution never jumps across.
 bool ClosedLoop::derivative(double t, const double* y, double* ydot) {
   unpack(y);
   const auto write = [&](std::size_t i, const Vec2& u) {
-    const Vec2 a = u + disturbance_.force(i, t, v_[i]);
+    const Vec2 a = (i < input_gain_.size() ? Vec2(input_gain_[i] * u) : u) + disturbance_.force(i, t, v_[i]);
     ydot[4 * i] = v_[i].x();
     ydot[4 * i + 1] = v_[i].y();
     ydot[4 * i + 2] = a.x();
@@ -60,7 +62,7 @@ bool ClosedLoop::derivative(double t, const double* y, double* ydot) {
   if (escape_) {
     bool inside = true;
     for (std::size_t i = 0; i < x_.size(); ++i) {
-      const PpcOutput out = ppc_control(ppc_k_, ppc_kv_, rho_m_, x_[i], v_[i], reference(i, t));
+      const PpcOutput out = ppc_control(ppc_k_, ppc_kv_, law_rho_m_, x_[i], v_[i], reference(i, t));
       inside = inside && out.funnel_margin_m > 0.0;
       write(i, out.u);
     }

@@ -3,6 +3,7 @@
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
 
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -12,13 +13,16 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTiny = std::numeric_limits<double>::min();  // "strictly positive"
 
-// One numeric knob: its JSON name, the member it maps to and its valid closed range.
+// One numeric knob: its JSON name, the member it maps to and its valid closed range; a knob added after
+// records were written may be left out of the resolved parameters at its neutral value (`omitted_at`), so
+// those records keep their bytes (NaN: always written).
 template <class Group>
 struct NumberSpec {
   const char* name;
   double Group::*member;
   double lo;
   double hi;
+  double omitted_at = std::numeric_limits<double>::quiet_NaN();
 };
 
 template <class Group>
@@ -35,7 +39,9 @@ void read_group(JsonObjectReader& parent, const char* key, Group& group,
 template <class Group>
 nlohmann::json write_group(const Group& group, const std::vector<NumberSpec<Group>>& specs) {
   nlohmann::json out = nlohmann::json::object();
-  for (const auto& spec : specs) out[spec.name] = group.*spec.member;
+  for (const auto& spec : specs) {
+    if (group.*spec.member != spec.omitted_at) out[spec.name] = group.*spec.member;
+  }
   return out;
 }
 
@@ -58,7 +64,8 @@ const std::vector<NumberSpec<PpcParameters>>& ppc_specs() {
       {"rho_m", &PpcParameters::rho_m, 0.0, kInf},
       {"rho_safety_factor", &PpcParameters::rho_safety_factor, kTiny, 1.0},
       {"path_speed_m_s", &PpcParameters::path_speed_m_s, kTiny, kInf},
-      {"max_step_s", &PpcParameters::max_step_s, kTiny, kInf}};
+      {"max_step_s", &PpcParameters::max_step_s, kTiny, kInf},
+      {"stress_funnel_factor", &PpcParameters::stress_funnel_factor, 1.0, 1e6, 1.0}};
   return specs;
 }
 
@@ -171,6 +178,21 @@ void read_disturbance(JsonObjectReader& reader, DisturbanceParameters& disturban
   }
 }
 
+// "plant": {"input_gain": [g_0, g_1, ...]}, each g_i > 0.
+void read_plant(JsonObjectReader& reader, PlantParameters& plant) {
+  JsonObjectReader p = reader.object("plant");
+  if (p.has("input_gain")) {
+    const nlohmann::json& gains = p.array("input_gain");
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      if (!gains[i].is_number() || !(gains[i].get<double>() > 0.0) || !std::isfinite(gains[i].get<double>())) {
+        throw InputError(p.file(), p.element_path("input_gain", i), "a finite gain > 0 (1: the model's plant)", gains[i].dump());
+      }
+      plant.input_gain.push_back(gains[i].get<double>());
+    }
+  }
+  p.finish();
+}
+
 }  // namespace
 
 Parameters parameters_from_json(JsonObjectReader& reader) {
@@ -181,6 +203,7 @@ Parameters parameters_from_json(JsonObjectReader& reader) {
     throw InputError(reader.file(), reader.field("ppc") + ".rho_safety_factor", "a number in (0, 1), strictly below 1", "1");
   }
   if (reader.has("disturbance")) read_disturbance(reader, p.disturbance);
+  if (reader.has("plant")) read_plant(reader, p.plant);
   if (reader.has("integrator")) {
     JsonObjectReader g = reader.object("integrator");
     if (g.has("solver")) {
@@ -210,6 +233,7 @@ nlohmann::json parameters_to_json(const Parameters& p) {
   out["disturbance"]["model"] = p.disturbance.model;
   // (only for the model that reads them: every other scene's resolved parameters keep their bytes)
   if (p.disturbance.model == "harmonic") out["disturbance"]["harmonics"] = harmonics_to_json(p.disturbance.harmonics);
+  if (!p.plant.input_gain.empty()) out["plant"] = {{"input_gain", p.plant.input_gain}};  // (only when given, as above)
   out["integrator"] = write_group(p.integrator, integrator_specs());
   out["integrator"]["solver"] = p.integrator.solver;
   out["executive"] = write_group(p.executive, executive_specs());

@@ -8,6 +8,7 @@
 #include "report_parts.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -35,6 +36,8 @@ struct Falsification {
   std::string objective, method, law, search, mode, scene;
   std::size_t robots = 0, budget = 0, runs = 0, seed = 0;
   double lambda = 0.0, amplitude = 0.0, omega = 0.0;
+  double funnel_factor = 1.0;  ///< the law's funnel over the certified one (stress when > 1)
+  double start_radius_m = 0.0, gain_mismatch = 0.0;  ///< the optional coordinates (0: not searched)
   std::size_t harmonics = 0, dimension = 0;
   bool violation = false;
   std::optional<std::size_t> first_violation;
@@ -94,6 +97,13 @@ Falsification read_falsification(const fs::path& dir) {
   f.amplitude = space.number("amplitude");
   f.lambda = space.number("lambda");
   f.dimension = count(space, "dimension");
+  // (searches written before these options name none of them)
+  if (space.has("start_radius_m")) f.start_radius_m = space.number("start_radius_m");
+  if (space.has("gain_mismatch")) f.gain_mismatch = space.number("gain_mismatch");
+  if (in.has("stress")) {
+    JsonObjectReader stress = in.object("stress");
+    f.funnel_factor = stress.number("funnel_factor");
+  }
   f.violation = in.boolean("violation");
   if (!in.null("first_violation_run")) f.first_violation = count(in, "first_violation_run");
   JsonObjectReader worst = in.object("worst");
@@ -126,30 +136,57 @@ std::string verdict_sentence(const Falsification& f) {
                      w.index, html(w.status));
 }
 
+// What put the search outside the certified setting, in words ("" when nothing did).
+std::string stress_causes(const Falsification& f) {
+  std::vector<std::string> causes;
+  if (f.lambda > 0.0 && f.amplitude > f.lambda * (1.0 + 1e-12)) causes.push_back(fmt::format("A = {:.3g}λ", f.amplitude / f.lambda));
+  if (f.funnel_factor > 1.0) causes.push_back(fmt::format("the law's funnel {:.4g} × the certified one", f.funnel_factor));
+  return fmt::format("{}", fmt::join(causes, "; "));
+}
+
 std::string mode_sentence(const Falsification& f) {
+  const std::string gains = f.gain_mismatch > 0.0
+                                ? fmt::format(" The plant's input gains were searched within 1 &plusmn; {:.3g}, a model error the paper's "
+                                              "assumption does not cover.", f.gain_mismatch)
+                                : "";
   if (f.stress()) {
-    return fmt::format("Mode STRESS: disturbances up to A = {:.4g} 1/s = {:.3g}&lambda;, OUTSIDE the assumption &Vert;f<sub>i</sub>&Vert; &le; "
-                       "&lambda;&Vert;v<sub>i</sub>&Vert; (&lambda; = {:.4g} 1/s) the certificates rest on: a violation here shows where the "
-                       "margin runs out, it does not refute a certified claim.",
-                       f.amplitude, f.lambda > 0.0 ? f.amplitude / f.lambda : 0.0, f.lambda);
+    std::string what;
+    if (f.lambda > 0.0 && f.amplitude > f.lambda * (1.0 + 1e-12)) {
+      what += fmt::format(" disturbances up to A = {:.4g} 1/s = {:.3g}&lambda;, OUTSIDE the assumption &Vert;f<sub>i</sub>&Vert; &le; "
+                          "&lambda;&Vert;v<sub>i</sub>&Vert; (&lambda; = {:.4g} 1/s) the certificates rest on;",
+                          f.amplitude, f.amplitude / f.lambda, f.lambda);
+    }
+    if (f.funnel_factor > 1.0) {
+      what += fmt::format(" a law tracking in a funnel {:.4g} &times; wider than the certified one (the certificate and the funnel monitor "
+                          "keep the certified width), a deliberately unsound controller;", f.funnel_factor);
+    }
+    return fmt::format("Mode STRESS:{} a violation here shows where the margin runs out, it does not refute a certified claim.{}", what, gains);
   }
   return fmt::format("Mode ADMISSIBLE: every input keeps &Vert;f<sub>i</sub>&Vert; &le; &lambda;&Vert;v<sub>i</sub>&Vert; (&lambda; = {:.4g} 1/s), "
-                     "the assumption the certificates rest on, so {}",
+                     "the assumption the certificates rest on, so {}{}",
                      f.lambda,
                      f.violation ? "the violation is a failure of the controller under an input it claims to tolerate."
                                  : "a violation would be a failure of the controller. A search finds counterexamples; it does not prove "
-                                   "there are none (the certificates do).");
+                                   "there are none (the certificates do).",
+                     gains);
+}
+
+// The searched coordinates in words: the disturbance's, then the optional starts and gains.
+std::string space_text(const Falsification& f) {
+  std::string out = fmt::format("{} coordinates: {} robot{} &times; (2 + 4&middot;{} harmonics)", f.dimension, f.robots, f.robots == 1 ? "" : "s",
+                                f.harmonics);
+  if (f.start_radius_m > 0.0) out += fmt::format(", a start offset within {:.4g} m each", f.start_radius_m);
+  if (f.gain_mismatch > 0.0) out += fmt::format(", a plant gain within 1 &plusmn; {:.3g} each", f.gain_mismatch);
+  return out + ", each in [&minus;1, 1]";
 }
 
 std::string facts_table(const Falsification& f) {
   return fmt::format(
       "<table class=\"facts\"><tr><th>objective</th><td>{} margin</td><th>mode</th><td>{}</td><th>&lambda;</th><td>{:.4g} 1/s; searched up to A = {:.4g} 1/s</td></tr>"
-      "<tr><th>search</th><td>{}, {} of {} runs{}, seed {}</td><th>search space</th><td>{} coefficients ({} robot{} &times; (2 + 4&middot;{} "
-      "harmonics)), each in [&minus;1, 1]</td><th>&omega;</th><td>{:.4g} rad/s</td></tr>"
+      "<tr><th>search</th><td>{}, {} of {} runs{}, seed {}</td><th>search space</th><td>{}</td><th>&omega;</th><td>{:.4g} rad/s</td></tr>"
       "<tr><th>scene</th><td>{}</td><th>method</th><td>{} ({} law)</td><th>worst run</th><td><code>worst/</code> = run {}</td></tr></table>\n",
       html(f.objective), f.stress() ? "STRESS" : "ADMISSIBLE", f.lambda, f.amplitude, html(f.search), f.runs, f.budget,
-      f.violation && f.runs < f.budget ? " (it stops after the batch of the first violation)" : "", f.seed, f.dimension, f.robots,
-      f.robots == 1 ? "" : "s", f.harmonics, f.omega, html(f.scene), html(f.method), html(f.law), f.worst);
+      f.violation && f.runs < f.budget ? " (it stops after the batch of the first violation)" : "", f.seed, space_text(f), f.omega, html(f.scene), html(f.method), html(f.law), f.worst);
 }
 
 // Convergence: every run's margin (a point coloured by its phase), the best margin so far (a step line)
@@ -217,13 +254,14 @@ std::string worst_table(const Falsification& f) {
 }
 
 SectionVerdict falsify_verdict(const fs::path& dir, const Falsification& f) {
-  const std::string label = f.stress() ? fmt::format("STRESS, outside the assumption (A = {:.3g}λ): ", f.lambda > 0.0 ? f.amplitude / f.lambda : 0.0) : "";
+  const std::string label = f.stress() ? fmt::format("STRESS, outside the certified setting ({}): ", stress_causes(f)) : "";
   const std::string name = dir.lexically_normal().string();
   if (f.first_violation) {
     const FalsifyRun& v = f.history[*f.first_violation];
     return {false, fmt::format("{}falsification {}: VIOLATION found at run {} ({} margin {}, status {}){}", label, name, v.index, f.objective,
                                margin_text(v.margin), v.status,
-                               f.stress() ? "" : ": the controller fails under an admissible disturbance")};
+                               f.stress() ? "" : f.gain_mismatch > 0.0 ? ": the controller fails under an admissible disturbance and a plant gain mismatch"
+                                                                       : ": the controller fails under an admissible disturbance")};
   }
   return {true, fmt::format("{}falsification {}: no violation in {} runs, worst {} margin {} (a search, not a proof)", label, name, f.runs,
                             f.objective, margin_text(f.history[f.worst].margin))};

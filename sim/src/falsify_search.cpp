@@ -201,19 +201,23 @@ std::vector<std::vector<double>> latin_hypercube(SeededUniform& uniform, std::si
   return points;
 }
 
-// Every other point (the first, the third, …) with each block of `block` = 2 + 4H coordinates scaled to
-// largest |coordinate| 1 + 2H, the number of vector terms (c_i, a_ik, b_ik) in h_i: then h_i(t) reaches the
-// saturation unless its terms nearly cancel, so ‖f_i‖ = A‖v_i‖ (falsify.hpp: FalsifySearchOptions::block).
-void extremal_points(std::vector<std::vector<double>>& points, std::size_t block) {
+// Every other point (the first, the third, …) with each block scaled to largest |coordinate| `reach`
+// (falsify.hpp: FalsifySearchOptions::blocks). A robot's disturbance block has reach 1 + 2H, the number of
+// vector terms (c_i, a_ik, b_ik) in h_i: then h_i(t) reaches the saturation unless its terms nearly cancel, so
+// ‖f_i‖ = A‖v_i‖. No blocks: one block of all, reach 1.
+void extremal_points(std::vector<std::vector<double>>& points, std::vector<CoordinateBlock> blocks) {
+  if (points.empty()) return;
+  if (blocks.empty()) blocks.push_back({points.front().size(), 1.0});
   for (std::size_t k = 0; k < points.size(); k += 2) {
     std::vector<double>& z = points[k];
-    const std::size_t b = block == 0 ? z.size() : block;
-    const double reach = block == 0 ? 1.0 : 0.5 * static_cast<double>(block);
-    for (std::size_t start = 0; start < z.size(); start += b) {
-      const auto first = z.begin() + static_cast<long>(start), last = z.begin() + static_cast<long>(std::min(z.size(), start + b));
+    std::size_t start = 0;
+    for (const CoordinateBlock& block : blocks) {
+      const auto first = z.begin() + static_cast<long>(std::min(z.size(), start));
+      const auto last = z.begin() + static_cast<long>(std::min(z.size(), start + block.size));
       double largest = 0.0;
       for (auto v = first; v != last; ++v) largest = std::max(largest, std::abs(*v));
-      if (largest > 0.0) std::for_each(first, last, [&](double& v) { v *= reach / largest; });
+      if (largest > 0.0) std::for_each(first, last, [&](double& v) { v *= block.reach / largest; });
+      start += block.size;
     }
   }
 }
@@ -263,7 +267,7 @@ FalsifySearchResult falsify_search(std::size_t dimension, const FalsifySearchOpt
   const auto explore = std::max<std::size_t>(
       1, std::min(o.budget, static_cast<std::size_t>(std::ceil(o.exploration_fraction * static_cast<double>(o.budget)))));
   std::vector<std::vector<double>> explored = latin_hypercube(uniform, explore, dimension);
-  if (o.extremal_exploration) extremal_points(explored, o.block);
+  if (o.extremal_exploration) extremal_points(explored, o.blocks);
   run_batches(ledger, explored, SearchPhase::kExplore, o.batch);
   // restarts from the explored points, best first, while a gradient and a step can be paid for
   std::vector<std::size_t> starts(ledger.history().size());

@@ -2,10 +2,14 @@
 #include "certnav/sim/falsify.hpp"
 
 #include "certnav/analysis/run_record.hpp"
+#include "certnav/lib/input_error.hpp"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace certnav {
 namespace {
@@ -79,7 +83,18 @@ MarginReading read_margin(const nlohmann::json& summary, FalsifyObjective object
   return r;
 }
 
-DisturbanceParameters DisturbanceSpace::apply(const std::vector<double>& z, DisturbanceParameters base) const {
+std::size_t FalsifySpace::dimension() const {
+  return robots * (disturbance_block() + (start_radius_m > 0.0 ? 2 : 0) + (gain_mismatch > 0.0 ? 1 : 0));
+}
+
+std::vector<CoordinateBlock> FalsifySpace::blocks() const {
+  std::vector<CoordinateBlock> out(robots, {disturbance_block(), 0.5 * static_cast<double>(disturbance_block())});
+  if (start_radius_m > 0.0) out.insert(out.end(), robots, {2, 1.0});
+  if (gain_mismatch > 0.0) out.insert(out.end(), robots, {1, 1.0});
+  return out;
+}
+
+DisturbanceParameters FalsifySpace::disturbance(const std::vector<double>& z, DisturbanceParameters base) const {
   base.model = "harmonic";
   base.amplitude_max = amplitude;
   base.harmonics.assign(robots, {});
@@ -101,6 +116,54 @@ DisturbanceParameters DisturbanceSpace::apply(const std::vector<double>& z, Dist
     }
   }
   return base;
+}
+
+Scene FalsifySpace::apply(const std::vector<double>& z, Scene base) const {
+  if (z.size() != dimension()) throw std::invalid_argument("FalsifySpace::apply: z has the wrong dimension");
+  base.parameters.disturbance = disturbance(z, base.parameters.disturbance);
+  std::size_t j = robots * disturbance_block();
+  if (start_radius_m > 0.0) {
+    for (std::size_t i = 0; i < robots; ++i, j += 2) {
+      const Vec2 w(z[j], z[j + 1]);  // the square onto the disc: radially clamped, the box's surface on its rim
+      base.robots[i].start += start_radius_m * w / std::max(1.0, w.norm());
+    }
+  }
+  if (gain_mismatch > 0.0) {
+    base.parameters.plant.input_gain.assign(robots, 1.0);
+    for (std::size_t i = 0; i < robots; ++i, ++j) base.parameters.plant.input_gain[i] = 1.0 + gain_mismatch * std::clamp(z[j], -1.0, 1.0);
+  }
+  return base;
+}
+
+void check_start_radius(const PreparedScene& prepared, double start_radius_m, const std::string& field) {
+  const Scene& scene = prepared.scene;
+  // a little beyond R: start + offset rounds, and an offset of R may land a few ulps of the map's coordinates
+  // further out
+  const double R = start_radius_m * (1.0 + 1e-9);
+  const double sigma = scene.parameters.field.sigma_m2, sigma_o = scene.parameters.field.sigma_o_m2;
+  const auto refuse = [&](std::size_t i, const std::string& why) {
+    throw InputError("(command line)", field,
+                     fmt::format("a radius within which every start stays a valid start (robot {}'s, moved by up to {} m, {})", i,
+                                 start_radius_m, why),
+                     fmt::format("{}", start_radius_m));
+  };
+  const Box& box = prepared.world.workspace;
+  for (std::size_t i = 0; i < scene.robots.size(); ++i) {
+    const RobotSpec& r = scene.robots[i];
+    const double reach = r.radius_m + R;
+    if (!box.contains(r.start, reach)) refuse(i, "would leave the workspace");
+    if (!(prepared.world.geometry.disc_clearance({r.start, reach}).lower_m > 0.0)) refuse(i, "may touch an obstacle");
+    for (std::size_t k = 0; k < prepared.cover.discs.size(); ++k) {  // d_ik at the disc's nearest point
+      const Disc& d = prepared.cover.discs[k];
+      const double gap = (r.start - d.center).norm() - R, s = r.radius_m + d.radius_m;
+      if (!(gap > s && gap * gap - s * s - sigma_o > 0.0)) refuse(i, fmt::format("would break d_ik > 0 for obstacle disc {}", k));
+    }
+    for (std::size_t j = 0; j < i; ++j) {  // d_ij with both moved towards each other
+      const RobotSpec& o = scene.robots[j];
+      const double gap = (r.start - o.start).norm() - 2.0 * R, s = r.radius_m + o.radius_m;
+      if (!(gap > s && gap * gap - s * s - sigma > 0.0)) refuse(i, fmt::format("would break d_ij > 0 with robot {}", j));
+    }
+  }
 }
 
 }  // namespace certnav

@@ -104,6 +104,10 @@ void HybridExecutive::start() {
   if (options_.method == Method::kField) return;
   say(fmt::format("funnel: MinClearance tau = {:.6g} m, rho = tau/sqrt(2) = {:.6g} m (DESIGN 1.4: tau < sigma~_o, 2 tau < sigma~)",
                   funnel_.tau_m, funnel_.rho_m));
+  if (const double factor = params_.ppc.stress_funnel_factor; factor != 1.0) {
+    say(fmt::format("STRESS: the law tracks in a funnel {} x wider (rho = {:.6g} m) than the certified one; the monitor keeps "
+                    "rho = {:.6g} m", factor, factor * funnel_.rho_m, funnel_.rho_m));
+  }
   if (options_.method != Method::kCentralized) return;
   if (auto motion = search_.for_all_robots(t_, x, options_.planner)) {
     loop_.begin_escape(std::move(*motion));

@@ -209,6 +209,7 @@ TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
   summary.replace(summary.find("\"violation\": false"), 18, "\"violation\": true");
   summary.replace(summary.find("\"first_violation_run\": null"), 27, "\"first_violation_run\": 1");
   summary.replace(summary.find("\"mode\": \"admissible\""), 20, "\"mode\": \"stress\"");
+  summary.replace(summary.find("\"funnel_factor\": 1.0"), 20, "\"funnel_factor\": 50.0");
   std::ofstream(dir.path() / "v" / "falsify.json") << summary;
   replace_line(dir.path() / "v" / "runs.jsonl", 2,
                R"({"run":1,"phase":"explore","z":[],"margin":-0.01,"violation":true,"admissible":false,"status":"unsafe","scene":"scenes/run-0001.json"})");
@@ -216,7 +217,8 @@ TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
   const std::string red = read_text(dir.path() / "vr" / "index.html");
   EXPECT_NE(red.find("Violation found at run 1: clearance margin -0.01 &lt; 0"), std::string::npos);
   EXPECT_NE(red.find("Mode STRESS"), std::string::npos);
-  EXPECT_NE(red.find("STRESS, outside the assumption"), std::string::npos);
+  EXPECT_NE(red.find("STRESS, outside the certified setting (the law's funnel 50 × the certified one)"), std::string::npos);
+  EXPECT_NE(red.find("a law tracking in a funnel 50 &times; wider than the certified one"), std::string::npos);
   EXPECT_NE(red.find(R"(<div class="verdict bad" id="verdict">)"), std::string::npos);
 
   // A malformed line of runs.jsonl: exit 2 naming the file and line, and no report left behind.

@@ -81,7 +81,7 @@ TEST(FalsifySearch, ExplorationPutsEveryOtherPointOnTheSurfaceOfEachBlock) {
   FalsifySearchOptions o;
   o.budget = 10;
   o.exploration_fraction = 1.0;
-  o.block = 6;  // H = 1: scaled to largest |coordinate| 1 + 2H = 3
+  o.blocks.assign(2, {6, 3.0});  // H = 1: scaled to largest |coordinate| 1 + 2H = 3
   const FalsifySearchResult r = falsify_search(12, o, [](const std::vector<std::vector<double>>& points) {
     return std::vector<MarginReading>(points.size(), MarginReading{1.0, false, true, "success"});
   });
@@ -107,7 +107,7 @@ TEST(FalsifySearch, ExtremalExplorationFindsWhatOnlySaturatedInputsViolate) {
   };
   FalsifySearchOptions o;
   o.budget = 20;
-  o.block = 2;
+  o.blocks.assign(4, {2, 1.0});
   const FalsifySearchResult found = falsify_search(8, o, evaluate);
   ASSERT_TRUE(found.first_violation.has_value());
   EXPECT_EQ(*found.first_violation, 0U);  // the first explored point is on every block's surface
@@ -160,7 +160,7 @@ TEST(FalsifySearch, RefusesAnEmptyBudget) {
 }
 
 TEST(HarmonicDisturbance, StaysWithinAmplitudeTimesSpeedWhateverTheCoefficients) {
-  DisturbanceSpace space;
+  FalsifySpace space;
   space.robots = 3;
   space.harmonics = 2;
   space.amplitude = 0.7;
@@ -169,7 +169,7 @@ TEST(HarmonicDisturbance, StaysWithinAmplitudeTimesSpeedWhateverTheCoefficients)
   for (int trial = 0; trial < 20; ++trial) {
     std::vector<double> z(space.dimension());
     for (double& v : z) v = u(engine);  // far outside the exploration box: saturation must hold anyway
-    const Disturbance d(space.apply(z, DisturbanceParameters{}), space.robots, 1);
+    const Disturbance d(space.disturbance(z, DisturbanceParameters{}), space.robots, 1);
     for (std::size_t i = 0; i < space.robots; ++i) {
       for (double t = 0.0; t < 20.0; t += 0.37) {
         const Vec2 v(u(engine) / 10.0, u(engine) / 10.0);

@@ -3,7 +3,9 @@
 // in field phases u is the field law (DESIGN §1.2) with the Lyapunov bound B as the quadrature and
 // root functions for arrival, low speed and the barrier margins; in an escape every robot tracks a
 // reference with PPC (DESIGN §1.3) — the moving robots their timed path, the others a constant x_d
-// (holding station) — and the roots are the funnel boundary ρ − |e_ℓ|.
+// (holding station) — and the roots are the funnel boundary ρ − |e_ℓ|. The plant may scale u by a gain
+// g_i the controllers do not know (plant.input_gain), and the law may track in a wider funnel than the
+// certified ρ (ppc.stress_funnel_factor, a stress mode); the roots keep the certified ρ.
 
 #include "certnav/lib/field_policy.hpp"
 #include "certnav/lib/parameters.hpp"
@@ -71,7 +73,9 @@ class ClosedLoop final : public OdeSystem {
   double goal_tolerance_m_;
   double deadlock_speed_m_s_;
   double lambda_;
-  double rho_m_;
+  double rho_m_;       // the certified funnel: the roots (and the monitor) keep it
+  double law_rho_m_;   // the law's funnel: ρ, or wider in the stress mode (ppc.stress_funnel_factor)
+  std::vector<double> input_gain_;  // the plant's g_i (plant.input_gain); empty: 1
   double ppc_k_;
   double ppc_kv_;
   std::optional<EscapeMotion> escape_;

@@ -35,6 +35,11 @@ struct PpcParameters {
   double rho_safety_factor = 0.9;     ///< ρ = factor · largest ρ that DESIGN §1.4 allows, in (0, 1).
   double path_speed_m_s = 0.5;        ///< peak speed of the rest-to-rest timing of escape segments.
   double max_step_s = 0.05;           ///< integrator step cap during escapes (millimetre funnels; 0.5 s failed).
+  /// STRESS, for testing the monitors and `certnav falsify` only: the law tracks in a funnel this many times
+  /// wider than the certified ρ, while the certificate (τ = √2ρ), the funnel's root functions and the funnel
+  /// monitor keep ρ — at > 1 a deliberately unsound controller that may leave the certified tube. Written to
+  /// scene.resolved.json only when ≠ 1.
+  double stress_funnel_factor = 1.0;
 };
 
 /// \brief One term a cos(ωt) + b sin(ωt) of a robot's "harmonic" disturbance (a, b in 1/s; ω = 0: a constant).
@@ -55,6 +60,13 @@ struct DisturbanceParameters {
   /// with sat_A(h) = h min(1, A/‖h‖) and A = amplitude_max: explicit coefficients instead of seeded draws
   /// (`certnav falsify` searches them), and ‖f_i‖ ≤ A‖v_i‖ by construction.
   std::vector<std::vector<DisturbanceHarmonic>> harmonics;
+};
+
+/// \brief The plant as the simulator integrates it (the truth; controllers never read it).
+struct PlantParameters {
+  /// g_i of ẍ_i = g_i u_i + f_i per robot (robots past the list's end: 1), a bounded input-gain mismatch
+  /// outside the paper's model (`certnav falsify --gain-mismatch` searches it). Written only when given.
+  std::vector<double> input_gain;
 };
 
 /// \brief SUNDIALS CVODE settings (error control).
@@ -107,6 +119,7 @@ struct Parameters {
   FieldParameters field;
   PpcParameters ppc;
   DisturbanceParameters disturbance;
+  PlantParameters plant;
   IntegratorParameters integrator;
   ExecutiveParameters executive;
   ApproxParameters approx;
