@@ -3,6 +3,7 @@
 # budget: runs to the first violation on must-find cases over several seeds, and the wall time of a
 # 200-run search on Scene 1 with 4 robots (hybrid, both cores). Figures go to docs/benchmarks.md.
 #   bash bench/falsify.sh [BIN] [OUT]     (BIN default build/cli/certnav, OUT default /tmp/certnav-falsify-bench)
+# CASES="name ..." runs only the named cases; WALL=0 skips the 200-run wall-time figure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-build/cli/certnav}
@@ -22,6 +23,10 @@ cases=(
   "printed-law|--robots 1 --method field --law printed --objective lyapunov --timeout 20"
   "lambda-25-field|--robots 4 --method field --lambda 25 --harmonics 0 --timeout 60"
   "lambda-25-hybrid|--robots 4 --method hybrid --lambda 25 --harmonics 0 --timeout 120"
+  # the law's funnel wider than the certified one (a labelled stress mode, admissible inputs): at 80 x
+  # only well-aimed pushes carry an escaping robot out of the certified rho; at 90 x most strong ones do
+  "stress-funnel-80|--method hybrid --objective funnel --stress-funnel 80 --harmonics 0"
+  "stress-funnel-90|--method hybrid --objective funnel --stress-funnel 90 --harmonics 0"
 )
 
 # runs to the first violation (budget + 1 written as ">budget" when none)
@@ -31,6 +36,7 @@ echo "| case | search | runs to first violation, seeds $seeds (budget $budget) |
 echo "|---|---|---|"
 for c in "${cases[@]}"; do
   name=${c%%|*}; args=${c#*|}
+  if [ -n "${CASES:-}" ] && [[ " $CASES " != *" $name "* ]]; then continue; fi
   for search in falsify random; do
     row=""
     for s in $seeds; do
@@ -44,6 +50,7 @@ for c in "${cases[@]}"; do
 done
 
 # wall time of 200 runs on Scene 1, 4 robots, hybrid, certified defaults (2 jobs)
+if [ "${WALL:-1}" = "0" ]; then exit 0; fi
 dir="$out/scene1-4-hybrid-200"
 start=$(date +%s.%N)
 nice -n 10 "$bin" -q falsify scenes/scene1.json --robots 4 --method hybrid --budget-runs 200 --jobs 2 --out "$dir" || true
