@@ -127,30 +127,6 @@ class Motion : public ob::MotionValidator {
   const EscapeProblem& p_;
 };
 
-// The goal of each moving robot, or the nearest valid point on rings around it (paper §II-B).
-std::vector<Vec2> reachable_goals(const EscapeProblem& p) {
-  std::vector<Vec2> q;
-  for (int i : p.moving) q.push_back(p.goals[static_cast<std::size_t>(i)]);
-  if (escape_state_valid(p, q)) return q;
-  for (std::size_t m = 0; m < q.size(); ++m) {
-    const Vec2 g = p.goals[static_cast<std::size_t>(p.moving[m])];
-    EscapeProblem single = p;
-    single.moving = {p.moving[m]};
-    if (escape_state_valid(single, {g})) continue;
-    bool moved = false;
-    for (double ring = p.tau_m; ring <= 1.0 && !moved; ring += std::max(p.tau_m, 0.02)) {
-      for (int a = 0; a < 32 && !moved; ++a) {
-        const Vec2 c = g + ring * Vec2(std::cos(a * M_PI / 16.0), std::sin(a * M_PI / 16.0));
-        if (escape_state_valid(single, {c})) {
-          q[m] = c;
-          moved = true;
-        }
-      }
-    }
-  }
-  return q;
-}
-
 // The planner's tree as a path source: among the vertices reachable from the start along the tree's
 // edges (each one a motion the validator accepted), the one nearest the goals by `metric` that
 // `acceptable` admits, and the tree path to it (empty when none). At most `max_checks` candidates are tested, in
@@ -358,7 +334,7 @@ EscapePlan plan_escape(const EscapeProblem& p, const EscapePlannerOptions& optio
     plan.status = "the deadlock configuration is not a valid start (clearance below tau)";
     return plan;
   }
-  const std::vector<Vec2> goal = reachable_goals(p);
+  const std::vector<Vec2> goal = detail::reachable_goals(p);
 
   // The planning problem in R^{2|S|}, then the planner's run within its budget.
   const auto space = joint_space(p);

@@ -124,4 +124,28 @@ bool adopt_best_prefix(EscapePlan& plan, JointPath cut_back, JointPath from_tree
   return false;
 }
 
+// The goal of each moving robot, or the nearest valid point on rings around it (paper §II-B).
+std::vector<Vec2> reachable_goals(const EscapeProblem& p) {
+  std::vector<Vec2> q;
+  for (int i : p.moving) q.push_back(p.goals[static_cast<std::size_t>(i)]);
+  if (escape_state_valid(p, q)) return q;
+  for (std::size_t m = 0; m < q.size(); ++m) {
+    const Vec2 g = p.goals[static_cast<std::size_t>(p.moving[m])];
+    EscapeProblem single = p;
+    single.moving = {p.moving[m]};
+    if (escape_state_valid(single, {g})) continue;
+    bool moved = false;
+    for (double ring = p.tau_m; ring <= 1.0 && !moved; ring += std::max(p.tau_m, 0.02)) {
+      for (int a = 0; a < 32 && !moved; ++a) {
+        const Vec2 c = g + ring * Vec2(std::cos(a * M_PI / 16.0), std::sin(a * M_PI / 16.0));
+        if (escape_state_valid(single, {c})) {
+          q[m] = c;
+          moved = true;
+        }
+      }
+    }
+  }
+  return q;
+}
+
 }  // namespace certnav::detail

@@ -28,6 +28,10 @@ namespace certnav::detail {
 /// \brief A joint path: path[k][m] is robot moving[m] at waypoint k.
 using JointPath = std::vector<std::vector<Vec2>>;
 
+/// \brief The goal of each moving robot, or the nearest valid point on rings around it (paper §II-B): where
+/// a plan to the goals ends.
+std::vector<Vec2> reachable_goals(const EscapeProblem& p);
+
 /// \brief An exact solution's end qualifies: the summed Euclidean goal distance falls by the progress
 /// step and the end is clear of every barrier (no route distances needed).
 bool exact_end_accepted(const EscapeProblem& p, const std::vector<Vec2>& end, const std::vector<Vec2>& start);

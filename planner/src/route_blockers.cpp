@@ -116,6 +116,21 @@ std::vector<int> RouteGrid::blockers(const Vec2& start, const Vec2& goal, const 
   return passed;
 }
 
+std::vector<Vec2> RouteGrid::route(const Vec2& start, const Vec2& goal, const RouteObstacles& others) const {
+  const std::vector<std::uint8_t> toll = tolls(others);
+  const int source = cell_of(start), target = cell_of(goal);
+  const Search s = search(source, target, toll);
+  if (!std::isfinite(s.cost[static_cast<std::size_t>(target)])) return {};
+  std::vector<Vec2> way{goal};
+  for (int k = s.parent[static_cast<std::size_t>(target)]; k != -1 && k != source; k = s.parent[static_cast<std::size_t>(k)]) {
+    if (toll[static_cast<std::size_t>(k)] != 0) return {};
+    way.push_back(centre(k));
+  }
+  way.push_back(start);
+  std::reverse(way.begin(), way.end());
+  return way;
+}
+
 RouteDistance RouteGrid::distance_field(const Vec2& goal, const RouteObstacles& others) const {
   const Search s = search(cell_of(goal), -1, tolls(others));
   RouteDistance field;

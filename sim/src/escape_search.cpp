@@ -3,6 +3,7 @@
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/timed_path.hpp"
 #include "certnav/planner/deadlock_cluster.hpp"
+#include "certnav/planner/route_escape.hpp"
 #include "certnav/planner/subset_order.hpp"
 
 #include <fmt/format.h>
@@ -161,16 +162,24 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
     return it->second;
   };
   const std::vector<int> unarrived = unarrived_nearest_first(x, arrived);
-  // A robot whose cheapest route passes no other robot is stuck on the obstacles alone, where Alg. 2's
-  // single-robot EST is at its best (the floor plans' deadlocks, nearly all of them): Alg. 2 as the
-  // paper has it, the portfolio adds nothing (the routes, a few milliseconds each, are all it costs).
+  // A robot whose cheapest route passes no other robot is stuck on the obstacles alone (the floor plans'
+  // deadlocks, nearly all of them): it follows its route, straightened (route_escape.hpp), nearest goal
+  // first; when no route plan is certified, Alg. 2 as the paper has it, whose single-robot EST is at its
+  // best there.
+  std::vector<int> free_route;
   for (int i : unarrived) {
-    if (routes_ && route_passes(static_cast<std::size_t>(i)).empty()) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      record_.planning_time_s += elapsed;
-      say(fmt::format("  robot {}'s route passes no other robot: the paper's subsets ({:.2f} s)", i, elapsed));
-      return std::nullopt;
+    if (routes_ && route_passes(static_cast<std::size_t>(i)).empty()) free_route.push_back(i);
+  }
+  if (!free_route.empty()) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    record_.planning_time_s += elapsed;
+    say(fmt::format("  robots {}: routes pass no other robot ({:.2f} s)", fmt::join(free_route, ","), elapsed));
+    for (int i : free_route) {
+      if (record_.planning_time_s >= params_.executive.planning_budget_s) return std::nullopt;  // Alg. 2 ends the run
+      if (auto motion = route_attempt(t, x, i)) return motion;
     }
+    say("  no route plan certified: the paper's subsets");
+    return std::nullopt;
   }
   const std::vector<std::vector<int>> clusters = deadlock_clusters(
       {x, goals_, radii_, arrived, [&](std::size_t i) { return route_passes(i); }}, kClusterMaxRobots, kClustersPerDeadlock);
@@ -217,6 +226,13 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
 // timed path more than kClusterDetourFactor times as long is refused, and so is one that cannot end
 // within the run's simulated time (executive.timeout_s); Alg. 2's subsets then make the progress in
 // shorter steps. The reason, or nothing when the plan is acceptable.
+std::optional<std::string> EscapeSearch::out_of_time(double t, const EscapePlan& plan) const {
+  const double duration_s = TimedPath(plan.path, params_.ppc.path_speed_m_s).duration_s();
+  const double left_s = params_.executive.timeout_s - t;
+  if (duration_s <= left_s) return std::nullopt;
+  return fmt::format("the path takes {:.0f} s, more than the {:.0f} s of simulated time the run has left", duration_s, left_s);
+}
+
 std::optional<std::string> EscapeSearch::wandering(double t, const std::vector<Vec2>& x, const std::vector<int>& subset,
                                                    const EscapePlan& plan) const {
   double one_after_another = 0.0;
@@ -226,11 +242,8 @@ std::optional<std::string> EscapeSearch::wandering(double t, const std::vector<V
   }
   const double v = params_.ppc.path_speed_m_s;
   const double reference_s = 15.0 / 8.0 * one_after_another / v;  // the quintic's time over those ways (timed_path.hpp)
+  if (auto late = out_of_time(t, plan)) return late;
   const double duration_s = TimedPath(plan.path, v).duration_s();
-  const double left_s = params_.executive.timeout_s - t;
-  if (duration_s > left_s) {
-    return fmt::format("the path takes {:.0f} s, more than the {:.0f} s of simulated time the run has left", duration_s, left_s);
-  }
   if (duration_s <= kClusterDetourFactor * reference_s + kClusterDetourSlack_s) return std::nullopt;
   return fmt::format("the path takes {:.0f} s; its robots one after another, straight to their goals, {:.0f} s (more than {:g} times)",
                      duration_s, reference_s, kClusterDetourFactor);
@@ -288,36 +301,56 @@ std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Ve
   }
   const EscapePlan plan =
       plan_escape(problem, {c.algorithm, c.time_limit_s, params_.executive.est_iterations_per_s, c.range_m, c.min_step_fraction, c.exact_only});
+  // (the planner is named in the record only by the portfolio: the paper's runs keep their bytes)
+  PlannerCall call{t, c.subset, c.time_limit_s, 0.0, "", -1, false, strategy_.clusters_first ? planner_name(c.algorithm) : ""};
+  return adopt(x, std::move(call), planner_name(c.algorithm), plan,
+               c.exact_only && c.algorithm == PlannerAlgorithm::kRrtConnect ? PlanChecks::kDetours : PlanChecks::kNone);
+}
+
+std::optional<EscapeMotion> EscapeSearch::route_attempt(double t, const std::vector<Vec2>& x, int robot) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto i = static_cast<std::size_t>(robot);
+  const std::vector<Vec2> route = route_grid(i).route(x[i], goals_[i], route_obstacles(x, i, {robot}));
+  EscapePlan plan = plan_route_escape(problem_for(x, {robot}), route);
+  plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // the route's search too
+  return adopt(x, {t, {robot}, 0.0, 0.0, "", -1, false, "route"}, "route", plan, PlanChecks::kTimeLeft);
+}
+
+std::optional<EscapeMotion> EscapeSearch::adopt(const std::vector<Vec2>& x, PlannerCall call, const std::string& shown,
+                                                const EscapePlan& plan, PlanChecks checks) {
+  const double t = call.t;
+  const std::vector<int>& subset = call.robots;
   record_.planning_time_s += plan.planning_time_s;
-  PlannerCall call{t, c.subset, c.time_limit_s, plan.planning_time_s, plan.status, -1, false,
-                   strategy_.clusters_first ? planner_name(c.algorithm) : ""};
+  call.planning_time_s = plan.planning_time_s;
+  call.status = plan.status;
   if (!plan.found) {
-    say(fmt::format("  {} on robots {} ({:g} s budget): {} after {:.2f} s", planner_name(c.algorithm), fmt::join(c.subset, ","),
-                    c.time_limit_s, plan.status, plan.planning_time_s));
+    say(fmt::format("  {} on robots {} ({:g} s budget): {} after {:.2f} s", shown, fmt::join(subset, ","), call.time_limit_s, plan.status,
+                    plan.planning_time_s));
     record_.planner_calls.push_back(call);
     return std::nullopt;
   }
-  if (c.exact_only && c.algorithm == PlannerAlgorithm::kRrtConnect) {
-    if (auto detour = wandering(t, x, c.subset, plan)) {
-      call.status = *detour;
-      say(fmt::format("  rrt-connect on robots {}: {}", fmt::join(c.subset, ","), *detour));
-      record_.planner_calls.push_back(call);
-      return std::nullopt;
-    }
+  const std::optional<std::string> refusal = checks == PlanChecks::kDetours    ? wandering(t, x, subset, plan)
+                                             : checks == PlanChecks::kTimeLeft ? out_of_time(t, plan)
+                                                                               : std::nullopt;
+  if (refusal) {
+    call.status = *refusal;
+    say(fmt::format("  {} on robots {}: {}", shown, fmt::join(subset, ","), *refusal));
+    record_.planner_calls.push_back(call);
+    return std::nullopt;
   }
   // A path runs from where its robots stand, or the funnel starts around the wrong point: refused
   // (the planner guarantees it; the certificate is of the path alone, so the executive makes sure).
-  for (std::size_t m = 0; m < c.subset.size(); ++m) {
-    if (plan.path.front()[m] != x[static_cast<std::size_t>(c.subset[m])]) {
+  for (std::size_t m = 0; m < subset.size(); ++m) {
+    if (plan.path.front()[m] != x[static_cast<std::size_t>(subset[m])]) {
       call.status = "the plan does not start where its robots stand";
       record_.planner_calls.push_back(call);
       return std::nullopt;
     }
   }
   // Certify before execution (DESIGN §2 step 3); an uncertified path is never run.
-  TubeCertificate certificate = certify_tube(prepared_.world.geometry, certification_request(x, c.subset, plan));
+  TubeCertificate certificate = certify_tube(prepared_.world.geometry, certification_request(x, subset, plan));
   call.certificate = static_cast<int>(record_.certificates.size());
-  events_.push_back({t, certificate.certified ? EventType::kEscapeCertified : EventType::kEscapeRejected, c.subset,
+  events_.push_back({t, certificate.certified ? EventType::kEscapeCertified : EventType::kEscapeRejected, subset,
                      certificate.min_margin_m,
                      fmt::format("{} waypoints, witness {} robot {} other {}", plan.path.size(), certificate.worst.kind,
                                  certificate.worst.robot, certificate.worst.other)});
@@ -329,11 +362,11 @@ std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Ve
   }
   call.executed = true;
   record_.planner_calls.push_back(call);
-  EscapeMotion motion = escape_motion(plan.path, c.subset, x, t, params_.ppc.path_speed_m_s);
+  EscapeMotion motion = escape_motion(plan.path, subset, x, t, params_.ppc.path_speed_m_s);
   const double duration = motion.path.duration_s();
   ++record_.escapes;
   say(fmt::format("t = {:.1f} s: escape {} certified for robots {} ({} waypoints, {:.1f} s of path, planning {:.2f} s so far)", t,
-                  record_.escapes, fmt::join(c.subset, ","), plan.path.size(), duration, record_.planning_time_s));
+                  record_.escapes, fmt::join(subset, ","), plan.path.size(), duration, record_.planning_time_s));
   return motion;
 }
 

@@ -60,6 +60,15 @@ class EscapeSearch {
   };
   /// One planner call (Alg. 2 line 8) and its certificate; the escape when it is certified.
   std::optional<EscapeMotion> attempt(double t, const std::vector<Vec2>& x, const Call& call);
+  /// Robot `robot` alone along its route (route_escape.hpp), certified like every plan.
+  std::optional<EscapeMotion> route_attempt(double t, const std::vector<Vec2>& x, int robot);
+  /// What a plan must pass besides its certificate: nothing more (the paper's calls), the simulated time
+  /// the run has left (route plans), or that and the detour rule (the clusters' RRT-Connect plans).
+  enum class PlanChecks { kNone, kTimeLeft, kDetours };
+  /// A plan's record (`call`: when, who, the budget and the planner's recorded name; `shown` in the
+  /// progress lines), its checks, its certificate, and the escape when it is certified.
+  std::optional<EscapeMotion> adopt(const std::vector<Vec2>& x, PlannerCall call, const std::string& shown, const EscapePlan& plan,
+                                    PlanChecks checks);
   [[nodiscard]] EscapeProblem problem_for(const std::vector<Vec2>& x, const std::vector<int>& subset) const;
   [[nodiscard]] EscapeRequest certification_request(const std::vector<Vec2>& x, const std::vector<int>& subset,
                                                     const EscapePlan& plan) const;
@@ -71,10 +80,12 @@ class EscapeSearch {
   std::vector<int> robots_on_route(const std::vector<Vec2>& x, std::size_t robot);
   /// A subset and the budget it was given at this deadlock.
   using Tried = std::pair<std::vector<int>, double>;
-  /// The portfolio's attempts before Alg. 2 (when every stuck robot's route passes another robot): each
-  /// robot alone at a glance (EST), then the clusters of robots in each other's way (RRT-Connect); each
-  /// one tried is added to `tried`.
+  /// The portfolio's attempts before Alg. 2: a robot whose route passes no other robot along its route;
+  /// when every stuck robot's route passes another, each robot alone at a glance (EST), then the clusters
+  /// of robots in each other's way (RRT-Connect); each subset tried is added to `tried`.
   std::optional<EscapeMotion> portfolio(double t, const std::vector<Vec2>& x, const std::vector<bool>& arrived, std::set<Tried>& tried);
+  /// Why a plan cannot end within the simulated time the run has left; nothing when it can.
+  [[nodiscard]] std::optional<std::string> out_of_time(double t, const EscapePlan& plan) const;
   /// Why a cluster's plan wanders too far, or takes longer than the run has left, to be worth running;
   /// nothing when it is acceptable.
   [[nodiscard]] std::optional<std::string> wandering(double t, const std::vector<Vec2>& x, const std::vector<int>& subset,

@@ -1,4 +1,5 @@
-// `--planner` of the hybrid: the portfolio (the default) plans a junction's crossing as one cluster,
+// `--planner` of the hybrid: the portfolio (the default) plans a junction's crossing as one cluster and a
+// robot stuck on a wall alone along its route,
 // the paper's EST schedule stays what it was (its manifests name no planner, as before the choice
 // existed, and `check --rerun` reproduces them), and the choices are bad input where they do not apply.
 #include "test_utilities/run_certnav.hpp"
@@ -36,6 +37,34 @@ TEST(EscapePlannerChoice, ThePortfolioCrossesAJunctionWithOneClusterOfAllFourRob
   EXPECT_EQ(executed["robots"], nlohmann::json::array({0, 1, 2, 3}));
   EXPECT_EQ(executed["planner"], "rrt-connect");
   // The checker recomputes the run, the portfolio's invocation included.
+  const auto check = run_certnav({"check", (dir / "run").string(), "--rerun"});
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+}
+
+TEST(EscapePlannerChoice, ARobotStuckOnAWallAloneFollowsItsRouteAndCheckRecomputesTheRun) {
+  // The field drives the robot straight at the wall between it and its goal (a local minimum of the walls
+  // alone: no other robot on its way); the portfolio's route escape takes it round the wall's end.
+  TempDir dir;
+  const nlohmann::json scene = {
+      {"format", "certnav-scene/1"},
+      {"name", "wall"},
+      {"workspace", {{"min", {0.0, 0.0}}, {"max", {20.0, 10.0}}}},
+      {"obstacles", {{"circles", nlohmann::json::array()},
+                     {"polygons", {{{"outer", {{9.5, 0.0}, {10.5, 0.0}, {10.5, 8.0}, {9.5, 8.0}}}, {"holes", nlohmann::json::array()}}}}}},
+      {"robots", {{{"radius_m", 0.2}, {"start", {7.0, 2.0}}, {"goal", {13.0, 2.0}}},
+                  {{"radius_m", 0.2}, {"start", {2.0, 8.0}}, {"goal", {2.0, 8.0}}}}}};  // (robot 1 stays put)
+  const auto file = dir.write("wall.json", scene.dump());
+  const auto run = run_certnav({"-q", "simulate", file.string(), "--method", "hybrid", "--out", (dir / "run").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json s = read_json(dir / "run" / "summary.json");
+  nlohmann::json executed;
+  for (const auto& call : s["planner_calls"]) {
+    if (call["executed"].get<bool>() && executed.is_null()) executed = call;
+  }
+  ASSERT_FALSE(executed.is_null()) << s["planner_calls"];
+  EXPECT_EQ(executed["planner"], "route");
+  EXPECT_EQ(executed["robots"], nlohmann::json::array({0}));
+  EXPECT_EQ(executed["status"], "route");
   const auto check = run_certnav({"check", (dir / "run").string(), "--rerun"});
   EXPECT_EQ(check.exit_code, 0) << check.output;
 }

@@ -1,5 +1,6 @@
 #pragma once
-// Routes on a grid of the floor plan, for two heuristics of the escapes (never part of a certificate):
+// Routes on a grid of the floor plan, for the escapes (never part of a certificate): two heuristics, and
+// the route itself as the draft of a plan (route_escape.hpp):
 //
 // 1. Which arrived robots stand in a stuck robot's way (the "nearest arrived robots" of the paper's
 //    subset heuristic, §II-B, measured along the way the stuck robot has to go rather than as the crow
@@ -64,6 +65,10 @@ class RouteGrid {
   /// through, in order along the route. Empty when the route passes no robot or when no route exists.
   std::vector<int> blockers(const Vec2& start, const Vec2& goal, const RouteObstacles& others) const;
 
+  /// \brief The cheapest route from `start` to `goal` when it passes none of `others`: `start`, the centres
+  /// of the cells between, `goal` (a staircase of cell centres, for route_escape.hpp to straighten). Empty
+  /// when no route exists or the cheapest one passes a robot.
+  std::vector<Vec2> route(const Vec2& start, const Vec2& goal, const RouteObstacles& others) const;
   /// \brief The cost of the cheapest route from every cell to `goal`: its length plus the toll of
   /// every cell it passes inside one of `others` (larger than any toll-free route, so that a route that
   /// must pass one robot is farther than any that need not).
