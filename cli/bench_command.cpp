@@ -124,20 +124,18 @@ std::vector<std::string> method_arguments(const std::string& method, const Bench
   return {"--method", method};
 }
 
-BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::path& runs_dir) {
+BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::path& runs_dir, const ProgramSnapshot& program) {
   const fs::path dir = runs_dir / spec.id();
   fs::remove_all(dir);  // what a killed sweep left of this run
   fs::create_directories(dir);
-  // The children execute this very program (/proc/self/exe), even when its file is rebuilt or deleted
-  // during the sweep: one sweep, one binary (resolving the path instead failed once the file was replaced).
-  // Its shared libraries, though, are loaded by path: rebuilding them during a sweep mixes versions, so
-  // long sweeps run from an installed copy (docs/benchmarks.md).
-  // The very file the sweep was given (a record keeps only its name).
-  std::vector<std::string> args{"/proc/self/exe", "-q", "simulate", o.scene_files.at(spec.scene).string(), "--robots",
+  // The children execute a copy of this program and its libraries taken when the sweep began
+  // (ProgramSnapshot): one sweep, one build, whatever is rebuilt or reinstalled meanwhile. The very
+  // scene file the sweep was given (a record keeps only its name).
+  std::vector<std::string> args{program.program(), "-q", "simulate", o.scene_files.at(spec.scene).string(), "--robots",
                                 std::to_string(spec.robots), "--seed", std::to_string(spec.seed), "--out", dir.string()};
   for (const std::string& arg : method_arguments(spec.method, o)) args.push_back(arg);
   const auto t0 = std::chrono::steady_clock::now();
-  const int code = run_child(args, fs::path(dir.string() + ".log"), o.wall_cap_s);
+  const int code = run_child(args, fs::path(dir.string() + ".log"), o.wall_cap_s, program.environment());
   BenchRecord r;
   r.spec = spec;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -330,12 +328,13 @@ std::vector<BenchRunSpec> pending_runs(const std::vector<BenchRunSpec>& runs, co
 void run_all(const std::vector<BenchRunSpec>& todo, const BenchOptions& o, const fs::path& out, std::size_t jobs,
              Progress& bar, std::vector<BenchRecord>& records) {
   std::mutex mutex;
+  const ProgramSnapshot program;
   tbb::task_arena arena(static_cast<int>(jobs));
   arena.execute([&] {
     tbb::task_group group;
     for (const BenchRunSpec& spec : todo) {
       group.run([&, spec] {
-        const BenchRecord r = execute(spec, o, out / "runs");
+        const BenchRecord r = execute(spec, o, out / "runs", program);
         const std::lock_guard<std::mutex> lock(mutex);
         records.push_back(r);
         write_file_atomically(out / "runs.jsonl", records_text(records));

@@ -10,7 +10,31 @@
 namespace certnav::cli {
 
 /// \brief Spawns `args` (args[0] the program), stdout and stderr to `log`; the child dies with this process.
+/// `environment` ("NAME=value") is added to this process's, replacing entries of the same names.
 /// Returns its exit code, 128 + the signal that ended it, or −1 when it was killed after `cap_s` wall seconds.
-int run_child(const std::vector<std::string>& args, const std::filesystem::path& log, double cap_s);
+int run_child(const std::vector<std::string>& args, const std::filesystem::path& log, double cap_s,
+              const std::vector<std::string>& environment = {});
+
+/// \brief This program and the certnav libraries it has loaded, copied into a private directory for as long
+/// as a sweep lasts. Children run the copy with LD_LIBRARY_PATH naming the directory (the loader searches it
+/// before the build tree's RUNPATH), so rebuilding or reinstalling certnav during a sweep cannot reach them:
+/// /proc/self/exe pinned the executable, but its libraries were loaded by path, and a rebuild mid-sweep
+/// mixed versions (children crashed at start, or ran new code silently). Removed when destroyed.
+class ProgramSnapshot {
+ public:
+  ProgramSnapshot();
+  ~ProgramSnapshot();
+  ProgramSnapshot(const ProgramSnapshot&) = delete;
+  ProgramSnapshot& operator=(const ProgramSnapshot&) = delete;
+
+  /// \brief The copy of the executable (a child's args[0]).
+  [[nodiscard]] std::string program() const { return (dir_ / "certnav").string(); }
+  /// \brief What a child of the copy needs: LD_LIBRARY_PATH, and CERTNAV_SCENES (this program's bundled
+  /// scenes, which the copy cannot find from where it lies).
+  [[nodiscard]] std::vector<std::string> environment() const;
+
+ private:
+  std::filesystem::path dir_;
+};
 
 }  // namespace certnav::cli

@@ -137,13 +137,13 @@ class ChildRuns {
 
   MarginReading run(std::size_t k) const {
     const fs::path dir = out_ / "work" / run_name(k);
-    std::vector<std::string> args{"/proc/self/exe", "-q", "simulate", fs::absolute(out_ / "scenes" / (run_name(k) + ".json")).string(),
+    std::vector<std::string> args{program_.program(), "-q", "simulate", fs::absolute(out_ / "scenes" / (run_name(k) + ".json")).string(),
                                   "--method", o_.method, "--law", o_.law, "--seed", std::to_string(o_.seed), "--out", dir.string()};
     if (o_.timeout_s) {
       args.push_back("--timeout");
       args.push_back(fmt::format("{}", *o_.timeout_s));
     }
-    const int code = run_child(args, fs::path(dir.string() + ".log"), o_.wall_cap_s);
+    const int code = run_child(args, fs::path(dir.string() + ".log"), o_.wall_cap_s, program_.environment());
     // 0, 1 and 3 (an integrator failure) are results with a summary; anything else is not a run
     if ((code != 0 && code != 1 && code != 3) || !fs::exists(dir / run_files::kManifest)) {
       throw std::runtime_error(fmt::format("falsify: {} did not complete (exit {}); see {}.log", run_name(k), code, dir.string()));
@@ -176,6 +176,7 @@ class ChildRuns {
   std::size_t next_ = 0;
   std::optional<std::size_t> kept_;
   MarginReading kept_reading_;
+  ProgramSnapshot program_;  // the children run this copy: a rebuild during the search cannot reach them
 };
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
