@@ -159,7 +159,12 @@ struct ObstacleGeometry::Impl {
         const auto k = static_cast<std::size_t>(id - approx_segments.begin());
         const Segment& s = segments[k];
         std::pair<double, double> e{0.0, 0.0};
-        if (!CGAL::do_intersect(path_f, Epick::Segment_2(filtered(s.a), filtered(s.b)))) {
+        if (a == b) {
+          // a robot holding still for a segment (one robot of a joint plan moving at a time): a point, whose
+          // "segment" is degenerate — CGAL calls every point collinear with it, and the enclosures
+          // below divide by its zero length
+          e = detail::squared_distance_enclosure(a, s);
+        } else if (!CGAL::do_intersect(path_f, Epick::Segment_2(filtered(s.a), filtered(s.b)))) {
           e = {kInf, kInf};
           for (const auto& candidate : {detail::squared_distance_enclosure(a, s), detail::squared_distance_enclosure(b, s),
                                         detail::squared_distance_enclosure(s.a, {a, b}), detail::squared_distance_enclosure(s.b, {a, b})}) {
@@ -288,6 +293,7 @@ DistanceBound ObstacleGeometry::segment_distance(const Vec2& a, const Vec2& b) c
 bool ObstacleGeometry::quick_crossing(const Vec2& a, const Vec2& b) const {
   const Impl& m = *impl_;
   if (contains(a) || contains(b)) return true;
+  if (a == b) return false;  // (holding still crosses nothing; a degenerate segment is collinear with everything)
   if (!m.segments.empty() &&
       m.tree.do_intersect(Approx::Segment_3(Approx::Point_3(a.x(), a.y(), 0.0), Approx::Point_3(b.x(), b.y(), 0.0)))) {
     return true;

@@ -61,7 +61,8 @@ std::vector<std::uint8_t> RouteGrid::tolls(const RouteObstacles& others) const {
   return toll;
 }
 
-RouteGrid::Search RouteGrid::search(int source, int target, const std::vector<std::uint8_t>& toll) const {
+RouteGrid::Search RouteGrid::search(int source, int target, const std::vector<std::uint8_t>& toll,
+                                    const std::function<bool(int)>& stop) const {
   // A toll larger than any toll-free route: a route passes a robot only where it cannot go around.
   const double toll_m = 4.0 * (workspace_.size().x() + workspace_.size().y());
   Search s{std::vector<double>(free_.size(), std::numeric_limits<double>::infinity()), std::vector<int>(free_.size(), -1)};
@@ -76,6 +77,10 @@ RouteGrid::Search RouteGrid::search(int source, int target, const std::vector<st
     open.pop();
     if (c > s.cost[static_cast<std::size_t>(k)]) continue;
     if (k == target) break;
+    if (stop && stop(k)) {
+      s.stopped = k;
+      break;
+    }
     const int i = k % width_, j = k / width_;
     for (int dj = -1; dj <= 1; ++dj) {
       for (int di = -1; di <= 1; ++di) {
@@ -129,6 +134,19 @@ std::vector<Vec2> RouteGrid::route(const Vec2& start, const Vec2& goal, const Ro
   way.push_back(start);
   std::reverse(way.begin(), way.end());
   return way;
+}
+
+std::optional<Vec2> RouteGrid::aside(const Vec2& from, const std::vector<Vec2>& way, double clearance, const RouteObstacles& others,
+                                     double max_route_m) const {
+  const std::vector<std::uint8_t> toll = tolls(others);
+  const auto off_the_way = [&](int k) {
+    if (toll[static_cast<std::size_t>(k)] != 0 || !free(k % width_, k / width_)) return false;
+    const Vec2 c = centre(k);
+    return std::all_of(way.begin(), way.end(), [&](const Vec2& p) { return (c - p).norm() >= clearance; });
+  };
+  const Search s = search(cell_of(from), -1, toll, off_the_way);
+  if (s.stopped < 0 || !(s.cost[static_cast<std::size_t>(s.stopped)] <= max_route_m)) return std::nullopt;
+  return centre(s.stopped);
 }
 
 RouteDistance RouteGrid::distance_field(const Vec2& goal, const RouteObstacles& others) const {

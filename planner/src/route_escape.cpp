@@ -3,6 +3,8 @@
 #include "escape_solution.hpp"
 
 #include <chrono>
+#include <optional>
+#include <string>
 
 namespace certnav {
 namespace {
@@ -19,35 +21,88 @@ std::size_t farthest_reachable(const EscapeProblem& p, const std::vector<Vec2>& 
   return best;
 }
 
+// `route` straightened for the single robot of `p` (p.moving = {i}): its first point, then from each point
+// the farthest one reachable; none when a piece cannot be followed.
+std::optional<std::vector<Vec2>> straighten(const EscapeProblem& p, const std::vector<Vec2>& route) {
+  std::vector<Vec2> out{route.front()};
+  for (std::size_t k = 0; k + 1 < route.size();) {
+    const std::size_t next = farthest_reachable(p, route, k);
+    if (next == k) return std::nullopt;
+    out.push_back(route[next]);
+    k = next;
+  }
+  return out;
+}
+
+// The problem of one robot of `p` alone, the others where `positions` has them, heading for `goal`.
+EscapeProblem alone(const EscapeProblem& p, int robot, std::vector<Vec2> positions, const Vec2& goal) {
+  EscapeProblem single = p;
+  single.moving = {robot};
+  single.positions = std::move(positions);
+  single.goals[static_cast<std::size_t>(robot)] = goal;
+  return single;
+}
+
+EscapePlan timed_out(EscapePlan plan, const std::chrono::steady_clock::time_point& t0, std::string status) {
+  plan.status = std::move(status);
+  plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return plan;
+}
+
 }  // namespace
 
 EscapePlan plan_route_escape(const EscapeProblem& p, const std::vector<Vec2>& route) {
-  EscapePlan plan;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto finish = [&](std::string status) {
-    plan.status = std::move(status);
-    plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return plan;
-  };
-  if (p.moving.size() != 1) return finish("a route escape moves one robot");
-  if (route.size() < 2) return finish("no route to the goal that passes no other robot");
+  EscapePlan plan;
+  if (p.moving.size() != 1) return timed_out(plan, t0, "a route escape moves one robot");
+  if (route.size() < 2) return timed_out(plan, t0, "no route to the goal that passes no other robot");
   std::vector<Vec2> way = route;
   way.back() = detail::reachable_goals(p).front();  // the goal, or the nearest valid point beside it
-  if (!escape_state_valid(p, {way.front()})) return finish("the deadlock configuration is not a valid start (clearance below tau)");
-  plan.path.push_back({way.front()});
-  for (std::size_t k = 0; k + 1 < way.size();) {
-    const std::size_t next = farthest_reachable(p, way, k);
-    if (next == k) return finish("a piece of the route no straight motion follows");
-    plan.path.push_back({way[next]});
-    k = next;
-  }
+  if (!escape_state_valid(p, {way.front()})) return timed_out(plan, t0, "the deadlock configuration is not a valid start (clearance below tau)");
+  const auto straight = straighten(p, way);
+  if (!straight) return timed_out(plan, t0, "a piece of the route no straight motion follows");
+  for (const Vec2& q : *straight) plan.path.push_back({q});
   if (!detail::exact_end_accepted(p, plan.path.back(), plan.path.front())) {
     plan.path.clear();
-    return finish("the route's end is not one the field can take over from");
+    return timed_out(plan, t0, "the route's end is not one the field can take over from");
   }
-  plan.found = true;
-  plan.exact = true;
-  return finish("route");
+  plan.found = plan.exact = true;
+  return timed_out(plan, t0, "route");
+}
+
+EscapePlan plan_make_way(const EscapeProblem& p, const MakeWayRoutes& routes) {
+  const auto t0 = std::chrono::steady_clock::now();
+  EscapePlan plan;
+  if (p.moving.size() != 2) return timed_out(plan, t0, "a make-way plan moves two robots");
+  if (routes.passer.size() < 2 || routes.aside.size() < 2) return timed_out(plan, t0, "no route aside, or none past");
+  const int u = p.moving[0], b = p.moving[1];
+  const auto iu = static_cast<std::size_t>(u), ib = static_cast<std::size_t>(b);
+  const Vec2 u0 = p.positions[iu], b0 = p.positions[ib], spot = routes.aside.back();
+  // 1. b to the spot, u where it stands
+  const auto away = straighten(alone(p, b, p.positions, spot), routes.aside);
+  if (!away) return timed_out(plan, t0, "the way aside no straight motion follows");
+  // 2. u along its route to its (reachable) goal, b at the spot
+  std::vector<Vec2> with_b_aside = p.positions;
+  with_b_aside[ib] = spot;
+  const EscapeProblem passing = alone(p, u, with_b_aside, p.goals[iu]);
+  std::vector<Vec2> way = routes.passer;
+  way.back() = detail::reachable_goals(passing).front();
+  const auto past = straighten(passing, way);
+  if (!past) return timed_out(plan, t0, "a piece of the route past no straight motion follows");
+  // 3. b back the way it went, u at the end of its way
+  std::vector<Vec2> with_u_past = with_b_aside;
+  with_u_past[iu] = past->back();
+  const auto back = straighten(alone(p, b, with_u_past, b0), std::vector<Vec2>(away->rbegin(), away->rend()));
+  if (!back) return timed_out(plan, t0, "the way back no straight motion follows");
+  for (const Vec2& q : *away) plan.path.push_back({u0, q});
+  for (std::size_t k = 1; k < past->size(); ++k) plan.path.push_back({(*past)[k], spot});
+  for (std::size_t k = 1; k < back->size(); ++k) plan.path.push_back({past->back(), (*back)[k]});
+  if (!detail::exact_end_accepted(p, plan.path.back(), plan.path.front())) {
+    plan.path.clear();
+    return timed_out(plan, t0, "the make-way plan's end is not one the field can take over from");
+  }
+  plan.found = plan.exact = true;
+  return timed_out(plan, t0, "make-way");
 }
 
 }  // namespace certnav

@@ -39,6 +39,9 @@ constexpr std::size_t kRouted = 3;
 // The route grid holds a cell per route_cell_m² of the workspace, and each route search a cost and a
 // parent per cell: a cell size that would need more memory than a workstation has is bad input.
 constexpr double kMaxRouteCells = 2e7;
+// How far along its route a robot in the way may step aside (and as far back): a corridor's side room or
+// its end a few metres on, not the far side of the floor.
+constexpr double kMaxAsideRoute_m = 10.0;
 
 bool contains(const std::vector<int>& robots, std::size_t robot) {
   return std::find(robots.begin(), robots.end(), static_cast<int>(robot)) != robots.end();
@@ -154,39 +157,53 @@ std::vector<int> EscapeSearch::route_blockers(const std::vector<Vec2>& x, const 
 // tried is remembered in `tried` with its budget, so Alg. 2 does not repeat it.
 std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<Vec2>& x, const std::vector<bool>& arrived,
                                                     std::set<Tried>& tried) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto since = [](std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  const auto budget_spent = [&] { return record_.planning_time_s >= params_.executive.planning_budget_s; };
   std::map<std::size_t, std::vector<int>> passes;  // robot → the robots on its cheapest route, once asked
   const auto route_passes = [&](std::size_t i) -> const std::vector<int>& {
     auto it = passes.find(i);
-    if (it == passes.end()) it = passes.emplace(i, routes_ ? robots_on_route(x, i) : std::vector<int>{}).first;
+    if (it == passes.end()) {
+      const auto t0 = std::chrono::steady_clock::now();
+      it = passes.emplace(i, routes_ ? robots_on_route(x, i) : std::vector<int>{}).first;
+      record_.planning_time_s += since(t0);  // (a route search on a floor plan: tens of milliseconds)
+    }
     return it->second;
   };
   const std::vector<int> unarrived = unarrived_nearest_first(x, arrived);
   // A robot whose cheapest route passes no other robot is stuck on the obstacles alone (the floor plans'
   // deadlocks, nearly all of them): it follows its route, straightened (route_escape.hpp), nearest goal
-  // first; when no route plan is certified, Alg. 2 as the paper has it, whose single-robot EST is at its
-  // best there.
-  std::vector<int> free_route;
+  // first, each route searched only when the nearer ones gave no plan; when no route plan is certified,
+  // Alg. 2 as the paper has it, whose single-robot EST is at its best there.
+  bool free_route = false;
   for (int i : unarrived) {
-    if (routes_ && route_passes(static_cast<std::size_t>(i)).empty()) free_route.push_back(i);
+    if (!routes_ || budget_spent()) break;  // (Alg. 2 then ends the run)
+    if (!route_passes(static_cast<std::size_t>(i)).empty()) continue;
+    free_route = true;
+    if (budget_spent()) break;
+    say(fmt::format("  robot {}'s route passes no other robot", i));
+    if (auto motion = route_attempt(t, x, i)) return motion;
   }
-  if (!free_route.empty()) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    record_.planning_time_s += elapsed;
-    say(fmt::format("  robots {}: routes pass no other robot ({:.2f} s)", fmt::join(free_route, ","), elapsed));
-    for (int i : free_route) {
-      if (record_.planning_time_s >= params_.executive.planning_budget_s) return std::nullopt;  // Alg. 2 ends the run
-      if (auto motion = route_attempt(t, x, i)) return motion;
-    }
+  if (free_route) {
     say("  no route plan certified: the paper's subsets");
     return std::nullopt;
   }
+  // A robot whose route passes one robot alone: that one steps aside, it passes, that one comes back.
+  for (int u : unarrived) {
+    if (budget_spent()) break;
+    const std::vector<int>& passed = route_passes(static_cast<std::size_t>(u));
+    if (passed.size() == 1 && !budget_spent()) {
+      if (auto motion = make_way_attempt(t, x, u, passed.front())) return motion;
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const double counted = record_.planning_time_s;  // (the routes searched for the clusters are in since(t0))
   const std::vector<std::vector<int>> clusters = deadlock_clusters(
       {x, goals_, radii_, arrived, [&](std::size_t i) { return route_passes(i); }}, kClusterMaxRobots, kClustersPerDeadlock);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  record_.planning_time_s += elapsed;
+  record_.planning_time_s = counted + since(t0);
   say(fmt::format("  every robot's route passes another; clusters in each other's way: {} ({:.2f} s)",
-                  clusters.empty() ? std::string("none") : fmt::format("{}", fmt::join(clusters, " ")), elapsed));
+                  clusters.empty() ? std::string("none") : fmt::format("{}", fmt::join(clusters, " ")), since(t0)));
 
   const double timeout = params_.executive.planner_initial_timeout_s;
   const auto run = [&](const std::vector<int>& subset, double limit, PlannerAlgorithm algorithm, double range,
@@ -314,6 +331,24 @@ std::optional<EscapeMotion> EscapeSearch::route_attempt(double t, const std::vec
   EscapePlan plan = plan_route_escape(problem_for(x, {robot}), route);
   plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // the route's search too
   return adopt(x, {t, {robot}, 0.0, 0.0, "", -1, false, "route"}, "route", plan, PlanChecks::kTimeLeft);
+}
+
+std::optional<EscapeMotion> EscapeSearch::make_way_attempt(double t, const std::vector<Vec2>& x, int passer, int in_the_way) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto u = static_cast<std::size_t>(passer), b = static_cast<std::size_t>(in_the_way);
+  MakeWayRoutes routes;
+  routes.passer = route_grid(u).route(x[u], goals_[u], route_obstacles(x, u, {passer, in_the_way}));
+  if (!routes.passer.empty()) {
+    // off the passer's route by the planner's pair clearance and a cell to spare, everyone else where they stand
+    const double clearance = radii_[u] + radii_[b] + 2.0 * funnel_.tau_m + params_.executive.route_cell_m;
+    const RouteObstacles around = route_obstacles(x, b, {in_the_way});
+    if (auto spot = route_grid(b).aside(x[b], routes.passer, clearance, around, kMaxAsideRoute_m)) {
+      routes.aside = route_grid(b).route(x[b], *spot, around);
+    }
+  }
+  EscapePlan plan = plan_make_way(problem_for(x, {passer, in_the_way}), routes);
+  plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // the routes' searches too
+  return adopt(x, {t, {passer, in_the_way}, 0.0, 0.0, "", -1, false, "make-way"}, "make-way", plan, PlanChecks::kTimeLeft);
 }
 
 std::optional<EscapeMotion> EscapeSearch::adopt(const std::vector<Vec2>& x, PlannerCall call, const std::string& shown,

@@ -62,6 +62,9 @@ class EscapeSearch {
   std::optional<EscapeMotion> attempt(double t, const std::vector<Vec2>& x, const Call& call);
   /// Robot `robot` alone along its route (route_escape.hpp), certified like every plan.
   std::optional<EscapeMotion> route_attempt(double t, const std::vector<Vec2>& x, int robot);
+  /// `in_the_way`, the one robot on `passer`'s route, steps aside; `passer` follows its route; the other
+  /// comes back (plan_make_way), certified like every plan.
+  std::optional<EscapeMotion> make_way_attempt(double t, const std::vector<Vec2>& x, int passer, int in_the_way);
   /// What a plan must pass besides its certificate: nothing more (the paper's calls), the simulated time
   /// the run has left (route plans), or that and the detour rule (the clusters' RRT-Connect plans).
   enum class PlanChecks { kNone, kTimeLeft, kDetours };

@@ -62,6 +62,22 @@ TEST(ObstacleGeometry, SweptDiscClearance) {
   EXPECT_EQ(g.segment_distance({-1.0, 0.5}, {2.0, 0.5}).upper_m, 0.0);
 }
 
+TEST(ObstacleGeometry, AMotionOfLengthZeroIsItsPoint) {
+  // A robot holding still while another moves (a make-way plan): its segment is a point. Beside the
+  // square's right edge, in line with the bottom edge's extension (where a degenerate segment once counted
+  // as collinear with the edge, at distance 0), and off every edge's line.
+  const ObstacleGeometry g = unit_square();
+  for (const Vec2& p : {Vec2{1.5, 0.0}, Vec2{2.0, 0.5}, Vec2{-0.5, 1.7}}) {
+    const DistanceBound point = g.distance(p), still = g.segment_distance(p, p);
+    EXPECT_LE(still.lower_m, point.upper_m) << p.transpose();
+    EXPECT_GE(still.upper_m, point.lower_m) << p.transpose();
+    EXPECT_GT(still.lower_m, 0.4) << p.transpose();
+    EXPECT_TRUE(g.swept_clear(p, p, 0.4)) << p.transpose();
+    EXPECT_FALSE(g.quick_crossing(p, p)) << p.transpose();
+  }
+  EXPECT_TRUE(g.quick_crossing({0.5, 0.5}, {0.5, 0.5}));  // inside: crossing, as any motion from there
+}
+
 TEST(ObstacleGeometry, CircleObstacles) {
   const ObstacleGeometry g({}, {Disc{{0.0, 0.0}, 1.0}}, std::nullopt);
   expect_encloses(g.distance({3.0, 4.0}), 4.0);

@@ -84,5 +84,50 @@ TEST(RouteEscape, RefusesARouteItCannotFollowAndMoreThanOneRobot) {
   EXPECT_FALSE(plan_route_escape(p, {{8, 2}, {12, 2}}).found);
 }
 
+// A 1 m corridor (y ∈ [4.5, 5.5]) from x = 4 to x = 16 between two walls, with a 1 m bay below it at
+// x ∈ [12, 13] (y down to 3.5): robot 1 parked mid-corridor at (10, 5), robot 0 has to pass from the west.
+ObstacleGeometry corridor_with_bay() {
+  return ObstacleGeometry({Polygon{{{4, 0}, {12, 0}, {12, 4.5}, {4, 4.5}}, {}}, Polygon{{{13, 0}, {16, 0}, {16, 4.5}, {13, 4.5}}, {}},
+                           Polygon{{{12, 0}, {13, 0}, {13, 3.5}, {12, 3.5}}, {}}, Polygon{{{4, 5.5}, {16, 5.5}, {16, 10}, {4, 10}}, {}}},
+                          {}, std::nullopt);
+}
+
+TEST(MakeWay, TheRobotInTheCorridorStepsIntoTheBayLetsThePasserByAndComesBack) {
+  const ObstacleGeometry g = corridor_with_bay();
+  EscapeProblem p = problem_with(g, {{2, 5}, {10, 5}}, {{18, 5}, {10, 5}});
+  p.moving = {0, 1};
+  const RouteGrid grid(g, kWorkspace, kRadius + kTau, 0.1);
+  RouteObstacles none;
+  // robot 0's route passes robot 1 alone; its way with robot 1 left out runs along the corridor
+  RouteObstacles robot1 = others_of(p);
+  EXPECT_EQ(grid.blockers(p.positions[0], p.goals[0], robot1), std::vector<int>{0});
+  MakeWayRoutes routes;
+  routes.passer = grid.route(p.positions[0], p.goals[0], none);
+  ASSERT_FALSE(routes.passer.empty());
+  RouteObstacles robot0;
+  robot0.centres = {p.positions[0]};
+  robot0.reach_m = {2.0 * kRadius + 2.0 * kTau};
+  const auto spot = grid.aside(p.positions[1], routes.passer, 2.0 * kRadius + 2.0 * kTau + 0.1, robot0, 10.0);
+  ASSERT_TRUE(spot.has_value());
+  EXPECT_LT(spot->y(), 4.5);  // in the bay
+  routes.aside = grid.route(p.positions[1], *spot, robot0);
+  const EscapePlan plan = plan_make_way(p, routes);
+  ASSERT_TRUE(plan.found) << plan.status;
+  EXPECT_EQ(plan.path.front(), (std::vector<Vec2>{p.positions[0], p.positions[1]}));
+  EXPECT_EQ(plan.path.back(), (std::vector<Vec2>{p.goals[0], p.positions[1]}));  // passed, and robot 1 back
+  for (std::size_t k = 0; k + 1 < plan.path.size(); ++k) {
+    EXPECT_TRUE(escape_motion_valid(p, plan.path[k], plan.path[k + 1])) << "motion " << k;
+    // one robot at a time
+    EXPECT_TRUE(plan.path[k][0] == plan.path[k + 1][0] || plan.path[k][1] == plan.path[k + 1][1]) << "motion " << k;
+  }
+  // no bay: nowhere to step aside within reach of the route
+  const ObstacleGeometry closed({Polygon{{{4, 0}, {16, 0}, {16, 4.5}, {4, 4.5}}, {}}, Polygon{{{4, 5.5}, {16, 5.5}, {16, 10}, {4, 10}}, {}}}, {},
+                                std::nullopt);
+  const RouteGrid closed_grid(closed, kWorkspace, kRadius + kTau, 0.1);
+  const auto passer = closed_grid.route(p.positions[0], p.goals[0], none);
+  EXPECT_FALSE(closed_grid.aside(p.positions[1], passer, 2.0 * kRadius + 2.0 * kTau + 0.1, robot0, 4.0).has_value());
+  EXPECT_FALSE(plan_make_way(p, {passer, {}}).found);
+}
+
 }  // namespace
 }  // namespace certnav

@@ -25,6 +25,8 @@
 #include "certnav/lib/types.hpp"
 
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <vector>
 
 namespace certnav {
@@ -69,6 +71,11 @@ class RouteGrid {
   /// of the cells between, `goal` (a staircase of cell centres, for route_escape.hpp to straighten). Empty
   /// when no route exists or the cheapest one passes a robot.
   std::vector<Vec2> route(const Vec2& start, const Vec2& goal, const RouteObstacles& others) const;
+  /// \brief The free cell nearest `from` along a route passing none of `others` whose centre keeps
+  /// `clearance` from every point of `way` (a place to step aside to, off another robot's route), within
+  /// `max_route_m` of route; none when there is no such cell.
+  std::optional<Vec2> aside(const Vec2& from, const std::vector<Vec2>& way, double clearance, const RouteObstacles& others,
+                            double max_route_m) const;
   /// \brief The cost of the cheapest route from every cell to `goal`: its length plus the toll of
   /// every cell it passes inside one of `others` (larger than any toll-free route, so that a route that
   /// must pass one robot is farther than any that need not).
@@ -81,6 +88,7 @@ class RouteGrid {
   struct Search {
     std::vector<double> cost;
     std::vector<int> parent;
+    int stopped = -1;  ///< the settled cell at which `stop` ended the search
   };
   bool free(int i, int j) const;
   int index(int i, int j) const { return j * width_ + i; }
@@ -89,8 +97,8 @@ class RouteGrid {
   std::vector<std::uint8_t> tolls(const RouteObstacles& others) const;
   bool in_toll(int k, const RouteObstacles& others, std::size_t r) const;
   /// Dijkstra from `source` over the free cells (and `source`, `target` themselves), stopping when
-  /// `target` (−1: none) is settled.
-  Search search(int source, int target, const std::vector<std::uint8_t>& toll) const;
+  /// `target` (−1: none) is settled, or the first settled cell `stop` accepts (when given).
+  Search search(int source, int target, const std::vector<std::uint8_t>& toll, const std::function<bool(int)>& stop = {}) const;
 
   const ObstacleGeometry* geometry_;
   Box workspace_;
