@@ -44,13 +44,13 @@ int RouteGrid::cell_of(const Vec2& p) const {
 Vec2 RouteGrid::centre(int k) const { return workspace_.min + cell_m_ * Vec2(k % width_ + 0.5, k / width_ + 0.5); }
 
 bool RouteGrid::in_toll(int k, const RouteObstacles& others, std::size_t r) const {
-  return (centre(k) - others.centres[r]).norm() < others.reach_m[r] + cell_m_;
+  return (centre(k) - others.centres[r]).norm() < others.reach_m[r] + (others.spare_m < 0.0 ? cell_m_ : others.spare_m);
 }
 
 std::vector<std::uint8_t> RouteGrid::tolls(const RouteObstacles& others) const {
   std::vector<std::uint8_t> toll(free_.size(), 0);
   for (std::size_t r = 0; r < others.centres.size(); ++r) {
-    const Vec2 grow = Vec2::Constant(others.reach_m[r] + cell_m_);
+    const Vec2 grow = Vec2::Constant(others.reach_m[r] + (others.spare_m < 0.0 ? cell_m_ : others.spare_m));
     const int lo = cell_of(others.centres[r] - grow), hi = cell_of(others.centres[r] + grow);
     for (int j = lo / width_; j <= hi / width_; ++j) {
       for (int i = lo % width_; i <= hi % width_; ++i) {

@@ -189,6 +189,13 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
     say("  no route plan certified: the paper's subsets");
     return std::nullopt;
   }
+  // A route that passes other robots only within the grid cell of room kept for a sampler to thread
+  // past them may still be a way for a plan that is checked exactly (Willow Garage, 15 robots: EST found
+  // such a way in 0.03 s after RRT-Connect on the cluster had spent 5–12 s).
+  for (int i : unarrived) {
+    if (budget_spent()) break;
+    if (auto motion = route_attempt(t, x, i, true)) return motion;
+  }
   // A robot whose route passes one robot alone: that one steps aside, it passes, that one comes back.
   for (int u : unarrived) {
     if (budget_spent()) break;
@@ -324,10 +331,12 @@ std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Ve
                c.exact_only && c.algorithm == PlannerAlgorithm::kRrtConnect ? PlanChecks::kDetours : PlanChecks::kNone);
 }
 
-std::optional<EscapeMotion> EscapeSearch::route_attempt(double t, const std::vector<Vec2>& x, int robot) {
+std::optional<EscapeMotion> EscapeSearch::route_attempt(double t, const std::vector<Vec2>& x, int robot, bool tight) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto i = static_cast<std::size_t>(robot);
-  const std::vector<Vec2> route = route_grid(i).route(x[i], goals_[i], route_obstacles(x, i, {robot}));
+  RouteObstacles others = route_obstacles(x, i, {robot});
+  if (tight) others.spare_m = 0.0;
+  const std::vector<Vec2> route = route_grid(i).route(x[i], goals_[i], others);
   EscapePlan plan = plan_route_escape(problem_for(x, {robot}), route);
   plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // the route's search too
   return adopt(x, {t, {robot}, 0.0, 0.0, "", -1, false, "route"}, "route", plan, PlanChecks::kTimeLeft);

@@ -60,8 +60,9 @@ class EscapeSearch {
   };
   /// One planner call (Alg. 2 line 8) and its certificate; the escape when it is certified.
   std::optional<EscapeMotion> attempt(double t, const std::vector<Vec2>& x, const Call& call);
-  /// Robot `robot` alone along its route (route_escape.hpp), certified like every plan.
-  std::optional<EscapeMotion> route_attempt(double t, const std::vector<Vec2>& x, int robot);
+  /// Robot `robot` alone along its route (route_escape.hpp), certified like every plan; `tight`: a route
+  /// passing the other robots with no more room than the planner's clearance (RouteObstacles::spare_m = 0).
+  std::optional<EscapeMotion> route_attempt(double t, const std::vector<Vec2>& x, int robot, bool tight = false);
   /// `in_the_way`, the one robot on `passer`'s route, steps aside; `passer` follows its route; the other
   /// comes back (plan_make_way), certified like every plan.
   std::optional<EscapeMotion> make_way_attempt(double t, const std::vector<Vec2>& x, int passer, int in_the_way);

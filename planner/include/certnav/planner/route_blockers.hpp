@@ -37,6 +37,9 @@ namespace certnav {
 struct RouteObstacles {
   std::vector<Vec2> centres;
   std::vector<double> reach_m;
+  /// Room a route must keep beyond reach_m; negative: one grid cell (what a sampling planner needs to
+  /// thread past). 0 for a route that is straightened and checked exactly (route_escape.hpp).
+  double spare_m = -1.0;
 };
 
 /// \brief The route distance to one goal over the whole grid (see RouteGrid::distance_field).
