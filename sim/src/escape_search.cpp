@@ -193,7 +193,7 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
   // past them may still be a way for a plan that is checked exactly (Willow Garage, 15 robots: EST found
   // such a way in 0.03 s after RRT-Connect on the cluster had spent 5–12 s).
   for (int i : unarrived) {
-    if (budget_spent()) break;
+    if (!routes_ || budget_spent()) break;
     if (auto motion = route_attempt(t, x, i, true)) return motion;
   }
   // A robot whose route passes one robot alone: that one steps aside, it passes, that one comes back.

@@ -27,10 +27,12 @@ TEST(EscapePlannerChoice, ThePortfolioCrossesAJunctionWithOneClusterOfAllFourRob
   const nlohmann::json s = read_json(dir / "run" / "summary.json");
   EXPECT_EQ(s["planner"], "portfolio");
   EXPECT_EQ(read_json(dir / "run" / "manifest.json")["invocation"]["planner"], "portfolio");
-  // Every robot's route passes the others: no robot alone can get through, the four together can.
+  // Every robot's route passes the others: no robot alone can get through (no route, no sampled plan),
+  // the four together can.
   nlohmann::json executed;
   for (const auto& call : s["planner_calls"]) {
-    EXPECT_TRUE(call["planner"] == "est" || call["planner"] == "rrt-connect") << call;
+    EXPECT_TRUE(call["planner"] == "est" || call["planner"] == "rrt-connect" || call["planner"] == "route" || call["planner"] == "make-way")
+        << call;
     if (call["executed"].get<bool>() && executed.is_null()) executed = call;
   }
   ASSERT_FALSE(executed.is_null());
