@@ -23,6 +23,7 @@ add_library(certnav_lib SHARED
   src/reachability_check.cpp
   src/scene.cpp
   src/scene_sampler.cpp
+  src/sweep_order.cpp
   src/timed_path.cpp
   src/world.cpp)
 target_link_libraries(certnav_lib

@@ -19,6 +19,7 @@ add_executable(certnav_tests
   lib/field_policy_test.cpp
   lib/gzip_file_test.cpp
   lib/ppc_law_test.cpp
+  lib/sweep_order_test.cpp
   lib/reachability_test.cpp
   lib/timed_path_test.cpp
   planner/escape_planner_test.cpp

@@ -1,5 +1,7 @@
 #include "certnav/lib/field_policy.hpp"
 
+#include "certnav/lib/sweep_order.hpp"
+
 #include <ceres/jet.h>
 #include <ceres/version.h>
 
@@ -56,7 +58,9 @@ struct FieldPolicy::Impl {
 
   // Scratch, reused across evaluations (one policy per simulation thread).
   mutable std::vector<std::pair<int, int>> pairs;
-  mutable std::vector<std::pair<long, int>> keyed;
+  mutable std::vector<std::pair<int, int>> candidates;
+  mutable SweepOrder sweep;
+  mutable std::vector<P2<Jet>> x_jet, v_ref_jet;
 
   void build_disc_grid() {
     const double r_max = radii.empty() ? 0.0 : *std::max_element(radii.begin(), radii.end());
@@ -104,46 +108,30 @@ struct FieldPolicy::Impl {
     return (x - d.center).squaredNorm() - s * s - p.sigma_o_m2;
   }
 
-  // Robot pairs i < j with d_ij < s̲, through a uniform grid of cell pair_reach (sorted cell keys).
+  // Robot pairs i < j with d_ij < s̲, sorted by (i, j): a fixed summation order, same inputs, same bits.
+  // Candidates from the x-sweep: a pair in range has |x_i − x_j| < pair_reach (its margin's rounding is
+  // far below the window's relative 1e-6), so the sweep misses none and the margin test decides as the
+  // all-pairs loop does.
   void find_pairs(const std::vector<Vec2>& x) const {
     pairs.clear();
-    keyed.clear();
-    if (x.size() <= 48) {
-      // Few robots: the direct double loop beats any index (and yields the pairs already sorted).
-      for (std::size_t i = 0; i < x.size(); ++i) {
-        for (std::size_t j = i + 1; j < x.size(); ++j) {
-          if (pair_margin(x, static_cast<int>(i), static_cast<int>(j)) < p.sensing_m2) {
-            pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
-          }
-        }
-      }
+    if (!sweep.sort(x)) {
+      all_pairs(x);  // (positions that are not finite: the plain loop, whose tests then fail alike)
       return;
     }
-    const double c = std::max(pair_reach, 1e-9);
-    const auto cell_of = [&](const Vec2& q) {
-      return std::pair<long, long>{static_cast<long>(std::floor(q.x() / c)), static_cast<long>(std::floor(q.y() / c))};
-    };
-    const auto key = [](long i, long j) { return i * 1'000'003L + j; };
-    for (std::size_t k = 0; k < x.size(); ++k) {
-      const auto [i, j] = cell_of(x[k]);
-      keyed.emplace_back(key(i, j), static_cast<int>(k));
+    sweep.pairs_within(x, pair_reach * (1.0 + 1e-6) + 1e-12, candidates);
+    for (const auto& [i, j] : candidates) {
+      if (pair_margin(x, i, j) < p.sensing_m2) pairs.emplace_back(i, j);
     }
-    std::sort(keyed.begin(), keyed.end());
-    for (std::size_t k = 0; k < x.size(); ++k) {
-      const auto [ci, cj] = cell_of(x[k]);
-      for (long di = -1; di <= 1; ++di) {
-        for (long dj = -1; dj <= 1; ++dj) {
-          const long target = key(ci + di, cj + dj);
-          auto it = std::lower_bound(keyed.begin(), keyed.end(), std::pair<long, int>{target, -1});
-          for (; it != keyed.end() && it->first == target; ++it) {
-            const int other = it->second;
-            if (other <= static_cast<int>(k)) continue;
-            if (pair_margin(x, static_cast<int>(k), other) < p.sensing_m2) pairs.emplace_back(static_cast<int>(k), other);
-          }
+  }
+
+  void all_pairs(const std::vector<Vec2>& x) const {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      for (std::size_t j = i + 1; j < x.size(); ++j) {
+        if (pair_margin(x, static_cast<int>(i), static_cast<int>(j)) < p.sensing_m2) {
+          pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
         }
       }
     }
-    std::sort(pairs.begin(), pairs.end());  // a fixed summation order: same inputs, same bits
   }
 
   // v_r for all robots, with T = double or Jet (positions carry their velocity as derivative).
@@ -201,13 +189,14 @@ void FieldPolicy::reference_velocity(const std::vector<Vec2>& x, const std::vect
                                      std::vector<Vec2>& v_ref_dot) const {
   const Impl& m = *impl_;
   m.find_pairs(x);
-  std::vector<P2<Jet>> xj(x.size());
+  std::vector<P2<Jet>>& xj = m.x_jet;
+  xj.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
     xj[i] = P2<Jet>(Jet(x[i].x(), 0), Jet(x[i].y(), 0));
     xj[i].x().v[0] = v[i].x();
     xj[i].y().v[0] = v[i].y();
   }
-  std::vector<P2<Jet>> out;
+  std::vector<P2<Jet>>& out = m.v_ref_jet;
   m.v_ref(xj, x, out);
   v_ref.resize(x.size());
   v_ref_dot.resize(x.size());

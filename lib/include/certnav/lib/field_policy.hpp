@@ -15,8 +15,9 @@
 //
 // v̇_r is evaluated exactly by forward-mode automatic differentiation: v_r is computed once with
 // ceres::Jet<double, 1> positions x_j + ẋ_j·δ, whose derivative part is the directional derivative.
-// Neighbours (d_ij < s̲) and obstacle discs (d_ik < s̲_o) come from uniform grids, so one evaluation
-// costs O(N + neighbours) at fixed density. Constants 1/β̄ of far pairs are dropped from Φ.
+// Neighbours (d_ij < s̲) come from a sweep along x (lib's SweepOrder) and obstacle discs (d_ik < s̲_o)
+// from a uniform grid, so one evaluation costs about O(N + neighbours) at fixed density. Constants 1/β̄
+// of far pairs are dropped from Φ.
 
 #include "certnav/lib/parameters.hpp"
 #include "certnav/lib/types.hpp"
