@@ -3,6 +3,7 @@ add_library(certnav_analysis SHARED
   src/bench_stats.cpp
   src/check_inputs.cpp
   src/clearance.cpp
+  src/clearance_cache.cpp
   src/disturbance_monitor.cpp
   src/escape_claims.cpp
   src/export_formats.cpp

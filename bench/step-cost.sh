@@ -3,8 +3,8 @@
 # (1) the four bundled floor plans with their 15 robots (seed 1): real-time factor (simulated time over
 # the integration loop's wall time, every monitor included), steps and wall per step per robot;
 # (2) wall per step per robot with 10, 25, 50 and 100 robots (the first N of SCALE_SCENE, default
-# scenes/scale/mit-stata-basement-100.json; simulated time capped at SCALE_TIMEOUT s, default 60, so
-# that the 100-robot run stays short). Each figure is the best of REPEAT runs (default 3): the other
+# scenes/scale/mit-stata-basement-100.json; simulated time capped at SCALE_TIMEOUT s, default 20, so
+# that the 100-robot run stays short). Each figure is the best of REPEAT runs (default 2): the other
 # runs measure the machine's other load, not the loop. The loop's wall time comes from summary.json
 # (`integration_wall_time_s`), as in bench/simulate.sh.
 # Usage: bash bench/step-cost.sh [BUILD_DIR or install prefix]   (REPEAT, SCALE_SCENE, SCALE_TIMEOUT, NS="10 25 50 100")
@@ -17,9 +17,9 @@ import json, os, subprocess, sys, tempfile
 certnav = next((c for c in (os.path.join(sys.argv[1], d, "certnav") for d in ("cli", "bin")) if os.access(c, os.X_OK)), None)
 if certnav is None:
     sys.exit(f"build certnav first (no cli/certnav or bin/certnav in {sys.argv[1]})")
-repeat = int(os.environ.get("REPEAT", "3"))
+repeat = int(os.environ.get("REPEAT", "2"))
 scale_scene = os.environ.get("SCALE_SCENE", "scenes/scale/mit-stata-basement-100.json")
-scale_timeout = os.environ.get("SCALE_TIMEOUT", "60")
+scale_timeout = os.environ.get("SCALE_TIMEOUT", "20")
 ns = [int(n) for n in os.environ.get("NS", "10 25 50 100").split()]
 work = tempfile.mkdtemp()
 

@@ -82,7 +82,7 @@ BetweenSteps SafetyMonitor::prove_between(double ta, double tb, const ClearanceS
     for (std::size_t i = 0; i < n; ++i) derivatives_[i][static_cast<std::size_t>(k - 1)] = derivative_k_[i];
   }
   for (std::size_t i = 0; i < n; ++i) reach_[i] = polynomial_reach(derivatives_[i], tb - ta);
-  const BetweenSteps whole = clearance_between(ca, cb, reach_, xa, xb, radii_);
+  const BetweenSteps whole = clearance_between(ca, cb, reach_, xa, xb, radii_, pair_sweep_);
   if ((whole.obstacle_m > 0.0 && (n < 2 || whole.robot_m > 0.0)) || depth == 0) return whole;
   const double tm = 0.5 * (ta + tb);
   std::vector<Vec2> xm;

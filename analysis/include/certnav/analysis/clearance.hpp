@@ -10,6 +10,7 @@
 // D_i + D_j (pairs).
 
 #include "certnav/lib/obstacle_geometry.hpp"
+#include "certnav/lib/sweep_order.hpp"
 #include "certnav/lib/types.hpp"
 
 #include <vector>
@@ -34,6 +35,11 @@ ClearanceSnapshot measure_clearances(const ObstacleGeometry& geometry, const std
 /// per robot, a list of the segments within D + 2m of an anchor point p₀, where D bounds dist(p₀, O).
 /// While the robot stays within m of p₀, every segment within dist(p, O) ≤ D + m of p is within
 /// D + 2m of p₀, so the list is complete and the distance over it is exact (a Verlet list).
+/// The list is kept sorted by each segment's box distance b_k from p₀, and a call evaluates only its
+/// prefix b_k ≤ U + ‖p − p₀‖ + 2μ, U the double-precision distance to the last call's nearest segment
+/// and μ = 1e-6 (1 + coordinate scale), far above every rounding: a segment beyond is farther from p
+/// than that segment by more than its enclosure's width, so it can set neither end of the minimum nor
+/// be the witness. That prefix, in segment order, gives the bits the whole list gives.
 class ClearanceCache {
  public:
   ClearanceCache(const ObstacleGeometry& geometry, std::size_t robots, double skin_m = 0.1);
@@ -43,11 +49,18 @@ class ClearanceCache {
   struct Entry {
     bool valid = false;
     Vec2 anchor{0.0, 0.0};
-    std::vector<int> candidates;
+    std::vector<std::pair<double, int>> by_reach;  ///< (b_k, segment k), ascending
+    double scale = 0.0;                            ///< bounds |coordinates| of p, p₀ and the segments
+    int witness = -1;                              ///< the nearest segment at the last call, or −1
   };
+  void anchor(Entry& e, const Vec2& p) const;
+  void shortlist(const Entry& e, const Vec2& p);
+
   const ObstacleGeometry& geometry_;
   double skin_m_;
   std::vector<Entry> entries_;
+  std::vector<int> shortlist_;  // scratch: the segments one call evaluates
+  SweepOrder sweep_;            // the robots by x, for the pairs
 };
 
 /// \brief sup over τ ∈ [−h, 0] of ‖p(t_b + τ) − p(t_b)‖ for the polynomial p with derivatives
@@ -65,5 +78,10 @@ struct BetweenSteps {
 BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
                                const std::vector<double>& reach, const std::vector<Vec2>& x_a,
                                const std::vector<Vec2>& x_b, const std::vector<double>& radii);
+/// \brief The same bounds, bit for bit, visiting only the pairs an x-sweep of x_a (`sweep`, kept by the
+/// caller across calls) cannot rule out.
+BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
+                               const std::vector<double>& reach, const std::vector<Vec2>& x_a,
+                               const std::vector<Vec2>& x_b, const std::vector<double>& radii, SweepOrder& sweep);
 
 }  // namespace certnav

@@ -62,6 +62,7 @@ class SafetyMonitor {
   std::vector<double> reach_;
   std::vector<std::vector<Vec2>> derivatives_;
   std::vector<Vec2> derivative_k_;
+  SweepOrder pair_sweep_;  // the robots by x at the start of the step being proven
   long violations_ = 0;
   double min_obstacle_m_ = 1e300;
   int min_obstacle_robot_ = -1;
