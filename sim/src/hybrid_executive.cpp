@@ -18,9 +18,10 @@ std::vector<double> start_at_rest(const Scene& scene) {
 PhaseSettings field_phase(const Parameters& p) { return {false, p.integrator.max_step_s, p.executive.timeout_s}; }
 
 // The integrator's polynomial over its last step, as the safety monitor reads it: robot positions only.
+// (`buffer` outlives the step: the run's, so that reading the polynomial allocates nothing.)
 class StepperPolynomial final : public StepPolynomial {
  public:
-  explicit StepperPolynomial(const CvodeStepper& stepper) : stepper_(stepper) {}
+  StepperPolynomial(const CvodeStepper& stepper, std::vector<double>& buffer) : stepper_(stepper), buffer_(buffer) {}
   [[nodiscard]] int order() const override { return stepper_.last_order(); }
   void position_derivative(double t, int k, std::vector<Vec2>& out) const override {
     stepper_.dense_output(t, k, buffer_);
@@ -30,7 +31,7 @@ class StepperPolynomial final : public StepPolynomial {
 
  private:
   const CvodeStepper& stepper_;
-  mutable std::vector<double> buffer_;
+  std::vector<double>& buffer_;
 };
 
 }  // namespace
@@ -146,25 +147,26 @@ void HybridExecutive::record_row() {
 }
 
 void HybridExecutive::monitor_step(double t_before) {
-  const double q = stepper_.quadrature();
-  loop_.evaluate(t_, stepper_.state(), ydot_);
-  if (!loop_.escape()) {
+  if (!loop_.escape()) {  // (the law at the step's end: V and v_r for the Lyapunov monitor, field phases only)
+    const double q = stepper_.quadrature();
+    loop_.evaluate(t_, stepper_.state(), ydot_);
     monitors_.lyapunov.observe(t_, loop_.lyapunov(), q, loop_.positions(), loop_.velocities(), loop_.reference_velocities(),
                                result_.events);
   }
-  x_now_ = positions();
-  monitors_.safety.at_step(t_before, t_, x_now_, stepper_.last_step(), result_.events);
   const double* y = stepper_.state();
-  std::vector<double> speed(n_);
-  std::vector<Vec2> force(n_);
+  x_now_.resize(n_);
+  for (std::size_t i = 0; i < n_; ++i) x_now_[i] = {y[4 * i], y[4 * i + 1]};
+  monitors_.safety.at_step(t_before, t_, x_now_, stepper_.last_step(), result_.events);
+  speed_.resize(n_);
+  force_.resize(n_);
   max_speed_ = 0.0;
   for (std::size_t i = 0; i < n_; ++i) {
-    speed[i] = std::hypot(y[4 * i + 2], y[4 * i + 3]);
-    max_speed_ = std::max(max_speed_, speed[i]);
-    force[i] = disturbance_.force(i, t_, {y[4 * i + 2], y[4 * i + 3]});
+    speed_[i] = std::hypot(y[4 * i + 2], y[4 * i + 3]);
+    max_speed_ = std::max(max_speed_, speed_[i]);
+    force_[i] = disturbance_.force(i, t_, {y[4 * i + 2], y[4 * i + 3]});
   }
-  monitors_.disturbance.observe(t_, force, speed, result_.events);
-  monitors_.safety.between_steps(t_before, t_, StepperPolynomial(stepper_), result_.events);
+  monitors_.disturbance.observe(t_, force_, speed_, result_.events);
+  monitors_.safety.between_steps(t_before, t_, StepperPolynomial(stepper_, dense_buffer_), result_.events);
 }
 
 // An escape step: the funnel (its margin at the step, its boundary as root functions), then its end.

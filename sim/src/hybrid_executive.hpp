@@ -60,6 +60,10 @@ class HybridExecutive {
   std::vector<double> ydot_;      // scratch of evaluations outside the integrator
   std::vector<Vec2> x_now_;       // positions at the current step
   double max_speed_ = 0.0;        // max_i ‖v_i‖ at the current step
+  // scratch of every step, kept so that a step allocates only its trace row
+  std::vector<double> speed_;         // ‖v_i‖
+  std::vector<Vec2> force_;           // f_i
+  std::vector<double> dense_buffer_;  // the integrator's dense output
 };
 
 }  // namespace certnav
