@@ -56,11 +56,16 @@ void ClearanceCache::shortlist(const Entry& e, const Vec2& p) {
   const std::vector<Segment>& segments = geometry_.segments();
   const int guess = e.witness >= 0 ? e.witness : e.by_reach.front().second;
   const double mu = 1e-6 * (1.0 + e.scale);
-  const double limit = approx_distance(p, segments[static_cast<std::size_t>(guess)]) + (p - e.anchor).norm() + 2.0 * mu;
+  const double nearest = approx_distance(p, segments[static_cast<std::size_t>(guess)]) + 2.0 * mu;
+  const double limit = nearest + (p - e.anchor).norm();
   const bool whole = !std::isfinite(limit);  // (a position that is not finite: every segment, as before)
   for (const auto& [b, k] : e.by_reach) {
-    if (!whole && !(b <= limit)) break;
-    shortlist_.push_back(k);
+    if (whole) {
+      shortlist_.push_back(k);
+      continue;
+    }
+    if (!(b <= limit)) break;  // b_k − ‖p − p₀‖ bounds the box distance from p, and the list is sorted by b_k
+    if (box_distance(p, segments[static_cast<std::size_t>(k)]) <= nearest) shortlist_.push_back(k);
   }
   std::sort(shortlist_.begin(), shortlist_.end());
 }

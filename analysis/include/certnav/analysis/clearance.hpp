@@ -35,11 +35,12 @@ ClearanceSnapshot measure_clearances(const ObstacleGeometry& geometry, const std
 /// per robot, a list of the segments within D + 2m of an anchor point p₀, where D bounds dist(p₀, O).
 /// While the robot stays within m of p₀, every segment within dist(p, O) ≤ D + m of p is within
 /// D + 2m of p₀, so the list is complete and the distance over it is exact (a Verlet list).
-/// The list is kept sorted by each segment's box distance b_k from p₀, and a call evaluates only its
-/// prefix b_k ≤ U + ‖p − p₀‖ + 2μ, U the double-precision distance to the last call's nearest segment
-/// and μ = 1e-6 (1 + coordinate scale), far above every rounding: a segment beyond is farther from p
-/// than that segment by more than its enclosure's width, so it can set neither end of the minimum nor
-/// be the witness. That prefix, in segment order, gives the bits the whole list gives.
+/// The list is kept sorted by each segment's box distance b_k from p₀, and a call evaluates only the
+/// segments of its prefix b_k ≤ U + ‖p − p₀‖ + 2μ whose box is within U + 2μ of p, U the double-precision
+/// distance to the last call's nearest segment and μ = 1e-6 (1 + coordinate scale), far above every
+/// rounding: any other segment is farther from p than that one by more than its enclosure's width, so
+/// it can set neither end of the minimum nor be the witness. Those segments, in segment order, give
+/// the bits the whole list gives.
 class ClearanceCache {
  public:
   ClearanceCache(const ObstacleGeometry& geometry, std::size_t robots, double skin_m = 0.1);
