@@ -354,6 +354,7 @@ int run_sweep(BenchOptions& o) {
   const std::size_t jobs = o.jobs > 0 ? o.jobs : std::max(1U, std::thread::hardware_concurrency());
   const std::vector<BenchRunSpec> runs = sweep(o);
   fs::create_directories(out / "runs");
+  const DirectoryLock lock(out, "--out");  // one sweep at a time per directory
   pin_sweep(out, o);
   std::vector<BenchRecord> records = read_bench_records(out / "runs.jsonl");
   const std::vector<BenchRunSpec> todo = pending_runs(runs, records);

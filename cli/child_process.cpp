@@ -2,9 +2,12 @@
 
 #include "commands.hpp"
 
+#include "certnav/lib/input_error.hpp"
+
 #include <fmt/format.h>
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -89,6 +92,17 @@ std::vector<fs::path> loaded_certnav_libraries() {
 }
 
 }  // namespace
+
+DirectoryLock::DirectoryLock(const fs::path& dir, const std::string& field)
+    : fd_(open((dir / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)) {
+  if (fd_ < 0) throw InputError(dir.string(), field, "a directory this user can write", std::strerror(errno));
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    close(fd_);
+    throw InputError(dir.string(), field, "a directory no other certnav process is writing (another one holds its .lock)");
+  }
+}
+
+DirectoryLock::~DirectoryLock() { close(fd_); }
 
 ProgramSnapshot::ProgramSnapshot() {
   std::string pattern = (fs::temp_directory_path() / "certnav-program-XXXXXX").string();

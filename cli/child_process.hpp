@@ -15,6 +15,21 @@ namespace certnav::cli {
 int run_child(const std::vector<std::string>& args, const std::filesystem::path& log, double cap_s,
               const std::vector<std::string>& environment = {});
 
+/// \brief An exclusive lock on `dir` (flock on dir/.lock) for as long as it lives, so that one sweep at a
+/// time writes a directory: two sweeps in one directory (the first not yet dead when the second began)
+/// removed each other's runs between a run and its check and mixed their records. InputError naming `field`
+/// when another process holds it; the lock dies with its process.
+class DirectoryLock {
+ public:
+  DirectoryLock(const std::filesystem::path& dir, const std::string& field);
+  ~DirectoryLock();
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 /// \brief This program and the certnav libraries it has loaded, copied into a private directory for as long
 /// as a sweep lasts. Children run the copy with LD_LIBRARY_PATH naming the directory (the loader searches it
 /// before the build tree's RUNPATH), so rebuilding or reinstalling certnav during a sweep cannot reach them:

@@ -7,7 +7,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -166,6 +169,23 @@ TEST(BenchCommand, BadInputIsRefusedWithNothingWritten) {
   const auto damaged = run_certnav(sweep_args(dir.path() / "d", "1", 1));
   EXPECT_EQ(damaged.exit_code, 2);
   EXPECT_NE(damaged.output.find("runs.jsonl:3"), std::string::npos) << damaged.output;
+}
+
+TEST(BenchCommand, ASecondSweepIntoADirectoryAnotherIsWritingIsRefused) {
+  // Two sweeps in one directory removed each other's runs between a run and its check: the directory's
+  // lock is held here, as a running sweep holds it, and the sweep must refuse to start.
+  TempDir dir;
+  const auto out = dir.path() / "s";
+  std::filesystem::create_directories(out);
+  const int fd = open((out / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+  const auto refused = run_certnav(sweep_args(out, "1", 1));
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find(".lock"), std::string::npos) << refused.output;
+  EXPECT_FALSE(std::filesystem::exists(out / "runs.jsonl"));
+  close(fd);  // the other sweep ended: this one may run
+  EXPECT_EQ(run_certnav(sweep_args(out, "1", 1)).exit_code, 0);
 }
 
 }  // namespace
