@@ -91,6 +91,18 @@ std::vector<fs::path> loaded_certnav_libraries() {
   return found;
 }
 
+// Copies left by sweeps that were killed (their destructor never ran): each copy names its owner in
+// `owner`; one whose owner no longer exists is removed.
+void remove_orphaned_copies() {
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator(fs::temp_directory_path(), error)) {
+    if (entry.path().filename().string().rfind("certnav-program-", 0) != 0) continue;
+    std::ifstream owner(entry.path() / "owner");
+    long pid = 0;
+    if (owner >> pid && pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove_all(entry.path(), error);
+  }
+}
+
 }  // namespace
 
 DirectoryLock::DirectoryLock(const fs::path& dir, const std::string& field)
@@ -105,9 +117,11 @@ DirectoryLock::DirectoryLock(const fs::path& dir, const std::string& field)
 DirectoryLock::~DirectoryLock() { close(fd_); }
 
 ProgramSnapshot::ProgramSnapshot() {
+  remove_orphaned_copies();
   std::string pattern = (fs::temp_directory_path() / "certnav-program-XXXXXX").string();
   if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error(fmt::format("cannot create {}: {}", pattern, std::strerror(errno)));
   dir_ = pattern;
+  std::ofstream(dir_ / "owner") << getpid() << "\n";
   fs::copy_file("/proc/self/exe", dir_ / "certnav");
   fs::permissions(dir_ / "certnav", fs::perms::owner_all);
   for (const fs::path& library : loaded_certnav_libraries()) {

@@ -34,7 +34,8 @@ class DirectoryLock {
 /// as a sweep lasts. Children run the copy with LD_LIBRARY_PATH naming the directory (the loader searches it
 /// before the build tree's RUNPATH), so rebuilding or reinstalling certnav during a sweep cannot reach them:
 /// /proc/self/exe pinned the executable, but its libraries were loaded by path, and a rebuild mid-sweep
-/// mixed versions (children crashed at start, or ran new code silently). Removed when destroyed.
+/// mixed versions (children crashed at start, or ran new code silently). Removed when destroyed; copies
+/// whose owner died without removing its copy (a killed sweep) are removed by the next one.
 class ProgramSnapshot {
  public:
   ProgramSnapshot();

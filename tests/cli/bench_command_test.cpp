@@ -171,6 +171,24 @@ TEST(BenchCommand, BadInputIsRefusedWithNothingWritten) {
   EXPECT_NE(damaged.output.find("runs.jsonl:3"), std::string::npos) << damaged.output;
 }
 
+TEST(BenchCommand, AKilledSweepsCopyOfTheProgramIsRemovedByTheNext) {
+  // A sweep's children run a copy of the program in the temporary directory, removed when the sweep ends;
+  // a killed sweep leaves its copy behind, naming its owner, and the next sweep removes it.
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(waitpid(child, nullptr, 0), child);  // now a process that no longer exists
+  const auto orphan = std::filesystem::temp_directory_path() / ("certnav-program-orphan-" + std::to_string(child));
+  std::filesystem::create_directories(orphan);
+  std::ofstream(orphan / "owner") << child << "\n";
+  std::ofstream(orphan / "certnav") << "left by a killed sweep";
+  TempDir dir;
+  ASSERT_EQ(run_certnav(sweep_args(dir.path() / "s", "1", 1)).exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(orphan));
+  // (whether this sweep removed its own copy is not asserted: a test running beside it may just have
+  // killed a sweep, whose copy waits for the next one)
+}
+
 TEST(BenchCommand, ASecondSweepIntoADirectoryAnotherIsWritingIsRefused) {
   // Two sweeps in one directory removed each other's runs between a run and its check: the directory's
   // lock is held here, as a running sweep holds it, and the sweep must refuse to start.
