@@ -5,6 +5,7 @@ add_library(certnav_sim SHARED
   src/cvode_stepper.cpp
   src/deadlock_detector.cpp
   src/escape_search.cpp
+  src/escape_portfolio.cpp
   src/falsify_search.cpp
   src/falsify_space.cpp
   src/hybrid_executive.cpp

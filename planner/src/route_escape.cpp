@@ -43,7 +43,7 @@ EscapeProblem alone(const EscapeProblem& p, int robot, std::vector<Vec2> positio
   return single;
 }
 
-EscapePlan timed_out(EscapePlan plan, const std::chrono::steady_clock::time_point& t0, std::string status) {
+EscapePlan finished(EscapePlan plan, const std::chrono::steady_clock::time_point& t0, std::string status) {
   plan.status = std::move(status);
   plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return plan;
@@ -54,33 +54,33 @@ EscapePlan timed_out(EscapePlan plan, const std::chrono::steady_clock::time_poin
 EscapePlan plan_route_escape(const EscapeProblem& p, const std::vector<Vec2>& route) {
   const auto t0 = std::chrono::steady_clock::now();
   EscapePlan plan;
-  if (p.moving.size() != 1) return timed_out(plan, t0, "a route escape moves one robot");
-  if (route.size() < 2) return timed_out(plan, t0, "no route to the goal that passes no other robot");
+  if (p.moving.size() != 1) return finished(plan, t0, "a route escape moves one robot");
+  if (route.size() < 2) return finished(plan, t0, "no route to the goal that passes no other robot");
   std::vector<Vec2> way = route;
   way.back() = detail::reachable_goals(p).front();  // the goal, or the nearest valid point beside it
-  if (!escape_state_valid(p, {way.front()})) return timed_out(plan, t0, "the deadlock configuration is not a valid start (clearance below tau)");
+  if (!escape_state_valid(p, {way.front()})) return finished(plan, t0, "the deadlock configuration is not a valid start (clearance below tau)");
   const auto straight = straighten(p, way);
-  if (!straight) return timed_out(plan, t0, "a piece of the route no straight motion follows");
+  if (!straight) return finished(plan, t0, "a piece of the route no straight motion follows");
   for (const Vec2& q : *straight) plan.path.push_back({q});
   if (!detail::exact_end_accepted(p, plan.path.back(), plan.path.front())) {
     plan.path.clear();
-    return timed_out(plan, t0, "the route's end is not one the field can take over from");
+    return finished(plan, t0, "the route's end is not one the field can take over from");
   }
   plan.found = plan.exact = true;
-  return timed_out(plan, t0, "route");
+  return finished(plan, t0, "route");
 }
 
 EscapePlan plan_make_way(const EscapeProblem& p, const MakeWayRoutes& routes) {
   const auto t0 = std::chrono::steady_clock::now();
   EscapePlan plan;
-  if (p.moving.size() != 2) return timed_out(plan, t0, "a make-way plan moves two robots");
-  if (routes.passer.size() < 2 || routes.aside.size() < 2) return timed_out(plan, t0, "no route aside, or none past");
+  if (p.moving.size() != 2) return finished(plan, t0, "a make-way plan moves two robots");
+  if (routes.passer.size() < 2 || routes.aside.size() < 2) return finished(plan, t0, "no route aside, or none past");
   const int u = p.moving[0], b = p.moving[1];
   const auto iu = static_cast<std::size_t>(u), ib = static_cast<std::size_t>(b);
   const Vec2 u0 = p.positions[iu], b0 = p.positions[ib], spot = routes.aside.back();
   // 1. b to the spot, u where it stands
   const auto away = straighten(alone(p, b, p.positions, spot), routes.aside);
-  if (!away) return timed_out(plan, t0, "the way aside no straight motion follows");
+  if (!away) return finished(plan, t0, "the way aside no straight motion follows");
   // 2. u along its route to its (reachable) goal, b at the spot
   std::vector<Vec2> with_b_aside = p.positions;
   with_b_aside[ib] = spot;
@@ -88,21 +88,21 @@ EscapePlan plan_make_way(const EscapeProblem& p, const MakeWayRoutes& routes) {
   std::vector<Vec2> way = routes.passer;
   way.back() = detail::reachable_goals(passing).front();
   const auto past = straighten(passing, way);
-  if (!past) return timed_out(plan, t0, "a piece of the route past no straight motion follows");
+  if (!past) return finished(plan, t0, "a piece of the route past no straight motion follows");
   // 3. b back the way it went, u at the end of its way
   std::vector<Vec2> with_u_past = with_b_aside;
   with_u_past[iu] = past->back();
   const auto back = straighten(alone(p, b, with_u_past, b0), std::vector<Vec2>(away->rbegin(), away->rend()));
-  if (!back) return timed_out(plan, t0, "the way back no straight motion follows");
+  if (!back) return finished(plan, t0, "the way back no straight motion follows");
   for (const Vec2& q : *away) plan.path.push_back({u0, q});
   for (std::size_t k = 1; k < past->size(); ++k) plan.path.push_back({(*past)[k], spot});
   for (std::size_t k = 1; k < back->size(); ++k) plan.path.push_back({past->back(), (*back)[k]});
   if (!detail::exact_end_accepted(p, plan.path.back(), plan.path.front())) {
     plan.path.clear();
-    return timed_out(plan, t0, "the make-way plan's end is not one the field can take over from");
+    return finished(plan, t0, "the make-way plan's end is not one the field can take over from");
   }
   plan.found = plan.exact = true;
-  return timed_out(plan, t0, "make-way");
+  return finished(plan, t0, "make-way");
 }
 
 }  // namespace certnav

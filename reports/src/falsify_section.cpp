@@ -44,6 +44,8 @@ struct Falsification {
   std::size_t worst = 0;
   std::vector<FalsifyRun> history;
   [[nodiscard]] bool stress() const { return mode == "stress"; }
+  /// the searched inputs reach beyond λ (the first stress mode)
+  [[nodiscard]] bool beyond_lambda() const { return lambda > 0.0 && amplitude > lambda * (1.0 + 1e-12); }
 };
 
 constexpr long kMaxCount = std::numeric_limits<long>::max();
@@ -139,7 +141,7 @@ std::string verdict_sentence(const Falsification& f) {
 // What put the search outside the certified setting, in words ("" when nothing did).
 std::string stress_causes(const Falsification& f) {
   std::vector<std::string> causes;
-  if (f.lambda > 0.0 && f.amplitude > f.lambda * (1.0 + 1e-12)) causes.push_back(fmt::format("A = {:.3g}λ", f.amplitude / f.lambda));
+  if (f.beyond_lambda()) causes.push_back(fmt::format("A = {:.3g}λ", f.amplitude / f.lambda));
   if (f.funnel_factor > 1.0) causes.push_back(fmt::format("the law's funnel {:.4g} × the certified one", f.funnel_factor));
   return fmt::format("{}", fmt::join(causes, "; "));
 }
@@ -151,7 +153,7 @@ std::string mode_sentence(const Falsification& f) {
                                 : "";
   if (f.stress()) {
     std::string what;
-    if (f.lambda > 0.0 && f.amplitude > f.lambda * (1.0 + 1e-12)) {
+    if (f.beyond_lambda()) {
       what += fmt::format(" disturbances up to A = {:.4g} 1/s = {:.3g}&lambda;, OUTSIDE the assumption &Vert;f<sub>i</sub>&Vert; &le; "
                           "&lambda;&Vert;v<sub>i</sub>&Vert; (&lambda; = {:.4g} 1/s) the certificates rest on;",
                           f.amplitude, f.amplitude / f.lambda, f.lambda);

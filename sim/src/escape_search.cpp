@@ -2,8 +2,6 @@
 
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/timed_path.hpp"
-#include "certnav/planner/deadlock_cluster.hpp"
-#include "certnav/planner/route_escape.hpp"
 #include "certnav/planner/subset_order.hpp"
 
 #include <fmt/format.h>
@@ -17,32 +15,12 @@
 namespace certnav {
 namespace {
 
-// The portfolio's clusters: at most this many robots (RRT-Connect solved 6-robot door swaps in
-// milliseconds and 8 robots of Scene 1 in about a second from the starts; 12 not in 60 s), at most this
-// many clusters per deadlock, and this many MPTimeouts of iterations each.
-constexpr std::size_t kClusterMaxRobots = 6;
-constexpr std::size_t kClustersPerDeadlock = 3;
-constexpr double kClusterTimeoutFactor = 8.0;
-// A cluster's plan may take this many times as long as its robots going one after another straight to
-// their goals, plus this slack. The wandering plans on Willow Garage took 4.7–6.4 times and none fitted
-// in the simulated time left (checked as well); a factor of 3 refused plans that would have ended a
-// 15-robot run in time (seed 17: 120 s of path with 250 s left), where the straight line is much
-// shorter than the corridors' way.
-constexpr double kClusterDetourFactor = 6.0;
-constexpr double kClusterDetourSlack_s = 10.0;
-// A glance at each robot alone before anything else: 1/64 of MPTimeout (3e3 iterations; the singles
-// that succeeded in a field of posts needed a few hundred).
-constexpr double kSingleGlanceFraction = 1.0 / 64.0;
 // Blockers are looked for on the routes of the kRouted unarrived robots nearest their goals (the ones
 // the order's first subsets hold), blockers of the nearest first.
 constexpr std::size_t kRouted = 3;
 // The route grid holds a cell per route_cell_m² of the workspace, and each route search a cost and a
 // parent per cell: a cell size that would need more memory than a workstation has is bad input.
 constexpr double kMaxRouteCells = 2e7;
-// How far along its route a robot in the way may step aside (and as far back): a corridor's side room or
-// its end a few metres on, not the far side of the floor.
-constexpr double kMaxAsideRoute_m = 10.0;
-
 bool contains(const std::vector<int>& robots, std::size_t robot) {
   return std::find(robots.begin(), robots.end(), static_cast<int>(robot)) != robots.end();
 }
@@ -139,140 +117,6 @@ std::vector<int> EscapeSearch::route_blockers(const std::vector<Vec2>& x, const 
   return blockers;
 }
 
-// The portfolio's attempts before Alg. 2 (DESIGN §2). When some stuck robot's cheapest route passes no
-// other robot, none: Alg. 2's single-robot EST is at its best there. When every route passes other
-// robots (a door, a junction, a corridor, a knot of robots), Alg. 2 would pay a whole MPTimeout for
-// each subset that cannot move (four robots crossing a junction: eight single-robot calls, 29 s, before
-// the pair that went); instead, cheap calls first, each kind where it is strong:
-// 1. every unarrived robot alone, at a glance (1/64 MPTimeout), with EST (in a field of posts a knot's
-//    robots got theirs in a few hundred iterations, where RRT-Connect on the cluster of six timed out);
-// 2. the clusters of robots in each other's way (deadlock_cluster.hpp, closed under "on my route"),
-//    RRT-Connect to their goals within MPTimeout: a door swap or a corridor crossing is a narrow joint
-//    space where RRT-Connect's iterations are cheap (six robots through a door: 1.2e4 of them);
-// 3. the clusters again with several MPTimeouts (a 4-robot junction from its start: 1.4e6 iterations).
-// Without route grids (route_cell_m = 0) nothing tells the cases apart, and the portfolio always runs.
-// Each call takes only a plan that reaches the goals (exact_only): a short search's approximate plan
-// makes little progress and the next deadlock follows it at once (a GDC run with 15 robots spent its
-// 3000 s on 40 such escapes); approximate escapes are left to Alg. 2's full budgets. Every subset
-// tried is remembered in `tried` with its budget, so Alg. 2 does not repeat it.
-std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<Vec2>& x, const std::vector<bool>& arrived,
-                                                    std::set<Tried>& tried) {
-  const auto since = [](std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
-  const auto budget_spent = [&] { return record_.planning_time_s >= params_.executive.planning_budget_s; };
-  std::map<std::size_t, std::vector<int>> passes;  // robot → the robots on its cheapest route, once asked
-  const auto route_passes = [&](std::size_t i) -> const std::vector<int>& {
-    auto it = passes.find(i);
-    if (it == passes.end()) {
-      const auto t0 = std::chrono::steady_clock::now();
-      it = passes.emplace(i, routes_ ? robots_on_route(x, i) : std::vector<int>{}).first;
-      record_.planning_time_s += since(t0);  // (a route search on a floor plan: tens of milliseconds)
-    }
-    return it->second;
-  };
-  const std::vector<int> unarrived = unarrived_nearest_first(x, arrived);
-  // A robot whose cheapest route passes no other robot is stuck on the obstacles alone (the floor plans'
-  // deadlocks, nearly all of them): it follows its route, straightened (route_escape.hpp), nearest goal
-  // first, each route searched only when the nearer ones gave no plan; when no route plan is certified,
-  // Alg. 2 as the paper has it, whose single-robot EST is at its best there.
-  bool free_route = false;
-  for (int i : unarrived) {
-    if (!routes_ || budget_spent()) break;  // (Alg. 2 then ends the run)
-    if (!route_passes(static_cast<std::size_t>(i)).empty()) continue;
-    free_route = true;
-    if (budget_spent()) break;
-    say(fmt::format("  robot {}'s route passes no other robot", i));
-    if (auto motion = route_attempt(t, x, i)) return motion;
-  }
-  if (free_route) {
-    say("  no route plan certified: the paper's subsets");
-    return std::nullopt;
-  }
-  // A route that passes other robots only within the grid cell of room kept for a sampler to thread
-  // past them may still be a way for a plan that is checked exactly (Willow Garage, 15 robots: EST found
-  // such a way in 0.03 s after RRT-Connect on the cluster had spent 5–12 s).
-  for (int i : unarrived) {
-    if (!routes_ || budget_spent()) break;
-    if (auto motion = route_attempt(t, x, i, true)) return motion;
-  }
-  // A robot whose route passes one robot alone: that one steps aside, it passes, that one comes back.
-  for (int u : unarrived) {
-    if (budget_spent()) break;
-    const std::vector<int>& passed = route_passes(static_cast<std::size_t>(u));
-    if (passed.size() == 1 && !budget_spent()) {
-      if (auto motion = make_way_attempt(t, x, u, passed.front())) return motion;
-    }
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  const double counted = record_.planning_time_s;  // (the routes searched for the clusters are in since(t0))
-  const std::vector<std::vector<int>> clusters = deadlock_clusters(
-      {x, goals_, radii_, arrived, [&](std::size_t i) { return route_passes(i); }}, kClusterMaxRobots, kClustersPerDeadlock);
-  record_.planning_time_s = counted + since(t0);
-  say(fmt::format("  every robot's route passes another; clusters in each other's way: {} ({:.2f} s)",
-                  clusters.empty() ? std::string("none") : fmt::format("{}", fmt::join(clusters, " ")), since(t0)));
-
-  const double timeout = params_.executive.planner_initial_timeout_s;
-  const auto run = [&](const std::vector<int>& subset, double limit, PlannerAlgorithm algorithm, double range,
-                       double min_step) -> std::optional<EscapeMotion> {
-    const double remaining = params_.executive.planning_budget_s - record_.planning_time_s;
-    if (remaining <= 0.0) return std::nullopt;
-    tried.insert({subset, limit});
-    return attempt(t, x, {subset, std::min(limit, remaining), algorithm, range, min_step, true});
-  };
-  const auto clusters_with = [&](double limit) -> std::optional<EscapeMotion> {
-    for (const std::vector<int>& cluster : clusters) {
-      if (tried.contains({cluster, limit})) continue;
-      if (auto motion = run(cluster, limit, PlannerAlgorithm::kRrtConnect, params_.executive.centralized_range_m, 1.0)) return motion;
-    }
-    return std::nullopt;
-  };
-  const auto singles_with = [&](double limit) -> std::optional<EscapeMotion> {
-    for (int i : unarrived) {
-      if (auto motion = run({i}, limit, PlannerAlgorithm::kEst, params_.executive.est_range_m, params_.executive.est_min_step_fraction)) {
-        return motion;
-      }
-    }
-    return std::nullopt;
-  };
-  if (auto motion = singles_with(kSingleGlanceFraction * timeout)) return motion;
-  if (auto motion = clusters_with(timeout)) return motion;
-  if (auto motion = clusters_with(kClusterTimeoutFactor * timeout)) return motion;
-  return std::nullopt;
-}
-
-// A cluster's RRT-Connect plan moves every robot of the cluster at once, at random, all the way to the
-// goals: through a door or a junction a few metres, fine, but on a floor plan's long way round it wanders
-// (Willow Garage, 15 robots: a robot 35 m from its goal got a 630–860 s escape, and four runs of twenty
-// ran out of simulated time that the paper's subsets had finished in). The reference is the robots
-// going one after another, each straight to its goal at the escapes' peak speed (robots through a door
-// take turns; the route distance would be tighter, but it carries tolls for the stationary robots): a
-// timed path more than kClusterDetourFactor times as long is refused, and so is one that cannot end
-// within the run's simulated time (executive.timeout_s); Alg. 2's subsets then make the progress in
-// shorter steps. The reason, or nothing when the plan is acceptable.
-std::optional<std::string> EscapeSearch::out_of_time(double t, const EscapePlan& plan) const {
-  const double duration_s = TimedPath(plan.path, params_.ppc.path_speed_m_s).duration_s();
-  const double left_s = params_.executive.timeout_s - t;
-  if (duration_s <= left_s) return std::nullopt;
-  return fmt::format("the path takes {:.0f} s, more than the {:.0f} s of simulated time the run has left", duration_s, left_s);
-}
-
-std::optional<std::string> EscapeSearch::wandering(double t, const std::vector<Vec2>& x, const std::vector<int>& subset,
-                                                   const EscapePlan& plan) const {
-  double one_after_another = 0.0;
-  for (int r : subset) {
-    const auto i = static_cast<std::size_t>(r);
-    one_after_another += (x[i] - goals_[i]).norm();
-  }
-  const double v = params_.ppc.path_speed_m_s;
-  const double reference_s = 15.0 / 8.0 * one_after_another / v;  // the quintic's time over those ways (timed_path.hpp)
-  if (auto late = out_of_time(t, plan)) return late;
-  const double duration_s = TimedPath(plan.path, v).duration_s();
-  if (duration_s <= kClusterDetourFactor * reference_s + kClusterDetourSlack_s) return std::nullopt;
-  return fmt::format("the path takes {:.0f} s; its robots one after another, straight to their goals, {:.0f} s (more than {:g} times)",
-                     duration_s, reference_s, kClusterDetourFactor);
-}
-
 EscapeProblem EscapeSearch::problem_for(const std::vector<Vec2>& x, const std::vector<int>& subset) const {
   EscapeProblem problem;
   problem.geometry = &prepared_.world.geometry;
@@ -331,35 +175,6 @@ std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Ve
                c.exact_only && c.algorithm == PlannerAlgorithm::kRrtConnect ? PlanChecks::kDetours : PlanChecks::kNone);
 }
 
-std::optional<EscapeMotion> EscapeSearch::route_attempt(double t, const std::vector<Vec2>& x, int robot, bool tight) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto i = static_cast<std::size_t>(robot);
-  RouteObstacles others = route_obstacles(x, i, {robot});
-  if (tight) others.spare_m = 0.0;
-  const std::vector<Vec2> route = route_grid(i).route(x[i], goals_[i], others);
-  EscapePlan plan = plan_route_escape(problem_for(x, {robot}), route);
-  plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // the route's search too
-  return adopt(x, {t, {robot}, 0.0, 0.0, "", -1, false, "route"}, "route", plan, PlanChecks::kTimeLeft);
-}
-
-std::optional<EscapeMotion> EscapeSearch::make_way_attempt(double t, const std::vector<Vec2>& x, int passer, int in_the_way) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto u = static_cast<std::size_t>(passer), b = static_cast<std::size_t>(in_the_way);
-  MakeWayRoutes routes;
-  routes.passer = route_grid(u).route(x[u], goals_[u], route_obstacles(x, u, {passer, in_the_way}));
-  if (!routes.passer.empty()) {
-    // off the passer's route by the planner's pair clearance and a cell to spare, everyone else where they stand
-    const double clearance = radii_[u] + radii_[b] + 2.0 * funnel_.tau_m + params_.executive.route_cell_m;
-    const RouteObstacles around = route_obstacles(x, b, {in_the_way});
-    if (auto spot = route_grid(b).aside(x[b], routes.passer, clearance, around, kMaxAsideRoute_m)) {
-      routes.aside = route_grid(b).route(x[b], *spot, around);
-    }
-  }
-  EscapePlan plan = plan_make_way(problem_for(x, {passer, in_the_way}), routes);
-  plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // the routes' searches too
-  return adopt(x, {t, {passer, in_the_way}, 0.0, 0.0, "", -1, false, "make-way"}, "make-way", plan, PlanChecks::kTimeLeft);
-}
-
 std::optional<EscapeMotion> EscapeSearch::adopt(const std::vector<Vec2>& x, PlannerCall call, const std::string& shown,
                                                 const EscapePlan& plan, PlanChecks checks) {
   const double t = call.t;
@@ -373,9 +188,9 @@ std::optional<EscapeMotion> EscapeSearch::adopt(const std::vector<Vec2>& x, Plan
     record_.planner_calls.push_back(call);
     return std::nullopt;
   }
-  const std::optional<std::string> refusal = checks == PlanChecks::kDetours    ? wandering(t, x, subset, plan)
-                                             : checks == PlanChecks::kTimeLeft ? out_of_time(t, plan)
-                                                                               : std::nullopt;
+  std::optional<std::string> refusal;
+  if (checks == PlanChecks::kDetours) refusal = wandering(t, x, subset, plan);
+  if (checks == PlanChecks::kTimeLeft) refusal = out_of_time(t, TimedPath(plan.path, params_.ppc.path_speed_m_s).duration_s());
   if (refusal) {
     call.status = *refusal;
     say(fmt::format("  {} on robots {}: {}", shown, fmt::join(subset, ","), *refusal));

@@ -88,8 +88,9 @@ class EscapeSearch {
   /// when every stuck robot's route passes another, each robot alone at a glance (EST), then the clusters
   /// of robots in each other's way (RRT-Connect); each subset tried is added to `tried`.
   std::optional<EscapeMotion> portfolio(double t, const std::vector<Vec2>& x, const std::vector<bool>& arrived, std::set<Tried>& tried);
-  /// Why a plan cannot end within the simulated time the run has left; nothing when it can.
-  [[nodiscard]] std::optional<std::string> out_of_time(double t, const EscapePlan& plan) const;
+  /// Why a plan of `duration_s` (its timed path) started at t cannot end within the simulated time the run
+  /// has left; nothing when it can.
+  [[nodiscard]] std::optional<std::string> out_of_time(double t, double duration_s) const;
   /// Why a cluster's plan wanders too far, or takes longer than the run has left, to be worth running;
   /// nothing when it is acceptable.
   [[nodiscard]] std::optional<std::string> wandering(double t, const std::vector<Vec2>& x, const std::vector<int>& subset,

@@ -1,6 +1,7 @@
 // End-to-end tests of `certnav falsify`: the must-find cases (each asserts that a violation is found
 // within the budget), the certified defaults (none found, the worst margin reported), determinism, bad
 // input, and the worst case as a run directory that `certnav check` verifies from its recorded inputs.
+#include "test_utilities/falsify_runs.hpp"
 #include "test_utilities/run_certnav.hpp"
 #include "test_utilities/temp_dir.hpp"
 
@@ -18,13 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kScene1 = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
-
-nlohmann::json read_json(const fs::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
-
 std::string read_bytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream s;
@@ -33,12 +27,6 @@ std::string read_bytes(const fs::path& path) {
 }
 
 void write_json(const fs::path& path, const nlohmann::json& j) { std::ofstream(path) << j.dump(2) << "\n"; }
-
-RunResult falsify(const std::string& out, std::vector<std::string> args) {
-  std::vector<std::string> all{"-q", "falsify", kScene1, "--out", out};
-  all.insert(all.end(), args.begin(), args.end());
-  return run_certnav(all);
-}
 
 // Every searched run kept the assumption ‖f_i‖ ≤ λ‖v_i‖ (the disturbance monitor's count is 0).
 void expect_all_admissible(const fs::path& out) {
@@ -78,13 +66,6 @@ TEST(FalsifyCommand, FindsACollisionCourseWhenLambdaExceedsWhatTheGainsTolerate)
   const nlohmann::json worst = read_json(dir.path() / "f" / "worst" / "summary.json");
   EXPECT_GT(worst.at("safety_violations").get<long>(), 0);
   EXPECT_EQ(worst.at("disturbance_violations").get<long>(), 0);  // the input was admissible: the law failed
-}
-
-// runs to the first violation (budget + 1 when none)
-std::size_t runs_to_violation(const fs::path& out) {
-  const nlohmann::json s = read_json(out / "falsify.json");
-  return s.at("first_violation_run").is_null() ? s.at("budget_runs").get<std::size_t>() + 1
-                                               : s.at("first_violation_run").get<std::size_t>() + 1;
 }
 
 TEST(FalsifyCommand, FindsARareRunawayJustAboveTheToleratedLambdaSoonerThanRandomSearch) {

@@ -2,6 +2,7 @@
 // funnel is wider than the certified tube (must find the funnel violation, sooner than random search, and
 // the certified law must not show one), plant gain mismatch (labelled, and the Lyapunov violation it causes
 // recomputed by `certnav check`), and starts moved inside discs that keep every start condition.
+#include "test_utilities/falsify_runs.hpp"
 #include "test_utilities/run_certnav.hpp"
 #include "test_utilities/temp_dir.hpp"
 
@@ -16,25 +17,6 @@ namespace certnav::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-const std::string kScene1 = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
-
-nlohmann::json read_json(const fs::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
-
-RunResult falsify(const fs::path& out, std::vector<std::string> args) {
-  std::vector<std::string> all{"-q", "falsify", kScene1, "--out", out.string()};
-  all.insert(all.end(), args.begin(), args.end());
-  return run_certnav(all);
-}
-
-std::size_t runs_to_violation(const fs::path& out) {
-  const nlohmann::json s = read_json(out / "falsify.json");
-  return s.at("first_violation_run").is_null() ? s.at("budget_runs").get<std::size_t>() + 1
-                                               : s.at("first_violation_run").get<std::size_t>() + 1;
-}
 
 TEST(FalsifyStressFunnel, FindsTheRobotLeavingTheCertifiedTubeSoonerThanRandomSearch) {
   // Scene 1's escapes with the law tracking in a funnel 90 × the certified one: constant pushes near full
@@ -113,7 +95,7 @@ TEST(FalsifyStartPerturbation, MovesTheStartsWithinTheirDiscsAndRefusesARadiusTh
   const RunResult r = falsify(dir.path() / "f", {"--robots", "2", "--method", "field", "--start-perturbation", "0.3", "--harmonics", "0",
                                                  "--budget-runs", "4", "--timeout", "30"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json base = read_json(kScene1);
+  const nlohmann::json base = read_json(kFalsifyScene);
   double farthest = 0.0;
   for (std::size_t k = 0; k < 4; ++k) {
     const nlohmann::json scene = read_json(dir.path() / "f" / "scenes" / ("run-000" + std::to_string(k) + ".json"));
