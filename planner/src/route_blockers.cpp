@@ -13,8 +13,8 @@ namespace {
 double cells_along(double length_m, double cell_m) { return std::max(1.0, std::ceil(length_m / cell_m)); }
 }  // namespace
 
-RouteGrid::RouteGrid(const ObstacleGeometry& geometry, const Box& workspace, double reach_m, double cell_m)
-    : geometry_(&geometry), workspace_(workspace), reach_m_(reach_m), cell_m_(cell_m) {
+RouteGrid::RouteGrid(const ObstacleGeometry& geometry, const Box& workspace, double reach_m, double cell_m, RouteSearch search)
+    : geometry_(&geometry), workspace_(workspace), reach_m_(reach_m), cell_m_(cell_m), search_(search) {
   width_ = static_cast<int>(cells_along(workspace.size().x(), cell_m));
   height_ = static_cast<int>(cells_along(workspace.size().y(), cell_m));
   free_.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_), -1);
@@ -47,35 +47,70 @@ bool RouteGrid::in_toll(int k, const RouteObstacles& others, std::size_t r) cons
   return (centre(k) - others.centres[r]).norm() < others.reach_m[r] + (others.spare_m < 0.0 ? cell_m_ : others.spare_m);
 }
 
-std::vector<std::uint8_t> RouteGrid::tolls(const RouteObstacles& others) const {
-  std::vector<std::uint8_t> toll(free_.size(), 0);
+// The scratch of the last search and toll map is reset where it was written, not over the whole grid:
+// a goal-directed search on a large floor touches a small part of it (allocating and clearing the whole
+// grid per search was most of a route search's time on Willow Garage).
+const std::vector<std::uint8_t>& RouteGrid::tolls(const RouteObstacles& others) const {
+  if (toll_.empty()) toll_.assign(free_.size(), 0);
+  for (int k : toll_cells_) toll_[static_cast<std::size_t>(k)] = 0;
+  toll_cells_.clear();
   for (std::size_t r = 0; r < others.centres.size(); ++r) {
     const Vec2 grow = Vec2::Constant(others.reach_m[r] + (others.spare_m < 0.0 ? cell_m_ : others.spare_m));
     const int lo = cell_of(others.centres[r] - grow), hi = cell_of(others.centres[r] + grow);
     for (int j = lo / width_; j <= hi / width_; ++j) {
       for (int i = lo % width_; i <= hi % width_; ++i) {
-        if (in_toll(index(i, j), others, r)) toll[static_cast<std::size_t>(index(i, j))] = 1;
+        const int k = index(i, j);
+        if (toll_[static_cast<std::size_t>(k)] == 0 && in_toll(k, others, r)) {
+          toll_[static_cast<std::size_t>(k)] = 1;
+          toll_cells_.push_back(k);
+        }
       }
     }
   }
-  return toll;
+  return toll_;
 }
 
 RouteGrid::Search RouteGrid::search(int source, int target, const std::vector<std::uint8_t>& toll,
                                     const std::function<bool(int)>& stop) const {
   // A toll larger than any toll-free route: a route passes a robot only where it cannot go around.
   const double toll_m = 4.0 * (workspace_.size().x() + workspace_.size().y());
-  Search s{std::vector<double>(free_.size(), std::numeric_limits<double>::infinity()), std::vector<int>(free_.size(), -1)};
-  using Entry = std::pair<double, int>;
+  if (cost_.empty()) {
+    cost_.assign(free_.size(), std::numeric_limits<double>::infinity());
+    parent_.assign(free_.size(), -1);
+  }
+  for (int k : touched_) {
+    cost_[static_cast<std::size_t>(k)] = std::numeric_limits<double>::infinity();
+    parent_[static_cast<std::size_t>(k)] = -1;
+  }
+  touched_.clear();
+  Search s{cost_, parent_};
+  // A*'s estimate of the rest of the way: the octile distance to the target's cell, the length of the
+  // cheapest 8-connected way on an empty grid. It never exceeds a step's cost plus the estimate after it
+  // (consistent), so the first time the target is settled its cost is the least, as with Dijkstra.
+  const bool guided = search_ == RouteSearch::kAStar && target >= 0;
+  const int ti = target % width_, tj = target / width_;
+  const auto estimate = [&](int k) {
+    if (!guided) return 0.0;
+    const double dx = std::abs(k % width_ - ti), dy = std::abs(k / width_ - tj);
+    return cell_m_ * (std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
+  };
+  struct Entry {
+    double priority, cost;  // cost + estimate, cost
+    int cell;
+    bool operator>(const Entry& o) const { return priority > o.priority || (priority == o.priority && cell > o.cell); }
+  };
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  s.cost[static_cast<std::size_t>(source)] = 0.0;
-  open.emplace(0.0, source);
+  cost_[static_cast<std::size_t>(source)] = 0.0;
+  touched_.push_back(source);
+  open.push({estimate(source), 0.0, source});
   // The source and target cells count as free (their centres may sit nearer a wall than the robot does).
   const auto passable = [&](int i, int j) { return index(i, j) == target || index(i, j) == source || free(i, j); };
   while (!open.empty()) {
-    const auto [c, k] = open.top();
+    const Entry e = open.top();
     open.pop();
-    if (c > s.cost[static_cast<std::size_t>(k)]) continue;
+    const double c = e.cost;
+    const int k = e.cell;
+    if (c > cost_[static_cast<std::size_t>(k)]) continue;
     if (k == target) break;
     if (stop && stop(k)) {
       s.stopped = k;
@@ -91,10 +126,11 @@ RouteGrid::Search RouteGrid::search(int source, int target, const std::vector<st
         const int nk = index(ni, nj);
         const double next = c + cell_m_ * (di != 0 && dj != 0 ? std::sqrt(2.0) : 1.0) +
                             (toll[static_cast<std::size_t>(nk)] != 0 ? toll_m : 0.0);
-        if (next < s.cost[static_cast<std::size_t>(nk)]) {
-          s.cost[static_cast<std::size_t>(nk)] = next;
-          s.parent[static_cast<std::size_t>(nk)] = k;
-          open.emplace(next, nk);
+        if (next < cost_[static_cast<std::size_t>(nk)]) {
+          if (std::isinf(cost_[static_cast<std::size_t>(nk)])) touched_.push_back(nk);
+          cost_[static_cast<std::size_t>(nk)] = next;
+          parent_[static_cast<std::size_t>(nk)] = k;
+          open.push({next + estimate(nk), next, nk});
         }
       }
     }
@@ -103,7 +139,7 @@ RouteGrid::Search RouteGrid::search(int source, int target, const std::vector<st
 }
 
 std::vector<int> RouteGrid::blockers(const Vec2& start, const Vec2& goal, const RouteObstacles& others) const {
-  const std::vector<std::uint8_t> toll = tolls(others);
+  const std::vector<std::uint8_t>& toll = tolls(others);
   const int source = cell_of(start), target = cell_of(goal);
   const Search s = search(source, target, toll);
   if (!std::isfinite(s.cost[static_cast<std::size_t>(target)])) return {};
@@ -122,7 +158,7 @@ std::vector<int> RouteGrid::blockers(const Vec2& start, const Vec2& goal, const 
 }
 
 std::vector<Vec2> RouteGrid::route(const Vec2& start, const Vec2& goal, const RouteObstacles& others) const {
-  const std::vector<std::uint8_t> toll = tolls(others);
+  const std::vector<std::uint8_t>& toll = tolls(others);
   const int source = cell_of(start), target = cell_of(goal);
   const Search s = search(source, target, toll);
   if (!std::isfinite(s.cost[static_cast<std::size_t>(target)])) return {};
@@ -138,7 +174,7 @@ std::vector<Vec2> RouteGrid::route(const Vec2& start, const Vec2& goal, const Ro
 
 std::optional<Vec2> RouteGrid::aside(const Vec2& from, const std::vector<Vec2>& way, double clearance, const RouteObstacles& others,
                                      double max_route_m) const {
-  const std::vector<std::uint8_t> toll = tolls(others);
+  const std::vector<std::uint8_t>& toll = tolls(others);
   const auto off_the_way = [&](int k) {
     if (toll[static_cast<std::size_t>(k)] != 0 || !free(k % width_, k / width_)) return false;
     const Vec2 c = centre(k);

@@ -57,7 +57,11 @@ const RouteGrid& EscapeSearch::route_grid(std::size_t robot) {
   const double reach = radii_[robot] + funnel_.tau_m;
   auto grid = route_grids_.find(reach);
   if (grid == route_grids_.end()) {
-    grid = route_grids_.try_emplace(reach, prepared_.world.geometry, prepared_.world.workspace, reach, params_.executive.route_cell_m).first;
+    // The portfolio's many route searches per deadlock are goal-directed; the paper-faithful hybrid keeps
+    // Dijkstra, whose choice among equally cheap routes its committed records hold.
+    const RouteSearch search = strategy_.clusters_first ? RouteSearch::kAStar : RouteSearch::kDijkstra;
+    grid = route_grids_.try_emplace(reach, prepared_.world.geometry, prepared_.world.workspace, reach, params_.executive.route_cell_m, search)
+               .first;
   }
   return grid->second;
 }

@@ -48,6 +48,31 @@ TEST(RouteGrid, BlockersComeInTheOrderTheRoutePassesThem) {
   EXPECT_EQ(grid.blockers({18, 5}, {2, 5}, robots_at({{12, 5}, {8, 5}})), (std::vector<int>{0, 1}));
 }
 
+double length(const std::vector<Vec2>& way) {
+  double l = 0.0;
+  for (std::size_t k = 1; k < way.size(); ++k) l += (way[k] - way[k - 1]).norm();
+  return l;
+}
+
+TEST(RouteGrid, AStarFindsAsCheapARouteAsDijkstraAndTestsFewerCells) {
+  const ObstacleGeometry g = halls(1.0);
+  const RouteGrid dijkstra(g, kWorkspace, kRadius + kTau, 0.1, RouteSearch::kDijkstra);
+  const RouteGrid guided(g, kWorkspace, kRadius + kTau, 0.1, RouteSearch::kAStar);
+  // Through the corridor, round a robot standing in the east hall.
+  const auto others = robots_at({{17, 5}});
+  const std::vector<Vec2> a = dijkstra.route({2, 5}, {18, 5}, others), b = guided.route({2, 5}, {18, 5}, others);
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(b.empty());
+  // Equally cheap staircases of cell centres; only the pieces from the start and to the goal, off the
+  // centres, may differ (by less than a cell's diagonal each).
+  EXPECT_NEAR(length(a), length(b), 2.0 * std::sqrt(2.0) * 0.1);
+  // Dijkstra settles every cell nearer than the goal (most of both halls); A* about the corridor's band.
+  EXPECT_LT(guided.cells_tested(), dijkstra.cells_tested() / 2);
+  // The same robot in the corridor's way for both.
+  EXPECT_EQ(guided.blockers({2, 5}, {18, 5}, robots_at({{10, 5}, {2, 8}})), std::vector<int>{0});
+  EXPECT_TRUE(guided.blockers({2, 5}, {18, 5}, robots_at({{2, 1}, {2, 8}})).empty());
+}
+
 TEST(RouteGrid, AGapNarrowerThanACellBesideARobotCountsAsBlocked) {
   // A 1.3 m corridor, the robot parked 0.1 m off its centre line: robot centres fit below it in a band
   // 3.5 cm wide (y ∈ [4.555, 4.59]) once one cell of room is asked for.

@@ -57,11 +57,21 @@ class RouteDistance {
   std::vector<float> cost_;
 };
 
+/// \brief How a route to one goal is searched. Both find a cheapest route; where several are equally
+/// cheap they may pick different ones, so a run's planner keeps one for its records' sake.
+enum class RouteSearch {
+  kDijkstra,  ///< every cell nearer than the goal settled first (the paper-faithful hybrid's records)
+  kAStar,     ///< guided by the octile distance to the goal (consistent: still a cheapest route), a
+              ///< fraction of the cells settled on a large floor (the portfolio)
+};
+
 class RouteGrid {
  public:
   /// \param reach_m the clearance a robot centre needs from the obstacles (its radius + τ).
   /// \param cell_m the grid's cell size.
-  RouteGrid(const ObstacleGeometry& geometry, const Box& workspace, double reach_m, double cell_m);
+  /// \param search how blockers() and route() search (aside() and distance_field() have no single goal).
+  RouteGrid(const ObstacleGeometry& geometry, const Box& workspace, double reach_m, double cell_m,
+            RouteSearch search = RouteSearch::kDijkstra);
 
   /// \brief The number of cells of a grid over `workspace` with cells of `cell_m` (what it allocates per cell).
   static double cell_count(const Box& workspace, double cell_m);
@@ -88,27 +98,38 @@ class RouteGrid {
   std::size_t cells_tested() const { return tested_; }
 
  private:
+  /// A search's result: views of the grid's scratch, valid until the next search.
   struct Search {
-    std::vector<double> cost;
-    std::vector<int> parent;
+    const std::vector<double>& cost;
+    const std::vector<int>& parent;
     int stopped = -1;  ///< the settled cell at which `stop` ended the search
   };
   bool free(int i, int j) const;
   int index(int i, int j) const { return j * width_ + i; }
   int cell_of(const Vec2& p) const;
   Vec2 centre(int k) const;
-  std::vector<std::uint8_t> tolls(const RouteObstacles& others) const;
+  /// 1 for the cells inside one of `others` (grown by the room to spare); the grid's scratch, valid until
+  /// the next call.
+  const std::vector<std::uint8_t>& tolls(const RouteObstacles& others) const;
   bool in_toll(int k, const RouteObstacles& others, std::size_t r) const;
-  /// Dijkstra from `source` over the free cells (and `source`, `target` themselves), stopping when
-  /// `target` (−1: none) is settled, or the first settled cell `stop` accepts (when given).
+  /// Dijkstra (A* towards `target` with RouteSearch::kAStar) from `source` over the free cells (and
+  /// `source`, `target` themselves), stopping when `target` (−1: none) is settled, or the first settled
+  /// cell `stop` accepts (when given).
   Search search(int source, int target, const std::vector<std::uint8_t>& toll, const std::function<bool(int)>& stop = {}) const;
 
   const ObstacleGeometry* geometry_;
   Box workspace_;
   double reach_m_, cell_m_;
+  RouteSearch search_;
   int width_ = 0, height_ = 0;
   mutable std::vector<std::int8_t> free_;  // −1 undecided, 0 blocked, 1 free
   mutable std::size_t tested_ = 0;
+  // Scratch reused by every search (a grid is used by one thread): costs, parents and the cells written.
+  mutable std::vector<double> cost_;
+  mutable std::vector<int> parent_;
+  mutable std::vector<int> touched_;
+  mutable std::vector<std::uint8_t> toll_;
+  mutable std::vector<int> toll_cells_;
 };
 
 }  // namespace certnav
