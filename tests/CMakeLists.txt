@@ -27,6 +27,7 @@ add_executable(certnav_tests
   planner/route_blockers_test.cpp
   planner/deadlock_cluster_test.cpp
   planner/route_escape_test.cpp
+  planner/concurrent_escape_test.cpp
   certificates/tube_certificate_test.cpp
   sim/cvode_stepper_test.cpp
   sim/deadlock_detector_test.cpp

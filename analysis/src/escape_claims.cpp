@@ -79,6 +79,43 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::jso
       fmt::format("{} of {} certificate files re-verified against the exact obstacles; {} certification events", rechecked, certificates,
                   certifications));
 
+  // Every certificate tied to the run, executed or not: its planner call is at a row of the trace, names
+  // the certificate's robots, and the certificate is of the robots where that row has them (a valid
+  // certificate of another run, or of other positions, is caught here even when it never ran).
+  std::size_t named = 0, tied = 0;
+  if (summary.contains(summary_fields::kPlannerCalls) && summary[summary_fields::kPlannerCalls].is_array()) {
+    for (const auto& call : summary[summary_fields::kPlannerCalls]) {
+      if (!call.is_object() || !call.contains("certificate") || !call["certificate"].is_string()) continue;
+      ++named;
+      const std::string file = call["certificate"].get<std::string>();
+      std::string problem;
+      const double t = call.contains("t") && call["t"].is_number() ? call["t"].get<double>() : std::nan("");
+      const auto row = std::lower_bound(trace.t.begin(), trace.t.end(), t);
+      if (row == trace.t.end() || *row != t) problem = fmt::format("its planner call's time {} is no row of the trace", t);
+      TubeCertificate certificate;
+      if (problem.empty()) {
+        try {
+          certificate = certificate_from_json(parse_json_file((dir / file).string()), (dir / file).string());
+        } catch (const InputError& e) {
+          problem = e.what();
+        }
+      }
+      if (problem.empty() && (!call.contains("robots") || call["robots"] != nlohmann::json(certificate.request.moving))) {
+        problem = fmt::format("its planner call names robots {}, the certificate moves {}", call.value("robots", nlohmann::json()).dump(),
+                              nlohmann::json(certificate.request.moving).dump());
+      }
+      if (problem.empty()) problem = tie_to_run(certificate, prepared, funnel, trace, static_cast<std::size_t>(row - trace.t.begin()));
+      if (problem.empty()) {
+        ++tied;
+      } else {
+        add("certificate " + file, false, problem);
+      }
+    }
+  }
+  add("certificates.tied", tied == named && named == certificates,
+      fmt::format("{} of {} certificates are of the robots where the trace has them when their planner call was made ({} named by calls)",
+                  tied, certificates, named));
+
   const std::vector<EscapeRows> segments = escape_rows(trace);
   const auto calls = executed_calls(summary);
   const long claimed = summary.value(summary_fields::kEscapes, -1L);

@@ -103,7 +103,8 @@ const std::vector<NumberSpec<ExecutiveParameters>>& executive_specs() {
       {"est_min_step_fraction", &ExecutiveParameters::est_min_step_fraction, kTiny, 1.0},
       {"centralized_range_m", &ExecutiveParameters::centralized_range_m, 0.0, kInf},
       {"route_cell_m", &ExecutiveParameters::route_cell_m, 0.0, kInf},
-      {"max_escapes", &ExecutiveParameters::max_escapes, 1.0, 1e6}};
+      {"max_escapes", &ExecutiveParameters::max_escapes, 1.0, 1e6},
+      {"concurrent_escapes", &ExecutiveParameters::concurrent_escapes, 1.0, 1e6, 32.0}};
   return specs;
 }
 

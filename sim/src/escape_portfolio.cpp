@@ -5,12 +5,14 @@
 #include "escape_search.hpp"
 
 #include "certnav/lib/timed_path.hpp"
+#include "certnav/planner/concurrent_escape.hpp"
 #include "certnav/planner/deadlock_cluster.hpp"
 #include "certnav/planner/route_escape.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <set>
@@ -37,6 +39,9 @@ constexpr double kSingleGlanceFraction = 1.0 / 64.0;
 // How far along its route a robot in the way may step aside (and as far back): a corridor's side room or
 // its end a few metres on, not the far side of the floor.
 constexpr double kMaxAsideRoute_m = 10.0;
+// Escapes run beside each other only with this much more than the pair clearance between their paths
+// (floating point picks them; the joint certificate decides exactly).
+constexpr double kApartSlack_m = 1e-6;
 
 }  // namespace
 
@@ -89,7 +94,10 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
     free_route = true;
     if (budget_spent()) break;
     say(fmt::format("  robot {}'s route passes no other robot", i));
-    if (auto motion = route_attempt(t, x, i)) return motion;
+    if (auto first = certify(x, {t, {i}, 0.0, 0.0, "", -1, false, "route"}, "route", route_plan(x, i, false), PlanChecks::kTimeLeft)) {
+      std::vector<int> others(std::find(unarrived.begin(), unarrived.end(), i) + 1, unarrived.end());
+      return execute(join_concurrent(t, x, *first, others), x);
+    }
   }
   if (free_route) {
     say("  no route plan certified: the paper's subsets");
@@ -179,7 +187,7 @@ std::optional<std::string> EscapeSearch::wandering(double t, const std::vector<V
                      duration_s, reference_s, kClusterDetourFactor);
 }
 
-std::optional<EscapeMotion> EscapeSearch::route_attempt(double t, const std::vector<Vec2>& x, int robot, bool tight) {
+EscapePlan EscapeSearch::route_plan(const std::vector<Vec2>& x, int robot, bool tight) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto i = static_cast<std::size_t>(robot);
   RouteObstacles others = route_obstacles(x, i, {robot});
@@ -187,7 +195,60 @@ std::optional<EscapeMotion> EscapeSearch::route_attempt(double t, const std::vec
   const std::vector<Vec2> route = route_grid(i).route(x[i], goals_[i], others);
   EscapePlan plan = plan_route_escape(problem_for(x, {robot}), route);
   plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // the route's search too
-  return adopt(x, {t, {robot}, 0.0, 0.0, "", -1, false, "route"}, "route", plan, PlanChecks::kTimeLeft);
+  return plan;
+}
+
+std::optional<EscapeMotion> EscapeSearch::route_attempt(double t, const std::vector<Vec2>& x, int robot, bool tight) {
+  return adopt(x, {t, {robot}, 0.0, 0.0, "", -1, false, "route"}, "route", route_plan(x, robot, tight), PlanChecks::kTimeLeft);
+}
+
+// Concurrent escapes (concurrent_escape.hpp): while everyone else holds station, every other stuck robot
+// whose route plan stays apart from the escapes joined so far goes at the same time. A candidate standing
+// within reach of a joined path is skipped before its route is searched. The joint path is certified as a
+// whole — each part against the walls and the robots holding station, and every pair across the parts
+// with the shared timing — like any plan; when it is not, the first escape runs alone.
+std::size_t EscapeSearch::join_concurrent(double t, const std::vector<Vec2>& x, std::size_t first, const std::vector<int>& candidates) {
+  const auto part_of = [&](std::size_t call) {
+    const EscapeRequest& r = record_.certificates[static_cast<std::size_t>(record_.planner_calls[call].certificate)].request;
+    return EscapePart{r.moving, r.path};
+  };
+  std::vector<EscapePart> parts{part_of(first)};
+  std::vector<std::size_t> joined{first};
+  const auto busy = [&](int robot) {
+    return std::any_of(parts.begin(), parts.end(), [&](const EscapePart& p) { return std::find(p.moving.begin(), p.moving.end(), robot) != p.moving.end(); });
+  };
+  const auto far_from_all = [&](const EscapePart& part) {
+    return std::all_of(parts.begin(), parts.end(), [&](const EscapePart& p) { return apart(p, part, radii_, funnel_.tau_m, kApartSlack_m); });
+  };
+  for (int j : candidates) {
+    if (static_cast<double>(joined.size()) >= params_.executive.concurrent_escapes) break;
+    if (record_.planning_time_s >= params_.executive.planning_budget_s) break;
+    const auto i = static_cast<std::size_t>(j);
+    if (busy(j) || !std::all_of(parts.begin(), parts.end(), [&](const EscapePart& p) { return clear_of(p, j, x[i], radii_, funnel_.tau_m, kApartSlack_m); })) {
+      continue;
+    }
+    const Refusal near_a_joined_path = [&](const EscapePlan& plan) -> std::optional<std::string> {
+      if (far_from_all({{j}, plan.path})) return std::nullopt;
+      return std::string("its path comes within reach of an escape it would run beside");
+    };
+    if (auto call = certify(x, {t, {j}, 0.0, 0.0, "", -1, false, "route"}, "route", route_plan(x, j, false), PlanChecks::kTimeLeft,
+                            near_a_joined_path)) {
+      parts.push_back(part_of(*call));
+      joined.push_back(*call);
+    }
+  }
+  if (joined.size() == 1) return first;
+  const auto t0 = std::chrono::steady_clock::now();
+  EscapePart joint = join(parts);
+  EscapePlan plan;
+  plan.found = true;
+  plan.path = std::move(joint.path);
+  plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto call = certify(x, {t, joint.moving, 0.0, 0.0, "", -1, false, "concurrent"}, "concurrent", plan, PlanChecks::kTimeLeft);
+  if (!call) return first;
+  for (std::size_t k : joined) record_.planner_calls[k].status = "certified; runs in the concurrent escape";
+  say(fmt::format("  {} escapes apart from each other run at once: robots {}", joined.size(), fmt::join(joint.moving, ",")));
+  return *call;
 }
 
 std::optional<EscapeMotion> EscapeSearch::make_way_attempt(double t, const std::vector<Vec2>& x, int passer, int in_the_way) {

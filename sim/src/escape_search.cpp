@@ -181,6 +181,12 @@ std::optional<EscapeMotion> EscapeSearch::attempt(double t, const std::vector<Ve
 
 std::optional<EscapeMotion> EscapeSearch::adopt(const std::vector<Vec2>& x, PlannerCall call, const std::string& shown,
                                                 const EscapePlan& plan, PlanChecks checks) {
+  if (auto certified = certify(x, std::move(call), shown, plan, checks)) return execute(*certified, x);
+  return std::nullopt;
+}
+
+std::optional<std::size_t> EscapeSearch::certify(const std::vector<Vec2>& x, PlannerCall call, const std::string& shown,
+                                                 const EscapePlan& plan, PlanChecks checks, const Refusal& also) {
   const double t = call.t;
   const std::vector<int>& subset = call.robots;
   record_.planning_time_s += plan.planning_time_s;
@@ -195,6 +201,7 @@ std::optional<EscapeMotion> EscapeSearch::adopt(const std::vector<Vec2>& x, Plan
   std::optional<std::string> refusal;
   if (checks == PlanChecks::kDetours) refusal = wandering(t, x, subset, plan);
   if (checks == PlanChecks::kTimeLeft) refusal = out_of_time(t, TimedPath(plan.path, params_.ppc.path_speed_m_s).duration_s());
+  if (!refusal && also) refusal = also(plan);
   if (refusal) {
     call.status = *refusal;
     say(fmt::format("  {} on robots {}: {}", shown, fmt::join(subset, ","), *refusal));
@@ -219,17 +226,20 @@ std::optional<EscapeMotion> EscapeSearch::adopt(const std::vector<Vec2>& x, Plan
                                  certificate.worst.robot, certificate.worst.other)});
   const bool certified = certificate.certified;
   record_.certificates.push_back(std::move(certificate));
-  if (!certified) {
-    record_.planner_calls.push_back(call);
-    return std::nullopt;
-  }
-  call.executed = true;
   record_.planner_calls.push_back(call);
-  EscapeMotion motion = escape_motion(plan.path, subset, x, t, params_.ppc.path_speed_m_s);
-  const double duration = motion.path.duration_s();
+  if (!certified) return std::nullopt;
+  return record_.planner_calls.size() - 1;
+}
+
+EscapeMotion EscapeSearch::execute(std::size_t index, const std::vector<Vec2>& x) {
+  PlannerCall& call = record_.planner_calls[index];
+  call.executed = true;
+  const EscapeRequest& certified = record_.certificates[static_cast<std::size_t>(call.certificate)].request;
+  EscapeMotion motion = escape_motion(certified.path, certified.moving, x, call.t, params_.ppc.path_speed_m_s);
   ++record_.escapes;
-  say(fmt::format("t = {:.1f} s: escape {} certified for robots {} ({} waypoints, {:.1f} s of path, planning {:.2f} s so far)", t,
-                  record_.escapes, fmt::join(subset, ","), plan.path.size(), duration, record_.planning_time_s));
+  say(fmt::format("t = {:.1f} s: escape {} certified for robots {} ({} waypoints, {:.1f} s of path, planning {:.2f} s so far)", call.t,
+                  record_.escapes, fmt::join(certified.moving, ","), certified.path.size(), motion.path.duration_s(),
+                  record_.planning_time_s));
   return motion;
 }
 

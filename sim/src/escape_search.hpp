@@ -63,16 +63,31 @@ class EscapeSearch {
   /// Robot `robot` alone along its route (route_escape.hpp), certified like every plan; `tight`: a route
   /// passing the other robots with no more room than the planner's clearance (RouteObstacles::spare_m = 0).
   std::optional<EscapeMotion> route_attempt(double t, const std::vector<Vec2>& x, int robot, bool tight = false);
+  /// The plan of route_attempt, its planning time the route's search included.
+  EscapePlan route_plan(const std::vector<Vec2>& x, int robot, bool tight);
   /// `in_the_way`, the one robot on `passer`'s route, steps aside; `passer` follows its route; the other
   /// comes back (plan_make_way), certified like every plan.
   std::optional<EscapeMotion> make_way_attempt(double t, const std::vector<Vec2>& x, int passer, int in_the_way);
   /// What a plan must pass besides its certificate: nothing more (the paper's calls), the simulated time
   /// the run has left (route plans), or that and the detour rule (the clusters' RRT-Connect plans).
   enum class PlanChecks { kNone, kTimeLeft, kDetours };
+  /// Why a plan may not run, besides `PlanChecks`; nothing when it may.
+  using Refusal = std::function<std::optional<std::string>(const EscapePlan&)>;
   /// A plan's record (`call`: when, who, the budget and the planner's recorded name; `shown` in the
-  /// progress lines), its checks, its certificate, and the escape when it is certified.
+  /// progress lines), its checks (and `also`), its certificate; the index of its call in the record when
+  /// it is certified (not yet executed).
+  std::optional<std::size_t> certify(const std::vector<Vec2>& x, PlannerCall call, const std::string& shown, const EscapePlan& plan,
+                                     PlanChecks checks, const Refusal& also = {});
+  /// The escape of the certified call `call`: marked executed, counted, timed from where the robots stand.
+  EscapeMotion execute(std::size_t call, const std::vector<Vec2>& x);
+  /// certify, then execute when certified.
   std::optional<EscapeMotion> adopt(const std::vector<Vec2>& x, PlannerCall call, const std::string& shown, const EscapePlan& plan,
                                     PlanChecks checks);
+  /// Concurrent escapes (concurrent_escape.hpp): the route plans of the robots of `candidates`, in order,
+  /// that are apart from the certified escape `first` and from each other, joined with it into one joint
+  /// path and certified as a whole; the call to execute (the joint one, or `first` when none joins or
+  /// the joint path is not certified).
+  std::size_t join_concurrent(double t, const std::vector<Vec2>& x, std::size_t first, const std::vector<int>& candidates);
   [[nodiscard]] EscapeProblem problem_for(const std::vector<Vec2>& x, const std::vector<int>& subset) const;
   [[nodiscard]] EscapeRequest certification_request(const std::vector<Vec2>& x, const std::vector<int>& subset,
                                                     const EscapePlan& plan) const;

@@ -116,10 +116,43 @@ TEST_F(CheckTamper, AForgedCertificate) {
   }, {"escape 0", "certificate certificates/escape-000.json", "certificates.rechecked"});
 }
 
+// The certificate file of the first executed planner call of a run directory.
+std::string executed_certificate(const fs::path& dir) {
+  const nlohmann::json summary = read_json(dir / "summary.json");
+  for (const auto& call : summary["planner_calls"]) {
+    if (call["executed"].get<bool>()) return call["certificate"].get<std::string>();
+  }
+  return {};
+}
+
 TEST_F(CheckTamper, ACertificateFromAnotherRunOfTheSameScene) {
+  // escape-000 is the first certified plan (executed, or a part of a concurrent escape): valid on its
+  // own, but of the other run's positions.
   expect_caught([](const fs::path& dir) { fs::copy_file(other() / "certificates/escape-000.json", dir / "certificates/escape-000.json",
                                                         fs::copy_options::overwrite_existing); },
-                {"escape 0"});
+                {"certificates.tied"});
+}
+
+TEST_F(CheckTamper, TheExecutedCertificateFromAnotherRunOfTheSameScene) {
+  ASSERT_FALSE(executed_certificate(genuine_->path() / "run").empty());
+  expect_caught([](const fs::path& dir) { fs::copy_file(other() / executed_certificate(other()), dir / executed_certificate(dir),
+                                                        fs::copy_options::overwrite_existing); },
+                {"escape 0", "certificates.tied"});
+}
+
+TEST_F(CheckTamper, ACertifiedPlanThatDidNotRunMovedToAnotherTime) {
+  // A certificate that never ran is still of the robots where they stood at its call: its call moved
+  // to another row's time no longer matches (the row before is a field step, robots elsewhere).
+  expect_caught([](const fs::path& dir) {
+    nlohmann::json s = read_json(dir / "summary.json");
+    const auto lines = lines_of(dir / "trace.csv.gz");
+    for (auto& call : s["planner_calls"]) {
+      if (call["executed"].get<bool>() || !call["certificate"].is_string()) continue;
+      call["t"] = std::stod(cells_of(lines[lines.size() / 3])[0]);
+      break;
+    }
+    write_json(dir / "summary.json", s);
+  }, {"certificates.tied"});
 }
 
 TEST_F(CheckTamper, ARobotJumpsThroughAnObstacleAndBack) {

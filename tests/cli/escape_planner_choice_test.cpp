@@ -71,6 +71,53 @@ TEST(EscapePlannerChoice, ARobotStuckOnAWallAloneFollowsItsRouteAndCheckRecomput
   EXPECT_EQ(check.exit_code, 0) << check.output;
 }
 
+// Two robots, each driven by the field into its own wall, 20 m apart: their route escapes cannot
+// interact, so they run at once as one certified joint path ("concurrent"), each robot's own route plan
+// certified beside it; one at a time (executive.concurrent_escapes = 1) they take two escapes, in turn.
+nlohmann::json two_walls(double concurrent_escapes) {
+  const auto wall = [](double x) {
+    return nlohmann::json{{"outer", {{x - 0.5, 0.0}, {x + 0.5, 0.0}, {x + 0.5, 8.0}, {x - 0.5, 8.0}}}, {"holes", nlohmann::json::array()}};
+  };
+  return {{"format", "certnav-scene/1"},
+          {"name", "two-walls"},
+          {"workspace", {{"min", {0.0, 0.0}}, {"max", {40.0, 10.0}}}},
+          {"obstacles", {{"circles", nlohmann::json::array()}, {"polygons", {wall(10.0), wall(30.0)}}}},
+          {"robots", {{{"radius_m", 0.2}, {"start", {7.0, 2.0}}, {"goal", {13.0, 2.0}}},
+                      {{"radius_m", 0.2}, {"start", {27.0, 2.5}}, {"goal", {33.0, 2.5}}}}},
+          {"parameters", {{"executive", {{"concurrent_escapes", concurrent_escapes}}}}}};
+}
+
+TEST(EscapePlannerChoice, EscapesFarApartRunAtOnceAsOneCertifiedJointPath) {
+  TempDir dir;
+  nlohmann::json summaries[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string name = k == 0 ? "together" : "in-turn";
+    const auto file = dir.write(name + ".json", two_walls(k == 0 ? 32.0 : 1.0).dump());
+    const auto out = dir / name;
+    const auto run = run_certnav({"-q", "simulate", file.string(), "--method", "hybrid", "--out", out.string()});
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    summaries[k] = read_json(out / "summary.json");
+    const auto check = run_certnav({"check", out.string(), "--rerun"});
+    EXPECT_EQ(check.exit_code, 0) << check.output;
+  }
+  const nlohmann::json& together = summaries[0];
+  EXPECT_EQ(together["escapes"], 1);
+  int parts = 0;
+  nlohmann::json executed;
+  for (const auto& call : together["planner_calls"]) {
+    if (call["executed"].get<bool>()) executed = call;
+    if (call["status"] == "certified; runs in the concurrent escape") ++parts;
+  }
+  ASSERT_FALSE(executed.is_null());
+  EXPECT_EQ(executed["planner"], "concurrent");
+  EXPECT_EQ(executed["robots"].size(), 2U);
+  EXPECT_EQ(parts, 2);
+  const nlohmann::json& in_turn = summaries[1];
+  EXPECT_EQ(in_turn["escapes"], 2);
+  for (const auto& call : in_turn["planner_calls"]) EXPECT_NE(call["planner"], "concurrent");
+  EXPECT_LT(together["sim_time_s"].get<double>(), in_turn["sim_time_s"].get<double>());
+}
+
 TEST(EscapePlannerChoice, ThePapersEstWritesWhatItWroteBeforeTheChoiceAndRerunsToTheSameBytes) {
   TempDir dir;
   const auto run = run_certnav(

@@ -79,6 +79,7 @@ TEST(Faults, TheEscapeCapEndsTheRunAsATimeoutWithItsEventNotAsADeadlock) {
   TempDir dir;
   nlohmann::json scene = nlohmann::json::parse(read_text(scene1()));
   scene["parameters"]["executive"]["max_escapes"] = 2;
+  scene["parameters"]["executive"]["concurrent_escapes"] = 1;  // one at a time (joined, one escape would do)
   const auto file = dir.write("scene1-capped.json", scene.dump());
   const auto out = dir.path() / "run";
   const auto run = run_certnav({"-q", "simulate", file.string(), "--robots", "8", "--method", "hybrid", "--out", out.string()});

@@ -100,6 +100,8 @@ struct ExecutiveParameters {
   double centralized_range_m = 3.0;   ///< EST / RRT-Connect range of the centralized baseline [m], tuned for it (DESIGN §2).
   double route_cell_m = 0.1;          ///< cell of the grid on which the arrived robots in a stuck robot's way are found
                                       ///< (planner/route_blockers.hpp); 0 = the Euclidean order only.
+  double concurrent_escapes = 32;     ///< at most this many escapes apart from each other run at once, joined in one
+                                      ///< certified path (the portfolio; planner/concurrent_escape.hpp); 1 = one at a time.
 };
 
 /// \brief Certified disc approximation of the obstacles (DESIGN §1.5).
