@@ -27,12 +27,14 @@ mkdir -p "$dest" "$out"
 for n in $ns; do
   [ -z "${TABLE_ONLY:-}" ] || break
   dir="$out/n$n"
+  meta="$out/n$n.meta"  # the bench's own files, beside the run (a file inside it is not the run's: check fails)
   echo "scale: $n robots ($scene, seed $seed) -> $dir" >&2
-  rm -rf "$dir"  # (simulate refuses a directory holding files that are not a run's)
+  rm -rf "$dir" "$meta"  # (simulate refuses a directory holding files that are not a run's)
+  mkdir -p "$meta"
   start=$(date +%s.%N)
   "$certnav" -q simulate "$scene" --method hybrid --robots "$n" --seed "$seed" --timeout "$timeout_s" --planning-budget "$budget_s" --out "$dir" > /dev/null 2>&1 || true
-  python3 -c "import time,sys; print('%.2f' % (time.time() - float(sys.argv[1])))" "$start" > "$dir/process_wall_s"
-  if "$certnav" -q check "$dir" > "$dir/check.txt" 2>&1; then echo holds > "$dir/verdict"; else echo FAILS > "$dir/verdict"; fi
+  python3 -c "import time,sys; print('%.2f' % (time.time() - float(sys.argv[1])))" "$start" > "$meta/process_wall_s"
+  if "$certnav" -q check "$dir" > "$meta/check.txt" 2>&1; then echo holds > "$meta/verdict"; else echo FAILS > "$meta/verdict"; fi
   rm -f "$dir/trace.csv.gz"  # tens of MB at 100 robots; check has read it
 done
 python3 - "$out" "$dest" "$scene" "$seed" "$timeout_s" "$budget_s" $ns <<'PY'
@@ -48,13 +50,13 @@ for n in ns:
     rows.append({
         "robots": int(n), "status": s["status"], "escapes": s.get("escapes", 0), "sim_time_s": round(s["sim_time_s"], 1),
         "sim_cap_s": s["parameters"]["executive"]["timeout_s"], "planning_budget_s": s["parameters"]["executive"]["planning_budget_s"],
-        "wall_time_s": round(float(open(os.path.join(d, "process_wall_s")).read()), 1),
+        "wall_time_s": round(float(open(os.path.join(d + ".meta", "process_wall_s")).read()), 1),
         "integration_wall_s": round(s["integration_wall_time_s"], 1), "real_time_factor": round(s["real_time_factor"], 1),
         "steps": steps, "rhs_calls": it["rhs_calls"], "rhs_cost_us": round(it["rhs_cost_us"], 2),
         "rhs_cost_per_robot_us": round(it["rhs_cost_us"] / int(n), 3),
         "wall_per_step_us": round(1e6 * (s["integration_wall_time_s"] - s.get("planning_time_s", 0.0)) / steps, 1) if steps else 0,
         "planning_time_s": round(s.get("planning_time_s", 0.0), 2), "violations": violations,
-        "check": open(os.path.join(d, "verdict")).read().strip()})
+        "check": open(os.path.join(d + ".meta", "verdict")).read().strip()})
 with open(os.path.join(dest, "scale.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0]))
     w.writeheader()

@@ -1,6 +1,7 @@
 #include "certnav/planner/concurrent_escape.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 
 namespace certnav {
@@ -57,19 +58,62 @@ bool clear_of(const EscapePart& p, int robot, const Vec2& at, const std::vector<
   return apart(p, {{robot}, {{at}}}, radii, tau_m, slack_m);
 }
 
+namespace {
+
+// A part's clock (timed_path.hpp: segment k lasts 15/8 · L_k / v, L_k its longest displacement), in metres
+// of that longest displacement, so the same for every speed: clock[k] is when waypoint k is reached.
+std::vector<double> clock_of(const EscapePart& p) {
+  std::vector<double> clock{0.0};
+  for (std::size_t k = 1; k < p.path.size(); ++k) {
+    double longest = 0.0;
+    for (std::size_t m = 0; m < p.moving.size(); ++m) longest = std::max(longest, (p.path[k][m] - p.path[k - 1][m]).norm());
+    clock.push_back(clock.back() + longest);
+  }
+  return clock;
+}
+
+// The part's robots at clock time c: a waypoint itself where c is (within eps) one of its own times, else
+// the point the same fraction along the segment (a piece of a segment of length f·L takes f·T: splitting
+// a segment keeps its robots' timing, and the path's points are the same straight lines).
+void append_at(const EscapePart& p, const std::vector<double>& clock, double c, double eps, std::vector<Vec2>& out) {
+  const auto next = std::lower_bound(clock.begin(), clock.end(), c - eps);
+  if (next == clock.end()) {
+    out.insert(out.end(), p.path.back().begin(), p.path.back().end());
+    return;
+  }
+  const auto k = static_cast<std::size_t>(next - clock.begin());
+  if (std::fabs(*next - c) <= eps || k == 0) {
+    out.insert(out.end(), p.path[k].begin(), p.path[k].end());
+    return;
+  }
+  const double f = (c - clock[k - 1]) / (clock[k] - clock[k - 1]);
+  for (std::size_t m = 0; m < p.moving.size(); ++m) out.push_back(p.path[k - 1][m] + f * (p.path[k][m] - p.path[k - 1][m]));
+}
+
+}  // namespace
+
 EscapePart join(const std::vector<EscapePart>& parts) {
   EscapePart joint;
-  std::size_t waypoints = 0;
+  std::vector<std::vector<double>> clocks;
+  std::vector<double> breaks;
+  double end = 0.0;
   for (const EscapePart& p : parts) {
     joint.moving.insert(joint.moving.end(), p.moving.begin(), p.moving.end());
-    waypoints = std::max(waypoints, p.path.size());
+    clocks.push_back(clock_of(p));
+    breaks.insert(breaks.end(), clocks.back().begin(), clocks.back().end());
+    end = std::max(end, clocks.back().back());
   }
-  joint.path.resize(waypoints);
-  for (std::size_t k = 0; k < waypoints; ++k) {
-    for (const EscapePart& p : parts) {
-      const std::vector<Vec2>& at = p.path[std::min(k, p.path.size() - 1)];
-      joint.path[k].insert(joint.path[k].end(), at.begin(), at.end());
-    }
+  // Every part's waypoint times, those closer than eps merged (no segment of length zero between them).
+  const double eps = 1e-9 * (1.0 + end);
+  std::sort(breaks.begin(), breaks.end());
+  std::vector<double> times;
+  for (double b : breaks) {
+    if (times.empty() || b - times.back() > eps) times.push_back(b);
+  }
+  for (double c : times) {
+    std::vector<Vec2> waypoint;
+    for (std::size_t q = 0; q < parts.size(); ++q) append_at(parts[q], clocks[q], c, eps, waypoint);
+    joint.path.push_back(std::move(waypoint));
   }
   return joint;
 }

@@ -42,18 +42,43 @@ TEST(ConcurrentEscape, EscapesFarApartAreApartAndCrossingOnesAreNot) {
   EXPECT_TRUE(clear_of(west, 1, {0.5, 1.5}, kRadii, kTau, 1e-6));
 }
 
-TEST(ConcurrentEscape, JoinedPartsMoveAtOnceAndAShorterOneHoldsItsEnd) {
+double duration(const std::vector<std::vector<Vec2>>& path) {  // TimedPath's, at v = 15/8 m/s
+  double t = 0.0;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    double longest = 0.0;
+    for (std::size_t m = 0; m < path[k].size(); ++m) longest = std::max(longest, (path[k][m] - path[k - 1][m]).norm());
+    t += longest;
+  }
+  return t;
+}
+
+TEST(ConcurrentEscape, JoinedPartsKeepTheirOwnTimingAndAShorterOneHoldsItsEnd) {
+  // a: 1 m, 1 m, 1 m (waypoints at clock 0, 1, 2, 3); b: two robots, one 2 m segment (longest 2 m,
+  // robot 5 moves 1 m), so b is split at clock 1 (halfway) and ends at 2.
   const EscapePart a{{3}, {{{0, 0}}, {{0, 1}}, {{0, 2}}, {{1, 2}}}};
-  const EscapePart b{{0, 5}, {{{9, 0}, {9, 5}}, {{8, 0}, {8, 5}}}};
+  const EscapePart b{{0, 5}, {{{9, 0}, {9, 5}}, {{7, 0}, {8, 5}}}};
   const EscapePart joint = join({a, b});
   EXPECT_EQ(joint.moving, (std::vector<int>{3, 0, 5}));
-  ASSERT_EQ(joint.path.size(), 4U);
-  for (std::size_t k = 0; k < 4; ++k) {
+  const std::vector<std::vector<Vec2>> expected{
+      {{0, 0}, {9, 0}, {9, 5}}, {{0, 1}, {8, 0}, {8.5, 5}}, {{0, 2}, {7, 0}, {8, 5}}, {{1, 2}, {7, 0}, {8, 5}}};
+  ASSERT_EQ(joint.path.size(), expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k) {
     ASSERT_EQ(joint.path[k].size(), 3U);
-    EXPECT_EQ(joint.path[k][0], a.path[k][0]);
-    EXPECT_EQ(joint.path[k][1], b.path[std::min<std::size_t>(k, 1)][0]);  // b moves on the first segment, then holds
-    EXPECT_EQ(joint.path[k][2], b.path[std::min<std::size_t>(k, 1)][1]);
+    for (std::size_t m = 0; m < 3; ++m) EXPECT_NEAR((joint.path[k][m] - expected[k][m]).norm(), 0.0, 1e-12) << k << " " << m;
   }
+  // As long as the longest part, not the sum of the segments' maxima; the ends are the parts' own points.
+  EXPECT_NEAR(duration(joint.path), std::max(duration(a.path), duration(b.path)), 1e-12);
+  EXPECT_EQ(joint.path.back()[1], b.path.back()[0]);
+  EXPECT_EQ(joint.path.front()[0], a.path.front()[0]);
+}
+
+TEST(ConcurrentEscape, WaypointsAtTheSameTimeAreOneJointWaypoint) {
+  const EscapePart a{{0}, {{{0, 0}}, {{1, 0}}, {{2, 0}}}};
+  const EscapePart b{{1}, {{{5, 0}}, {{5, 1}}, {{5, 2}}}};
+  const EscapePart joint = join({a, b});
+  ASSERT_EQ(joint.path.size(), 3U);
+  EXPECT_EQ(joint.path[1][0], Vec2(1, 0));
+  EXPECT_EQ(joint.path[1][1], Vec2(5, 1));
 }
 
 }  // namespace
