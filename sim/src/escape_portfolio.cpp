@@ -39,9 +39,11 @@ constexpr double kSingleGlanceFraction = 1.0 / 64.0;
 // How far along its route a robot in the way may step aside (and as far back): a corridor's side room or
 // its end a few metres on, not the far side of the floor.
 constexpr double kMaxAsideRoute_m = 10.0;
-// Escapes run beside each other only with this much more than the pair clearance between their paths
-// (floating point picks them; the joint certificate decides exactly).
+// Escapes run beside each other only with this much more than the pair clearance between them (floating
+// point picks them; the joint certificate decides exactly), and a joint path not certified loses a part
+// and is tried again at most this many times in all.
 constexpr double kApartSlack_m = 1e-6;
+constexpr int kJointAttempts = 3;
 
 }  // namespace
 
@@ -203,10 +205,11 @@ std::optional<EscapeMotion> EscapeSearch::route_attempt(double t, const std::vec
 }
 
 // Concurrent escapes (concurrent_escape.hpp): while everyone else holds station, every other stuck robot
-// whose route plan stays apart from the escapes joined so far goes at the same time. A candidate standing
-// within reach of a joined path is skipped before its route is searched. The joint path is certified as a
-// whole — each part against the walls and the robots holding station, and every pair across the parts
-// with the shared timing — like any plan; when it is not, the first escape runs alone.
+// whose certified route plan keeps apart from the escapes joined so far, on their joint timing, goes at the
+// same time. The joint path is certified as a whole — each part against the walls and the robots holding
+// station, every pair across the parts with the shared timing — like any plan; when it is not (the
+// floating-point choice was within rounding), the part of the certificate's witness is left out and the
+// rest certified again, at most kJointAttempts times, and then the first escape runs alone.
 std::size_t EscapeSearch::join_concurrent(double t, const std::vector<Vec2>& x, std::size_t first, const std::vector<int>& candidates) {
   const auto part_of = [&](std::size_t call) {
     const EscapeRequest& r = record_.certificates[static_cast<std::size_t>(record_.planner_calls[call].certificate)].request;
@@ -214,41 +217,48 @@ std::size_t EscapeSearch::join_concurrent(double t, const std::vector<Vec2>& x, 
   };
   std::vector<EscapePart> parts{part_of(first)};
   std::vector<std::size_t> joined{first};
-  const auto busy = [&](int robot) {
-    return std::any_of(parts.begin(), parts.end(), [&](const EscapePart& p) { return std::find(p.moving.begin(), p.moving.end(), robot) != p.moving.end(); });
-  };
-  const auto far_from_all = [&](const EscapePart& part) {
-    return std::all_of(parts.begin(), parts.end(), [&](const EscapePart& p) { return apart(p, part, radii_, funnel_.tau_m, kApartSlack_m); });
-  };
   for (int j : candidates) {
     if (static_cast<double>(joined.size()) >= params_.executive.concurrent_escapes) break;
     if (record_.planning_time_s >= params_.executive.planning_budget_s) break;
-    const auto i = static_cast<std::size_t>(j);
-    if (busy(j) || !std::all_of(parts.begin(), parts.end(), [&](const EscapePart& p) { return clear_of(p, j, x[i], radii_, funnel_.tau_m, kApartSlack_m); })) {
-      continue;
-    }
-    const Refusal near_a_joined_path = [&](const EscapePlan& plan) -> std::optional<std::string> {
-      if (far_from_all({{j}, plan.path})) return std::nullopt;
-      return std::string("its path comes within reach of an escape it would run beside");
+    const Refusal meets_a_joined_escape = [&](const EscapePlan& plan) -> std::optional<std::string> {
+      std::vector<EscapePart> with = parts;
+      with.push_back({{j}, plan.path});
+      if (parts_keep_apart(with, radii_, funnel_.tau_m, kApartSlack_m)) return std::nullopt;
+      return std::string("its path meets an escape it would run beside");
     };
     if (auto call = certify(x, {t, {j}, 0.0, 0.0, "", -1, false, "route"}, "route", route_plan(x, j, false), PlanChecks::kTimeLeft,
-                            near_a_joined_path)) {
+                            meets_a_joined_escape)) {
       parts.push_back(part_of(*call));
       joined.push_back(*call);
     }
   }
-  if (joined.size() == 1) return first;
-  const auto t0 = std::chrono::steady_clock::now();
-  EscapePart joint = join(parts);
-  EscapePlan plan;
-  plan.found = true;
-  plan.path = std::move(joint.path);
-  plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto call = certify(x, {t, joint.moving, 0.0, 0.0, "", -1, false, "concurrent"}, "concurrent", plan, PlanChecks::kTimeLeft);
-  if (!call) return first;
-  for (std::size_t k : joined) record_.planner_calls[k].status = "certified; runs in the concurrent escape";
-  say(fmt::format("  {} escapes apart from each other run at once: robots {}", joined.size(), fmt::join(joint.moving, ",")));
-  return *call;
+  for (int attempt = 0; attempt < kJointAttempts && joined.size() > 1; ++attempt) {
+    const auto t0 = std::chrono::steady_clock::now();
+    EscapePart joint = join(parts);
+    EscapePlan plan;
+    plan.found = true;
+    plan.path = std::move(joint.path);
+    plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (const auto call = certify(x, {t, joint.moving, 0.0, 0.0, "", -1, false, "concurrent"}, "concurrent", plan, PlanChecks::kTimeLeft)) {
+      for (std::size_t k : joined) record_.planner_calls[k].status = "certified; runs in the concurrent escape";
+      say(fmt::format("  {} escapes run at once, keeping apart: robots {}", joined.size(), fmt::join(joint.moving, ",")));
+      return *call;
+    }
+    // Leave out the part of the witness (never the first), or else the last one joined.
+    const MarginWitness& worst = record_.certificates.back().worst;
+    const auto holds = [&](const EscapePart& p, int robot) { return std::find(p.moving.begin(), p.moving.end(), robot) != p.moving.end(); };
+    std::size_t drop = parts.size() - 1;
+    for (std::size_t q = 1; q < parts.size(); ++q) {
+      if (holds(parts[q], worst.robot) || (worst.kind == "moving_robot" && holds(parts[q], worst.other))) drop = q;
+    }
+    record_.planner_calls[joined[drop]].status = "certified; left out of the concurrent escape (its joint path was not certified)";
+    parts.erase(parts.begin() + static_cast<std::ptrdiff_t>(drop));
+    joined.erase(joined.begin() + static_cast<std::ptrdiff_t>(drop));
+  }
+  for (std::size_t k = 1; k < joined.size(); ++k) {
+    record_.planner_calls[joined[k]].status = "certified; left out of the concurrent escape (its joint path was not certified)";
+  }
+  return first;
 }
 
 std::optional<EscapeMotion> EscapeSearch::make_way_attempt(double t, const std::vector<Vec2>& x, int passer, int in_the_way) {

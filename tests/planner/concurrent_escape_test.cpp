@@ -10,36 +10,26 @@ namespace {
 constexpr double kTau = 0.01;
 const std::vector<double> kRadii{0.2, 0.2, 0.3};
 
-TEST(SegmentDistance, CrossingTouchingParallelAndApart) {
-  EXPECT_DOUBLE_EQ(segment_distance({0, 0}, {2, 2}, {0, 2}, {2, 0}), 0.0);   // crossing
-  EXPECT_DOUBLE_EQ(segment_distance({0, 0}, {2, 0}, {1, 0}, {1, 3}), 0.0);   // touching
-  EXPECT_DOUBLE_EQ(segment_distance({0, 0}, {2, 0}, {0, 1}, {2, 1}), 1.0);   // parallel
-  EXPECT_DOUBLE_EQ(segment_distance({0, 0}, {1, 0}, {4, 4}, {4, 4}), 5.0);   // a point
-  EXPECT_DOUBLE_EQ(segment_distance({0, 0}, {0, 0}, {0, 0}, {0, 0}), 0.0);
-}
-
-TEST(ConcurrentEscape, EscapesFarApartAreApartAndCrossingOnesAreNot) {
+TEST(ConcurrentEscape, EscapesFarApartOrPassingAtOtherTimesKeepApartAndOnesThatMeetDoNot) {
+  // west: robot 0 up 3 m, then 1 m east (on the joint clock, metres of the longest displacement: 0, 3, 4)
   const EscapePart west{{0}, {{{0, 0}}, {{0, 3}}, {{1, 3}}}};
-  const EscapePart east{{1}, {{{5, 0}}, {{5, 3}}}};
-  EXPECT_TRUE(apart(west, east, kRadii, kTau, 1e-6));
-  EXPECT_TRUE(apart(east, west, kRadii, kTau, 1e-6));
-  // Whatever the timing, paths that cross can meet.
-  const EscapePart across{{1}, {{{-1, 1}}, {{2, 1}}}};
-  EXPECT_FALSE(apart(west, across, kRadii, kTau, 1e-6));
-  // Parallel paths 0.42 m apart: the pair clearance is 0.2 + 0.2 + 2τ = 0.42 m, so not with the slack,
-  // and apart 1 mm further off.
-  const EscapePart beside{{1}, {{{0.42, 0}}, {{0.42, 2.5}}}};
-  EXPECT_FALSE(apart(west, beside, kRadii, kTau, 1e-6));
-  const EscapePart further{{1}, {{{0.421, 0}}, {{0.421, 2.5}}}};
-  EXPECT_TRUE(apart(west, further, kRadii, kTau, 1e-6));
-  // Every robot of a joint escape counts, with its own radius: robot 2 (0.3 m) passes 0.447 m from
-  // west's end, less than 0.2 + 0.3 + 2τ = 0.52 m; a 0.2 m robot there would be apart (0.42 m).
-  const EscapePart pair{{1, 2}, {{{5, 0}, {1.2, 3.4}}, {{5, 3}, {1.2, 4}}}};
-  EXPECT_FALSE(apart(west, pair, kRadii, kTau, 1e-6));
-  EXPECT_TRUE(apart(west, pair, {0.2, 0.2, 0.2}, kTau, 1e-6));
-  // Before planning: a robot standing within reach of a path cannot escape apart from it.
-  EXPECT_FALSE(clear_of(west, 1, {0.3, 1.5}, kRadii, kTau, 1e-6));
-  EXPECT_TRUE(clear_of(west, 1, {0.5, 1.5}, kRadii, kTau, 1e-6));
+  EXPECT_TRUE(parts_keep_apart({west, {{1}, {{{5, 0}}, {{5, 3}}}}}, kRadii, kTau, 1e-6));
+  // Robot 1 crossing west's way at the same time: both at (0, 1.5) at clock 1.5.
+  EXPECT_FALSE(parts_keep_apart({west, {{1}, {{{-1.5, 1.5}}, {{1.5, 1.5}}}}}, kRadii, kTau, 1e-6));
+  // The same crossing line from 10 m back: robot 1 passes x = 0 at clock 10, when robot 0 holds (1, 3),
+  // 1.5 m off its line: the same place, another time.
+  EXPECT_TRUE(parts_keep_apart({west, {{1}, {{{-10, 1.5}}, {{2, 1.5}}}}}, kRadii, kTau, 1e-6));
+  // Following 0.5 m behind in a corridor, at the same pace (and resting 0.1 m on, where the joint path
+  // splits the leader's segment too): 0.5 m apart throughout, more than 0.2 + 0.2 + 2τ = 0.42 m.
+  const EscapePart up{{0}, {{{0, 0}}, {{0, 3}}}};
+  EXPECT_TRUE(parts_keep_apart({up, {{1}, {{{0, -0.5}}, {{0, -0.4}}, {{0, 2.5}}}}}, kRadii, kTau, 1e-6));
+  // Robot 2 (0.3 m) 0.5 m behind is too close (0.52 m), and so is a follower that catches up.
+  EXPECT_FALSE(parts_keep_apart({up, {{2}, {{{0, -0.5}}, {{0, 2.5}}}}}, kRadii, kTau, 1e-6));
+  EXPECT_FALSE(parts_keep_apart({up, {{1}, {{{0, -0.5}}, {{0, 2.9}}}}}, kRadii, kTau, 1e-6));
+  // At exactly the clearance, not with the slack; robots of one part are that part's own affair.
+  EXPECT_FALSE(parts_keep_apart({up, {{1}, {{{0.42, 0}}, {{0.42, 3}}}}}, kRadii, kTau, 1e-6));
+  EXPECT_TRUE(parts_keep_apart({up, {{1}, {{{0.421, 0}}, {{0.421, 3}}}}}, kRadii, kTau, 1e-6));
+  EXPECT_TRUE(parts_keep_apart({{{0, 1}, {{{0, 0}, {0.1, 0}}, {{0, 1}, {0.1, 1}}}}}, kRadii, kTau, 1e-6));
 }
 
 double duration(const std::vector<std::vector<Vec2>>& path) {  // TimedPath's, at v = 15/8 m/s
