@@ -23,14 +23,14 @@ runs=(
   "gdc-5-field|scenes/ut-gdc-3ne.json --robots 5 --method field"
 )
 
-# The fields that measure the machine, not the run.
+# The fields that measure the machine or the solver's work, not the run.
 normalize() {
   python3 - "$1" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
 for k in ("wall_time_s", "integration_wall_time_s", "real_time_factor", "planning_time_s"):
     s.pop(k, None)
-for k in ("rhs_wall_time_s", "rhs_cost_us"):
+for k in ("rhs_wall_time_s", "rhs_cost_us", "rhs_calls"):  # (rhs_calls: the linear solver's work, see summary_without_costs)
     s.get("integrator", {}).pop(k, None)
 for c in s.get("planner_calls", []):
     c.pop("planning_time_s", None)

@@ -77,7 +77,7 @@ ClaimVerdict rerun(const fs::path& dir, const RunManifest& m, const fs::path& ag
     if (name == run_files::kManifest) {
       same = true;
     } else if (name == run_files::kSummary) {
-      same = summary_without_wall_clocks(parse_json_file((dir / name).string())) == summary_without_wall_clocks(parse_json_file((again / name).string()));
+      same = summary_without_costs(parse_json_file((dir / name).string())) == summary_without_costs(parse_json_file((again / name).string()));
     } else if (!fs::exists(dir / name)) {
       same = file_sha256(again / name) == digest;
       regenerated += same ? 1 : 0;

@@ -148,15 +148,15 @@ nlohmann::json manifest_to_json(const RunManifest& m) {
           {"outputs", outputs}};
 }
 
-nlohmann::json summary_without_wall_clocks(nlohmann::json j) {
+nlohmann::json summary_without_costs(nlohmann::json j) {
   if (j.is_object()) {
     for (const char* key : {summary_fields::kWallTime, summary_fields::kIntegrationWallTime, summary_fields::kRealTimeFactor,
-                            summary_fields::kPlanningTime, "rhs_wall_time_s", "rhs_cost_us"}) {
+                            summary_fields::kPlanningTime, "rhs_wall_time_s", "rhs_cost_us", "rhs_calls"}) {
       j.erase(key);
     }
-    for (auto& [key, value] : j.items()) value = summary_without_wall_clocks(value);
+    for (auto& [key, value] : j.items()) value = summary_without_costs(value);
   } else if (j.is_array()) {
-    for (auto& value : j) value = summary_without_wall_clocks(value);
+    for (auto& value : j) value = summary_without_costs(value);
   }
   return j;
 }

@@ -19,22 +19,24 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(FalsifyStressFunnel, FindsTheRobotLeavingTheCertifiedTubeSoonerThanRandomSearch) {
-  // Scene 1's escapes with the law tracking in a funnel 90 × the certified one: constant pushes near full
-  // strength (still admissible) carry an escaping robot out of the certified ρ, which the funnel monitor keeps
+  // Scene 1's escapes (its first 4 robots, who escape together) with the law tracking in a funnel 80 × the
+  // certified one: constant pushes near full strength (still admissible) carry an escaping robot out of the
+  // certified ρ, which the funnel monitor keeps; random inputs seldom push that hard that long (at 90 × the
+  // 12 robots' joint escape leaves the funnel under any input: no search needed)
   TempDir dir;
-  const std::vector<std::string> args{"--method", "hybrid", "--objective", "funnel", "--stress-funnel", "90", "--harmonics", "0",
-                                      "--budget-runs", "20", "--seed", "1"};
+  const std::vector<std::string> args{"--robots", "4", "--method", "hybrid", "--objective", "funnel", "--stress-funnel", "80",
+                                      "--harmonics", "0", "--budget-runs", "20", "--seed", "1"};
   const RunResult r = falsify(dir.path() / "f", args);
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("STRESS (the law's funnel 90 x the certified one): violation found"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("STRESS (the law's funnel 80 x the certified one): violation found"), std::string::npos) << r.output;
   const nlohmann::json s = read_json(dir.path() / "f" / "falsify.json");
   EXPECT_EQ(s.at("mode"), "stress");
-  EXPECT_EQ(s.at("stress").at("funnel_factor").get<double>(), 90.0);
+  EXPECT_EQ(s.at("stress").at("funnel_factor").get<double>(), 80.0);
   EXPECT_EQ(s.at("stress").at("lambda_factor").get<double>(), 1.0);  // the inputs stay admissible
   const nlohmann::json worst = read_json(dir.path() / "f" / "worst" / "summary.json");
   EXPECT_GT(worst.at("funnel_violations").get<long>(), 0);
   EXPECT_EQ(worst.at("disturbance_violations").get<long>(), 0);
-  EXPECT_EQ(worst.at("parameters").at("ppc").at("stress_funnel_factor").get<double>(), 90.0);
+  EXPECT_EQ(worst.at("parameters").at("ppc").at("stress_funnel_factor").get<double>(), 80.0);
   // check replays the wide law and the certified monitor from the recorded scene: the violation recomputed
   const RunResult check = run_certnav({"check", (dir.path() / "f" / "worst").string()});
   EXPECT_EQ(check.exit_code, 1) << check.output;

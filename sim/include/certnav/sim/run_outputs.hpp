@@ -37,8 +37,8 @@ struct RunDescription {
   nlohmann::json caller_versions = nlohmann::json::object();
 };
 
-/// \brief summary.json's content (its wall clocks, summary_without_wall_clocks in run_record.hpp, are the only
-/// fields that vary between identical runs).
+/// \brief summary.json's content (its costs, summary_without_costs in run_record.hpp: the wall clocks vary
+/// between identical runs, the right-hand-side call count between builds of the same results).
 /// "warnings" (the world's: what the map import did not apply) appears only when there are any.
 nlohmann::json run_summary(const Scene& scene, const World& world, const SimulationResult& result,
                            const RunDescription& run);
