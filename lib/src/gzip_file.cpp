@@ -11,43 +11,70 @@
 
 namespace certnav {
 
-std::string gzip_compress(std::string_view bytes, int level) {
+struct GzipWriter::Stream {
   z_stream z{};
-  // windowBits 15 + 16: a gzip wrapper. deflate writes it with mtime 0, no name and the OS byte zlib
-  // was built for (3, Unix, on Debian).
-  if (deflateInit2(&z, level, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::runtime_error("zlib: deflateInit2 failed");
-  // Room for a third of the input to start (what level 1 makes of a trace), grown by doubling: the
-  // bound for incompressible input would zero a buffer as large as the input. (The stream deflate
-  // writes does not depend on how its output room is handed out.)
-  std::string out(std::max<std::size_t>(bytes.size() / 3, 1U << 16), '\0');
-  std::size_t in_done = 0;
-  int rc = Z_OK;
-  z.next_out = reinterpret_cast<Bytef*>(out.data());
-  z.avail_out = static_cast<uInt>(std::min<std::size_t>(out.size(), std::numeric_limits<uInt>::max()));
-  while (rc != Z_STREAM_END) {
-    // Feeds the input in pieces a uInt can count (a trace can exceed 4 GiB).
-    if (z.avail_in == 0 && in_done < bytes.size()) {
-      const std::size_t piece = std::min<std::size_t>(bytes.size() - in_done, 1U << 30);
-      z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data() + in_done));
-      z.avail_in = static_cast<uInt>(piece);
-      in_done += piece;
-    }
-    if (z.avail_out == 0) {
-      const std::size_t used = out.size();
-      const std::size_t more = std::min<std::size_t>(used, std::numeric_limits<uInt>::max());
-      out.resize(used + more);
-      z.next_out = reinterpret_cast<Bytef*>(out.data() + used);
-      z.avail_out = static_cast<uInt>(more);
-    }
-    rc = deflate(&z, in_done == bytes.size() && z.avail_in == 0 ? Z_FINISH : Z_NO_FLUSH);
-    if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR) {
-      deflateEnd(&z);
-      throw std::runtime_error("zlib: deflate failed");
+  std::string out;
+  bool finished = false;
+
+  // Runs deflate over next_in with `flush`, growing the output by doubling: the bound for incompressible
+  // input would zero a buffer as large as the input. (The stream deflate writes does not depend on how its
+  // output room is handed out.)
+  void deflate_all(int flush) {
+    for (;;) {
+      if (z.avail_out == 0) {
+        const std::size_t used = z.total_out;
+        const std::size_t more = std::min<std::size_t>(out.size(), std::numeric_limits<uInt>::max());
+        out.resize(used + more);
+        z.next_out = reinterpret_cast<Bytef*>(out.data() + used);
+        z.avail_out = static_cast<uInt>(more);
+      }
+      const int rc = deflate(&z, flush);
+      if (rc == Z_STREAM_END) return;
+      if (rc != Z_OK && rc != Z_BUF_ERROR) throw std::runtime_error("zlib: deflate failed");
+      if (flush == Z_NO_FLUSH && z.avail_in == 0) return;  // everything taken in; the rest waits for more
     }
   }
-  out.resize(z.total_out);
-  deflateEnd(&z);
-  return out;
+};
+
+GzipWriter::GzipWriter(int level, std::size_t room) : stream_(std::make_unique<Stream>()) {
+  stream_->out.resize(std::max<std::size_t>(room, 1U << 16));
+  stream_->z.next_out = reinterpret_cast<Bytef*>(stream_->out.data());
+  stream_->z.avail_out = static_cast<uInt>(std::min<std::size_t>(stream_->out.size(), std::numeric_limits<uInt>::max()));
+  // windowBits 15 + 16: a gzip wrapper. deflate writes it with mtime 0, no name and the OS byte zlib
+  // was built for (3, Unix, on Debian).
+  if (deflateInit2(&stream_->z, level, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
+    throw std::runtime_error("zlib: deflateInit2 failed");
+  }
+}
+
+GzipWriter::~GzipWriter() { deflateEnd(&stream_->z); }
+
+void GzipWriter::append(std::string_view bytes) {
+  if (stream_->finished) throw std::logic_error("GzipWriter: append after finish");
+  // Fed in pieces a uInt can count (a trace can exceed 4 GiB).
+  while (!bytes.empty()) {
+    const std::size_t piece = std::min<std::size_t>(bytes.size(), 1U << 30);
+    stream_->z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
+    stream_->z.avail_in = static_cast<uInt>(piece);
+    stream_->deflate_all(Z_NO_FLUSH);
+    bytes.remove_prefix(piece);
+  }
+}
+
+std::string GzipWriter::finish() {
+  if (stream_->finished) throw std::logic_error("GzipWriter: finished twice");
+  stream_->z.next_in = nullptr;
+  stream_->z.avail_in = 0;
+  stream_->deflate_all(Z_FINISH);
+  stream_->finished = true;
+  stream_->out.resize(stream_->z.total_out);
+  return std::move(stream_->out);
+}
+
+std::string gzip_compress(std::string_view bytes, int level) {
+  GzipWriter writer(level, bytes.size() / 3);  // (room for what level 1 makes of a trace)
+  writer.append(bytes);
+  return writer.finish();
 }
 
 struct LineReader::File {

@@ -1,7 +1,7 @@
 // EscapeSearch's portfolio (escape_search.hpp): the attempts the hybrid's default planner makes at a
-// deadlock before the paper's Alg. 2 — route, tight-route and make-way plans, then the glance and the
-// clusters — and the rules that refuse their plans. The calls themselves, their certificates and Alg. 2
-// are in escape_search.cpp.
+// deadlock before the paper's Alg. 2 — route escapes (several at once when they keep apart), tight-route
+// and make-way plans, then the glance and the clusters — and the rules that refuse their plans. The
+// calls themselves, their certificates and Alg. 2 are in escape_search.cpp.
 #include "escape_search.hpp"
 
 #include "certnav/lib/timed_path.hpp"
@@ -49,8 +49,9 @@ constexpr int kJointAttempts = 3;
 
 // The portfolio's attempts before Alg. 2 (DESIGN §2), cheapest first:
 // 1. a robot whose cheapest route passes no other robot (stuck on the walls alone, nearly every deadlock
-//    of the floor plans) along its route straightened (route_escape.hpp), nearest goal first; when such
-//    robots exist but none gets a certified plan, Alg. 2, whose single-robot EST is at its best there;
+//    of the floor plans) along its route straightened (route_escape.hpp), nearest goal first, and beside it
+//    every other stuck robot's route escape that keeps apart from it (join_concurrent); when such robots
+//    exist but none gets a certified plan, Alg. 2, whose single-robot EST is at its best there;
 // 2. each robot's route passing the others with only the planner's clearance (RouteObstacles::spare_m);
 // 3. a robot whose route passes one robot alone: a make-way plan;
 // When every route passes other robots (a door, a junction, a corridor, a knot of robots), Alg. 2 would

@@ -51,6 +51,20 @@ TEST(Gzip, RoundTripsEveryLineAndGivesTheSameBytesEveryTime) {
   EXPECT_EQ(joined, text);
 }
 
+TEST(Gzip, AStreamWrittenInPiecesIsTheSameBytesAsOneCompressedWhole) {
+  const std::string text = some_rows(200000);  // ~6 MB: many deflate blocks
+  for (int level : {1, 6}) {
+    const std::string whole = gzip_compress(text, level);
+    for (std::size_t piece : {std::size_t{1} << 20, std::size_t{65537}, std::size_t{7}}) {
+      GzipWriter writer(level, 16);  // (a small start: the output grows many times)
+      for (std::size_t at = 0; at < text.size(); at += piece) writer.append(std::string_view(text).substr(at, piece));
+      EXPECT_EQ(writer.finish(), whole) << "level " << level << ", pieces of " << piece;
+    }
+  }
+  GzipWriter empty(1);
+  EXPECT_EQ(empty.finish(), gzip_compress("", 1));
+}
+
 TEST(Gzip, ATruncatedOrDamagedStreamIsAnInputErrorNamingTheFile) {
   test::TempDir dir;
   const std::string packed = gzip_compress(some_rows(20000), 1);

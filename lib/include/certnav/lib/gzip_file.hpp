@@ -15,6 +15,26 @@ namespace certnav {
 /// same file on every machine (a run's outputs are compared byte for byte).
 std::string gzip_compress(std::string_view bytes, int level = 6);
 
+/// \brief One gzip member written piece by piece: the bytes of gzip_compress of all pieces together, however
+/// the input is split (deflate without flushes decides nothing until it has its look-ahead), so a large
+/// input can be produced while the pieces before it are compressed.
+class GzipWriter {
+ public:
+  /// \param room the output buffer to start with (it grows by doubling).
+  explicit GzipWriter(int level = 6, std::size_t room = 1U << 16);
+  ~GzipWriter();
+  GzipWriter(const GzipWriter&) = delete;
+  GzipWriter& operator=(const GzipWriter&) = delete;
+
+  void append(std::string_view bytes);
+  /// \brief The compressed member; the writer takes no more input after it.
+  std::string finish();
+
+ private:
+  struct Stream;
+  std::unique_ptr<Stream> stream_;
+};
+
 /// \brief Reads a text file line by line, decompressing it when it is gzip.
 class LineReader {
  public:
