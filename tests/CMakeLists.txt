@@ -34,7 +34,8 @@ add_executable(certnav_tests
   sim/escape_search_test.cpp
   sim/falsify_test.cpp
   sim/falsify_space_test.cpp
-  sim/simulation_test.cpp)
+  sim/simulation_test.cpp
+  sim/trace_text_test.cpp)
 target_link_libraries(certnav_tests PRIVATE certnav_sim certnav_certificates certnav_planner certnav_lib certnav_stb yaml-cpp GTest::gtest_main)
 # The tests of sim/'s rooms include their internal headers (sim/src).
 target_include_directories(certnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/sim/src)

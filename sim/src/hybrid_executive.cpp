@@ -142,6 +142,7 @@ std::optional<std::string> HybridExecutive::integrator_failure(const StepOutcome
 void HybridExecutive::record_row() {
   const double* y = stepper_.state();
   result_.trace.push_back({t_, std::vector<double>(y, y + 4 * n_), loop_.escape().has_value()});
+  if (options_.rows_recorded && result_.trace.size() % SimulationOptions::kRowsPerHandOver == 0) options_.rows_recorded(result_.trace);
   if (t_ < next_report_s_) return;
   std::size_t within = 0;
   for (std::size_t i = 0; i < n_; ++i) within += within_goal(i, {y[4 * i], y[4 * i + 1]}) ? 1U : 0U;

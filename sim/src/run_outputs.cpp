@@ -9,58 +9,16 @@
 #include "certnav/lib/obstacle_geometry.hpp"
 #include "certnav/planner/escape_planner.hpp"
 #include "certnav/version.hpp"
+#include "trace_text.hpp"
 
 #include <Eigen/Core>
 #include <fmt/format.h>
 #include <sundials/sundials_config.h>
 
-#include <algorithm>
-#include <future>
 #include <iterator>
 
 namespace certnav {
 namespace {
-
-// Trace rows [begin, end) as CSV lines, every value with 17 significant digits (it reads back exactly).
-std::string format_rows(const std::vector<TraceRow>& trace, std::size_t begin, std::size_t end, std::size_t values) {
-  std::string text;
-  text.reserve((end - begin) * (values + 2) * 24);  // formatted in place: ~24 characters a value
-  auto out = std::back_inserter(text);
-  for (std::size_t k = begin; k < end; ++k) {
-    const TraceRow& row = trace[k];
-    fmt::format_to(out, "{:.17g},{}", row.t, row.escape ? trace_columns::kEscape : trace_columns::kField);
-    for (double v : row.state) fmt::format_to(out, ",{:.17g}", v);
-    text += '\n';
-  }
-  return text;
-}
-
-// trace.csv(.gz)'s bytes. Compressed, the rows are formatted a piece at a time on a second thread while
-// the piece before is compressed (GzipWriter: the same bytes however the input is split): a 100-robot
-// trace is gigabytes of text, its formatting and its compression each a minute on one core.
-std::string trace_text(std::size_t robots, const std::vector<TraceRow>& trace, bool compress) {
-  const std::size_t values = 4 * robots;
-  const std::size_t piece = std::max<std::size_t>(1, (8U << 20) / ((values + 2) * 24));  // rows of ~8 MB of text
-  const std::string header = trace_columns::header(robots) + "\n";
-  const std::size_t n = trace.size();
-  const auto rows = [&](std::size_t begin) { return format_rows(trace, begin, std::min(n, begin + piece), values); };
-  if (!compress) {
-    std::string csv = header;
-    for (std::size_t begin = 0; begin < n; begin += piece) csv += rows(begin);
-    return csv;
-  }
-  // Level 1: a third of the CSV at ~100 MB/s (level 6 saves another 10% at a quarter of the speed).
-  GzipWriter gz(1, n * (values + 2) * 4);  // (level 1 makes ~5 bytes of a value: room for most of it)
-  gz.append(header);
-  std::future<std::string> next;
-  if (n > 0) next = std::async(std::launch::async, rows, std::size_t{0});
-  for (std::size_t begin = 0; begin < n; begin += piece) {
-    const std::string text = next.get();
-    if (begin + piece < n) next = std::async(std::launch::async, rows, begin + piece);
-    gz.append(text);
-  }
-  return gz.finish();
-}
 
 nlohmann::json planner_calls_json(const ExecutiveRecord& e, const nlohmann::json& certificates) {
   nlohmann::json calls = nlohmann::json::array();
@@ -234,7 +192,7 @@ void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, con
   resolved["resolved"] = world_to_json(world);
   write(run_files::kResolvedScene, resolved.dump(2) + "\n");
 
-  write(run.trace_file(), trace_text(scene.robots.size(), result.trace, run.compress_trace));
+  write(run.trace_file(), run.trace_bytes != nullptr ? *run.trace_bytes : trace_text(scene.robots.size(), result.trace, run.compress_trace));
 
   std::string events;
   for (const MonitorEvent& e : result.events) events += event_to_json(e).dump() + "\n";

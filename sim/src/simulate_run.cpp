@@ -4,6 +4,7 @@
 #include "certnav/lib/prepared_scene.hpp"
 #include "certnav/lib/scene.hpp"
 #include "certnav/sim/run_outputs.hpp"
+#include "trace_text.hpp"
 
 #include <fmt/format.h>
 
@@ -78,7 +79,10 @@ CompletedRun simulate_run(const RunRequest& request, const LineSink& progress, c
   say(progress, fmt::format("simulating {} robots, method {} ({} law), seed {}", prepared.scene.robots.size(), request.method,
                             request.law, request.seed));
   options.progress = progress;
+  TraceText trace(prepared.scene.robots.size(), !request.plain_trace);  // written while the run goes
+  options.rows_recorded = [&trace](const std::vector<TraceRow>& rows) { trace.take(rows); };
   SimulationResult result = simulate(prepared, options);
+  const std::string trace_bytes = trace.finish(result.trace);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   RunDescription run;
   run.method = options.method;
@@ -94,6 +98,7 @@ CompletedRun simulate_run(const RunRequest& request, const LineSink& progress, c
   run.planning_budget_s = request.planning_budget_s;
   run.compress_trace = !request.plain_trace;
   run.caller_versions = request.caller_versions;
+  run.trace_bytes = &trace_bytes;
   write_run_outputs(request.out, prepared.scene, prepared.world, result, run);
   return {prepared.scene, std::move(result)};
 }

@@ -30,6 +30,8 @@ struct RunDescription {
   std::size_t robots = 0;
   std::optional<double> timeout_s;
   std::optional<double> planning_budget_s;
+  /// trace.csv(.gz)'s bytes as built while the run went (sim's TraceText); null: formatted from the rows.
+  const std::string* trace_bytes = nullptr;
   bool compress_trace = true;  ///< trace.csv.gz (default) or trace.csv
   [[nodiscard]] const char* trace_file() const { return compress_trace ? run_files::kTrace : run_files::kPlainTrace; }
   /// Versions of libraries the caller links and sim does not (the command line's TBB), added to

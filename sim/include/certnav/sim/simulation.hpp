@@ -20,6 +20,8 @@
 
 namespace certnav {
 
+struct TraceRow;
+
 struct SimulationOptions {
   Method method = Method::kField;
   ControlLaw law = ControlLaw::kCorrected;
@@ -31,6 +33,10 @@ struct SimulationOptions {
   bool clusters_first = false;
   /// Progress lines for a person watching (deadlocks, escapes, every 100 s simulated); may be empty.
   std::function<void(const std::string&)> progress;
+  /// Called with the trace so far every kRowsPerHandOver rows (its rows stay the run's; the callee copies
+  /// what it needs, such as the trace file being written while the run goes); may be empty.
+  std::function<void(const std::vector<TraceRow>&)> rows_recorded;
+  static constexpr std::size_t kRowsPerHandOver = 4096;
 };
 
 /// \brief One accepted integrator step: time and the state [x0, y0, vx0, vy0, x1, ...].
