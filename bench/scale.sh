@@ -4,9 +4,9 @@
 # check`, with its wall time, real-time factor, integrator steps, right-hand-side (RHS) cost and
 # planning time. Writes results/scale/README.md and results/scale/scale.csv.
 # Usage: bash bench/scale.sh [SCENE]   (default scenes/scale/mit-stata-basement-100.json; BUILD=build,
-#        NS="10 25 50 100", SEED=1, TIMEOUT=simulated-time cap [s] (default 20000: escapes run one at a
-#        time while everyone else holds station, so 100 robots need far more than the study's 3000 s:
-#        seed 1 needs 15291 s),
+#        NS="10 25 50 100", SEED=1, TIMEOUT=simulated-time cap [s] (default 20000: while an escape runs
+#        everyone else holds station, so 100 robots need more than the study's 3000 s: seed 1 took
+#        15009 s with escapes one at a time, 6542 s with concurrent escapes),
 #        PLANNING_BUDGET=the run's planning budget [s] (default 600; the study's 120 s ran out at 100
 #        robots after 44 escapes), OUT=a directory to keep the runs in, TABLE_ONLY=1 to only tabulate OUT)
 # The scene was made with
@@ -81,8 +81,10 @@ with open(os.path.join(dest, "README.md"), "w") as f:
     f.write("with its automatic derivative, or PPC during escapes; the integrator's and its linear solver's calls);\n")
     f.write("wall / step = integration wall time without the planner calls (RHS, Krylov solves, monitors, root\n")
     f.write("finding, certificates, trace) per accepted step. Simulated-time cap TIMEOUT, planning budget\n")
-    f.write("PLANNING_BUDGET (the study's caps, 3000 s and 120 s, are too small for 100 robots: escapes run one\n")
-    f.write("at a time while everyone else holds station); the caps each run had are in its row.\n\n")
+    f.write("PLANNING_BUDGET (the study's caps, 3000 s and 120 s, are too small for 100 robots: while an escape\n")
+    f.write("runs, every robot not in it holds station, and 100 robots need thousands of seconds of escapes even\n")
+    f.write("when those that keep apart run at once); the caps each run had are in its row. The trace is written\n")
+    f.write("while the run goes, by a second thread: its share of the cores shows in the integration's wall time.\n\n")
     f.write(f"- machine: {os.cpu_count()} cores, {cpu}\n- versions: {versions}\n\n")
     f.write("\n".join(table) + "\n")
 print("\n".join(table))
