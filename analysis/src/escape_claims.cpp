@@ -83,11 +83,13 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::jso
   // the certificate's robots, and the certificate is of the robots where that row has them (a valid
   // certificate of another run, or of other positions, is caught here even when it never ran).
   std::size_t named = 0, tied = 0;
+  std::multiset<std::string> named_files;  // each of the summary's certificates, named by one call
   if (summary.contains(summary_fields::kPlannerCalls) && summary[summary_fields::kPlannerCalls].is_array()) {
     for (const auto& call : summary[summary_fields::kPlannerCalls]) {
       if (!call.is_object() || !call.contains("certificate") || !call["certificate"].is_string()) continue;
       ++named;
       const std::string file = call["certificate"].get<std::string>();
+      named_files.insert(file);
       std::string problem;
       const double t = call.contains("t") && call["t"].is_number() ? call["t"].get<double>() : std::nan("");
       const auto row = std::lower_bound(trace.t.begin(), trace.t.end(), t);
@@ -112,9 +114,13 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::jso
       }
     }
   }
-  add("certificates.tied", tied == named && named == certificates,
-      fmt::format("{} of {} certificates are of the robots where the trace has them when their planner call was made ({} named by calls)",
-                  tied, certificates, named));
+  std::multiset<std::string> listed;
+  if (summary.contains(summary_fields::kCertificates) && summary[summary_fields::kCertificates].is_array()) {
+    for (const auto& name : summary[summary_fields::kCertificates]) listed.insert(name.is_string() ? name.get<std::string>() : std::string());
+  }
+  add("certificates.tied", tied == named && named_files == listed,
+      fmt::format("{} of {} certificates are of the robots where the trace has them when their planner call was made ({} named by calls{})",
+                  tied, certificates, named, named_files == listed ? ", each by one" : ", not each of the summary's certificates by one"));
 
   const std::vector<EscapeRows> segments = escape_rows(trace);
   const auto calls = executed_calls(summary);

@@ -1,5 +1,7 @@
 #include "certnav/planner/concurrent_escape.hpp"
 
+#include "escape_solution.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -87,6 +89,10 @@ bool parts_keep_apart(const std::vector<EscapePart>& parts, const std::vector<do
     }
   }
   return true;
+}
+
+bool joint_end_accepted(const EscapeProblem& problem, const EscapePart& joint) {
+  return !joint.path.empty() && detail::exact_end_accepted(problem, joint.path.back(), joint.path.front());
 }
 
 }  // namespace certnav

@@ -15,6 +15,10 @@ namespace certnav {
 
 /// \brief What changes between phases: the linear solver (an escape's PPC is stiff near the funnel
 /// boundary, where unpreconditioned Krylov iterations stall), the step cap and the stop time.
+/// `escape` (with bdf-spgmr) solves with a band matrix of half-width 3: the system's state must be four
+/// values per robot and, in that phase, each robot's derivative a function of its own four alone
+/// (ClosedLoop's escapes: PPC on the robot's reference and its disturbance). A coupled system would get a
+/// wrong Jacobian there (a slower Newton iteration, still a correct step).
 struct PhaseSettings {
   bool escape = false;
   double max_step_s = 0.0;

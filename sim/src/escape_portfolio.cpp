@@ -224,8 +224,12 @@ std::size_t EscapeSearch::join_concurrent(double t, const std::vector<Vec2>& x, 
     const Refusal meets_a_joined_escape = [&](const EscapePlan& plan) -> std::optional<std::string> {
       std::vector<EscapePart> with = parts;
       with.push_back({{j}, plan.path});
-      if (parts_keep_apart(with, radii_, funnel_.tau_m, kApartSlack_m)) return std::nullopt;
-      return std::string("its path meets an escape it would run beside");
+      if (!parts_keep_apart(with, radii_, funnel_.tau_m, kApartSlack_m)) return std::string("its path meets an escape it would run beside");
+      const EscapePart joint = join(with);
+      if (!joint_end_accepted(problem_for(x, joint.moving), joint)) {
+        return std::string("beside the escapes it would join, its end is not one the field can take over from");
+      }
+      return std::nullopt;
     };
     if (auto call = certify(x, {t, {j}, 0.0, 0.0, "", -1, false, "route"}, "route", route_plan(x, j, false), PlanChecks::kTimeLeft,
                             meets_a_joined_escape)) {
@@ -238,13 +242,16 @@ std::size_t EscapeSearch::join_concurrent(double t, const std::vector<Vec2>& x, 
     EscapePart joint = join(parts);
     EscapePlan plan;
     plan.found = true;
+    plan.status = "concurrent";
     plan.path = std::move(joint.path);
     plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::size_t certified_before = record_.certificates.size();
     if (const auto call = certify(x, {t, joint.moving, 0.0, 0.0, "", -1, false, "concurrent"}, "concurrent", plan, PlanChecks::kTimeLeft)) {
       for (std::size_t k : joined) record_.planner_calls[k].status = "certified; runs in the concurrent escape";
       say(fmt::format("  {} escapes run at once, keeping apart: robots {}", joined.size(), fmt::join(joint.moving, ",")));
       return *call;
     }
+    if (record_.certificates.size() == certified_before) break;  // refused before its certificate (out of time): so would the rest be
     // Leave out the part of the witness (never the first), or else the last one joined.
     const MarginWitness& worst = record_.certificates.back().worst;
     const auto holds = [&](const EscapePart& p, int robot) { return std::find(p.moving.begin(), p.moving.end(), robot) != p.moving.end(); };

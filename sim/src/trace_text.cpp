@@ -34,7 +34,8 @@ TraceText::TraceText(std::size_t robots, bool compress) : values_(4 * robots), c
 TraceText::~TraceText() {
   {
     const std::lock_guard lock(mutex_);
-    closed_ = true;
+    closed_ = abandoned_ = true;  // (after finish: already joined)
+    batches_.clear();
   }
   ready_.notify_one();
   if (worker_.joinable()) worker_.join();
@@ -65,7 +66,7 @@ void TraceText::work() {
     {
       std::unique_lock lock(mutex_);
       ready_.wait(lock, [this] { return closed_ || !batches_.empty(); });
-      if (batches_.empty()) return;  // closed, and everything taken is written
+      if (batches_.empty() || abandoned_) return;  // closed, and everything taken is written (or dropped)
       batch = std::move(batches_.front());
       batches_.pop_front();
     }

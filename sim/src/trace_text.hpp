@@ -49,6 +49,7 @@ class TraceText {
   std::condition_variable ready_;
   std::deque<std::vector<TraceRow>> batches_;
   bool closed_ = false;
+  bool abandoned_ = false;  // destroyed without finish (the run failed): queued rows are dropped
   std::exception_ptr failure_;
   std::thread worker_;
 };

@@ -140,9 +140,9 @@ TEST_F(CheckTamper, TheExecutedCertificateFromAnotherRunOfTheSameScene) {
                 {"escape 0", "certificates.tied"});
 }
 
-TEST_F(CheckTamper, ACertifiedPlanThatDidNotRunMovedToAnotherTime) {
-  // A certificate that never ran is still of the robots where they stood at its call: its call moved
-  // to another row's time no longer matches (the row before is a field step, robots elsewhere).
+TEST_F(CheckTamper, ACertificateThatDidNotRunMovedToAnotherTime) {
+  // A certificate that never ran (a part of a concurrent escape, or rejected) is still of the robots where
+  // they stood at its call: its call moved to another row's time no longer matches (robots elsewhere).
   expect_caught([](const fs::path& dir) {
     nlohmann::json s = read_json(dir / "summary.json");
     const auto lines = lines_of(dir / "trace.csv.gz");

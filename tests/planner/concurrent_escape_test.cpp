@@ -1,6 +1,7 @@
 // Concurrent escapes (planner/concurrent_escape.hpp): which escapes are apart, and the joint path of
 // several of them.
 #include "certnav/planner/concurrent_escape.hpp"
+#include "certnav/lib/obstacle_geometry.hpp"
 
 #include <gtest/gtest.h>
 
@@ -69,6 +70,34 @@ TEST(ConcurrentEscape, WaypointsAtTheSameTimeAreOneJointWaypoint) {
   ASSERT_EQ(joint.path.size(), 3U);
   EXPECT_EQ(joint.path[1][0], Vec2(1, 0));
   EXPECT_EQ(joint.path[1][1], Vec2(5, 1));
+}
+
+TEST(ConcurrentEscape, AJointEndTheFieldCannotTakeOverIsRefusedThoughEachPartAloneWouldDo) {
+  // Two robots from far apart to goals 0.45 m apart (sensing reach √(0.4² + σ + s̲) = 0.47 m): each part's end, the other robot still at its start,
+  // is clear of every barrier; together, their ends are inside each other's sensing range.
+  const ObstacleGeometry open({}, {}, std::nullopt);
+  static const std::vector<Disc> kNoDiscs;
+  EscapeProblem p;
+  p.geometry = &open;
+  p.field_discs = &kNoDiscs;
+  p.positions = {{1, 1}, {1, 9}};
+  p.goals = {{10, 5}, {10, 5.45}};
+  p.radii = {0.2, 0.2};
+  p.tau_m = kTau;
+  p.workspace = {{0, 0}, {20, 10}};
+  const EscapePart a{{0}, {{{1, 1}}, {{10, 5}}}}, b{{1}, {{{1, 9}}, {{10, 5.45}}}};
+  for (const EscapePart* part : {&a, &b}) {
+    EscapeProblem alone = p;
+    alone.moving = part->moving;
+    EXPECT_TRUE(joint_end_accepted(alone, *part));
+  }
+  const EscapePart joint = join({a, b});
+  p.moving = joint.moving;
+  EXPECT_FALSE(joint_end_accepted(p, joint));
+  // With the second goal 5 m off, the joint end is accepted.
+  p.goals[1] = {10, 0.5};
+  const EscapePart far = join({a, {{1}, {{{1, 9}}, {{10, 0.5}}}}});
+  EXPECT_TRUE(joint_end_accepted(p, far));
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ TEST(TraceText, RowsHandedOverInBatchesGiveTheBytesOfTheWholeTraceAtOnce) {
     for (const TraceRow& row : trace) {
       growing.push_back(row);
       if (growing.size() % 777 == 0 || growing.size() == 10) text.take(growing);
-      if (growing.size() == 1000) text.take(growing);  // (twice at the same size: nothing more taken)
+      if (growing.size() == 1554) text.take(growing);  // (twice at the same size, 2 × 777: nothing more taken)
     }
     EXPECT_EQ(text.finish(growing), compress ? gzip_compress(plain, 1) : plain);
   }

@@ -9,6 +9,7 @@
 // Nothing here is trusted by the certificate: `parts_keep_apart` only picks the escapes worth joining.
 
 #include "certnav/lib/types.hpp"
+#include "certnav/planner/escape_planner.hpp"
 
 #include <vector>
 
@@ -25,8 +26,8 @@ struct EscapePart {
 /// displacement), a part's segment split where another part has a waypoint (the piece f of the way along
 /// it, which its quintic then takes f of the segment's time: the part reaches its own waypoints when it
 /// would alone, coming to rest at the split points too), a part that has ended holding its last
-/// waypoint. The joint path lasts as long as the longest part, and every robot sweeps exactly its part's
-/// straight segments. \pre the parts' robots are distinct and every path is non-empty.
+/// waypoint. The joint path lasts as long as the longest part, and every robot sweeps its part's straight
+/// segments (split points interpolated in floating point: the joint certificate is of the joint path). \pre the parts' robots are distinct and every path is non-empty.
 EscapePart join(const std::vector<EscapePart>& parts);
 
 /// \brief Whether on the joint path of `parts` (join) every robot of one part keeps its radius, the
@@ -35,5 +36,10 @@ EscapePart join(const std::vector<EscapePart>& parts);
 /// slack to spare: the certificate of the joint path decides exactly. The pairs within a part are its
 /// own plan's.
 bool parts_keep_apart(const std::vector<EscapePart>& parts, const std::vector<double>& radii, double tau_m, double slack_m);
+
+/// \brief Whether the joint path's end is one the field can take over from, as every route plan's end must
+/// be (progress, and clear of every barrier) — with the other parts' robots where they end, not where they
+/// stood when each part was planned. `problem.moving` is `joint.moving`.
+bool joint_end_accepted(const EscapeProblem& problem, const EscapePart& joint);
 
 }  // namespace certnav
