@@ -140,6 +140,23 @@ TEST_F(CheckTamper, TheExecutedCertificateFromAnotherRunOfTheSameScene) {
                 {"escape 0", "certificates.tied"});
 }
 
+TEST_F(CheckTamper, TwoPlannerCallsNamingOneCertificate) {
+  // The second call made to name the first's certificate (same time and robots where both are parts of
+  // one concurrent escape): the summary's second certificate is then named by no call.
+  expect_caught([](const fs::path& dir) {
+    nlohmann::json s = read_json(dir / "summary.json");
+    std::vector<nlohmann::json*> named;
+    for (auto& call : s["planner_calls"]) {
+      if (call["certificate"].is_string()) named.push_back(&call);
+    }
+    ASSERT_GE(named.size(), 2U);
+    (*named[1])["certificate"] = (*named[0])["certificate"];
+    (*named[1])["robots"] = (*named[0])["robots"];
+    (*named[1])["t"] = (*named[0])["t"];
+    write_json(dir / "summary.json", s);
+  }, {"certificates.tied"});
+}
+
 TEST_F(CheckTamper, ACertificateThatDidNotRunMovedToAnotherTime) {
   // A certificate that never ran (a part of a concurrent escape, or rejected) is still of the robots where
   // they stood at its call: its call moved to another row's time no longer matches (robots elsewhere).
