@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace certnav {
@@ -61,6 +62,23 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::jso
                            const Funnel& funnel, const RunTrace& trace, const std::vector<MonitorEvent>& events) {
   EscapeClaims out;
   const auto add = [&](std::string claim, bool holds, std::string detail) { out.verdicts.push_back({std::move(claim), holds, std::move(detail)}); };
+  // Each certificate file read once for the claims below (the tie of every call, then the executed escapes).
+  struct Loaded {
+    TubeCertificate certificate;
+    std::string error;  // the InputError's message when the file does not read as a certificate
+  };
+  std::map<std::string, Loaded> loaded;
+  const auto load = [&](const std::string& file) -> const Loaded& {
+    auto it = loaded.find(file);
+    if (it != loaded.end()) return it->second;
+    Loaded l;
+    try {
+      l.certificate = certificate_from_json(parse_json_file((dir / file).string()), (dir / file).string());
+    } catch (const InputError& e) {
+      l.error = e.what();
+    }
+    return loaded.emplace(file, std::move(l)).first->second;
+  };
   // Every certificate of the run, re-verified from its file against the exact obstacles.
   std::size_t certificates = 0, rechecked = 0;
   if (summary.contains(summary_fields::kCertificates) && summary[summary_fields::kCertificates].is_array()) {
@@ -94,19 +112,17 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::jso
       const double t = call.contains("t") && call["t"].is_number() ? call["t"].get<double>() : std::nan("");
       const auto row = std::lower_bound(trace.t.begin(), trace.t.end(), t);
       if (row == trace.t.end() || *row != t) problem = fmt::format("its planner call's time {} is no row of the trace", t);
-      TubeCertificate certificate;
+      const TubeCertificate* read = nullptr;
       if (problem.empty()) {
-        try {
-          certificate = certificate_from_json(parse_json_file((dir / file).string()), (dir / file).string());
-        } catch (const InputError& e) {
-          problem = e.what();
-        }
+        const Loaded& l = load(file);
+        problem = l.error;
+        read = &l.certificate;
       }
-      if (problem.empty() && (!call.contains("robots") || call["robots"] != nlohmann::json(certificate.request.moving))) {
+      if (problem.empty() && (!call.contains("robots") || call["robots"] != nlohmann::json(read->request.moving))) {
         problem = fmt::format("its planner call names robots {}, the certificate moves {}", call.value("robots", nlohmann::json()).dump(),
-                              nlohmann::json(certificate.request.moving).dump());
+                              nlohmann::json(read->request.moving).dump());
       }
-      if (problem.empty()) problem = tie_to_run(certificate, prepared, funnel, trace, static_cast<std::size_t>(row - trace.t.begin()));
+      if (problem.empty()) problem = tie_to_run(*read, prepared, funnel, trace, static_cast<std::size_t>(row - trace.t.begin()));
       if (problem.empty()) {
         ++tied;
       } else {
@@ -137,13 +153,12 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::jso
     }
     const std::size_t call_row = s.first - 1;
     const auto& [t_call, file] = calls[j];
-    TubeCertificate certificate;
-    try {
-      certificate = certificate_from_json(parse_json_file((dir / file).string()), (dir / file).string());
-    } catch (const InputError& e) {
-      add(claim, false, e.what());
+    const Loaded& l = load(file);
+    if (!l.error.empty()) {
+      add(claim, false, l.error);
       continue;
     }
+    const TubeCertificate& certificate = l.certificate;
     std::string problem;
     if (t_call != trace.t[call_row]) problem = fmt::format("its planner call at t = {} is not the row before its escape rows (t = {})", t_call, trace.t[call_row]);
     if (problem.empty() && !certificate.certified) problem = file + " is not certified";

@@ -67,8 +67,8 @@ EscapePart join(const std::vector<EscapePart>& parts) {
   return joint;
 }
 
-bool parts_keep_apart(const std::vector<EscapePart>& parts, const std::vector<double>& radii, double tau_m, double slack_m) {
-  const EscapePart joint = join(parts);
+bool parts_keep_apart(const std::vector<EscapePart>& parts, const EscapePart& joint, const std::vector<double>& radii, double tau_m,
+                      double slack_m) {
   std::vector<std::size_t> part_of;  // the part of each slot of the joint path
   for (std::size_t q = 0; q < parts.size(); ++q) part_of.insert(part_of.end(), parts[q].moving.size(), q);
   const std::size_t slots = joint.moving.size();

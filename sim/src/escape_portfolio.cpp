@@ -224,8 +224,8 @@ std::size_t EscapeSearch::join_concurrent(double t, const std::vector<Vec2>& x, 
     const Refusal meets_a_joined_escape = [&](const EscapePlan& plan) -> std::optional<std::string> {
       std::vector<EscapePart> with = parts;
       with.push_back({{j}, plan.path});
-      if (!parts_keep_apart(with, radii_, funnel_.tau_m, kApartSlack_m)) return std::string("its path meets an escape it would run beside");
       const EscapePart joint = join(with);
+      if (!parts_keep_apart(with, joint, radii_, funnel_.tau_m, kApartSlack_m)) return std::string("its path meets an escape it would run beside");
       if (!joint_end_accepted(problem_for(x, joint.moving), joint)) {
         return std::string("beside the escapes it would join, its end is not one the field can take over from");
       }

@@ -84,8 +84,8 @@ class EscapeSearch {
   std::optional<EscapeMotion> adopt(const std::vector<Vec2>& x, PlannerCall call, const std::string& shown, const EscapePlan& plan,
                                     PlanChecks checks);
   /// Concurrent escapes (concurrent_escape.hpp): the route plans of the robots of `candidates`, in order,
-  /// that are apart from the certified escape `first` and from each other, joined with it into one joint
-  /// path and certified as a whole; the call to execute (the joint one, or `first` when none joins or
+  /// that keep apart from the certified escape `first` and from each other on their joint timing, and whose
+  /// joint end the field can take over from, joined with it into one joint path and certified as a whole; the call to execute (the joint one, or `first` when none joins or
   /// the joint path is not certified).
   std::size_t join_concurrent(double t, const std::vector<Vec2>& x, std::size_t first, const std::vector<int>& candidates);
   [[nodiscard]] EscapeProblem problem_for(const std::vector<Vec2>& x, const std::vector<int>& subset) const;

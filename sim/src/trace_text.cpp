@@ -22,12 +22,16 @@ std::string format_rows(const std::vector<TraceRow>& rows, std::size_t values) {
   return text;
 }
 
+// Level 1: a third of the CSV at ~100 MB/s (level 6 saves another 10% at a quarter of the speed).
+constexpr int kGzipLevel = 1;
+
+std::string header_line(std::size_t robots) { return trace_columns::header(robots) + "\n"; }
+
 }  // namespace
 
 TraceText::TraceText(std::size_t robots, bool compress) : values_(4 * robots), compress_(compress) {
-  // Level 1: a third of the CSV at ~100 MB/s (level 6 saves another 10% at a quarter of the speed).
-  if (compress_) gzip_ = std::make_unique<GzipWriter>(1);
-  add(trace_columns::header(robots) + "\n");
+  if (compress_) gzip_ = std::make_unique<GzipWriter>(kGzipLevel);
+  add(header_line(robots));
   worker_ = std::thread([this] { work(); });
 }
 
@@ -92,8 +96,8 @@ std::string TraceText::finish(const std::vector<TraceRow>& trace) {
 }
 
 std::string trace_text(std::size_t robots, const std::vector<TraceRow>& trace, bool compress) {
-  TraceText text(robots, compress);
-  return text.finish(trace);
+  const std::string text = header_line(robots) + format_rows(trace, 4 * robots);  // (no worker: nothing to overlap)
+  return compress ? gzip_compress(text, kGzipLevel) : text;
 }
 
 }  // namespace certnav

@@ -54,7 +54,8 @@ class TraceText {
   std::thread worker_;
 };
 
-/// \brief trace.csv(.gz)'s bytes for a run's rows, all at once (TraceText without a run to overlap).
+/// \brief trace.csv(.gz)'s bytes for a run's rows, all at once: TraceText's bytes, formatted here (no run
+/// to overlap).
 std::string trace_text(std::size_t robots, const std::vector<TraceRow>& trace, bool compress);
 
 }  // namespace certnav

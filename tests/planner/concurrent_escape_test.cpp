@@ -11,26 +11,31 @@ namespace {
 constexpr double kTau = 0.01;
 const std::vector<double> kRadii{0.2, 0.2, 0.3};
 
+// parts_keep_apart on the parts' own joint path.
+bool keep_apart(const std::vector<EscapePart>& parts, const std::vector<double>& radii, double tau_m, double slack_m) {
+  return parts_keep_apart(parts, join(parts), radii, tau_m, slack_m);
+}
+
 TEST(ConcurrentEscape, EscapesFarApartOrPassingAtOtherTimesKeepApartAndOnesThatMeetDoNot) {
   // west: robot 0 up 3 m, then 1 m east (on the joint clock, metres of the longest displacement: 0, 3, 4)
   const EscapePart west{{0}, {{{0, 0}}, {{0, 3}}, {{1, 3}}}};
-  EXPECT_TRUE(parts_keep_apart({west, {{1}, {{{5, 0}}, {{5, 3}}}}}, kRadii, kTau, 1e-6));
+  EXPECT_TRUE(keep_apart({west, {{1}, {{{5, 0}}, {{5, 3}}}}}, kRadii, kTau, 1e-6));
   // Robot 1 crossing west's way at the same time: both at (0, 1.5) at clock 1.5.
-  EXPECT_FALSE(parts_keep_apart({west, {{1}, {{{-1.5, 1.5}}, {{1.5, 1.5}}}}}, kRadii, kTau, 1e-6));
+  EXPECT_FALSE(keep_apart({west, {{1}, {{{-1.5, 1.5}}, {{1.5, 1.5}}}}}, kRadii, kTau, 1e-6));
   // The same crossing line from 10 m back: robot 1 passes x = 0 at clock 10, when robot 0 holds (1, 3),
   // 1.5 m off its line: the same place, another time.
-  EXPECT_TRUE(parts_keep_apart({west, {{1}, {{{-10, 1.5}}, {{2, 1.5}}}}}, kRadii, kTau, 1e-6));
+  EXPECT_TRUE(keep_apart({west, {{1}, {{{-10, 1.5}}, {{2, 1.5}}}}}, kRadii, kTau, 1e-6));
   // Following 0.5 m behind in a corridor, at the same pace (and resting 0.1 m on, where the joint path
   // splits the leader's segment too): 0.5 m apart throughout, more than 0.2 + 0.2 + 2τ = 0.42 m.
   const EscapePart up{{0}, {{{0, 0}}, {{0, 3}}}};
-  EXPECT_TRUE(parts_keep_apart({up, {{1}, {{{0, -0.5}}, {{0, -0.4}}, {{0, 2.5}}}}}, kRadii, kTau, 1e-6));
+  EXPECT_TRUE(keep_apart({up, {{1}, {{{0, -0.5}}, {{0, -0.4}}, {{0, 2.5}}}}}, kRadii, kTau, 1e-6));
   // Robot 2 (0.3 m) 0.5 m behind is too close (0.52 m), and so is a follower that catches up.
-  EXPECT_FALSE(parts_keep_apart({up, {{2}, {{{0, -0.5}}, {{0, 2.5}}}}}, kRadii, kTau, 1e-6));
-  EXPECT_FALSE(parts_keep_apart({up, {{1}, {{{0, -0.5}}, {{0, 2.9}}}}}, kRadii, kTau, 1e-6));
+  EXPECT_FALSE(keep_apart({up, {{2}, {{{0, -0.5}}, {{0, 2.5}}}}}, kRadii, kTau, 1e-6));
+  EXPECT_FALSE(keep_apart({up, {{1}, {{{0, -0.5}}, {{0, 2.9}}}}}, kRadii, kTau, 1e-6));
   // At exactly the clearance, not with the slack; robots of one part are that part's own affair.
-  EXPECT_FALSE(parts_keep_apart({up, {{1}, {{{0.42, 0}}, {{0.42, 3}}}}}, kRadii, kTau, 1e-6));
-  EXPECT_TRUE(parts_keep_apart({up, {{1}, {{{0.421, 0}}, {{0.421, 3}}}}}, kRadii, kTau, 1e-6));
-  EXPECT_TRUE(parts_keep_apart({{{0, 1}, {{{0, 0}, {0.1, 0}}, {{0, 1}, {0.1, 1}}}}}, kRadii, kTau, 1e-6));
+  EXPECT_FALSE(keep_apart({up, {{1}, {{{0.42, 0}}, {{0.42, 3}}}}}, kRadii, kTau, 1e-6));
+  EXPECT_TRUE(keep_apart({up, {{1}, {{{0.421, 0}}, {{0.421, 3}}}}}, kRadii, kTau, 1e-6));
+  EXPECT_TRUE(keep_apart({{{0, 1}, {{{0, 0}, {0.1, 0}}, {{0, 1}, {0.1, 1}}}}}, kRadii, kTau, 1e-6));
 }
 
 double duration(const std::vector<std::vector<Vec2>>& path) {  // TimedPath's, at v = 15/8 m/s
