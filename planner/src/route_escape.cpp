@@ -2,6 +2,7 @@
 
 #include "escape_solution.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <string>
@@ -73,33 +74,70 @@ EscapePlan plan_route_escape(const EscapeProblem& p, const std::vector<Vec2>& ro
 EscapePlan plan_make_way(const EscapeProblem& p, const MakeWayRoutes& routes) {
   const auto t0 = std::chrono::steady_clock::now();
   EscapePlan plan;
-  if (p.moving.size() != 2) return finished(plan, t0, "a make-way plan moves two robots");
-  if (routes.passer.size() < 2 || routes.aside.size() < 2) return finished(plan, t0, "no route aside, or none past");
-  const int u = p.moving[0], b = p.moving[1];
-  const auto iu = static_cast<std::size_t>(u), ib = static_cast<std::size_t>(b);
-  const Vec2 u0 = p.positions[iu], b0 = p.positions[ib], spot = routes.aside.back();
-  // 1. b to the spot, u where it stands
-  const auto away = straighten(alone(p, b, p.positions, spot), routes.aside);
-  if (!away) return finished(plan, t0, "the way aside no straight motion follows");
-  // 2. u along its route to its (reachable) goal, b at the spot
-  std::vector<Vec2> with_b_aside = p.positions;
-  with_b_aside[ib] = spot;
-  const EscapeProblem passing = alone(p, u, with_b_aside, p.goals[iu]);
+  if (p.moving.size() < 2 || routes.asides.size() != p.moving.size() - 1) {
+    return finished(plan, t0, "a make-way plan moves a robot and the robots in its way, each with its way aside");
+  }
+  const bool routed = routes.passer.size() >= 2 && std::all_of(routes.asides.begin(), routes.asides.end(),
+                                                               [](const std::vector<Vec2>& a) { return a.size() >= 2; });
+  if (!routed) return finished(plan, t0, "no route aside, or none past");
+  const int u = p.moving[0];
+  const auto iu = static_cast<std::size_t>(u);
+  std::vector<Vec2> at = p.positions;  // where every robot stands as the legs go
+  std::vector<Vec2> joint;             // the moving robots' configuration, in p.moving's order
+  for (int r : p.moving) joint.push_back(p.positions[static_cast<std::size_t>(r)]);
+  // 1. each robot in the way to its place, in turn, the others where they stand
+  std::vector<std::vector<Vec2>> aways;
+  for (std::size_t j = 1; j < p.moving.size(); ++j) {
+    const int b = p.moving[j];
+    const auto ib = static_cast<std::size_t>(b);
+    const Vec2 spot = routes.asides[j - 1].back();
+    auto away = straighten(alone(p, b, at, spot), routes.asides[j - 1]);
+    if (!away) return finished(plan, t0, "the way aside no straight motion follows");
+    for (std::size_t k = j == 1 ? 0 : 1; k < away->size(); ++k) {
+      joint[j] = (*away)[k];
+      plan.path.push_back(joint);
+    }
+    at[ib] = spot;
+    aways.push_back(std::move(*away));
+  }
+  // 2. u along its route to its (reachable) goal, the others at their places
+  const EscapeProblem passing = alone(p, u, at, p.goals[iu]);
   std::vector<Vec2> way = routes.passer;
   way.back() = detail::reachable_goals(passing).front();
   const auto past = straighten(passing, way);
   if (!past) return finished(plan, t0, "a piece of the route past no straight motion follows");
-  // 3. b back the way it went, u at the end of its way
-  std::vector<Vec2> with_u_past = with_b_aside;
-  with_u_past[iu] = past->back();
-  const auto back = straighten(alone(p, b, with_u_past, b0), std::vector<Vec2>(away->rbegin(), away->rend()));
-  if (!back) return finished(plan, t0, "the way back no straight motion follows");
-  for (const Vec2& q : *away) plan.path.push_back({u0, q});
-  for (std::size_t k = 1; k < past->size(); ++k) plan.path.push_back({(*past)[k], spot});
-  for (std::size_t k = 1; k < back->size(); ++k) plan.path.push_back({past->back(), (*back)[k]});
-  if (!detail::exact_end_accepted(p, plan.path.back(), plan.path.front())) {
-    plan.path.clear();
-    return finished(plan, t0, "the make-way plan's end is not one the field can take over from");
+  for (std::size_t k = 1; k < past->size(); ++k) {
+    joint[0] = (*past)[k];
+    plan.path.push_back(joint);
+  }
+  at[iu] = past->back();
+  // 3. each back the way it went, the last first, u at the end of its way — unless the robots back where
+  //    they stood are not an end the field can take over from (a knot of robots inside each other's
+  //    barriers): then they stay where they stepped to.
+  const detail::JointPath aside = plan.path;
+  const bool back = [&] {
+    for (std::size_t j = p.moving.size() - 1; j >= 1; --j) {
+      const int b = p.moving[j];
+      const auto ib = static_cast<std::size_t>(b);
+      const std::vector<Vec2>& away = aways[j - 1];
+      const auto way_back = straighten(alone(p, b, at, p.positions[ib]), std::vector<Vec2>(away.rbegin(), away.rend()));
+      if (!way_back) return false;
+      for (std::size_t k = 1; k < way_back->size(); ++k) {
+        joint[j] = (*way_back)[k];
+        plan.path.push_back(joint);
+      }
+      at[ib] = p.positions[ib];
+    }
+    return detail::exact_end_accepted(p, plan.path.back(), plan.path.front());
+  }();
+  if (!back) {
+    plan.path = aside;
+    if (!detail::exact_end_accepted(p, plan.path.back(), plan.path.front())) {
+      plan.path.clear();
+      return finished(plan, t0, "the make-way plan's end is not one the field can take over from, with the robots in the way back or aside");
+    }
+    plan.found = plan.exact = true;
+    return finished(plan, t0, "make-way (the robots in the way stay aside)");
   }
   plan.found = plan.exact = true;
   return finished(plan, t0, "make-way");

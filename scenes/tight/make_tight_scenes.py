@@ -22,7 +22,17 @@ def robot(start, goal, label):
             "goal": [round(goal[0], 6), round(goal[1], 6)], "label": label}
 
 
+def frame(workspace, thickness=0.2):
+    # Walls along the workspace's edges, outside it: the rooms', bays' and arms' outer walls. The field
+    # sees only obstacles, not the workspace box, and would otherwise let robots be pushed out of it.
+    (x0, y0), (x1, y1) = workspace
+    t = thickness
+    outer = [[x0 - t, y0 - t], [x1 + t, y0 - t], [x1 + t, y1 + t], [x0 - t, y1 + t]]
+    return {"outer": outer, "holes": [[[x0, y0], [x0, y1], [x1, y1], [x1, y0]]]}
+
+
 def write(name, description, workspace, polygons, circles, robots):
+    polygons = polygons + [frame(workspace)]
     scene = {
         "format": "certnav-scene/1",
         "name": name,

@@ -39,6 +39,9 @@ constexpr double kSingleGlanceFraction = 1.0 / 64.0;
 // How far along its route a robot in the way may step aside (and as far back): a corridor's side room or
 // its end a few metres on, not the far side of the floor.
 constexpr double kMaxAsideRoute_m = 10.0;
+// At most this many robots step aside for one (three: a knot of four at a junction); their k! orders
+// are tried in turn, each a few route searches.
+constexpr std::size_t kMakeWayMaxInTheWay = 3;
 // Escapes run beside each other only with this much more than the pair clearance between them (floating
 // point picks them; the joint certificate decides exactly), and a joint path not certified loses a part
 // and is tried again at most this many times in all.
@@ -53,7 +56,8 @@ constexpr int kJointAttempts = 3;
 //    every other stuck robot's route escape that keeps apart from it (join_concurrent); when such robots
 //    exist but none gets a certified plan, Alg. 2, whose single-robot EST is at its best there;
 // 2. each robot's route passing the others with only the planner's clearance (RouteObstacles::spare_m);
-// 3. a robot whose route passes one robot alone: a make-way plan;
+// 3. a robot whose route passes one robot alone: a make-way plan; then one whose route passes two or
+//    three (a knot at a junction), those stepping aside in turn;
 // When every route passes other robots (a door, a junction, a corridor, a knot of robots), Alg. 2 would
 // pay a whole MPTimeout for each subset that cannot move (four robots crossing a junction: eight
 // single-robot calls, 29 s, before the pair that went); instead, cheap calls first, each kind where it is
@@ -113,12 +117,16 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
     if (!routes_ || budget_spent()) break;
     if (auto motion = route_attempt(t, x, i, true)) return motion;
   }
-  // A robot whose route passes one robot alone: that one steps aside, it passes, that one comes back.
-  for (int u : unarrived) {
-    if (budget_spent()) break;
-    const std::vector<int>& passed = route_passes(static_cast<std::size_t>(u));
-    if (passed.size() == 1 && !budget_spent()) {
-      if (auto motion = make_way_attempt(t, x, u, passed.front())) return motion;
+  // A robot whose route passes one robot alone: that one steps aside, it passes, that one comes back;
+  // then robots whose routes pass a few (a knot at a junction): those step aside in turn.
+  for (const bool one : {true, false}) {
+    for (int u : unarrived) {
+      if (budget_spent()) break;
+      const std::vector<int>& passed = route_passes(static_cast<std::size_t>(u));
+      const bool fits = one ? passed.size() == 1 : passed.size() > 1 && passed.size() <= kMakeWayMaxInTheWay;
+      if (fits && !budget_spent()) {
+        if (auto motion = make_way_attempt(t, x, u, passed)) return motion;
+      }
     }
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -269,22 +277,48 @@ std::size_t EscapeSearch::join_concurrent(double t, const std::vector<Vec2>& x, 
   return first;
 }
 
-std::optional<EscapeMotion> EscapeSearch::make_way_attempt(double t, const std::vector<Vec2>& x, int passer, int in_the_way) {
+// The robots in the way step aside in turn, each to the nearest place off the passer's route by the
+// planner's pair clearance and a cell to spare, the ones before it at their places and everyone else
+// where they stand. A robot that steps aside before others leaves room for them: its place is off the
+// route by their diameters, 2τ and a cell each as well, or else (none such within reach) by the
+// clearance alone. Orders are tried until one gives a plan; that plan alone is certified.
+std::optional<EscapeMotion> EscapeSearch::make_way_attempt(double t, const std::vector<Vec2>& x, int passer, std::vector<int> in_the_way) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto u = static_cast<std::size_t>(passer), b = static_cast<std::size_t>(in_the_way);
-  MakeWayRoutes routes;
-  routes.passer = route_grid(u).route(x[u], goals_[u], route_obstacles(x, u, {passer, in_the_way}));
-  if (!routes.passer.empty()) {
-    // off the passer's route by the planner's pair clearance and a cell to spare, everyone else where they stand
-    const double clearance = radii_[u] + radii_[b] + 2.0 * funnel_.tau_m + params_.executive.route_cell_m;
-    const RouteObstacles around = route_obstacles(x, b, {in_the_way});
-    if (auto spot = route_grid(b).aside(x[b], routes.passer, clearance, around, kMaxAsideRoute_m)) {
-      routes.aside = route_grid(b).route(x[b], *spot, around);
+  const auto u = static_cast<std::size_t>(passer);
+  std::vector<int> leave_out{passer};
+  leave_out.insert(leave_out.end(), in_the_way.begin(), in_the_way.end());
+  std::vector<Vec2> passer_route = route_grid(u).route(x[u], goals_[u], route_obstacles(x, u, leave_out));
+  const auto room_for = [&](int b) { return 2.0 * radii_[static_cast<std::size_t>(b)] + 2.0 * funnel_.tau_m + params_.executive.route_cell_m; };
+  const auto routes_in_order = [&](const std::vector<int>& order) {
+    MakeWayRoutes routes{passer_route, {}};
+    std::vector<Vec2> at = x;
+    for (std::size_t j = 0; j < order.size(); ++j) {
+      const auto b = static_cast<std::size_t>(order[j]);
+      const double clearance = radii_[u] + radii_[b] + 2.0 * funnel_.tau_m + params_.executive.route_cell_m;
+      double room = 0.0;
+      for (std::size_t l = j + 1; l < order.size(); ++l) room += room_for(order[l]);
+      const RouteObstacles around = route_obstacles(at, b, {order[j]});
+      auto spot = route_grid(b).aside(at[b], routes.passer, clearance + room, around, kMaxAsideRoute_m);
+      if (!spot && room > 0.0) spot = route_grid(b).aside(at[b], routes.passer, clearance, around, kMaxAsideRoute_m);
+      if (!spot) break;
+      routes.asides.push_back(route_grid(b).route(at[b], *spot, around));
+      at[b] = *spot;
     }
-  }
-  EscapePlan plan = plan_make_way(problem_for(x, {passer, in_the_way}), routes);
+    return routes;
+  };
+  std::sort(in_the_way.begin(), in_the_way.end());
+  std::vector<int> moving;
+  EscapePlan plan;
+  do {
+    moving.assign({passer});
+    moving.insert(moving.end(), in_the_way.begin(), in_the_way.end());
+    MakeWayRoutes routes;
+    if (!passer_route.empty()) routes = routes_in_order(in_the_way);
+    routes.asides.resize(in_the_way.size());  // (a robot with no place: an empty way, which the plan refuses)
+    plan = plan_make_way(problem_for(x, moving), routes);
+  } while (!plan.found && std::next_permutation(in_the_way.begin(), in_the_way.end()));
   plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // the routes' searches too
-  return adopt(x, {t, {passer, in_the_way}, 0.0, 0.0, "", -1, false, "make-way"}, "make-way", plan, PlanChecks::kTimeLeft);
+  return adopt(x, {t, moving, 0.0, 0.0, "", -1, false, "make-way"}, "make-way", plan, PlanChecks::kTimeLeft);
 }
 
 }  // namespace certnav

@@ -65,9 +65,9 @@ class EscapeSearch {
   std::optional<EscapeMotion> route_attempt(double t, const std::vector<Vec2>& x, int robot, bool tight = false);
   /// The plan of route_attempt, its planning time the route's search included.
   EscapePlan route_plan(const std::vector<Vec2>& x, int robot, bool tight);
-  /// `in_the_way`, the one robot on `passer`'s route, steps aside; `passer` follows its route; the other
-  /// comes back (plan_make_way), certified like every plan.
-  std::optional<EscapeMotion> make_way_attempt(double t, const std::vector<Vec2>& x, int passer, int in_the_way);
+  /// `in_the_way`, the robots on `passer`'s route, step aside in turn; `passer` follows its route; they
+  /// come back, the last first (plan_make_way), certified like every plan.
+  std::optional<EscapeMotion> make_way_attempt(double t, const std::vector<Vec2>& x, int passer, std::vector<int> in_the_way);
   /// What a plan must pass besides its certificate: nothing more (the paper's calls), the simulated time
   /// the run has left (route plans), or that and the detour rule (the clusters' RRT-Connect plans).
   enum class PlanChecks { kNone, kTimeLeft, kDetours };

@@ -20,24 +20,23 @@ nlohmann::json read_json(const std::filesystem::path& path) { return nlohmann::j
 
 const std::string kTight = std::string(CERTNAV_SCENES_DIR) + "/tight/";
 
-TEST(EscapePlannerChoice, ThePortfolioCrossesAJunctionWithOneClusterOfAllFourRobots) {
+TEST(EscapePlannerChoice, ThePortfolioUntiesAJunctionsKnotByMakingWayForOneRobot) {
   TempDir dir;
   const auto run = run_certnav({"-q", "simulate", kTight + "junction-4.json", "--method", "hybrid", "--out", (dir / "run").string()});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json s = read_json(dir / "run" / "summary.json");
   EXPECT_EQ(s["planner"], "portfolio");
   EXPECT_EQ(read_json(dir / "run" / "manifest.json")["invocation"]["planner"], "portfolio");
-  // Every robot's route passes the others: no robot alone can get through (no route, no sampled plan),
-  // the four together can.
-  nlohmann::json executed;
+  // The four robots knot in the middle: every robot's route passes the three others, no robot alone
+  // gets through; the three in one robot's way step aside in turn, and it passes (no sampling).
+  nlohmann::json first;
   for (const auto& call : s["planner_calls"]) {
-    EXPECT_TRUE(call["planner"] == "est" || call["planner"] == "rrt-connect" || call["planner"] == "route" || call["planner"] == "make-way")
-        << call;
-    if (call["executed"].get<bool>() && executed.is_null()) executed = call;
+    if (call["executed"].get<bool>() && first.is_null()) first = call;
   }
-  ASSERT_FALSE(executed.is_null());
-  EXPECT_EQ(executed["robots"], nlohmann::json::array({0, 1, 2, 3}));
-  EXPECT_EQ(executed["planner"], "rrt-connect");
+  ASSERT_FALSE(first.is_null());
+  EXPECT_EQ(first["planner"], "make-way");
+  EXPECT_EQ(first["robots"].size(), 4U);
+  EXPECT_TRUE(first["status"] == "make-way" || first["status"] == "make-way (the robots in the way stay aside)") << first;
   // The checker recomputes the run, the portfolio's invocation included.
   const auto check = run_certnav({"check", (dir / "run").string(), "--rerun"});
   EXPECT_EQ(check.exit_code, 0) << check.output;

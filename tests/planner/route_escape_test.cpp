@@ -110,7 +110,7 @@ TEST(MakeWay, TheRobotInTheCorridorStepsIntoTheBayLetsThePasserByAndComesBack) {
   const auto spot = grid.aside(p.positions[1], routes.passer, 2.0 * kRadius + 2.0 * kTau + 0.1, robot0, 10.0);
   ASSERT_TRUE(spot.has_value());
   EXPECT_LT(spot->y(), 4.5);  // in the bay
-  routes.aside = grid.route(p.positions[1], *spot, robot0);
+  routes.asides = {grid.route(p.positions[1], *spot, robot0)};
   const EscapePlan plan = plan_make_way(p, routes);
   ASSERT_TRUE(plan.found) << plan.status;
   EXPECT_EQ(plan.path.front(), (std::vector<Vec2>{p.positions[0], p.positions[1]}));
@@ -126,7 +126,61 @@ TEST(MakeWay, TheRobotInTheCorridorStepsIntoTheBayLetsThePasserByAndComesBack) {
   const RouteGrid closed_grid(closed, kWorkspace, kRadius + kTau, 0.1);
   const auto passer = closed_grid.route(p.positions[0], p.goals[0], none);
   EXPECT_FALSE(closed_grid.aside(p.positions[1], passer, 2.0 * kRadius + 2.0 * kTau + 0.1, robot0, 4.0).has_value());
-  EXPECT_FALSE(plan_make_way(p, {passer, {}}).found);
+  EXPECT_FALSE(plan_make_way(p, {passer, {{}}}).found);
+}
+
+TEST(MakeWay, TwoRobotsInTheCorridorStepIntoTheBayInTurnTheFarOneFirstAndDeeper) {
+  const ObstacleGeometry g = corridor_with_bay();
+  EscapeProblem p = problem_with(g, {{2, 5}, {8, 5}, {10, 5}}, {{18, 5}, {8, 5}, {10, 5}});
+  p.moving = {0, 2, 1};  // robot 2, nearer the bay, steps aside first, then robot 1
+  const RouteGrid grid(g, kWorkspace, kRadius + kTau, 0.1);
+  const auto reach_of = [](const std::vector<Vec2>& centres) {
+    RouteObstacles o;
+    o.centres = centres;
+    o.reach_m.assign(centres.size(), 2.0 * kRadius + 2.0 * kTau);
+    return o;
+  };
+  MakeWayRoutes routes;
+  routes.passer = grid.route(p.positions[0], p.goals[0], RouteObstacles{});
+  ASSERT_FALSE(routes.passer.empty());
+  const double clearance = 2.0 * kRadius + 2.0 * kTau + 0.1;
+  const double room = 2.0 * kRadius + 2.0 * kTau + 0.1;  // for robot 1, which steps aside after it
+  // robot 2 with robots 0 and 1 where they stand: deep in the bay, leaving room for robot 1
+  const RouteObstacles around2 = reach_of({p.positions[0], p.positions[1]});
+  const auto deep = grid.aside(p.positions[2], routes.passer, clearance + room, around2, 10.0);
+  ASSERT_TRUE(deep.has_value());
+  EXPECT_LT(deep->y(), 4.0);
+  routes.asides.push_back(grid.route(p.positions[2], *deep, around2));
+  // robot 1 with robot 2 in the bay: the bay's mouth
+  const RouteObstacles around1 = reach_of({p.positions[0], *deep});
+  const auto mouth = grid.aside(p.positions[1], routes.passer, clearance, around1, 10.0);
+  ASSERT_TRUE(mouth.has_value());
+  EXPECT_LT(mouth->y(), 4.5);
+  routes.asides.push_back(grid.route(p.positions[1], *mouth, around1));
+  const EscapePlan plan = plan_make_way(p, routes);
+  ASSERT_TRUE(plan.found) << plan.status;
+  EXPECT_EQ(plan.status, "make-way");
+  EXPECT_EQ(plan.path.front(), (std::vector<Vec2>{p.positions[0], p.positions[2], p.positions[1]}));
+  EXPECT_EQ(plan.path.back(), (std::vector<Vec2>{p.goals[0], p.positions[2], p.positions[1]}));  // passed, both back
+  std::size_t moved_last = 3;  // which robot the previous motion moved: robot 2's legs first, then 1, 0, 1, 2
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k + 1 < plan.path.size(); ++k) {
+    EXPECT_TRUE(escape_motion_valid(p, plan.path[k], plan.path[k + 1])) << "motion " << k;
+    std::size_t moving = 0, which = 3;
+    for (std::size_t m = 0; m < 3; ++m) {
+      if (plan.path[k][m] != plan.path[k + 1][m]) {
+        ++moving;
+        which = m;
+      }
+    }
+    EXPECT_EQ(moving, 1U) << "motion " << k;  // one robot at a time
+    if (which != moved_last) order.push_back(which);
+    moved_last = which;
+  }
+  EXPECT_EQ(order, (std::vector<std::size_t>{1, 2, 0, 2, 1}));  // (indices into p.moving)
+  // without the way aside of the second robot, no plan
+  routes.asides.pop_back();
+  EXPECT_FALSE(plan_make_way(p, routes).found);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 // (reachable) goal where the field can take over (exact_end_accepted). No sampling: milliseconds where
 // EST spends its whole budget failing to reach a goal tens of metres round the walls, and the same plan
 // on every machine. Like every plan it is certified before it runs (certify_tube). A robot whose route
-// passes one other robot alone gets the same with that robot stepping aside first (plan_make_way).
+// passes a few other robots gets the same with those robots stepping aside first (plan_make_way).
 #include "certnav/planner/escape_planner.hpp"
 
 #include <vector>
@@ -23,17 +23,20 @@ EscapePlan plan_route_escape(const EscapeProblem& problem, const std::vector<Vec
 
 /// \brief The routes a make-way plan follows (RouteGrid::route, RouteGrid::aside).
 struct MakeWayRoutes {
-  std::vector<Vec2> passer;  ///< the stuck robot's route to its goal, the robot in its way left out
-  std::vector<Vec2> aside;   ///< the robot in the way, from where it stands to a place off that route
+  std::vector<Vec2> passer;               ///< the stuck robot's route to its goal, the robots in its way left out
+  std::vector<std::vector<Vec2>> asides;  ///< each robot in the way (problem.moving[1], [2], … in turn), from where it
+                                          ///< stands to a place off that route, the ones before it at their places
 };
 
-/// \brief A stuck robot u whose route passes one robot b alone (parked in a corridor or a doorway), with
-/// problem.moving = {u, b}: b steps aside along its route, u follows its route (b where it stepped to),
-/// b comes back the way it went (u at its goal), each leg straightened as in plan_route_escape, one joint
-/// plan of one robot moving at a time. Where the two robots took turns in a joint sampling-based search
-/// (RRT-Connect on the pair: Willow Garage, 2–5 s of planning for 185–470 s of wandering path), this is
-/// milliseconds and a path no longer than the routes. found = false, with the reason, when a leg cannot be
-/// followed or the end is not one the field can take over from.
+/// \brief A stuck robot u whose route passes a few robots b₁ … b_k alone (parked in a corridor or a doorway,
+/// a knot at a junction), with problem.moving = {u, b₁, …, b_k}: each b_j in turn steps aside along its route
+/// (the ones before it where they stepped to), u follows its route, then each b_j comes back the way it went,
+/// the last first (u at its goal); each leg straightened as in plan_route_escape, one joint plan of one robot
+/// moving at a time. Where the robots took turns in a joint sampling-based search (RRT-Connect on the pair:
+/// Willow Garage, 2–5 s of planning for 185–470 s of wandering path; on four robots knotted at a junction,
+/// 0.1–1.5 s from one seed to the next), this is milliseconds, a path no longer than the routes and the
+/// same plan on every machine. found = false, with the reason, when a leg cannot be followed or the end is
+/// not one the field can take over from.
 EscapePlan plan_make_way(const EscapeProblem& problem, const MakeWayRoutes& routes);
 
 }  // namespace certnav
