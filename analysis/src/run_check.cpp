@@ -89,7 +89,11 @@ void Checker::check_replay(const ReplayFindings& f, std::size_t robots) {
         fmt::format("min clearance {:.6g} m at the rows, {:.6g} m proven between them", m.min_clearance_robot_m, m.min_clearance_robot_between_m));
   }
   add("safety.steps", m.safety_violations == 0, fmt::format("{} safety findings (clearance, steps longer than the integrator's cap)", m.safety_violations));
-  add("workspace", f.workspace_violations == 0, f.workspace_violations == 0 ? "every disc inside the workspace at every row" : f.first_workspace_violation);
+  const bool left_claimed = std::any_of(events_.begin(), events_.end(), [](const MonitorEvent& e) { return e.type == EventType::kLeftWorkspace; });
+  add("workspace", f.workspace_violations == 0 && !left_claimed,
+      f.workspace_violations > 0 ? f.first_workspace_violation
+      : left_claimed             ? std::string("events.jsonl has a left_workspace event, but every disc is inside the workspace at every row")
+                                 : std::string("every disc inside the workspace at every row"));
   add("barrier_margins", f.min_barrier_margin > 0.0,
       fmt::format("min d_ij, d_ik {:.6g} over the field rows and phase switches (row {})", f.min_barrier_margin, f.min_barrier_row));
   add("lyapunov", m.lyapunov_violations == 0,

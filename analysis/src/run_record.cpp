@@ -46,7 +46,7 @@ constexpr std::array<std::pair<Method, std::string_view>, 3> kMethodNames{{
     {Method::kCentralized, "centralized"},
 }};
 
-constexpr std::array<std::pair<EventType, std::string_view>, 14> kEventNames{{
+constexpr std::array<std::pair<EventType, std::string_view>, 15> kEventNames{{
     {EventType::kArrival, "arrival"},
     {EventType::kDeadlock, "deadlock"},
     {EventType::kUnsafe, "unsafe"},
@@ -61,6 +61,7 @@ constexpr std::array<std::pair<EventType, std::string_view>, 14> kEventNames{{
     {EventType::kPlanningBudget, "planning_budget"},
     {EventType::kEscapeCap, "escape_cap"},
     {EventType::kIntegratorFailure, "integrator_failure"},
+    {EventType::kLeftWorkspace, "left_workspace"},
 }};
 
 }  // namespace

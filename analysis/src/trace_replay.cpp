@@ -152,7 +152,8 @@ Evaluation Replay::evaluate(double t, const std::vector<double>& y, bool with_ly
   return e;
 }
 
-// Row checks the run did not monitor: workspace containment, and the barrier margins where the field acts.
+// Row checks of the replay's own: workspace containment (the run watches it too and ends at the first robot
+// out, event left_workspace), and the barrier margins where the field acts.
 void Replay::check_row(std::size_t k, bool field_or_switch) {
   const std::vector<Vec2>& x = trace_.x[k];
   for (std::size_t i = 0; i < n_; ++i) {

@@ -162,6 +162,7 @@ void HybridExecutive::monitor_step(double t_before) {
   x_now_.resize(n_);
   for (std::size_t i = 0; i < n_; ++i) x_now_[i] = {y[4 * i], y[4 * i + 1]};
   monitors_.safety.at_step(t_before, t_, x_now_, stepper_.last_step(), result_.events);
+  watch_workspace();
   speed_.resize(n_);
   force_.resize(n_);
   max_speed_ = 0.0;
@@ -174,6 +175,21 @@ void HybridExecutive::monitor_step(double t_before) {
   monitors_.safety.between_steps(t_before, t_, StepperPolynomial(stepper_, dense_buffer_), result_.events);
 }
 
+// Every disc inside the workspace box (DESIGN §1): the field's barriers see only the obstacles, so where
+// the free space reaches the box's edge (a polygon scene without walls there) the robots can be pushed out
+// of it. The first robot out ends the run as unsafe, with the same test `certnav check` makes at each row.
+void HybridExecutive::watch_workspace() {
+  const Box& box = prepared_.world.workspace;
+  for (std::size_t i = 0; i < n_ && !left_workspace_; ++i) {
+    if (box.contains(x_now_[i], radii_[i])) continue;
+    left_workspace_ = true;
+    const std::string where = fmt::format("robot {} at [{:.6g}, {:.6g}] leaves the workspace [{:g}, {:g}] x [{:g}, {:g}] (radius {:g} m)", i,
+                                          x_now_[i].x(), x_now_[i].y(), box.min.x(), box.max.x(), box.min.y(), box.max.y(), radii_[i]);
+    note({t_, EventType::kLeftWorkspace, {static_cast<int>(i)}, 0.0, where});
+    say(fmt::format("t = {:.1f} s: {}", t_, where));
+  }
+}
+
 // An escape step: the funnel (its margin at the step, its boundary as root functions), then its end.
 // Returns false when the run ends.
 bool HybridExecutive::escape_step(const StepOutcome& step) {
@@ -184,7 +200,7 @@ bool HybridExecutive::escape_step(const StepOutcome& step) {
     const std::vector<int>& found = stepper_.roots_found();
     boundary_root = std::any_of(found.begin(), found.end(), [](int f) { return f != 0; });
   }
-  if (monitors_.funnel.observe(t_, x_now_, x_d, boundary_root, result_.events) || monitors_.safety.violations() > 0) {
+  if (monitors_.funnel.observe(t_, x_now_, x_d, boundary_root, result_.events) || unsafe()) {
     result_.status = RunStatus::kUnsafe;
     return false;
   }
@@ -210,7 +226,7 @@ bool HybridExecutive::field_step(const StepOutcome& step) {
     }
     if (found[n_] != 0) deadlock_.speeds_fell_below_threshold(t_);
   }
-  if (monitors_.safety.violations() > 0) {
+  if (unsafe()) {
     result_.status = RunStatus::kUnsafe;
     return false;
   }

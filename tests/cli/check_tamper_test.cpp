@@ -258,6 +258,10 @@ TEST_F(CheckTamper, AClaimedViolation) {
   expect_caught([](const fs::path& dir) {
     std::ofstream(dir / "events.jsonl", std::ios::app) << R"({"detail":"","robots":[],"size":0.1,"t":1.0,"type":"lyapunov_violation"})" << "\n";
   }, {"summary.lyapunov_violations"});
+  // a claimed departure from the workspace, which the trace does not bear out
+  expect_caught([](const fs::path& dir) {
+    std::ofstream(dir / "events.jsonl", std::ios::app) << R"({"detail":"","robots":[0],"size":0.0,"t":1.0,"type":"left_workspace"})" << "\n";
+  }, {"workspace"});
 }
 
 TEST_F(CheckTamper, AClaimedUnsafeOrFailedStatus) {

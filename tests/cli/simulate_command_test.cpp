@@ -142,6 +142,41 @@ TEST(CheckCommand, FailsWhenTheTracePutsARobotIntoAWall) {
   EXPECT_NE(check.output.find("FAILS"), std::string::npos);
 }
 
+// The field's barriers see only obstacles: in a band whose long edges are no walls, two robots meeting
+// head-on push each other across the workspace's edge. The run must stop there as unsafe and say so,
+// and check must agree (its workspace claim fails; the status is borne out).
+TEST(SimulateCommand, ARobotPushedOutOfTheWorkspaceEndsTheRunUnsafe) {
+  TempDir dir;
+  const auto scene = dir.write("band.json", R"({"format": "certnav-scene/1", "name": "band",
+    "workspace": {"min": [0, 1.6], "max": [10, 2.4]},
+    "obstacles": {"polygons": [], "circles": [{"center": [5, 5], "radius_m": 0.5}]},
+    "robots": [{"radius_m": 0.2, "start": [1, 2.05], "goal": [9, 2.05]}, {"radius_m": 0.2, "start": [9, 1.95], "goal": [1, 1.95]}]})");
+  const auto run = run_certnav({"simulate", scene.string(), "--method", "field", "--out", (dir / "run").string()});
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("leaves the workspace"), std::string::npos) << run.output;
+  const nlohmann::json s = read_json(dir / "run" / "summary.json");
+  EXPECT_EQ(s["status"], "unsafe");
+  int left = 0;
+  std::istringstream events(read_text(dir / "run" / "events.jsonl"));
+  for (std::string line; std::getline(events, line);) {
+    const auto e = nlohmann::json::parse(line);
+    if (e["type"] == "left_workspace") {
+      ++left;
+      EXPECT_EQ(e["t"], s["sim_time_s"]);  // the run ends at the first robot out
+    }
+  }
+  EXPECT_EQ(left, 1);
+  const auto check = run_certnav({"check", (dir / "run").string()});
+  EXPECT_EQ(check.exit_code, 1) << check.output;
+  EXPECT_NE(check.output.find("leaves the workspace"), std::string::npos) << check.output;
+  bool status_holds = false;
+  std::istringstream lines(check.output);
+  for (std::string line; std::getline(lines, line);) {
+    status_holds = status_holds || (line.rfind("status ", 0) == 0 && line.find(" holds ") != std::string::npos);
+  }
+  EXPECT_TRUE(status_holds) << check.output;
+}
+
 TEST(CheckCommand, FailsWhenTheSummaryOverstatesTheClearance) {
   TempDir dir;
   const auto scene = dir.write("s.json", kRoom);
