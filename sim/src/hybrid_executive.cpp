@@ -177,12 +177,15 @@ void HybridExecutive::monitor_step(double t_before) {
 
 // Every disc inside the workspace box (DESIGN §1): the field's barriers see only the obstacles, so where
 // the free space reaches the box's edge (a polygon scene without walls there) the robots can be pushed out
-// of it. The first robot out ends the run as unsafe, with the same test `certnav check` makes at each row.
+// of it. The first time a robot is outside — the same test `certnav check` makes at each row, whose
+// workspace claim then fails — is an event and a progress line. Like the Lyapunov and disturbance
+// findings it does not stop the run (what the run does next is what it did before the watch).
 void HybridExecutive::watch_workspace() {
   const Box& box = prepared_.world.workspace;
-  for (std::size_t i = 0; i < n_ && !left_workspace_; ++i) {
-    if (box.contains(x_now_[i], radii_[i])) continue;
-    left_workspace_ = true;
+  left_workspace_.resize(n_, false);
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (left_workspace_[i] || box.contains(x_now_[i], radii_[i])) continue;
+    left_workspace_[i] = true;
     const std::string where = fmt::format("robot {} at [{:.6g}, {:.6g}] leaves the workspace [{:g}, {:g}] x [{:g}, {:g}] (radius {:g} m)", i,
                                           x_now_[i].x(), x_now_[i].y(), box.min.x(), box.max.x(), box.min.y(), box.max.y(), radii_[i]);
     note({t_, EventType::kLeftWorkspace, {static_cast<int>(i)}, 0.0, where});

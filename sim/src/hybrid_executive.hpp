@@ -38,8 +38,8 @@ class HybridExecutive {
   }
   void watch_workspace();
   void note(MonitorEvent event) { result_.events.push_back(std::move(event)); }
-  /// A safety finding, or a robot out of the workspace: the run ends unsafe.
-  [[nodiscard]] bool unsafe() const { return monitors_.safety.violations() > 0 || left_workspace_; }
+  /// A safety finding: the run ends unsafe.
+  [[nodiscard]] bool unsafe() const { return monitors_.safety.violations() > 0; }
   [[nodiscard]] std::vector<Vec2> positions() const;
   [[nodiscard]] bool within_goal(std::size_t i, const Vec2& x) const;
 
@@ -63,7 +63,7 @@ class HybridExecutive {
   std::vector<double> ydot_;      // scratch of evaluations outside the integrator
   std::vector<Vec2> x_now_;       // positions at the current step
   double max_speed_ = 0.0;        // max_i ‖v_i‖ at the current step
-  bool left_workspace_ = false;   // a robot disc was outside the workspace box at a step
+  std::vector<bool> left_workspace_;  // robot i's disc was found outside the workspace box at a step
   // scratch of every step, kept so that a step allocates only its trace row
   std::vector<double> speed_;         // ‖v_i‖
   std::vector<Vec2> force_;           // f_i

@@ -143,38 +143,35 @@ TEST(CheckCommand, FailsWhenTheTracePutsARobotIntoAWall) {
 }
 
 // The field's barriers see only obstacles: in a band whose long edges are no walls, two robots meeting
-// head-on push each other across the workspace's edge. The run must stop there as unsafe and say so,
-// and check must agree (its workspace claim fails; the status is borne out).
-TEST(SimulateCommand, ARobotPushedOutOfTheWorkspaceEndsTheRunUnsafe) {
+// head-on push each other across the workspace's edge. The run must say so (an event and a progress
+// line, the first time for each robot; the run goes on as before) and check must fail its workspace claim.
+TEST(SimulateCommand, ARobotPushedOutOfTheWorkspaceIsReportedAndCheckFailsTheRun) {
   TempDir dir;
   const auto scene = dir.write("band.json", R"({"format": "certnav-scene/1", "name": "band",
     "workspace": {"min": [0, 1.6], "max": [10, 2.4]},
     "obstacles": {"polygons": [], "circles": [{"center": [5, 5], "radius_m": 0.5}]},
     "robots": [{"radius_m": 0.2, "start": [1, 2.05], "goal": [9, 2.05]}, {"radius_m": 0.2, "start": [9, 1.95], "goal": [1, 1.95]}]})");
   const auto run = run_certnav({"simulate", scene.string(), "--method", "field", "--out", (dir / "run").string()});
-  EXPECT_EQ(run.exit_code, 1) << run.output;
   EXPECT_NE(run.output.find("leaves the workspace"), std::string::npos) << run.output;
-  const nlohmann::json s = read_json(dir / "run" / "summary.json");
-  EXPECT_EQ(s["status"], "unsafe");
-  int left = 0;
+  std::vector<int> left;
   std::istringstream events(read_text(dir / "run" / "events.jsonl"));
   for (std::string line; std::getline(events, line);) {
     const auto e = nlohmann::json::parse(line);
-    if (e["type"] == "left_workspace") {
-      ++left;
-      EXPECT_EQ(e["t"], s["sim_time_s"]);  // the run ends at the first robot out
-    }
+    if (e["type"] == "left_workspace") left.push_back(e["robots"][0].get<int>());
   }
-  EXPECT_EQ(left, 1);
+  ASSERT_FALSE(left.empty());
+  EXPECT_LE(left.size(), 2U);  // once per robot at most
+  if (left.size() == 2) {
+    EXPECT_NE(left[0], left[1]);
+  }
   const auto check = run_certnav({"check", (dir / "run").string()});
   EXPECT_EQ(check.exit_code, 1) << check.output;
-  EXPECT_NE(check.output.find("leaves the workspace"), std::string::npos) << check.output;
-  bool status_holds = false;
+  bool workspace_fails = false;
   std::istringstream lines(check.output);
   for (std::string line; std::getline(lines, line);) {
-    status_holds = status_holds || (line.rfind("status ", 0) == 0 && line.find(" holds ") != std::string::npos);
+    workspace_fails = workspace_fails || (line.rfind("workspace ", 0) == 0 && line.find("FAILS") != std::string::npos);
   }
-  EXPECT_TRUE(status_holds) << check.output;
+  EXPECT_TRUE(workspace_fails) << check.output;
 }
 
 TEST(CheckCommand, FailsWhenTheSummaryOverstatesTheClearance) {

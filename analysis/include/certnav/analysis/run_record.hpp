@@ -45,7 +45,7 @@ enum class EventType {
   kPlanningBudget,      ///< the run's planning budget is spent
   kEscapeCap,           ///< the run's executive.max_escapes escapes are spent
   kIntegratorFailure,
-  kLeftWorkspace,       ///< a robot disc is no longer inside the workspace box at a step (the run ends unsafe)
+  kLeftWorkspace,       ///< a robot disc is first found outside the workspace box at a step (the run goes on)
 };
 std::string_view to_string(EventType type);
 std::optional<EventType> event_type_from_string(std::string_view text);
