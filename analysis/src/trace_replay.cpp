@@ -152,8 +152,8 @@ Evaluation Replay::evaluate(double t, const std::vector<double>& y, bool with_ly
   return e;
 }
 
-// Row checks of the replay's own: workspace containment (the run watches it too and ends at the first robot
-// out, event left_workspace), and the barrier margins where the field acts.
+// Row checks of the replay's own: workspace containment (the run watches it too and records each robot's
+// first exit, event left_workspace, without stopping), and the barrier margins where the field acts.
 void Replay::check_row(std::size_t k, bool field_or_switch) {
   const std::vector<Vec2>& x = trace_.x[k];
   for (std::size_t i = 0; i < n_; ++i) {

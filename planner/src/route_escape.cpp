@@ -136,11 +136,9 @@ EscapePlan plan_make_way(const EscapeProblem& p, const MakeWayRoutes& routes) {
       plan.path.clear();
       return finished(plan, t0, "the make-way plan's end is not one the field can take over from, with the robots in the way back or aside");
     }
-    plan.found = plan.exact = true;
-    return finished(plan, t0, "make-way (the robots in the way stay aside)");
   }
   plan.found = plan.exact = true;
-  return finished(plan, t0, "make-way");
+  return finished(plan, t0, back ? "make-way" : "make-way (the robots in the way stay aside)");
 }
 
 }  // namespace certnav

@@ -124,7 +124,7 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
       if (budget_spent()) break;
       const std::vector<int>& passed = route_passes(static_cast<std::size_t>(u));
       const bool fits = one ? passed.size() == 1 : passed.size() > 1 && passed.size() <= kMakeWayMaxInTheWay;
-      if (fits && !budget_spent()) {
+      if (fits && !budget_spent()) {  // (the route search just made may have spent the budget)
         if (auto motion = make_way_attempt(t, x, u, passed)) return motion;
       }
     }

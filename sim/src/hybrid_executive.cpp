@@ -53,7 +53,8 @@ HybridExecutive::HybridExecutive(const PreparedScene& prepared, const Simulation
       monitors_{SafetyMonitor(prepared.world.geometry, radii_), LyapunovMonitor(policy_, params_.integrator),
                 FunnelMonitor(funnel_.rho_m), DisturbanceMonitor(params_.disturbance.lambda)},
       deadlock_(params_.executive, goals_),
-      ydot_(4 * n_) {}
+      ydot_(4 * n_),
+      left_workspace_(n_, false) {}
 
 std::vector<Vec2> HybridExecutive::positions() const {
   const double* y = stepper_.state();
@@ -182,7 +183,6 @@ void HybridExecutive::monitor_step(double t_before) {
 // findings it does not stop the run (what the run does next is what it did before the watch).
 void HybridExecutive::watch_workspace() {
   const Box& box = prepared_.world.workspace;
-  left_workspace_.resize(n_, false);
   for (std::size_t i = 0; i < n_; ++i) {
     if (left_workspace_[i] || box.contains(x_now_[i], radii_[i])) continue;
     left_workspace_[i] = true;
@@ -203,7 +203,7 @@ bool HybridExecutive::escape_step(const StepOutcome& step) {
     const std::vector<int>& found = stepper_.roots_found();
     boundary_root = std::any_of(found.begin(), found.end(), [](int f) { return f != 0; });
   }
-  if (monitors_.funnel.observe(t_, x_now_, x_d, boundary_root, result_.events) || unsafe()) {
+  if (monitors_.funnel.observe(t_, x_now_, x_d, boundary_root, result_.events) || monitors_.safety.violations() > 0) {
     result_.status = RunStatus::kUnsafe;
     return false;
   }
@@ -229,7 +229,7 @@ bool HybridExecutive::field_step(const StepOutcome& step) {
     }
     if (found[n_] != 0) deadlock_.speeds_fell_below_threshold(t_);
   }
-  if (unsafe()) {
+  if (monitors_.safety.violations() > 0) {
     result_.status = RunStatus::kUnsafe;
     return false;
   }

@@ -38,8 +38,6 @@ class HybridExecutive {
   }
   void watch_workspace();
   void note(MonitorEvent event) { result_.events.push_back(std::move(event)); }
-  /// A safety finding: the run ends unsafe.
-  [[nodiscard]] bool unsafe() const { return monitors_.safety.violations() > 0; }
   [[nodiscard]] std::vector<Vec2> positions() const;
   [[nodiscard]] bool within_goal(std::size_t i, const Vec2& x) const;
 
