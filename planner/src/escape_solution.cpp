@@ -72,6 +72,8 @@ bool exact_end_accepted(const EscapeProblem& p, const std::vector<Vec2>& end, co
   return goal_distance(p, end) < goal_distance(p, start) - p.min_progress_m && field_safe(p, end, true);
 }
 
+bool clear_of_barriers(const EscapeProblem& p, const std::vector<Vec2>& q) { return field_safe(p, q, true); }
+
 EscapeProgress::EscapeProgress(const EscapeProblem& p, const std::vector<Vec2>& start) : p_(p) {
   // The route metric only when the route distances know the way from the start.
   by_route_ = p_.route_distance && std::isfinite(route_sum(start));

@@ -36,6 +36,10 @@ std::vector<Vec2> reachable_goals(const EscapeProblem& p);
 /// step and the end is clear of every barrier (no route distances needed).
 bool exact_end_accepted(const EscapeProblem& p, const std::vector<Vec2>& end, const std::vector<Vec2>& start);
 
+/// \brief No barrier acts on the moving robots at q (d_ij ≥ s̲, d_ik ≥ s̲_o within τ of it): the field
+/// takes over there without a stiff transient (the second half of exact_end_accepted).
+bool clear_of_barriers(const EscapeProblem& p, const std::vector<Vec2>& q);
+
 /// \brief The judge of every other end: progress by `metric` (route or Euclidean, chosen once at the
 /// start) of at least the progress step, and clear of every barrier.
 class EscapeProgress {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -42,6 +43,26 @@ EscapeProblem alone(const EscapeProblem& p, int robot, std::vector<Vec2> positio
   single.positions = std::move(positions);
   single.goals[static_cast<std::size_t>(robot)] = goal;
   return single;
+}
+
+// The way back `way` (straightened, its last point where the robot stood) up to the point nearest that end
+// where no barrier acts on the robot of `single` (a robot that stood against a wall, within the barrier's
+// reach, where the field does not take over from a funnel); none when no such point is on it. Walks back
+// from the end in steps of kShortOfStep_m.
+constexpr double kShortOfStep_m = 0.02;
+std::optional<std::vector<Vec2>> short_of_the_barriers(const EscapeProblem& single, const std::vector<Vec2>& way) {
+  for (std::size_t k = way.size() - 1; k >= 1; --k) {
+    const Vec2 from = way[k], to = way[k - 1];
+    const int steps = std::max(1, static_cast<int>(std::ceil((to - from).norm() / kShortOfStep_m)));
+    for (int s = 0; s < steps; ++s) {
+      const Vec2 q = from + (static_cast<double>(s) / steps) * (to - from);
+      if (!detail::clear_of_barriers(single, {q})) continue;
+      std::vector<Vec2> part(way.begin(), way.begin() + static_cast<std::ptrdiff_t>(k));
+      part.push_back(q);
+      return part;
+    }
+  }
+  return std::nullopt;
 }
 
 EscapePlan finished(EscapePlan plan, const std::chrono::steady_clock::time_point& t0, std::string status) {
@@ -113,32 +134,46 @@ EscapePlan plan_make_way(const EscapeProblem& p, const MakeWayRoutes& routes) {
   at[iu] = past->back();
   // 3. each back the way it went, the last first, u at the end of its way — unless the robots back where
   //    they stood are not an end the field can take over from (a knot of robots inside each other's
-  //    barriers): then they stay where they stepped to.
+  //    barriers): then they stay where they stepped to; or else (they stood against a wall and stepped to
+  //    the other, in a lane with no place aside) each comes back only as far as no barrier acts on it.
   const detail::JointPath aside = plan.path;
-  const bool back = [&] {
+  const std::vector<Vec2> at_aside = at, joint_aside = joint;
+  enum class Ending { kBack, kAside, kShortOfTheBarriers };
+  const auto come_back = [&](bool short_of) {
     for (std::size_t j = p.moving.size() - 1; j >= 1; --j) {
       const int b = p.moving[j];
       const auto ib = static_cast<std::size_t>(b);
       const std::vector<Vec2>& away = aways[j - 1];
-      const auto way_back = straighten(alone(p, b, at, p.positions[ib]), std::vector<Vec2>(away.rbegin(), away.rend()));
+      const EscapeProblem single = alone(p, b, at, p.positions[ib]);
+      auto way_back = straighten(single, std::vector<Vec2>(away.rbegin(), away.rend()));
+      if (way_back && short_of) way_back = short_of_the_barriers(single, *way_back);
       if (!way_back) return false;
       for (std::size_t k = 1; k < way_back->size(); ++k) {
         joint[j] = (*way_back)[k];
         plan.path.push_back(joint);
       }
-      at[ib] = p.positions[ib];
+      at[ib] = way_back->back();
     }
     return detail::exact_end_accepted(p, plan.path.back(), plan.path.front());
-  }();
-  if (!back) {
+  };
+  Ending ending = Ending::kBack;
+  if (!come_back(false)) {
+    ending = Ending::kAside;
     plan.path = aside;
     if (!detail::exact_end_accepted(p, plan.path.back(), plan.path.front())) {
-      plan.path.clear();
-      return finished(plan, t0, "the make-way plan's end is not one the field can take over from, with the robots in the way back or aside");
+      ending = Ending::kShortOfTheBarriers;
+      at = at_aside;
+      joint = joint_aside;
+      if (!come_back(true)) {
+        plan.path.clear();
+        return finished(plan, t0, "the make-way plan's end is not one the field can take over from, with the robots in the way back or aside");
+      }
     }
   }
   plan.found = plan.exact = true;
-  return finished(plan, t0, back ? "make-way" : "make-way (the robots in the way stay aside)");
+  return finished(plan, t0, ending == Ending::kBack    ? "make-way"
+                           : ending == Ending::kAside ? "make-way (the robots in the way stay aside)"
+                                                      : "make-way (the robots in the way come back short of the barriers)");
 }
 
 }  // namespace certnav

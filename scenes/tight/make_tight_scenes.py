@@ -113,9 +113,81 @@ def posts(n):
           [[-3.0, -3.0], [3.0, 3.0]], [], circles, robots)
 
 
+# The scenes below were written after the escape portfolio had been tuned on the five above, to measure
+# it on layouts it had not seen (zigzag then led to the make-way's side-steps).
+
+def t_junction(n):
+    # T: a 1 m horizontal corridor (x in [-3.5,3.5], y in [-0.5,0.5]) and a 1 m stem going down to y=-3.5
+    blocks = [rect(-3.5, -3.5, -0.5, -0.5), rect(0.5, -3.5, 3.5, -0.5)]
+    ends = [(-3.0, 0.0), (3.0, 0.0), (0.0, -3.0)]
+    robots = []
+    for k in range(n):
+        s = ends[k % 3]; g = ends[(k + 1) % 3]
+        back = 0.6 * (k // 3)
+        s = (s[0] - math.copysign(back, s[0]) if s[0] else s[0], s[1] + back if s[1] else s[1])
+        if k >= 3:
+            g = ends[(k + 1) % 3]
+            g = (g[0] - math.copysign(back, g[0]) if g[0] else g[0], g[1] + back if g[1] else g[1])
+        robots.append(robot(s, g, "end to the next end"))
+    write(f"t-junction-{n}", f"A T junction of 1 m corridors (3 m arms); {n} robots of radius {R} m go from the end of one arm to the next one's, the later ones queued behind. Written by scenes/tight/make_tight_scenes.py.", [[-3.5, -3.5], [3.5, 0.5]], blocks, [], robots)
+
+def three_rooms(n):
+    # three 2.5 m x 3 m rooms in a row, 0.2 m walls with 0.8 m doors, door 1 high, door 2 low
+    walls = [rect(-1.35, -1.5, -1.15, 0.3), rect(-1.35, 1.1, -1.15, 1.5),
+             rect(1.15, -1.5, 1.35, -1.1), rect(1.15, -0.3, 1.35, 1.5)]
+    robots = []
+    for k in range(n):
+        side = -1 if k % 2 == 0 else 1
+        y = -1.05 + 0.7 * (k // 2)
+        robots.append(robot((side * 3.0, y), (-side * 3.0, -y), "outer room to the other"))
+    write(f"three-rooms-{n}", f"Three rooms in a row joined by 0.8 m doors, the first high in its wall and the second low; {n} robots of radius {R} m cross from an outer room to the other (mirrored). Written by scenes/tight/make_tight_scenes.py.", [[-4.0, -1.5], [4.0, 1.5]], walls, [], robots)
+
+def pillar(n):
+    # a 5 m x 5 m room with a 2 m x 2 m pillar in the middle; robots swap antipodally around it
+    blocks = [rect(-1.0, -1.0, 1.0, 1.0)]
+    robots = []
+    for k in range(n):
+        a = 2 * math.pi * k / n
+        p = (2.0 * math.cos(a), 2.0 * math.sin(a))
+        robots.append(robot(p, (-p[0], -p[1]), "antipodal around the pillar"))
+    write(f"pillar-{n}", f"A 5 m x 5 m room with a 2 m x 2 m pillar in its middle; {n} robots of radius {R} m on a 2 m circle go to the antipodal point. Written by scenes/tight/make_tight_scenes.py.", [[-2.5, -2.5], [2.5, 2.5]], blocks, [], robots)
+
+def zigzag(n):
+    # S-shaped 1 m corridor: three horizontal lanes joined at alternate ends
+    blocks = [rect(-3.0, -0.5, 2.0, -0.3), rect(-2.0, 0.7, 3.0, 0.9)]
+    # lanes: y in [-1.5,-0.5], [-0.3,0.7], [0.9,1.9]; workspace x [-3,3], y [-1.5,1.9]
+    robots = []
+    for k in range(n):
+        if k % 2 == 0: s, g = (-2.5 + 0.6 * (k // 2), -1.0), (2.5 - 0.6 * (k // 2), 1.4)
+        else: s, g = (2.5 - 0.6 * (k // 2), 1.4), (-2.5 + 0.6 * (k // 2), -1.0)
+        robots.append(robot(s, g, "lane end to the other lane end"))
+    write(f"zigzag-{n}", f"An S-shaped corridor: three 1 m lanes joined at alternate ends, no place to step aside; {n} robots of radius {R} m go from one end lane to the other (both ways). Written by scenes/tight/make_tight_scenes.py.", [[-3.0, -1.5], [3.0, 1.9]], blocks, [], robots)
+
+def aisles(n):
+    # a 7 m x 5 m warehouse with three 4 m shelves (0.6 m deep), aisles 1.0 m wide; robots go from one aisle to another
+    shelves = [rect(-2.0, -1.45, 2.0, -1.05), rect(-2.0, -0.2, 2.0, 0.2), rect(-2.0, 1.05, 2.0, 1.45)]
+    # aisles centred at y = -2.2 (bottom), -0.5, 1.1, 2.6? keep inside [-2.5,2.5]
+    lanes = [-1.975, -0.625, 0.625, 1.975]
+    robots = []
+    for k in range(n):
+        s = (-1.5 + 1.0 * (k // 4), lanes[k % 4])
+        g = (1.5 - 1.0 * (k // 4), lanes[(k + 2) % 4])
+        robots.append(robot(s, g, "aisle to the next aisle"))
+    write(f"aisles-{n}", f"A warehouse: three 4 m shelves, four aisles 0.85-1.05 m wide; {n} robots of radius {R} m go from one aisle to the one two over. Written by scenes/tight/make_tight_scenes.py.", [[-3.5, -2.5], [3.5, 2.5]], shelves, [], robots)
+
+
 if __name__ == "__main__":
     door_swap(3)
     door_swap(6)
     junction(4)
     corridor(4)
     posts(8)
+    t_junction(3)
+    t_junction(6)
+    three_rooms(4)
+    three_rooms(8)
+    pillar(6)
+    pillar(10)
+    zigzag(4)
+    zigzag(6)
+    aisles(6)

@@ -42,6 +42,14 @@ constexpr double kMaxAsideRoute_m = 10.0;
 // At most this many robots step aside for one (three: a knot of four at a junction); their k! orders
 // are tried in turn, each a few route searches.
 constexpr std::size_t kMakeWayMaxInTheWay = 3;
+// A side-step, where no robot in the way finds a place off the passer's route (a lane with no bay, the
+// parked robots on its centre line): how far off the route each squeezes, as fractions of the pair
+// clearance, tried in turn (in a 1 m lane the centres have ±0.29 m: the half rung gets 0.26 m off the
+// centre line and the passer by 0.41 m on the other side).
+constexpr double kSideStepFractions[] = {0.75, 0.5, 0.25};
+// Side-steps take up to this many robots in the way (a lane of parked robots); beyond kMakeWayMaxInTheWay
+// only in two orders, along the passer's route and against it.
+constexpr std::size_t kSideStepMaxInTheWay = 5;
 // Escapes run beside each other only with this much more than the pair clearance between them (floating
 // point picks them; the joint certificate decides exactly), and a joint path not certified loses a part
 // and is tried again at most this many times in all.
@@ -119,13 +127,18 @@ std::optional<EscapeMotion> EscapeSearch::portfolio(double t, const std::vector<
   }
   // A robot whose route passes one robot alone: that one steps aside, it passes, that one comes back;
   // then robots whose routes pass a few (a knot at a junction): those step aside in turn.
-  for (const bool one : {true, false}) {
+  // Last, where none of those robots found a place off the route: side-steps (they squeeze against a
+  // wall and the passer is routed round them).
+  enum class Pass { kOne, kFew, kSideStep };
+  for (const Pass pass : {Pass::kOne, Pass::kFew, Pass::kSideStep}) {
     for (int u : unarrived) {
       if (budget_spent()) break;
       const std::vector<int>& passed = route_passes(static_cast<std::size_t>(u));
-      const bool fits = one ? passed.size() == 1 : passed.size() > 1 && passed.size() <= kMakeWayMaxInTheWay;
+      const bool fits = pass == Pass::kOne   ? passed.size() == 1
+                        : pass == Pass::kFew ? passed.size() > 1 && passed.size() <= kMakeWayMaxInTheWay
+                                             : !passed.empty() && passed.size() <= kSideStepMaxInTheWay;
       if (fits && !budget_spent()) {  // (the route search just made may have spent the budget)
-        if (auto motion = make_way_attempt(t, x, u, passed)) return motion;
+        if (auto motion = make_way_attempt(t, x, u, passed, pass == Pass::kSideStep)) return motion;
       }
     }
   }
@@ -282,43 +295,78 @@ std::size_t EscapeSearch::join_concurrent(double t, const std::vector<Vec2>& x, 
 // where they stand. A robot that steps aside before others leaves room for them: its place is off the
 // route by their diameters, 2τ and a cell each as well, or else (none such within reach) by the
 // clearance alone. Orders are tried until one gives a plan; that plan alone is certified.
-std::optional<EscapeMotion> EscapeSearch::make_way_attempt(double t, const std::vector<Vec2>& x, int passer, std::vector<int> in_the_way) {
+// A side-step (`side_step`): each robot in the way goes to the nearest place a fraction of that clearance
+// off the route (kSideStepFractions, rung by rung), and the passer takes the cheapest route round them as
+// they then stand, with no room kept beyond the clearance (its legs are straightened and checked exactly).
+std::optional<EscapeMotion> EscapeSearch::make_way_attempt(double t, const std::vector<Vec2>& x, int passer, std::vector<int> in_the_way,
+                                                           bool side_step) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto u = static_cast<std::size_t>(passer);
   std::vector<int> leave_out{passer};
   leave_out.insert(leave_out.end(), in_the_way.begin(), in_the_way.end());
   std::vector<Vec2> passer_route = route_grid(u).route(x[u], goals_[u], route_obstacles(x, u, leave_out));
   const auto room_for = [&](int b) { return 2.0 * radii_[static_cast<std::size_t>(b)] + 2.0 * funnel_.tau_m + params_.executive.route_cell_m; };
-  const auto routes_in_order = [&](const std::vector<int>& order) {
+  const auto routes_in_order = [&](const std::vector<int>& order, double side_fraction) {
     MakeWayRoutes routes{passer_route, {}};
     std::vector<Vec2> at = x;
     for (std::size_t j = 0; j < order.size(); ++j) {
       const auto b = static_cast<std::size_t>(order[j]);
       const double clearance = radii_[u] + radii_[b] + 2.0 * funnel_.tau_m + params_.executive.route_cell_m;
-      double room = 0.0;
-      for (std::size_t l = j + 1; l < order.size(); ++l) room += room_for(order[l]);
       const RouteObstacles around = route_obstacles(at, b, {order[j]});
-      auto spot = route_grid(b).aside(at[b], routes.passer, clearance + room, around, kMaxAsideRoute_m);
-      if (!spot && room > 0.0) spot = route_grid(b).aside(at[b], routes.passer, clearance, around, kMaxAsideRoute_m);
+      std::optional<Vec2> spot;
+      if (side_fraction > 0.0) {
+        spot = route_grid(b).aside(at[b], passer_route, side_fraction * clearance, around, kMaxAsideRoute_m);
+      } else {
+        double room = 0.0;
+        for (std::size_t l = j + 1; l < order.size(); ++l) room += room_for(order[l]);
+        spot = route_grid(b).aside(at[b], routes.passer, clearance + room, around, kMaxAsideRoute_m);
+        if (!spot && room > 0.0) spot = route_grid(b).aside(at[b], routes.passer, clearance, around, kMaxAsideRoute_m);
+      }
       if (!spot) break;
       routes.asides.push_back(route_grid(b).route(at[b], *spot, around));
       at[b] = *spot;
     }
+    if (side_fraction > 0.0 && routes.asides.size() == order.size()) {  // the passer round them where they stand
+      RouteObstacles round = route_obstacles(at, u, {passer});
+      round.spare_m = 0.0;
+      routes.passer = route_grid(u).route(x[u], goals_[u], round);
+    }
     return routes;
   };
-  std::sort(in_the_way.begin(), in_the_way.end());
+  std::vector<double> rungs{0.0};  // (0: the places off the route by the whole clearance)
+  if (side_step) rungs.assign(std::begin(kSideStepFractions), std::end(kSideStepFractions));
   std::vector<int> moving;
   EscapePlan plan;
-  do {
-    moving.assign({passer});
-    moving.insert(moving.end(), in_the_way.begin(), in_the_way.end());
-    MakeWayRoutes routes;
-    if (!passer_route.empty()) routes = routes_in_order(in_the_way);
-    routes.asides.resize(in_the_way.size());  // (a robot with no place: an empty way, which the plan refuses)
-    plan = plan_make_way(problem_for(x, moving), routes);
-  } while (!plan.found && std::next_permutation(in_the_way.begin(), in_the_way.end()));
+  // The orders: every one of a few robots (sorted, then std::next_permutation), or for more the route's and
+  // its reverse.
+  const bool every_order = in_the_way.size() <= kMakeWayMaxInTheWay;
+  const std::vector<int> along_the_route = in_the_way;
+  const auto first_order = [&] {
+    in_the_way = along_the_route;
+    if (every_order) std::sort(in_the_way.begin(), in_the_way.end());
+  };
+  const auto next_order = [&] {
+    if (every_order) return std::next_permutation(in_the_way.begin(), in_the_way.end());
+    if (in_the_way != along_the_route) return false;
+    std::reverse(in_the_way.begin(), in_the_way.end());
+    return true;
+  };
+  for (const double side_fraction : rungs) {
+    first_order();
+    do {
+      moving.assign({passer});
+      moving.insert(moving.end(), in_the_way.begin(), in_the_way.end());
+      MakeWayRoutes routes;
+      if (!passer_route.empty()) routes = routes_in_order(in_the_way, side_fraction);
+      routes.asides.resize(in_the_way.size());  // (a robot with no place: an empty way, which the plan refuses)
+      plan = plan_make_way(problem_for(x, moving), routes);
+    } while (!plan.found && next_order());
+    if (plan.found) break;
+  }
   plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // the routes' searches too
-  return adopt(x, {t, moving, 0.0, 0.0, "", -1, false, "make-way"}, "make-way", plan, PlanChecks::kTimeLeft);
+  if (side_step) plan.status = "side-steps: " + plan.status;
+  return adopt(x, {t, moving, 0.0, 0.0, "", -1, false, "make-way"}, "make-way", plan,
+               PlanChecks::kTimeLeft);
 }
 
 }  // namespace certnav

@@ -66,8 +66,10 @@ class EscapeSearch {
   /// The plan of route_attempt, its planning time the route's search included.
   EscapePlan route_plan(const std::vector<Vec2>& x, int robot, bool tight);
   /// `in_the_way`, the robots on `passer`'s route, step aside in turn; `passer` follows its route; they
-  /// come back, the last first (plan_make_way), certified like every plan.
-  std::optional<EscapeMotion> make_way_attempt(double t, const std::vector<Vec2>& x, int passer, std::vector<int> in_the_way);
+  /// come back, the last first (plan_make_way), certified like every plan. `side_step`: they squeeze off the
+  /// route by less than the clearance and the passer is routed round them (a lane with no place aside).
+  std::optional<EscapeMotion> make_way_attempt(double t, const std::vector<Vec2>& x, int passer, std::vector<int> in_the_way,
+                                               bool side_step = false);
   /// What a plan must pass besides its certificate: nothing more (the paper's calls), the simulated time
   /// the run has left (route plans), or that and the detour rule (the clusters' RRT-Connect plans).
   enum class PlanChecks { kNone, kTimeLeft, kDetours };

@@ -36,9 +36,29 @@ TEST(EscapePlannerChoice, ThePortfolioUntiesAJunctionsKnotByMakingWayForOneRobot
   ASSERT_FALSE(first.is_null());
   EXPECT_EQ(first["planner"], "make-way");
   EXPECT_EQ(first["robots"].size(), 4U);
-  EXPECT_TRUE(first["status"] == "make-way" || first["status"] == "make-way (the robots in the way stay aside)") << first;
+  EXPECT_TRUE(first["status"] == "make-way" || first["status"] == "make-way (the robots in the way stay aside)" ||
+              first["status"] == "make-way (the robots in the way come back short of the barriers)")
+      << first;
   // The checker recomputes the run, the portfolio's invocation included.
   const auto check = run_certnav({"check", (dir / "run").string(), "--rerun"});
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+}
+
+TEST(EscapePlannerChoice, InALaneWithNoPlaceAsideTheRobotsInTheWaySideStepAndThePasserGoesRoundThem) {
+  // zigzag-6: robots parked in 1 m lanes (their goals) and others crossing: where no place off a passer's
+  // route by the whole clearance is within reach, the robots in the way squeeze towards a wall and the
+  // passer goes round them.
+  TempDir dir;
+  const auto run = run_certnav({"-q", "simulate", kTight + "zigzag-6.json", "--method", "hybrid", "--out", (dir / "run").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json s = read_json(dir / "run" / "summary.json");
+  std::size_t side_steps = 0;
+  for (const auto& call : s["planner_calls"]) {
+    const auto status = call["status"].get<std::string>();
+    if (call["executed"].get<bool>() && call["planner"] == "make-way" && status.rfind("side-steps: make-way", 0) == 0) ++side_steps;
+  }
+  EXPECT_GE(side_steps, 1U) << s["planner_calls"];
+  const auto check = run_certnav({"check", (dir / "run").string()});
   EXPECT_EQ(check.exit_code, 0) << check.output;
 }
 

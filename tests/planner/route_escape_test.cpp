@@ -183,5 +183,56 @@ TEST(MakeWay, TwoRobotsInTheCorridorStepIntoTheBayInTurnTheFarOneFirstAndDeeper)
   EXPECT_FALSE(plan_make_way(p, routes).found);
 }
 
+// A closed 1 m corridor (y ∈ [4.5, 5.5], x ∈ [4, 16]), its walls also as the field's discs (radius 5 cm
+// along both faces), so that a robot standing against a wall is within the barriers' reach.
+std::vector<Disc> corridor_wall_discs() {
+  std::vector<Disc> discs;
+  for (double x = 4.0; x <= 16.0 + 1e-9; x += 0.05) {
+    discs.push_back({{x, 4.45}, 0.05});
+    discs.push_back({{x, 5.55}, 0.05});
+  }
+  return discs;
+}
+
+TEST(MakeWay, ARobotAgainstOneWallOfALaneCrossesToTheOtherAndComesBackOnlyAsFarAsTheBarriersAllow) {
+  const ObstacleGeometry g({Polygon{{{4, 0}, {16, 0}, {16, 4.5}, {4, 4.5}}, {}}, Polygon{{{4, 5.5}, {16, 5.5}, {16, 10}, {4, 10}}, {}}}, {},
+                           std::nullopt);
+  const std::vector<Disc> discs = corridor_wall_discs();
+  // robot 1 stands against the lower wall (its edge 3 cm from it), in the way of robot 0's route below
+  EscapeProblem p = problem_with(g, {{2, 5}, {10, 4.73}}, {{18, 5}, {10, 4.73}});
+  p.field_discs = &discs;
+  p.moving = {0, 1};
+  const RouteGrid grid(g, kWorkspace, kRadius + kTau, 0.1);
+  // it steps to the upper wall; robot 0 passes below it (no room kept beyond the clearance)
+  const Vec2 spot{10, 5.27};
+  RouteObstacles parked;
+  parked.centres = {spot};
+  parked.reach_m = {2.0 * kRadius + 2.0 * kTau};
+  parked.spare_m = 0.0;
+  MakeWayRoutes routes;
+  routes.passer = grid.route(p.positions[0], p.goals[0], parked);
+  ASSERT_FALSE(routes.passer.empty());
+  routes.asides = {{p.positions[1], spot}};
+  const EscapePlan plan = plan_make_way(p, routes);
+  // back against the lower wall, or left at the upper one, robot 1 is within a barrier's reach: the plan
+  // brings it back only to the first point of its way where no barrier acts on it
+  ASSERT_TRUE(plan.found) << plan.status;
+  EXPECT_EQ(plan.status, "make-way (the robots in the way come back short of the barriers)");
+  const Vec2 end = plan.path.back()[1];
+  EXPECT_EQ(plan.path.back()[0], p.goals[0]);
+  EXPECT_DOUBLE_EQ(end.x(), 10.0);
+  EXPECT_GT(end.y(), 4.73);
+  EXPECT_LT(end.y(), 4.73 + 0.1);  // (the first clear point on the way back from below: 4.77)
+  for (std::size_t k = 0; k + 1 < plan.path.size(); ++k) {
+    EXPECT_TRUE(escape_motion_valid(p, plan.path[k], plan.path[k + 1])) << "motion " << k;
+  }
+  // with no barriers at the walls, it comes back all the way
+  p.field_discs = problem_with(g, {}, {}).field_discs;
+  const EscapePlan back = plan_make_way(p, routes);
+  ASSERT_TRUE(back.found) << back.status;
+  EXPECT_EQ(back.status, "make-way");
+  EXPECT_EQ(back.path.back()[1], p.positions[1]);
+}
+
 }  // namespace
 }  // namespace certnav

@@ -35,8 +35,10 @@ struct MakeWayRoutes {
 /// moving at a time. Where the robots took turns in a joint sampling-based search (RRT-Connect on the pair:
 /// Willow Garage, 2–5 s of planning for 185–470 s of wandering path; on four robots knotted at a junction,
 /// 0.1–1.5 s from one seed to the next), this is milliseconds, a path no longer than the routes and the
-/// same plan on every machine. found = false, with the reason, when a leg cannot be followed or the end is
-/// not one the field can take over from.
+/// same plan on every machine. Where the robots back where they stood are not an end the field can take
+/// over from, they stay aside; where that is none either, each comes back only as far as no barrier acts
+/// on it (it stood against a wall). found = false, with the reason, when a leg cannot be followed or no
+/// such end is one the field can take over from.
 EscapePlan plan_make_way(const EscapeProblem& problem, const MakeWayRoutes& routes);
 
 }  // namespace certnav
