@@ -294,79 +294,79 @@ std::size_t EscapeSearch::join_concurrent(double t, const std::vector<Vec2>& x, 
 // planner's pair clearance and a cell to spare, the ones before it at their places and everyone else
 // where they stand. A robot that steps aside before others leaves room for them: its place is off the
 // route by their diameters, 2τ and a cell each as well, or else (none such within reach) by the
-// clearance alone. Orders are tried until one gives a plan; that plan alone is certified.
-// A side-step (`side_step`): each robot in the way goes to the nearest place a fraction of that clearance
-// off the route (kSideStepFractions, rung by rung), and the passer takes the cheapest route round them as
-// they then stand, with no room kept beyond the clearance (its legs are straightened and checked exactly).
+// clearance alone. A side-step (side_fraction > 0): each goes to the nearest place that fraction of the
+// clearance off the route, and the passer takes the cheapest route round them as they then stand, with
+// no room kept beyond the clearance (its legs are straightened and checked exactly).
+MakeWayRoutes EscapeSearch::make_way_routes(const std::vector<Vec2>& x, int passer, const std::vector<Vec2>& passer_route,
+                                            const std::vector<int>& order, double side_fraction) {
+  const auto u = static_cast<std::size_t>(passer);
+  const auto room_for = [&](int b) { return 2.0 * radii_[static_cast<std::size_t>(b)] + 2.0 * funnel_.tau_m + params_.executive.route_cell_m; };
+  MakeWayRoutes routes{passer_route, {}};
+  std::vector<Vec2> at = x;
+  for (std::size_t j = 0; j < order.size(); ++j) {
+    const auto b = static_cast<std::size_t>(order[j]);
+    const double clearance = radii_[u] + radii_[b] + 2.0 * funnel_.tau_m + params_.executive.route_cell_m;
+    const RouteObstacles around = route_obstacles(at, b, {order[j]});
+    std::optional<Vec2> spot;
+    if (side_fraction > 0.0) {
+      spot = route_grid(b).aside(at[b], passer_route, side_fraction * clearance, around, kMaxAsideRoute_m);
+    } else {
+      double room = 0.0;
+      for (std::size_t l = j + 1; l < order.size(); ++l) room += room_for(order[l]);
+      spot = route_grid(b).aside(at[b], passer_route, clearance + room, around, kMaxAsideRoute_m);
+      if (!spot && room > 0.0) spot = route_grid(b).aside(at[b], passer_route, clearance, around, kMaxAsideRoute_m);
+    }
+    if (!spot) break;
+    routes.asides.push_back(route_grid(b).route(at[b], *spot, around));
+    at[b] = *spot;
+  }
+  if (side_fraction > 0.0 && routes.asides.size() == order.size()) {  // the passer round them where they stand
+    RouteObstacles round = route_obstacles(at, u, {passer});
+    round.spare_m = 0.0;
+    routes.passer = route_grid(u).route(x[u], goals_[u], round);
+  }
+  routes.asides.resize(order.size());  // (a robot with no place: an empty way, which the plan refuses)
+  return routes;
+}
+
+// The make-way plans of make_way_routes for the orders of the robots in the way — every order of up to
+// kMakeWayMaxInTheWay (sorted, then std::next_permutation), else the route's and its reverse — rung by
+// rung of the side-steps (`side_step`) or once with the whole clearance, until one is found; that plan
+// alone is certified.
 std::optional<EscapeMotion> EscapeSearch::make_way_attempt(double t, const std::vector<Vec2>& x, int passer, std::vector<int> in_the_way,
                                                            bool side_step) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto u = static_cast<std::size_t>(passer);
   std::vector<int> leave_out{passer};
   leave_out.insert(leave_out.end(), in_the_way.begin(), in_the_way.end());
-  std::vector<Vec2> passer_route = route_grid(u).route(x[u], goals_[u], route_obstacles(x, u, leave_out));
-  const auto room_for = [&](int b) { return 2.0 * radii_[static_cast<std::size_t>(b)] + 2.0 * funnel_.tau_m + params_.executive.route_cell_m; };
-  const auto routes_in_order = [&](const std::vector<int>& order, double side_fraction) {
-    MakeWayRoutes routes{passer_route, {}};
-    std::vector<Vec2> at = x;
-    for (std::size_t j = 0; j < order.size(); ++j) {
-      const auto b = static_cast<std::size_t>(order[j]);
-      const double clearance = radii_[u] + radii_[b] + 2.0 * funnel_.tau_m + params_.executive.route_cell_m;
-      const RouteObstacles around = route_obstacles(at, b, {order[j]});
-      std::optional<Vec2> spot;
-      if (side_fraction > 0.0) {
-        spot = route_grid(b).aside(at[b], passer_route, side_fraction * clearance, around, kMaxAsideRoute_m);
-      } else {
-        double room = 0.0;
-        for (std::size_t l = j + 1; l < order.size(); ++l) room += room_for(order[l]);
-        spot = route_grid(b).aside(at[b], routes.passer, clearance + room, around, kMaxAsideRoute_m);
-        if (!spot && room > 0.0) spot = route_grid(b).aside(at[b], routes.passer, clearance, around, kMaxAsideRoute_m);
-      }
-      if (!spot) break;
-      routes.asides.push_back(route_grid(b).route(at[b], *spot, around));
-      at[b] = *spot;
-    }
-    if (side_fraction > 0.0 && routes.asides.size() == order.size()) {  // the passer round them where they stand
-      RouteObstacles round = route_obstacles(at, u, {passer});
-      round.spare_m = 0.0;
-      routes.passer = route_grid(u).route(x[u], goals_[u], round);
-    }
-    return routes;
-  };
-  std::vector<double> rungs{0.0};  // (0: the places off the route by the whole clearance)
-  if (side_step) rungs.assign(std::begin(kSideStepFractions), std::end(kSideStepFractions));
-  std::vector<int> moving;
-  EscapePlan plan;
-  // The orders: every one of a few robots (sorted, then std::next_permutation), or for more the route's and
-  // its reverse.
+  const std::vector<Vec2> passer_route = route_grid(u).route(x[u], goals_[u], route_obstacles(x, u, leave_out));
   const bool every_order = in_the_way.size() <= kMakeWayMaxInTheWay;
   const std::vector<int> along_the_route = in_the_way;
-  const auto first_order = [&] {
-    in_the_way = along_the_route;
-    if (every_order) std::sort(in_the_way.begin(), in_the_way.end());
-  };
   const auto next_order = [&] {
     if (every_order) return std::next_permutation(in_the_way.begin(), in_the_way.end());
     if (in_the_way != along_the_route) return false;
     std::reverse(in_the_way.begin(), in_the_way.end());
     return true;
   };
+  std::vector<double> rungs{0.0};  // (0: the places off the route by the whole clearance)
+  if (side_step) rungs.assign(std::begin(kSideStepFractions), std::end(kSideStepFractions));
+  std::vector<int> moving;
+  EscapePlan plan;
   for (const double side_fraction : rungs) {
-    first_order();
+    in_the_way = along_the_route;
+    if (every_order) std::sort(in_the_way.begin(), in_the_way.end());
     do {
       moving.assign({passer});
       moving.insert(moving.end(), in_the_way.begin(), in_the_way.end());
-      MakeWayRoutes routes;
-      if (!passer_route.empty()) routes = routes_in_order(in_the_way, side_fraction);
-      routes.asides.resize(in_the_way.size());  // (a robot with no place: an empty way, which the plan refuses)
+      const MakeWayRoutes routes = passer_route.empty() ? MakeWayRoutes{{}, std::vector<std::vector<Vec2>>(in_the_way.size())}
+                                                        : make_way_routes(x, passer, passer_route, in_the_way, side_fraction);
       plan = plan_make_way(problem_for(x, moving), routes);
     } while (!plan.found && next_order());
     if (plan.found) break;
   }
   plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // the routes' searches too
   if (side_step) plan.status = "side-steps: " + plan.status;
-  return adopt(x, {t, moving, 0.0, 0.0, "", -1, false, "make-way"}, "make-way", plan,
-               PlanChecks::kTimeLeft);
+  return adopt(x, {t, moving, 0.0, 0.0, "", -1, false, "make-way"}, "make-way", plan, PlanChecks::kTimeLeft);
 }
 
 }  // namespace certnav

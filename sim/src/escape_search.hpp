@@ -10,6 +10,7 @@
 #include "certnav/lib/prepared_scene.hpp"
 #include "certnav/planner/escape_planner.hpp"
 #include "certnav/planner/route_blockers.hpp"
+#include "certnav/planner/route_escape.hpp"
 #include "certnav/sim/simulation.hpp"
 #include "certnav/lib/closed_loop.hpp"
 
@@ -70,6 +71,10 @@ class EscapeSearch {
   /// route by less than the clearance and the passer is routed round them (a lane with no place aside).
   std::optional<EscapeMotion> make_way_attempt(double t, const std::vector<Vec2>& x, int passer, std::vector<int> in_the_way,
                                                bool side_step = false);
+  /// The routes of one make-way order: the passer's (round the robots in the way for a side-step) and each
+  /// robot's way aside, `side_fraction` of the pair clearance off the passer's route (0: all of it).
+  MakeWayRoutes make_way_routes(const std::vector<Vec2>& x, int passer, const std::vector<Vec2>& passer_route,
+                                const std::vector<int>& order, double side_fraction);
   /// What a plan must pass besides its certificate: nothing more (the paper's calls), the simulated time
   /// the run has left (route plans), or that and the detour rule (the clusters' RRT-Connect plans).
   enum class PlanChecks { kNone, kTimeLeft, kDetours };
