@@ -65,6 +65,13 @@ void read_obstacles(JsonObjectReader& reader, Scene& scene) {
 
 }  // namespace
 
+Polygon workspace_walls(const Box& workspace) {
+  const Vec2 lo = workspace.min, hi = workspace.max, t(kWorkspaceWall_m, kWorkspaceWall_m);
+  const Vec2 a = lo - t, b = hi + t;
+  // outer counter-clockwise, the hole (the workspace itself) clockwise
+  return Polygon{{{a.x(), a.y()}, {b.x(), a.y()}, {b.x(), b.y()}, {a.x(), b.y()}}, {{{lo.x(), lo.y()}, {lo.x(), hi.y()}, {hi.x(), hi.y()}, {hi.x(), lo.y()}}}};
+}
+
 Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
   JsonObjectReader root(document, file, "");
   Scene scene;
@@ -75,11 +82,22 @@ Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
   }
   scene.name = root.has("name") ? root.string("name") : std::filesystem::path(file).stem().string();
   if (root.has("description")) scene.description = root.string("description");
-  if (root.has("workspace")) scene.workspace = root.box("workspace");
+  bool walls = false;
+  if (root.has("workspace")) {
+    JsonObjectReader w = root.object("workspace");
+    walls = w.has("walls") && w.boolean("walls");
+    scene.workspace = Box{w.point("min"), w.point("max")};
+    w.finish();
+    if (!(scene.workspace->min.x() < scene.workspace->max.x() && scene.workspace->min.y() < scene.workspace->max.y())) {
+      throw InputError(file, "workspace", "min < max in both coordinates");
+    }
+  }
   if (root.has("obstacles")) {
     JsonObjectReader obstacles = root.object("obstacles");
     read_obstacles(obstacles, scene);
   }
+  // (written out as the polygon it is: a resolved scene re-read has the same obstacles, no second frame)
+  if (walls) scene.polygons.push_back(workspace_walls(*scene.workspace));
   if (root.has("map")) {
     JsonObjectReader m = root.object("map");
     MapReference ref;

@@ -72,6 +72,24 @@ void check_robots(const Scene& scene, const World& world) {
   check_goals_reachable(scene, world);
 }
 
+OpenEdge open_workspace_edge(const World& world, double step_m) {
+  OpenEdge open;
+  const Box& w = world.workspace;
+  const Vec2 corners[] = {w.min, {w.max.x(), w.min.y()}, w.max, {w.min.x(), w.max.y()}};
+  for (int side = 0; side < 4; ++side) {
+    const Vec2 a = corners[side], b = corners[(side + 1) % 4];
+    const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step_m)));
+    const double piece = (b - a).norm() / samples;
+    for (int k = 0; k < samples; ++k) {
+      const Vec2 p = a + ((k + 0.5) / samples) * (b - a);
+      if (world.geometry.contains(p)) continue;
+      if (open.length_m == 0.0) open.example = p;
+      open.length_m += piece;
+    }
+  }
+  return open;
+}
+
 World build_world(const Scene& scene, const MapLimits& limits, const WarningSink& warn) {
   std::optional<MapObstacles> map_obstacles;
   std::optional<RosMapHeader> header;
@@ -97,6 +115,16 @@ World build_world(const Scene& scene, const MapLimits& limits, const WarningSink
   World world{workspace, ObstacleGeometry(scene.polygons, scene.circles, std::move(map_obstacles)), header, {}};
   if (header) world.warnings = header->warnings;
   check_robots(scene, world);
+  // Said, not recorded (world.warnings): a run's outputs keep the bytes they had before the check existed.
+  if (warn && !scene.map) {
+    if (const OpenEdge open = open_workspace_edge(world, kOpenEdgeStep_m); open.length_m > 0.0) {
+      warn(fmt::format("{}: the free space reaches the workspace's edge along {:.3g} m (e.g. at ({:.4g}, {:.4g})); the field keeps "
+                       "the robots off the obstacles, not off the workspace's edges, so a robot pushed there leaves the workspace "
+                       "(the run reports it, check fails it): give the edges walls (\"workspace\": {{..., \"walls\": true}}) or "
+                       "obstacles",
+                       scene.file.empty() ? scene.name : scene.file, open.length_m, open.example.x(), open.example.y()));
+    }
+  }
   return world;
 }
 

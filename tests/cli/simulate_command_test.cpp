@@ -153,6 +153,8 @@ TEST(SimulateCommand, ARobotPushedOutOfTheWorkspaceIsReportedAndCheckFailsTheRun
     "robots": [{"radius_m": 0.2, "start": [1, 2.05], "goal": [9, 2.05]}, {"radius_m": 0.2, "start": [9, 1.95], "goal": [1, 1.95]}]})");
   const auto run = run_certnav({"simulate", scene.string(), "--method", "field", "--out", (dir / "run").string()});
   EXPECT_NE(run.output.find("leaves the workspace"), std::string::npos) << run.output;
+  // said before the run: the free space reaches the workspace's edge, and how to give it walls
+  EXPECT_NE(run.output.find("the free space reaches the workspace's edge"), std::string::npos) << run.output;
   std::vector<int> left;
   std::istringstream events(read_text(dir / "run" / "events.jsonl"));
   for (std::string line; std::getline(events, line);) {
@@ -172,6 +174,38 @@ TEST(SimulateCommand, ARobotPushedOutOfTheWorkspaceIsReportedAndCheckFailsTheRun
     workspace_fails = workspace_fails || (line.rfind("workspace ", 0) == 0 && line.find("FAILS") != std::string::npos);
   }
   EXPECT_TRUE(workspace_fails) << check.output;
+}
+
+TEST(SimulateCommand, WorkspaceWallsKeepTheRobotsInsideTheBox) {
+  // The band above with "walls": true: a frame outside the box becomes an obstacle, whose barriers the
+  // field sees. The same head-on robots now stop in the band (a deadlock of the field), inside the box.
+  TempDir dir;
+  const auto scene = dir.write("band.json", R"({"format": "certnav-scene/1", "name": "band",
+    "workspace": {"min": [0, 1.6], "max": [10, 2.4], "walls": true},
+    "obstacles": {"polygons": [], "circles": [{"center": [5, 5], "radius_m": 0.5}]},
+    "robots": [{"radius_m": 0.2, "start": [1, 2.05], "goal": [9, 2.05]}, {"radius_m": 0.2, "start": [9, 1.95], "goal": [1, 1.95]}]})");
+  const auto run = run_certnav({"simulate", scene.string(), "--method", "field", "--out", (dir / "run").string()});
+  EXPECT_EQ(run.output.find("the free space reaches the workspace's edge"), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("leaves the workspace"), std::string::npos) << run.output;
+  EXPECT_EQ(read_text(dir / "run" / "events.jsonl").find("left_workspace"), std::string::npos);
+  // the walls are written out as the polygon they are (a resolved scene re-read has no second frame)
+  const nlohmann::json resolved = read_json(dir / "run" / "scene.resolved.json");
+  ASSERT_EQ(resolved["obstacles"]["polygons"].size(), 1U);
+  EXPECT_EQ(resolved["obstacles"]["polygons"][0]["holes"].size(), 1U);
+  EXPECT_FALSE(resolved["workspace"].contains("walls"));
+  const auto check = run_certnav({"check", (dir / "run").string(), "--rerun"});
+  bool workspace_holds = false;
+  std::istringstream lines(check.output);
+  for (std::string line; std::getline(lines, line);) {
+    workspace_holds = workspace_holds || (line.rfind("workspace ", 0) == 0 && line.find("holds") != std::string::npos);
+  }
+  EXPECT_TRUE(workspace_holds) << check.output;
+  EXPECT_NE(check.output.find("0 claims fail, 0 not checked"), std::string::npos) << check.output;  // (a deadlock: exit 1)
+  // "walls" must be true or false
+  const auto bad = dir.write("bad.json", R"({"workspace": {"min": [0, 0], "max": [4, 4], "walls": "yes"}})");
+  const auto refused = run_certnav({"scene", "check", bad.string()});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.output.find("workspace.walls"), std::string::npos) << refused.output;
 }
 
 TEST(CheckCommand, FailsWhenTheSummaryOverstatesTheClearance) {

@@ -40,6 +40,11 @@ struct Scene {
   Parameters parameters;
 };
 
+/// \brief The walls a scene's `"workspace": {..., "walls": true}` adds: a frame of kWorkspaceWall_m
+/// outside the box, so that the field's barriers keep the robots inside it (they see only obstacles).
+constexpr double kWorkspaceWall_m = 0.2;
+Polygon workspace_walls(const Box& workspace);
+
 /// \brief Reads and checks a scene JSON file (exit code 2 material on any problem).
 Scene load_scene(const std::string& path);
 

@@ -31,8 +31,19 @@ struct World {
 using WarningSink = std::function<void(const std::string&)>;
 
 /// \brief Imports and checks; InputError on any violated assumption (naming the robot field).
-/// The warnings are also kept in World::warnings.
+/// The map's warnings are also kept in World::warnings; a polygon scene whose free space reaches the
+/// workspace's edge (open_workspace_edge) is warned about through `warn` only.
 World build_world(const Scene& scene, const MapLimits& limits = {}, const WarningSink& warn = {});
+
+/// \brief Where the free space reaches the workspace box's edge: the length of the edge outside every
+/// obstacle (sampled every step_m) and one such point. The field's barriers keep the robots off the
+/// obstacles only (DESIGN §1), so a robot pushed there leaves the workspace.
+struct OpenEdge {
+  double length_m = 0.0;
+  Vec2 example{0.0, 0.0};
+};
+OpenEdge open_workspace_edge(const World& world, double step_m);
+constexpr double kOpenEdgeStep_m = 0.05;
 
 /// \brief The robot checks alone (used again by `certnav scene sample`).
 void check_robots(const Scene& scene, const World& world);
