@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 namespace certnav {
@@ -72,13 +74,16 @@ void check_robots(const Scene& scene, const World& world) {
   check_goals_reachable(scene, world);
 }
 
+constexpr double kMaxEdgeSamples = 20000.0;
+
 OpenEdge open_workspace_edge(const World& world, double step_m) {
   OpenEdge open;
   const Box& w = world.workspace;
   const Vec2 corners[] = {w.min, {w.max.x(), w.min.y()}, w.max, {w.min.x(), w.max.y()}};
   for (int side = 0; side < 4; ++side) {
     const Vec2 a = corners[side], b = corners[(side + 1) % 4];
-    const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step_m)));
+    // (at most kMaxEdgeSamples a side: a kilometre-wide workspace is sampled coarser, not for minutes)
+    const int samples = static_cast<int>(std::clamp(std::ceil((b - a).norm() / step_m), 1.0, kMaxEdgeSamples));
     const double piece = (b - a).norm() / samples;
     for (int k = 0; k < samples; ++k) {
       const Vec2 p = a + ((k + 0.5) / samples) * (b - a);
