@@ -65,6 +65,30 @@ std::optional<std::vector<Vec2>> short_of_the_barriers(const EscapeProblem& sing
   return std::nullopt;
 }
 
+enum class Ending { kBack, kAside, kShortOfTheBarriers };
+
+// The robots in the way of a make-way plan (p.moving[1], …) back from where they stepped to (`at`, `joint`:
+// every robot's place and the moving robots' configuration after the passer's way), the last first, along
+// the ways they went (`aways`, straightened) reversed: all the way, or (`short_of`) only as far as no
+// barrier acts on each; appended to `path`. False when a way back cannot be followed.
+bool bring_back(const EscapeProblem& p, const std::vector<std::vector<Vec2>>& aways, bool short_of, std::vector<Vec2> at,
+                std::vector<Vec2> joint, detail::JointPath& path) {
+  for (std::size_t j = p.moving.size() - 1; j >= 1; --j) {
+    const auto ib = static_cast<std::size_t>(p.moving[j]);
+    const std::vector<Vec2>& away = aways[j - 1];
+    const EscapeProblem single = alone(p, p.moving[j], at, p.positions[ib]);
+    auto way_back = straighten(single, std::vector<Vec2>(away.rbegin(), away.rend()));
+    if (way_back && short_of) way_back = short_of_the_barriers(single, *way_back);
+    if (!way_back) return false;
+    for (std::size_t k = 1; k < way_back->size(); ++k) {
+      joint[j] = (*way_back)[k];
+      path.push_back(joint);
+    }
+    at[ib] = way_back->back();
+  }
+  return true;
+}
+
 EscapePlan finished(EscapePlan plan, const std::chrono::steady_clock::time_point& t0, std::string status) {
   plan.status = std::move(status);
   plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -132,39 +156,19 @@ EscapePlan plan_make_way(const EscapeProblem& p, const MakeWayRoutes& routes) {
     plan.path.push_back(joint);
   }
   at[iu] = past->back();
-  // 3. each back the way it went, the last first, u at the end of its way — unless the robots back where
+  // 3. the robots in the way back, the last first (u at the end of its way) — unless the robots back where
   //    they stood are not an end the field can take over from (a knot of robots inside each other's
   //    barriers): then they stay where they stepped to; or else (they stood against a wall and stepped to
   //    the other, in a lane with no place aside) each comes back only as far as no barrier acts on it.
+  const auto accepted = [&](const detail::JointPath& path) { return detail::exact_end_accepted(p, path.back(), path.front()); };
   const detail::JointPath aside = plan.path;
-  const std::vector<Vec2> at_aside = at, joint_aside = joint;
-  enum class Ending { kBack, kAside, kShortOfTheBarriers };
-  const auto come_back = [&](bool short_of) {
-    for (std::size_t j = p.moving.size() - 1; j >= 1; --j) {
-      const int b = p.moving[j];
-      const auto ib = static_cast<std::size_t>(b);
-      const std::vector<Vec2>& away = aways[j - 1];
-      const EscapeProblem single = alone(p, b, at, p.positions[ib]);
-      auto way_back = straighten(single, std::vector<Vec2>(away.rbegin(), away.rend()));
-      if (way_back && short_of) way_back = short_of_the_barriers(single, *way_back);
-      if (!way_back) return false;
-      for (std::size_t k = 1; k < way_back->size(); ++k) {
-        joint[j] = (*way_back)[k];
-        plan.path.push_back(joint);
-      }
-      at[ib] = way_back->back();
-    }
-    return detail::exact_end_accepted(p, plan.path.back(), plan.path.front());
-  };
   Ending ending = Ending::kBack;
-  if (!come_back(false)) {
+  if (!(bring_back(p, aways, false, at, joint, plan.path) && accepted(plan.path))) {
     ending = Ending::kAside;
     plan.path = aside;
-    if (!detail::exact_end_accepted(p, plan.path.back(), plan.path.front())) {
+    if (!accepted(plan.path)) {
       ending = Ending::kShortOfTheBarriers;
-      at = at_aside;
-      joint = joint_aside;
-      if (!come_back(true)) {
+      if (!(bring_back(p, aways, true, at, joint, plan.path) && accepted(plan.path))) {
         plan.path.clear();
         return finished(plan, t0, "the make-way plan's end is not one the field can take over from, with the robots in the way back or aside");
       }
