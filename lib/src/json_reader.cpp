@@ -191,13 +191,12 @@ Ring JsonObjectReader::ring(const std::string& key) {
   return ring;
 }
 
-Box JsonObjectReader::box(const std::string& key) {
-  JsonObjectReader reader = object(key);
-  Box b{reader.point("min"), reader.point("max")};
-  reader.finish();
-  if (!(b.min.x() < b.max.x() && b.min.y() < b.max.y())) {
-    throw InputError(file_, field(key), "min < max in both coordinates");
-  }
+Box JsonObjectReader::box(const std::string& key) { return object(key).as_box(); }
+
+Box JsonObjectReader::as_box() {
+  const Box b{point("min"), point("max")};
+  finish();
+  if (!(b.min.x() < b.max.x() && b.min.y() < b.max.y())) throw InputError(file_, path_, "min < max in both coordinates");
   return b;
 }
 

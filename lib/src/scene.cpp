@@ -86,11 +86,7 @@ Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
   if (root.has("workspace")) {
     JsonObjectReader w = root.object("workspace");
     walls = w.has("walls") && w.boolean("walls");
-    scene.workspace = Box{w.point("min"), w.point("max")};
-    w.finish();
-    if (!(scene.workspace->min.x() < scene.workspace->max.x() && scene.workspace->min.y() < scene.workspace->max.y())) {
-      throw InputError(file, "workspace", "min < max in both coordinates");
-    }
+    scene.workspace = w.as_box();
   }
   if (root.has("obstacles")) {
     JsonObjectReader obstacles = root.object("obstacles");

@@ -60,6 +60,9 @@ class JsonObjectReader {
   Ring ring(const std::string& key);
   /// \brief A box given as {"min": [x, y], "max": [x, y]} with min < max componentwise.
   Box box(const std::string& key);
+  /// \brief This object as such a box: its "min" and "max", then finish() (so the caller reads any other
+  /// member it allows first).
+  Box as_box();
   /// \brief A nested object.
   JsonObjectReader object(const std::string& key);
   /// \brief A nested array (checked to be one); elements are read with element_path().
