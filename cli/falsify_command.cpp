@@ -148,7 +148,7 @@ class ChildRuns {
     if ((code != 0 && code != 1 && code != 3) || !fs::exists(dir / run_files::kManifest)) {
       throw std::runtime_error(fmt::format("falsify: {} did not complete (exit {}); see {}.log", run_name(k), code, dir.string()));
     }
-    MarginReading r = read_margin(parse_json_file((dir / run_files::kSummary).string()), objective_);
+    MarginReading r = read_run_margin(dir, objective_);
     if (!r.admissible && !(o_.stress > 1.0)) {  // by construction impossible: a violation must never come from such an input
       throw std::logic_error(fmt::format("falsify: {} broke the disturbance bound although A <= lambda", run_name(k)));
     }
@@ -190,6 +190,7 @@ nlohmann::json history_line(std::size_t k, const SearchPoint& p) {
           {"violation", p.reading.violation},
           {"admissible", p.reading.admissible},
           {"status", p.reading.status},
+          {"left_workspace", p.reading.workspace_exits},
           {"scene", "scenes/" + run_name(k) + ".json"}};
 }
 
@@ -213,13 +214,20 @@ std::string search_label(const FalsifyOptions& o, const Scene& base) {
   return label;
 }
 
+// ", N robot(s) left the workspace" when the worst run's were found outside the box, else nothing.
+std::string exits_text(const MarginReading& reading) {
+  if (reading.workspace_exits == 0) return {};
+  return fmt::format(", {} robot{} left the workspace", reading.workspace_exits, reading.workspace_exits == 1 ? "" : "s");
+}
+
 std::string verdict_line(const FalsifySearchResult& r, const FalsifyOptions& o, const Scene& base) {
   const SearchPoint& w = r.history[r.worst];
   const std::string label = search_label(o, base);
   const std::string worst = (fs::path(o.out) / "worst").string();
   if (r.first_violation) {
-    return fmt::format("{}violation found after {} of {} runs: the monitors flagged run {} ({}, {} margin {:.6g}); worst case in {}",
-                       label, *r.first_violation + 1, o.budget, r.worst, w.reading.status, o.objective, w.reading.margin, worst);
+    return fmt::format("{}violation found after {} of {} runs: the monitors flagged run {} ({}, {} margin {:.6g}{}); worst case in {}",
+                       label, *r.first_violation + 1, o.budget, r.worst, w.reading.status, o.objective, w.reading.margin,
+                       exits_text(w.reading), worst);
   }
   const std::string bound = std::isfinite(w.reading.between_steps_bound)
                                 ? fmt::format(", its clearance bound between steps {:.6g}", w.reading.between_steps_bound)
@@ -250,7 +258,8 @@ nlohmann::json falsify_summary(const FalsifySearchResult& r, const FalsifyOption
           {"violation", r.first_violation.has_value()},
           {"first_violation_run", r.first_violation ? nlohmann::json(*r.first_violation) : nlohmann::json(nullptr)},
           {"worst", {{"run", r.worst}, {"margin", number_or_null(w.reading.margin)},
-                     {"between_steps_bound", number_or_null(w.reading.between_steps_bound)}, {"status", w.reading.status}, {"dir", "worst"}}},
+                     {"between_steps_bound", number_or_null(w.reading.between_steps_bound)}, {"status", w.reading.status},
+                     {"left_workspace", w.reading.workspace_exits}, {"dir", "worst"}}},
           {"verdict", r.first_violation ? "violation found" : "no violation"},
           {"wall_time_s", wall_s}};
 }
@@ -294,8 +303,8 @@ int run_falsify(const FalsifyOptions& o) {
   const auto listen = [&](const std::vector<SearchPoint>& history, std::size_t first_new) {
     write_file_atomically(out / "runs.jsonl", history_text(history));
     for (std::size_t k = first_new; k < history.size(); ++k) {
-      progress(fmt::format("run {}/{} ({}): {} margin {:.6g}{}", k + 1, o.budget, phase_name(history[k].phase), o.objective,
-                           history[k].reading.margin, history[k].reading.violation ? " VIOLATION" : ""));
+      progress(fmt::format("run {}/{} ({}): {} margin {:.6g}{}{}", k + 1, o.budget, phase_name(history[k].phase), o.objective,
+                           history[k].reading.margin, exits_text(history[k].reading), history[k].reading.violation ? " VIOLATION" : ""));
     }
   };
   const FalsifySearchResult result =

@@ -3,6 +3,7 @@
 
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
 
 #include <fmt/format.h>
 
@@ -79,6 +80,17 @@ MarginReading read_margin(const nlohmann::json& summary, FalsifyObjective object
       r.margin = margin_field(summary, f::kLyapunovMaxExcess, -1.0);
       r.violation = count_field(summary, f::kLyapunovViolations) > 0 || r.margin < 0.0;
       break;
+  }
+  return r;
+}
+
+MarginReading read_run_margin(const std::filesystem::path& run_dir, FalsifyObjective objective) {
+  MarginReading r = read_margin(parse_json_file((run_dir / run_files::kSummary).string()), objective);
+  if (objective == FalsifyObjective::kClearance) {
+    const std::vector<MonitorEvent> events = read_events(run_dir / run_files::kEvents);
+    r.workspace_exits = static_cast<std::size_t>(
+        std::count_if(events.begin(), events.end(), [](const MonitorEvent& e) { return e.type == EventType::kLeftWorkspace; }));
+    r.violation = r.violation || r.workspace_exits > 0;
   }
   return r;
 }

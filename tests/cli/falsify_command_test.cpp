@@ -68,20 +68,40 @@ TEST(FalsifyCommand, FindsACollisionCourseWhenLambdaExceedsWhatTheGainsTolerate)
   EXPECT_EQ(worst.at("disturbance_violations").get<long>(), 0);  // the input was admissible: the law failed
 }
 
-TEST(FalsifyCommand, FindsARareRunawayJustAboveTheToleratedLambdaSoonerThanRandomSearch) {
-  // λ = 16 (k_v = 10): two robots run away only under pushes near full strength in some directions (about
-  // one random draw in ten); the extremal half of the exploration puts its pushes there
+TEST(FalsifyCommand, FindsARobotPushedOutOfTheOpenWorkspaceSoonerThanRandomSearchAndNoneWhenItHasWalls) {
+  // λ = 9.5 < k_v = 10, admissible: the field does not see Scene 1's box (no walls), and a push near full
+  // strength in some directions carries a robot across its edge, which check's workspace claim fails. The
+  // extremal half of the exploration puts its pushes there; uniform random search finds none in 20 runs.
   TempDir dir;
-  const std::vector<std::string> args{"--robots", "2", "--method", "field", "--lambda", "16", "--harmonics", "0",
+  const std::vector<std::string> args{"--robots", "2", "--method", "field", "--lambda", "9.5", "--harmonics", "0",
                                       "--budget-runs", "20", "--timeout", "60", "--seed", "1"};
   const RunResult r = falsify((dir.path() / "f").string(), args);
   EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("left the workspace"), std::string::npos) << r.output;
   expect_all_admissible(dir.path() / "f");
+  const nlohmann::json s = read_json(dir.path() / "f" / "falsify.json");
+  EXPECT_GT(s.at("worst").at("left_workspace").get<int>(), 0);
+  EXPECT_GT(s.at("worst").at("margin").get<double>(), 0.0);  // no collision: the exit alone is the violation
+  EXPECT_NE(read_text(dir.path() / "f" / "worst" / "events.jsonl").find("left_workspace"), std::string::npos);
+  const RunResult check = run_certnav({"check", (dir.path() / "f" / "worst").string()});
+  EXPECT_EQ(check.exit_code, 1) << check.output;
+  EXPECT_NE(check.output.find("workspace"), std::string::npos) << check.output;
   std::vector<std::string> random = args;
   random.insert(random.end(), {"--search", "random"});
   falsify((dir.path() / "r").string(), random);
   EXPECT_LE(runs_to_violation(dir.path() / "f"), 20U);
   EXPECT_LT(runs_to_violation(dir.path() / "f"), runs_to_violation(dir.path() / "r"));
+
+  // the same search on Scene 1 with walls round its box: the barriers keep every robot inside
+  nlohmann::json walled = read_json(kFalsifyScene);
+  walled["workspace"]["walls"] = true;
+  write_json(dir.path() / "walled.json", walled);
+  std::vector<std::string> on_walled{"-q", "falsify", (dir.path() / "walled.json").string(), "--out", (dir.path() / "w").string()};
+  on_walled.insert(on_walled.end(), args.begin(), args.end());
+  const RunResult w = run_certnav(on_walled);
+  EXPECT_EQ(w.exit_code, 0) << w.output;
+  EXPECT_NE(w.output.find("no violation in 20 runs"), std::string::npos) << w.output;
+  EXPECT_EQ(read_json(dir.path() / "w" / "falsify.json").at("worst").at("left_workspace"), 0);
 }
 
 TEST(FalsifyCommand, StressModeIsLabelledAndBreaksTheAssumptionItDeclares) {

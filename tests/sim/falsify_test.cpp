@@ -5,10 +5,12 @@
 #include "certnav/lib/json_reader.hpp"
 #include "certnav/lib/parameters.hpp"
 #include "certnav/sim/falsify.hpp"
+#include "test_utilities/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <random>
 
 namespace certnav {
@@ -255,6 +257,41 @@ TEST(FalsifyMargins, ReadTheSummaryOfEachObjective) {
   EXPECT_EQ(read_margin(s, FalsifyObjective::kClearance).margin, 0.1);
   EXPECT_EQ(read_margin(s, FalsifyObjective::kClearance).between_steps_bound, 0.15);
   EXPECT_FALSE(read_margin(s, FalsifyObjective::kLyapunov).admissible);
+}
+
+// A run whose robot left the workspace box is a clearance violation at any margin (check fails its workspace
+// claim); the other objectives do not read the event.
+TEST(FalsifyMargins, ARobotLeavingTheWorkspaceIsAClearanceViolationWhateverTheMargin) {
+  test::TempDir dir;
+  std::ofstream(dir.path() / "summary.json") << nlohmann::json{{"status", "timeout"},
+                                                               {"disturbance_violations", 0},
+                                                               {"min_clearance_obstacle_m", 0.2},
+                                                               {"min_clearance_robot_m", 0.1},
+                                                               {"safety_violations", 0},
+                                                               {"min_funnel_margin", nullptr},
+                                                               {"funnel_violations", 0},
+                                                               {"lyapunov_max_excess", -0.3},
+                                                               {"lyapunov_violations", 0}}
+                                                    .dump();
+  const auto write_events = [&](const std::string& lines) { std::ofstream(dir.path() / "events.jsonl") << lines; };
+  const std::string arrival = R"({"detail":"","robots":[1],"size":0.0,"t":2.0,"type":"arrival"})"
+                              "\n";
+  write_events(arrival);
+  MarginReading r = read_run_margin(dir.path(), FalsifyObjective::kClearance);
+  EXPECT_FALSE(r.violation);
+  EXPECT_EQ(r.workspace_exits, 0U);
+  EXPECT_EQ(r.margin, 0.1);
+  write_events(arrival + R"({"detail":"robot 0 leaves","robots":[0],"size":0.0,"t":3.0,"type":"left_workspace"})"
+                         "\n"
+                         R"({"detail":"robot 1 leaves","robots":[1],"size":0.0,"t":4.0,"type":"left_workspace"})"
+                         "\n");
+  r = read_run_margin(dir.path(), FalsifyObjective::kClearance);
+  EXPECT_TRUE(r.violation);
+  EXPECT_EQ(r.workspace_exits, 2U);
+  EXPECT_EQ(r.margin, 0.1);  // the margin is still the rows' clearance
+  EXPECT_TRUE(worse(r, read_margin(nlohmann::json::parse(test::read_text(dir.path() / "summary.json")), FalsifyObjective::kClearance)));
+  EXPECT_FALSE(read_run_margin(dir.path(), FalsifyObjective::kLyapunov).violation);
+  EXPECT_EQ(read_run_margin(dir.path(), FalsifyObjective::kLyapunov).workspace_exits, 0U);
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 #pragma once
 // Falsification (`certnav falsify`): a search over admissible disturbances for the one that minimises a
 // margin of the run — the smallest exact clearance at the trace rows, the smallest funnel margin ρ − max_ℓ|e_ℓ| or the
-// Lyapunov slack −max(ΔV − ∫B − tol) — where a negative margin is a violation the monitors flag.
+// Lyapunov slack −max(ΔV − ∫B − tol) — where a negative margin is a violation the monitors flag. For the
+// clearance objective a robot leaving the workspace box (event left_workspace) is a violation too: the field
+// does not see the box, and `certnav check` fails such a run's workspace claim.
 //
 // The search space (FalsifySpace): z ∈ R^P, P = N(2 + 4H), sets for robot i the coefficients of the
 // "harmonic" disturbance (lib/disturbance.hpp) f_i = ‖v_i‖ sat_A(c_i + Σ_{k=1..H} a_ik cos(kωt) + b_ik sin(kωt)),
@@ -30,6 +32,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -53,6 +56,9 @@ struct MarginReading {
   /// clearance objective only: the safety monitor's smallest lower bound between steps (+inf when none was
   /// proven or monitored); reported beside the margin, not minimised
   double between_steps_bound = std::numeric_limits<double>::infinity();
+  /// clearance objective only: the robots whose disc left the workspace box (left_workspace events, one per
+  /// robot); any is a violation, whatever the margin
+  std::size_t workspace_exits = 0;
 };
 
 /// \brief The order of the worst case: a flagged violation before none, then the smaller margin. (A flagged run
@@ -64,6 +70,9 @@ struct MarginReading {
 
 /// \brief Reads a run's summary.json (DESIGN §5) for `objective`.
 [[nodiscard]] MarginReading read_margin(const nlohmann::json& summary, FalsifyObjective objective);
+/// \brief The reading of a run directory: its summary.json (read_margin) and, for the clearance objective, the
+/// left_workspace events of its events.jsonl.
+[[nodiscard]] MarginReading read_run_margin(const std::filesystem::path& run_dir, FalsifyObjective objective);
 
 /// \brief A run of consecutive coordinates of z that exploration scales together onto the surface of the box
 /// (FalsifySearchOptions::blocks): its largest |coordinate| becomes `reach`.
