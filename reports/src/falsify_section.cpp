@@ -29,6 +29,7 @@ struct FalsifyRun {
   bool violation = false;
   bool admissible = true;
   std::string status;
+  std::size_t workspace_exits = 0;  ///< robots pushed out of the workspace box (a clearance violation)
   std::string scene;
 };
 
@@ -71,6 +72,7 @@ std::vector<FalsifyRun> read_history(const fs::path& file) {
     run.violation = r.boolean("violation");
     run.admissible = r.boolean("admissible");
     run.status = r.string("status");
+    run.workspace_exits = r.has("left_workspace") ? count(r, "left_workspace") : 0;  // absent before exits were counted
     run.scene = r.string("scene");
     runs.push_back(std::move(run));
   }
@@ -128,7 +130,10 @@ std::string verdict_sentence(const Falsification& f) {
   if (f.first_violation) {
     const FalsifyRun& v = f.history[*f.first_violation];
     const std::string how = v.margin < 0.0 ? fmt::format("{} margin {} &lt; 0", html(f.objective), margin_text(v.margin))
-                                           : fmt::format("the monitors flagged it although its {} margin, {}, is not below 0 (a margin "
+                            : v.workspace_exits > 0
+                                ? fmt::format("{} robot{} pushed out of the workspace box (its {} margin {})", v.workspace_exits,
+                                              v.workspace_exits == 1 ? " was" : "s were", html(f.objective), margin_text(v.margin))
+                                : fmt::format("the monitors flagged it although its {} margin, {}, is not below 0 (a margin "
                                                          "they watch, e.g. a barrier margin d<sub>ij</sub>, reached zero first)",
                                                          html(f.objective), margin_text(v.margin));
     return fmt::format("Violation found at run {}: {} (status {}).", v.index, how, html(v.status));
@@ -250,7 +255,8 @@ std::string worst_table(const Falsification& f) {
     out += fmt::format("<tr><td>{}{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td><code>{}</code></td></tr>\n", r.index,
                        r.index == f.worst ? " (worst/)" : "", html(r.phase), std::isfinite(r.margin) ? fmt::format("{:.4g}", r.margin) : "–",
                        r.violation ? verdict_badge(false, "", "violation") : "no", r.admissible ? "yes" : verdict_badge(false, "", "no"),
-                       html(r.status), html(r.scene));
+                       html(r.status) + (r.workspace_exits > 0 ? fmt::format(", {} left the workspace", r.workspace_exits) : ""),
+                       html(r.scene));
   }
   return out + "</table>\n";
 }

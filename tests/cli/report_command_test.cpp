@@ -220,6 +220,13 @@ TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
   EXPECT_NE(red.find("STRESS, outside the certified setting (the law's funnel 50 × the certified one)"), std::string::npos);
   EXPECT_NE(red.find("a law tracking in a funnel 50 &times; wider than the certified one"), std::string::npos);
   EXPECT_NE(red.find(R"(<div class="verdict bad" id="verdict">)"), std::string::npos);
+  // a flagged run at a positive margin whose robot was pushed out of the workspace box says so
+  replace_line(dir.path() / "v" / "runs.jsonl", 2,
+               R"({"run":1,"phase":"explore","z":[],"margin":0.01,"violation":true,"admissible":true,"status":"timeout","left_workspace":1,"scene":"scenes/run-0001.json"})");
+  ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "v").string(), "--out", (dir.path() / "xr").string()}).exit_code, 0);
+  const std::string exit = read_text(dir.path() / "xr" / "index.html");
+  EXPECT_NE(exit.find("Violation found at run 1: 1 robot was pushed out of the workspace box (its clearance margin 0.01)"), std::string::npos);
+  EXPECT_NE(exit.find("timeout, 1 left the workspace"), std::string::npos);
 
   // A malformed line of runs.jsonl: exit 2 naming the file and line, and no report left behind.
   replace_line(f / "runs.jsonl", 3, R"({"run": 2, "phase": "explore", "margin": )");
