@@ -53,8 +53,9 @@ TEST(FalsifyCommand, FindsThePrintedLawsLyapunovViolation) {
   EXPECT_NE(check.output.find("summary.lyapunov"), std::string::npos) << check.output;
 }
 
-TEST(FalsifyCommand, FindsACollisionCourseWhenLambdaExceedsWhatTheGainsTolerate) {
-  // λ = 25 > k_v = 10: ė_v = −k_v e_v + f can grow; a constant push drives robots into each other
+TEST(FalsifyCommand, FindsARunawayTheMonitorsCannotProveSafeWhenLambdaExceedsWhatTheGainsTolerate) {
+  // λ = 25 > k_v = 10: ė_v = −k_v e_v + f grows under a constant push along the velocity; on the open Scene 1
+  // a robot so pushed leaves the box and runs away until the safety monitor can no longer prove a clearance
   TempDir dir;
   const RunResult r = falsify((dir.path() / "f").string(), {"--robots", "4", "--method", "field", "--lambda", "25", "--harmonics", "0",
                                                              "--budget-runs", "12", "--timeout", "60"});
