@@ -328,7 +328,7 @@ Runner add_falsify_command(CLI::App& app) {
   cmd->add_option("--method", o->method, "field or hybrid")->capture_default_str()->check(CLI::IsMember({"field", "hybrid"}));
   cmd->add_option("--law", o->law, "corrected or printed (the paper's eq. 3)")->capture_default_str()->check(CLI::IsMember({"corrected", "printed"}));
   cmd->add_option("--robots", o->robots, "Use the scene's first N robots (default: all)")->check(at_least_one());
-  cmd->add_option("--objective", o->objective, "clearance (min exact clearance), funnel (min rho - |e|) or lyapunov (the slack)")
+  cmd->add_option("--objective", o->objective, "clearance (min exact clearance; a robot leaving the workspace is a violation), funnel (min rho - |e|) or lyapunov (the slack)")
       ->capture_default_str()
       ->check(CLI::IsMember({"clearance", "funnel", "lyapunov"}));
   cmd->add_option("--budget-runs", o->budget, "Simulations in all, numeric differentiation included")->capture_default_str()->check(at_least_one());

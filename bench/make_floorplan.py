@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""Procedural floor plans as ROS maps (PGM + YAML) and their robot-less scenes, for measuring certnav on
+maps it was never tuned on.
+
+Two layouts, each drawn from its seed alone (random.Random(seed), so the same seed gives the same bytes):
+- office: a corridor (1.4-2.4 m wide) across the floor with rooms 3-6 m wide on both sides, each with one
+  door (0.8-1.2 m) at a random place in its corridor wall, and up to two desks;
+- warehouse: a hall with rows of shelves (0.6-1 m deep, aisles 1.2-2 m), a cross aisle through every row
+  and a few pillars.
+Both get what real scans have: walls 0.15-0.2 m thick, isolated occupied pixels near the walls, a band of
+unknown (205) round the building, and every third seed the image stored negated (negate: 1). 0.05 m per
+pixel, 36 m x 22 m inside the unknown band.
+
+Usage: python3 bench/make_floorplan.py office|warehouse SEED OUT_DIR
+writes OUT_DIR/NAME.pgm, NAME.yaml and NAME.json (the scene, no robots: add them with
+`certnav scene sample NAME.json --robots N --seed S`), NAME = KIND-SEED.
+"""
+import json
+import os
+import random
+import sys
+
+RESOLUTION_M = 0.05
+WIDTH_M, HEIGHT_M = 36.0, 22.0
+FREE, OCCUPIED, UNKNOWN = 254, 0, 205
+
+
+class Grid:
+    """The image, row 0 at the top (PGM order), drawn in metres from the bottom-left corner."""
+
+    def __init__(self):
+        self.nx, self.ny = int(WIDTH_M / RESOLUTION_M), int(HEIGHT_M / RESOLUTION_M)
+        self.rows = [[FREE] * self.nx for _ in range(self.ny)]
+
+    def fill(self, x0, y0, x1, y1, value=OCCUPIED):
+        for j in range(max(0, int(y0 / RESOLUTION_M)), min(self.ny, int(y1 / RESOLUTION_M))):
+            row = self.rows[self.ny - 1 - j]
+            for i in range(max(0, int(x0 / RESOLUTION_M)), min(self.nx, int(x1 / RESOLUTION_M))):
+                row[i] = value
+
+    def outer_walls(self, t):
+        self.fill(0, 0, WIDTH_M, t)
+        self.fill(0, HEIGHT_M - t, WIDTH_M, HEIGHT_M)
+        self.fill(0, 0, t, HEIGHT_M)
+        self.fill(WIDTH_M - t, 0, WIDTH_M, HEIGHT_M)
+
+
+def office(rng, grid, t):
+    grid.outer_walls(t)
+    y0 = 9.0 + rng.uniform(-1.5, 1.5)
+    y1 = y0 + rng.uniform(1.4, 2.4)  # the corridor between y0 and y1
+    grid.fill(0, y0 - t, WIDTH_M, y0)
+    grid.fill(0, y1, WIDTH_M, y1 + t)
+    for below in (True, False):
+        x = t
+        while x < WIDTH_M - 3.0:
+            w = rng.uniform(3.0, 6.0)
+            if x + w > WIDTH_M - t - 2.0:
+                w = WIDTH_M - t - x
+            if below:
+                grid.fill(x + w, t, x + w + t, y0 - t)
+            else:
+                grid.fill(x + w, y1 + t, x + w + t, HEIGHT_M - t)
+            door = rng.uniform(0.8, 1.2)
+            door_x = rng.uniform(x + 0.4, x + w - door - 0.4)
+            if below:
+                grid.fill(door_x, y0 - t, door_x + door, y0, FREE)
+            else:
+                grid.fill(door_x, y1, door_x + door, y1 + t, FREE)
+            for _ in range(rng.randint(0, 2)):  # desks, not in front of the door
+                dw, dh = rng.uniform(0.6, 1.6), rng.uniform(0.5, 1.0)
+                dx = rng.uniform(x + 0.5, x + w - dw - 0.3)
+                dy = rng.uniform(t + 0.5, y0 - t - dh - 1.4) if below else rng.uniform(y1 + t + 1.4, HEIGHT_M - t - dh - 0.5)
+                if abs(dx - door_x) >= 1.5:
+                    grid.fill(dx, dy, dx + dw, dy + dh)
+            x += w + t
+
+
+def warehouse(rng, grid, t):
+    grid.outer_walls(t)
+    cross = rng.uniform(0.35, 0.65) * WIDTH_M
+    y = 2.0
+    while y < HEIGHT_M - 2.5:
+        depth, aisle = rng.uniform(0.6, 1.0), rng.uniform(1.2, 2.0)
+        x0, x1 = 2.0 + rng.uniform(0, 1.0), WIDTH_M - 2.0 - rng.uniform(0, 1.0)
+        half = rng.uniform(0.6, 0.9)  # half the cross aisle's width
+        grid.fill(x0, y, cross - half, y + depth)
+        grid.fill(cross + half, y, x1, y + depth)
+        y += depth + aisle
+    for _ in range(6):
+        px, py = rng.uniform(1.0, WIDTH_M - 1.5), rng.uniform(1.0, HEIGHT_M - 1.5)
+        grid.fill(px, py, px + 0.4, py + 0.4)
+
+
+def speckle(rng, grid):
+    """Isolated occupied pixels within two pixels of a wall, as a scan leaves them."""
+    for _ in range(400):
+        i, j = rng.randrange(grid.nx), rng.randrange(grid.ny)
+        near = any(grid.rows[jj][ii] == OCCUPIED for jj in range(max(0, j - 2), min(grid.ny, j + 3))
+                   for ii in range(max(0, i - 2), min(grid.nx, i + 3)))
+        if grid.rows[j][i] == FREE and near:
+            grid.rows[j][i] = OCCUPIED
+
+
+def write(kind, seed, out_dir):
+    rng = random.Random(seed)
+    grid = Grid()
+    thickness = 0.15 + 0.05 * rng.random()
+    (office if kind == "office" else warehouse)(rng, grid, thickness)
+    speckle(rng, grid)
+    band = int(1.0 / RESOLUTION_M)
+    nx = grid.nx + 2 * band
+    rows = [[UNKNOWN] * nx for _ in range(band)] + [[UNKNOWN] * band + r + [UNKNOWN] * band for r in grid.rows] + \
+        [[UNKNOWN] * nx for _ in range(band)]
+    negate = seed % 3 == 0
+    if negate:
+        rows = [[255 - v for v in r] for r in rows]
+    name = f"{kind}-{seed}"
+    os.makedirs(out_dir, exist_ok=True)
+    with open(os.path.join(out_dir, name + ".pgm"), "wb") as f:
+        f.write(b"P5\n%d %d\n255\n" % (nx, len(rows)))
+        for r in rows:
+            f.write(bytes(r))
+    with open(os.path.join(out_dir, name + ".yaml"), "w") as f:
+        f.write(f"image: {name}.pgm\nresolution: {RESOLUTION_M}\norigin: [-3.0, 2.0, 0.0]\n"
+                f"negate: {1 if negate else 0}\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")
+    scene = {"format": "certnav-scene/1", "name": name,
+             "description": f"procedural {kind} floor plan, seed {seed} (bench/make_floorplan.py)",
+             "map": {"yaml": name + ".yaml"}, "robots": []}
+    with open(os.path.join(out_dir, name + ".json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
+    return name
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 4 or sys.argv[1] not in ("office", "warehouse"):
+        sys.exit("usage: make_floorplan.py office|warehouse SEED OUT_DIR")
+    print(write(sys.argv[1], int(sys.argv[2]), sys.argv[3]))
