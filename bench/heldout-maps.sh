@@ -1,25 +1,29 @@
 #!/usr/bin/env bash
 # certnav on floor plans it was never tuned on: procedural office and warehouse maps
-# (bench/make_floorplan.py, one per map seed), each with 15 seeded random robots (certnav scene sample,
-# the map's seed), the hybrid's default planner with 5, 10 and 15 robots, SEEDS seeds each; every run
-# re-checked by the bench. Choose map seeds you have not looked at before (MAPS). Tables in
+# (bench/make_floorplan.py, one per map seed), each with seeded random robots (certnav scene sample, the
+# map's seed), the hybrid's default planner with the first 5, 10 and 15 of them (COUNTS), SEEDS seeds
+# each; every run re-checked by the bench. Choose map seeds you have not looked at before (MAPS). Tables in
 # WORK_DIR/tables.md.
 # Usage: bash bench/heldout-maps.sh [WORK_DIR]   (default heldout-bench/; BUILD=build, JOBS=2, SEEDS=10,
-#        MAPS="office:1 office:2 office:3 warehouse:4 warehouse:5", METHODS="hybrid")
+#        MAPS="office:1 office:2 office:3 warehouse:4 warehouse:5", COUNTS="5 10 15", METHODS="hybrid")
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD:-build}
 work=${1:-heldout-bench}
 maps=${MAPS:-"office:1 office:2 office:3 warehouse:4 warehouse:5"}
+counts=${COUNTS:-"5 10 15"}
+most=$(printf '%s\n' $counts | sort -n | tail -1)
 mkdir -p "$work/scenes"
 scenes=()
 for m in $maps; do
   kind=${m%%:*}; seed=${m#*:}
   name=$(python3 bench/make_floorplan.py "$kind" "$seed" "$work/scenes")
-  "$build/cli/certnav" -q scene sample "$work/scenes/$name.json" --robots 15 --seed "$seed" --out "$work/scenes/$name-15.json"
-  scenes+=(--scene "$work/scenes/$name-15.json")
+  "$build/cli/certnav" -q scene sample "$work/scenes/$name.json" --robots "$most" --seed "$seed" --out "$work/scenes/$name-$most.json"
+  scenes+=(--scene "$work/scenes/$name-$most.json")
 done
+robots=()
+for n in $counts; do robots+=(--robots "$n"); done
 methods=()
 for m in ${METHODS:-hybrid}; do methods+=(--method "$m"); done
-"$build/cli/certnav" bench "${scenes[@]}" --robots 5 --robots 10 --robots 15 "${methods[@]}" --seeds "${SEEDS:-10}" \
+"$build/cli/certnav" bench "${scenes[@]}" "${robots[@]}" "${methods[@]}" --seeds "${SEEDS:-10}" \
   --jobs "${JOBS:-2}" --out "$work"
