@@ -11,9 +11,11 @@ Both get what real scans have: walls 0.15-0.2 m thick, isolated occupied pixels 
 unknown (205) round the building, and every third seed the image stored negated (negate: 1). 0.05 m per
 pixel, 36 m x 22 m inside the unknown band.
 
-Usage: python3 bench/make_floorplan.py office|warehouse SEED OUT_DIR
+Usage: python3 bench/make_floorplan.py office|warehouse SEED OUT_DIR [SWAP]
 writes OUT_DIR/NAME.pgm, NAME.yaml and NAME.json (the scene, no robots: add them with
-`certnav scene sample NAME.json --robots N --seed S`), NAME = KIND-SEED.
+`certnav scene sample NAME.json --robots N --seed S`), NAME = KIND-SEED; with SWAP > 0 (offices) also
+NAME-swap-SWAP.json: SWAP robots in each of two rooms (picked by the seed) going to places in the other,
+so that they cross in the corridor and meet in each other's doors.
 """
 import json
 import os
@@ -46,6 +48,8 @@ class Grid:
 
 
 def office(rng, grid, t):
+    """Draws the office; returns its rooms as (x0, y0, x1, y1, desks), desks as (x0, y0, x1, y1)."""
+    rooms = []
     grid.outer_walls(t)
     y0 = 9.0 + rng.uniform(-1.5, 1.5)
     y1 = y0 + rng.uniform(1.4, 2.4)  # the corridor between y0 and y1
@@ -67,13 +71,17 @@ def office(rng, grid, t):
                 grid.fill(door_x, y0 - t, door_x + door, y0, FREE)
             else:
                 grid.fill(door_x, y1, door_x + door, y1 + t, FREE)
+            desks = []
             for _ in range(rng.randint(0, 2)):  # desks, not in front of the door
                 dw, dh = rng.uniform(0.6, 1.6), rng.uniform(0.5, 1.0)
                 dx = rng.uniform(x + 0.5, x + w - dw - 0.3)
                 dy = rng.uniform(t + 0.5, y0 - t - dh - 1.4) if below else rng.uniform(y1 + t + 1.4, HEIGHT_M - t - dh - 0.5)
                 if abs(dx - door_x) >= 1.5:
                     grid.fill(dx, dy, dx + dw, dy + dh)
+                    desks.append((dx, dy, dx + dw, dy + dh))
+            rooms.append((x, t, x + w, y0 - t, desks) if below else (x, y1 + t, x + w, HEIGHT_M - t, desks))
             x += w + t
+    return rooms
 
 
 def warehouse(rng, grid, t):
@@ -90,6 +98,7 @@ def warehouse(rng, grid, t):
     for _ in range(6):
         px, py = rng.uniform(1.0, WIDTH_M - 1.5), rng.uniform(1.0, HEIGHT_M - 1.5)
         grid.fill(px, py, px + 0.4, py + 0.4)
+    return []
 
 
 def speckle(rng, grid):
@@ -102,13 +111,49 @@ def speckle(rng, grid):
             grid.rows[j][i] = OCCUPIED
 
 
-def write(kind, seed, out_dir):
+BAND_M = 1.0
+ORIGIN = (-3.0, 2.0)  # the image's bottom-left corner in the map frame
+
+
+def to_map(p):
+    return [round(p[0] + BAND_M + ORIGIN[0], 3), round(p[1] + BAND_M + ORIGIN[1], 3)]
+
+
+def places(room, spacing=0.7, margin=0.55):
+    """Lattice points of a room clear of its walls and desks by `margin` (robots of radius 0.2)."""
+    x0, y0, x1, y1, desks = room
+    out = []
+    y = y0 + margin
+    while y <= y1 - margin:
+        x = x0 + margin
+        while x <= x1 - margin:
+            if all(not (d[0] - margin < x < d[2] + margin and d[1] - margin < y < d[3] + margin) for d in desks):
+                out.append((x, y))
+            x += spacing
+        y += spacing
+    return out
+
+
+def swap_robots(rng, rooms, per_room):
+    """per_room robots in each of two rooms, each going to a place in the other (they cross in the corridor and
+    pass each other's doors), or [] when no two rooms have the places."""
+    for _ in range(50):
+        a, b = rng.sample(range(len(rooms)), 2)
+        pa, pb = places(rooms[a]), places(rooms[b])
+        if len(pa) >= per_room and len(pb) >= per_room:
+            sa, sb = rng.sample(pa, per_room), rng.sample(pb, per_room)
+            return [{"start": to_map(s), "goal": to_map(g), "radius_m": 0.2, "label": f"room {a} to room {b}" if k < per_room else f"room {b} to room {a}"}
+                    for k, (s, g) in enumerate(list(zip(sa, sb)) + list(zip(sb, sa)))]
+    return []
+
+
+def write(kind, seed, out_dir, swap=0):
     rng = random.Random(seed)
     grid = Grid()
     thickness = 0.15 + 0.05 * rng.random()
-    (office if kind == "office" else warehouse)(rng, grid, thickness)
+    rooms = (office if kind == "office" else warehouse)(rng, grid, thickness)
     speckle(rng, grid)
-    band = int(1.0 / RESOLUTION_M)
+    band = int(BAND_M / RESOLUTION_M)
     nx = grid.nx + 2 * band
     rows = [[UNKNOWN] * nx for _ in range(band)] + [[UNKNOWN] * band + r + [UNKNOWN] * band for r in grid.rows] + \
         [[UNKNOWN] * nx for _ in range(band)]
@@ -122,7 +167,7 @@ def write(kind, seed, out_dir):
         for r in rows:
             f.write(bytes(r))
     with open(os.path.join(out_dir, name + ".yaml"), "w") as f:
-        f.write(f"image: {name}.pgm\nresolution: {RESOLUTION_M}\norigin: [-3.0, 2.0, 0.0]\n"
+        f.write(f"image: {name}.pgm\nresolution: {RESOLUTION_M}\norigin: [{ORIGIN[0]}, {ORIGIN[1]}, 0.0]\n"
                 f"negate: {1 if negate else 0}\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")
     scene = {"format": "certnav-scene/1", "name": name,
              "description": f"procedural {kind} floor plan, seed {seed} (bench/make_floorplan.py)",
@@ -130,10 +175,17 @@ def write(kind, seed, out_dir):
     with open(os.path.join(out_dir, name + ".json"), "w") as f:
         json.dump(scene, f, indent=2)
         f.write("\n")
+    if swap > 0:  # a second scene: robots swapping two rooms (random.Random(seed + 1000) picks them)
+        scene["robots"] = swap_robots(random.Random(seed + 1000), rooms, swap)
+        scene["name"] = f"{name}-swap-{swap}"
+        scene["description"] += f"; {swap} robots in each of two rooms swap them"
+        with open(os.path.join(out_dir, scene["name"] + ".json"), "w") as f:
+            json.dump(scene, f, indent=2)
+            f.write("\n")
     return name
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 4 or sys.argv[1] not in ("office", "warehouse"):
-        sys.exit("usage: make_floorplan.py office|warehouse SEED OUT_DIR")
-    print(write(sys.argv[1], int(sys.argv[2]), sys.argv[3]))
+    if len(sys.argv) not in (4, 5) or sys.argv[1] not in ("office", "warehouse"):
+        sys.exit("usage: make_floorplan.py office|warehouse SEED OUT_DIR [SWAP]")
+    print(write(sys.argv[1], int(sys.argv[2]), sys.argv[3], int(sys.argv[4]) if len(sys.argv) == 5 else 0))
