@@ -4,8 +4,8 @@
 # map's seed), the hybrid's default planner with the first 5, 10 and 15 of them (COUNTS), SEEDS seeds
 # each; every run re-checked by the bench. SWAP=K (offices only): instead, the scene of K robots in each of
 # two rooms swapping them (make_floorplan.py's SWAP), all its robots, against the tuned centralized
-# RRT-Connect as well (METHODS default then "hybrid centralized-rrt-connect"). Choose map seeds you have not looked at before (MAPS). Tables in
-# WORK_DIR/tables.md.
+# RRT-Connect as well (METHODS default then "hybrid centralized-rrt-connect"). Choose map seeds you have
+# not looked at before (MAPS). Tables in WORK_DIR/tables.md.
 # Usage: bash bench/heldout-maps.sh [WORK_DIR]   (default heldout-bench/; BUILD=build, JOBS=2, SEEDS=10,
 #        MAPS="office:1 office:2 office:3 warehouse:4 warehouse:5", COUNTS="5 10 15", METHODS="hybrid")
 set -euo pipefail

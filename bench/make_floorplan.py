@@ -137,6 +137,8 @@ def places(room, spacing=0.7, margin=0.55):
 def swap_robots(rng, rooms, per_room):
     """per_room robots in each of two rooms, each going to a place in the other (they cross in the corridor and
     pass each other's doors), or [] when no two rooms have the places."""
+    if len(rooms) < 2:
+        return []
     for _ in range(50):
         a, b = rng.sample(range(len(rooms)), 2)
         pa, pb = places(rooms[a]), places(rooms[b])
@@ -145,6 +147,12 @@ def swap_robots(rng, rooms, per_room):
             return [{"start": to_map(s), "goal": to_map(g), "radius_m": 0.2, "label": f"room {a} to room {b}" if k < per_room else f"room {b} to room {a}"}
                     for k, (s, g) in enumerate(list(zip(sa, sb)) + list(zip(sb, sa)))]
     return []
+
+
+def write_scene(out_dir, scene):
+    with open(os.path.join(out_dir, scene["name"] + ".json"), "w") as f:
+        json.dump(scene, f, indent=2)
+        f.write("\n")
 
 
 def write(kind, seed, out_dir, swap=0):
@@ -172,16 +180,14 @@ def write(kind, seed, out_dir, swap=0):
     scene = {"format": "certnav-scene/1", "name": name,
              "description": f"procedural {kind} floor plan, seed {seed} (bench/make_floorplan.py)",
              "map": {"yaml": name + ".yaml"}, "robots": []}
-    with open(os.path.join(out_dir, name + ".json"), "w") as f:
-        json.dump(scene, f, indent=2)
-        f.write("\n")
+    write_scene(out_dir, scene)
     if swap > 0:  # a second scene: robots swapping two rooms (random.Random(seed + 1000) picks them)
         scene["robots"] = swap_robots(random.Random(seed + 1000), rooms, swap)
+        if not scene["robots"]:
+            sys.exit(f"make_floorplan.py: {name} has no two rooms with {swap} places each for a swap")
         scene["name"] = f"{name}-swap-{swap}"
         scene["description"] += f"; {swap} robots in each of two rooms swap them"
-        with open(os.path.join(out_dir, scene["name"] + ".json"), "w") as f:
-            json.dump(scene, f, indent=2)
-            f.write("\n")
+        write_scene(out_dir, scene)
     return name
 
 

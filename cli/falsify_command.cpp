@@ -214,7 +214,7 @@ std::string search_label(const FalsifyOptions& o, const Scene& base) {
   return label;
 }
 
-// ", N robot(s) left the workspace" when the worst run's were found outside the box, else nothing.
+// ", N robot(s) left the workspace" for a run some of whose robots were found outside the box, else nothing.
 std::string exits_text(const MarginReading& reading) {
   if (reading.workspace_exits == 0) return {};
   return fmt::format(", {} robot{} left the workspace", reading.workspace_exits, reading.workspace_exits == 1 ? "" : "s");

@@ -224,9 +224,10 @@ TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
   replace_line(dir.path() / "v" / "runs.jsonl", 2,
                R"({"run":1,"phase":"explore","z":[],"margin":0.01,"violation":true,"admissible":true,"status":"timeout","left_workspace":1,"scene":"scenes/run-0001.json"})");
   ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "v").string(), "--out", (dir.path() / "xr").string()}).exit_code, 0);
-  const std::string exit = read_text(dir.path() / "xr" / "index.html");
-  EXPECT_NE(exit.find("Violation found at run 1: 1 robot was pushed out of the workspace box (its clearance margin 0.01)"), std::string::npos);
-  EXPECT_NE(exit.find("timeout, 1 left the workspace"), std::string::npos);
+  const std::string pushed_out = read_text(dir.path() / "xr" / "index.html");
+  EXPECT_NE(pushed_out.find("Violation found at run 1: 1 robot was pushed out of the workspace box (its clearance margin 0.01)"),
+            std::string::npos);
+  EXPECT_NE(pushed_out.find("timeout, 1 left the workspace"), std::string::npos);
 
   // A malformed line of runs.jsonl: exit 2 naming the file and line, and no report left behind.
   replace_line(f / "runs.jsonl", 3, R"({"run": 2, "phase": "explore", "margin": )");
