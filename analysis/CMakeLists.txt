@@ -12,6 +12,7 @@ add_library(certnav_analysis SHARED
   src/monitors.cpp
   src/run_check.cpp
   src/run_record.cpp
+  src/run_summary.cpp
   src/run_trace.cpp
   src/safety_monitor.cpp
   src/trajectory_export.cpp

@@ -9,6 +9,7 @@
 #include "certnav/analysis/bench_stats.hpp"
 #include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_record.hpp"
+#include "certnav/analysis/run_summary.hpp"
 #include "certnav/lib/atomic_file.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/scene.hpp"
@@ -140,22 +141,21 @@ BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::p
   r.spec = spec;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.min_clearance_obstacle_m = r.min_clearance_robot_m = r.min_funnel_margin_m = std::nan("");
-  namespace f = summary_fields;
   if (code == -1 || !fs::exists(dir / run_files::kSummary)) {
     r.status = code == -1 ? "cap" : "crash";
     return r;
   }
-  const nlohmann::json s = parse_json_file((dir / run_files::kSummary).string());
-  r.status = s.at(f::kStatus).get<std::string>();
-  r.planning_time_s = s.at(f::kPlanningTime).get<double>();
-  r.sim_time_s = s.at(f::kSimTime).get<double>();
-  r.escapes = s.at(f::kEscapes).get<long>();
-  r.violations = s.at(f::kLyapunovViolations).get<long>() + s.at(f::kSafetyViolations).get<long>() +
-                 s.at(f::kDisturbanceViolations).get<long>() + s.at(f::kFunnelViolations).get<long>();
-  const auto number = [&](const char* key) { return s.at(key).is_number() ? s.at(key).get<double>() : std::nan(""); };
-  r.min_clearance_obstacle_m = number(f::kMinClearanceObstacle);
-  r.min_clearance_robot_m = number(f::kMinClearanceRobot);
-  r.min_funnel_margin_m = number(f::kMinFunnelMargin);
+  const RunSummary s = read_run_summary(dir);
+  r.status = std::string(to_string(s.status));
+  r.planning_time_s = s.planning_time_s;
+  r.sim_time_s = s.sim_time_s;
+  r.escapes = s.escapes;
+  r.violations = s.monitors.violations();
+  // (bench's records keep NaN where the summary has no such figure: no robot pair, no escape)
+  const auto measured = [](double value) { return value < 1e299 ? value : std::nan(""); };
+  r.min_clearance_obstacle_m = s.monitors.min_clearance_obstacle_m;
+  r.min_clearance_robot_m = s.robots.size() > 1 ? measured(s.monitors.min_clearance_robot_m) : std::nan("");
+  r.min_funnel_margin_m = measured(s.monitors.min_funnel_margin_m);
   const auto c0 = std::chrono::steady_clock::now();
   try {
     r.check_holds = check_run(dir).all_hold();

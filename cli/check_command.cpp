@@ -4,6 +4,7 @@
 #include "simulate_command.hpp"
 
 #include "certnav/analysis/run_check.hpp"
+#include "certnav/analysis/run_summary.hpp"
 #include "certnav/lib/file_digest.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"

@@ -10,6 +10,7 @@ add_executable(certnav_tests
   analysis/clearance_test.cpp
   analysis/monitors_test.cpp
   analysis/run_record_test.cpp
+  analysis/run_summary_test.cpp
   analysis/trajectory_export_test.cpp
   analysis/trajectory_export_run_test.cpp
   lib/clearance_test.cpp
@@ -39,6 +40,8 @@ add_executable(certnav_tests
 target_link_libraries(certnav_tests PRIVATE certnav_sim certnav_certificates certnav_planner certnav_lib certnav_stb yaml-cpp GTest::gtest_main)
 # The tests of sim/'s rooms include their internal headers (sim/src).
 target_include_directories(certnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/sim/src)
+target_compile_definitions(certnav_tests PRIVATE CERTNAV_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
+                                                 CERTNAV_RESULTS_DIR="${PROJECT_SOURCE_DIR}/results")
 certnav_warnings(certnav_tests)
 gtest_discover_tests(certnav_tests DISCOVERY_TIMEOUT 60)
 

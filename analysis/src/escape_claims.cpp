@@ -14,18 +14,6 @@
 namespace certnav {
 namespace {
 
-// The executed planner calls of the summary, in order: (time, certificate file).
-std::vector<std::pair<double, std::string>> executed_calls(const nlohmann::json& summary) {
-  std::vector<std::pair<double, std::string>> calls;
-  if (!summary.contains(summary_fields::kPlannerCalls) || !summary[summary_fields::kPlannerCalls].is_array()) return calls;
-  for (const auto& call : summary[summary_fields::kPlannerCalls]) {
-    if (!call.is_object() || !call.value("executed", false)) continue;
-    const bool named = call.contains("certificate") && call["certificate"].is_string() && call.contains("t") && call["t"].is_number();
-    calls.emplace_back(named ? call["t"].get<double>() : std::nan(""), named ? call["certificate"].get<std::string>() : std::string());
-  }
-  return calls;
-}
-
 // What ties certificate `c` to the trace row `row` of this run; empty when everything does.
 std::string tie_to_run(const TubeCertificate& c, const PreparedScene& prepared, const Funnel& funnel, const RunTrace& trace,
                        std::size_t row) {
@@ -58,7 +46,7 @@ std::string tie_to_run(const TubeCertificate& c, const PreparedScene& prepared, 
 
 }  // namespace
 
-EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::json& summary, const PreparedScene& prepared,
+EscapeClaims check_escapes(const std::filesystem::path& dir, const RunSummary& summary, const PreparedScene& prepared,
                            const Funnel& funnel, const RunTrace& trace, const std::vector<MonitorEvent>& events) {
   EscapeClaims out;
   const auto add = [&](std::string claim, bool holds, std::string detail) { out.verdicts.push_back({std::move(claim), holds, std::move(detail)}); };
@@ -81,14 +69,11 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::jso
   };
   // Every certificate of the run, re-verified from its file against the exact obstacles.
   std::size_t certificates = 0, rechecked = 0;
-  if (summary.contains(summary_fields::kCertificates) && summary[summary_fields::kCertificates].is_array()) {
-    for (const auto& name : summary[summary_fields::kCertificates]) {
-      ++certificates;
-      const std::string file = name.is_string() ? name.get<std::string>() : std::string();
-      const std::string disagreement = file.empty() ? "not a file name" : recheck_certificate(prepared.world.geometry, dir / file);
-      rechecked += disagreement.empty() ? 1U : 0U;
-      if (!disagreement.empty()) add("certificate " + file, false, disagreement);
-    }
+  for (const std::string& file : summary.certificates) {
+    ++certificates;
+    const std::string disagreement = file.empty() ? "not a file name" : recheck_certificate(prepared.world.geometry, dir / file);
+    rechecked += disagreement.empty() ? 1U : 0U;
+    if (!disagreement.empty()) add("certificate " + file, false, disagreement);
   }
   const auto certifications = std::count_if(events.begin(), events.end(), [](const MonitorEvent& e) {
     return e.type == EventType::kEscapeCertified || e.type == EventType::kEscapeRejected;
@@ -102,45 +87,40 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::jso
   // certificate of another run, or of other positions, is caught here even when it never ran).
   std::size_t named = 0, tied = 0;
   std::multiset<std::string> named_files;  // each of the summary's certificates, named by one call
-  if (summary.contains(summary_fields::kPlannerCalls) && summary[summary_fields::kPlannerCalls].is_array()) {
-    for (const auto& call : summary[summary_fields::kPlannerCalls]) {
-      if (!call.is_object() || !call.contains("certificate") || !call["certificate"].is_string()) continue;
-      ++named;
-      const std::string file = call["certificate"].get<std::string>();
-      named_files.insert(file);
-      std::string problem;
-      const double t = call.contains("t") && call["t"].is_number() ? call["t"].get<double>() : std::nan("");
-      const auto row = std::lower_bound(trace.t.begin(), trace.t.end(), t);
-      if (row == trace.t.end() || *row != t) problem = fmt::format("its planner call's time {} is no row of the trace", t);
-      const TubeCertificate* read = nullptr;
-      if (problem.empty()) {
-        const Loaded& l = load(file);
-        problem = l.error;
-        read = &l.certificate;
-      }
-      if (problem.empty() && (!call.contains("robots") || call["robots"] != nlohmann::json(read->request.moving))) {
-        problem = fmt::format("its planner call names robots {}, the certificate moves {}", call.value("robots", nlohmann::json()).dump(),
-                              nlohmann::json(read->request.moving).dump());
-      }
-      if (problem.empty()) problem = tie_to_run(*read, prepared, funnel, trace, static_cast<std::size_t>(row - trace.t.begin()));
-      if (problem.empty()) {
-        ++tied;
-      } else {
-        add("certificate " + file, false, problem);
-      }
+  for (const PlannerCallRecord& call : summary.planner_calls.value_or(std::vector<PlannerCallRecord>{})) {
+    if (!call.certificate) continue;
+    ++named;
+    const std::string& file = *call.certificate;
+    named_files.insert(file);
+    std::string problem;
+    const double t = call.t;
+    const auto row = std::lower_bound(trace.t.begin(), trace.t.end(), t);
+    if (row == trace.t.end() || *row != t) problem = fmt::format("its planner call's time {} is no row of the trace", t);
+    const TubeCertificate* read = nullptr;
+    if (problem.empty()) {
+      const Loaded& l = load(file);
+      problem = l.error;
+      read = &l.certificate;
+    }
+    if (problem.empty() && call.robots != read->request.moving) {
+      problem = fmt::format("its planner call names robots {}, the certificate moves {}", nlohmann::json(call.robots).dump(),
+                            nlohmann::json(read->request.moving).dump());
+    }
+    if (problem.empty()) problem = tie_to_run(*read, prepared, funnel, trace, static_cast<std::size_t>(row - trace.t.begin()));
+    if (problem.empty()) {
+      ++tied;
+    } else {
+      add("certificate " + file, false, problem);
     }
   }
-  std::multiset<std::string> listed;
-  if (summary.contains(summary_fields::kCertificates) && summary[summary_fields::kCertificates].is_array()) {
-    for (const auto& name : summary[summary_fields::kCertificates]) listed.insert(name.is_string() ? name.get<std::string>() : std::string());
-  }
+  const std::multiset<std::string> listed(summary.certificates.begin(), summary.certificates.end());
   add("certificates.tied", tied == named && named_files == listed,
       fmt::format("{} of {} certificates are of the robots where the trace has them when their planner call was made ({} named by calls{})",
                   tied, certificates, named, named_files == listed ? ", each by one" : ", not each of the summary's certificates by one"));
 
   const std::vector<EscapeRows> segments = escape_rows(trace);
-  const auto calls = executed_calls(summary);
-  const long claimed = summary.value(summary_fields::kEscapes, -1L);
+  const std::vector<const PlannerCallRecord*> calls = summary.executed_calls();
+  const long claimed = summary.escapes;
   add("escapes.executed", segments.size() == calls.size() && static_cast<long>(segments.size()) == claimed,
       fmt::format("{} runs of escape rows in the trace, {} executed planner calls, {} escapes claimed", segments.size(), calls.size(), claimed));
   const std::size_t pairs = std::min(segments.size(), calls.size());
@@ -152,7 +132,8 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::jso
       continue;
     }
     const std::size_t call_row = s.first - 1;
-    const auto& [t_call, file] = calls[j];
+    const double t_call = calls[j]->t;
+    const std::string file = calls[j]->certificate.value_or("");
     const Loaded& l = load(file);
     if (!l.error.empty()) {
       add(claim, false, l.error);

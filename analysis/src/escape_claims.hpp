@@ -8,6 +8,7 @@
 
 #include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_record.hpp"
+#include "certnav/analysis/run_summary.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "trace_replay.hpp"
 
@@ -23,7 +24,7 @@ struct EscapeClaims {
   std::vector<ClaimVerdict> verdicts;
 };
 
-EscapeClaims check_escapes(const std::filesystem::path& dir, const nlohmann::json& summary, const PreparedScene& prepared,
+EscapeClaims check_escapes(const std::filesystem::path& dir, const RunSummary& summary, const PreparedScene& prepared,
                            const Funnel& funnel, const RunTrace& trace, const std::vector<MonitorEvent>& events);
 
 }  // namespace certnav

@@ -1,5 +1,6 @@
 #include "certnav/analysis/run_check.hpp"
 
+#include "certnav/analysis/run_summary.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
@@ -16,6 +17,13 @@
 namespace certnav {
 namespace {
 
+// The summary's planner as the manifest's invocation implies it: none for the field, the invocation's
+// planner where it names one, else the paper's EST (the manifest writes none for the hybrid with EST).
+std::optional<std::string> recorded_planner(const RunManifest& m) {
+  if (m.method == Method::kField) return std::nullopt;
+  return m.planner.empty() ? std::string("est") : m.planner;
+}
+
 class Checker {
  public:
   Checker(std::filesystem::path dir, CheckOptions options) : dir_(std::move(dir)), options_(std::move(options)) {}
@@ -26,11 +34,6 @@ class Checker {
     report_.verdicts.push_back({std::move(claim), holds, std::move(detail), checked});
   }
   void add_all(const std::vector<ClaimVerdict>& verdicts) { report_.verdicts.insert(report_.verdicts.end(), verdicts.begin(), verdicts.end()); }
-  [[nodiscard]] std::optional<double> claimed(const char* key) const {
-    if (!summary_.contains(key) || !summary_[key].is_number()) return std::nullopt;
-    return summary_[key].get<double>();
-  }
-  [[nodiscard]] long claimed_count(const char* key) const { return summary_.contains(key) && summary_[key].is_number_integer() ? summary_[key].get<long>() : -1; }
   void check_trace_shape(const PreparedScene& prepared);
   void check_replay(const ReplayFindings& f, std::size_t robots);
   void check_status(const PreparedScene& prepared, const ReplayFindings& f);
@@ -43,17 +46,15 @@ class Checker {
   std::filesystem::path dir_;
   CheckOptions options_;
   RunCheckReport report_;
-  nlohmann::json summary_;
+  RunSummary summary_;
   RunTrace trace_;
   std::vector<MonitorEvent> events_;
 };
 
 // The trace as an object of its own: rows as claimed, time increasing, the scene's starts at rest, phases of the documented set.
 void Checker::check_trace_shape(const PreparedScene& prepared) {
-  const long rows = summary_.contains(summary_fields::kTrace) && summary_[summary_fields::kTrace].is_object()
-                        ? summary_[summary_fields::kTrace].value("rows", -1L)
-                        : -1L;
-  add("trace.rows", rows == static_cast<long>(trace_.t.size()), fmt::format("{} rows, {} claimed", trace_.t.size(), rows));
+  const std::size_t rows = summary_.trace.rows;
+  add("trace.rows", rows == trace_.t.size(), fmt::format("{} rows, {} claimed", trace_.t.size(), rows));
   bool increasing = !trace_.t.empty() && trace_.t[0] == 0.0;
   for (std::size_t k = 1; k < trace_.t.size() && increasing; ++k) increasing = trace_.t[k] > trace_.t[k - 1];
   add("trace.time", increasing, "starts at t = 0 and increases row by row");
@@ -103,44 +104,52 @@ void Checker::check_replay(const ReplayFindings& f, std::size_t robots) {
   add("funnel", m.funnel_violations == 0,
       m.min_funnel_margin_m < 1e299 ? fmt::format("min margin rho - |e| {:.6g} m over the escape rows", m.min_funnel_margin_m) : "no escape rows");
   // The run's claims against what the replay found.
-  const auto same = [](std::optional<double> a, double b) { return a && (*a == b || std::fabs(*a - b) <= 1e-12 * (1.0 + std::fabs(b))); };
-  add("summary.min_clearance_obstacle_m", same(claimed(summary_fields::kMinClearanceObstacle), m.min_clearance_obstacle_m),
-      fmt::format("claimed {}, recomputed {:.17g}", summary_.value(summary_fields::kMinClearanceObstacle, nlohmann::json()).dump(), m.min_clearance_obstacle_m));
+  const MonitorSummary& c = summary_.monitors;
+  const auto same = [](double a, double b) { return a == b || std::fabs(a - b) <= 1e-12 * (1.0 + std::fabs(b)); };
+  add("summary.min_clearance_obstacle_m", same(c.min_clearance_obstacle_m, m.min_clearance_obstacle_m) &&
+                                              c.min_clearance_obstacle_robot == m.min_clearance_obstacle_robot,
+      fmt::format("claimed {:.17g} (robot {}), recomputed {:.17g} (robot {})", c.min_clearance_obstacle_m, c.min_clearance_obstacle_robot,
+                  m.min_clearance_obstacle_m, m.min_clearance_obstacle_robot));
   if (robots > 1) {
-    add("summary.min_clearance_robot_m", same(claimed(summary_fields::kMinClearanceRobot), m.min_clearance_robot_m),
-        fmt::format("claimed {}, recomputed {:.17g}", summary_.value(summary_fields::kMinClearanceRobot, nlohmann::json()).dump(), m.min_clearance_robot_m));
+    add("summary.min_clearance_robot_m", same(c.min_clearance_robot_m, m.min_clearance_robot_m) && c.min_clearance_robot_pair == m.min_clearance_robot_pair,
+        fmt::format("claimed {:.17g} (robots {}, {}), recomputed {:.17g} (robots {}, {})", c.min_clearance_robot_m, c.min_clearance_robot_pair[0],
+                    c.min_clearance_robot_pair[1], m.min_clearance_robot_m, m.min_clearance_robot_pair[0], m.min_clearance_robot_pair[1]));
   }
   const bool escapes = m.min_funnel_margin_m < 1e299;
-  add("summary.min_funnel_margin", escapes ? same(claimed(summary_fields::kMinFunnelMargin), m.min_funnel_margin_m)
-                                           : summary_.value(summary_fields::kMinFunnelMargin, nlohmann::json(0)).is_null(),
-      fmt::format("claimed {}, recomputed {}", summary_.value(summary_fields::kMinFunnelMargin, nlohmann::json()).dump(),
+  const bool claimed_escapes = c.min_funnel_margin_m < 1e299;
+  add("summary.min_funnel_margin", escapes == claimed_escapes && (!escapes || same(c.min_funnel_margin_m, m.min_funnel_margin_m)),
+      fmt::format("claimed {}, recomputed {}", claimed_escapes ? fmt::format("{:.17g}", c.min_funnel_margin_m) : "none",
                   escapes ? fmt::format("{:.17g}", m.min_funnel_margin_m) : "none"));
   // Claimed violations: the summary's counts, the events, and the replay must all say zero.
   const auto count_events = [&](auto predicate) { return std::count_if(events_.begin(), events_.end(), predicate); };
   struct Count {
     const char* key;
+    long claim;
     long found;
     long events;
   };
   const Count counts[] = {
-      {summary_fields::kSafetyViolations, m.safety_violations, count_events([](const MonitorEvent& e) { return is_safety_event(e.type); })},
-      {summary_fields::kLyapunovViolations, m.lyapunov_violations, count_events([](const MonitorEvent& e) { return e.type == EventType::kLyapunovViolation; })},
-      {summary_fields::kDisturbanceViolations, m.disturbance_violations, count_events([](const MonitorEvent& e) { return e.type == EventType::kDisturbanceBound; })},
-      {summary_fields::kFunnelViolations, m.funnel_violations, count_events([](const MonitorEvent& e) { return e.type == EventType::kFunnelViolation; })},
+      {summary_fields::kSafetyViolations, c.safety_violations, m.safety_violations,
+       count_events([](const MonitorEvent& e) { return is_safety_event(e.type); })},
+      {summary_fields::kLyapunovViolations, c.lyapunov_violations, m.lyapunov_violations,
+       count_events([](const MonitorEvent& e) { return e.type == EventType::kLyapunovViolation; })},
+      {summary_fields::kDisturbanceViolations, c.disturbance_violations, m.disturbance_violations,
+       count_events([](const MonitorEvent& e) { return e.type == EventType::kDisturbanceBound; })},
+      {summary_fields::kFunnelViolations, c.funnel_violations, m.funnel_violations,
+       count_events([](const MonitorEvent& e) { return e.type == EventType::kFunnelViolation; })},
   };
-  for (const Count& c : counts) {
-    const long claim = claimed_count(c.key);
-    add(std::string("summary.") + c.key, claim == 0 && c.events == 0 && c.found == 0,
-        fmt::format("claimed {}, {} in events.jsonl, {} recomputed", claim, c.events, c.found));
+  for (const Count& k : counts) {
+    add(std::string("summary.") + k.key, k.claim == 0 && k.events == 0 && k.found == 0,
+        fmt::format("claimed {}, {} in events.jsonl, {} recomputed", k.claim, k.events, k.found));
   }
 }
 
 // The status against the last row and the events that end a run.
 void Checker::check_status(const PreparedScene& prepared, const ReplayFindings& f) {
-  const std::string text = summary_.value(summary_fields::kStatus, "");
-  report_.status = run_status_from_string(text);
-  if (!report_.status || trace_.t.empty()) {
-    add("status", false, fmt::format("'{}' is not a run status of DESIGN §5", text));
+  const std::string text(to_string(summary_.status));
+  report_.status = summary_.status;
+  if (trace_.t.empty()) {
+    add("status", false, "the trace has no row");
     return;
   }
   const double t_last = trace_.t.back();
@@ -174,59 +183,60 @@ void Checker::check_status(const PreparedScene& prepared, const ReplayFindings& 
 void Checker::check_summary_facts(const PreparedScene& prepared, const ReplayFindings& f) {
   const Scene& scene = prepared.scene;
   const double t_last = trace_.t.back();
-  const auto sim = claimed(summary_fields::kSimTime);
+  const double sim = summary_.sim_time_s;
   const bool failed = report_.status == RunStatus::kIntegratorFailure;
-  add("summary.sim_time_s", sim && (failed ? *sim >= t_last : *sim == t_last),
-      fmt::format("claimed {}, the last row at t = {}{}", sim ? fmt::format("{}", *sim) : "nothing", t_last, failed ? " (a failed step may end later)" : ""));
+  add("summary.sim_time_s", failed ? sim >= t_last : sim == t_last,
+      fmt::format("claimed {}, the last row at t = {}{}", sim, t_last, failed ? " (a failed step may end later)" : ""));
   // Every robot as the scene has it, and arrived exactly when its last row is within the goal tolerance.
   std::string robots_wrong;
-  const nlohmann::json& robots = summary_.value(summary_fields::kRobots, nlohmann::json::array());
+  const std::vector<RobotOutcome>& robots = summary_.robots;
   for (std::size_t i = 0; i < scene.robots.size(); ++i) {
     const RobotSpec& r = scene.robots[i];
-    const bool within = within_goal_at_end(scene, i);
-    const bool same = i < robots.size() && robots[i].is_object() && robots[i].value("radius_m", -1.0) == r.radius_m &&
-                      robots[i].value("start", nlohmann::json()) == nlohmann::json{r.start.x(), r.start.y()} &&
-                      robots[i].value("goal", nlohmann::json()) == nlohmann::json{r.goal.x(), r.goal.y()} &&
-                      robots[i].value("arrived", !within) == within;
+    const bool same = i < robots.size() && robots[i].radius_m == r.radius_m && robots[i].start == r.start && robots[i].goal == r.goal &&
+                      robots[i].arrived == within_goal_at_end(scene, i);
     if (!same) robots_wrong += (robots_wrong.empty() ? "" : ", ") + std::to_string(i);
   }
   if (robots.size() != scene.robots.size()) robots_wrong += fmt::format(" ({} listed for {} robots)", robots.size(), scene.robots.size());
   add("summary.robots", robots_wrong.empty(),
       robots_wrong.empty() ? "every robot's radius, start and goal as the scene has them; arrived exactly where the last row is within tolerance"
                            : "differs for robots " + robots_wrong);
-  const nlohmann::json cover = summary_.value(summary_fields::kDiscCover, nlohmann::json::object());
   const bool certified = prepared.cover_certificate.coverage_certified;
+  const std::optional<DiscCoverRecord>& cover = summary_.disc_cover;
   add("summary.disc_cover",
-      cover.is_object() && cover.value("coverage", "") == (certified ? "certified" : "failed") &&
-          cover.value("hausdorff_bound_m", -1.0) == prepared.cover_certificate.hausdorff_bound_m &&
-          cover.value("epsilon_m", -1.0) == prepared.cover.epsilon_m,
-      fmt::format("claimed {}, recomputed coverage {}, bound {:.17g} m", cover.dump(), certified ? "certified" : "failed",
-                  prepared.cover_certificate.hausdorff_bound_m));
-  add("summary.parameters", summary_.value(summary_fields::kParameters, nlohmann::json()) == parameters_to_json(scene.parameters),
+      cover && cover->coverage_certified == certified && cover->hausdorff_bound_m == prepared.cover_certificate.hausdorff_bound_m &&
+          cover->epsilon_m == prepared.cover.epsilon_m,
+      fmt::format("claimed {}, recomputed coverage {}, bound {:.17g} m, epsilon {} m",
+                  cover ? fmt::format("coverage {}, bound {:.17g} m, epsilon {} m",
+                                      !cover->coverage_certified ? "none" : *cover->coverage_certified ? "certified" : "failed",
+                                      cover->hausdorff_bound_m.value_or(std::nan("")), cover->epsilon_m)
+                        : std::string("no disc cover"),
+                  certified ? "certified" : "failed", prepared.cover_certificate.hausdorff_bound_m, prepared.cover.epsilon_m));
+  add("summary.parameters", parameters_to_json(summary_.parameters) == parameters_to_json(scene.parameters),
       "every parameter as scene.resolved.json resolves it");
+  add("summary.warnings", summary_.warnings == prepared.world.warnings,
+      fmt::format("{} warnings claimed, {} when the world is built again", summary_.warnings.size(), prepared.world.warnings.size()));
+  add("summary.scene", summary_.scene == scene.name, fmt::format("claimed '{}', the resolved scene's name '{}'", summary_.scene, scene.name));
   // (The run integrates the bound over its dense output, the check over the rows: the two excesses
   // differ in their last digits, but they must agree on whether V ever exceeded its bound.)
-  const auto excess = claimed(summary_fields::kLyapunovMaxExcess);
-  add("summary.lyapunov_max_excess", excess && (*excess > 0.0) == (f.monitors.lyapunov_max_excess > 0.0),
-      fmt::format("claimed {}, recomputed {:.6g}: {}", excess ? fmt::format("{:.6g}", *excess) : "nothing", f.monitors.lyapunov_max_excess,
+  const double excess = summary_.monitors.lyapunov_max_excess;
+  add("summary.lyapunov_max_excess", (excess > 0.0) == (f.monitors.lyapunov_max_excess > 0.0),
+      fmt::format("claimed {:.6g}, recomputed {:.6g}: {}", excess, f.monitors.lyapunov_max_excess,
                   f.monitors.lyapunov_max_excess > 0.0 ? "V exceeds its bound somewhere" : "V never exceeds its bound"));
   // The run's own between-step bounds (from its dense output) are not the check's (a Hermite
   // interpolant of the rows, safety.* above): they must be positive and no larger than the row minima.
   // (A run that ended at its first row has no step: the run writes its "none yet" 1e300 there.)
   const bool no_step = trace_.t.size() == 1;
-  const auto between = [&](const char* key, const char* at_rows) {
-    const auto b = claimed(key), r = claimed(at_rows);
-    return b && r && (no_step ? *b >= 1e299 : *b > 0.0 && *b <= *r);
-  };
+  const auto between = [&](double b, double at_rows) { return no_step ? b >= 1e299 : b > 0.0 && b <= at_rows; };
+  const MonitorSummary& c = summary_.monitors;
   const bool pairs = scene.robots.size() > 1;
   add("summary.between_steps",
-      between(summary_fields::kMinClearanceObstacleBetween, summary_fields::kMinClearanceObstacle) &&
-          (!pairs || between(summary_fields::kMinClearanceRobotBetween, summary_fields::kMinClearanceRobot)),
+      between(c.min_clearance_obstacle_between_m, c.min_clearance_obstacle_m) &&
+          (!pairs || between(c.min_clearance_robot_between_m, c.min_clearance_robot_m)),
       "the run's own between-step minima are positive and at most its row minima (the check proves its own, safety.*)");
 }
 
 RunCheckReport Checker::run() {
-  summary_ = parse_json_file((dir_ / run_files::kSummary).string());
+  summary_ = read_run_summary(dir_);
   InputClaims inputs = check_inputs(dir_, options_);
   add_all(inputs.verdicts);
   Scene scene = load_resolved_scene(dir_);
@@ -240,21 +250,23 @@ RunCheckReport Checker::run() {
     return report_;
   }
   report_.prepared = prepared;
-  add("scene.disc_cover", summary_.contains(summary_fields::kDiscCover) &&
-                              summary_[summary_fields::kDiscCover].value("disc_count", 0UL) == prepared->cover.discs.size(),
+  add("scene.disc_cover", summary_.disc_cover && summary_.disc_cover->disc_count == prepared->cover.discs.size(),
       fmt::format("rebuilt and certified: {} discs, error bound {:.3g} m", prepared->cover.discs.size(), prepared->cover_certificate.hausdorff_bound_m));
-  const auto method = method_from_string(summary_.value(summary_fields::kMethod, ""));
+  const Method method = summary_.method;
   const std::string law = inputs.manifest ? inputs.manifest->law : "corrected";
-  const bool invocation = method && (law == "corrected" || law == "printed") &&
-                          (!inputs.manifest || (inputs.manifest->method == *method && inputs.manifest->law == law &&
-                                                inputs.manifest->seed == summary_.value(summary_fields::kSeed, 0UL)));
-  add("invocation", invocation, "method, law and seed as the manifest has them");
+  const bool invocation = (law == "corrected" || law == "printed") &&
+                          (!inputs.manifest || (inputs.manifest->method == method && inputs.manifest->law == law &&
+                                                inputs.manifest->seed == summary_.seed &&
+                                                summary_.planner == recorded_planner(*inputs.manifest)));
+  add("invocation", invocation, "method, law, planner and seed as the manifest has them");
   if (!invocation) return report_;
   Funnel funnel;
-  if (*method != Method::kField) {
+  if (method != Method::kField) {
     funnel = choose_funnel(prepared->scene, prepared->cover);
-    add("funnel.size", claimed(summary_fields::kTau) == funnel.tau_m && claimed(summary_fields::kRho) == funnel.rho_m,
+    add("funnel.size", summary_.funnel && summary_.funnel->tau_m == funnel.tau_m && summary_.funnel->rho_m == funnel.rho_m,
         fmt::format("tau = {:.6g} m, rho = {:.6g} m recomputed from the scene (DESIGN 1.4)", funnel.tau_m, funnel.rho_m));
+  } else {
+    add("funnel.size", !summary_.funnel && !summary_.planner_calls, "the field alone claims no funnel and no planner call");
   }
   const std::filesystem::path trace_file = run_files::trace_in(dir_);
   if (!std::filesystem::exists(trace_file)) {
@@ -267,7 +279,7 @@ RunCheckReport Checker::run() {
   const EscapeClaims escapes = check_escapes(dir_, summary_, *prepared, funnel, trace_, events_);
   add_all(escapes.verdicts);
   ReplayFindings findings = replay_trace(*prepared, funnel, law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected,
-                                               summary_.value(summary_fields::kSeed, 0UL), trace_, escapes.escapes);
+                                               summary_.seed, trace_, escapes.escapes);
   check_replay(findings, prepared->scene.robots.size());
   check_status(*prepared, findings);
   check_summary_facts(*prepared, findings);

@@ -149,19 +149,6 @@ nlohmann::json manifest_to_json(const RunManifest& m) {
           {"outputs", outputs}};
 }
 
-nlohmann::json summary_without_costs(nlohmann::json j) {
-  if (j.is_object()) {
-    for (const char* key : {summary_fields::kWallTime, summary_fields::kIntegrationWallTime, summary_fields::kRealTimeFactor,
-                            summary_fields::kPlanningTime, "rhs_wall_time_s", "rhs_cost_us", "rhs_calls"}) {
-      j.erase(key);
-    }
-    for (auto& [key, value] : j.items()) value = summary_without_costs(value);
-  } else if (j.is_array()) {
-    for (auto& value : j) value = summary_without_costs(value);
-  }
-  return j;
-}
-
 RunManifest manifest_from_json(const nlohmann::json& j, const std::string& file) {
   RunManifest m;
   const auto field = [&](const nlohmann::json& parent, const char* key, const char* where) -> const nlohmann::json& {

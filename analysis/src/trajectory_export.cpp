@@ -4,6 +4,7 @@
 #include "certnav/analysis/trajectory_export.hpp"
 
 #include "certnav/analysis/run_record.hpp"
+#include "certnav/analysis/run_summary.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/certificates/tube_certificate.hpp"
 #include "certnav/lib/closed_loop.hpp"
@@ -61,22 +62,19 @@ RobotTrajectory trajectory_of(const RunTrace& trace, int robot, double radius_m,
   return out;
 }
 
+// An executed planner call: when, and the certificate whose path ran.
 struct ExecutedCall {
   double t;
   std::string certificate;
 };
 
-std::vector<ExecutedCall> executed_calls(const nlohmann::json& summary, const std::string& file) {
+std::vector<ExecutedCall> executed_calls(const RunSummary& summary, const std::string& file) {
   std::vector<ExecutedCall> calls;
-  if (!summary.contains(summary_fields::kPlannerCalls)) return calls;  // (a field run plans nothing)
-  const auto& all = summary[summary_fields::kPlannerCalls];
-  if (!all.is_array()) throw InputError(file, summary_fields::kPlannerCalls, "an array");
-  for (std::size_t k = 0; k < all.size(); ++k) {
-    const std::string field = fmt::format("{}[{}]", summary_fields::kPlannerCalls, k);
-    JsonObjectReader call(all[k], file, field);
-    if (!call.boolean("executed")) continue;
-    const double t = call.number("t");
-    calls.push_back({t, call.string("certificate")});
+  for (const PlannerCallRecord* call : summary.executed_calls()) {
+    if (!call->certificate) {
+      throw InputError(file, fmt::format("{} (executed call {})", summary_fields::kPlannerCalls, calls.size()), "the certificate that ran");
+    }
+    calls.push_back({call->t, *call->certificate});
   }
   return calls;
 }
@@ -192,16 +190,6 @@ std::vector<bool> selection(const ExportOptions& options, std::size_t robots, co
   return selected;
 }
 
-void read_summary(const fs::path& file, const nlohmann::json& summary, RunExport& out) {
-  JsonObjectReader s(summary, file.string(), "");
-  out.scene = s.string(summary_fields::kScene);
-  out.method = s.string(summary_fields::kMethod);
-  out.status = s.string(summary_fields::kStatus);
-  const auto& seed = summary.contains(summary_fields::kSeed) ? summary[summary_fields::kSeed] : nlohmann::json();
-  if (!seed.is_number_unsigned()) throw InputError(file.string(), summary_fields::kSeed, "a non-negative integer");
-  out.seed = seed.get<std::uint64_t>();
-}
-
 }  // namespace
 
 RunExport read_run_export(const fs::path& dir, const ExportOptions& options) {
@@ -216,8 +204,11 @@ RunExport read_run_export(const fs::path& dir, const ExportOptions& options) {
   }
   RunExport out;
   const fs::path summary_file = dir / run_files::kSummary;
-  const nlohmann::json summary = parse_json_file(summary_file.string());
-  read_summary(summary_file, summary, out);
+  const RunSummary summary = read_run_summary(dir);
+  out.scene = summary.scene;
+  out.method = std::string(to_string(summary.method));
+  out.status = std::string(to_string(summary.status));
+  out.seed = summary.seed;
   const Scene scene = load_resolved_scene(dir);
   out.robot_count = scene.robots.size();
   const std::vector<bool> selected = selection(options, out.robot_count, dir);

@@ -154,6 +154,15 @@ long JsonObjectReader::integer_in(const std::string& key, long lo, long hi) {
   return x;
 }
 
+std::uint64_t JsonObjectReader::unsigned_integer(const std::string& key) {
+  const auto& v = required(key);
+  // (parsed text holds a non-negative integer as unsigned; a document built in memory may hold it signed)
+  if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<long long>() < 0)) {
+    throw InputError(file_, field(key), "a non-negative integer", describe(v));
+  }
+  return v.get<std::uint64_t>();
+}
+
 bool JsonObjectReader::boolean(const std::string& key) {
   const auto& v = required(key);
   if (!v.is_boolean()) throw InputError(file_, field(key), "true or false", describe(v));

@@ -98,6 +98,19 @@ def check(run_dir, scenes=None) -> CheckReport:
     return CheckReport(report["passed"], report["all_hold"], report["status"], verdicts)
 
 
+def summary_without_costs(summary: dict) -> dict:
+    """``summary`` without its costs (wall clocks, the right-hand-side call count): what two runs of one
+    invocation must agree on byte for byte (the C++ ``summary_without_costs``, one list of cost keys)."""
+    return json.loads(_certnav._summary_without_costs(json.dumps(summary)))
+
+
+def summary_keys() -> list:
+    """Every key summary.json may hold, as ``(path, role, checked_by)``: role ``"claim"`` (recomputed by
+    ``certnav check``, by the verdict ``checked_by``), ``"measurement"``, ``"cost"`` (a measurement that differs
+    between two runs of one invocation) or ``"schema"``."""
+    return list(_certnav._summary_keys())
+
+
 class Run:
     """A run directory (docs/run-format.md)."""
 
@@ -116,8 +129,9 @@ class Run:
 
     @property
     def summary(self) -> dict:
-        """summary.json: status, clearances, monitors, escapes, ..."""
-        return self._json("summary.json")
+        """summary.json (status, clearances, monitors, escapes, ...), read through the typed run record:
+        a missing, mistyped or unknown field raises :class:`InputError` naming it."""
+        return json.loads(_certnav._read_summary(self.path))
 
     @property
     def manifest(self) -> dict:

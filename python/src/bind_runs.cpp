@@ -5,6 +5,7 @@
 
 #include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_record.hpp"
+#include "certnav/analysis/run_summary.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/analysis/trajectory_export.hpp"
 #include "certnav/lib/gzip_file.hpp"
@@ -19,6 +20,7 @@
 #include <algorithm>
 #include <memory>
 #include <optional>
+#include <tuple>
 
 namespace py = pybind11;
 
@@ -151,9 +153,33 @@ std::string export_from_python(const std::filesystem::path& dir, const std::stri
   return export_text(read_run_export(dir, options), *chosen);
 }
 
+// summary.json read through the typed run record (strict: an InputError names the field), as JSON text.
+std::string summary_from_python(const std::filesystem::path& dir) { return to_json(read_run_summary(dir)).dump(); }
+
+// summary.json's text without its costs (summary_keys()), as JSON text.
+std::string summary_without_costs_from_python(const std::string& summary_text) {
+  return summary_without_costs(nlohmann::json::parse(summary_text)).dump();
+}
+
+// Every summary key with its role: (path, "schema" | "claim" | "measurement" | "cost", the check's verdict).
+std::vector<std::tuple<std::string, std::string, std::string>> summary_keys_from_python() {
+  std::vector<std::tuple<std::string, std::string, std::string>> out;
+  for (const SummaryKey& key : summary_keys()) {
+    const char* role = key.role == SummaryKeyRole::kSchema  ? "schema"
+                       : key.role == SummaryKeyRole::kClaim ? "claim"
+                       : key.role == SummaryKeyRole::kCost  ? "cost"
+                                                            : "measurement";
+    out.emplace_back(key.path, role, key.checked_by);
+  }
+  return out;
+}
+
 }  // namespace
 
 void bind_runs(py::module_& m) {
+  m.def("_read_summary", &summary_from_python, py::arg("run_dir"));
+  m.def("_summary_without_costs", &summary_without_costs_from_python, py::arg("summary"));
+  m.def("_summary_keys", &summary_keys_from_python);
   m.def("_export", &export_from_python, py::arg("run_dir"), py::arg("format"), py::arg("robots"), py::arg("every"));
   m.def("_simulate", &simulate_from_python, py::arg("scene"), py::arg("out"), py::arg("method"), py::arg("robots"), py::arg("seed"),
         py::arg("timeout_s"), py::arg("planning_budget_s"), py::arg("law"), py::arg("planner"), py::arg("plain_trace"),

@@ -8,19 +8,11 @@ import pytest
 
 import certnav
 
-WALL_CLOCKS = ("wall_time_s", "integration_wall_time_s", "real_time_factor", "planning_time_s")
-
-
 def without_machine(summary: dict) -> dict:
-    """summary.json without what measures the machine (wall clocks) and the library versions of the
-    caller (the command line also reports TBB, which the module does not link)."""
-    s = json.loads(json.dumps(summary))
-    for k in WALL_CLOCKS:
-        s.pop(k, None)
-    for k in ("rhs_wall_time_s", "rhs_cost_us"):
-        s.get("integrator", {}).pop(k, None)
-    for call in s.get("planner_calls", []):
-        call.pop("planning_time_s", None)
+    """summary.json without what measures the machine (its costs, the one list certnav.summary_keys()
+    holds) and the library versions of the caller (the command line also reports TBB, which the module
+    does not link)."""
+    s = certnav.summary_without_costs(summary)
     s.get("versions", {}).pop("tbb", None)
     return s
 

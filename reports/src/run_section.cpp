@@ -2,6 +2,7 @@
 #include "certnav/analysis/bench_stats.hpp"
 #include "certnav/analysis/clearance.hpp"
 #include "certnav/analysis/run_record.hpp"
+#include "certnav/analysis/run_summary.hpp"
 #include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/atomic_file.hpp"
@@ -42,7 +43,7 @@ struct Escape {
 
 // Everything a run's section shows, read once.
 struct RunView {
-  nlohmann::json summary;
+  RunSummary summary;
   Scene scene;
   Parameters params;
   std::shared_ptr<const World> world_owner;  ///< the check's (inside its PreparedScene) or built here
@@ -59,7 +60,7 @@ struct RunView {
 };
 
 RunView load_run(const fs::path& dir, std::size_t index, const std::function<void(const std::string&)>& say) {
-  nlohmann::json summary = parse_json_file((dir / run_files::kSummary).string());
+  RunSummary summary = read_run_summary(dir);
   Scene scene = load_resolved_scene(dir);
   const Parameters params = scene.parameters;
   const bool has_trace = fs::exists(run_files::trace_in(dir));
@@ -88,12 +89,12 @@ RunView load_run(const fs::path& dir, std::size_t index, const std::function<voi
 
   // Escapes: certificate files and when each started (the executed planner calls).
   std::vector<Escape> escapes;
-  if (summary.contains(summary_fields::kPlannerCalls)) {
-    for (const auto& call : summary[summary_fields::kPlannerCalls]) {
-      if (!call.value("executed", false) || !call["certificate"].is_string()) continue;
+  {
+    for (const PlannerCallRecord* call : summary.executed_calls()) {
+      if (!call->certificate) continue;
       Escape e;
-      e.file = call["certificate"].get<std::string>();
-      e.t_start = call["t"].get<double>();
+      e.file = *call->certificate;
+      e.t_start = call->t;
       e.certificate = parse_json_file((dir / e.file).string());
       for (const auto& r : e.certificate["robots_moved"]) e.moved.push_back(r.get<int>());
       for (const auto& waypoint : e.certificate["path"]) {
@@ -118,32 +119,25 @@ RunView load_run(const fs::path& dir, std::size_t index, const std::function<voi
 std::string run_header(const fs::path& dir, const RunView& view) {
   CERTNAV_RUN_VIEW;
   std::string out;
-  const std::string status = summary.value(summary_fields::kStatus, "?");
-  const long violations = summary.value(summary_fields::kLyapunovViolations, 0L) + summary.value(summary_fields::kSafetyViolations, 0L) +
-                          summary.value(summary_fields::kDisturbanceViolations, 0L) + summary.value(summary_fields::kFunnelViolations, 0L);
+  const std::string status(to_string(summary.status));
+  const long violations = summary.monitors.violations();
   out += fmt::format("<section><h2>Run {} — {} ({} robots, method {}, seed {})</h2>\n", html(dir.lexically_normal().string()),
-                     html(scene.name), n, html(summary.value(summary_fields::kMethod, "?")), summary.value(summary_fields::kSeed, 0UL));
+                     html(scene.name), n, html(std::string(to_string(summary.method))), summary.seed);
   out += "<p>" + verdict_badge(status == "success", "solved", "status: " + status) + " " +
          verdict_badge(violations == 0, "no monitor violation", fmt::format("{} monitor violations", violations)) + " " +
          (has_trace ? verdict_badge(check.all_hold(), "certnav check: every claim recomputed and holds", "certnav check: a claim FAILS or is not checked")
                     : std::string(R"(<span class="badge">trace not kept: offline check not re-run</span>)")) +
          "</p>\n";
   // What the import had to say (e.g. a map yaw it ignored), where a reader sees it.
-  if (summary.contains(summary_fields::kWarnings) && summary[summary_fields::kWarnings].is_array()) {
-    for (const auto& w : summary[summary_fields::kWarnings]) {
-      out += "<p class=\"warning\">warning: " + html(w.is_string() ? w.get<std::string>() : w.dump()) + "</p>\n";
-    }
-  }
+  for (const std::string& w : summary.warnings) out += "<p class=\"warning\">warning: " + html(w) + "</p>\n";
   out += fmt::format(
       "<table class=\"facts\"><tr><th>simulated</th><td>{:.1f} s</td><th>wall</th><td>{:.2f} s</td><th>planning</th><td>{:.3f} s</td></tr>"
       "<tr><th>escapes</th><td>{}</td><th>min clearance to obstacles</th><td>{:.4g} m</td><th>min clearance between robots</th><td>{}</td></tr>"
       "<tr><th>min funnel margin</th><td>{}</td><th>&rho; / &tau;</th><td>{}</td><th>integrator steps</th><td>{}</td></tr></table>\n",
-      summary.value(summary_fields::kSimTime, 0.0), summary.value(summary_fields::kWallTime, 0.0), summary.value(summary_fields::kPlanningTime, 0.0), escapes.size(),
-      summary.value(summary_fields::kMinClearanceObstacle, 0.0),
-      summary[summary_fields::kMinClearanceRobot].is_number() ? fmt::format("{:.4g} m", summary[summary_fields::kMinClearanceRobot].get<double>()) : "–",
-      summary[summary_fields::kMinFunnelMargin].is_number() ? fmt::format("{:.4g} m", summary[summary_fields::kMinFunnelMargin].get<double>()) : "–",
-      summary.contains(summary_fields::kRho) ? fmt::format("{:.4g} m / {:.4g} m", summary[summary_fields::kRho].get<double>(), summary[summary_fields::kTau].get<double>()) : "–",
-      summary.contains(summary_fields::kIntegrator) ? std::to_string(summary[summary_fields::kIntegrator].value("steps", 0L)) : "–");
+      summary.sim_time_s, summary.wall_time_s, summary.planning_time_s, escapes.size(), summary.monitors.min_clearance_obstacle_m,
+      n > 1 ? fmt::format("{:.4g} m", summary.monitors.min_clearance_robot_m) : "–",
+      summary.monitors.min_funnel_margin_m < 1e299 ? fmt::format("{:.4g} m", summary.monitors.min_funnel_margin_m) : "–",
+      summary.funnel ? fmt::format("{:.4g} m / {:.4g} m", summary.funnel->rho_m, summary.funnel->tau_m) : "–", summary.integrator.steps);
 
   return out;
 }
@@ -164,7 +158,7 @@ std::string scene_figure(const RunView& view, Figures& figures) {
       const bool exact = k < cover.exact_circle_count;  // circular obstacles are their own discs
       svg.circle(cover.discs[k], exact ? "#7a7a7a" : "#f28e2b", exact ? 0.5 : 0.05, exact ? "#555555" : "#e8a065");
     }
-    const double tau = summary.value(summary_fields::kTau, 0.0);
+    const double tau = summary.funnel ? summary.funnel->tau_m : 0.0;
     for (const Escape& e : escapes) {
       for (std::size_t m = 0; m < e.moved.size(); ++m) {
         std::vector<Vec2> line;
@@ -259,7 +253,7 @@ std::string clearance_figure(const RunView& view, Figures& figures) {
 // funnel holds while every curve stays below 1.
 std::string funnel_figure(const RunView& view, Figures& figures) {
   CERTNAV_RUN_VIEW;
-  const double rho = summary.value(summary_fields::kRho, 0.0);
+  const double rho = summary.funnel ? summary.funnel->rho_m : 0.0;
   if (escapes.empty() || !(rho > 0.0)) return {};
   std::vector<TimedPath> timed;
   for (const Escape& e : escapes) timed.emplace_back(e.path, params.ppc.path_speed_m_s);
@@ -335,14 +329,14 @@ std::string certificates_table(const fs::path& dir, const RunView& view) {
   CERTNAV_RUN_VIEW;
   std::string out;
   out += "<h3>Certificates</h3>";
-  if (summary[summary_fields::kCertificates].empty()) out += "<p>No escape was planned.</p>";
+  if (summary.certificates.empty()) out += "<p>No escape was planned.</p>";
   else {
     out += "<table><tr><th>file</th><th>robots moved</th><th>waypoints</th><th>verdict</th><th>min margin [m]</th><th>witness</th></tr>\n";
-    for (const auto& name : summary[summary_fields::kCertificates]) {
-      const nlohmann::json c = parse_json_file((dir / name.get<std::string>()).string());
+    for (const std::string& name : summary.certificates) {
+      const nlohmann::json c = parse_json_file((dir / name).string());
       const auto& w = c["witness"];
       out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{} (robot {}, other {})</td></tr>\n",
-                         html(name.get<std::string>()), html(c["robots_moved"].dump()), c["path"].size(),
+                         html(name), html(c["robots_moved"].dump()), c["path"].size(),
                          verdict_badge(c["verdict"] == "certified", "certified", c["verdict"].get<std::string>()),
                          c.value("min_margin_m", 0.0), html(w.value("kind", "")), w.value("robot", -1), w.value("other", -1));
     }
@@ -367,8 +361,8 @@ std::string events_table(const fs::path& dir, const RunView& view) {
                        "<th>detail</th></tr>\n{}</table></details>\n",
                        count, count > 200 ? ", the first 200 shown" : "", rows);
   }
-  out += "<details><summary>Parameters and versions</summary><pre>" + html(summary.value(summary_fields::kParameters, nlohmann::json::object()).dump(2)) +
-         "\n" + html(summary.value(summary_fields::kVersions, nlohmann::json::object()).dump(2)) + "</pre></details>\n</section>\n";
+  out += "<details><summary>Parameters and versions</summary><pre>" + html(parameters_to_json(summary.parameters).dump(2)) +
+         "\n" + html(summary.versions.dump(2)) + "</pre></details>\n</section>\n";
   return out;
 }
 

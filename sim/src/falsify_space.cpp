@@ -2,6 +2,7 @@
 #include "certnav/sim/falsify.hpp"
 
 #include "certnav/analysis/run_record.hpp"
+#include "certnav/analysis/run_summary.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
 
@@ -17,15 +18,13 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A summary number that may be null (one robot, no escape row): +inf, nothing to violate. The writer's
-// "none monitored" sentinels (±1e300) read as infinite too.
-double margin_field(const nlohmann::json& summary, const char* key, double sign = 1.0) {
-  if (!summary.contains(key) || !summary.at(key).is_number()) return kInf;
-  const double value = sign * summary.at(key).get<double>();
-  return value >= 1e299 ? kInf : value;
+// A monitor figure as a margin: +inf where nothing was monitored (no robot pair, no escape row: the
+// record's 1e300 "none", or NaN where the run wrote null), nothing to violate.
+double margin_of(double value, double sign = 1.0) {
+  if (std::isnan(value)) return kInf;
+  const double margin = sign * value;
+  return margin >= 1e299 ? kInf : margin;
 }
-
-long count_field(const nlohmann::json& summary, const char* key) { return summary.at(key).get<long>(); }
 
 }  // namespace
 
@@ -55,11 +54,11 @@ const char* phase_name(SearchPhase phase) {
   return "explore";
 }
 
-MarginReading read_margin(const nlohmann::json& summary, FalsifyObjective objective) {
-  namespace f = summary_fields;
+MarginReading read_margin(const RunSummary& summary, FalsifyObjective objective) {
+  const MonitorSummary& m = summary.monitors;
   MarginReading r;
-  r.status = summary.at(f::kStatus).get<std::string>();
-  r.admissible = count_field(summary, f::kDisturbanceViolations) == 0;
+  r.status = std::string(to_string(summary.status));
+  r.admissible = m.disturbance_violations == 0;
   switch (objective) {
     case FalsifyObjective::kClearance:
       // the exact clearances at the trace rows, obstacles and robots. The between-steps lower bounds are
@@ -67,25 +66,24 @@ MarginReading read_margin(const nlohmann::json& summary, FalsifyObjective object
       // close the robots came, so as the objective they drew the search to long steps (a 200-run search on
       // Scene 1 ended at a bound of 1.3e-7 m where the rows' clearance was 4.5 mm). A bound that cannot be
       // proven positive is still a violation: the safety monitor counts it.
-      r.margin = std::min(margin_field(summary, f::kMinClearanceObstacle), margin_field(summary, f::kMinClearanceRobot));
-      r.between_steps_bound =
-          std::min(margin_field(summary, f::kMinClearanceObstacleBetween), margin_field(summary, f::kMinClearanceRobotBetween));
-      r.violation = count_field(summary, f::kSafetyViolations) > 0 || r.margin < 0.0;
+      r.margin = std::min(margin_of(m.min_clearance_obstacle_m), margin_of(m.min_clearance_robot_m));
+      r.between_steps_bound = std::min(margin_of(m.min_clearance_obstacle_between_m), margin_of(m.min_clearance_robot_between_m));
+      r.violation = m.safety_violations > 0 || r.margin < 0.0;
       break;
     case FalsifyObjective::kFunnel:  // ρ − max_ℓ|e_ℓ| over the escape rows
-      r.margin = margin_field(summary, f::kMinFunnelMargin);
-      r.violation = count_field(summary, f::kFunnelViolations) > 0 || r.margin < 0.0;
+      r.margin = margin_of(m.min_funnel_margin_m);
+      r.violation = m.funnel_violations > 0 || r.margin < 0.0;
       break;
     case FalsifyObjective::kLyapunov:  // slack = −max over field steps of ΔV − ∫B − tol
-      r.margin = margin_field(summary, f::kLyapunovMaxExcess, -1.0);
-      r.violation = count_field(summary, f::kLyapunovViolations) > 0 || r.margin < 0.0;
+      r.margin = margin_of(m.lyapunov_max_excess, -1.0);
+      r.violation = m.lyapunov_violations > 0 || r.margin < 0.0;
       break;
   }
   return r;
 }
 
 MarginReading read_run_margin(const std::filesystem::path& run_dir, FalsifyObjective objective) {
-  MarginReading r = read_margin(parse_json_file((run_dir / run_files::kSummary).string()), objective);
+  MarginReading r = read_margin(read_run_summary(run_dir), objective);
   if (objective == FalsifyObjective::kClearance) {
     const std::vector<MonitorEvent> events = read_events(run_dir / run_files::kEvents);
     r.workspace_exits = static_cast<std::size_t>(

@@ -1,6 +1,7 @@
 #include "certnav/sim/run_outputs.hpp"
 
 #include "certnav/analysis/run_record.hpp"
+#include "certnav/analysis/run_summary.hpp"
 #include "certnav/lib/atomic_file.hpp"
 #include "certnav/lib/file_digest.hpp"
 #include "certnav/lib/gzip_file.hpp"
@@ -20,43 +21,30 @@
 namespace certnav {
 namespace {
 
-nlohmann::json planner_calls_json(const ExecutiveRecord& e, const nlohmann::json& certificates) {
-  nlohmann::json calls = nlohmann::json::array();
-  for (const PlannerCall& c : e.planner_calls) {
-    calls.push_back({{"t", c.t}, {"robots", c.robots}, {"time_limit_s", c.time_limit_s}, {"planning_time_s", c.planning_time_s},
-                     {"status", c.status},
-                     {"certificate", c.certificate >= 0 ? nlohmann::json(certificates[static_cast<std::size_t>(c.certificate)]) : nlohmann::json(nullptr)},
-                     {"executed", c.executed}});
-    if (!c.planner.empty()) calls.back()["planner"] = c.planner;
-  }
-  return calls;
+PlannerCallRecord call_record(const PlannerCall& c, const std::vector<std::string>& certificates) {
+  PlannerCallRecord r;
+  r.t = c.t;
+  r.robots = c.robots;
+  r.time_limit_s = c.time_limit_s;
+  r.planning_time_s = c.planning_time_s;
+  r.status = c.status;
+  if (c.certificate >= 0) r.certificate = certificates.at(static_cast<std::size_t>(c.certificate));
+  r.executed = c.executed;
+  r.planner = c.planner;
+  return r;
 }
 
-nlohmann::json integrator_json(const IntegratorStats& r) {
-  return {{"steps", r.steps},
-          {"rhs_evaluations", r.rhs_evaluations},
-          {"rhs_per_step", r.steps > 0 ? static_cast<double>(r.rhs_evaluations) / static_cast<double>(r.steps) : 0.0},
-          {"root_evaluations", r.root_evaluations},
-          {"rhs_calls", r.rhs_calls},
-          {"rhs_wall_time_s", r.rhs_wall_s},
-          {"rhs_cost_us", r.rhs_calls > 0 ? 1e6 * r.rhs_wall_s / static_cast<double>(r.rhs_calls) : 0.0},
-          {"failure", r.failure}};
-}
-
-void add_monitors(nlohmann::json& s, const MonitorSummary& m, bool pairs) {
-  namespace f = summary_fields;
-  s[f::kMinClearanceObstacle] = m.min_clearance_obstacle_m;
-  s[f::kMinClearanceObstacleRobot] = m.min_clearance_obstacle_robot;
-  s[f::kMinClearanceRobot] = pairs ? nlohmann::json(m.min_clearance_robot_m) : nlohmann::json(nullptr);
-  s[f::kMinClearanceRobotPair] = {m.min_clearance_robot_pair[0], m.min_clearance_robot_pair[1]};
-  s[f::kMinClearanceObstacleBetween] = m.min_clearance_obstacle_between_m;
-  s[f::kMinClearanceRobotBetween] = pairs ? nlohmann::json(m.min_clearance_robot_between_m) : nlohmann::json(nullptr);
-  s[f::kLyapunovViolations] = m.lyapunov_violations;
-  s[f::kLyapunovMaxExcess] = m.lyapunov_max_excess;
-  s[f::kSafetyViolations] = m.safety_violations;
-  s[f::kDisturbanceViolations] = m.disturbance_violations;
-  s[f::kFunnelViolations] = m.funnel_violations;
-  s[f::kMinFunnelMargin] = m.min_funnel_margin_m < 1e299 ? nlohmann::json(m.min_funnel_margin_m) : nlohmann::json(nullptr);
+IntegratorRecord integrator_record(const IntegratorStats& s) {
+  IntegratorRecord r;
+  r.steps = s.steps;
+  r.rhs_evaluations = s.rhs_evaluations;
+  r.rhs_per_step = s.steps > 0 ? static_cast<double>(s.rhs_evaluations) / static_cast<double>(s.steps) : 0.0;
+  r.root_evaluations = s.root_evaluations;
+  r.rhs_calls = s.rhs_calls;
+  r.rhs_wall_time_s = s.rhs_wall_s;
+  r.rhs_cost_us = s.rhs_calls > 0 ? 1e6 * s.rhs_wall_s / static_cast<double>(s.rhs_calls) : 0.0;
+  r.failure = s.failure;
+  return r;
 }
 
 }  // namespace
@@ -73,56 +61,46 @@ nlohmann::json library_versions() {
           {"ceres", ceres_version()}};
 }
 
-nlohmann::json run_summary(const Scene& scene, const World& world, const SimulationResult& r,
-                           const RunDescription& run) {
-  namespace f = summary_fields;
-  nlohmann::json s;
-  s[f::kFormat] = f::kFormatVersion;
-  s[f::kScene] = scene.name;
-  s[f::kStatus] = std::string(to_string(r.status));
-  s[f::kMethod] = std::string(to_string(run.method));
-  s[f::kPlanner] = run.planner.empty() ? nlohmann::json(nullptr) : nlohmann::json(run.planner);
-  s[f::kSeed] = run.seed;
-  nlohmann::json robots = nlohmann::json::array();
+RunSummary run_summary(const Scene& scene, const World& world, const SimulationResult& r, const RunDescription& run) {
+  RunSummary s;
+  s.scene = scene.name;
+  s.status = r.status;
+  s.method = run.method;
+  if (!run.planner.empty()) s.planner = run.planner;
+  s.seed = run.seed;
   for (std::size_t i = 0; i < scene.robots.size(); ++i) {
     const RobotSpec& robot = scene.robots[i];
-    robots.push_back({{"radius_m", robot.radius_m},
-                      {"start", {robot.start.x(), robot.start.y()}},
-                      {"goal", {robot.goal.x(), robot.goal.y()}},
-                      {"arrived", static_cast<bool>(r.arrived[i])}});
+    s.robots.push_back({robot.radius_m, robot.start, robot.goal, static_cast<bool>(r.arrived[i])});
   }
-  s[f::kRobots] = robots;
-  s[f::kSimTime] = r.sim_time_s;
-  s[f::kWallTime] = run.wall_time_s;
-  const double integration_wall = r.integrator.integration_wall_s;
-  s[f::kIntegrationWallTime] = integration_wall;
-  s[f::kRealTimeFactor] = integration_wall > 0.0 ? r.sim_time_s / integration_wall : 0.0;
-  s[f::kPlanningTime] = r.executive.planning_time_s;
-  s[f::kEscapes] = r.executive.escapes;
-  add_monitors(s, r.monitors, scene.robots.size() > 1);
-  nlohmann::json certificates = nlohmann::json::array();
-  for (std::size_t k = 0; k < r.executive.certificates.size(); ++k) certificates.push_back(run_files::certificate(k));
-  s[f::kCertificates] = certificates;
+  s.sim_time_s = r.sim_time_s;
+  s.wall_time_s = run.wall_time_s;
+  s.integration_wall_time_s = r.integrator.integration_wall_s;
+  s.real_time_factor = s.integration_wall_time_s > 0.0 ? r.sim_time_s / s.integration_wall_time_s : 0.0;
+  s.planning_time_s = r.executive.planning_time_s;
+  s.escapes = r.executive.escapes;
+  s.monitors = r.monitors;
+  for (std::size_t k = 0; k < r.executive.certificates.size(); ++k) s.certificates.push_back(run_files::certificate(k));
   if (run.method != Method::kField) {
-    s[f::kRho] = r.executive.funnel.rho_m;
-    s[f::kTau] = r.executive.funnel.tau_m;
-    s[f::kPlannerCalls] = planner_calls_json(r.executive, certificates);
+    s.funnel = FunnelRecord{r.executive.funnel.rho_m, r.executive.funnel.tau_m};
+    s.planner_calls.emplace();
+    for (const PlannerCall& c : r.executive.planner_calls) s.planner_calls->push_back(call_record(c, s.certificates));
   }
-  s[f::kIntegrator] = integrator_json(r.integrator);
-  s[f::kTrace] = {{"file", run.trace_file()}, {"rows", r.trace.size()}, {"sampling", "every accepted integrator step and every root located within one"}};
+  s.integrator = integrator_record(r.integrator);
+  s.trace = {run.trace_file(), r.trace.size(), "every accepted integrator step and every root located within one"};
   if (run.cover != nullptr) {
-    nlohmann::json cover{{"disc_count", run.cover->discs.size()}, {"epsilon_m", run.cover->epsilon_m}};
+    DiscCoverRecord cover;
+    cover.disc_count = run.cover->discs.size();
+    cover.epsilon_m = run.cover->epsilon_m;
     if (run.cover_certificate != nullptr) {
-      cover["coverage"] = run.cover_certificate->coverage_certified ? "certified" : "failed";
-      cover["hausdorff_bound_m"] = run.cover_certificate->hausdorff_bound_m;
+      cover.coverage_certified = run.cover_certificate->coverage_certified;
+      cover.hausdorff_bound_m = run.cover_certificate->hausdorff_bound_m;
     }
-    s[f::kDiscCover] = cover;
+    s.disc_cover = cover;
   }
-  s[f::kVersions] = library_versions();
-  for (const auto& [name, version] : run.caller_versions.items()) s[f::kVersions][name] = version;
-  s[f::kParameters] = parameters_to_json(scene.parameters);
-  // Only when there are any: a run without warnings keeps the summary it always had, byte for byte.
-  if (!world.warnings.empty()) s[f::kWarnings] = world.warnings;
+  s.versions = library_versions();
+  for (const auto& [name, version] : run.caller_versions.items()) s.versions[name] = version;
+  s.parameters = scene.parameters;
+  s.warnings = world.warnings;
   return s;
 }
 
@@ -200,7 +178,7 @@ void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, con
   for (std::size_t k = 0; k < result.executive.certificates.size(); ++k) {
     write(run_files::certificate(k), certificate_to_json(result.executive.certificates[k]).dump(2) + "\n");
   }
-  write(run_files::kSummary, run_summary(scene, world, result, run).dump(2) + "\n");
+  write(run_files::kSummary, to_json(run_summary(scene, world, result, run)).dump(2) + "\n");
   // Last: a directory with a manifest is complete.
   write_file_atomically(dir / run_files::kManifest, manifest_to_json(manifest).dump(2) + "\n");
 }

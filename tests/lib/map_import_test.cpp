@@ -241,9 +241,9 @@ TEST(RunSummary, CarriesTheWorldsWarningsOnlyWhenThereAreAny) {
   const Scene yawed = scene_from_ros_map(dir.write("y.yaml", header_yaml("m.pgm", "3.14", "0")).string());
   const Scene flat = scene_from_ros_map(dir.write("f.yaml", header_yaml("m.pgm", "0", "0")).string());
   const World yawed_world = build_world(yawed);
-  const nlohmann::json with = run_summary(yawed, yawed_world, SimulationResult{}, RunDescription{});
+  const nlohmann::json with = to_json(run_summary(yawed, yawed_world, SimulationResult{}, RunDescription{}));
   EXPECT_EQ(with[summary_fields::kWarnings], nlohmann::json(yawed_world.warnings));
-  const nlohmann::json without = run_summary(flat, build_world(flat), SimulationResult{}, RunDescription{});
+  const nlohmann::json without = to_json(run_summary(flat, build_world(flat), SimulationResult{}, RunDescription{}));
   EXPECT_FALSE(without.contains(summary_fields::kWarnings));
 }
 

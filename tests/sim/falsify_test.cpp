@@ -228,31 +228,34 @@ TEST(HarmonicParameters, BadInputNamesTheField) {
   EXPECT_NE(message({{"model", "harmonic"}, {"harmonics", {1.0}}}).find("harmonics[0]"), std::string::npos);
 }
 
+// A summary of two robots whose monitors found what the tests below set.
+RunSummary two_robot_summary() {
+  RunSummary s;
+  s.status = RunStatus::kSuccess;
+  s.robots.resize(2);
+  s.monitors.min_clearance_obstacle_m = 0.2;
+  s.monitors.min_clearance_robot_m = 0.1;
+  s.monitors.min_clearance_obstacle_between_m = 0.15;
+  s.monitors.min_clearance_robot_between_m = 0.05;
+  s.monitors.lyapunov_max_excess = -0.3;
+  return s;  // (no escape: min_funnel_margin_m stays "none")
+}
+
 TEST(FalsifyMargins, ReadTheSummaryOfEachObjective) {
-  nlohmann::json s = {{"status", "success"},
-                      {"disturbance_violations", 0},
-                      {"min_clearance_obstacle_m", 0.2},
-                      {"min_clearance_robot_m", 0.1},
-                      {"min_clearance_obstacle_between_steps_m", 0.15},
-                      {"min_clearance_robot_between_steps_m", 0.05},
-                      {"safety_violations", 0},
-                      {"min_funnel_margin", nullptr},
-                      {"funnel_violations", 0},
-                      {"lyapunov_max_excess", -0.3},
-                      {"lyapunov_violations", 0}};
+  RunSummary s = two_robot_summary();
   EXPECT_EQ(read_margin(s, FalsifyObjective::kClearance).margin, 0.1);  // the rows, not the between-steps bound
   EXPECT_EQ(read_margin(s, FalsifyObjective::kClearance).between_steps_bound, 0.05);
   EXPECT_TRUE(std::isinf(read_margin(s, FalsifyObjective::kFunnel).margin));
   EXPECT_EQ(read_margin(s, FalsifyObjective::kLyapunov).margin, 0.3);
   EXPECT_FALSE(read_margin(s, FalsifyObjective::kLyapunov).violation);
-  s["lyapunov_max_excess"] = 0.01;
-  s["lyapunov_violations"] = 2;
-  s["disturbance_violations"] = 1;
+  s.monitors.lyapunov_max_excess = 0.01;
+  s.monitors.lyapunov_violations = 2;
+  s.monitors.disturbance_violations = 1;
   EXPECT_TRUE(read_margin(s, FalsifyObjective::kLyapunov).violation);
   // a clearance the safety monitor could not prove (between steps) is a violation at a positive row margin
   EXPECT_FALSE(read_margin(s, FalsifyObjective::kClearance).violation);
-  s["safety_violations"] = 1;
-  s["min_clearance_robot_between_steps_m"] = nullptr;
+  s.monitors.safety_violations = 1;
+  s.monitors.min_clearance_robot_between_m = 1e300;  // (written null: not proven)
   EXPECT_TRUE(read_margin(s, FalsifyObjective::kClearance).violation);
   EXPECT_EQ(read_margin(s, FalsifyObjective::kClearance).margin, 0.1);
   EXPECT_EQ(read_margin(s, FalsifyObjective::kClearance).between_steps_bound, 0.15);
@@ -263,16 +266,9 @@ TEST(FalsifyMargins, ReadTheSummaryOfEachObjective) {
 // claim); the other objectives do not read the event.
 TEST(FalsifyMargins, ARobotLeavingTheWorkspaceIsAClearanceViolationWhateverTheMargin) {
   test::TempDir dir;
-  std::ofstream(dir.path() / "summary.json") << nlohmann::json{{"status", "timeout"},
-                                                               {"disturbance_violations", 0},
-                                                               {"min_clearance_obstacle_m", 0.2},
-                                                               {"min_clearance_robot_m", 0.1},
-                                                               {"safety_violations", 0},
-                                                               {"min_funnel_margin", nullptr},
-                                                               {"funnel_violations", 0},
-                                                               {"lyapunov_max_excess", -0.3},
-                                                               {"lyapunov_violations", 0}}
-                                                    .dump();
+  RunSummary summary = two_robot_summary();
+  summary.status = RunStatus::kTimeout;
+  std::ofstream(dir.path() / "summary.json") << to_json(summary).dump();
   const auto write_events = [&](const std::string& lines) { std::ofstream(dir.path() / "events.jsonl") << lines; };
   const std::string arrival = R"({"detail":"","robots":[1],"size":0.0,"t":2.0,"type":"arrival"})"
                               "\n";
@@ -289,7 +285,7 @@ TEST(FalsifyMargins, ARobotLeavingTheWorkspaceIsAClearanceViolationWhateverTheMa
   EXPECT_TRUE(r.violation);
   EXPECT_EQ(r.workspace_exits, 2U);
   EXPECT_EQ(r.margin, 0.1);  // the margin is still the rows' clearance
-  EXPECT_TRUE(worse(r, read_margin(nlohmann::json::parse(test::read_text(dir.path() / "summary.json")), FalsifyObjective::kClearance)));
+  EXPECT_TRUE(worse(r, read_margin(summary, FalsifyObjective::kClearance)));
   EXPECT_FALSE(read_run_margin(dir.path(), FalsifyObjective::kLyapunov).violation);
   EXPECT_EQ(read_run_margin(dir.path(), FalsifyObjective::kLyapunov).workspace_exits, 0U);
 }

@@ -21,10 +21,12 @@ struct MonitorSummary {
   long disturbance_violations = 0;
   long funnel_violations = 0;
   double min_funnel_margin_m = 1e300;  ///< 1e300 when no escape ran
-  /// \brief No monitor found a violation.
-  [[nodiscard]] bool clean() const {
-    return lyapunov_violations == 0 && safety_violations == 0 && disturbance_violations == 0 && funnel_violations == 0;
+  /// \brief Every monitor's violations together (what bench tables and report banners count).
+  [[nodiscard]] long violations() const {
+    return lyapunov_violations + safety_violations + disturbance_violations + funnel_violations;
   }
+  /// \brief No monitor found a violation.
+  [[nodiscard]] bool clean() const { return violations() == 0; }
 };
 
 }  // namespace certnav

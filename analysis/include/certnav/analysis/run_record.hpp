@@ -111,12 +111,6 @@ struct RunManifest {
 };
 nlohmann::json manifest_to_json(const RunManifest& manifest);
 
-/// \brief summary.json without the fields that measure what the run cost rather than what it did (at any
-/// depth): the wall clocks, and the integrator's count of right-hand-side calls, which its linear solvers'
-/// difference quotients change without changing a step (the escape phases' band solver needs 7 calls per
-/// Jacobian where a dense one needed 4N). What two runs of one invocation, on any machine and build of the
-/// same results, must agree on byte for byte.
-nlohmann::json summary_without_costs(nlohmann::json summary);
 /// \throws InputError naming the file and the field.
 RunManifest manifest_from_json(const nlohmann::json& document, const std::string& file);
 

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <optional>
 #include <set>
 #include <string>
@@ -52,6 +53,8 @@ class JsonObjectReader {
   double number_in(const std::string& key, double lo, double hi);
   /// \brief An integer in [lo, hi].
   long integer_in(const std::string& key, long lo, long hi);
+  /// \brief A non-negative integer (a seed: the whole 64-bit range).
+  std::uint64_t unsigned_integer(const std::string& key);
   bool boolean(const std::string& key);
   std::string string(const std::string& key);
   /// \brief A point given as [x, y] with finite coordinates.
@@ -65,6 +68,8 @@ class JsonObjectReader {
   Box as_box();
   /// \brief A nested object.
   JsonObjectReader object(const std::string& key);
+  /// \brief The member as it is (it must be present), for a reader that checks its type itself.
+  const nlohmann::json& value(const std::string& key) { return required(key); }
   /// \brief A nested array (checked to be one); elements are read with element_path().
   const nlohmann::json& array(const std::string& key);
   [[nodiscard]] std::string element_path(const std::string& key, std::size_t index) const;

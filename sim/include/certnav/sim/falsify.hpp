@@ -24,6 +24,7 @@
 // batch in which a violation appears. Deterministic in the seed: batches are fixed by the budget and the
 // dimension, never by the number of workers. Ceres stays inside src/falsify_search.cpp.
 
+#include "certnav/analysis/run_summary.hpp"
 #include "certnav/lib/parameters.hpp"
 #include "certnav/lib/prepared_scene.hpp"
 #include "certnav/lib/scene.hpp"
@@ -68,8 +69,8 @@ struct MarginReading {
   return a.violation != b.violation ? a.violation : a.margin < b.margin;
 }
 
-/// \brief Reads a run's summary.json (DESIGN §5) for `objective`.
-[[nodiscard]] MarginReading read_margin(const nlohmann::json& summary, FalsifyObjective objective);
+/// \brief A run's summary (DESIGN §5) read for `objective`.
+[[nodiscard]] MarginReading read_margin(const RunSummary& summary, FalsifyObjective objective);
 /// \brief The reading of a run directory: its summary.json (read_margin) and, for the clearance objective, the
 /// left_workspace events of its events.jsonl.
 [[nodiscard]] MarginReading read_run_margin(const std::filesystem::path& run_dir, FalsifyObjective objective);

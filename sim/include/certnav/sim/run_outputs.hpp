@@ -4,6 +4,7 @@
 // `report` and `bench` read.
 
 #include "certnav/analysis/run_record.hpp"
+#include "certnav/analysis/run_summary.hpp"
 #include "certnav/lib/disc_cover.hpp"
 #include "certnav/lib/scene.hpp"
 #include "certnav/lib/world.hpp"
@@ -39,10 +40,10 @@ struct RunDescription {
   nlohmann::json caller_versions = nlohmann::json::object();
 };
 
-/// \brief summary.json's content (its costs, summary_without_costs in run_record.hpp: the wall clocks vary
-/// between identical runs, the right-hand-side call count between builds of the same results).
-/// "warnings" (the world's: what the map import did not apply) appears only when there are any.
-nlohmann::json run_summary(const Scene& scene, const World& world, const SimulationResult& result,
+/// \brief summary.json's content, the typed record of analysis/run_summary.hpp (its costs vary between
+/// identical runs: summary_keys()). "warnings" (the world's: what the map import did not apply) is written
+/// only when there are any.
+RunSummary run_summary(const Scene& scene, const World& world, const SimulationResult& result,
                            const RunDescription& run);
 
 /// \brief manifest.json: what the run was made of and what it wrote — the SHA-256 of every input byte

@@ -1,0 +1,212 @@
+// summary.json as the typed run record: every committed summary reads and writes back unchanged, the reader
+// refuses what the record does not know, and every key has a role — each claim one that `certnav check`
+// recomputes: a genuine run's summary edited at that key fails the verdict that the key names.
+#include "certnav/analysis/run_check.hpp"
+#include "certnav/analysis/run_summary.hpp"
+#include "certnav/lib/file_digest.hpp"
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
+#include "certnav/sim/simulate_run.hpp"
+#include "test_utilities/temp_dir.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+
+namespace certnav {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> sample_summaries() {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(fs::path(CERTNAV_RESULTS_DIR) / "paper-study" / "sample")) {
+    if (fs::exists(entry.path() / "summary.json")) files.push_back(entry.path() / "summary.json");
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Every key of `j` at every depth as summary_keys() spells it: "a", "a.b", "a[].b".
+void collect_paths(const nlohmann::json& j, const std::string& prefix, std::set<std::string>& out) {
+  if (!j.is_object()) return;
+  for (const auto& [key, value] : j.items()) {
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    out.insert(path);
+    if (key == "parameters" || key == "versions") continue;  // (typed by lib's parameters and as a name → version map)
+    if (value.is_object()) collect_paths(value, path, out);
+    if (value.is_array()) {
+      for (const nlohmann::json& element : value) collect_paths(element, path + "[]", out);
+    }
+  }
+}
+
+const SummaryKey* key_of(const std::string& path) {
+  for (const SummaryKey& k : summary_keys()) {
+    if (path == k.path) return &k;
+  }
+  return nullptr;
+}
+
+TEST(RunSummary, EveryCommittedSummaryReadsAndWritesBackUnchanged) {
+  const std::vector<fs::path> files = sample_summaries();
+  ASSERT_GE(files.size(), 30U);
+  for (const fs::path& file : files) {
+    const nlohmann::json written = parse_json_file(file.string());
+    EXPECT_EQ(to_json(run_summary_from_json(written, file.string())), written) << file;
+  }
+}
+
+TEST(RunSummary, EveryKeyOfEveryCommittedSummaryHasARole) {
+  for (const fs::path& file : sample_summaries()) {
+    std::set<std::string> paths;
+    collect_paths(parse_json_file(file.string()), "", paths);
+    for (const std::string& path : paths) EXPECT_NE(key_of(path), nullptr) << path << " of " << file << " has no role in summary_keys()";
+  }
+  for (const SummaryKey& k : summary_keys()) {
+    EXPECT_EQ(k.role == SummaryKeyRole::kClaim, std::string(k.checked_by).size() > 0) << k.path << ": a claim names its verdict, nothing else does";
+  }
+}
+
+TEST(RunSummary, TheReaderRefusesAnUnknownAMissingOrAMistypedField) {
+  const fs::path file = sample_summaries().front();
+  const nlohmann::json genuine = parse_json_file(file.string());
+  const auto message = [&](const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json j = genuine;
+    edit(j);
+    try {
+      (void)run_summary_from_json(j, "summary.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message([](nlohmann::json& j) { j["min_clearance_between_robots"] = 1.0; }).find("min_clearance_between_robots"), std::string::npos);
+  EXPECT_NE(message([](nlohmann::json& j) { j["integrator"]["steps_taken"] = 1; }).find("integrator.steps_taken"), std::string::npos);
+  EXPECT_NE(message([](nlohmann::json& j) { j.erase("sim_time_s"); }).find("sim_time_s"), std::string::npos);
+  EXPECT_NE(message([](nlohmann::json& j) { j["status"] = "arrived"; }).find("status"), std::string::npos);
+  EXPECT_NE(message([](nlohmann::json& j) { j["seed"] = -3; }).find("seed"), std::string::npos);
+  EXPECT_NE(message([](nlohmann::json& j) { j["robots"][0]["arrived"] = 1; }).find("robots[0].arrived"), std::string::npos);
+  EXPECT_NE(message([](nlohmann::json& j) { j["format"] = "certnav-run/2"; }).find("format"), std::string::npos);
+  EXPECT_EQ(message([](nlohmann::json&) {}), "accepted");
+}
+
+TEST(RunSummary, WithoutCostsDropsExactlyTheCostKeys) {
+  const nlohmann::json genuine = parse_json_file(sample_summaries().front().string());
+  const nlohmann::json lean = summary_without_costs(genuine);
+  std::set<std::string> before, after;
+  collect_paths(genuine, "", before);
+  collect_paths(lean, "", after);
+  for (const std::string& path : before) {
+    EXPECT_EQ(after.contains(path), key_of(path)->role != SummaryKeyRole::kCost) << path;
+  }
+  EXPECT_FALSE(lean["integrator"].contains("rhs_calls"));
+  EXPECT_TRUE(lean["integrator"].contains("steps"));
+}
+
+// The must-fail half: a genuine run with escapes, its summary edited at one claim key at a time (the
+// manifest rehashed, as a forger would), is refused by check — by the very verdict the key names.
+class SummaryClaims : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    runs_ = new test::TempDir;
+    RunRequest request;
+    request.scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
+    request.method = "hybrid";
+    request.planner = "est";
+    request.robots = 4;
+    request.out = (runs_->path() / "run").string();
+    ASSERT_EQ(simulate_run(request).exit_code(), 0);
+  }
+  static void TearDownTestSuite() { delete runs_; }
+  static test::TempDir* runs_;
+};
+test::TempDir* SummaryClaims::runs_ = nullptr;
+
+void rehash(const fs::path& dir) {
+  nlohmann::json m = parse_json_file((dir / "manifest.json").string());
+  for (auto& [name, digest] : m["outputs"].items()) digest = *file_sha256(dir / name);
+  std::ofstream(dir / "manifest.json") << m.dump(2) << "\n";
+}
+
+// A different value of the same type, one the reader accepts: what a forger would write at `path`.
+void forge(nlohmann::json& j, const std::string& path) {
+  static const std::map<std::string, std::function<void(nlohmann::json&)>> kByPath{
+      {"status", [](nlohmann::json& s) { s["status"] = "timeout"; }},
+      {"method", [](nlohmann::json& s) { s["method"] = "centralized"; }},
+      {"planner", [](nlohmann::json& s) { s["planner"] = "rrt-connect"; }},
+      {"scene", [](nlohmann::json& s) { s["scene"] = "scene2"; }},
+      {"robots", [](nlohmann::json& s) { s["robots"].erase(s["robots"].size() - 1); }},
+      {"certificates", [](nlohmann::json& s) { s["certificates"].push_back("certificates/escape-000.json"); }},
+      {"planner_calls", [](nlohmann::json& s) { s["planner_calls"].erase(0); }},
+      {"planner_calls[].certificate", [](nlohmann::json& s) { s["planner_calls"][0]["certificate"] = "certificates/escape-001.json"; }},
+      {"planner_calls[].robots", [](nlohmann::json& s) { s["planner_calls"][0]["robots"] = {0, 1, 2, 3}; }},
+      {"planner_calls[].t", [](nlohmann::json& s) { s["planner_calls"][0]["t"] = s["planner_calls"][0]["t"].get<double>() + 0.5; }},
+      {"planner_calls[].executed", [](nlohmann::json& s) { s["planner_calls"][0]["executed"] = !s["planner_calls"][0]["executed"].get<bool>(); }},
+      {"trace", [](nlohmann::json& s) { s["trace"]["rows"] = s["trace"]["rows"].get<long>() + 1; }},
+      {"disc_cover", [](nlohmann::json& s) { s["disc_cover"]["epsilon_m"] = 0.07; }},
+      {"disc_cover.coverage", [](nlohmann::json& s) { s["disc_cover"]["coverage"] = "failed"; }},
+      {"parameters", [](nlohmann::json& s) { s["parameters"]["field"]["k_goal"] = 99.0; }},
+      {"warnings", [](nlohmann::json& s) { s["warnings"] = {"the map's yaw is ignored"}; }},
+      {"min_clearance_robot_pair", [](nlohmann::json& s) { s["min_clearance_robot_pair"] = {-1, -1}; }},
+      {"lyapunov_max_excess", [](nlohmann::json& s) { s["lyapunov_max_excess"] = 0.5; }},
+      {"min_clearance_obstacle_between_steps_m", [](nlohmann::json& s) { s["min_clearance_obstacle_between_steps_m"] = 5.0; }},
+      {"min_clearance_robot_between_steps_m", [](nlohmann::json& s) { s["min_clearance_robot_between_steps_m"] = 5.0; }},
+  };
+  if (const auto it = kByPath.find(path); it != kByPath.end()) {
+    it->second(j);
+    return;
+  }
+  // Otherwise a scalar: a number moved, a count raised, a flag flipped.
+  const auto dot = path.find('.');
+  const auto bracket = path.find("[].");
+  nlohmann::json* v = nullptr;
+  if (bracket != std::string::npos) {
+    v = &j[path.substr(0, bracket)][0][path.substr(bracket + 3)];
+  } else if (dot != std::string::npos) {
+    v = &j[path.substr(0, dot)][path.substr(dot + 1)];
+  } else {
+    v = &j[path];
+  }
+  if (v->is_boolean()) {
+    *v = !v->get<bool>();
+  } else if (v->is_number_integer()) {
+    *v = v->get<long>() + 1;
+  } else if (v->is_number()) {
+    *v = v->get<double>() * 1.5 + 1e-3;
+  } else if (v->is_array() && v->size() == 2) {
+    (*v)[0] = (*v)[0].get<double>() + 0.25;
+  } else {
+    FAIL() << "no forgery for " << path << " = " << v->dump();
+  }
+}
+
+TEST_F(SummaryClaims, EveryClaimKeyEditedAloneFailsTheVerdictItNames) {
+  const fs::path genuine = runs_->path() / "run";
+  ASSERT_TRUE(check_run(genuine).passed());
+  std::size_t claims = 0;
+  for (const SummaryKey& key : summary_keys()) {
+    if (key.role != SummaryKeyRole::kClaim) continue;
+    ++claims;
+    test::TempDir copy;
+    const fs::path dir = copy.path() / "run";
+    fs::copy(genuine, dir, fs::copy_options::recursive);
+    nlohmann::json s = parse_json_file((dir / "summary.json").string());
+    forge(s, key.path);
+    std::ofstream(dir / "summary.json") << s.dump(2) << "\n";
+    rehash(dir);
+    const RunCheckReport report = check_run(dir);
+    EXPECT_FALSE(report.passed()) << key.path << " edited, and check passes";
+    const bool named = std::any_of(report.verdicts.begin(), report.verdicts.end(),
+                                   [&](const ClaimVerdict& v) { return v.claim == key.checked_by && !v.holds; });
+    EXPECT_TRUE(named) << key.path << " edited, and verdict " << key.checked_by << " still holds";
+  }
+  EXPECT_GE(claims, 40U);
+}
+
+}  // namespace
+}  // namespace certnav
