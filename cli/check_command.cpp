@@ -60,16 +60,17 @@ ClaimVerdict rerun(const fs::path& dir, const RunManifest& m, const fs::path& ag
     if (in.role == "scene") request.scene = now->string();
   }
   if (request.scene.empty()) return {"rerun", false, "the manifest names no scene file", false};
-  request.method = std::string(to_string(m.method));
-  request.law = m.law;
-  request.planner = m.planner.empty() ? "est" : m.planner;
-  request.seed = m.seed;
-  request.robots = m.robots;
-  request.timeout_s = m.timeout_s;
-  request.planning_budget_s = m.planning_budget_s;
+  const Invocation& call = m.invocation;
+  request.method = call.method;
+  request.law = call.law;
+  request.planner = call.planner_that_ran();
+  request.seed = call.seed;
+  request.robots = call.robots;
+  request.timeout_s = call.timeout_s;
+  request.planning_budget_s = call.planning_budget_s;
   request.plain_trace = std::any_of(m.outputs.begin(), m.outputs.end(), [](const auto& o) { return o.first == run_files::kPlainTrace; });
   request.out = again.string();
-  progress("re-running " + request.scene + " (" + request.method + ", seed " + std::to_string(m.seed) + ") into " + request.out);
+  progress(fmt::format("re-running {} ({}, seed {}) into {}", request.scene, to_string(request.method), call.seed, request.out));
   (void)run_simulate(request);
   std::string differs;
   std::size_t regenerated = 0;

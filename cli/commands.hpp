@@ -2,10 +2,14 @@
 // The certnav subcommands. Each registers its options on the CLI11 app and returns the exit code of
 // DESIGN §5: 0 achieved and holding, 1 ran but not achieved, 2 bad input (thrown as InputError), 3 internal.
 
+#include "certnav/lib/name_table.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <span>
 #include <string>
+#include <vector>
 
 namespace certnav::cli {
 
@@ -39,6 +43,17 @@ void die_with_parent_if_asked();
 CLI::Validator positive_number();      ///< a finite number > 0
 CLI::Validator non_negative_number();  ///< a finite number >= 0
 CLI::Validator at_least_one();         ///< a whole number >= 1
+
+/// \brief An option whose value is one of an enumeration's names (its name table, lib/name_table.hpp): the
+/// table's names are the only ones admitted, and `target` (the enumeration or an optional of it) gets the value.
+template <typename Enum, typename Target>
+CLI::Option* add_named_option(CLI::App* cmd, const std::string& flag, Target& target, std::span<const Named<Enum>> table,
+                              const std::string& help) {
+  std::vector<std::string> names;
+  for (const Named<Enum>& n : table) names.emplace_back(n.name);
+  return cmd->add_option_function<std::string>(flag, [&target, table](const std::string& text) { target = *value_in(table, text); }, help)
+      ->check(CLI::IsMember(names));
+}
 
 /// \brief Progress lines on stderr (silenced by --quiet).
 void progress(const std::string& line);

@@ -34,7 +34,7 @@ Runner add_demo_command(CLI::App& app) {
     progress("2/4 hybrid run, 5 robots");
     SimulateRequest run;
     run.scene = scene;
-    run.method = "hybrid";
+    run.method = Method::kHybrid;
     run.robots = 5;
     run.out = (root / "run").string();
     const int run_code = run_simulate(run);

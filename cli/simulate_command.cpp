@@ -47,16 +47,14 @@ Runner add_simulate_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("simulate", "One closed-loop run with monitors: the field policy, the hybrid method or the centralized baseline");
   auto opt = std::make_shared<SimulateRequest>();
   cmd->add_option("SCENE", opt->scene, "Scene .json")->required();
-  cmd->add_option("--method", opt->method,
-                  "field (the policy alone), hybrid (the paper: certified escapes on deadlock) or centralized (one certified "
-                  "plan for all robots from the start, executive.planning_budget_s as its cap)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"field", "hybrid", "centralized"}));
-  cmd->add_option("--planner", opt->planner,
-                  "Escape planner. hybrid: portfolio (default: RRT-Connect on the deadlock's clusters of robots in each "
-                  "other's way, then the paper's subsets with EST), est (the paper's Alg. 2) or rrt-connect (Alg. 2's subsets "
-                  "with RRT-Connect); centralized: est (default, the paper's baseline) or rrt-connect")
-      ->check(CLI::IsMember({"est", "rrt-connect", "portfolio"}));
+  add_named_option(cmd, "--method", opt->method, method_names(),
+                   "field (the policy alone), hybrid (the paper: certified escapes on deadlock) or centralized (one certified "
+                   "plan for all robots from the start, executive.planning_budget_s as its cap)")
+      ->default_str(std::string(to_string(opt->method)));
+  add_named_option(cmd, "--planner", opt->planner, planner_choice_names(),
+                   "Escape planner. hybrid: portfolio (default: RRT-Connect on the deadlock's clusters of robots in each "
+                   "other's way, then the paper's subsets with EST), est (the paper's Alg. 2) or rrt-connect (Alg. 2's subsets "
+                   "with RRT-Connect); centralized: est (default, the paper's baseline) or rrt-connect");
   cmd->add_option("--robots", opt->robots, "Use the scene's first N robots (default: all)")->check(at_least_one());
   cmd->add_option("--seed", opt->seed, "Seed of the disturbance constants")->capture_default_str();
   cmd->add_option("--timeout", opt->timeout_s, "Simulated-time budget [s] (default: the scene's executive.timeout_s)");
@@ -66,9 +64,8 @@ Runner add_simulate_command(CLI::App& app) {
   cmd->add_option("--out", opt->out, "Run directory: created if missing; a previous run in it is replaced, anything else refused")
       ->capture_default_str();
   cmd->add_flag("--plain-trace", opt->plain_trace, "Write trace.csv uncompressed (default: trace.csv.gz, gzip)");
-  cmd->add_option("--law", opt->law, "corrected (DESIGN 1.2) or printed (the paper's eq. 3, to see it flagged)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"corrected", "printed"}));
+  add_named_option<ControlLaw>(cmd, "--law", opt->law, kControlLawNames, "corrected (DESIGN 1.2) or printed (the paper's eq. 3, to see it flagged)")
+      ->default_str(std::string(to_string(opt->law)));
   return [opt]() -> int { return run_simulate(*opt); };
 }
 

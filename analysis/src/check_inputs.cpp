@@ -14,9 +14,9 @@ namespace {
 // The scene file re-read and resolved as the run resolved it: its first N robots, the command line's limits.
 std::optional<std::string> reresolve_mismatch(const RunManifest& m, const std::string& scene_file, const Scene& resolved) {
   Scene scene = load_scene(scene_file);
-  if (m.robots > 0) keep_first_robots(scene, m.robots);
-  if (m.timeout_s) scene.parameters.executive.timeout_s = *m.timeout_s;
-  if (m.planning_budget_s) scene.parameters.executive.planning_budget_s = *m.planning_budget_s;
+  if (m.invocation.robots > 0) keep_first_robots(scene, m.invocation.robots);
+  if (m.invocation.timeout_s) scene.parameters.executive.timeout_s = *m.invocation.timeout_s;
+  if (m.invocation.planning_budget_s) scene.parameters.executive.planning_budget_s = *m.invocation.planning_budget_s;
   const nlohmann::json a = resolved_scene_json(scene), b = resolved_scene_json(resolved);
   if (a == b) return std::nullopt;
   for (const auto& [key, value] : a.items()) {

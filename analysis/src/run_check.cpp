@@ -17,13 +17,6 @@
 namespace certnav {
 namespace {
 
-// The summary's planner as the manifest's invocation implies it: none for the field, the invocation's
-// planner where it names one, else the paper's EST (the manifest writes none for the hybrid with EST).
-std::optional<std::string> recorded_planner(const RunManifest& m) {
-  if (m.method == Method::kField) return std::nullopt;
-  return m.planner.empty() ? std::string("est") : m.planner;
-}
-
 class Checker {
  public:
   Checker(std::filesystem::path dir, CheckOptions options) : dir_(std::move(dir)), options_(std::move(options)) {}
@@ -253,12 +246,11 @@ RunCheckReport Checker::run() {
   add("scene.disc_cover", summary_.disc_cover && summary_.disc_cover->disc_count == prepared->cover.discs.size(),
       fmt::format("rebuilt and certified: {} discs, error bound {:.3g} m", prepared->cover.discs.size(), prepared->cover_certificate.hausdorff_bound_m));
   const Method method = summary_.method;
-  const std::string law = inputs.manifest ? inputs.manifest->law : "corrected";
-  const bool invocation = (law == "corrected" || law == "printed") &&
-                          (!inputs.manifest || (inputs.manifest->method == method && inputs.manifest->law == law &&
-                                                inputs.manifest->seed == summary_.seed &&
-                                                summary_.planner == recorded_planner(*inputs.manifest)));
-  add("invocation", invocation, "method, law, planner and seed as the manifest has them");
+  const ControlLaw law = inputs.manifest ? inputs.manifest->invocation.law : ControlLaw::kCorrected;
+  const bool invocation =
+      !inputs.manifest || (inputs.manifest->invocation.method == method && inputs.manifest->invocation.seed == summary_.seed &&
+                           summary_.planner == inputs.manifest->invocation.planner_that_ran());
+  add("invocation", invocation, "method, planner and seed as the manifest has them");
   if (!invocation) return report_;
   Funnel funnel;
   if (method != Method::kField) {
@@ -278,7 +270,7 @@ RunCheckReport Checker::run() {
   check_trace_shape(*prepared);
   const EscapeClaims escapes = check_escapes(dir_, summary_, *prepared, funnel, trace_, events_);
   add_all(escapes.verdicts);
-  ReplayFindings findings = replay_trace(*prepared, funnel, law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected,
+  ReplayFindings findings = replay_trace(*prepared, funnel, law,
                                                summary_.seed, trace_, escapes.escapes);
   check_replay(findings, prepared->scene.robots.size());
   check_status(*prepared, findings);

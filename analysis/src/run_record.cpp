@@ -8,7 +8,6 @@
 #include <regex>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <fstream>
 #include <utility>
@@ -16,37 +15,27 @@
 namespace certnav {
 namespace {
 
-template <typename Enum, std::size_t N>
-std::string_view name_of(const std::array<std::pair<Enum, std::string_view>, N>& names, Enum value) {
-  for (const auto& [e, name] : names) {
-    if (e == value) return name;
-  }
-  return "?";
-}
-
-template <typename Enum, std::size_t N>
-std::optional<Enum> value_of(const std::array<std::pair<Enum, std::string_view>, N>& names, std::string_view text) {
-  for (const auto& [e, name] : names) {
-    if (name == text) return e;
-  }
-  return std::nullopt;
-}
-
-constexpr std::array<std::pair<RunStatus, std::string_view>, 5> kStatusNames{{
+constexpr Named<RunStatus> kStatusNames[] = {
     {RunStatus::kSuccess, "success"},
     {RunStatus::kDeadlock, "deadlock"},
     {RunStatus::kTimeout, "timeout"},
     {RunStatus::kUnsafe, "unsafe"},
     {RunStatus::kIntegratorFailure, "integrator_failure"},
-}};
+};
 
-constexpr std::array<std::pair<Method, std::string_view>, 3> kMethodNames{{
+constexpr Named<Method> kMethodNames[] = {
     {Method::kField, "field"},
     {Method::kHybrid, "hybrid"},
     {Method::kCentralized, "centralized"},
-}};
+};
 
-constexpr std::array<std::pair<EventType, std::string_view>, 15> kEventNames{{
+constexpr Named<PlannerChoice> kPlannerNames[] = {
+    {PlannerChoice::kPortfolio, "portfolio"},
+    {PlannerChoice::kEst, "est"},
+    {PlannerChoice::kRrtConnect, "rrt-connect"},
+};
+
+constexpr Named<EventType> kEventNames[] = {
     {EventType::kArrival, "arrival"},
     {EventType::kDeadlock, "deadlock"},
     {EventType::kUnsafe, "unsafe"},
@@ -62,16 +51,34 @@ constexpr std::array<std::pair<EventType, std::string_view>, 15> kEventNames{{
     {EventType::kEscapeCap, "escape_cap"},
     {EventType::kIntegratorFailure, "integrator_failure"},
     {EventType::kLeftWorkspace, "left_workspace"},
-}};
+};
 
 }  // namespace
 
-std::string_view to_string(RunStatus status) { return name_of(kStatusNames, status); }
-std::optional<RunStatus> run_status_from_string(std::string_view text) { return value_of(kStatusNames, text); }
-std::string_view to_string(Method method) { return name_of(kMethodNames, method); }
-std::optional<Method> method_from_string(std::string_view text) { return value_of(kMethodNames, text); }
-std::string_view to_string(EventType type) { return name_of(kEventNames, type); }
-std::optional<EventType> event_type_from_string(std::string_view text) { return value_of(kEventNames, text); }
+std::string_view to_string(RunStatus status) { return name_in<RunStatus>(kStatusNames, status); }
+std::optional<RunStatus> run_status_from_string(std::string_view text) { return value_in<RunStatus>(kStatusNames, text); }
+std::span<const Named<Method>> method_names() { return kMethodNames; }
+std::string_view to_string(Method method) { return name_in<Method>(kMethodNames, method); }
+std::optional<Method> method_from_string(std::string_view text) { return value_in<Method>(kMethodNames, text); }
+std::span<const Named<PlannerChoice>> planner_choice_names() { return kPlannerNames; }
+std::string_view to_string(PlannerChoice planner) { return name_in<PlannerChoice>(kPlannerNames, planner); }
+std::optional<PlannerChoice> planner_choice_from_string(std::string_view text) { return value_in<PlannerChoice>(kPlannerNames, text); }
+std::string_view to_string(EventType type) { return name_in<EventType>(kEventNames, type); }
+std::optional<EventType> event_type_from_string(std::string_view text) { return value_in<EventType>(kEventNames, text); }
+
+std::optional<PlannerChoice> default_planner(Method method) {
+  switch (method) {
+    case Method::kField: return std::nullopt;
+    case Method::kHybrid: return PlannerChoice::kPortfolio;
+    case Method::kCentralized: return PlannerChoice::kEst;
+  }
+  return std::nullopt;
+}
+
+std::optional<PlannerChoice> Invocation::planner_that_ran() const {
+  if (method == Method::kField) return std::nullopt;
+  return planner.value_or(PlannerChoice::kEst);
+}
 
 bool is_safety_event(EventType type) {
   return type == EventType::kUnsafe || type == EventType::kUnsafeBetweenSteps || type == EventType::kMarginZero;
@@ -139,13 +146,13 @@ nlohmann::json manifest_to_json(const RunManifest& m) {
           {"certnav", m.certnav_version},
           {"inputs", inputs},
           {"invocation",
-           {{"method", std::string(to_string(m.method))},
-            {"law", m.law},
-            {"planner", m.planner},
-            {"seed", m.seed},
-            {"robots", m.robots},
-            {"timeout_s", optional(m.timeout_s)},
-            {"planning_budget_s", optional(m.planning_budget_s)}}},
+           {{"method", std::string(to_string(m.invocation.method))},
+            {"law", std::string(to_string(m.invocation.law))},
+            {"planner", m.invocation.planner ? std::string(to_string(*m.invocation.planner)) : std::string()},
+            {"seed", m.invocation.seed},
+            {"robots", m.invocation.robots},
+            {"timeout_s", optional(m.invocation.timeout_s)},
+            {"planning_budget_s", optional(m.invocation.planning_budget_s)}}},
           {"outputs", outputs}};
 }
 
@@ -162,19 +169,25 @@ RunManifest manifest_from_json(const nlohmann::json& j, const std::string& file)
                           field(in, "sha256", "inputs[].").get<std::string>()});
     }
     const nlohmann::json& call = field(j, "invocation", "");
+    Invocation& run = m.invocation;
     const auto method = method_from_string(field(call, "method", "invocation.").get<std::string>());
-    if (!method) throw InputError(file, "invocation.method", "field, hybrid or centralized");
-    m.method = *method;
-    m.law = field(call, "law", "invocation.").get<std::string>();
-    m.planner = field(call, "planner", "invocation.").get<std::string>();
-    m.seed = field(call, "seed", "invocation.").get<std::uint64_t>();
-    m.robots = field(call, "robots", "invocation.").get<std::size_t>();
+    if (!method) throw InputError(file, "invocation.method", alternatives_in(method_names()));
+    run.method = *method;
+    const auto law = control_law_from_string(field(call, "law", "invocation.").get<std::string>());
+    if (!law) throw InputError(file, "invocation.law", alternatives_in<ControlLaw>(kControlLawNames));
+    run.law = *law;
+    if (const std::string planner = field(call, "planner", "invocation.").get<std::string>(); !planner.empty()) {
+      run.planner = planner_choice_from_string(planner);
+      if (!run.planner) throw InputError(file, "invocation.planner", alternatives_in(planner_choice_names()) + " (or \"\": none)", planner);
+    }
+    run.seed = field(call, "seed", "invocation.").get<std::uint64_t>();
+    run.robots = field(call, "robots", "invocation.").get<std::size_t>();
     const auto optional = [&](const char* key) -> std::optional<double> {
       const nlohmann::json& v = field(call, key, "invocation.");
       return v.is_null() ? std::nullopt : std::optional<double>(v.get<double>());
     };
-    m.timeout_s = optional("timeout_s");
-    m.planning_budget_s = optional("planning_budget_s");
+    run.timeout_s = optional("timeout_s");
+    run.planning_budget_s = optional("planning_budget_s");
     for (const auto& [name, digest] : field(j, "outputs", "").items()) m.outputs.emplace_back(name, digest.get<std::string>());
   } catch (const nlohmann::json::exception& e) {
     throw InputError(file, "(manifest)", "certnav-manifest/1 fields of the documented types", e.what());

@@ -180,7 +180,7 @@ nlohmann::json to_json(const RunSummary& r) {
   s[f::kScene] = r.scene;
   s[f::kStatus] = std::string(to_string(r.status));
   s[f::kMethod] = std::string(to_string(r.method));
-  s[f::kPlanner] = r.planner ? nlohmann::json(*r.planner) : nlohmann::json(nullptr);
+  s[f::kPlanner] = r.planner ? nlohmann::json(std::string(to_string(*r.planner))) : nlohmann::json(nullptr);
   s[f::kSeed] = r.seed;
   nlohmann::json robots = nlohmann::json::array();
   for (const RobotOutcome& robot : r.robots) robots.push_back(robot_to_json(robot));
@@ -233,9 +233,13 @@ RunSummary run_summary_from_json(const nlohmann::json& document, const std::stri
   r.status = *parsed_status;
   const std::string method = s.string(f::kMethod);
   const auto parsed_method = method_from_string(method);
-  if (!parsed_method) throw InputError(file, f::kMethod, "field, hybrid or centralized", method);
+  if (!parsed_method) throw InputError(file, f::kMethod, alternatives_in(method_names()), method);
   r.method = *parsed_method;
-  if (!s.null(f::kPlanner)) r.planner = s.string(f::kPlanner);
+  if (!s.null(f::kPlanner)) {
+    const std::string planner = s.string(f::kPlanner);
+    r.planner = planner_choice_from_string(planner);
+    if (!r.planner) throw InputError(file, f::kPlanner, alternatives_in(planner_choice_names()) + " or null", planner);
+  }
   r.seed = s.unsigned_integer(f::kSeed);
   const nlohmann::json& robots = s.array(f::kRobots);
   for (std::size_t k = 0; k < robots.size(); ++k) r.robots.push_back(robot_from(JsonObjectReader(robots[k], file, s.element_path(f::kRobots, k))));

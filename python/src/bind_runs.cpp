@@ -42,6 +42,14 @@ LineSink sink_of(const std::optional<py::function>& callable) {
   };
 }
 
+// A Python argument that names a value of an enumeration (its name table); InputError naming the argument.
+template <typename Enum>
+Enum named(std::span<const Named<Enum>> table, const std::string& text, const char* argument) {
+  const auto value = value_in(table, text);
+  if (!value) throw InputError("(request)", argument, alternatives_in(table) + ", got \"" + text + "\"");
+  return *value;
+}
+
 py::dict simulate_from_python(const std::string& scene, const std::string& out, const std::string& method, std::size_t robots,
                               std::uint64_t seed, std::optional<double> timeout_s, std::optional<double> planning_budget_s,
                               const std::string& law, const std::string& planner, bool plain_trace,
@@ -49,13 +57,13 @@ py::dict simulate_from_python(const std::string& scene, const std::string& out, 
   RunRequest request;
   request.scene = scene;
   request.out = out;
-  request.method = method;
+  request.method = named<Method>(method_names(), method, "method");
   request.robots = robots;
   request.seed = seed;
   request.timeout_s = timeout_s;
   request.planning_budget_s = planning_budget_s;
-  request.law = law;
-  request.planner = planner;
+  request.law = named<ControlLaw>(kControlLawNames, law, "law");
+  if (!planner.empty()) request.planner = named<PlannerChoice>(planner_choice_names(), planner, "planner");
   request.plain_trace = plain_trace;
   const LineSink progress_sink = sink_of(progress), warn_sink = sink_of(warn);
   int exit_code = 0;

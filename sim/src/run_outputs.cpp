@@ -66,7 +66,7 @@ RunSummary run_summary(const Scene& scene, const World& world, const SimulationR
   s.scene = scene.name;
   s.status = r.status;
   s.method = run.method;
-  if (!run.planner.empty()) s.planner = run.planner;
+  s.planner = run.planner;
   s.seed = run.seed;
   for (std::size_t i = 0; i < scene.robots.size(); ++i) {
     const RobotSpec& robot = scene.robots[i];
@@ -115,15 +115,16 @@ RunManifest run_manifest(const Scene& scene, const World& world, const RunDescri
   if (!scene.file.empty()) input("scene", scene.file);
   if (scene.map) input("map_yaml", scene.map->yaml_path);
   if (world.map_header) input("map_image", world.map_header->image_file);
-  m.method = run.method;
-  m.law = run.law == ControlLaw::kPrinted ? "printed" : "corrected";
+  Invocation& call = m.invocation;
+  call.method = run.method;
+  call.law = run.law;
   // The hybrid's planner is written when it is not the paper's EST (whose runs wrote none before the
   // hybrid had a choice, and `check --rerun` reads none as EST).
-  m.planner = run.method == Method::kCentralized || (run.method == Method::kHybrid && run.planner != "est") ? run.planner : "";
-  m.seed = run.seed;
-  m.robots = run.robots;
-  m.timeout_s = run.timeout_s;
-  m.planning_budget_s = run.planning_budget_s;
+  if (run.method == Method::kCentralized || (run.method == Method::kHybrid && run.planner != PlannerChoice::kEst)) call.planner = run.planner;
+  call.seed = run.seed;
+  call.robots = run.robots;
+  call.timeout_s = run.timeout_s;
+  call.planning_budget_s = run.planning_budget_s;
   return m;
 }
 

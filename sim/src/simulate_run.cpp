@@ -19,32 +19,23 @@ void say(const LineSink& sink, const std::string& line) {
   if (sink) sink(line);
 }
 
-// The planner a request names, or its method's default: the portfolio for the hybrid, the paper's EST
-// for the centralized baseline.
-std::string planner_of(const RunRequest& request) {
-  if (!request.planner.empty()) return request.planner;
-  return request.method == "hybrid" ? "portfolio" : "est";
+// The planner a request names, or its method's default (none for the field, which plans nothing).
+std::optional<PlannerChoice> planner_of(const RunRequest& request) {
+  if (request.method == Method::kField) return std::nullopt;
+  return request.planner ? request.planner : default_planner(request.method);
 }
 
-// The names of the request, checked before any work (the command line admits only these already).
+// The request's choices, checked before any work (the command line admits only these already).
 SimulationOptions options_of(const RunRequest& request) {
   SimulationOptions options;
-  const auto method = method_from_string(request.method);
-  if (!method) throw InputError("(request)", "method", "field, hybrid or centralized, got \"" + request.method + "\"");
-  options.method = *method;
-  if (request.law != "corrected" && request.law != "printed") {
-    throw InputError("(request)", "law", "corrected or printed, got \"" + request.law + "\"");
-  }
-  options.law = request.law == "printed" ? ControlLaw::kPrinted : ControlLaw::kCorrected;
-  const std::string planner = planner_of(request);
-  if (planner != "est" && planner != "rrt-connect" && planner != "portfolio") {
-    throw InputError("(request)", "planner", "est, rrt-connect or portfolio, got \"" + request.planner + "\"");
-  }
-  if (planner == "portfolio" && options.method == Method::kCentralized) {
+  options.method = request.method;
+  options.law = request.law;
+  const std::optional<PlannerChoice> planner = planner_of(request);
+  if (planner == PlannerChoice::kPortfolio && options.method == Method::kCentralized) {
     throw InputError("(request)", "planner", "est or rrt-connect for the centralized baseline (portfolio is the hybrid's), got \"portfolio\"");
   }
-  options.planner = planner == "rrt-connect" ? PlannerAlgorithm::kRrtConnect : PlannerAlgorithm::kEst;
-  options.clusters_first = planner == "portfolio";
+  options.planner = planner == PlannerChoice::kRrtConnect ? PlannerAlgorithm::kRrtConnect : PlannerAlgorithm::kEst;
+  options.clusters_first = planner == PlannerChoice::kPortfolio;
   options.seed = request.seed;
   return options;
 }
@@ -76,8 +67,8 @@ CompletedRun simulate_run(const RunRequest& request, const LineSink& progress, c
   SimulationOptions options = options_of(request);
   check_output_directory(request.out);  // before any work
   const PreparedScene prepared = prepare_scene(load_requested_scene(request), progress, {}, warn);
-  say(progress, fmt::format("simulating {} robots, method {} ({} law), seed {}", prepared.scene.robots.size(), request.method,
-                            request.law, request.seed));
+  say(progress, fmt::format("simulating {} robots, method {} ({} law), seed {}", prepared.scene.robots.size(), to_string(request.method),
+                            to_string(request.law), request.seed));
   options.progress = progress;
   TraceText trace(prepared.scene.robots.size(), !request.plain_trace);  // written while the run goes
   options.rows_recorded = [&trace](const std::vector<TraceRow>& rows) { trace.take(rows); };
@@ -87,8 +78,7 @@ CompletedRun simulate_run(const RunRequest& request, const LineSink& progress, c
   RunDescription run;
   run.method = options.method;
   run.law = options.law;
-  // The field method plans nothing.
-  run.planner = options.method == Method::kField ? "" : planner_of(request);
+  run.planner = planner_of(request);
   run.seed = request.seed;
   run.wall_time_s = wall;
   run.cover = &prepared.cover;

@@ -116,8 +116,8 @@ class SummaryClaims : public ::testing::Test {
     runs_ = new test::TempDir;
     RunRequest request;
     request.scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
-    request.method = "hybrid";
-    request.planner = "est";
+    request.method = Method::kHybrid;
+    request.planner = PlannerChoice::kEst;
     request.robots = 4;
     request.out = (runs_->path() / "run").string();
     ASSERT_EQ(simulate_run(request).exit_code(), 0);

@@ -48,7 +48,7 @@ class ExportOfARun : public ::testing::Test {
     const SimulationResult result = simulate(prepared, options);
     RunDescription run;
     run.method = Method::kHybrid;
-    run.planner = "est";
+    run.planner = PlannerChoice::kEst;
     run.seed = options.seed;
     run.cover = &prepared.cover;
     run.cover_certificate = &prepared.cover_certificate;

@@ -3,6 +3,8 @@
 // (`certnav check`, `report`, `bench`) share, so they cannot drift: file names, the run status and
 // method, the event types of events.jsonl, the trace's columns and phases, the summary's field names.
 
+#include "certnav/lib/field_policy.hpp"
+#include "certnav/lib/name_table.hpp"
 #include "certnav/lib/scene.hpp"
 #include "certnav/lib/types.hpp"
 
@@ -11,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -26,8 +29,20 @@ std::optional<RunStatus> run_status_from_string(std::string_view text);
 /// \brief What ran (summary.json "method"): the field policy alone, the paper's hybrid method, or
 /// the centralized baseline.
 enum class Method { kField, kHybrid, kCentralized };
+std::span<const Named<Method>> method_names();
 std::string_view to_string(Method method);
 std::optional<Method> method_from_string(std::string_view text);
+
+/// \brief The planner of a planning run (`--planner`, the manifest's invocation, summary.json "planner"): the
+/// hybrid's escape portfolio (its default), the paper's EST (Alg. 2; the centralized baseline's default), or
+/// RRT-Connect (Alg. 2's subsets, or the tuned centralized baseline).
+enum class PlannerChoice { kPortfolio, kEst, kRrtConnect };
+std::span<const Named<PlannerChoice>> planner_choice_names();
+std::string_view to_string(PlannerChoice planner);
+std::optional<PlannerChoice> planner_choice_from_string(std::string_view text);
+/// \brief The planner a method runs when none is named: the portfolio for the hybrid, EST for the centralized
+/// baseline, none for the field.
+std::optional<PlannerChoice> default_planner(Method method);
 
 /// \brief The "type" of an events.jsonl line.
 enum class EventType {
@@ -90,6 +105,23 @@ Scene load_resolved_scene(const std::filesystem::path& run_dir);
 /// value explicit, the map by its absolute path, so that the scene a run names can be compared with it.
 nlohmann::json resolved_scene_json(const Scene& scene);
 
+/// \brief manifest.json's invocation: with the scene file, enough to run it again.
+struct Invocation {
+  Method method = Method::kField;
+  ControlLaw law = ControlLaw::kCorrected;
+  /// The planner where the run named one that its method's record must say: the centralized baseline's, and
+  /// the hybrid's when it is not the paper's EST (runs of the hybrid with EST wrote none before the hybrid had
+  /// a choice, and none still reads as EST). Written "" when absent.
+  std::optional<PlannerChoice> planner;
+  std::uint64_t seed = 1;
+  std::size_t robots = 0;  ///< the scene's first N robots (0: all)
+  std::optional<double> timeout_s;
+  std::optional<double> planning_budget_s;
+  /// \brief The planner that ran: the recorded one, else EST for a planning method (see `planner`), none for
+  /// the field.
+  [[nodiscard]] std::optional<PlannerChoice> planner_that_ran() const;
+};
+
 /// \brief manifest.json: what a run was made of and what it wrote.
 struct RunManifest {
   struct Input {
@@ -99,14 +131,7 @@ struct RunManifest {
   };
   std::string certnav_version;
   std::vector<Input> inputs;
-  // The invocation: with the scene file, enough to run it again.
-  Method method = Method::kField;
-  std::string law = "corrected";
-  std::string planner;             ///< the centralized baseline's planner ("" for the other methods)
-  std::uint64_t seed = 1;
-  std::size_t robots = 0;          ///< the scene's first N robots (0: all)
-  std::optional<double> timeout_s;
-  std::optional<double> planning_budget_s;
+  Invocation invocation;
   std::vector<std::pair<std::string, std::string>> outputs;  ///< file (relative to the run), SHA-256
 };
 nlohmann::json manifest_to_json(const RunManifest& manifest);

@@ -86,7 +86,7 @@ struct RunSummary {
   std::string scene;
   RunStatus status = RunStatus::kTimeout;
   Method method = Method::kField;
-  std::optional<std::string> planner;  ///< null for the field
+  std::optional<PlannerChoice> planner;  ///< null for the field
   std::uint64_t seed = 0;
   std::vector<RobotOutcome> robots;
   double sim_time_s = 0.0;

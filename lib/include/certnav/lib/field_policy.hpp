@@ -19,6 +19,7 @@
 // from a uniform grid, so one evaluation costs about O(N + neighbours) at fixed density. Constants 1/β̄
 // of far pairs are dropped from Φ.
 
+#include "certnav/lib/name_table.hpp"
 #include "certnav/lib/parameters.hpp"
 #include "certnav/lib/types.hpp"
 
@@ -28,6 +29,10 @@
 namespace certnav {
 
 enum class ControlLaw { kCorrected, kPrinted };
+/// \brief The laws by name: "corrected" (DESIGN §1.2) and "printed" (the paper's eq. 3).
+inline constexpr Named<ControlLaw> kControlLawNames[] = {{ControlLaw::kCorrected, "corrected"}, {ControlLaw::kPrinted, "printed"}};
+constexpr std::string_view to_string(ControlLaw law) { return name_in<ControlLaw>(kControlLawNames, law); }
+constexpr std::optional<ControlLaw> control_law_from_string(std::string_view text) { return value_in<ControlLaw>(kControlLawNames, text); }
 
 /// \brief The C² switch β(d, y) of DESIGN §1.1 and its first two derivatives in d.
 struct SwitchValue {

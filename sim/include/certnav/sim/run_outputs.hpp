@@ -21,7 +21,7 @@ namespace certnav {
 struct RunDescription {
   Method method = Method::kField;
   ControlLaw law = ControlLaw::kCorrected;
-  std::string planner;  ///< "est" or "rrt-connect" for the planning methods; empty for "field"
+  std::optional<PlannerChoice> planner;  ///< the planner that ran; none for the field
   std::uint64_t seed = 0;
   double wall_time_s = 0.0;
   const DiscCover* cover = nullptr;
