@@ -12,6 +12,7 @@ add_executable(certnav_tests
   analysis/run_record_test.cpp
   analysis/trajectory_export_test.cpp
   analysis/trajectory_export_run_test.cpp
+  analysis/workspace_monitor_test.cpp
   lib/clearance_test.cpp
   lib/disc_cover_test.cpp
   lib/map_import_test.cpp
