@@ -1,6 +1,38 @@
 #include "certnav/analysis/monitors.hpp"
 
+#include "certnav/lib/world.hpp"
+
 namespace certnav {
+
+RunMonitors make_run_monitors(const World& world, const std::vector<double>& radii, const FieldPolicy& policy,
+                              const Parameters& params, double funnel_rho_m) {
+  return RunMonitors{SafetyMonitor(world.geometry, radii), LyapunovMonitor(policy, params.integrator),
+                     FunnelMonitor(funnel_rho_m), DisturbanceMonitor(params.disturbance.lambda),
+                     WorkspaceMonitor(world.workspace, radii)};
+}
+
+void RunMonitors::start(double t, const std::vector<Vec2>& x, double lyapunov_v, std::vector<MonitorEvent>& events) {
+  lyapunov.restart(lyapunov_v);
+  safety.start(x, events);
+  // (A run's starts are inside the box, build_world refuses others; a replayed row 0 need not be.)
+  workspace.observe(t, x, events);
+}
+
+void RunMonitors::begin_field_phase(double lyapunov_v) { lyapunov.restart(lyapunov_v); }
+
+void RunMonitors::observe(const StepSample& step) {
+  if (step.phase == StepPhase::kField) {
+    lyapunov.observe(step.t, step.lyapunov.v, step.lyapunov.q, step.x, step.velocity, *step.lyapunov.reference_velocity,
+                     step.events);
+  }
+  safety.at_step(step.t_before, step.t, step.x, step.step_cap_s, step.events);
+  workspace.observe(step.t, step.x, step.events);
+  disturbance.observe(step.t, step.force, step.speed, step.events);
+  safety.between_steps(step.t_before, step.t, step.polynomial, step.events);
+  if (step.phase == StepPhase::kEscape) {
+    funnel.observe(step.t, step.x, *step.funnel.reference_position, step.funnel.boundary_root, step.events);
+  }
+}
 
 MonitorSummary RunMonitors::summary() const {
   MonitorSummary s;

@@ -77,10 +77,7 @@ class Replay {
         policy_(p_.field, prepared.radii(), prepared.goals(), prepared.cover.discs),
         disturbance_(p_.disturbance, n_, seed),
         loop_(policy_, disturbance_, law, p_, prepared.goals(), funnel.rho_m),
-        monitors_{SafetyMonitor(prepared.world.geometry, prepared.radii()), LyapunovMonitor(policy_, p_.integrator),
-                  FunnelMonitor(funnel.rho_m), DisturbanceMonitor(p_.disturbance.lambda)},
-        workspace_(prepared.world.workspace),
-        radii_(prepared.radii()) {}
+        monitors_(make_run_monitors(prepared.world, prepared.radii(), policy_, p_, funnel.rho_m)) {}
 
   ReplayFindings run();
 
@@ -88,15 +85,15 @@ class Replay {
   std::optional<std::size_t> escape_of_step(std::size_t k) const;
   void enter_phase(std::optional<std::size_t> escape);
   Evaluation evaluate(double t, const std::vector<double>& y, bool with_lyapunov = false);
-  /// A field phase begins at t with V = v: its bound starts from v.
-  void restart_lyapunov(double t, double v) {
-    monitors_.lyapunov.restart(v);
+  /// A field phase begins at t with V = v: the replay's record of V and its bound (ReplayFindings::lyapunov)
+  /// starts from v. (The Lyapunov monitor restarts through RunMonitors.)
+  void restart_lyapunov_record(double t, double v) {
     q_ = 0.0;
     v_start_ = v;
     f_.lyapunov.push_back({t, v, v, true});
   }
   void step(std::size_t k);
-  void check_row(std::size_t k, bool field_or_switch);
+  void check_barrier_margins(std::size_t k);
   std::vector<Vec2> forces(double t, const std::vector<Vec2>& v) const;
 
   const Parameters& p_;
@@ -107,8 +104,6 @@ class Replay {
   Disturbance disturbance_;
   ClosedLoop loop_;
   RunMonitors monitors_;
-  Box workspace_;
-  std::vector<double> radii_;
   ReplayFindings f_;
   std::optional<std::size_t> phase_;  // the escape being replayed, if any
   double q_ = 0.0;                    // ∫ bound over the current field phase
@@ -152,17 +147,10 @@ Evaluation Replay::evaluate(double t, const std::vector<double>& y, bool with_ly
   return e;
 }
 
-// Row checks of the replay's own: workspace containment (the run watches it too and records each robot's
-// first exit, event left_workspace, without stopping), and the barrier margins where the field acts.
-void Replay::check_row(std::size_t k, bool field_or_switch) {
-  const std::vector<Vec2>& x = trace_.x[k];
-  for (std::size_t i = 0; i < n_; ++i) {
-    if (!workspace_.contains(x[i], radii_[i]) && f_.workspace_violations++ == 0) {
-      f_.first_workspace_violation = fmt::format("robot {} at [{:.6g}, {:.6g}] (t = {}) leaves the workspace", i, x[i].x(), x[i].y(), trace_.t[k]);
-    }
-  }
-  if (!field_or_switch) return;
-  policy_.min_margins(x, margins_);
+// A row check of the replay's own (the run has root functions for it instead): the barrier margins
+// d_ij, d_ik at a row where the field acts (a field row or a phase switch).
+void Replay::check_barrier_margins(std::size_t k) {
+  policy_.min_margins(trace_.x[k], margins_);
   for (double m : margins_) {
     if (m < f_.min_barrier_margin) {
       f_.min_barrier_margin = m;
@@ -204,43 +192,65 @@ void Replay::step(std::size_t k) {
       kind->row = k;
     }
   }
-  // The monitors, fed as the run fed them.
+  // The monitors, fed as the run feeds them: the row's state, the interpolant between the rows, V and
+  // its bound integrated by Simpson's rule (field), the certified path's references (escapes; the
+  // trace has no root functions, the margin at the rows stands for them).
   const std::vector<Vec2>& xb = trace_.x[k];
-  if (!phase_) {
+  const std::vector<Vec2>& vb = trace_.v[k];
+  LyapunovInputs lyapunov;
+  FunnelInputs funnel;
+  std::vector<Vec2> x_d;
+  if (phase_) {
+    x_d.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i) x_d[i] = loop_.reference(i, tb).position;
+    funnel = {&x_d, false};
+  } else {
     q_ += h / 6.0 * (a.bound + 4.0 * m.bound + b.bound);
-    monitors_.lyapunov.observe(tb, b.v, q_, xb, trace_.v[k], b.v_ref, f_.events);
+    lyapunov = {b.v, q_, &b.v_ref};
     f_.lyapunov.push_back({tb, b.v, v_start_ + q_, false});
   }
-  const double cap = phase_ ? std::min(p_.ppc.max_step_s, p_.integrator.max_step_s) : p_.integrator.max_step_s;
-  monitors_.safety.at_step(ta, tb, xb, cap, f_.events);
   std::vector<double> speed(n_);
-  for (std::size_t i = 0; i < n_; ++i) speed[i] = std::hypot(trace_.v[k][i].x(), trace_.v[k][i].y());
-  monitors_.disturbance.observe(tb, forces(tb, trace_.v[k]), speed, f_.events);
-  monitors_.safety.between_steps(ta, tb, HermitePositions(ta, tb, trace_.x[k - 1], trace_.v[k - 1], xb, trace_.v[k]), f_.events);
-  if (phase_) {
-    std::vector<Vec2> x_d(n_);
-    for (std::size_t i = 0; i < n_; ++i) x_d[i] = loop_.reference(i, tb).position;
-    monitors_.funnel.observe(tb, xb, x_d, false, f_.events);
-  }
+  for (std::size_t i = 0; i < n_; ++i) speed[i] = std::hypot(vb[i].x(), vb[i].y());
+  const double cap = phase_ ? std::min(p_.ppc.max_step_s, p_.integrator.max_step_s) : p_.integrator.max_step_s;
+  monitors_.observe({.t_before = ta,
+                     .t = tb,
+                     .phase = phase_ ? StepPhase::kEscape : StepPhase::kField,
+                     .x = xb,
+                     .velocity = vb,
+                     .polynomial = HermitePositions(ta, tb, trace_.x[k - 1], trace_.v[k - 1], xb, vb),
+                     .step_cap_s = cap,
+                     .lyapunov = lyapunov,
+                     .force = forces(tb, vb),
+                     .speed = speed,
+                     .funnel = funnel,
+                     .events = f_.events});
   const bool switch_row = phase_ && k == escapes_[*phase_].last_row;
-  check_row(k, !phase_ || switch_row);
+  if (!phase_ || switch_row) check_barrier_margins(k);
   if (switch_row) {  // the field resumes here: V and its integral start afresh
     enter_phase(std::nullopt);
-    restart_lyapunov(tb, evaluate(tb, yb, true).v);
+    const double v = evaluate(tb, yb, true).v;
+    monitors_.begin_field_phase(v);
+    restart_lyapunov_record(tb, v);
   }
 }
 
 ReplayFindings Replay::run() {
   if (trace_.t.empty()) return f_;
   enter_phase(std::nullopt);
-  restart_lyapunov(trace_.t[0], evaluate(trace_.t[0], state_of(trace_, 0), true).v);
-  monitors_.safety.start(trace_.x[0], f_.events);
-  check_row(0, true);
+  const double v0 = evaluate(trace_.t[0], state_of(trace_, 0), true).v;
+  monitors_.start(trace_.t[0], trace_.x[0], v0, f_.events);
+  restart_lyapunov_record(trace_.t[0], v0);
+  check_barrier_margins(0);
   for (std::size_t k = 1; k < trace_.t.size(); ++k) {
     if (!(trace_.t[k] > trace_.t[k - 1])) continue;  // (time must increase: a verdict of its own)
     step(k);
   }
   f_.monitors = monitors_.summary();
+  f_.workspace_violations = monitors_.workspace.violations();
+  if (const auto& first = monitors_.workspace.first_exit()) {
+    f_.first_workspace_violation = fmt::format("robot {} at [{:.6g}, {:.6g}] (t = {}) leaves the workspace", first->robot,
+                                               first->position.x(), first->position.y(), first->t);
+  }
   return f_;
 }
 

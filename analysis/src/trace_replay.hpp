@@ -9,11 +9,12 @@
 //    integrator's local error (≈ its tolerance) and from the interpolant's own error (O(h⁵ y⁽⁵⁾) against
 //    the integrator's order up to 5, larger at the kinks of the acceleration); a teleport, a dropped
 //    row, a forged velocity, another law or another seed's disturbance moves it by orders of magnitude;
-//  - feeds the monitors of analysis/ as the run fed them: safety at every row and between rows (proven
-//    for the interpolant), the step cap, V and its bound with the actual disturbance (Simpson on the
-//    interpolant), the funnel of the certified path, the disturbance assumption;
-//  - checks what the run did not monitor: every disc inside the workspace at every row, and every
-//    barrier margin d_ij, d_ik positive at every field row and phase switch.
+//  - feeds the monitors of analysis/ through the run's own feed (RunMonitors::observe, one StepSample per
+//    step): safety at every row and between rows (proven for the interpolant), the step cap, V and its
+//    bound with the actual disturbance (Simpson on the interpolant), the funnel of the certified path,
+//    the disturbance assumption, every disc inside the workspace at every row;
+//  - checks what the run watches with root functions instead: every barrier margin d_ij, d_ik positive
+//    at every field row and phase switch.
 
 #include "certnav/analysis/monitors.hpp"
 #include "certnav/analysis/run_check.hpp"
@@ -53,8 +54,8 @@ struct ReplayFindings {
   std::size_t undefined_steps = 0;   ///< steps whose midpoint leaves the funnel (the law is undefined there)
   double min_barrier_margin = 1e300; ///< min over field rows and phase switches of min d_ij, d_ik
   std::size_t min_barrier_row = 0;
-  std::size_t workspace_violations = 0;
-  std::string first_workspace_violation;
+  long workspace_violations = 0;          ///< (row, robot) with the disc outside the workspace box
+  std::string first_workspace_violation;  ///< the first of them, for a person
   std::vector<LyapunovPoint> lyapunov;  ///< V and V(t_a) + ∫ bound at every field row
 };
 

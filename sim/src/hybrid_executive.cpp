@@ -37,8 +37,7 @@ class StepperPolynomial final : public StepPolynomial {
 }  // namespace
 
 HybridExecutive::HybridExecutive(const PreparedScene& prepared, const SimulationOptions& options)
-    : prepared_(prepared),
-      params_(prepared.scene.parameters),
+    : params_(prepared.scene.parameters),
       options_(options),
       n_(prepared.scene.robots.size()),
       radii_(prepared.radii()),
@@ -50,11 +49,9 @@ HybridExecutive::HybridExecutive(const PreparedScene& prepared, const Simulation
               {options.planner, options.clusters_first}),
       loop_(policy_, disturbance_, options.law, params_, goals_, funnel_.rho_m),
       stepper_(loop_, start_at_rest(prepared.scene), params_.integrator, field_phase(params_)),
-      monitors_{SafetyMonitor(prepared.world.geometry, radii_), LyapunovMonitor(policy_, params_.integrator),
-                FunnelMonitor(funnel_.rho_m), DisturbanceMonitor(params_.disturbance.lambda)},
+      monitors_(make_run_monitors(prepared.world, radii_, policy_, params_, funnel_.rho_m)),
       deadlock_(params_.executive, goals_),
-      ydot_(4 * n_),
-      left_workspace_(n_, false) {}
+      ydot_(4 * n_) {}
 
 std::vector<Vec2> HybridExecutive::positions() const {
   const double* y = stepper_.state();
@@ -84,9 +81,9 @@ SimulationResult HybridExecutive::run() {
       break;
     }
     record_row();
-    monitor_step(t_before);  // Lyapunov, safety at and between the steps, the disturbance assumption
+    monitor_step(t_before, step);  // every monitor: Lyapunov, safety, workspace, disturbance, funnel
     if (loop_.escape()) {
-      if (!escape_step(step)) break;  // the funnel; the escape's end resumes the field
+      if (!escape_step()) break;  // a funnel exit ends the run; the escape's end resumes the field
       continue;
     }
     if (!field_step(step)) break;  // arrivals, margins, deadlock (Alg. 1 line 3) and its escape
@@ -98,9 +95,10 @@ SimulationResult HybridExecutive::run() {
 void HybridExecutive::start() {
   result_.arrived.assign(n_, false);
   loop_.evaluate(0.0, stepper_.state(), ydot_);
-  monitors_.lyapunov.restart(loop_.lyapunov());
   const std::vector<Vec2> x = positions();
-  monitors_.safety.start(x, result_.events);
+  const std::size_t first_event = result_.events.size();
+  monitors_.start(0.0, x, loop_.lyapunov(), result_.events);
+  announce_workspace_exits(first_event);
   record_row();
   deadlock_.restart(0.0, x);
   if (options_.method == Method::kField) return;
@@ -126,7 +124,7 @@ void HybridExecutive::begin_phase() {
                                      : field_phase(params_);
   stepper_.restart(t_, phase);
   loop_.evaluate(t_, stepper_.state(), ydot_);
-  if (!escape) monitors_.lyapunov.restart(loop_.lyapunov());
+  if (!escape) monitors_.begin_field_phase(loop_.lyapunov());
   deadlock_.restart(t_, positions());
 }
 
@@ -152,58 +150,71 @@ void HybridExecutive::record_row() {
   while (next_report_s_ <= t_) next_report_s_ += 100.0;
 }
 
-void HybridExecutive::monitor_step(double t_before) {
-  if (!loop_.escape()) {  // (the law at the step's end: V and v_r for the Lyapunov monitor, field phases only)
+// The step as the monitors read it (RunMonitors::observe): the state at its end, the integrator's
+// polynomial over it, V and Q with the law's v_r in field phases, the references x_d and whether a
+// funnel root fired in escapes, the disturbance the plant felt.
+void HybridExecutive::monitor_step(double t_before, const StepOutcome& step) {
+  const bool escape = loop_.escape().has_value();
+  LyapunovInputs lyapunov;
+  FunnelInputs funnel;
+  if (escape) {
+    x_d_.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i) x_d_[i] = loop_.reference(i, t_).position;
+    bool boundary_root = false;
+    if (step.root) {  // (in escapes every root function is a funnel boundary)
+      const std::vector<int>& found = stepper_.roots_found();
+      boundary_root = std::any_of(found.begin(), found.end(), [](int f) { return f != 0; });
+    }
+    funnel = {&x_d_, boundary_root};
+  } else {  // (the law at the step's end: V and v_r, field phases only)
     const double q = stepper_.quadrature();
     loop_.evaluate(t_, stepper_.state(), ydot_);
-    monitors_.lyapunov.observe(t_, loop_.lyapunov(), q, loop_.positions(), loop_.velocities(), loop_.reference_velocities(),
-                               result_.events);
+    lyapunov = {loop_.lyapunov(), q, &loop_.reference_velocities()};
   }
   const double* y = stepper_.state();
   x_now_.resize(n_);
-  for (std::size_t i = 0; i < n_; ++i) x_now_[i] = {y[4 * i], y[4 * i + 1]};
-  monitors_.safety.at_step(t_before, t_, x_now_, stepper_.last_step(), result_.events);
-  watch_workspace();
+  v_now_.resize(n_);
   speed_.resize(n_);
   force_.resize(n_);
   max_speed_ = 0.0;
   for (std::size_t i = 0; i < n_; ++i) {
+    x_now_[i] = {y[4 * i], y[4 * i + 1]};
+    v_now_[i] = {y[4 * i + 2], y[4 * i + 3]};
     speed_[i] = std::hypot(y[4 * i + 2], y[4 * i + 3]);
     max_speed_ = std::max(max_speed_, speed_[i]);
-    force_[i] = disturbance_.force(i, t_, {y[4 * i + 2], y[4 * i + 3]});
+    force_[i] = disturbance_.force(i, t_, v_now_[i]);
   }
-  monitors_.disturbance.observe(t_, force_, speed_, result_.events);
-  monitors_.safety.between_steps(t_before, t_, StepperPolynomial(stepper_, dense_buffer_), result_.events);
+  const std::size_t first_event = result_.events.size();
+  monitors_.observe({.t_before = t_before,
+                     .t = t_,
+                     .phase = escape ? StepPhase::kEscape : StepPhase::kField,
+                     .x = x_now_,
+                     .velocity = v_now_,
+                     .polynomial = StepperPolynomial(stepper_, dense_buffer_),
+                     .step_cap_s = stepper_.last_step(),
+                     .lyapunov = lyapunov,
+                     .force = force_,
+                     .speed = speed_,
+                     .funnel = funnel,
+                     .events = result_.events});
+  announce_workspace_exits(first_event);
 }
 
-// Every disc inside the workspace box (DESIGN §1): the field's barriers see only the obstacles, so where
-// the free space reaches the box's edge (a polygon scene without walls there) the robots can be pushed out
-// of it. The first time a robot is outside — the same test `certnav check` makes at each row, whose
-// workspace claim then fails — is an event and a progress line. Like the Lyapunov and disturbance
-// findings it does not stop the run (what the run does next is what it did before the watch).
-void HybridExecutive::watch_workspace() {
-  const Box& box = prepared_.world.workspace;
-  for (std::size_t i = 0; i < n_; ++i) {
-    if (left_workspace_[i] || box.contains(x_now_[i], radii_[i])) continue;
-    left_workspace_[i] = true;
-    const std::string where = fmt::format("robot {} at [{:.6g}, {:.6g}] leaves the workspace [{:g}, {:g}] x [{:g}, {:g}] (radius {:g} m)", i,
-                                          x_now_[i].x(), x_now_[i].y(), box.min.x(), box.max.x(), box.min.y(), box.max.y(), radii_[i]);
-    note({t_, EventType::kLeftWorkspace, {static_cast<int>(i)}, 0.0, where});
-    say(fmt::format("t = {:.1f} s: {}", t_, where));
+// A robot pushed out of the workspace box (the workspace monitor's left_workspace events from
+// `first_event` on) is also a progress line: where the free space reaches the box's edge the field's
+// barriers do not hold the robots in, and the run goes on.
+void HybridExecutive::announce_workspace_exits(std::size_t first_event) {
+  for (std::size_t k = first_event; k < result_.events.size(); ++k) {
+    const MonitorEvent& e = result_.events[k];
+    if (e.type == EventType::kLeftWorkspace) say(fmt::format("t = {:.1f} s: {}", e.t, e.detail));
   }
 }
 
-// An escape step: the funnel (its margin at the step, its boundary as root functions), then its end.
-// Returns false when the run ends.
-bool HybridExecutive::escape_step(const StepOutcome& step) {
-  std::vector<Vec2> x_d(n_);
-  for (std::size_t i = 0; i < n_; ++i) x_d[i] = loop_.reference(i, t_).position;
-  bool boundary_root = false;
-  if (step.root) {
-    const std::vector<int>& found = stepper_.roots_found();
-    boundary_root = std::any_of(found.begin(), found.end(), [](int f) { return f != 0; });
-  }
-  if (monitors_.funnel.observe(t_, x_now_, x_d, boundary_root, result_.events) || monitors_.safety.violations() > 0) {
+// An escape step, after the monitors (the funnel among them: its margin at the step, its boundary as
+// root functions): a funnel exit or a safety finding ends the run, else the escape's end resumes the
+// field. Returns false when the run ends.
+bool HybridExecutive::escape_step() {
+  if (monitors_.unsafe()) {
     result_.status = RunStatus::kUnsafe;
     return false;
   }
@@ -225,11 +236,12 @@ bool HybridExecutive::field_step(const StepOutcome& step) {
         result_.arrived[i] = true;
         note({t_, EventType::kArrival, {static_cast<int>(i)}, 0.0, ""});
       }
+      // (here, not in the step's sample: each robot's margin event follows its arrival, as events.jsonl has them)
       if (found[n_ + 1 + i] != 0) monitors_.safety.margin_reached_zero(t_, static_cast<int>(i), result_.events);
     }
     if (found[n_] != 0) deadlock_.speeds_fell_below_threshold(t_);
   }
-  if (monitors_.safety.violations() > 0) {
+  if (monitors_.unsafe()) {
     result_.status = RunStatus::kUnsafe;
     return false;
   }

@@ -28,20 +28,19 @@ class HybridExecutive {
   void begin_phase();
   [[nodiscard]] std::optional<std::string> integrator_failure(const StepOutcome& step, double t_before) const;
   void record_row();
-  void monitor_step(double t_before);
-  bool escape_step(const StepOutcome& step);
+  void monitor_step(double t_before, const StepOutcome& step);
+  void announce_workspace_exits(std::size_t first_event);
+  bool escape_step();
   bool field_step(const StepOutcome& step);
   bool escape_from(const Deadlock& deadlock);
   SimulationResult finish(double wall_s);
   void say(const std::string& line) const {
     if (options_.progress) options_.progress(line);
   }
-  void watch_workspace();
   void note(MonitorEvent event) { result_.events.push_back(std::move(event)); }
   [[nodiscard]] std::vector<Vec2> positions() const;
   [[nodiscard]] bool within_goal(std::size_t i, const Vec2& x) const;
 
-  const PreparedScene& prepared_;
   const Parameters& params_;
   SimulationOptions options_;
   std::size_t n_;
@@ -61,10 +60,11 @@ class HybridExecutive {
   std::vector<double> ydot_;      // scratch of evaluations outside the integrator
   std::vector<Vec2> x_now_;       // positions at the current step
   double max_speed_ = 0.0;        // max_i ‖v_i‖ at the current step
-  std::vector<bool> left_workspace_;  // robot i's disc was found outside the workspace box at a step
   // scratch of every step, kept so that a step allocates only its trace row
+  std::vector<Vec2> v_now_;           // velocities
   std::vector<double> speed_;         // ‖v_i‖
   std::vector<Vec2> force_;           // f_i
+  std::vector<Vec2> x_d_;             // the escape's references x_d(t) (escape phases)
   std::vector<double> dense_buffer_;  // the integrator's dense output
 };
 

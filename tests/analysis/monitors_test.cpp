@@ -1,6 +1,8 @@
-// Each monitor alone, fed by hand: it must flag what breaks its claim and stay quiet otherwise.
+// Each monitor alone, fed by hand: it must flag what breaks its claim and stay quiet otherwise; then all
+// of them through the one feed the run and the replay share (make_run_monitors, RunMonitors::observe).
 #include "certnav/analysis/monitors.hpp"
 #include "certnav/lib/field_policy.hpp"
+#include "certnav/lib/world.hpp"
 
 #include <gtest/gtest.h>
 
@@ -132,20 +134,126 @@ TEST(DisturbanceMonitor, FlagsAForceAboveLambdaTimesTheSpeed) {
   EXPECT_EQ(events[1].robots, std::vector<int>{1});
 }
 
+// The unit square as the obstacle, inside a workspace box `box`.
+World square_world(const Box& box) { return World{box, unit_square(), std::nullopt, {}}; }
+
+std::vector<EventType> types_of(const std::vector<MonitorEvent>& events) {
+  std::vector<EventType> types;
+  for (const MonitorEvent& e : events) types.push_back(e.type);
+  return types;
+}
+
 TEST(RunMonitors, SummaryGathersEveryMonitor) {
-  const ObstacleGeometry g = unit_square();
+  const World world = square_world({{-5.0, -5.0}, {5.0, 5.0}});
   FieldParameters p;
   const FieldPolicy policy(p, {0.3}, {{0.0, 0.0}}, {});
-  RunMonitors monitors{SafetyMonitor(g, {0.3}), LyapunovMonitor(policy, IntegratorParameters{}), FunnelMonitor(0.1),
-                       DisturbanceMonitor(0.5)};
+  RunMonitors monitors = make_run_monitors(world, {0.3}, policy, Parameters{}, 0.1);
   std::vector<MonitorEvent> events;
-  monitors.safety.start({{0.5, 0.5}}, events);
+  monitors.start(0.0, {{0.5, 0.5}}, 1.0, events);  // inside the square
   monitors.disturbance.observe(0.0, {{1.0, 0.0}}, {0.0}, events);
   const MonitorSummary s = monitors.summary();
   EXPECT_EQ(s.safety_violations, 1);
   EXPECT_EQ(s.disturbance_violations, 1);
   EXPECT_FALSE(s.clean());
+  EXPECT_TRUE(monitors.unsafe());
   EXPECT_EQ(s.min_funnel_margin_m, 1e300);
+}
+
+// One robot far from the square, at rest, no disturbance: a field step whose V rises by 0.1 while its
+// bound's integral falls by 0.05 is a Lyapunov violation found through the feed, and nothing else is.
+TEST(RunMonitors, TheFeedFlagsALyapunovIncrease) {
+  const World world = square_world({{-5.0, -5.0}, {5.0, 5.0}});
+  FieldParameters p;
+  const FieldPolicy policy(p, {0.3}, {{0.0, 0.0}}, {});
+  RunMonitors monitors = make_run_monitors(world, {0.3}, policy, Parameters{}, 0.1);
+  std::vector<MonitorEvent> events;
+  const std::vector<Vec2> x{{3.0, 0.5}}, v{{0.0, 0.0}}, f{{0.0, 0.0}};
+  const std::vector<double> speed{0.0};
+  std::vector<Vec2> vr, vr_dot;
+  policy.reference_velocity(x, v, vr, vr_dot);
+  monitors.start(0.0, x, 1.0, events);
+  monitors.observe({.t_before = 0.0,
+                    .t = 0.1,
+                    .phase = StepPhase::kField,
+                    .x = x,
+                    .velocity = v,
+                    .polynomial = LinearMotion(0.0, 0.1, x, x),
+                    .step_cap_s = 0.1,
+                    .lyapunov = {1.1, -0.05, &vr},
+                    .force = f,
+                    .speed = speed,
+                    .events = events});
+  ASSERT_EQ(events.size(), 1U);
+  EXPECT_EQ(events[0].type, EventType::kLyapunovViolation);
+  EXPECT_NEAR(events[0].size, 0.15, 1e-4);
+  const MonitorSummary s = monitors.summary();
+  EXPECT_EQ(s.lyapunov_violations, 1);
+  EXPECT_EQ(s.safety_violations + s.disturbance_violations + s.funnel_violations, 0);
+  EXPECT_EQ(monitors.workspace.violations(), 0);
+  EXPECT_FALSE(monitors.unsafe());  // (a Lyapunov finding does not end a run)
+}
+
+// A field step that breaks every claim at once reaches every monitor, and their findings come in the
+// order events.jsonl has them within a step: Lyapunov, safety at the step, workspace, disturbance,
+// safety between the steps. The box's edge x = 0.5 runs through the square: the robot ends inside both.
+TEST(RunMonitors, OneStepReachesEveryMonitorInTheOrderOfTheEvents) {
+  const World world = square_world({{0.5, -5.0}, {5.0, 5.0}});
+  FieldParameters p;
+  const FieldPolicy policy(p, {0.3}, {{4.0, 4.0}}, {});
+  RunMonitors monitors = make_run_monitors(world, {0.3}, policy, Parameters{}, 0.1);
+  std::vector<MonitorEvent> events;
+  const std::vector<Vec2> start{{3.0, 0.5}}, x{{0.6, 0.5}}, v{{0.0, 0.0}}, f{{1.0, 0.0}};
+  const std::vector<double> speed{0.0};
+  std::vector<Vec2> vr, vr_dot;
+  policy.reference_velocity(x, v, vr, vr_dot);
+  monitors.start(0.0, start, 1.0, events);
+  ASSERT_TRUE(events.empty());
+  monitors.observe({.t_before = 0.0,
+                    .t = 1.0,
+                    .phase = StepPhase::kField,
+                    .x = x,
+                    .velocity = v,
+                    .polynomial = LinearMotion(0.0, 1.0, start, x),
+                    .step_cap_s = 1.0,
+                    .lyapunov = {2.0, 0.0, &vr},
+                    .force = f,
+                    .speed = speed,
+                    .events = events});
+  EXPECT_EQ(types_of(events), (std::vector<EventType>{EventType::kLyapunovViolation, EventType::kUnsafe,
+                                                      EventType::kLeftWorkspace, EventType::kDisturbanceBound,
+                                                      EventType::kUnsafeBetweenSteps}));
+  EXPECT_EQ(monitors.workspace.robots_left(), 1);
+  EXPECT_TRUE(monitors.unsafe());
+}
+
+// An escape step goes to the funnel (here |e_x| = 0.15 > ρ = 0.1) and not to the Lyapunov monitor,
+// which has no inputs in an escape; a funnel exit ends a run.
+TEST(RunMonitors, AnEscapeStepReachesTheFunnelAndNotTheLyapunovMonitor) {
+  const World world = square_world({{-5.0, -5.0}, {5.0, 5.0}});
+  FieldParameters p;
+  const FieldPolicy policy(p, {0.3}, {{0.0, 0.0}}, {});
+  RunMonitors monitors = make_run_monitors(world, {0.3}, policy, Parameters{}, 0.1);
+  std::vector<MonitorEvent> events;
+  const std::vector<Vec2> x{{3.0, 0.5}}, x_d{{3.15, 0.5}}, v{{0.0, 0.0}}, f{{0.0, 0.0}};
+  const std::vector<double> speed{0.0};
+  monitors.start(0.0, x, 1.0, events);
+  monitors.observe({.t_before = 0.0,
+                    .t = 0.05,
+                    .phase = StepPhase::kEscape,
+                    .x = x,
+                    .velocity = v,
+                    .polynomial = LinearMotion(0.0, 0.05, x, x),
+                    .step_cap_s = 0.05,
+                    .force = f,
+                    .speed = speed,
+                    .funnel = {&x_d, false},
+                    .events = events});
+  ASSERT_EQ(events.size(), 1U);
+  EXPECT_EQ(events[0].type, EventType::kFunnelViolation);
+  EXPECT_NEAR(events[0].size, -0.05, 1e-12);
+  EXPECT_EQ(monitors.summary().lyapunov_violations, 0);
+  EXPECT_NEAR(monitors.summary().min_funnel_margin_m, -0.05, 1e-12);
+  EXPECT_TRUE(monitors.unsafe());
 }
 
 }  // namespace
