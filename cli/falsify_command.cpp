@@ -6,6 +6,7 @@
 #include "child_process.hpp"
 #include "commands.hpp"
 
+#include "certnav/analysis/falsify_record.hpp"
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/lib/atomic_file.hpp"
 #include "certnav/lib/input_error.hpp"
@@ -33,8 +34,8 @@ namespace {
 
 struct FalsifyOptions {
   std::string scene;
-  std::string method = "hybrid";
-  std::string law = "corrected";
+  Method method = Method::kHybrid;
+  ControlLaw law = ControlLaw::kCorrected;
   std::size_t robots = 0;
   std::string objective = "clearance";
   std::size_t budget = 30;
@@ -52,8 +53,6 @@ struct FalsifyOptions {
   double wall_cap_s = 600.0;
   std::string out = "certnav-falsify";
 };
-
-constexpr const char* kFormat = "certnav-falsify/1";
 
 // A bundled scene's name or a .json path, as `certnav bench` reads them.
 fs::path scene_path(const std::string& scene) {
@@ -75,7 +74,11 @@ Scene base_scene(const FalsifyOptions& o) {
 
 // Refuses what would make the search meaningless, before any run (exit 2, the option named).
 void check_options(const FalsifyOptions& o, const Scene& scene) {
-  if (o.objective == "funnel" && o.method != "hybrid") {
+  if (o.method == Method::kCentralized) {
+    throw InputError("(command line)", "--method", "field or hybrid (the centralized baseline has no field phases to disturb apart from its plan)",
+                     "centralized");
+  }
+  if (o.objective == "funnel" && o.method != Method::kHybrid) {
     throw InputError("(command line)", "--objective", "funnel only with --method hybrid (escapes are what run in funnels)", o.objective);
   }
   if (!(o.stress >= 1.0)) throw InputError("(command line)", "--stress", "a factor >= 1 on lambda (1: admissible)", fmt::format("{}", o.stress));
@@ -83,8 +86,8 @@ void check_options(const FalsifyOptions& o, const Scene& scene) {
     throw InputError("(command line)", "--stress-funnel", "a factor in [1, 1e6] on the certified funnel (1: the certified law)",
                      fmt::format("{}", o.stress_funnel));
   }
-  if (o.stress_funnel > 1.0 && o.method != "hybrid") {
-    throw InputError("(command line)", "--stress-funnel", "only with --method hybrid (escapes are what run in funnels)", o.method);
+  if (o.stress_funnel > 1.0 && o.method != Method::kHybrid) {
+    throw InputError("(command line)", "--stress-funnel", "only with --method hybrid (escapes are what run in funnels)", std::string(to_string(o.method)));
   }
   if (!(o.gain_mismatch >= 0.0 && o.gain_mismatch < 1.0)) {
     throw InputError("(command line)", "--gain-mismatch", "a bound gamma in [0, 1): input gains within 1 +- gamma",
@@ -138,7 +141,7 @@ class ChildRuns {
   MarginReading run(std::size_t k) const {
     const fs::path dir = out_ / "work" / run_name(k);
     std::vector<std::string> args{program_.program(), "-q", "simulate", fs::absolute(out_ / "scenes" / (run_name(k) + ".json")).string(),
-                                  "--method", o_.method, "--law", o_.law, "--seed", std::to_string(o_.seed), "--out", dir.string()};
+                                  "--method", std::string(to_string(o_.method)), "--law", std::string(to_string(o_.law)), "--seed", std::to_string(o_.seed), "--out", dir.string()};
     if (o_.timeout_s) {
       args.push_back("--timeout");
       args.push_back(fmt::format("{}", *o_.timeout_s));
@@ -179,24 +182,24 @@ class ChildRuns {
   ProgramSnapshot program_;  // the children run this copy: a rebuild during the search cannot reach them
 };
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-nlohmann::json history_line(std::size_t k, const SearchPoint& p) {
-  return {{"run", k},
-          {"phase", phase_name(p.phase)},
-          {"z", p.z},
-          {"margin", number_or_null(p.reading.margin)},
-          {"between_steps_bound", number_or_null(p.reading.between_steps_bound)},
-          {"violation", p.reading.violation},
-          {"admissible", p.reading.admissible},
-          {"status", p.reading.status},
-          {"left_workspace", p.reading.workspace_exits},
-          {"scene", "scenes/" + run_name(k) + ".json"}};
+FalsifyRunRecord run_record(std::size_t k, const SearchPoint& p) {
+  FalsifyRunRecord r;
+  r.run = k;
+  r.phase = phase_name(p.phase);
+  r.z = p.z;
+  r.margin = p.reading.margin;
+  r.between_steps_bound = p.reading.between_steps_bound;
+  r.violation = p.reading.violation;
+  r.admissible = p.reading.admissible;
+  r.status = p.reading.status;
+  r.left_workspace = p.reading.workspace_exits;
+  r.scene = "scenes/" + run_name(k) + ".json";
+  return r;
 }
 
 std::string history_text(const std::vector<SearchPoint>& history) {
   std::string text;
-  for (std::size_t k = 0; k < history.size(); ++k) text += history_line(k, history[k]).dump() + "\n";
+  for (std::size_t k = 0; k < history.size(); ++k) text += to_json(run_record(k, history[k])).dump() + "\n";
   return text;
 }
 
@@ -236,32 +239,29 @@ std::string verdict_line(const FalsifySearchResult& r, const FalsifyOptions& o, 
                      o.objective, w.reading.margin, r.worst, w.reading.status, bound, worst);
 }
 
-nlohmann::json falsify_summary(const FalsifySearchResult& r, const FalsifyOptions& o, const Scene& base,
-                               const FalsifySpace& space, double wall_s) {
+FalsifyRecord falsify_summary(const FalsifySearchResult& r, const FalsifyOptions& o, const Scene& base, const FalsifySpace& space,
+                              double wall_s) {
   const SearchPoint& w = r.history[r.worst];
-  return {{"format", kFormat},
-          {"scene", scene_path(o.scene).string()},
-          {"method", o.method},
-          {"law", o.law},
-          {"robots", base.robots.size()},
-          {"seed", o.seed},
-          {"objective", o.objective},
-          {"search", o.search},
-          {"budget_runs", o.budget},
-          {"runs", r.history.size()},
-          {"mode", stress_mode(o, base) ? "stress" : "admissible"},
-          {"stress", {{"lambda_factor", o.stress}, {"funnel_factor", base.parameters.ppc.stress_funnel_factor}}},
-          {"space", {{"model", "harmonic"}, {"harmonics", space.harmonics}, {"omega_rad_s", space.omega_rad_s},
-                     {"amplitude", space.amplitude}, {"lambda", base.parameters.disturbance.lambda}, {"dimension", space.dimension()},
-                     {"start_radius_m", space.start_radius_m}, {"gain_mismatch", space.gain_mismatch}}},
-          {"timeout_s", o.timeout_s ? nlohmann::json(*o.timeout_s) : nlohmann::json(nullptr)},
-          {"violation", r.first_violation.has_value()},
-          {"first_violation_run", r.first_violation ? nlohmann::json(*r.first_violation) : nlohmann::json(nullptr)},
-          {"worst", {{"run", r.worst}, {"margin", number_or_null(w.reading.margin)},
-                     {"between_steps_bound", number_or_null(w.reading.between_steps_bound)}, {"status", w.reading.status},
-                     {"left_workspace", w.reading.workspace_exits}, {"dir", "worst"}}},
-          {"verdict", r.first_violation ? "violation found" : "no violation"},
-          {"wall_time_s", wall_s}};
+  FalsifyRecord f;
+  f.scene = scene_path(o.scene).string();
+  f.method = o.method;
+  f.law = o.law;
+  f.robots = base.robots.size();
+  f.seed = o.seed;
+  f.objective = o.objective;
+  f.search = o.search;
+  f.budget_runs = o.budget;
+  f.runs = r.history.size();
+  f.stress = stress_mode(o, base);
+  f.stress_lambda_factor = o.stress;
+  f.stress_funnel_factor = base.parameters.ppc.stress_funnel_factor;
+  f.space = {space.harmonics, space.omega_rad_s, space.amplitude, base.parameters.disturbance.lambda, space.dimension(),
+             space.start_radius_m, space.gain_mismatch};
+  f.timeout_s = o.timeout_s;
+  f.first_violation_run = r.first_violation;
+  f.worst = {r.worst, w.reading.margin, w.reading.between_steps_bound, w.reading.status, w.reading.workspace_exits};
+  f.wall_time_s = wall_s;
+  return f;
 }
 
 // A previous output is replaced whole (falsify.json first, so a half-replaced directory is never taken
@@ -293,7 +293,7 @@ int run_falsify(const FalsifyOptions& o) {
   prepare_output(out);
   const std::size_t jobs = o.jobs > 0 ? o.jobs : std::max(1U, std::thread::hardware_concurrency());
   progress(fmt::format("falsify {} ({} robots, {}, {} law): minimise the {} margin over {} disturbance coefficients, {} runs, {} jobs",
-                       base.name, base.robots.size(), o.method, o.law, o.objective, space.dimension(), o.budget, jobs));
+                       base.name, base.robots.size(), to_string(o.method), to_string(o.law), o.objective, space.dimension(), o.budget, jobs));
   ChildRuns runs(o, base, space, objective, jobs);
   FalsifySearchOptions search;
   search.budget = o.budget;
@@ -312,7 +312,7 @@ int run_falsify(const FalsifyOptions& o) {
   fs::rename(out / "work" / run_name(*runs.kept()), out / "worst");
   fs::remove_all(out / "work");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_file_atomically(out / "falsify.json", falsify_summary(result, o, base, space, wall).dump(2) + "\n");
+  write_file_atomically(out / "falsify.json", to_json(falsify_summary(result, o, base, space, wall)).dump(2) + "\n");
   std::cout << verdict_line(result, o, base) << "\n";
   return result.first_violation ? 1 : 0;
 }
@@ -325,8 +325,9 @@ Runner add_falsify_command(CLI::App& app) {
                                  "Lyapunov margin; the worst case is a run directory certnav check verifies");
   auto o = std::make_shared<FalsifyOptions>();
   cmd->add_option("SCENE", o->scene, "Scene .json or a bundled scene's name")->required();
-  cmd->add_option("--method", o->method, "field or hybrid")->capture_default_str()->check(CLI::IsMember({"field", "hybrid"}));
-  cmd->add_option("--law", o->law, "corrected or printed (the paper's eq. 3)")->capture_default_str()->check(CLI::IsMember({"corrected", "printed"}));
+  add_named_option(cmd, "--method", o->method, method_names(), "field or hybrid")->default_str(std::string(to_string(o->method)));
+  add_named_option<ControlLaw>(cmd, "--law", o->law, kControlLawNames, "corrected or printed (the paper's eq. 3)")
+      ->default_str(std::string(to_string(o->law)));
   cmd->add_option("--robots", o->robots, "Use the scene's first N robots (default: all)")->check(at_least_one());
   cmd->add_option("--objective", o->objective, "clearance (min exact clearance; a robot leaving the workspace is a violation), funnel (min rho - |e|) or lyapunov (the slack)")
       ->capture_default_str()

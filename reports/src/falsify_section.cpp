@@ -1,7 +1,8 @@
 // The section of a falsification directory (certnav falsify): its verdict in words, the search's
 // convergence, the worst runs, then the worst run's own section (an ordinary run directory).
-// reports/ reads outputs only (it does not link sim), so falsify.json and runs.jsonl are read here by
-// their field names.
+// reports/ reads outputs only (it does not link sim): falsify.json and runs.jsonl through the run record's
+// typed records (analysis/falsify_record.hpp), the ones `certnav falsify` writes with.
+#include "certnav/analysis/falsify_record.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
 #include "gnuplot.hpp"
@@ -19,8 +20,6 @@
 
 namespace certnav::report_parts {
 namespace {
-
-constexpr double kNoMargin = std::numeric_limits<double>::infinity();  // nothing was monitored (null)
 
 struct FalsifyRun {
   std::size_t index = 0;
@@ -49,77 +48,38 @@ struct Falsification {
   [[nodiscard]] bool beyond_lambda() const { return lambda > 0.0 && amplitude > lambda * (1.0 + 1e-12); }
 };
 
-constexpr long kMaxCount = std::numeric_limits<long>::max();
-
-std::size_t count(JsonObjectReader& in, const std::string& key) { return static_cast<std::size_t>(in.integer_in(key, 0, kMaxCount)); }
-
-// runs.jsonl: one object per run, in the order the search ran them; a bad line is named by its number.
-std::vector<FalsifyRun> read_history(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "(file)", "the search's runs, one JSON object per line, as certnav falsify writes them");
-  std::vector<FalsifyRun> runs;
-  std::string line;
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    const std::string where = fmt::format("{}:{}", file.string(), number);
-    const nlohmann::json j = parse_json_text(line, where, DocumentLimits::kMaxLineBytes);
-    JsonObjectReader r(j, where, "");
-    FalsifyRun run;
-    run.index = count(r, "run");
-    if (run.index != runs.size()) throw InputError(where, "run", fmt::format("{} (runs numbered in order from 0)", runs.size()), std::to_string(run.index));
-    run.phase = r.string("phase");
-    run.margin = r.null("margin") ? kNoMargin : r.number("margin");
-    run.violation = r.boolean("violation");
-    run.admissible = r.boolean("admissible");
-    run.status = r.string("status");
-    run.workspace_exits = r.has("left_workspace") ? count(r, "left_workspace") : 0;  // absent before exits were counted
-    run.scene = r.string("scene");
-    runs.push_back(std::move(run));
-  }
-  return runs;
-}
-
+// The search as this section shows it, from falsify.json and runs.jsonl read as the run record's typed
+// records (analysis/falsify_record.hpp), which check that the two files agree.
 Falsification read_falsification(const fs::path& dir) {
   const std::string file = (dir / "falsify.json").string();
-  const nlohmann::json j = parse_json_file(file);
-  JsonObjectReader in(j, file, "");
+  const FalsifyRecord record = falsify_record_from_json(parse_json_file(file), file);
   Falsification f;
-  f.scene = in.string("scene");
-  f.method = in.string("method");
-  f.law = in.string("law");
-  f.robots = count(in, "robots");
-  f.seed = count(in, "seed");
-  f.objective = in.string("objective");
-  f.search = in.string("search");
-  f.budget = count(in, "budget_runs");
-  f.runs = count(in, "runs");
-  f.mode = in.string("mode");
-  if (f.mode != "admissible" && f.mode != "stress") throw InputError(file, "mode", "\"admissible\" or \"stress\"", f.mode);
-  JsonObjectReader space = in.object("space");
-  f.harmonics = count(space, "harmonics");
-  f.omega = space.number("omega_rad_s");
-  f.amplitude = space.number("amplitude");
-  f.lambda = space.number("lambda");
-  f.dimension = count(space, "dimension");
-  // (searches written before these options name none of them)
-  if (space.has("start_radius_m")) f.start_radius_m = space.number("start_radius_m");
-  if (space.has("gain_mismatch")) f.gain_mismatch = space.number("gain_mismatch");
-  if (in.has("stress")) {
-    JsonObjectReader stress = in.object("stress");
-    f.funnel_factor = stress.number("funnel_factor");
+  f.scene = record.scene;
+  f.method = std::string(to_string(record.method));
+  f.law = std::string(to_string(record.law));
+  f.robots = record.robots;
+  f.seed = record.seed;
+  f.objective = record.objective;
+  f.search = record.search;
+  f.budget = record.budget_runs;
+  f.runs = record.runs;
+  f.mode = record.stress ? "stress" : "admissible";
+  f.harmonics = record.space.harmonics;
+  f.omega = record.space.omega_rad_s;
+  f.amplitude = record.space.amplitude;
+  f.lambda = record.space.lambda;
+  f.dimension = record.space.dimension;
+  f.start_radius_m = record.space.start_radius_m;
+  f.gain_mismatch = record.space.gain_mismatch;
+  f.funnel_factor = record.stress_funnel_factor;
+  f.violation = record.violation();
+  f.first_violation = record.first_violation_run;
+  f.worst = record.worst.run;
+  for (const FalsifyRunRecord& r : read_falsify_runs(dir / "runs.jsonl")) {
+    f.history.push_back({r.run, r.phase, r.margin, r.violation, r.admissible, r.status, r.left_workspace, r.scene});
   }
-  f.violation = in.boolean("violation");
-  if (!in.null("first_violation_run")) f.first_violation = count(in, "first_violation_run");
-  JsonObjectReader worst = in.object("worst");
-  f.worst = count(worst, "run");
-  f.history = read_history(dir / "runs.jsonl");
   // The two files are written by one search: they must agree on what ran.
   if (f.history.size() != f.runs) throw InputError(file, "runs", fmt::format("{} (the lines of runs.jsonl)", f.history.size()), std::to_string(f.runs));
-  if (f.worst >= f.runs) throw InputError(file, "worst.run", fmt::format("a run below {}", f.runs), std::to_string(f.worst));
-  if (f.first_violation && *f.first_violation >= f.runs) {
-    throw InputError(file, "first_violation_run", fmt::format("a run below {}", f.runs), std::to_string(*f.first_violation));
-  }
-  if (f.violation != f.first_violation.has_value()) throw InputError(file, "violation", "true exactly when first_violation_run is set");
   return f;
 }
 

@@ -210,9 +210,10 @@ TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
   summary.replace(summary.find("\"first_violation_run\": null"), 27, "\"first_violation_run\": 1");
   summary.replace(summary.find("\"mode\": \"admissible\""), 20, "\"mode\": \"stress\"");
   summary.replace(summary.find("\"funnel_factor\": 1.0"), 20, "\"funnel_factor\": 50.0");
+  summary.replace(summary.find("\"verdict\": \"no violation\""), 25, "\"verdict\": \"violation found\"");
   std::ofstream(dir.path() / "v" / "falsify.json") << summary;
   replace_line(dir.path() / "v" / "runs.jsonl", 2,
-               R"({"run":1,"phase":"explore","z":[],"margin":-0.01,"violation":true,"admissible":false,"status":"unsafe","scene":"scenes/run-0001.json"})");
+               R"({"run":1,"phase":"explore","z":[],"margin":-0.01,"between_steps_bound":null,"violation":true,"admissible":false,"status":"unsafe","scene":"scenes/run-0001.json"})");
   ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "v").string(), "--out", (dir.path() / "vr").string()}).exit_code, 0);
   const std::string red = read_text(dir.path() / "vr" / "index.html");
   EXPECT_NE(red.find("Violation found at run 1: clearance margin -0.01 &lt; 0"), std::string::npos);
