@@ -3,11 +3,14 @@
 // scene it ran is the scene file it names (its bytes, and the scene that file resolves to with the
 // run's invocation, against scene.resolved.json).
 
-#include "certnav/analysis/run_check.hpp"
+#include "certnav/analysis/check_verdict.hpp"
+#include "certnav/analysis/run_record.hpp"
+#include "certnav/lib/scene.hpp"
 
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace certnav {

@@ -6,10 +6,11 @@
 // every robot either moving or holding, every start and every held position the trace's state at the
 // call. Its motion (the certificate's path timed as the run times it) is what the replay tracks.
 
-#include "certnav/analysis/run_check.hpp"
+#include "certnav/analysis/check_verdict.hpp"
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/analysis/run_summary.hpp"
 #include "certnav/analysis/run_trace.hpp"
+#include "certnav/lib/prepared_scene.hpp"
 #include "trace_replay.hpp"
 
 #include <nlohmann/json.hpp>

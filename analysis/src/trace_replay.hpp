@@ -15,8 +15,8 @@
 //  - checks what the run did not monitor: every disc inside the workspace at every row, and every
 //    barrier margin d_ij, d_ik positive at every field row and phase switch.
 
+#include "certnav/analysis/check_verdict.hpp"
 #include "certnav/analysis/monitors.hpp"
-#include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/closed_loop.hpp"
 #include "certnav/lib/prepared_scene.hpp"

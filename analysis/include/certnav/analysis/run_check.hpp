@@ -8,6 +8,7 @@
 // workspace, barrier margins); and it compares every claim of summary.json and events.jsonl with what it
 // found. Each claim gets a verdict; a claim it cannot recompute is "not checked", never "holds".
 
+#include "certnav/analysis/check_verdict.hpp"
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/prepared_scene.hpp"
@@ -19,22 +20,6 @@
 #include <vector>
 
 namespace certnav {
-
-struct ClaimVerdict {
-  std::string claim;
-  bool holds = false;
-  std::string detail;
-  bool checked = true;  ///< false: the claim could not be recomputed (it does not hold as evidence)
-};
-
-/// \brief V at a field row and V(t_a) + ∫ bound since its phase began, as the check's replay computed
-/// them (the actual disturbance; Simpson's rule on the interpolant).
-struct LyapunovPoint {
-  double t = 0.0;
-  double v = 0.0;
-  double bound = 0.0;
-  bool phase_start = false;  ///< a field phase begins here (the bound restarts from V)
-};
 
 struct RunCheckReport {
   std::vector<ClaimVerdict> verdicts;
@@ -50,14 +35,6 @@ struct RunCheckReport {
   [[nodiscard]] bool all_hold() const;
   /// \brief all_hold() and the run succeeded: exit code 0 of `certnav check`.
   [[nodiscard]] bool passed() const { return all_hold() && status == RunStatus::kSuccess; }
-};
-
-struct CheckOptions {
-  /// Where to look for the run's inputs when they are no longer at the absolute paths the manifest
-  /// records (a run directory moved to another machine or clone): the recorded path's trailing parts
-  /// under this folder, longest first (for /a/b/scenes/maps/m.yaml: DIR/scenes/maps/m.yaml ...
-  /// DIR/m.yaml). A file found there counts only when its SHA-256 is the recorded one.
-  std::optional<std::filesystem::path> inputs_root;
 };
 
 /// \brief Where the input of `recorded` is now: its recorded path or a file under options.inputs_root,

@@ -1,0 +1,37 @@
+#pragma once
+// The vocabulary of `certnav check` (run_check.hpp): a claim's verdict, the Lyapunov points its replay
+// recomputes, and the options of a check. A header of its own so that the check's rooms in analysis/src
+// (check_inputs, escape_claims, trace_replay) speak it without including the check's public facade.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace certnav {
+
+/// \brief One claim of a run and what the check found of it.
+struct ClaimVerdict {
+  std::string claim;
+  bool holds = false;
+  std::string detail;
+  bool checked = true;  ///< false: the claim could not be recomputed (it does not hold as evidence)
+};
+
+/// \brief V at a field row and V(t_a) + ∫ bound since its phase began, as the check's replay computed
+/// them (the actual disturbance; Simpson's rule on the interpolant).
+struct LyapunovPoint {
+  double t = 0.0;
+  double v = 0.0;
+  double bound = 0.0;
+  bool phase_start = false;  ///< a field phase begins here (the bound restarts from V)
+};
+
+struct CheckOptions {
+  /// Where to look for the run's inputs when they are no longer at the absolute paths the manifest
+  /// records (a run directory moved to another machine or clone): the recorded path's trailing parts
+  /// under this folder, longest first (for /a/b/scenes/maps/m.yaml: DIR/scenes/maps/m.yaml ...
+  /// DIR/m.yaml). A file found there counts only when its SHA-256 is the recorded one.
+  std::optional<std::filesystem::path> inputs_root;
+};
+
+}  // namespace certnav
