@@ -7,12 +7,16 @@ add_subdirectory(fuzz)  # corpus replays
 find_package(GTest 1.12 REQUIRED CONFIG)
 include(GoogleTest)
 add_executable(certnav_tests
+  analysis/check_inputs_test.cpp
+  analysis/check_run_test.cpp
   analysis/clearance_test.cpp
+  analysis/escape_claims_test.cpp
   analysis/monitors_test.cpp
   analysis/run_record_test.cpp
   analysis/run_summary_test.cpp
   analysis/trajectory_export_test.cpp
   analysis/trajectory_export_run_test.cpp
+  analysis/trace_replay_test.cpp
   lib/clearance_test.cpp
   lib/disc_cover_test.cpp
   lib/map_import_test.cpp
@@ -36,10 +40,11 @@ add_executable(certnav_tests
   sim/falsify_test.cpp
   sim/falsify_space_test.cpp
   sim/simulation_test.cpp
-  sim/trace_text_test.cpp)
-target_link_libraries(certnav_tests PRIVATE certnav_sim certnav_certificates certnav_planner certnav_lib certnav_stb yaml-cpp GTest::gtest_main)
-# The tests of sim/'s rooms include their internal headers (sim/src).
-target_include_directories(certnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/sim/src)
+  sim/trace_text_test.cpp
+  reports/report_test.cpp)
+target_link_libraries(certnav_tests PRIVATE certnav_sim certnav_reports certnav_certificates certnav_planner certnav_lib certnav_stb yaml-cpp GTest::gtest_main)
+# The tests of sim/'s rooms and of certnav check's rooms include their internal headers (sim/src, analysis/src).
+target_include_directories(certnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/sim/src ${PROJECT_SOURCE_DIR}/analysis/src)
 target_compile_definitions(certnav_tests PRIVATE CERTNAV_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
                                                  CERTNAV_RESULTS_DIR="${PROJECT_SOURCE_DIR}/results")
 certnav_warnings(certnav_tests)

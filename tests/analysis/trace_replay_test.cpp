@@ -1,0 +1,121 @@
+// The replay room of `certnav check` (analysis/src/trace_replay.hpp), in-process on a genuine hybrid run
+// of Scene 1 with escapes: the genuine trace replays with no violation and defects within DefectBounds;
+// a robot teleported by 0.5 m at one row leaves a position defect far above the bound at that step;
+// the trace replayed with another seed's disturbance has larger velocity defects in the bulk of its
+// steps than with its own seed; and a disc put outside the workspace at one row is counted once.
+#include "trace_replay.hpp"
+
+#include "escape_claims.hpp"
+#include "test_utilities/genuine_runs.hpp"
+#include "test_utilities/temp_dir.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+namespace certnav {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TraceReplay : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = std::make_unique<test::TempDir>();
+    test::make_run(*dir_ / "run", "hybrid", "est");
+    files_ = std::make_unique<test::RunFiles>(test::read_run_files(*dir_ / "run"));
+    // The escapes as the check reconstructs them (the escapes room), which the replay tracks.
+    escapes_ = std::make_unique<std::vector<ReplayEscape>>(
+        check_escapes(*dir_ / "run", run().summary, run().prepared, run().funnel, run().trace, run().events).escapes);
+    genuine_ = std::make_unique<ReplayFindings>(replay(run().trace));
+  }
+  static void TearDownTestSuite() {
+    genuine_.reset();
+    escapes_.reset();
+    files_.reset();
+    dir_.reset();
+  }
+
+  static const test::RunFiles& run() { return *files_; }
+  static ReplayFindings replay(const RunTrace& trace, std::uint64_t seed = 1) {
+    return replay_trace(run().prepared, run().funnel, ControlLaw::kCorrected, seed, trace, *escapes_);
+  }
+  // A field row well inside the first field phase (before the first planner call).
+  static std::size_t field_row() {
+    const std::size_t row = escapes_->empty() ? run().trace.t.size() / 2 : escapes_->front().call_row / 2;
+    EXPECT_EQ(run().trace.phase[row], trace_columns::kField);
+    return row;
+  }
+
+  static std::unique_ptr<test::TempDir> dir_;
+  static std::unique_ptr<test::RunFiles> files_;
+  static std::unique_ptr<std::vector<ReplayEscape>> escapes_;
+  static std::unique_ptr<ReplayFindings> genuine_;
+};
+std::unique_ptr<test::TempDir> TraceReplay::dir_;
+std::unique_ptr<test::RunFiles> TraceReplay::files_;
+std::unique_ptr<std::vector<ReplayEscape>> TraceReplay::escapes_;
+std::unique_ptr<ReplayFindings> TraceReplay::genuine_;
+
+TEST_F(TraceReplay, AGenuineTraceReplaysWithNoViolationAndDefectsWithinTheirBounds) {
+  ASSERT_FALSE(escapes_->empty()) << "the run is expected to have escapes, so that escape steps are replayed";
+  const ReplayFindings& f = *genuine_;
+  EXPECT_TRUE(f.monitors.clean()) << f.monitors.violations() << " monitor violations";
+  EXPECT_TRUE(f.events.empty());
+  EXPECT_EQ(f.workspace_violations, 0U) << f.first_workspace_violation;
+  EXPECT_EQ(f.undefined_steps, 0U);
+  EXPECT_GT(f.min_barrier_margin, 0.0);
+  EXPECT_GT(f.monitors.min_clearance_obstacle_m, 0.0);
+  EXPECT_GT(f.monitors.min_clearance_obstacle_between_m, 0.0);
+  EXPECT_GT(f.monitors.min_clearance_robot_between_m, 0.0);
+  EXPECT_LT(f.monitors.min_funnel_margin_m, 1e299);  // (escape rows were replayed)
+  // Every step replayed, each in the phase it ran in.
+  const std::size_t steps = run().trace.t.size() - 1;
+  EXPECT_EQ(f.position.steps.size(), steps);
+  EXPECT_EQ(f.velocity_field.steps.size() + f.velocity_escape.steps.size(), steps);
+  EXPECT_FALSE(f.velocity_escape.steps.empty());
+  EXPECT_LE(f.position.max, DefectBounds::kPositionMax);
+  EXPECT_LE(f.position.quantile(0.9), DefectBounds::kPositionP90);
+  EXPECT_LE(f.velocity_field.quantile(0.9), DefectBounds::kVelocityFieldP90);
+  EXPECT_LE(f.velocity_escape.quantile(0.9), DefectBounds::kVelocityEscapeP90);
+  // The replay finds what the run's own monitors found (the summary's exact row minima).
+  EXPECT_EQ(f.monitors.min_clearance_obstacle_m, run().summary.monitors.min_clearance_obstacle_m);
+  EXPECT_EQ(f.monitors.min_clearance_robot_m, run().summary.monitors.min_clearance_robot_m);
+  ASSERT_FALSE(f.lyapunov.empty());
+  EXPECT_TRUE(f.lyapunov.front().phase_start);
+}
+
+TEST_F(TraceReplay, ATeleportedRobotLeavesAPositionDefectFarAboveAGenuineStep) {
+  RunTrace trace = run().trace;
+  const std::size_t row = field_row();
+  trace.x[row][1].x() += 0.5;
+  const ReplayFindings f = replay(trace);
+  EXPECT_GT(f.position.max, DefectBounds::kPositionMax);
+  EXPECT_GT(f.position.max, 1e3 * genuine_->position.max);
+  EXPECT_TRUE(f.position.row == row || f.position.row == row + 1) << "largest at row " << f.position.row << ", teleport at " << row;
+}
+
+TEST_F(TraceReplay, AnotherSeedsDisturbanceLeavesLargerVelocityDefectsThanTheRunsOwn) {
+  const ReplayFindings other = replay(run().trace, 2);
+  // The bulk of the steps, not a few: the median and the 90% quantile of the field steps.
+  EXPECT_GT(other.velocity_field.quantile(0.5), 10.0 * genuine_->velocity_field.quantile(0.5));
+  EXPECT_GT(other.velocity_field.quantile(0.9), 10.0 * genuine_->velocity_field.quantile(0.9));
+  EXPECT_GT(other.velocity_escape.quantile(0.5), genuine_->velocity_escape.quantile(0.5));
+  // and far enough that the check's bound on the field steps catches it
+  EXPECT_GT(other.velocity_field.quantile(0.9), DefectBounds::kVelocityFieldP90);
+}
+
+TEST_F(TraceReplay, ADiscOutsideTheWorkspaceAtOneRowIsAWorkspaceViolation) {
+  RunTrace trace = run().trace;
+  const std::size_t row = field_row();
+  const Box& workspace = run().prepared.world.workspace;
+  const double radius = run().prepared.scene.robots[2].radius_m;
+  trace.x[row][2].y() = workspace.max.y() - 0.5 * radius;  // (its centre inside, its disc across the edge)
+  const ReplayFindings f = replay(trace);
+  EXPECT_EQ(f.workspace_violations, 1U);
+  EXPECT_NE(f.first_workspace_violation.find("robot 2"), std::string::npos) << f.first_workspace_violation;
+  EXPECT_NE(f.first_workspace_violation.find("leaves the workspace"), std::string::npos) << f.first_workspace_violation;
+}
+
+}  // namespace
+}  // namespace certnav
