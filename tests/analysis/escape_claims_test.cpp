@@ -88,20 +88,37 @@ TEST_F(EscapeClaims, EveryCertificateOfAGenuineRunIsTiedAndEveryEscapeReconstruc
 }
 
 TEST_F(EscapeClaims, ASoundCertificateOfAnotherSeedsRunIsNotTiedToThisTrace) {
-  const std::string file = *run().summary.executed_calls().front()->certificate;
-  ASSERT_TRUE(fs::exists(other_dir() / file)) << "seed 2 is expected to have escapes too";
-  ASSERT_NE(test::read_text(other_dir() / file), test::read_text(run_dir() / file));
+  // An executed escape of this run and a certificate of seed 2's run that moves the same robots (so that
+  // what catches it is where the robots are, not which robots move).
+  const std::vector<const PlannerCallRecord*> calls = run().summary.executed_calls();
+  const RunSummary other = read_run_summary(other_dir());
+  std::size_t escape = calls.size();
+  std::string file, foreign;
+  for (std::size_t j = 0; j < calls.size() && escape == calls.size(); ++j) {
+    for (const std::string& f : other.certificates) {
+      const TubeCertificate c = certificate_from_json(test::read_json(other_dir() / f), f);
+      if (c.certified && c.request.moving == calls[j]->robots) {
+        escape = j;
+        file = *calls[j]->certificate;
+        foreign = f;
+        break;
+      }
+    }
+  }
+  ASSERT_LT(escape, calls.size()) << "no certificate of seed 2 moves the robots of one of seed 1's escapes";
   test::TempDir scratch;
   const fs::path copy = test::copy_run(run_dir(), scratch / "run");
-  fs::copy_file(other_dir() / file, copy / file, fs::copy_options::overwrite_existing);
+  fs::copy_file(other_dir() / foreign, copy / file, fs::copy_options::overwrite_existing);
 
   const certnav::EscapeClaims claims = escapes_of(copy, run().summary);
   // A certificate of a real run is sound on the same scene: only its tie to this trace catches it.
   EXPECT_TRUE(verdict_of(claims.verdicts, "certificates.rechecked").holds) << verdicts_text(claims.verdicts);
   EXPECT_TRUE(fails(claims.verdicts, "certificates.tied")) << verdicts_text(claims.verdicts);
-  EXPECT_TRUE(fails(claims.verdicts, "certificate " + file)) << verdicts_text(claims.verdicts);
-  EXPECT_TRUE(fails(claims.verdicts, "escape 0")) << verdicts_text(claims.verdicts);
-  EXPECT_EQ(claims.escapes.size() + 1, static_cast<std::size_t>(run().summary.escapes));  // (not replayed)
+  const ClaimVerdict tie = verdict_of(claims.verdicts, "certificate " + file);
+  EXPECT_FALSE(tie.holds);
+  EXPECT_NE(tie.detail.find("does not start where the trace has it"), std::string::npos) << tie.detail;
+  EXPECT_TRUE(fails(claims.verdicts, "escape " + std::to_string(escape))) << verdicts_text(claims.verdicts);
+  EXPECT_EQ(claims.escapes.size() + 1, calls.size());  // (not replayed)
 }
 
 TEST_F(EscapeClaims, APlannerCallAtATimeThatIsNoTraceRowFails) {
