@@ -165,11 +165,13 @@ TEST_F(CheckInputs, AResolvedSceneThatIsNotTheReresolvedSceneFileFails) {
     test::write_json(copy / run_files::kResolvedScene, resolved);
     return check_resolved_scene(claims, load_resolved_scene(copy));
   };
-  const ClaimVerdict goal = edited([](nlohmann::json& s) { s["robots"][0]["goal"][0] = s["robots"][0]["goal"][0].get<double>() + 0.1; });
+  const ClaimVerdict goal =
+      edited([](nlohmann::json& s) { s["robots"][0]["goal"][0] = s["robots"][0]["goal"][0].get<double>() + 0.1; });
   EXPECT_FALSE(goal.holds);
   EXPECT_TRUE(goal.checked);
   EXPECT_NE(goal.detail.find("'robots' differs"), std::string::npos) << goal.detail;
-  const ClaimVerdict tolerance = edited([](nlohmann::json& s) { s["parameters"]["executive"]["goal_tolerance_m"] = 0.5; });
+  const ClaimVerdict tolerance =
+      edited([](nlohmann::json& s) { s["parameters"]["executive"]["goal_tolerance_m"] = 0.5; });
   EXPECT_FALSE(tolerance.holds);
   EXPECT_NE(tolerance.detail.find("'parameters' differs"), std::string::npos) << tolerance.detail;
 }

@@ -37,7 +37,8 @@ class CheckRun : public ::testing::Test {
 std::unique_ptr<test::TempDir> CheckRun::dir_;
 
 bool has_verdict(const RunCheckReport& report, const std::string& claim) {
-  return std::any_of(report.verdicts.begin(), report.verdicts.end(), [&](const ClaimVerdict& v) { return v.claim == claim; });
+  return std::any_of(report.verdicts.begin(), report.verdicts.end(),
+                     [&](const ClaimVerdict& v) { return v.claim == claim; });
 }
 
 TEST_F(CheckRun, AGenuineHybridRunPassesWithEveryClaimRecomputed) {
@@ -46,8 +47,9 @@ TEST_F(CheckRun, AGenuineHybridRunPassesWithEveryClaimRecomputed) {
   EXPECT_TRUE(report.all_hold());
   EXPECT_EQ(report.status, RunStatus::kSuccess);
   // Every room had its say: the inputs, the escapes, the replay, the status.
-  for (const char* claim : {"manifest.outputs", "inputs.scene", "inputs.resolved_scene", "trace.rows", "certificates.tied", "escapes.executed",
-                            "replay.positions", "replay.field_law", "replay.escape_law", "workspace", "status"}) {
+  for (const char* claim :
+       {"manifest.outputs", "inputs.scene", "inputs.resolved_scene", "trace.rows", "certificates.tied",
+        "escapes.executed", "replay.positions", "replay.field_law", "replay.escape_law", "workspace", "status"}) {
     EXPECT_TRUE(verdict_of(report.verdicts, claim).holds) << claim << "\n" << verdicts_text(report.verdicts);
   }
   ASSERT_NE(report.prepared, nullptr);
@@ -83,7 +85,8 @@ TEST_F(CheckRun, ARunWithoutItsTraceLeavesTheTraceClaimsNotCheckedWhichFails) {
     }
   }
   // Nothing that needs the trace is claimed to hold: it is simply absent.
-  for (const char* claim : {"trace.rows", "certificates.tied", "escapes.executed", "replay.positions", "workspace", "status"}) {
+  for (const char* claim :
+       {"trace.rows", "certificates.tied", "escapes.executed", "replay.positions", "workspace", "status"}) {
     EXPECT_FALSE(has_verdict(report, claim)) << claim;
   }
   EXPECT_FALSE(report.status.has_value());

@@ -80,7 +80,8 @@ TEST_F(EscapeClaims, EveryCertificateOfAGenuineRunIsTiedAndEveryEscapeReconstruc
     EXPECT_EQ(trace.phase[e.call_row], trace_columns::kField);
     EXPECT_EQ(trace.t[e.call_row], calls[j]->t);
     EXPECT_EQ(e.motion.start_s, calls[j]->t);
-    const TubeCertificate certificate = certificate_from_json(test::read_json(run_dir() / *calls[j]->certificate), "certificate");
+    const TubeCertificate certificate =
+        certificate_from_json(test::read_json(run_dir() / *calls[j]->certificate), "certificate");
     EXPECT_EQ(e.motion.moving, certificate.request.moving);
     EXPECT_EQ(e.motion.hold, trace.x[e.call_row]);
     EXPECT_NEAR(e.motion.end_s, trace.t[e.last_row], 1e-9 * (1.0 + e.motion.end_s)) << "escape " << j;

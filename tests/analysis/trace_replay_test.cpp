@@ -92,7 +92,8 @@ TEST_F(TraceReplay, ATeleportedRobotLeavesAPositionDefectFarAboveAGenuineStep) {
   const ReplayFindings f = replay(trace);
   EXPECT_GT(f.position.max, DefectBounds::kPositionMax);
   EXPECT_GT(f.position.max, 1e3 * genuine_->position.max);
-  EXPECT_TRUE(f.position.row == row || f.position.row == row + 1) << "largest at row " << f.position.row << ", teleport at " << row;
+  EXPECT_TRUE(f.position.row == row || f.position.row == row + 1)
+      << "largest at row " << f.position.row << ", teleport at " << row;
 }
 
 TEST_F(TraceReplay, AnotherSeedsDisturbanceLeavesLargerVelocityDefectsThanTheRunsOwn) {

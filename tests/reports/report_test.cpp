@@ -17,8 +17,8 @@
 
 #include <functional>
 #include <memory>
-#include <vector>
 #include <string>
+#include <vector>
 
 namespace certnav {
 namespace {
@@ -101,7 +101,9 @@ TEST_F(Report, ThePageNamesTheRunsStatusAndEveryVerdictOfItsCheck) {
   EXPECT_NE(page().find(R"(<div class="verdict ok" id="verdict">)"), std::string::npos);
   EXPECT_NE(page().find(R"(<span class="badge ok">solved</span>)"), std::string::npos);
   for (const ClaimVerdict& v : check.verdicts) {
-    EXPECT_NE(page().find("<tr><td>" + v.claim + R"(</td><td><span class="badge ok">holds</span></td>)"), std::string::npos) << v.claim;
+    EXPECT_NE(page().find("<tr><td>" + v.claim + R"(</td><td><span class="badge ok">holds</span></td>)"),
+              std::string::npos)
+        << v.claim;
   }
   EXPECT_EQ(page().find(R"(<span class="badge bad">FAILS</span>)"), std::string::npos);
 }
@@ -126,9 +128,12 @@ TEST_F(Report, ARunWhoseCheckFailsTurnsThePageVerdictRedNamingTheClaim) {
   EXPECT_NE(page.find(R"(<div class="verdict bad" id="verdict">)"), std::string::npos);
   EXPECT_NE(page.find("NOT everything holds or was checked"), std::string::npos);
   EXPECT_NE(page.find("status success; claims that FAIL: summary.min_clearance_obstacle_m"), std::string::npos);
-  EXPECT_NE(page.find(R"(<tr><td>summary.min_clearance_obstacle_m</td><td><span class="badge bad">FAILS</span></td>)"), std::string::npos);
-  EXPECT_NE(page.find(R"(<tr><td>manifest.outputs</td><td><span class="badge ok">holds</span></td>)"), std::string::npos);
-  EXPECT_NE(page.find(R"(<span class="badge bad">certnav check: a claim FAILS or is not checked</span>)"), std::string::npos);
+  EXPECT_NE(page.find(R"(<tr><td>summary.min_clearance_obstacle_m</td><td><span class="badge bad">FAILS</span></td>)"),
+            std::string::npos);
+  EXPECT_NE(page.find(R"(<tr><td>manifest.outputs</td><td><span class="badge ok">holds</span></td>)"),
+            std::string::npos);
+  EXPECT_NE(page.find(R"(<span class="badge bad">certnav check: a claim FAILS or is not checked</span>)"),
+            std::string::npos);
   EXPECT_EQ(page.find("every run succeeded"), std::string::npos);
 }
 

@@ -27,8 +27,9 @@ inline const std::string kScene1 = std::string(CERTNAV_SCENES_DIR) + "/scene1.js
 
 /// \brief Simulates Scene 1's first four robots (or `scene`'s) with `method`, `planner` (empty: the method's
 /// default) and `seed`, and writes the run directory at `out` (which must not hold other files).
-inline std::filesystem::path make_run(const std::filesystem::path& out, const std::string& method, const std::string& planner = {},
-                                      std::uint64_t seed = 1, const std::string& scene = kScene1) {
+inline std::filesystem::path make_run(const std::filesystem::path& out, const std::string& method,
+                                      const std::string& planner = {}, std::uint64_t seed = 1,
+                                      const std::string& scene = kScene1) {
   RunRequest request;
   request.scene = scene;
   request.method = method;
@@ -86,7 +87,8 @@ inline RunFiles read_run_files(const std::filesystem::path& dir) {
 
 /// \brief Whether some verdict of `claim` fails (does not hold, or was not checked).
 inline bool fails(const std::vector<ClaimVerdict>& verdicts, const std::string& claim) {
-  return std::any_of(verdicts.begin(), verdicts.end(), [&](const ClaimVerdict& v) { return v.claim == claim && !(v.holds && v.checked); });
+  return std::any_of(verdicts.begin(), verdicts.end(),
+                     [&](const ClaimVerdict& v) { return v.claim == claim && !(v.holds && v.checked); });
 }
 
 /// \brief The verdicts one per line, as `certnav check` prints them (for a failing test's message).
@@ -100,7 +102,8 @@ inline std::string verdicts_text(const std::vector<ClaimVerdict>& verdicts) {
 
 /// \brief The first verdict of `claim`; a verdict named "(none)" that fails when there is none.
 inline ClaimVerdict verdict_of(const std::vector<ClaimVerdict>& verdicts, const std::string& claim) {
-  const auto it = std::find_if(verdicts.begin(), verdicts.end(), [&](const ClaimVerdict& v) { return v.claim == claim; });
+  const auto it =
+      std::find_if(verdicts.begin(), verdicts.end(), [&](const ClaimVerdict& v) { return v.claim == claim; });
   return it == verdicts.end() ? ClaimVerdict{"(none)", false, "no verdict named " + claim, false} : *it;
 }
 
