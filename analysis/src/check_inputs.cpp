@@ -1,5 +1,6 @@
 #include "check_inputs.hpp"
 
+#include "certnav/analysis/run_check.hpp"
 #include "certnav/lib/file_digest.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
