@@ -58,11 +58,6 @@ struct BenchOptions {
 
 const std::vector<std::string> kPaperScenes{"scene1", "willow-garage", "mit-building31", "mit-stata-basement", "ut-gdc-3ne"};
 
-// A scene argument is a bundled name or a path to a .json; the record keeps the file stem.
-fs::path scene_path(const std::string& scene) {
-  if (scene.size() > 5 && scene.ends_with(".json")) return fs::absolute(scene);
-  return fs::absolute(fs::path(scenes_dir()) / (scene + ".json"));
-}
 
 std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
@@ -103,7 +98,7 @@ std::vector<BenchRunSpec> sweep(const BenchOptions& o) {
 
 nlohmann::json sweep_description(const BenchOptions& o) {
   nlohmann::json scenes = nlohmann::json::array();
-  for (const std::string& s : o.scenes) scenes.push_back(scene_path(s).string());
+  for (const std::string& s : o.scenes) scenes.push_back(scene_argument(s).string());
   return {{"format", "certnav-bench/1"},     {"scenes", scenes},           {"robots", o.robots},
           {"methods", o.methods},            {"seeds", o.seeds},           {"first_seed", o.first_seed},
           {"shard", o.shard},                {"centralized_planning_budget_s", o.centralized_budget_s},
@@ -286,7 +281,7 @@ int merge_benches(const BenchOptions& o) {
 void check_scenes(BenchOptions& o) {
   for (const std::string& s : o.scenes) {
     std::error_code error;  // a name the file system refuses is bad input too
-    const fs::path file = scene_path(s);
+    const fs::path file = scene_argument(s);
     if (!fs::exists(file, error)) throw InputError("(command line)", "--scene", "a bundled scene name or a scene .json file", s);
     const Scene scene = load_scene(file.string());  // InputError naming the file and the field
     const std::string name = file.stem().string();

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <span>
 #include <string>
@@ -32,6 +33,10 @@ std::string read_text_file(const std::string& path);
 /// \brief The folder of the bundled scenes: $CERTNAV_SCENES, else an installed binary's PREFIX/share/certnav/scenes,
 /// else the source tree's scenes/.
 std::string scenes_dir();
+
+/// \brief The scene file a command-line argument names, absolute and normalised: a path to a `.json` file, else
+/// the bundled scene of that name (scenes_dir()/NAME.json). Whether it exists is the caller's to check.
+std::filesystem::path scene_argument(const std::string& argument);
 
 /// \brief Set by `certnav bench` for its child runs: the parent's pid. A child with it asks the kernel
 /// to kill it when that parent dies (PR_SET_PDEATHSIG), so a killed sweep leaves no run behind.

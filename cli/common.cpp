@@ -32,6 +32,12 @@ std::string scenes_dir() {
   return CERTNAV_DEFAULT_SCENES_DIR;
 }
 
+std::filesystem::path scene_argument(const std::string& argument) {
+  namespace fs = std::filesystem;
+  const fs::path file = argument.size() > 5 && argument.ends_with(".json") ? fs::path(argument) : fs::path(scenes_dir()) / (argument + ".json");
+  return fs::absolute(file).lexically_normal();
+}
+
 void progress(const std::string& line) {
   if (!g_quiet) std::cerr << "certnav: " << line << std::endl;
 }

@@ -54,16 +54,11 @@ struct FalsifyOptions {
   std::string out = "certnav-falsify";
 };
 
-// A bundled scene's name or a .json path, as `certnav bench` reads them.
-fs::path scene_path(const std::string& scene) {
-  if (scene.size() > 5 && scene.ends_with(".json")) return fs::absolute(scene).lexically_normal();
-  return fs::absolute(fs::path(scenes_dir()) / (scene + ".json")).lexically_normal();
-}
 
 // The scene every searched point starts from: cut to its first robots, its map named absolutely (the
 // point's scene file lives elsewhere), λ from the command line.
 Scene base_scene(const FalsifyOptions& o) {
-  Scene scene = load_scene(scene_path(o.scene).string());
+  Scene scene = load_scene(scene_argument(o.scene).string());
   if (o.robots > 0) keep_first_robots(scene, o.robots);
   if (scene.robots.empty()) throw InputError(scene.file, "robots", "at least one robot");
   if (scene.map) scene.map->yaml = fs::absolute(scene.map->yaml_path).lexically_normal().string();
@@ -243,7 +238,7 @@ FalsifyRecord falsify_summary(const FalsifySearchResult& r, const FalsifyOptions
                               double wall_s) {
   const SearchPoint& w = r.history[r.worst];
   FalsifyRecord f;
-  f.scene = scene_path(o.scene).string();
+  f.scene = scene_argument(o.scene).string();
   f.method = o.method;
   f.law = o.law;
   f.robots = base.robots.size();
