@@ -48,7 +48,8 @@ nlohmann::json rings_json(const std::vector<Polygon>& polygons) {
 void apply_overrides(const ApproxRequest& request, Scene& scene) {
   if (request.epsilon_m) {
     if (!(*request.epsilon_m > 0.0) || *request.epsilon_m > 10.0) {
-      throw InputError("(command line)", "--epsilon", "a number in (0, 10] metres", fmt::format("{}", *request.epsilon_m));
+      throw InputError("(command line)", "--epsilon", "a number in (0, 10] metres",
+                       fmt::format("{}", *request.epsilon_m));
     }
     scene.parameters.approx.epsilon_m = *request.epsilon_m;
   }
@@ -57,7 +58,8 @@ void apply_overrides(const ApproxRequest& request, Scene& scene) {
     scene.parameters.approx.max_disc_depth_m = *request.max_depth_m;
   }
   if (request.robot_radius_m && !(*request.robot_radius_m > 0.0)) {
-    throw InputError("(command line)", "--robot-radius", "a number > 0 metres", fmt::format("{}", *request.robot_radius_m));
+    throw InputError("(command line)", "--robot-radius", "a number > 0 metres",
+                     fmt::format("{}", *request.robot_radius_m));
   }
 }
 
@@ -75,7 +77,7 @@ std::optional<double> robot_radius_of(const ApproxRequest& request, const Scene&
 struct ApproxResult {
   DiscCover cover;
   CoverCertificate cert;
-  double spacing = 0.0;    // of the free-area lattice
+  double spacing = 0.0;  // of the free-area lattice
   double area_lost = 0.0;
   double import_s = 0.0, place_s = 0.0, certify_s = 0.0;
 };
@@ -85,8 +87,8 @@ struct ApproxResult {
 ApproxResult place_and_certify(const World& world, const Scene& scene) {
   ApproxResult r;
   const auto t1 = Clock::now();
-  r.cover = build_disc_cover(world.geometry,
-                             {scene.parameters.approx.epsilon_m, scene.parameters.approx.max_disc_depth_m});
+  r.cover =
+      build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m, scene.parameters.approx.max_disc_depth_m});
   r.place_s = seconds_since(t1);
   progress(fmt::format("{} discs; certifying coverage and error bound with exact arithmetic", r.cover.discs.size()));
   const auto t2 = Clock::now();
@@ -136,7 +138,8 @@ nlohmann::json approx_json(const ApproxRequest& request, const Scene& scene, con
   out["sigma_o_m2"] = scene.parameters.field.sigma_o_m2;
   if (robot_radius) {
     out["robot_radius_m"] = *robot_radius;
-    if (!cover.discs.empty()) out["sigma_tilde_o_m"] = sigma_tilde_o(cover, *robot_radius, scene.parameters.field.sigma_o_m2);
+    if (!cover.discs.empty())
+      out["sigma_tilde_o_m"] = sigma_tilde_o(cover, *robot_radius, scene.parameters.field.sigma_o_m2);
   }
   nlohmann::json discs = nlohmann::json::array();
   for (const Disc& d : cover.discs) discs.push_back({d.center.x(), d.center.y(), d.radius_m});
@@ -150,8 +153,8 @@ nlohmann::json approx_json(const ApproxRequest& request, const Scene& scene, con
   out["obstacles"] = rings_json(world.geometry.polygons());
   out["world"] = world_to_json(world);
   out["versions"] = {{"certnav", kVersion}, {"cgal", cgal_version()}};
-  out["timing_s"] = {{"import", r.import_s}, {"placement", r.place_s}, {"certification", r.certify_s},
-                     {"total", seconds_since(t0)}};
+  out["timing_s"] = {
+      {"import", r.import_s}, {"placement", r.place_s}, {"certification", r.certify_s}, {"total", seconds_since(t0)}};
   return out;
 }
 
@@ -166,18 +169,20 @@ void write_approx_outputs(const std::filesystem::path& dir, const Scene& scene, 
       fmt::format("epsilon = {} m, certified bound h <= {:.4g} m, coverage {}, {} discs (naive {})", r.cover.epsilon_m,
                   r.cert.hausdorff_bound_m, r.cert.coverage_certified ? "certified" : "FAILED", r.cover.discs.size(),
                   r.cover.naive_disc_count);
-  write_file_atomically(dir / "approx.svg", approx_svg(world, r.cover, scene.robots, {"certnav approx: " + scene.name, subtitle}));
+  write_file_atomically(dir / "approx.svg",
+                        approx_svg(world, r.cover, scene.robots, {"certnav approx: " + scene.name, subtitle}));
 }
 
 // The two summary lines on stdout.
 void print_summary(const Scene& scene, const ApproxResult& r, const std::filesystem::path& dir, Clock::time_point t0) {
   const DiscCover& cover = r.cover;
   const CoverCertificate& cert = r.cert;
-  std::cout << fmt::format("{}: {} discs (naive {}, {:.1f}x fewer), coverage {}, hausdorff bound {:.6g} m <= epsilon {} m: {}\n",
-                           scene.name, cover.discs.size(), cover.naive_disc_count,
-                           static_cast<double>(cover.naive_disc_count) / static_cast<double>(std::max<std::size_t>(1, cover.discs.size())),
-                           cert.coverage_certified ? "certified" : "NOT certified", cert.hausdorff_bound_m,
-                           cover.epsilon_m, cert.hausdorff_bound_m <= cover.epsilon_m ? "yes" : "NO");
+  std::cout << fmt::format(
+      "{}: {} discs (naive {}, {:.1f}x fewer), coverage {}, hausdorff bound {:.6g} m <= epsilon {} m: {}\n", scene.name,
+      cover.discs.size(), cover.naive_disc_count,
+      static_cast<double>(cover.naive_disc_count) / static_cast<double>(std::max<std::size_t>(1, cover.discs.size())),
+      cert.coverage_certified ? "certified" : "NOT certified", cert.hausdorff_bound_m, cover.epsilon_m,
+      cert.hausdorff_bound_m <= cover.epsilon_m ? "yes" : "NO");
   std::cout << fmt::format("free area lost ~{:.4g} m2; wrote {}/approx.json, approx.svg ({:.2f} s)\n", r.area_lost,
                            dir.string(), seconds_since(t0));
 }
@@ -217,7 +222,8 @@ Runner add_approx_command(CLI::App& app) {
   request->out_dir = "certnav-approx";
   cmd->add_option("INPUT", request->input, "Scene .json or ROS map_server .yaml")->required();
   cmd->add_option("--epsilon", request->epsilon_m, "Target Hausdorff error epsilon [m] (default: the scene's, 0.05)");
-  cmd->add_option("--robot-radius", request->robot_radius_m, "Robot radius [m] for sigma~_o (default: the scene's largest)");
+  cmd->add_option("--robot-radius", request->robot_radius_m,
+                  "Robot radius [m] for sigma~_o (default: the scene's largest)");
   cmd->add_option("--max-depth", request->max_depth_m, "Deepest disc centre inside an obstacle [m] (default 1)");
   cmd->add_option("--out", request->out_dir, "Output folder (created if missing)")->capture_default_str();
   return [request] { return run_approx(*request); };

@@ -7,9 +7,9 @@
 namespace certnav::cli {
 
 struct ApproxRequest {
-  std::string input;                    ///< a scene .json or a ROS map .yaml
-  std::optional<double> epsilon_m;      ///< overrides the scene's parameters.approx.epsilon_m
-  std::optional<double> robot_radius_m; ///< for σ̃_o; defaults to the scene's largest robot
+  std::string input;                     ///< a scene .json or a ROS map .yaml
+  std::optional<double> epsilon_m;       ///< overrides the scene's parameters.approx.epsilon_m
+  std::optional<double> robot_radius_m;  ///< for σ̃_o; defaults to the scene's largest robot
   std::optional<double> max_depth_m;
   std::string out_dir;
 };

@@ -12,19 +12,18 @@
 #include "certnav/analysis/run_summary.hpp"
 #include "certnav/lib/atomic_file.hpp"
 #include "certnav/lib/input_error.hpp"
-#include "certnav/lib/scene.hpp"
 #include "certnav/lib/json_reader.hpp"
+#include "certnav/lib/scene.hpp"
 #include "certnav/version.hpp"
 
 #include <fmt/format.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
-
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -47,17 +46,17 @@ struct BenchOptions {
   std::size_t jobs = 0;
   std::string shard;
   std::string out = "certnav-bench";
-  double centralized_budget_s = 2.0;  // = 2e5 EST iterations at the default est_iterations_per_s
+  double centralized_budget_s = 2.0;   // = 2e5 EST iterations at the default est_iterations_per_s
   double rrt_connect_budget_s = 60.0;  // the tuned centralized RRT-Connect's cap
   double wall_cap_s = 600.0;
   bool keep_traces = false;
   std::vector<std::string> merge;
-  std::map<std::string, fs::path> scene_files;  ///< each scene's file, by the name its records carry (check_scenes)
+  std::map<std::string, fs::path> scene_files;      ///< each scene's file, by the name its records carry (check_scenes)
   std::map<std::string, std::size_t> scene_robots;  ///< each scene's robot count, by the same name
 };
 
-const std::vector<std::string> kPaperScenes{"scene1", "willow-garage", "mit-building31", "mit-stata-basement", "ut-gdc-3ne"};
-
+const std::vector<std::string> kPaperScenes{"scene1", "willow-garage", "mit-building31", "mit-stata-basement",
+                                            "ut-gdc-3ne"};
 
 std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
@@ -83,7 +82,8 @@ std::vector<BenchRunSpec> sweep(const BenchOptions& o) {
     const std::string name = fs::path(scene).stem().string();
     std::vector<std::size_t> counts = o.robots;
     if (counts.empty() && name == "scene1") counts = {4, 8, 12};
-    if (counts.empty() && std::find(kPaperScenes.begin(), kPaperScenes.end(), name) != kPaperScenes.end()) counts = {5, 10, 15};
+    if (counts.empty() && std::find(kPaperScenes.begin(), kPaperScenes.end(), name) != kPaperScenes.end())
+      counts = {5, 10, 15};
     if (counts.empty()) counts = {o.scene_robots.at(name)};
     for (std::size_t robots : counts) {
       for (const std::string& method : o.methods) {
@@ -99,9 +99,14 @@ std::vector<BenchRunSpec> sweep(const BenchOptions& o) {
 nlohmann::json sweep_description(const BenchOptions& o) {
   nlohmann::json scenes = nlohmann::json::array();
   for (const std::string& s : o.scenes) scenes.push_back(scene_argument(s).string());
-  return {{"format", "certnav-bench/1"},     {"scenes", scenes},           {"robots", o.robots},
-          {"methods", o.methods},            {"seeds", o.seeds},           {"first_seed", o.first_seed},
-          {"shard", o.shard},                {"centralized_planning_budget_s", o.centralized_budget_s},
+  return {{"format", "certnav-bench/1"},
+          {"scenes", scenes},
+          {"robots", o.robots},
+          {"methods", o.methods},
+          {"seeds", o.seeds},
+          {"first_seed", o.first_seed},
+          {"shard", o.shard},
+          {"centralized_planning_budget_s", o.centralized_budget_s},
           {"rrt_connect_planning_budget_s", o.rrt_connect_budget_s},
           {"wall_cap_s", o.wall_cap_s}};
 }
@@ -113,22 +118,28 @@ const std::vector<std::string> kBenchMethods{"hybrid", "hybrid-est", "centralize
 
 std::vector<std::string> method_arguments(const std::string& method, const BenchOptions& o) {
   if (method == "hybrid-est") return {"--method", "hybrid", "--planner", "est"};
-  if (method == "centralized") return {"--method", "centralized", "--planning-budget", fmt::format("{}", o.centralized_budget_s)};
+  if (method == "centralized")
+    return {"--method", "centralized", "--planning-budget", fmt::format("{}", o.centralized_budget_s)};
   if (method == "centralized-rrt-connect") {
-    return {"--method", "centralized", "--planner", "rrt-connect", "--planning-budget", fmt::format("{}", o.rrt_connect_budget_s)};
+    return {"--method",    "centralized",       "--planner",
+            "rrt-connect", "--planning-budget", fmt::format("{}", o.rrt_connect_budget_s)};
   }
   return {"--method", method};
 }
 
-BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::path& runs_dir, const ProgramSnapshot& program) {
+BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::path& runs_dir,
+                    const ProgramSnapshot& program) {
   const fs::path dir = runs_dir / spec.id();
   fs::remove_all(dir);  // what a killed sweep left of this run
   fs::create_directories(dir);
   // The children execute a copy of this program and its libraries taken when the sweep began
   // (ProgramSnapshot): one sweep, one build, whatever is rebuilt or reinstalled meanwhile. The very
   // scene file the sweep was given (a record keeps only its name).
-  std::vector<std::string> args{program.program(), "-q", "simulate", o.scene_files.at(spec.scene).string(), "--robots",
-                                std::to_string(spec.robots), "--seed", std::to_string(spec.seed), "--out", dir.string()};
+  std::vector<std::string> args{program.program(), "-q",
+                                "simulate",        o.scene_files.at(spec.scene).string(),
+                                "--robots",        std::to_string(spec.robots),
+                                "--seed",          std::to_string(spec.seed),
+                                "--out",           dir.string()};
   for (const std::string& arg : method_arguments(spec.method, o)) args.push_back(arg);
   const auto t0 = std::chrono::steady_clock::now();
   const int code = run_child(args, fs::path(dir.string() + ".log"), o.wall_cap_s, program.environment());
@@ -216,8 +227,8 @@ class Progress {
                 << std::flush;
       if (done_ == total_) std::cerr << '\n';
     } else {
-      progress(fmt::format("{}/{} {} {} ({:.1f} s, planning {:.2f} s){} ETA {:.0f} s", done_, total_, r.spec.id(), r.status,
-                           r.wall_time_s, r.planning_time_s, r.solved ? "" : " NOT SOLVED", eta));
+      progress(fmt::format("{}/{} {} {} ({:.1f} s, planning {:.2f} s){} ETA {:.0f} s", done_, total_, r.spec.id(),
+                           r.status, r.wall_time_s, r.planning_time_s, r.solved ? "" : " NOT SOLVED", eta));
     }
   }
 
@@ -231,24 +242,28 @@ class Progress {
 void add_bench_options(CLI::App* cmd, BenchOptions& o) {
   cmd->add_option("--scene", o.scenes, "Bundled scene name or a scene .json (repeatable; default: the paper's five)");
   cmd->add_option("--robots", o.robots,
-                  "Robot counts for every scene (default: 4 8 12 on scene1, 5 10 15 on the paper's floor plans, all of any other "
+                  "Robot counts for every scene (default: 4 8 12 on scene1, 5 10 15 on the paper's floor plans, all of "
+                  "any other "
                   "scene's robots)")
       ->check(at_least_one());
-  cmd->add_option("--method", o.methods,
-                  "Methods (repeatable): hybrid (its default planner, the portfolio), hybrid-est (the paper's Alg. 2 with EST), "
-                  "centralized (the paper's baseline: EST, --centralized-budget), centralized-rrt-connect (RRT-Connect, "
-                  "--rrt-connect-budget), field")
+  cmd->add_option(
+         "--method", o.methods,
+         "Methods (repeatable): hybrid (its default planner, the portfolio), hybrid-est (the paper's Alg. 2 with EST), "
+         "centralized (the paper's baseline: EST, --centralized-budget), centralized-rrt-connect (RRT-Connect, "
+         "--rrt-connect-budget), field")
       ->check(CLI::IsMember(kBenchMethods))
       ->capture_default_str();
   cmd->add_option("--seeds", o.seeds, "Seeds per configuration")->check(at_least_one())->capture_default_str();
   cmd->add_option("--first-seed", o.first_seed, "First seed")->capture_default_str();
   cmd->add_option("--jobs", o.jobs, "Runs in parallel (default: the machine's cores)")->check(at_least_one());
   cmd->add_option("--shard", o.shard, "K/N: run only the K-th of N interleaved parts (cluster arrays)");
-  cmd->add_option("--centralized-budget", o.centralized_budget_s,
-                  "Planning cap of the centralized baseline [s of MPTimeout: x executive.est_iterations_per_s EST iterations]")
+  cmd->add_option(
+         "--centralized-budget", o.centralized_budget_s,
+         "Planning cap of the centralized baseline [s of MPTimeout: x executive.est_iterations_per_s EST iterations]")
       ->check(positive_number())
       ->capture_default_str();
-  cmd->add_option("--rrt-connect-budget", o.rrt_connect_budget_s, "Planning cap of centralized-rrt-connect [s of MPTimeout]")
+  cmd->add_option("--rrt-connect-budget", o.rrt_connect_budget_s,
+                  "Planning cap of centralized-rrt-connect [s of MPTimeout]")
       ->check(positive_number())
       ->capture_default_str();
   cmd->add_option("--wall-cap", o.wall_cap_s, "Wall-clock cap per run [s]; a run that hits it counts as failed")
@@ -256,7 +271,8 @@ void add_bench_options(CLI::App* cmd, BenchOptions& o) {
       ->capture_default_str();
   cmd->add_flag("--keep-traces", o.keep_traces, "Keep every run's trace (trace.csv.gz, large) after its check");
   cmd->add_option("--merge", o.merge, "Merge these bench directories (e.g. shards) into --out instead of running");
-  cmd->add_option("--out", o.out, "Bench directory (created if missing; an existing sweep resumes)")->capture_default_str();
+  cmd->add_option("--out", o.out, "Bench directory (created if missing; an existing sweep resumes)")
+      ->capture_default_str();
 }
 
 // --merge: the records of several bench directories (e.g. the shards of one sweep) in one, with its tables.
@@ -264,12 +280,14 @@ int merge_benches(const BenchOptions& o) {
   const fs::path out(o.out);
   std::vector<BenchRecord> all;
   for (const std::string& dir : o.merge) {
-    if (!fs::exists(fs::path(dir) / "runs.jsonl")) throw InputError(dir, "runs.jsonl", "a bench directory (runs.jsonl missing)");
+    if (!fs::exists(fs::path(dir) / "runs.jsonl"))
+      throw InputError(dir, "runs.jsonl", "a bench directory (runs.jsonl missing)");
     for (BenchRecord& r : read_bench_records(fs::path(dir) / "runs.jsonl")) all.push_back(std::move(r));
   }
   fs::create_directories(out);
   write_tables(out, all, 0.0);  // throws on a run present in two inputs
-  std::sort(all.begin(), all.end(), [](const BenchRecord& a, const BenchRecord& b) { return a.spec.id() < b.spec.id(); });
+  std::sort(all.begin(), all.end(),
+            [](const BenchRecord& a, const BenchRecord& b) { return a.spec.id() < b.spec.id(); });
   write_file_atomically(out / "runs.jsonl", records_text(all));
   progress(fmt::format("merged {} runs from {} directories into {}", all.size(), o.merge.size(), out.string()));
   std::cout << read_text_file((out / "tables.md").string());
@@ -282,13 +300,15 @@ void check_scenes(BenchOptions& o) {
   for (const std::string& s : o.scenes) {
     std::error_code error;  // a name the file system refuses is bad input too
     const fs::path file = scene_argument(s);
-    if (!fs::exists(file, error)) throw InputError("(command line)", "--scene", "a bundled scene name or a scene .json file", s);
+    if (!fs::exists(file, error))
+      throw InputError("(command line)", "--scene", "a bundled scene name or a scene .json file", s);
     const Scene scene = load_scene(file.string());  // InputError naming the file and the field
     const std::string name = file.stem().string();
     o.scene_robots[name] = scene.robots.size();
     const auto [known, added] = o.scene_files.emplace(name, file);
     if (!added && known->second != file) {
-      throw InputError("(command line)", "--scene", "scenes with different file names (records are named after the file)",
+      throw InputError("(command line)", "--scene",
+                       "scenes with different file names (records are named after the file)",
                        known->second.string() + " and " + file.string());
     }
   }
@@ -300,7 +320,8 @@ void pin_sweep(const fs::path& out, const BenchOptions& o) {
   const nlohmann::json description = sweep_description(o);
   if (fs::exists(out / "sweep.json")) {
     if (parse_json_file((out / "sweep.json").string()) != description) {
-      throw InputError((out / "sweep.json").string(), "(sweep)", "the same sweep options as the run that wrote it (or a new --out)");
+      throw InputError((out / "sweep.json").string(), "(sweep)",
+                       "the same sweep options as the run that wrote it (or a new --out)");
     }
   } else {
     write_file_atomically(out / "sweep.json", description.dump(2) + "\n");
@@ -368,9 +389,10 @@ int run_sweep(BenchOptions& o) {
 }  // namespace
 
 Runner add_bench_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("bench",
-                                 "Experiment sweep (scenes x robot counts x methods x seeds; default: the paper's study), "
-                                 "parallel, resumable, shardable; or --merge shard directories");
+  auto* cmd =
+      app.add_subcommand("bench",
+                         "Experiment sweep (scenes x robot counts x methods x seeds; default: the paper's study), "
+                         "parallel, resumable, shardable; or --merge shard directories");
   auto o = std::make_shared<BenchOptions>();
   add_bench_options(cmd, *o);
   return [o]() -> int { return o->merge.empty() ? run_sweep(*o) : merge_benches(*o); };

@@ -30,7 +30,8 @@ std::string bytes_of(const fs::path& file) {
 }
 
 std::string replace_all(std::string text, const std::string& from, const std::string& to) {
-  for (std::size_t at = 0; (at = text.find(from, at)) != std::string::npos; at += to.size()) text.replace(at, from.size(), to);
+  for (std::size_t at = 0; (at = text.find(from, at)) != std::string::npos; at += to.size())
+    text.replace(at, from.size(), to);
   return text;
 }
 
@@ -55,7 +56,8 @@ ClaimVerdict rerun(const fs::path& dir, const RunManifest& m, const fs::path& ag
   std::vector<std::pair<std::string, std::string>> moved;  // recorded path, where it is now
   for (const RunManifest::Input& in : m.inputs) {
     const auto now = locate_input(in, options);
-    if (!now) return {"rerun", false, in.path + ": not available with the bytes the run read (check --scenes DIR)", false};
+    if (!now)
+      return {"rerun", false, in.path + ": not available with the bytes the run read (check --scenes DIR)", false};
     if (now->string() != in.path) moved.emplace_back(in.path, now->string());
     if (in.role == "scene") request.scene = now->string();
   }
@@ -68,9 +70,11 @@ ClaimVerdict rerun(const fs::path& dir, const RunManifest& m, const fs::path& ag
   request.robots = call.robots;
   request.timeout_s = call.timeout_s;
   request.planning_budget_s = call.planning_budget_s;
-  request.plain_trace = std::any_of(m.outputs.begin(), m.outputs.end(), [](const auto& o) { return o.first == run_files::kPlainTrace; });
+  request.plain_trace =
+      std::any_of(m.outputs.begin(), m.outputs.end(), [](const auto& o) { return o.first == run_files::kPlainTrace; });
   request.out = again.string();
-  progress(fmt::format("re-running {} ({}, seed {}) into {}", request.scene, to_string(request.method), call.seed, request.out));
+  progress(fmt::format("re-running {} ({}, seed {}) into {}", request.scene, to_string(request.method), call.seed,
+                       request.out));
   (void)run_simulate(request);
   std::string differs;
   std::size_t regenerated = 0;
@@ -79,27 +83,35 @@ ClaimVerdict rerun(const fs::path& dir, const RunManifest& m, const fs::path& ag
     if (name == run_files::kManifest) {
       same = true;
     } else if (name == run_files::kSummary) {
-      same = summary_without_costs(parse_json_file((dir / name).string())) == summary_without_costs(parse_json_file((again / name).string()));
+      same = summary_without_costs(parse_json_file((dir / name).string())) ==
+             summary_without_costs(parse_json_file((again / name).string()));
     } else if (!fs::exists(dir / name)) {
       same = file_sha256(again / name) == digest;
       regenerated += same ? 1 : 0;
     } else {
       // (scene.resolved.json names the map by its absolute path: where the inputs are now)
       std::string original = bytes_of(dir / name);
-      for (const auto& [from, to] : moved) original = replace_all(std::move(original), nlohmann::json(from).dump(), nlohmann::json(to).dump());
+      for (const auto& [from, to] : moved)
+        original = replace_all(std::move(original), nlohmann::json(from).dump(), nlohmann::json(to).dump());
       same = original == bytes_of(again / name);
     }
     if (!same) differs += (differs.empty() ? "" : ", ") + name;
   }
-  return {"rerun", differs.empty(),
-          differs.empty() ? fmt::format("re-run: every one of {} files the same, wall clocks aside{}", m.outputs.size(),
-                                        regenerated > 0 ? fmt::format(" ({} absent from the directory, regenerated with the manifest's SHA-256)", regenerated) : "")
-                          : "re-run differs: " + differs};
+  return {
+      "rerun", differs.empty(),
+      differs.empty()
+          ? fmt::format("re-run: every one of {} files the same, wall clocks aside{}", m.outputs.size(),
+                        regenerated > 0
+                            ? fmt::format(" ({} absent from the directory, regenerated with the manifest's SHA-256)",
+                                          regenerated)
+                            : "")
+          : "re-run differs: " + differs};
 }
 
 // `dir` with the files it lacks taken from the re-run `again`, whose digests rerun() found to be the
 // manifest's: the directory the run wrote, to check whole.
-fs::path completed_copy(const fs::path& dir, const std::vector<std::string>& absent, const fs::path& again, const fs::path& into) {
+fs::path completed_copy(const fs::path& dir, const std::vector<std::string>& absent, const fs::path& again,
+                        const fs::path& into) {
   fs::copy(dir, into, fs::copy_options::recursive);
   for (const std::string& name : absent) {
     fs::create_directories((into / name).parent_path());
@@ -120,23 +132,34 @@ struct Scratch {
 }  // namespace
 
 Runner add_check_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("check",
-                                 "Re-check a run directory offline: every claim recomputed from the scene, the seed and the trace; "
-                                 "exit 0 only when every claim holds and the run succeeded");
+  auto* cmd = app.add_subcommand(
+      "check",
+      "Re-check a run directory offline: every claim recomputed from the scene, the seed and the trace; "
+      "exit 0 only when every claim holds and the run succeeded");
   auto dir = std::make_shared<std::string>();
   auto again = std::make_shared<bool>(false);
   auto scenes = std::make_shared<std::string>();
+  auto pinned = std::make_shared<std::string>();
   cmd->add_option("DIR", *dir, "A run directory written by certnav simulate")->required();
-  cmd->add_flag("--rerun", *again,
-                "Also run the manifest's invocation again and compare every output byte (runs are deterministic); files the "
-                "directory lacks (a published sample without its traces) are regenerated, compared with the manifest's SHA-256 and checked");
-  cmd->add_option("--scenes", *scenes,
-                  "Where the run's inputs are now, when not at the paths its manifest records (a moved or published run): "
-                  "the recorded path's trailing parts under DIR, accepted only with the recorded SHA-256")
+  cmd->add_option("--scene", *pinned,
+                  "The scene file you trust: the check fails (claim inputs.pinned_scene) unless the run read exactly "
+                  "its bytes as its scene")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag(
+      "--rerun", *again,
+      "Also run the manifest's invocation again and compare every output byte (runs are deterministic); files the "
+      "directory lacks (a published sample without its traces) are regenerated, compared with the manifest's SHA-256 "
+      "and checked");
+  cmd->add_option(
+         "--scenes", *scenes,
+         "Where the run's inputs are now, when not at the paths its manifest records (a moved or published run): "
+         "the recorded path's trailing parts under DIR, accepted only with the recorded SHA-256 and only for an "
+         "input whose recorded path no longer exists")
       ->check(CLI::ExistingDirectory);
-  return [dir, again, scenes]() -> int {
+  return [dir, again, scenes, pinned]() -> int {
     CheckOptions options;
     if (!scenes->empty()) options.inputs_root = fs::path(*scenes);
+    if (!pinned->empty()) options.pinned_scene = fs::path(*pinned);
     Scratch scratch;
     fs::path checked = *dir;
     std::optional<ClaimVerdict> reran;
@@ -144,13 +167,17 @@ Runner add_check_command(CLI::App& app) {
       const RunManifest manifest = read_manifest(*dir);
       reran = rerun(*dir, manifest, scratch.root / "rerun", options);
       const std::vector<std::string> absent = absent_outputs(manifest, *dir);
-      if (reran->holds && !absent.empty()) checked = completed_copy(*dir, absent, scratch.root / "rerun", scratch.root / "completed");
+      if (reran->holds && !absent.empty())
+        checked = completed_copy(*dir, absent, scratch.root / "rerun", scratch.root / "completed");
     }
+    options.bundled_scenes = fs::path(scenes_dir());
     RunCheckReport report = check_run(checked, options);
     if (reran) report.verdicts.push_back(*reran);
+    if (!report.scene.empty()) std::cout << report.scene << "\n";
     std::size_t failing = 0, unchecked = 0;
     for (const ClaimVerdict& v : report.verdicts) {
-      std::cout << fmt::format("{:<40} {}  {}\n", v.claim, !v.checked ? "NOT CHECKED" : (v.holds ? "holds" : "FAILS"), v.detail);
+      std::cout << fmt::format("{:<40} {}  {}\n", v.claim, !v.checked ? "NOT CHECKED" : (v.holds ? "holds" : "FAILS"),
+                               v.detail);
       failing += v.checked && !v.holds ? 1 : 0;
       unchecked += v.checked ? 0 : 1;
     }
@@ -158,7 +185,8 @@ Runner add_check_command(CLI::App& app) {
     if (report.passed()) {
       std::cout << fmt::format("check: every claim holds, all {} recomputed; status success\n", report.verdicts.size());
     } else {
-      std::cout << fmt::format("check: FAILED: {} claims fail, {} not checked; status {}\n", failing, unchecked, status);
+      std::cout << fmt::format("check: FAILED: {} claims fail, {} not checked; status {}\n", failing, unchecked,
+                               status);
     }
     return report.passed() ? 0 : 1;
   };

@@ -7,9 +7,9 @@
 #include <fmt/format.h>
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,8 +17,8 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
-#include <fstream>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
 #include <string_view>
 #include <thread>
@@ -29,7 +29,8 @@ namespace certnav::cli {
 namespace fs = std::filesystem;
 
 // Output to a log beside the run directory (the run directory holds only what its manifest lists).
-int run_child(const std::vector<std::string>& args, const fs::path& log, double cap_s, const std::vector<std::string>& environment) {
+int run_child(const std::vector<std::string>& args, const fs::path& log, double cap_s,
+              const std::vector<std::string>& environment) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -84,7 +85,8 @@ std::vector<fs::path> loaded_certnav_libraries() {
     const std::size_t slash = line.find('/');
     if (slash == std::string::npos) continue;
     const fs::path file(line.substr(slash));
-    if (file.filename().string().rfind("libcertnav_", 0) == 0 && std::find(found.begin(), found.end(), file) == found.end()) {
+    if (file.filename().string().rfind("libcertnav_", 0) == 0 &&
+        std::find(found.begin(), found.end(), file) == found.end()) {
       found.push_back(file);
     }
   }
@@ -99,7 +101,8 @@ void remove_orphaned_copies() {
     if (entry.path().filename().string().rfind("certnav-program-", 0) != 0) continue;
     std::ifstream owner(entry.path() / "owner");
     long pid = 0;
-    if (owner >> pid && pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove_all(entry.path(), error);
+    if (owner >> pid && pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+      fs::remove_all(entry.path(), error);
   }
 }
 
@@ -110,7 +113,8 @@ DirectoryLock::DirectoryLock(const fs::path& dir, const std::string& field)
   if (fd_ < 0) throw InputError(dir.string(), field, "a directory this user can write", std::strerror(errno));
   if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     close(fd_);
-    throw InputError(dir.string(), field, "a directory no other certnav process is writing (another one holds its .lock)");
+    throw InputError(dir.string(), field,
+                     "a directory no other certnav process is writing (another one holds its .lock)");
   }
 }
 
@@ -119,7 +123,8 @@ DirectoryLock::~DirectoryLock() { close(fd_); }
 ProgramSnapshot::ProgramSnapshot() {
   remove_orphaned_copies();
   std::string pattern = (fs::temp_directory_path() / "certnav-program-XXXXXX").string();
-  if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error(fmt::format("cannot create {}: {}", pattern, std::strerror(errno)));
+  if (mkdtemp(pattern.data()) == nullptr)
+    throw std::runtime_error(fmt::format("cannot create {}: {}", pattern, std::strerror(errno)));
   dir_ = pattern;
   std::ofstream(dir_ / "owner") << getpid() << "\n";
   fs::copy_file("/proc/self/exe", dir_ / "certnav");
@@ -128,8 +133,8 @@ ProgramSnapshot::ProgramSnapshot() {
     // libcertnav_x.so.0.1.0, and the shorter names the executable may ask for (its soname among them)
     std::string name = library.filename().string();
     fs::copy_file(library, dir_ / name);
-    for (std::size_t dot = name.rfind('.'); dot != std::string::npos && name.substr(0, dot).find(".so") != std::string::npos;
-         dot = name.rfind('.')) {
+    for (std::size_t dot = name.rfind('.');
+         dot != std::string::npos && name.substr(0, dot).find(".so") != std::string::npos; dot = name.rfind('.')) {
       const std::string shorter = name.substr(0, dot);
       if (!fs::exists(dir_ / shorter)) fs::create_symlink(library.filename(), dir_ / shorter);
       name = shorter;

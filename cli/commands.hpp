@@ -52,11 +52,13 @@ CLI::Validator at_least_one();         ///< a whole number >= 1
 /// \brief An option whose value is one of an enumeration's names (its name table, lib/name_table.hpp): the
 /// table's names are the only ones admitted, and `target` (the enumeration or an optional of it) gets the value.
 template <typename Enum, typename Target>
-CLI::Option* add_named_option(CLI::App* cmd, const std::string& flag, Target& target, std::span<const Named<Enum>> table,
-                              const std::string& help) {
+CLI::Option* add_named_option(CLI::App* cmd, const std::string& flag, Target& target,
+                              std::span<const Named<Enum>> table, const std::string& help) {
   std::vector<std::string> names;
   for (const Named<Enum>& n : table) names.emplace_back(n.name);
-  return cmd->add_option_function<std::string>(flag, [&target, table](const std::string& text) { target = *value_in(table, text); }, help)
+  return cmd
+      ->add_option_function<std::string>(
+          flag, [&target, table](const std::string& text) { target = *value_in(table, text); }, help)
       ->check(CLI::IsMember(names));
 }
 

@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <iostream>
+#include <iterator>
 #include <stdexcept>
 
 namespace certnav::cli {
@@ -34,7 +34,9 @@ std::string scenes_dir() {
 
 std::filesystem::path scene_argument(const std::string& argument) {
   namespace fs = std::filesystem;
-  const fs::path file = argument.size() > 5 && argument.ends_with(".json") ? fs::path(argument) : fs::path(scenes_dir()) / (argument + ".json");
+  const fs::path file = argument.size() > 5 && argument.ends_with(".json")
+                            ? fs::path(argument)
+                            : fs::path(scenes_dir()) / (argument + ".json");
   return fs::absolute(file).lexically_normal();
 }
 
@@ -70,7 +72,8 @@ CLI::Validator number_check(const std::string& what, bool (*admits)(double)) {
         } catch (const std::exception&) {
           used = 0;
         }
-        if (used != text.size() || used == 0 || !std::isfinite(value) || !admits(value)) return "expected " + what + ", got " + text;
+        if (used != text.size() || used == 0 || !std::isfinite(value) || !admits(value))
+          return "expected " + what + ", got " + text;
         return {};
       },
       what);
@@ -78,8 +81,12 @@ CLI::Validator number_check(const std::string& what, bool (*admits)(double)) {
 
 }  // namespace
 
-CLI::Validator positive_number() { return number_check("a number > 0", [](double v) { return v > 0.0; }); }
-CLI::Validator non_negative_number() { return number_check("a number >= 0", [](double v) { return v >= 0.0; }); }
+CLI::Validator positive_number() {
+  return number_check("a number > 0", [](double v) { return v > 0.0; });
+}
+CLI::Validator non_negative_number() {
+  return number_check("a number >= 0", [](double v) { return v >= 0.0; });
+}
 CLI::Validator at_least_one() {
   return number_check("a whole number >= 1", [](double v) { return v >= 1.0 && v == std::floor(v) && v < 1e15; });
 }

@@ -17,9 +17,10 @@
 namespace certnav::cli {
 
 Runner add_demo_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("demo",
-                                 "The embedded default: certified disc cover of a bundled floor plan, a hybrid run with certified "
-                                 "escapes, its offline check and its report");
+  auto* cmd = app.add_subcommand(
+      "demo",
+      "The embedded default: certified disc cover of a bundled floor plan, a hybrid run with certified "
+      "escapes, its offline check and its report");
   auto out = std::make_shared<std::string>("certnav-demo");
   cmd->add_option("--out", *out, "Output folder")->capture_default_str();
   return [out] {
@@ -44,10 +45,11 @@ Runner add_demo_command(CLI::App& app) {
     for (const ClaimVerdict& v : check.verdicts) failed += v.holds ? 0 : 1;
     std::cout << fmt::format("check: {} of {} claims hold\n", check.verdicts.size() - failed, check.verdicts.size());
     progress("4/4 report");
-    const ReportSummary report = write_report({root / "approx", root / "run"}, root / "report",
-                                              [](const std::string& line) { progress(line); });
+    const ReportSummary report =
+        write_report({root / "approx", root / "run"}, root / "report", [](const std::string& line) { progress(line); });
     (void)report;
-    std::cout << fmt::format("demo: open {} (the cover alone: {})\n", (fs::absolute(root) / "report" / "index.html").string(),
+    std::cout << fmt::format("demo: open {} (the cover alone: {})\n",
+                             (fs::absolute(root) / "report" / "index.html").string(),
                              (root / "approx" / "approx.svg").string());
     return run_code != 0 ? run_code : (failed == 0 ? 0 : 1);
   };

@@ -54,7 +54,6 @@ struct FalsifyOptions {
   std::string out = "certnav-falsify";
 };
 
-
 // The scene every searched point starts from: cut to its first robots, its map named absolutely (the
 // point's scene file lives elsewhere), λ from the command line.
 Scene base_scene(const FalsifyOptions& o) {
@@ -70,19 +69,25 @@ Scene base_scene(const FalsifyOptions& o) {
 // Refuses what would make the search meaningless, before any run (exit 2, the option named).
 void check_options(const FalsifyOptions& o, const Scene& scene) {
   if (o.method == Method::kCentralized) {
-    throw InputError("(command line)", "--method", "field or hybrid (the centralized baseline has no field phases to disturb apart from its plan)",
+    throw InputError("(command line)", "--method",
+                     "field or hybrid (the centralized baseline has no field phases to disturb apart from its plan)",
                      "centralized");
   }
   if (o.objective == "funnel" && o.method != Method::kHybrid) {
-    throw InputError("(command line)", "--objective", "funnel only with --method hybrid (escapes are what run in funnels)", o.objective);
+    throw InputError("(command line)", "--objective",
+                     "funnel only with --method hybrid (escapes are what run in funnels)", o.objective);
   }
-  if (!(o.stress >= 1.0)) throw InputError("(command line)", "--stress", "a factor >= 1 on lambda (1: admissible)", fmt::format("{}", o.stress));
+  if (!(o.stress >= 1.0))
+    throw InputError("(command line)", "--stress", "a factor >= 1 on lambda (1: admissible)",
+                     fmt::format("{}", o.stress));
   if (!(o.stress_funnel >= 1.0 && o.stress_funnel <= 1e6)) {
-    throw InputError("(command line)", "--stress-funnel", "a factor in [1, 1e6] on the certified funnel (1: the certified law)",
+    throw InputError("(command line)", "--stress-funnel",
+                     "a factor in [1, 1e6] on the certified funnel (1: the certified law)",
                      fmt::format("{}", o.stress_funnel));
   }
   if (o.stress_funnel > 1.0 && o.method != Method::kHybrid) {
-    throw InputError("(command line)", "--stress-funnel", "only with --method hybrid (escapes are what run in funnels)", std::string(to_string(o.method)));
+    throw InputError("(command line)", "--stress-funnel", "only with --method hybrid (escapes are what run in funnels)",
+                     std::string(to_string(o.method)));
   }
   if (!(o.gain_mismatch >= 0.0 && o.gain_mismatch < 1.0)) {
     throw InputError("(command line)", "--gain-mismatch", "a bound gamma in [0, 1): input gains within 1 +- gamma",
@@ -92,7 +97,8 @@ void check_options(const FalsifyOptions& o, const Scene& scene) {
     throw InputError("(command line)", "--start-perturbation", "a radius >= 0 m", fmt::format("{}", o.start_radius_m));
   }
   if (!(scene.parameters.disturbance.lambda > 0.0)) {
-    throw InputError(scene.file, "parameters.disturbance.lambda", "a bound > 0 (with 0 the only admissible disturbance is none)");
+    throw InputError(scene.file, "parameters.disturbance.lambda",
+                     "a bound > 0 (with 0 the only admissible disturbance is none)");
   }
   if (o.timeout_s && !(*o.timeout_s > 0.0)) throw InputError("(command line)", "--timeout", "a number > 0 seconds");
   const fs::path out(o.out);
@@ -135,8 +141,18 @@ class ChildRuns {
 
   MarginReading run(std::size_t k) const {
     const fs::path dir = out_ / "work" / run_name(k);
-    std::vector<std::string> args{program_.program(), "-q", "simulate", fs::absolute(out_ / "scenes" / (run_name(k) + ".json")).string(),
-                                  "--method", std::string(to_string(o_.method)), "--law", std::string(to_string(o_.law)), "--seed", std::to_string(o_.seed), "--out", dir.string()};
+    std::vector<std::string> args{program_.program(),
+                                  "-q",
+                                  "simulate",
+                                  fs::absolute(out_ / "scenes" / (run_name(k) + ".json")).string(),
+                                  "--method",
+                                  std::string(to_string(o_.method)),
+                                  "--law",
+                                  std::string(to_string(o_.law)),
+                                  "--seed",
+                                  std::to_string(o_.seed),
+                                  "--out",
+                                  dir.string()};
     if (o_.timeout_s) {
       args.push_back("--timeout");
       args.push_back(fmt::format("{}", *o_.timeout_s));
@@ -144,10 +160,12 @@ class ChildRuns {
     const int code = run_child(args, fs::path(dir.string() + ".log"), o_.wall_cap_s, program_.environment());
     // 0, 1 and 3 (an integrator failure) are results with a summary; anything else is not a run
     if ((code != 0 && code != 1 && code != 3) || !fs::exists(dir / run_files::kManifest)) {
-      throw std::runtime_error(fmt::format("falsify: {} did not complete (exit {}); see {}.log", run_name(k), code, dir.string()));
+      throw std::runtime_error(
+          fmt::format("falsify: {} did not complete (exit {}); see {}.log", run_name(k), code, dir.string()));
     }
     MarginReading r = read_run_margin(dir, objective_);
-    if (!r.admissible && !(o_.stress > 1.0)) {  // by construction impossible: a violation must never come from such an input
+    if (!r.admissible &&
+        !(o_.stress > 1.0)) {  // by construction impossible: a violation must never come from such an input
       throw std::logic_error(fmt::format("falsify: {} broke the disturbance bound although A <= lambda", run_name(k)));
     }
     return r;
@@ -199,7 +217,9 @@ std::string history_text(const std::vector<SearchPoint>& history) {
 }
 
 // The two stress modes (falsify.hpp) and the option outside the paper's model, as the verdict names them.
-bool stress_mode(const FalsifyOptions& o, const Scene& base) { return o.stress > 1.0 || base.parameters.ppc.stress_funnel_factor > 1.0; }
+bool stress_mode(const FalsifyOptions& o, const Scene& base) {
+  return o.stress > 1.0 || base.parameters.ppc.stress_funnel_factor > 1.0;
+}
 
 std::string search_label(const FalsifyOptions& o, const Scene& base) {
   std::vector<std::string> stress;
@@ -208,14 +228,16 @@ std::string search_label(const FalsifyOptions& o, const Scene& base) {
     stress.push_back(fmt::format("the law's funnel {} x the certified one", k));
   }
   std::string label = stress.empty() ? "" : fmt::format("STRESS ({}): ", fmt::join(stress, "; "));
-  if (o.gain_mismatch > 0.0) label += fmt::format("with plant gains within 1 +- {} (outside the paper's model): ", o.gain_mismatch);
+  if (o.gain_mismatch > 0.0)
+    label += fmt::format("with plant gains within 1 +- {} (outside the paper's model): ", o.gain_mismatch);
   return label;
 }
 
 // ", N robot(s) left the workspace" for a run some of whose robots were found outside the box, else nothing.
 std::string exits_text(const MarginReading& reading) {
   if (reading.workspace_exits == 0) return {};
-  return fmt::format(", {} robot{} left the workspace", reading.workspace_exits, reading.workspace_exits == 1 ? "" : "s");
+  return fmt::format(", {} robot{} left the workspace", reading.workspace_exits,
+                     reading.workspace_exits == 1 ? "" : "s");
 }
 
 std::string verdict_line(const FalsifySearchResult& r, const FalsifyOptions& o, const Scene& base) {
@@ -223,19 +245,21 @@ std::string verdict_line(const FalsifySearchResult& r, const FalsifyOptions& o, 
   const std::string label = search_label(o, base);
   const std::string worst = (fs::path(o.out) / "worst").string();
   if (r.first_violation) {
-    return fmt::format("{}violation found after {} of {} runs: the monitors flagged run {} ({}, {} margin {:.6g}{}); worst case in {}",
-                       label, *r.first_violation + 1, o.budget, r.worst, w.reading.status, o.objective, w.reading.margin,
-                       exits_text(w.reading), worst);
+    return fmt::format(
+        "{}violation found after {} of {} runs: the monitors flagged run {} ({}, {} margin {:.6g}{}); worst case in {}",
+        label, *r.first_violation + 1, o.budget, r.worst, w.reading.status, o.objective, w.reading.margin,
+        exits_text(w.reading), worst);
   }
-  const std::string bound = std::isfinite(w.reading.between_steps_bound)
-                                ? fmt::format(", its clearance bound between steps {:.6g}", w.reading.between_steps_bound)
-                                : std::string();
-  return fmt::format("{}no violation in {} runs, worst {} margin {:.6g} (run {}, {}{}); worst case in {}", label, r.history.size(),
-                     o.objective, w.reading.margin, r.worst, w.reading.status, bound, worst);
+  const std::string bound =
+      std::isfinite(w.reading.between_steps_bound)
+          ? fmt::format(", its clearance bound between steps {:.6g}", w.reading.between_steps_bound)
+          : std::string();
+  return fmt::format("{}no violation in {} runs, worst {} margin {:.6g} (run {}, {}{}); worst case in {}", label,
+                     r.history.size(), o.objective, w.reading.margin, r.worst, w.reading.status, bound, worst);
 }
 
-FalsifyRecord falsify_summary(const FalsifySearchResult& r, const FalsifyOptions& o, const Scene& base, const FalsifySpace& space,
-                              double wall_s) {
+FalsifyRecord falsify_summary(const FalsifySearchResult& r, const FalsifyOptions& o, const Scene& base,
+                              const FalsifySpace& space, double wall_s) {
   const SearchPoint& w = r.history[r.worst];
   FalsifyRecord f;
   f.scene = scene_argument(o.scene).string();
@@ -250,8 +274,8 @@ FalsifyRecord falsify_summary(const FalsifySearchResult& r, const FalsifyOptions
   f.stress = stress_mode(o, base);
   f.stress_lambda_factor = o.stress;
   f.stress_funnel_factor = base.parameters.ppc.stress_funnel_factor;
-  f.space = {space.harmonics, space.omega_rad_s, space.amplitude, base.parameters.disturbance.lambda, space.dimension(),
-             space.start_radius_m, space.gain_mismatch};
+  f.space = {space.harmonics,   space.omega_rad_s,    space.amplitude,    base.parameters.disturbance.lambda,
+             space.dimension(), space.start_radius_m, space.gain_mismatch};
   f.timeout_s = o.timeout_s;
   f.first_violation_run = r.first_violation;
   f.worst = {r.worst, w.reading.margin, w.reading.between_steps_bound, w.reading.status, w.reading.workspace_exits};
@@ -287,8 +311,10 @@ int run_falsify(const FalsifyOptions& o) {
   const fs::path out(o.out);
   prepare_output(out);
   const std::size_t jobs = o.jobs > 0 ? o.jobs : std::max(1U, std::thread::hardware_concurrency());
-  progress(fmt::format("falsify {} ({} robots, {}, {} law): minimise the {} margin over {} disturbance coefficients, {} runs, {} jobs",
-                       base.name, base.robots.size(), to_string(o.method), to_string(o.law), o.objective, space.dimension(), o.budget, jobs));
+  progress(fmt::format(
+      "falsify {} ({} robots, {}, {} law): minimise the {} margin over {} disturbance coefficients, {} runs, {} jobs",
+      base.name, base.robots.size(), to_string(o.method), to_string(o.law), o.objective, space.dimension(), o.budget,
+      jobs));
   ChildRuns runs(o, base, space, objective, jobs);
   FalsifySearchOptions search;
   search.budget = o.budget;
@@ -298,12 +324,13 @@ int run_falsify(const FalsifyOptions& o) {
   const auto listen = [&](const std::vector<SearchPoint>& history, std::size_t first_new) {
     write_file_atomically(out / "runs.jsonl", history_text(history));
     for (std::size_t k = first_new; k < history.size(); ++k) {
-      progress(fmt::format("run {}/{} ({}): {} margin {:.6g}{}{}", k + 1, o.budget, phase_name(history[k].phase), o.objective,
-                           history[k].reading.margin, exits_text(history[k].reading), history[k].reading.violation ? " VIOLATION" : ""));
+      progress(fmt::format("run {}/{} ({}): {} margin {:.6g}{}{}", k + 1, o.budget, phase_name(history[k].phase),
+                           o.objective, history[k].reading.margin, exits_text(history[k].reading),
+                           history[k].reading.violation ? " VIOLATION" : ""));
     }
   };
-  const FalsifySearchResult result =
-      falsify_search(space.dimension(), search, [&](const auto& points) { return runs(points); }, listen);
+  const FalsifySearchResult result = falsify_search(
+      space.dimension(), search, [&](const auto& points) { return runs(points); }, listen);
   fs::rename(out / "work" / run_name(*runs.kept()), out / "worst");
   fs::remove_all(out / "work");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -315,42 +342,60 @@ int run_falsify(const FalsifyOptions& o) {
 }  // namespace
 
 Runner add_falsify_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("falsify",
-                                 "Search admissible disturbances (||f_i|| <= lambda ||v_i||) for the smallest clearance, funnel or "
-                                 "Lyapunov margin; the worst case is a run directory certnav check verifies");
+  auto* cmd = app.add_subcommand(
+      "falsify",
+      "Search admissible disturbances (||f_i|| <= lambda ||v_i||) for the smallest clearance, funnel or "
+      "Lyapunov margin; the worst case is a run directory certnav check verifies");
   auto o = std::make_shared<FalsifyOptions>();
   cmd->add_option("SCENE", o->scene, "Scene .json or a bundled scene's name")->required();
-  add_named_option(cmd, "--method", o->method, method_names(), "field or hybrid")->default_str(std::string(to_string(o->method)));
+  add_named_option(cmd, "--method", o->method, method_names(), "field or hybrid")
+      ->default_str(std::string(to_string(o->method)));
   add_named_option<ControlLaw>(cmd, "--law", o->law, kControlLawNames, "corrected or printed (the paper's eq. 3)")
       ->default_str(std::string(to_string(o->law)));
   cmd->add_option("--robots", o->robots, "Use the scene's first N robots (default: all)")->check(at_least_one());
-  cmd->add_option("--objective", o->objective, "clearance (min exact clearance; a robot leaving the workspace is a violation), funnel (min rho - |e|) or lyapunov (the slack)")
+  cmd->add_option("--objective", o->objective,
+                  "clearance (min exact clearance; a robot leaving the workspace is a violation), funnel (min rho - "
+                  "|e|) or lyapunov (the slack)")
       ->capture_default_str()
       ->check(CLI::IsMember({"clearance", "funnel", "lyapunov"}));
-  cmd->add_option("--budget-runs", o->budget, "Simulations in all, numeric differentiation included")->capture_default_str()->check(at_least_one());
+  cmd->add_option("--budget-runs", o->budget, "Simulations in all, numeric differentiation included")
+      ->capture_default_str()
+      ->check(at_least_one());
   cmd->add_option("--seed", o->seed, "Seed of the search and of every run")->capture_default_str();
   cmd->add_option("--search", o->search, "falsify (Latin hypercube, then Ceres) or random (uniform, the baseline)")
       ->capture_default_str()
       ->check(CLI::IsMember({"falsify", "random"}));
-  cmd->add_option("--harmonics", o->harmonics, "Harmonics per robot above the constant term")->capture_default_str()->check(CLI::Range(0, 8));
-  cmd->add_option("--omega", o->omega_rad_s, "Fundamental frequency of the harmonics [rad/s]")->capture_default_str()->check(positive_number());
-  cmd->add_option("--lambda", o->lambda, "The assumed bound lambda [1/s] (default: the scene's disturbance.lambda)")->check(non_negative_number());
-  cmd->add_option("--stress", o->stress, "STRESS mode: disturbances up to this factor times lambda (> 1: inadmissible, labelled so)")
+  cmd->add_option("--harmonics", o->harmonics, "Harmonics per robot above the constant term")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 8));
+  cmd->add_option("--omega", o->omega_rad_s, "Fundamental frequency of the harmonics [rad/s]")
+      ->capture_default_str()
+      ->check(positive_number());
+  cmd->add_option("--lambda", o->lambda, "The assumed bound lambda [1/s] (default: the scene's disturbance.lambda)")
+      ->check(non_negative_number());
+  cmd->add_option("--stress", o->stress,
+                  "STRESS mode: disturbances up to this factor times lambda (> 1: inadmissible, labelled so)")
       ->capture_default_str();
   cmd->add_option("--stress-funnel", o->stress_funnel,
-                  "STRESS mode (hybrid): the law tracks in a funnel this many times the certified width, the certificate and the "
+                  "STRESS mode (hybrid): the law tracks in a funnel this many times the certified width, the "
+                  "certificate and the "
                   "funnel monitor keep the certified one (> 1: a deliberately unsound controller, labelled so)")
       ->capture_default_str();
-  cmd->add_option("--start-perturbation", o->start_radius_m,
-                  "Also search each robot's start within a disc of this radius [m] (refused unless every such start is valid)")
+  cmd->add_option(
+         "--start-perturbation", o->start_radius_m,
+         "Also search each robot's start within a disc of this radius [m] (refused unless every such start is valid)")
       ->capture_default_str();
   cmd->add_option("--gain-mismatch", o->gain_mismatch,
-                  "Also search each robot's plant input gain within 1 +- this bound (a model error outside the paper's assumption)")
+                  "Also search each robot's plant input gain within 1 +- this bound (a model error outside the paper's "
+                  "assumption)")
       ->capture_default_str();
   cmd->add_option("--timeout", o->timeout_s, "Simulated-time budget of each run [s] (default: the scene's)");
   cmd->add_option("--jobs", o->jobs, "Runs at a time (default: the cores); the results do not depend on it");
-  cmd->add_option("--wall-cap", o->wall_cap_s, "Wall seconds after which a run is killed (then the search fails)")->capture_default_str()->check(positive_number());
-  cmd->add_option("--out", o->out, "Output directory: runs.jsonl, falsify.json, scenes/, worst/")->capture_default_str();
+  cmd->add_option("--wall-cap", o->wall_cap_s, "Wall seconds after which a run is killed (then the search fails)")
+      ->capture_default_str()
+      ->check(positive_number());
+  cmd->add_option("--out", o->out, "Output directory: runs.jsonl, falsify.json, scenes/, worst/")
+      ->capture_default_str();
   return [o]() -> int { return run_falsify(*o); };
 }
 

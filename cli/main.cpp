@@ -11,12 +11,14 @@
 
 int main(int argc, char** argv) {
   certnav::cli::die_with_parent_if_asked();
-  CLI::App app{"certnav " + std::string(certnav::kVersion) +
-               ": certified multi-robot navigation - disc covers of real floor plans, closed-loop runs "
-               "with monitors, certified escapes, reports.\nExit codes (DESIGN.md 5): 0 everything asked for achieved and holding; "
-               "1 ran but not achieved (a run that did not succeed - a safe deadlock too, see summary.json's status -, a "
-               "violation, a claim failing or not checked, an uncertified cover); 2 bad input or usage; 3 internal or "
-               "integrator failure."};
+  CLI::App app{
+      "certnav " + std::string(certnav::kVersion) +
+      ": certified multi-robot navigation - disc covers of real floor plans, closed-loop runs "
+      "with monitors, certified escapes, reports.\nExit codes (DESIGN.md 5): 0 everything asked for achieved and "
+      "holding; "
+      "1 ran but not achieved (a run that did not succeed - a safe deadlock too, see summary.json's status -, a "
+      "violation, a claim failing or not checked, an uncertified cover); 2 bad input or usage; 3 internal or "
+      "integrator failure."};
   app.name("certnav");  // (parse() of an argument list does not take it from argv[0])
   app.set_version_flag("--version", std::string(certnav::kVersion));
   bool quiet = false;

@@ -36,9 +36,15 @@ Runner add_scene_command(CLI::App& app) {
   sample->add_option("SCENE", opt->scene, "Scene .json (its own robots are kept first)")->required();
   sample->add_option("--robots", opt->sample.robots, "Total robot count")->capture_default_str();
   sample->add_option("--seed", opt->sample.seed, "Random seed")->capture_default_str();
-  sample->add_option("--radius", opt->sample.radius_m, "Radius of the new robots [m]")->capture_default_str()->check(positive_number());
-  sample->add_option("--wall-margin", opt->sample.wall_margin_m, "Extra clearance to walls [m]")->capture_default_str()->check(non_negative_number());
-  sample->add_option("--min-travel", opt->sample.min_travel_m, "Least start-goal distance [m]")->capture_default_str()->check(non_negative_number());
+  sample->add_option("--radius", opt->sample.radius_m, "Radius of the new robots [m]")
+      ->capture_default_str()
+      ->check(positive_number());
+  sample->add_option("--wall-margin", opt->sample.wall_margin_m, "Extra clearance to walls [m]")
+      ->capture_default_str()
+      ->check(non_negative_number());
+  sample->add_option("--min-travel", opt->sample.min_travel_m, "Least start-goal distance [m]")
+      ->capture_default_str()
+      ->check(non_negative_number());
   sample->add_option("--out", opt->out, "Write the scene with its robots to this file (default: stdout)");
 
   return [opt, check, sample]() -> int {
@@ -46,9 +52,10 @@ Runner add_scene_command(CLI::App& app) {
     if (check->parsed()) {
       if (opt->robots > 0) keep_first_robots(scene, opt->robots);
       const World world = build_world(scene, {}, print_warning);
-      std::cout << fmt::format("{}: valid; {} robots, {} boundary segments, workspace [{}, {}] x [{}, {}]\n", opt->scene,
-                               scene.robots.size(), world.geometry.segments().size(), world.workspace.min.x(),
-                               world.workspace.max.x(), world.workspace.min.y(), world.workspace.max.y());
+      std::cout << fmt::format("{}: valid; {} robots, {} boundary segments, workspace [{}, {}] x [{}, {}]\n",
+                               opt->scene, scene.robots.size(), world.geometry.segments().size(),
+                               world.workspace.min.x(), world.workspace.max.x(), world.workspace.min.y(),
+                               world.workspace.max.y());
       if (!opt->out.empty()) {
         nlohmann::json resolved = scene_to_json(scene);
         resolved["resolved"] = world_to_json(world);

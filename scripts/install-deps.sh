@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libtbb-dev
   libyaml-cpp-dev libstb-dev libssl-dev zlib1g-dev
-  python3 ompl-demos gnuplot-nox chromium parallel
+  python3 ompl-demos gnuplot-nox chromium parallel clang-format
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
 )
 

@@ -5,10 +5,12 @@
 # (tests/package/install_test.sh: cmake --install into a fresh prefix, the example consumer built
 # against it, the Python module's pytest suite and example from it). This is the README's test command;
 # .ci/run calls it verbatim.
+# Before building, every C++ file must be as clang-format writes it (scripts/format.sh --check).
 # CERTNAV_SANITIZERS=0 skips the sanitizer pass (a quicker local run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+bash scripts/format.sh --check  # every C++ file as clang-format writes it (.clang-format)
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCERTNAV_WERROR=ON -DCERTNAV_PYTHON=ON
 cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2

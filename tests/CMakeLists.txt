@@ -11,8 +11,10 @@ add_executable(certnav_tests
   analysis/check_run_test.cpp
   analysis/clearance_test.cpp
   analysis/escape_claims_test.cpp
+  analysis/executive_claims_test.cpp
   analysis/falsify_record_test.cpp
   analysis/monitors_test.cpp
+  analysis/run_provenance_test.cpp
   analysis/run_record_test.cpp
   analysis/run_summary_test.cpp
   analysis/trajectory_export_test.cpp

@@ -60,9 +60,7 @@ BenchRecord record_from_json(const nlohmann::json& j, const std::string& source)
   r.verification_time_s = in.number("verification_time_s");
   r.escapes = in.integer_in("escapes", 0, std::numeric_limits<long>::max());
   r.violations = in.integer_in("violations", 0, std::numeric_limits<long>::max());
-  const auto optional_number = [&](const std::string& key) {
-    return in.null(key) ? kNaN : in.number(key);
-  };
+  const auto optional_number = [&](const std::string& key) { return in.null(key) ? kNaN : in.number(key); };
   r.min_clearance_obstacle_m = optional_number("min_clearance_obstacle_m");
   r.min_clearance_robot_m = optional_number("min_clearance_robot_m");
   r.min_funnel_margin_m = optional_number("min_funnel_margin_m");
@@ -130,18 +128,20 @@ std::string seconds(double v) { return std::isfinite(v) ? fmt::format("{:.2f}", 
 
 std::string rows_to_markdown(const std::vector<BenchRow>& rows) {
   std::string out =
-      "| scene | robots | method | solved | capped | median planning [s] | median wall [s] | escapes | violations | check failures |\n"
+      "| scene | robots | method | solved | capped | median planning [s] | median wall [s] | escapes | violations | "
+      "check failures |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const BenchRow& r : rows) {
-    out += fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} |\n", r.scene, r.robots, r.method, r.solved, r.runs,
-                       r.capped, seconds(r.median_planning_s), seconds(r.median_wall_s), r.escapes, r.violations,
-                       r.check_failures);
+    out += fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} |\n", r.scene, r.robots, r.method,
+                       r.solved, r.runs, r.capped, seconds(r.median_planning_s), seconds(r.median_wall_s), r.escapes,
+                       r.violations, r.check_failures);
   }
   return out;
 }
 
 std::string rows_to_csv(const std::vector<BenchRow>& rows) {
-  std::string out = "scene,robots,method,runs,solved,capped,median_planning_s,median_wall_s,escapes,violations,check_failures\n";
+  std::string out =
+      "scene,robots,method,runs,solved,capped,median_planning_s,median_wall_s,escapes,violations,check_failures\n";
   for (const BenchRow& r : rows) {
     out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.scene, r.robots, r.method, r.runs, r.solved, r.capped,
                        std::isfinite(r.median_planning_s) ? fmt::format("{:.17g}", r.median_planning_s) : "",
@@ -152,32 +152,40 @@ std::string rows_to_csv(const std::vector<BenchRow>& rows) {
 }
 
 std::string ompl_benchmark_log(const OmplLogHeader& h, const std::vector<BenchRecord>& records) {
-  static const std::vector<std::string> statuses{"success", "deadlock", "timeout", "unsafe", "integrator_failure", "cap", "crash"};
+  static const std::vector<std::string> statuses{"success", "deadlock", "timeout", "unsafe", "integrator_failure",
+                                                 "cap",     "crash"};
   std::map<std::string, std::vector<const BenchRecord*>> by_method;
   for (const BenchRecord& r : records) by_method["certnav_" + r.spec.method].push_back(&r);
-  std::string out = fmt::format("OMPL version 1.5.2\nExperiment {}\n0 experiment properties\nRunning on {}\nStarting at {}\n<<<|\n{}\n|>>>\n<<<|\n|>>>\n",
-                    h.experiment, h.host.empty() ? "UNKNOWN" : h.host, h.date, h.versions);
+  std::string out = fmt::format(
+      "OMPL version 1.5.2\nExperiment {}\n0 experiment properties\nRunning on {}\nStarting at "
+      "{}\n<<<|\n{}\n|>>>\n<<<|\n|>>>\n",
+      h.experiment, h.host.empty() ? "UNKNOWN" : h.host, h.date, h.versions);
   out += fmt::format("0 is the random seed\n{} seconds per run\n0 MB per run\n", h.time_limit_s);
   std::size_t runs = 0;
   for (const auto& [method, group] : by_method) runs = std::max(runs, group.size());
-  out += fmt::format("{} runs per planner\n{} seconds spent to collect the data\n1 enum type\nstatus", runs, h.total_time_s);
+  out += fmt::format("{} runs per planner\n{} seconds spent to collect the data\n1 enum type\nstatus", runs,
+                     h.total_time_s);
   for (const std::string& s : statuses) out += "|" + s;
   out += fmt::format("\n{} planners\n", by_method.size());
   const auto real = [](double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string(); };
   for (const auto& [method, group] : by_method) {
     out += method + "\n0 common properties\n";
-    out += "12 properties for each run\ntime REAL\nsolved BOOLEAN\nstatus ENUM\nseed INTEGER\nwall_time REAL\nsim_time REAL\n"
-           "escapes INTEGER\nviolations INTEGER\ncertified_clearance_obstacle REAL\ncertified_clearance_robot REAL\n"
-           "funnel_margin REAL\nverification_time REAL\n";
+    out +=
+        "12 properties for each run\ntime REAL\nsolved BOOLEAN\nstatus ENUM\nseed INTEGER\nwall_time REAL\nsim_time "
+        "REAL\n"
+        "escapes INTEGER\nviolations INTEGER\ncertified_clearance_obstacle REAL\ncertified_clearance_robot REAL\n"
+        "funnel_margin REAL\nverification_time REAL\n";
     std::vector<const BenchRecord*> sorted = group;
-    std::sort(sorted.begin(), sorted.end(), [](const BenchRecord* a, const BenchRecord* b) { return a->spec.seed < b->spec.seed; });
+    std::sort(sorted.begin(), sorted.end(),
+              [](const BenchRecord* a, const BenchRecord* b) { return a->spec.seed < b->spec.seed; });
     out += fmt::format("{} runs\n", sorted.size());
     for (const BenchRecord* r : sorted) {
       const auto status = std::find(statuses.begin(), statuses.end(), r->status);
-      out += fmt::format("{}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; \n", real(r->planning_time_s), r->solved ? 1 : 0,
-                         status == statuses.end() ? std::string() : std::to_string(status - statuses.begin()), r->spec.seed,
-                         real(r->wall_time_s), real(r->sim_time_s), r->escapes, r->violations, real(r->min_clearance_obstacle_m),
-                         real(r->min_clearance_robot_m), real(r->min_funnel_margin_m), real(r->verification_time_s));
+      out += fmt::format(
+          "{}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; \n", real(r->planning_time_s), r->solved ? 1 : 0,
+          status == statuses.end() ? std::string() : std::to_string(status - statuses.begin()), r->spec.seed,
+          real(r->wall_time_s), real(r->sim_time_s), r->escapes, r->violations, real(r->min_clearance_obstacle_m),
+          real(r->min_clearance_robot_m), real(r->min_funnel_margin_m), real(r->verification_time_s));
     }
     out += ".\n";
   }

@@ -13,8 +13,9 @@ double ClearanceSnapshot::min_obstacle() const {
 }
 
 int ClearanceSnapshot::min_obstacle_robot() const {
-  return obstacle_m.empty() ? -1
-                            : static_cast<int>(std::min_element(obstacle_m.begin(), obstacle_m.end()) - obstacle_m.begin());
+  return obstacle_m.empty()
+             ? -1
+             : static_cast<int>(std::min_element(obstacle_m.begin(), obstacle_m.end()) - obstacle_m.begin());
 }
 
 namespace detail {
@@ -24,7 +25,8 @@ double pair_clearance_lower(const Vec2& p, const Vec2& q, double s) {
   return d - 4.0 * std::numeric_limits<double>::epsilon() * ((p - q).norm() + s);
 }
 
-void robot_pairs(ClearanceSnapshot& c, const std::vector<Vec2>& x, const std::vector<double>& radii, SweepOrder& sweep) {
+void robot_pairs(ClearanceSnapshot& c, const std::vector<Vec2>& x, const std::vector<double>& radii,
+                 SweepOrder& sweep) {
   // Pairs by increasing x: once the x-gap alone exceeds the best clearance plus radii, stop.
   std::vector<int> sorted;
   if (!sweep.sort(x)) {  // (positions that are not finite: the order std::sort gave before the sweep)
@@ -83,7 +85,8 @@ namespace {
 // ‖x(t) − x(t_b)‖ ≤ D and ‖x(t) − x(t_a)‖ ≤ 2D, clearance 1-Lipschitz in each centre.
 double lower_bound(double ca, double cb, double d) { return std::max(cb - d, ca - 2.0 * d); }
 
-BetweenSteps obstacles_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b, const std::vector<double>& reach) {
+BetweenSteps obstacles_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
+                               const std::vector<double>& reach) {
   BetweenSteps out{std::numeric_limits<double>::infinity(), -1, std::numeric_limits<double>::infinity(), -1, -1};
   for (std::size_t i = 0; i < reach.size(); ++i) {
     const double lower = lower_bound(a.obstacle_m[i], b.obstacle_m[i], reach[i]);
@@ -105,9 +108,9 @@ double pair_window(double r_max, double t_max, double best) {
 
 }  // namespace
 
-BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
-                               const std::vector<double>& reach, const std::vector<Vec2>& x_a,
-                               const std::vector<Vec2>& x_b, const std::vector<double>& radii) {
+BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b, const std::vector<double>& reach,
+                               const std::vector<Vec2>& x_a, const std::vector<Vec2>& x_b,
+                               const std::vector<double>& radii) {
   SweepOrder sweep;
   return clearance_between(a, b, reach, x_a, x_b, radii, sweep);
 }
@@ -116,9 +119,9 @@ BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapsh
 // pair whose clearance at both ends exceeds what any travel could consume; the sweep leaves out only
 // pairs that skip would drop at their turn (the best so far only decreases), so the bounds, the pair
 // named and the order of the comparisons are those of the double loop.
-BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
-                               const std::vector<double>& reach, const std::vector<Vec2>& x_a,
-                               const std::vector<Vec2>& x_b, const std::vector<double>& radii, SweepOrder& sweep) {
+BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b, const std::vector<double>& reach,
+                               const std::vector<Vec2>& x_a, const std::vector<Vec2>& x_b,
+                               const std::vector<double>& radii, SweepOrder& sweep) {
   BetweenSteps out = obstacles_between(a, b, reach);
   const std::size_t n = reach.size();
   const double r_max = radii.empty() ? 0.0 : *std::max_element(radii.begin(), radii.end());

@@ -8,7 +8,10 @@ void DisturbanceMonitor::observe(double t, const std::vector<Vec2>& force, const
     // (a relative 1e-9 and 1e-12 m/s² absolute: below that the comparison is rounding, not physics)
     if (force[i].norm() > lambda_ * speed[i] * (1.0 + 1e-9) + 1e-12) {
       ++violations_;
-      events.push_back({t, EventType::kDisturbanceBound, {static_cast<int>(i)}, force[i].norm() - lambda_ * speed[i],
+      events.push_back({t,
+                        EventType::kDisturbanceBound,
+                        {static_cast<int>(i)},
+                        force[i].norm() - lambda_ * speed[i],
                         "||f_i|| exceeds lambda ||v_i||"});
     }
   }

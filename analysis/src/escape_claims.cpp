@@ -15,22 +15,25 @@ namespace certnav {
 namespace {
 
 // What ties certificate `c` to the trace row `row` of this run; empty when everything does.
-std::string tie_to_run(const TubeCertificate& c, const PreparedScene& prepared, const Funnel& funnel, const RunTrace& trace,
-                       std::size_t row) {
+std::string tie_to_run(const TubeCertificate& c, const PreparedScene& prepared, const Funnel& funnel,
+                       const RunTrace& trace, std::size_t row) {
   const EscapeRequest& r = c.request;
   const std::size_t n = prepared.scene.robots.size();
   if (r.radii != prepared.radii()) return "its radii are not the scene's";
   if (r.tau_m != funnel.tau_m || r.rho_m != funnel.rho_m) {
-    return fmt::format("tau {} / rho {} m, the scene's funnel is tau {} / rho {} m", r.tau_m, r.rho_m, funnel.tau_m, funnel.rho_m);
+    return fmt::format("tau {} / rho {} m, the scene's funnel is tau {} / rho {} m", r.tau_m, r.rho_m, funnel.tau_m,
+                       funnel.rho_m);
   }
   const Box& w = prepared.world.workspace;
   if (r.workspace.min != w.min || r.workspace.max != w.max) return "its workspace is not the scene's";
   std::set<int> robots(r.moving.begin(), r.moving.end());
   robots.insert(r.stationary.begin(), r.stationary.end());
-  if (robots.size() != n || r.moving.size() + r.stationary.size() != n || *robots.begin() != 0 || *robots.rbegin() != static_cast<int>(n) - 1) {
+  if (robots.size() != n || r.moving.size() + r.stationary.size() != n || *robots.begin() != 0 ||
+      *robots.rbegin() != static_cast<int>(n) - 1) {
     return "moving and stationary robots are not a partition of the scene's robots";
   }
-  if (r.path.empty() || r.stationary_positions.size() != r.stationary.size()) return "no path, or held positions missing";
+  if (r.path.empty() || r.stationary_positions.size() != r.stationary.size())
+    return "no path, or held positions missing";
   for (std::size_t m = 0; m < r.moving.size(); ++m) {
     const auto i = static_cast<std::size_t>(r.moving[m]);
     if (r.path.front().size() != r.moving.size() || r.path.front()[m] != trace.x[row][i]) {
@@ -39,7 +42,8 @@ std::string tie_to_run(const TubeCertificate& c, const PreparedScene& prepared, 
   }
   for (std::size_t s = 0; s < r.stationary.size(); ++s) {
     const auto j = static_cast<std::size_t>(r.stationary[s]);
-    if (r.stationary_positions[s] != trace.x[row][j]) return fmt::format("robot {} holds elsewhere than the trace has it", j);
+    if (r.stationary_positions[s] != trace.x[row][j])
+      return fmt::format("robot {} holds elsewhere than the trace has it", j);
   }
   return {};
 }
@@ -49,7 +53,9 @@ std::string tie_to_run(const TubeCertificate& c, const PreparedScene& prepared, 
 EscapeClaims check_escapes(const std::filesystem::path& dir, const RunSummary& summary, const PreparedScene& prepared,
                            const Funnel& funnel, const RunTrace& trace, const std::vector<MonitorEvent>& events) {
   EscapeClaims out;
-  const auto add = [&](std::string claim, bool holds, std::string detail) { out.verdicts.push_back({std::move(claim), holds, std::move(detail)}); };
+  const auto add = [&](std::string claim, bool holds, std::string detail) {
+    out.verdicts.push_back({std::move(claim), holds, std::move(detail)});
+  };
   // Each certificate file read once for the claims below (the tie of every call, then the executed escapes).
   struct Loaded {
     TubeCertificate certificate;
@@ -71,7 +77,8 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const RunSummary& s
   std::size_t certificates = 0, rechecked = 0;
   for (const std::string& file : summary.certificates) {
     ++certificates;
-    const std::string disagreement = file.empty() ? "not a file name" : recheck_certificate(prepared.world.geometry, dir / file);
+    const std::string disagreement =
+        file.empty() ? "not a file name" : recheck_certificate(prepared.world.geometry, dir / file);
     rechecked += disagreement.empty() ? 1U : 0U;
     if (!disagreement.empty()) add("certificate " + file, false, disagreement);
   }
@@ -79,8 +86,8 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const RunSummary& s
     return e.type == EventType::kEscapeCertified || e.type == EventType::kEscapeRejected;
   });
   add("certificates.rechecked", rechecked == certificates && static_cast<std::size_t>(certifications) == certificates,
-      fmt::format("{} of {} certificate files re-verified against the exact obstacles; {} certification events", rechecked, certificates,
-                  certifications));
+      fmt::format("{} of {} certificate files re-verified against the exact obstacles; {} certification events",
+                  rechecked, certificates, certifications));
 
   // Every certificate tied to the run, executed or not: its planner call is at a row of the trace, names
   // the certificate's robots, and the certificate is of the robots where that row has them (a valid
@@ -95,7 +102,8 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const RunSummary& s
     std::string problem;
     const double t = call.t;
     const auto row = std::lower_bound(trace.t.begin(), trace.t.end(), t);
-    if (row == trace.t.end() || *row != t) problem = fmt::format("its planner call's time {} is no row of the trace", t);
+    if (row == trace.t.end() || *row != t)
+      problem = fmt::format("its planner call's time {} is no row of the trace", t);
     const TubeCertificate* read = nullptr;
     if (problem.empty()) {
       const Loaded& l = load(file);
@@ -103,10 +111,11 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const RunSummary& s
       read = &l.certificate;
     }
     if (problem.empty() && call.robots != read->request.moving) {
-      problem = fmt::format("its planner call names robots {}, the certificate moves {}", nlohmann::json(call.robots).dump(),
-                            nlohmann::json(read->request.moving).dump());
+      problem = fmt::format("its planner call names robots {}, the certificate moves {}",
+                            nlohmann::json(call.robots).dump(), nlohmann::json(read->request.moving).dump());
     }
-    if (problem.empty()) problem = tie_to_run(*read, prepared, funnel, trace, static_cast<std::size_t>(row - trace.t.begin()));
+    if (problem.empty())
+      problem = tie_to_run(*read, prepared, funnel, trace, static_cast<std::size_t>(row - trace.t.begin()));
     if (problem.empty()) {
       ++tied;
     } else {
@@ -115,14 +124,17 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const RunSummary& s
   }
   const std::multiset<std::string> listed(summary.certificates.begin(), summary.certificates.end());
   add("certificates.tied", tied == named && named_files == listed,
-      fmt::format("{} of {} certificates are of the robots where the trace has them when their planner call was made ({} named by calls{})",
-                  tied, certificates, named, named_files == listed ? ", each by one" : ", not each of the summary's certificates by one"));
+      fmt::format("{} of {} certificates are of the robots where the trace has them when their planner call was made "
+                  "({} named by calls{})",
+                  tied, certificates, named,
+                  named_files == listed ? ", each by one" : ", not each of the summary's certificates by one"));
 
   const std::vector<EscapeRows> segments = escape_rows(trace);
   const std::vector<const PlannerCallRecord*> calls = summary.executed_calls();
   const long claimed = summary.escapes;
   add("escapes.executed", segments.size() == calls.size() && static_cast<long>(segments.size()) == claimed,
-      fmt::format("{} runs of escape rows in the trace, {} executed planner calls, {} escapes claimed", segments.size(), calls.size(), claimed));
+      fmt::format("{} runs of escape rows in the trace, {} executed planner calls, {} escapes claimed", segments.size(),
+                  calls.size(), claimed));
   const std::size_t pairs = std::min(segments.size(), calls.size());
   for (std::size_t j = 0; j < pairs; ++j) {
     const std::string claim = fmt::format("escape {}", j);
@@ -141,7 +153,9 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const RunSummary& s
     }
     const TubeCertificate& certificate = l.certificate;
     std::string problem;
-    if (t_call != trace.t[call_row]) problem = fmt::format("its planner call at t = {} is not the row before its escape rows (t = {})", t_call, trace.t[call_row]);
+    if (t_call != trace.t[call_row])
+      problem = fmt::format("its planner call at t = {} is not the row before its escape rows (t = {})", t_call,
+                            trace.t[call_row]);
     if (problem.empty() && !certificate.certified) problem = file + " is not certified";
     if (problem.empty()) problem = tie_to_run(certificate, prepared, funnel, trace, call_row);
     if (!problem.empty()) {

@@ -4,8 +4,8 @@
 // because YAML 1.1 readers (PyYAML, hence ROS tools) read "4" as an integer and "1e-05" as a string.
 #include "certnav/analysis/trajectory_export.hpp"
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <array>
 #include <charconv>
@@ -27,7 +27,8 @@ std::string shortest(double v) {
 
 // ---- CSV: one long table ------------------------------------------------------------------------
 
-void csv_row(std::string& out, const char* kind, const std::string& escape, int robot, const std::array<std::string, 6>& cells) {
+void csv_row(std::string& out, const char* kind, const std::string& escape, int robot,
+             const std::array<std::string, 6>& cells) {
   out += kind;
   out += ',' + escape + ',' + std::to_string(robot);
   for (const std::string& c : cells) out += ',' + c;
@@ -38,7 +39,8 @@ void csv_samples(std::string& out, const char* kind, const std::string& escape, 
                  const std::vector<std::string>& escape_of_sample) {
   for (std::size_t k = 0; k < s.t.size(); ++k) {
     csv_row(out, kind, escape_of_sample.empty() ? escape : escape_of_sample[k], robot,
-            {shortest(s.t[k]), shortest(s.x[k]), shortest(s.y[k]), shortest(s.vx[k]), shortest(s.vy[k]), shortest(s.yaw[k])});
+            {shortest(s.t[k]), shortest(s.x[k]), shortest(s.y[k]), shortest(s.vx[k]), shortest(s.vy[k]),
+             shortest(s.yaw[k])});
   }
 }
 
@@ -51,18 +53,27 @@ nlohmann::json samples_json(const TrajectorySamples& s) {
 nlohmann::json escape_json(const ExecutedEscape& e) {
   nlohmann::json robots = nlohmann::json::array();
   for (const EscapeRobotPath& p : e.robots) {
-    nlohmann::json t = nlohmann::json::array(), x = nlohmann::json::array(), y = nlohmann::json::array(), yaw = nlohmann::json::array();
+    nlohmann::json t = nlohmann::json::array(), x = nlohmann::json::array(), y = nlohmann::json::array(),
+                   yaw = nlohmann::json::array();
     for (const PathVertex& v : p.vertices) {
       t.push_back(v.t);
       x.push_back(v.x);  // the certificate's decimal strings, unchanged
       y.push_back(v.y);
       yaw.push_back(v.yaw);
     }
-    robots.push_back({{"id", p.robot}, {"vertices", {{"t", t}, {"x", x}, {"y", y}, {"yaw", yaw}}}, {"reference", samples_json(p.reference)}});
+    robots.push_back({{"id", p.robot},
+                      {"vertices", {{"t", t}, {"x", x}, {"y", y}, {"yaw", yaw}}},
+                      {"reference", samples_json(p.reference)}});
   }
-  return {{"index", e.index},           {"certificate", e.certificate}, {"robots_moved", e.moved},
-          {"t_start", e.start_s},       {"duration_s", e.duration_s},   {"t_end", e.end_s},
-          {"path_speed_m_s", e.path_speed_m_s}, {"first_row", e.first_row}, {"last_row", e.last_row},
+  return {{"index", e.index},
+          {"certificate", e.certificate},
+          {"robots_moved", e.moved},
+          {"t_start", e.start_s},
+          {"duration_s", e.duration_s},
+          {"t_end", e.end_s},
+          {"path_speed_m_s", e.path_speed_m_s},
+          {"first_row", e.first_row},
+          {"last_row", e.last_row},
           {"robots", robots}};
 }
 
@@ -90,14 +101,14 @@ std::pair<long long, long long> stamp(double t) {
 void yaml_header(YAML::Emitter& y, double t) {
   const auto [sec, nanosec] = stamp(t);
   y << YAML::Key << "header" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  y << YAML::Key << "stamp" << YAML::Value << YAML::BeginMap << YAML::Key << "sec" << YAML::Value << sec << YAML::Key << "nanosec"
-    << YAML::Value << nanosec << YAML::EndMap;
+  y << YAML::Key << "stamp" << YAML::Value << YAML::BeginMap << YAML::Key << "sec" << YAML::Value << sec << YAML::Key
+    << "nanosec" << YAML::Value << nanosec << YAML::EndMap;
   y << YAML::Key << "frame_id" << YAML::Value << kFrame << YAML::EndMap;
 }
 
 void yaml_xyz(YAML::Emitter& y, const char* key, const std::string& x, const std::string& yv, const std::string& z) {
-  y << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "x" << YAML::Value << x << YAML::Key << "y"
-    << YAML::Value << yv << YAML::Key << "z" << YAML::Value << z << YAML::EndMap;
+  y << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "x" << YAML::Value << x
+    << YAML::Key << "y" << YAML::Value << yv << YAML::Key << "z" << YAML::Value << z << YAML::EndMap;
 }
 
 // One geometry_msgs/PoseStamped, on one line: the position exact, the orientation the yaw about z.
@@ -106,9 +117,9 @@ void yaml_pose(YAML::Emitter& y, double t, const std::string& px, const std::str
   yaml_header(y, t);
   y << YAML::Key << "pose" << YAML::Value << YAML::BeginMap;
   yaml_xyz(y, "position", px, py, "0.0");
-  y << YAML::Key << "orientation" << YAML::Value << YAML::BeginMap << YAML::Key << "x" << YAML::Value << "0.0" << YAML::Key << "y"
-    << YAML::Value << "0.0" << YAML::Key << "z" << YAML::Value << yaml_float(std::sin(yaw / 2.0)) << YAML::Key << "w" << YAML::Value
-    << yaml_float(std::cos(yaw / 2.0)) << YAML::EndMap;
+  y << YAML::Key << "orientation" << YAML::Value << YAML::BeginMap << YAML::Key << "x" << YAML::Value << "0.0"
+    << YAML::Key << "y" << YAML::Value << "0.0" << YAML::Key << "z" << YAML::Value << yaml_float(std::sin(yaw / 2.0))
+    << YAML::Key << "w" << YAML::Value << yaml_float(std::cos(yaw / 2.0)) << YAML::EndMap;
   y << YAML::EndMap << YAML::EndMap;
 }
 
@@ -176,7 +187,8 @@ std::string export_csv(const RunExport& run) {
     const std::string index = std::to_string(e.index);
     for (const EscapeRobotPath& p : e.robots) csv_samples(out, "reference", index, p.robot, p.reference, {});
     for (const EscapeRobotPath& p : e.robots) {
-      for (const PathVertex& v : p.vertices) csv_row(out, "vertex", index, p.robot, {shortest(v.t), v.x, v.y, "0", "0", shortest(v.yaw)});
+      for (const PathVertex& v : p.vertices)
+        csv_row(out, "vertex", index, p.robot, {shortest(v.t), v.x, v.y, "0", "0", shortest(v.yaw)});
     }
   }
   return out;
@@ -191,9 +203,15 @@ std::string export_json(const RunExport& run) {
   }
   nlohmann::json escapes = nlohmann::json::array();
   for (const ExecutedEscape& e : run.escapes) escapes.push_back(escape_json(e));
-  const nlohmann::json document = {{"format", kFormat}, {"frame_id", kFrame},       {"scene", run.scene},   {"method", run.method},
-                                   {"status", run.status}, {"seed", run.seed},      {"robot_count", run.robot_count},
-                                   {"robots", robots},   {"escapes", escapes}};
+  const nlohmann::json document = {{"format", kFormat},
+                                   {"frame_id", kFrame},
+                                   {"scene", run.scene},
+                                   {"method", run.method},
+                                   {"status", run.status},
+                                   {"seed", run.seed},
+                                   {"robot_count", run.robot_count},
+                                   {"robots", robots},
+                                   {"escapes", escapes}};
   return document.dump() + "\n";
 }
 
@@ -206,7 +224,8 @@ std::string export_yaml(const RunExport& run) {
   y << YAML::Key << "seed" << YAML::Value << run.seed << YAML::Key << "robot_count" << YAML::Value << run.robot_count;
   y << YAML::Key << "robots" << YAML::Value << YAML::BeginSeq;
   for (const RobotTrajectory& r : run.robots) {
-    y << YAML::BeginMap << YAML::Key << "id" << YAML::Value << r.robot << YAML::Key << "radius_m" << YAML::Value << yaml_float(r.radius_m);
+    y << YAML::BeginMap << YAML::Key << "id" << YAML::Value << r.robot << YAML::Key << "radius_m" << YAML::Value
+      << yaml_float(r.radius_m);
     yaml_path(y, "path", r.samples);
     yaml_velocities(y, "velocities", r.samples);
     y << YAML::EndMap;
@@ -221,9 +240,12 @@ std::string export_yaml(const RunExport& run) {
 
 std::string export_text(const RunExport& run, ExportFormat format) {
   switch (format) {
-    case ExportFormat::kCsv: return export_csv(run);
-    case ExportFormat::kJson: return export_json(run);
-    case ExportFormat::kYaml: return export_yaml(run);
+    case ExportFormat::kCsv:
+      return export_csv(run);
+    case ExportFormat::kJson:
+      return export_json(run);
+    case ExportFormat::kYaml:
+      return export_yaml(run);
   }
   return export_csv(run);
 }

@@ -16,7 +16,9 @@ constexpr long kMaxCount = std::numeric_limits<long>::max();
 // A margin as written: a finite number, or null for one that nothing monitored (or that is not finite).
 nlohmann::json margin_json(double m) { return std::isfinite(m) ? nlohmann::json(m) : nlohmann::json(nullptr); }
 double margin_from(JsonObjectReader& r, const std::string& key) { return r.null(key) ? kNoMargin : r.number(key); }
-std::size_t count(JsonObjectReader& r, const std::string& key) { return static_cast<std::size_t>(r.integer_in(key, 0, kMaxCount)); }
+std::size_t count(JsonObjectReader& r, const std::string& key) {
+  return static_cast<std::size_t>(r.integer_in(key, 0, kMaxCount));
+}
 
 }  // namespace
 
@@ -44,7 +46,8 @@ FalsifyRunRecord falsify_run_from_json(const nlohmann::json& line, const std::st
     run.z.push_back(z[k].get<double>());
   }
   run.margin = margin_from(r, "margin");
-  if (r.has("between_steps_bound")) run.between_steps_bound = margin_from(r, "between_steps_bound");  // (absent in older outputs)
+  if (r.has("between_steps_bound"))
+    run.between_steps_bound = margin_from(r, "between_steps_bound");  // (absent in older outputs)
   run.violation = r.boolean("violation");
   run.admissible = r.boolean("admissible");
   run.status = r.string("status");
@@ -56,7 +59,9 @@ FalsifyRunRecord falsify_run_from_json(const nlohmann::json& line, const std::st
 
 std::vector<FalsifyRunRecord> read_falsify_runs(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "(file)", "the search's runs, one JSON object per line, as certnav falsify writes them");
+  if (!in)
+    throw InputError(file.string(), "(file)",
+                     "the search's runs, one JSON object per line, as certnav falsify writes them");
   std::vector<FalsifyRunRecord> runs;
   std::string line;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
@@ -64,7 +69,8 @@ std::vector<FalsifyRunRecord> read_falsify_runs(const std::filesystem::path& fil
     const std::string where = fmt::format("{}:{}", file.string(), number);
     FalsifyRunRecord run = falsify_run_from_json(parse_json_text(line, where, DocumentLimits::kMaxLineBytes), where);
     if (run.run != runs.size()) {
-      throw InputError(where, "run", fmt::format("{} (runs numbered in order from 0)", runs.size()), std::to_string(run.run));
+      throw InputError(where, "run", fmt::format("{} (runs numbered in order from 0)", runs.size()),
+                       std::to_string(run.run));
     }
     runs.push_back(std::move(run));
   }
@@ -74,39 +80,40 @@ std::vector<FalsifyRunRecord> read_falsify_runs(const std::filesystem::path& fil
 nlohmann::json to_json(const FalsifyRecord& f) {
   const FalsifyRecord::Space& s = f.space;
   const FalsifyRecord::Worst& w = f.worst;
-  return {{"format", FalsifyRecord::kFormat},
-          {"scene", f.scene},
-          {"method", std::string(to_string(f.method))},
-          {"law", std::string(to_string(f.law))},
-          {"robots", f.robots},
-          {"seed", f.seed},
-          {"objective", f.objective},
-          {"search", f.search},
-          {"budget_runs", f.budget_runs},
-          {"runs", f.runs},
-          {"mode", f.stress ? "stress" : "admissible"},
-          {"stress", {{"lambda_factor", f.stress_lambda_factor}, {"funnel_factor", f.stress_funnel_factor}}},
-          {"space",
-           {{"model", "harmonic"},
-            {"harmonics", s.harmonics},
-            {"omega_rad_s", s.omega_rad_s},
-            {"amplitude", s.amplitude},
-            {"lambda", s.lambda},
-            {"dimension", s.dimension},
-            {"start_radius_m", s.start_radius_m},
-            {"gain_mismatch", s.gain_mismatch}}},
-          {"timeout_s", f.timeout_s ? nlohmann::json(*f.timeout_s) : nlohmann::json(nullptr)},
-          {"violation", f.violation()},
-          {"first_violation_run", f.first_violation_run ? nlohmann::json(*f.first_violation_run) : nlohmann::json(nullptr)},
-          {"worst",
-           {{"run", w.run},
-            {"margin", margin_json(w.margin)},
-            {"between_steps_bound", margin_json(w.between_steps_bound)},
-            {"status", w.status},
-            {"left_workspace", w.left_workspace},
-            {"dir", "worst"}}},
-          {"verdict", f.violation() ? "violation found" : "no violation"},
-          {"wall_time_s", f.wall_time_s}};
+  return {
+      {"format", FalsifyRecord::kFormat},
+      {"scene", f.scene},
+      {"method", std::string(to_string(f.method))},
+      {"law", std::string(to_string(f.law))},
+      {"robots", f.robots},
+      {"seed", f.seed},
+      {"objective", f.objective},
+      {"search", f.search},
+      {"budget_runs", f.budget_runs},
+      {"runs", f.runs},
+      {"mode", f.stress ? "stress" : "admissible"},
+      {"stress", {{"lambda_factor", f.stress_lambda_factor}, {"funnel_factor", f.stress_funnel_factor}}},
+      {"space",
+       {{"model", "harmonic"},
+        {"harmonics", s.harmonics},
+        {"omega_rad_s", s.omega_rad_s},
+        {"amplitude", s.amplitude},
+        {"lambda", s.lambda},
+        {"dimension", s.dimension},
+        {"start_radius_m", s.start_radius_m},
+        {"gain_mismatch", s.gain_mismatch}}},
+      {"timeout_s", f.timeout_s ? nlohmann::json(*f.timeout_s) : nlohmann::json(nullptr)},
+      {"violation", f.violation()},
+      {"first_violation_run", f.first_violation_run ? nlohmann::json(*f.first_violation_run) : nlohmann::json(nullptr)},
+      {"worst",
+       {{"run", w.run},
+        {"margin", margin_json(w.margin)},
+        {"between_steps_bound", margin_json(w.between_steps_bound)},
+        {"status", w.status},
+        {"left_workspace", w.left_workspace},
+        {"dir", "worst"}}},
+      {"verdict", f.violation() ? "violation found" : "no violation"},
+      {"wall_time_s", f.wall_time_s}};
 }
 
 FalsifyRecord falsify_record_from_json(const nlohmann::json& document, const std::string& file) {
@@ -141,7 +148,8 @@ FalsifyRecord falsify_record_from_json(const nlohmann::json& document, const std
   }
   {
     JsonObjectReader space = in.object("space");
-    if (const std::string model = space.string("model"); model != "harmonic") throw InputError(file, "space.model", "\"harmonic\"", model);
+    if (const std::string model = space.string("model"); model != "harmonic")
+      throw InputError(file, "space.model", "\"harmonic\"", model);
     f.space.harmonics = count(space, "harmonics");
     f.space.omega_rad_s = space.number("omega_rad_s");
     f.space.amplitude = space.number("amplitude");
@@ -163,7 +171,8 @@ FalsifyRecord falsify_record_from_json(const nlohmann::json& document, const std
     f.worst.between_steps_bound = margin_from(worst, "between_steps_bound");
     f.worst.status = worst.string("status");
     if (worst.has("left_workspace")) f.worst.left_workspace = count(worst, "left_workspace");
-    if (const std::string dir = worst.string("dir"); dir != "worst") throw InputError(file, "worst.dir", "\"worst\"", dir);
+    if (const std::string dir = worst.string("dir"); dir != "worst")
+      throw InputError(file, "worst.dir", "\"worst\"", dir);
     worst.finish();
   }
   if (const std::string verdict = in.string("verdict"); verdict != (violation ? "violation found" : "no violation")) {
@@ -171,9 +180,11 @@ FalsifyRecord falsify_record_from_json(const nlohmann::json& document, const std
   }
   f.wall_time_s = in.number("wall_time_s");
   in.finish();
-  if (f.worst.run >= f.runs) throw InputError(file, "worst.run", fmt::format("a run below {}", f.runs), std::to_string(f.worst.run));
+  if (f.worst.run >= f.runs)
+    throw InputError(file, "worst.run", fmt::format("a run below {}", f.runs), std::to_string(f.worst.run));
   if (f.first_violation_run && *f.first_violation_run >= f.runs) {
-    throw InputError(file, "first_violation_run", fmt::format("a run below {}", f.runs), std::to_string(*f.first_violation_run));
+    throw InputError(file, "first_violation_run", fmt::format("a run below {}", f.runs),
+                     std::to_string(*f.first_violation_run));
   }
   return f;
 }

@@ -23,7 +23,8 @@ double LyapunovMonitor::integration_tolerance(const std::vector<Vec2>& x, const 
                                               const std::vector<Vec2>& v_ref, bool full) const {
   const std::size_t n = x.size();
   double propagated = 0.0;
-  for (std::size_t i = 0; i < n; ++i) propagated += (v_ref[i].norm() + (velocity[i] - v_ref[i]).norm()) * (atol_ + rtol_ * x[i].norm());
+  for (std::size_t i = 0; i < n; ++i)
+    propagated += (v_ref[i].norm() + (velocity[i] - v_ref[i]).norm()) * (atol_ + rtol_ * x[i].norm());
   if (!full) return 100.0 * propagated;
   std::vector<Vec2> ev(n), unused, hessian_ev;
   for (std::size_t i = 0; i < n; ++i) ev[i] = velocity[i] - v_ref[i];
@@ -36,8 +37,9 @@ double LyapunovMonitor::integration_tolerance(const std::vector<Vec2>& x, const 
   return 100.0 * std::max(propagated, with_hessian);
 }
 
-void LyapunovMonitor::observe(double t, double v, double q, const std::vector<Vec2>& x, const std::vector<Vec2>& velocity,
-                              const std::vector<Vec2>& v_ref, std::vector<MonitorEvent>& events) {
+void LyapunovMonitor::observe(double t, double v, double q, const std::vector<Vec2>& x,
+                              const std::vector<Vec2>& velocity, const std::vector<Vec2>& v_ref,
+                              std::vector<MonitorEvent>& events) {
   double extra = integration_tolerance(x, velocity, v_ref, false);
   if (excess(v_prev_, q_prev_, v, q, extra) > 0.0) extra = integration_tolerance(x, velocity, v_ref, true);
   const double e = excess(v_prev_, q_prev_, v, q, extra);

@@ -6,6 +6,7 @@
 #include "certnav/lib/json_reader.hpp"
 #include "check_inputs.hpp"
 #include "escape_claims.hpp"
+#include "executive_claims.hpp"
 #include "trace_replay.hpp"
 
 #include <fmt/format.h>
@@ -26,7 +27,9 @@ class Checker {
   void add(std::string claim, bool holds, std::string detail, bool checked = true) {
     report_.verdicts.push_back({std::move(claim), holds, std::move(detail), checked});
   }
-  void add_all(const std::vector<ClaimVerdict>& verdicts) { report_.verdicts.insert(report_.verdicts.end(), verdicts.begin(), verdicts.end()); }
+  void add_all(const std::vector<ClaimVerdict>& verdicts) {
+    report_.verdicts.insert(report_.verdicts.end(), verdicts.begin(), verdicts.end());
+  }
   void check_trace_shape(const PreparedScene& prepared);
   void check_replay(const ReplayFindings& f, std::size_t robots);
   void check_status(const PreparedScene& prepared, const ReplayFindings& f);
@@ -44,7 +47,8 @@ class Checker {
   std::vector<MonitorEvent> events_;
 };
 
-// The trace as an object of its own: rows as claimed, time increasing, the scene's starts at rest, phases of the documented set.
+// The trace as an object of its own: rows as claimed, time increasing, the scene's starts at rest, phases of the
+// documented set.
 void Checker::check_trace_shape(const PreparedScene& prepared) {
   const std::size_t rows = summary_.trace.rows;
   add("trace.rows", rows == trace_.t.size(), fmt::format("{} rows, {} claimed", trace_.t.size(), rows));
@@ -57,60 +61,80 @@ void Checker::check_trace_shape(const PreparedScene& prepared) {
   }
   add("trace.start", at_start, "row 0 is every robot at its start in the scene, at rest");
   std::size_t bad = 0;
-  for (const std::string& phase : trace_.phase) bad += phase == trace_columns::kField || phase == trace_columns::kEscape ? 0U : 1U;
+  for (const std::string& phase : trace_.phase)
+    bad += phase == trace_columns::kField || phase == trace_columns::kEscape ? 0U : 1U;
   add("trace.phases", bad == 0 && (trace_.phase.empty() || trace_.phase[0] == trace_columns::kField),
-      bad == 0 ? "every row is field or escape; row 0 is field" : fmt::format("{} rows with a phase that is neither field nor escape", bad));
+      bad == 0 ? "every row is field or escape; row 0 is field"
+               : fmt::format("{} rows with a phase that is neither field nor escape", bad));
 }
 
 void Checker::check_replay(const ReplayFindings& f, std::size_t robots) {
   const MonitorSummary& m = f.monitors;
-  const auto defect = [&](const char* claim, const StepDefect& d, double p90_bound, double max_bound, const char* what) {
+  const auto defect = [&](const char* claim, const StepDefect& d, double p90_bound, double max_bound,
+                          const char* what) {
     add(claim, d.quantile(0.9) <= p90_bound && d.max <= max_bound,
-        fmt::format("{} defect per step in tolerances: median {:.3g}, 90% {:.3g} (bound {:g}), largest {:.3g}{} at row {}", what,
-                    d.quantile(0.5), d.quantile(0.9), p90_bound, d.max,
-                    std::isinf(max_bound) ? std::string() : fmt::format(" (bound {:g})", max_bound), d.row));
+        fmt::format(
+            "{} defect per step in tolerances: median {:.3g}, 90% {:.3g} (bound {:g}), largest {:.3g}{} at row {}",
+            what, d.quantile(0.5), d.quantile(0.9), p90_bound, d.max,
+            std::isinf(max_bound) ? std::string() : fmt::format(" (bound {:g})", max_bound), d.row));
   };
   constexpr double kUnbounded = std::numeric_limits<double>::infinity();
   defect("replay.positions", f.position, DefectBounds::kPositionP90, DefectBounds::kPositionMax, "position (x' = v)");
   defect("replay.field_law", f.velocity_field, DefectBounds::kVelocityFieldP90, kUnbounded, "velocity, field steps,");
-  defect("replay.escape_law", f.velocity_escape, DefectBounds::kVelocityEscapeP90, kUnbounded, "velocity, escape steps,");
-  add("replay.defined", f.undefined_steps == 0, fmt::format("{} steps where the law is undefined (outside a funnel)", f.undefined_steps));
+  defect("replay.escape_law", f.velocity_escape, DefectBounds::kVelocityEscapeP90, kUnbounded,
+         "velocity, escape steps,");
+  add("replay.defined", f.undefined_steps == 0,
+      fmt::format("{} steps where the law is undefined (outside a funnel)", f.undefined_steps));
   add("safety.obstacles", m.min_clearance_obstacle_m > 0.0 && m.min_clearance_obstacle_between_m > 0.0,
-      fmt::format("min exact clearance {:.6g} m at the rows, {:.6g} m proven between them (robot {})", m.min_clearance_obstacle_m,
-                  m.min_clearance_obstacle_between_m, m.min_clearance_obstacle_robot));
+      fmt::format("min exact clearance {:.6g} m at the rows, {:.6g} m proven between them (robot {})",
+                  m.min_clearance_obstacle_m, m.min_clearance_obstacle_between_m, m.min_clearance_obstacle_robot));
   if (robots > 1) {
     add("safety.robots", m.min_clearance_robot_m > 0.0 && m.min_clearance_robot_between_m > 0.0,
-        fmt::format("min clearance {:.6g} m at the rows, {:.6g} m proven between them", m.min_clearance_robot_m, m.min_clearance_robot_between_m));
+        fmt::format("min clearance {:.6g} m at the rows, {:.6g} m proven between them", m.min_clearance_robot_m,
+                    m.min_clearance_robot_between_m));
   }
-  add("safety.steps", m.safety_violations == 0, fmt::format("{} safety findings (clearance, steps longer than the integrator's cap)", m.safety_violations));
-  const bool left_claimed = std::any_of(events_.begin(), events_.end(), [](const MonitorEvent& e) { return e.type == EventType::kLeftWorkspace; });
+  add("safety.steps", m.safety_violations == 0,
+      fmt::format("{} safety findings (clearance, steps longer than the integrator's cap)", m.safety_violations));
+  const bool left_claimed = std::any_of(events_.begin(), events_.end(),
+                                        [](const MonitorEvent& e) { return e.type == EventType::kLeftWorkspace; });
   add("workspace", f.workspace_violations == 0 && !left_claimed,
       f.workspace_violations > 0 ? f.first_workspace_violation
-      : left_claimed             ? std::string("events.jsonl has a left_workspace event, but every disc is inside the workspace at every row")
-                                 : std::string("every disc inside the workspace at every row"));
+      : left_claimed
+          ? std::string("events.jsonl has a left_workspace event, but every disc is inside the workspace at every row")
+          : std::string("every disc inside the workspace at every row"));
   add("barrier_margins", f.min_barrier_margin > 0.0,
-      fmt::format("min d_ij, d_ik {:.6g} over the field rows and phase switches (row {})", f.min_barrier_margin, f.min_barrier_row));
+      fmt::format("min d_ij, d_ik {:.6g} over the field rows and phase switches (row {})", f.min_barrier_margin,
+                  f.min_barrier_row));
   add("lyapunov", m.lyapunov_violations == 0,
-      fmt::format("{} steps where V(t_b) - V(t_a) exceeds the integral of its bound with the actual disturbance (largest excess {:.3g})",
+      fmt::format("{} steps where V(t_b) - V(t_a) exceeds the integral of its bound with the actual disturbance "
+                  "(largest excess {:.3g})",
                   m.lyapunov_violations, m.lyapunov_max_excess));
-  add("disturbance", m.disturbance_violations == 0, fmt::format("{} rows where ||f_i|| > lambda ||v_i||", m.disturbance_violations));
+  add("disturbance", m.disturbance_violations == 0,
+      fmt::format("{} rows where ||f_i|| > lambda ||v_i||", m.disturbance_violations));
   add("funnel", m.funnel_violations == 0,
-      m.min_funnel_margin_m < 1e299 ? fmt::format("min margin rho - |e| {:.6g} m over the escape rows", m.min_funnel_margin_m) : "no escape rows");
+      m.min_funnel_margin_m < 1e299
+          ? fmt::format("min margin rho - |e| {:.6g} m over the escape rows", m.min_funnel_margin_m)
+          : "no escape rows");
   // The run's claims against what the replay found.
   const MonitorSummary& c = summary_.monitors;
   const auto same = [](double a, double b) { return a == b || std::fabs(a - b) <= 1e-12 * (1.0 + std::fabs(b)); };
-  add("summary.min_clearance_obstacle_m", same(c.min_clearance_obstacle_m, m.min_clearance_obstacle_m) &&
-                                              c.min_clearance_obstacle_robot == m.min_clearance_obstacle_robot,
-      fmt::format("claimed {:.17g} (robot {}), recomputed {:.17g} (robot {})", c.min_clearance_obstacle_m, c.min_clearance_obstacle_robot,
-                  m.min_clearance_obstacle_m, m.min_clearance_obstacle_robot));
+  add("summary.min_clearance_obstacle_m",
+      same(c.min_clearance_obstacle_m, m.min_clearance_obstacle_m) &&
+          c.min_clearance_obstacle_robot == m.min_clearance_obstacle_robot,
+      fmt::format("claimed {:.17g} (robot {}), recomputed {:.17g} (robot {})", c.min_clearance_obstacle_m,
+                  c.min_clearance_obstacle_robot, m.min_clearance_obstacle_m, m.min_clearance_obstacle_robot));
   if (robots > 1) {
-    add("summary.min_clearance_robot_m", same(c.min_clearance_robot_m, m.min_clearance_robot_m) && c.min_clearance_robot_pair == m.min_clearance_robot_pair,
-        fmt::format("claimed {:.17g} (robots {}, {}), recomputed {:.17g} (robots {}, {})", c.min_clearance_robot_m, c.min_clearance_robot_pair[0],
-                    c.min_clearance_robot_pair[1], m.min_clearance_robot_m, m.min_clearance_robot_pair[0], m.min_clearance_robot_pair[1]));
+    add("summary.min_clearance_robot_m",
+        same(c.min_clearance_robot_m, m.min_clearance_robot_m) &&
+            c.min_clearance_robot_pair == m.min_clearance_robot_pair,
+        fmt::format("claimed {:.17g} (robots {}, {}), recomputed {:.17g} (robots {}, {})", c.min_clearance_robot_m,
+                    c.min_clearance_robot_pair[0], c.min_clearance_robot_pair[1], m.min_clearance_robot_m,
+                    m.min_clearance_robot_pair[0], m.min_clearance_robot_pair[1]));
   }
   const bool escapes = m.min_funnel_margin_m < 1e299;
   const bool claimed_escapes = c.min_funnel_margin_m < 1e299;
-  add("summary.min_funnel_margin", escapes == claimed_escapes && (!escapes || same(c.min_funnel_margin_m, m.min_funnel_margin_m)),
+  add("summary.min_funnel_margin",
+      escapes == claimed_escapes && (!escapes || same(c.min_funnel_margin_m, m.min_funnel_margin_m)),
       fmt::format("claimed {}, recomputed {}", claimed_escapes ? fmt::format("{:.17g}", c.min_funnel_margin_m) : "none",
                   escapes ? fmt::format("{:.17g}", m.min_funnel_margin_m) : "none"));
   // Claimed violations: the summary's counts, the events, and the replay must all say zero.
@@ -154,20 +178,28 @@ void Checker::check_status(const PreparedScene& prepared, const ReplayFindings& 
   const std::size_t n = prepared.scene.robots.size();
   bool consistent = false;
   switch (*report_.status) {
-    case RunStatus::kSuccess: consistent = arrived == n; break;
-    case RunStatus::kDeadlock: consistent = arrived < n && ended_by(EventType::kDeadlock); break;
+    case RunStatus::kSuccess:
+      consistent = arrived == n;
+      break;
+    case RunStatus::kDeadlock:
+      consistent = arrived < n && ended_by(EventType::kDeadlock);
+      break;
     case RunStatus::kTimeout:
       consistent = arrived < n && (t_last >= prepared.scene.parameters.executive.timeout_s * (1 - 1e-12) ||
                                    ended_by(EventType::kPlanningBudget) || ended_by(EventType::kEscapeCap));
       break;
-    case RunStatus::kUnsafe: consistent = !f.monitors.clean() || f.workspace_violations > 0; break;
+    case RunStatus::kUnsafe:
+      consistent = !f.monitors.clean() || f.workspace_violations > 0;
+      break;
     case RunStatus::kIntegratorFailure:  // (the failed step is not a row: its event is at or after the last row)
-      consistent = std::any_of(events_.begin(), events_.end(), [&](const MonitorEvent& e) { return e.type == EventType::kIntegratorFailure && e.t >= t_last; });
+      consistent = std::any_of(events_.begin(), events_.end(), [&](const MonitorEvent& e) {
+        return e.type == EventType::kIntegratorFailure && e.t >= t_last;
+      });
       break;
   }
   add("status", consistent,
-      fmt::format("'{}' claimed; {} of {} robots within tolerance at the last row (t = {}); {}", text, arrived, n, t_last,
-                  consistent ? "the trace and events bear it out" : "the trace and events do not bear it out"));
+      fmt::format("'{}' claimed; {} of {} robots within tolerance at the last row (t = {}); {}", text, arrived, n,
+                  t_last, consistent ? "the trace and events bear it out" : "the trace and events do not bear it out"));
 }
 
 // The summary's remaining facts against the scene, the rebuilt cover and the trace. (Its wall clocks,
@@ -185,36 +217,45 @@ void Checker::check_summary_facts(const PreparedScene& prepared, const ReplayFin
   const std::vector<RobotOutcome>& robots = summary_.robots;
   for (std::size_t i = 0; i < scene.robots.size(); ++i) {
     const RobotSpec& r = scene.robots[i];
-    const bool same = i < robots.size() && robots[i].radius_m == r.radius_m && robots[i].start == r.start && robots[i].goal == r.goal &&
-                      robots[i].arrived == within_goal_at_end(scene, i);
+    const bool same = i < robots.size() && robots[i].radius_m == r.radius_m && robots[i].start == r.start &&
+                      robots[i].goal == r.goal && robots[i].arrived == within_goal_at_end(scene, i);
     if (!same) robots_wrong += (robots_wrong.empty() ? "" : ", ") + std::to_string(i);
   }
-  if (robots.size() != scene.robots.size()) robots_wrong += fmt::format(" ({} listed for {} robots)", robots.size(), scene.robots.size());
+  if (robots.size() != scene.robots.size())
+    robots_wrong += fmt::format(" ({} listed for {} robots)", robots.size(), scene.robots.size());
   add("summary.robots", robots_wrong.empty(),
-      robots_wrong.empty() ? "every robot's radius, start and goal as the scene has them; arrived exactly where the last row is within tolerance"
+      robots_wrong.empty() ? "every robot's radius, start and goal as the scene has them; arrived exactly where the "
+                             "last row is within tolerance"
                            : "differs for robots " + robots_wrong);
   const bool certified = prepared.cover_certificate.coverage_certified;
   const std::optional<DiscCoverRecord>& cover = summary_.disc_cover;
   add("summary.disc_cover",
-      cover && cover->coverage_certified == certified && cover->hausdorff_bound_m == prepared.cover_certificate.hausdorff_bound_m &&
+      cover && cover->coverage_certified == certified &&
+          cover->hausdorff_bound_m == prepared.cover_certificate.hausdorff_bound_m &&
           cover->epsilon_m == prepared.cover.epsilon_m,
       fmt::format("claimed {}, recomputed coverage {}, bound {:.17g} m, epsilon {} m",
                   cover ? fmt::format("coverage {}, bound {:.17g} m, epsilon {} m",
-                                      !cover->coverage_certified ? "none" : *cover->coverage_certified ? "certified" : "failed",
+                                      !cover->coverage_certified   ? "none"
+                                      : *cover->coverage_certified ? "certified"
+                                                                   : "failed",
                                       cover->hausdorff_bound_m.value_or(std::nan("")), cover->epsilon_m)
                         : std::string("no disc cover"),
-                  certified ? "certified" : "failed", prepared.cover_certificate.hausdorff_bound_m, prepared.cover.epsilon_m));
+                  certified ? "certified" : "failed", prepared.cover_certificate.hausdorff_bound_m,
+                  prepared.cover.epsilon_m));
   add("summary.parameters", parameters_to_json(summary_.parameters) == parameters_to_json(scene.parameters),
       "every parameter as scene.resolved.json resolves it");
   add("summary.warnings", summary_.warnings == prepared.world.warnings,
-      fmt::format("{} warnings claimed, {} when the world is built again", summary_.warnings.size(), prepared.world.warnings.size()));
-  add("summary.scene", summary_.scene == scene.name, fmt::format("claimed '{}', the resolved scene's name '{}'", summary_.scene, scene.name));
+      fmt::format("{} warnings claimed, {} when the world is built again", summary_.warnings.size(),
+                  prepared.world.warnings.size()));
+  add("summary.scene", summary_.scene == scene.name,
+      fmt::format("claimed '{}', the resolved scene's name '{}'", summary_.scene, scene.name));
   // (The run integrates the bound over its dense output, the check over the rows: the two excesses
   // differ in their last digits, but they must agree on whether V ever exceeded its bound.)
   const double excess = summary_.monitors.lyapunov_max_excess;
   add("summary.lyapunov_max_excess", (excess > 0.0) == (f.monitors.lyapunov_max_excess > 0.0),
-      fmt::format("claimed {:.6g}, recomputed {:.6g}: {}", excess, f.monitors.lyapunov_max_excess,
-                  f.monitors.lyapunov_max_excess > 0.0 ? "V exceeds its bound somewhere" : "V never exceeds its bound"));
+      fmt::format(
+          "claimed {:.6g}, recomputed {:.6g}: {}", excess, f.monitors.lyapunov_max_excess,
+          f.monitors.lyapunov_max_excess > 0.0 ? "V exceeds its bound somewhere" : "V never exceeds its bound"));
   // The run's own between-step bounds (from its dense output) are not the check's (a Hermite
   // interpolant of the rows, safety.* above): they must be positive and no larger than the row minima.
   // (A run that ended at its first row has no step: the run writes its "none yet" 1e300 there.)
@@ -229,12 +270,18 @@ void Checker::check_summary_facts(const PreparedScene& prepared, const ReplayFin
 }
 
 RunCheckReport Checker::run() {
-  summary_ = read_run_summary(dir_);
   InputClaims inputs = check_inputs(dir_, options_);
   add_all(inputs.verdicts);
+  // Nothing else is read from a directory that holds what a run does not write (a link out of it, a FIFO).
+  const auto entries = std::find_if(report_.verdicts.begin(), report_.verdicts.end(),
+                                    [](const ClaimVerdict& v) { return v.claim == "run_directory"; });
+  if (entries != report_.verdicts.end() && !entries->holds) return report_;
+  summary_ = read_run_summary(dir_);
   Scene scene = load_resolved_scene(dir_);
-  if (scene.map && inputs.moved.contains(scene.map->yaml_path)) scene.map->yaml_path = inputs.moved.at(scene.map->yaml_path);
+  if (scene.map && inputs.moved.contains(scene.map->yaml_path))
+    scene.map->yaml_path = inputs.moved.at(scene.map->yaml_path);
   report_.verdicts.push_back(check_resolved_scene(inputs, scene));
+  report_.scene = describe_scene(inputs, scene, options_);
   std::shared_ptr<const PreparedScene> prepared;
   try {
     prepared = std::make_shared<const PreparedScene>(prepare_scene(scene));
@@ -244,25 +291,32 @@ RunCheckReport Checker::run() {
   }
   report_.prepared = prepared;
   add("scene.disc_cover", summary_.disc_cover && summary_.disc_cover->disc_count == prepared->cover.discs.size(),
-      fmt::format("rebuilt and certified: {} discs, error bound {:.3g} m", prepared->cover.discs.size(), prepared->cover_certificate.hausdorff_bound_m));
+      fmt::format("rebuilt and certified: {} discs, error bound {:.3g} m", prepared->cover.discs.size(),
+                  prepared->cover_certificate.hausdorff_bound_m));
   const Method method = summary_.method;
   const ControlLaw law = inputs.manifest ? inputs.manifest->invocation.law : ControlLaw::kCorrected;
-  const bool invocation =
-      !inputs.manifest || (inputs.manifest->invocation.method == method && inputs.manifest->invocation.seed == summary_.seed &&
-                           summary_.planner == inputs.manifest->invocation.planner_that_ran());
+  const bool invocation = !inputs.manifest || (inputs.manifest->invocation.method == method &&
+                                               inputs.manifest->invocation.seed == summary_.seed &&
+                                               summary_.planner == inputs.manifest->invocation.planner_that_ran());
   add("invocation", invocation, "method, planner and seed as the manifest has them");
   if (!invocation) return report_;
   Funnel funnel;
   if (method != Method::kField) {
     funnel = choose_funnel(prepared->scene, prepared->cover);
-    add("funnel.size", summary_.funnel && summary_.funnel->tau_m == funnel.tau_m && summary_.funnel->rho_m == funnel.rho_m,
-        fmt::format("tau = {:.6g} m, rho = {:.6g} m recomputed from the scene (DESIGN 1.4)", funnel.tau_m, funnel.rho_m));
+    add("funnel.size",
+        summary_.funnel && summary_.funnel->tau_m == funnel.tau_m && summary_.funnel->rho_m == funnel.rho_m,
+        fmt::format("tau = {:.6g} m, rho = {:.6g} m recomputed from the scene (DESIGN 1.4)", funnel.tau_m,
+                    funnel.rho_m));
   } else {
-    add("funnel.size", !summary_.funnel && !summary_.planner_calls, "the field alone claims no funnel and no planner call");
+    add("funnel.size", !summary_.funnel && !summary_.planner_calls,
+        "the field alone claims no funnel and no planner call");
   }
   const std::filesystem::path trace_file = run_files::trace_in(dir_);
   if (!std::filesystem::exists(trace_file)) {
-    add("trace", false, "no trace in the directory: the trace, the escapes, the replay and the status are not checked (check --rerun regenerates it)", false);
+    add("trace", false,
+        "no trace in the directory: the trace, the escapes, the replay and the status are not checked (check --rerun "
+        "regenerates it)",
+        false);
     return report_;
   }
   trace_ = read_trace(trace_file, prepared->scene.robots.size());
@@ -270,10 +324,10 @@ RunCheckReport Checker::run() {
   check_trace_shape(*prepared);
   const EscapeClaims escapes = check_escapes(dir_, summary_, *prepared, funnel, trace_, events_);
   add_all(escapes.verdicts);
-  ReplayFindings findings = replay_trace(*prepared, funnel, law,
-                                               summary_.seed, trace_, escapes.escapes);
+  ReplayFindings findings = replay_trace(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes);
   check_replay(findings, prepared->scene.robots.size());
   check_status(*prepared, findings);
+  add_all(check_executive(prepared->scene, summary_, trace_, events_));
   check_summary_facts(*prepared, findings);
   report_.lyapunov = std::move(findings.lyapunov);
   report_.trace = std::make_shared<const RunTrace>(std::move(trace_));
@@ -286,6 +340,8 @@ bool RunCheckReport::all_hold() const {
   return std::all_of(verdicts.begin(), verdicts.end(), [](const ClaimVerdict& v) { return v.holds && v.checked; });
 }
 
-RunCheckReport check_run(const std::filesystem::path& dir, const CheckOptions& options) { return Checker(dir, options).run(); }
+RunCheckReport check_run(const std::filesystem::path& dir, const CheckOptions& options) {
+  return Checker(dir, options).run();
+}
 
 }  // namespace certnav

@@ -56,21 +56,30 @@ constexpr Named<EventType> kEventNames[] = {
 }  // namespace
 
 std::string_view to_string(RunStatus status) { return name_in<RunStatus>(kStatusNames, status); }
-std::optional<RunStatus> run_status_from_string(std::string_view text) { return value_in<RunStatus>(kStatusNames, text); }
+std::optional<RunStatus> run_status_from_string(std::string_view text) {
+  return value_in<RunStatus>(kStatusNames, text);
+}
 std::span<const Named<Method>> method_names() { return kMethodNames; }
 std::string_view to_string(Method method) { return name_in<Method>(kMethodNames, method); }
 std::optional<Method> method_from_string(std::string_view text) { return value_in<Method>(kMethodNames, text); }
 std::span<const Named<PlannerChoice>> planner_choice_names() { return kPlannerNames; }
 std::string_view to_string(PlannerChoice planner) { return name_in<PlannerChoice>(kPlannerNames, planner); }
-std::optional<PlannerChoice> planner_choice_from_string(std::string_view text) { return value_in<PlannerChoice>(kPlannerNames, text); }
+std::optional<PlannerChoice> planner_choice_from_string(std::string_view text) {
+  return value_in<PlannerChoice>(kPlannerNames, text);
+}
 std::string_view to_string(EventType type) { return name_in<EventType>(kEventNames, type); }
-std::optional<EventType> event_type_from_string(std::string_view text) { return value_in<EventType>(kEventNames, text); }
+std::optional<EventType> event_type_from_string(std::string_view text) {
+  return value_in<EventType>(kEventNames, text);
+}
 
 std::optional<PlannerChoice> default_planner(Method method) {
   switch (method) {
-    case Method::kField: return std::nullopt;
-    case Method::kHybrid: return PlannerChoice::kPortfolio;
-    case Method::kCentralized: return PlannerChoice::kEst;
+    case Method::kField:
+      return std::nullopt;
+    case Method::kHybrid:
+      return PlannerChoice::kPortfolio;
+    case Method::kCentralized:
+      return PlannerChoice::kEst;
   }
   return std::nullopt;
 }
@@ -85,7 +94,11 @@ bool is_safety_event(EventType type) {
 }
 
 nlohmann::json event_to_json(const MonitorEvent& e) {
-  return {{"t", e.t}, {"type", std::string(to_string(e.type))}, {"robots", e.robots}, {"size", e.size}, {"detail", e.detail}};
+  return {{"t", e.t},
+          {"type", std::string(to_string(e.type))},
+          {"robots", e.robots},
+          {"size", e.size},
+          {"detail", e.detail}};
 }
 
 bool has_event(const std::vector<MonitorEvent>& events, EventType type, double t) {
@@ -101,11 +114,14 @@ std::vector<MonitorEvent> read_events(const std::filesystem::path& file) {
   while (std::getline(in, line)) {
     ++line_number;
     const std::string where = fmt::format("line {}", line_number);
-    const nlohmann::json j = parse_json_text(line, fmt::format("{}:{}", file.string(), line_number), DocumentLimits::kMaxLineBytes);
+    const nlohmann::json j =
+        parse_json_text(line, fmt::format("{}:{}", file.string(), line_number), DocumentLimits::kMaxLineBytes);
     const auto type = j.is_object() && j.contains("type") && j["type"].is_string()
                           ? event_type_from_string(j["type"].get<std::string>())
                           : std::nullopt;
-    if (!type) throw InputError(file.string(), where + ": type", "one of the event types of DESIGN §5 (arrival, deadlock, unsafe, ...)");
+    if (!type)
+      throw InputError(file.string(), where + ": type",
+                       "one of the event types of DESIGN §5 (arrival, deadlock, unsafe, ...)");
     MonitorEvent e;
     e.type = *type;
     try {
@@ -116,7 +132,8 @@ std::vector<MonitorEvent> read_events(const std::filesystem::path& file) {
       e.size = number("size");
       e.detail = j.at("detail").get<std::string>();
     } catch (const nlohmann::json::exception&) {
-      throw InputError(file.string(), where, "an event with t (number), robots (integers), size (number) and detail (text)");
+      throw InputError(file.string(), where,
+                       "an event with t (number), robots (integers), size (number) and detail (text)");
     }
     events.push_back(std::move(e));
   }
@@ -138,7 +155,8 @@ nlohmann::json resolved_scene_json(const Scene& scene) {
 
 nlohmann::json manifest_to_json(const RunManifest& m) {
   nlohmann::json inputs = nlohmann::json::array();
-  for (const RunManifest::Input& in : m.inputs) inputs.push_back({{"role", in.role}, {"path", in.path}, {"sha256", in.sha256}});
+  for (const RunManifest::Input& in : m.inputs)
+    inputs.push_back({{"role", in.role}, {"path", in.path}, {"sha256", in.sha256}});
   nlohmann::json outputs = nlohmann::json::object();
   for (const auto& [file, digest] : m.outputs) outputs[file] = digest;
   const auto optional = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
@@ -159,13 +177,15 @@ nlohmann::json manifest_to_json(const RunManifest& m) {
 RunManifest manifest_from_json(const nlohmann::json& j, const std::string& file) {
   RunManifest m;
   const auto field = [&](const nlohmann::json& parent, const char* key, const char* where) -> const nlohmann::json& {
-    if (!parent.is_object() || !parent.contains(key)) throw InputError(file, std::string(where) + key, "present (certnav-manifest/1)");
+    if (!parent.is_object() || !parent.contains(key))
+      throw InputError(file, std::string(where) + key, "present (certnav-manifest/1)");
     return parent[key];
   };
   try {
     m.certnav_version = field(j, "certnav", "").get<std::string>();
     for (const auto& in : field(j, "inputs", "").get<std::vector<nlohmann::json>>()) {
-      m.inputs.push_back({field(in, "role", "inputs[].").get<std::string>(), field(in, "path", "inputs[].").get<std::string>(),
+      m.inputs.push_back({field(in, "role", "inputs[].").get<std::string>(),
+                          field(in, "path", "inputs[].").get<std::string>(),
                           field(in, "sha256", "inputs[].").get<std::string>()});
     }
     const nlohmann::json& call = field(j, "invocation", "");
@@ -178,7 +198,9 @@ RunManifest manifest_from_json(const nlohmann::json& j, const std::string& file)
     run.law = *law;
     if (const std::string planner = field(call, "planner", "invocation.").get<std::string>(); !planner.empty()) {
       run.planner = planner_choice_from_string(planner);
-      if (!run.planner) throw InputError(file, "invocation.planner", alternatives_in(planner_choice_names()) + " (or \"\": none)", planner);
+      if (!run.planner)
+        throw InputError(file, "invocation.planner", alternatives_in(planner_choice_names()) + " (or \"\": none)",
+                         planner);
     }
     run.seed = field(call, "seed", "invocation.").get<std::uint64_t>();
     run.robots = field(call, "robots", "invocation.").get<std::size_t>();
@@ -188,7 +210,8 @@ RunManifest manifest_from_json(const nlohmann::json& j, const std::string& file)
     };
     run.timeout_s = optional("timeout_s");
     run.planning_budget_s = optional("planning_budget_s");
-    for (const auto& [name, digest] : field(j, "outputs", "").items()) m.outputs.emplace_back(name, digest.get<std::string>());
+    for (const auto& [name, digest] : field(j, "outputs", "").items())
+      m.outputs.emplace_back(name, digest.get<std::string>());
   } catch (const nlohmann::json::exception& e) {
     throw InputError(file, "(manifest)", "certnav-manifest/1 fields of the documented types", e.what());
   }
@@ -199,7 +222,8 @@ namespace run_files {
 std::string certificate(std::size_t index) { return fmt::format("certificates/escape-{:03d}.json", index); }
 
 std::filesystem::path trace_in(const std::filesystem::path& dir) {
-  return !std::filesystem::exists(dir / kTrace) && std::filesystem::exists(dir / kPlainTrace) ? dir / kPlainTrace : dir / kTrace;
+  return !std::filesystem::exists(dir / kTrace) && std::filesystem::exists(dir / kPlainTrace) ? dir / kPlainTrace
+                                                                                              : dir / kTrace;
 }
 
 bool is_run_file(const std::string& name) {
@@ -207,9 +231,17 @@ bool is_run_file(const std::string& name) {
   static const std::regex temporary(R"(((?:certificates/)?)\.(.+)\.tmp-[0-9]+)");
   std::smatch m;
   if (std::regex_match(name, m, temporary)) return is_run_file(m[1].str() + m[2].str());
+  return is_output_name(name);
+}
+
+bool is_output_name(const std::string& name) {
   for (const char* file : {kManifest, kSummary, kTrace, kPlainTrace, kEvents, kResolvedScene}) {
     if (name == file) return true;
   }
+  return is_certificate(name);
+}
+
+bool is_certificate(const std::string& name) {
   static const std::regex certificate_file(R"(certificates/escape-[0-9]{3,}\.json)");
   return std::regex_match(name, certificate_file);
 }

@@ -22,7 +22,9 @@ double number_or_null(JsonObjectReader& r, const std::string& key, double if_nul
 
 nlohmann::json none_as_null(double value) { return value < 1e299 ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
-long count(JsonObjectReader& r, const std::string& key) { return r.integer_in(key, 0, std::numeric_limits<long>::max()); }
+long count(JsonObjectReader& r, const std::string& key) {
+  return r.integer_in(key, 0, std::numeric_limits<long>::max());
+}
 
 std::vector<std::string> strings(JsonObjectReader& r, const std::string& key) {
   const nlohmann::json& a = r.array(key);
@@ -38,7 +40,8 @@ std::vector<int> robot_indices(JsonObjectReader& r, const std::string& key) {
   const nlohmann::json& a = r.array(key);
   std::vector<int> out;
   for (std::size_t k = 0; k < a.size(); ++k) {
-    if (!a[k].is_number_integer() || a[k].get<long long>() < -1 || a[k].get<long long>() > std::numeric_limits<int>::max()) {
+    if (!a[k].is_number_integer() || a[k].get<long long>() < -1 ||
+        a[k].get<long long>() > std::numeric_limits<int>::max()) {
       throw InputError(r.file(), r.element_path(key, k), "a robot index", a[k].dump());
     }
     out.push_back(a[k].get<int>());
@@ -46,8 +49,18 @@ std::vector<int> robot_indices(JsonObjectReader& r, const std::string& key) {
   return out;
 }
 
+// A certificate's name: a file of the run's certificates/ folder, never a path that leaves the directory.
+std::string certificate_name(JsonObjectReader& r, const std::string& key) {
+  const std::string name = r.string(key);
+  if (!run_files::is_certificate(name)) throw InputError(r.file(), r.field(key), "a certificate of the run, certificates/escape-NNN.json", name);
+  return name;
+}
+
 nlohmann::json robot_to_json(const RobotOutcome& r) {
-  return {{"radius_m", r.radius_m}, {"start", {r.start.x(), r.start.y()}}, {"goal", {r.goal.x(), r.goal.y()}}, {"arrived", r.arrived}};
+  return {{"radius_m", r.radius_m},
+          {"start", {r.start.x(), r.start.y()}},
+          {"goal", {r.goal.x(), r.goal.y()}},
+          {"arrived", r.arrived}};
 }
 
 RobotOutcome robot_from(JsonObjectReader r) {
@@ -79,7 +92,7 @@ PlannerCallRecord call_from(JsonObjectReader r) {
   c.time_limit_s = r.number("time_limit_s");
   c.planning_time_s = r.number("planning_time_s");
   c.status = r.string("status");
-  if (!r.null("certificate")) c.certificate = r.string("certificate");
+  if (!r.null("certificate")) c.certificate = certificate_name(r, "certificate");
   c.executed = r.boolean("executed");
   if (r.has("planner")) c.planner = r.string("planner");
   r.finish();
@@ -117,7 +130,8 @@ DiscCoverRecord cover_from(JsonObjectReader r) {
   c.epsilon_m = r.number("epsilon_m");
   if (r.has("coverage")) {
     const std::string coverage = r.string("coverage");
-    if (coverage != "certified" && coverage != "failed") throw InputError(r.file(), r.field("coverage"), "\"certified\" or \"failed\"", coverage);
+    if (coverage != "certified" && coverage != "failed")
+      throw InputError(r.file(), r.field("coverage"), "\"certified\" or \"failed\"", coverage);
     c.coverage_certified = coverage == "certified";
     c.hausdorff_bound_m = r.number("hausdorff_bound_m");
   }
@@ -145,7 +159,8 @@ MonitorSummary monitors_from(JsonObjectReader& r) {
   namespace f = summary_fields;
   MonitorSummary m;
   m.min_clearance_obstacle_m = number_or_null(r, f::kMinClearanceObstacle);
-  m.min_clearance_obstacle_robot = static_cast<int>(r.integer_in(f::kMinClearanceObstacleRobot, -1, std::numeric_limits<int>::max()));
+  m.min_clearance_obstacle_robot =
+      static_cast<int>(r.integer_in(f::kMinClearanceObstacleRobot, -1, std::numeric_limits<int>::max()));
   m.min_clearance_robot_m = number_or_null(r, f::kMinClearanceRobot, kNone);
   const std::vector<int> pair = robot_indices(r, f::kMinClearanceRobotPair);
   if (pair.size() != 2) throw InputError(r.file(), r.field(f::kMinClearanceRobotPair), "two robot indices [i, j]");
@@ -229,7 +244,8 @@ RunSummary run_summary_from_json(const nlohmann::json& document, const std::stri
   r.scene = s.string(f::kScene);
   const std::string status = s.string(f::kStatus);
   const auto parsed_status = run_status_from_string(status);
-  if (!parsed_status) throw InputError(file, f::kStatus, "success, deadlock, timeout, unsafe or integrator_failure", status);
+  if (!parsed_status)
+    throw InputError(file, f::kStatus, "success, deadlock, timeout, unsafe or integrator_failure", status);
   r.status = *parsed_status;
   const std::string method = s.string(f::kMethod);
   const auto parsed_method = method_from_string(method);
@@ -242,7 +258,8 @@ RunSummary run_summary_from_json(const nlohmann::json& document, const std::stri
   }
   r.seed = s.unsigned_integer(f::kSeed);
   const nlohmann::json& robots = s.array(f::kRobots);
-  for (std::size_t k = 0; k < robots.size(); ++k) r.robots.push_back(robot_from(JsonObjectReader(robots[k], file, s.element_path(f::kRobots, k))));
+  for (std::size_t k = 0; k < robots.size(); ++k)
+    r.robots.push_back(robot_from(JsonObjectReader(robots[k], file, s.element_path(f::kRobots, k))));
   r.sim_time_s = number_or_null(s, f::kSimTime);
   r.wall_time_s = s.number(f::kWallTime);
   r.integration_wall_time_s = s.number(f::kIntegrationWallTime);
@@ -251,6 +268,11 @@ RunSummary run_summary_from_json(const nlohmann::json& document, const std::stri
   r.escapes = count(s, f::kEscapes);
   r.monitors = monitors_from(s);
   r.certificates = strings(s, f::kCertificates);
+  for (std::size_t k = 0; k < r.certificates.size(); ++k) {
+    if (!run_files::is_certificate(r.certificates[k])) {
+      throw InputError(file, s.element_path(f::kCertificates, k), "a certificate of the run, certificates/escape-NNN.json", r.certificates[k]);
+    }
+  }
   if (s.has(f::kRho) || s.has(f::kTau)) r.funnel = FunnelRecord{s.number(f::kRho), s.number(f::kTau)};
   if (s.has(f::kPlannerCalls)) {
     const nlohmann::json& calls = s.array(f::kPlannerCalls);
@@ -272,7 +294,8 @@ RunSummary run_summary_from_json(const nlohmann::json& document, const std::stri
     const nlohmann::json& versions = s.value(f::kVersions);
     if (!versions.is_object()) throw InputError(file, f::kVersions, "an object of library versions", versions.dump());
     for (const auto& [name, version] : versions.items()) {
-      if (!version.is_string()) throw InputError(file, std::string(f::kVersions) + "." + name, "a version string", version.dump());
+      if (!version.is_string())
+        throw InputError(file, std::string(f::kVersions) + "." + name, "a version string", version.dump());
     }
     r.versions = versions;
   }
@@ -314,8 +337,10 @@ std::span<const SummaryKey> summary_keys() {
       {"min_clearance_obstacle_robot", R::kClaim, "summary.min_clearance_obstacle_m"},
       {"min_clearance_robot_m", R::kClaim, "summary.min_clearance_robot_m"},
       {"min_clearance_robot_pair", R::kClaim, "summary.min_clearance_robot_m"},
-      {"min_clearance_obstacle_between_steps_m", R::kClaim, "summary.between_steps"},
-      {"min_clearance_robot_between_steps_m", R::kClaim, "summary.between_steps"},
+      // (the run's own bounds along its integrator's polynomial, which the check does not have: it proves its
+      // own along the rows' interpolant, safety.*, and holds the run's only to positive and at most the rows')
+      {"min_clearance_obstacle_between_steps_m", R::kMeasurement, ""},
+      {"min_clearance_robot_between_steps_m", R::kMeasurement, ""},
       {"lyapunov_violations", R::kClaim, "summary.lyapunov_violations"},
       {"lyapunov_max_excess", R::kClaim, "summary.lyapunov_max_excess"},
       {"safety_violations", R::kClaim, "summary.safety_violations"},

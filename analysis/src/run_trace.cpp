@@ -18,7 +18,8 @@ RunTrace read_trace(const std::filesystem::path& path, std::size_t robots) {
   std::string line;
   const std::string expected = trace_columns::header(robots);
   if (in.next(line, expected.size()) != LineReader::Next::kLine || line != expected) {
-    throw InputError(path.string(), "(header)", "'" + expected.substr(0, 40) + "...' for " + std::to_string(robots) + " robots");
+    throw InputError(path.string(), "(header)",
+                     "'" + expected.substr(0, 40) + "...' for " + std::to_string(robots) + " robots");
   }
   RunTrace trace;
   std::size_t row = 0;
@@ -28,15 +29,16 @@ RunTrace read_trace(const std::filesystem::path& path, std::size_t robots) {
   for (LineReader::Next next; (next = in.next(line, max_line)) != LineReader::Next::kEnd;) {
     ++row;
     if (next == LineReader::Next::kTooLong) {
-      throw InputError(path.string(), fmt::format("row {}", row), fmt::format("at most {} characters for {} robots", max_line, robots),
-                       "a longer row");
+      throw InputError(path.string(), fmt::format("row {}", row),
+                       fmt::format("at most {} characters for {} robots", max_line, robots), "a longer row");
     }
     std::stringstream ss(line);
     std::string cell;
     cells.clear();
     while (std::getline(ss, cell, ',')) cells.push_back(cell);
     if (cells.size() != 2 + 4 * robots) {
-      throw InputError(path.string(), fmt::format("row {}", row), fmt::format("{} columns", 2 + 4 * robots), std::to_string(cells.size()));
+      throw InputError(path.string(), fmt::format("row {}", row), fmt::format("{} columns", 2 + 4 * robots),
+                       std::to_string(cells.size()));
     }
     const auto number = [&](const std::string& text) {
       char* end = nullptr;

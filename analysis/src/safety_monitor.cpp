@@ -6,7 +6,11 @@
 namespace certnav {
 
 SafetyMonitor::SafetyMonitor(const ObstacleGeometry& geometry, std::vector<double> radii)
-    : geometry_(geometry), radii_(std::move(radii)), cache_(geometry, radii_.size()), reach_(radii_.size()), derivatives_(radii_.size()) {}
+    : geometry_(geometry),
+      radii_(std::move(radii)),
+      cache_(geometry, radii_.size()),
+      reach_(radii_.size()),
+      derivatives_(radii_.size()) {}
 
 void SafetyMonitor::record(const ClearanceSnapshot& c, double t, std::vector<MonitorEvent>& events) {
   const double obstacle = c.min_obstacle();
@@ -20,7 +24,8 @@ void SafetyMonitor::record(const ClearanceSnapshot& c, double t, std::vector<Mon
   }
   if (!(obstacle > 0.0)) {
     ++violations_;
-    events.push_back({t, EventType::kUnsafe, {c.min_obstacle_robot()}, obstacle, "robot disc meets the exact obstacles"});
+    events.push_back(
+        {t, EventType::kUnsafe, {c.min_obstacle_robot()}, obstacle, "robot disc meets the exact obstacles"});
   }
   if (radii_.size() > 1 && !(c.robot_m > 0.0)) {
     ++violations_;
@@ -44,22 +49,30 @@ void SafetyMonitor::at_step(double t_before, double t, const std::vector<Vec2>& 
   const double h = t - t_before;
   if (h > last_step * (1.0 + 1e-9) + 1e-12 * (1.0 + std::fabs(t))) {
     ++violations_;
-    events.push_back({t, EventType::kUnsafeBetweenSteps, {}, h - last_step, "interval spans more than one integrator step"});
+    events.push_back(
+        {t, EventType::kUnsafeBetweenSteps, {}, h - last_step, "interval spans more than one integrator step"});
   }
 }
 
-void SafetyMonitor::between_steps(double t_before, double t, const StepPolynomial& polynomial, std::vector<MonitorEvent>& events) {
+void SafetyMonitor::between_steps(double t_before, double t, const StepPolynomial& polynomial,
+                                  std::vector<MonitorEvent>& events) {
   const BetweenSteps between = prove_between(t_before, t, clear_prev_, clear_now_, x_prev_, x_now_, polynomial, 10);
   min_obstacle_between_m_ = std::min(min_obstacle_between_m_, between.obstacle_m);
   min_robot_between_m_ = std::min(min_robot_between_m_, between.robot_m);
   if (!(between.obstacle_m > 0.0)) {
     ++violations_;
-    events.push_back({t, EventType::kUnsafeBetweenSteps, {between.obstacle_robot}, between.obstacle_m,
+    events.push_back({t,
+                      EventType::kUnsafeBetweenSteps,
+                      {between.obstacle_robot},
+                      between.obstacle_m,
                       "obstacle clearance not proven between steps"});
   }
   if (radii_.size() > 1 && !(between.robot_m > 0.0)) {
     ++violations_;
-    events.push_back({t, EventType::kUnsafeBetweenSteps, {between.robot_a, between.robot_b}, between.robot_m,
+    events.push_back({t,
+                      EventType::kUnsafeBetweenSteps,
+                      {between.robot_a, between.robot_b},
+                      between.robot_m,
                       "robot clearance not proven between steps"});
   }
 }
@@ -71,9 +84,9 @@ void SafetyMonitor::margin_reached_zero(double t, int robot, std::vector<Monitor
 
 // Lower bounds over [ta, tb] from the ends and the polynomial's reach (its derivatives at tb); where
 // that is inconclusive, bisect on the same polynomial (exact clearances at the midpoint) up to `depth` times.
-BetweenSteps SafetyMonitor::prove_between(double ta, double tb, const ClearanceSnapshot& ca, const ClearanceSnapshot& cb,
-                                          const std::vector<Vec2>& xa, const std::vector<Vec2>& xb,
-                                          const StepPolynomial& polynomial, int depth) {
+BetweenSteps SafetyMonitor::prove_between(double ta, double tb, const ClearanceSnapshot& ca,
+                                          const ClearanceSnapshot& cb, const std::vector<Vec2>& xa,
+                                          const std::vector<Vec2>& xb, const StepPolynomial& polynomial, int depth) {
   const std::size_t n = radii_.size();
   const int order = polynomial.order();
   for (auto& d : derivatives_) d.assign(static_cast<std::size_t>(order), Vec2::Zero());

@@ -15,7 +15,8 @@ namespace {
 std::vector<double> state_of(const RunTrace& trace, std::size_t k) {
   std::vector<double> y;
   y.reserve(4 * trace.x[k].size());
-  for (std::size_t i = 0; i < trace.x[k].size(); ++i) y.insert(y.end(), {trace.x[k][i].x(), trace.x[k][i].y(), trace.v[k][i].x(), trace.v[k][i].y()});
+  for (std::size_t i = 0; i < trace.x[k].size(); ++i)
+    y.insert(y.end(), {trace.x[k][i].x(), trace.x[k][i].y(), trace.v[k][i].x(), trace.v[k][i].y()});
   return y;
 }
 
@@ -23,13 +24,13 @@ std::vector<double> state_of(const RunTrace& trace, std::size_t k) {
 // polynomial: p(τ) = x_b + v_b τ + c₂τ² + c₃τ³ with τ = t − t_b, matching x and v at both rows.
 class HermitePositions final : public StepPolynomial {
  public:
-  HermitePositions(double ta, double tb, const std::vector<Vec2>& xa, const std::vector<Vec2>& va, const std::vector<Vec2>& xb,
-                   const std::vector<Vec2>& vb)
+  HermitePositions(double ta, double tb, const std::vector<Vec2>& xa, const std::vector<Vec2>& va,
+                   const std::vector<Vec2>& xb, const std::vector<Vec2>& vb)
       : tb_(tb), xb_(xb), vb_(vb), c2_(xa.size()), c3_(xa.size()) {
     const double h = tb - ta;
     for (std::size_t i = 0; i < xa.size(); ++i) {
       const Vec2 d = xa[i] - xb[i] + vb[i] * h;  // c₂h² − c₃h³
-      const Vec2 e = va[i] - vb[i];               // −2c₂h + 3c₃h²
+      const Vec2 e = va[i] - vb[i];              // −2c₂h + 3c₃h²
       c3_[i] = (e + 2.0 * d / h) / (h * h);
       c2_[i] = d / (h * h) + c3_[i] * h;
     }
@@ -40,11 +41,20 @@ class HermitePositions final : public StepPolynomial {
     out.resize(xb_.size());
     for (std::size_t i = 0; i < xb_.size(); ++i) {
       switch (k) {
-        case 0: out[i] = xb_[i] + s * (vb_[i] + s * (c2_[i] + s * c3_[i])); break;
-        case 1: out[i] = vb_[i] + s * (2.0 * c2_[i] + 3.0 * s * c3_[i]); break;
-        case 2: out[i] = 2.0 * c2_[i] + 6.0 * s * c3_[i]; break;
-        case 3: out[i] = 6.0 * c3_[i]; break;
-        default: out[i] = Vec2::Zero();
+        case 0:
+          out[i] = xb_[i] + s * (vb_[i] + s * (c2_[i] + s * c3_[i]));
+          break;
+        case 1:
+          out[i] = vb_[i] + s * (2.0 * c2_[i] + 3.0 * s * c3_[i]);
+          break;
+        case 2:
+          out[i] = 2.0 * c2_[i] + 6.0 * s * c3_[i];
+          break;
+        case 3:
+          out[i] = 6.0 * c3_[i];
+          break;
+        default:
+          out[i] = Vec2::Zero();
       }
     }
   }
@@ -62,8 +72,8 @@ struct Evaluation {
   bool defined = true;
   std::vector<double> ydot;
   double bound = 0.0;
-  double v = 0.0;               ///< with_lyapunov only
-  std::vector<Vec2> v_ref;      ///< with_lyapunov only
+  double v = 0.0;           ///< with_lyapunov only
+  std::vector<Vec2> v_ref;  ///< with_lyapunov only
 };
 
 class Replay {
@@ -138,7 +148,8 @@ Evaluation Replay::evaluate(double t, const std::vector<double>& y, bool with_ly
   e.ydot.resize(y.size());
   e.defined = loop_.derivative(t, y.data(), e.ydot.data());
   if (!phase_) {
-    e.bound = policy_.lyapunov_rate_bound(loop_.velocities(), loop_.reference_velocities(), forces(t, loop_.velocities()));
+    e.bound =
+        policy_.lyapunov_rate_bound(loop_.velocities(), loop_.reference_velocities(), forces(t, loop_.velocities()));
     if (with_lyapunov) {
       e.v = loop_.lyapunov();
       e.v_ref = loop_.reference_velocities();
@@ -185,7 +196,8 @@ void Replay::step(std::size_t k) {
     double& worst = c % 4 < 2 ? step_position : step_velocity;
     worst = std::max(worst, defect);
   }
-  for (auto [kind, defect] : {std::pair<StepDefect*, double>{&f_.position, step_position}, {&velocity, step_velocity}}) {
+  for (auto [kind, defect] :
+       {std::pair<StepDefect*, double>{&f_.position, step_position}, {&velocity, step_velocity}}) {
     kind->steps.push_back(defect);
     if (!(defect <= kind->max)) {
       kind->max = defect;
@@ -248,8 +260,8 @@ ReplayFindings Replay::run() {
   f_.monitors = monitors_.summary();
   f_.workspace_violations = monitors_.workspace.violations();
   if (const auto& first = monitors_.workspace.first_exit()) {
-    f_.first_workspace_violation = fmt::format("robot {} at [{:.6g}, {:.6g}] (t = {}) leaves the workspace", first->robot,
-                                               first->position.x(), first->position.y(), first->t);
+    f_.first_workspace_violation = fmt::format("robot {} at [{:.6g}, {:.6g}] (t = {}) leaves the workspace",
+                                               first->robot, first->position.x(), first->position.y(), first->t);
   }
   return f_;
 }

@@ -47,16 +47,16 @@ struct StepDefect {
 
 struct ReplayFindings {
   MonitorSummary monitors;
-  std::vector<MonitorEvent> events;  ///< what the replayed monitors found
-  StepDefect position;               ///< position components, every phase
-  StepDefect velocity_field;         ///< velocity components, field steps
-  StepDefect velocity_escape;        ///< velocity components, escape steps
-  std::size_t undefined_steps = 0;   ///< steps whose midpoint leaves the funnel (the law is undefined there)
-  double min_barrier_margin = 1e300; ///< min over field rows and phase switches of min d_ij, d_ik
+  std::vector<MonitorEvent> events;   ///< what the replayed monitors found
+  StepDefect position;                ///< position components, every phase
+  StepDefect velocity_field;          ///< velocity components, field steps
+  StepDefect velocity_escape;         ///< velocity components, escape steps
+  std::size_t undefined_steps = 0;    ///< steps whose midpoint leaves the funnel (the law is undefined there)
+  double min_barrier_margin = 1e300;  ///< min over field rows and phase switches of min d_ij, d_ik
   std::size_t min_barrier_row = 0;
   long workspace_violations = 0;          ///< (row, robot) with the disc outside the workspace box
   std::string first_workspace_violation;  ///< the first of them, for a person
-  std::vector<LyapunovPoint> lyapunov;  ///< V and V(t_a) + ∫ bound at every field row
+  std::vector<LyapunovPoint> lyapunov;    ///< V and V(t_a) + ∫ bound at every field row
 };
 
 /// \brief The normalized defects a genuine trace stays within (DESIGN §4), set against the defects of the

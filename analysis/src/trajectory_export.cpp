@@ -34,7 +34,8 @@ std::vector<double> headings(const std::vector<double>& vx, const std::vector<do
       yaw[k] = yaw[k - 1];
     }
   }
-  if (first_motion) std::fill(yaw.begin(), yaw.begin() + static_cast<std::ptrdiff_t>(*first_motion), yaw[*first_motion]);
+  if (first_motion)
+    std::fill(yaw.begin(), yaw.begin() + static_cast<std::ptrdiff_t>(*first_motion), yaw[*first_motion]);
   return yaw;
 }
 
@@ -72,7 +73,8 @@ std::vector<ExecutedCall> executed_calls(const RunSummary& summary, const std::s
   std::vector<ExecutedCall> calls;
   for (const PlannerCallRecord* call : summary.executed_calls()) {
     if (!call->certificate) {
-      throw InputError(file, fmt::format("{} (executed call {})", summary_fields::kPlannerCalls, calls.size()), "the certificate that ran");
+      throw InputError(file, fmt::format("{} (executed call {})", summary_fields::kPlannerCalls, calls.size()),
+                       "the certificate that ran");
     }
     calls.push_back({call->t, *call->certificate});
   }
@@ -80,7 +82,8 @@ std::vector<ExecutedCall> executed_calls(const RunSummary& summary, const std::s
 }
 
 // The certificate's path vertices as it writes them: path[k][m] = [x, y], decimal strings.
-std::vector<std::vector<std::pair<std::string, std::string>>> vertex_text(const nlohmann::json& cert, const std::string& file) {
+std::vector<std::vector<std::pair<std::string, std::string>>> vertex_text(const nlohmann::json& cert,
+                                                                          const std::string& file) {
   std::vector<std::vector<std::pair<std::string, std::string>>> out;
   const nlohmann::json& path = cert.at("path");  // (certificate_from_json has checked its shape)
   for (std::size_t k = 0; k < path.size(); ++k) {
@@ -143,29 +146,42 @@ struct EscapeInputs {
   double reference_step_s;
 };
 
-ExecutedEscape read_escape(const EscapeInputs& in, std::size_t index, const EscapeRows& rows, const ExecutedCall& call) {
+ExecutedEscape read_escape(const EscapeInputs& in, std::size_t index, const EscapeRows& rows,
+                           const ExecutedCall& call) {
   const std::string trace_file = run_files::trace_in(in.dir).string();
   if (rows.first == 0) throw InputError(trace_file, "row 0", "a field row before the first escape row");
   const std::size_t call_row = rows.first - 1;
   if (call.t != in.trace.t[call_row]) {
-    throw InputError((in.dir / run_files::kSummary).string(), fmt::format("{} (executed call {})", summary_fields::kPlannerCalls, index),
-                     fmt::format("t = {}, the row before the escape rows", in.trace.t[call_row]), fmt::format("{}", call.t));
+    throw InputError((in.dir / run_files::kSummary).string(),
+                     fmt::format("{} (executed call {})", summary_fields::kPlannerCalls, index),
+                     fmt::format("t = {}, the row before the escape rows", in.trace.t[call_row]),
+                     fmt::format("{}", call.t));
   }
   const std::string file = (in.dir / call.certificate).string();
   const nlohmann::json document = parse_json_file(file);
   const TubeCertificate certificate = certificate_from_json(document, file);
   const EscapeRequest& request = certificate.request;
-  if (request.path.size() < 2 || request.moving.empty()) throw InputError(file, "path", "at least two waypoints of a moving robot");
+  if (request.path.size() < 2 || request.moving.empty())
+    throw InputError(file, "path", "at least two waypoints of a moving robot");
   const auto text = vertex_text(document, file);
   const double speed = in.scene.parameters.ppc.path_speed_m_s;
   const EscapeMotion motion = escape_motion(request.path, request.moving, in.trace.x[call_row], call.t, speed);
   const std::vector<double> at = vertex_times(request.path, speed);
-  ExecutedEscape e{index, call.certificate, request.moving, motion.start_s, motion.path.duration_s(), motion.end_s, speed,
-                   rows.first, rows.last, {}};
+  ExecutedEscape e{index,
+                   call.certificate,
+                   request.moving,
+                   motion.start_s,
+                   motion.path.duration_s(),
+                   motion.end_s,
+                   speed,
+                   rows.first,
+                   rows.last,
+                   {}};
   for (std::size_t m = 0; m < request.moving.size(); ++m) {
     const int robot = request.moving[m];
     if (robot < 0 || static_cast<std::size_t>(robot) >= in.selected.size()) {
-      throw InputError(file, "robots_moved", fmt::format("robot indices below {}", in.selected.size()), std::to_string(robot));
+      throw InputError(file, "robots_moved", fmt::format("robot indices below {}", in.selected.size()),
+                       std::to_string(robot));
     }
     if (!in.selected[static_cast<std::size_t>(robot)]) continue;
     EscapeRobotPath p{robot, {}, reference_samples(motion, m, in.reference_step_s)};
@@ -193,14 +209,16 @@ std::vector<bool> selection(const ExportOptions& options, std::size_t robots, co
 }  // namespace
 
 RunExport read_run_export(const fs::path& dir, const ExportOptions& options) {
-  if (!fs::is_directory(dir)) throw InputError(dir.string(), "(directory)", "a run directory written by certnav simulate");
+  if (!fs::is_directory(dir))
+    throw InputError(dir.string(), "(directory)", "a run directory written by certnav simulate");
   if (!fs::exists(dir / run_files::kManifest)) {
-    throw InputError((dir / run_files::kManifest).string(), "(file)", "a complete run (certnav simulate writes manifest.json last)",
-                     "no such file");
+    throw InputError((dir / run_files::kManifest).string(), "(file)",
+                     "a complete run (certnav simulate writes manifest.json last)", "no such file");
   }
   if (options.every < 1) throw InputError("--every", "(option)", "a whole number >= 1", "0");
   if (!(options.reference_step_s > 0.0) || !std::isfinite(options.reference_step_s)) {
-    throw InputError("--reference-step", "(option)", "a finite number > 0", fmt::format("{}", options.reference_step_s));
+    throw InputError("--reference-step", "(option)", "a finite number > 0",
+                     fmt::format("{}", options.reference_step_s));
   }
   RunExport out;
   const fs::path summary_file = dir / run_files::kSummary;
@@ -215,13 +233,15 @@ RunExport read_run_export(const fs::path& dir, const ExportOptions& options) {
   const RunTrace trace = read_trace(run_files::trace_in(dir), out.robot_count);
   if (trace.t.empty()) throw InputError(run_files::trace_in(dir).string(), "row 1", "row 0 at t = 0", "no rows");
   for (std::size_t i = 0; i < out.robot_count; ++i) {
-    if (selected[i]) out.robots.push_back(trajectory_of(trace, static_cast<int>(i), scene.robots[i].radius_m, options.every));
+    if (selected[i])
+      out.robots.push_back(trajectory_of(trace, static_cast<int>(i), scene.robots[i].radius_m, options.every));
   }
   const std::vector<EscapeRows> runs = escape_rows(trace);
   const std::vector<ExecutedCall> calls = executed_calls(summary, summary_file.string());
   if (runs.size() != calls.size()) {
     throw InputError(summary_file.string(), summary_fields::kPlannerCalls,
-                     fmt::format("one executed call per run of escape rows in the trace ({})", runs.size()), std::to_string(calls.size()));
+                     fmt::format("one executed call per run of escape rows in the trace ({})", runs.size()),
+                     std::to_string(calls.size()));
   }
   const EscapeInputs in{dir, trace, scene, selected, options.reference_step_s};
   for (std::size_t j = 0; j < runs.size(); ++j) {
@@ -232,9 +252,12 @@ RunExport read_run_export(const fs::path& dir, const ExportOptions& options) {
 
 std::string_view to_string(ExportFormat format) {
   switch (format) {
-    case ExportFormat::kCsv: return "csv";
-    case ExportFormat::kJson: return "json";
-    case ExportFormat::kYaml: return "yaml";
+    case ExportFormat::kCsv:
+      return "csv";
+    case ExportFormat::kJson:
+      return "json";
+    case ExportFormat::kYaml:
+      return "yaml";
   }
   return "csv";
 }

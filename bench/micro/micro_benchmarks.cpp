@@ -106,7 +106,8 @@ void DiscCoverBuildingThirtyOne(benchmark::State& state) {
   const Scene scene = load_scene(std::string(CERTNAV_SCENES_DIR) + "/mit-building31.json");
   const World world = build_world(scene);
   for (auto _ : state) {
-    const DiscCover cover = build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m, scene.parameters.approx.max_disc_depth_m});
+    const DiscCover cover =
+        build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m, scene.parameters.approx.max_disc_depth_m});
     const CoverCertificate certificate = certify_disc_cover(world.geometry, cover);
     benchmark::DoNotOptimize(certificate.hausdorff_bound_m);
     state.counters["discs"] = static_cast<double>(cover.discs.size());

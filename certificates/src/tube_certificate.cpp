@@ -33,7 +33,8 @@ MarginWitness margin(const K::FT& squared_distance, double requirement, std::str
 }
 
 void keep_worst(MarginWitness& worst, const MarginWitness& m) {
-  if (worst.kind.empty() || (!m.holds && worst.holds) || (m.holds == worst.holds && m.margin_m < worst.margin_m)) worst = m;
+  if (worst.kind.empty() || (!m.holds && worst.holds) || (m.holds == worst.holds && m.margin_m < worst.margin_m))
+    worst = m;
 }
 
 std::string exact_decimal(double v) { return fmt::format("{:.17g}", v); }
@@ -70,17 +71,20 @@ TubeCertificate certify_tube(const ObstacleGeometry& geometry, const EscapeReque
       const K::Segment_2 path_i(exact(a), exact(b));
       for (std::size_t s = 0; s < request.stationary.size(); ++s) {
         const int j = request.stationary[s];
-        keep_worst(stationary, margin(CGAL::squared_distance(path_i, exact(request.stationary_positions[s])),
-                                      ri + request.radii[static_cast<std::size_t>(j)] + 2.0 * tau, "stationary_robot", i, j));
+        keep_worst(stationary,
+                   margin(CGAL::squared_distance(path_i, exact(request.stationary_positions[s])),
+                          ri + request.radii[static_cast<std::size_t>(j)] + 2.0 * tau, "stationary_robot", i, j));
       }
       // Moving pairs on the shared parameter: distance from the origin to the segment [d0, d1].
       for (std::size_t n = m + 1; n < request.moving.size(); ++n) {
         const int j = request.moving[n];
         const K::Point_2 d0(K::FT(a.x()) - K::FT(request.path[k][n].x()), K::FT(a.y()) - K::FT(request.path[k][n].y()));
-        const K::Point_2 d1(K::FT(b.x()) - K::FT(request.path[k + 1][n].x()), K::FT(b.y()) - K::FT(request.path[k + 1][n].y()));
+        const K::Point_2 d1(K::FT(b.x()) - K::FT(request.path[k + 1][n].x()),
+                            K::FT(b.y()) - K::FT(request.path[k + 1][n].y()));
         const K::FT d2 = d0 == d1 ? CGAL::squared_distance(K::Point_2(0, 0), d0)
                                   : CGAL::squared_distance(K::Point_2(0, 0), K::Segment_2(d0, d1));
-        keep_worst(moving, margin(d2, ri + request.radii[static_cast<std::size_t>(j)] + 2.0 * tau, "moving_robot", i, j));
+        keep_worst(moving,
+                   margin(d2, ri + request.radii[static_cast<std::size_t>(j)] + 2.0 * tau, "moving_robot", i, j));
       }
       // Workspace: the disc grown by τ inside the box at both ends (then along the whole segment).
       for (const Vec2& p : {a, b}) {
@@ -112,7 +116,8 @@ nlohmann::json certificate_to_json(const TubeCertificate& c) {
   const EscapeRequest& r = c.request;
   const auto point = [](const Vec2& p) { return nlohmann::json::array({exact_decimal(p.x()), exact_decimal(p.y())}); };
   const auto witness = [](const MarginWitness& w) {
-    return nlohmann::json{{"kind", w.kind}, {"robot", w.robot}, {"other", w.other}, {"margin_m", w.margin_m}, {"holds", w.holds}};
+    return nlohmann::json{
+        {"kind", w.kind}, {"robot", w.robot}, {"other", w.other}, {"margin_m", w.margin_m}, {"holds", w.holds}};
   };
   nlohmann::json path = nlohmann::json::array();
   for (const auto& q : r.path) {
@@ -130,7 +135,10 @@ nlohmann::json certificate_to_json(const TubeCertificate& c) {
   for (std::size_t k = 0; k < c.segments.size(); ++k) {
     nlohmann::json checks = nlohmann::json::array();
     for (const MarginWitness& w : c.segments[k].checks) checks.push_back(witness(w));
-    segments.push_back({{"index", k}, {"holds", c.segments[k].holds}, {"minimal_margins", checks}, {"worst", witness(c.segments[k].worst)}});
+    segments.push_back({{"index", k},
+                        {"holds", c.segments[k].holds},
+                        {"minimal_margins", checks},
+                        {"worst", witness(c.segments[k].worst)}});
   }
   return {{"format", "certnav-certificate/1"},
           {"robots_moved", r.moving},
@@ -165,7 +173,8 @@ TubeCertificate certificate_from_json(const nlohmann::json& document, const std:
   r.rho_m = parse_decimal(document.at("rho_m"), file, "rho_m");
   r.tau_m = parse_decimal(document.at("tau_m"), file, "tau_m");
   const auto& radii = root.array("radii_m");
-  for (std::size_t k = 0; k < radii.size(); ++k) r.radii.push_back(parse_decimal(radii[k], file, fmt::format("radii_m[{}]", k)));
+  for (std::size_t k = 0; k < radii.size(); ++k)
+    r.radii.push_back(parse_decimal(radii[k], file, fmt::format("radii_m[{}]", k)));
   JsonObjectReader ws = root.object("workspace");
   r.workspace = {read_point(ws.array("min"), "workspace.min"), read_point(ws.array("max"), "workspace.max")};
   const auto& stationary = root.array("stationary");
@@ -177,14 +186,17 @@ TubeCertificate certificate_from_json(const nlohmann::json& document, const std:
   const auto& path = root.array("path");
   for (std::size_t k = 0; k < path.size(); ++k) {
     if (!path[k].is_array() || path[k].size() != r.moving.size()) {
-      throw InputError(file, fmt::format("path[{}]", k), fmt::format("{} points, one per moving robot", r.moving.size()));
+      throw InputError(file, fmt::format("path[{}]", k),
+                       fmt::format("{} points, one per moving robot", r.moving.size()));
     }
     std::vector<Vec2> q;
-    for (std::size_t m = 0; m < path[k].size(); ++m) q.push_back(read_point(path[k][m], fmt::format("path[{}][{}]", k, m)));
+    for (std::size_t m = 0; m < path[k].size(); ++m)
+      q.push_back(read_point(path[k][m], fmt::format("path[{}][{}]", k, m)));
     r.path.push_back(std::move(q));
   }
   for (int i : r.moving) {
-    if (i < 0 || static_cast<std::size_t>(i) >= r.radii.size()) throw InputError(file, "robots_moved", "indices into radii_m");
+    if (i < 0 || static_cast<std::size_t>(i) >= r.radii.size())
+      throw InputError(file, "robots_moved", "indices into radii_m");
   }
   for (int j : r.stationary) {
     if (static_cast<std::size_t>(j) >= r.radii.size()) throw InputError(file, "stationary", "indices into radii_m");
@@ -203,10 +215,12 @@ std::string recheck_certificate(const ObstacleGeometry& geometry, const std::fil
   if (claimed.certified != recomputed.certified) {
     return fmt::format("verdict: claimed {}, recomputed {} (worst: {} robot {} other {} margin {:.6g} m)",
                        claimed.certified ? "certified" : "rejected", recomputed.certified ? "certified" : "rejected",
-                       recomputed.worst.kind, recomputed.worst.robot, recomputed.worst.other, recomputed.worst.margin_m);
+                       recomputed.worst.kind, recomputed.worst.robot, recomputed.worst.other,
+                       recomputed.worst.margin_m);
   }
   if (std::fabs(claimed.min_margin_m - recomputed.min_margin_m) > 1e-9 * (1.0 + std::fabs(recomputed.min_margin_m))) {
-    return fmt::format("min_margin_m: claimed {:.17g}, recomputed {:.17g}", claimed.min_margin_m, recomputed.min_margin_m);
+    return fmt::format("min_margin_m: claimed {:.17g}, recomputed {:.17g}", claimed.min_margin_m,
+                       recomputed.min_margin_m);
   }
   return {};
 }

@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
     const certnav::DiscCover cover = certnav::build_disc_cover(world.geometry, certnav::DiscCoverOptions{});
     const certnav::CoverCertificate cover_proof = certnav::certify_disc_cover(world.geometry, cover);
     std::cout << "certnav " << certnav::kVersion << ": " << world.geometry.segments().size() << " boundary segments, "
-              << cover.discs.size() << " discs, coverage " << (cover_proof.coverage_certified ? "certified" : "NOT certified")
+              << cover.discs.size() << " discs, coverage "
+              << (cover_proof.coverage_certified ? "certified" : "NOT certified")
               << ", Hausdorff error <= " << cover_proof.hausdorff_bound_m << " m\n";
 
     certnav::EscapeRequest tube;
@@ -45,9 +46,10 @@ int main(int argc, char** argv) {
     tube.tau_m = std::sqrt(2.0) * rho_m;  // MinClearance τ = √2 ρ (DESIGN §1.4)
     tube.workspace = world.workspace;
     const certnav::TubeCertificate proof = certnav::certify_tube(world.geometry, tube);
-    std::cout << "tube (" << from.x() << ", " << from.y() << ") -> (" << to.x() << ", " << to.y() << "), r = " << radius_m
-              << " m, tau = " << tube.tau_m << " m: " << (proof.certified ? "certified" : "rejected") << ", margin "
-              << proof.min_margin_m << " m (" << proof.worst.kind << ")\n";
+    std::cout << "tube (" << from.x() << ", " << from.y() << ") -> (" << to.x() << ", " << to.y()
+              << "), r = " << radius_m << " m, tau = " << tube.tau_m
+              << " m: " << (proof.certified ? "certified" : "rejected") << ", margin " << proof.min_margin_m << " m ("
+              << proof.worst.kind << ")\n";
     return cover_proof.coverage_certified && proof.certified ? 0 : 1;
   } catch (const certnav::InputError& e) {
     std::cerr << "error: " << e.what() << '\n';

@@ -33,7 +33,9 @@ inline double rounding_margin(double approx, double scale) { return 1e-9 + 1e-12
 // The obstacle's distance from a query, in double precision, certainly exceeds `bound` (an enclosure's
 // upper end): the circle's enclosure could not change a minimum of enclosures (keep_min), so it is
 // skipped before its interval computation and the result is the same to the bit.
-inline bool certainly_beyond(double approx, double scale, double bound) { return approx - rounding_margin(approx, scale) > bound; }
+inline bool certainly_beyond(double approx, double scale, double bound) {
+  return approx - rounding_margin(approx, scale) > bound;
+}
 
 inline double magnitude(const Vec2& p) { return std::max(std::fabs(p.x()), std::fabs(p.y())); }
 
@@ -57,12 +59,14 @@ inline std::pair<double, double> squared_distance_interval(const Vec2& p, const 
   {
     const CGAL::Interval_nt<false>::Protector protect_rounding;
     try {
-      return CGAL::squared_distance(interval_point(p), IntervalKernel::Segment_2(interval_point(a), interval_point(b))).pair();
+      return CGAL::squared_distance(interval_point(p), IntervalKernel::Segment_2(interval_point(a), interval_point(b)))
+          .pair();
     } catch (const CGAL::Uncertain_conversion_exception&) {
       // undecided by intervals: exactly, below
     }
   }
-  return CGAL::to_interval(CGAL::squared_distance(exact_point(p), ExactKernel::Segment_2(exact_point(a), exact_point(b))));
+  return CGAL::to_interval(
+      CGAL::squared_distance(exact_point(p), ExactKernel::Segment_2(exact_point(a), exact_point(b))));
 }
 
 // p in the closed disc c. Far from the rim, double precision decides as the intervals would (a relative

@@ -24,7 +24,9 @@ K::Point_2 split_point(const Segment& s, int i, int n) {
 using I = CGAL::Interval_nt<false>;  // rigorous interval arithmetic (needs the FPU protector in scope)
 
 // Upper bound of the squared distance from p to segment s (the enclosure's upper end).
-double squared_distance_upper(const Vec2& p, const Segment& s) { return detail::squared_distance_enclosure(p, s).second; }
+double squared_distance_upper(const Vec2& p, const Segment& s) {
+  return detail::squared_distance_enclosure(p, s).second;
+}
 
 // Upper bound of the squared distance from p to a closed disc (a circular obstacle).
 double squared_distance_upper(const Vec2& p, const Disc& c) {

@@ -140,14 +140,16 @@ class SubcellReach {
       const auto at = [&](long q) { return f[static_cast<std::size_t>(offset + q * stride)]; };
       long k = -1;
       const auto meet = [&](long q, long p) {
-        return ((at(q) + static_cast<double>(q * q)) - (at(p) + static_cast<double>(p * p))) / (2.0 * static_cast<double>(q - p));
+        return ((at(q) + static_cast<double>(q * q)) - (at(p) + static_cast<double>(p * p))) /
+               (2.0 * static_cast<double>(q - p));
       };
       for (long q = 0; q < n; ++q) {
         if (!std::isfinite(at(q))) continue;
         while (k >= 0 && meet(q, v[static_cast<std::size_t>(k)]) <= z[static_cast<std::size_t>(k)]) --k;
         ++k;
         v[static_cast<std::size_t>(k)] = q;
-        z[static_cast<std::size_t>(k)] = k == 0 ? -std::numeric_limits<double>::infinity() : meet(q, v[static_cast<std::size_t>(k - 1)]);
+        z[static_cast<std::size_t>(k)] =
+            k == 0 ? -std::numeric_limits<double>::infinity() : meet(q, v[static_cast<std::size_t>(k - 1)]);
         z[static_cast<std::size_t>(k) + 1] = std::numeric_limits<double>::infinity();
       }
       if (k < 0) return;

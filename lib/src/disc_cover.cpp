@@ -3,8 +3,8 @@
 #include "disc_candidates.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <queue>
 
 namespace certnav {
@@ -26,8 +26,9 @@ long boundary_pixels(const RasterMask& mask) {
   for (int j = 0; j < mask.height; ++j) {
     for (int i = 0; i < mask.width; ++i) {
       if (!mask.obstacle_at(i, j)) continue;
-      const bool near_free = (i > 0 && !mask.obstacle_at(i - 1, j)) || (i + 1 < mask.width && !mask.obstacle_at(i + 1, j)) ||
-                             (j > 0 && !mask.obstacle_at(i, j - 1)) || (j + 1 < mask.height && !mask.obstacle_at(i, j + 1));
+      const bool near_free =
+          (i > 0 && !mask.obstacle_at(i - 1, j)) || (i + 1 < mask.width && !mask.obstacle_at(i + 1, j)) ||
+          (j > 0 && !mask.obstacle_at(i, j - 1)) || (j + 1 < mask.height && !mask.obstacle_at(i, j + 1));
       if (near_free) ++count;
     }
   }
@@ -51,7 +52,8 @@ struct SplitBoundary {
 // the same split points exactly from it rather than trusting these doubles.
 SplitBoundary split_segments(const ObstacleGeometry& geometry, double eps, std::size_t map_first, DiscCover& cover) {
   const auto& segments = geometry.segments();
-  const double map_length = geometry.map() ? map_piece_length(geometry.map()->mask.xs[1] - geometry.map()->mask.xs[0], eps) : eps;
+  const double map_length =
+      geometry.map() ? map_piece_length(geometry.map()->mask.xs[1] - geometry.map()->mask.xs[0], eps) : eps;
   SplitBoundary out;
   for (std::size_t s = 0; s < segments.size(); ++s) {
     const Vec2 a = segments[s].a;
@@ -236,7 +238,8 @@ double free_area_lost_estimate(const ObstacleGeometry& geometry, const DiscCover
   for (std::size_t k = cover.exact_circle_count; k < cover.discs.size(); ++k) {
     const Disc& d = cover.discs[k];
     // Points nearer to c than its depth lie in O; skip that inner disc (less a margin).
-    const double inner = geometry.contains(d.center) ? std::max(0.0, geometry.approx_boundary_distance(d.center) - spacing_m) : 0.0;
+    const double inner =
+        geometry.contains(d.center) ? std::max(0.0, geometry.approx_boundary_distance(d.center) - spacing_m) : 0.0;
     const auto j0 = static_cast<long>(std::ceil((d.center.y() - d.radius_m - lo.y()) / spacing_m));
     const auto j1 = static_cast<long>(std::floor((d.center.y() + d.radius_m - lo.y()) / spacing_m));
     for (long j = std::max(0L, j0); j <= j1 && j < static_cast<long>(ny); ++j) {

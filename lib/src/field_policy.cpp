@@ -217,17 +217,20 @@ void FieldPolicy::control(ControlLaw law, const std::vector<Vec2>& x, const std:
   }
 }
 
-double FieldPolicy::lyapunov(const std::vector<Vec2>& x, const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref) const {
+double FieldPolicy::lyapunov(const std::vector<Vec2>& x, const std::vector<Vec2>& v,
+                             const std::vector<Vec2>& v_ref) const {
   double value = potential(x);
   for (std::size_t i = 0; i < x.size(); ++i) value += 0.5 * (v[i] - v_ref[i]).squaredNorm();
   return value;
 }
 
-double FieldPolicy::lyapunov_rate_bound(const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref, double lambda) const {
+double FieldPolicy::lyapunov_rate_bound(const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref,
+                                        double lambda) const {
   const double kv = impl_->p.k_velocity;
   double b = 0.0;
   for (std::size_t i = 0; i < v.size(); ++i) {
-    b -= v_ref[i].squaredNorm() + 0.5 * kv * (v[i] - v_ref[i]).squaredNorm() - lambda * lambda * v[i].squaredNorm() / (2.0 * kv);
+    b -= v_ref[i].squaredNorm() + 0.5 * kv * (v[i] - v_ref[i]).squaredNorm() -
+         lambda * lambda * v[i].squaredNorm() / (2.0 * kv);
   }
   return b;
 }
@@ -252,7 +255,8 @@ double FieldPolicy::potential(const std::vector<Vec2>& x) const {
     if (const auto* near = m.discs_near(x[i])) {
       for (int k : *near) {
         const double d = m.disc_margin(x[i], m.radii[i], m.discs[static_cast<std::size_t>(k)]);
-        if (d < m.p.sensing_obstacle_m2) phi += 1.0 / beta(std::max(d, 1e-12), m.p.sensing_obstacle_m2, m.p.beta_bar) - far;
+        if (d < m.p.sensing_obstacle_m2)
+          phi += 1.0 / beta(std::max(d, 1e-12), m.p.sensing_obstacle_m2, m.p.beta_bar) - far;
       }
     }
   }
@@ -269,7 +273,8 @@ void FieldPolicy::min_margins(const std::vector<Vec2>& x, std::vector<double>& m
   margin.assign(x.size(), cap);
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (const auto* near = m.discs_near(x[i])) {
-      for (int k : *near) margin[i] = std::min(margin[i], m.disc_margin(x[i], m.radii[i], m.discs[static_cast<std::size_t>(k)]));
+      for (int k : *near)
+        margin[i] = std::min(margin[i], m.disc_margin(x[i], m.radii[i], m.discs[static_cast<std::size_t>(k)]));
     }
   }
   for (const auto& [i, j] : m.pairs) {

@@ -35,6 +35,8 @@ std::string sha256_hex(std::string_view bytes) {
 }
 
 std::optional<std::string> file_sha256(const std::filesystem::path& file) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error)) return std::nullopt;  // (a FIFO would block the read)
   std::ifstream in(file, std::ios::binary);
   if (!in) return std::nullopt;
   const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

@@ -39,7 +39,8 @@ struct GzipWriter::Stream {
 GzipWriter::GzipWriter(int level, std::size_t room) : stream_(std::make_unique<Stream>()) {
   stream_->out.resize(std::max<std::size_t>(room, 1U << 16));
   stream_->z.next_out = reinterpret_cast<Bytef*>(stream_->out.data());
-  stream_->z.avail_out = static_cast<uInt>(std::min<std::size_t>(stream_->out.size(), std::numeric_limits<uInt>::max()));
+  stream_->z.avail_out =
+      static_cast<uInt>(std::min<std::size_t>(stream_->out.size(), std::numeric_limits<uInt>::max()));
   // windowBits 15 + 16: a gzip wrapper. deflate writes it with mtime 0, no name and the OS byte zlib
   // was built for (3, Unix, on Debian).
   if (deflateInit2(&stream_->z, level, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) {

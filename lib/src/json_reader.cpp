@@ -36,15 +36,18 @@ std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::si
 
 void check_nesting(std::string_view text, const std::string& source, std::size_t max_bytes, bool quoted_strings) {
   if (text.size() > max_bytes) {
-    throw InputError(source, "(size)", "at most " + std::to_string(max_bytes) + " bytes", std::to_string(text.size()) + " bytes");
+    throw InputError(source, "(size)", "at most " + std::to_string(max_bytes) + " bytes",
+                     std::to_string(text.size()) + " bytes");
   }
   std::size_t depth = 0;
   bool in_string = false;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
     if (c == '"' && quoted_strings) {
@@ -78,9 +81,15 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& source,
 
 nlohmann::json parse_json_file(const std::string& path) {
   std::error_code ec;
+  // (a FIFO or a device would block the read, a folder fail it obscurely: only a regular file is a document)
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw InputError(path, "(file)", "a regular JSON file", "not a regular file");
+  }
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > DocumentLimits::kMaxFileBytes) {
-    throw InputError(path, "(size)", "at most " + std::to_string(DocumentLimits::kMaxFileBytes) + " bytes", std::to_string(size) + " bytes");
+    throw InputError(path, "(size)", "at most " + std::to_string(DocumentLimits::kMaxFileBytes) + " bytes",
+                     std::to_string(size) + " bytes");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "(file)", "a readable JSON file", "it cannot be opened");
@@ -96,9 +105,7 @@ JsonObjectReader::JsonObjectReader(const nlohmann::json& value, std::string file
   }
 }
 
-std::string JsonObjectReader::field(const std::string& key) const {
-  return path_.empty() ? key : path_ + "." + key;
-}
+std::string JsonObjectReader::field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 std::string JsonObjectReader::element_path(const std::string& key, std::size_t index) const {
   return field(key) + "[" + std::to_string(index) + "]";
@@ -147,8 +154,7 @@ long JsonObjectReader::integer_in(const std::string& key, long lo, long hi) {
   if (!v.is_number_integer()) throw InputError(file_, field(key), "an integer", describe(v));
   const long x = v.get<long>();
   if (x < lo || x > hi) {
-    throw InputError(file_, field(key),
-                     "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+    throw InputError(file_, field(key), "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
                      std::to_string(x));
   }
   return x;
@@ -175,8 +181,7 @@ std::string JsonObjectReader::string(const std::string& key) {
   return v.get<std::string>();
 }
 
-Vec2 JsonObjectReader::to_point(const nlohmann::json& value, const std::string& file,
-                                const std::string& field) {
+Vec2 JsonObjectReader::to_point(const nlohmann::json& value, const std::string& file, const std::string& field) {
   if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number()) {
     throw InputError(file, field, "a point [x, y] of two numbers (metres)", describe(value));
   }
@@ -205,7 +210,8 @@ Box JsonObjectReader::box(const std::string& key) { return object(key).as_box();
 Box JsonObjectReader::as_box() {
   const Box b{point("min"), point("max")};
   finish();
-  if (!(b.min.x() < b.max.x() && b.min.y() < b.max.y())) throw InputError(file_, path_, "min < max in both coordinates");
+  if (!(b.min.x() < b.max.x() && b.min.y() < b.max.y()))
+    throw InputError(file_, path_, "min < max in both coordinates");
   return b;
 }
 

@@ -2,11 +2,11 @@
 
 #include "certnav/lib/input_error.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <deque>
-#include <fmt/format.h>
 
 namespace certnav {
 namespace {
@@ -37,9 +37,12 @@ Window window_of(const OccupancyMap& map, const std::optional<Box>& crop, const 
 
 const char* state_name(CellState s) {
   switch (s) {
-    case CellState::kFree: return "free";
-    case CellState::kOccupied: return "occupied";
-    case CellState::kUnknown: return "unknown";
+    case CellState::kFree:
+      return "free";
+    case CellState::kOccupied:
+      return "occupied";
+    case CellState::kUnknown:
+      return "unknown";
   }
   return "?";
 }
@@ -102,7 +105,8 @@ class BoundaryTracer {
   }
 
   [[nodiscard]] std::size_t choose(int x, int y, int incoming_dir) const {
-    const auto& slots = out_[static_cast<std::size_t>(y) * static_cast<std::size_t>(stride_) + static_cast<std::size_t>(x)];
+    const auto& slots =
+        out_[static_cast<std::size_t>(y) * static_cast<std::size_t>(stride_) + static_cast<std::size_t>(x)];
     if (slots[1] < 0) return static_cast<std::size_t>(slots[0]);
     const int right = right_of(incoming_dir);
     return static_cast<std::size_t>(edges_[static_cast<std::size_t>(slots[0])].dir == right ? slots[0] : slots[1]);
@@ -154,9 +158,15 @@ void record_window(const OccupancyMap& map, const Window& w, MapObstacles& out) 
     for (int i = 0; i < w.width; ++i) {
       out.window_states.push_back(map.at(w.col0 + i, w.row0 + j));
       switch (map.at(w.col0 + i, w.row0 + j)) {
-        case CellState::kFree: ++stats.cells_free; break;
-        case CellState::kOccupied: ++stats.cells_occupied; break;
-        case CellState::kUnknown: ++stats.cells_unknown; break;
+        case CellState::kFree:
+          ++stats.cells_free;
+          break;
+        case CellState::kOccupied:
+          ++stats.cells_occupied;
+          break;
+        case CellState::kUnknown:
+          ++stats.cells_unknown;
+          break;
       }
     }
   }
@@ -206,9 +216,9 @@ void queue_seeds(const OccupancyMap& map, const Window& w, const std::vector<Map
     }
     const CellState state = map.at(w.col0 + i, w.row0 + j);
     if (state != CellState::kFree) {
-      throw InputError(scene_file, seed.field, "a point in a free cell of the map",
-                       fmt::format("[{}, {}] is in a cell classified {}", seed.point.x(), seed.point.y(),
-                                   state_name(state)));
+      throw InputError(
+          scene_file, seed.field, "a point in a free cell of the map",
+          fmt::format("[{}, {}] is in a cell classified {}", seed.point.x(), seed.point.y(), state_name(state)));
     }
     if (mask.obstacle[cell_index(w, i, j)] != 0) {
       mask.obstacle[cell_index(w, i, j)] = 0;
@@ -263,7 +273,7 @@ void trace_boundary(const Window& w, MapObstacles& out) {
     if (twice_signed_area(loop) > 0) {
       out.polygons.push_back(Polygon{std::move(ring), {}});  // an island: obstacle inside the loop
     } else {
-      frame.holes.push_back(std::move(ring));                // the free region's outer boundary
+      frame.holes.push_back(std::move(ring));  // the free region's outer boundary
     }
   }
   out.polygons.insert(out.polygons.begin(), std::move(frame));

@@ -46,8 +46,7 @@ void orient(Ring& ring, CGAL::Orientation wanted) {
 
 // Tightest enclosure over several: the minimum of reals is bracketed by the minima of the brackets.
 void keep_min(DistanceBound& best, const DistanceBound& candidate) {
-  if (candidate.upper_m < best.upper_m ||
-      (candidate.upper_m == best.upper_m && candidate.lower_m < best.lower_m)) {
+  if (candidate.upper_m < best.upper_m || (candidate.upper_m == best.upper_m && candidate.lower_m < best.lower_m)) {
     const double lower = std::min(best.lower_m, candidate.lower_m);
     best = candidate;
     best.lower_m = lower;
@@ -56,12 +55,11 @@ void keep_min(DistanceBound& best, const DistanceBound& candidate) {
   }
 }
 
-
 }  // namespace
 
 struct ObstacleGeometry::Impl {
-  std::vector<Polygon> polygons;          // scene polygons first, then the map's (for output)
-  std::size_t scene_polygon_count = 0;    // only these answer inside tests; the map's mask does the rest
+  std::vector<Polygon> polygons;        // scene polygons first, then the map's (for output)
+  std::size_t scene_polygon_count = 0;  // only these answer inside tests; the map's mask does the rest
   std::vector<ExactRings> rings;
   std::vector<Disc> circles;
   std::optional<MapObstacles> map;
@@ -114,7 +112,8 @@ struct ObstacleGeometry::Impl {
   static Approx::Iso_cuboid_3 box_around(const Vec2& lo, const Vec2& hi, double radius) {
     // Outward by a relative 2^-40 plus 1e-9 of the coordinates' magnitude, far more than the rounding of
     // the tree's double-precision box tests, so that a candidate is never excluded.
-    const double magnitude = std::max({1.0, std::fabs(lo.x()), std::fabs(lo.y()), std::fabs(hi.x()), std::fabs(hi.y())});
+    const double magnitude =
+        std::max({1.0, std::fabs(lo.x()), std::fabs(lo.y()), std::fabs(hi.x()), std::fabs(hi.y())});
     const double r = detail::up(radius * (1.0 + 0x1p-40) + 1e-9 * magnitude);
     return {Approx::Point_3(detail::down(lo.x() - r), detail::down(lo.y() - r), -1.0),
             Approx::Point_3(detail::up(hi.x() + r), detail::up(hi.y() + r), 1.0)};
@@ -149,7 +148,8 @@ struct ObstacleGeometry::Impl {
   // far apart as the nearest endpoint is from the other segment; crossing is decided by an exact
   // predicate, the distances enclosed by intervals (the minimum of the enclosures encloses the minimum:
   // no exact comparison, no GMP number).
-  [[nodiscard]] DistanceBound path_distance_among(const Vec2& a, const Vec2& b, const std::vector<Primitive::Id>& hits) const {
+  [[nodiscard]] DistanceBound path_distance_among(const Vec2& a, const Vec2& b,
+                                                  const std::vector<Primitive::Id>& hits) const {
     DistanceBound best{kInf, kInf, -1, -1};
     if (!hits.empty()) {
       const Epick::Segment_2 path_f(filtered(a), filtered(b));
@@ -166,8 +166,9 @@ struct ObstacleGeometry::Impl {
           e = detail::squared_distance_enclosure(a, s);
         } else if (!CGAL::do_intersect(path_f, Epick::Segment_2(filtered(s.a), filtered(s.b)))) {
           e = {kInf, kInf};
-          for (const auto& candidate : {detail::squared_distance_enclosure(a, s), detail::squared_distance_enclosure(b, s),
-                                        detail::squared_distance_enclosure(s.a, {a, b}), detail::squared_distance_enclosure(s.b, {a, b})}) {
+          for (const auto& candidate :
+               {detail::squared_distance_enclosure(a, s), detail::squared_distance_enclosure(b, s),
+                detail::squared_distance_enclosure(s.a, {a, b}), detail::squared_distance_enclosure(s.b, {a, b})}) {
             e = {std::min(e.first, candidate.first), std::min(e.second, candidate.second)};
           }
         }
@@ -255,7 +256,8 @@ DistanceBound ObstacleGeometry::boundary_distance(const Vec2& p) const {
   for (std::size_t k = 0; k < m.circles.size(); ++k) {
     const Disc& c = m.circles[k];
     const double approx = std::fabs((p - c.center).norm() - c.radius_m);
-    if (detail::certainly_beyond(approx, detail::magnitude(p) + detail::magnitude(c.center) + c.radius_m, best.upper_m)) continue;
+    if (detail::certainly_beyond(approx, detail::magnitude(p) + detail::magnitude(c.center) + c.radius_m, best.upper_m))
+      continue;
     const auto [lo, hi] = detail::sqrt_enclosure(detail::squared_distance_interval(p, c.center));
     // |‖p − c‖ − r| from the enclosure [lo, hi] of ‖p − c‖.
     const double a = detail::down(lo - c.radius_m);
@@ -311,7 +313,8 @@ bool ObstacleGeometry::swept_clear(const Vec2& a, const Vec2& b, double reach_m)
   const Impl& m = *impl_;
   std::vector<Primitive::Id> hits;
   if (!m.segments.empty()) {
-    m.tree.all_intersected_primitives(Impl::box_around(a.cwiseMin(b), a.cwiseMax(b), reach_m), std::back_inserter(hits));
+    m.tree.all_intersected_primitives(Impl::box_around(a.cwiseMin(b), a.cwiseMax(b), reach_m),
+                                      std::back_inserter(hits));
   }
   return m.path_distance_among(a, b, hits).lower_m >= reach_m;
 }
@@ -347,9 +350,11 @@ DistanceBound ObstacleGeometry::distance_among(const Vec2& p, const std::vector<
   for (std::size_t k = 0; k < m.circles.size(); ++k) {
     const Disc& c = m.circles[k];
     const double approx = (p - c.center).norm() - c.radius_m;
-    if (detail::certainly_beyond(approx, detail::magnitude(p) + detail::magnitude(c.center) + c.radius_m, best.upper_m)) continue;
+    if (detail::certainly_beyond(approx, detail::magnitude(p) + detail::magnitude(c.center) + c.radius_m, best.upper_m))
+      continue;
     const auto [lo, hi] = detail::sqrt_enclosure(detail::squared_distance_interval(p, c.center));
-    keep_min(best, {std::max(0.0, detail::down(lo - c.radius_m)), std::max(0.0, detail::up(hi - c.radius_m)), -1, static_cast<int>(k)});
+    keep_min(best, {std::max(0.0, detail::down(lo - c.radius_m)), std::max(0.0, detail::up(hi - c.radius_m)), -1,
+                    static_cast<int>(k)});
   }
   return best;
 }
@@ -358,7 +363,8 @@ bool ObstacleGeometry::box_inside(const Box& b) const {
   const Impl& m = *impl_;
   const std::array<Vec2, 4> corners{b.min, Vec2{b.max.x(), b.min.y()}, b.max, Vec2{b.min.x(), b.max.y()}};
   for (const Disc& c : m.circles) {
-    if (std::all_of(corners.begin(), corners.end(), [&](const Vec2& p) { return detail::circle_contains(c, p); })) return true;
+    if (std::all_of(corners.begin(), corners.end(), [&](const Vec2& p) { return detail::circle_contains(c, p); }))
+      return true;
   }
   if (!contains(0.5 * (b.min + b.max))) return false;
   // No boundary inside the box: candidate segments from the tree, decided by exact predicates.

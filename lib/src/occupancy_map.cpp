@@ -17,8 +17,7 @@
 namespace certnav {
 namespace {
 
-std::vector<std::uint8_t> read_bytes(const std::string& path, const std::string& referrer,
-                                     const std::string& field) {
+std::vector<std::uint8_t> read_bytes(const std::string& path, const std::string& referrer, const std::string& field) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     if (referrer.empty()) throw InputError(path, "(file)", "a readable image file", "it cannot be opened");
@@ -65,11 +64,10 @@ class PgmParser {
       const std::size_t need = count * bytes_per_value;
       // Checked before allocating, so a lying header costs nothing.
       if (bytes_.size() < pos_ || bytes_.size() - pos_ < need) {
-        throw InputError(path_, "(PGM raster)",
-                         std::to_string(need) + " bytes of pixel data for " + std::to_string(width) +
-                             " x " + std::to_string(height),
-                         std::to_string(bytes_.size() > pos_ ? bytes_.size() - pos_ : 0) +
-                             " bytes (truncated file)");
+        throw InputError(
+            path_, "(PGM raster)",
+            std::to_string(need) + " bytes of pixel data for " + std::to_string(width) + " x " + std::to_string(height),
+            std::to_string(bytes_.size() > pos_ ? bytes_.size() - pos_ : 0) + " bytes (truncated file)");
       }
       image.samples.resize(count);
       for (std::size_t i = 0; i < count; ++i) {
@@ -80,7 +78,8 @@ class PgmParser {
       }
     } else {
       if (bytes_.size() - pos_ < count) {  // each ascii value needs at least a digit and a separator
-        throw InputError(path_, "(PGM raster)", std::to_string(count) + " ascii pixel values", "fewer bytes (truncated file)");
+        throw InputError(path_, "(PGM raster)", std::to_string(count) + " ascii pixel values",
+                         "fewer bytes (truncated file)");
       }
       image.samples.resize(count);
       for (std::size_t i = 0; i < count; ++i) {
@@ -145,8 +144,8 @@ MapImage read_png(const std::vector<std::uint8_t>& bytes, const std::string& pat
   image.width = width;
   image.height = height;
   image.channels = channels;
-  const std::size_t count = static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
-                            static_cast<std::size_t>(channels);
+  const std::size_t count =
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels);
   image.samples.assign(pixels.get(), pixels.get() + count);
   return image;
 }
@@ -161,7 +160,8 @@ double yaml_number(const YAML::Node& node, const std::string& file, const std::s
   }
 }
 
-std::string yaml_string(const YAML::Node& node, const std::string& file, const std::string& field, const std::string& expected) {
+std::string yaml_string(const YAML::Node& node, const std::string& file, const std::string& field,
+                        const std::string& expected) {
   try {
     return node.as<std::string>();
   } catch (const YAML::Exception&) {  // a list or a mapping where a scalar belongs
@@ -227,10 +227,10 @@ void read_thresholds(const YAML::Node& root, const std::string& file, RosMapHead
 std::vector<std::string> header_warnings(const RosMapHeader& h) {
   std::vector<std::string> warnings;
   if (h.origin_yaw_rad != 0.0) {
-    warnings.push_back(fmt::format(
-        "origin yaw {} rad ignored: certnav uses the map unrotated, as nav2's costmap does; RViz draws it "
-        "rotated, so pick starts and goals in the unrotated frame (x right, y up from origin [{}, {}])",
-        h.origin_yaw_rad, h.origin.x(), h.origin.y()));
+    warnings.push_back(
+        fmt::format("origin yaw {} rad ignored: certnav uses the map unrotated, as nav2's costmap does; RViz draws it "
+                    "rotated, so pick starts and goals in the unrotated frame (x right, y up from origin [{}, {}])",
+                    h.origin_yaw_rad, h.origin.x(), h.origin.y()));
   }
   if (h.mode == "raw" && h.negate) {
     warnings.emplace_back(
@@ -246,7 +246,8 @@ YAML::Node parse_yaml_file(const std::string& yaml_path) {
   const auto size = std::filesystem::file_size(yaml_path, ec);
   constexpr std::size_t kMaxYamlBytes = 1UL << 20;  // a map_server header is a few hundred bytes
   if (!ec && size > kMaxYamlBytes) {
-    throw InputError(yaml_path, "(size)", "at most " + std::to_string(kMaxYamlBytes) + " bytes", std::to_string(size) + " bytes");
+    throw InputError(yaml_path, "(size)", "at most " + std::to_string(kMaxYamlBytes) + " bytes",
+                     std::to_string(size) + " bytes");
   }
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   check_nesting(text, yaml_path, kMaxYamlBytes, false);  // yaml-cpp recurses once per level too
@@ -322,8 +323,8 @@ RosMapHeader read_ros_map_header(const std::string& yaml_path) {
   h.yaml_file = yaml_path;
   h.image_field = yaml_string(required(root, "image", yaml_path), yaml_path, "image", "a file name");
   const std::filesystem::path image(h.image_field);
-  h.image_file = image.is_absolute() ? image.string()
-                                     : (std::filesystem::path(yaml_path).parent_path() / image).string();
+  h.image_file =
+      image.is_absolute() ? image.string() : (std::filesystem::path(yaml_path).parent_path() / image).string();
   h.resolution_m = yaml_number(required(root, "resolution", yaml_path), yaml_path, "resolution");
   if (!(h.resolution_m > 0.0)) throw InputError(yaml_path, "resolution", "a number > 0 (metres per cell)");
   read_origin(root, yaml_path, h);

@@ -26,8 +26,7 @@ struct NumberSpec {
 };
 
 template <class Group>
-void read_group(JsonObjectReader& parent, const char* key, Group& group,
-                const std::vector<NumberSpec<Group>>& specs) {
+void read_group(JsonObjectReader& parent, const char* key, Group& group, const std::vector<NumberSpec<Group>>& specs) {
   if (!parent.has(key)) return;
   JsonObjectReader reader = parent.object(key);
   for (const auto& spec : specs) {
@@ -117,8 +116,7 @@ const std::vector<NumberSpec<ApproxParameters>>& approx_specs() {
 
 const std::vector<NumberSpec<AssumptionParameters>>& assumption_specs() {
   static const std::vector<NumberSpec<AssumptionParameters>> specs{
-      {"nu_m", &AssumptionParameters::nu_m, 0.0, kInf},
-      {"nu_o_m", &AssumptionParameters::nu_o_m, 0.0, kInf}};
+      {"nu_m", &AssumptionParameters::nu_m, 0.0, kInf}, {"nu_o_m", &AssumptionParameters::nu_o_m, 0.0, kInf}};
   return specs;
 }
 
@@ -170,7 +168,8 @@ void read_disturbance(JsonObjectReader& reader, DisturbanceParameters& disturban
     if (d.has(spec.name)) disturbance.*spec.member = d.number_in(spec.name, spec.lo, spec.hi);
   }
   if (d.has("harmonics")) {
-    if (disturbance.model != "harmonic") throw InputError(d.file(), d.field("harmonics"), "only with \"model\": \"harmonic\"");
+    if (disturbance.model != "harmonic")
+      throw InputError(d.file(), d.field("harmonics"), "only with \"model\": \"harmonic\"");
     disturbance.harmonics = read_harmonics(d);
   }
   d.finish();
@@ -186,7 +185,8 @@ void read_plant(JsonObjectReader& reader, PlantParameters& plant) {
     const nlohmann::json& gains = p.array("input_gain");
     for (std::size_t i = 0; i < gains.size(); ++i) {
       if (!gains[i].is_number() || !(gains[i].get<double>() > 0.0) || !std::isfinite(gains[i].get<double>())) {
-        throw InputError(p.file(), p.element_path("input_gain", i), "a finite gain > 0 (1: the model's plant)", gains[i].dump());
+        throw InputError(p.file(), p.element_path("input_gain", i), "a finite gain > 0 (1: the model's plant)",
+                         gains[i].dump());
       }
       plant.input_gain.push_back(gains[i].get<double>());
     }
@@ -201,7 +201,8 @@ Parameters parameters_from_json(JsonObjectReader& reader) {
   read_group(reader, "field", p.field, field_specs());
   read_group(reader, "ppc", p.ppc, ppc_specs());
   if (!(p.ppc.rho_safety_factor < 1.0)) {  // at 1 the funnel would reach MinClearance (DESIGN 1.4 needs τ < σ̃_o)
-    throw InputError(reader.file(), reader.field("ppc") + ".rho_safety_factor", "a number in (0, 1), strictly below 1", "1");
+    throw InputError(reader.file(), reader.field("ppc") + ".rho_safety_factor", "a number in (0, 1), strictly below 1",
+                     "1");
   }
   if (reader.has("disturbance")) read_disturbance(reader, p.disturbance);
   if (reader.has("plant")) read_plant(reader, p.plant);

@@ -24,10 +24,10 @@ PpcOutput ppc_control(double k, double k_v, double rho_m, const Vec2& x, const V
     const double r_prime = 4.0 * rho2 * e / (gap * gap);
     d_reps_eps[l] = r_prime * eps[l] + r_eps[l] * r_eps[l] / rho_m;
   }
-  const Vec2 v_r = ref.velocity - k * r_eps.cwiseProduct(eps);                                // eq. 7
+  const Vec2 v_r = ref.velocity - k * r_eps.cwiseProduct(eps);  // eq. 7
   const Vec2 v_r_dot = ref.acceleration - k * d_reps_eps.cwiseProduct(e_dot);
   const Vec2 e_v = v - v_r;
-  out.u = v_r_dot - r_eps.cwiseProduct(eps) / rho_m - k_v * e_v;                               // eq. 8
+  out.u = v_r_dot - r_eps.cwiseProduct(eps) / rho_m - k_v * e_v;  // eq. 8
   out.lyapunov = 0.5 * eps.squaredNorm() + 0.5 * e_v.squaredNorm();
   return out;
 }

@@ -30,7 +30,8 @@ PreparedScene prepare_scene(Scene scene, const std::function<void(const std::str
   say("importing " + scene.file);
   World world = build_world(scene, limits, warn);
   say(fmt::format("certified disc cover (epsilon = {} m)", scene.parameters.approx.epsilon_m));
-  DiscCover cover = build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m, scene.parameters.approx.max_disc_depth_m});
+  DiscCover cover =
+      build_disc_cover(world.geometry, {scene.parameters.approx.epsilon_m, scene.parameters.approx.max_disc_depth_m});
   CoverCertificate certificate = certify_disc_cover(world.geometry, cover);
   if (!certificate.coverage_certified || certificate.hausdorff_bound_m > cover.epsilon_m) {
     throw std::runtime_error("the disc cover could not be certified; run `certnav approx` for the witness");
@@ -56,9 +57,10 @@ Funnel choose_funnel(const Scene& scene, const DiscCover& cover) {
   if (p.rho_m > 0.0) {
     const double tau = std::sqrt(2.0) * p.rho_m;
     if (!(tau < limit)) {
-      throw InputError(scene.file, "parameters.ppc.rho_m",
-                       fmt::format("a funnel with tau = sqrt(2) rho < min(sigma~_o, sigma~/2) = {:.6g} m (DESIGN 1.4)", limit),
-                       fmt::format("rho = {} m, tau = {:.6g} m", p.rho_m, tau));
+      throw InputError(
+          scene.file, "parameters.ppc.rho_m",
+          fmt::format("a funnel with tau = sqrt(2) rho < min(sigma~_o, sigma~/2) = {:.6g} m (DESIGN 1.4)", limit),
+          fmt::format("rho = {} m, tau = {:.6g} m", p.rho_m, tau));
     }
     return {tau, p.rho_m};
   }
@@ -86,7 +88,8 @@ void check_field_start(const Scene& scene, const DiscCover& cover) {
       const double margin = (r.start - scene.robots[j].start).squaredNorm() - s * s - p.sigma_m2;
       if (!(margin > 0.0)) {
         throw InputError(scene.file, fmt::format("robots[{}].start", i),
-                         fmt::format("d_ij > 0 with robot {} (sigma = {} m2)", j, p.sigma_m2), fmt::format("{:.4g} m2", margin));
+                         fmt::format("d_ij > 0 with robot {} (sigma = {} m2)", j, p.sigma_m2),
+                         fmt::format("{:.4g} m2", margin));
       }
     }
   }

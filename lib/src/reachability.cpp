@@ -7,9 +7,9 @@
 namespace certnav {
 namespace {
 
-constexpr double kBoxSlackM = 1e-6;   // W_r grown by this: a centre on W_r's edge is never cut off by rounding
-constexpr double kEtaM = 1e-9;        // η of eq. (1): covers the rounding of h and of dist⁺ + h
-constexpr double kMaxCells = 8e6;     // 32 MB of labels
+constexpr double kBoxSlackM = 1e-6;     // W_r grown by this: a centre on W_r's edge is never cut off by rounding
+constexpr double kEtaM = 1e-9;          // η of eq. (1): covers the rounding of h and of dist⁺ + h
+constexpr double kMaxCells = 8e6;       // 32 MB of labels
 constexpr double kGuessMarginM = 1e-4;  // how far the double-precision guess must clear r to be trusted as a hint
 
 // Half-diagonal of box b seen from c, rounded up by η (the subtractions of nearby doubles may round).
@@ -19,9 +19,7 @@ double half_diagonal(const Box& b, const Vec2& c) {
   return std::hypot(hx, hy) + kEtaM;
 }
 
-int cells_across(double extent_m, double cell_m) {
-  return std::max(1, static_cast<int>(std::ceil(extent_m / cell_m)));
-}
+int cells_across(double extent_m, double cell_m) { return std::max(1, static_cast<int>(std::ceil(extent_m / cell_m))); }
 
 }  // namespace
 
@@ -58,7 +56,7 @@ void ReachabilityGrid::classify(int i0, int i1, int j0, int j1) {
   const double guess = geometry_.approx_boundary_distance(c);  // picks the proof to try, proves nothing
   ++queries_;
   if (geometry_.contains(c)) {
-    if (h + kEtaM < radius_m_) return;  // eq. (1) with dist(c, O) = 0
+    if (h + kEtaM < radius_m_) return;                                                    // eq. (1) with dist(c, O) = 0
     if (guess > h + kGuessMarginM && geometry_.boundary_distance(c).lower_m > h) return;  // the block lies in O
   } else if (guess - h > radius_m_ + kGuessMarginM) {
     fill(i0, i1, j0, j1);  // every point valid, by the guess

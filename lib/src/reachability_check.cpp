@@ -115,8 +115,8 @@ std::string robot_name(const RobotSpec& robot, std::size_t i) {
 
 }  // namespace
 
-NarrowestPassage narrowest_passage(const ObstacleGeometry& geometry, const Box& workspace, const Vec2& a,
-                                   const Vec2& b, double cell_m) {
+NarrowestPassage narrowest_passage(const ObstacleGeometry& geometry, const Box& workspace, const Vec2& a, const Vec2& b,
+                                   double cell_m) {
   ClearanceGrid grid(geometry, workspace, cell_m);
   const int s = grid.cell_of(a);
   const int g = grid.cell_of(b);
@@ -148,18 +148,21 @@ void check_goals_reachable(const Scene& scene, const World& world) {
         narrowest_passage(world.geometry, world.workspace, robot.start, robot.goal, grid->cell_m());
     const std::string where =
         narrow.width_m > 0.0
-            ? fmt::format("the widest way from start to goal narrows to {:.3g} m at ({:.3f}, {:.3f}), the robot needs "
-                          "2r = {:.3g} m",
-                          narrow.width_m, narrow.at.x(), narrow.at.y(), 2.0 * robot.radius_m)
-            : fmt::format("the goal lies in a free pocket enclosed by obstacles (every way from the start crosses one, "
-                          "e.g. at ({:.3f}, {:.3f}))",
-                          narrow.at.x(), narrow.at.y());
-    throw InputError(scene.file, fmt::format("robots[{}].goal", i),
-                     fmt::format("a goal that {} (radius {:.6g} m) can reach from its start [{}, {}] through the "
-                                 "free space",
-                                 robot_name(robot, i), robot.radius_m, robot.start.x(), robot.start.y()),
-                     fmt::format("[{}, {}], which no path of its disc joins to the start (proven on a {:.3g} m grid): {}",
-                                 robot.goal.x(), robot.goal.y(), grid->cell_m(), where));
+            ? fmt::format(
+                  "the widest way from start to goal narrows to {:.3g} m at ({:.3f}, {:.3f}), the robot needs "
+                  "2r = {:.3g} m",
+                  narrow.width_m, narrow.at.x(), narrow.at.y(), 2.0 * robot.radius_m)
+            : fmt::format(
+                  "the goal lies in a free pocket enclosed by obstacles (every way from the start crosses one, "
+                  "e.g. at ({:.3f}, {:.3f}))",
+                  narrow.at.x(), narrow.at.y());
+    throw InputError(
+        scene.file, fmt::format("robots[{}].goal", i),
+        fmt::format("a goal that {} (radius {:.6g} m) can reach from its start [{}, {}] through the "
+                    "free space",
+                    robot_name(robot, i), robot.radius_m, robot.start.x(), robot.start.y()),
+        fmt::format("[{}, {}], which no path of its disc joins to the start (proven on a {:.3g} m grid): {}",
+                    robot.goal.x(), robot.goal.y(), grid->cell_m(), where));
   }
 }
 

@@ -4,6 +4,8 @@
 #include "certnav/lib/json_reader.hpp"
 #include "certnav/lib/obstacle_geometry.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 
 namespace certnav {
@@ -20,7 +22,8 @@ nlohmann::json to_json(const Ring& ring) {
 Ring read_simple_ring(JsonObjectReader& reader, const std::string& key) {
   Ring ring = reader.ring(key);
   if (!ring_is_simple(ring)) {
-    throw InputError(reader.file(), reader.field(key), "a simple polygon ring (no self-intersections, no repeated vertices)");
+    throw InputError(reader.file(), reader.field(key),
+                     "a simple polygon ring (no self-intersections, no repeated vertices)");
   }
   return ring;
 }
@@ -41,7 +44,8 @@ void read_obstacles(JsonObjectReader& reader, Scene& scene) {
           }
           Ring ring;
           for (std::size_t k = 0; k < holes[h].size(); ++k) {
-            ring.push_back(JsonObjectReader::to_point(holes[h][k], reader.file(), field + "[" + std::to_string(k) + "]"));
+            ring.push_back(
+                JsonObjectReader::to_point(holes[h][k], reader.file(), field + "[" + std::to_string(k) + "]"));
           }
           if (!ring_is_simple(ring)) throw InputError(reader.file(), field, "a simple polygon ring");
           polygon.holes.push_back(std::move(ring));
@@ -69,7 +73,8 @@ Polygon workspace_walls(const Box& workspace) {
   const Vec2 lo = workspace.min, hi = workspace.max, t(kWorkspaceWall_m, kWorkspaceWall_m);
   const Vec2 a = lo - t, b = hi + t;
   // outer counter-clockwise, the hole (the workspace itself) clockwise
-  return Polygon{{{a.x(), a.y()}, {b.x(), a.y()}, {b.x(), b.y()}, {a.x(), b.y()}}, {{{lo.x(), lo.y()}, {lo.x(), hi.y()}, {hi.x(), hi.y()}, {hi.x(), lo.y()}}}};
+  return Polygon{{{a.x(), a.y()}, {b.x(), a.y()}, {b.x(), b.y()}, {a.x(), b.y()}},
+                 {{{lo.x(), lo.y()}, {lo.x(), hi.y()}, {hi.x(), hi.y()}, {hi.x(), lo.y()}}}};
 }
 
 Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
@@ -124,6 +129,16 @@ Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
   if (root.has("parameters")) {
     JsonObjectReader p = root.object("parameters");
     scene.parameters = parameters_from_json(p);
+  }
+  // A goal tolerance as large as a robot would let a robot "arrive" without reaching its goal's disc, which
+  // empties the claim of success: refused.
+  const double tolerance = scene.parameters.executive.goal_tolerance_m;
+  for (std::size_t i = 0; i < scene.robots.size(); ++i) {
+    if (!(tolerance < scene.robots[i].radius_m)) {
+      throw InputError(file, "parameters.executive.goal_tolerance_m",
+                       fmt::format("a tolerance below every robot's radius (robot {}: {} m)", i, scene.robots[i].radius_m),
+                       fmt::format("{}", tolerance));
+    }
   }
   // A scene.resolved.json (of a run or of approx) is a scene too: its "resolved" member holds the
   // import's figures for readers, recomputed from the rest whenever the scene is prepared.

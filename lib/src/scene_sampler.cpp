@@ -7,7 +7,6 @@
 
 #include <optional>
 
-
 namespace certnav {
 
 void sample_robots(Scene& scene, const World& world, const SampleOptions& options) {
@@ -26,7 +25,9 @@ void sample_robots(Scene& scene, const World& world, const SampleOptions& option
   // the robot checks; the grid is built at the first pair that needs it.
   std::optional<ReachabilityGrid> reachable;
   const auto connected = [&](const Vec2& a, const Vec2& b) {
-    if (!reachable) reachable.emplace(world.geometry, ws, options.radius_m, ReachabilityGrid::reachability_cell_m(ws, options.radius_m));
+    if (!reachable)
+      reachable.emplace(world.geometry, ws, options.radius_m,
+                        ReachabilityGrid::reachability_cell_m(ws, options.radius_m));
     return reachable->may_connect(a, b);
   };
   long attempts = 0;

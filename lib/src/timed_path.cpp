@@ -5,14 +5,16 @@
 
 namespace certnav {
 
-TimedPath::TimedPath(std::vector<std::vector<Vec2>> waypoints, double max_speed_m_s) : waypoints_(std::move(waypoints)) {
+TimedPath::TimedPath(std::vector<std::vector<Vec2>> waypoints, double max_speed_m_s)
+    : waypoints_(std::move(waypoints)) {
   if (waypoints_.empty() || waypoints_.front().empty() || !(max_speed_m_s > 0.0)) {
     throw std::invalid_argument("TimedPath: needs at least one waypoint, one robot and a positive speed");
   }
   times_.push_back(0.0);
   for (std::size_t k = 0; k + 1 < waypoints_.size(); ++k) {
     double longest = 0.0;
-    for (std::size_t r = 0; r < waypoints_[k].size(); ++r) longest = std::max(longest, (waypoints_[k + 1][r] - waypoints_[k][r]).norm());
+    for (std::size_t r = 0; r < waypoints_[k].size(); ++r)
+      longest = std::max(longest, (waypoints_[k + 1][r] - waypoints_[k][r]).norm());
     times_.push_back(times_.back() + 1.875 * longest / max_speed_m_s);
   }
 }

@@ -42,10 +42,9 @@ void check_robots(const Scene& scene, const World& world) {
                                    r.start.y(), start.upper_m));
     }
     if (world.geometry.contains(r.goal)) {  // (on a map, free pockets no start reaches are obstacle)
-      throw InputError(scene.file, robot_field(i, "goal"),
-                       "a point in the free space connected to the robots' starts",
-                       fmt::format("[{}, {}] lies in an obstacle or in a free pocket no start can reach",
-                                   r.goal.x(), r.goal.y()));
+      throw InputError(
+          scene.file, robot_field(i, "goal"), "a point in the free space connected to the robots' starts",
+          fmt::format("[{}, {}] lies in an obstacle or in a free pocket no start can reach", r.goal.x(), r.goal.y()));
     }
     const DistanceBound goal = world.geometry.distance(r.goal);
     if (!(goal.lower_m > r.radius_m + nu_o)) {
@@ -57,9 +56,10 @@ void check_robots(const Scene& scene, const World& world) {
       const RobotSpec& o = robots[j];
       const double starts = (r.start - o.start).norm();
       if (!(starts > r.radius_m + o.radius_m)) {
-        throw InputError(scene.file, robot_field(i, "start"),
-                         fmt::format("a start not overlapping robot {} (distance > {:.6g} m)", j, r.radius_m + o.radius_m),
-                         fmt::format("distance {:.4g} m", starts));
+        throw InputError(
+            scene.file, robot_field(i, "start"),
+            fmt::format("a start not overlapping robot {} (distance > {:.6g} m)", j, r.radius_m + o.radius_m),
+            fmt::format("distance {:.4g} m", starts));
       }
       const double goals = (r.goal - o.goal).norm();
       if (!(goals > r.radius_m + o.radius_m + nu)) {
@@ -106,7 +106,8 @@ World build_world(const Scene& scene, const MapLimits& limits, const WarningSink
       for (const std::string& warning : header->warnings) warn(warning);
     }
     std::vector<MapSeed> seeds;
-    for (std::size_t i = 0; i < scene.robots.size(); ++i) seeds.push_back({scene.robots[i].start, robot_field(i, "start")});
+    for (std::size_t i = 0; i < scene.robots.size(); ++i)
+      seeds.push_back({scene.robots[i].start, robot_field(i, "start")});
     if (scene.map->seed_point) seeds.push_back({*scene.map->seed_point, "map.seed_point"});
     map_obstacles = extract_map_obstacles(map, scene.map->crop, seeds, scene.file);
     workspace = map_obstacles->mask.bounds();
@@ -123,11 +124,12 @@ World build_world(const Scene& scene, const MapLimits& limits, const WarningSink
   // Said, not recorded (world.warnings): a run's outputs keep the bytes they had before the check existed.
   if (warn && !scene.map) {
     if (const OpenEdge open = open_workspace_edge(world, kOpenEdgeStep_m); open.length_m > 0.0) {
-      warn(fmt::format("{}: the free space reaches the workspace's edge along {:.3g} m (e.g. at ({:.4g}, {:.4g})); the field keeps "
-                       "the robots off the obstacles, not off the workspace's edges, so a robot pushed there leaves the workspace "
-                       "(the run reports it, check fails it): give the edges walls (\"workspace\": {{..., \"walls\": true}}) or "
-                       "obstacles",
-                       scene.file.empty() ? scene.name : scene.file, open.length_m, open.example.x(), open.example.y()));
+      warn(fmt::format(
+          "{}: the free space reaches the workspace's edge along {:.3g} m (e.g. at ({:.4g}, {:.4g})); the field keeps "
+          "the robots off the obstacles, not off the workspace's edges, so a robot pushed there leaves the workspace "
+          "(the run reports it, check fails it): give the edges walls (\"workspace\": {{..., \"walls\": true}}) or "
+          "obstacles",
+          scene.file.empty() ? scene.name : scene.file, open.length_m, open.example.x(), open.example.y()));
     }
   }
   return world;
@@ -153,20 +155,20 @@ nlohmann::json world_to_json(const World& world) {
                   {"mode", h.mode},
                   {"unknown_cells", "obstacle"}};
     const MapImportStats& s = world.geometry.map()->stats;
-    out["import"] = {{"window_cells", {s.window_col0, s.window_row0, s.window_width, s.window_height}},
-                     {"cells_free", s.cells_free},
-                     {"cells_occupied", s.cells_occupied},
-                     {"cells_unknown", s.cells_unknown},
-                     {"free_region_cells", s.free_region_cells},
-                     {"free_cells_dropped", s.free_cells_dropped},
-                     {"free_area_m2", s.free_area_m2},
-                     {"boundary_unit_edges", s.boundary_unit_edges},
-                     {"boundary_segments", s.boundary_segments},
-                     {"boundary_loops", s.boundary_loops},
-                     {"simplification", "none (collinear pixel edges merged; lossless)"},
-                     {"simplification_bound_m", 0.0},
-                     {"coordinate_rounding",
-                      "grid lines are origin + i*resolution rounded once to the nearest double (fma)"}};
+    out["import"] = {
+        {"window_cells", {s.window_col0, s.window_row0, s.window_width, s.window_height}},
+        {"cells_free", s.cells_free},
+        {"cells_occupied", s.cells_occupied},
+        {"cells_unknown", s.cells_unknown},
+        {"free_region_cells", s.free_region_cells},
+        {"free_cells_dropped", s.free_cells_dropped},
+        {"free_area_m2", s.free_area_m2},
+        {"boundary_unit_edges", s.boundary_unit_edges},
+        {"boundary_segments", s.boundary_segments},
+        {"boundary_loops", s.boundary_loops},
+        {"simplification", "none (collinear pixel edges merged; lossless)"},
+        {"simplification_bound_m", 0.0},
+        {"coordinate_rounding", "grid lines are origin + i*resolution rounded once to the nearest double (fma)"}};
   }
   return out;
 }

@@ -15,7 +15,8 @@ std::vector<double> clock_of(const EscapePart& p) {
   std::vector<double> clock{0.0};
   for (std::size_t k = 1; k < p.path.size(); ++k) {
     double longest = 0.0;
-    for (std::size_t m = 0; m < p.moving.size(); ++m) longest = std::max(longest, (p.path[k][m] - p.path[k - 1][m]).norm());
+    for (std::size_t m = 0; m < p.moving.size(); ++m)
+      longest = std::max(longest, (p.path[k][m] - p.path[k - 1][m]).norm());
     clock.push_back(clock.back() + longest);
   }
   return clock;
@@ -36,7 +37,8 @@ void append_at(const EscapePart& p, const std::vector<double>& clock, double c, 
     return;
   }
   const double f = (c - clock[k - 1]) / (clock[k] - clock[k - 1]);
-  for (std::size_t m = 0; m < p.moving.size(); ++m) out.push_back(p.path[k - 1][m] + f * (p.path[k][m] - p.path[k - 1][m]));
+  for (std::size_t m = 0; m < p.moving.size(); ++m)
+    out.push_back(p.path[k - 1][m] + f * (p.path[k][m] - p.path[k - 1][m]));
 }
 
 }  // namespace
@@ -67,12 +69,13 @@ EscapePart join(const std::vector<EscapePart>& parts) {
   return joint;
 }
 
-bool parts_keep_apart(const std::vector<EscapePart>& parts, const EscapePart& joint, const std::vector<double>& radii, double tau_m,
-                      double slack_m) {
+bool parts_keep_apart(const std::vector<EscapePart>& parts, const EscapePart& joint, const std::vector<double>& radii,
+                      double tau_m, double slack_m) {
   std::vector<std::size_t> part_of;  // the part of each slot of the joint path
   for (std::size_t q = 0; q < parts.size(); ++q) part_of.insert(part_of.end(), parts[q].moving.size(), q);
   const std::size_t slots = joint.moving.size();
-  const std::size_t segments = std::max<std::size_t>(1, joint.path.size() - 1);  // (one waypoint: a segment of length zero)
+  const std::size_t segments =
+      std::max<std::size_t>(1, joint.path.size() - 1);  // (one waypoint: a segment of length zero)
   for (std::size_t k = 0; k < segments; ++k) {
     const std::vector<Vec2>& from = joint.path[k];
     const std::vector<Vec2>& to = joint.path[std::min(k + 1, joint.path.size() - 1)];
@@ -83,7 +86,8 @@ bool parts_keep_apart(const std::vector<EscapePart>& parts, const EscapePart& jo
         const Vec2 p = from[i] - from[j], q = (to[i] - from[i]) - (to[j] - from[j]);
         const double qq = q.squaredNorm();
         const double s = qq > 0.0 ? std::clamp(-p.dot(q) / qq, 0.0, 1.0) : 0.0;
-        const double need = radii[static_cast<std::size_t>(joint.moving[i])] + radii[static_cast<std::size_t>(joint.moving[j])] + 2.0 * tau_m + slack_m;
+        const double need = radii[static_cast<std::size_t>(joint.moving[i])] +
+                            radii[static_cast<std::size_t>(joint.moving[j])] + 2.0 * tau_m + slack_m;
         if (!((p + s * q).norm() > need)) return false;
       }
     }

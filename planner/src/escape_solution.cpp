@@ -12,7 +12,8 @@ namespace {
 
 double goal_distance(const EscapeProblem& p, const std::vector<Vec2>& q) {
   double sum = 0.0;
-  for (std::size_t m = 0; m < p.moving.size(); ++m) sum += (q[m] - p.goals[static_cast<std::size_t>(p.moving[m])]).norm();
+  for (std::size_t m = 0; m < p.moving.size(); ++m)
+    sum += (q[m] - p.goals[static_cast<std::size_t>(p.moving[m])]).norm();
   return sum;
 }
 
@@ -120,8 +121,10 @@ bool adopt_best_prefix(EscapePlan& plan, JointPath cut_back, JointPath from_tree
     return true;
   }
   plan.status = progress.metric(plan.path.back()) < progress.needed()
-                    ? "the plan ends within a barrier's range and no point of the plan or the tree with progress is clear of every barrier"
-                    : "the path does not bring the robots closer to their goals, and no point of the tree with progress is clear of every barrier";
+                    ? "the plan ends within a barrier's range and no point of the plan or the tree with progress is "
+                      "clear of every barrier"
+                    : "the path does not bring the robots closer to their goals, and no point of the tree with "
+                      "progress is clear of every barrier";
   plan.path.clear();
   return false;
 }

@@ -13,7 +13,8 @@ namespace {
 double cells_along(double length_m, double cell_m) { return std::max(1.0, std::ceil(length_m / cell_m)); }
 }  // namespace
 
-RouteGrid::RouteGrid(const ObstacleGeometry& geometry, const Box& workspace, double reach_m, double cell_m, RouteSearch search)
+RouteGrid::RouteGrid(const ObstacleGeometry& geometry, const Box& workspace, double reach_m, double cell_m,
+                     RouteSearch search)
     : geometry_(&geometry), workspace_(workspace), reach_m_(reach_m), cell_m_(cell_m), search_(search) {
   width_ = static_cast<int>(cells_along(workspace.size().x(), cell_m));
   height_ = static_cast<int>(cells_along(workspace.size().y(), cell_m));
@@ -151,7 +152,8 @@ std::vector<int> RouteGrid::blockers(const Vec2& start, const Vec2& goal, const 
     if (toll[static_cast<std::size_t>(k)] == 0) continue;
     for (std::size_t r = 0; r < others.centres.size(); ++r) {
       const int robot = static_cast<int>(r);
-      if (in_toll(k, others, r) && std::find(passed.begin(), passed.end(), robot) == passed.end()) passed.push_back(robot);
+      if (in_toll(k, others, r) && std::find(passed.begin(), passed.end(), robot) == passed.end())
+        passed.push_back(robot);
     }
   }
   return passed;
@@ -163,7 +165,8 @@ std::vector<Vec2> RouteGrid::route(const Vec2& start, const Vec2& goal, const Ro
   const Search s = search(source, target, toll);
   if (!std::isfinite(s.cost[static_cast<std::size_t>(target)])) return {};
   std::vector<Vec2> way{goal};
-  for (int k = s.parent[static_cast<std::size_t>(target)]; k != -1 && k != source; k = s.parent[static_cast<std::size_t>(k)]) {
+  for (int k = s.parent[static_cast<std::size_t>(target)]; k != -1 && k != source;
+       k = s.parent[static_cast<std::size_t>(k)]) {
     if (toll[static_cast<std::size_t>(k)] != 0) return {};
     way.push_back(centre(k));
   }
@@ -172,8 +175,8 @@ std::vector<Vec2> RouteGrid::route(const Vec2& start, const Vec2& goal, const Ro
   return way;
 }
 
-std::optional<Vec2> RouteGrid::aside(const Vec2& from, const std::vector<Vec2>& way, double clearance, const RouteObstacles& others,
-                                     double max_route_m) const {
+std::optional<Vec2> RouteGrid::aside(const Vec2& from, const std::vector<Vec2>& way, double clearance,
+                                     const RouteObstacles& others, double max_route_m) const {
   const std::vector<std::uint8_t>& toll = tolls(others);
   const auto off_the_way = [&](int k) {
     if (toll[static_cast<std::size_t>(k)] != 0 || !free(k % width_, k / width_)) return false;

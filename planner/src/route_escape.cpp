@@ -71,8 +71,8 @@ enum class Ending { kBack, kAside, kShortOfTheBarriers };
 // every robot's place and the moving robots' configuration after the passer's way), the last first, along
 // the ways they went (`aways`, straightened) reversed: all the way, or (`short_of`) only as far as no
 // barrier acts on each; appended to `path`. False when a way back cannot be followed.
-bool bring_back(const EscapeProblem& p, const std::vector<std::vector<Vec2>>& aways, bool short_of, std::vector<Vec2> at,
-                std::vector<Vec2> joint, detail::JointPath& path) {
+bool bring_back(const EscapeProblem& p, const std::vector<std::vector<Vec2>>& aways, bool short_of,
+                std::vector<Vec2> at, std::vector<Vec2> joint, detail::JointPath& path) {
   for (std::size_t j = p.moving.size() - 1; j >= 1; --j) {
     const auto ib = static_cast<std::size_t>(p.moving[j]);
     const std::vector<Vec2>& away = aways[j - 1];
@@ -104,7 +104,8 @@ EscapePlan plan_route_escape(const EscapeProblem& p, const std::vector<Vec2>& ro
   if (route.size() < 2) return finished(plan, t0, "no route to the goal that passes no other robot");
   std::vector<Vec2> way = route;
   way.back() = detail::reachable_goals(p).front();  // the goal, or the nearest valid point beside it
-  if (!escape_state_valid(p, {way.front()})) return finished(plan, t0, "the deadlock configuration is not a valid start (clearance below tau)");
+  if (!escape_state_valid(p, {way.front()}))
+    return finished(plan, t0, "the deadlock configuration is not a valid start (clearance below tau)");
   const auto straight = straighten(p, way);
   if (!straight) return finished(plan, t0, "a piece of the route no straight motion follows");
   for (const Vec2& q : *straight) plan.path.push_back({q});
@@ -122,8 +123,9 @@ EscapePlan plan_make_way(const EscapeProblem& p, const MakeWayRoutes& routes) {
   if (p.moving.size() < 2 || routes.asides.size() != p.moving.size() - 1) {
     return finished(plan, t0, "a make-way plan moves a robot and the robots in its way, each with its way aside");
   }
-  const bool routed = routes.passer.size() >= 2 && std::all_of(routes.asides.begin(), routes.asides.end(),
-                                                               [](const std::vector<Vec2>& a) { return a.size() >= 2; });
+  const bool routed =
+      routes.passer.size() >= 2 &&
+      std::all_of(routes.asides.begin(), routes.asides.end(), [](const std::vector<Vec2>& a) { return a.size() >= 2; });
   if (!routed) return finished(plan, t0, "no route aside, or none past");
   const int u = p.moving[0];
   const auto iu = static_cast<std::size_t>(u);
@@ -160,7 +162,9 @@ EscapePlan plan_make_way(const EscapeProblem& p, const MakeWayRoutes& routes) {
   //    they stood are not an end the field can take over from (a knot of robots inside each other's
   //    barriers): then they stay where they stepped to; or else (they stood against a wall and stepped to
   //    the other, in a lane with no place aside) each comes back only as far as no barrier acts on it.
-  const auto accepted = [&](const detail::JointPath& path) { return detail::exact_end_accepted(p, path.back(), path.front()); };
+  const auto accepted = [&](const detail::JointPath& path) {
+    return detail::exact_end_accepted(p, path.back(), path.front());
+  };
   const detail::JointPath aside = plan.path;
   Ending ending = Ending::kBack;
   if (!(bring_back(p, aways, false, at, joint, plan.path) && accepted(plan.path))) {
@@ -170,14 +174,17 @@ EscapePlan plan_make_way(const EscapeProblem& p, const MakeWayRoutes& routes) {
       ending = Ending::kShortOfTheBarriers;
       if (!(bring_back(p, aways, true, at, joint, plan.path) && accepted(plan.path))) {
         plan.path.clear();
-        return finished(plan, t0, "the make-way plan's end is not one the field can take over from, with the robots in the way back or aside");
+        return finished(plan, t0,
+                        "the make-way plan's end is not one the field can take over from, with the robots in the way "
+                        "back or aside");
       }
     }
   }
   plan.found = plan.exact = true;
-  return finished(plan, t0, ending == Ending::kBack    ? "make-way"
-                           : ending == Ending::kAside ? "make-way (the robots in the way stay aside)"
-                                                      : "make-way (the robots in the way come back short of the barriers)");
+  return finished(plan, t0,
+                  ending == Ending::kBack    ? "make-way"
+                  : ending == Ending::kAside ? "make-way (the robots in the way stay aside)"
+                                             : "make-way (the robots in the way come back short of the barriers)");
 }
 
 }  // namespace certnav

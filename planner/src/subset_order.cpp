@@ -19,7 +19,8 @@ SubsetOrder::SubsetOrder(const std::vector<Vec2>& positions, const std::vector<V
       score[i] = (positions[i] - goals[i]).norm();
     } else if (const auto b = std::find(blockers.begin(), blockers.end(), static_cast<int>(i)); b != blockers.end()) {
       // After every unarrived robot, before every other arrived one: a blocker, in the given order.
-      score[i] = 1.0 + worst_unarrived + 1e-3 * static_cast<double>(b - blockers.begin() + 1) / static_cast<double>(n + 1);
+      score[i] =
+          1.0 + worst_unarrived + 1e-3 * static_cast<double>(b - blockers.begin() + 1) / static_cast<double>(n + 1);
     } else {
       // After every unarrived robot and every blocker: offset by the largest unarrived score, then by proximity.
       double nearest = std::numeric_limits<double>::infinity();
@@ -31,7 +32,9 @@ SubsetOrder::SubsetOrder(const std::vector<Vec2>& positions, const std::vector<V
   }
   ranked_.resize(n);
   std::iota(ranked_.begin(), ranked_.end(), 0);
-  std::stable_sort(ranked_.begin(), ranked_.end(), [&](int a, int b) { return score[static_cast<std::size_t>(a)] < score[static_cast<std::size_t>(b)]; });
+  std::stable_sort(ranked_.begin(), ranked_.end(), [&](int a, int b) {
+    return score[static_cast<std::size_t>(a)] < score[static_cast<std::size_t>(b)];
+  });
   for (int r : ranked_) scores_.push_back(score[static_cast<std::size_t>(r)]);
   unarrived_ = static_cast<int>(std::count(arrived.begin(), arrived.end(), false));
   if (k == 0 || k > n || unarrived_ == 0) return;

@@ -23,7 +23,8 @@ std::vector<Vec2> points_from(const py::array_t<double>& array, const std::strin
 std::vector<double> values_from(const py::array_t<double>& array, const std::string& name, std::size_t expected) {
   const auto a = array.unchecked();
   if (a.ndim() != 1 || (expected > 0 && static_cast<std::size_t>(a.shape(0)) != expected)) {
-    throw py::value_error(name + ": expected an array of shape (" + (expected > 0 ? std::to_string(expected) : "n") + ",)");
+    throw py::value_error(name + ": expected an array of shape (" + (expected > 0 ? std::to_string(expected) : "n") +
+                          ",)");
   }
   std::vector<double> values(static_cast<std::size_t>(a.shape(0)));
   for (py::ssize_t k = 0; k < a.shape(0); ++k) values[static_cast<std::size_t>(k)] = a(k);

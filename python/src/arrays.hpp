@@ -29,11 +29,12 @@ class Column {
 /// \brief Points of an (n, 2) array (a single (2,) point counts as n = 1).
 std::vector<Vec2> points_from(const pybind11::array_t<double>& array, const std::string& name);
 /// \brief Numbers of an (n,) array; `expected` > 0 also fixes n.
-std::vector<double> values_from(const pybind11::array_t<double>& array, const std::string& name, std::size_t expected = 0);
+std::vector<double> values_from(const pybind11::array_t<double>& array, const std::string& name,
+                                std::size_t expected = 0);
 
 pybind11::array_t<double> point_array(const std::vector<Vec2>& points);  ///< (n, 2)
 pybind11::array_t<double> robot_points(const Scene& scene, Vec2 RobotSpec::*which);
-pybind11::array_t<double> box_array(const Box& box);  ///< [[min x, min y], [max x, max y]]
+pybind11::array_t<double> box_array(const Box& box);                            ///< [[min x, min y], [max x, max y]]
 pybind11::array_t<double> segment_array(const std::vector<Segment>& segments);  ///< (m, 4)
 pybind11::array_t<double> disc_centers(const std::vector<Disc>& discs);
 pybind11::array_t<double> disc_radii(const std::vector<Disc>& discs);

@@ -47,9 +47,10 @@ py::tuple disc_clearances(const World& world, const py::array_t<double>& centers
 }
 
 // certify_tube with the path as a (waypoints, |S|, 2) array and the defaults of the command line's escapes.
-TubeCertificate certify_tube_from_python(const World& world, const std::vector<int>& moving, const py::array_t<double>& path,
-                                         const py::array_t<double>& radii, double rho_m, std::optional<double> tau_m,
-                                         const std::vector<int>& stationary, std::optional<py::array_t<double>> stationary_positions,
+TubeCertificate certify_tube_from_python(const World& world, const std::vector<int>& moving,
+                                         const py::array_t<double>& path, const py::array_t<double>& radii,
+                                         double rho_m, std::optional<double> tau_m, const std::vector<int>& stationary,
+                                         std::optional<py::array_t<double>> stationary_positions,
                                          std::optional<py::array_t<double>> workspace) {
   EscapeRequest request;
   request.moving = moving;
@@ -84,29 +85,41 @@ void bind_scene(py::module_& m) {
       .def_readonly("name", &Scene::name)
       .def_readonly("file", &Scene::file)
       .def_property_readonly("robot_count", [](const Scene& s) { return s.robots.size(); })
-      .def_property_readonly("radii", [](const Scene& s) {
-        Column r(s.robots.size());
-        for (std::size_t i = 0; i < s.robots.size(); ++i) r.set(i, s.robots[i].radius_m);
-        return r.array();
-      })
+      .def_property_readonly("radii",
+                             [](const Scene& s) {
+                               Column r(s.robots.size());
+                               for (std::size_t i = 0; i < s.robots.size(); ++i) r.set(i, s.robots[i].radius_m);
+                               return r.array();
+                             })
       .def_property_readonly("starts", [](const Scene& s) { return robot_points(s, &RobotSpec::start); })
       .def_property_readonly("goals", [](const Scene& s) { return robot_points(s, &RobotSpec::goal); })
-      .def("keep_first_robots", &keep_first_robots, py::arg("n"), "Keeps the first n robots (the command line's --robots N)")
-      .def("to_json", [](const Scene& s) { return to_python(scene_to_json(s)); }, "Every value explicit, as scene.resolved.json");
+      .def("keep_first_robots", &keep_first_robots, py::arg("n"),
+           "Keeps the first n robots (the command line's --robots N)")
+      .def(
+          "to_json", [](const Scene& s) { return to_python(scene_to_json(s)); },
+          "Every value explicit, as scene.resolved.json");
   m.def("load_scene", &load_scene, py::arg("path"), "Reads and checks a scene file (InputError naming the field)");
-  m.def("scene_from_map", &scene_from_ros_map, py::arg("yaml"), "A scene that is just a ROS map_server map: no robots, no crop");
+  m.def("scene_from_map", &scene_from_ros_map, py::arg("yaml"),
+        "A scene that is just a ROS map_server map: no robots, no crop");
 }
 
 void bind_world(py::module_& m) {
-  py::class_<World, std::shared_ptr<World>>(m, "World", "A scene made concrete: its map imported, exact obstacles, robots checked")
+  py::class_<World, std::shared_ptr<World>>(m, "World",
+                                            "A scene made concrete: its map imported, exact obstacles, robots checked")
       .def(py::init([](const Scene& scene) { return std::make_shared<World>(build_world(scene)); }), py::arg("scene"))
       .def_property_readonly("workspace", [](const World& w) { return box_array(w.workspace); })
       .def_property_readonly("warnings", [](const World& w) { return w.warnings; })
-      .def_property_readonly("segments", [](const World& w) { return segment_array(w.geometry.segments()); },
-                             "(m, 4): every exact boundary segment a→b as ax, ay, bx, by, the obstacle on its left")
-      .def("contains", [](const World& w, double x, double y) { return w.geometry.contains({x, y}); }, py::arg("x"), py::arg("y"),
-           "Exact: is (x, y) in the closed obstacle set?")
-      .def("distance", &point_distances, py::arg("points"), "dist(p, O) of (n, 2) points: (lower, upper) enclosures, exact arithmetic")
+      .def_property_readonly(
+          "segments", [](const World& w) { return segment_array(w.geometry.segments()); },
+          "(m, 4): every exact boundary segment a→b as ax, ay, bx, by, the obstacle on its left")
+      .def(
+          "contains",
+          [](const World& w, double x, double y) {
+            return w.geometry.contains({x, y});
+          },
+          py::arg("x"), py::arg("y"), "Exact: is (x, y) in the closed obstacle set?")
+      .def("distance", &point_distances, py::arg("points"),
+           "dist(p, O) of (n, 2) points: (lower, upper) enclosures, exact arithmetic")
       .def("disc_clearance", &disc_clearances, py::arg("centers"), py::arg("radii"),
            "dist(c, O) - r of (n, 2) centres and (n,) radii: (lower, upper) enclosures");
 }
@@ -118,7 +131,8 @@ void bind_cover(py::module_& m) {
       .def_property_readonly("centers", [](const DiscCover& c) { return disc_centers(c.discs); })
       .def_property_readonly("radii", [](const DiscCover& c) { return disc_radii(c.discs); })
       .def("__len__", [](const DiscCover& c) { return c.discs.size(); });
-  py::class_<CoverCertificate>(m, "CoverCertificate", "Exact proof of coverage and a rigorous bound of the Hausdorff error")
+  py::class_<CoverCertificate>(m, "CoverCertificate",
+                               "Exact proof of coverage and a rigorous bound of the Hausdorff error")
       .def_readonly("certified", &CoverCertificate::coverage_certified)
       .def_readonly("hausdorff_bound_m", &CoverCertificate::hausdorff_bound_m)
       .def_readonly("worst_disc", &CoverCertificate::worst_disc)
@@ -142,25 +156,32 @@ void bind_cover(py::module_& m) {
       py::arg("world"), py::arg("epsilon_m") = 0.05, py::arg("max_depth_m") = 1.0, py::arg("wide_discs") = true,
       "Places discs covering every boundary segment with error <= epsilon (certify with certify_cover)");
   m.def(
-      "certify_cover", [](const World& world, const DiscCover& cover) { return certify_disc_cover(world.geometry, cover); },
-      py::arg("world"), py::arg("cover"), "Proves coverage and bounds the error with exact arithmetic, independently of the placement");
+      "certify_cover",
+      [](const World& world, const DiscCover& cover) { return certify_disc_cover(world.geometry, cover); },
+      py::arg("world"), py::arg("cover"),
+      "Proves coverage and bounds the error with exact arithmetic, independently of the placement");
 }
 
 void bind_prepared(py::module_& m) {
-  py::class_<PreparedScene, std::shared_ptr<PreparedScene>>(m, "PreparedScene",
-                                                            "A scene ready to run: world, certified cover (the scene's approx parameters)")
-      .def(py::init([](Scene scene) { return std::make_shared<PreparedScene>(prepare_scene(std::move(scene))); }), py::arg("scene"))
+  py::class_<PreparedScene, std::shared_ptr<PreparedScene>>(
+      m, "PreparedScene", "A scene ready to run: world, certified cover (the scene's approx parameters)")
+      .def(py::init([](Scene scene) { return std::make_shared<PreparedScene>(prepare_scene(std::move(scene))); }),
+           py::arg("scene"))
       .def_readonly("scene", &PreparedScene::scene)
-      .def_property_readonly("world", [](const std::shared_ptr<PreparedScene>& p) { return std::shared_ptr<World>(p, &p->world); })
+      .def_property_readonly(
+          "world", [](const std::shared_ptr<PreparedScene>& p) { return std::shared_ptr<World>(p, &p->world); })
       .def_readonly("cover", &PreparedScene::cover)
       .def_readonly("cover_certificate", &PreparedScene::cover_certificate)
-      .def("funnel", [](const PreparedScene& p) {
-        const Funnel f = choose_funnel(p.scene, p.cover);
-        py::dict d;
-        d["tau_m"] = f.tau_m;
-        d["rho_m"] = f.rho_m;
-        return d;
-      }, "MinClearance tau and the funnel half-width rho = tau/sqrt(2) (DESIGN 1.4)");
+      .def(
+          "funnel",
+          [](const PreparedScene& p) {
+            const Funnel f = choose_funnel(p.scene, p.cover);
+            py::dict d;
+            d["tau_m"] = f.tau_m;
+            d["rho_m"] = f.rho_m;
+            return d;
+          },
+          "MinClearance tau and the funnel half-width rho = tau/sqrt(2) (DESIGN 1.4)");
 }
 
 void bind_tube(py::module_& m) {
@@ -169,11 +190,14 @@ void bind_tube(py::module_& m) {
       .def_readonly("min_margin_m", &TubeCertificate::min_margin_m)
       .def_property_readonly("worst", [](const TubeCertificate& c) { return margin_dict(c.worst); })
       .def_property_readonly("segment_count", [](const TubeCertificate& c) { return c.segments.size(); })
-      .def("to_json", [](const TubeCertificate& c) { return to_python(certificate_to_json(c)); }, "The certificate file's content");
-  m.def("certify_tube", &certify_tube_from_python, py::arg("world"), py::arg("moving"), py::arg("path"), py::arg("radii"), py::arg("rho_m"),
-        py::arg("tau_m") = py::none(), py::arg("stationary") = std::vector<int>{}, py::arg("stationary_positions") = py::none(),
-        py::arg("workspace") = py::none(),
-        "Certifies a joint polygonal path: path has shape (waypoints, len(moving), 2); radii is every robot's, by robot index; "
+      .def(
+          "to_json", [](const TubeCertificate& c) { return to_python(certificate_to_json(c)); },
+          "The certificate file's content");
+  m.def("certify_tube", &certify_tube_from_python, py::arg("world"), py::arg("moving"), py::arg("path"),
+        py::arg("radii"), py::arg("rho_m"), py::arg("tau_m") = py::none(), py::arg("stationary") = std::vector<int>{},
+        py::arg("stationary_positions") = py::none(), py::arg("workspace") = py::none(),
+        "Certifies a joint polygonal path: path has shape (waypoints, len(moving), 2); radii is every robot's, by "
+        "robot index; "
         "tau_m defaults to sqrt(2) rho_m, workspace to the world's");
 }
 

@@ -50,10 +50,11 @@ Enum named(std::span<const Named<Enum>> table, const std::string& text, const ch
   return *value;
 }
 
-py::dict simulate_from_python(const std::string& scene, const std::string& out, const std::string& method, std::size_t robots,
-                              std::uint64_t seed, std::optional<double> timeout_s, std::optional<double> planning_budget_s,
-                              const std::string& law, const std::string& planner, bool plain_trace,
-                              const std::optional<py::function>& progress, const std::optional<py::function>& warn) {
+py::dict simulate_from_python(const std::string& scene, const std::string& out, const std::string& method,
+                              std::size_t robots, std::uint64_t seed, std::optional<double> timeout_s,
+                              std::optional<double> planning_budget_s, const std::string& law,
+                              const std::string& planner, bool plain_trace, const std::optional<py::function>& progress,
+                              const std::optional<py::function>& warn) {
   RunRequest request;
   request.scene = scene;
   request.out = out;
@@ -84,9 +85,11 @@ py::dict simulate_from_python(const std::string& scene, const std::string& out, 
 std::size_t trace_robots(const std::filesystem::path& file) {
   LineReader reader(file);
   std::string header;
-  if (reader.next(header, 1 << 20) != LineReader::Next::kLine) throw InputError(file.string(), "header", "a CSV header line");
+  if (reader.next(header, 1 << 20) != LineReader::Next::kLine)
+    throw InputError(file.string(), "header", "a CSV header line");
   const auto columns = static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1;
-  if (columns < 6 || (columns - 2) % 4 != 0) throw InputError(file.string(), "header", "t,phase and four columns per robot");
+  if (columns < 6 || (columns - 2) % 4 != 0)
+    throw InputError(file.string(), "header", "t,phase and four columns per robot");
   return (columns - 2) / 4;
 }
 
@@ -149,8 +152,8 @@ py::dict check_from_python(const std::filesystem::path& dir, const std::optional
 }
 
 // `certnav export RUN --format F [--robots ...] [--every K]`'s text.
-std::string export_from_python(const std::filesystem::path& dir, const std::string& format, const std::vector<int>& robots,
-                               std::size_t every) {
+std::string export_from_python(const std::filesystem::path& dir, const std::string& format,
+                               const std::vector<int>& robots, std::size_t every) {
   const auto chosen = export_format_from_string(format);
   if (!chosen) throw InputError("(request)", "format", "csv, json or yaml, got \"" + format + "\"");
   if (every < 1) throw InputError("(request)", "every", "a whole number >= 1");
@@ -189,9 +192,9 @@ void bind_runs(py::module_& m) {
   m.def("_summary_without_costs", &summary_without_costs_from_python, py::arg("summary"));
   m.def("_summary_keys", &summary_keys_from_python);
   m.def("_export", &export_from_python, py::arg("run_dir"), py::arg("format"), py::arg("robots"), py::arg("every"));
-  m.def("_simulate", &simulate_from_python, py::arg("scene"), py::arg("out"), py::arg("method"), py::arg("robots"), py::arg("seed"),
-        py::arg("timeout_s"), py::arg("planning_budget_s"), py::arg("law"), py::arg("planner"), py::arg("plain_trace"),
-        py::arg("progress"), py::arg("warn"));
+  m.def("_simulate", &simulate_from_python, py::arg("scene"), py::arg("out"), py::arg("method"), py::arg("robots"),
+        py::arg("seed"), py::arg("timeout_s"), py::arg("planning_budget_s"), py::arg("law"), py::arg("planner"),
+        py::arg("plain_trace"), py::arg("progress"), py::arg("warn"));
   m.def("_read_trace", &trace_from_python, py::arg("run_dir"));
   m.def("_check", &check_from_python, py::arg("run_dir"), py::arg("scenes"));
 }

@@ -4,8 +4,8 @@
 // Bound in three rooms: geometry (scenes, maps, exact clearance, disc covers, tube certificates),
 // runs (simulate, check, traces). JSON values cross as Python dicts (through json.loads).
 
-#include <nlohmann/json.hpp>
 #include <pybind11/pybind11.h>
+#include <nlohmann/json.hpp>
 
 namespace certnav::python {
 

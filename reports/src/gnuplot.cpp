@@ -52,11 +52,14 @@ class ScratchDir {
 
 std::string gnuplot_svg(const PlotSpec& spec) {
   const ScratchDir dir;
-  std::string script = fmt::format("set terminal svg size {},{} dynamic enhanced font 'sans,11' background rgb 'white'\n",
-                                   spec.width_px, spec.height_px);
+  std::string script =
+      fmt::format("set terminal svg size {},{} dynamic enhanced font 'sans,11' background rgb 'white'\n", spec.width_px,
+                  spec.height_px);
   script += fmt::format("set output {}\n", quoted((dir.path() / "plot.svg").string()));
-  script += fmt::format("set title {} noenhanced\nset xlabel {} noenhanced\nset ylabel {} noenhanced\nset grid\nset key outside right top noenhanced\n",
-                        quoted(spec.title), quoted(spec.x_label), quoted(spec.y_label));
+  script += fmt::format(
+      "set title {} noenhanced\nset xlabel {} noenhanced\nset ylabel {} noenhanced\nset grid\nset key outside right "
+      "top noenhanced\n",
+      quoted(spec.title), quoted(spec.x_label), quoted(spec.y_label));
   if (spec.log_x) script += "set logscale x\nset format x '10^{%L}'\n";
   if (spec.log_y) script += "set logscale y\nset format y '10^{%L}'\n";
   script += spec.extra + "\n";
@@ -66,9 +69,11 @@ std::string gnuplot_svg(const PlotSpec& spec) {
     const fs::path data = dir.path() / fmt::format("series-{}.dat", k);
     std::ofstream out(data);
     // (a point with y = NaN ends a line: gnuplot breaks lines at a blank line)
-    for (const auto& [x, y] : s.points) out << (std::isnan(y) ? std::string("\n") : fmt::format("{:.17g} {:.17g}\n", x, y));
+    for (const auto& [x, y] : s.points)
+      out << (std::isnan(y) ? std::string("\n") : fmt::format("{:.17g} {:.17g}\n", x, y));
     if (s.points.empty()) out << "NaN NaN\n";
-    plot += fmt::format("{}{} using 1:2 with {} title {}", plot.empty() ? "plot " : ", ", quoted(data.string()), s.style, quoted(s.title));
+    plot += fmt::format("{}{} using 1:2 with {} title {}", plot.empty() ? "plot " : ", ", quoted(data.string()),
+                        s.style, quoted(s.title));
   }
   if (plot.empty()) plot = "plot NaN notitle";
   script += plot + "\n";
@@ -83,13 +88,15 @@ std::string gnuplot_svg(const PlotSpec& spec) {
   pid_t pid = 0;
   const int spawned = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) throw std::runtime_error("cannot run gnuplot (install Debian's gnuplot-nox: bash scripts/install-deps.sh)");
+  if (spawned != 0)
+    throw std::runtime_error("cannot run gnuplot (install Debian's gnuplot-nox: bash scripts/install-deps.sh)");
   int status = 0;
   waitpid(pid, &status, 0);
   std::ifstream svg(dir.path() / "plot.svg");
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !svg) {
     std::ifstream err(log);
-    throw std::runtime_error("gnuplot failed: " + std::string(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>()));
+    throw std::runtime_error("gnuplot failed: " +
+                             std::string(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>()));
   }
   return {std::istreambuf_iterator<char>(svg), std::istreambuf_iterator<char>()};
 }

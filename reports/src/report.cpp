@@ -2,8 +2,8 @@
 
 #include "certnav/analysis/bench_stats.hpp"
 #include "certnav/analysis/clearance.hpp"
-#include "certnav/analysis/run_record.hpp"
 #include "certnav/analysis/run_check.hpp"
+#include "certnav/analysis/run_record.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/atomic_file.hpp"
 #include "certnav/lib/disc_cover.hpp"
@@ -29,13 +29,12 @@ namespace certnav {
 namespace fs = std::filesystem;
 namespace {
 
+using report_parts::falsify_section;
 using report_parts::Figures;
 using report_parts::html;
-using report_parts::falsify_section;
 using report_parts::run_section;
 using report_parts::sample_rows;
 using report_parts::verdict_badge;
-
 
 using report_parts::Section;
 using report_parts::SectionVerdict;
@@ -43,23 +42,35 @@ using report_parts::SectionVerdict;
 Section bench_section(const fs::path& dir, std::size_t index, Figures& figures) {
   const std::vector<BenchRecord> records = read_bench_records(dir / "runs.jsonl");
   const std::vector<BenchRow> rows = summarize(records);
-  std::string out = fmt::format("<section><h2>Experiment {} — {} runs</h2>\n", html(dir.filename().string()), records.size());
-  out += "<table><tr><th>scene</th><th>robots</th><th>method</th><th>solved</th><th>capped</th><th>median planning [s]</th>"
-         "<th>median wall [s]</th><th>escapes</th><th>violations</th><th>check failures</th></tr>\n";
+  std::string out =
+      fmt::format("<section><h2>Experiment {} — {} runs</h2>\n", html(dir.filename().string()), records.size());
+  out +=
+      "<table><tr><th>scene</th><th>robots</th><th>method</th><th>solved</th><th>capped</th><th>median planning "
+      "[s]</th>"
+      "<th>median wall [s]</th><th>escapes</th><th>violations</th><th>check failures</th></tr>\n";
   const auto seconds = [](double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v) : std::string("–"); };
   for (const BenchRow& r : rows) {
-    out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}/{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                       html(r.scene), r.robots, html(r.method), r.solved, r.runs, r.capped, seconds(r.median_planning_s),
-                       seconds(r.median_wall_s), r.escapes, verdict_badge(r.violations == 0, "0", std::to_string(r.violations)),
-                       verdict_badge(r.check_failures == 0, "0", std::to_string(r.check_failures)));
+    out += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}/{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</"
+        "td><td>{}</td></tr>\n",
+        html(r.scene), r.robots, html(r.method), r.solved, r.runs, r.capped, seconds(r.median_planning_s),
+        seconds(r.median_wall_s), r.escapes, verdict_badge(r.violations == 0, "0", std::to_string(r.violations)),
+        verdict_badge(r.check_failures == 0, "0", std::to_string(r.check_failures)));
   }
   out += "</table>\n";
   // Cactus plots: for each scene × robots, solved runs (y) within a total planning time (x, log).
   std::map<std::pair<std::string, std::size_t>, std::vector<const BenchRow*>> panels;
   for (const BenchRow& r : rows) panels[{r.scene, r.robots}].push_back(&r);
   for (const auto& [key, group] : panels) {
-    PlotSpec cactus{fmt::format("{}, {} robots", key.first, key.second), "total planning time [s]", "solved runs", true, false, 520, 300,
-                    "set yrange [0:*]\nset xrange [1e-4:*]", {}};
+    PlotSpec cactus{fmt::format("{}, {} robots", key.first, key.second),
+                    "total planning time [s]",
+                    "solved runs",
+                    true,
+                    false,
+                    520,
+                    300,
+                    "set yrange [0:*]\nset xrange [1e-4:*]",
+                    {}};
     for (const BenchRow* r : group) {
       PlotSeries s{fmt::format("{} ({}/{})", r->method, r->solved, r->runs), {}, "steps lw 2"};
       std::size_t k = 0;
@@ -76,40 +87,49 @@ Section bench_section(const fs::path& dir, std::size_t index, Figures& figures) 
     check_failures += r.check_failures;
   }
   return {out + "</section>\n",
-          {check_failures == 0, fmt::format("experiment {}: {} of {} runs solved; {} check failures (from the sweep's records: its runs "
-                                            "were checked as they finished)",
-                                            dir.lexically_normal().string(), solved, runs, check_failures)}};
+          {check_failures == 0,
+           fmt::format("experiment {}: {} of {} runs solved; {} check failures (from the sweep's records: its runs "
+                       "were checked as they finished)",
+                       dir.lexically_normal().string(), solved, runs, check_failures)}};
 }
 
 // An approx directory (certnav approx): the cover's figures and its certificate's headline numbers.
 Section approx_section(const fs::path& dir, std::size_t index, Figures& figures) {
   const nlohmann::json a = parse_json_file((dir / "approx.json").string());
   std::string out = fmt::format("<section><h2>Disc cover — {}</h2>\n<p>{} ", html(dir.string()),
-                                verdict_badge(a.value("coverage", nlohmann::json()) == "certified", "coverage certified",
-                                              "coverage NOT certified"));
+                                verdict_badge(a.value("coverage", nlohmann::json()) == "certified",
+                                              "coverage certified", "coverage NOT certified"));
   const double bound = a.value("hausdorff_bound_m", 0.0), epsilon = a.value("epsilon_m", 0.0);
   out += verdict_badge(bound <= epsilon, fmt::format("error bound {:.4g} m <= epsilon {:.4g} m", bound, epsilon),
                        fmt::format("error bound {:.4g} m > epsilon {:.4g} m", bound, epsilon));
-  out += fmt::format("</p><table class=\"facts\"><tr><th>discs</th><td>{}</td><th>free area lost</th><td>{:.3g} m&sup2;</td></tr></table>\n",
-                     a.value("disc_count", 0L), a.value("free_area_lost_m2", 0.0));
+  out += fmt::format(
+      "</p><table class=\"facts\"><tr><th>discs</th><td>{}</td><th>free area lost</th><td>{:.3g} "
+      "m&sup2;</td></tr></table>\n",
+      a.value("disc_count", 0L), a.value("free_area_lost_m2", 0.0));
   if (fs::exists(dir / "approx.svg")) {
     std::ifstream in(dir / "approx.svg", std::ios::binary);
     const std::string svg{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    out += figures.add(fmt::format("approx{}-cover", index), svg, "The map as classified, the exact obstacles and the certified cover");
+    out += figures.add(fmt::format("approx{}-cover", index), svg,
+                       "The map as classified, the exact obstacles and the certified cover");
   }
   const bool certified = a.value("coverage", nlohmann::json()) == "certified" && bound <= epsilon;
-  return {out + "</section>\n",
-          {certified, fmt::format("disc cover {}: coverage {}, error bound {:.4g} m {} epsilon {:.4g} m (as approx.json records it)",
-                                  dir.lexically_normal().string(), a.value("coverage", nlohmann::json()) == "certified" ? "certified" : "NOT certified",
-                                  bound, bound <= epsilon ? "<=" : ">", epsilon)}};
+  return {
+      out + "</section>\n",
+      {certified,
+       fmt::format("disc cover {}: coverage {}, error bound {:.4g} m {} epsilon {:.4g} m (as approx.json records it)",
+                   dir.lexically_normal().string(),
+                   a.value("coverage", nlohmann::json()) == "certified" ? "certified" : "NOT certified", bound,
+                   bound <= epsilon ? "<=" : ">", epsilon)}};
 }
 
 // The verdict at the top of the page: one line per section, green only when every one holds.
 std::string page_verdict(const std::vector<SectionVerdict>& verdicts) {
-  const bool all = std::all_of(verdicts.begin(), verdicts.end(), [](const SectionVerdict& v) { return v.neutral || v.holds; });
-  std::string out = fmt::format(R"(<div class="verdict {}" id="verdict"><strong>Verdict: {}</strong><ul>)", all ? "ok" : "bad",
-                                all ? "every run recomputed by certnav check, every claim holds, every run succeeded"
-                                    : "NOT everything holds or was checked — see below");
+  const bool all =
+      std::all_of(verdicts.begin(), verdicts.end(), [](const SectionVerdict& v) { return v.neutral || v.holds; });
+  std::string out =
+      fmt::format(R"(<div class="verdict {}" id="verdict"><strong>Verdict: {}</strong><ul>)", all ? "ok" : "bad",
+                  all ? "every run recomputed by certnav check, every claim holds, every run succeeded"
+                      : "NOT everything holds or was checked — see below");
   for (const SectionVerdict& v : verdicts) {
     out += v.neutral ? fmt::format("<li><span class=\"badge\">for information</span> {}</li>", html(v.line))
                      : fmt::format("<li>{} {}</li>", verdict_badge(v.holds, "holds", "does not hold"), html(v.line));
@@ -146,7 +166,8 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
   for (const fs::path& dir : inputs) {
     if (!fs::exists(dir / "summary.json") && !fs::exists(dir / "runs.jsonl") && !fs::exists(dir / "approx.json")) {
       throw InputError(dir.string(), "(directory)",
-                       "a run directory (summary.json), a bench directory (runs.jsonl), a falsify directory (falsify.json, runs.jsonl) "
+                       "a run directory (summary.json), a bench directory (runs.jsonl), a falsify directory "
+                       "(falsify.json, runs.jsonl) "
                        "or an approx directory (approx.json)");
     }
   }
@@ -205,11 +226,14 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
   summary.figures = figures.count();
   const std::string page = fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>certnav verification report</title>"
-      "<style>{}</style></head>\n<body>\n<h1>certnav verification report</h1>\n{}<p>{} run(s), {}{} experiment(s), {} figures. "
-      "Everything on this page is embedded; the figures are also in <code>figures/</code>.</p>\n{}{}{}\n</body></html>\n",
+      "<style>{}</style></head>\n<body>\n<h1>certnav verification report</h1>\n{}<p>{} run(s), {}{} experiment(s), {} "
+      "figures. "
+      "Everything on this page is embedded; the figures are also in "
+      "<code>figures/</code>.</p>\n{}{}{}\n</body></html>\n",
       kStyle, page_verdict(verdicts), summary.runs,
-      summary.falsifications > 0 ? fmt::format("{} falsification(s), ", summary.falsifications) : std::string(), summary.benches, summary.figures, body,
-      summary.runs > 0 ? report_parts::glossary() : std::string(), kCheckScript);
+      summary.falsifications > 0 ? fmt::format("{} falsification(s), ", summary.falsifications) : std::string(),
+      summary.benches, summary.figures, body, summary.runs > 0 ? report_parts::glossary() : std::string(),
+      kCheckScript);
   write_file_atomically(out / "index.html", page);
   return summary;
 }

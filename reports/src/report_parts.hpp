@@ -9,8 +9,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <string>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace certnav::report_parts {
@@ -51,13 +51,13 @@ inline std::string verdict_badge(bool ok, const std::string& yes, const std::str
   return fmt::format(R"(<span class="badge {}">{}</span>)", ok ? "ok" : "bad", html(ok ? yes : no));
 }
 
-
 /// \brief What one section contributes to the page-level verdict at the top.
 struct SectionVerdict {
-  bool holds = false;     ///< recomputed and holding (a run: every claim of certnav check and status success)
-  std::string line;       ///< one line for the verdict list, e.g. "run a/b: status deadlock; every claim recomputed and holds"
+  bool holds = false;  ///< recomputed and holding (a run: every claim of certnav check and status success)
+  std::string
+      line;  ///< one line for the verdict list, e.g. "run a/b: status deadlock; every claim recomputed and holds"
   bool claims_hold = false;  ///< a run: every claim of certnav check recomputed and holding, whatever the status
-  bool neutral = false;   ///< shown for information, with no badge, and not counted in the page's verdict
+  bool neutral = false;      ///< shown for information, with no badge, and not counted in the page's verdict
 };
 
 struct Section {
@@ -66,7 +66,8 @@ struct Section {
 };
 
 /// \brief The section of one run directory (run_section.cpp).
-Section run_section(const fs::path& dir, std::size_t index, Figures& figures, const std::function<void(const std::string&)>& say);
+Section run_section(const fs::path& dir, std::size_t index, Figures& figures,
+                    const std::function<void(const std::string&)>& say);
 
 /// \brief The section of a falsification directory (falsify.json; falsify_section.cpp), without its
 /// worst run's section (the caller adds run_section of DIR/worst).

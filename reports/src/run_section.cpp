@@ -1,9 +1,9 @@
 
 #include "certnav/analysis/bench_stats.hpp"
 #include "certnav/analysis/clearance.hpp"
+#include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/analysis/run_summary.hpp"
-#include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/atomic_file.hpp"
 #include "certnav/lib/disc_cover.hpp"
@@ -68,8 +68,9 @@ RunView load_run(const fs::path& dir, std::size_t index, const std::function<voi
   // figures are drawn on what it rebuilt (built here only when it did not get that far).
   RunCheckReport check;
   if (has_trace) check = check_run(dir);
-  const std::shared_ptr<const World> world =
-      check.prepared ? std::shared_ptr<const World>(check.prepared, &check.prepared->world) : std::make_shared<const World>(build_world(scene));
+  const std::shared_ptr<const World> world = check.prepared
+                                                 ? std::shared_ptr<const World>(check.prepared, &check.prepared->world)
+                                                 : std::make_shared<const World>(build_world(scene));
   const std::size_t n = scene.robots.size();
   std::vector<double> radii;
   std::vector<Vec2> goals;
@@ -78,8 +79,9 @@ RunView load_run(const fs::path& dir, std::size_t index, const std::function<voi
     goals.push_back(r.goal);
   }
   say(fmt::format("report: {} ({} robots)", dir.string(), n));
-  DiscCover cover = check.prepared ? check.prepared->cover
-                                   : build_disc_cover(world->geometry, {params.approx.epsilon_m, params.approx.max_disc_depth_m});
+  DiscCover cover = check.prepared
+                        ? check.prepared->cover
+                        : build_disc_cover(world->geometry, {params.approx.epsilon_m, params.approx.max_disc_depth_m});
   RunTrace trace;
   if (check.trace) {
     trace = *check.trace;
@@ -108,36 +110,57 @@ RunView load_run(const fs::path& dir, std::size_t index, const std::function<voi
       escapes.push_back(std::move(e));
     }
   }
-  return {std::move(summary), std::move(scene), params, world, *world, n, std::move(radii), std::move(goals), std::move(cover),
-          has_trace, std::move(trace), std::move(escapes), std::move(check),
+  return {std::move(summary),
+          std::move(scene),
+          params,
+          world,
+          *world,
+          n,
+          std::move(radii),
+          std::move(goals),
+          std::move(cover),
+          has_trace,
+          std::move(trace),
+          std::move(escapes),
+          std::move(check),
           fmt::format("run{}-", index)};
 }
 
-#define CERTNAV_RUN_VIEW \
-  [[maybe_unused]] const auto& [summary, scene, params, world_owner, world, n, radii, goals, cover, has_trace, trace, escapes, check, prefix] = view
+#define CERTNAV_RUN_VIEW                                                                                              \
+  [[maybe_unused]] const auto& [summary, scene, params, world_owner, world, n, radii, goals, cover, has_trace, trace, \
+                                escapes, check, prefix] = view
 
 std::string run_header(const fs::path& dir, const RunView& view) {
   CERTNAV_RUN_VIEW;
   std::string out;
   const std::string status(to_string(summary.status));
   const long violations = summary.monitors.violations();
-  out += fmt::format("<section><h2>Run {} — {} ({} robots, method {}, seed {})</h2>\n", html(dir.lexically_normal().string()),
-                     html(scene.name), n, html(std::string(to_string(summary.method))), summary.seed);
+  out += fmt::format("<section><h2>Run {} — {} ({} robots, method {}, seed {})</h2>\n",
+                     html(dir.lexically_normal().string()), html(scene.name), n,
+                     html(std::string(to_string(summary.method))), summary.seed);
   out += "<p>" + verdict_badge(status == "success", "solved", "status: " + status) + " " +
-         verdict_badge(violations == 0, "no monitor violation", fmt::format("{} monitor violations", violations)) + " " +
-         (has_trace ? verdict_badge(check.all_hold(), "certnav check: every claim recomputed and holds", "certnav check: a claim FAILS or is not checked")
+         verdict_badge(violations == 0, "no monitor violation", fmt::format("{} monitor violations", violations)) +
+         " " +
+         (has_trace ? verdict_badge(check.all_hold(), "certnav check: every claim recomputed and holds",
+                                    "certnav check: a claim FAILS or is not checked")
                     : std::string(R"(<span class="badge">trace not kept: offline check not re-run</span>)")) +
          "</p>\n";
   // What the import had to say (e.g. a map yaw it ignored), where a reader sees it.
   for (const std::string& w : summary.warnings) out += "<p class=\"warning\">warning: " + html(w) + "</p>\n";
   out += fmt::format(
-      "<table class=\"facts\"><tr><th>simulated</th><td>{:.1f} s</td><th>wall</th><td>{:.2f} s</td><th>planning</th><td>{:.3f} s</td></tr>"
-      "<tr><th>escapes</th><td>{}</td><th>min clearance to obstacles</th><td>{:.4g} m</td><th>min clearance between robots</th><td>{}</td></tr>"
-      "<tr><th>min funnel margin</th><td>{}</td><th>&rho; / &tau;</th><td>{}</td><th>integrator steps</th><td>{}</td></tr></table>\n",
-      summary.sim_time_s, summary.wall_time_s, summary.planning_time_s, escapes.size(), summary.monitors.min_clearance_obstacle_m,
+      "<table class=\"facts\"><tr><th>simulated</th><td>{:.1f} s</td><th>wall</th><td>{:.2f} "
+      "s</td><th>planning</th><td>{:.3f} s</td></tr>"
+      "<tr><th>escapes</th><td>{}</td><th>min clearance to obstacles</th><td>{:.4g} m</td><th>min clearance between "
+      "robots</th><td>{}</td></tr>"
+      "<tr><th>min funnel margin</th><td>{}</td><th>&rho; / &tau;</th><td>{}</td><th>integrator "
+      "steps</th><td>{}</td></tr></table>\n",
+      summary.sim_time_s, summary.wall_time_s, summary.planning_time_s, escapes.size(),
+      summary.monitors.min_clearance_obstacle_m,
       n > 1 ? fmt::format("{:.4g} m", summary.monitors.min_clearance_robot_m) : "–",
-      summary.monitors.min_funnel_margin_m < 1e299 ? fmt::format("{:.4g} m", summary.monitors.min_funnel_margin_m) : "–",
-      summary.funnel ? fmt::format("{:.4g} m / {:.4g} m", summary.funnel->rho_m, summary.funnel->tau_m) : "–", summary.integrator.steps);
+      summary.monitors.min_funnel_margin_m < 1e299 ? fmt::format("{:.4g} m", summary.monitors.min_funnel_margin_m)
+                                                   : "–",
+      summary.funnel ? fmt::format("{:.4g} m / {:.4g} m", summary.funnel->rho_m, summary.funnel->tau_m) : "–",
+      summary.integrator.steps);
 
   return out;
 }
@@ -191,8 +214,11 @@ std::string scene_figure(const RunView& view, Figures& figures) {
     svg.metre_axes();
     svg.legend({{"#3b6fb6", "exact obstacles"},
                 {"#f28e2b", "cover discs"},
-                {SvgWriter::kRobotColours, "robot i (its colour): trajectory, start circle labelled i, goal star labelled gi, escape tube 2(r + tau) wide (pale, dashed centre)"}});
-    out += figures.add(prefix + "scene", svg.finish(), "The scene: exact obstacles, discs, trajectories, certified escape tubes");
+                {SvgWriter::kRobotColours,
+                 "robot i (its colour): trajectory, start circle labelled i, goal star labelled gi, escape tube 2(r + "
+                 "tau) wide (pale, dashed centre)"}});
+    out += figures.add(prefix + "scene", svg.finish(),
+                       "The scene: exact obstacles, discs, trajectories, certified escape tubes");
   }
 
   return out;
@@ -204,7 +230,8 @@ std::string lyapunov_figure(const RunView& view, Figures& figures) {
   CERTNAV_RUN_VIEW;
   if (check.lyapunov.empty()) return {};
   PlotSpec lyapunov{"Lyapunov function in field phases", "t [s]", "V", false, true, 760, 340, "", {}};
-  PlotSeries vs{"V(t)", {}, "lines lw 2 lc rgb '#1f77b4'"}, bs{"V(t_a) + integral of its bound", {}, "lines lw 1.5 dt 2 lc rgb '#d62728'"};
+  PlotSeries vs{"V(t)", {}, "lines lw 2 lc rgb '#1f77b4'"},
+      bs{"V(t_a) + integral of its bound", {}, "lines lw 1.5 dt 2 lc rgb '#d62728'"};
   const auto& points = check.lyapunov;
   // Every field phase's first and last points are plotted, however short the phase, and each phase is
   // a curve of its own (its bound restarts from V at its start).
@@ -223,28 +250,34 @@ std::string lyapunov_figure(const RunView& view, Figures& figures) {
     bs.points.emplace_back(points[k].t, std::max(points[k].bound, 1e-12));
   }
   lyapunov.series = {vs, bs};
-  const auto verdict = std::find_if(check.verdicts.begin(), check.verdicts.end(), [](const ClaimVerdict& v) { return v.claim == "lyapunov"; });
-  const std::string finding = verdict == check.verdicts.end() ? std::string("certnav check did not recompute it (not checked)")
+  const auto verdict = std::find_if(check.verdicts.begin(), check.verdicts.end(),
+                                    [](const ClaimVerdict& v) { return v.claim == "lyapunov"; });
+  const std::string finding = verdict == check.verdicts.end()
+                                  ? std::string("certnav check did not recompute it (not checked)")
                               : verdict->holds ? "it holds: " + verdict->detail
                                                : "it FAILS: " + verdict->detail;
-  return figures.add(prefix + "lyapunov", gnuplot_svg(lyapunov),
-                     "V(t) against V(t_a) + the integral of its bound with the actual disturbance, as certnav check recomputed them "
-                     "(Simpson's rule on the interpolant between rows); " + finding);
+  return figures.add(
+      prefix + "lyapunov", gnuplot_svg(lyapunov),
+      "V(t) against V(t_a) + the integral of its bound with the actual disturbance, as certnav check recomputed them "
+      "(Simpson's rule on the interpolant between rows); " +
+          finding);
 }
 
 std::string clearance_figure(const RunView& view, Figures& figures) {
   CERTNAV_RUN_VIEW;
   std::string out;
-    // Minimum clearance over time (exact geometry, sampled rows).
-    PlotSpec clearance{"Minimum clearance (exact geometry)", "t [s]", "clearance [m]", false, true, 760, 340, "", {}};
-    PlotSeries co{"to obstacles", {}, "lines lw 2 lc rgb '#1d3f73'"}, cr{"between robots", {}, "lines lw 1.5 lc rgb '#2ca02c'"};
-    for (std::size_t k : sample_rows(trace.t.size(), 1500)) {
-      const ClearanceSnapshot c = measure_clearances(world.geometry, trace.x[k], radii);
-      co.points.emplace_back(trace.t[k], c.min_obstacle());
-      if (n > 1) cr.points.emplace_back(trace.t[k], c.robot_m);
-    }
-    clearance.series = {co, cr};
-    out += figures.add(prefix + "clearance", gnuplot_svg(clearance), "Minimum clearance at the trace rows (the check covers every row)");
+  // Minimum clearance over time (exact geometry, sampled rows).
+  PlotSpec clearance{"Minimum clearance (exact geometry)", "t [s]", "clearance [m]", false, true, 760, 340, "", {}};
+  PlotSeries co{"to obstacles", {}, "lines lw 2 lc rgb '#1d3f73'"},
+      cr{"between robots", {}, "lines lw 1.5 lc rgb '#2ca02c'"};
+  for (std::size_t k : sample_rows(trace.t.size(), 1500)) {
+    const ClearanceSnapshot c = measure_clearances(world.geometry, trace.x[k], radii);
+    co.points.emplace_back(trace.t[k], c.min_obstacle());
+    if (n > 1) cr.points.emplace_back(trace.t[k], c.robot_m);
+  }
+  clearance.series = {co, cr};
+  out += figures.add(prefix + "clearance", gnuplot_svg(clearance),
+                     "Minimum clearance at the trace rows (the check covers every row)");
 
   return out;
 }
@@ -259,7 +292,8 @@ std::string funnel_figure(const RunView& view, Figures& figures) {
   for (const Escape& e : escapes) timed.emplace_back(e.path, params.ppc.path_speed_m_s);
   std::vector<PlotSeries> per_robot(n);
   std::vector<bool> moved_ever(n, false);
-  for (std::size_t i = 0; i < n; ++i) per_robot[i] = {fmt::format("robot {}", i), {}, fmt::format("lines lw 1.2 lc rgb '{}'", SvgWriter::palette(i))};
+  for (std::size_t i = 0; i < n; ++i)
+    per_robot[i] = {fmt::format("robot {}", i), {}, fmt::format("lines lw 1.2 lc rgb '{}'", SvgWriter::palette(i))};
   PlotSeries holding{"holding station (largest)", {}, "lines lw 1 lc rgb '#999999'"};
   const auto break_lines = [&](double t) {
     for (PlotSeries& s : per_robot) s.points.emplace_back(t, std::nan(""));
@@ -282,8 +316,9 @@ std::string funnel_figure(const RunView& view, Figures& figures) {
     for (std::size_t i = 0; i < n; ++i) {
       const auto it = std::find(e.moved.begin(), e.moved.end(), static_cast<int>(i));
       const bool moving = it != e.moved.end();
-      const Vec2 reference = moving ? timed[active].at(static_cast<std::size_t>(it - e.moved.begin()), trace.t[k] - e.t_start).position
-                                    : e.stationary.at(static_cast<int>(i));
+      const Vec2 reference =
+          moving ? timed[active].at(static_cast<std::size_t>(it - e.moved.begin()), trace.t[k] - e.t_start).position
+                 : e.stationary.at(static_cast<int>(i));
       const double ratio = std::max((trace.x[k][i] - reference).cwiseAbs().maxCoeff() / rho, 1e-6);
       if (moving) {
         per_robot[i].points.emplace_back(trace.t[k], ratio);
@@ -294,20 +329,30 @@ std::string funnel_figure(const RunView& view, Figures& figures) {
     }
     holding.points.emplace_back(trace.t[k], hold);
   }
-  PlotSpec funnel{"Tracking error relative to the funnel, during escapes", "t [s]", "|e|_inf / rho", false, true, 760, 320,
-                  "set yrange [1e-6:10]\nset arrow from graph 0, first 1 to graph 1, first 1 nohead lw 2 lc rgb '#d62728'\n"
-                  "set label 'funnel boundary' at graph 0.01, first 1.6 tc rgb '#d62728'\nset key outside right",
-                  {}};
+  PlotSpec funnel{
+      "Tracking error relative to the funnel, during escapes",
+      "t [s]",
+      "|e|_inf / rho",
+      false,
+      true,
+      760,
+      320,
+      "set yrange [1e-6:10]\nset arrow from graph 0, first 1 to graph 1, first 1 nohead lw 2 lc rgb '#d62728'\n"
+      "set label 'funnel boundary' at graph 0.01, first 1.6 tc rgb '#d62728'\nset key outside right",
+      {}};
   for (std::size_t i = 0; i < n; ++i) {
     if (moved_ever[i]) funnel.series.push_back(std::move(per_robot[i]));
   }
   funnel.series.push_back(std::move(holding));
-  const auto verdict = std::find_if(check.verdicts.begin(), check.verdicts.end(), [](const ClaimVerdict& v) { return v.claim == "funnel"; });
+  const auto verdict = std::find_if(check.verdicts.begin(), check.verdicts.end(),
+                                    [](const ClaimVerdict& v) { return v.claim == "funnel"; });
   const std::string finding = verdict == check.verdicts.end() ? "certnav check did not recompute it (not checked)"
-                              : verdict->holds               ? "certnav check recomputed it at every row and it holds: " + verdict->detail
-                                                             : "certnav check recomputed it and it FAILS: " + verdict->detail;
+                              : verdict->holds
+                                  ? "certnav check recomputed it at every row and it holds: " + verdict->detail
+                                  : "certnav check recomputed it and it FAILS: " + verdict->detail;
   return figures.add(prefix + "funnel", gnuplot_svg(funnel),
-                     fmt::format("|e|_inf / rho of each escaping robot and the largest of the robots holding station (rho = {:.4g} m; the funnel "
+                     fmt::format("|e|_inf / rho of each escaping robot and the largest of the robots holding station "
+                                 "(rho = {:.4g} m; the funnel "
                                  "boundary is 1); ",
                                  rho) +
                          finding);
@@ -316,12 +361,13 @@ std::string funnel_figure(const RunView& view, Figures& figures) {
 std::string check_table(const RunView& view) {
   CERTNAV_RUN_VIEW;
   std::string out;
-    out += "<h3>Offline check (certnav check)</h3><table><tr><th>claim</th><th>verdict</th><th>witness / detail</th></tr>\n";
-    for (const ClaimVerdict& v : check.verdicts) {
-      out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", html(v.claim),
-                         verdict_badge(v.holds, "holds", "FAILS"), html(v.detail));
-    }
-    out += "</table>\n";
+  out +=
+      "<h3>Offline check (certnav check)</h3><table><tr><th>claim</th><th>verdict</th><th>witness / detail</th></tr>\n";
+  for (const ClaimVerdict& v : check.verdicts) {
+    out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", html(v.claim),
+                       verdict_badge(v.holds, "holds", "FAILS"), html(v.detail));
+  }
+  out += "</table>\n";
   return out;
 }
 
@@ -329,16 +375,20 @@ std::string certificates_table(const fs::path& dir, const RunView& view) {
   CERTNAV_RUN_VIEW;
   std::string out;
   out += "<h3>Certificates</h3>";
-  if (summary.certificates.empty()) out += "<p>No escape was planned.</p>";
+  if (summary.certificates.empty())
+    out += "<p>No escape was planned.</p>";
   else {
-    out += "<table><tr><th>file</th><th>robots moved</th><th>waypoints</th><th>verdict</th><th>min margin [m]</th><th>witness</th></tr>\n";
+    out +=
+        "<table><tr><th>file</th><th>robots moved</th><th>waypoints</th><th>verdict</th><th>min margin "
+        "[m]</th><th>witness</th></tr>\n";
     for (const std::string& name : summary.certificates) {
       const nlohmann::json c = parse_json_file((dir / name).string());
       const auto& w = c["witness"];
-      out += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{} (robot {}, other {})</td></tr>\n",
-                         html(name), html(c["robots_moved"].dump()), c["path"].size(),
-                         verdict_badge(c["verdict"] == "certified", "certified", c["verdict"].get<std::string>()),
-                         c.value("min_margin_m", 0.0), html(w.value("kind", "")), w.value("robot", -1), w.value("other", -1));
+      out += fmt::format(
+          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{} (robot {}, other {})</td></tr>\n",
+          html(name), html(c["robots_moved"].dump()), c["path"].size(),
+          verdict_badge(c["verdict"] == "certified", "certified", c["verdict"].get<std::string>()),
+          c.value("min_margin_m", 0.0), html(w.value("kind", "")), w.value("robot", -1), w.value("other", -1));
     }
     out += "</table>\n";
   }
@@ -354,15 +404,18 @@ std::string events_table(const fs::path& dir, const RunView& view) {
     std::string rows;
     for (const MonitorEvent& e : read_events(dir / run_files::kEvents)) {
       if (++count > 200) continue;
-      rows += fmt::format("<tr><td>{:.3f}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{}</td></tr>\n", e.t, html(std::string(to_string(e.type))),
-                          html(nlohmann::json(e.robots).dump()), e.size, html(e.detail));
+      rows += fmt::format("<tr><td>{:.3f}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{}</td></tr>\n", e.t,
+                          html(std::string(to_string(e.type))), html(nlohmann::json(e.robots).dump()), e.size,
+                          html(e.detail));
     }
-    out += fmt::format("<details><summary>Events ({}{})</summary><table><tr><th>t [s]</th><th>type</th><th>robots</th><th>size</th>"
-                       "<th>detail</th></tr>\n{}</table></details>\n",
-                       count, count > 200 ? ", the first 200 shown" : "", rows);
+    out += fmt::format(
+        "<details><summary>Events ({}{})</summary><table><tr><th>t [s]</th><th>type</th><th>robots</th><th>size</th>"
+        "<th>detail</th></tr>\n{}</table></details>\n",
+        count, count > 200 ? ", the first 200 shown" : "", rows);
   }
-  out += "<details><summary>Parameters and versions</summary><pre>" + html(parameters_to_json(summary.parameters).dump(2)) +
-         "\n" + html(summary.versions.dump(2)) + "</pre></details>\n</section>\n";
+  out += "<details><summary>Parameters and versions</summary><pre>" +
+         html(parameters_to_json(summary.parameters).dump(2)) + "\n" + html(summary.versions.dump(2)) +
+         "</pre></details>\n</section>\n";
   return out;
 }
 
@@ -371,21 +424,27 @@ std::string events_table(const fs::path& dir, const RunView& view) {
 // The run's line of the page-level verdict: what certnav check recomputed, and the status.
 SectionVerdict run_verdict(const fs::path& dir, const RunView& view) {
   const std::string name = "run " + dir.lexically_normal().string();
-  if (!view.has_trace) return {false, name + ": its trace is not in the directory, so it was not checked (certnav check --rerun regenerates it)"};
+  if (!view.has_trace)
+    return {false,
+            name + ": its trace is not in the directory, so it was not checked (certnav check --rerun regenerates it)"};
   std::string failing, unchecked;
   for (const ClaimVerdict& v : view.check.verdicts) {
-    if (!v.checked) unchecked += (unchecked.empty() ? "" : ", ") + v.claim;
-    else if (!v.holds) failing += (failing.empty() ? "" : ", ") + v.claim;
+    if (!v.checked)
+      unchecked += (unchecked.empty() ? "" : ", ") + v.claim;
+    else if (!v.holds)
+      failing += (failing.empty() ? "" : ", ") + v.claim;
   }
   const std::string status = view.check.status ? std::string(to_string(*view.check.status)) : "unknown";
   std::string line = name + ": status " + status + "; ";
-  if (failing.empty() && unchecked.empty()) line += fmt::format("every one of {} claims recomputed and holds", view.check.verdicts.size());
+  if (failing.empty() && unchecked.empty())
+    line += fmt::format("every one of {} claims recomputed and holds", view.check.verdicts.size());
   if (!failing.empty()) line += "claims that FAIL: " + failing;
   if (!unchecked.empty()) line += (failing.empty() ? "" : "; ") + std::string("not checked: ") + unchecked;
   return {view.check.passed(), line, failing.empty() && unchecked.empty()};
 }
 
-Section run_section(const fs::path& dir, std::size_t index, Figures& figures, const std::function<void(const std::string&)>& say) {
+Section run_section(const fs::path& dir, std::size_t index, Figures& figures,
+                    const std::function<void(const std::string&)>& say) {
   const RunView view = load_run(dir, index, say);
   std::string out = run_header(dir, view) + scene_figure(view, figures);
   if (view.has_trace) {

@@ -2,9 +2,9 @@
 
 #include <stb/stb_image_write.h>
 
+#include <fmt/format.h>
 #include <array>
 #include <cmath>
-#include <fmt/format.h>
 
 namespace certnav {
 namespace {
@@ -23,7 +23,8 @@ std::string SvgWriter::base64(std::string_view data) {
   out.reserve((data.size() + 2) / 3 * 4);
   const auto byte = [&](std::size_t i) { return static_cast<unsigned>(static_cast<unsigned char>(data[i])); };
   for (std::size_t i = 0; i < data.size(); i += 3) {
-    const unsigned n = (byte(i) << 16U) | (i + 1 < data.size() ? byte(i + 1) << 8U : 0U) | (i + 2 < data.size() ? byte(i + 2) : 0U);
+    const unsigned n =
+        (byte(i) << 16U) | (i + 1 < data.size() ? byte(i + 1) << 8U : 0U) | (i + 2 < data.size() ? byte(i + 2) : 0U);
     out += kAlphabet[(n >> 18U) & 63U];
     out += kAlphabet[(n >> 12U) & 63U];
     out += i + 1 < data.size() ? kAlphabet[(n >> 6U) & 63U] : '=';
@@ -41,11 +42,20 @@ std::string SvgWriter::escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -58,21 +68,26 @@ std::string SvgWriter::palette(std::size_t i) {
 }
 
 void SvgWriter::title(const std::string& title, const std::string& subtitle) {
-  body_ << fmt::format(R"svg(<text x="8" y="20" font-family="sans-serif" font-size="16" font-weight="bold">{}</text>)svg",
-                       escape(title))
+  body_ << fmt::format(
+               R"svg(<text x="8" y="20" font-family="sans-serif" font-size="16" font-weight="bold">{}</text>)svg",
+               escape(title))
         << '\n'
-        << fmt::format(R"svg(<text x="8" y="40" font-family="sans-serif" font-size="12">{}</text>)svg", escape(subtitle))
+        << fmt::format(R"svg(<text x="8" y="40" font-family="sans-serif" font-size="12">{}</text>)svg",
+                       escape(subtitle))
         << '\n';
 }
 
 void SvgWriter::begin_world() {
   // World (x right, y up) to screen: x' = (x − minx)·s, y' = top + (maxy − y)·s.
   // Clipped to the view: discs centred in the obstacle frame may reach beyond the workspace.
-  body_ << fmt::format(R"svg(<clipPath id="{}view"><rect x="0" y="{:.3f}" width="{:.3f}" height="{:.3f}"/></clipPath>)svg",
-                       id_prefix_, top_margin_px_, width_px_, height_px_)
-        << fmt::format(R"svg(<g clip-path="url(#{}view)"><g transform="translate(0 {:.3f}) scale({:.6f} {:.6f}) translate({:.6f} {:.6f})">)svg",
-                       id_prefix_, top_margin_px_, scale_, -scale_, -view_.min.x(), -view_.max.y())
-        << '\n';
+  body_
+      << fmt::format(
+             R"svg(<clipPath id="{}view"><rect x="0" y="{:.3f}" width="{:.3f}" height="{:.3f}"/></clipPath>)svg",
+             id_prefix_, top_margin_px_, width_px_, height_px_)
+      << fmt::format(
+             R"svg(<g clip-path="url(#{}view)"><g transform="translate(0 {:.3f}) scale({:.6f} {:.6f}) translate({:.6f} {:.6f})">)svg",
+             id_prefix_, top_margin_px_, scale_, -scale_, -view_.min.x(), -view_.max.y())
+      << '\n';
 }
 
 void SvgWriter::end_world() { body_ << "</g></g>\n"; }
@@ -82,14 +97,20 @@ void SvgWriter::raster(const MapObstacles& map) {
   std::vector<unsigned char> rgb(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height) * 3U);
   for (int j = 0; j < m.height; ++j) {
     for (int i = 0; i < m.width; ++i) {
-      const std::size_t src = static_cast<std::size_t>(j) * static_cast<std::size_t>(m.width) + static_cast<std::size_t>(i);
+      const std::size_t src =
+          static_cast<std::size_t>(j) * static_cast<std::size_t>(m.width) + static_cast<std::size_t>(i);
       // PNG rows run top to bottom; our rows bottom to top.
       const std::size_t dst = (static_cast<std::size_t>(m.height - 1 - j) * static_cast<std::size_t>(m.width) +
-                               static_cast<std::size_t>(i)) * 3U;
+                               static_cast<std::size_t>(i)) *
+                              3U;
       std::array<unsigned char, 3> c{255, 255, 255};
       switch (map.window_states[src]) {
-        case CellState::kOccupied: c = {0, 0, 0}; break;
-        case CellState::kUnknown: c = {205, 205, 205}; break;
+        case CellState::kOccupied:
+          c = {0, 0, 0};
+          break;
+        case CellState::kUnknown:
+          c = {205, 205, 205};
+          break;
         case CellState::kFree:
           if (m.obstacle[src] != 0) c = {224, 102, 102};
           break;
@@ -104,14 +125,16 @@ void SvgWriter::raster(const MapObstacles& map) {
   body_ << fmt::format(
                R"svg(<image x="{:.6f}" y="{:.6f}" width="{:.6f}" height="{:.6f}" transform="scale(1 -1)" )svg"
                R"svg(image-rendering="pixelated" preserveAspectRatio="none" href="data:image/png;base64,{}"/>)svg",
-               b.min.x(), -b.max.y(), b.size().x(), b.size().y(), base64({reinterpret_cast<const char*>(png.data()), png.size()}))
+               b.min.x(), -b.max.y(), b.size().x(), b.size().y(),
+               base64({reinterpret_cast<const char*>(png.data()), png.size()}))
         << '\n';
 }
 
 void SvgWriter::polygons(const std::vector<Polygon>& polygons, const std::string& fill, double opacity,
                          const std::string& stroke) {
-  body_ << fmt::format(R"svg(<path fill="{}" fill-opacity="{}" fill-rule="evenodd" stroke="{}" stroke-width="{:.4g}" d=")svg",
-                       fill, opacity, stroke, world_px(1.0));
+  body_ << fmt::format(
+      R"svg(<path fill="{}" fill-opacity="{}" fill-rule="evenodd" stroke="{}" stroke-width="{:.4g}" d=")svg", fill,
+      opacity, stroke, world_px(1.0));
   const auto ring = [&](const Ring& r) {
     for (std::size_t k = 0; k < r.size(); ++k) {
       body_ << (k == 0 ? "M" : "L") << fmt::format("{:.6g} {:.6g}", r[k].x(), r[k].y());
@@ -126,9 +149,11 @@ void SvgWriter::polygons(const std::vector<Polygon>& polygons, const std::string
 }
 
 void SvgWriter::circle(const Disc& disc, const std::string& fill, double opacity, const std::string& stroke) {
-  body_ << fmt::format(R"svg(<circle cx="{:.6g}" cy="{:.6g}" r="{:.6g}" fill="{}" fill-opacity="{}" stroke="{}" stroke-width="{:.4g}"/>)svg",
-                       disc.center.x(), disc.center.y(), disc.radius_m, fill, opacity, stroke, world_px(0.6))
-        << '\n';
+  body_
+      << fmt::format(
+             R"svg(<circle cx="{:.6g}" cy="{:.6g}" r="{:.6g}" fill="{}" fill-opacity="{}" stroke="{}" stroke-width="{:.4g}"/>)svg",
+             disc.center.x(), disc.center.y(), disc.radius_m, fill, opacity, stroke, world_px(0.6))
+      << '\n';
 }
 
 void SvgWriter::star(const Vec2& centre, double radius, const std::string& fill) {
@@ -144,23 +169,27 @@ void SvgWriter::star(const Vec2& centre, double radius, const std::string& fill)
 
 namespace {
 void path_data(std::ostringstream& out, const std::vector<Vec2>& points) {
-  for (std::size_t k = 0; k < points.size(); ++k) out << (k == 0 ? "M" : "L") << fmt::format("{:.6g} {:.6g}", points[k].x(), points[k].y());
+  for (std::size_t k = 0; k < points.size(); ++k)
+    out << (k == 0 ? "M" : "L") << fmt::format("{:.6g} {:.6g}", points[k].x(), points[k].y());
 }
 }  // namespace
 
-void SvgWriter::polyline(const std::vector<Vec2>& points, const std::string& stroke, double width_px, double opacity, bool dashed) {
+void SvgWriter::polyline(const std::vector<Vec2>& points, const std::string& stroke, double width_px, double opacity,
+                         bool dashed) {
   if (points.size() < 2) return;
-  body_ << fmt::format(R"svg(<path fill="none" stroke="{}" stroke-opacity="{}" stroke-width="{:.4g}" stroke-linejoin="round"{} d=")svg",
-                       stroke, opacity, world_px(width_px),
-                       dashed ? fmt::format(R"svg( stroke-dasharray="{:.4g} {:.4g}")svg", world_px(6.0), world_px(4.0)) : std::string());
+  body_ << fmt::format(
+      R"svg(<path fill="none" stroke="{}" stroke-opacity="{}" stroke-width="{:.4g}" stroke-linejoin="round"{} d=")svg",
+      stroke, opacity, world_px(width_px),
+      dashed ? fmt::format(R"svg( stroke-dasharray="{:.4g} {:.4g}")svg", world_px(6.0), world_px(4.0)) : std::string());
   path_data(body_, points);
   body_ << "\"/>\n";
 }
 
 void SvgWriter::tube(const std::vector<Vec2>& points, const std::string& stroke, double width_m, double opacity) {
   if (points.empty()) return;
-  body_ << fmt::format(R"svg(<path fill="none" stroke="{}" stroke-opacity="{}" stroke-width="{:.6g}" stroke-linecap="round" stroke-linejoin="round" d=")svg",
-                       stroke, opacity, width_m);
+  body_ << fmt::format(
+      R"svg(<path fill="none" stroke="{}" stroke-opacity="{}" stroke-width="{:.6g}" stroke-linecap="round" stroke-linejoin="round" d=")svg",
+      stroke, opacity, width_m);
   path_data(body_, points.size() == 1 ? std::vector<Vec2>{points[0], points[0]} : points);
   body_ << "\"/>\n";
 }
@@ -171,14 +200,15 @@ void SvgWriter::legend(const std::vector<std::pair<std::string, std::string>>& e
   for (const auto& [colour, text] : entries) {
     if (colour == kRobotColours) {
       for (int k = 0; k < 3; ++k) {
-        body_ << fmt::format(R"svg(<rect x="{:.1f}" y="{:.1f}" width="4" height="12" fill="{}"/>)svg", x + 4.0 * k, y - 10.0,
-                             palette(static_cast<std::size_t>(k)));
+        body_ << fmt::format(R"svg(<rect x="{:.1f}" y="{:.1f}" width="4" height="12" fill="{}"/>)svg", x + 4.0 * k,
+                             y - 10.0, palette(static_cast<std::size_t>(k)));
       }
     } else {
-      body_ << fmt::format(R"svg(<rect x="{:.1f}" y="{:.1f}" width="12" height="12" fill="{}"/>)svg", x, y - 10.0, colour);
+      body_ << fmt::format(R"svg(<rect x="{:.1f}" y="{:.1f}" width="12" height="12" fill="{}"/>)svg", x, y - 10.0,
+                           colour);
     }
-    body_ << fmt::format(R"svg(<text x="{:.1f}" y="{:.1f}" font-family="sans-serif" font-size="12">{}</text>)svg", x + 16.0, y,
-                         escape(text))
+    body_ << fmt::format(R"svg(<text x="{:.1f}" y="{:.1f}" font-family="sans-serif" font-size="12">{}</text>)svg",
+                         x + 16.0, y, escape(text))
           << '\n';
     x += 28.0 + 7.0 * static_cast<double>(text.size());
   }
@@ -186,10 +216,12 @@ void SvgWriter::legend(const std::vector<std::pair<std::string, std::string>>& e
 
 void SvgWriter::label(const Vec2& at, const std::string& text, const std::string& colour, double size_px) {
   const Vec2 p = to_screen(at);
-  body_ << fmt::format(R"svg(<text x="{:.1f}" y="{:.1f}" text-anchor="middle" dominant-baseline="central" font-family="sans-serif" )svg"
-                       R"svg(font-size="{:.0f}" font-weight="bold" fill="{}" stroke="#ffffff" stroke-width="3" paint-order="stroke">{}</text>)svg",
-                       p.x(), p.y(), size_px, colour, escape(text))
-        << '\n';
+  body_
+      << fmt::format(
+             R"svg(<text x="{:.1f}" y="{:.1f}" text-anchor="middle" dominant-baseline="central" font-family="sans-serif" )svg"
+             R"svg(font-size="{:.0f}" font-weight="bold" fill="{}" stroke="#ffffff" stroke-width="3" paint-order="stroke">{}</text>)svg",
+             p.x(), p.y(), size_px, colour, escape(text))
+      << '\n';
 }
 
 namespace {
@@ -203,7 +235,9 @@ double nice_step(double span, double ticks) {
   return 10.0 * decade;
 }
 
-std::string metres(double v, double step) { return fmt::format("{:.{}f}", v, step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step)))); }
+std::string metres(double v, double step) {
+  return fmt::format("{:.{}f}", v, step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step))));
+}
 
 }  // namespace
 
@@ -211,14 +245,18 @@ void SvgWriter::metre_axes() {
   const double step = nice_step(std::max(view_.size().x(), view_.size().y()), 8.0);
   const double bottom = top_margin_px_ + height_px_;
   const auto tick_text = [&](double x, double y, const std::string& text, const char* anchor) {
-    body_ << fmt::format(R"svg(<text x="{:.1f}" y="{:.1f}" text-anchor="{}" font-family="sans-serif" font-size="10" fill="#333" )svg"
-                         R"svg(stroke="#ffffff" stroke-width="3" paint-order="stroke">{}</text>)svg",
-                         x, y, anchor, escape(text))
-          << '\n';
+    body_
+        << fmt::format(
+               R"svg(<text x="{:.1f}" y="{:.1f}" text-anchor="{}" font-family="sans-serif" font-size="10" fill="#333" )svg"
+               R"svg(stroke="#ffffff" stroke-width="3" paint-order="stroke">{}</text>)svg",
+               x, y, anchor, escape(text))
+        << '\n';
   };
   for (double x = std::ceil(view_.min.x() / step) * step; x <= view_.max.x() + 1e-9; x += step) {
     const double sx = to_screen({x, view_.min.y()}).x();
-    body_ << fmt::format(R"svg(<line x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}" stroke="#333" stroke-width="1"/>)svg", sx, bottom, bottom - 6.0);
+    body_ << fmt::format(
+        R"svg(<line x1="{0:.1f}" y1="{1:.1f}" x2="{0:.1f}" y2="{2:.1f}" stroke="#333" stroke-width="1"/>)svg", sx,
+        bottom, bottom - 6.0);
     tick_text(sx, bottom - 9.0, metres(x, step), "middle");
   }
   for (double y = std::ceil(view_.min.y() / step) * step; y <= view_.max.y() + 1e-9; y += step) {
@@ -228,18 +266,21 @@ void SvgWriter::metre_axes() {
   }
   // The scale bar, bottom right: `step` metres.
   const double bar = step * scale_, right = width_px_ - 12.0, y = bottom - 24.0;
-  body_ << fmt::format(R"svg(<rect x="{:.1f}" y="{:.1f}" width="{:.1f}" height="5" fill="#000" stroke="#fff" stroke-width="1"/>)svg", right - bar, y, bar);
+  body_ << fmt::format(
+      R"svg(<rect x="{:.1f}" y="{:.1f}" width="{:.1f}" height="5" fill="#000" stroke="#fff" stroke-width="1"/>)svg",
+      right - bar, y, bar);
   tick_text(right - bar / 2.0, y - 4.0, metres(step, step) + " m", "middle");
   tick_text(width_px_ - 12.0, top_margin_px_ + 14.0, "x, y in metres", "end");
 }
 
 std::string SvgWriter::finish() {
   const double total_height = top_margin_px_ + height_px_ + 30.0;
-  return fmt::format(R"svg(<?xml version="1.0" encoding="UTF-8"?>)svg"
-                     "\n"
-                     R"svg(<svg xmlns="http://www.w3.org/2000/svg" width="{:.0f}" height="{:.0f}" viewBox="0 0 {:.0f} {:.0f}">)svg"
-                     "\n<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n{}</svg>\n",
-                     width_px_, total_height, width_px_, total_height, body_.str());
+  return fmt::format(
+      R"svg(<?xml version="1.0" encoding="UTF-8"?>)svg"
+      "\n"
+      R"svg(<svg xmlns="http://www.w3.org/2000/svg" width="{:.0f}" height="{:.0f}" viewBox="0 0 {:.0f} {:.0f}">)svg"
+      "\n<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n{}</svg>\n",
+      width_px_, total_height, width_px_, total_height, body_.str());
 }
 
 }  // namespace certnav

@@ -22,11 +22,13 @@ class SvgWriter {
   void end_world();
   /// \brief The window's cells as an embedded PNG (one pixel per cell).
   void raster(const MapObstacles& map);
-  void polygons(const std::vector<Polygon>& polygons, const std::string& fill, double opacity, const std::string& stroke);
+  void polygons(const std::vector<Polygon>& polygons, const std::string& fill, double opacity,
+                const std::string& stroke);
   void circle(const Disc& disc, const std::string& fill, double opacity, const std::string& stroke);
   void star(const Vec2& centre, double radius, const std::string& fill);
   /// \brief A polyline `width_px` screen pixels wide (dashed: a planned path).
-  void polyline(const std::vector<Vec2>& points, const std::string& stroke, double width_px, double opacity, bool dashed = false);
+  void polyline(const std::vector<Vec2>& points, const std::string& stroke, double width_px, double opacity,
+                bool dashed = false);
   /// \brief A polyline `width_m` metres wide with round ends: the area a disc sweeps along it.
   void tube(const std::vector<Vec2>& points, const std::string& stroke, double width_m, double opacity);
   /// \brief Ids inside the SVG get this prefix (several figures inlined in one HTML page).

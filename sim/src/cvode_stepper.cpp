@@ -23,14 +23,15 @@ namespace {
 constexpr sunindextype kEscapeBandwidth = 3;
 
 void check(int flag, const char* call) {
-  if (flag < 0) throw std::runtime_error(std::string("SUNDIALS set-up failed in ") + call + ": " + CVodeGetReturnFlagName(flag));
+  if (flag < 0)
+    throw std::runtime_error(std::string("SUNDIALS set-up failed in ") + call + ": " + CVodeGetReturnFlagName(flag));
 }
 
 }  // namespace
 
 struct CvodeStepper::Impl {
   OdeSystem& system;
-  std::string error;  // the last message of CVODE's error handler or of the right-hand side
+  std::string error;        // the last message of CVODE's error handler or of the right-hand side
   StepperCounters earlier;  // counters of the phases before the current one
   long rhs_calls = 0;
   double rhs_wall_s = 0.0;
@@ -170,7 +171,8 @@ void CvodeStepper::restart(double t, const PhaseSettings& phase) {
   cv.add_counters();
   check(CVodeReInit(cv.mem, t, cv.y), "CVodeReInit");
   if (cv.escape_linear != nullptr) {
-    check(phase.escape ? CVodeSetLinearSolver(cv.mem, cv.escape_linear, cv.matrix) : CVodeSetLinearSolver(cv.mem, cv.linear, nullptr),
+    check(phase.escape ? CVodeSetLinearSolver(cv.mem, cv.escape_linear, cv.matrix)
+                       : CVodeSetLinearSolver(cv.mem, cv.linear, nullptr),
           "CVodeSetLinearSolver");
   }
   check(CVodeSetMaxStep(cv.mem, phase.max_step_s), "CVodeSetMaxStep");

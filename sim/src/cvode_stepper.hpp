@@ -38,8 +38,8 @@ struct StepperCounters {
   long steps = 0;
   long rhs_evaluations = 0;
   long root_evaluations = 0;
-  long rhs_calls = 0;        ///< every call of F, the linear solver's included
-  double rhs_wall_s = 0.0;   ///< wall time inside F (varies run to run)
+  long rhs_calls = 0;       ///< every call of F, the linear solver's included
+  double rhs_wall_s = 0.0;  ///< wall time inside F (varies run to run)
 };
 
 class CvodeStepper {

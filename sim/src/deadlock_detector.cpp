@@ -45,7 +45,8 @@ std::optional<Deadlock> DeadlockDetector::observe(double t, const std::vector<Ve
     if ((x[i] - goals_[i]).norm() > p_.goal_tolerance_m) d.stuck.push_back(static_cast<int>(i));
   }
   d.reason = slow ? fmt::format("every speed below {} m/s since t = {}", p_.deadlock_speed_m_s, slow_since_)
-                  : fmt::format("no unarrived robot got {} m closer to its goal in {} s", p_.progress_min_m, p_.progress_window_s);
+                  : fmt::format("no unarrived robot got {} m closer to its goal in {} s", p_.progress_min_m,
+                                p_.progress_window_s);
   return d;
 }
 

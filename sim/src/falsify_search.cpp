@@ -1,6 +1,6 @@
 // The falsification search of falsify.hpp: Latin-hypercube exploration, then Ceres' line-search solver
-// (steepest descent with an Armijo search) on the margin with batched forward differences, then local samples around the worst point. The one
-// translation unit that includes Ceres' solver.
+// (steepest descent with an Armijo search) on the margin with batched forward differences, then local samples around
+// the worst point. The one translation unit that includes Ceres' solver.
 #include "certnav/sim/falsify.hpp"
 
 #include "certnav/lib/input_error.hpp"
@@ -226,7 +226,8 @@ void extremal_points(std::vector<std::vector<double>>& points, std::vector<Coord
 void run_batches(Ledger& ledger, const std::vector<std::vector<double>>& points, SearchPhase phase, std::size_t batch) {
   for (std::size_t k = 0; k < points.size() && !ledger.stopped(); k += batch) {
     const std::size_t end = std::min({points.size(), k + batch, k + ledger.remaining()});
-    std::vector<std::vector<double>> chunk(points.begin() + static_cast<long>(k), points.begin() + static_cast<long>(end));
+    std::vector<std::vector<double>> chunk(points.begin() + static_cast<long>(k),
+                                           points.begin() + static_cast<long>(end));
     ledger.margins(chunk, std::vector<SearchPhase>(chunk.size(), phase));
   }
 }
@@ -265,7 +266,8 @@ FalsifySearchResult falsify_search(std::size_t dimension, const FalsifySearchOpt
     return ledger.finish();
   }
   const auto explore = std::max<std::size_t>(
-      1, std::min(o.budget, static_cast<std::size_t>(std::ceil(o.exploration_fraction * static_cast<double>(o.budget)))));
+      1,
+      std::min(o.budget, static_cast<std::size_t>(std::ceil(o.exploration_fraction * static_cast<double>(o.budget)))));
   std::vector<std::vector<double>> explored = latin_hypercube(uniform, explore, dimension);
   if (o.extremal_exploration) extremal_points(explored, o.blocks);
   run_batches(ledger, explored, SearchPhase::kExplore, o.batch);

@@ -30,9 +30,12 @@ double margin_of(double value, double sign = 1.0) {
 
 const char* objective_name(FalsifyObjective objective) {
   switch (objective) {
-    case FalsifyObjective::kClearance: return "clearance";
-    case FalsifyObjective::kFunnel: return "funnel";
-    case FalsifyObjective::kLyapunov: return "lyapunov";
+    case FalsifyObjective::kClearance:
+      return "clearance";
+    case FalsifyObjective::kFunnel:
+      return "funnel";
+    case FalsifyObjective::kLyapunov:
+      return "lyapunov";
   }
   return "clearance";
 }
@@ -46,10 +49,14 @@ std::optional<FalsifyObjective> objective_from_string(const std::string& name) {
 
 const char* phase_name(SearchPhase phase) {
   switch (phase) {
-    case SearchPhase::kExplore: return "explore";
-    case SearchPhase::kRefine: return "refine";
-    case SearchPhase::kGradient: return "gradient";
-    case SearchPhase::kLocal: return "local";
+    case SearchPhase::kExplore:
+      return "explore";
+    case SearchPhase::kRefine:
+      return "refine";
+    case SearchPhase::kGradient:
+      return "gradient";
+    case SearchPhase::kLocal:
+      return "local";
   }
   return "explore";
 }
@@ -67,7 +74,8 @@ MarginReading read_margin(const RunSummary& summary, FalsifyObjective objective)
       // Scene 1 ended at a bound of 1.3e-7 m where the rows' clearance was 4.5 mm). A bound that cannot be
       // proven positive is still a violation: the safety monitor counts it.
       r.margin = std::min(margin_of(m.min_clearance_obstacle_m), margin_of(m.min_clearance_robot_m));
-      r.between_steps_bound = std::min(margin_of(m.min_clearance_obstacle_between_m), margin_of(m.min_clearance_robot_between_m));
+      r.between_steps_bound =
+          std::min(margin_of(m.min_clearance_obstacle_between_m), margin_of(m.min_clearance_robot_between_m));
       r.violation = m.safety_violations > 0 || r.margin < 0.0;
       break;
     case FalsifyObjective::kFunnel:  // ρ − max_ℓ|e_ℓ| over the escape rows
@@ -86,8 +94,8 @@ MarginReading read_run_margin(const std::filesystem::path& run_dir, FalsifyObjec
   MarginReading r = read_margin(read_run_summary(run_dir), objective);
   if (objective == FalsifyObjective::kClearance) {
     const std::vector<MonitorEvent> events = read_events(run_dir / run_files::kEvents);
-    r.workspace_exits = static_cast<std::size_t>(
-        std::count_if(events.begin(), events.end(), [](const MonitorEvent& e) { return e.type == EventType::kLeftWorkspace; }));
+    r.workspace_exits = static_cast<std::size_t>(std::count_if(
+        events.begin(), events.end(), [](const MonitorEvent& e) { return e.type == EventType::kLeftWorkspace; }));
     r.violation = r.violation || r.workspace_exits > 0;
   }
   return r;
@@ -140,7 +148,8 @@ Scene FalsifySpace::apply(const std::vector<double>& z, Scene base) const {
   }
   if (gain_mismatch > 0.0) {
     base.parameters.plant.input_gain.assign(robots, 1.0);
-    for (std::size_t i = 0; i < robots; ++i, ++j) base.parameters.plant.input_gain[i] = 1.0 + gain_mismatch * std::clamp(z[j], -1.0, 1.0);
+    for (std::size_t i = 0; i < robots; ++i, ++j)
+      base.parameters.plant.input_gain[i] = 1.0 + gain_mismatch * std::clamp(z[j], -1.0, 1.0);
   }
   return base;
 }
@@ -152,10 +161,11 @@ void check_start_radius(const PreparedScene& prepared, double start_radius_m, co
   const double R = start_radius_m * (1.0 + 1e-9);
   const double sigma = scene.parameters.field.sigma_m2, sigma_o = scene.parameters.field.sigma_o_m2;
   const auto refuse = [&](std::size_t i, const std::string& why) {
-    throw InputError("(command line)", field,
-                     fmt::format("a radius within which every start stays a valid start (robot {}'s, moved by up to {} m, {})", i,
-                                 start_radius_m, why),
-                     fmt::format("{}", start_radius_m));
+    throw InputError(
+        "(command line)", field,
+        fmt::format("a radius within which every start stays a valid start (robot {}'s, moved by up to {} m, {})", i,
+                    start_radius_m, why),
+        fmt::format("{}", start_radius_m));
   };
   const Box& box = prepared.world.workspace;
   for (std::size_t i = 0; i < scene.robots.size(); ++i) {
@@ -166,12 +176,14 @@ void check_start_radius(const PreparedScene& prepared, double start_radius_m, co
     for (std::size_t k = 0; k < prepared.cover.discs.size(); ++k) {  // d_ik at the disc's nearest point
       const Disc& d = prepared.cover.discs[k];
       const double gap = (r.start - d.center).norm() - R, s = r.radius_m + d.radius_m;
-      if (!(gap > s && gap * gap - s * s - sigma_o > 0.0)) refuse(i, fmt::format("would break d_ik > 0 for obstacle disc {}", k));
+      if (!(gap > s && gap * gap - s * s - sigma_o > 0.0))
+        refuse(i, fmt::format("would break d_ik > 0 for obstacle disc {}", k));
     }
     for (std::size_t j = 0; j < i; ++j) {  // d_ij with both moved towards each other
       const RobotSpec& o = scene.robots[j];
       const double gap = (r.start - o.start).norm() - 2.0 * R, s = r.radius_m + o.radius_m;
-      if (!(gap > s && gap * gap - s * s - sigma > 0.0)) refuse(i, fmt::format("would break d_ij > 0 with robot {}", j));
+      if (!(gap > s && gap * gap - s * s - sigma > 0.0))
+        refuse(i, fmt::format("would break d_ij > 0 with robot {}", j));
     }
   }
 }

@@ -3,18 +3,18 @@
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/analysis/run_summary.hpp"
 #include "certnav/lib/atomic_file.hpp"
+#include "certnav/lib/field_policy.hpp"
 #include "certnav/lib/file_digest.hpp"
 #include "certnav/lib/gzip_file.hpp"
 #include "certnav/lib/input_error.hpp"
-#include "certnav/lib/field_policy.hpp"
 #include "certnav/lib/obstacle_geometry.hpp"
 #include "certnav/planner/escape_planner.hpp"
 #include "certnav/version.hpp"
 #include "trace_text.hpp"
 
-#include <Eigen/Core>
 #include <fmt/format.h>
 #include <sundials/sundials_config.h>
+#include <Eigen/Core>
 
 #include <iterator>
 
@@ -120,7 +120,8 @@ RunManifest run_manifest(const Scene& scene, const World& world, const RunDescri
   call.law = run.law;
   // The hybrid's planner is written when it is not the paper's EST (whose runs wrote none before the
   // hybrid had a choice, and `check --rerun` reads none as EST).
-  if (run.method == Method::kCentralized || (run.method == Method::kHybrid && run.planner != PlannerChoice::kEst)) call.planner = run.planner;
+  if (run.method == Method::kCentralized || (run.method == Method::kHybrid && run.planner != PlannerChoice::kEst))
+    call.planner = run.planner;
   call.seed = run.seed;
   call.robots = run.robots;
   call.timeout_s = run.timeout_s;
@@ -171,7 +172,9 @@ void write_run_outputs(const std::filesystem::path& dir, const Scene& scene, con
   resolved["resolved"] = world_to_json(world);
   write(run_files::kResolvedScene, resolved.dump(2) + "\n");
 
-  write(run.trace_file(), run.trace_bytes != nullptr ? *run.trace_bytes : trace_text(scene.robots.size(), result.trace, run.compress_trace));
+  write(run.trace_file(), run.trace_bytes != nullptr
+                              ? *run.trace_bytes
+                              : trace_text(scene.robots.size(), result.trace, run.compress_trace));
 
   std::string events;
   for (const MonitorEvent& e : result.events) events += event_to_json(e).dump() + "\n";

@@ -32,7 +32,8 @@ SimulationOptions options_of(const RunRequest& request) {
   options.law = request.law;
   const std::optional<PlannerChoice> planner = planner_of(request);
   if (planner == PlannerChoice::kPortfolio && options.method == Method::kCentralized) {
-    throw InputError("(request)", "planner", "est or rrt-connect for the centralized baseline (portfolio is the hybrid's), got \"portfolio\"");
+    throw InputError("(request)", "planner",
+                     "est or rrt-connect for the centralized baseline (portfolio is the hybrid's), got \"portfolio\"");
   }
   options.planner = planner == PlannerChoice::kRrtConnect ? PlannerAlgorithm::kRrtConnect : PlannerAlgorithm::kEst;
   options.clusters_first = planner == PlannerChoice::kPortfolio;
@@ -49,7 +50,8 @@ Scene load_requested_scene(const RunRequest& request) {
     scene.parameters.executive.timeout_s = *request.timeout_s;
   }
   if (request.planning_budget_s) {
-    if (!(*request.planning_budget_s > 0.0)) throw InputError("(command line)", "--planning-budget", "a number > 0 seconds");
+    if (!(*request.planning_budget_s > 0.0))
+      throw InputError("(command line)", "--planning-budget", "a number > 0 seconds");
     scene.parameters.executive.planning_budget_s = *request.planning_budget_s;
   }
   return scene;
@@ -67,8 +69,8 @@ CompletedRun simulate_run(const RunRequest& request, const LineSink& progress, c
   SimulationOptions options = options_of(request);
   check_output_directory(request.out);  // before any work
   const PreparedScene prepared = prepare_scene(load_requested_scene(request), progress, {}, warn);
-  say(progress, fmt::format("simulating {} robots, method {} ({} law), seed {}", prepared.scene.robots.size(), to_string(request.method),
-                            to_string(request.law), request.seed));
+  say(progress, fmt::format("simulating {} robots, method {} ({} law), seed {}", prepared.scene.robots.size(),
+                            to_string(request.method), to_string(request.law), request.seed));
   options.progress = progress;
   TraceText trace(prepared.scene.robots.size(), !request.plain_trace);  // written while the run goes
   options.rows_recorded = [&trace](const std::vector<TraceRow>& rows) { trace.take(rows); };

@@ -20,6 +20,13 @@
 namespace certnav {
 namespace {
 
+// The options of `certnav check --scenes ROOT`.
+CheckOptions rooted_at(const std::filesystem::path& root) {
+  CheckOptions options;
+  options.inputs_root = root;
+  return options;
+}
+
 namespace fs = std::filesystem;
 using test::fails;
 using test::verdict_of;
@@ -70,8 +77,9 @@ class MovedFile {
 TEST_F(CheckInputs, AGenuineRunHasEveryOutputAndItsSceneAsTheManifestRecords) {
   const InputClaims claims = check_inputs(run_dir(), {});
   ASSERT_TRUE(claims.manifest.has_value());
-  ASSERT_EQ(claims.verdicts.size(), 2U) << verdicts_text(claims.verdicts);  // manifest.outputs, inputs.scene
+  ASSERT_EQ(claims.verdicts.size(), 3U) << verdicts_text(claims.verdicts);  // run_directory, manifest.outputs, inputs.scene
   for (const ClaimVerdict& v : claims.verdicts) EXPECT_TRUE(v.holds && v.checked) << verdicts_text(claims.verdicts);
+  EXPECT_TRUE(verdict_of(claims.verdicts, "run_directory").holds);
   EXPECT_TRUE(verdict_of(claims.verdicts, "manifest.outputs").holds);
   EXPECT_TRUE(verdict_of(claims.verdicts, "inputs.scene").holds);
   ASSERT_TRUE(claims.scene_file.has_value());
@@ -118,13 +126,13 @@ TEST_F(CheckInputs, AMovedSceneIsFoundUnderTheInputsRootOnlyWithItsRecordedBytes
   const MovedFile away(scene_file(), moved_root / "scenes/scene1.json");
 
   EXPECT_FALSE(locate_input(recorded, {}).has_value());  // not at its recorded path any more
-  const auto found = locate_input(recorded, {.inputs_root = moved_root});
+  const auto found = locate_input(recorded, rooted_at(moved_root));
   ASSERT_TRUE(found.has_value());
   EXPECT_EQ(*found, moved_root / "scenes/scene1.json");
-  EXPECT_FALSE(locate_input(recorded, {.inputs_root = forged_root}).has_value());
+  EXPECT_FALSE(locate_input(recorded, rooted_at(forged_root)).has_value());
 
   // The room records where it found the scene, and re-resolves that file.
-  const InputClaims claims = check_inputs(run_dir(), {.inputs_root = moved_root});
+  const InputClaims claims = check_inputs(run_dir(), rooted_at(moved_root));
   EXPECT_TRUE(verdict_of(claims.verdicts, "inputs.scene").holds) << verdicts_text(claims.verdicts);
   ASSERT_TRUE(claims.moved.contains(recorded.path));
   EXPECT_EQ(fs::path(claims.moved.at(recorded.path)), moved_root / "scenes/scene1.json");
@@ -132,7 +140,7 @@ TEST_F(CheckInputs, AMovedSceneIsFoundUnderTheInputsRootOnlyWithItsRecordedBytes
   EXPECT_TRUE(check_resolved_scene(claims, load_resolved_scene(run_dir())).holds);
   // Under the forged root the scene is not found: its claim is not checked (which fails), and so is the
   // resolved scene, which needs the scene file.
-  const InputClaims forged = check_inputs(run_dir(), {.inputs_root = forged_root});
+  const InputClaims forged = check_inputs(run_dir(), rooted_at(forged_root));
   const ClaimVerdict scene = verdict_of(forged.verdicts, "inputs.scene");
   EXPECT_FALSE(scene.holds);
   EXPECT_FALSE(scene.checked) << scene.detail;
@@ -171,7 +179,7 @@ TEST_F(CheckInputs, AResolvedSceneThatIsNotTheReresolvedSceneFileFails) {
   EXPECT_TRUE(goal.checked);
   EXPECT_NE(goal.detail.find("'robots' differs"), std::string::npos) << goal.detail;
   const ClaimVerdict tolerance =
-      edited([](nlohmann::json& s) { s["parameters"]["executive"]["goal_tolerance_m"] = 0.5; });
+      edited([](nlohmann::json& s) { s["parameters"]["executive"]["goal_tolerance_m"] = 0.2; });
   EXPECT_FALSE(tolerance.holds);
   EXPECT_NE(tolerance.detail.find("'parameters' differs"), std::string::npos) << tolerance.detail;
 }

@@ -32,7 +32,8 @@ TEST(ClearanceCache, EqualsTheFullQueryAlongRandomWalks) {
     for (Vec2& p : x) p += Vec2(step(random), step(random));
     const ClearanceSnapshot cached = cache.measure(x, radii);
     const ClearanceSnapshot full = measure_clearances(g, x, radii);
-    for (std::size_t i = 0; i < x.size(); ++i) ASSERT_EQ(cached.obstacle_m[i], full.obstacle_m[i]) << "step " << k << " robot " << i;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      ASSERT_EQ(cached.obstacle_m[i], full.obstacle_m[i]) << "step " << k << " robot " << i;
     ASSERT_EQ(cached.robot_m, full.robot_m);
   }
 }
@@ -115,7 +116,8 @@ TEST(ClearanceBetween, TheSweepGivesTheDoubleLoopsBoundsAndPair) {
           const double s = radii[i] + radii[j];
           return (p - q).norm() - s - 4.0 * std::numeric_limits<double>::epsilon() * ((p - q).norm() + s);
         };
-        const double lower = std::max(lower_of(xb[i], xb[j]) - (d[i] + d[j]), lower_of(xa[i], xa[j]) - 2.0 * (d[i] + d[j]));
+        const double lower =
+            std::max(lower_of(xb[i], xb[j]) - (d[i] + d[j]), lower_of(xa[i], xa[j]) - 2.0 * (d[i] + d[j]));
         if (lower < loop.robot_m) loop = {1e300, -1, lower, static_cast<int>(i), static_cast<int>(j)};
       }
     }

@@ -20,7 +20,8 @@ ObstacleGeometry unit_square() {
 // A straight motion x(t) = a + (t − t_a)/(t_b − t_a)·(b − a) per robot, as a degree-1 "integrator polynomial".
 class LinearMotion final : public StepPolynomial {
  public:
-  LinearMotion(double ta, double tb, std::vector<Vec2> a, std::vector<Vec2> b) : ta_(ta), tb_(tb), a_(std::move(a)), b_(std::move(b)) {}
+  LinearMotion(double ta, double tb, std::vector<Vec2> a, std::vector<Vec2> b)
+      : ta_(ta), tb_(tb), a_(std::move(a)), b_(std::move(b)) {}
   [[nodiscard]] int order() const override { return 1; }
   void position_derivative(double t, int k, std::vector<Vec2>& out) const override {
     out.resize(a_.size());
@@ -104,7 +105,7 @@ TEST(LyapunovMonitor, FlagsAnIncreaseBeyondTheBoundAndAcceptsADecrease) {
   lyapunov.restart(1.0);
   lyapunov.observe(0.1, 0.9, -0.05, x, v, vr, events);  // ΔV = −0.1 ≤ ΔQ = −0.05
   EXPECT_EQ(lyapunov.violations(), 0);
-  lyapunov.observe(0.2, 1.0, -0.1, x, v, vr, events);   // ΔV = +0.1 > ΔQ = −0.05
+  lyapunov.observe(0.2, 1.0, -0.1, x, v, vr, events);  // ΔV = +0.1 > ΔQ = −0.05
   EXPECT_EQ(lyapunov.violations(), 1);
   ASSERT_EQ(events.size(), 1U);
   EXPECT_EQ(events[0].type, EventType::kLyapunovViolation);
@@ -219,9 +220,9 @@ TEST(RunMonitors, OneStepReachesEveryMonitorInTheOrderOfTheEvents) {
                     .force = f,
                     .speed = speed,
                     .events = events});
-  EXPECT_EQ(types_of(events), (std::vector<EventType>{EventType::kLyapunovViolation, EventType::kUnsafe,
-                                                      EventType::kLeftWorkspace, EventType::kDisturbanceBound,
-                                                      EventType::kUnsafeBetweenSteps}));
+  EXPECT_EQ(types_of(events),
+            (std::vector<EventType>{EventType::kLyapunovViolation, EventType::kUnsafe, EventType::kLeftWorkspace,
+                                    EventType::kDisturbanceBound, EventType::kUnsafeBetweenSteps}));
   EXPECT_EQ(monitors.workspace.robots_left(), 1);
   EXPECT_TRUE(monitors.unsafe());
 }

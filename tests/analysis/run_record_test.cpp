@@ -12,10 +12,12 @@ namespace certnav {
 namespace {
 
 TEST(RunRecord, EveryNameRoundTrips) {
-  for (RunStatus s : {RunStatus::kSuccess, RunStatus::kDeadlock, RunStatus::kTimeout, RunStatus::kUnsafe, RunStatus::kIntegratorFailure}) {
+  for (RunStatus s : {RunStatus::kSuccess, RunStatus::kDeadlock, RunStatus::kTimeout, RunStatus::kUnsafe,
+                      RunStatus::kIntegratorFailure}) {
     EXPECT_EQ(run_status_from_string(to_string(s)), s);
   }
-  for (Method m : {Method::kField, Method::kHybrid, Method::kCentralized}) EXPECT_EQ(method_from_string(to_string(m)), m);
+  for (Method m : {Method::kField, Method::kHybrid, Method::kCentralized})
+    EXPECT_EQ(method_from_string(to_string(m)), m);
   for (int k = 0; k <= static_cast<int>(EventType::kLeftWorkspace); ++k) {  // (the last of the enumeration)
     const auto type = static_cast<EventType>(k);
     EXPECT_NE(to_string(type), "?");
@@ -25,7 +27,8 @@ TEST(RunRecord, EveryNameRoundTrips) {
     EXPECT_NE(to_string(p), "?");
     EXPECT_EQ(planner_choice_from_string(to_string(p)), p);
   }
-  for (ControlLaw law : {ControlLaw::kCorrected, ControlLaw::kPrinted}) EXPECT_EQ(control_law_from_string(to_string(law)), law);
+  for (ControlLaw law : {ControlLaw::kCorrected, ControlLaw::kPrinted})
+    EXPECT_EQ(control_law_from_string(to_string(law)), law);
   EXPECT_EQ(alternatives_in(planner_choice_names()), "portfolio, est or rrt-connect");
   EXPECT_FALSE(planner_choice_from_string("EST"));
   EXPECT_FALSE(run_status_from_string("banana"));
@@ -80,7 +83,8 @@ TEST(RunRecord, EventsRoundTripAndAnUnknownTypeIsRefused) {
   EXPECT_EQ(read[0].detail, e.detail);
   {
     std::ofstream out(dir.path() / "events.jsonl", std::ios::app);
-    out << R"({"t":2,"type":"banana","robots":[],"size":0,"detail":""})" << "\n";
+    out << R"({"t":2,"type":"banana","robots":[],"size":0,"detail":""})"
+        << "\n";
   }
   try {
     (void)read_events(dir.path() / "events.jsonl");

@@ -1,8 +1,8 @@
 // summary.json as the typed run record: every committed summary reads and writes back unchanged, the reader
 // refuses what the record does not know, and every key has a role — each claim one that `certnav check`
 // recomputes: a genuine run's summary edited at that key fails the verdict that the key names.
-#include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_summary.hpp"
+#include "certnav/analysis/run_check.hpp"
 #include "certnav/lib/file_digest.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
@@ -65,10 +65,12 @@ TEST(RunSummary, EveryKeyOfEveryCommittedSummaryHasARole) {
   for (const fs::path& file : sample_summaries()) {
     std::set<std::string> paths;
     collect_paths(parse_json_file(file.string()), "", paths);
-    for (const std::string& path : paths) EXPECT_NE(key_of(path), nullptr) << path << " of " << file << " has no role in summary_keys()";
+    for (const std::string& path : paths)
+      EXPECT_NE(key_of(path), nullptr) << path << " of " << file << " has no role in summary_keys()";
   }
   for (const SummaryKey& k : summary_keys()) {
-    EXPECT_EQ(k.role == SummaryKeyRole::kClaim, std::string(k.checked_by).size() > 0) << k.path << ": a claim names its verdict, nothing else does";
+    EXPECT_EQ(k.role == SummaryKeyRole::kClaim, std::string(k.checked_by).size() > 0)
+        << k.path << ": a claim names its verdict, nothing else does";
   }
 }
 
@@ -85,12 +87,16 @@ TEST(RunSummary, TheReaderRefusesAnUnknownAMissingOrAMistypedField) {
     }
     return std::string("accepted");
   };
-  EXPECT_NE(message([](nlohmann::json& j) { j["min_clearance_between_robots"] = 1.0; }).find("min_clearance_between_robots"), std::string::npos);
-  EXPECT_NE(message([](nlohmann::json& j) { j["integrator"]["steps_taken"] = 1; }).find("integrator.steps_taken"), std::string::npos);
+  EXPECT_NE(
+      message([](nlohmann::json& j) { j["min_clearance_between_robots"] = 1.0; }).find("min_clearance_between_robots"),
+      std::string::npos);
+  EXPECT_NE(message([](nlohmann::json& j) { j["integrator"]["steps_taken"] = 1; }).find("integrator.steps_taken"),
+            std::string::npos);
   EXPECT_NE(message([](nlohmann::json& j) { j.erase("sim_time_s"); }).find("sim_time_s"), std::string::npos);
   EXPECT_NE(message([](nlohmann::json& j) { j["status"] = "arrived"; }).find("status"), std::string::npos);
   EXPECT_NE(message([](nlohmann::json& j) { j["seed"] = -3; }).find("seed"), std::string::npos);
-  EXPECT_NE(message([](nlohmann::json& j) { j["robots"][0]["arrived"] = 1; }).find("robots[0].arrived"), std::string::npos);
+  EXPECT_NE(message([](nlohmann::json& j) { j["robots"][0]["arrived"] = 1; }).find("robots[0].arrived"),
+            std::string::npos);
   EXPECT_NE(message([](nlohmann::json& j) { j["format"] = "certnav-run/2"; }).find("format"), std::string::npos);
   EXPECT_EQ(message([](nlohmann::json&) {}), "accepted");
 }
@@ -143,19 +149,30 @@ void forge(nlohmann::json& j, const std::string& path) {
       {"robots", [](nlohmann::json& s) { s["robots"].erase(s["robots"].size() - 1); }},
       {"certificates", [](nlohmann::json& s) { s["certificates"].push_back("certificates/escape-000.json"); }},
       {"planner_calls", [](nlohmann::json& s) { s["planner_calls"].erase(0); }},
-      {"planner_calls[].certificate", [](nlohmann::json& s) { s["planner_calls"][0]["certificate"] = "certificates/escape-001.json"; }},
-      {"planner_calls[].robots", [](nlohmann::json& s) { s["planner_calls"][0]["robots"] = {0, 1, 2, 3}; }},
-      {"planner_calls[].t", [](nlohmann::json& s) { s["planner_calls"][0]["t"] = s["planner_calls"][0]["t"].get<double>() + 0.5; }},
-      {"planner_calls[].executed", [](nlohmann::json& s) { s["planner_calls"][0]["executed"] = !s["planner_calls"][0]["executed"].get<bool>(); }},
+      {"planner_calls[].certificate",
+       [](nlohmann::json& s) { s["planner_calls"][0]["certificate"] = "certificates/escape-001.json"; }},
+      {"planner_calls[].robots",
+       [](nlohmann::json& s) {
+         s["planner_calls"][0]["robots"] = {0, 1, 2, 3};
+       }},
+      {"planner_calls[].t",
+       [](nlohmann::json& s) { s["planner_calls"][0]["t"] = s["planner_calls"][0]["t"].get<double>() + 0.5; }},
+      {"planner_calls[].executed",
+       [](nlohmann::json& s) { s["planner_calls"][0]["executed"] = !s["planner_calls"][0]["executed"].get<bool>(); }},
       {"trace", [](nlohmann::json& s) { s["trace"]["rows"] = s["trace"]["rows"].get<long>() + 1; }},
       {"disc_cover", [](nlohmann::json& s) { s["disc_cover"]["epsilon_m"] = 0.07; }},
       {"disc_cover.coverage", [](nlohmann::json& s) { s["disc_cover"]["coverage"] = "failed"; }},
       {"parameters", [](nlohmann::json& s) { s["parameters"]["field"]["k_goal"] = 99.0; }},
       {"warnings", [](nlohmann::json& s) { s["warnings"] = {"the map's yaw is ignored"}; }},
-      {"min_clearance_robot_pair", [](nlohmann::json& s) { s["min_clearance_robot_pair"] = {-1, -1}; }},
+      {"min_clearance_robot_pair",
+       [](nlohmann::json& s) {
+         s["min_clearance_robot_pair"] = {-1, -1};
+       }},
       {"lyapunov_max_excess", [](nlohmann::json& s) { s["lyapunov_max_excess"] = 0.5; }},
-      {"min_clearance_obstacle_between_steps_m", [](nlohmann::json& s) { s["min_clearance_obstacle_between_steps_m"] = 5.0; }},
-      {"min_clearance_robot_between_steps_m", [](nlohmann::json& s) { s["min_clearance_robot_between_steps_m"] = 5.0; }},
+      {"min_clearance_obstacle_between_steps_m",
+       [](nlohmann::json& s) { s["min_clearance_obstacle_between_steps_m"] = 5.0; }},
+      {"min_clearance_robot_between_steps_m",
+       [](nlohmann::json& s) { s["min_clearance_robot_between_steps_m"] = 5.0; }},
   };
   if (const auto it = kByPath.find(path); it != kByPath.end()) {
     it->second(j);

@@ -110,7 +110,8 @@ TEST_F(ExportOfARun, EachEscapeIsThePathTimedAsTheRunTimedIt) {
     std::vector<std::vector<Vec2>> path(e.robots.front().vertices.size());
     ASSERT_EQ(e.robots.size(), e.moved.size());
     for (const EscapeRobotPath& p : e.robots) {
-      for (std::size_t k = 0; k < p.vertices.size(); ++k) path[k].emplace_back(decimal(p.vertices[k].x), decimal(p.vertices[k].y));
+      for (std::size_t k = 0; k < p.vertices.size(); ++k)
+        path[k].emplace_back(decimal(p.vertices[k].x), decimal(p.vertices[k].y));
     }
     const TimedPath timed(path, e.path_speed_m_s);
     EXPECT_EQ(e.duration_s, timed.duration_s());

@@ -1,9 +1,9 @@
 // read_run_export and its writers: every format re-reads to the same doubles bit for bit (awkward
 // doubles included), a real hybrid run's export is its trace, its escapes are timed as the run timed
 // them, and bad run directories are refused naming the file.
+#include "certnav/analysis/trajectory_export.hpp"
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/analysis/run_trace.hpp"
-#include "certnav/analysis/trajectory_export.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/prepared_scene.hpp"
 #include "certnav/lib/timed_path.hpp"
@@ -12,8 +12,8 @@
 #include "test_utilities/temp_dir.hpp"
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <bit>
 #include <cmath>
@@ -27,8 +27,18 @@ namespace {
 
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
-const std::vector<double> kAwkward{0.0,  -0.0, 0.1, 1e-5, 4.0, 2.82842712474619, -3.0000000000000004, 123456789.12345679,
-                                   1e300, 5e-324, std::numeric_limits<double>::max(), -7.25e-17};
+const std::vector<double> kAwkward{0.0,
+                                   -0.0,
+                                   0.1,
+                                   1e-5,
+                                   4.0,
+                                   2.82842712474619,
+                                   -3.0000000000000004,
+                                   123456789.12345679,
+                                   1e300,
+                                   5e-324,
+                                   std::numeric_limits<double>::max(),
+                                   -7.25e-17};
 
 TrajectorySamples samples_of(const std::vector<double>& values) {
   TrajectorySamples s;
@@ -49,7 +59,9 @@ RunExport awkward_export() {
   for (std::size_t k = 0; k < kAwkward.size(); ++k) r.rows.push_back(k);
   run.robots.push_back(r);
   ExecutedEscape e{0, "certificates/escape-000.json", {0}, 1.0, 2.0, 4.0, 0.5, 3, 5, {}};
-  e.robots.push_back({0, {{1.0, "0.29999999999999999", "4", 0.0}, {3.0, "1.0000000000000001e-05", "-2.5", 1.0}}, samples_of(kAwkward)});
+  e.robots.push_back({0,
+                      {{1.0, "0.29999999999999999", "4", 0.0}, {3.0, "1.0000000000000001e-05", "-2.5", 1.0}},
+                      samples_of(kAwkward)});
   run.escapes.push_back(e);
   return run;
 }
@@ -98,7 +110,8 @@ TEST(TrajectoryExport, YamlIsNavMsgsPathsThatReReadBitForBitWithAPointInEveryFlo
     EXPECT_EQ(bits(y["robots"][0]["velocities"][k]["vector"]["x"].as<double>()), bits(run.robots[0].samples.vx[k]));
   }
   const YAML::Node waypoints = y["escapes"][0]["robots"][0]["waypoints"]["poses"];
-  EXPECT_EQ(bits(waypoints[0]["pose"]["position"]["x"].as<double>()), bits(std::strtod("0.29999999999999999", nullptr)));
+  EXPECT_EQ(bits(waypoints[0]["pose"]["position"]["x"].as<double>()),
+            bits(std::strtod("0.29999999999999999", nullptr)));
   EXPECT_EQ(waypoints[0]["pose"]["position"]["y"].Scalar(), "4.0");
   EXPECT_EQ(waypoints[1]["header"]["stamp"]["sec"].as<int>(), 3);
 }

@@ -12,7 +12,9 @@
 namespace certnav {
 namespace {
 
-ObstacleGeometry unit_square() { return ObstacleGeometry({Polygon{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {}}}, {}, std::nullopt); }
+ObstacleGeometry unit_square() {
+  return ObstacleGeometry({Polygon{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {}}}, {}, std::nullopt);
+}
 
 EscapeRequest one_robot(const Vec2& a, const Vec2& b) {
   EscapeRequest r;

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include <regex>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include <fstream>
 
@@ -81,8 +81,8 @@ TEST(ApproxCommand, CertifiesABareRosMapItHasNeverSeen) {
   for (int j = 1; j < 6; ++j) rows[static_cast<std::size_t>(j)].replace(50, 9, std::string(9, '?'));
   dir.write("room.pgm", test::pgm_from_rows(rows));
   const auto yaml = dir.write("room.yaml", test::map_yaml("room.pgm", 0.05, -1.0, 2.0));
-  const auto result = run_certnav({"approx", yaml.string(), "--epsilon", "0.02", "--robot-radius", "0.2",
-                                   "--out", (dir / "out").string()});
+  const auto result = run_certnav(
+      {"approx", yaml.string(), "--epsilon", "0.02", "--robot-radius", "0.2", "--out", (dir / "out").string()});
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const nlohmann::json a = read_json(dir / "out" / "approx.json");
   EXPECT_EQ(a["coverage"], "certified");

@@ -28,7 +28,8 @@ std::string room_with(const std::string& robots) {
 void expect_bad_input(const TempDir& dir, const std::filesystem::path& input, const std::vector<std::string>& needles) {
   const auto result = run_certnav({"approx", input.string(), "--out", (dir / "out").string()});
   EXPECT_EQ(result.exit_code, 2) << result.output;
-  for (const auto& needle : needles) EXPECT_NE(result.output.find(needle), std::string::npos) << "missing '" << needle << "' in: " << result.output;
+  for (const auto& needle : needles)
+    EXPECT_NE(result.output.find(needle), std::string::npos) << "missing '" << needle << "' in: " << result.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "approx.json")) << "a partial output was written";
   EXPECT_EQ(result.output.find("internal error"), std::string::npos) << result.output;
 }
@@ -37,7 +38,8 @@ constexpr const char* kGood = R"({"radius_m": 0.3, "start": [1, 1], "goal": [9, 
 
 TEST(BadInput, MalformedJson) {
   TempDir dir;
-  expect_bad_input(dir, dir.write("s.json", R"({"workspace": {"min": [0, 0], "max": [10, 10]},)"), {"s.json", "line 1", "JSON"});
+  expect_bad_input(dir, dir.write("s.json", R"({"workspace": {"min": [0, 0], "max": [10, 10]},)"),
+                   {"s.json", "line 1", "JSON"});
 }
 
 TEST(BadInput, MissingField) {
@@ -48,8 +50,9 @@ TEST(BadInput, MissingField) {
 
 TEST(BadInput, MisspeltField) {
   TempDir dir;
-  expect_bad_input(dir, dir.write("s.json", room_with(R"({"raduis_m": 0.3, "radius_m": 0.3, "start": [1, 1], "goal": [9, 9]})")),
-                   {"robots[0].raduis_m", "no such field"});
+  expect_bad_input(
+      dir, dir.write("s.json", room_with(R"({"raduis_m": 0.3, "radius_m": 0.3, "start": [1, 1], "goal": [9, 9]})")),
+      {"robots[0].raduis_m", "no such field"});
 }
 
 TEST(BadInput, MistypedField) {
@@ -102,15 +105,19 @@ TEST(BadInput, GoalInsideAnObstacle) {
 
 TEST(BadInput, OverlappingStarts) {
   TempDir dir;
-  expect_bad_input(dir, dir.write("s.json", room_with(std::string(kGood) + R"(, {"radius_m": 0.3, "start": [1.5, 1], "goal": [1, 9]})")),
-                   {"robots[1].start", "overlapping robot 0"});
+  expect_bad_input(
+      dir,
+      dir.write("s.json", room_with(std::string(kGood) + R"(, {"radius_m": 0.3, "start": [1.5, 1], "goal": [1, 9]})")),
+      {"robots[1].start", "overlapping robot 0"});
 }
 
 TEST(BadInput, GoalsCloserThanThePapersSeparation) {
   TempDir dir;
   // ‖g_0 − g_1‖ = 0.65 < r_0 + r_1 + ν = 0.7.
-  expect_bad_input(dir, dir.write("s.json", room_with(std::string(kGood) + R"(, {"radius_m": 0.3, "start": [1, 9], "goal": [9, 8.35]})")),
-                   {"robots[1].goal", "paper"});
+  expect_bad_input(
+      dir,
+      dir.write("s.json", room_with(std::string(kGood) + R"(, {"radius_m": 0.3, "start": [1, 9], "goal": [9, 8.35]})")),
+      {"robots[1].goal", "paper"});
 }
 
 TEST(BadInput, GoalTooCloseToAWall) {
@@ -163,7 +170,8 @@ TEST(BadInput, MapYamlNamingAMissingImage) {
 TEST(BadInput, MapYamlWithoutResolution) {
   TempDir dir;
   dir.write("m.pgm", pgm_from_rows({"###", "#.#", "###"}));
-  expect_bad_input(dir, dir.write("m.yaml", "image: m.pgm\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n"),
+  expect_bad_input(dir,
+                   dir.write("m.yaml", "image: m.pgm\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n"),
                    {"m.yaml", "resolution", "missing"});
 }
 

@@ -1,6 +1,6 @@
 // `certnav bench` end to end: the table it writes, independence from --jobs, resumption after a kill
-// (a real SIGKILL mid-sweep) with nothing lost or done twice, shards run with GNU parallel that merge to the full sweep, and
-// bad input (exit 2, nothing written).
+// (a real SIGKILL mid-sweep) with nothing lost or done twice, shards run with GNU parallel that merge to the full
+// sweep, and bad input (exit 2, nothing written).
 #include "test_utilities/run_certnav.hpp"
 #include "test_utilities/temp_dir.hpp"
 
@@ -9,10 +9,10 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <sys/file.h>
-#include <unistd.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <fstream>
@@ -44,8 +44,9 @@ std::map<std::string, nlohmann::json> deterministic_records(const std::filesyste
 }
 
 std::vector<std::string> sweep_args(const std::filesystem::path& out, const std::string& jobs, std::size_t seeds = 3) {
-  return {"-q", "bench", "--scene", "scene1", "--robots", "4", "--method", "hybrid", "--method", "centralized", "--seeds",
-          std::to_string(seeds), "--jobs", jobs, "--out", out.string()};
+  return {"-q",       "bench",  "--scene",  "scene1",      "--robots", "4",
+          "--method", "hybrid", "--method", "centralized", "--seeds",  std::to_string(seeds),
+          "--jobs",   jobs,     "--out",    out.string()};
 }
 
 TEST(BenchCommand, WritesRecordsAndTablesAndJobsDoNotChangeResults) {
@@ -68,11 +69,13 @@ TEST(BenchCommand, WritesRecordsAndTablesAndJobsDoNotChangeResults) {
   // certnav's extra fields as columns.
   const auto db = dir.path() / "bench.db";
   const std::string load = "cd " + test::shell_quote((dir.path() / "j1").string()) +
-                           " && ompl_benchmark_statistics ompl/scene1-4.log -d " + test::shell_quote(db.string()) + " > /dev/null";
+                           " && ompl_benchmark_statistics ompl/scene1-4.log -d " + test::shell_quote(db.string()) +
+                           " > /dev/null";
   ASSERT_EQ(std::system(load.c_str()), 0) << load;
   const std::string query =
       "python3 -c \"import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); "
-      "print(c.execute('select count(*), sum(solved), min(certified_clearance_obstacle) > 0 from runs').fetchone())\" " +
+      "print(c.execute('select count(*), sum(solved), min(certified_clearance_obstacle) > 0 from "
+      "runs').fetchone())\" " +
       test::shell_quote(db.string()) + " > " + test::shell_quote((dir.path() / "q.txt").string());
   ASSERT_EQ(std::system(query.c_str()), 0);
   std::ifstream q(dir.path() / "q.txt");
@@ -101,8 +104,8 @@ TEST(BenchCommand, AKilledSweepResumesWithNothingLostOrRepeated) {
   waitpid(pid, &status, 0);
   const std::size_t before = deterministic_records(out / "runs.jsonl").size();
   ASSERT_GE(before, 3U);
-  const auto resumed = run_certnav({"bench", "--scene", "scene1", "--robots", "4", "--method", "hybrid", "--method", "centralized",
-                                    "--seeds", "6", "--jobs", "2", "--out", out.string()});
+  const auto resumed = run_certnav({"bench", "--scene", "scene1", "--robots", "4", "--method", "hybrid", "--method",
+                                    "centralized", "--seeds", "6", "--jobs", "2", "--out", out.string()});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find(std::to_string(before) + " already done"), std::string::npos) << resumed.output;
   const auto after = deterministic_records(out / "runs.jsonl");
@@ -119,30 +122,33 @@ TEST(BenchCommand, ShardsMergeToTheWholeSweepAndOverlapsAreRefused) {
   std::string shard_command = "parallel --will-cite --halt now,fail=1 -S : -j2 " + test::shell_quote(CERTNAV_BINARY);
   for (const std::string& arg : sweep_args(dir.path() / "shard{}", "1")) shard_command += " " + test::shell_quote(arg);
   shard_command += " --shard {}/2 ::: 1 2 > " + test::shell_quote((dir.path() / "parallel.log").string()) + " 2>&1";
-  ASSERT_EQ(std::system(shard_command.c_str()), 0) << shard_command << "\n" << test::read_text(dir.path() / "parallel.log");
+  ASSERT_EQ(std::system(shard_command.c_str()), 0) << shard_command << "\n"
+                                                   << test::read_text(dir.path() / "parallel.log");
   const auto s1 = deterministic_records(dir.path() / "shard1" / "runs.jsonl");
   const auto s2 = deterministic_records(dir.path() / "shard2" / "runs.jsonl");
   EXPECT_EQ(s1.size(), 3U);
   EXPECT_EQ(s2.size(), 3U);
-  const auto merged = run_certnav({"bench", "--merge", (dir.path() / "shard1").string(), "--merge", (dir.path() / "shard2").string(),
-                                   "--out", (dir.path() / "merged").string()});
+  const auto merged = run_certnav({"bench", "--merge", (dir.path() / "shard1").string(), "--merge",
+                                   (dir.path() / "shard2").string(), "--out", (dir.path() / "merged").string()});
   ASSERT_EQ(merged.exit_code, 0) << merged.output;
   ASSERT_EQ(run_certnav(sweep_args(dir.path() / "whole", "2")).exit_code, 0);
-  EXPECT_EQ(deterministic_records(dir.path() / "merged" / "runs.jsonl"), deterministic_records(dir.path() / "whole" / "runs.jsonl"));
+  EXPECT_EQ(deterministic_records(dir.path() / "merged" / "runs.jsonl"),
+            deterministic_records(dir.path() / "whole" / "runs.jsonl"));
   // The solved counts of the merged table are those of the whole sweep.
   const auto counts = [](const std::filesystem::path& csv) {  // scene,robots,method,runs,solved,capped
     std::ifstream in(csv);
     std::string line, out;
     while (std::getline(in, line)) {
       std::size_t cut = 0;
-      for (int field = 0; field < 6 && cut != std::string::npos; ++field) cut = line.find(',', cut + (field > 0 ? 1 : 0));
+      for (int field = 0; field < 6 && cut != std::string::npos; ++field)
+        cut = line.find(',', cut + (field > 0 ? 1 : 0));
       out += line.substr(0, cut) + "\n";
     }
     return out;
   };
   EXPECT_EQ(counts(dir.path() / "merged" / "tables.csv"), counts(dir.path() / "whole" / "tables.csv"));
-  const auto overlap = run_certnav({"bench", "--merge", (dir.path() / "shard1").string(), "--merge", (dir.path() / "merged").string(),
-                                    "--out", (dir.path() / "bad").string()});
+  const auto overlap = run_certnav({"bench", "--merge", (dir.path() / "shard1").string(), "--merge",
+                                    (dir.path() / "merged").string(), "--out", (dir.path() / "bad").string()});
   EXPECT_EQ(overlap.exit_code, 2) << overlap.output;
   EXPECT_NE(overlap.output.find("each run once"), std::string::npos) << overlap.output;
 }
@@ -219,13 +225,15 @@ TEST(BenchCommand, RunsExactlyTheSceneFileItWasGiven) {
   nlohmann::json scene = nlohmann::json::parse(test::read_text(std::string(CERTNAV_SCENES_DIR) + "/scene1.json"));
   for (auto& robot : scene["robots"]) robot["radius_m"] = 0.25;
   const auto file = dir.write("elsewhere/scene1.json", scene.dump());
-  const auto r = run_certnav({"-q", "bench", "--scene", file.string(), "--robots", "4", "--method", "hybrid", "--seeds", "1", "--keep-traces",
-                              "--out", (dir.path() / "b").string()});
+  const auto r = run_certnav({"-q", "bench", "--scene", file.string(), "--robots", "4", "--method", "hybrid", "--seeds",
+                              "1", "--keep-traces", "--out", (dir.path() / "b").string()});
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json resolved = nlohmann::json::parse(test::read_text(dir.path() / "b/runs/scene1-4-hybrid-s1/scene.resolved.json"));
+  const nlohmann::json resolved =
+      nlohmann::json::parse(test::read_text(dir.path() / "b/runs/scene1-4-hybrid-s1/scene.resolved.json"));
   EXPECT_EQ(resolved["robots"][0]["radius_m"], 0.25);
   // The same name from two folders would share its records: refused.
-  const auto both = run_certnav({"-q", "bench", "--scene", file.string(), "--scene", "scene1", "--out", (dir.path() / "c").string()});
+  const auto both =
+      run_certnav({"-q", "bench", "--scene", file.string(), "--scene", "scene1", "--out", (dir.path() / "c").string()});
   EXPECT_EQ(both.exit_code, 2) << both.output;
 }
 

@@ -73,7 +73,8 @@ TEST_F(MovedRun, ATraceLeftOutIsNotCheckedUntilRerunRegeneratesItByItsDigest) {
   EXPECT_EQ(without.exit_code, 1) << without.output;
   EXPECT_NE(without.output.find("NOT CHECKED"), std::string::npos) << without.output;
   EXPECT_NE(without.output.find("absent: trace.csv.gz"), std::string::npos) << without.output;
-  const auto rerun = run_certnav({"check", (copy / "run").string(), "--scenes", (moved() / "scenes").string(), "--rerun"});
+  const auto rerun =
+      run_certnav({"check", (copy / "run").string(), "--scenes", (moved() / "scenes").string(), "--rerun"});
   EXPECT_EQ(rerun.exit_code, 0) << rerun.output;
   EXPECT_NE(rerun.output.find("regenerated with the manifest's SHA-256"), std::string::npos) << rerun.output;
   EXPECT_NE(rerun.output.find("replay.positions"), std::string::npos) << rerun.output;  // the trace was checked whole

@@ -70,8 +70,9 @@ class CheckTamper : public ::testing::Test {
   static void SetUpTestSuite() {
     genuine_ = new TempDir;
     for (const auto& [seed, name] : {std::pair{"3", "run"}, std::pair{"4", "other"}}) {
-      const auto r = run_certnav({"--quiet", "simulate", std::string(CERTNAV_SCENES_DIR) + "/scene1.json", "--robots", "8", "--method",
-                                  "hybrid", "--seed", seed, "--out", (genuine_->path() / name).string()});
+      const auto r =
+          run_certnav({"--quiet", "simulate", std::string(CERTNAV_SCENES_DIR) + "/scene1.json", "--robots", "8",
+                       "--method", "hybrid", "--seed", seed, "--out", (genuine_->path() / name).string()});
       ASSERT_EQ(r.exit_code, 0) << r.output;
     }
   }
@@ -90,7 +91,8 @@ class CheckTamper : public ::testing::Test {
     bool named = false;
     std::istringstream out(r.output);
     for (std::string line; std::getline(out, line);) {
-      for (const auto& claim : claims) named = named || (line.rfind(claim + " ", 0) == 0 && line.find("FAILS") != std::string::npos);
+      for (const auto& claim : claims)
+        named = named || (line.rfind(claim + " ", 0) == 0 && line.find("FAILS") != std::string::npos);
     }
     EXPECT_TRUE(named) << "none of the expected claims failed:\n" << r.output;
   }
@@ -108,12 +110,14 @@ TEST_F(CheckTamper, TheUntouchedRunPasses) {
 }
 
 TEST_F(CheckTamper, AForgedCertificate) {
-  expect_caught([](const fs::path& dir) {
-    nlohmann::json c = read_json(dir / "certificates/escape-000.json");
-    c["tau_m"] = "0";  // (the certificate's numbers are decimal strings that round-trip exactly)
-    c["rho_m"] = "0";
-    write_json(dir / "certificates/escape-000.json", c);
-  }, {"escape 0", "certificate certificates/escape-000.json", "certificates.rechecked"});
+  expect_caught(
+      [](const fs::path& dir) {
+        nlohmann::json c = read_json(dir / "certificates/escape-000.json");
+        c["tau_m"] = "0";  // (the certificate's numbers are decimal strings that round-trip exactly)
+        c["rho_m"] = "0";
+        write_json(dir / "certificates/escape-000.json", c);
+      },
+      {"escape 0", "certificate certificates/escape-000.json", "certificates.rechecked"});
 }
 
 // The certificate file of the first executed planner call of a run directory.
@@ -128,165 +132,205 @@ std::string executed_certificate(const fs::path& dir) {
 TEST_F(CheckTamper, ACertificateFromAnotherRunOfTheSameScene) {
   // escape-000 is the first certified plan (executed, or a part of a concurrent escape): valid on its
   // own, but of the other run's positions.
-  expect_caught([](const fs::path& dir) { fs::copy_file(other() / "certificates/escape-000.json", dir / "certificates/escape-000.json",
-                                                        fs::copy_options::overwrite_existing); },
-                {"certificates.tied"});
+  expect_caught(
+      [](const fs::path& dir) {
+        fs::copy_file(other() / "certificates/escape-000.json", dir / "certificates/escape-000.json",
+                      fs::copy_options::overwrite_existing);
+      },
+      {"certificates.tied"});
 }
 
 TEST_F(CheckTamper, TheExecutedCertificateFromAnotherRunOfTheSameScene) {
   ASSERT_FALSE(executed_certificate(genuine_->path() / "run").empty());
-  expect_caught([](const fs::path& dir) { fs::copy_file(other() / executed_certificate(other()), dir / executed_certificate(dir),
-                                                        fs::copy_options::overwrite_existing); },
-                {"escape 0", "certificates.tied"});
+  expect_caught(
+      [](const fs::path& dir) {
+        fs::copy_file(other() / executed_certificate(other()), dir / executed_certificate(dir),
+                      fs::copy_options::overwrite_existing);
+      },
+      {"escape 0", "certificates.tied"});
 }
 
 TEST_F(CheckTamper, TwoPlannerCallsNamingOneCertificate) {
   // The second call made to name the first's certificate (same time and robots where both are parts of
   // one concurrent escape): the summary's second certificate is then named by no call.
-  expect_caught([](const fs::path& dir) {
-    nlohmann::json s = read_json(dir / "summary.json");
-    std::vector<nlohmann::json*> named;
-    for (auto& call : s["planner_calls"]) {
-      if (call["certificate"].is_string()) named.push_back(&call);
-    }
-    ASSERT_GE(named.size(), 2U);
-    (*named[1])["certificate"] = (*named[0])["certificate"];
-    (*named[1])["robots"] = (*named[0])["robots"];
-    (*named[1])["t"] = (*named[0])["t"];
-    write_json(dir / "summary.json", s);
-  }, {"certificates.tied"});
+  expect_caught(
+      [](const fs::path& dir) {
+        nlohmann::json s = read_json(dir / "summary.json");
+        std::vector<nlohmann::json*> named;
+        for (auto& call : s["planner_calls"]) {
+          if (call["certificate"].is_string()) named.push_back(&call);
+        }
+        ASSERT_GE(named.size(), 2U);
+        (*named[1])["certificate"] = (*named[0])["certificate"];
+        (*named[1])["robots"] = (*named[0])["robots"];
+        (*named[1])["t"] = (*named[0])["t"];
+        write_json(dir / "summary.json", s);
+      },
+      {"certificates.tied"});
 }
 
 TEST_F(CheckTamper, ACertificateThatDidNotRunMovedToAnotherTime) {
   // A certificate that never ran (a part of a concurrent escape, or rejected) is still of the robots where
   // they stood at its call: its call moved to another row's time no longer matches (robots elsewhere).
-  expect_caught([](const fs::path& dir) {
-    nlohmann::json s = read_json(dir / "summary.json");
-    const auto lines = lines_of(dir / "trace.csv.gz");
-    for (auto& call : s["planner_calls"]) {
-      if (call["executed"].get<bool>() || !call["certificate"].is_string()) continue;
-      call["t"] = std::stod(cells_of(lines[lines.size() / 3])[0]);
-      break;
-    }
-    write_json(dir / "summary.json", s);
-  }, {"certificates.tied"});
+  expect_caught(
+      [](const fs::path& dir) {
+        nlohmann::json s = read_json(dir / "summary.json");
+        const auto lines = lines_of(dir / "trace.csv.gz");
+        for (auto& call : s["planner_calls"]) {
+          if (call["executed"].get<bool>() || !call["certificate"].is_string()) continue;
+          call["t"] = std::stod(cells_of(lines[lines.size() / 3])[0]);
+          break;
+        }
+        write_json(dir / "summary.json", s);
+      },
+      {"certificates.tied"});
 }
 
 TEST_F(CheckTamper, ARobotJumpsThroughAnObstacleAndBack) {
-  expect_caught([](const fs::path& dir) {
-    auto lines = lines_of(dir / "trace.csv.gz");
-    auto cells = cells_of(lines[200]);
-    cells[2] = "0";  // robot 0 at the central obstacle's centre for one row
-    cells[3] = "0";
-    lines[200] = join(cells);
-    write_lines(dir / "trace.csv.gz", lines);
-  }, {"replay.positions", "safety.obstacles"});
+  expect_caught(
+      [](const fs::path& dir) {
+        auto lines = lines_of(dir / "trace.csv.gz");
+        auto cells = cells_of(lines[200]);
+        cells[2] = "0";  // robot 0 at the central obstacle's centre for one row
+        cells[3] = "0";
+        lines[200] = join(cells);
+        write_lines(dir / "trace.csv.gz", lines);
+      },
+      {"replay.positions", "safety.obstacles"});
 }
 
 TEST_F(CheckTamper, ATraceWithEvery200thRowKept) {
-  expect_caught([](const fs::path& dir) {
-    const auto lines = lines_of(dir / "trace.csv.gz");
-    std::vector<std::string> kept{lines[0]};
-    for (std::size_t k = 1; k < lines.size(); ++k) {
-      if ((k - 1) % 200 == 0 || k + 1 == lines.size()) kept.push_back(lines[k]);
-    }
-    write_lines(dir / "trace.csv.gz", kept);
-    set_trace_rows(dir);
-  }, {"replay.positions", "safety.steps", "escape 0"});
+  expect_caught(
+      [](const fs::path& dir) {
+        const auto lines = lines_of(dir / "trace.csv.gz");
+        std::vector<std::string> kept{lines[0]};
+        for (std::size_t k = 1; k < lines.size(); ++k) {
+          if ((k - 1) % 200 == 0 || k + 1 == lines.size()) kept.push_back(lines[k]);
+        }
+        write_lines(dir / "trace.csv.gz", kept);
+        set_trace_rows(dir);
+      },
+      {"replay.positions", "safety.steps", "escape 0"});
 }
 
 TEST_F(CheckTamper, AShiftedStart) {
-  expect_caught([](const fs::path& dir) {
-    auto lines = lines_of(dir / "trace.csv.gz");
-    for (std::size_t k = 1; k < lines.size(); ++k) {
-      auto cells = cells_of(lines[k]);
-      cells[2] = fmt_shift(cells[2], 0.01);
-      lines[k] = join(cells);
-    }
-    write_lines(dir / "trace.csv.gz", lines);
-  }, {"trace.start"});
+  expect_caught(
+      [](const fs::path& dir) {
+        auto lines = lines_of(dir / "trace.csv.gz");
+        for (std::size_t k = 1; k < lines.size(); ++k) {
+          auto cells = cells_of(lines[k]);
+          cells[2] = fmt_shift(cells[2], 0.01);
+          lines[k] = join(cells);
+        }
+        write_lines(dir / "trace.csv.gz", lines);
+      },
+      {"trace.start"});
 }
 
 TEST_F(CheckTamper, ForgedVelocities) {
-  expect_caught([](const fs::path& dir) {
-    auto lines = lines_of(dir / "trace.csv.gz");
-    for (std::size_t k = 100; k < 150; ++k) {
-      auto cells = cells_of(lines[k]);
-      cells[4] = fmt_shift(cells[4], 0.01);  // vx0 off by 1 cm/s (DESIGN §4: about 3 mm/s and more are caught)
-      lines[k] = join(cells);
-    }
-    write_lines(dir / "trace.csv.gz", lines);
-  }, {"replay.positions"});
+  expect_caught(
+      [](const fs::path& dir) {
+        auto lines = lines_of(dir / "trace.csv.gz");
+        for (std::size_t k = 100; k < 150; ++k) {
+          auto cells = cells_of(lines[k]);
+          cells[4] = fmt_shift(cells[4], 0.01);  // vx0 off by 1 cm/s (DESIGN §4: about 3 mm/s and more are caught)
+          lines[k] = join(cells);
+        }
+        write_lines(dir / "trace.csv.gz", lines);
+      },
+      {"replay.positions"});
 }
 
 TEST_F(CheckTamper, ATruncatedTrace) {
-  expect_caught([](const fs::path& dir) {
-    auto lines = lines_of(dir / "trace.csv.gz");
-    lines.resize(lines.size() * 2 / 3);
-    write_lines(dir / "trace.csv.gz", lines);
-    set_trace_rows(dir);
-  }, {"status", "escapes.executed"});
+  expect_caught(
+      [](const fs::path& dir) {
+        auto lines = lines_of(dir / "trace.csv.gz");
+        lines.resize(lines.size() * 2 / 3);
+        write_lines(dir / "trace.csv.gz", lines);
+        set_trace_rows(dir);
+      },
+      {"status", "escapes.executed"});
 }
 
 TEST_F(CheckTamper, DeletedCertificatesAndPlannerCalls) {
-  expect_caught([](const fs::path& dir) {
-    fs::remove_all(dir / "certificates");
-    nlohmann::json s = read_json(dir / "summary.json");
-    s["certificates"] = nlohmann::json::array();
-    s["planner_calls"] = nlohmann::json::array();
-    s["escapes"] = 0;
-    write_json(dir / "summary.json", s);
-  }, {"escapes.executed", "certificates.rechecked"});
+  expect_caught(
+      [](const fs::path& dir) {
+        fs::remove_all(dir / "certificates");
+        nlohmann::json s = read_json(dir / "summary.json");
+        s["certificates"] = nlohmann::json::array();
+        s["planner_calls"] = nlohmann::json::array();
+        s["escapes"] = 0;
+        write_json(dir / "summary.json", s);
+      },
+      {"escapes.executed", "certificates.rechecked"});
 }
 
 TEST_F(CheckTamper, AGarbagePhase) {
-  expect_caught([](const fs::path& dir) {
-    auto lines = lines_of(dir / "trace.csv.gz");
-    auto cells = cells_of(lines[300]);
-    cells[1] = "banana";
-    lines[300] = join(cells);
-    write_lines(dir / "trace.csv.gz", lines);
-  }, {"trace.phases"});
+  expect_caught(
+      [](const fs::path& dir) {
+        auto lines = lines_of(dir / "trace.csv.gz");
+        auto cells = cells_of(lines[300]);
+        cells[1] = "banana";
+        lines[300] = join(cells);
+        write_lines(dir / "trace.csv.gz", lines);
+      },
+      {"trace.phases"});
 }
 
 TEST_F(CheckTamper, AClaimedViolation) {
-  expect_caught([](const fs::path& dir) {
-    nlohmann::json s = read_json(dir / "summary.json");
-    s["disturbance_violations"] = 7;
-    write_json(dir / "summary.json", s);
-  }, {"summary.disturbance_violations"});
-  expect_caught([](const fs::path& dir) {
-    std::ofstream(dir / "events.jsonl", std::ios::app) << R"({"detail":"","robots":[],"size":0.1,"t":1.0,"type":"lyapunov_violation"})" << "\n";
-  }, {"summary.lyapunov_violations"});
+  expect_caught(
+      [](const fs::path& dir) {
+        nlohmann::json s = read_json(dir / "summary.json");
+        s["disturbance_violations"] = 7;
+        write_json(dir / "summary.json", s);
+      },
+      {"summary.disturbance_violations"});
+  expect_caught(
+      [](const fs::path& dir) {
+        std::ofstream(dir / "events.jsonl", std::ios::app)
+            << R"({"detail":"","robots":[],"size":0.1,"t":1.0,"type":"lyapunov_violation"})"
+            << "\n";
+      },
+      {"summary.lyapunov_violations"});
   // a claimed departure from the workspace, which the trace does not bear out
-  expect_caught([](const fs::path& dir) {
-    std::ofstream(dir / "events.jsonl", std::ios::app) << R"({"detail":"","robots":[0],"size":0.0,"t":1.0,"type":"left_workspace"})" << "\n";
-  }, {"workspace"});
+  expect_caught(
+      [](const fs::path& dir) {
+        std::ofstream(dir / "events.jsonl", std::ios::app)
+            << R"({"detail":"","robots":[0],"size":0.0,"t":1.0,"type":"left_workspace"})"
+            << "\n";
+      },
+      {"workspace"});
 }
 
 TEST_F(CheckTamper, AClaimedUnsafeOrFailedStatus) {
   for (const char* status : {"unsafe", "integrator_failure", "deadlock"}) {
-    expect_caught([&](const fs::path& dir) {
-      nlohmann::json s = read_json(dir / "summary.json");
-      s["status"] = status;
-      write_json(dir / "summary.json", s);
-    }, {"status"});
+    expect_caught(
+        [&](const fs::path& dir) {
+          nlohmann::json s = read_json(dir / "summary.json");
+          s["status"] = status;
+          write_json(dir / "summary.json", s);
+        },
+        {"status"});
   }
 }
 
 TEST_F(CheckTamper, AnEditedObstacleInTheResolvedScene) {
-  expect_caught([](const fs::path& dir) {
-    nlohmann::json scene = read_json(dir / "scene.resolved.json");
-    scene["obstacles"]["circles"][0]["radius_m"] = 0.5;  // the central pillar shrinks
-    write_json(dir / "scene.resolved.json", scene);
-  }, {"inputs.resolved_scene"});
+  expect_caught(
+      [](const fs::path& dir) {
+        nlohmann::json scene = read_json(dir / "scene.resolved.json");
+        scene["obstacles"]["circles"][0]["radius_m"] = 0.5;  // the central pillar shrinks
+        write_json(dir / "scene.resolved.json", scene);
+      },
+      {"inputs.resolved_scene"});
 }
 
 TEST_F(CheckTamper, TheTraceOfAnotherSeed) {
-  expect_caught([](const fs::path& dir) {
-    fs::copy_file(other() / "trace.csv.gz", dir / "trace.csv.gz", fs::copy_options::overwrite_existing);
-    set_trace_rows(dir);
-  }, {"replay.field_law", "replay.escape_law", "escape 0", "escapes.executed", "summary.min_clearance_obstacle_m"});
+  expect_caught(
+      [](const fs::path& dir) {
+        fs::copy_file(other() / "trace.csv.gz", dir / "trace.csv.gz", fs::copy_options::overwrite_existing);
+        set_trace_rows(dir);
+      },
+      {"replay.field_law", "replay.escape_law", "escape 0", "escapes.executed", "summary.min_clearance_obstacle_m"});
 }
 
 TEST_F(CheckTamper, ARerunReproducesEveryByteAndAnEditedTraceDoesNot) {
@@ -331,13 +375,18 @@ TEST_F(CheckTamper, SummaryFactsEditedOneByOne) {
       write_json(dir / "summary.json", s);
     };
   };
-  expect_caught(edit_summary([](nlohmann::json& s) { s["sim_time_s"] = s["sim_time_s"].get<double>() - 10.0; }), {"summary.sim_time_s"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["sim_time_s"] = s["sim_time_s"].get<double>() - 10.0; }),
+                {"summary.sim_time_s"});
   expect_caught(edit_summary([](nlohmann::json& s) { s["robots"][0]["arrived"] = false; }), {"summary.robots"});
   expect_caught(edit_summary([](nlohmann::json& s) { s["robots"][1]["radius_m"] = 0.1; }), {"summary.robots"});
-  expect_caught(edit_summary([](nlohmann::json& s) { s["disc_cover"]["hausdorff_bound_m"] = 1e-6; }), {"summary.disc_cover"});
-  expect_caught(edit_summary([](nlohmann::json& s) { s["parameters"]["field"]["k_goal"] = 99.0; }), {"summary.parameters"});
-  expect_caught(edit_summary([](nlohmann::json& s) { s["lyapunov_max_excess"] = 0.5; }), {"summary.lyapunov_max_excess"});
-  expect_caught(edit_summary([](nlohmann::json& s) { s["min_clearance_obstacle_between_steps_m"] = 0.0; }), {"summary.between_steps"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["disc_cover"]["hausdorff_bound_m"] = 1e-6; }),
+                {"summary.disc_cover"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["parameters"]["field"]["k_goal"] = 99.0; }),
+                {"summary.parameters"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["lyapunov_max_excess"] = 0.5; }),
+                {"summary.lyapunov_max_excess"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["min_clearance_obstacle_between_steps_m"] = 0.0; }),
+                {"summary.between_steps"});
 }
 
 }  // namespace

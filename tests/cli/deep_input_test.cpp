@@ -44,7 +44,8 @@ TEST_P(DeepInput, SceneCommandsRefuseIt) {
   expect_refused({"approx", file.string(), "--out", out.string()}, out);
   expect_refused({"simulate", file.string(), "--out", out.string()}, out);
   expect_refused({"scene", "check", file.string(), "--out", out.string()}, out);
-  expect_refused({"scene", "sample", file.string(), "--robots", "2", "--seed", "1", "--out", (out / "s.json").string()}, out);
+  expect_refused({"scene", "sample", file.string(), "--robots", "2", "--seed", "1", "--out", (out / "s.json").string()},
+                 out);
   expect_refused({"-q", "bench", "--scene", file.string(), "--seeds", "1", "--out", out.string()}, out);
 }
 
@@ -58,8 +59,8 @@ TEST_P(DeepInput, AMapYamlRefusesIt) {
 TEST_P(DeepInput, RunDirectoryReadersRefuseIt) {
   TempDir dir;
   const auto run = dir.path() / "run";
-  const auto made = run_certnav({"-q", "simulate", std::string(CERTNAV_SCENES_DIR) + "/scene1.json", "--robots", "4", "--timeout", "5",
-                                 "--out", run.string()});
+  const auto made = run_certnav({"-q", "simulate", std::string(CERTNAV_SCENES_DIR) + "/scene1.json", "--robots", "4",
+                                 "--timeout", "5", "--out", run.string()});
   ASSERT_TRUE(made.exit_code == 0 || made.exit_code == 1) << made.output;
   for (const char* file : {"summary.json", "scene.resolved.json", "manifest.json", "events.jsonl"}) {
     TempDir copy;
@@ -69,7 +70,8 @@ TEST_P(DeepInput, RunDirectoryReadersRefuseIt) {
     const auto checked = run_certnav({"check", damaged.string()});
     EXPECT_EQ(checked.exit_code, 2) << file << ": " << checked.output;
     EXPECT_NE(checked.output.find("nested"), std::string::npos) << checked.output;
-    expect_refused({"-q", "report", damaged.string(), "--out", (copy.path() / "report").string()}, copy.path() / "report");
+    expect_refused({"-q", "report", damaged.string(), "--out", (copy.path() / "report").string()},
+                   copy.path() / "report");
   }
   // A bench directory whose runs.jsonl holds such a line.
   TempDir bench;

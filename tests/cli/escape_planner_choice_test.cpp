@@ -22,7 +22,8 @@ const std::string kTight = std::string(CERTNAV_SCENES_DIR) + "/tight/";
 
 TEST(EscapePlannerChoice, ThePortfolioUntiesAJunctionsKnotByMakingWayForOneRobot) {
   TempDir dir;
-  const auto run = run_certnav({"-q", "simulate", kTight + "junction-4.json", "--method", "hybrid", "--out", (dir / "run").string()});
+  const auto run = run_certnav(
+      {"-q", "simulate", kTight + "junction-4.json", "--method", "hybrid", "--out", (dir / "run").string()});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json s = read_json(dir / "run" / "summary.json");
   EXPECT_EQ(s["planner"], "portfolio");
@@ -49,13 +50,15 @@ TEST(EscapePlannerChoice, InALaneWithNoPlaceAsideTheRobotsInTheWaySideStepAndThe
   // route by the whole clearance is within reach, the robots in the way squeeze towards a wall and the
   // passer goes round them.
   TempDir dir;
-  const auto run = run_certnav({"-q", "simulate", kTight + "zigzag-6.json", "--method", "hybrid", "--out", (dir / "run").string()});
+  const auto run =
+      run_certnav({"-q", "simulate", kTight + "zigzag-6.json", "--method", "hybrid", "--out", (dir / "run").string()});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json s = read_json(dir / "run" / "summary.json");
   std::size_t side_steps = 0;
   for (const auto& call : s["planner_calls"]) {
     const auto status = call["status"].get<std::string>();
-    if (call["executed"].get<bool>() && call["planner"] == "make-way" && status.rfind("side-steps: make-way", 0) == 0) ++side_steps;
+    if (call["executed"].get<bool>() && call["planner"] == "make-way" && status.rfind("side-steps: make-way", 0) == 0)
+      ++side_steps;
   }
   EXPECT_GE(side_steps, 1U) << s["planner_calls"];
   const auto check = run_certnav({"check", (dir / "run").string()});
@@ -70,12 +73,16 @@ TEST(EscapePlannerChoice, ARobotStuckOnAWallAloneFollowsItsRouteAndCheckRecomput
       {"format", "certnav-scene/1"},
       {"name", "wall"},
       {"workspace", {{"min", {0.0, 0.0}}, {"max", {20.0, 10.0}}}},
-      {"obstacles", {{"circles", nlohmann::json::array()},
-                     {"polygons", {{{"outer", {{9.5, 0.0}, {10.5, 0.0}, {10.5, 8.0}, {9.5, 8.0}}}, {"holes", nlohmann::json::array()}}}}}},
-      {"robots", {{{"radius_m", 0.2}, {"start", {7.0, 2.0}}, {"goal", {13.0, 2.0}}},
-                  {{"radius_m", 0.2}, {"start", {2.0, 8.0}}, {"goal", {2.0, 8.0}}}}}};  // (robot 1 stays put)
+      {"obstacles",
+       {{"circles", nlohmann::json::array()},
+        {"polygons",
+         {{{"outer", {{9.5, 0.0}, {10.5, 0.0}, {10.5, 8.0}, {9.5, 8.0}}}, {"holes", nlohmann::json::array()}}}}}},
+      {"robots",
+       {{{"radius_m", 0.2}, {"start", {7.0, 2.0}}, {"goal", {13.0, 2.0}}},
+        {{"radius_m", 0.2}, {"start", {2.0, 8.0}}, {"goal", {2.0, 8.0}}}}}};  // (robot 1 stays put)
   const auto file = dir.write("wall.json", scene.dump());
-  const auto run = run_certnav({"-q", "simulate", file.string(), "--method", "hybrid", "--out", (dir / "run").string()});
+  const auto run =
+      run_certnav({"-q", "simulate", file.string(), "--method", "hybrid", "--out", (dir / "run").string()});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json s = read_json(dir / "run" / "summary.json");
   nlohmann::json executed;
@@ -95,14 +102,16 @@ TEST(EscapePlannerChoice, ARobotStuckOnAWallAloneFollowsItsRouteAndCheckRecomput
 // certified beside it; one at a time (executive.concurrent_escapes = 1) they take two escapes, in turn.
 nlohmann::json two_walls(double concurrent_escapes) {
   const auto wall = [](double x) {
-    return nlohmann::json{{"outer", {{x - 0.5, 0.0}, {x + 0.5, 0.0}, {x + 0.5, 8.0}, {x - 0.5, 8.0}}}, {"holes", nlohmann::json::array()}};
+    return nlohmann::json{{"outer", {{x - 0.5, 0.0}, {x + 0.5, 0.0}, {x + 0.5, 8.0}, {x - 0.5, 8.0}}},
+                          {"holes", nlohmann::json::array()}};
   };
   return {{"format", "certnav-scene/1"},
           {"name", "two-walls"},
           {"workspace", {{"min", {0.0, 0.0}}, {"max", {40.0, 10.0}}}},
           {"obstacles", {{"circles", nlohmann::json::array()}, {"polygons", {wall(10.0), wall(30.0)}}}},
-          {"robots", {{{"radius_m", 0.2}, {"start", {7.0, 2.0}}, {"goal", {13.0, 2.0}}},
-                      {{"radius_m", 0.2}, {"start", {27.0, 2.5}}, {"goal", {33.0, 2.5}}}}},
+          {"robots",
+           {{{"radius_m", 0.2}, {"start", {7.0, 2.0}}, {"goal", {13.0, 2.0}}},
+            {{"radius_m", 0.2}, {"start", {27.0, 2.5}}, {"goal", {33.0, 2.5}}}}},
           {"parameters", {{"executive", {{"concurrent_escapes", concurrent_escapes}}}}}};
 }
 
@@ -139,8 +148,8 @@ TEST(EscapePlannerChoice, EscapesFarApartRunAtOnceAsOneCertifiedJointPath) {
 
 TEST(EscapePlannerChoice, ThePapersEstWritesWhatItWroteBeforeTheChoiceAndRerunsToTheSameBytes) {
   TempDir dir;
-  const auto run = run_certnav(
-      {"-q", "simulate", kTight + "door-swap-3.json", "--method", "hybrid", "--planner", "est", "--out", (dir / "run").string()});
+  const auto run = run_certnav({"-q", "simulate", kTight + "door-swap-3.json", "--method", "hybrid", "--planner", "est",
+                                "--out", (dir / "run").string()});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json s = read_json(dir / "run" / "summary.json");
   EXPECT_EQ(s["planner"], "est");
@@ -152,12 +161,13 @@ TEST(EscapePlannerChoice, ThePapersEstWritesWhatItWroteBeforeTheChoiceAndRerunsT
 
 TEST(EscapePlannerChoice, ThePortfolioIsTheHybridsOnly) {
   TempDir dir;
-  const auto run = run_certnav({"simulate", kTight + "door-swap-3.json", "--method", "centralized", "--planner", "portfolio", "--out",
-                                (dir / "run").string()});
+  const auto run = run_certnav({"simulate", kTight + "door-swap-3.json", "--method", "centralized", "--planner",
+                                "portfolio", "--out", (dir / "run").string()});
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("portfolio is the hybrid's"), std::string::npos) << run.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "run" / "summary.json"));
-  const auto unknown = run_certnav({"simulate", kTight + "door-swap-3.json", "--planner", "prm", "--out", (dir / "run2").string()});
+  const auto unknown =
+      run_certnav({"simulate", kTight + "door-swap-3.json", "--planner", "prm", "--out", (dir / "run2").string()});
   EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
 }
 

@@ -6,8 +6,8 @@
 #include "test_utilities/trace_text.hpp"
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <bit>
@@ -56,7 +56,9 @@ class ExportCommand : public ::testing::Test {
   }
   static void TearDownTestSuite() { dir_.reset(); }
   static fs::path run_dir() { return *dir_ / "run"; }
-  static double trace_x(std::size_t row, std::size_t robot, std::size_t axis) { return number(trace_[row][2 + 4 * robot + axis]); }
+  static double trace_x(std::size_t row, std::size_t robot, std::size_t axis) {
+    return number(trace_[row][2 + 4 * robot + axis]);
+  }
 
   static std::unique_ptr<test::TempDir> dir_;
   static std::vector<std::vector<std::string>> trace_;
@@ -101,7 +103,8 @@ TEST_F(ExportCommand, JsonReReadsToTheTraceAndCarriesTheEscapesAsTheRunTimedThem
       EXPECT_EQ(r["vertices"]["y"].back(), cert["path"].back()[m][1]);
       // The reference starts where the trace has the robot at the call and ends at the path's end.
       EXPECT_EQ(bits(r["reference"]["x"][0].get<double>()), bits(trace_x(call, robot, 0)));
-      EXPECT_EQ(bits(r["reference"]["y"].back().get<double>()), bits(number(cert["path"].back()[m][1].get<std::string>())));
+      EXPECT_EQ(bits(r["reference"]["y"].back().get<double>()),
+                bits(number(cert["path"].back()[m][1].get<std::string>())));
       EXPECT_EQ(r["reference"]["t"].back().get<double>(), e["t_start"].get<double>() + e["duration_s"].get<double>());
     }
   }
@@ -110,12 +113,17 @@ TEST_F(ExportCommand, JsonReReadsToTheTraceAndCarriesTheEscapesAsTheRunTimedThem
 TEST_F(ExportCommand, YamlPathsAndTheCsvTableReReadToTheTraceBitForBit) {
   test::TempDir out;
   // (every 4th row: yaml-cpp reads and writes YAML slowly, and the suite also runs under the sanitizers)
-  ASSERT_EQ(run_certnav({"-q", "export", run_dir().string(), "--every", "4", "--out", (out / "run.yaml").string()}).exit_code, 0);  // format from .yaml
-  ASSERT_EQ(run_certnav({"-q", "export", run_dir().string(), "--format", "csv", "--out", (out / "run.txt").string()}).exit_code, 0);
+  ASSERT_EQ(
+      run_certnav({"-q", "export", run_dir().string(), "--every", "4", "--out", (out / "run.yaml").string()}).exit_code,
+      0);  // format from .yaml
+  ASSERT_EQ(run_certnav({"-q", "export", run_dir().string(), "--format", "csv", "--out", (out / "run.txt").string()})
+                .exit_code,
+            0);
   const YAML::Node y = YAML::LoadFile((out / "run.yaml").string());
   for (std::size_t i = 0; i < 2; ++i) {
     const YAML::Node poses = y["robots"][i]["path"]["poses"];
-    ASSERT_EQ(poses.size(), (trace_.size() - 1) / 4 + 1 + ((trace_.size() - 1) % 4 == 0 ? 0 : 1));  // rows 0, 4, 8, ... and the last
+    ASSERT_EQ(poses.size(),
+              (trace_.size() - 1) / 4 + 1 + ((trace_.size() - 1) % 4 == 0 ? 0 : 1));  // rows 0, 4, 8, ... and the last
     for (std::size_t k = 0; k < poses.size(); ++k) {
       const std::size_t row = std::min(4 * k, trace_.size() - 1);
       ASSERT_EQ(bits(poses[k]["pose"]["position"]["x"].as<double>()), bits(trace_x(row, i, 0)));
@@ -150,12 +158,16 @@ TEST_F(ExportCommand, TheSameRunGivesTheSameBytesOnStdoutAndInAFile) {
   test::TempDir out;
   for (const char* format : {"csv", "json", "yaml"}) {
     const auto file = out / (std::string("a.") + format);
-    ASSERT_EQ(run_certnav({"-q", "export", run_dir().string(), "--format", format, "--every", "3", "--out", file.string()}).exit_code, 0);
+    ASSERT_EQ(
+        run_certnav({"-q", "export", run_dir().string(), "--format", format, "--every", "3", "--out", file.string()})
+            .exit_code,
+        0);
     const auto again = run_certnav({"-q", "export", run_dir().string(), "--format", format, "--every", "3"});
     ASSERT_EQ(again.exit_code, 0);
     EXPECT_EQ(again.output, test::read_text(file)) << format;
   }
-  const auto thin = run_certnav({"-q", "export", run_dir().string(), "--format", "csv", "--robots", "1", "--every", "5"});
+  const auto thin =
+      run_certnav({"-q", "export", run_dir().string(), "--format", "csv", "--robots", "1", "--every", "5"});
   ASSERT_EQ(thin.exit_code, 0) << thin.output;
   std::istringstream in(thin.output);
   std::size_t trace_lines = 0;

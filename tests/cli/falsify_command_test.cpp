@@ -39,8 +39,9 @@ void expect_all_admissible(const fs::path& out) {
 
 TEST(FalsifyCommand, FindsThePrintedLawsLyapunovViolation) {
   TempDir dir;
-  const RunResult r = falsify((dir.path() / "f").string(), {"--robots", "1", "--method", "field", "--law", "printed", "--objective",
-                                                             "lyapunov", "--budget-runs", "4", "--timeout", "20"});
+  const RunResult r =
+      falsify((dir.path() / "f").string(), {"--robots", "1", "--method", "field", "--law", "printed", "--objective",
+                                            "lyapunov", "--budget-runs", "4", "--timeout", "20"});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("violation found"), std::string::npos) << r.output;
   const nlohmann::json s = read_json(dir.path() / "f" / "falsify.json");
@@ -57,8 +58,9 @@ TEST(FalsifyCommand, FindsARunawayTheMonitorsCannotProveSafeWhenLambdaExceedsWha
   // λ = 25 > k_v = 10: ė_v = −k_v e_v + f grows under a constant push along the velocity; on the open Scene 1
   // a robot so pushed leaves the box and runs away until the safety monitor can no longer prove a clearance
   TempDir dir;
-  const RunResult r = falsify((dir.path() / "f").string(), {"--robots", "4", "--method", "field", "--lambda", "25", "--harmonics", "0",
-                                                             "--budget-runs", "12", "--timeout", "60"});
+  const RunResult r =
+      falsify((dir.path() / "f").string(), {"--robots", "4", "--method", "field", "--lambda", "25", "--harmonics", "0",
+                                            "--budget-runs", "12", "--timeout", "60"});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   const nlohmann::json s = read_json(dir.path() / "f" / "falsify.json");
   EXPECT_TRUE(s.at("violation").get<bool>());
@@ -74,8 +76,9 @@ TEST(FalsifyCommand, FindsARobotPushedOutOfTheOpenWorkspaceSoonerThanRandomSearc
   // strength in some directions carries a robot across its edge, which check's workspace claim fails. The
   // extremal half of the exploration puts its pushes there; uniform random search finds none in 20 runs.
   TempDir dir;
-  const std::vector<std::string> args{"--robots", "2", "--method", "field", "--lambda", "9.5", "--harmonics", "0",
-                                      "--budget-runs", "20", "--timeout", "60", "--seed", "1"};
+  const std::vector<std::string> args{"--robots",    "2", "--method",      "field", "--lambda",  "9.5",
+                                      "--harmonics", "0", "--budget-runs", "20",    "--timeout", "60",
+                                      "--seed",      "1"};
   const RunResult r = falsify((dir.path() / "f").string(), args);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("left the workspace"), std::string::npos) << r.output;
@@ -97,7 +100,8 @@ TEST(FalsifyCommand, FindsARobotPushedOutOfTheOpenWorkspaceSoonerThanRandomSearc
   nlohmann::json walled = read_json(kFalsifyScene);
   walled["workspace"]["walls"] = true;
   write_json(dir.path() / "walled.json", walled);
-  std::vector<std::string> on_walled{"-q", "falsify", (dir.path() / "walled.json").string(), "--out", (dir.path() / "w").string()};
+  std::vector<std::string> on_walled{"-q", "falsify", (dir.path() / "walled.json").string(), "--out",
+                                     (dir.path() / "w").string()};
   on_walled.insert(on_walled.end(), args.begin(), args.end());
   const RunResult w = run_certnav(on_walled);
   EXPECT_EQ(w.exit_code, 0) << w.output;
@@ -107,15 +111,17 @@ TEST(FalsifyCommand, FindsARobotPushedOutOfTheOpenWorkspaceSoonerThanRandomSearc
 
 TEST(FalsifyCommand, StressModeIsLabelledAndBreaksTheAssumptionItDeclares) {
   TempDir dir;
-  const RunResult r = falsify((dir.path() / "f").string(), {"--robots", "1", "--method", "field", "--objective", "lyapunov", "--stress",
-                                                             "4", "--budget-runs", "4", "--timeout", "20"});
+  const RunResult r =
+      falsify((dir.path() / "f").string(), {"--robots", "1", "--method", "field", "--objective", "lyapunov", "--stress",
+                                            "4", "--budget-runs", "4", "--timeout", "20"});
   EXPECT_NE(r.output.find("STRESS (inadmissible inputs"), std::string::npos) << r.output;
   EXPECT_EQ(read_json(dir.path() / "f" / "falsify.json").at("mode"), "stress");
 }
 
 TEST(FalsifyCommand, CertifiedDefaultsOnScene1ReportNoViolationAndTheWorstMargin) {
   TempDir dir;
-  const RunResult r = falsify((dir.path() / "f").string(), {"--robots", "2", "--method", "field", "--budget-runs", "6", "--timeout", "60"});
+  const RunResult r = falsify((dir.path() / "f").string(),
+                              {"--robots", "2", "--method", "field", "--budget-runs", "6", "--timeout", "60"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("no violation in 6 runs, worst clearance margin"), std::string::npos) << r.output;
   const nlohmann::json s = read_json(dir.path() / "f" / "falsify.json");
@@ -127,13 +133,14 @@ TEST(FalsifyCommand, CertifiedDefaultsOnScene1ReportNoViolationAndTheWorstMargin
 
 TEST(FalsifyCommand, TheSameSeedGivesTheSameBytes) {
   TempDir dir;
-  const std::vector<std::string> args{"--robots", "2", "--method", "field", "--budget-runs", "3", "--timeout", "30", "--seed", "5"};
+  const std::vector<std::string> args{"--robots", "2",         "--method", "field",  "--budget-runs",
+                                      "3",        "--timeout", "30",       "--seed", "5"};
   ASSERT_EQ(falsify((dir.path() / "a").string(), args).exit_code, 0);
   std::vector<std::string> one_job = args;
   one_job.insert(one_job.end(), {"--jobs", "1"});
   ASSERT_EQ(falsify((dir.path() / "b").string(), one_job).exit_code, 0);
-  for (const char* file : {"runs.jsonl", "scenes/run-0000.json", "scenes/run-0002.json", "worst/trace.csv.gz", "worst/events.jsonl",
-                           "worst/scene.resolved.json"}) {
+  for (const char* file : {"runs.jsonl", "scenes/run-0000.json", "scenes/run-0002.json", "worst/trace.csv.gz",
+                           "worst/events.jsonl", "worst/scene.resolved.json"}) {
     EXPECT_EQ(read_bytes(dir.path() / "a" / file), read_bytes(dir.path() / "b" / file)) << file;
   }
   nlohmann::json a = read_json(dir.path() / "a" / "falsify.json"), b = read_json(dir.path() / "b" / "falsify.json");
@@ -165,7 +172,9 @@ TEST(FalsifyCommand, BadInputIsRefusedWithTheFieldNamed) {
 TEST(FalsifyCommand, CheckRecomputesTheSearchedDisturbanceAndCatchesATamperedCoefficient) {
   TempDir dir;
   const fs::path out = dir.path() / "f";
-  ASSERT_EQ(falsify(out.string(), {"--robots", "2", "--method", "field", "--budget-runs", "2", "--timeout", "30"}).exit_code, 0);
+  ASSERT_EQ(
+      falsify(out.string(), {"--robots", "2", "--method", "field", "--budget-runs", "2", "--timeout", "30"}).exit_code,
+      0);
   const fs::path worst = out / "worst";
   const bool succeeded = read_json(worst / "summary.json").at("status") == "success";
   EXPECT_EQ(expect_check_sound(worst.string(), succeeded).exit_code, succeeded ? 0 : 1);

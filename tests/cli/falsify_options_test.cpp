@@ -24,11 +24,13 @@ TEST(FalsifyStressFunnel, FindsTheRobotLeavingTheCertifiedTubeSoonerThanRandomSe
   // certified ρ, which the funnel monitor keeps; random inputs seldom push that hard that long (at 90 × the
   // 12 robots' joint escape leaves the funnel under any input: no search needed)
   TempDir dir;
-  const std::vector<std::string> args{"--robots", "4", "--method", "hybrid", "--objective", "funnel", "--stress-funnel", "80",
-                                      "--harmonics", "0", "--budget-runs", "20", "--seed", "1"};
+  const std::vector<std::string> args{"--robots",        "4",  "--method",    "hybrid", "--objective",   "funnel",
+                                      "--stress-funnel", "80", "--harmonics", "0",      "--budget-runs", "20",
+                                      "--seed",          "1"};
   const RunResult r = falsify(dir.path() / "f", args);
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("STRESS (the law's funnel 80 x the certified one): violation found"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("STRESS (the law's funnel 80 x the certified one): violation found"), std::string::npos)
+      << r.output;
   const nlohmann::json s = read_json(dir.path() / "f" / "falsify.json");
   EXPECT_EQ(s.at("mode"), "stress");
   EXPECT_EQ(s.at("stress").at("funnel_factor").get<double>(), 80.0);
@@ -49,17 +51,22 @@ TEST(FalsifyStressFunnel, FindsTheRobotLeavingTheCertifiedTubeSoonerThanRandomSe
   EXPECT_LT(runs_to_violation(dir.path() / "f"), runs_to_violation(dir.path() / "r"));
 
   // the certified law under the same search: no funnel violation, and no STRESS label
-  std::vector<std::string> certified{"--method", "hybrid", "--objective", "funnel", "--harmonics", "0", "--budget-runs", "8"};
+  std::vector<std::string> certified{"--method",    "hybrid", "--objective",   "funnel",
+                                     "--harmonics", "0",      "--budget-runs", "8"};
   const RunResult ok = falsify(dir.path() / "c", certified);
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_EQ(ok.output.find("STRESS"), std::string::npos) << ok.output;
-  EXPECT_FALSE(read_json(dir.path() / "c" / "worst" / "summary.json").at("parameters").at("ppc").contains("stress_funnel_factor"));
+  EXPECT_FALSE(read_json(dir.path() / "c" / "worst" / "summary.json")
+                   .at("parameters")
+                   .at("ppc")
+                   .contains("stress_funnel_factor"));
 }
 
 TEST(FalsifyStressFunnel, IsRefusedWithoutEscapesOrBelowOne) {
   TempDir dir;
-  for (const std::vector<std::string>& args : {std::vector<std::string>{"--method", "field", "--stress-funnel", "10"},
-                                               std::vector<std::string>{"--method", "hybrid", "--stress-funnel", "0.5"}}) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--method", "field", "--stress-funnel", "10"},
+        std::vector<std::string>{"--method", "hybrid", "--stress-funnel", "0.5"}}) {
     const RunResult r = falsify(dir.path() / "x", args);
     EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find("--stress-funnel"), std::string::npos) << r.output;
@@ -69,10 +76,13 @@ TEST(FalsifyStressFunnel, IsRefusedWithoutEscapesOrBelowOne) {
 
 TEST(FalsifyGainMismatch, IsLabelledAndTheLyapunovViolationItCausesIsRecomputed) {
   TempDir dir;
-  const RunResult r = falsify(dir.path() / "f", {"--robots", "4", "--method", "field", "--objective", "lyapunov", "--gain-mismatch", "0.5",
-                                                 "--harmonics", "0", "--budget-runs", "4", "--timeout", "60"});
+  const RunResult r =
+      falsify(dir.path() / "f", {"--robots", "4", "--method", "field", "--objective", "lyapunov", "--gain-mismatch",
+                                 "0.5", "--harmonics", "0", "--budget-runs", "4", "--timeout", "60"});
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("with plant gains within 1 +- 0.5 (outside the paper's model): violation found"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("with plant gains within 1 +- 0.5 (outside the paper's model): violation found"),
+            std::string::npos)
+      << r.output;
   const nlohmann::json s = read_json(dir.path() / "f" / "falsify.json");
   EXPECT_EQ(s.at("space").at("gain_mismatch").get<double>(), 0.5);
   EXPECT_EQ(s.at("space").at("dimension").get<std::size_t>(), 4U * 3U);
@@ -94,8 +104,8 @@ TEST(FalsifyGainMismatch, IsLabelledAndTheLyapunovViolationItCausesIsRecomputed)
 
 TEST(FalsifyStartPerturbation, MovesTheStartsWithinTheirDiscsAndRefusesARadiusThatBreaksOne) {
   TempDir dir;
-  const RunResult r = falsify(dir.path() / "f", {"--robots", "2", "--method", "field", "--start-perturbation", "0.3", "--harmonics", "0",
-                                                 "--budget-runs", "4", "--timeout", "30"});
+  const RunResult r = falsify(dir.path() / "f", {"--robots", "2", "--method", "field", "--start-perturbation", "0.3",
+                                                 "--harmonics", "0", "--budget-runs", "4", "--timeout", "30"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json base = read_json(kFalsifyScene);
   double farthest = 0.0;

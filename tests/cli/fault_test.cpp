@@ -40,10 +40,11 @@ TEST(Faults, ADiskThatFillsUpGivesAClearErrorAndNoHalfFile) {
   // RLIMIT_FSIZE of 64 KiB with SIGXFSZ ignored: every write past it fails with EFBIG, as on a full disk.
   TempDir dir;
   const auto out = dir.path() / "run";
-  const std::string command = "sh -c " + shell_quote("trap '' XFSZ; ulimit -f 128; exec " + shell_quote(CERTNAV_BINARY) +
-                                                     " -q simulate " + shell_quote(scene1()) + " --robots 4 --method hybrid --out " +
-                                                     shell_quote(out.string())) +
-                              " 2>&1";
+  const std::string command =
+      "sh -c " +
+      shell_quote("trap '' XFSZ; ulimit -f 128; exec " + shell_quote(CERTNAV_BINARY) + " -q simulate " +
+                  shell_quote(scene1()) + " --robots 4 --method hybrid --out " + shell_quote(out.string())) +
+      " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string output;
@@ -62,8 +63,8 @@ TEST(Faults, ADiskThatFillsUpGivesAClearErrorAndNoHalfFile) {
 TEST(Faults, ThePlannerRunningOutOfBudgetEndsTheRunAsATimeoutThatCheckAccepts) {
   TempDir dir;
   const auto out = dir.path() / "run";
-  const auto run = run_certnav({"-q", "simulate", scene1(), "--robots", "8", "--method", "hybrid", "--planning-budget", "1e-7", "--out",
-                                out.string()});
+  const auto run = run_certnav({"-q", "simulate", scene1(), "--robots", "8", "--method", "hybrid", "--planning-budget",
+                                "1e-7", "--out", out.string()});
   EXPECT_EQ(run.exit_code, 1) << run.output;
   const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
   EXPECT_EQ(s["status"], "timeout");
@@ -82,7 +83,8 @@ TEST(Faults, TheEscapeCapEndsTheRunAsATimeoutWithItsEventNotAsADeadlock) {
   scene["parameters"]["executive"]["concurrent_escapes"] = 1;  // one at a time (joined, one escape would do)
   const auto file = dir.write("scene1-capped.json", scene.dump());
   const auto out = dir.path() / "run";
-  const auto run = run_certnav({"-q", "simulate", file.string(), "--robots", "8", "--method", "hybrid", "--out", out.string()});
+  const auto run =
+      run_certnav({"-q", "simulate", file.string(), "--robots", "8", "--method", "hybrid", "--out", out.string()});
   EXPECT_EQ(run.exit_code, 1) << run.output;
   const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
   EXPECT_EQ(s["status"], "timeout");
@@ -115,7 +117,8 @@ TEST(Faults, ARunKilledWhileItWritesLeavesNoCorruptFile) {
   for (int delay_ms : {50, 150, 300, 450, 600, 900}) {
     TempDir dir;
     const auto out = dir.path() / "run";
-    std::vector<std::string> args{binary, "-q", "simulate", scene1(), "--robots", "12", "--method", "hybrid", "--out", out.string()};
+    std::vector<std::string> args{binary, "-q",       "simulate", scene1(), "--robots",
+                                  "12",   "--method", "hybrid",   "--out",  out.string()};
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

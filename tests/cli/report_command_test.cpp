@@ -22,13 +22,15 @@ using test::TempDir;
 using test::read_text;
 
 // Loads the page in headless Chromium; returns the DOM after load and, separately, its stderr log.
-std::pair<std::string, std::string> load_in_browser(const std::filesystem::path& page, const std::filesystem::path& scratch) {
+std::pair<std::string, std::string> load_in_browser(const std::filesystem::path& page,
+                                                    const std::filesystem::path& scratch) {
   const auto dom = scratch / "dom.html";
   const auto log = scratch / "chromium.log";
-  const std::string command = "timeout 120 chromium --headless=new --no-sandbox --disable-gpu --enable-logging=stderr --v=0 "
-                              "--virtual-time-budget=5000 --dump-dom " +
-                              shell_quote("file://" + std::filesystem::absolute(page).string()) + " > " + shell_quote(dom.string()) +
-                              " 2> " + shell_quote(log.string());
+  const std::string command =
+      "timeout 120 chromium --headless=new --no-sandbox --disable-gpu --enable-logging=stderr --v=0 "
+      "--virtual-time-budget=5000 --dump-dom " +
+      shell_quote("file://" + std::filesystem::absolute(page).string()) + " > " + shell_quote(dom.string()) + " 2> " +
+      shell_quote(log.string());
   EXPECT_EQ(std::system(command.c_str()), 0) << command << "\n" << read_text(log);
   return {read_text(dom), read_text(log)};
 }
@@ -36,14 +38,20 @@ std::pair<std::string, std::string> load_in_browser(const std::filesystem::path&
 TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   TempDir dir;
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
-  ASSERT_EQ(run_certnav({"-q", "simulate", scene, "--robots", "4", "--method", "hybrid", "--out", (dir.path() / "run").string()}).exit_code, 0);
+  ASSERT_EQ(run_certnav({"-q", "simulate", scene, "--robots", "4", "--method", "hybrid", "--out",
+                         (dir.path() / "run").string()})
+                .exit_code,
+            0);
   ASSERT_EQ(run_certnav({"-q", "bench", "--scene", "scene1", "--robots", "4", "--seeds", "2", "--jobs", "2", "--out",
-                         (dir.path() / "bench").string()}).exit_code, 0);
-  const auto report = run_certnav({"-q", "report", (dir.path() / "run").string(), (dir.path() / "bench").string(), "--out",
-                                   (dir.path() / "report").string()});
+                         (dir.path() / "bench").string()})
+                .exit_code,
+            0);
+  const auto report = run_certnav({"-q", "report", (dir.path() / "run").string(), (dir.path() / "bench").string(),
+                                   "--out", (dir.path() / "report").string()});
   ASSERT_EQ(report.exit_code, 0) << report.output;
   EXPECT_NE(report.output.find("5 figures"), std::string::npos) << report.output;
-  for (const char* figure : {"run0-scene", "run0-lyapunov", "run0-clearance", "run0-funnel", "bench1-cactus-scene1-4"}) {
+  for (const char* figure :
+       {"run0-scene", "run0-lyapunov", "run0-clearance", "run0-funnel", "bench1-cactus-scene1-4"}) {
     const auto file = dir.path() / "report" / "figures" / (std::string(figure) + ".svg");
     ASSERT_TRUE(std::filesystem::exists(file)) << file;
     EXPECT_NE(read_text(file).find("<svg"), std::string::npos) << file;
@@ -58,7 +66,8 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   const std::string scene_svg = read_text(dir.path() / "report" / "figures" / "run0-scene.svg");
   EXPECT_NE(scene_svg.find("x, y in metres"), std::string::npos);
   EXPECT_NE(scene_svg.find(" m</text>"), std::string::npos);  // the scale bar's length
-  for (const char* label : {">0</text>", ">3</text>", ">g0</text>", ">g3</text>"}) EXPECT_NE(scene_svg.find(label), std::string::npos) << label;
+  for (const char* label : {">0</text>", ">3</text>", ">g0</text>", ">g3</text>"})
+    EXPECT_NE(scene_svg.find(label), std::string::npos) << label;
   EXPECT_EQ(scene_svg.find(">g4</text>"), std::string::npos);  // only the run's 4 robots
   EXPECT_NE(page.find("<h2>Glossary</h2>"), std::string::npos);
   // The Lyapunov figure plots the check's own numbers and says what it found.
@@ -71,13 +80,16 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   const auto verdict = dom.find(R"(id="verdict")");
   ASSERT_NE(verdict, std::string::npos) << dom.substr(0, 400);
   EXPECT_LT(verdict, dom.find("<section>"));
-  EXPECT_NE(dom.find("Verdict: every run recomputed by certnav check, every claim holds, every run succeeded"), std::string::npos);
+  EXPECT_NE(dom.find("Verdict: every run recomputed by certnav check, every claim holds, every run succeeded"),
+            std::string::npos);
   EXPECT_NE(dom.find("claims recomputed and holds"), std::string::npos);
   // A screenshot of the page as a reader sees it (kept in the test's folder while it runs).
   const auto shot = dir.path() / "report.png";
-  const std::string screenshot = "timeout 120 chromium --headless=new --no-sandbox --disable-gpu --hide-scrollbars --window-size=1200,1600 --screenshot=" +
-                                 shell_quote(shot.string()) + " " + shell_quote("file://" + (dir.path() / "report" / "index.html").string()) +
-                                 " > /dev/null 2>&1";
+  const std::string screenshot =
+      "timeout 120 chromium --headless=new --no-sandbox --disable-gpu --hide-scrollbars --window-size=1200,1600 "
+      "--screenshot=" +
+      shell_quote(shot.string()) + " " + shell_quote("file://" + (dir.path() / "report" / "index.html").string()) +
+      " > /dev/null 2>&1";
   EXPECT_EQ(std::system(screenshot.c_str()), 0);
   ASSERT_TRUE(std::filesystem::exists(shot));
   EXPECT_GT(std::filesystem::file_size(shot), 50000U);  // a rendered page, not a blank one
@@ -99,7 +111,8 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
 TEST(ReportCommand, RefusesADirectoryThatIsNeitherARunNorABench) {
   TempDir dir;
   std::filesystem::create_directories(dir.path() / "empty");
-  const auto report = run_certnav({"report", (dir.path() / "empty").string(), "--out", (dir.path() / "report").string()});
+  const auto report =
+      run_certnav({"report", (dir.path() / "empty").string(), "--out", (dir.path() / "report").string()});
   EXPECT_EQ(report.exit_code, 2);
   EXPECT_NE(report.output.find("empty"), std::string::npos) << report.output;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "report" / "index.html"));
@@ -115,8 +128,12 @@ TEST(ReportCommand, ThePageVerdictSaysWhenARunDidNotSucceed) {
   TempDir dir;
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
   // The field alone deadlocks on Scene 1: every claim holds, but the run did not succeed.
-  ASSERT_EQ(run_certnav({"-q", "simulate", scene, "--robots", "4", "--method", "field", "--out", (dir.path() / "run").string()}).exit_code, 1);
-  const auto report = run_certnav({"-q", "report", (dir.path() / "run").string(), "--out", (dir.path() / "report").string()});
+  ASSERT_EQ(run_certnav(
+                {"-q", "simulate", scene, "--robots", "4", "--method", "field", "--out", (dir.path() / "run").string()})
+                .exit_code,
+            1);
+  const auto report =
+      run_certnav({"-q", "report", (dir.path() / "run").string(), "--out", (dir.path() / "report").string()});
   ASSERT_EQ(report.exit_code, 0) << report.output;
   const std::string page = read_text(dir.path() / "report" / "index.html");
   EXPECT_NE(page.find(R"(<div class="verdict bad" id="verdict">)"), std::string::npos);
@@ -135,9 +152,12 @@ TEST(ReportCommand, ShowsTheImportsWarnings) {
   TempDir dir;
   // A real Stata basement run: its map's origin yaw (3.14 rad) is ignored, and the report says so.
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/mit-stata-basement.json";
-  const auto run = run_certnav({"-q", "simulate", scene, "--robots", "2", "--method", "field", "--timeout", "5", "--out", (dir.path() / "run").string()});
+  const auto run = run_certnav({"-q", "simulate", scene, "--robots", "2", "--method", "field", "--timeout", "5",
+                                "--out", (dir.path() / "run").string()});
   EXPECT_NE(run.output.find("warning: origin yaw 3.14 rad ignored"), std::string::npos) << run.output;  // even with -q
-  ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "run").string(), "--out", (dir.path() / "report").string()}).exit_code, 0);
+  ASSERT_EQ(
+      run_certnav({"-q", "report", (dir.path() / "run").string(), "--out", (dir.path() / "report").string()}).exit_code,
+      0);
   const std::string page = read_text(dir.path() / "report" / "index.html");
   EXPECT_NE(page.find(R"(<p class="warning">warning: origin yaw 3.14 rad ignored)"), std::string::npos);
 }
@@ -161,8 +181,10 @@ TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
   const auto f = dir.path() / "f";
   // falsify_command_test's small certified case: no violation, the worst margin reported
-  ASSERT_EQ(run_certnav({"-q", "falsify", scene, "--robots", "2", "--method", "field", "--budget-runs", "4", "--timeout", "20", "--jobs",
-                         "2", "--out", f.string()}).exit_code, 0);
+  ASSERT_EQ(run_certnav({"-q", "falsify", scene, "--robots", "2", "--method", "field", "--budget-runs", "4",
+                         "--timeout", "20", "--jobs", "2", "--out", f.string()})
+                .exit_code,
+            0);
   const auto report = run_certnav({"-q", "report", f.string(), "--out", (dir.path() / "report").string()});
   ASSERT_EQ(report.exit_code, 0) << report.output;
   EXPECT_NE(report.output.find("1 falsification(s)"), std::string::npos) << report.output;
@@ -197,7 +219,8 @@ TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
   ASSERT_NE(events, std::string::npos) << manifest;
   manifest.replace(events + 17, 64, std::string(64, '0'));
   std::ofstream(dir.path() / "t" / "worst" / "manifest.json") << manifest;
-  ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "t").string(), "--out", (dir.path() / "tr").string()}).exit_code, 0);
+  ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "t").string(), "--out", (dir.path() / "tr").string()}).exit_code,
+            0);
   const std::string tampered = read_text(dir.path() / "tr" / "index.html");
   EXPECT_NE(tampered.find(R"(<div class="verdict bad" id="verdict">)"), std::string::npos);
   EXPECT_EQ(tampered.find(R"(<span class="badge">for information</span> the search's worst run)"), std::string::npos);
@@ -212,21 +235,27 @@ TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
   summary.replace(summary.find("\"funnel_factor\": 1.0"), 20, "\"funnel_factor\": 50.0");
   summary.replace(summary.find("\"verdict\": \"no violation\""), 25, "\"verdict\": \"violation found\"");
   std::ofstream(dir.path() / "v" / "falsify.json") << summary;
-  replace_line(dir.path() / "v" / "runs.jsonl", 2,
-               R"({"run":1,"phase":"explore","z":[],"margin":-0.01,"between_steps_bound":null,"violation":true,"admissible":false,"status":"unsafe","scene":"scenes/run-0001.json"})");
-  ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "v").string(), "--out", (dir.path() / "vr").string()}).exit_code, 0);
+  replace_line(
+      dir.path() / "v" / "runs.jsonl", 2,
+      R"({"run":1,"phase":"explore","z":[],"margin":-0.01,"between_steps_bound":null,"violation":true,"admissible":false,"status":"unsafe","scene":"scenes/run-0001.json"})");
+  ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "v").string(), "--out", (dir.path() / "vr").string()}).exit_code,
+            0);
   const std::string red = read_text(dir.path() / "vr" / "index.html");
   EXPECT_NE(red.find("Violation found at run 1: clearance margin -0.01 &lt; 0"), std::string::npos);
   EXPECT_NE(red.find("Mode STRESS"), std::string::npos);
-  EXPECT_NE(red.find("STRESS, outside the certified setting (the law's funnel 50 × the certified one)"), std::string::npos);
+  EXPECT_NE(red.find("STRESS, outside the certified setting (the law's funnel 50 × the certified one)"),
+            std::string::npos);
   EXPECT_NE(red.find("a law tracking in a funnel 50 &times; wider than the certified one"), std::string::npos);
   EXPECT_NE(red.find(R"(<div class="verdict bad" id="verdict">)"), std::string::npos);
   // a flagged run at a positive margin whose robot was pushed out of the workspace box says so
-  replace_line(dir.path() / "v" / "runs.jsonl", 2,
-               R"({"run":1,"phase":"explore","z":[],"margin":0.01,"violation":true,"admissible":true,"status":"timeout","left_workspace":1,"scene":"scenes/run-0001.json"})");
-  ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "v").string(), "--out", (dir.path() / "xr").string()}).exit_code, 0);
+  replace_line(
+      dir.path() / "v" / "runs.jsonl", 2,
+      R"({"run":1,"phase":"explore","z":[],"margin":0.01,"violation":true,"admissible":true,"status":"timeout","left_workspace":1,"scene":"scenes/run-0001.json"})");
+  ASSERT_EQ(run_certnav({"-q", "report", (dir.path() / "v").string(), "--out", (dir.path() / "xr").string()}).exit_code,
+            0);
   const std::string pushed_out = read_text(dir.path() / "xr" / "index.html");
-  EXPECT_NE(pushed_out.find("Violation found at run 1: 1 robot was pushed out of the workspace box (its clearance margin 0.01)"),
+  EXPECT_NE(pushed_out.find(
+                "Violation found at run 1: 1 robot was pushed out of the workspace box (its clearance margin 0.01)"),
             std::string::npos);
   EXPECT_NE(pushed_out.find("timeout, 1 left the workspace"), std::string::npos);
 

@@ -35,9 +35,9 @@ TEST(SimulateCommand, WritesTheRunDirectoryAndCheckAgrees) {
   const auto run = run_certnav({"simulate", scene.string(), "--out", (dir / "run").string(), "--seed", "3"});
   ASSERT_TRUE(run.exit_code == 0 || run.exit_code == 1) << run.output;
   const nlohmann::json s = read_json(dir / "run" / "summary.json");
-  for (const char* key : {"status", "method", "seed", "robots", "sim_time_s", "wall_time_s", "planning_time_s", "escapes",
-                          "min_clearance_obstacle_m", "min_clearance_robot_m", "lyapunov_violations", "funnel_violations",
-                          "min_funnel_margin", "certificates", "versions", "parameters"}) {
+  for (const char* key : {"status", "method", "seed", "robots", "sim_time_s", "wall_time_s", "planning_time_s",
+                          "escapes", "min_clearance_obstacle_m", "min_clearance_robot_m", "lyapunov_violations",
+                          "funnel_violations", "min_funnel_margin", "certificates", "versions", "parameters"}) {
     EXPECT_TRUE(s.contains(key)) << key;
   }
   EXPECT_EQ(s["method"], "field");
@@ -60,8 +60,8 @@ TEST(SimulateCommand, WritesTheRunDirectoryAndCheckAgrees) {
 // A summary.json without its wall-clock measurements (at any depth: the planner calls carry theirs).
 nlohmann::json without_wall_times(nlohmann::json j) {
   if (j.is_object()) {
-    for (const char* wall : {"wall_time_s", "integration_wall_time_s", "real_time_factor", "planning_time_s", "rhs_wall_time_s",
-                             "rhs_cost_us"}) {
+    for (const char* wall : {"wall_time_s", "integration_wall_time_s", "real_time_factor", "planning_time_s",
+                             "rhs_wall_time_s", "rhs_cost_us"}) {
       j.erase(wall);
     }
     for (auto& [key, value] : j.items()) value = without_wall_times(value);
@@ -106,10 +106,12 @@ TEST(SimulateCommand, AHybridRunWithEscapesIsByteForByteRepeatable) {
   TempDir dir;
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
   for (const char* out : {"a", "b"}) {
-    const auto run = run_certnav({"-q", "simulate", scene, "--method", "hybrid", "--robots", "4", "--seed", "3", "--out", (dir / out).string()});
+    const auto run = run_certnav(
+        {"-q", "simulate", scene, "--method", "hybrid", "--robots", "4", "--seed", "3", "--out", (dir / out).string()});
     ASSERT_EQ(run.exit_code, 0) << run.output;
   }
-  ASSERT_TRUE(std::filesystem::exists(dir / "a" / "certificates" / "escape-000.json")) << "no escape: the test would show little";
+  ASSERT_TRUE(std::filesystem::exists(dir / "a" / "certificates" / "escape-000.json"))
+      << "no escape: the test would show little";
   expect_same_run(dir / "a", dir / "b");
 }
 
@@ -200,7 +202,8 @@ TEST(SimulateCommand, WorkspaceWallsKeepTheRobotsInsideTheBox) {
     workspace_holds = workspace_holds || (line.rfind("workspace ", 0) == 0 && line.find("holds") != std::string::npos);
   }
   EXPECT_TRUE(workspace_holds) << check.output;
-  EXPECT_NE(check.output.find("0 claims fail, 0 not checked"), std::string::npos) << check.output;  // (a deadlock: exit 1)
+  EXPECT_NE(check.output.find("0 claims fail, 0 not checked"), std::string::npos)
+      << check.output;  // (a deadlock: exit 1)
   // "walls" must be true or false
   const auto bad = dir.write("bad.json", R"({"workspace": {"min": [0, 0], "max": [4, 4], "walls": "yes"}})");
   const auto refused = run_certnav({"scene", "check", bad.string()});
@@ -223,9 +226,14 @@ TEST(CheckCommand, FailsWhenTheSummaryOverstatesTheClearance) {
 TEST(SimulateCommand, BadInput) {
   TempDir dir;
   const auto scene = dir.write("s.json", kRoom);
-  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--method", "teleport", "--out", (dir / "x").string()}).exit_code, 2);
-  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--method", "centralized", "--planner", "prm", "--out", (dir / "x").string()}).exit_code, 2);
-  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--planning-budget", "0", "--out", (dir / "x").string()}).exit_code, 2);
+  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--method", "teleport", "--out", (dir / "x").string()}).exit_code,
+            2);
+  EXPECT_EQ(run_certnav({"simulate", scene.string(), "--method", "centralized", "--planner", "prm", "--out",
+                         (dir / "x").string()})
+                .exit_code,
+            2);
+  EXPECT_EQ(
+      run_certnav({"simulate", scene.string(), "--planning-budget", "0", "--out", (dir / "x").string()}).exit_code, 2);
   EXPECT_EQ(run_certnav({"simulate", scene.string(), "--robots", "9", "--out", (dir / "x").string()}).exit_code, 2);
   EXPECT_EQ(run_certnav({"simulate", scene.string(), "--timeout", "-1", "--out", (dir / "x").string()}).exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "x" / "summary.json"));
@@ -238,7 +246,8 @@ TEST(SimulateCommand, ARouteGridTooFineForTheWorkspaceIsBadInput) {
   nlohmann::json scene = nlohmann::json::parse(read_text(std::string(CERTNAV_SCENES_DIR) + "/scene1.json"));
   scene["parameters"]["executive"]["route_cell_m"] = 1e-6;
   const auto file = dir.write("fine.json", scene.dump());
-  const auto run = run_certnav({"simulate", file.string(), "--robots", "4", "--method", "hybrid", "--out", (dir / "run").string()});
+  const auto run =
+      run_certnav({"simulate", file.string(), "--robots", "4", "--method", "hybrid", "--out", (dir / "run").string()});
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("parameters.executive.route_cell_m"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("fine.json"), std::string::npos) << run.output;
@@ -246,7 +255,8 @@ TEST(SimulateCommand, ARouteGridTooFineForTheWorkspaceIsBadInput) {
   // 0 turns the routes off: the run works (Euclidean order and judgement only).
   scene["parameters"]["executive"]["route_cell_m"] = 0;
   const auto off = dir.write("off.json", scene.dump());
-  const auto plain = run_certnav({"simulate", off.string(), "--robots", "4", "--method", "hybrid", "--out", (dir / "plain").string()});
+  const auto plain =
+      run_certnav({"simulate", off.string(), "--robots", "4", "--method", "hybrid", "--out", (dir / "plain").string()});
   EXPECT_EQ(plain.exit_code, 0) << plain.output;
 }
 
@@ -255,7 +265,8 @@ TEST(SimulateCommand, ARouteGridTooFineForTheWorkspaceIsBadInput) {
 TEST(HybridRun, SolvesScene1WithCertifiedEscapesAndCheckReverifiesThem) {
   TempDir dir;
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
-  const auto run = run_certnav({"simulate", scene, "--robots", "4", "--method", "hybrid", "--out", (dir / "run").string()});
+  const auto run =
+      run_certnav({"simulate", scene, "--robots", "4", "--method", "hybrid", "--out", (dir / "run").string()});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json s = read_json(dir / "run" / "summary.json");
   EXPECT_EQ(s["status"], "success");
@@ -287,8 +298,8 @@ TEST(CentralizedRun, SolvesScene1WithFourRobotsWithEitherPlanner) {
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
   for (const char* planner : {"est", "rrt-connect"}) {
     TempDir dir;
-    const auto run = run_certnav({"simulate", scene, "--robots", "4", "--method", "centralized", "--planner", planner, "--out",
-                                  (dir / "run").string()});
+    const auto run = run_certnav({"simulate", scene, "--robots", "4", "--method", "centralized", "--planner", planner,
+                                  "--out", (dir / "run").string()});
     ASSERT_EQ(run.exit_code, 0) << run.output;
     const nlohmann::json s = read_json(dir / "run" / "summary.json");
     EXPECT_EQ(s["method"], "centralized");
@@ -301,8 +312,8 @@ TEST(CentralizedRun, SolvesScene1WithFourRobotsWithEitherPlanner) {
     EXPECT_EQ(check.exit_code, 0) << check.output;
   }
   TempDir dir;
-  const auto starved = run_certnav({"simulate", scene, "--robots", "12", "--method", "centralized", "--planning-budget", "0.0001",
-                                    "--out", (dir / "run").string()});
+  const auto starved = run_certnav({"simulate", scene, "--robots", "12", "--method", "centralized", "--planning-budget",
+                                    "0.0001", "--out", (dir / "run").string()});
   EXPECT_EQ(starved.exit_code, 1) << starved.output;
   const nlohmann::json s = read_json(dir / "run" / "summary.json");
   EXPECT_EQ(s["status"], "timeout");
@@ -316,7 +327,8 @@ TEST(HybridRun, RefusesAFunnelWiderThanMinClearance) {
   nlohmann::json scene = nlohmann::json::parse(text);
   scene["parameters"] = {{"ppc", {{"rho_m", 0.1}}}};
   const auto file = dir.write("wide.json", scene.dump());
-  const auto run = run_certnav({"simulate", file.string(), "--robots", "4", "--method", "hybrid", "--out", (dir / "run").string()});
+  const auto run =
+      run_certnav({"simulate", file.string(), "--robots", "4", "--method", "hybrid", "--out", (dir / "run").string()});
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("parameters.ppc.rho_m"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "run" / "summary.json"));
@@ -344,7 +356,8 @@ TEST_P(BundledRun, EndsCleanlyAndCheckAgrees) {
 INSTANTIATE_TEST_SUITE_P(Scenes, BundledRun,
                          ::testing::Values(std::pair{"scene1.json", "4"}, std::pair{"scene1.json", "12"},
                                            std::pair{"willow-garage.json", "5"}, std::pair{"mit-building31.json", "5"},
-                                           std::pair{"mit-stata-basement.json", "5"}, std::pair{"ut-gdc-3ne.json", "15"}));
+                                           std::pair{"mit-stata-basement.json", "5"},
+                                           std::pair{"ut-gdc-3ne.json", "15"}));
 
 }  // namespace
 }  // namespace certnav
@@ -356,9 +369,12 @@ TEST(SimulateCommand, AFieldRunOverAHybridRunLeavesNothingOfTheHybridRun) {
   TempDir dir;
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
   const std::string out = (dir / "run").string();
-  ASSERT_EQ(run_certnav({"-q", "simulate", scene, "--method", "hybrid", "--robots", "4", "--seed", "3", "--out", out}).exit_code, 0);
+  ASSERT_EQ(run_certnav({"-q", "simulate", scene, "--method", "hybrid", "--robots", "4", "--seed", "3", "--out", out})
+                .exit_code,
+            0);
   ASSERT_TRUE(std::filesystem::exists(dir / "run" / "certificates" / "escape-000.json"));
-  const auto field = run_certnav({"-q", "simulate", scene, "--method", "field", "--robots", "4", "--out", out, "--plain-trace"});
+  const auto field =
+      run_certnav({"-q", "simulate", scene, "--method", "field", "--robots", "4", "--out", out, "--plain-trace"});
   ASSERT_TRUE(field.exit_code == 0 || field.exit_code == 1) << field.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "run" / "certificates"));
   EXPECT_FALSE(std::filesystem::exists(dir / "run" / "trace.csv.gz"));
@@ -393,15 +409,22 @@ namespace {
 TEST(SimulateCommand, TheResolvedSceneIsAValidSceneThatGivesTheSameRun) {
   TempDir dir;
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
-  ASSERT_EQ(run_certnav({"-q", "simulate", scene, "--method", "hybrid", "--robots", "4", "--seed", "3", "--out", (dir / "a").string()}).exit_code, 0);
+  ASSERT_EQ(run_certnav({"-q", "simulate", scene, "--method", "hybrid", "--robots", "4", "--seed", "3", "--out",
+                         (dir / "a").string()})
+                .exit_code,
+            0);
   const std::string resolved = (dir / "a" / "scene.resolved.json").string();
   const auto check = run_certnav({"scene", "check", resolved});
   EXPECT_EQ(check.exit_code, 0) << check.output;
-  ASSERT_EQ(run_certnav({"-q", "simulate", resolved, "--method", "hybrid", "--seed", "3", "--out", (dir / "b").string()}).exit_code, 0);
+  ASSERT_EQ(
+      run_certnav({"-q", "simulate", resolved, "--method", "hybrid", "--seed", "3", "--out", (dir / "b").string()})
+          .exit_code,
+      0);
   for (const char* file : {"trace.csv.gz", "events.jsonl", "scene.resolved.json", "certificates/escape-000.json"}) {
     EXPECT_EQ(read_text(dir / "a" / file), read_text(dir / "b" / file)) << file;
   }
-  EXPECT_EQ(without_wall_times(read_json(dir / "a" / "summary.json")).dump(), without_wall_times(read_json(dir / "b" / "summary.json")).dump());
+  EXPECT_EQ(without_wall_times(read_json(dir / "a" / "summary.json")).dump(),
+            without_wall_times(read_json(dir / "b" / "summary.json")).dump());
 }
 
 TEST(SimulateCommand, NumbersInOptionErrorsReadForPeople) {
@@ -422,7 +445,8 @@ TEST(SimulateCommand, NumbersInOptionErrorsReadForPeople) {
   EXPECT_NE(top.output.find("a safe deadlock too"), std::string::npos) << top.output;
   EXPECT_NE(top.output.find("Usage: certnav [OPTIONS] SUBCOMMAND"), std::string::npos) << top.output;
   TempDir dir;
-  const auto deadlock = run_certnav({"-q", "simulate", scene, "--robots", "4", "--method", "field", "--out", (dir / "run").string()});
+  const auto deadlock =
+      run_certnav({"-q", "simulate", scene, "--robots", "4", "--method", "field", "--out", (dir / "run").string()});
   EXPECT_EQ(deadlock.exit_code, 1) << deadlock.output;
 }
 

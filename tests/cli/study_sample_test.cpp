@@ -41,8 +41,8 @@ TEST(StudySample, RecordsAreTheStudysSeedOneRecords) {
   for (const auto& [id, r] : sample) {
     ASSERT_TRUE(study.contains(id)) << id;
     EXPECT_TRUE(fs::is_directory(kSample / id)) << id;
-    for (const char* field : {"status", "escapes", "min_clearance_obstacle_m", "min_clearance_robot_m", "min_funnel_margin_m", "sim_time_s",
-                              "violations", "solved", "check_holds"}) {
+    for (const char* field : {"status", "escapes", "min_clearance_obstacle_m", "min_clearance_robot_m",
+                              "min_funnel_margin_m", "sim_time_s", "violations", "solved", "check_holds"}) {
       EXPECT_EQ(r[field], study.at(id)[field]) << id << " " << field;
     }
   }

@@ -18,8 +18,10 @@ using test::TempDir;
 // Two rooms of [0, 10] x [0, 6] split by the wall x in [4.9, 5.1], with a door y in [3 − w/2, 3 + w/2].
 std::string two_rooms(const std::string& door_low, const std::string& door_high) {
   return R"({"workspace": {"min": [0, 0], "max": [10, 6]},
-  "obstacles": {"polygons": [{"outer": [[4.9, -1], [5.1, -1], [5.1, )" + door_low + R"(], [4.9, )" + door_low + R"(]]},
-                             {"outer": [[4.9, )" + door_high + R"(], [5.1, )" + door_high + R"(], [5.1, 7], [4.9, 7]]}]},
+  "obstacles": {"polygons": [{"outer": [[4.9, -1], [5.1, -1], [5.1, )" +
+         door_low + R"(], [4.9, )" + door_low + R"(]]},
+                             {"outer": [[4.9, )" +
+         door_high + R"(], [5.1, )" + door_high + R"(], [5.1, 7], [4.9, 7]]}]},
   "robots": [{"radius_m": 0.3, "start": [2, 3], "goal": [8, 3], "label": "to the east room"}]})";
 }
 
@@ -36,7 +38,8 @@ void expect_refusal_names_the_door(const test::RunResult& result) {
   const auto at = result.output.find("narrows to ");
   ASSERT_NE(at, std::string::npos) << result.output;
   double width = 0.0, x = 0.0, y = 0.0;
-  ASSERT_EQ(std::sscanf(result.output.c_str() + at, "narrows to %lf m at (%lf, %lf)", &width, &x, &y), 3) << result.output;
+  ASSERT_EQ(std::sscanf(result.output.c_str() + at, "narrows to %lf m at (%lf, %lf)", &width, &x, &y), 3)
+      << result.output;
   EXPECT_NEAR(width, 0.4, 0.01) << result.output;
   EXPECT_NEAR(x, 5.0, 0.11) << result.output;
   EXPECT_NEAR(y, 3.0, 0.02) << result.output;
@@ -67,8 +70,8 @@ TEST(UnreachableGoal, ADoorJustWiderThanTheRobotIsAccepted) {
 }
 
 TEST(UnreachableGoal, EveryBundledSceneIsAccepted) {
-  for (const char* name : {"scene1.json", "willow-garage.json", "mit-building31.json", "mit-stata-basement.json",
-                           "ut-gdc-3ne.json"}) {
+  for (const char* name :
+       {"scene1.json", "willow-garage.json", "mit-building31.json", "mit-stata-basement.json", "ut-gdc-3ne.json"}) {
     const auto result = run_certnav({"--quiet", "scene", "check", std::string(CERTNAV_SCENES_DIR) + "/" + name});
     EXPECT_EQ(result.exit_code, 0) << name << ": " << result.output;
   }

@@ -24,12 +24,12 @@ void expect_encloses(const DistanceBound& d, double exact) {
 
 TEST(ObstacleGeometry, PointClearanceKnownAnswers) {
   const ObstacleGeometry g = unit_square();
-  expect_encloses(g.distance({2.0, 0.5}), 1.0);             // facing an edge
+  expect_encloses(g.distance({2.0, 0.5}), 1.0);  // facing an edge
   expect_encloses(g.distance({-0.25, 0.5}), 0.25);
   expect_encloses(g.distance({2.0, 2.0}), std::sqrt(2.0));  // facing a corner
   expect_encloses(g.distance({-3.0, -4.0}), 5.0);
-  EXPECT_EQ(g.distance({0.5, 0.5}).upper_m, 0.0);           // inside
-  EXPECT_EQ(g.distance({1.0, 0.5}).upper_m, 0.0);           // on the boundary (closed set)
+  EXPECT_EQ(g.distance({0.5, 0.5}).upper_m, 0.0);  // inside
+  EXPECT_EQ(g.distance({1.0, 0.5}).upper_m, 0.0);  // on the boundary (closed set)
 }
 
 TEST(ObstacleGeometry, InsideTestIsExactOnTheBoundary) {
@@ -121,11 +121,12 @@ TEST(ObstacleGeometry, ThePlannersClearTestsAgreeWithTheDistances) {
     }
   }
   // Both answers occur often enough for the comparison to mean something.
-  EXPECT_GT(std::min({clear, blocked, swept_clear, swept_blocked}), 200) << clear << " " << blocked << " " << swept_clear << " " << swept_blocked;
+  EXPECT_GT(std::min({clear, blocked, swept_clear, swept_blocked}), 200)
+      << clear << " " << blocked << " " << swept_clear << " " << swept_blocked;
   // Exactly 0.4 from the wall's face x = 2.9: clear at 0.4 − 1e-9, not at 0.4 + 1e-9.
   EXPECT_TRUE(g.disc_clear({2.5, 2.0}, 0.4 - 1e-9));
   EXPECT_FALSE(g.disc_clear({2.5, 2.0}, 0.4 + 1e-9));
-  EXPECT_FALSE(g.swept_clear({2.0, 2.0}, {4.0, 2.0}, 0.01));  // through the wall
+  EXPECT_FALSE(g.swept_clear({2.0, 2.0}, {4.0, 2.0}, 0.01));       // through the wall
   EXPECT_TRUE(g.swept_clear({2.0, 4.0}, {4.0, 4.0 - 0.8}, 0.05));  // above the wall's top, clear of the circle
 }
 

@@ -11,7 +11,9 @@
 namespace certnav {
 namespace {
 
-ObstacleGeometry unit_square() { return ObstacleGeometry({Polygon{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {}}}, {}, std::nullopt); }
+ObstacleGeometry unit_square() {
+  return ObstacleGeometry({Polygon{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {}}}, {}, std::nullopt);
+}
 
 // Distance from p to the closed unit square, written independently of the library.
 double distance_to_unit_square(const Vec2& p) {
@@ -122,12 +124,13 @@ namespace {
 // every point of it is within 1 cm of the obstacles. The subdivision proof must see that; and must
 // report a disc that sticks out above the squares.
 TEST(CoverCertifier, SubdivisionProvesADiscInANarrowGap) {
-  const ObstacleGeometry g({Polygon{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {}}, Polygon{{{1.02, 0}, {2, 0}, {2, 1}, {1.02, 1}}, {}}},
-                           {}, std::nullopt);
+  const ObstacleGeometry g(
+      {Polygon{{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {}}, Polygon{{{1.02, 0}, {2, 0}, {2, 1}, {1.02, 1}}, {}}}, {},
+      std::nullopt);
   DiscCover cover = build_disc_cover(g, {0.05, 2.0});
   const std::size_t inside = cover.discs.size();
-  cover.discs.push_back({{1.01, 0.5}, 0.3});   // within 0.01 of O everywhere
-  cover.discs.push_back({{1.01, 1.2}, 0.3});   // its top point (1.01, 1.5) is 0.5 from O
+  cover.discs.push_back({{1.01, 0.5}, 0.3});  // within 0.01 of O everywhere
+  cover.discs.push_back({{1.01, 1.2}, 0.3});  // its top point (1.01, 1.5) is 0.5 from O
   const CoverCertificate cert = certify_disc_cover(g, cover);
   ASSERT_TRUE(cert.coverage_certified);
   EXPECT_GE(cert.subdivided_discs, 2);

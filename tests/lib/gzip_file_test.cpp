@@ -17,7 +17,9 @@ std::string some_rows(int n) {
   return text;
 }
 
-void write_bytes(const std::filesystem::path& file, const std::string& bytes) { std::ofstream(file, std::ios::binary) << bytes; }
+void write_bytes(const std::filesystem::path& file, const std::string& bytes) {
+  std::ofstream(file, std::ios::binary) << bytes;
+}
 
 std::vector<std::string> read_lines(const std::filesystem::path& file, std::size_t max_chars = 1000) {
   LineReader in(file);

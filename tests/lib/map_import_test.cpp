@@ -42,7 +42,8 @@ TEST(OccupancyMap, AModeOrImageThatIsNotAScalarIsAnInputErrorNamingIt) {
   TempDir dir;
   dir.write("m.pgm", pgm_from_rows({"..", ".."}));
   for (const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
-           {map_yaml("m.pgm", 1.0) + "mode: {a: 1}\n", "mode"}, {"image: [1, 2]\nresolution: 1\norigin: [0, 0, 0]\n", "image"}}) {
+           {map_yaml("m.pgm", 1.0) + "mode: {a: 1}\n", "mode"},
+           {"image: [1, 2]\nresolution: 1\norigin: [0, 0, 0]\n", "image"}}) {
     const auto yaml = dir.write("m.yaml", text);
     try {
       load_ros_map(yaml.string());
@@ -68,12 +69,7 @@ TEST(OccupancyMap, ClassifiesAsMapServerAndPutsRowZeroAtTheBottom) {
 // the room's boundary is one square hole of the frame, the occupied cell an island of 4 unit edges.
 TEST(MapObstacles, TinyPgmImportsToTheExpectedPolygons) {
   TempDir dir;
-  const OccupancyMap map = load(dir, {"######",
-                                      "#....#",
-                                      "#.#..#",
-                                      "#....#",
-                                      "#....#",
-                                      "######"});
+  const OccupancyMap map = load(dir, {"######", "#....#", "#.#..#", "#....#", "#....#", "######"});
   const MapObstacles obstacles = extract_map_obstacles(map, std::nullopt, {{{1.5, 1.5}, "seed"}}, "test");
   EXPECT_EQ(obstacles.stats.free_region_cells, 15);
   EXPECT_EQ(obstacles.stats.boundary_loops, 2);
@@ -84,7 +80,8 @@ TEST(MapObstacles, TinyPgmImportsToTheExpectedPolygons) {
   // The room is [1, 5] x [1, 5]: four corners, collinear unit edges merged.
   Ring hole = frame.holes[0];
   ASSERT_EQ(hole.size(), 4U);
-  std::sort(hole.begin(), hole.end(), [](const Vec2& a, const Vec2& b) { return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y(); });
+  std::sort(hole.begin(), hole.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y(); });
   EXPECT_EQ(hole[0], Vec2(1, 1));
   EXPECT_EQ(hole[1], Vec2(1, 5));
   EXPECT_EQ(hole[2], Vec2(5, 1));
@@ -108,12 +105,7 @@ TEST(MapObstacles, TinyPgmImportsToTheExpectedPolygons) {
 TEST(MapObstacles, FreeRegionRuleDropsAnIsolatedFreeSpeckAndKeepsAnOccupiedOne) {
   TempDir dir;
   // A free speck at image (5, 1) enclosed by walls; an occupied speck at (2, 3) inside the room.
-  const OccupancyMap map = load(dir, {"########",
-                                      "#....#.#",
-                                      "#....###",
-                                      "#.#....#",
-                                      "#......#",
-                                      "########"});
+  const OccupancyMap map = load(dir, {"########", "#....#.#", "#....###", "#.#....#", "#......#", "########"});
   const MapObstacles obstacles = extract_map_obstacles(map, std::nullopt, {{{1.5, 1.5}, "seed"}}, "test");
   EXPECT_EQ(obstacles.stats.free_cells_dropped, 1);
   const ObstacleGeometry geometry({}, {}, obstacles);
@@ -129,12 +121,7 @@ TEST(MapObstacles, FreeRegionRuleDropsAnIsolatedFreeSpeckAndKeepsAnOccupiedOne) 
 TEST(MapObstacles, DiagonalTouchKeepsObstaclesEightConnected) {
   TempDir dir;
   // Two occupied cells touching at a corner inside a room form ONE island loop.
-  const OccupancyMap map = load(dir, {"######",
-                                      "#....#",
-                                      "#.#..#",
-                                      "#..#.#",
-                                      "#....#",
-                                      "######"});
+  const OccupancyMap map = load(dir, {"######", "#....#", "#.#..#", "#..#.#", "#....#", "######"});
   const MapObstacles obstacles = extract_map_obstacles(map, std::nullopt, {{{1.5, 1.5}, "seed"}}, "test");
   EXPECT_EQ(obstacles.stats.boundary_loops, 2);  // the room and one island
   EXPECT_EQ(obstacles.stats.boundary_unit_edges, 16 + 8);
@@ -164,7 +151,8 @@ TEST(MapObstacles, CropWindowBoundsTheFreeSpace) {
   TempDir dir;
   // An open map: all free. Cropped to [1, 4] x [1, 3], the window's border cells become walls.
   const OccupancyMap map = load(dir, {"......", "......", "......", "......"});
-  const MapObstacles obstacles = extract_map_obstacles(map, Box{{1.0, 1.0}, {5.0, 4.0}}, {{{2.5, 2.5}, "seed"}}, "test");
+  const MapObstacles obstacles =
+      extract_map_obstacles(map, Box{{1.0, 1.0}, {5.0, 4.0}}, {{{2.5, 2.5}, "seed"}}, "test");
   EXPECT_EQ(obstacles.stats.window_width, 4);
   EXPECT_EQ(obstacles.stats.window_height, 3);
   EXPECT_EQ(obstacles.stats.free_region_cells, 2);  // the 2 x 1 interior
@@ -341,10 +329,9 @@ TEST(OccupancyMap, RawReadsPercentsIgnoresNegateAndOtherModesAreAnInputError) {
   TempDir dir;
   const std::vector<unsigned char> values{0, 10, 19, 20, 50, 65, 66, 100, 101, 255};
   dir.write("m.pgm", "P5\n10 1\n255\n" + std::string(values.begin(), values.end()));
-  const std::vector<CellState> expected{CellState::kFree,    CellState::kFree,    CellState::kFree,
-                                        CellState::kUnknown, CellState::kUnknown, CellState::kUnknown,
-                                        CellState::kOccupied, CellState::kOccupied, CellState::kUnknown,
-                                        CellState::kUnknown};
+  const std::vector<CellState> expected{
+      CellState::kFree,    CellState::kFree,     CellState::kFree,     CellState::kUnknown, CellState::kUnknown,
+      CellState::kUnknown, CellState::kOccupied, CellState::kOccupied, CellState::kUnknown, CellState::kUnknown};
   for (const char* negate : {"0", "1"}) {
     const OccupancyMap map = load_ros_map(dir.write("m.yaml", header_yaml("m.pgm", "0", negate, "raw")).string());
     EXPECT_EQ(map.cells, expected) << negate;

@@ -24,7 +24,9 @@ std::string mutate(std::string data, std::mt19937_64& rng) {
     case 0:
       for (int k = 0; k < 1 + static_cast<int>(rng() % 4); ++k) data[rng() % data.size()] = static_cast<char>(rng());
       break;
-    case 1: data.resize(rng() % data.size()); break;
+    case 1:
+      data.resize(rng() % data.size());
+      break;
     default: {
       const std::size_t at = rng() % data.size();
       data.insert(at, data.substr(at, rng() % 64));

@@ -1,6 +1,6 @@
 // Goals the robot's disc cannot reach: refused with a witness, and never a solvable instance refused.
-#include "certnav/lib/input_error.hpp"
 #include "certnav/lib/reachability.hpp"
+#include "certnav/lib/input_error.hpp"
 #include "certnav/lib/scene.hpp"
 #include "certnav/lib/scene_sampler.hpp"
 #include "certnav/lib/world.hpp"
@@ -30,7 +30,8 @@ std::string ring_json(const std::vector<Vec2>& ring, double angle, const Vec2& p
   out << "[";
   for (std::size_t k = 0; k < ring.size(); ++k) {
     const Vec2 d = ring[k] - pivot;
-    const Vec2 q = pivot + Vec2(std::cos(angle) * d.x() - std::sin(angle) * d.y(), std::sin(angle) * d.x() + std::cos(angle) * d.y());
+    const Vec2 q = pivot + Vec2(std::cos(angle) * d.x() - std::sin(angle) * d.y(),
+                                std::sin(angle) * d.x() + std::cos(angle) * d.y());
     out << (k > 0 ? ", " : "") << "[" << q.x() << ", " << q.y() << "]";
   }
   out << "]";
@@ -46,13 +47,17 @@ std::string two_rooms(double door_m, double angle = 0.0) {
   const std::string upper = ring_json({{4.9, 5.0 + h}, {5.1, 5.0 + h}, {5.1, 13.0}, {4.9, 13.0}}, angle, pivot);
   std::ostringstream out;
   out << R"({"workspace": {"min": [0, 0], "max": [10, 10]},
-  "obstacles": {"polygons": [{"outer": )" << lower << R"(}, {"outer": )" << upper << R"(}]},
+  "obstacles": {"polygons": [{"outer": )"
+      << lower << R"(}, {"outer": )" << upper << R"(}]},
   "robots": [{"radius_m": 0.2, "start": [1, 8], "goal": [1, 2]},
-             {"radius_m": )" << kRadius << R"(, "start": [2, 5], "goal": [8, 5], "label": "door crosser"}]})";
+             {"radius_m": )"
+      << kRadius << R"(, "start": [2, 5], "goal": [8, 5], "label": "door crosser"}]})";
   return out.str();
 }
 
-World world_of(const TempDir& dir, const std::string& text) { return build_world(load_scene(dir.write("s.json", text).string())); }
+World world_of(const TempDir& dir, const std::string& text) {
+  return build_world(load_scene(dir.write("s.json", text).string()));
+}
 
 std::string refusal(const TempDir& dir, const std::string& text) {
   try {
@@ -99,10 +104,12 @@ TEST(Reachability, ADoorJustWideEnoughIsAcceptedAtAnyResolution) {
 TEST(Reachability, ACoarserGridOnlyRefusesLess) {
   TempDir dir;
   const World world = world_of(dir, two_rooms(2 * kRadius + 0.002));
-  ReachabilityGrid fine(world.geometry, world.workspace, kRadius, ReachabilityGrid::reachability_cell_m(world.workspace, kRadius));
+  ReachabilityGrid fine(world.geometry, world.workspace, kRadius,
+                        ReachabilityGrid::reachability_cell_m(world.workspace, kRadius));
   EXPECT_TRUE(fine.may_connect({2, 5}, {8, 5}));
   // A disc 0.1 m wider is refused by the default grid and let through by a grid too coarse to see it.
-  ReachabilityGrid refused(world.geometry, world.workspace, kRadius + 0.05, ReachabilityGrid::reachability_cell_m(world.workspace, kRadius + 0.05));
+  ReachabilityGrid refused(world.geometry, world.workspace, kRadius + 0.05,
+                           ReachabilityGrid::reachability_cell_m(world.workspace, kRadius + 0.05));
   EXPECT_FALSE(refused.may_connect({2, 5}, {8, 5}));
   ReachabilityGrid coarse(world.geometry, world.workspace, kRadius + 0.05, 1.0);
   EXPECT_TRUE(coarse.may_connect({2, 5}, {8, 5}));
@@ -141,7 +148,8 @@ TEST(Reachability, AMapWithACorridorNarrowerThanTheDiscIsRefused) {
   dir.write("m.pgm", pgm_from_rows(rows));
   dir.write("m.yaml", map_yaml("m.pgm", 0.1));
   const auto scene = [](const std::string& radius) {
-    return R"({"map": {"yaml": "m.yaml"}, "robots": [{"radius_m": )" + radius + R"(, "start": [0.6, 1.0], "goal": [2.4, 1.0]}]})";
+    return R"({"map": {"yaml": "m.yaml"}, "robots": [{"radius_m": )" + radius +
+           R"(, "start": [0.6, 1.0], "goal": [2.4, 1.0]}]})";
   };
   EXPECT_EQ(refusal(dir, scene("0.1")), "accepted");
   const std::string what = refusal(dir, scene("0.2"));
@@ -172,7 +180,8 @@ TEST(Reachability, SampledRobotsNeverGetAnUnreachableGoal) {
   options.min_travel_m = 3.0;
   sample_robots(scene, world, options);
   ASSERT_EQ(scene.robots.size(), 12U);
-  for (const RobotSpec& r : scene.robots) EXPECT_EQ(r.start.x() < 5.0, r.goal.x() < 5.0) << r.start.transpose() << " -> " << r.goal.transpose();
+  for (const RobotSpec& r : scene.robots)
+    EXPECT_EQ(r.start.x() < 5.0, r.goal.x() < 5.0) << r.start.transpose() << " -> " << r.goal.transpose();
   EXPECT_NO_THROW(check_goals_reachable(scene, world));
 }
 

@@ -32,7 +32,8 @@ TEST(SweepOrder, IsTheSortedPermutationFromAnyPreviousOrder) {
       return xa < xb || (xa == xb && a < b);
     });
     ASSERT_EQ(sweep.order(), expected);
-    for (std::size_t r = 0; r < expected.size(); ++r) ASSERT_EQ(sweep.rank()[static_cast<std::size_t>(expected[r])], static_cast<int>(r));
+    for (std::size_t r = 0; r < expected.size(); ++r)
+      ASSERT_EQ(sweep.rank()[static_cast<std::size_t>(expected[r])], static_cast<int>(r));
   }
 }
 

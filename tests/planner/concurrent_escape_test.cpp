@@ -60,7 +60,8 @@ TEST(ConcurrentEscape, JoinedPartsKeepTheirOwnTimingAndAShorterOneHoldsItsEnd) {
   ASSERT_EQ(joint.path.size(), expected.size());
   for (std::size_t k = 0; k < expected.size(); ++k) {
     ASSERT_EQ(joint.path[k].size(), 3U);
-    for (std::size_t m = 0; m < 3; ++m) EXPECT_NEAR((joint.path[k][m] - expected[k][m]).norm(), 0.0, 1e-12) << k << " " << m;
+    for (std::size_t m = 0; m < 3; ++m)
+      EXPECT_NEAR((joint.path[k][m] - expected[k][m]).norm(), 0.0, 1e-12) << k << " " << m;
   }
   // As long as the longest part, not the sum of the segments' maxima; the ends are the parts' own points.
   EXPECT_NEAR(duration(joint.path), std::max(duration(a.path), duration(b.path)), 1e-12);
@@ -78,8 +79,9 @@ TEST(ConcurrentEscape, WaypointsAtTheSameTimeAreOneJointWaypoint) {
 }
 
 TEST(ConcurrentEscape, AJointEndTheFieldCannotTakeOverIsRefusedThoughEachPartAloneWouldDo) {
-  // Two robots from far apart to goals 0.45 m apart (sensing reach √(0.4² + σ + s̲) = 0.47 m): each part's end, the other robot still at its start,
-  // is clear of every barrier; together, their ends are inside each other's sensing range.
+  // Two robots from far apart to goals 0.45 m apart (sensing reach √(0.4² + σ + s̲) = 0.47 m): each part's end, the
+  // other robot still at its start, is clear of every barrier; together, their ends are inside each other's sensing
+  // range.
   const ObstacleGeometry open({}, {}, std::nullopt);
   static const std::vector<Disc> kNoDiscs;
   EscapeProblem p;

@@ -9,7 +9,8 @@
 namespace certnav {
 namespace {
 
-ClusterQuery query(std::vector<Vec2> positions, std::vector<bool> arrived, std::map<std::size_t, std::vector<int>> routes = {}) {
+ClusterQuery query(std::vector<Vec2> positions, std::vector<bool> arrived,
+                   std::map<std::size_t, std::vector<int>> routes = {}) {
   ClusterQuery q;
   q.positions = positions;
   q.goals = positions;
@@ -41,7 +42,8 @@ TEST(DeadlockClusters, ARouteThroughARouteIsFollowedTransitively) {
 
 TEST(DeadlockClusters, ClustersAreBoundedDisjointAndNeverOfArrivedRobotsAlone) {
   // Two groups of three touching robots; the second group's robots have all arrived.
-  ClusterQuery q = query({{0, 0}, {0.5, 0}, {1.0, 0}, {0, 8}, {0.5, 8}, {1.0, 8}}, {false, false, false, true, true, true});
+  ClusterQuery q =
+      query({{0, 0}, {0.5, 0}, {1.0, 0}, {0, 8}, {0.5, 8}, {1.0, 8}}, {false, false, false, true, true, true});
   EXPECT_EQ(deadlock_clusters(q, 6, 3), (std::vector<std::vector<int>>{{0, 1, 2}}));
   // At most two robots: the seed and its nearest neighbour; the third robot (unarrived) seeds no
   // cluster of its own, its only neighbour being taken.

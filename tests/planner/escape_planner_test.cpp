@@ -78,10 +78,10 @@ TEST(EscapeSchedule, EachLevelRetriesTheSingleRobotsThenOffersLargerSubsetsWithD
   while (auto a = schedule.next()) got.emplace_back(a->robots, a->time_limit_s);
   using V = std::vector<int>;
   const std::vector<std::pair<V, double>> expected{
-      {V{0}, 2.0},  {V{1}, 2.0},                                        // level 1: the unarrived robots alone
-      {V{0}, 4.0},  {V{1}, 4.0},  {V{0, 1}, 4.0}, {V{0, 2}, 4.0}, {V{1, 2}, 4.0},  // level 2: singles, 3 pairs
-      {V{0}, 8.0},  {V{1}, 8.0},  {V{0, 1, 2}, 8.0}, {V{0, 1, 3}, 8.0}, {V{0, 2, 3}, 8.0},
-      {V{0}, 16.0}, {V{1}, 16.0}, {V{0, 1, 2, 3}, 16.0}};                // level 4: every robot, reached
+      {V{0}, 2.0},  {V{1}, 2.0},  // level 1: the unarrived robots alone
+      {V{0}, 4.0},  {V{1}, 4.0},  {V{0, 1}, 4.0},       {V{0, 2}, 4.0},    {V{1, 2}, 4.0},  // level 2: singles, 3 pairs
+      {V{0}, 8.0},  {V{1}, 8.0},  {V{0, 1, 2}, 8.0},    {V{0, 1, 3}, 8.0}, {V{0, 2, 3}, 8.0},
+      {V{0}, 16.0}, {V{1}, 16.0}, {V{0, 1, 2, 3}, 16.0}};  // level 4: every robot, reached
   EXPECT_EQ(got, expected);
 }
 

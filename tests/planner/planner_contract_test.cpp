@@ -63,7 +63,9 @@ class PlannerContract : public ::testing::TestWithParam<PlannerAlgorithm> {
 };
 
 // A wall [4, 5] × [−3, 3] between start and goal.
-ObstacleGeometry wall() { return ObstacleGeometry({Polygon{{{4, -3}, {5, -3}, {5, 3}, {4, 3}}, {}}}, {}, std::nullopt); }
+ObstacleGeometry wall() {
+  return ObstacleGeometry({Polygon{{{4, -3}, {5, -3}, {5, 3}, {4, 3}}, {}}}, {}, std::nullopt);
+}
 
 EscapeProblem base(const ObstacleGeometry& g) {
   EscapeProblem p;
@@ -137,8 +139,9 @@ TEST_P(PlannerContract, AnInvalidStartGivesNoPathAndSaysWhy) {
 TEST_P(PlannerContract, AnEnclosedGoalEndsWithinTheBudgetWithoutAnInvalidPath) {
   // The goal sits inside a closed ring of walls: unreachable. The search must end on its iteration
   // budget (0.2 s × 2e4 iterations) and return at most a sound approximate path that stays outside.
-  const ObstacleGeometry g({Polygon{{{6, -2}, {9, -2}, {9, 2}, {6, 2}}, {{{6.5, -1.5}, {6.5, 1.5}, {8.5, 1.5}, {8.5, -1.5}}}}},
-                           {}, std::nullopt);
+  const ObstacleGeometry g(
+      {Polygon{{{6, -2}, {9, -2}, {9, 2}, {6, 2}}, {{{6.5, -1.5}, {6.5, 1.5}, {8.5, 1.5}, {8.5, -1.5}}}}}, {},
+      std::nullopt);
   EscapeProblem p = base(g);
   p.moving = {0};
   p.positions = {{1, 0}};
@@ -161,8 +164,11 @@ TEST_P(PlannerContract, AnApproximatePlanStartsWhereTheRobotsStandWhicheverTreeC
   // Four robots cross a plus-shaped junction of 1 m corridors, with a budget far too small to connect
   // them (2e3 iterations): RRT-Connect's approximate solution can be its goal tree's path, which
   // starts at the goals. A returned plan must start at the start all the same (or there is none).
-  const auto block = [](double x0, double y0, double x1, double y1) { return Polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}}; };
-  const ObstacleGeometry g({block(-3.5, -3.5, -0.5, -0.5), block(0.5, -3.5, 3.5, -0.5), block(-3.5, 0.5, -0.5, 3.5), block(0.5, 0.5, 3.5, 3.5)},
+  const auto block = [](double x0, double y0, double x1, double y1) {
+    return Polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};
+  };
+  const ObstacleGeometry g({block(-3.5, -3.5, -0.5, -0.5), block(0.5, -3.5, 3.5, -0.5), block(-3.5, 0.5, -0.5, 3.5),
+                            block(0.5, 0.5, 3.5, 3.5)},
                            {}, std::nullopt);
   EscapeProblem p = base(g);
   p.tau_m = 0.005;
@@ -203,7 +209,8 @@ TEST_P(PlannerContract, APlanEndsClearOfEveryBarrierEvenWhenItsGoalIsInOne) {
 INSTANTIATE_TEST_SUITE_P(EveryPlanner, PlannerContract,
                          ::testing::Values(PlannerAlgorithm::kEst, PlannerAlgorithm::kRrtConnect),
                          [](const ::testing::TestParamInfo<PlannerAlgorithm>& param_info) {
-                           return param_info.param == PlannerAlgorithm::kEst ? std::string("EST") : std::string("RRTConnect");
+                           return param_info.param == PlannerAlgorithm::kEst ? std::string("EST")
+                                                                             : std::string("RRTConnect");
                          });
 
 }  // namespace

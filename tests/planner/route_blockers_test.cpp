@@ -15,8 +15,9 @@ constexpr double kRadius = 0.2, kTau = 0.005;
 // Two halls, x < 5 and x > 15, joined by a corridor of `width` centred on y = 5.
 ObstacleGeometry halls(double width) {
   const double lo = 5.0 - width / 2.0, hi = 5.0 + width / 2.0;
-  return ObstacleGeometry({Polygon{{{5, 0}, {15, 0}, {15, lo}, {5, lo}}, {}}, Polygon{{{5, hi}, {15, hi}, {15, 10}, {5, 10}}, {}}}, {},
-                          std::nullopt);
+  return ObstacleGeometry(
+      {Polygon{{{5, 0}, {15, 0}, {15, lo}, {5, lo}}, {}}, Polygon{{{5, hi}, {15, hi}, {15, 10}, {5, 10}}, {}}}, {},
+      std::nullopt);
 }
 
 RouteObstacles robots_at(const std::vector<Vec2>& centres) {

@@ -1,8 +1,8 @@
 // A single robot's escape along its route (planner/route_escape.hpp): the grid's staircase straightened
 // into a few valid straight motions to the goal, and no plan where the route passes a robot, no route
 // exists, or a piece of it cannot be followed.
-#include "certnav/planner/route_blockers.hpp"
 #include "certnav/planner/route_escape.hpp"
+#include "certnav/planner/route_blockers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -87,9 +87,10 @@ TEST(RouteEscape, RefusesARouteItCannotFollowAndMoreThanOneRobot) {
 // A 1 m corridor (y ∈ [4.5, 5.5]) from x = 4 to x = 16 between two walls, with a 1 m bay below it at
 // x ∈ [12, 13] (y down to 3.5): robot 1 parked mid-corridor at (10, 5), robot 0 has to pass from the west.
 ObstacleGeometry corridor_with_bay() {
-  return ObstacleGeometry({Polygon{{{4, 0}, {12, 0}, {12, 4.5}, {4, 4.5}}, {}}, Polygon{{{13, 0}, {16, 0}, {16, 4.5}, {13, 4.5}}, {}},
-                           Polygon{{{12, 0}, {13, 0}, {13, 3.5}, {12, 3.5}}, {}}, Polygon{{{4, 5.5}, {16, 5.5}, {16, 10}, {4, 10}}, {}}},
-                          {}, std::nullopt);
+  return ObstacleGeometry(
+      {Polygon{{{4, 0}, {12, 0}, {12, 4.5}, {4, 4.5}}, {}}, Polygon{{{13, 0}, {16, 0}, {16, 4.5}, {13, 4.5}}, {}},
+       Polygon{{{12, 0}, {13, 0}, {13, 3.5}, {12, 3.5}}, {}}, Polygon{{{4, 5.5}, {16, 5.5}, {16, 10}, {4, 10}}, {}}},
+      {}, std::nullopt);
 }
 
 TEST(MakeWay, TheRobotInTheCorridorStepsIntoTheBayLetsThePasserByAndComesBack) {
@@ -121,8 +122,9 @@ TEST(MakeWay, TheRobotInTheCorridorStepsIntoTheBayLetsThePasserByAndComesBack) {
     EXPECT_TRUE(plan.path[k][0] == plan.path[k + 1][0] || plan.path[k][1] == plan.path[k + 1][1]) << "motion " << k;
   }
   // no bay: nowhere to step aside within reach of the route
-  const ObstacleGeometry closed({Polygon{{{4, 0}, {16, 0}, {16, 4.5}, {4, 4.5}}, {}}, Polygon{{{4, 5.5}, {16, 5.5}, {16, 10}, {4, 10}}, {}}}, {},
-                                std::nullopt);
+  const ObstacleGeometry closed(
+      {Polygon{{{4, 0}, {16, 0}, {16, 4.5}, {4, 4.5}}, {}}, Polygon{{{4, 5.5}, {16, 5.5}, {16, 10}, {4, 10}}, {}}}, {},
+      std::nullopt);
   const RouteGrid closed_grid(closed, kWorkspace, kRadius + kTau, 0.1);
   const auto passer = closed_grid.route(p.positions[0], p.goals[0], none);
   EXPECT_FALSE(closed_grid.aside(p.positions[1], passer, 2.0 * kRadius + 2.0 * kTau + 0.1, robot0, 4.0).has_value());
@@ -195,8 +197,9 @@ std::vector<Disc> corridor_wall_discs() {
 }
 
 TEST(MakeWay, ARobotAgainstOneWallOfALaneCrossesToTheOtherAndComesBackOnlyAsFarAsTheBarriersAllow) {
-  const ObstacleGeometry g({Polygon{{{4, 0}, {16, 0}, {16, 4.5}, {4, 4.5}}, {}}, Polygon{{{4, 5.5}, {16, 5.5}, {16, 10}, {4, 10}}, {}}}, {},
-                           std::nullopt);
+  const ObstacleGeometry g(
+      {Polygon{{{4, 0}, {16, 0}, {16, 4.5}, {4, 4.5}}, {}}, Polygon{{{4, 5.5}, {16, 5.5}, {16, 10}, {4, 10}}, {}}}, {},
+      std::nullopt);
   const std::vector<Disc> discs = corridor_wall_discs();
   // robot 1 stands against the lower wall (its edge 3 cm from it), in the way of robot 0's route below
   EscapeProblem p = problem_with(g, {{2, 5}, {10, 4.73}}, {{18, 5}, {10, 4.73}});

@@ -1,10 +1,10 @@
 #pragma once
 // Runs the certnav executable (path compiled in as CERTNAV_BINARY) and captures stdout + stderr.
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 namespace certnav::test {

@@ -62,7 +62,7 @@ struct BenchRow {
   double median_wall_s = 0.0;      ///< over solved runs (NaN when none)
   long violations = 0;             ///< summed over all runs
   std::size_t check_failures = 0;
-  long escapes = 0;                ///< executed escapes, summed over all runs
+  long escapes = 0;                       ///< executed escapes, summed over all runs
   std::vector<double> solved_planning_s;  ///< cactus data: sorted planning times of solved runs
 };
 
@@ -80,8 +80,8 @@ double median(std::vector<double> values);
 struct OmplLogHeader {
   std::string experiment;  ///< e.g. "scene1-4"
   std::string host;
-  std::string date;        ///< ISO 8601
-  std::string versions;    ///< certnav and library versions (the log's setup block)
+  std::string date;      ///< ISO 8601
+  std::string versions;  ///< certnav and library versions (the log's setup block)
   double time_limit_s = 0.0;
   double total_time_s = 0.0;
 };

@@ -30,8 +30,14 @@ struct CheckOptions {
   /// Where to look for the run's inputs when they are no longer at the absolute paths the manifest
   /// records (a run directory moved to another machine or clone): the recorded path's trailing parts
   /// under this folder, longest first (for /a/b/scenes/maps/m.yaml: DIR/scenes/maps/m.yaml ...
-  /// DIR/m.yaml). A file found there counts only when its SHA-256 is the recorded one.
+  /// DIR/m.yaml). A file found there counts only when its SHA-256 is the recorded one, and only for an
+  /// input whose recorded path no longer exists (a file there with other bytes is the input changed).
   std::optional<std::filesystem::path> inputs_root;
+  /// `certnav check --scene FILE`: the run must have read exactly FILE's bytes as its scene (claim
+  /// inputs.pinned_scene), so that a reviewer ties the verdict to the scene they trust.
+  std::optional<std::filesystem::path> pinned_scene;
+  /// The bundled scenes' folder, to say whether the run's scene is one of them (by name and bytes).
+  std::optional<std::filesystem::path> bundled_scenes;
 };
 
 }  // namespace certnav

@@ -19,9 +19,9 @@ namespace certnav {
 
 /// \brief Exact clearances of every robot at one instant.
 struct ClearanceSnapshot {
-  std::vector<double> obstacle_m;   ///< per robot: rigorous lower bound of dist(A_i, O)
+  std::vector<double> obstacle_m;  ///< per robot: rigorous lower bound of dist(A_i, O)
   std::vector<int> obstacle_witness_segment;
-  double robot_m = 1e300;           ///< min over pairs of ‖x_i − x_j‖ − r_i − r_j (lower bound)
+  double robot_m = 1e300;  ///< min over pairs of ‖x_i − x_j‖ − r_i − r_j (lower bound)
   int robot_a = -1, robot_b = -1;
   [[nodiscard]] double min_obstacle() const;
   [[nodiscard]] int min_obstacle_robot() const;
@@ -76,13 +76,13 @@ struct BetweenSteps {
   int robot_a, robot_b;
 };
 /// \param reach per robot, D_i ≥ sup over the step of ‖x_i(t) − x_i(t_b)‖.
-BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
-                               const std::vector<double>& reach, const std::vector<Vec2>& x_a,
-                               const std::vector<Vec2>& x_b, const std::vector<double>& radii);
+BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b, const std::vector<double>& reach,
+                               const std::vector<Vec2>& x_a, const std::vector<Vec2>& x_b,
+                               const std::vector<double>& radii);
 /// \brief The same bounds, bit for bit, visiting only the pairs an x-sweep of x_a (`sweep`, kept by the
 /// caller across calls) cannot rule out.
-BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b,
-                               const std::vector<double>& reach, const std::vector<Vec2>& x_a,
-                               const std::vector<Vec2>& x_b, const std::vector<double>& radii, SweepOrder& sweep);
+BetweenSteps clearance_between(const ClearanceSnapshot& a, const ClearanceSnapshot& b, const std::vector<double>& reach,
+                               const std::vector<Vec2>& x_a, const std::vector<Vec2>& x_b,
+                               const std::vector<double>& radii, SweepOrder& sweep);
 
 }  // namespace certnav

@@ -13,7 +13,8 @@ class DisturbanceMonitor {
   explicit DisturbanceMonitor(double lambda) : lambda_(lambda) {}
 
   /// \brief The disturbances f_i and speeds ‖v_i‖ of every robot at one accepted step.
-  void observe(double t, const std::vector<Vec2>& force, const std::vector<double>& speed, std::vector<MonitorEvent>& events);
+  void observe(double t, const std::vector<Vec2>& force, const std::vector<double>& speed,
+               std::vector<MonitorEvent>& events);
 
   [[nodiscard]] long violations() const { return violations_; }
 

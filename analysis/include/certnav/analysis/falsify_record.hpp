@@ -23,16 +23,16 @@ inline constexpr double kNoMargin = std::numeric_limits<double>::infinity();
 
 /// \brief One run of the search (a line of runs.jsonl).
 struct FalsifyRunRecord {
-  std::size_t run = 0;          ///< numbered in order from 0
-  std::string phase;            ///< explore, refine, gradient or local
-  std::vector<double> z;        ///< the search point (falsify.hpp's FalsifySpace coordinates)
-  double margin = kNoMargin;    ///< the objective's margin (< 0: violated)
+  std::size_t run = 0;        ///< numbered in order from 0
+  std::string phase;          ///< explore, refine, gradient or local
+  std::vector<double> z;      ///< the search point (falsify.hpp's FalsifySpace coordinates)
+  double margin = kNoMargin;  ///< the objective's margin (< 0: violated)
   double between_steps_bound = kNoMargin;
   bool violation = false;
   bool admissible = true;
-  std::string status;           ///< the run's summary status
+  std::string status;              ///< the run's summary status
   std::size_t left_workspace = 0;  ///< robots pushed out of the workspace box (0 in outputs older than the count)
-  std::string scene;            ///< "scenes/run-NNNN.json", the point as a scene
+  std::string scene;               ///< "scenes/run-NNNN.json", the point as a scene
 };
 nlohmann::json to_json(const FalsifyRunRecord& run);
 /// \throws InputError naming `where` (FILE:LINE) and the field.
@@ -52,7 +52,8 @@ struct FalsifyRecord {
   std::string search;     ///< falsify or random
   std::size_t budget_runs = 0;
   std::size_t runs = 0;
-  bool stress = false;  ///< "mode": stress (inputs beyond λ or a law's funnel wider than the certified one) or admissible
+  bool stress =
+      false;  ///< "mode": stress (inputs beyond λ or a law's funnel wider than the certified one) or admissible
   double stress_lambda_factor = 1.0;
   double stress_funnel_factor = 1.0;
   struct Space {

@@ -24,6 +24,8 @@ namespace certnav {
 struct RunCheckReport {
   std::vector<ClaimVerdict> verdicts;
   std::optional<RunStatus> status;  ///< the run's status, as checked
+  /// The scene the verdicts are about: name, file, SHA-256, bundled or not, the parameters off their defaults.
+  std::string scene;
   /// The scene as the check rebuilt it from scene.resolved.json (world, certified cover), when it got
   /// that far: the report draws with it instead of building it a second time.
   std::shared_ptr<const PreparedScene> prepared;

@@ -52,15 +52,15 @@ enum class EventType {
   kUnsafeBetweenSteps,  ///< clearance not proven between two steps
   kMarginZero,          ///< a barrier margin d_ij or d_ik reached zero (root function)
   kLyapunovViolation,
-  kDisturbanceBound,    ///< ‖f_i‖ > λ‖v_i‖
+  kDisturbanceBound,  ///< ‖f_i‖ > λ‖v_i‖
   kFunnelViolation,
   kEscapeCertified,
   kEscapeRejected,
   kEscapeEnd,
-  kPlanningBudget,      ///< the run's planning budget is spent
-  kEscapeCap,           ///< the run's executive.max_escapes escapes are spent
+  kPlanningBudget,  ///< the run's planning budget is spent
+  kEscapeCap,       ///< the run's executive.max_escapes escapes are spent
   kIntegratorFailure,
-  kLeftWorkspace,       ///< a robot disc is first found outside the workspace box at a step (the run goes on)
+  kLeftWorkspace,  ///< a robot disc is first found outside the workspace box at a step (the run goes on)
 };
 std::string_view to_string(EventType type);
 std::optional<EventType> event_type_from_string(std::string_view text);
@@ -85,16 +85,21 @@ std::vector<MonitorEvent> read_events(const std::filesystem::path& file);
 namespace run_files {
 inline constexpr const char* kManifest = "manifest.json";
 inline constexpr const char* kSummary = "summary.json";
-inline constexpr const char* kTrace = "trace.csv.gz";       ///< the default: gzip of the CSV
-inline constexpr const char* kPlainTrace = "trace.csv";     ///< simulate --plain-trace
+inline constexpr const char* kTrace = "trace.csv.gz";    ///< the default: gzip of the CSV
+inline constexpr const char* kPlainTrace = "trace.csv";  ///< simulate --plain-trace
 inline constexpr const char* kEvents = "events.jsonl";
 inline constexpr const char* kResolvedScene = "scene.resolved.json";
 /// \brief "certificates/escape-NNN.json", relative to the run directory.
 std::string certificate(std::size_t index);
 /// \brief The run's trace file: trace.csv.gz, else trace.csv when only that exists.
 std::filesystem::path trace_in(const std::filesystem::path& dir);
-/// \brief Whether `name` (relative to a run directory) is one of the files a run writes.
+/// \brief Whether `name` (relative to a run directory) is one of the files a run writes, or the temporary
+/// a killed run leaves of one.
 bool is_run_file(const std::string& name);
+/// \brief Whether `name` is one of the files a finished run writes (no temporary): what a manifest may list.
+bool is_output_name(const std::string& name);
+/// \brief Whether `name` is a certificate's, "certificates/escape-NNN.json": what a summary may name.
+bool is_certificate(const std::string& name);
 }  // namespace run_files
 
 /// \brief The scene of a run directory, read from its scene.resolved.json (the run's own copy of every
@@ -125,8 +130,8 @@ struct Invocation {
 /// \brief manifest.json: what a run was made of and what it wrote.
 struct RunManifest {
   struct Input {
-    std::string role;    ///< "scene", "map_yaml" or "map_image"
-    std::string path;    ///< absolute
+    std::string role;  ///< "scene", "map_yaml" or "map_image"
+    std::string path;  ///< absolute
     std::string sha256;
   };
   std::string certnav_version;

@@ -127,7 +127,7 @@ enum class SummaryKeyRole {
 };
 
 struct SummaryKey {
-  const char* path;        ///< "status", "integrator.rhs_calls", "planner_calls[].planning_time_s"
+  const char* path;  ///< "status", "integrator.rhs_calls", "planner_calls[].planning_time_s"
   SummaryKeyRole role;
   const char* checked_by;  ///< claims: the name of the check verdict that recomputes it ("" otherwise)
 };

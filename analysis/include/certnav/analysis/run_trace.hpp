@@ -13,9 +13,9 @@ namespace certnav {
 
 struct RunTrace {
   std::vector<double> t;
-  std::vector<std::string> phase;        ///< field or escape (trace_columns in run_record.hpp)
-  std::vector<std::vector<Vec2>> x;      ///< x[row][robot]
-  std::vector<std::vector<Vec2>> v;      ///< v[row][robot]
+  std::vector<std::string> phase;    ///< field or escape (trace_columns in run_record.hpp)
+  std::vector<std::vector<Vec2>> x;  ///< x[row][robot]
+  std::vector<std::vector<Vec2>> v;  ///< v[row][robot]
 };
 
 /// \throws InputError naming the file, the row and what was expected.

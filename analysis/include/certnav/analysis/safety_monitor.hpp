@@ -32,7 +32,8 @@ class SafetyMonitor {
   void start(const std::vector<Vec2>& x, std::vector<MonitorEvent>& events);
   /// \brief The accepted step [t_before, t] ending at positions x; `last_step` is the integrator's
   /// last internal step (the interval must lie within one polynomial, else nothing is proven).
-  void at_step(double t_before, double t, const std::vector<Vec2>& x, double last_step, std::vector<MonitorEvent>& events);
+  void at_step(double t_before, double t, const std::vector<Vec2>& x, double last_step,
+               std::vector<MonitorEvent>& events);
   /// \brief The same step's interior, proven on the polynomial (after at_step).
   void between_steps(double t_before, double t, const StepPolynomial& polynomial, std::vector<MonitorEvent>& events);
   /// \brief The root function of robot i's barrier margins (min d_ij, d_ik) reached zero.

@@ -18,10 +18,10 @@ namespace certnav {
 
 /// \brief Time-stamped states, one entry per sample in every column.
 struct TrajectorySamples {
-  std::vector<double> t;          ///< simulated time, s
-  std::vector<double> x, y;       ///< position, m
-  std::vector<double> vx, vy;     ///< velocity, m/s
-  std::vector<double> yaw;        ///< heading of the velocity, rad (held while at rest: kHeadingAtRest_m_s)
+  std::vector<double> t;       ///< simulated time, s
+  std::vector<double> x, y;    ///< position, m
+  std::vector<double> vx, vy;  ///< velocity, m/s
+  std::vector<double> yaw;     ///< heading of the velocity, rad (held while at rest: kHeadingAtRest_m_s)
 };
 
 /// \brief Below this speed the heading of the velocity is noise: the previous sample's heading is kept
@@ -53,13 +53,13 @@ struct EscapeRobotPath {
 
 /// \brief An executed escape: the certified path as the run tracked it.
 struct ExecutedEscape {
-  std::size_t index = 0;          ///< among the run's executed escapes, from 0
-  std::string certificate;        ///< its file, relative to the run (certificates/escape-NNN.json)
-  std::vector<int> moved;         ///< every robot the path moves (robots_moved), selected or not
-  double start_s = 0.0;           ///< the planner call's t: the timed path starts here
-  double duration_s = 0.0;        ///< the timed path's duration (rest to rest per segment)
-  double end_s = 0.0;             ///< start + duration + the settling time: the escape_end event's t
-  double path_speed_m_s = 0.0;    ///< ppc.path_speed_m_s of the run
+  std::size_t index = 0;                    ///< among the run's executed escapes, from 0
+  std::string certificate;                  ///< its file, relative to the run (certificates/escape-NNN.json)
+  std::vector<int> moved;                   ///< every robot the path moves (robots_moved), selected or not
+  double start_s = 0.0;                     ///< the planner call's t: the timed path starts here
+  double duration_s = 0.0;                  ///< the timed path's duration (rest to rest per segment)
+  double end_s = 0.0;                       ///< start + duration + the settling time: the escape_end event's t
+  double path_speed_m_s = 0.0;              ///< ppc.path_speed_m_s of the run
   std::size_t first_row = 0, last_row = 0;  ///< its escape rows in the trace
   std::vector<EscapeRobotPath> robots;      ///< the selected robots among `moved` (possibly none)
 };
@@ -67,15 +67,15 @@ struct ExecutedEscape {
 struct RunExport {
   std::string scene, method, status;
   std::uint64_t seed = 0;
-  std::size_t robot_count = 0;              ///< robots of the run (selected or not)
-  std::vector<RobotTrajectory> robots;      ///< the selected robots, in index order
-  std::vector<ExecutedEscape> escapes;      ///< every executed escape, in the run's order
+  std::size_t robot_count = 0;          ///< robots of the run (selected or not)
+  std::vector<RobotTrajectory> robots;  ///< the selected robots, in index order
+  std::vector<ExecutedEscape> escapes;  ///< every executed escape, in the run's order
 };
 
 struct ExportOptions {
-  std::vector<int> robots;          ///< robot indices to export; empty: all
-  std::size_t every = 1;            ///< keep trace rows 0, K, 2K, ... and the last row (K >= 1)
-  double reference_step_s = 0.05;   ///< a reference sample every this many s from the start, and at the end
+  std::vector<int> robots;         ///< robot indices to export; empty: all
+  std::size_t every = 1;           ///< keep trace rows 0, K, 2K, ... and the last row (K >= 1)
+  double reference_step_s = 0.05;  ///< a reference sample every this many s from the start, and at the end
 };
 
 /// \brief Reads a complete run directory (manifest.json, summary.json, scene.resolved.json, the trace,

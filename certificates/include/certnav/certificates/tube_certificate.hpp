@@ -26,11 +26,11 @@
 namespace certnav {
 
 struct EscapeRequest {
-  std::vector<int> moving;                  ///< robot indices of S
-  std::vector<std::vector<Vec2>> path;      ///< path[k][m]: robot moving[m] at waypoint k
-  std::vector<int> stationary;              ///< robots holding station
-  std::vector<Vec2> stationary_positions;   ///< x_j*, same order
-  std::vector<double> radii;                ///< radius of every robot, by robot index
+  std::vector<int> moving;                 ///< robot indices of S
+  std::vector<std::vector<Vec2>> path;     ///< path[k][m]: robot moving[m] at waypoint k
+  std::vector<int> stationary;             ///< robots holding station
+  std::vector<Vec2> stationary_positions;  ///< x_j*, same order
+  std::vector<double> radii;               ///< radius of every robot, by robot index
   double rho_m = 0.0;
   double tau_m = 0.0;
   Box workspace;
@@ -41,8 +41,8 @@ struct MarginWitness {
   double margin_m = 0.0;  ///< rigorous lower bound of (distance − requirement)
   std::string kind;       ///< "obstacle", "stationary_robot", "moving_robot", "workspace"
   int robot = -1;
-  int other = -1;         ///< the other robot, or the obstacle segment index
-  bool holds = false;     ///< decided exactly
+  int other = -1;      ///< the other robot, or the obstacle segment index
+  bool holds = false;  ///< decided exactly
 };
 
 struct SegmentCertificate {

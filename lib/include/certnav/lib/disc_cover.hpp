@@ -35,20 +35,20 @@
 namespace certnav {
 
 struct DiscCoverOptions {
-  double epsilon_m = 0.05;       ///< target bound on the one-sided Hausdorff error h.
-  double max_depth_m = 1.0;      ///< deepest centre tried; deeper discs are larger (smaller σ̃_o).
-  bool wide_discs = true;         ///< maps: also try discs beyond depth + ε (proven by subdivision)
+  double epsilon_m = 0.05;   ///< target bound on the one-sided Hausdorff error h.
+  double max_depth_m = 1.0;  ///< deepest centre tried; deeper discs are larger (smaller σ̃_o).
+  bool wide_discs = true;    ///< maps: also try discs beyond depth + ε (proven by subdivision)
 };
 
 struct DiscCover {
   double epsilon_m = 0.0;
-  std::vector<Disc> discs;              ///< the scene's circles first (exact), then placed discs
-  std::size_t exact_circle_count = 0;   ///< how many leading discs are circular obstacles themselves
-  std::vector<int> pieces_per_segment;  ///< segment k of the geometry is split into this many pieces
-  std::vector<std::size_t> first_piece; ///< index of segment k's first piece in piece_disc
-  std::vector<int> piece_disc;          ///< the disc claimed to contain each piece
-  long naive_disc_count = 0;            ///< one disc per boundary pixel (maps) or per piece (polygons)
-  long candidates = 0;                  ///< candidate discs the greedy considered
+  std::vector<Disc> discs;               ///< the scene's circles first (exact), then placed discs
+  std::size_t exact_circle_count = 0;    ///< how many leading discs are circular obstacles themselves
+  std::vector<int> pieces_per_segment;   ///< segment k of the geometry is split into this many pieces
+  std::vector<std::size_t> first_piece;  ///< index of segment k's first piece in piece_disc
+  std::vector<int> piece_disc;           ///< the disc claimed to contain each piece
+  long naive_disc_count = 0;             ///< one disc per boundary pixel (maps) or per piece (polygons)
+  long candidates = 0;                   ///< candidate discs the greedy considered
 };
 
 /// \brief Places discs covering every boundary segment of `geometry` with error ≤ ε (by construction).
@@ -64,12 +64,12 @@ struct CoverFailure {
 
 struct CoverCertificate {
   bool coverage_certified = false;
-  std::optional<CoverFailure> failure;   ///< the first failed claim, when not certified
-  double hausdorff_bound_m = 0.0;        ///< rigorous upper bound on h
-  int worst_disc = -1;                   ///< the disc attaining that bound
-  std::vector<double> disc_bound_m;      ///< per disc: rigorous upper bound of sup_{p∈D} dist(p, O)
+  std::optional<CoverFailure> failure;  ///< the first failed claim, when not certified
+  double hausdorff_bound_m = 0.0;       ///< rigorous upper bound on h
+  int worst_disc = -1;                  ///< the disc attaining that bound
+  std::vector<double> disc_bound_m;     ///< per disc: rigorous upper bound of sup_{p∈D} dist(p, O)
   long pieces_checked = 0;
-  long subdivided_discs = 0;             ///< discs whose bound needed the subdivision proof
+  long subdivided_discs = 0;  ///< discs whose bound needed the subdivision proof
 };
 
 /// \brief Proves coverage and bounds h with exact arithmetic (CGAL), independently of the placement.

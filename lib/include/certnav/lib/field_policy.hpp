@@ -30,9 +30,12 @@ namespace certnav {
 
 enum class ControlLaw { kCorrected, kPrinted };
 /// \brief The laws by name: "corrected" (DESIGN §1.2) and "printed" (the paper's eq. 3).
-inline constexpr Named<ControlLaw> kControlLawNames[] = {{ControlLaw::kCorrected, "corrected"}, {ControlLaw::kPrinted, "printed"}};
+inline constexpr Named<ControlLaw> kControlLawNames[] = {{ControlLaw::kCorrected, "corrected"},
+                                                         {ControlLaw::kPrinted, "printed"}};
 constexpr std::string_view to_string(ControlLaw law) { return name_in<ControlLaw>(kControlLawNames, law); }
-constexpr std::optional<ControlLaw> control_law_from_string(std::string_view text) { return value_in<ControlLaw>(kControlLawNames, text); }
+constexpr std::optional<ControlLaw> control_law_from_string(std::string_view text) {
+  return value_in<ControlLaw>(kControlLawNames, text);
+}
 
 /// \brief The C² switch β(d, y) of DESIGN §1.1 and its first two derivatives in d.
 struct SwitchValue {
@@ -62,10 +65,12 @@ class FieldPolicy {
   void control(ControlLaw law, const std::vector<Vec2>& x, const std::vector<Vec2>& v, Control& out) const;
 
   /// \brief V = Φ(x) + ½ Σ_i ‖v_i − v_ri‖² (DESIGN §1.2), given v_r at x.
-  [[nodiscard]] double lyapunov(const std::vector<Vec2>& x, const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref) const;
+  [[nodiscard]] double lyapunov(const std::vector<Vec2>& x, const std::vector<Vec2>& v,
+                                const std::vector<Vec2>& v_ref) const;
 
   /// \brief The bound of V̇ under ‖f_i‖ ≤ λ‖v_i‖: B = −Σ_i [‖v_ri‖² + (k_v/2)‖e_vi‖² − λ²‖v_i‖²/(2k_v)].
-  [[nodiscard]] double lyapunov_rate_bound(const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref, double lambda) const;
+  [[nodiscard]] double lyapunov_rate_bound(const std::vector<Vec2>& v, const std::vector<Vec2>& v_ref,
+                                           double lambda) const;
 
   /// \brief The same bound with the actual disturbances f_i instead of λ‖v_i‖ (what `certnav check` uses:
   /// the disturbance is deterministic from the seed): −Σ_i [‖v_ri‖² + (k_v/2)‖e_vi‖² − ‖f_i‖²/(2k_v)] ≥ V̇.

@@ -30,7 +30,8 @@ void check_nesting(std::string_view text, const std::string& source, std::size_t
 
 /// \brief Parses JSON text from `source` (a file, or FILE:LINE) within DocumentLimits; a syntax error
 /// becomes an InputError with line and column.
-nlohmann::json parse_json_text(std::string_view text, const std::string& source, std::size_t max_bytes = DocumentLimits::kMaxFileBytes);
+nlohmann::json parse_json_text(std::string_view text, const std::string& source,
+                               std::size_t max_bytes = DocumentLimits::kMaxFileBytes);
 
 /// \brief Parses a whole JSON file within DocumentLimits (the size is checked before it is read).
 nlohmann::json parse_json_file(const std::string& path);

@@ -23,12 +23,12 @@ enum class CellState : std::uint8_t { kFree, kOccupied, kUnknown };
 /// \brief The map_server YAML header, with the image path resolved against the YAML's folder.
 struct RosMapHeader {
   std::string yaml_file;
-  std::string image_file;        ///< as resolved (absolute or relative to the working directory)
-  std::string image_field;       ///< as written in the YAML
-  double resolution_m = 0.0;     ///< metres per cell
-  Vec2 origin{0.0, 0.0};         ///< world position of the lower-left corner of the lower-left cell
-  double origin_yaw_rad = 0.0;   ///< recorded but not applied, as nav2's costmap does (warned)
-  bool negate = false;           ///< 0, 1, true or false in the YAML
+  std::string image_file;       ///< as resolved (absolute or relative to the working directory)
+  std::string image_field;      ///< as written in the YAML
+  double resolution_m = 0.0;    ///< metres per cell
+  Vec2 origin{0.0, 0.0};        ///< world position of the lower-left corner of the lower-left cell
+  double origin_yaw_rad = 0.0;  ///< recorded but not applied, as nav2's costmap does (warned)
+  bool negate = false;          ///< 0, 1, true or false in the YAML
   double occupied_thresh = 0.65;
   double free_thresh = 0.196;
   std::string mode = "trinary";  ///< "trinary", "scale" or "raw"
@@ -71,8 +71,7 @@ struct OccupancyMap {
   std::vector<CellState> cells;  ///< index row * width + col
 
   [[nodiscard]] CellState at(int col, int row) const {
-    return cells[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) +
-                 static_cast<std::size_t>(col)];
+    return cells[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(col)];
   }
 };
 

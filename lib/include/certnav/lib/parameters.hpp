@@ -14,9 +14,9 @@ class JsonObjectReader;
 
 /// \brief Potential-field policy of DESIGN §1.1–1.2 (paper §II-A1). Margins are on squared distances.
 struct FieldParameters {
-  double k_goal = 0.01;               ///< k_i [1/s]: goal attraction gain (paper default 0.01).
-  double k_velocity = 10.0;           ///< k_vi [1/s]: velocity-error gain (paper default 10).
-  double beta_bar = 1.0;              ///< β̄ [m²]: saturation value of the switch ϑ.
+  double k_goal = 0.01;      ///< k_i [1/s]: goal attraction gain (paper default 0.01).
+  double k_velocity = 10.0;  ///< k_vi [1/s]: velocity-error gain (paper default 10).
+  double beta_bar = 1.0;     ///< β̄ [m²]: saturation value of the switch ϑ.
   // The paper gives no values for σ, σ_o, s̲, s̲_o. These keep the goals of scenes that satisfy the
   // paper's separation (ν = ν_o = 0.1 m, discs within ε = 0.05 m of the walls) outside every barrier's
   // range, so that the goals are equilibria of the field (paper §II-A1), and σ̃_o, hence MinClearance,
@@ -29,12 +29,12 @@ struct FieldParameters {
 
 /// \brief Prescribed Performance path tracking of DESIGN §1.3 (paper eqs. 7–8).
 struct PpcParameters {
-  double k = 0.5;                     ///< k [1/s]: funnel gain (paper default 0.5).
-  double k_v = 0.5;                   ///< k_v [1/s]: velocity-error gain (paper default 0.5).
-  double rho_m = 0.0;                 ///< ρ [m] per component; 0 = choose from σ̃, σ̃_o (DESIGN §1.4).
-  double rho_safety_factor = 0.9;     ///< ρ = factor · largest ρ that DESIGN §1.4 allows, in (0, 1).
-  double path_speed_m_s = 0.5;        ///< peak speed of the rest-to-rest timing of escape segments.
-  double max_step_s = 0.05;           ///< integrator step cap during escapes (millimetre funnels; 0.5 s failed).
+  double k = 0.5;                  ///< k [1/s]: funnel gain (paper default 0.5).
+  double k_v = 0.5;                ///< k_v [1/s]: velocity-error gain (paper default 0.5).
+  double rho_m = 0.0;              ///< ρ [m] per component; 0 = choose from σ̃, σ̃_o (DESIGN §1.4).
+  double rho_safety_factor = 0.9;  ///< ρ = factor · largest ρ that DESIGN §1.4 allows, in (0, 1).
+  double path_speed_m_s = 0.5;     ///< peak speed of the rest-to-rest timing of escape segments.
+  double max_step_s = 0.05;        ///< integrator step cap during escapes (millimetre funnels; 0.5 s failed).
   /// STRESS, for testing the monitors and `certnav falsify` only: the law tracks in a funnel this many times
   /// wider than the certified ρ, while the certificate (τ = √2ρ), the funnel's root functions and the funnel
   /// monitor keep ρ — at > 1 a deliberately unsound controller that may leave the certified tube. Written to
@@ -51,11 +51,11 @@ struct DisturbanceHarmonic {
 
 /// \brief Disturbance f_i of paper eq. 1 (the simulator's truth; controllers never read it).
 struct DisturbanceParameters {
-  std::string model = "sinusoidal";   ///< "none", "sinusoidal": f = A‖v‖ sin(ωt+φ)[q, p]ᵀ, or "harmonic" (below).
-  double amplitude_max = 0.5;         ///< upper bound of A_i [1/s]; ‖f_i‖ ≤ A_i‖v_i‖ ≤ λ‖v_i‖.
-  double omega_min_rad_s = 0.5;       ///< ω_i drawn uniformly in [omega_min, omega_max].
+  std::string model = "sinusoidal";  ///< "none", "sinusoidal": f = A‖v‖ sin(ωt+φ)[q, p]ᵀ, or "harmonic" (below).
+  double amplitude_max = 0.5;        ///< upper bound of A_i [1/s]; ‖f_i‖ ≤ A_i‖v_i‖ ≤ λ‖v_i‖.
+  double omega_min_rad_s = 0.5;      ///< ω_i drawn uniformly in [omega_min, omega_max].
   double omega_max_rad_s = 2.0;
-  double lambda = 0.5;                ///< λ [1/s]: the assumed bound ‖f_i‖ ≤ λ‖v_i‖ the monitors check.
+  double lambda = 0.5;  ///< λ [1/s]: the assumed bound ‖f_i‖ ≤ λ‖v_i‖ the monitors check.
   /// "harmonic": robot i's terms (none past the list's end). f_i = ‖v_i‖ sat_A(Σ_k a_k cos ω_k t + b_k sin ω_k t)
   /// with sat_A(h) = h min(1, A/‖h‖) and A = amplitude_max: explicit coefficients instead of seeded draws
   /// (`certnav falsify` searches them), and ‖f_i‖ ≤ A‖v_i‖ by construction.
@@ -71,49 +71,52 @@ struct PlantParameters {
 
 /// \brief SUNDIALS CVODE settings (error control).
 struct IntegratorParameters {
-  std::string solver = "bdf-spgmr";   ///< "bdf-spgmr" (matrix-free, stiff-capable, scales to 100 robots), "bdf-dense" or "adams".
-  double rtol = 1e-8;                 ///< relative tolerance (1e-6 let ~1e-4 m of error per step on maps 100 m from
-                                      ///< their origin: Lyapunov violations near steep barriers; bench/simulate.sh uses 1e-6).
-  double atol = 1e-8;                 ///< absolute tolerance (10 nm, 10 nm/s): 1e-6 let V rise ~1e-4 near steep barriers.
-  double max_step_s = 0.5;            ///< largest internal step [s].
-  double max_steps = 5e6;             ///< more accepted steps than this ends the run as integrator_failure.
+  std::string solver =
+      "bdf-spgmr";          ///< "bdf-spgmr" (matrix-free, stiff-capable, scales to 100 robots), "bdf-dense" or "adams".
+  double rtol = 1e-8;       ///< relative tolerance (1e-6 let ~1e-4 m of error per step on maps 100 m from
+                            ///< their origin: Lyapunov violations near steep barriers; bench/simulate.sh uses 1e-6).
+  double atol = 1e-8;       ///< absolute tolerance (10 nm, 10 nm/s): 1e-6 let V rise ~1e-4 near steep barriers.
+  double max_step_s = 0.5;  ///< largest internal step [s].
+  double max_steps = 5e6;   ///< more accepted steps than this ends the run as integrator_failure.
 };
 
 /// \brief The hybrid executive of DESIGN §2 (paper Alg. 1–2).
 struct ExecutiveParameters {
-  double goal_tolerance_m = 0.05;     ///< arrival: ‖γ_i‖ ≤ tolerance.
-  double deadlock_speed_m_s = 0.01;   ///< δ: deadlock when every speed is below δ ...
-  double deadlock_dwell_s = 1.0;      ///< ... for this long (so the start at rest is not a deadlock).
-  double progress_window_s = 20.0;    ///< or: no unarrived robot got closer to its goal ...
-  double progress_min_m = 0.05;       ///< ... by this much within the window (robots creeping along walls).
-  double timeout_s = 3000.0;          ///< total simulated-time budget of a run (k_goal = 0.01 is a 100 s time constant).
-  double planner_initial_robots = 1;  ///< NRobMP at the first call (paper: 1).
+  double goal_tolerance_m = 0.05;    ///< arrival: ‖γ_i‖ ≤ tolerance.
+  double deadlock_speed_m_s = 0.01;  ///< δ: deadlock when every speed is below δ ...
+  double deadlock_dwell_s = 1.0;     ///< ... for this long (so the start at rest is not a deadlock).
+  double progress_window_s = 20.0;   ///< or: no unarrived robot got closer to its goal ...
+  double progress_min_m = 0.05;      ///< ... by this much within the window (robots creeping along walls).
+  double timeout_s = 3000.0;         ///< total simulated-time budget of a run (k_goal = 0.01 is a 100 s time constant).
+  double planner_initial_robots = 1;       ///< NRobMP at the first call (paper: 1).
   double planner_initial_timeout_s = 2.0;  ///< MPTimeout at the first call (paper: 2 s).
   double planning_budget_s = 120.0;   ///< wall-clock planning time a run may spend in all; then it ends as a timeout.
   double max_escapes = 50;            ///< escapes a run may execute; then it ends as a timeout (event escape_cap).
   double est_iterations_per_s = 1e5;  ///< EST's deterministic budget: MPTimeout × this many iterations (measured
                                       ///< 0.7–2e5 per second on 1–2-robot subsets here; 2e4 starved Willow's escapes).
-  double est_range_m = 3.0;           ///< EST range of the escapes [m]; 0 = OMPL's default (0.2 × space extent: 18 m
-                                      ///< on a 90 m floor).
+  double est_range_m = 3.0;  ///< EST range of the escapes [m]; 0 = OMPL's default (0.2 × space extent: 18 m
+                             ///< on a 90 m floor).
   double est_min_step_fraction = 1.0 / 12.0;  ///< escapes' near samples within a log-uniform radius in [this × range,
                                               ///< range]: 0.25–3 m, long detours and centimetre gaps alike.
-  double centralized_range_m = 3.0;   ///< EST / RRT-Connect range of the centralized baseline [m], tuned for it (DESIGN §2).
-  double route_cell_m = 0.1;          ///< cell of the grid on which the arrived robots in a stuck robot's way are found
-                                      ///< (planner/route_blockers.hpp); 0 = the Euclidean order only.
-  double concurrent_escapes = 32;     ///< at most this many escapes apart from each other run at once, joined in one
-                                      ///< certified path (the portfolio; planner/concurrent_escape.hpp); 1 = one at a time.
+  double centralized_range_m =
+      3.0;                    ///< EST / RRT-Connect range of the centralized baseline [m], tuned for it (DESIGN §2).
+  double route_cell_m = 0.1;  ///< cell of the grid on which the arrived robots in a stuck robot's way are found
+                              ///< (planner/route_blockers.hpp); 0 = the Euclidean order only.
+  double concurrent_escapes =
+      32;  ///< at most this many escapes apart from each other run at once, joined in one
+           ///< certified path (the portfolio; planner/concurrent_escape.hpp); 1 = one at a time.
 };
 
 /// \brief Certified disc approximation of the obstacles (DESIGN §1.5).
 struct ApproxParameters {
-  double epsilon_m = 0.05;            ///< target one-sided Hausdorff error ε of the disc cover.
-  double max_disc_depth_m = 1.0;      ///< deepest disc centre tried inside an obstacle [m] (caps r_k, keeps σ̃_o up).
+  double epsilon_m = 0.05;        ///< target one-sided Hausdorff error ε of the disc cover.
+  double max_disc_depth_m = 1.0;  ///< deepest disc centre tried inside an obstacle [m] (caps r_k, keeps σ̃_o up).
 };
 
 /// \brief The paper's separation assumptions on goals (§II): ‖g_i−g_j‖ > r_i+r_j+ν, dist(g_i,O) > r_i+ν_o.
 struct AssumptionParameters {
-  double nu_m = 0.1;                  ///< ν [m].
-  double nu_o_m = 0.1;                ///< ν_o [m].
+  double nu_m = 0.1;    ///< ν [m].
+  double nu_o_m = 0.1;  ///< ν_o [m].
 };
 
 /// \brief All parameters of a run.

@@ -21,9 +21,9 @@ struct PpcReference {
 
 struct PpcOutput {
   Vec2 u{0.0, 0.0};
-  Vec2 error{0.0, 0.0};       ///< e = x − x_d
-  double funnel_margin_m = 0; ///< ρ − max_ℓ |e_ℓ|: > 0 inside the funnel
-  double lyapunov = 0.0;      ///< V_ppc = ½‖ε‖² + ½‖e_v‖² (+inf outside the funnel)
+  Vec2 error{0.0, 0.0};        ///< e = x − x_d
+  double funnel_margin_m = 0;  ///< ρ − max_ℓ |e_ℓ|: > 0 inside the funnel
+  double lyapunov = 0.0;       ///< V_ppc = ½‖ε‖² + ½‖e_v‖² (+inf outside the funnel)
 };
 
 /// \brief The PPC input for a robot at (x, ẋ) tracking `reference` in a funnel of half-width ρ.

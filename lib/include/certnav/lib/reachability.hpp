@@ -88,8 +88,8 @@ struct NarrowestPassage {
 
 /// \brief The bottleneck search of the witness on a grid of cells of at least `cell_m` (coarsened to at
 /// most 2·10⁶ cells over the workspace). A heuristic for the message; the refusal is the grid's proof.
-NarrowestPassage narrowest_passage(const ObstacleGeometry& geometry, const Box& workspace, const Vec2& a,
-                                   const Vec2& b, double cell_m);
+NarrowestPassage narrowest_passage(const ObstacleGeometry& geometry, const Box& workspace, const Vec2& a, const Vec2& b,
+                                   double cell_m);
 
 /// \brief InputError on `robots[i].goal` for the first robot whose goal is proven unreachable by its
 /// disc from its start (one grid per distinct radius), naming the robot, its radius and the narrowest

@@ -12,11 +12,11 @@
 namespace certnav {
 
 struct SampleOptions {
-  std::size_t robots = 15;        ///< total robot count wanted (the scene's own robots are kept first)
+  std::size_t robots = 15;  ///< total robot count wanted (the scene's own robots are kept first)
   std::uint64_t seed = 1;
   double radius_m = 0.2;
-  double wall_margin_m = 0.25;    ///< start/goal clearance to the exact obstacles > radius + margin
-  double min_travel_m = 5.0;      ///< ‖goal − start‖ at least this
+  double wall_margin_m = 0.25;  ///< start/goal clearance to the exact obstacles > radius + margin
+  double min_travel_m = 5.0;    ///< ‖goal − start‖ at least this
   long max_attempts = 2'000'000;
 };
 

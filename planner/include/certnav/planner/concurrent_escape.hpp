@@ -27,7 +27,8 @@ struct EscapePart {
 /// it, which its quintic then takes f of the segment's time: the part reaches its own waypoints when it
 /// would alone, coming to rest at the split points too), a part that has ended holding its last
 /// waypoint. The joint path lasts as long as the longest part, and every robot sweeps its part's straight
-/// segments (split points interpolated in floating point: the joint certificate is of the joint path). \pre the parts' robots are distinct and every path is non-empty.
+/// segments (split points interpolated in floating point: the joint certificate is of the joint path). \pre the parts'
+/// robots are distinct and every path is non-empty.
 EscapePart join(const std::vector<EscapePart>& parts);
 
 /// \brief Whether on `joint`, the joint path of `parts` (join), every robot of one part keeps its radius, the
@@ -35,8 +36,8 @@ EscapePart join(const std::vector<EscapePart>& parts);
 /// timing (per joint segment, the closed-form minimum of tube_certificate.hpp). Floating point, with the
 /// slack to spare: the certificate of the joint path decides exactly. The pairs within a part are its
 /// own plan's.
-bool parts_keep_apart(const std::vector<EscapePart>& parts, const EscapePart& joint, const std::vector<double>& radii, double tau_m,
-                      double slack_m);
+bool parts_keep_apart(const std::vector<EscapePart>& parts, const EscapePart& joint, const std::vector<double>& radii,
+                      double tau_m, double slack_m);
 
 /// \brief Whether the joint path's end is one the field can take over from, as every route plan's end must
 /// be (progress, and clear of every barrier) — with the other parts' robots where they end, not where they

@@ -31,6 +31,7 @@ struct ClusterQuery {
 
 /// \brief Disjoint clusters of at least two robots with an unarrived robot each (robot indices,
 /// ascending), in the order of their seeds; at most `max_clusters` of at most `max_size` robots.
-std::vector<std::vector<int>> deadlock_clusters(const ClusterQuery& query, std::size_t max_size, std::size_t max_clusters);
+std::vector<std::vector<int>> deadlock_clusters(const ClusterQuery& query, std::size_t max_size,
+                                                std::size_t max_clusters);
 
 }  // namespace certnav

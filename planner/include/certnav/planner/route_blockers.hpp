@@ -87,8 +87,8 @@ class RouteGrid {
   /// \brief The free cell nearest `from` along a route passing none of `others` whose centre keeps
   /// `clearance` from every point of `way` (a place to step aside to, off another robot's route), within
   /// `max_route_m` of route; none when there is no such cell.
-  std::optional<Vec2> aside(const Vec2& from, const std::vector<Vec2>& way, double clearance, const RouteObstacles& others,
-                            double max_route_m) const;
+  std::optional<Vec2> aside(const Vec2& from, const std::vector<Vec2>& way, double clearance,
+                            const RouteObstacles& others, double max_route_m) const;
   /// \brief The cost of the cheapest route from every cell to `goal`: its length plus the toll of
   /// every cell it passes inside one of `others` (larger than any toll-free route, so that a route that
   /// must pass one robot is farther than any that need not).
@@ -115,7 +115,8 @@ class RouteGrid {
   /// Dijkstra (A* towards `target` with RouteSearch::kAStar) from `source` over the free cells (and
   /// `source`, `target` themselves), stopping when `target` (−1: none) is settled, or the first settled
   /// cell `stop` accepts (when given).
-  Search search(int source, int target, const std::vector<std::uint8_t>& toll, const std::function<bool(int)>& stop = {}) const;
+  Search search(int source, int target, const std::vector<std::uint8_t>& toll,
+                const std::function<bool(int)>& stop = {}) const;
 
   const ObstacleGeometry* geometry_;
   Box workspace_;

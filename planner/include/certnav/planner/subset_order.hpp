@@ -34,13 +34,15 @@ class SubsetOrder {
   struct Node {
     double score;
     std::vector<int> ranks;  // ascending positions in ranked_
-    bool operator<(const Node& other) const { return score > other.score || (score == other.score && ranks > other.ranks); }
+    bool operator<(const Node& other) const {
+      return score > other.score || (score == other.score && ranks > other.ranks);
+    }
   };
   double score(const std::vector<int>& ranks) const;
 
-  std::vector<int> ranked_;      // robot indices, best first
-  std::vector<double> scores_;   // their scores
-  int unarrived_ = 0;            // the unarrived robots are ranked_[0, unarrived_)
+  std::vector<int> ranked_;     // robot indices, best first
+  std::vector<double> scores_;  // their scores
+  int unarrived_ = 0;           // the unarrived robots are ranked_[0, unarrived_)
   std::priority_queue<Node> queue_;
   std::set<std::vector<int>> seen_;
 };
@@ -59,8 +61,9 @@ class EscapeSchedule {
     std::vector<int> robots;
     double time_limit_s;
   };
-  EscapeSchedule(std::vector<Vec2> positions, std::vector<Vec2> goals, std::vector<bool> arrived, std::size_t initial_robots,
-                 double initial_timeout_s, std::size_t per_level, std::function<std::vector<int>()> blockers = {});
+  EscapeSchedule(std::vector<Vec2> positions, std::vector<Vec2> goals, std::vector<bool> arrived,
+                 std::size_t initial_robots, double initial_timeout_s, std::size_t per_level,
+                 std::function<std::vector<int>()> blockers = {});
 
   std::optional<Attempt> next();
 

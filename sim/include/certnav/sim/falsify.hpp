@@ -17,12 +17,12 @@
 //
 // The search (falsify_search): Latin-hypercube exploration of [−1, 1]^P (every other point with each robot's
 // coefficients scaled to saturation, FalsifySearchOptions::blocks), then local refinement from the
-// best points with Ceres' line-search solver (steepest descent, Armijo: one run per trial step) on the margin with forward-difference
-// gradients (each a batch of P runs, so a pool evaluates them in parallel); the margin is a min over time
-// and not smooth, which the line search tolerates and a restart from the next-best point covers. Every
-// simulation counts against the budget, those of the differences included; the search stops after the
-// batch in which a violation appears. Deterministic in the seed: batches are fixed by the budget and the
-// dimension, never by the number of workers. Ceres stays inside src/falsify_search.cpp.
+// best points with Ceres' line-search solver (steepest descent, Armijo: one run per trial step) on the margin with
+// forward-difference gradients (each a batch of P runs, so a pool evaluates them in parallel); the margin is a min over
+// time and not smooth, which the line search tolerates and a restart from the next-best point covers. Every simulation
+// counts against the budget, those of the differences included; the search stops after the batch in which a violation
+// appears. Deterministic in the seed: batches are fixed by the budget and the dimension, never by the number of
+// workers. Ceres stays inside src/falsify_search.cpp.
 
 #include "certnav/analysis/run_summary.hpp"
 #include "certnav/lib/parameters.hpp"
@@ -50,10 +50,10 @@ enum class FalsifyObjective { kClearance, kFunnel, kLyapunov };
 
 /// \brief One run's result as the search sees it.
 struct MarginReading {
-  double margin = 0.0;       ///< the objective's margin (+inf when nothing was monitored, e.g. no escape row)
-  bool violation = false;    ///< the monitors flagged the objective's kind (margin < 0 or a counted event)
-  bool admissible = true;    ///< no disturbance_bound event: the input kept ‖f_i‖ ≤ λ‖v_i‖
-  std::string status;        ///< summary.json's status
+  double margin = 0.0;     ///< the objective's margin (+inf when nothing was monitored, e.g. no escape row)
+  bool violation = false;  ///< the monitors flagged the objective's kind (margin < 0 or a counted event)
+  bool admissible = true;  ///< no disturbance_bound event: the input kept ‖f_i‖ ≤ λ‖v_i‖
+  std::string status;      ///< summary.json's status
   /// clearance objective only: the safety monitor's smallest lower bound between steps (+inf when none was
   /// proven or monitored); reported beside the margin, not minimised
   double between_steps_bound = std::numeric_limits<double>::infinity();
@@ -88,11 +88,11 @@ struct CoordinateBlock {
 /// Layout: the N disturbance blocks of 2 + 4H coordinates, then 2N start offsets, then N gains.
 struct FalsifySpace {
   std::size_t robots = 1;
-  std::size_t harmonics = 1;        ///< H: harmonics above the constant term
-  double omega_rad_s = 1.0;         ///< ω: the fundamental frequency
-  double amplitude = 0.5;           ///< A: the saturation, = λ unless stress
-  double start_radius_m = 0.0;      ///< R: how far a start may move (0: the scene's starts)
-  double gain_mismatch = 0.0;       ///< γ in [0, 1): the plant's input gain within 1 ± γ (0: the model's plant)
+  std::size_t harmonics = 1;    ///< H: harmonics above the constant term
+  double omega_rad_s = 1.0;     ///< ω: the fundamental frequency
+  double amplitude = 0.5;       ///< A: the saturation, = λ unless stress
+  double start_radius_m = 0.0;  ///< R: how far a start may move (0: the scene's starts)
+  double gain_mismatch = 0.0;   ///< γ in [0, 1): the plant's input gain within 1 ± γ (0: the model's plant)
 
   [[nodiscard]] std::size_t disturbance_block() const { return 2 + 4 * harmonics; }
   [[nodiscard]] std::size_t dimension() const;
@@ -117,10 +117,10 @@ enum class SearchPhase { kExplore, kRefine, kGradient, kLocal };
 [[nodiscard]] const char* phase_name(SearchPhase phase);
 
 struct FalsifySearchOptions {
-  std::size_t budget = 30;             ///< simulations in all
+  std::size_t budget = 30;  ///< simulations in all
   std::uint64_t seed = 1;
-  bool random_only = false;            ///< uniform random search over [−1, 1]^P (the baseline)
-  double exploration_fraction = 0.4;   ///< of the budget spent on the Latin hypercube (at least one run)
+  bool random_only = false;           ///< uniform random search over [−1, 1]^P (the baseline)
+  double exploration_fraction = 0.4;  ///< of the budget spent on the Latin hypercube (at least one run)
   /// The partition of z into blocks (FalsifySpace::blocks), empty for one block of all with reach 1. Every
   /// other explored point has each block scaled onto the surface of the box: for H = 0 a robot's push then
   /// saturates, ‖f_i‖ = A‖v_i‖, the strongest admissible input in its direction, where a bounded input's
@@ -128,9 +128,9 @@ struct FalsifySearchOptions {
   /// the interior (weak or cancelling inputs) in view.
   std::vector<CoordinateBlock> blocks;
   bool extremal_exploration = true;
-  std::size_t batch = 4;               ///< exploration batch: the granularity of stopping at a violation
-  double difference_step = 0.05;       ///< forward-difference step in z
-  double first_step = 0.5;             ///< length in z of the first refinement step (sets the cost's scale)
+  std::size_t batch = 4;          ///< exploration batch: the granularity of stopping at a violation
+  double difference_step = 0.05;  ///< forward-difference step in z
+  double first_step = 0.5;        ///< length in z of the first refinement step (sets the cost's scale)
 };
 
 /// \brief One simulation of the search.
@@ -147,8 +147,8 @@ using BatchEvaluator = std::function<std::vector<MarginReading>(const std::vecto
 using BatchListener = std::function<void(const std::vector<SearchPoint>& history, std::size_t first_new)>;
 
 struct FalsifySearchResult {
-  std::vector<SearchPoint> history;    ///< every simulation, in the order the search asked for them
-  std::size_t worst = 0;               ///< index of the worst reading (`worse`; the first such)
+  std::vector<SearchPoint> history;  ///< every simulation, in the order the search asked for them
+  std::size_t worst = 0;             ///< index of the worst reading (`worse`; the first such)
   std::optional<std::size_t> first_violation;
 };
 

@@ -44,7 +44,7 @@ struct RunDescription {
 /// identical runs: summary_keys()). "warnings" (the world's: what the map import did not apply) is written
 /// only when there are any.
 RunSummary run_summary(const Scene& scene, const World& world, const SimulationResult& result,
-                           const RunDescription& run);
+                       const RunDescription& run);
 
 /// \brief manifest.json: what the run was made of and what it wrote — the SHA-256 of every input byte
 /// (scene file, map YAML, map image) and of every output file, the invocation (method, law, planner,

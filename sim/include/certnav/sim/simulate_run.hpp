@@ -17,9 +17,9 @@ namespace certnav {
 
 /// \brief What a run is asked, as the manifest's invocation records it.
 struct RunRequest {
-  std::string scene;             ///< the scene file
+  std::string scene;  ///< the scene file
   Method method = Method::kField;
-  std::size_t robots = 0;        ///< 0: all of the scene's robots
+  std::size_t robots = 0;  ///< 0: all of the scene's robots
   std::uint64_t seed = 1;
   std::optional<double> timeout_s;          ///< replaces executive.timeout_s
   std::optional<double> planning_budget_s;  ///< replaces executive.planning_budget_s
@@ -28,7 +28,7 @@ struct RunRequest {
   /// None: the method's default (default_planner: the hybrid's portfolio, the centralized baseline's EST).
   /// The hybrid with EST is the paper's Alg. 2; the portfolio is the hybrid's only.
   std::optional<PlannerChoice> planner;
-  bool plain_trace = false;                 ///< trace.csv instead of trace.csv.gz
+  bool plain_trace = false;  ///< trace.csv instead of trace.csv.gz
   /// Versions of libraries the caller links and sim does not (the command line's TBB), for summary.json.
   nlohmann::json caller_versions = nlohmann::json::object();
 };

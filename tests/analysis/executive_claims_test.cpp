@@ -1,0 +1,73 @@
+// The executive's rules re-derived from the rows: a run that goes past its timeout, one that goes on past a
+// field row where every robot is within its goal tolerance (where the run ends as a success), and a planner
+// call that answers no declared deadlock each fail; the run that keeps them passes.
+#include "executive_claims.hpp"
+#include "test_utilities/genuine_runs.hpp"
+
+#include <gtest/gtest.h>
+
+namespace certnav {
+namespace {
+
+PlannerCallRecord call_at(double t) {
+  PlannerCallRecord call;
+  call.t = t;
+  call.robots = {0};
+  return call;
+}
+
+// One robot from (0, 0) to (1, 0): rows at t = 0, 1, 2 and 3, at the goal at the last.
+struct OneRobot {
+  Scene scene;
+  RunTrace trace;
+  RunSummary summary;
+  std::vector<MonitorEvent> events;
+  OneRobot() {
+    scene.robots.push_back({0.3, Vec2(0, 0), Vec2(1, 0), ""});
+    scene.parameters.executive.timeout_s = 10.0;
+    for (double t : {0.0, 1.0, 2.0, 3.0}) {
+      trace.t.push_back(t);
+      trace.phase.emplace_back(trace_columns::kField);
+      trace.x.push_back({Vec2(t / 3.0, 0)});
+      trace.v.push_back({Vec2(1.0 / 3.0, 0)});
+    }
+    summary.method = Method::kHybrid;
+    summary.planner_calls.emplace();
+  }
+  [[nodiscard]] std::vector<ClaimVerdict> verdicts() const { return check_executive(scene, summary, trace, events); }
+};
+
+TEST(ExecutiveClaims, ARunThatKeepsTheRulesPasses) {
+  OneRobot run;
+  run.summary.planner_calls->push_back(call_at(1.0));
+  run.events.push_back({1.0, EventType::kDeadlock, {0}, 0.0, ""});
+  for (const ClaimVerdict& v : run.verdicts()) EXPECT_TRUE(v.holds) << v.claim << ": " << v.detail;
+  EXPECT_EQ(run.verdicts().size(), 3U);
+}
+
+TEST(ExecutiveClaims, ARunPastItsTimeoutFails) {
+  OneRobot run;
+  run.scene.parameters.executive.timeout_s = 2.5;
+  EXPECT_TRUE(test::fails(run.verdicts(), "executive.timeout"));
+}
+
+TEST(ExecutiveClaims, ARunThatGoesOnPastItsSuccessFails) {
+  OneRobot run;
+  run.trace.x[2][0] = Vec2(1.0, 0.01);  // within 0.05 m of the goal at a field row before the last
+  EXPECT_TRUE(test::fails(run.verdicts(), "executive.success"));
+  run.trace.phase[2] = trace_columns::kEscape;  // (an escape row is not where the executive looks)
+  EXPECT_FALSE(test::fails(run.verdicts(), "executive.success"));
+}
+
+TEST(ExecutiveClaims, APlannerCallThatAnswersNoDeadlockFails) {
+  OneRobot run;
+  run.summary.planner_calls->push_back(call_at(2.0));
+  run.events.push_back({1.0, EventType::kDeadlock, {0}, 0.0, ""});  // declared at another time
+  EXPECT_TRUE(test::fails(run.verdicts(), "executive.planner_calls"));
+  run.summary.method = Method::kCentralized;  // the centralized plan answers the start
+  run.summary.planner_calls->front().t = 0.0;
+  EXPECT_FALSE(test::fails(run.verdicts(), "executive.planner_calls"));
+}
+
+}  // namespace
+}  // namespace certnav
