@@ -80,27 +80,31 @@ double ClosedLoop::quadrature(double /*t*/, const double* y) {
   return policy_.lyapunov_rate_bound(v_, control_.v_ref, lambda_);
 }
 
-int ClosedLoop::root_count() const { return static_cast<int>(escape_ ? 2 * goals_.size() : 2 * goals_.size() + 1); }
+int ClosedLoop::root_count() const {
+  return static_cast<int>(escape_ ? EscapeRootLayout{goals_.size()}.count() : FieldRootLayout{goals_.size()}.count());
+}
 
 void ClosedLoop::roots(double t, const double* y, double* g) {
   unpack(y);
   const std::size_t n = x_.size();
   if (escape_) {
+    const EscapeRootLayout root{n};
     for (std::size_t i = 0; i < n; ++i) {
       const Vec2 e = x_[i] - reference(i, t).position;
-      g[2 * i] = rho_m_ - std::fabs(e.x());
-      g[2 * i + 1] = rho_m_ - std::fabs(e.y());
+      g[root.funnel_x(i)] = rho_m_ - std::fabs(e.x());
+      g[root.funnel_y(i)] = rho_m_ - std::fabs(e.y());
     }
     return;
   }
+  const FieldRootLayout root{n};
   double speed2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    g[i] = (x_[i] - goals_[i]).squaredNorm() - goal_tolerance_m_ * goal_tolerance_m_;
+    g[root.arrival(i)] = (x_[i] - goals_[i]).squaredNorm() - goal_tolerance_m_ * goal_tolerance_m_;
     speed2 = std::max(speed2, v_[i].squaredNorm());
   }
-  g[n] = speed2 - deadlock_speed_m_s_ * deadlock_speed_m_s_;
+  g[root.low_speed()] = speed2 - deadlock_speed_m_s_ * deadlock_speed_m_s_;
   policy_.min_margins(x_, margins_);
-  for (std::size_t i = 0; i < n; ++i) g[n + 1 + i] = margins_[i];
+  for (std::size_t i = 0; i < n; ++i) g[root.barrier(i)] = margins_[i];
 }
 
 }  // namespace certnav

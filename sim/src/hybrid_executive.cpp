@@ -231,15 +231,16 @@ bool HybridExecutive::escape_step() {
 bool HybridExecutive::field_step(const StepOutcome& step) {
   if (step.root) {
     const std::vector<int>& found = stepper_.roots_found();
+    const FieldRootLayout root{n_};
     for (std::size_t i = 0; i < n_; ++i) {
-      if (found[i] != 0 && !result_.arrived[i]) {
+      if (found[root.arrival(i)] != 0 && !result_.arrived[i]) {
         result_.arrived[i] = true;
         note({t_, EventType::kArrival, {static_cast<int>(i)}, 0.0, ""});
       }
       // (here, not in the step's sample: each robot's margin event follows its arrival, as events.jsonl has them)
-      if (found[n_ + 1 + i] != 0) monitors_.safety.margin_reached_zero(t_, static_cast<int>(i), result_.events);
+      if (found[root.barrier(i)] != 0) monitors_.safety.margin_reached_zero(t_, static_cast<int>(i), result_.events);
     }
-    if (found[n_] != 0) deadlock_.speeds_fell_below_threshold(t_);
+    if (found[root.low_speed()] != 0) deadlock_.speeds_fell_below_threshold(t_);
   }
   if (monitors_.unsafe()) {
     result_.status = RunStatus::kUnsafe;

@@ -15,6 +15,7 @@
 #include "certnav/lib/disturbance.hpp"
 #include "certnav/lib/ode_system.hpp"
 
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -36,6 +37,29 @@ struct EscapeMotion {
 EscapeMotion escape_motion(std::vector<std::vector<Vec2>> path, std::vector<int> moving, std::vector<Vec2> positions, double t,
                            double path_speed_m_s);
 
+/// \brief Which root function of a field phase is which, for n robots: the arrivals first (one per robot),
+/// then the low-speed root, then the barrier margins (one per robot). ClosedLoop::roots lays them out so
+/// and the executive reads CVODE's found roots so, both through this.
+struct FieldRootLayout {
+  std::size_t robots = 0;
+  /// \brief ‖γ_i‖² − tol²: robot i reached its goal.
+  [[nodiscard]] constexpr std::size_t arrival(std::size_t i) const { return i; }
+  /// \brief max‖v_i‖² − δ²: every robot slower than the deadlock speed.
+  [[nodiscard]] constexpr std::size_t low_speed() const { return robots; }
+  /// \brief min d of robot i: one of its barrier margins reached zero.
+  [[nodiscard]] constexpr std::size_t barrier(std::size_t i) const { return robots + 1 + i; }
+  [[nodiscard]] constexpr std::size_t count() const { return 2 * robots + 1; }
+};
+
+/// \brief Which root function of an escape is which, for n robots: robot i's funnel boundary ρ − |e_ℓ|
+/// for its x and then its y component (every root of an escape is a funnel boundary).
+struct EscapeRootLayout {
+  std::size_t robots = 0;
+  [[nodiscard]] constexpr std::size_t funnel_x(std::size_t i) const { return 2 * i; }
+  [[nodiscard]] constexpr std::size_t funnel_y(std::size_t i) const { return 2 * i + 1; }
+  [[nodiscard]] constexpr std::size_t count() const { return 2 * robots; }
+};
+
 class ClosedLoop final : public OdeSystem {
  public:
   ClosedLoop(const FieldPolicy& policy, const Disturbance& disturbance, ControlLaw law, const Parameters& parameters,
@@ -45,8 +69,8 @@ class ClosedLoop final : public OdeSystem {
   /// \brief B of DESIGN §1.2 (field phases; 0 in escapes, whose monitor is the funnel).
   double quadrature(double t, const double* y) override;
   [[nodiscard]] int root_count() const override;
-  /// \brief Field: [0, n) arrival ‖γ_i‖² − tol²; n low speed max‖v_i‖² − δ²; [n+1, 2n+1) the margins
-  /// min d. Escape: ρ − |e_ℓ| for every robot and component.
+  /// \brief Field: the roots of FieldRootLayout (arrivals, low speed, barrier margins). Escape: those of
+  /// EscapeRootLayout (ρ − |e_ℓ| for every robot and component).
   void roots(double t, const double* y, double* g) override;
 
   void begin_escape(EscapeMotion motion);
