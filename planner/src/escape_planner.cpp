@@ -205,14 +205,19 @@ ob::SpaceInformationPtr space_information(const ob::StateSpacePtr& space, const 
 ob::PlannerPtr make_planner(const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
                             const EscapePlannerOptions& options) {
   ob::PlannerPtr planner;
-  if (options.algorithm == PlannerAlgorithm::kEst) {
-    auto est = std::make_shared<og::EST>(si);
-    if (options.range_m > 0.0) est->setRange(options.range_m);
-    planner = est;
-  } else {
-    auto rrt = std::make_shared<og::RRTConnect>(si);
-    if (options.range_m > 0.0) rrt->setRange(options.range_m);
-    planner = rrt;
+  switch (options.algorithm) {  // (no default: -Wswitch names a new PlannerAlgorithm left without its OMPL planner)
+    case PlannerAlgorithm::kEst: {
+      auto est = std::make_shared<og::EST>(si);
+      if (options.range_m > 0.0) est->setRange(options.range_m);
+      planner = est;
+      break;
+    }
+    case PlannerAlgorithm::kRrtConnect: {
+      auto rrt = std::make_shared<og::RRTConnect>(si);
+      if (options.range_m > 0.0) rrt->setRange(options.range_m);
+      planner = rrt;
+      break;
+    }
   }
   planner->setProblemDefinition(pdef);
   planner->setup();
@@ -310,7 +315,19 @@ bool escape_motion_valid(const EscapeProblem& p, const std::vector<Vec2>& a, con
   return true;
 }
 
-const char* planner_name(PlannerAlgorithm algorithm) { return algorithm == PlannerAlgorithm::kEst ? "est" : "rrt-connect"; }
+namespace {
+constexpr Named<PlannerAlgorithm> kPlannerNames[] = {
+    {PlannerAlgorithm::kEst, "est"},
+    {PlannerAlgorithm::kRrtConnect, "rrt-connect"},
+};
+}  // namespace
+
+std::span<const Named<PlannerAlgorithm>> planner_names() { return kPlannerNames; }
+
+// (every name in the table is a literal, so its view is null-terminated; name_in's "?" too)
+const char* planner_name(PlannerAlgorithm algorithm) { return name_in(planner_names(), algorithm).data(); }
+
+std::optional<PlannerAlgorithm> planner_from_name(std::string_view name) { return value_in(planner_names(), name); }
 
 std::string ompl_version() {
   return std::to_string(OMPL_MAJOR_VERSION) + "." + std::to_string(OMPL_MINOR_VERSION) + "." + std::to_string(OMPL_PATCH_VERSION);

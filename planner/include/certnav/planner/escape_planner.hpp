@@ -13,13 +13,17 @@
 // limit (`iterations_per_second`), so the same seed gives the same plan on any machine; the wall
 // clock is only a safety cap, far above the budget.
 
+#include "certnav/lib/name_table.hpp"
 #include "certnav/lib/obstacle_geometry.hpp"
 #include "certnav/lib/parameters.hpp"
 #include "certnav/lib/types.hpp"
 
 #include <cstdint>
 #include <functional>
+#include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace certnav {
@@ -44,8 +48,16 @@ struct EscapeProblem {
 /// \brief The sampling-based planner: EST (the paper's) or RRT-Connect (a second centralized baseline).
 enum class PlannerAlgorithm { kEst, kRrtConnect };
 
-/// \brief "est" or "rrt-connect" (the names of the command line and of summary.json).
+/// \brief The planner registry by name, like OMPL's: every PlannerAlgorithm with the name the command line
+/// and summary.json give it ("est", "rrt-connect"), in one table. (Which OMPL planner each constructs is
+/// make_planner's switch in src/escape_planner.cpp, which the compiler keeps complete.)
+std::span<const Named<PlannerAlgorithm>> planner_names();
+
+/// \brief The planner's name in planner_names().
 const char* planner_name(PlannerAlgorithm algorithm);
+
+/// \brief The planner named `name` in planner_names(), if any.
+std::optional<PlannerAlgorithm> planner_from_name(std::string_view name);
 
 struct EscapePlannerOptions {
   PlannerAlgorithm algorithm = PlannerAlgorithm::kEst;
