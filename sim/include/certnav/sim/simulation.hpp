@@ -57,17 +57,19 @@ struct IntegratorStats {
   std::string failure;              ///< CVODE's message on integrator_failure
 };
 
-/// \brief One call of the escape planner (Alg. 2 line 8) and what became of its path.
+/// \brief One call of the escape planner (Alg. 2 line 8) and what became of its path. Every member has a
+/// default, so a call is built by field name with what its maker knows (`PlannerCall{.t = t, .robots = s}`),
+/// never by position.
 struct PlannerCall {
   double t = 0.0;
-  std::vector<int> robots;
+  std::vector<int> robots = {};
   double time_limit_s = 0.0;
   double planning_time_s = 0.0;
-  std::string status;
+  std::string status = {};
   int certificate = -1;  ///< index into ExecutiveRecord::certificates, when a path was certified or rejected
   bool executed = false;
   /// The call's planner, where a run mixes them (the portfolio); empty where the run's planner made every call.
-  std::string planner;
+  std::string planner = {};
 };
 
 /// \brief What the executive planned, certified and ran (empty for Method::kField).
