@@ -5,8 +5,12 @@ find_package(Threads REQUIRED)  # (the trace written while the run goes: src/tra
 add_library(certnav_sim SHARED
   src/cvode_stepper.cpp
   src/deadlock_detector.cpp
-  src/escape_search.cpp
+  src/escape_context.cpp
+  src/escape_make_way_attempts.cpp
   src/escape_portfolio.cpp
+  src/escape_route_attempts.cpp
+  src/escape_sampling_attempts.cpp
+  src/escape_search.cpp
   src/falsify_search.cpp
   src/falsify_space.cpp
   src/hybrid_executive.cpp
