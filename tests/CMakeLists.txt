@@ -37,6 +37,7 @@ add_executable(certnav_tests
   certificates/tube_certificate_test.cpp
   sim/cvode_stepper_test.cpp
   sim/deadlock_detector_test.cpp
+  sim/escape_attempts_test.cpp
   sim/escape_search_test.cpp
   sim/falsify_test.cpp
   sim/falsify_space_test.cpp
