@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Writes a fixed sample of run directories (every method, Scene 1 and every floor plan, the printed law;
-# the hybrid as the paper's Alg. 2 with EST, whose committed records must stay reproducible)
+# the hybrid as the paper's Alg. 2 with EST, whose committed records must stay reproducible, and with its
+# default planner, the portfolio, on Scene 1, two floor plans and five tight scenes)
 # with the certnav binary BIN into OUT; `compare` then diffs two such sets file by file, wall-clock
 # fields aside. A restructured program must reproduce a previous build's set exactly:
 #   bash bench/reference-runs.sh write OLD_BIN old/ && bash bench/reference-runs.sh write NEW_BIN new/
@@ -21,6 +22,15 @@ runs=(
   "stata-5-hybrid|scenes/mit-stata-basement.json --robots 5 --method hybrid --planner est --seed 4"
   "gdc-10-hybrid|scenes/ut-gdc-3ne.json --robots 10 --method hybrid --planner est"
   "gdc-5-field|scenes/ut-gdc-3ne.json --robots 5 --method field"
+  # the default planner, the portfolio: routes, make-way, side-steps, concurrent escapes, the clusters
+  "scene1-8-portfolio|scenes/scene1.json --robots 8 --method hybrid --seed 3"
+  "willow-15-portfolio|scenes/willow-garage.json --robots 15 --method hybrid --seed 2"
+  "building31-10-portfolio|scenes/mit-building31.json --robots 10 --method hybrid"
+  "corridor-4-portfolio|scenes/tight/corridor-4.json --method hybrid"
+  "zigzag-6-portfolio|scenes/tight/zigzag-6.json --method hybrid"
+  "zigzag-4-portfolio|scenes/tight/zigzag-4.json --method hybrid"
+  "aisles-6-portfolio|scenes/tight/aisles-6.json --method hybrid"
+  "junction-4-portfolio|scenes/tight/junction-4.json --method hybrid"
 )
 
 # The fields that measure the machine or the solver's work, not the run.

@@ -78,7 +78,8 @@ std::optional<std::filesystem::path> locate_input(const RunManifest::Input& reco
   // A file at the recorded path with other bytes is the input changed, not moved: looking elsewhere for
   // the recorded bytes would let a doctored copy stand beside a file that happens to match.
   std::error_code error;
-  if (!options.inputs_root || std::filesystem::exists(std::filesystem::symlink_status(recorded.path, error))) return std::nullopt;
+  if (!options.inputs_root || std::filesystem::exists(std::filesystem::symlink_status(recorded.path, error)))
+    return std::nullopt;
   const std::filesystem::path path(recorded.path);
   const std::vector<std::filesystem::path> parts(path.begin(), path.end());
   for (std::size_t first = 1; first < parts.size(); ++first) {  // (parts[0] is the root)
@@ -166,8 +167,9 @@ InputClaims check_inputs(const std::filesystem::path& dir, const CheckOptions& o
     const bool same = pinned && out.scene_sha256 && *pinned == *out.scene_sha256;
     add("inputs.pinned_scene", same,
         same ? fmt::format("the run read {}'s bytes", options.pinned_scene->string())
-             : fmt::format("the run's scene input is not {}'s bytes ({} there, {} recorded)", options.pinned_scene->string(),
-                           pinned ? pinned->substr(0, 12) : "nothing readable", out.scene_sha256 ? out.scene_sha256->substr(0, 12) : "none"));
+             : fmt::format("the run's scene input is not {}'s bytes ({} there, {} recorded)",
+                           options.pinned_scene->string(), pinned ? pinned->substr(0, 12) : "nothing readable",
+                           out.scene_sha256 ? out.scene_sha256->substr(0, 12) : "none"));
   }
   return out;
 }
@@ -186,10 +188,12 @@ ClaimVerdict check_resolved_scene(const InputClaims& inputs, const Scene& resolv
 namespace {
 
 // "a.b = v" for every leaf of `value` that differs from `defaults` (parameters_to_json's groups).
-void differences(const nlohmann::json& value, const nlohmann::json& defaults, const std::string& prefix, std::vector<std::string>& out) {
+void differences(const nlohmann::json& value, const nlohmann::json& defaults, const std::string& prefix,
+                 std::vector<std::string>& out) {
   if (value.is_object() && defaults.is_object()) {
     for (const auto& [key, v] : value.items()) {
-      differences(v, defaults.contains(key) ? defaults[key] : nlohmann::json(), prefix.empty() ? key : prefix + "." + key, out);
+      differences(v, defaults.contains(key) ? defaults[key] : nlohmann::json(),
+                  prefix.empty() ? key : prefix + "." + key, out);
     }
   } else if (value != defaults) {
     out.push_back(prefix + " = " + value.dump());

@@ -52,7 +52,8 @@ std::vector<int> robot_indices(JsonObjectReader& r, const std::string& key) {
 // A certificate's name: a file of the run's certificates/ folder, never a path that leaves the directory.
 std::string certificate_name(JsonObjectReader& r, const std::string& key) {
   const std::string name = r.string(key);
-  if (!run_files::is_certificate(name)) throw InputError(r.file(), r.field(key), "a certificate of the run, certificates/escape-NNN.json", name);
+  if (!run_files::is_certificate(name))
+    throw InputError(r.file(), r.field(key), "a certificate of the run, certificates/escape-NNN.json", name);
   return name;
 }
 
@@ -270,7 +271,8 @@ RunSummary run_summary_from_json(const nlohmann::json& document, const std::stri
   r.certificates = strings(s, f::kCertificates);
   for (std::size_t k = 0; k < r.certificates.size(); ++k) {
     if (!run_files::is_certificate(r.certificates[k])) {
-      throw InputError(file, s.element_path(f::kCertificates, k), "a certificate of the run, certificates/escape-NNN.json", r.certificates[k]);
+      throw InputError(file, s.element_path(f::kCertificates, k),
+                       "a certificate of the run, certificates/escape-NNN.json", r.certificates[k]);
     }
   }
   if (s.has(f::kRho) || s.has(f::kTau)) r.funnel = FunnelRecord{s.number(f::kRho), s.number(f::kTau)};

@@ -5,8 +5,8 @@
 
 namespace certnav {
 
-ClosedLoop::ClosedLoop(const FieldPolicy& policy, const Disturbance& disturbance, ControlLaw law, const Parameters& parameters,
-                       std::vector<Vec2> goals, double rho_m)
+ClosedLoop::ClosedLoop(const FieldPolicy& policy, const Disturbance& disturbance, ControlLaw law,
+                       const Parameters& parameters, std::vector<Vec2> goals, double rho_m)
     : policy_(policy),
       disturbance_(disturbance),
       law_(law),
@@ -20,8 +20,8 @@ ClosedLoop::ClosedLoop(const FieldPolicy& policy, const Disturbance& disturbance
       ppc_k_(parameters.ppc.k),
       ppc_kv_(parameters.ppc.k_v) {}
 
-EscapeMotion escape_motion(std::vector<std::vector<Vec2>> path, std::vector<int> moving, std::vector<Vec2> positions, double t,
-                           double path_speed_m_s) {
+EscapeMotion escape_motion(std::vector<std::vector<Vec2>> path, std::vector<int> moving, std::vector<Vec2> positions,
+                           double t, double path_speed_m_s) {
   TimedPath timed(std::move(path), path_speed_m_s);
   const double end = t + timed.duration_s() + EscapeMotion::kSettle_s;
   return {std::move(timed), std::move(moving), std::move(positions), t, end};
@@ -39,7 +39,8 @@ void ClosedLoop::unpack(const double* y) {
 
 void ClosedLoop::begin_escape(EscapeMotion motion) {
   slot_.assign(goals_.size(), -1);
-  for (std::size_t m = 0; m < motion.moving.size(); ++m) slot_[static_cast<std::size_t>(motion.moving[m])] = static_cast<int>(m);
+  for (std::size_t m = 0; m < motion.moving.size(); ++m)
+    slot_[static_cast<std::size_t>(motion.moving[m])] = static_cast<int>(m);
   escape_.emplace(std::move(motion));
 }
 
@@ -48,8 +49,9 @@ PpcReference ClosedLoop::reference(std::size_t i, double t) const {
   return escape_->path.at(static_cast<std::size_t>(slot_[i]), t - escape_->start_s);
 }
 
-// ẏ = [v, g u + f] (g = 1 unless the plant's input gain is given). Returns false where the law is undefined (a tracking error outside its funnel): CVODE
-// then retries the step smaller (a recoverable failure), so the numerical solution never jumps across.
+// ẏ = [v, g u + f] (g = 1 unless the plant's input gain is given). Returns false where the law is undefined (a tracking
+// error outside its funnel): CVODE then retries the step smaller (a recoverable failure), so the numerical solution
+// never jumps across.
 bool ClosedLoop::derivative(double t, const double* y, double* ydot) {
   unpack(y);
   const auto write = [&](std::size_t i, const Vec2& u) {

@@ -135,9 +135,10 @@ Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
   const double tolerance = scene.parameters.executive.goal_tolerance_m;
   for (std::size_t i = 0; i < scene.robots.size(); ++i) {
     if (!(tolerance < scene.robots[i].radius_m)) {
-      throw InputError(file, "parameters.executive.goal_tolerance_m",
-                       fmt::format("a tolerance below every robot's radius (robot {}: {} m)", i, scene.robots[i].radius_m),
-                       fmt::format("{}", tolerance));
+      throw InputError(
+          file, "parameters.executive.goal_tolerance_m",
+          fmt::format("a tolerance below every robot's radius (robot {}: {} m)", i, scene.robots[i].radius_m),
+          fmt::format("{}", tolerance));
     }
   }
   // A scene.resolved.json (of a run or of approx) is a scene too: its "resolved" member holds the

@@ -3,7 +3,6 @@
 
 #include "escape_solution.hpp"
 
-#include <ompl/config.h>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
@@ -11,6 +10,7 @@
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/ValidStateSampler.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/config.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/est/EST.h>
@@ -283,7 +283,8 @@ bool escape_state_valid(const EscapeProblem& p, const std::vector<Vec2>& q) {
     if (!p.workspace.contains(q[m], g)) return false;
     if (!p.geometry->disc_clear(q[m], r + p.tau_m + kSlack)) return false;
     for (std::size_t j = 0; j < p.positions.size(); ++j) {
-      if (j != i && stationary(p, j) && (q[m] - p.positions[j]).norm() < r + p.radii[j] + 2.0 * p.tau_m + kSlack) return false;
+      if (j != i && stationary(p, j) && (q[m] - p.positions[j]).norm() < r + p.radii[j] + 2.0 * p.tau_m + kSlack)
+        return false;
     }
     for (std::size_t n = m + 1; n < p.moving.size(); ++n) {
       const double s = r + p.radii[static_cast<std::size_t>(p.moving[n])];
@@ -303,7 +304,8 @@ bool escape_motion_valid(const EscapeProblem& p, const std::vector<Vec2>& a, con
     if (p.geometry->quick_crossing(a[m], b[m])) return false;
     if (!p.geometry->swept_clear(a[m], b[m], r + p.tau_m + kSlack)) return false;
     for (std::size_t j = 0; j < p.positions.size(); ++j) {
-      if (j != i && stationary(p, j) && point_segment(p.positions[j], a[m], b[m]) < r + p.radii[j] + 2.0 * p.tau_m + kSlack) {
+      if (j != i && stationary(p, j) &&
+          point_segment(p.positions[j], a[m], b[m]) < r + p.radii[j] + 2.0 * p.tau_m + kSlack) {
         return false;
       }
     }
@@ -330,7 +332,8 @@ const char* planner_name(PlannerAlgorithm algorithm) { return name_in(planner_na
 std::optional<PlannerAlgorithm> planner_from_name(std::string_view name) { return value_in(planner_names(), name); }
 
 std::string ompl_version() {
-  return std::to_string(OMPL_MAJOR_VERSION) + "." + std::to_string(OMPL_MINOR_VERSION) + "." + std::to_string(OMPL_PATCH_VERSION);
+  return std::to_string(OMPL_MAJOR_VERSION) + "." + std::to_string(OMPL_MINOR_VERSION) + "." +
+         std::to_string(OMPL_PATCH_VERSION);
 }
 
 void seed_planner(std::uint64_t seed) {

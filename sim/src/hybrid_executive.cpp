@@ -102,11 +102,14 @@ void HybridExecutive::start() {
   record_row();
   deadlock_.restart(0.0, x);
   if (options_.method == Method::kField) return;
-  say(fmt::format("funnel: MinClearance tau = {:.6g} m, rho = tau/sqrt(2) = {:.6g} m (DESIGN 1.4: tau < sigma~_o, 2 tau < sigma~)",
-                  funnel_.tau_m, funnel_.rho_m));
+  say(fmt::format(
+      "funnel: MinClearance tau = {:.6g} m, rho = tau/sqrt(2) = {:.6g} m (DESIGN 1.4: tau < sigma~_o, 2 tau < sigma~)",
+      funnel_.tau_m, funnel_.rho_m));
   if (const double factor = params_.ppc.stress_funnel_factor; factor != 1.0) {
-    say(fmt::format("STRESS: the law tracks in a funnel {} x wider (rho = {:.6g} m) than the certified one; the monitor keeps "
-                    "rho = {:.6g} m", factor, factor * funnel_.rho_m, funnel_.rho_m));
+    say(fmt::format(
+        "STRESS: the law tracks in a funnel {} x wider (rho = {:.6g} m) than the certified one; the monitor keeps "
+        "rho = {:.6g} m",
+        factor, factor * funnel_.rho_m, funnel_.rho_m));
   }
   if (options_.method != Method::kCentralized) return;
   if (auto motion = search_.for_all_robots(t_, x, options_.planner)) {
@@ -119,9 +122,10 @@ void HybridExecutive::start() {
 // (field phases only), the root functions, the step cap and the stop time restart.
 void HybridExecutive::begin_phase() {
   const auto& escape = loop_.escape();
-  const PhaseSettings phase = escape ? PhaseSettings{true, std::min(params_.ppc.max_step_s, params_.integrator.max_step_s),
-                                                     std::min(escape->end_s, params_.executive.timeout_s)}
-                                     : field_phase(params_);
+  const PhaseSettings phase = escape
+                                  ? PhaseSettings{true, std::min(params_.ppc.max_step_s, params_.integrator.max_step_s),
+                                                  std::min(escape->end_s, params_.executive.timeout_s)}
+                                  : field_phase(params_);
   stepper_.restart(t_, phase);
   loop_.evaluate(t_, stepper_.state(), ydot_);
   if (!escape) monitors_.begin_field_phase(loop_.lyapunov());
@@ -141,7 +145,8 @@ std::optional<std::string> HybridExecutive::integrator_failure(const StepOutcome
 void HybridExecutive::record_row() {
   const double* y = stepper_.state();
   result_.trace.push_back({t_, std::vector<double>(y, y + 4 * n_), loop_.escape().has_value()});
-  if (options_.rows_recorded && result_.trace.size() % SimulationOptions::kRowsPerHandOver == 0) options_.rows_recorded(result_.trace);
+  if (options_.rows_recorded && result_.trace.size() % SimulationOptions::kRowsPerHandOver == 0)
+    options_.rows_recorded(result_.trace);
   if (t_ < next_report_s_) return;
   std::size_t within = 0;
   for (std::size_t i = 0; i < n_; ++i) within += within_goal(i, {y[4 * i], y[4 * i + 1]}) ? 1U : 0U;
@@ -267,7 +272,8 @@ bool HybridExecutive::field_step(const StepOutcome& step) {
 bool HybridExecutive::escape_from(const Deadlock& deadlock) {
   note({t_, EventType::kDeadlock, deadlock.stuck, max_speed_, deadlock.reason});
   const bool hybrid = options_.method == Method::kHybrid;
-  say(fmt::format("t = {:.1f} s: deadlock, {}/{} arrived{}", t_, n_ - deadlock.stuck.size(), n_, hybrid ? "; planning an escape" : ""));
+  say(fmt::format("t = {:.1f} s: deadlock, {}/{} arrived{}", t_, n_ - deadlock.stuck.size(), n_,
+                  hybrid ? "; planning an escape" : ""));
   if (hybrid) {
     if (auto motion = search_.after_deadlock(t_, x_now_)) {
       loop_.begin_escape(std::move(*motion));
@@ -275,7 +281,8 @@ bool HybridExecutive::escape_from(const Deadlock& deadlock) {
       return true;
     }
   }
-  result_.status = search_.planning_exhausted() || search_.escapes_exhausted() ? RunStatus::kTimeout : RunStatus::kDeadlock;
+  result_.status =
+      search_.planning_exhausted() || search_.escapes_exhausted() ? RunStatus::kTimeout : RunStatus::kDeadlock;
   if (search_.escapes_exhausted()) {
     note({t_, EventType::kEscapeCap, deadlock.stuck, static_cast<double>(search_.record().escapes),
           fmt::format("the run's {} escapes (executive.max_escapes) are spent", params_.executive.max_escapes)});

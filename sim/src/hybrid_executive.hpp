@@ -5,9 +5,9 @@
 // ODE), deadlock_detector (Alg. 1 line 3), escape_search (Alg. 2), analysis/ monitors.
 
 #include "certnav/analysis/monitors.hpp"
+#include "certnav/lib/closed_loop.hpp"
 #include "certnav/lib/disturbance.hpp"
 #include "certnav/sim/simulation.hpp"
-#include "certnav/lib/closed_loop.hpp"
 #include "cvode_stepper.hpp"
 #include "deadlock_detector.hpp"
 #include "escape_search.hpp"

@@ -25,6 +25,19 @@ std::optional<PlannerChoice> planner_of(const RunRequest& request) {
   return request.planner ? request.planner : default_planner(request.method);
 }
 
+// The sampling planner a choice runs: its own, or (the portfolio) the one of Alg. 2's subsets after the
+// portfolio's attempts, the paper's EST.
+PlannerAlgorithm sampling_planner(PlannerChoice choice) {
+  switch (choice) {
+    case PlannerChoice::kRrtConnect:
+      return PlannerAlgorithm::kRrtConnect;
+    case PlannerChoice::kEst:
+    case PlannerChoice::kPortfolio:
+      return PlannerAlgorithm::kEst;
+  }
+  return PlannerAlgorithm::kEst;
+}
+
 // The request's choices, checked before any work (the command line admits only these already).
 SimulationOptions options_of(const RunRequest& request) {
   SimulationOptions options;
@@ -35,7 +48,7 @@ SimulationOptions options_of(const RunRequest& request) {
     throw InputError("(request)", "planner",
                      "est or rrt-connect for the centralized baseline (portfolio is the hybrid's), got \"portfolio\"");
   }
-  options.planner = planner == PlannerChoice::kRrtConnect ? PlannerAlgorithm::kRrtConnect : PlannerAlgorithm::kEst;
+  options.planner = sampling_planner(planner.value_or(PlannerChoice::kEst));
   options.clusters_first = planner == PlannerChoice::kPortfolio;
   options.seed = request.seed;
   return options;

@@ -77,7 +77,8 @@ class MovedFile {
 TEST_F(CheckInputs, AGenuineRunHasEveryOutputAndItsSceneAsTheManifestRecords) {
   const InputClaims claims = check_inputs(run_dir(), {});
   ASSERT_TRUE(claims.manifest.has_value());
-  ASSERT_EQ(claims.verdicts.size(), 3U) << verdicts_text(claims.verdicts);  // run_directory, manifest.outputs, inputs.scene
+  ASSERT_EQ(claims.verdicts.size(), 3U) << verdicts_text(
+      claims.verdicts);  // run_directory, manifest.outputs, inputs.scene
   for (const ClaimVerdict& v : claims.verdicts) EXPECT_TRUE(v.holds && v.checked) << verdicts_text(claims.verdicts);
   EXPECT_TRUE(verdict_of(claims.verdicts, "run_directory").holds);
   EXPECT_TRUE(verdict_of(claims.verdicts, "manifest.outputs").holds);

@@ -66,7 +66,8 @@ TEST_F(RunProvenance, ALinkAFifoOrAForeignFolderInTheRunDirectoryFails) {
 }
 
 TEST_F(RunProvenance, ACertificateNamedOutsideTheRunIsRefusedNamingTheField) {
-  for (const std::string name : {"/etc/hostname", "certificates/../summary.json", "../run/certificates/escape-000.json"}) {
+  for (const std::string name :
+       {"/etc/hostname", "certificates/../summary.json", "../run/certificates/escape-000.json"}) {
     const fs::path dir = damaged("named");
     nlohmann::json s = test::read_json(dir / "summary.json");
     s["planner_calls"][0]["certificate"] = name;

@@ -169,10 +169,6 @@ void forge(nlohmann::json& j, const std::string& path) {
          s["min_clearance_robot_pair"] = {-1, -1};
        }},
       {"lyapunov_max_excess", [](nlohmann::json& s) { s["lyapunov_max_excess"] = 0.5; }},
-      {"min_clearance_obstacle_between_steps_m",
-       [](nlohmann::json& s) { s["min_clearance_obstacle_between_steps_m"] = 5.0; }},
-      {"min_clearance_robot_between_steps_m",
-       [](nlohmann::json& s) { s["min_clearance_robot_between_steps_m"] = 5.0; }},
   };
   if (const auto it = kByPath.find(path); it != kByPath.end()) {
     it->second(j);
@@ -222,7 +218,7 @@ TEST_F(SummaryClaims, EveryClaimKeyEditedAloneFailsTheVerdictItNames) {
                                    [&](const ClaimVerdict& v) { return v.claim == key.checked_by && !v.holds; });
     EXPECT_TRUE(named) << key.path << " edited, and verdict " << key.checked_by << " still holds";
   }
-  EXPECT_GE(claims, 40U);
+  EXPECT_GE(claims, 39U);  // (the summary's claim keys today: a guard against the list shrinking unnoticed)
 }
 
 }  // namespace

@@ -40,7 +40,8 @@ TEST(EscapeSearch, AHeadOnPairGetsACertifiedEscapeThatStartsWhereTheyStand) {
   EXPECT_TRUE(executed.executed);
   ASSERT_GE(executed.certificate, 0);
   EXPECT_TRUE(record.certificates[static_cast<std::size_t>(executed.certificate)].certified);
-  EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const MonitorEvent& e) { return e.type == EventType::kEscapeCertified; }));
+  EXPECT_TRUE(std::any_of(events.begin(), events.end(),
+                          [](const MonitorEvent& e) { return e.type == EventType::kEscapeCertified; }));
   // The executed path starts at the robots' positions.
   for (std::size_t m = 0; m < motion->moving.size(); ++m) {
     EXPECT_EQ(motion->path.at(m, 0.0).position, kStuck[static_cast<std::size_t>(motion->moving[m])]);

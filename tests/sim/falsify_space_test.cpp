@@ -62,7 +62,8 @@ TEST(FalsifySpace, MovesEachStartInsideItsDiscAndOntoTheRimFromTheBoxSurface) {
     std::vector<double> z(space.dimension());
     for (double& v : z) v = u(engine);
     const Scene moved = space.apply(z, base);
-    for (std::size_t i = 0; i < 2; ++i) EXPECT_LE((moved.robots[i].start - base.robots[i].start).norm(), 0.4 * (1.0 + 1e-12));
+    for (std::size_t i = 0; i < 2; ++i)
+      EXPECT_LE((moved.robots[i].start - base.robots[i].start).norm(), 0.4 * (1.0 + 1e-12));
     EXPECT_EQ(moved.robots[0].goal, base.robots[0].goal);
   }
   // robot 0's offset coordinates (after the 2 × 2 disturbance ones) on the box's surface: on the rim
@@ -79,7 +80,7 @@ TEST(FalsifySpace, MovesEachStartInsideItsDiscAndOntoTheRimFromTheBoxSurface) {
 TEST(FalsifySpace, SetsPlantGainsWithinTheMismatchBound) {
   const FalsifySpace space = space_of(2, 0.0, 0.25);
   std::vector<double> z(space.dimension(), 0.0);
-  z[4] = 5.0;   // clamped to the bound
+  z[4] = 5.0;  // clamped to the bound
   z[5] = -0.5;
   const Scene s = space.apply(z, room_with_post());
   ASSERT_EQ(s.parameters.plant.input_gain.size(), 2U);
@@ -100,7 +101,8 @@ TEST(FalsifySpace, RefusesAStartRadiusThatWouldTouchAnObstacleOrAnotherRobot) {
     EXPECT_NE(what.find("--start-perturbation"), std::string::npos) << what;
     EXPECT_NE(what.find("robot 0"), std::string::npos) << what;
   }
-  EXPECT_THROW(check_start_radius(prepared, 1.9, "--start-perturbation"), InputError);  // leaves the room (robot 1, 2 m from the wall)
+  EXPECT_THROW(check_start_radius(prepared, 1.9, "--start-perturbation"),
+               InputError);  // leaves the room (robot 1, 2 m from the wall)
 }
 
 // The plant gain scales u (ẍ = g u + f), nothing else; the law's own funnel widens in the stress mode
@@ -109,7 +111,8 @@ TEST(ClosedLoopPlant, InputGainScalesTheControlAndTheStressFunnelOnlyTheLaw) {
   Scene scene = room_with_post();
   scene.parameters.disturbance.model = "none";
   const PreparedScene prepared = prepare_scene(scene);
-  const FieldPolicy policy(scene.parameters.field, {0.3, 0.3}, {scene.robots[0].goal, scene.robots[1].goal}, prepared.cover.discs);
+  const FieldPolicy policy(scene.parameters.field, {0.3, 0.3}, {scene.robots[0].goal, scene.robots[1].goal},
+                           prepared.cover.discs);
   const Disturbance none(scene.parameters.disturbance, 2, 1);
   const std::vector<Vec2> goals{scene.robots[0].goal, scene.robots[1].goal};
   const std::vector<double> y{2.0, 5.0, 0.1, 0.0, 8.0, 2.0, 0.0, 0.2};
@@ -129,7 +132,8 @@ TEST(ClosedLoopPlant, InputGainScalesTheControlAndTheStressFunnelOnlyTheLaw) {
   Parameters wide = scene.parameters;
   wide.ppc.stress_funnel_factor = 10.0;
   const auto hold = [&](ClosedLoop& loop) {
-    loop.begin_escape(escape_motion({{Vec2{8.0, 2.0}}, {Vec2{8.0, 2.5}}}, {1}, {Vec2{2.0, 5.006}, Vec2{8.0, 2.0}}, 0.0, 0.5));
+    loop.begin_escape(
+        escape_motion({{Vec2{8.0, 2.0}}, {Vec2{8.0, 2.5}}}, {1}, {Vec2{2.0, 5.006}, Vec2{8.0, 2.0}}, 0.0, 0.5));
   };
   const std::vector<double> off{2.0, 5.0, 0.0, 0.0, 8.0, 2.0, 0.0, 0.0};
   ClosedLoop certified(policy, none, ControlLaw::kCorrected, scene.parameters, goals, 0.005);
@@ -166,7 +170,8 @@ TEST(PlantParameters, AppearOnlyWhenGivenAndBadGainsNameTheField) {
     } catch (const InputError& e) {
       const std::string what = e.what();
       EXPECT_NE(what.find("s.json"), std::string::npos) << what;
-      EXPECT_TRUE(what.find("plant") != std::string::npos || what.find("stress_funnel_factor") != std::string::npos) << what;
+      EXPECT_TRUE(what.find("plant") != std::string::npos || what.find("stress_funnel_factor") != std::string::npos)
+          << what;
     }
   }
 }

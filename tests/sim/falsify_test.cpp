@@ -1,10 +1,10 @@
 // The falsification search (sim/falsify.hpp) on synthetic margins, its search space and the harmonic
 // disturbance it writes into scenes.
+#include "certnav/sim/falsify.hpp"
 #include "certnav/lib/disturbance.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
 #include "certnav/lib/parameters.hpp"
-#include "certnav/sim/falsify.hpp"
 #include "test_utilities/temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -72,7 +72,8 @@ TEST(FalsifySearch, RefinementFindsASmallViolatingRegionThatExplorationMisses) {
 // at full strength to run a robot away: ~1e-4 of the box for 4 blocks.
 MarginReading saturated_margin(const std::vector<double>& z) {
   double weakest = 1e9;
-  for (std::size_t b = 0; b < z.size(); b += 2) weakest = std::min(weakest, std::max(std::abs(z[b]), std::abs(z[b + 1])));
+  for (std::size_t b = 0; b < z.size(); b += 2)
+    weakest = std::min(weakest, std::max(std::abs(z[b]), std::abs(z[b + 1])));
   MarginReading r;
   r.margin = 0.95 - weakest;
   r.violation = r.margin < 0.0;
@@ -222,8 +223,10 @@ TEST(HarmonicParameters, BadInputNamesTheField) {
     }
     return std::string("accepted");
   };
-  EXPECT_NE(message({{"harmonics", nlohmann::json::array()}}).find("parameters.disturbance.harmonics"), std::string::npos);
-  const nlohmann::json bad_term = {{"model", "harmonic"}, {"harmonics", {{{{"omega_rad_s", -1.0}, {"a", {0, 0}}, {"b", {0, 0}}}}}}};
+  EXPECT_NE(message({{"harmonics", nlohmann::json::array()}}).find("parameters.disturbance.harmonics"),
+            std::string::npos);
+  const nlohmann::json bad_term = {{"model", "harmonic"},
+                                   {"harmonics", {{{{"omega_rad_s", -1.0}, {"a", {0, 0}}, {"b", {0, 0}}}}}}};
   EXPECT_NE(message(bad_term).find("parameters.disturbance.harmonics[0][0].omega_rad_s"), std::string::npos);
   EXPECT_NE(message({{"model", "harmonic"}, {"harmonics", {1.0}}}).find("harmonics[0]"), std::string::npos);
 }

@@ -1,8 +1,8 @@
 // Closed-loop runs with known answers, and monitors that must fail when they should.
+#include "certnav/sim/simulation.hpp"
 #include "certnav/lib/field_policy.hpp"
 #include "certnav/lib/prepared_scene.hpp"
 #include "certnav/lib/scene.hpp"
-#include "certnav/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -70,8 +70,9 @@ TEST(FieldSimulation, TwoRobotsHeadOnStopInADetectedSymmetricDeadlock) {
   const auto& last = r.trace.back().state;
   EXPECT_NEAR(last[0], -last[4], 1e-6);  // symmetric about the origin
   EXPECT_NEAR(last[1], 0.0, 1e-9);
-  EXPECT_GT(last[4] - last[0], 0.6);     // apart, each short of its goal
-  const auto deadlock = std::find_if(r.events.begin(), r.events.end(), [](const MonitorEvent& e) { return e.type == EventType::kDeadlock; });
+  EXPECT_GT(last[4] - last[0], 0.6);  // apart, each short of its goal
+  const auto deadlock = std::find_if(r.events.begin(), r.events.end(),
+                                     [](const MonitorEvent& e) { return e.type == EventType::kDeadlock; });
   ASSERT_NE(deadlock, r.events.end());
   EXPECT_EQ(deadlock->robots.size(), 2U);
 }
@@ -94,8 +95,9 @@ TEST(LyapunovMonitor, FlagsThePrintedLawAndAcceptsTheCorrectedOne) {
   scene.parameters.executive.timeout_s = 5.0;
   const SimulationResult printed = run(scene, ControlLaw::kPrinted);
   EXPECT_GT(printed.monitors.lyapunov_violations, 0);
-  EXPECT_TRUE(std::any_of(printed.events.begin(), printed.events.end(),
-                          [](const MonitorEvent& e) { return e.type == EventType::kLyapunovViolation && e.size > 0.0; }));
+  EXPECT_TRUE(std::any_of(printed.events.begin(), printed.events.end(), [](const MonitorEvent& e) {
+    return e.type == EventType::kLyapunovViolation && e.size > 0.0;
+  }));
   const SimulationResult corrected = run(scene, ControlLaw::kCorrected);
   EXPECT_EQ(corrected.monitors.lyapunov_violations, 0);
 }
@@ -122,7 +124,8 @@ TEST(FieldSimulation, AnIntegratorFailureEndsTheRunWithItsStatusTimeAndState) {
   EXPECT_EQ(r.status, RunStatus::kIntegratorFailure);
   EXPECT_FALSE(r.integrator.failure.empty());
   ASSERT_FALSE(r.trace.empty());
-  EXPECT_TRUE(std::any_of(r.events.begin(), r.events.end(), [](const MonitorEvent& e) { return e.type == EventType::kIntegratorFailure; }));
+  EXPECT_TRUE(std::any_of(r.events.begin(), r.events.end(),
+                          [](const MonitorEvent& e) { return e.type == EventType::kIntegratorFailure; }));
 }
 
 TEST(FieldSimulation, SameSeedSameTrajectory) {

@@ -16,7 +16,8 @@ std::vector<TraceRow> rows(std::size_t n, std::size_t robots) {
   std::vector<TraceRow> trace;
   for (std::size_t k = 0; k < n; ++k) {
     TraceRow row{0.01 * static_cast<double>(k), std::vector<double>(4 * robots), k % 7 == 3};
-    for (std::size_t v = 0; v < row.state.size(); ++v) row.state[v] = std::sin(static_cast<double>(k * 31 + v)) * 1e3 / 3.0;
+    for (std::size_t v = 0; v < row.state.size(); ++v)
+      row.state[v] = std::sin(static_cast<double>(k * 31 + v)) * 1e3 / 3.0;
     trace.push_back(std::move(row));
   }
   return trace;

@@ -7,13 +7,13 @@
 // g_i the controllers do not know (plant.input_gain), and the law may track in a wider funnel than the
 // certified ρ (ppc.stress_funnel_factor, a stress mode); the roots keep the certified ρ.
 
+#include "certnav/lib/disturbance.hpp"
 #include "certnav/lib/field_policy.hpp"
+#include "certnav/lib/ode_system.hpp"
 #include "certnav/lib/parameters.hpp"
 #include "certnav/lib/ppc_law.hpp"
 #include "certnav/lib/timed_path.hpp"
 #include "certnav/lib/types.hpp"
-#include "certnav/lib/disturbance.hpp"
-#include "certnav/lib/ode_system.hpp"
 
 #include <cstddef>
 #include <optional>
@@ -26,16 +26,16 @@ struct EscapeMotion {
   /// PPC keeps tracking the path's end this long before the field resumes.
   static constexpr double kSettle_s = 1.0;
   TimedPath path;
-  std::vector<int> moving;   ///< robot of each path slot
-  std::vector<Vec2> hold;    ///< every robot's position at the start (the stationary ones hold it)
+  std::vector<int> moving;  ///< robot of each path slot
+  std::vector<Vec2> hold;   ///< every robot's position at the start (the stationary ones hold it)
   double start_s = 0.0;
-  double end_s = 0.0;        ///< the path's end plus the settling time
+  double end_s = 0.0;  ///< the path's end plus the settling time
 };
 
 /// \brief The escape of a certified path (path[k][m]: robot moving[m] at waypoint k), timed at
 /// `path_speed_m_s` (DESIGN §1.3), starting at t with every robot at `positions`.
-EscapeMotion escape_motion(std::vector<std::vector<Vec2>> path, std::vector<int> moving, std::vector<Vec2> positions, double t,
-                           double path_speed_m_s);
+EscapeMotion escape_motion(std::vector<std::vector<Vec2>> path, std::vector<int> moving, std::vector<Vec2> positions,
+                           double t, double path_speed_m_s);
 
 /// \brief Which root function of a field phase is which, for n robots: the arrivals first (one per robot),
 /// then the low-speed root, then the barrier margins (one per robot). ClosedLoop::roots lays them out so
@@ -97,8 +97,8 @@ class ClosedLoop final : public OdeSystem {
   double goal_tolerance_m_;
   double deadlock_speed_m_s_;
   double lambda_;
-  double rho_m_;       // the certified funnel: the roots (and the monitor) keep it
-  double law_rho_m_;   // the law's funnel: ρ, or wider in the stress mode (ppc.stress_funnel_factor)
+  double rho_m_;                    // the certified funnel: the roots (and the monitor) keep it
+  double law_rho_m_;                // the law's funnel: ρ, or wider in the stress mode (ppc.stress_funnel_factor)
   std::vector<double> input_gain_;  // the plant's g_i (plant.input_gain); empty: 1
   double ppc_k_;
   double ppc_kv_;

@@ -32,13 +32,13 @@ struct EscapeProblem {
   const ObstacleGeometry* geometry = nullptr;
   const std::vector<Disc>* field_discs = nullptr;  ///< the cover the field policy uses (for the end state)
   FieldParameters field;
-  std::vector<int> moving;          ///< S
-  std::vector<Vec2> positions;      ///< every robot now (those outside S hold station here)
-  std::vector<Vec2> goals;          ///< every robot's goal
+  std::vector<int> moving;      ///< S
+  std::vector<Vec2> positions;  ///< every robot now (those outside S hold station here)
+  std::vector<Vec2> goals;      ///< every robot's goal
   std::vector<double> radii;
   double tau_m = 0.0;
   Box workspace;
-  double min_progress_m = 0.05;     ///< a plan must cut the summed goal distance of S by this much
+  double min_progress_m = 0.05;  ///< a plan must cut the summed goal distance of S by this much
   /// Optional: robot moving[m]'s distance to its goal along the way it has to go (route_blockers.hpp),
   /// infinite where unknown. When set, approximate plans are judged by it ("closer to the goals" along
   /// the route, not as the crow flies); exact plans end at the goals either way.
@@ -61,9 +61,10 @@ std::optional<PlannerAlgorithm> planner_from_name(std::string_view name);
 
 struct EscapePlannerOptions {
   PlannerAlgorithm algorithm = PlannerAlgorithm::kEst;
-  double time_limit_s = 2.0;             ///< MPTimeout
-  double iterations_per_second = 1e5;    ///< the deterministic budget: time_limit_s × this (executive.est_iterations_per_s)
-  double range_m = 0.0;                  ///< the planner's range; 0 = OMPL's default (0.2 × the space's extent)
+  double time_limit_s = 2.0;  ///< MPTimeout
+  double iterations_per_second =
+      1e5;               ///< the deterministic budget: time_limit_s × this (executive.est_iterations_per_s)
+  double range_m = 0.0;  ///< the planner's range; 0 = OMPL's default (0.2 × the space's extent)
   /// EST's near samples fall within a radius drawn log-uniformly in [this × range, range] (1 = OMPL's
   /// uniform sampler within the range; RRT-Connect does not sample near states).
   double min_step_fraction = 1.0;

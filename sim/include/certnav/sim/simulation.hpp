@@ -50,8 +50,8 @@ struct TraceRow {
 struct IntegratorStats {
   long steps = 0;
   long rhs_evaluations = 0;
-  long rhs_calls = 0;               ///< every call of the right-hand side (with the linear solver's)
-  double rhs_wall_s = 0.0;          ///< wall time spent in them (varies run to run)
+  long rhs_calls = 0;       ///< every call of the right-hand side (with the linear solver's)
+  double rhs_wall_s = 0.0;  ///< wall time spent in them (varies run to run)
   long root_evaluations = 0;
   double integration_wall_s = 0.0;  ///< wall time of the integration loop with its monitors (varies run to run)
   std::string failure;              ///< CVODE's message on integrator_failure
