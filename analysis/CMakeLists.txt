@@ -6,6 +6,7 @@ add_library(certnav_analysis SHARED
   src/clearance_cache.cpp
   src/disturbance_monitor.cpp
   src/escape_claims.cpp
+  src/event_claims.cpp
   src/executive_claims.cpp
   src/falsify_record.cpp
   src/export_formats.cpp

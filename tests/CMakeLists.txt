@@ -11,6 +11,7 @@ add_executable(certnav_tests
   analysis/check_run_test.cpp
   analysis/clearance_test.cpp
   analysis/escape_claims_test.cpp
+  analysis/event_claims_test.cpp
   analysis/executive_claims_test.cpp
   analysis/falsify_record_test.cpp
   analysis/monitors_test.cpp
@@ -47,7 +48,7 @@ add_executable(certnav_tests
   sim/simulation_test.cpp
   sim/trace_text_test.cpp
   reports/report_test.cpp)
-target_link_libraries(certnav_tests PRIVATE certnav_sim certnav_reports certnav_certificates certnav_planner certnav_lib certnav_stb yaml-cpp GTest::gtest_main)
+target_link_libraries(certnav_tests PRIVATE certnav_sim certnav_reports certnav_certificates certnav_planner certnav_lib certnav_stb yaml-cpp fmt::fmt GTest::gtest_main)
 # The tests of sim/'s rooms and of certnav check's rooms include their internal headers (sim/src, analysis/src).
 target_include_directories(certnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/sim/src ${PROJECT_SOURCE_DIR}/analysis/src)
 target_compile_definitions(certnav_tests PRIVATE CERTNAV_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"

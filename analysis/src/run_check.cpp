@@ -6,6 +6,7 @@
 #include "certnav/lib/json_reader.hpp"
 #include "check_inputs.hpp"
 #include "escape_claims.hpp"
+#include "event_claims.hpp"
 #include "executive_claims.hpp"
 #include "trace_replay.hpp"
 
@@ -328,6 +329,7 @@ RunCheckReport Checker::run() {
   check_replay(findings, prepared->scene.robots.size());
   check_status(*prepared, findings);
   add_all(check_executive(prepared->scene, summary_, trace_, events_));
+  report_.verdicts.push_back(check_events(prepared->scene, summary_, trace_, events_));
   check_summary_facts(*prepared, findings);
   report_.lyapunov = std::move(findings.lyapunov);
   report_.trace = std::make_shared<const RunTrace>(std::move(trace_));

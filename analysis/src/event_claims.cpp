@@ -1,0 +1,89 @@
+#include "event_claims.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <optional>
+#include <set>
+
+namespace certnav {
+namespace {
+
+// The row at exactly time t, if any.
+std::optional<std::size_t> row_at(const RunTrace& trace, double t) {
+  const auto it = std::lower_bound(trace.t.begin(), trace.t.end(), t);
+  if (it == trace.t.end() || *it != t) return std::nullopt;
+  return static_cast<std::size_t>(it - trace.t.begin());
+}
+
+bool has_call_at(const RunSummary& summary, double t) {
+  if (!summary.planner_calls) return false;
+  return std::any_of(summary.planner_calls->begin(), summary.planner_calls->end(),
+                     [&](const PlannerCallRecord& c) { return c.t == t; });
+}
+
+// Why `e` is out of place; empty when it is where its type belongs.
+std::string misplaced(const MonitorEvent& e, const Scene& scene, const RunSummary& summary, const RunTrace& trace,
+                      std::set<int>& arrived) {
+  const std::size_t n = scene.robots.size();
+  for (const int i : e.robots) {
+    if (i < 0 || static_cast<std::size_t>(i) >= n) return fmt::format("names robot {}, not one of the run's {}", i, n);
+  }
+  const std::size_t last = trace.t.size() - 1;
+  if (e.type == EventType::kIntegratorFailure)
+    return e.t >= trace.t[last] ? "" : "an integrator failure before the last row";
+  const auto row = row_at(trace, e.t);
+  if (!row) return "at no row of the trace";
+  switch (e.type) {
+    case EventType::kArrival: {
+      if (e.robots.size() != 1) return "an arrival of other than one robot";
+      const auto i = static_cast<std::size_t>(e.robots[0]);
+      // (an arrival root is located on the tolerance circle: a relative 1e-6 for its rounding)
+      const double tolerance = scene.parameters.executive.goal_tolerance_m;
+      if ((trace.x[*row][i] - scene.robots[i].goal).norm() > tolerance * (1 + 1e-6) + 1e-9) {
+        return fmt::format("robot {} is not within its goal tolerance there", i);
+      }
+      if (!arrived.insert(e.robots[0]).second) return fmt::format("robot {} arrives a second time", i);
+      return "";
+    }
+    case EventType::kDeadlock:
+      if (trace.phase[*row] != trace_columns::kField) return "a deadlock at an escape row";
+      return *row == last || has_call_at(summary, e.t)
+                 ? ""
+                 : "a deadlock that neither ends the run nor is answered by a planner call";
+    case EventType::kEscapeCertified:
+    case EventType::kEscapeRejected:
+      return has_call_at(summary, e.t) ? "" : "a certification at no planner call";
+    case EventType::kEscapeEnd: {
+      const bool escape_row = trace.phase[*row] == trace_columns::kEscape;
+      const bool segment_end = *row == last || trace.phase[*row + 1] != trace_columns::kEscape;
+      return escape_row && segment_end ? "" : "an escape's end at no escape's last row";
+    }
+    case EventType::kPlanningBudget:
+    case EventType::kEscapeCap:
+      return *row == last ? "" : "a spent budget or escape cap before the last row";
+    default:  // (the violations and left_workspace: claimed none by summary.* and workspace)
+      return "";
+  }
+}
+
+}  // namespace
+
+ClaimVerdict check_events(const Scene& scene, const RunSummary& summary, const RunTrace& trace,
+                          const std::vector<MonitorEvent>& events) {
+  if (trace.t.empty()) return {"events.placed", false, "the trace has no row", false};
+  std::set<int> arrived;
+  std::size_t wrong = 0;
+  std::string first;
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    const std::string why = misplaced(events[k], scene, summary, trace, arrived);
+    if (!why.empty() && wrong++ == 0) {
+      first = fmt::format("line {} ({} at t = {}): {}", k + 1, to_string(events[k].type), events[k].t, why);
+    }
+  }
+  return {"events.placed", wrong == 0,
+          wrong == 0 ? fmt::format("each of the {} events at a row and where its type belongs", events.size())
+                     : fmt::format("{} events out of place, the first {}", wrong, first)};
+}
+
+}  // namespace certnav
