@@ -21,67 +21,26 @@
 namespace certnav::report_parts {
 namespace {
 
-struct FalsifyRun {
-  std::size_t index = 0;
-  std::string phase;
-  double margin = kNoMargin;
-  bool violation = false;
-  bool admissible = true;
-  std::string status;
-  std::size_t workspace_exits = 0;  ///< robots pushed out of the workspace box (a clearance violation)
-  std::string scene;
-};
-
-struct Falsification {
-  std::string objective, method, law, search, mode, scene;
-  std::size_t robots = 0, budget = 0, runs = 0, seed = 0;
-  double lambda = 0.0, amplitude = 0.0, omega = 0.0;
-  double funnel_factor = 1.0;                        ///< the law's funnel over the certified one (stress when > 1)
-  double start_radius_m = 0.0, gain_mismatch = 0.0;  ///< the optional coordinates (0: not searched)
-  std::size_t harmonics = 0, dimension = 0;
-  bool violation = false;
-  std::optional<std::size_t> first_violation;
-  std::size_t worst = 0;
-  std::vector<FalsifyRun> history;
-  [[nodiscard]] bool stress() const { return mode == "stress"; }
+// The search as this section shows it: falsify.json's record and runs.jsonl's, read as the run record's
+// typed records (analysis/falsify_record.hpp).
+struct Falsification : FalsifyRecord {
+  std::vector<FalsifyRunRecord> history;
   /// the searched inputs reach beyond λ (the first stress mode)
-  [[nodiscard]] bool beyond_lambda() const { return lambda > 0.0 && amplitude > lambda * (1.0 + 1e-12); }
+  [[nodiscard]] bool beyond_lambda() const {
+    return space.lambda > 0.0 && space.amplitude > space.lambda * (1.0 + 1e-12);
+  }
 };
 
-// The search as this section shows it, from falsify.json and runs.jsonl read as the run record's typed
-// records (analysis/falsify_record.hpp), which check that the two files agree.
 Falsification read_falsification(const fs::path& dir) {
   const std::string file = (dir / "falsify.json").string();
-  const FalsifyRecord record = falsify_record_from_json(parse_json_file(file), file);
   Falsification f;
-  f.scene = record.scene;
-  f.method = std::string(to_string(record.method));
-  f.law = std::string(to_string(record.law));
-  f.robots = record.robots;
-  f.seed = record.seed;
-  f.objective = record.objective;
-  f.search = record.search;
-  f.budget = record.budget_runs;
-  f.runs = record.runs;
-  f.mode = record.stress ? "stress" : "admissible";
-  f.harmonics = record.space.harmonics;
-  f.omega = record.space.omega_rad_s;
-  f.amplitude = record.space.amplitude;
-  f.lambda = record.space.lambda;
-  f.dimension = record.space.dimension;
-  f.start_radius_m = record.space.start_radius_m;
-  f.gain_mismatch = record.space.gain_mismatch;
-  f.funnel_factor = record.stress_funnel_factor;
-  f.violation = record.violation();
-  f.first_violation = record.first_violation_run;
-  f.worst = record.worst.run;
-  for (const FalsifyRunRecord& r : read_falsify_runs(dir / "runs.jsonl")) {
-    f.history.push_back({r.run, r.phase, r.margin, r.violation, r.admissible, r.status, r.left_workspace, r.scene});
-  }
+  static_cast<FalsifyRecord&>(f) = falsify_record_from_json(parse_json_file(file), file);
+  f.history = read_falsify_runs(dir / "runs.jsonl");
   // The two files are written by one search: they must agree on what ran.
-  if (f.history.size() != f.runs)
+  if (f.history.size() != f.runs) {
     throw InputError(file, "runs", fmt::format("{} (the lines of runs.jsonl)", f.history.size()),
                      std::to_string(f.runs));
+  }
   return f;
 }
 
@@ -91,55 +50,55 @@ std::string margin_text(double m) {
 
 // The verdict in words: what was found, then under which assumption, then what it means.
 std::string verdict_sentence(const Falsification& f) {
-  if (f.first_violation) {
-    const FalsifyRun& v = f.history[*f.first_violation];
+  if (f.first_violation_run) {
+    const FalsifyRunRecord& v = f.history[*f.first_violation_run];
     const std::string how =
         v.margin < 0.0 ? fmt::format("{} margin {} &lt; 0", html(f.objective), margin_text(v.margin))
-        : v.workspace_exits > 0
-            ? fmt::format("{} robot{} pushed out of the workspace box (its {} margin {})", v.workspace_exits,
-                          v.workspace_exits == 1 ? " was" : "s were", html(f.objective), margin_text(v.margin))
+        : v.left_workspace > 0
+            ? fmt::format("{} robot{} pushed out of the workspace box (its {} margin {})", v.left_workspace,
+                          v.left_workspace == 1 ? " was" : "s were", html(f.objective), margin_text(v.margin))
             : fmt::format(
                   "the monitors flagged it although its {} margin, {}, is not below 0 (a margin "
                   "they watch, e.g. a barrier margin d<sub>ij</sub>, reached zero first)",
                   html(f.objective), margin_text(v.margin));
-    return fmt::format("Violation found at run {}: {} (status {}).", v.index, how, html(v.status));
+    return fmt::format("Violation found at run {}: {} (status {}).", v.run, how, html(v.status));
   }
-  const FalsifyRun& w = f.history[f.worst];
+  const FalsifyRunRecord& w = f.history[f.worst.run];
   return fmt::format("No violation in {} runs, worst {} margin {} (run {}, status {}).", f.runs, html(f.objective),
-                     margin_text(w.margin), w.index, html(w.status));
+                     margin_text(w.margin), w.run, html(w.status));
 }
 
 // What put the search outside the certified setting, in words ("" when nothing did).
 std::string stress_causes(const Falsification& f) {
   std::vector<std::string> causes;
-  if (f.beyond_lambda()) causes.push_back(fmt::format("A = {:.3g}λ", f.amplitude / f.lambda));
-  if (f.funnel_factor > 1.0)
-    causes.push_back(fmt::format("the law's funnel {:.4g} × the certified one", f.funnel_factor));
+  if (f.beyond_lambda()) causes.push_back(fmt::format("A = {:.3g}λ", f.space.amplitude / f.space.lambda));
+  if (f.stress_funnel_factor > 1.0)
+    causes.push_back(fmt::format("the law's funnel {:.4g} × the certified one", f.stress_funnel_factor));
   return fmt::format("{}", fmt::join(causes, "; "));
 }
 
 std::string mode_sentence(const Falsification& f) {
   const std::string gains =
-      f.gain_mismatch > 0.0
+      f.space.gain_mismatch > 0.0
           ? fmt::format(
                 " The plant's input gains were searched within 1 &plusmn; {:.3g}, a model error the paper's "
                 "assumption does not cover.",
-                f.gain_mismatch)
+                f.space.gain_mismatch)
           : "";
-  if (f.stress()) {
+  if (f.stress) {
     std::string what;
     if (f.beyond_lambda()) {
       what += fmt::format(
           " disturbances up to A = {:.4g} 1/s = {:.3g}&lambda;, OUTSIDE the assumption &Vert;f<sub>i</sub>&Vert; &le; "
           "&lambda;&Vert;v<sub>i</sub>&Vert; (&lambda; = {:.4g} 1/s) the certificates rest on;",
-          f.amplitude, f.amplitude / f.lambda, f.lambda);
+          f.space.amplitude, f.space.amplitude / f.space.lambda, f.space.lambda);
     }
-    if (f.funnel_factor > 1.0) {
+    if (f.stress_funnel_factor > 1.0) {
       what += fmt::format(
           " a law tracking in a funnel {:.4g} &times; wider than the certified one (the certificate and the funnel "
           "monitor "
           "keep the certified width), a deliberately unsound controller;",
-          f.funnel_factor);
+          f.stress_funnel_factor);
     }
     return fmt::format(
         "Mode STRESS:{} a violation here shows where the margin runs out, it does not refute a certified claim.{}",
@@ -149,8 +108,8 @@ std::string mode_sentence(const Falsification& f) {
       "Mode ADMISSIBLE: every input keeps &Vert;f<sub>i</sub>&Vert; &le; &lambda;&Vert;v<sub>i</sub>&Vert; (&lambda; = "
       "{:.4g} 1/s), "
       "the assumption the certificates rest on, so {}{}",
-      f.lambda,
-      f.violation
+      f.space.lambda,
+      f.violation()
           ? "the violation is a failure of the controller under an input it claims to tolerate."
           : "a violation would be a failure of the controller. A search finds counterexamples; it does not prove "
             "there are none (the certificates do).",
@@ -159,10 +118,11 @@ std::string mode_sentence(const Falsification& f) {
 
 // The searched coordinates in words: the disturbance's, then the optional starts and gains.
 std::string space_text(const Falsification& f) {
-  std::string out = fmt::format("{} coordinates: {} robot{} &times; (2 + 4&middot;{} harmonics)", f.dimension, f.robots,
-                                f.robots == 1 ? "" : "s", f.harmonics);
-  if (f.start_radius_m > 0.0) out += fmt::format(", a start offset within {:.4g} m each", f.start_radius_m);
-  if (f.gain_mismatch > 0.0) out += fmt::format(", a plant gain within 1 &plusmn; {:.3g} each", f.gain_mismatch);
+  std::string out = fmt::format("{} coordinates: {} robot{} &times; (2 + 4&middot;{} harmonics)", f.space.dimension,
+                                f.robots, f.robots == 1 ? "" : "s", f.space.harmonics);
+  if (f.space.start_radius_m > 0.0) out += fmt::format(", a start offset within {:.4g} m each", f.space.start_radius_m);
+  if (f.space.gain_mismatch > 0.0)
+    out += fmt::format(", a plant gain within 1 &plusmn; {:.3g} each", f.space.gain_mismatch);
   return out + ", each in [&minus;1, 1]";
 }
 
@@ -174,9 +134,11 @@ std::string facts_table(const Falsification& f) {
       "space</th><td>{}</td><th>&omega;</th><td>{:.4g} rad/s</td></tr>"
       "<tr><th>scene</th><td>{}</td><th>method</th><td>{} ({} law)</td><th>worst run</th><td><code>worst/</code> = run "
       "{}</td></tr></table>\n",
-      html(f.objective), f.stress() ? "STRESS" : "ADMISSIBLE", f.lambda, f.amplitude, html(f.search), f.runs, f.budget,
-      f.violation && f.runs < f.budget ? " (it stops after the batch of the first violation)" : "", f.seed,
-      space_text(f), f.omega, html(f.scene), html(f.method), html(f.law), f.worst);
+      html(f.objective), f.stress ? "STRESS" : "ADMISSIBLE", f.space.lambda, f.space.amplitude, html(f.search), f.runs,
+      f.budget_runs,
+      f.violation() && f.runs < f.budget_runs ? " (it stops after the batch of the first violation)" : "", f.seed,
+      space_text(f), f.space.omega_rad_s, html(f.scene), html(std::string(to_string(f.method))),
+      html(std::string(to_string(f.law))), f.worst.run);
 }
 
 // Convergence: every run's margin (a point coloured by its phase), the best margin so far (a step line)
@@ -197,8 +159,8 @@ std::string convergence_figure(const Falsification& f, std::size_t index, Figure
   PlotSeries best{"smallest so far", {}, "steps lw 2 lc rgb '#333333'"};
   PlotSeries flagged{"flagged by the monitors", {}, "points pt 6 ps 1.8 lw 2 lc rgb '#c43c3c'"};
   double lowest = kNoMargin, highest = -kNoMargin;
-  for (const FalsifyRun& r : f.history) {
-    const auto x = static_cast<double>(r.index);
+  for (const FalsifyRunRecord& r : f.history) {
+    const auto x = static_cast<double>(r.run);
     if (r.violation) flagged.points.emplace_back(x, std::isfinite(r.margin) ? r.margin : 0.0);
     if (!std::isfinite(r.margin)) continue;
     auto s = std::find_if(phases.begin(), phases.end(), [&](const PlotSeries& p) { return p.title == r.phase; });
@@ -236,9 +198,9 @@ std::string convergence_figure(const Falsification& f, std::size_t index, Figure
 // The worst runs in the search's own order of the worst case: a flagged violation first, then the
 // smaller margin (runs with nothing monitored last).
 std::string worst_table(const Falsification& f) {
-  std::vector<const FalsifyRun*> order;
-  for (const FalsifyRun& r : f.history) order.push_back(&r);
-  std::stable_sort(order.begin(), order.end(), [](const FalsifyRun* a, const FalsifyRun* b) {
+  std::vector<const FalsifyRunRecord*> order;
+  for (const FalsifyRunRecord& r : f.history) order.push_back(&r);
+  std::stable_sort(order.begin(), order.end(), [](const FalsifyRunRecord* a, const FalsifyRunRecord* b) {
     return a->violation != b->violation ? a->violation : a->margin < b->margin;
   });
   constexpr std::size_t kShown = 8;
@@ -249,14 +211,14 @@ std::string worst_table(const Falsification& f) {
       "<table><tr><th>run</th><th>phase</th><th>margin</th><th>flagged</th><th>admissible</th><th>status</"
       "th><th>scene</th></tr>\n";
   for (std::size_t k = 0; k < order.size() && k < kShown; ++k) {
-    const FalsifyRun& r = *order[k];
+    const FalsifyRunRecord& r = *order[k];
     out += fmt::format(
         "<tr><td>{}{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td><code>{}</code></td></tr>\n",
-        r.index, r.index == f.worst ? " (worst/)" : "", html(r.phase),
+        r.run, r.run == f.worst.run ? " (worst/)" : "", html(r.phase),
         std::isfinite(r.margin) ? fmt::format("{:.4g}", r.margin) : "–",
         r.violation ? verdict_badge(false, "", "violation") : "no",
         r.admissible ? "yes" : verdict_badge(false, "", "no"),
-        html(r.status) + (r.workspace_exits > 0 ? fmt::format(", {} left the workspace", r.workspace_exits) : ""),
+        html(r.status) + (r.left_workspace > 0 ? fmt::format(", {} left the workspace", r.left_workspace) : ""),
         html(r.scene));
   }
   return out + "</table>\n";
@@ -264,19 +226,19 @@ std::string worst_table(const Falsification& f) {
 
 SectionVerdict falsify_verdict(const fs::path& dir, const Falsification& f) {
   const std::string label =
-      f.stress() ? fmt::format("STRESS, outside the certified setting ({}): ", stress_causes(f)) : "";
+      f.stress ? fmt::format("STRESS, outside the certified setting ({}): ", stress_causes(f)) : "";
   const std::string name = dir.lexically_normal().string();
-  if (f.first_violation) {
-    const FalsifyRun& v = f.history[*f.first_violation];
+  if (f.first_violation_run) {
+    const FalsifyRunRecord& v = f.history[*f.first_violation_run];
     return {false, fmt::format("{}falsification {}: VIOLATION found at run {} ({} margin {}, status {}){}", label, name,
-                               v.index, f.objective, margin_text(v.margin), v.status,
-                               f.stress() ? ""
-                               : f.gain_mismatch > 0.0
+                               v.run, f.objective, margin_text(v.margin), v.status,
+                               f.stress ? ""
+                               : f.space.gain_mismatch > 0.0
                                    ? ": the controller fails under an admissible disturbance and a plant gain mismatch"
                                    : ": the controller fails under an admissible disturbance")};
   }
   return {true, fmt::format("{}falsification {}: no violation in {} runs, worst {} margin {} (a search, not a proof)",
-                            label, name, f.runs, f.objective, margin_text(f.history[f.worst].margin))};
+                            label, name, f.runs, f.objective, margin_text(f.history[f.worst.run].margin))};
 }
 
 }  // namespace
@@ -285,7 +247,7 @@ Section falsify_section(const fs::path& dir, std::size_t index, Figures& figures
   const Falsification f = read_falsification(dir);
   std::string out = fmt::format("<section><h2>Falsification {} — {} margin, {} runs</h2>\n",
                                 html(dir.lexically_normal().string()), html(f.objective), f.runs);
-  out += fmt::format("<p class=\"verdict {}\"><strong>{}</strong></p>\n<p>{}</p>\n", f.violation ? "bad" : "ok",
+  out += fmt::format("<p class=\"verdict {}\"><strong>{}</strong></p>\n<p>{}</p>\n", f.violation() ? "bad" : "ok",
                      verdict_sentence(f), mode_sentence(f));
   out += facts_table(f) + convergence_figure(f, index, figures) + worst_table(f);
   out +=
