@@ -29,33 +29,33 @@ std::optional<std::string> reresolve_mismatch(const RunManifest& m, const std::s
   return std::string("scene.resolved.json has fields the scene does not");
 }
 
-void add_all(std::vector<ClaimVerdict>& to, std::vector<ClaimVerdict> verdicts) {
-  for (ClaimVerdict& v : verdicts) to.push_back(std::move(v));
-}
+// The run directory's entries, walked once: what it may hold is the run's own files, each a regular file (no
+// symbolic link, FIFO or device), and no folder but certificates/ — so that every file the check reads is the
+// run's, inside the directory.
+struct DirectoryEntries {
+  std::vector<std::string> files;  ///< every entry but the folders, relative to the directory
+  std::string foreign;             ///< what the directory holds that a run does not write ("" when nothing)
+};
 
-// What a run directory may hold: its own files, each a regular file (no symbolic link, FIFO or device), and
-// no folder but certificates/ — so that every file the check reads is the run's, inside the directory.
-std::vector<ClaimVerdict> check_directory_entries(const std::filesystem::path& dir, const RunManifest& m) {
-  std::string foreign;
-  const auto note = [&](const std::string& what) { foreign += (foreign.empty() ? "" : ", ") + what; };
+DirectoryEntries directory_entries(const std::filesystem::path& dir) {
+  DirectoryEntries out;
+  const auto note = [&](const std::string& what) { out.foreign += (out.foreign.empty() ? "" : ", ") + what; };
   for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
     const std::string name = std::filesystem::relative(entry.path(), dir).generic_string();
+    if (!entry.is_symlink() && entry.is_directory()) {
+      if (name != "certificates") note(name + "/ (a folder a run does not write)");
+      continue;
+    }
+    out.files.push_back(name);
     if (entry.is_symlink()) {
       note(name + " (a symbolic link)");
-    } else if (entry.is_directory()) {
-      if (name != "certificates") note(name + "/ (a folder a run does not write)");
     } else if (!entry.is_regular_file()) {
       note(name + " (not a regular file)");
     } else if (!run_files::is_output_name(name)) {
       note(name + " (not a name a run writes)");
     }
   }
-  for (const auto& [name, digest] : m.outputs) {
-    if (!run_files::is_output_name(name)) note(name + " (listed by the manifest: not a name a run writes)");
-  }
-  return {{"run_directory", foreign.empty(),
-           foreign.empty() ? "regular files only, each a file a run writes, certificates in certificates/"
-                           : "holds " + foreign}};
+  return out;
 }
 
 // Whether `file` lies inside the run directory `dir` (after symbolic links are resolved).
@@ -103,7 +103,11 @@ InputClaims check_inputs(const std::filesystem::path& dir, const CheckOptions& o
   out.manifest = manifest_from_json(parse_json_file(file.string()), file.string());
   const RunManifest& m = *out.manifest;
   // Every output file: the bytes the run wrote, and nothing else in the directory.
-  add_all(out.verdicts, check_directory_entries(dir, m));
+  const DirectoryEntries entries = directory_entries(dir);
+  out.directory_sound = entries.foreign.empty();
+  add("run_directory", out.directory_sound,
+      out.directory_sound ? "regular files only, each a file a run writes, certificates in certificates/"
+                          : "holds " + entries.foreign);
   std::set<std::string> listed;
   std::string damaged, absent;
   for (const auto& [name, digest] : m.outputs) {
@@ -122,9 +126,8 @@ InputClaims check_inputs(const std::filesystem::path& dir, const CheckOptions& o
     const auto actual = std::filesystem::is_regular_file(status) ? file_sha256(dir / name) : std::nullopt;
     if (!actual || *actual != digest) damaged += (damaged.empty() ? "" : ", ") + name;
   }
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
-    const std::string name = std::filesystem::relative(entry.path(), dir).generic_string();
-    if (!entry.is_directory() && name != run_files::kManifest && !listed.contains(name))
+  for (const std::string& name : entries.files) {
+    if (name != run_files::kManifest && !listed.contains(name))
       damaged += (damaged.empty() ? "" : ", ") + name + " (not the run's)";
   }
   add("manifest.outputs", damaged.empty() && absent.empty(),

@@ -18,6 +18,9 @@ namespace certnav {
 struct InputClaims {
   std::optional<RunManifest> manifest;
   std::vector<ClaimVerdict> verdicts;
+  /// The directory holds the run's regular files only (claim run_directory): nothing else may be read from it
+  /// otherwise (a link out of it, a FIFO that would block).
+  bool directory_sound = true;
   std::optional<std::string> scene_file;     ///< where the scene is now, when every input has its bytes
   std::optional<std::string> scene_sha256;   ///< the scene input's recorded SHA-256
   std::map<std::string, std::string> moved;  ///< recorded path -> where it is now (when it moved)

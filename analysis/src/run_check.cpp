@@ -274,9 +274,7 @@ RunCheckReport Checker::run() {
   InputClaims inputs = check_inputs(dir_, options_);
   add_all(inputs.verdicts);
   // Nothing else is read from a directory that holds what a run does not write (a link out of it, a FIFO).
-  const auto entries = std::find_if(report_.verdicts.begin(), report_.verdicts.end(),
-                                    [](const ClaimVerdict& v) { return v.claim == "run_directory"; });
-  if (entries != report_.verdicts.end() && !entries->holds) return report_;
+  if (!inputs.directory_sound) return report_;
   summary_ = read_run_summary(dir_);
   Scene scene = load_resolved_scene(dir_);
   if (scene.map && inputs.moved.contains(scene.map->yaml_path))
