@@ -101,9 +101,8 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const RunSummary& s
     named_files.insert(file);
     std::string problem;
     const double t = call.t;
-    const auto row = std::lower_bound(trace.t.begin(), trace.t.end(), t);
-    if (row == trace.t.end() || *row != t)
-      problem = fmt::format("its planner call's time {} is no row of the trace", t);
+    const std::optional<std::size_t> row = row_at(trace, t);
+    if (!row) problem = fmt::format("its planner call's time {} is no row of the trace", t);
     const TubeCertificate* read = nullptr;
     if (problem.empty()) {
       const Loaded& l = load(file);
@@ -114,8 +113,7 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const RunSummary& s
       problem = fmt::format("its planner call names robots {}, the certificate moves {}",
                             nlohmann::json(call.robots).dump(), nlohmann::json(read->request.moving).dump());
     }
-    if (problem.empty())
-      problem = tie_to_run(*read, prepared, funnel, trace, static_cast<std::size_t>(row - trace.t.begin()));
+    if (problem.empty()) problem = tie_to_run(*read, prepared, funnel, trace, *row);
     if (problem.empty()) {
       ++tied;
     } else {

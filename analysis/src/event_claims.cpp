@@ -9,13 +9,6 @@
 namespace certnav {
 namespace {
 
-// The row at exactly time t, if any.
-std::optional<std::size_t> row_at(const RunTrace& trace, double t) {
-  const auto it = std::lower_bound(trace.t.begin(), trace.t.end(), t);
-  if (it == trace.t.end() || *it != t) return std::nullopt;
-  return static_cast<std::size_t>(it - trace.t.begin());
-}
-
 bool has_call_at(const RunSummary& summary, double t) {
   if (!summary.planner_calls) return false;
   return std::any_of(summary.planner_calls->begin(), summary.planner_calls->end(),

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -72,6 +73,12 @@ std::vector<EscapeRows> escape_rows(const RunTrace& trace) {
     }
   }
   return runs;
+}
+
+std::optional<std::size_t> row_at(const RunTrace& trace, double t) {
+  const auto it = std::lower_bound(trace.t.begin(), trace.t.end(), t);
+  if (it == trace.t.end() || *it != t) return std::nullopt;
+  return static_cast<std::size_t>(it - trace.t.begin());
 }
 
 }  // namespace certnav

@@ -6,6 +6,7 @@
 #include "certnav/lib/types.hpp"
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,5 +31,8 @@ struct EscapeRows {
 /// \brief Every executed escape of the trace, in order (`certnav check` ties each to its certificate,
 /// `certnav export` times each).
 std::vector<EscapeRows> escape_rows(const RunTrace& trace);
+
+/// \brief The row at exactly time t, if the trace has one (its times increase, so a binary search).
+std::optional<std::size_t> row_at(const RunTrace& trace, double t);
 
 }  // namespace certnav
