@@ -4,6 +4,7 @@ add_library(certnav_lib SHARED
   src/atomic_file.cpp
   src/cover_certifier.cpp
   src/closed_loop.cpp
+  src/deadlock_detector.cpp
   src/disc_candidates.cpp
   src/disc_cover.cpp
   src/disturbance.cpp

@@ -26,6 +26,7 @@ add_executable(certnav_tests
   lib/disc_cover_test.cpp
   lib/map_import_test.cpp
   lib/map_mutation_test.cpp
+  lib/deadlock_detector_test.cpp
   lib/field_policy_test.cpp
   lib/gzip_file_test.cpp
   lib/ppc_law_test.cpp
@@ -40,7 +41,6 @@ add_executable(certnav_tests
   planner/concurrent_escape_test.cpp
   certificates/tube_certificate_test.cpp
   sim/cvode_stepper_test.cpp
-  sim/deadlock_detector_test.cpp
   sim/escape_attempts_test.cpp
   sim/escape_search_test.cpp
   sim/falsify_test.cpp

@@ -1,8 +1,12 @@
 #include "executive_claims.hpp"
 
+#include "certnav/lib/deadlock_detector.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 
 namespace certnav {
 namespace {
@@ -13,6 +17,73 @@ bool all_within_goals(const Scene& scene, const RunTrace& trace, std::size_t k) 
     if ((trace.x[k][i] - scene.robots[i].goal).norm() > scene.parameters.executive.goal_tolerance_m) return false;
   }
   return true;
+}
+
+double max_speed(const RunTrace& trace, std::size_t k) { return DeadlockDetector::max_speed(trace.v[k]); }
+
+const MonitorEvent* deadlock_event_at(const std::vector<MonitorEvent>& events, double t) {
+  for (const MonitorEvent& e : events) {
+    if (e.type == EventType::kDeadlock && e.t == t) return &e;
+  }
+  return nullptr;
+}
+
+// What one field row shows against the rules: nothing, or the first discrepancy, for a person.
+std::optional<std::string> row_against_rules(const std::optional<Deadlock>& fired, const MonitorEvent* declared,
+                                             const RunTrace& trace, std::size_t k) {
+  const double t = trace.t[k];
+  if (!fired && !declared) return std::nullopt;
+  if (!fired) return fmt::format("a deadlock is declared at t = {} (row {}) where neither rule fires", t, k);
+  if (!declared) {
+    return fmt::format("a deadlock rule fires at t = {} (row {}: {}) and no deadlock is declared there", t, k,
+                       fired->reason);
+  }
+  if (declared->robots != fired->stuck || declared->detail != fired->reason || declared->size != max_speed(trace, k)) {
+    return fmt::format(
+        "the deadlock at t = {} (row {}) is declared with robots, reason or speed other than the rules give ({}; "
+        "{} robots not home; fastest {} m/s)",
+        t, k, fired->reason, fired->stuck.size(), max_speed(trace, k));
+  }
+  if (k + 1 < trace.t.size() && trace.phase[k + 1] == trace_columns::kField) {
+    return fmt::format("the field goes on past the deadlock declared at t = {} (row {}): no escape follows it", t, k);
+  }
+  return std::nullopt;
+}
+
+// DESIGN §2's deadlock rules (lib's DeadlockDetector, which reads rows only) replayed on the trace as the
+// executive applies them: restarted at the first row and wherever an escape hands back to the field (its
+// last row), fed every field row but one that ends the run as a success. The run must declare a deadlock at
+// exactly the rows where a rule fires, with the robots, the reason and the speed the rule gives, and the
+// field must not go on past one.
+ClaimVerdict deadlock_verdict(const Scene& scene, const RunTrace& trace, const std::vector<MonitorEvent>& events) {
+  std::vector<Vec2> goals;
+  for (const RobotSpec& robot : scene.robots) goals.push_back(robot.goal);
+  DeadlockDetector rules(scene.parameters.executive, goals);
+  rules.restart(trace.t[0], trace.x[0], trace.v[0]);
+  std::size_t declared = 0;
+  for (std::size_t k = 1; k < trace.t.size(); ++k) {
+    if (trace.phase[k] != trace_columns::kField) {
+      const bool hands_back = k + 1 < trace.t.size() && trace.phase[k + 1] == trace_columns::kField;
+      if (hands_back) rules.restart(trace.t[k], trace.x[k], trace.v[k]);
+      continue;
+    }
+    if (all_within_goals(scene, trace, k)) continue;  // (the executive's success: executive.success holds it)
+    const MonitorEvent* event = deadlock_event_at(events, trace.t[k]);
+    if (event) ++declared;
+    if (auto wrong = row_against_rules(rules.observe(trace.t[k], trace.x[k], trace.v[k]), event, trace, k)) {
+      return {"executive.deadlocks", false, *wrong};
+    }
+  }
+  const auto in_events = static_cast<std::size_t>(std::count_if(
+      events.begin(), events.end(), [](const MonitorEvent& e) { return e.type == EventType::kDeadlock; }));
+  if (in_events != declared) {
+    return {
+        "executive.deadlocks", false,
+        fmt::format("{} deadlock events, {} of them at field rows where the rules were applied", in_events, declared)};
+  }
+  return {"executive.deadlocks", true,
+          fmt::format("the deadlock rules replayed on every field row fire exactly at the {} declared deadlocks",
+                      declared)};
 }
 
 }  // namespace
@@ -38,6 +109,7 @@ std::vector<ClaimVerdict> check_executive(const Scene& scene, const RunSummary& 
            : fmt::format("every robot is within its goal tolerance at field row {} (t = {}), where the run ends as a "
                          "success, yet it goes on to t = {}",
                          first_success, trace.t[first_success], t_last)});
+  out.push_back(deadlock_verdict(scene, trace, events));
   // Every planner call answers a deadlock declared at its time (the centralized plan: the start).
   if (summary.planner_calls) {
     std::size_t unanswered = 0;

@@ -2,8 +2,8 @@
 // The hybrid executive's rules (DESIGN §2), re-derived from the trace rather than taken from the run's
 // words: no run goes past its simulated-time budget; none continues past a field row at which every robot
 // is within its goal tolerance (where the executive declares success); and every planner call answers a
-// declared deadlock (the centralized baseline's one plan: the start). The deadlock rules themselves are
-// not re-derived here (DESIGN §4 says so).
+// declared deadlock (the centralized baseline's one plan: the start); and the deadlock rules, replayed on
+// the field rows, fire exactly where the run declares its deadlocks (executive.deadlocks).
 
 #include "certnav/analysis/check_verdict.hpp"
 #include "certnav/analysis/run_record.hpp"

@@ -1,5 +1,7 @@
 #include "certnav/lib/closed_loop.hpp"
 
+#include "certnav/lib/deadlock_detector.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -99,12 +101,11 @@ void ClosedLoop::roots(double t, const double* y, double* g) {
     return;
   }
   const FieldRootLayout root{n};
-  double speed2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     g[root.arrival(i)] = (x_[i] - goals_[i]).squaredNorm() - goal_tolerance_m_ * goal_tolerance_m_;
-    speed2 = std::max(speed2, v_[i].squaredNorm());
   }
-  g[root.low_speed()] = speed2 - deadlock_speed_m_s_ * deadlock_speed_m_s_;
+  // (the deadlock rules start their low-speed spell where this crosses zero: one function for both)
+  g[root.low_speed()] = DeadlockDetector::low_speed_root(v_, deadlock_speed_m_s_);
   policy_.min_margins(x_, margins_);
   for (std::size_t i = 0; i < n; ++i) g[root.barrier(i)] = margins_[i];
 }

@@ -60,6 +60,13 @@ std::vector<Vec2> HybridExecutive::positions() const {
   return x;
 }
 
+std::vector<Vec2> HybridExecutive::velocities() const {
+  const double* y = stepper_.state();
+  std::vector<Vec2> v(n_);
+  for (std::size_t i = 0; i < n_; ++i) v[i] = {y[4 * i + 2], y[4 * i + 3]};
+  return v;
+}
+
 bool HybridExecutive::within_goal(std::size_t i, const Vec2& x) const {
   return (x - goals_[i]).norm() <= params_.executive.goal_tolerance_m;
 }
@@ -100,7 +107,7 @@ void HybridExecutive::start() {
   monitors_.start(0.0, x, loop_.lyapunov(), result_.events);
   announce_workspace_exits(first_event);
   record_row();
-  deadlock_.restart(0.0, x);
+  deadlock_.restart(0.0, x, velocities());
   if (options_.method == Method::kField) return;
   say(fmt::format(
       "funnel: MinClearance tau = {:.6g} m, rho = tau/sqrt(2) = {:.6g} m (DESIGN 1.4: tau < sigma~_o, 2 tau < sigma~)",
@@ -129,7 +136,7 @@ void HybridExecutive::begin_phase() {
   stepper_.restart(t_, phase);
   loop_.evaluate(t_, stepper_.state(), ydot_);
   if (!escape) monitors_.begin_field_phase(loop_.lyapunov());
-  deadlock_.restart(t_, positions());
+  deadlock_.restart(t_, positions(), velocities());
 }
 
 std::optional<std::string> HybridExecutive::integrator_failure(const StepOutcome& step, double t_before) const {
@@ -245,7 +252,6 @@ bool HybridExecutive::field_step(const StepOutcome& step) {
       // (here, not in the step's sample: each robot's margin event follows its arrival, as events.jsonl has them)
       if (found[root.barrier(i)] != 0) monitors_.safety.margin_reached_zero(t_, static_cast<int>(i), result_.events);
     }
-    if (found[root.low_speed()] != 0) deadlock_.speeds_fell_below_threshold(t_);
   }
   if (monitors_.unsafe()) {
     result_.status = RunStatus::kUnsafe;
@@ -264,7 +270,7 @@ bool HybridExecutive::field_step(const StepOutcome& step) {
     result_.status = RunStatus::kSuccess;
     return false;
   }
-  const auto deadlock = deadlock_.observe(t_, x_now_, max_speed_);  // Alg. 1 line 3
+  const auto deadlock = deadlock_.observe(t_, x_now_, v_now_);  // Alg. 1 line 3
   return !deadlock || escape_from(*deadlock);
 }
 

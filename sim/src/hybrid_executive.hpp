@@ -6,10 +6,10 @@
 
 #include "certnav/analysis/monitors.hpp"
 #include "certnav/lib/closed_loop.hpp"
+#include "certnav/lib/deadlock_detector.hpp"
 #include "certnav/lib/disturbance.hpp"
 #include "certnav/sim/simulation.hpp"
 #include "cvode_stepper.hpp"
-#include "deadlock_detector.hpp"
 #include "escape_search.hpp"
 
 #include <optional>
@@ -39,6 +39,7 @@ class HybridExecutive {
   }
   void note(MonitorEvent event) { result_.events.push_back(std::move(event)); }
   [[nodiscard]] std::vector<Vec2> positions() const;
+  [[nodiscard]] std::vector<Vec2> velocities() const;
   [[nodiscard]] bool within_goal(std::size_t i, const Vec2& x) const;
 
   const Parameters& params_;

@@ -1,7 +1,9 @@
 // The executive's rules re-derived from the rows: a run that goes past its timeout, one that goes on past a
-// field row where every robot is within its goal tolerance (where the run ends as a success), and a planner
-// call that answers no declared deadlock each fail; the run that keeps them passes.
+// field row where every robot is within its goal tolerance (where the run ends as a success), a planner
+// call that answers no declared deadlock, and a deadlock declared where the rules do not fire (or not
+// declared where they do, or the field going on past it) each fail; the run that keeps them passes.
 #include "executive_claims.hpp"
+#include "certnav/lib/deadlock_detector.hpp"
 #include "test_utilities/genuine_runs.hpp"
 
 #include <gtest/gtest.h>
@@ -37,12 +39,51 @@ struct OneRobot {
   [[nodiscard]] std::vector<ClaimVerdict> verdicts() const { return check_executive(scene, summary, trace, events); }
 };
 
+// One robot that slows below δ at t = 1 and stays slow: rule (a) fires at t = 2 (the dwell is 1 s), where
+// the run declares the deadlock and an escape (its row at t = 3) follows.
+struct Stalls : OneRobot {
+  Stalls() {
+    trace.v = {{Vec2(0.5, 0)}, {Vec2(0.001, 0)}, {Vec2(0.001, 0)}, {Vec2(0.2, 0)}};
+    trace.x[2] = trace.x[1];
+    trace.phase[3] = trace_columns::kEscape;
+    // The event as the rules give it (their reason text is theirs, not this test's).
+    DeadlockDetector rules(scene.parameters.executive, {scene.robots[0].goal});
+    rules.restart(0.0, trace.x[0], trace.v[0]);
+    (void)rules.observe(1.0, trace.x[1], trace.v[1]);
+    const auto fired = rules.observe(2.0, trace.x[2], trace.v[2]);
+    events.push_back({2.0, EventType::kDeadlock, fired->stuck, 0.001, fired->reason});
+    summary.planner_calls->push_back(call_at(2.0));
+  }
+};
+
 TEST(ExecutiveClaims, ARunThatKeepsTheRulesPasses) {
-  OneRobot run;
-  run.summary.planner_calls->push_back(call_at(1.0));
-  run.events.push_back({1.0, EventType::kDeadlock, {0}, 0.0, ""});
+  Stalls run;
   for (const ClaimVerdict& v : run.verdicts()) EXPECT_TRUE(v.holds) << v.claim << ": " << v.detail;
-  EXPECT_EQ(run.verdicts().size(), 3U);
+  EXPECT_EQ(run.verdicts().size(), 4U);
+}
+
+TEST(ExecutiveClaims, ADeadlockTheRulesDoNotGiveFails) {
+  OneRobot moving;  // always at 1/3 m/s and making progress: no rule fires
+  moving.events.push_back({1.0, EventType::kDeadlock, {0}, 1.0 / 3.0, "every speed below 0.01 m/s since t = 0"});
+  EXPECT_TRUE(test::fails(moving.verdicts(), "executive.deadlocks"));
+  Stalls early;  // declared at the spell's start, before the dwell is over
+  early.events.front().t = 1.0;
+  EXPECT_TRUE(test::fails(early.verdicts(), "executive.deadlocks"));
+  Stalls other_robots;
+  other_robots.events.front().robots = {};
+  EXPECT_TRUE(test::fails(other_robots.verdicts(), "executive.deadlocks"));
+  Stalls other_speed;
+  other_speed.events.front().size = 0.0;
+  EXPECT_TRUE(test::fails(other_speed.verdicts(), "executive.deadlocks"));
+}
+
+TEST(ExecutiveClaims, ADeadlockNotDeclaredOrGoneOnPastFails) {
+  Stalls undeclared;
+  undeclared.events.clear();
+  EXPECT_TRUE(test::fails(undeclared.verdicts(), "executive.deadlocks"));
+  Stalls continued;  // the field goes on past the deadlock instead of an escape
+  continued.trace.phase[3] = trace_columns::kField;
+  EXPECT_TRUE(test::fails(continued.verdicts(), "executive.deadlocks"));
 }
 
 TEST(ExecutiveClaims, ARunPastItsTimeoutFails) {

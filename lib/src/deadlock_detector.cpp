@@ -1,7 +1,8 @@
-#include "deadlock_detector.hpp"
+#include "certnav/lib/deadlock_detector.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -16,15 +17,32 @@ std::vector<double> DeadlockDetector::goal_distances(const std::vector<Vec2>& x)
   return d;
 }
 
-void DeadlockDetector::restart(double t, const std::vector<Vec2>& x) {
+double DeadlockDetector::low_speed_root(const std::vector<Vec2>& v, double delta) {
+  double speed2 = 0.0;
+  for (const Vec2& vi : v) speed2 = std::max(speed2, vi.squaredNorm());
+  return speed2 - delta * delta;
+}
+
+double DeadlockDetector::max_speed(const std::vector<Vec2>& v) {
+  double fastest = 0.0;
+  for (const Vec2& vi : v) fastest = std::max(fastest, std::hypot(vi.x(), vi.y()));
+  return fastest;
+}
+
+void DeadlockDetector::restart(double t, const std::vector<Vec2>& x, const std::vector<Vec2>& v) {
   slow_since_ = std::numeric_limits<double>::quiet_NaN();
+  above_ = low_speed_root(v, p_.deadlock_speed_m_s) > 0.0;
   progress_.clear();
   progress_.emplace_back(t, goal_distances(x));
 }
 
-std::optional<Deadlock> DeadlockDetector::observe(double t, const std::vector<Vec2>& x, double max_speed) {
+std::optional<Deadlock> DeadlockDetector::observe(double t, const std::vector<Vec2>& x, const std::vector<Vec2>& v) {
   const std::size_t n = goals_.size();
-  if (max_speed >= p_.deadlock_speed_m_s) slow_since_ = std::numeric_limits<double>::quiet_NaN();
+  // Rule (a)'s spell: from the row of the root's downward crossing, while every speed stays below δ.
+  const bool above = low_speed_root(v, p_.deadlock_speed_m_s) > 0.0;
+  if (!above && above_) slow_since_ = t;
+  above_ = above;
+  if (max_speed(v) >= p_.deadlock_speed_m_s) slow_since_ = std::numeric_limits<double>::quiet_NaN();
   // Rule (b): the window of goal distances, sampled every half second.
   if (t - progress_.back().first >= 0.5) progress_.emplace_back(t, goal_distances(x));
   while (progress_.size() > 1 && t - progress_[1].first >= p_.progress_window_s) progress_.pop_front();
