@@ -5,6 +5,7 @@
 #include "executive_claims.hpp"
 #include "certnav/lib/deadlock_detector.hpp"
 #include "test_utilities/genuine_runs.hpp"
+#include "test_utilities/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -108,6 +109,28 @@ TEST(ExecutiveClaims, APlannerCallThatAnswersNoDeadlockFails) {
   run.summary.method = Method::kCentralized;  // the centralized plan answers the start
   run.summary.planner_calls->front().t = 0.0;
   EXPECT_FALSE(test::fails(run.verdicts(), "executive.planner_calls"));
+}
+
+// Genuine runs of Scene 1: the hybrid's deadlocks (each answered by an escape) and the field's (which ends
+// the run) are where the replayed rules fire; the field run continued past its deadlock — its rows after it
+// the same again, later — fails.
+TEST(ExecutiveClaims, GenuineDeadlocksReplayAndAFieldRunContinuedPastItsDeadlockFails) {
+  test::TempDir scratch;
+  for (Method method : {Method::kHybrid, Method::kField}) {
+    const test::RunFiles run = test::read_run_files(test::make_run(scratch / std::string(to_string(method)), method));
+    const auto verdicts = check_executive(run.prepared.scene, run.summary, run.trace, run.events);
+    EXPECT_FALSE(test::fails(verdicts, "executive.deadlocks")) << test::verdicts_text(verdicts);
+    EXPECT_TRUE(has_event(run.events, EventType::kDeadlock, run.trace.t.back()) || method == Method::kHybrid);
+    if (method != Method::kField) continue;
+    ASSERT_EQ(run.summary.status, RunStatus::kDeadlock);
+    RunTrace continued = run.trace;  // the last row again, 0.1 s later: the field goes on past the deadlock
+    continued.t.push_back(run.trace.t.back() + 0.1);
+    continued.phase.push_back(run.trace.phase.back());
+    continued.x.push_back(run.trace.x.back());
+    continued.v.push_back(run.trace.v.back());
+    EXPECT_TRUE(
+        test::fails(check_executive(run.prepared.scene, run.summary, continued, run.events), "executive.deadlocks"));
+  }
 }
 
 }  // namespace
