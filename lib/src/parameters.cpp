@@ -77,10 +77,14 @@ const std::vector<NumberSpec<DisturbanceParameters>>& disturbance_specs() {
   return specs;
 }
 
+// The tolerances at most 1e-6: `certnav check` scales what it accepts of a trace — its replay's defects,
+// the Lyapunov monitor's allowance — with the scene's tolerances, so a scene copy claiming looser ones
+// would widen the check by as much (rtol = atol = 1e-4 let a forced detour of a robot pass). 1e-6 is the
+// loosest the measurements of docs/benchmarks.md run at; the default is 1e-8.
 const std::vector<NumberSpec<IntegratorParameters>>& integrator_specs() {
   static const std::vector<NumberSpec<IntegratorParameters>> specs{
-      {"rtol", &IntegratorParameters::rtol, 1e-14, 1e-1},
-      {"atol", &IntegratorParameters::atol, 1e-16, 1e-1},
+      {"rtol", &IntegratorParameters::rtol, 1e-14, 1e-6},
+      {"atol", &IntegratorParameters::atol, 1e-16, 1e-6},
       {"max_step_s", &IntegratorParameters::max_step_s, kTiny, kInf},
       {"max_steps", &IntegratorParameters::max_steps, 1.0, 1e12}};
   return specs;

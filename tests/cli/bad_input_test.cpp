@@ -154,6 +154,19 @@ TEST(BadInput, ParameterOutOfRange) {
                    {"parameters.integrator.rtol", "in ["});
 }
 
+TEST(BadInput, ToleranceLooserThanTheCheckCarriesIsRefused) {
+  // The check's replay and Lyapunov allowance scale with the scene's tolerances: a copy claiming 1e-4
+  // would widen what it accepts 1e4-fold, so the scene is refused when read.
+  TempDir dir;
+  for (const char* field : {"rtol", "atol"}) {
+    expect_bad_input(dir,
+                     dir.write(std::string(field) + ".json",
+                               std::string(R"({"workspace": {"min": [0, 0], "max": [10, 10]}, "parameters": )") +
+                                   R"({"integrator": {")" + field + R"(": 1e-4}}})"),
+                     {std::string("parameters.integrator.") + field, "in ["});
+  }
+}
+
 TEST(BadInput, AFunnelSafetyFactorOfOneIsRefused) {
   // At 1 the funnel would reach MinClearance: DESIGN 1.4 needs tau < sigma~_o strictly.
   TempDir dir;
