@@ -184,6 +184,10 @@ Runner add_check_command(CLI::App& app) {
     const std::string status = report.status ? std::string(to_string(*report.status)) : "unknown";
     if (report.passed()) {
       std::cout << fmt::format("check: every claim holds, all {} recomputed; status success\n", report.verdicts.size());
+    } else if (failing == 0 && unchecked == 0) {  // (a safe deadlock or timeout: true claims, no success)
+      std::cout << fmt::format(
+          "check: every claim holds, all {} recomputed; the run did not reach its goals (status {})\n",
+          report.verdicts.size(), status);
     } else {
       std::cout << fmt::format("check: FAILED: {} claims fail, {} not checked; status {}\n", failing, unchecked,
                                status);

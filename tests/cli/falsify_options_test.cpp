@@ -121,7 +121,7 @@ TEST(FalsifyStartPerturbation, MovesTheStartsWithinTheirDiscsAndRefusesARadiusTh
   }
   EXPECT_NEAR(farthest, 0.3, 1e-12);  // the extremal exploration puts starts on their discs' rims
   const RunResult check = run_certnav({"check", (dir.path() / "f" / "worst").string()});
-  EXPECT_NE(check.output.find("0 claims fail, 0 not checked"), std::string::npos) << check.output;
+  EXPECT_NE(check.output.find("every claim holds"), std::string::npos) << check.output;
 
   const RunResult bad = falsify(dir.path() / "b", {"--robots", "2", "--method", "field", "--start-perturbation", "3"});
   EXPECT_EQ(bad.exit_code, 2) << bad.output;

@@ -202,8 +202,10 @@ TEST(SimulateCommand, WorkspaceWallsKeepTheRobotsInsideTheBox) {
     workspace_holds = workspace_holds || (line.rfind("workspace ", 0) == 0 && line.find("holds") != std::string::npos);
   }
   EXPECT_TRUE(workspace_holds) << check.output;
-  EXPECT_NE(check.output.find("0 claims fail, 0 not checked"), std::string::npos)
+  EXPECT_NE(check.output.find("every claim holds"), std::string::npos) << check.output;
+  EXPECT_NE(check.output.find("the run did not reach its goals (status deadlock)"), std::string::npos)
       << check.output;  // (a deadlock: exit 1)
+  EXPECT_EQ(check.exit_code, 1);
   // "walls" must be true or false
   const auto bad = dir.write("bad.json", R"({"workspace": {"min": [0, 0], "max": [4, 4], "walls": "yes"}})");
   const auto refused = run_certnav({"scene", "check", bad.string()});

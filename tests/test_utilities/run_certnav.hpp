@@ -43,7 +43,8 @@ namespace certnav::test {
 /// succeeded, 1 otherwise (a run that did not succeed is not evidence of success, however sound).
 inline RunResult expect_check_sound(const std::string& dir, bool succeeded) {
   RunResult check = run_certnav({"check", dir});
-  const std::string verdict = succeeded ? "check: every claim holds" : "check: FAILED: 0 claims fail, 0 not checked";
+  const std::string verdict = succeeded ? "; status success" : "; the run did not reach its goals (status ";
+  if (check.output.find("check: every claim holds, all ") == std::string::npos) check.exit_code = -100;
   if (check.exit_code != (succeeded ? 0 : 1) || check.output.find(verdict) == std::string::npos) {
     check.exit_code = -100;  // the caller's EXPECT shows the output
   }
