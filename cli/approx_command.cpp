@@ -23,11 +23,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-bool is_map_yaml(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  return ext == ".yaml" || ext == ".yml";
-}
-
 nlohmann::json rings_json(const std::vector<Polygon>& polygons) {
   const auto ring = [](const Ring& r) {
     nlohmann::json out = nlohmann::json::array();
@@ -220,13 +215,17 @@ Runner add_approx_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("approx", "Certified disc cover of a scene's or a ROS map's obstacles");
   auto request = std::make_shared<ApproxRequest>();
   request->out_dir = "certnav-approx";
-  cmd->add_option("INPUT", request->input, "Scene .json or ROS map_server .yaml")->required();
+  cmd->add_option("INPUT", request->input, "Scene .json, a bundled scene's name or a ROS map_server .yaml")->required();
   cmd->add_option("--epsilon", request->epsilon_m, "Target Hausdorff error epsilon [m] (default: the scene's, 0.05)");
   cmd->add_option("--robot-radius", request->robot_radius_m,
                   "Robot radius [m] for sigma~_o (default: the scene's largest)");
   cmd->add_option("--max-depth", request->max_depth_m, "Deepest disc centre inside an obstacle [m] (default 1)");
   cmd->add_option("--out", request->out_dir, "Output folder (created if missing)")->capture_default_str();
-  return [request] { return run_approx(*request); };
+  return [request] {
+    // (a map .yaml is a path; anything else a scene: a path, else a bundled scene's name)
+    if (!is_map_yaml(request->input)) request->input = scene_argument_as_given(request->input);
+    return run_approx(*request);
+  };
 }
 
 }  // namespace certnav::cli

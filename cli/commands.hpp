@@ -34,9 +34,19 @@ std::string read_text_file(const std::string& path);
 /// else the source tree's scenes/.
 std::string scenes_dir();
 
-/// \brief The scene file a command-line argument names, absolute and normalised: a path to a `.json` file, else
-/// the bundled scene of that name (scenes_dir()/NAME.json). Whether it exists is the caller's to check.
+/// \brief The scene file a command-line argument names, absolute and normalised — one rule for every command
+/// that reads a scene: an existing file first; else the bundled scene of that name (scenes_dir()/NAME.json,
+/// NAME the argument's file name without `.json`, so `scene1`, `scene1.json` and `scenes/scene1.json` outside
+/// the checkout all name it; a path that is not there says so on stderr); else an InputError naming the
+/// argument and the bundled names.
 std::filesystem::path scene_argument(const std::string& argument);
+/// \brief The same rule, for a command that records the argument as typed: an existing file is returned as
+/// given (relative stays relative), anything else as scene_argument resolves it.
+std::string scene_argument_as_given(const std::string& argument);
+/// \brief Whether a path names a ROS map_server YAML (by its extension: .yaml or .yml).
+bool is_map_yaml(const std::string& path);
+/// \brief The bundled scenes' names, sorted.
+std::vector<std::string> bundled_scene_names();
 
 /// \brief Set by `certnav bench` for its child runs: the parent's pid. A child with it asks the kernel
 /// to kill it when that parent dies (PR_SET_PDEATHSIG), so a killed sweep leaves no run behind.

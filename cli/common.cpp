@@ -5,6 +5,9 @@
 #include <sys/prctl.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -32,12 +35,46 @@ std::string scenes_dir() {
   return CERTNAV_DEFAULT_SCENES_DIR;
 }
 
+std::vector<std::string> bundled_scene_names() {
+  namespace fs = std::filesystem;
+  std::vector<std::string> names;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(scenes_dir(), error)) {
+    if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 std::filesystem::path scene_argument(const std::string& argument) {
   namespace fs = std::filesystem;
-  const fs::path file = argument.size() > 5 && argument.ends_with(".json")
-                            ? fs::path(argument)
-                            : fs::path(scenes_dir()) / (argument + ".json");
-  return fs::absolute(file).lexically_normal();
+  std::error_code error;
+  const fs::path given(argument);
+  if (!argument.empty() && fs::exists(given, error)) return fs::absolute(given).lexically_normal();
+  // Not a file here: a bundled scene by its name, or by the path it has in the source tree
+  // ("scenes/scene1.json" typed outside the checkout, as the README's examples are written).
+  const std::string name = given.extension() == ".json" ? given.stem().string() : given.filename().string();
+  const fs::path bundled = fs::path(scenes_dir()) / (name + ".json");
+  if (!name.empty() && fs::is_regular_file(bundled, error)) {
+    if (given.has_parent_path() || given.extension() == ".json") {
+      progress(fmt::format("{}: no such file; using the bundled scene '{}' ({})", argument, name, bundled.string()));
+    }
+    return fs::absolute(bundled).lexically_normal();
+  }
+  std::string names;
+  for (const std::string& n : bundled_scene_names()) names += (names.empty() ? "" : ", ") + n;
+  throw InputError(argument, "(file)", fmt::format("a scene .json file or a bundled scene's name ({})", names));
+}
+
+bool is_map_yaml(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".yaml" || ext == ".yml";
+}
+
+std::string scene_argument_as_given(const std::string& argument) {
+  std::error_code error;
+  if (!argument.empty() && std::filesystem::exists(argument, error)) return argument;
+  return scene_argument(argument).string();
 }
 
 void progress(const std::string& line) {

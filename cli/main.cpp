@@ -1,13 +1,55 @@
 // certnav: safe multi-robot navigation with evidence. The command-line contract is DESIGN.md §5.
 #include "commands.hpp"
+#include "suggestions.hpp"
 
 #include "certnav/lib/input_error.hpp"
 #include "certnav/version.hpp"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <iostream>
 #include <string>
 #include <vector>
+
+namespace {
+
+// A command name that is none of certnav's: "unknown command 'X'; did you mean 'Y'?" (exit 2), before
+// CLI11, which would say only that a subcommand is required (or print the top help for `help X`).
+std::optional<std::string> unknown_command(const CLI::App& app, const std::vector<std::string>& args) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    if (a.empty() || a[0] == '-') continue;  // (-q, --quiet, --version, --help)
+    if (a == "help" && k == 0) continue;
+    if (std::find(names.begin(), names.end(), a) != names.end()) return std::nullopt;
+    const auto near = certnav::cli::nearest_name(a, names);
+    return fmt::format("unknown command '{}'{} (the commands: {}; certnav --help)", a,
+                       near ? fmt::format("; did you mean '{}'?", *near) : std::string(), fmt::join(names, ", "));
+  }
+  return std::nullopt;
+}
+
+// Each option of the command line that `command` does not have, with the nearest one it has.
+std::string option_suggestions(const CLI::App& command, const std::vector<std::string>& args) {
+  std::vector<std::string> names;
+  for (const CLI::Option* option : command.get_options()) {
+    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+  }
+  std::string out;
+  for (const std::string& a : args) {
+    if (a.rfind("--", 0) != 0) continue;
+    const std::string typed = a.substr(0, a.find('='));
+    if (std::find(names.begin(), names.end(), typed) != names.end()) continue;
+    if (const auto near = certnav::cli::nearest_name(typed, names)) {
+      out += fmt::format("\ncertnav: {} is not an option of {}; did you mean {}?", typed, command.get_name(), *near);
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   certnav::cli::die_with_parent_if_asked();
@@ -42,6 +84,11 @@ int main(int argc, char** argv) {
   add(certnav::cli::add_export_command);
   // `certnav help [CMD]` is `certnav [CMD] --help`.
   std::vector<std::string> args(argv + 1, argv + argc);
+  if (const auto unknown = unknown_command(app, args)) {
+    std::cerr << "certnav: error: " << *unknown << '\n';
+    return 2;
+  }
+  const std::vector<std::string> typed = args;
   if (!args.empty() && args[0] == "help") {
     args.erase(args.begin());
     args.emplace_back("--help");
@@ -50,8 +97,14 @@ int main(int argc, char** argv) {
   try {
     app.parse(args);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    const CLI::App* command = &app;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      if (sub->parsed()) command = sub;
+    }
+    std::cerr << "certnav: error: " << e.what() << option_suggestions(*command, typed) << "\ncertnav: see certnav "
+              << (command == &app ? std::string() : command->get_name() + " ") << "--help\n";
+    return 2;
   }
   certnav::cli::set_quiet(quiet);
   try {

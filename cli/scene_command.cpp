@@ -3,6 +3,7 @@
 #include "warnings.hpp"
 
 #include "certnav/lib/atomic_file.hpp"
+#include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
 #include "certnav/lib/scene.hpp"
 #include "certnav/lib/scene_sampler.hpp"
@@ -28,12 +29,13 @@ Runner add_scene_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
 
   auto* check = cmd->add_subcommand("check", "Parse and validate a scene; write its resolved form");
-  check->add_option("SCENE", opt->scene, "Scene .json")->required();
+  check->add_option("SCENE", opt->scene, "Scene .json or a bundled scene's name")->required();
   check->add_option("--robots", opt->robots, "Use only the first N robots");
   check->add_option("--out", opt->out, "Write scene.resolved.json here");
 
   auto* sample = cmd->add_subcommand("sample", "Append seeded random valid robots (paper §II separations)");
-  sample->add_option("SCENE", opt->scene, "Scene .json (its own robots are kept first)")->required();
+  sample->add_option("SCENE", opt->scene, "Scene .json or a bundled scene's name (its own robots are kept first)")
+      ->required();
   sample->add_option("--robots", opt->sample.robots, "Total robot count")->capture_default_str();
   sample->add_option("--seed", opt->sample.seed, "Random seed")->capture_default_str();
   sample->add_option("--radius", opt->sample.radius_m, "Radius of the new robots [m]")
@@ -48,6 +50,12 @@ Runner add_scene_command(CLI::App& app) {
   sample->add_option("--out", opt->out, "Write the scene with its robots to this file (default: stdout)");
 
   return [opt, check, sample]() -> int {
+    opt->scene = scene_argument_as_given(opt->scene);  // (a path, else a bundled scene's name)
+    if (sample->parsed() && is_map_yaml(opt->scene)) {
+      throw InputError(opt->scene, "(file)",
+                       "a scene .json: scene sample adds robots to a scene, and a scene names its map under \"map\" "
+                       "(docs/run-format.md); a map alone has no workspace or robots to keep");
+    }
     Scene scene = load_scene(opt->scene);
     if (check->parsed()) {
       if (opt->robots > 0) keep_first_robots(scene, opt->robots);

@@ -51,7 +51,7 @@ Runner add_simulate_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "simulate", "One closed-loop run with monitors: the field policy, the hybrid method or the centralized baseline");
   auto opt = std::make_shared<SimulateRequest>();
-  cmd->add_option("SCENE", opt->scene, "Scene .json")->required();
+  cmd->add_option("SCENE", opt->scene, "Scene .json or a bundled scene's name")->required();
   add_named_option(
       cmd, "--method", opt->method, method_names(),
       "field (the policy alone), hybrid (the paper: certified escapes on deadlock) or centralized (one certified "
@@ -76,7 +76,10 @@ Runner add_simulate_command(CLI::App& app) {
   add_named_option<ControlLaw>(cmd, "--law", opt->law, kControlLawNames,
                                "corrected (DESIGN 1.2) or printed (the paper's eq. 3, to see it flagged)")
       ->default_str(std::string(to_string(opt->law)));
-  return [opt]() -> int { return run_simulate(*opt); };
+  return [opt]() -> int {
+    opt->scene = scene_argument_as_given(opt->scene);  // (a path, else a bundled scene's name)
+    return run_simulate(*opt);
+  };
 }
 
 }  // namespace certnav::cli

@@ -125,10 +125,8 @@ World build_world(const Scene& scene, const MapLimits& limits, const WarningSink
   if (warn && !scene.map) {
     if (const OpenEdge open = open_workspace_edge(world, kOpenEdgeStep_m); open.length_m > 0.0) {
       warn(fmt::format(
-          "{}: the free space reaches the workspace's edge along {:.3g} m (e.g. at ({:.4g}, {:.4g})); the field keeps "
-          "the robots off the obstacles, not off the workspace's edges, so a robot pushed there leaves the workspace "
-          "(the run reports it, check fails it): give the edges walls (\"workspace\": {{..., \"walls\": true}}) or "
-          "obstacles",
+          "{}: the free space reaches the workspace's edge along {:.3g} m (e.g. at ({:.4g}, {:.4g})), where no "
+          "barrier holds a robot in (\"workspace\": {{\"walls\": true}} makes the edges walls)",
           scene.file.empty() ? scene.name : scene.file, open.length_m, open.example.x(), open.example.y()));
     }
   }
