@@ -168,14 +168,25 @@ void write_approx_outputs(const std::filesystem::path& dir, const Scene& scene, 
                         approx_svg(world, r.cover, scene.robots, {"certnav approx: " + scene.name, subtitle}));
 }
 
+// The cover's disc count against the naive cover's: "2.5x fewer", or "1.4x more" where the certified
+// cover needs more discs than the naive one (small ε on long walls).
+std::string against_naive(std::size_t discs, std::size_t naive) {
+  const auto ratio = [](std::size_t a, std::size_t b) {
+    return static_cast<double>(a) / static_cast<double>(std::max<std::size_t>(1, b));
+  };
+  if (discs == naive) return "as many";
+  if (discs < naive) return fmt::format("{:.1f}x fewer", ratio(naive, discs));
+  return fmt::format("{:.1f}x more", ratio(discs, naive));
+}
+
 // The two summary lines on stdout.
 void print_summary(const Scene& scene, const ApproxResult& r, const std::filesystem::path& dir, Clock::time_point t0) {
   const DiscCover& cover = r.cover;
   const CoverCertificate& cert = r.cert;
   std::cout << fmt::format(
-      "{}: {} discs (naive {}, {:.1f}x fewer), coverage {}, hausdorff bound {:.6g} m <= epsilon {} m: {}\n", scene.name,
+      "{}: {} discs (naive {}, {}), coverage {}, hausdorff bound {:.6g} m <= epsilon {} m: {}\n", scene.name,
       cover.discs.size(), cover.naive_disc_count,
-      static_cast<double>(cover.naive_disc_count) / static_cast<double>(std::max<std::size_t>(1, cover.discs.size())),
+      against_naive(cover.discs.size(), static_cast<std::size_t>(std::max(0L, cover.naive_disc_count))),
       cert.coverage_certified ? "certified" : "NOT certified", cert.hausdorff_bound_m, cover.epsilon_m,
       cert.hausdorff_bound_m <= cover.epsilon_m ? "yes" : "NO");
   std::cout << fmt::format("free area lost ~{:.4g} m2; wrote {}/approx.json, approx.svg ({:.2f} s)\n", r.area_lost,

@@ -324,9 +324,10 @@ int run_falsify(const FalsifyOptions& o) {
   const auto listen = [&](const std::vector<SearchPoint>& history, std::size_t first_new) {
     write_file_atomically(out / "runs.jsonl", history_text(history));
     for (std::size_t k = first_new; k < history.size(); ++k) {
-      progress(fmt::format("run {}/{} ({}): {} margin {:.6g}{}{}", k + 1, o.budget, phase_name(history[k].phase),
-                           o.objective, history[k].reading.margin, exits_text(history[k].reading),
-                           history[k].reading.violation ? " VIOLATION" : ""));
+      // (runs numbered from 0, as runs.jsonl and the result line number them; then how far the search is)
+      progress(fmt::format("run {} ({} of {}, {}): {} margin {:.6g}{}{}", k, k + 1, o.budget,
+                           phase_name(history[k].phase), o.objective, history[k].reading.margin,
+                           exits_text(history[k].reading), history[k].reading.violation ? " VIOLATION" : ""));
     }
   };
   const FalsifySearchResult result = falsify_search(

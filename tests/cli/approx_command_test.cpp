@@ -153,6 +153,21 @@ TEST_P(BundledScene, IsValidAndItsCoverIsCertified) {
   EXPECT_GT(a["sigma_tilde_o_m"].get<double>(), 0.0);
 }
 
+// The summary line compares the cover's disc count with the naive cover's in the right direction: Willow
+// Garage at ε = 0.02 m needs more discs than one per boundary pixel, Scene 1's polygons as many.
+TEST(ApproxCommand, SaysMoreDiscsWhereTheCoverHasMoreThanTheNaiveOne) {
+  test::TempDir dir;
+  const auto willow =
+      test::run_certnav({"approx", "willow-garage", "--epsilon", "0.02", "--out", (dir / "w").string()});
+  ASSERT_EQ(willow.exit_code, 0) << willow.output;
+  const nlohmann::json a = read_json(dir / "w" / "approx.json");
+  ASSERT_GT(a["disc_count"].get<long>(), a["naive_disc_count"].get<long>());
+  EXPECT_NE(willow.output.find("x more)"), std::string::npos) << willow.output;
+  EXPECT_EQ(willow.output.find("fewer"), std::string::npos) << willow.output;
+  const auto scene1 = test::run_certnav({"approx", "scene1", "--out", (dir / "s").string()});
+  EXPECT_NE(scene1.output.find("(naive 5, as many)"), std::string::npos) << scene1.output;
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenes, BundledScene,
                          ::testing::Values("scene1.json", "willow-garage.json", "mit-building31.json",
                                            "mit-stata-basement.json", "ut-gdc-3ne.json"));

@@ -124,6 +124,13 @@ TEST(FalsifyCommand, CertifiedDefaultsOnScene1ReportNoViolationAndTheWorstMargin
                               {"--robots", "2", "--method", "field", "--budget-runs", "6", "--timeout", "60"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("no violation in 6 runs, worst clearance margin"), std::string::npos) << r.output;
+  // One numbering: the progress lines number runs from 0, as the result line and runs.jsonl do.
+  const RunResult loud =
+      test::run_certnav({"falsify", kFalsifyScene, "--out", (dir.path() / "loud").string(), "--robots", "2", "--method",
+                         "field", "--budget-runs", "6", "--timeout", "60"});
+  EXPECT_NE(loud.output.find("run 0 (1 of 6, "), std::string::npos) << loud.output;
+  EXPECT_NE(loud.output.find("run 5 (6 of 6, "), std::string::npos) << loud.output;
+  EXPECT_EQ(loud.output.find("run 6 "), std::string::npos) << loud.output;
   const nlohmann::json s = read_json(dir.path() / "f" / "falsify.json");
   EXPECT_FALSE(s.at("violation").get<bool>());
   EXPECT_EQ(s.at("runs"), 6);
