@@ -129,6 +129,22 @@ struct Scratch {
   }
 };
 
+// A folder another command wrote, named for what it is and where its runs are (`check` reads one run).
+void refuse_other_outputs(const std::string& dir) {
+  const std::filesystem::path d(dir);
+  if (std::filesystem::exists(d / run_files::kSummary)) return;
+  if (std::filesystem::exists(d / "falsify.json")) {
+    throw InputError(
+        dir, "(directory)",
+        "a run directory (this is certnav falsify's output: check its worst case, " + (d / "worst").string() + ")");
+  }
+  if (std::filesystem::exists(d / "sweep.json")) {
+    throw InputError(dir, "(directory)",
+                     "a run directory (this is certnav bench's output: its runs are the directories under " +
+                         (d / "runs").string() + ", each checked by the sweep; their traces stay with --keep-traces)");
+  }
+}
+
 }  // namespace
 
 Runner add_check_command(CLI::App& app) {
@@ -157,6 +173,7 @@ Runner add_check_command(CLI::App& app) {
          "input whose recorded path no longer exists")
       ->check(CLI::ExistingDirectory);
   return [dir, again, scenes, pinned]() -> int {
+    refuse_other_outputs(*dir);
     CheckOptions options;
     if (!scenes->empty()) options.inputs_root = fs::path(*scenes);
     if (!pinned->empty()) options.pinned_scene = fs::path(*pinned);

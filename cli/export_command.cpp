@@ -33,8 +33,7 @@ ExportFormat format_of(const ExportRequest& r) {
     const std::string extension = fs::path(r.out).extension().string();  // ".json"
     if (!extension.empty()) name = extension.substr(1);
   }
-  if (name.empty())
-    throw InputError("--format", "(option)", "csv, json or yaml (or an --out FILE ending in .csv, .json or .yaml)");
+  if (name.empty()) return ExportFormat::kCsv;  // (stdout, or an --out without an extension: CSV)
   const auto format = export_format_from_string(name);
   if (!format && r.format.empty())
     throw InputError(r.out, "--format", "csv, json or yaml, from --out's extension when --format is not given", name);
@@ -59,28 +58,24 @@ void check_destination(const fs::path& run, const fs::path& out) {
 Runner add_export_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "export",
-      "Write a run's trajectories and executed escapes in standard forms: per robot the trace's time-stamped "
-      "positions, "
-      "velocities and headings, and each escape's certified path (its vertices as the certificate writes them) with "
-      "its "
-      "reference x_d(t), timed exactly as the run timed it. Every number is the shortest decimal that reads back as "
-      "the same "
-      "double, so the positions re-read bit for bit (docs/export-format.md).\n"
+      "Write a run's trajectories and executed escapes as CSV, JSON or nav_msgs YAML (docs/export-format.md)");
+  // (the formats in the command's own help, not in the list of commands)
+  cmd->footer(
+      "Per robot the trace's time-stamped positions, velocities and headings, and each escape's certified path (its "
+      "vertices as the certificate writes them) with its reference x_d(t), timed exactly as the run timed it. Every "
+      "number is the shortest decimal that reads back as the same double, so the positions re-read bit for bit.\n"
       "  csv:  one table kind,escape,robot,t,x,y,vx,vy,yaw; kind 'trace' (escape: the escape a row belongs to, empty "
-      "in field "
-      "phases), 'reference' (the timed path's samples) or 'vertex' (the path's vertices, reached at rest).\n"
+      "in field phases), 'reference' (the timed path's samples) or 'vertex' (the path's vertices, reached at rest).\n"
       "  json: {scene, method, status, seed, robots: [{id, radius_m, samples: {row, t, x, y, vx, vy, yaw}}], escapes: "
       "[{index, certificate, robots_moved, t_start, duration_s, t_end, robots: [{id, vertices (decimal strings), "
       "reference}]}]}.\n"
       "  yaml: the same, each trajectory a nav_msgs/Path (frame map, stamps sec/nanosec, orientation the heading about "
-      "z) "
-      "with its velocities as geometry_msgs/Vector3Stamped, ready to replay in ROS.\n"
+      "z) with its velocities as geometry_msgs/Vector3Stamped, ready to replay in ROS.\n"
       "The heading is that of the velocity; at rest (below 1e-6 m/s) the last one is held, before the first motion "
-      "that "
-      "of the first motion.");
+      "that of the first motion.");
   auto r = std::make_shared<ExportRequest>();
   cmd->add_option("RUN", r->run, "A run directory written by certnav simulate")->required();
-  cmd->add_option("--format", r->format, "csv, json or yaml; by default from --out's extension");
+  cmd->add_option("--format", r->format, "csv, json or yaml; by default from --out's extension, else csv");
   cmd->add_option("--out", r->out,
                   "The file to write (atomically; replaced when it exists); stdout when omitted or '-'");
   cmd->add_option("--robots", r->robots,

@@ -230,6 +230,12 @@ RunExport read_run_export(const fs::path& dir, const ExportOptions& options) {
   const Scene scene = load_resolved_scene(dir);
   out.robot_count = scene.robots.size();
   const std::vector<bool> selected = selection(options, out.robot_count, dir);
+  if (!fs::exists(run_files::trace_in(dir))) {
+    throw InputError(run_files::trace_in(dir).string(), "(file)",
+                     "the run's trace (certnav bench keeps its runs' traces only with --keep-traces; certnav check "
+                     "--rerun regenerates a missing one)",
+                     "no such file");
+  }
   const RunTrace trace = read_trace(run_files::trace_in(dir), out.robot_count);
   if (trace.t.empty()) throw InputError(run_files::trace_in(dir).string(), "row 1", "row 0 at t = 0", "no rows");
   for (std::size_t i = 0; i < out.robot_count; ++i) {

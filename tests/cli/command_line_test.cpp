@@ -68,6 +68,19 @@ TEST(CommandLine, EveryCommandTakesABundledSceneByNameOrByItsSourceTreePath) {
   EXPECT_FALSE(std::filesystem::exists(dir / "m"));
 }
 
+TEST(CommandLine, CheckOfAFalsifyOrBenchFolderPointsToItsRuns) {
+  test::TempDir dir;
+  dir.write("f/falsify.json", "{}\n");
+  const auto falsify = run_certnav({"check", (dir / "f").string()});
+  EXPECT_EQ(falsify.exit_code, 2) << falsify.output;
+  EXPECT_TRUE(has(falsify, "certnav falsify's output: check its worst case")) << falsify.output;
+  EXPECT_TRUE(has(falsify, (dir / "f" / "worst").string())) << falsify.output;
+  dir.write("b/sweep.json", "{}\n");
+  const auto bench = run_certnav({"check", (dir / "b").string()});
+  EXPECT_EQ(bench.exit_code, 2) << bench.output;
+  EXPECT_TRUE(has(bench, "certnav bench's output: its runs are the directories under")) << bench.output;
+}
+
 TEST(CommandLine, SceneSampleOfAMapYamlSaysWhatItNeeds) {
   test::TempDir dir;
   const auto yaml = dir.write("map.yaml", "image: map.png\nresolution: 0.05\norigin: [0, 0, 0]\n");

@@ -203,12 +203,31 @@ TEST_F(ExportCommand, RefusesBadInputWithExitCode2NamingTheFileAndWritesNothing)
   expect_refused({"export", (out / "damaged").string(), "--out", file}, "trace.csv.gz");
 }
 
+TEST_F(ExportCommand, WithNeitherFormatNorOutItWritesCsvToStdout) {
+  const auto r = run_certnav({"-q", "export", run_dir().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.rfind("kind,escape,robot,t,x,y,vx,vy,yaw\n", 0), 0U) << r.output.substr(0, 200);
+}
+
+TEST_F(ExportCommand, ARunWithoutItsTraceNamesKeepTraces) {
+  test::TempDir out;
+  fs::copy(run_dir(), out / "bare", fs::copy_options::recursive);
+  fs::remove(out / "bare" / "trace.csv.gz");  // as a bench run keeps it without --keep-traces
+  const auto r = run_certnav({"export", (out / "bare").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--keep-traces"), std::string::npos) << r.output;
+}
+
 TEST(ExportHelp, ExplainsTheFormats) {
   const auto help = run_certnav({"export", "--help"});
   EXPECT_EQ(help.exit_code, 0);
   for (const char* word : {"csv", "json", "yaml", "nav_msgs/Path", "--robots", "--every", "--reference-step"}) {
     EXPECT_NE(help.output.find(word), std::string::npos) << word;
   }
+  // The list of commands gives export one line, not its formats.
+  const auto top = run_certnav({"--help"});
+  EXPECT_EQ(top.output.find("nav_msgs/Path"), std::string::npos) << top.output;
+  EXPECT_NE(top.output.find("export"), std::string::npos) << top.output;
 }
 
 }  // namespace
