@@ -59,9 +59,11 @@ Runner add_simulate_command(CLI::App& app) {
       ->default_str(std::string(to_string(opt->method)));
   add_named_option(
       cmd, "--planner", opt->planner, planner_choice_names(),
-      "Escape planner. hybrid: portfolio (default: RRT-Connect on the deadlock's clusters of robots in each "
-      "other's way, then the paper's subsets with EST), est (the paper's Alg. 2) or rrt-connect (Alg. 2's subsets "
-      "with RRT-Connect); centralized: est (default, the paper's baseline) or rrt-connect");
+      "Escape planner. hybrid: portfolio (default; in order: a stuck robot's grid route straightened, make-way "
+      "plans for the robots on a route, side-steps, each robot alone at a glance with EST, RRT-Connect on the "
+      "clusters of robots in each other's way, then the paper's subsets), est (the paper's Alg. 2 alone) or "
+      "rrt-connect (Alg. 2's subsets with RRT-Connect); centralized: est (default, the paper's baseline) or "
+      "rrt-connect");
   cmd->add_option("--robots", opt->robots, "Use the scene's first N robots (default: all)")->check(at_least_one());
   cmd->add_option("--seed", opt->seed, "Seed of the disturbance constants")->capture_default_str();
   cmd->add_option("--timeout", opt->timeout_s, "Simulated-time budget [s] (default: the scene's executive.timeout_s)");
