@@ -319,9 +319,19 @@ void check_scenes(BenchOptions& o) {
 void pin_sweep(const fs::path& out, const BenchOptions& o) {
   const nlohmann::json description = sweep_description(o);
   if (fs::exists(out / "sweep.json")) {
-    if (parse_json_file((out / "sweep.json").string()) != description) {
+    const nlohmann::json pinned = parse_json_file((out / "sweep.json").string());
+    if (pinned != description) {
+      // Name each option that differs, as pinned and as asked now (the keys are the options' names).
+      std::string differs;
+      for (const auto& [key, value] : description.items()) {
+        const nlohmann::json before = pinned.contains(key) ? pinned.at(key) : nlohmann::json();
+        if (before != value) {
+          differs +=
+              fmt::format("{}{}: {} there, {} now", differs.empty() ? "" : "; ", key, before.dump(), value.dump());
+        }
+      }
       throw InputError((out / "sweep.json").string(), "(sweep)",
-                       "the same sweep options as the run that wrote it (or a new --out)");
+                       "the same sweep options as the run that wrote it (or a new --out)", differs);
     }
   } else {
     write_file_atomically(out / "sweep.json", description.dump(2) + "\n");

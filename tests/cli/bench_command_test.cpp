@@ -170,6 +170,7 @@ TEST(BenchCommand, BadInputIsRefusedWithNothingWritten) {
   const auto other = run_certnav(sweep_args(dir.path() / "d", "1", 2));
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_NE(other.output.find("sweep.json"), std::string::npos) << other.output;
+  EXPECT_NE(other.output.find("seeds: 1 there, 2 now"), std::string::npos) << other.output;  // the option named
   // A damaged runs.jsonl line is named by file and line.
   { std::ofstream(dir.path() / "d" / "runs.jsonl", std::ios::app) << "{\"id\": 3\n"; }
   const auto damaged = run_certnav(sweep_args(dir.path() / "d", "1", 1));
