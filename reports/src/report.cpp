@@ -122,17 +122,41 @@ Section approx_section(const fs::path& dir, std::size_t index, Figures& figures)
                    bound <= epsilon ? "<=" : ">", epsilon)}};
 }
 
-// The verdict at the top of the page: one line per section, green only when every one holds.
-std::string page_verdict(const std::vector<SectionVerdict>& verdicts) {
-  const bool all =
-      std::all_of(verdicts.begin(), verdicts.end(), [](const SectionVerdict& v) { return v.neutral || v.holds; });
-  std::string out =
-      fmt::format(R"(<div class="verdict {}" id="verdict"><strong>Verdict: {}</strong><ul>)", all ? "ok" : "bad",
-                  all ? "every run recomputed by certnav check, every claim holds, every run succeeded"
-                      : "NOT everything holds or was checked — see below");
+// Where the page's facts come from: what certnav check recomputed, and what was read as recorded.
+std::string page_sources(const ReportSummary& s, std::size_t covers) {
+  std::vector<std::string> parts;
+  if (s.runs > 0) parts.emplace_back("runs recomputed by certnav check");
+  if (s.falsifications > 0) parts.emplace_back("searches as falsify.json records them");
+  if (s.benches > 0) parts.emplace_back("experiments from their sweeps' records");
+  if (covers > 0) parts.emplace_back("disc covers as approx.json records them");
+  return parts.empty() ? std::string() : fmt::format(" ({})", fmt::join(parts, "; "));
+}
+
+// The verdict at the top of the page, one line per section, in three colours: green when everything holds
+// and every run succeeded; amber when every claim holds but some run did not reach its goals (a safe
+// deadlock or timeout, e.g. the field baseline); red when a claim fails or was not checked.
+std::string page_verdict(const std::vector<SectionVerdict>& verdicts, const std::string& sources) {
+  const auto all_of = [&](auto pred) { return std::all_of(verdicts.begin(), verdicts.end(), pred); };
+  const bool all = all_of([](const SectionVerdict& v) { return v.neutral || v.holds; });
+  const bool sound = all_of([](const SectionVerdict& v) { return v.neutral || v.holds || v.claims_hold; });
+  const auto unfinished = std::count_if(verdicts.begin(), verdicts.end(), [](const SectionVerdict& v) {
+    return !v.neutral && !v.holds && v.claims_hold;
+  });
+  const std::string headline =
+      all     ? "every claim holds, every run succeeded" + sources
+      : sound ? fmt::format("every claim holds{}; {} run(s) did not reach their goals — see below", sources, unfinished)
+              : std::string("NOT everything holds or was checked — see below");
+  std::string out = fmt::format(R"(<div class="verdict {}" id="verdict"><strong>Verdict: {}</strong><ul>)",
+                                all     ? "ok"
+                                : sound ? "partial"
+                                        : "bad",
+                                html(headline));
   for (const SectionVerdict& v : verdicts) {
+    const std::string badge = v.holds         ? verdict_badge(true, "holds", "")
+                              : v.claims_hold ? "<span class=\"badge partial\">holds; did not succeed</span>"
+                                              : verdict_badge(false, "", "does not hold");
     out += v.neutral ? fmt::format("<li><span class=\"badge\">for information</span> {}</li>", html(v.line))
-                     : fmt::format("<li>{} {}</li>", verdict_badge(v.holds, "holds", "does not hold"), html(v.line));
+                     : fmt::format("<li>{} {}</li>", badge, html(v.line));
   }
   return out + "</ul></div>\n";
 }
@@ -144,7 +168,7 @@ table{border-collapse:collapse;margin:.6em 0}td,th{border:1px solid #ccc;padding
 figure{margin:1em 0}img.figure{max-width:100%;border:1px solid #ddd}figcaption{font-size:.85em;color:#555}
 pre{background:#f6f6f6;padding:.6em;overflow-x:auto;font-size:.8em}
 .verdict{border:2px solid #888;border-radius:.4em;padding:.5em 1em;margin:1em 0}.verdict.ok{border-color:#3a9a3a;background:#eef8ee}
-.verdict.bad{border-color:#c43c3c;background:#fbeeee}.warning{background:#fff4d6;border-left:4px solid #e0a800;padding:.3em .6em}.verdict ul{margin:.3em 0;padding-left:1.2em})";
+.verdict.bad{border-color:#c43c3c;background:#fbeeee}.verdict.partial{border-color:#d08c00;background:#fff7e6}.partial{background:#ffe2a8}.warning{background:#fff4d6;border-left:4px solid #e0a800;padding:.3em .6em}.verdict ul{margin:.3em 0;padding-left:1.2em})";
 
 // Marks the page as checked: every figure decoded (natural size > 0) and no script error seen.
 constexpr const char* kCheckScript = R"(<script>
@@ -179,6 +203,7 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
   ReportSummary summary;
   std::string body;
   std::vector<SectionVerdict> verdicts;
+  std::size_t covers = 0;
   // Runs first, then falsifications, experiments, disc covers (the order a reader asks: did it hold, can
   // it be broken, how, on what). A falsify directory holds a runs.jsonl too: falsify.json tells it apart.
   std::vector<std::size_t> order(inputs.size());
@@ -210,6 +235,7 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
         ++summary.runs;
       } else if (rank(k) == 3) {
         section = approx_section(inputs[k], k, figures);
+        ++covers;
       } else {
         say("report: experiment " + inputs[k].string());
         section = bench_section(inputs[k], k, figures);
@@ -230,7 +256,7 @@ ReportSummary write_report(const std::vector<fs::path>& inputs, const fs::path& 
       "figures. "
       "Everything on this page is embedded; the figures are also in "
       "<code>figures/</code>.</p>\n{}{}{}\n</body></html>\n",
-      kStyle, page_verdict(verdicts), summary.runs,
+      kStyle, page_verdict(verdicts, page_sources(summary, covers)), summary.runs,
       summary.falsifications > 0 ? fmt::format("{} falsification(s), ", summary.falsifications) : std::string(),
       summary.benches, summary.figures, body, summary.runs > 0 ? report_parts::glossary() : std::string(),
       kCheckScript);

@@ -80,7 +80,8 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   const auto verdict = dom.find(R"(id="verdict")");
   ASSERT_NE(verdict, std::string::npos) << dom.substr(0, 400);
   EXPECT_LT(verdict, dom.find("<section>"));
-  EXPECT_NE(dom.find("Verdict: every run recomputed by certnav check, every claim holds, every run succeeded"),
+  EXPECT_NE(dom.find("Verdict: every claim holds, every run succeeded (runs recomputed by certnav check; experiments "
+                     "from their sweeps' records)"),
             std::string::npos);
   EXPECT_NE(dom.find("claims recomputed and holds"), std::string::npos);
   // A screenshot of the page as a reader sees it (kept in the test's folder while it runs).
@@ -124,6 +125,8 @@ TEST(ReportCommand, RefusesADirectoryThatIsNeitherARunNorABench) {
 namespace certnav {
 namespace {
 
+// A third colour: every claim holds, but a run did not reach its goals (amber, not red); and a cover beside
+// it is said to be read from its approx.json, not recomputed.
 TEST(ReportCommand, ThePageVerdictSaysWhenARunDidNotSucceed) {
   TempDir dir;
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
@@ -132,13 +135,19 @@ TEST(ReportCommand, ThePageVerdictSaysWhenARunDidNotSucceed) {
                 {"-q", "simulate", scene, "--robots", "4", "--method", "field", "--out", (dir.path() / "run").string()})
                 .exit_code,
             1);
-  const auto report =
-      run_certnav({"-q", "report", (dir.path() / "run").string(), "--out", (dir.path() / "report").string()});
+  ASSERT_EQ(run_certnav({"-q", "approx", scene, "--out", (dir.path() / "cover").string()}).exit_code, 0);
+  const auto report = run_certnav({"-q", "report", (dir.path() / "run").string(), (dir.path() / "cover").string(),
+                                   "--out", (dir.path() / "report").string()});
   ASSERT_EQ(report.exit_code, 0) << report.output;
   const std::string page = read_text(dir.path() / "report" / "index.html");
-  EXPECT_NE(page.find(R"(<div class="verdict bad" id="verdict">)"), std::string::npos);
-  EXPECT_NE(page.find("NOT everything holds or was checked"), std::string::npos);
+  EXPECT_NE(page.find(R"(<div class="verdict partial" id="verdict">)"), std::string::npos) << page.substr(0, 3000);
+  EXPECT_NE(page.find("Verdict: every claim holds (runs recomputed by certnav check; disc covers as approx.json "
+                      "records them); 1 run(s) did not reach their goals"),
+            std::string::npos)
+      << page.substr(0, 3000);
+  EXPECT_NE(page.find(R"(<span class="badge partial">holds; did not succeed</span>)"), std::string::npos);
   EXPECT_NE(page.find("status deadlock"), std::string::npos);
+  EXPECT_EQ(page.find("NOT everything holds"), std::string::npos);
   EXPECT_EQ(page.find("every run succeeded"), std::string::npos);
 }
 
