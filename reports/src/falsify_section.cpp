@@ -21,6 +21,14 @@
 namespace certnav::report_parts {
 namespace {
 
+// The margin axis with its unit: clearance and funnel margins are lengths; the Lyapunov margin is minus the
+// largest excess of V over its bound, in V's own units.
+std::string margin_axis_label(const std::string& objective) {
+  if (objective == "clearance" || objective == "funnel") return objective + " margin [m]";
+  if (objective == "lyapunov") return "Lyapunov margin (-max excess of V over its bound)";
+  return objective + " margin";
+}
+
 // The search as this section shows it: falsify.json's record and runs.jsonl's, read as the run record's
 // typed records (analysis/falsify_record.hpp).
 struct Falsification : FalsifyRecord {
@@ -148,7 +156,7 @@ std::string convergence_figure(const Falsification& f, std::size_t index, Figure
       {"explore", "#1f77b4"}, {"refine", "#2ca02c"}, {"gradient", "#ff7f0e"}, {"local", "#9467bd"}};
   PlotSpec plot{fmt::format("{} margin of each run", f.objective),
                 "run (as numbered in runs.jsonl)",
-                fmt::format("{} margin", f.objective),
+                margin_axis_label(f.objective),
                 false,
                 false,
                 900,

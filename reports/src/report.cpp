@@ -71,6 +71,10 @@ Section bench_section(const fs::path& dir, std::size_t index, Figures& figures) 
                     300,
                     "set yrange [0:*]\nset xrange [1e-4:*]",
                     {}};
+    // Whole runs on the y axis: a tick per run for a few runs, whole numbers otherwise.
+    std::size_t most = 0;
+    for (const BenchRow* r : group) most = std::max(most, r->solved_planning_s.size());
+    cactus.extra += most <= 10 ? "\nset ytics 1" : "\nset format y '%.0f'";
     for (const BenchRow* r : group) {
       PlotSeries s{fmt::format("{} ({}/{})", r->method, r->solved, r->runs), {}, "steps lw 2"};
       std::size_t k = 0;

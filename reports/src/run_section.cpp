@@ -241,13 +241,21 @@ std::string lyapunov_figure(const RunView& view, Figures& figures) {
   }
   std::sort(rows.begin(), rows.end());
   rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  // The log axis from a decade below the smallest V plotted: the bound, which falls far below V (it may go
+  // negative), is cut there instead of stretching the axis down to where no V lies.
+  double v_min = std::numeric_limits<double>::infinity();
+  for (std::size_t k : rows) {
+    if (points[k].v > 0.0) v_min = std::min(v_min, points[k].v);
+  }
+  const double floor = std::isfinite(v_min) ? std::pow(10.0, std::floor(std::log10(v_min)) - 1.0) : 1e-12;
+  lyapunov.extra = fmt::format("set yrange [{:.3g}:*]", floor);
   for (std::size_t k : rows) {
     if (k > 0 && points[k].phase_start) {
       vs.points.emplace_back(points[k].t, std::nan(""));
       bs.points.emplace_back(points[k].t, std::nan(""));
     }
-    vs.points.emplace_back(points[k].t, std::max(points[k].v, 1e-12));
-    bs.points.emplace_back(points[k].t, std::max(points[k].bound, 1e-12));
+    vs.points.emplace_back(points[k].t, std::max(points[k].v, floor));
+    bs.points.emplace_back(points[k].t, std::max(points[k].bound, floor));
   }
   lyapunov.series = {vs, bs};
   const auto verdict = std::find_if(check.verdicts.begin(), check.verdicts.end(),
@@ -379,16 +387,30 @@ std::string certificates_table(const fs::path& dir, const RunView& view) {
     out += "<p>No escape was planned.</p>";
   else {
     out +=
-        "<table><tr><th>file</th><th>robots moved</th><th>waypoints</th><th>verdict</th><th>min margin "
-        "[m]</th><th>witness</th></tr>\n";
+        "<table><tr><th>file</th><th>robots moved</th><th>waypoints</th><th>verdict</th><th>executed</th><th>min "
+        "margin [m]</th><th>witness</th></tr>\n";
+    // Executed: the certificates the run tracked (the certified ones of its executed calls; the others were
+    // rejected, or certified parts of a concurrent escape whose joint path ran instead).
+    std::set<std::string> executed;
+    if (summary.planner_calls) {
+      for (const PlannerCallRecord& call : *summary.planner_calls) {
+        if (call.executed && call.certificate) executed.insert(*call.certificate);
+      }
+    }
     for (const std::string& name : summary.certificates) {
       const nlohmann::json c = parse_json_file((dir / name).string());
       const auto& w = c["witness"];
+      // (the witness: the robot whose margin is least and what it is least to — a wall segment of the exact
+      // obstacles, a moving or a stationary robot; nothing else for the workspace, whose "other" is -1)
+      const long other = w.value("other", -1L);
       out += fmt::format(
-          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{} (robot {}, other {})</td></tr>\n",
+          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.6g}</td><td>{} (robot {}{})</td></tr>\n",
           html(name), html(c["robots_moved"].dump()), c["path"].size(),
           verdict_badge(c["verdict"] == "certified", "certified", c["verdict"].get<std::string>()),
-          c.value("min_margin_m", 0.0), html(w.value("kind", "")), w.value("robot", -1), w.value("other", -1));
+          executed.count(name) != 0 ? "yes" : "no", c.value("min_margin_m", 0.0), html(w.value("kind", "")),
+          w.value("robot", -1),
+          other >= 0 ? fmt::format(", {} {}", w.value("kind", "") == "obstacle" ? "wall segment" : "robot", other)
+                     : std::string());
     }
     out += "</table>\n";
   }

@@ -269,8 +269,8 @@ void SvgWriter::metre_axes() {
   body_ << fmt::format(
       R"svg(<rect x="{:.1f}" y="{:.1f}" width="{:.1f}" height="5" fill="#000" stroke="#fff" stroke-width="1"/>)svg",
       right - bar, y, bar);
-  tick_text(right - bar / 2.0, y - 4.0, metres(step, step) + " m", "middle");
-  tick_text(width_px_ - 12.0, top_margin_px_ + 14.0, "x, y in metres", "end");
+  // (one label at the bar, not a second one over the map's top corner: "x, y in metres" there overlapped it)
+  tick_text(right, y - 4.0, metres(step, step) + " m; x, y in metres", "end");
 }
 
 std::string SvgWriter::finish() {

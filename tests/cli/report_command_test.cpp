@@ -65,7 +65,7 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   // The scene figure: metre axes with a scale bar, each robot numbered at its start and its goal.
   const std::string scene_svg = read_text(dir.path() / "report" / "figures" / "run0-scene.svg");
   EXPECT_NE(scene_svg.find("x, y in metres"), std::string::npos);
-  EXPECT_NE(scene_svg.find(" m</text>"), std::string::npos);  // the scale bar's length
+  EXPECT_NE(scene_svg.find(" m; x, y in metres</text>"), std::string::npos);  // the scale bar's length
   for (const char* label : {">0</text>", ">3</text>", ">g0</text>", ">g3</text>"})
     EXPECT_NE(scene_svg.find(label), std::string::npos) << label;
   EXPECT_EQ(scene_svg.find(">g4</text>"), std::string::npos);  // only the run's 4 robots
@@ -147,6 +147,11 @@ TEST(ReportCommand, ThePageVerdictSaysWhenARunDidNotSucceed) {
       << page.substr(0, 3000);
   EXPECT_NE(page.find(R"(<span class="badge partial">holds; did not succeed</span>)"), std::string::npos);
   EXPECT_NE(page.find("status deadlock"), std::string::npos);
+  // The Lyapunov axis follows the data (V about 1 here): no decade far below the smallest V.
+  const std::string lyapunov = read_text(dir.path() / "report" / "figures" / "run0-lyapunov.svg");
+  EXPECT_NE(lyapunov.find("<svg"), std::string::npos);
+  EXPECT_EQ(lyapunov.find(">-12</tspan>"), std::string::npos);
+  EXPECT_EQ(lyapunov.find(">-5</tspan>"), std::string::npos);
   EXPECT_EQ(page.find("NOT everything holds"), std::string::npos);
   EXPECT_EQ(page.find("every run succeeded"), std::string::npos);
 }
@@ -209,6 +214,7 @@ TEST(ReportCommand, AFalsificationShowsItsVerdictConvergenceAndWorstRun) {
   EXPECT_NE(page.find(R"(<span class="badge">for information</span> the search's worst run: run )"), std::string::npos);
   const std::string plot = read_text(dir.path() / "report" / "figures" / "falsify0-convergence.svg");
   EXPECT_NE(plot.find("<svg"), std::string::npos);
+  EXPECT_NE(plot.find("clearance margin [m]"), std::string::npos);  // the margin axis with its unit
   EXPECT_NE(plot.find("smallest so far"), std::string::npos);
   EXPECT_NE(page.find(R"(alt="Convergence: the clearance margin)"), std::string::npos);
   // the worst run's own section, after the search's, with its figures and check verdicts

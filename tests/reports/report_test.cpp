@@ -116,6 +116,17 @@ TEST_F(Report, ThePageNamesEveryCertificateFileExecutedOrNot) {
     EXPECT_EQ(occurrences(page(), "<tr><td>" + file + "</td>"), 1U) << file;
   }
   EXPECT_EQ(page().find("No escape was planned."), std::string::npos);
+  // An "executed" column says which of them ran: as many "yes" as the run has executed calls with a
+  // certificate; and a witness names what its margin is to, never "other -1".
+  EXPECT_NE(page().find("<th>executed</th>"), std::string::npos);
+  std::size_t ran = 0;
+  for (const PlannerCallRecord* call : summary.executed_calls()) ran += call->certificate ? 1U : 0U;
+  EXPECT_EQ(occurrences(page(), "</td><td>yes</td><td>"), ran);
+  const std::size_t table = page().find("<h3>Certificates</h3>");
+  ASSERT_NE(table, std::string::npos);
+  const std::string certificates = page().substr(table, page().find("</table>", table) - table);
+  EXPECT_EQ(certificates.find("other"), std::string::npos) << certificates;
+  EXPECT_NE(certificates.find(" (robot "), std::string::npos) << certificates;
 }
 
 TEST_F(Report, ARunWhoseCheckFailsTurnsThePageVerdictRedNamingTheClaim) {
