@@ -163,6 +163,13 @@ class Run:
         return f"certnav.Run({str(self.path)!r})"
 
 
+def scene_copy_path(out) -> Path:
+    """Where :func:`simulate` writes a :class:`Scene` object's copy for the run directory ``out`` (unless
+    given ``scene_file``): ``OUT.scene.json`` beside it, absolute."""
+    out = Path(os.path.abspath(os.fspath(out)))
+    return out.with_name(out.name + ".scene.json")
+
+
 def simulate(
     scene,
     out,
@@ -175,13 +182,29 @@ def simulate(
     planner: str = "",
     plain_trace: bool = False,
     progress: Optional[Callable[[str], None]] = None,
+    scene_file=None,
 ) -> Run:
     """One closed-loop run, as ``certnav simulate SCENE --out OUT --method ... --seed ...``: writes the
     same run directory (same seed, same bytes) and returns it. ``robots`` 0 keeps all the scene's robots;
     ``planner`` "" is the method's default (hybrid: "portfolio", centralized: "est"); "est" with the hybrid
-    is the paper's Alg. 2. A map's warnings become Python warnings; ``progress`` hears the command line's progress lines."""
+    is the paper's Alg. 2. A map's warnings become Python warnings; ``progress`` hears the command line's progress lines.
+
+    ``scene`` is a scene file (a path) or a :class:`Scene` object (say cut with ``keep_first_robots``). A
+    Scene object is run as it is and written, when the run's outputs are, to ``scene_file`` (default
+    :func:`scene_copy_path`: ``OUT.scene.json`` beside the run directory) as scene.resolved.json writes a
+    scene (every value explicit, a map by absolute path): that file is the run's scene input in
+    manifest.json, so ``certnav check`` verifies the run like any other, and the run is the one
+    ``certnav simulate SCENE_FILE`` makes. ``scene_file`` may replace only the copy of the run
+    directory ``out`` replaces or a file with the same bytes; any other file there is refused before any work."""
+    if isinstance(scene, Scene):
+        copy = scene_copy_path(out) if scene_file is None else Path(os.fspath(scene_file))
+        scene_path, scene_value = str(copy), scene
+    else:
+        if scene_file is not None:
+            raise TypeError("scene_file: only for a Scene object (a scene file is its own input), got a path as scene")
+        scene_path, scene_value = os.fspath(scene), None
     result = _certnav._simulate(
-        str(scene), str(out), method, robots, seed, timeout_s, planning_budget_s, law, planner, plain_trace,
-        progress, lambda line: warnings.warn(line, stacklevel=3),
+        scene_path, scene_value, os.fspath(out), method, robots, seed, timeout_s, planning_budget_s, law, planner,
+        plain_trace, progress, lambda line: warnings.warn(line, stacklevel=3),
     )
     return Run(out, result["exit_code"])

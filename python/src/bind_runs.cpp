@@ -50,13 +50,15 @@ Enum named(std::span<const Named<Enum>> table, const std::string& text, const ch
   return *value;
 }
 
-py::dict simulate_from_python(const std::string& scene, const std::string& out, const std::string& method,
-                              std::size_t robots, std::uint64_t seed, std::optional<double> timeout_s,
-                              std::optional<double> planning_budget_s, const std::string& law,
-                              const std::string& planner, bool plain_trace, const std::optional<py::function>& progress,
-                              const std::optional<py::function>& warn) {
+// `scene_value`: a Scene object, run as it is and recorded as its copy at `scene` (RunRequest::scene_value).
+py::dict simulate_from_python(const std::string& scene, const std::optional<Scene>& scene_value, const std::string& out,
+                              const std::string& method, std::size_t robots, std::uint64_t seed,
+                              std::optional<double> timeout_s, std::optional<double> planning_budget_s,
+                              const std::string& law, const std::string& planner, bool plain_trace,
+                              const std::optional<py::function>& progress, const std::optional<py::function>& warn) {
   RunRequest request;
   request.scene = scene;
+  request.scene_value = scene_value;
   request.out = out;
   request.method = named<Method>(method_names(), method, "method");
   request.robots = robots;
@@ -192,9 +194,9 @@ void bind_runs(py::module_& m) {
   m.def("_summary_without_costs", &summary_without_costs_from_python, py::arg("summary"));
   m.def("_summary_keys", &summary_keys_from_python);
   m.def("_export", &export_from_python, py::arg("run_dir"), py::arg("format"), py::arg("robots"), py::arg("every"));
-  m.def("_simulate", &simulate_from_python, py::arg("scene"), py::arg("out"), py::arg("method"), py::arg("robots"),
-        py::arg("seed"), py::arg("timeout_s"), py::arg("planning_budget_s"), py::arg("law"), py::arg("planner"),
-        py::arg("plain_trace"), py::arg("progress"), py::arg("warn"));
+  m.def("_simulate", &simulate_from_python, py::arg("scene"), py::arg("scene_value"), py::arg("out"), py::arg("method"),
+        py::arg("robots"), py::arg("seed"), py::arg("timeout_s"), py::arg("planning_budget_s"), py::arg("law"),
+        py::arg("planner"), py::arg("plain_trace"), py::arg("progress"), py::arg("warn"));
   m.def("_read_trace", &trace_from_python, py::arg("run_dir"));
   m.def("_check", &check_from_python, py::arg("run_dir"), py::arg("scenes"));
 }

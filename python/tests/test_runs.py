@@ -90,3 +90,45 @@ def test_progress_lines_reach_python(tmp_path, scenes):
     lines = []
     certnav.simulate(scenes / "scene1.json", tmp_path / "run", robots=1, timeout_s=1.0, progress=lines.append)
     assert any("simulating 1 robots" in line for line in lines)
+
+
+def test_a_scene_object_runs_as_its_copy(tmp_path, scenes, binary):
+    scene = certnav.load_scene(str(scenes / "scene1.json"))
+    scene.keep_first_robots(4)
+    run = certnav.simulate(scene, tmp_path / "run", method="hybrid")
+    assert run.exit_code == 0
+    # The run's scene input is the copy it wrote beside it, holding what ran: four robots.
+    copy = certnav.scene_copy_path(tmp_path / "run")
+    assert copy == tmp_path / "run.scene.json"
+    assert run.manifest["inputs"] == [{"role": "scene", "path": str(copy), "sha256": digest(copy)}]
+    assert run.manifest["invocation"]["robots"] == 0
+    assert len(json.loads((run.path / "scene.resolved.json").read_text())["robots"]) == 4
+    assert certnav.load_scene(str(copy)).robot_count == 4
+    assert certnav.check(run.path).passed
+    # ... and the run is the command line's run of that file.
+    cli = subprocess.run([binary, "-q", "simulate", str(copy), "--method", "hybrid", "--out", str(tmp_path / "cli")],
+                         capture_output=True, text=True)
+    assert cli.returncode == 0, cli.stderr
+    for name in ("trace.csv.gz", "events.jsonl", "scene.resolved.json"):
+        assert digest(run.path / name) == digest(tmp_path / "cli" / name), name
+
+
+def test_a_scene_objects_copy_replaces_only_its_runs(tmp_path, scenes):
+    scene = certnav.load_scene(str(scenes / "scene1.json"))
+    scene.keep_first_robots(2)
+    first = certnav.simulate(scene, tmp_path / "run", method="field", timeout_s=2.0)
+    copy = certnav.scene_copy_path(first.path)
+    before = digest(copy)
+    with pytest.raises(certnav.InputError):  # refused: the previous run and its copy stay whole
+        certnav.simulate(scene, tmp_path / "run", robots=3)
+    assert digest(copy) == before and certnav.check(first.path).all_hold
+    scene.keep_first_robots(1)  # the previous run's copy is this run's to replace
+    again = certnav.simulate(scene, tmp_path / "run", method="field", timeout_s=2.0)
+    assert certnav.load_scene(str(copy)).robot_count == 1 and again.check().all_hold
+    notes = tmp_path / "notes.json"
+    notes.write_text("{}\n")
+    with pytest.raises(certnav.InputError, match="notes.json"):
+        certnav.simulate(scene, tmp_path / "other", scene_file=notes)
+    assert notes.read_text() == "{}\n" and not (tmp_path / "other").exists()
+    with pytest.raises(TypeError, match="scene_file"):
+        certnav.simulate(scenes / "scene1.json", tmp_path / "other", scene_file=notes)

@@ -1,10 +1,13 @@
 // Where a run's evidence comes from: a run directory holds the run's own regular files only (no link out of
 // it, no FIFO, no certificate named outside certificates/); its scene is the file the reviewer pins, found
-// elsewhere only when its recorded path is gone, never inside the run itself; and a goal tolerance that
+// elsewhere only when its recorded path is gone, never inside the run itself; a scene in memory is recorded
+// as the copy it is written to; and a goal tolerance that
 // would let a robot "arrive" off its goal's disc is refused when the scene is read.
 #include "certnav/analysis/run_check.hpp"
 #include "certnav/lib/file_digest.hpp"
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/scene.hpp"
+#include "certnav/sim/simulate_run.hpp"
 #include "test_utilities/genuine_runs.hpp"
 #include "test_utilities/temp_dir.hpp"
 
@@ -113,6 +116,65 @@ TEST_F(RunProvenance, TheScenesFolderStandsInOnlyForAnInputWhoseRecordedPathIsGo
   EXPECT_FALSE(test::fails(check_run(genuine(), options).verdicts, "inputs.scene"));
   fs::copy_file(copy, recorded);
   EXPECT_TRUE(check_run(genuine()).passed());
+}
+
+// A scene in memory (the Python module's Scene, here cut to three robots) has no file of its own: the run
+// writes its copy with its outputs and names it as its scene input, so the run is checked like any other
+// and is the run of that file. The copy replaces only the copy of the run it replaces: a foreign file there
+// is refused before any work, and a refused request leaves the previous run and its copy whole.
+TEST(SceneInMemory, RunsAsItsCopyAndIsCheckedLikeAFile) {
+  test::TempDir dir;
+  Scene scene = load_scene(test::kScene1);
+  keep_first_robots(scene, 3);
+  RunRequest request;
+  request.scene = (dir.path() / "run.scene.json").string();
+  request.scene_value = scene;
+  request.method = Method::kHybrid;
+  request.out = (dir.path() / "run").string();
+  ASSERT_EQ(simulate_run(request).exit_code(), 0);
+  const nlohmann::json manifest = test::read_json(dir.path() / "run" / "manifest.json");
+  ASSERT_EQ(manifest["inputs"].size(), 1u);
+  EXPECT_EQ(manifest["inputs"][0]["path"], request.scene);
+  EXPECT_EQ(manifest["inputs"][0]["sha256"], *file_sha256(request.scene));
+  EXPECT_EQ(load_scene(request.scene).robots.size(), 3u);
+  EXPECT_EQ(manifest["invocation"]["robots"], 0);  // (cut before the run: the copy holds three robots)
+  EXPECT_TRUE(check_run(dir.path() / "run").passed());
+
+  RunRequest from_file = request;  // the copy as a scene file: the same run, byte for byte
+  from_file.scene_value.reset();
+  from_file.out = (dir.path() / "from-file").string();
+  ASSERT_EQ(simulate_run(from_file).exit_code(), 0);
+  for (const char* name : {"trace.csv.gz", "events.jsonl", "scene.resolved.json"}) {
+    EXPECT_EQ(file_sha256(dir.path() / "run" / name), file_sha256(dir.path() / "from-file" / name)) << name;
+  }
+
+  const std::string first_copy = *file_sha256(request.scene);
+  RunRequest refused = request;
+  refused.robots = 4;  // more than the scene in memory holds
+  EXPECT_THROW((void)simulate_run(refused), InputError);
+  EXPECT_EQ(file_sha256(request.scene), first_copy);
+  EXPECT_TRUE(check_run(dir.path() / "run").passed());
+
+  keep_first_robots(request.scene_value.value(), 2);  // the previous run's copy is this run's to replace
+  ASSERT_EQ(simulate_run(request).exit_code(), 0);
+  EXPECT_EQ(load_scene(request.scene).robots.size(), 2u);
+  EXPECT_TRUE(check_run(dir.path() / "run").passed());
+
+  RunRequest foreign = request;
+  foreign.scene = (dir.path() / "notes.json").string();
+  std::ofstream(foreign.scene) << "{}\n";
+  foreign.out = (dir.path() / "other").string();
+  try {
+    (void)simulate_run(foreign);
+    ADD_FAILURE() << "a foreign file at the copy's path was overwritten";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "scene copy") << e.what();
+  }
+  EXPECT_FALSE(fs::exists(foreign.out));
+  EXPECT_EQ(test::read_json(foreign.scene), nlohmann::json::object());
+  foreign.scene = (dir.path() / "run" / "scene.json").string();  // inside the run directory
+  foreign.out = request.out;
+  EXPECT_THROW((void)simulate_run(foreign), InputError);
 }
 
 TEST(SceneReading, AGoalToleranceNotBelowARobotsRadiusIsRefused) {

@@ -17,7 +17,14 @@ namespace certnav {
 
 /// \brief What a run is asked, as the manifest's invocation records it.
 struct RunRequest {
-  std::string scene;  ///< the scene file
+  std::string scene;  ///< the scene file; with scene_value, where the scene's copy is written
+  /// A scene already in memory (the Python module's Scene: cut, or built from a map), run instead of reading
+  /// `scene`. Its resolved form (scene.resolved.json's scene: every value explicit, the map by absolute path)
+  /// is written to `scene` when the run's outputs are, so that the manifest's scene input is a file holding
+  /// exactly what ran, and the run is checked and re-run (`certnav check --rerun`) like any other. `scene`
+  /// must then be free: absent, holding those bytes already, or the scene input of the run directory `out`
+  /// that this run replaces (the previous run's copy); anything else is refused before any work.
+  std::optional<Scene> scene_value;
   Method method = Method::kField;
   std::size_t robots = 0;  ///< 0: all of the scene's robots
   std::uint64_t seed = 1;
@@ -45,7 +52,8 @@ struct CompletedRun {
 using LineSink = std::function<void(const std::string&)>;
 
 /// \brief Runs `request` and writes its run directory. InputError (before any work where it can) for a
-/// bad scene, a bad name (method, law, planner), a limit ≤ 0 or an output directory holding other files.
+/// bad scene, a bad name (method, law, planner), a limit ≤ 0, an output directory holding other files or
+/// (scene_value) a scene copy path holding another file (field "scene copy").
 CompletedRun simulate_run(const RunRequest& request, const LineSink& progress = {}, const LineSink& warn = {});
 
 }  // namespace certnav
