@@ -79,12 +79,17 @@ class Verdict:
 
 @dataclass
 class CheckReport:
-    """``certnav check``'s verdicts: ``passed`` is its exit code 0 (every claim holds and the run succeeded)."""
+    """``certnav check``'s verdicts: ``passed`` is its exit code 0 (every claim holds and the run succeeded),
+    and so is the report's truth value: ``assert certnav.check(run)`` fails for a run that failed, even when
+    every claim holds (``all_hold``: a sound run that did not reach its goals, ``status`` says how it ended)."""
 
     passed: bool
     all_hold: bool
     status: Optional[str]
     verdicts: list = field(default_factory=list)
+
+    def __bool__(self) -> bool:
+        return self.passed
 
     def failing(self) -> list:
         """The claims that fail or were not checked."""

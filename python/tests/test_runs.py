@@ -74,6 +74,16 @@ def test_check_rejects_an_edited_claim(tmp_path, scenes):
     assert report.failing()
 
 
+def test_a_check_report_is_true_only_when_it_passed(tmp_path, scenes):
+    # Scene 1's field alone deadlocks: every claim holds, the run did not succeed.
+    stuck = certnav.simulate(scenes / "scene1.json", tmp_path / "stuck", method="field", robots=4, seed=1)
+    report = certnav.check(stuck.path)
+    assert stuck.status == "deadlock" and report.all_hold and not report.passed
+    assert not report and bool(report) is False
+    solved = certnav.simulate(scenes / "scene1.json", tmp_path / "solved", method="hybrid", robots=4, seed=1)
+    assert certnav.check(solved.path) and solved.check().passed
+
+
 def test_bad_requests_are_input_errors(tmp_path, scenes):
     with pytest.raises(certnav.InputError, match="method"):
         certnav.simulate(scenes / "scene1.json", tmp_path / "a", method="teleport")
