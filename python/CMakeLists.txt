@@ -17,8 +17,9 @@ target_link_libraries(certnav_python PRIVATE certnav_sim certnav_analysis certna
 target_include_directories(certnav_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(certnav_python PRIVATE CERTNAV_DEFAULT_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 certnav_warnings(certnav_python)
-foreach(source __init__.py)
-  configure_file(certnav/${source} ${CERTNAV_PYTHON_PACKAGE_DIR}/${source} COPYONLY)
+set(CERTNAV_PYTHON_SOURCES certnav/__init__.py certnav/_arguments.py)  # the package's pure-Python part
+foreach(source ${CERTNAV_PYTHON_SOURCES})
+  configure_file(${source} ${CMAKE_BINARY_DIR}/python/${source} COPYONLY)
 endforeach()
 
 set(CERTNAV_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages
@@ -27,4 +28,4 @@ set(CERTNAV_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MA
 file(RELATIVE_PATH to_libdir ${CMAKE_INSTALL_PREFIX}/${CERTNAV_PYTHON_INSTALL_DIR}/certnav ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR})
 set_target_properties(certnav_python PROPERTIES INSTALL_RPATH "$ORIGIN/${to_libdir}")
 install(TARGETS certnav_python LIBRARY DESTINATION ${CERTNAV_PYTHON_INSTALL_DIR}/certnav)
-install(FILES certnav/__init__.py DESTINATION ${CERTNAV_PYTHON_INSTALL_DIR}/certnav)
+install(FILES ${CERTNAV_PYTHON_SOURCES} DESTINATION ${CERTNAV_PYTHON_INSTALL_DIR}/certnav)

@@ -21,7 +21,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Optional
 
-from . import _certnav
+import numpy as np
+
+from . import _arguments, _certnav
 from ._certnav import (  # noqa: F401  (the public API)
     CoverCertificate,
     DiscCover,
@@ -31,14 +33,73 @@ from ._certnav import (  # noqa: F401  (the public API)
     TubeCertificate,
     World,
     __version__,
-    build_cover,
-    certify_cover,
-    certify_tube,
-    load_scene,
-    scene_from_map,
 )
 
 METHODS = ("field", "hybrid", "centralized")
+LAWS = ("corrected", "printed")
+PLANNERS = ("portfolio", "est", "rrt-connect")
+
+
+def load_scene(path) -> Scene:
+    """Reads and checks a scene file (docs/scene-format.md); :class:`InputError` names the file and the field."""
+    return _certnav.load_scene(_arguments.path(path, "path"))
+
+
+def scene_from_map(yaml) -> Scene:
+    """A scene that is just a ROS ``map_server`` map (its ``.yaml``): no robots, no crop."""
+    return _certnav.scene_from_map(_arguments.path(yaml, "yaml"))
+
+
+def build_cover(world: World, epsilon_m: float = 0.05, max_depth_m: float = 1.0, wide_discs: bool = True) -> DiscCover:
+    """Places discs covering every boundary segment of ``world``'s obstacles with a one-sided Hausdorff error
+    of at most ``epsilon_m`` metres, centres at most ``max_depth_m`` inside the obstacles; certify the result
+    with :func:`certify_cover`."""
+    _arguments.instance(world, "world", World, "a certnav.World (certnav.World(scene))")
+    return _certnav.build_cover(
+        world,
+        _arguments.positive(epsilon_m, "epsilon_m", "metres"),
+        _arguments.positive(max_depth_m, "max_depth_m", "metres"),
+        _arguments.flag(wide_discs, "wide_discs"),
+    )
+
+
+def certify_cover(world: World, cover: DiscCover) -> CoverCertificate:
+    """Proves with exact arithmetic that ``cover`` covers every boundary segment of ``world``'s obstacles and
+    bounds its one-sided Hausdorff error, independently of how the discs were placed."""
+    _arguments.instance(world, "world", World, "a certnav.World (certnav.World(scene))")
+    _arguments.instance(cover, "cover", DiscCover, "a certnav.DiscCover (certnav.build_cover(world))")
+    return _certnav.certify_cover(world, cover)
+
+
+def _array(value, name: str, expected: str):
+    if value is None:
+        return None
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise _arguments.wrong_type(name, expected, value) from None
+
+
+def certify_tube(world: World, moving, path, radii, rho_m: float, tau_m: Optional[float] = None, stationary=(),
+                 stationary_positions=None, workspace=None) -> TubeCertificate:
+    """Certifies a joint polygonal path of the robots ``moving`` (indices into ``radii``) with exact arithmetic:
+    ``path`` has shape (waypoints, len(moving), 2) in metres; ``radii`` is every robot's radius [m], by robot
+    index; ``rho_m`` the funnel half-width and ``tau_m`` the tube's clearance requirement (default
+    sqrt(2) rho_m, DESIGN 1.4); the robots ``stationary`` stand at ``stationary_positions`` (len(stationary), 2);
+    ``workspace`` [[min x, min y], [max x, max y]] defaults to the world's."""
+    _arguments.instance(world, "world", World, "a certnav.World (certnav.World(scene))")
+    radii = _array(radii, "radii", "an array of radii in metres, one per robot")
+    count = len(radii) if radii.ndim == 1 else None
+    moving = _arguments.indices(moving, "moving", count)
+    stationary = _arguments.indices(stationary, "stationary", count)
+    if set(moving) & set(stationary):
+        raise _arguments.bad_value("stationary", "robots that are not moving", sorted(set(moving) & set(stationary)))
+    return _certnav.certify_tube(
+        world, moving, _array(path, "path", "an array of shape (waypoints, len(moving), 2)"), radii,
+        _arguments.positive(rho_m, "rho_m", "metres"), _arguments.optional_positive(tau_m, "tau_m", "metres"),
+        stationary, _array(stationary_positions, "stationary_positions", "an array of shape (len(stationary), 2)"),
+        _array(workspace, "workspace", "[[min x, min y], [max x, max y]]"),
+    )
 
 
 def scenes_dir() -> Path:
@@ -97,8 +158,12 @@ class CheckReport:
 
 
 def check(run_dir, scenes=None) -> CheckReport:
-    """Re-checks a run directory, trusting none of its claims (``certnav check RUN [--scenes DIR]``)."""
-    report = _certnav._check(Path(run_dir), None if scenes is None else Path(scenes))
+    """Re-checks a run directory, trusting none of its claims (``certnav check RUN [--scenes DIR]``); ``run_dir``
+    is a path or a :class:`Run`."""
+    if isinstance(run_dir, Run):
+        run_dir = run_dir.path
+    report = _certnav._check(Path(_arguments.path(run_dir, "run_dir")),
+                             None if scenes is None else Path(_arguments.path(scenes, "scenes")))
     verdicts = [Verdict(**v) for v in report["verdicts"]]
     return CheckReport(report["passed"], report["all_hold"], report["status"], verdicts)
 
@@ -120,7 +185,7 @@ class Run:
     """A run directory (docs/run-format.md)."""
 
     def __init__(self, path, exit_code: Optional[int] = None):
-        self.path = Path(path)
+        self.path = Path(_arguments.path(path, "path"))
         if not (self.path / "summary.json").is_file():
             error = InputError(f"{self.path}: summary.json: expected a run directory")
             error.file, error.field, error.expected = str(self.path), "summary.json", "a run directory"
@@ -162,7 +227,10 @@ class Run:
         """``certnav export RUN --format csv|json|yaml``'s text (docs/export-format.md): per robot the
         time-stamped poses and velocities, each executed escape as a timed path; every number re-reads
         to the trace's double."""
-        return _certnav._export(self.path, format, list(robots), every)
+        format = _arguments.text(format, "format", "a format's name, one of csv, json, yaml")
+        robots = _arguments.indices(robots, "robots")
+        every = _arguments.whole(every, "every", 1, what="a whole number of rows")
+        return _certnav._export(self.path, format, robots, every)
 
     def __repr__(self) -> str:
         return f"certnav.Run({str(self.path)!r})"
@@ -201,15 +269,36 @@ def simulate(
     manifest.json, so ``certnav check`` verifies the run like any other, and the run is the one
     ``certnav simulate SCENE_FILE`` makes. ``scene_file`` may replace only the copy of the run
     directory ``out`` replaces or a file with the same bytes; any other file there is refused before any work."""
+    out = _arguments.path(out, "out")
+    method = _arguments.text(method, "method", "a method name, one of " + ", ".join(METHODS))
+    robots = _arguments.whole(robots, "robots", 0, what="a robot count (0 keeps all the scene's robots)")
+    seed = _arguments.whole(seed, "seed", 0, 2**64 - 1, what="a seed")
+    timeout_s = _arguments.optional_positive(timeout_s, "timeout_s", "seconds")
+    planning_budget_s = _arguments.optional_positive(planning_budget_s, "planning_budget_s", "seconds")
+    law = _arguments.text(law, "law", "a control law's name, one of " + ", ".join(LAWS))
+    planner = _arguments.text(planner, "planner", "a planner's name, one of \"\" (the method's default), " + ", ".join(PLANNERS))
+    plain_trace = _arguments.flag(plain_trace, "plain_trace")
+    progress = _arguments.optional_callable(progress, "progress", "a callable taking one str, or None")
     if isinstance(scene, Scene):
-        copy = scene_copy_path(out) if scene_file is None else Path(os.fspath(scene_file))
+        if robots > scene.robot_count:
+            raise _arguments.bad_value(
+                "robots", f"a robot count in [0, {scene.robot_count}] (0 keeps all the scene's robots)", robots)
+        copy = scene_copy_path(out) if scene_file is None else _arguments.path(scene_file, "scene_file")
         scene_path, scene_value = str(copy), scene
-    else:
+    elif isinstance(scene, (str, os.PathLike)):
         if scene_file is not None:
             raise TypeError("scene_file: only for a Scene object (a scene file is its own input), got a path as scene")
-        scene_path, scene_value = os.fspath(scene), None
-    result = _certnav._simulate(
-        scene_path, scene_value, os.fspath(out), method, robots, seed, timeout_s, planning_budget_s, law, planner,
-        plain_trace, progress, lambda line: warnings.warn(line, stacklevel=3),
-    )
+        scene_path, scene_value = _arguments.path(scene, "scene"), None
+    else:
+        raise _arguments.wrong_type("scene", "a scene file (str or os.PathLike) or a certnav.Scene", scene)
+    try:
+        result = _certnav._simulate(
+            scene_path, scene_value, out, method, robots, seed, timeout_s, planning_budget_s, law, planner,
+            plain_trace, progress, lambda line: warnings.warn(line, stacklevel=3),
+        )
+    except InputError as error:
+        renamed = _arguments.renamed(error)
+        if renamed is error:
+            raise
+        raise renamed from None
     return Run(out, result["exit_code"])

@@ -5,6 +5,7 @@
 
 #include "certnav/certificates/tube_certificate.hpp"
 #include "certnav/lib/disc_cover.hpp"
+#include "certnav/lib/input_error.hpp"
 #include "certnav/lib/prepared_scene.hpp"
 #include "certnav/lib/scene.hpp"
 #include "certnav/lib/world.hpp"
@@ -20,6 +21,35 @@ namespace py = pybind11;
 namespace certnav::python {
 
 namespace {
+
+// "str 'scenes/scene1.json'": what a wrong argument was, for its TypeError.
+std::string described(const py::handle& value) {
+  return py::str(value.get_type().attr("__name__")).cast<std::string>() + " " + py::repr(value).cast<std::string>();
+}
+
+// A Scene argument: anything else (a path too, the common slip) is a TypeError naming the argument, not
+// pybind11's "incompatible constructor arguments".
+Scene scene_argument(const py::handle& value, const char* name) {
+  if (!py::isinstance<Scene>(value)) {
+    throw py::type_error(std::string(name) + ": expected a certnav.Scene (certnav.load_scene(path) reads one), got " +
+                         described(value));
+  }
+  return value.cast<Scene>();
+}
+
+// Scene.keep_first_robots(n): n a whole number (numpy's too), the count's range as keep_first_robots checks
+// it, named as the Python argument rather than the command line's --robots.
+void keep_first_robots_from_python(Scene& scene, const py::object& n) {
+  if (py::isinstance<py::bool_>(n) || PyIndex_Check(n.ptr()) == 0) {
+    throw py::type_error("n: expected a whole number of robots, got " + described(n));
+  }
+  const auto count = py::reinterpret_steal<py::int_>(PyNumber_Index(n.ptr())).cast<long long>();
+  try {
+    keep_first_robots(scene, count < 0 ? 0 : static_cast<std::size_t>(count));
+  } catch (const InputError& e) {
+    throw InputError(e.file(), "n", e.expected(), std::to_string(count));
+  }
+}
 
 // dist(p, O) of each point as rigorous enclosures: (lower, upper), each of shape (n,).
 py::tuple point_distances(const World& world, const py::array_t<double>& points) {
@@ -53,6 +83,16 @@ TubeCertificate certify_tube_from_python(const World& world, const std::vector<i
                                          std::optional<py::array_t<double>> stationary_positions,
                                          std::optional<py::array_t<double>> workspace) {
   EscapeRequest request;
+  request.radii = values_from(radii, "radii");
+  // (certify_tube indexes the radii by robot: an index outside them is refused here, not read)
+  for (const auto& [robots, name] : {std::pair{&moving, "moving"}, std::pair{&stationary, "stationary"}}) {
+    for (const int i : *robots) {
+      if (i < 0 || static_cast<std::size_t>(i) >= request.radii.size()) {
+        throw py::value_error(std::string(name) + ": expected indices into radii (0 <= i < " +
+                              std::to_string(request.radii.size()) + "), got " + std::to_string(i));
+      }
+    }
+  }
   request.moving = moving;
   const auto p = path.unchecked();
   if (p.ndim() != 3 || p.shape(1) != static_cast<py::ssize_t>(moving.size()) || p.shape(2) != 2) {
@@ -68,7 +108,6 @@ TubeCertificate certify_tube_from_python(const World& world, const std::vector<i
   if (request.stationary_positions.size() != stationary.size()) {
     throw py::value_error("stationary_positions: expected one (x, y) per stationary robot");
   }
-  request.radii = values_from(radii, "radii");
   request.rho_m = rho_m;
   request.tau_m = tau_m.value_or(std::sqrt(2.0) * rho_m);
   request.workspace = world.workspace;
@@ -93,7 +132,7 @@ void bind_scene(py::module_& m) {
                              })
       .def_property_readonly("starts", [](const Scene& s) { return robot_points(s, &RobotSpec::start); })
       .def_property_readonly("goals", [](const Scene& s) { return robot_points(s, &RobotSpec::goal); })
-      .def("keep_first_robots", &keep_first_robots, py::arg("n"),
+      .def("keep_first_robots", &keep_first_robots_from_python, py::arg("n"),
            "Keeps the first n robots (the command line's --robots N)")
       .def(
           "to_json", [](const Scene& s) { return to_python(scene_to_json(s)); },
@@ -106,7 +145,10 @@ void bind_scene(py::module_& m) {
 void bind_world(py::module_& m) {
   py::class_<World, std::shared_ptr<World>>(m, "World",
                                             "A scene made concrete: its map imported, exact obstacles, robots checked")
-      .def(py::init([](const Scene& scene) { return std::make_shared<World>(build_world(scene)); }), py::arg("scene"))
+      .def(py::init([](const py::object& scene) {
+             return std::make_shared<World>(build_world(scene_argument(scene, "scene")));
+           }),
+           py::arg("scene"))
       .def_property_readonly("workspace", [](const World& w) { return box_array(w.workspace); })
       .def_property_readonly("warnings", [](const World& w) { return w.warnings; })
       .def_property_readonly(
@@ -165,7 +207,9 @@ void bind_cover(py::module_& m) {
 void bind_prepared(py::module_& m) {
   py::class_<PreparedScene, std::shared_ptr<PreparedScene>>(
       m, "PreparedScene", "A scene ready to run: world, certified cover (the scene's approx parameters)")
-      .def(py::init([](Scene scene) { return std::make_shared<PreparedScene>(prepare_scene(std::move(scene))); }),
+      .def(py::init([](const py::object& scene) {
+             return std::make_shared<PreparedScene>(prepare_scene(scene_argument(scene, "scene")));
+           }),
            py::arg("scene"))
       .def_readonly("scene", &PreparedScene::scene)
       .def_property_readonly(
