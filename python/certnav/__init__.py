@@ -127,6 +127,11 @@ class Trace:
     def robots(self) -> int:
         return self.x.shape[1]
 
+    def __repr__(self) -> str:
+        span = f", t {self.t[0]:.6g} to {self.t[-1]:.6g} s" if len(self.t) else ""
+        phases = ", ".join(dict.fromkeys(str(p) for p in self.phase))
+        return f"<certnav.Trace: {len(self.t)} rows, {self.robots} robots{span}, phases {phases or 'none'}>"
+
 
 @dataclass
 class Verdict:
@@ -151,6 +156,14 @@ class CheckReport:
 
     def __bool__(self) -> bool:
         return self.passed
+
+    def __repr__(self) -> str:
+        failing = self.failing()
+        claims = ("every claim holds" if not failing else
+                  f"{len(failing)} failing or not checked: " + ", ".join(v.claim for v in failing[:4])
+                  + (", ..." if len(failing) > 4 else ""))
+        return (f"<certnav.CheckReport: {'passed' if self.passed else 'FAILED'}, status {self.status}, "
+                f"{len(self.verdicts)} verdicts, {claims}>")
 
     def failing(self) -> list:
         """The claims that fail or were not checked."""

@@ -12,7 +12,9 @@
 
 #include <pybind11/stl.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <optional>
 
@@ -49,6 +51,79 @@ void keep_first_robots_from_python(Scene& scene, const py::object& n) {
   } catch (const InputError& e) {
     throw InputError(e.file(), "n", e.expected(), std::to_string(count));
   }
+}
+
+// The __repr__ of each bound class: what a person checks first (name, robots, workspace, counts, verdict), in
+// Python's <...> form for what the repr cannot rebuild; numbers to 6 significant digits.
+std::string number(double value) {
+  std::array<char, 32> text{};
+  std::snprintf(text.data(), text.size(), "%.6g", value);
+  return text.data();
+}
+
+std::string box_text(const Box& box) {
+  return "[" + number(box.min.x()) + ", " + number(box.min.y()) + "] to [" + number(box.max.x()) + ", " +
+         number(box.max.y()) + "] m";
+}
+
+std::string quoted(const std::string& text) { return py::repr(py::str(text)).cast<std::string>(); }
+
+std::string counted(std::size_t n, const std::string& one, const std::string& many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+std::string scene_repr(const Scene& s) {
+  std::string out = "<certnav.Scene " + quoted(s.name) + ": " + counted(s.robots.size(), "robot", "robots");
+  if (s.workspace) out += ", workspace " + box_text(*s.workspace);
+  if (s.map)
+    out += ", ROS map " + quoted(s.map->yaml_path) + (s.map->crop ? " cropped to " + box_text(*s.map->crop) : "");
+  if (!s.polygons.empty()) out += ", " + counted(s.polygons.size(), "polygon", "polygons");
+  if (!s.circles.empty()) out += ", " + counted(s.circles.size(), "circle", "circles");
+  if (!s.file.empty()) out += ", from " + quoted(s.file);
+  return out + ">";
+}
+
+std::string world_repr(const World& w) {
+  std::string out = "<certnav.World: workspace " + box_text(w.workspace) + ", " +
+                    counted(w.geometry.segments().size(), "boundary segment", "boundary segments");
+  if (w.map_header) {
+    out += ", ROS map " + quoted(w.map_header->yaml_file) + " at " + number(w.map_header->resolution_m) + " m/cell";
+  }
+  if (!w.warnings.empty()) out += ", " + counted(w.warnings.size(), "warning", "warnings");
+  return out + ">";
+}
+
+std::string cover_repr(const DiscCover& c) {
+  return "<certnav.DiscCover: " + counted(c.discs.size(), "disc", "discs") + " (" +
+         counted(c.exact_circle_count, "exact circle", "exact circles") + "), epsilon " + number(c.epsilon_m) + " m>";
+}
+
+std::string cover_certificate_repr(const CoverCertificate& c) {
+  if (!c.coverage_certified) {
+    std::string out = "<certnav.CoverCertificate: NOT certified";
+    if (c.failure) {
+      out += " (segment " + std::to_string(c.failure->segment) + ", piece " + std::to_string(c.failure->piece) +
+             ", disc " + std::to_string(c.failure->disc) + ": " + c.failure->reason + ")";
+    }
+    return out + ">";
+  }
+  return "<certnav.CoverCertificate: certified, Hausdorff error <= " + number(c.hausdorff_bound_m) + " m (disc " +
+         std::to_string(c.worst_disc) + "), " + std::to_string(c.pieces_checked) + " pieces checked>";
+}
+
+std::string tube_repr(const TubeCertificate& c) {
+  std::string out = std::string("<certnav.TubeCertificate: ") + (c.certified ? "certified" : "REJECTED") + ", " +
+                    counted(c.segments.size(), "segment", "segments") + ", " +
+                    counted(c.request.moving.size(), "robot", "robots") + " moving, min margin " +
+                    number(c.min_margin_m) + " m";
+  if (!c.worst.kind.empty()) {
+    out +=
+        " (" + c.worst.kind + ", robot " + std::to_string(c.worst.robot) +
+        (c.worst.other >= 0 ? (c.worst.kind == "obstacle" ? ", segment " : ", other ") + std::to_string(c.worst.other)
+                            : "") +
+        ")";
+  }
+  return out + ">";
 }
 
 // dist(p, O) of each point as rigorous enclosures: (lower, upper), each of shape (n,).
@@ -136,7 +211,8 @@ void bind_scene(py::module_& m) {
            "Keeps the first n robots (the command line's --robots N)")
       .def(
           "to_json", [](const Scene& s) { return to_python(scene_to_json(s)); },
-          "Every value explicit, as scene.resolved.json");
+          "Every value explicit, as scene.resolved.json")
+      .def("__repr__", &scene_repr);
   m.def("load_scene", &load_scene, py::arg("path"), "Reads and checks a scene file (InputError naming the field)");
   m.def("scene_from_map", &scene_from_ros_map, py::arg("yaml"),
         "A scene that is just a ROS map_server map: no robots, no crop");
@@ -163,7 +239,8 @@ void bind_world(py::module_& m) {
       .def("distance", &point_distances, py::arg("points"),
            "dist(p, O) of (n, 2) points: (lower, upper) enclosures, exact arithmetic")
       .def("disc_clearance", &disc_clearances, py::arg("centers"), py::arg("radii"),
-           "dist(c, O) - r of (n, 2) centres and (n,) radii: (lower, upper) enclosures");
+           "dist(c, O) - r of (n, 2) centres and (n,) radii: (lower, upper) enclosures")
+      .def("__repr__", &world_repr);
 }
 
 void bind_cover(py::module_& m) {
@@ -172,7 +249,8 @@ void bind_cover(py::module_& m) {
       .def_readonly("exact_circle_count", &DiscCover::exact_circle_count)
       .def_property_readonly("centers", [](const DiscCover& c) { return disc_centers(c.discs); })
       .def_property_readonly("radii", [](const DiscCover& c) { return disc_radii(c.discs); })
-      .def("__len__", [](const DiscCover& c) { return c.discs.size(); });
+      .def("__len__", [](const DiscCover& c) { return c.discs.size(); })
+      .def("__repr__", &cover_repr);
   py::class_<CoverCertificate>(m, "CoverCertificate",
                                "Exact proof of coverage and a rigorous bound of the Hausdorff error")
       .def_readonly("certified", &CoverCertificate::coverage_certified)
@@ -181,15 +259,17 @@ void bind_cover(py::module_& m) {
       .def_readonly("pieces_checked", &CoverCertificate::pieces_checked)
       .def_readonly("subdivided_discs", &CoverCertificate::subdivided_discs)
       .def_property_readonly("disc_bounds", [](const CoverCertificate& c) { return Column::of(c.disc_bound_m); })
-      .def_property_readonly("failure", [](const CoverCertificate& c) -> py::object {
-        if (!c.failure) return py::none();
-        py::dict f;
-        f["segment"] = c.failure->segment;
-        f["piece"] = c.failure->piece;
-        f["disc"] = c.failure->disc;
-        f["reason"] = c.failure->reason;
-        return f;
-      });
+      .def_property_readonly("failure",
+                             [](const CoverCertificate& c) -> py::object {
+                               if (!c.failure) return py::none();
+                               py::dict f;
+                               f["segment"] = c.failure->segment;
+                               f["piece"] = c.failure->piece;
+                               f["disc"] = c.failure->disc;
+                               f["reason"] = c.failure->reason;
+                               return f;
+                             })
+      .def("__repr__", &cover_certificate_repr);
   m.def(
       "build_cover",
       [](const World& world, double epsilon_m, double max_depth_m, bool wide_discs) {
@@ -225,7 +305,15 @@ void bind_prepared(py::module_& m) {
             d["rho_m"] = f.rho_m;
             return d;
           },
-          "MinClearance tau and the funnel half-width rho = tau/sqrt(2) (DESIGN 1.4)");
+          "MinClearance tau and the funnel half-width rho = tau/sqrt(2) (DESIGN 1.4)")
+      .def("__repr__", [](const PreparedScene& p) {
+        return "<certnav.PreparedScene " + quoted(p.scene.name) + ": " +
+               counted(p.scene.robots.size(), "robot", "robots") + ", cover of " +
+               counted(p.cover.discs.size(), "disc", "discs") +
+               (p.cover_certificate.coverage_certified
+                    ? ", certified, Hausdorff error <= " + number(p.cover_certificate.hausdorff_bound_m) + " m>"
+                    : ", NOT certified>");
+      });
 }
 
 void bind_tube(py::module_& m) {
@@ -236,7 +324,8 @@ void bind_tube(py::module_& m) {
       .def_property_readonly("segment_count", [](const TubeCertificate& c) { return c.segments.size(); })
       .def(
           "to_json", [](const TubeCertificate& c) { return to_python(certificate_to_json(c)); },
-          "The certificate file's content");
+          "The certificate file's content")
+      .def("__repr__", &tube_repr);
   m.def("certify_tube", &certify_tube_from_python, py::arg("world"), py::arg("moving"), py::arg("path"),
         py::arg("radii"), py::arg("rho_m"), py::arg("tau_m") = py::none(), py::arg("stationary") = std::vector<int>{},
         py::arg("stationary_positions") = py::none(), py::arg("workspace") = py::none(),

@@ -98,3 +98,27 @@ def test_tube_certificate(square_scene):
     assert float(bad.to_json()["tau_m"]) == math.sqrt(2) * 0.05  # (an exact decimal string)
     with pytest.raises(ValueError, match="path"):
         certnav.certify_tube(world, [0, 1], clear, radii, rho_m=0.05)
+
+
+def test_reprs_say_what_each_object_is(square_scene, scenes):
+    scene = certnav.load_scene(square_scene)
+    assert repr(scene) == (f"<certnav.Scene 'square': 2 robots, workspace [-5, -5] to [5, 5] m, 1 polygon, "
+                           f"from {str(square_scene)!r}>")
+    scene.keep_first_robots(1)
+    assert "'square': 1 robot," in repr(scene)
+    world = certnav.World(scene)
+    assert repr(world) == "<certnav.World: workspace [-5, -5] to [5, 5] m, 4 boundary segments>"
+    mapped = certnav.scene_from_map(str(scenes / "maps" / "willow-garage" / "willow-full.yaml"))
+    assert "0 robots, ROS map '" in repr(mapped) and "willow-full.yaml" in repr(mapped)
+    cover = certnav.build_cover(world, epsilon_m=0.05)
+    assert repr(cover) == f"<certnav.DiscCover: {len(cover)} discs (0 exact circles), epsilon 0.05 m>"
+    proof = certnav.certify_cover(world, cover)
+    assert repr(proof).startswith("<certnav.CoverCertificate: certified, Hausdorff error <= ")
+    radii = np.array([0.3, 0.3])
+    ok = certnav.certify_tube(world, [0], np.array([[[-3.0, -3.0]], [[3.0, -3.0]]]), radii, rho_m=0.05)
+    assert repr(ok).startswith("<certnav.TubeCertificate: certified, 1 segment, 1 robot moving, min margin ")
+    bad = certnav.certify_tube(world, [0], np.array([[[-3.0, 0.0]], [[3.0, 0.0]]]), radii, rho_m=0.05)
+    assert repr(bad).startswith("<certnav.TubeCertificate: REJECTED,") and "(obstacle, robot 0, segment " in repr(bad)
+    prepared = certnav.PreparedScene(certnav.load_scene(square_scene))
+    assert repr(prepared).startswith("<certnav.PreparedScene 'square': 2 robots, cover of ")
+    assert "object at 0x" not in repr(prepared.world) and "object at 0x" not in repr(prepared.scene)

@@ -80,6 +80,9 @@ def test_a_check_report_is_true_only_when_it_passed(tmp_path, scenes):
     report = certnav.check(stuck.path)
     assert stuck.status == "deadlock" and report.all_hold and not report.passed
     assert not report and bool(report) is False
+    assert repr(report).startswith(f"<certnav.CheckReport: FAILED, status deadlock, {len(report.verdicts)} verdicts, ")
+    trace = stuck.trace()
+    assert repr(trace) == f"<certnav.Trace: {len(trace.t)} rows, 4 robots, t 0 to {trace.t[-1]:.6g} s, phases field>"
     solved = certnav.simulate(scenes / "scene1.json", tmp_path / "solved", method="hybrid", robots=4, seed=1)
     assert certnav.check(solved.path) and solved.check().passed
 
