@@ -2,13 +2,17 @@
 
 The same C++ library as the ``certnav`` command line, so the same request gives the same numbers:
 
-* scenes and ROS maps: :func:`load_scene`, :func:`scene_from_map`, :class:`World` (exact obstacle
-  geometry: :meth:`World.distance`, :meth:`World.disc_clearance`);
-* certified disc covers: :func:`build_cover`, :func:`certify_cover` (discs and bounds as NumPy arrays);
-* exact tube certificates of escape paths: :func:`certify_tube`;
-* closed-loop runs: :func:`simulate` writes the run directory ``certnav simulate`` writes and returns a
-  :class:`Run` (its summary as a dict, its trace as NumPy arrays); :func:`check` is ``certnav check``.
+* scenes and ROS maps: :func:`load_scene`, :func:`scene_from_map` (a :class:`Scene`), :class:`World` (its
+  exact obstacle geometry: :meth:`World.distance`, :meth:`World.disc_clearance`), :class:`PreparedScene`;
+* certified disc covers: :func:`build_cover` (a :class:`DiscCover`), :func:`certify_cover` (a
+  :class:`CoverCertificate`), discs and bounds as NumPy arrays;
+* exact tube certificates of escape paths: :func:`certify_tube` (a :class:`TubeCertificate`);
+* closed-loop runs: :func:`simulate` (of a scene file or a :class:`Scene`) writes the run directory
+  ``certnav simulate`` writes and returns a :class:`Run` (its summary as a dict, its :class:`Trace` as NumPy
+  arrays); :func:`check` is ``certnav check``, a :class:`CheckReport` of :class:`Verdict` s, true when it
+  passed.
 
+A wrong argument raises ``TypeError`` (its type) or :class:`InputError` (its value), naming the argument.
 Bad input raises :class:`InputError` (a ``ValueError``) with the command line's message, naming the file,
 the field and what was expected (also as its attributes ``file``, ``field`` and ``expected``).
 """
@@ -19,7 +23,7 @@ import os
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Optional
+from collections.abc import Callable
 
 import numpy as np
 
@@ -35,8 +39,23 @@ from ._certnav import (  # noqa: F401  (the public API)
     __version__,
 )
 
+__all__ = [
+    # scenes, maps and their geometry
+    "Scene", "World", "PreparedScene", "load_scene", "scene_from_map", "scenes_dir",
+    # certified disc covers and tube certificates
+    "DiscCover", "CoverCertificate", "TubeCertificate", "build_cover", "certify_cover", "certify_tube",
+    # runs and their check
+    "simulate", "scene_copy_path", "Run", "Trace", "check", "CheckReport", "Verdict",
+    "summary_without_costs", "summary_keys",
+    # errors and names
+    "InputError", "METHODS", "LAWS", "PLANNERS", "__version__",
+]
+
+#: simulate's methods: the potential field alone, the paper's hybrid, the centralized baseline
 METHODS = ("field", "hybrid", "centralized")
+#: simulate's control laws: DESIGN's corrected law, the paper's printed (wrong) one
 LAWS = ("corrected", "printed")
+#: simulate's planners ("" is the method's default: the hybrid's portfolio, the centralized baseline's est)
 PLANNERS = ("portfolio", "est", "rrt-connect")
 
 
@@ -80,7 +99,7 @@ def _array(value, name: str, expected: str):
         raise _arguments.wrong_type(name, expected, value) from None
 
 
-def certify_tube(world: World, moving, path, radii, rho_m: float, tau_m: Optional[float] = None, stationary=(),
+def certify_tube(world: World, moving, path, radii, rho_m: float, tau_m: float | None = None, stationary=(),
                  stationary_positions=None, workspace=None) -> TubeCertificate:
     """Certifies a joint polygonal path of the robots ``moving`` (indices into ``radii``) with exact arithmetic:
     ``path`` has shape (waypoints, len(moving), 2) in metres; ``radii`` is every robot's radius [m], by robot
@@ -125,6 +144,7 @@ class Trace:
 
     @property
     def robots(self) -> int:
+        """The number of robots."""
         return self.x.shape[1]
 
     def __repr__(self) -> str:
@@ -151,10 +171,11 @@ class CheckReport:
 
     passed: bool
     all_hold: bool
-    status: Optional[str]
+    status: str | None
     verdicts: list = field(default_factory=list)
 
     def __bool__(self) -> bool:
+        """``passed``: true only when every claim holds and the run succeeded."""
         return self.passed
 
     def __repr__(self) -> str:
@@ -195,9 +216,11 @@ def summary_keys() -> list:
 
 
 class Run:
-    """A run directory (docs/run-format.md)."""
+    """A run directory (docs/run-format.md): :func:`simulate` returns one, ``Run(path)`` opens one (an
+    :class:`InputError` when ``path`` holds no summary.json). ``path`` is the directory, ``exit_code`` the
+    run's exit code when this process ran it (else None)."""
 
-    def __init__(self, path, exit_code: Optional[int] = None):
+    def __init__(self, path, exit_code: int | None = None):
         self.path = Path(_arguments.path(path, "path"))
         if not (self.path / "summary.json").is_file():
             error = InputError(f"{self.path}: summary.json: expected a run directory")
@@ -218,10 +241,13 @@ class Run:
 
     @property
     def manifest(self) -> dict:
+        """manifest.json: the invocation, and the SHA-256 of every input read and every output written."""
         return self._json("manifest.json")
 
     @property
     def status(self) -> str:
+        """How the run ended (summary.json's status): success, deadlock, timeout, unsafe or integrator_failure
+        (docs/run-format.md)."""
         return self.summary["status"]
 
     def events(self) -> list:
@@ -234,6 +260,7 @@ class Run:
         return Trace(**_certnav._read_trace(self.path))
 
     def check(self, scenes=None) -> CheckReport:
+        """:func:`check` of this run directory."""
         return check(self.path, scenes)
 
     def export(self, format: str = "json", robots=(), every: int = 1) -> str:
@@ -262,12 +289,12 @@ def simulate(
     method: str = "field",
     robots: int = 0,
     seed: int = 1,
-    timeout_s: Optional[float] = None,
-    planning_budget_s: Optional[float] = None,
+    timeout_s: float | None = None,
+    planning_budget_s: float | None = None,
     law: str = "corrected",
     planner: str = "",
     plain_trace: bool = False,
-    progress: Optional[Callable[[str], None]] = None,
+    progress: Callable[[str], None] | None = None,
     scene_file=None,
 ) -> Run:
     """One closed-loop run, as ``certnav simulate SCENE --out OUT --method ... --seed ...``: writes the

@@ -196,17 +196,24 @@ TubeCertificate certify_tube_from_python(const World& world, const std::vector<i
 
 void bind_scene(py::module_& m) {
   py::class_<Scene>(m, "Scene", "A scene (docs/scene-format.md): workspace, obstacles or a ROS map, robots, parameters")
-      .def_readonly("name", &Scene::name)
-      .def_readonly("file", &Scene::file)
-      .def_property_readonly("robot_count", [](const Scene& s) { return s.robots.size(); })
-      .def_property_readonly("radii",
-                             [](const Scene& s) {
-                               Column r(s.robots.size());
-                               for (std::size_t i = 0; i < s.robots.size(); ++i) r.set(i, s.robots[i].radius_m);
-                               return r.array();
-                             })
-      .def_property_readonly("starts", [](const Scene& s) { return robot_points(s, &RobotSpec::start); })
-      .def_property_readonly("goals", [](const Scene& s) { return robot_points(s, &RobotSpec::goal); })
+      .def_readonly("name", &Scene::name, "The scene's name (summary.json's scene)")
+      .def_readonly("file", &Scene::file, "The file it was read from (for a map: its .yaml)")
+      .def_property_readonly(
+          "robot_count", [](const Scene& s) { return s.robots.size(); }, "How many robots it has")
+      .def_property_readonly(
+          "radii",
+          [](const Scene& s) {
+            Column r(s.robots.size());
+            for (std::size_t i = 0; i < s.robots.size(); ++i) r.set(i, s.robots[i].radius_m);
+            return r.array();
+          },
+          "(robots,): each robot's radius [m]")
+      .def_property_readonly(
+          "starts", [](const Scene& s) { return robot_points(s, &RobotSpec::start); },
+          "(robots, 2): each robot's start [m]")
+      .def_property_readonly(
+          "goals", [](const Scene& s) { return robot_points(s, &RobotSpec::goal); },
+          "(robots, 2): each robot's goal [m]")
       .def("keep_first_robots", &keep_first_robots_from_python, py::arg("n"),
            "Keeps the first n robots (the command line's --robots N)")
       .def(
@@ -225,8 +232,12 @@ void bind_world(py::module_& m) {
              return std::make_shared<World>(build_world(scene_argument(scene, "scene")));
            }),
            py::arg("scene"))
-      .def_property_readonly("workspace", [](const World& w) { return box_array(w.workspace); })
-      .def_property_readonly("warnings", [](const World& w) { return w.warnings; })
+      .def_property_readonly(
+          "workspace", [](const World& w) { return box_array(w.workspace); },
+          "[[min x, min y], [max x, max y]] [m]: the scene's workspace, or a map's crop window")
+      .def_property_readonly(
+          "warnings", [](const World& w) { return w.warnings; },
+          "What the map import read but did not apply, one line each (also Python warnings in simulate)")
       .def_property_readonly(
           "segments", [](const World& w) { return segment_array(w.geometry.segments()); },
           "(m, 4): every exact boundary segment a→b as ax, ay, bx, by, the obstacle on its left")
@@ -245,30 +256,41 @@ void bind_world(py::module_& m) {
 
 void bind_cover(py::module_& m) {
   py::class_<DiscCover>(m, "DiscCover", "Discs covering the obstacle boundary (DESIGN 1.5): the scene's circles first")
-      .def_readonly("epsilon_m", &DiscCover::epsilon_m)
-      .def_readonly("exact_circle_count", &DiscCover::exact_circle_count)
-      .def_property_readonly("centers", [](const DiscCover& c) { return disc_centers(c.discs); })
-      .def_property_readonly("radii", [](const DiscCover& c) { return disc_radii(c.discs); })
-      .def("__len__", [](const DiscCover& c) { return c.discs.size(); })
+      .def_readonly("epsilon_m", &DiscCover::epsilon_m, "The error the discs were placed for [m]")
+      .def_readonly("exact_circle_count", &DiscCover::exact_circle_count,
+                    "How many leading discs are the scene's circular obstacles themselves")
+      .def_property_readonly(
+          "centers", [](const DiscCover& c) { return disc_centers(c.discs); }, "(discs, 2): the centres [m]")
+      .def_property_readonly(
+          "radii", [](const DiscCover& c) { return disc_radii(c.discs); }, "(discs,): the radii [m]")
+      .def(
+          "__len__", [](const DiscCover& c) { return c.discs.size(); }, "The number of discs")
       .def("__repr__", &cover_repr);
   py::class_<CoverCertificate>(m, "CoverCertificate",
                                "Exact proof of coverage and a rigorous bound of the Hausdorff error")
-      .def_readonly("certified", &CoverCertificate::coverage_certified)
-      .def_readonly("hausdorff_bound_m", &CoverCertificate::hausdorff_bound_m)
-      .def_readonly("worst_disc", &CoverCertificate::worst_disc)
-      .def_readonly("pieces_checked", &CoverCertificate::pieces_checked)
-      .def_readonly("subdivided_discs", &CoverCertificate::subdivided_discs)
-      .def_property_readonly("disc_bounds", [](const CoverCertificate& c) { return Column::of(c.disc_bound_m); })
-      .def_property_readonly("failure",
-                             [](const CoverCertificate& c) -> py::object {
-                               if (!c.failure) return py::none();
-                               py::dict f;
-                               f["segment"] = c.failure->segment;
-                               f["piece"] = c.failure->piece;
-                               f["disc"] = c.failure->disc;
-                               f["reason"] = c.failure->reason;
-                               return f;
-                             })
+      .def_readonly("certified", &CoverCertificate::coverage_certified,
+                    "Whether every piece of every boundary segment is proven inside its disc")
+      .def_readonly("hausdorff_bound_m", &CoverCertificate::hausdorff_bound_m,
+                    "Rigorous upper bound of the one-sided Hausdorff error sup dist(p, O) over the discs [m]")
+      .def_readonly("worst_disc", &CoverCertificate::worst_disc, "The disc attaining that bound")
+      .def_readonly("pieces_checked", &CoverCertificate::pieces_checked, "Boundary pieces proven covered")
+      .def_readonly("subdivided_discs", &CoverCertificate::subdivided_discs,
+                    "Discs whose bound needed the subdivision proof")
+      .def_property_readonly(
+          "disc_bounds", [](const CoverCertificate& c) { return Column::of(c.disc_bound_m); },
+          "(discs,): each disc's rigorous bound of sup dist(p, O) [m]")
+      .def_property_readonly(
+          "failure",
+          [](const CoverCertificate& c) -> py::object {
+            if (!c.failure) return py::none();
+            py::dict f;
+            f["segment"] = c.failure->segment;
+            f["piece"] = c.failure->piece;
+            f["disc"] = c.failure->disc;
+            f["reason"] = c.failure->reason;
+            return f;
+          },
+          "None when certified, else the first failed claim: {segment, piece, disc, reason}")
       .def("__repr__", &cover_certificate_repr);
   m.def(
       "build_cover",
@@ -291,11 +313,12 @@ void bind_prepared(py::module_& m) {
              return std::make_shared<PreparedScene>(prepare_scene(scene_argument(scene, "scene")));
            }),
            py::arg("scene"))
-      .def_readonly("scene", &PreparedScene::scene)
+      .def_readonly("scene", &PreparedScene::scene, "The scene")
       .def_property_readonly(
-          "world", [](const std::shared_ptr<PreparedScene>& p) { return std::shared_ptr<World>(p, &p->world); })
-      .def_readonly("cover", &PreparedScene::cover)
-      .def_readonly("cover_certificate", &PreparedScene::cover_certificate)
+          "world", [](const std::shared_ptr<PreparedScene>& p) { return std::shared_ptr<World>(p, &p->world); },
+          "Its World (exact obstacles)")
+      .def_readonly("cover", &PreparedScene::cover, "Its disc cover, built with the scene's approx parameters")
+      .def_readonly("cover_certificate", &PreparedScene::cover_certificate, "The cover's certificate")
       .def(
           "funnel",
           [](const PreparedScene& p) {
@@ -318,10 +341,16 @@ void bind_prepared(py::module_& m) {
 
 void bind_tube(py::module_& m) {
   py::class_<TubeCertificate>(m, "TubeCertificate", "Exact tube certificate of an escape path (DESIGN 1.4)")
-      .def_readonly("certified", &TubeCertificate::certified)
-      .def_readonly("min_margin_m", &TubeCertificate::min_margin_m)
-      .def_property_readonly("worst", [](const TubeCertificate& c) { return margin_dict(c.worst); })
-      .def_property_readonly("segment_count", [](const TubeCertificate& c) { return c.segments.size(); })
+      .def_readonly("certified", &TubeCertificate::certified,
+                    "Whether every segment's every margin is positive, exactly")
+      .def_readonly("min_margin_m", &TubeCertificate::min_margin_m,
+                    "Rigorous lower bound of the smallest margin (distance - requirement) over the path [m]")
+      .def_property_readonly(
+          "worst", [](const TubeCertificate& c) { return margin_dict(c.worst); },
+          "The margin attaining it: {margin_m, kind (obstacle, stationary_robot, moving_robot, workspace), robot, "
+          "other (the other robot or the obstacle segment), holds}")
+      .def_property_readonly(
+          "segment_count", [](const TubeCertificate& c) { return c.segments.size(); }, "The path's segments")
       .def(
           "to_json", [](const TubeCertificate& c) { return to_python(certificate_to_json(c)); },
           "The certificate file's content")

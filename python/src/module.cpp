@@ -18,6 +18,10 @@ void bind_errors(py::module_& m) {
   // the field and what was expected; also as the attributes file, field and expected.
   // (never destroyed, like `loads` above)
   static const auto* input_error_type = new py::exception<InputError>(m, "InputError", PyExc_ValueError);
+  input_error_type->attr("__doc__") =
+      "Bad input (the command line's exit code 2), a ValueError: the message reads 'FILE: FIELD: expected "
+      "EXPECTED[, got GOT]', and file, field and expected are also attributes. A bad argument of a call names "
+      "the file '(request)' and the argument as the field.";
   py::register_exception_translator([](std::exception_ptr thrown) {
     const py::exception<InputError>& input_error = *input_error_type;
     try {
