@@ -19,13 +19,18 @@ the field and what was expected (also as its attributes ``file``, ``field`` and 
 from __future__ import annotations
 
 import json
+import math
 import os
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from collections.abc import Callable
 
-import numpy as np
+try:
+    import numpy as np
+except ImportError as missing:  # (before the native module, which needs NumPy only once it makes an array)
+    raise ImportError("certnav needs NumPy (Debian: apt-get install python3-numpy; pip: numpy), which this Python "
+                      "cannot import: " + str(missing)) from missing
 
 from . import _arguments, _certnav
 from ._certnav import (  # noqa: F401  (the public API)
@@ -135,17 +140,56 @@ def scenes_dir() -> Path:
 
 @dataclass
 class Trace:
-    """trace.csv(.gz) of a run: one row per accepted integrator step and per located root."""
+    """A run's trace (trace.csv or trace.csv.gz, docs/run-format.md) as NumPy arrays: one row per accepted
+    integrator step and per root the integrator located, so the rows are **not** evenly spaced in time
+    (:meth:`resample` gives a fixed step). Row 0 is the starts at rest at t = 0; ``t`` increases.
 
-    t: "numpy.ndarray"  # (rows,) seconds
-    phase: "numpy.ndarray"  # (rows,) "field" or "escape"
-    x: "numpy.ndarray"  # (rows, robots, 2) positions [m]
-    v: "numpy.ndarray"  # (rows, robots, 2) velocities [m/s]
+    * ``t``: float64, shape (rows,), seconds since the start;
+    * ``phase``: str, shape (rows,), ``"field"`` (the potential field drives every robot) or ``"escape"``
+      (robots track a certified escape path), the phase of the step ending at the row;
+    * ``x``: float64, shape (rows, robots, 2), each robot's position (x, y) in metres, in the scene's frame;
+    * ``v``: float64, shape (rows, robots, 2), each robot's velocity in m/s.
+    """
+
+    t: np.ndarray
+    phase: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
 
     @property
     def robots(self) -> int:
         """The number of robots."""
         return self.x.shape[1]
+
+    def resample(self, dt: float) -> "Trace":
+        """The trace at t = 0, dt, 2 dt, ... up to its last row (never past it), as a :class:`Trace` of the same
+        robots, by the interpolant ``certnav check`` replays between two rows: per step, the cubic Hermite
+        polynomial of the rows' positions and velocities (x and v matched at both ends). The velocities
+        returned are that polynomial's derivative (a quadratic per step), so ``v`` is dx/dt of the ``x``
+        returned and equals the trace's v at a row. A sample at a row's time is that row (its x, v and phase
+        exactly); any other has the phase of the step it lies in (its end row's). ``dt`` in seconds, > 0."""
+        dt = _arguments.positive(dt, "dt", "seconds")
+        t = np.asarray(self.t, dtype=float)
+        if len(t) < 2:
+            keep = t == 0.0
+            return Trace(t[keep], np.asarray(self.phase)[keep], self.x[keep], self.v[keep])
+        k = np.arange(math.ceil(t[0] / dt), math.floor(t[-1] / dt) + 1)
+        samples = k * dt
+        samples = samples[(samples >= t[0]) & (samples <= t[-1])]
+        # The step [t_a, t_b] of each sample: t_a <= s < t_b, the last step for s = t[-1].
+        b = np.clip(np.searchsorted(t, samples, side="right"), 1, len(t) - 1)
+        a = b - 1
+        h = t[b] - t[a]
+        tau = np.divide(samples - t[a], h, out=np.ones_like(h), where=h > 0.0)[:, None, None]
+        hh = h[:, None, None]
+        xa, xb, va, vb = self.x[a], self.x[b], self.v[a], self.v[b]
+        # Hermite basis in tau = (s - t_a) / h; at tau 0 and 1 every term but the row's vanishes exactly.
+        x = ((2 * tau - 3) * tau * tau + 1) * xa + ((tau - 2) * tau + 1) * tau * hh * va \
+            + (3 - 2 * tau) * tau * tau * xb + (tau - 1) * tau * tau * hh * vb
+        v = np.divide(6 * tau * (tau - 1), hh, out=np.zeros_like(tau), where=hh > 0.0) * (xa - xb) \
+            + ((3 * tau - 4) * tau + 1) * va + (3 * tau - 2) * tau * vb
+        row = np.where(tau[:, 0, 0] == 0.0, a, b)  # (the row a sample at a row's time is)
+        return Trace(samples, np.asarray(self.phase)[row], x, v)
 
     def __repr__(self) -> str:
         span = f", t {self.t[0]:.6g} to {self.t[-1]:.6g} s" if len(self.t) else ""
