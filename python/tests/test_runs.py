@@ -21,6 +21,11 @@ def digest(path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
+def files(run) -> list:
+    """Every file of a run directory, relative to it."""
+    return sorted(str(p.relative_to(run)) for p in run.rglob("*") if p.is_file())
+
+
 @pytest.mark.parametrize("method,extra", [
     ("field", {}),
     ("hybrid", {}),
@@ -34,10 +39,19 @@ def test_simulate_writes_the_command_lines_run(tmp_path, scenes, binary, method,
         argv += ["--planner", extra["planner"], "--planning-budget", str(extra["planning_budget_s"])]
     cli = subprocess.run(argv, capture_output=True, text=True)
     assert run.exit_code == cli.returncode
-    assert without_machine(run.summary) == without_machine(json.loads((tmp_path / "cli" / "summary.json").read_text()))
-    for name in ("trace.csv.gz", "events.jsonl", "scene.resolved.json"):
-        assert digest(run.path / name) == digest(tmp_path / "cli" / name), name
-    assert run.manifest["invocation"] == json.loads((tmp_path / "cli" / "manifest.json").read_text())["invocation"]
+    # What README says is equal, exactly: every file the same bytes but summary.json and manifest.json;
+    # summary.json the same but for its costs and versions.tbb; manifest.json the same but for summary.json's
+    # digest.
+    assert files(run.path) == files(tmp_path / "cli")
+    for name in files(run.path):
+        if name not in ("summary.json", "manifest.json"):
+            assert digest(run.path / name) == digest(tmp_path / "cli" / name), name
+    cli_summary = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    assert "tbb" in cli_summary["versions"] and "tbb" not in run.summary["versions"]
+    assert without_machine(run.summary) == without_machine(cli_summary)
+    manifest, cli_manifest = run.manifest, json.loads((tmp_path / "cli" / "manifest.json").read_text())
+    assert manifest["outputs"].pop("summary.json") != cli_manifest["outputs"].pop("summary.json")
+    assert manifest == cli_manifest  # inputs, invocation, version and every other output's digest
 
 
 def test_trace_arrays_and_check(tmp_path, scenes):
