@@ -21,6 +21,11 @@ def digest(path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
+def files(run) -> list:
+    """Every file of a run directory, relative to it."""
+    return sorted(str(p.relative_to(run)) for p in run.rglob("*") if p.is_file())
+
+
 @pytest.mark.parametrize("method,extra", [
     ("field", {}),
     ("hybrid", {}),
@@ -34,10 +39,19 @@ def test_simulate_writes_the_command_lines_run(tmp_path, scenes, binary, method,
         argv += ["--planner", extra["planner"], "--planning-budget", str(extra["planning_budget_s"])]
     cli = subprocess.run(argv, capture_output=True, text=True)
     assert run.exit_code == cli.returncode
-    assert without_machine(run.summary) == without_machine(json.loads((tmp_path / "cli" / "summary.json").read_text()))
-    for name in ("trace.csv.gz", "events.jsonl", "scene.resolved.json"):
-        assert digest(run.path / name) == digest(tmp_path / "cli" / name), name
-    assert run.manifest["invocation"] == json.loads((tmp_path / "cli" / "manifest.json").read_text())["invocation"]
+    # What README says is equal, exactly: every file the same bytes but summary.json and manifest.json;
+    # summary.json the same but for its costs and versions.tbb; manifest.json the same but for summary.json's
+    # digest.
+    assert files(run.path) == files(tmp_path / "cli")
+    for name in files(run.path):
+        if name not in ("summary.json", "manifest.json"):
+            assert digest(run.path / name) == digest(tmp_path / "cli" / name), name
+    cli_summary = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    assert "tbb" in cli_summary["versions"] and "tbb" not in run.summary["versions"]
+    assert without_machine(run.summary) == without_machine(cli_summary)
+    manifest, cli_manifest = run.manifest, json.loads((tmp_path / "cli" / "manifest.json").read_text())
+    assert manifest["outputs"].pop("summary.json") != cli_manifest["outputs"].pop("summary.json")
+    assert manifest == cli_manifest  # inputs, invocation, version and every other output's digest
 
 
 def test_trace_arrays_and_check(tmp_path, scenes):
@@ -74,6 +88,19 @@ def test_check_rejects_an_edited_claim(tmp_path, scenes):
     assert report.failing()
 
 
+def test_a_check_report_is_true_only_when_it_passed(tmp_path, scenes):
+    # Scene 1's field alone deadlocks: every claim holds, the run did not succeed.
+    stuck = certnav.simulate(scenes / "scene1.json", tmp_path / "stuck", method="field", robots=4, seed=1)
+    report = certnav.check(stuck.path)
+    assert stuck.status == "deadlock" and report.all_hold and not report.passed
+    assert not report and bool(report) is False
+    assert repr(report).startswith(f"<certnav.CheckReport: FAILED, status deadlock, {len(report.verdicts)} verdicts, ")
+    trace = stuck.trace()
+    assert repr(trace) == f"<certnav.Trace: {len(trace.t)} rows, 4 robots, t 0 to {trace.t[-1]:.6g} s, phases field>"
+    solved = certnav.simulate(scenes / "scene1.json", tmp_path / "solved", method="hybrid", robots=4, seed=1)
+    assert certnav.check(solved.path) and solved.check().passed
+
+
 def test_bad_requests_are_input_errors(tmp_path, scenes):
     with pytest.raises(certnav.InputError, match="method"):
         certnav.simulate(scenes / "scene1.json", tmp_path / "a", method="teleport")
@@ -90,3 +117,45 @@ def test_progress_lines_reach_python(tmp_path, scenes):
     lines = []
     certnav.simulate(scenes / "scene1.json", tmp_path / "run", robots=1, timeout_s=1.0, progress=lines.append)
     assert any("simulating 1 robots" in line for line in lines)
+
+
+def test_a_scene_object_runs_as_its_copy(tmp_path, scenes, binary):
+    scene = certnav.load_scene(str(scenes / "scene1.json"))
+    scene.keep_first_robots(4)
+    run = certnav.simulate(scene, tmp_path / "run", method="hybrid")
+    assert run.exit_code == 0
+    # The run's scene input is the copy it wrote beside it, holding what ran: four robots.
+    copy = certnav.scene_copy_path(tmp_path / "run")
+    assert copy == tmp_path / "run.scene.json"
+    assert run.manifest["inputs"] == [{"role": "scene", "path": str(copy), "sha256": digest(copy)}]
+    assert run.manifest["invocation"]["robots"] == 0
+    assert len(json.loads((run.path / "scene.resolved.json").read_text())["robots"]) == 4
+    assert certnav.load_scene(str(copy)).robot_count == 4
+    assert certnav.check(run.path).passed
+    # ... and the run is the command line's run of that file.
+    cli = subprocess.run([binary, "-q", "simulate", str(copy), "--method", "hybrid", "--out", str(tmp_path / "cli")],
+                         capture_output=True, text=True)
+    assert cli.returncode == 0, cli.stderr
+    for name in ("trace.csv.gz", "events.jsonl", "scene.resolved.json"):
+        assert digest(run.path / name) == digest(tmp_path / "cli" / name), name
+
+
+def test_a_scene_objects_copy_replaces_only_its_runs(tmp_path, scenes):
+    scene = certnav.load_scene(str(scenes / "scene1.json"))
+    scene.keep_first_robots(2)
+    first = certnav.simulate(scene, tmp_path / "run", method="field", timeout_s=2.0)
+    copy = certnav.scene_copy_path(first.path)
+    before = digest(copy)
+    with pytest.raises(certnav.InputError):  # refused: the previous run and its copy stay whole
+        certnav.simulate(scene, tmp_path / "run", robots=3)
+    assert digest(copy) == before and certnav.check(first.path).all_hold
+    scene.keep_first_robots(1)  # the previous run's copy is this run's to replace
+    again = certnav.simulate(scene, tmp_path / "run", method="field", timeout_s=2.0)
+    assert certnav.load_scene(str(copy)).robot_count == 1 and again.check().all_hold
+    notes = tmp_path / "notes.json"
+    notes.write_text("{}\n")
+    with pytest.raises(certnav.InputError, match="notes.json"):
+        certnav.simulate(scene, tmp_path / "other", scene_file=notes)
+    assert notes.read_text() == "{}\n" and not (tmp_path / "other").exists()
+    with pytest.raises(TypeError, match="scene_file"):
+        certnav.simulate(scenes / "scene1.json", tmp_path / "other", scene_file=notes)
