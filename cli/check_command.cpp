@@ -77,14 +77,25 @@ ClaimVerdict rerun(const fs::path& dir, const RunManifest& m, const fs::path& ag
                        request.out));
   (void)run_simulate(request);
   std::string differs;
+  std::string versions;
   std::size_t regenerated = 0;
   for (const auto& [name, digest] : m.outputs) {
     bool same = false;
     if (name == run_files::kManifest) {
       same = true;
     } else if (name == run_files::kSummary) {
-      same = summary_without_costs(parse_json_file((dir / name).string())) ==
-             summary_without_costs(parse_json_file((again / name).string()));
+      // (costs aside, and the library versions: a measurement of the program that ran, which the command
+      // line reports with one more entry, versions.tbb, than a run from Python; said apart below)
+      nlohmann::json before = summary_without_costs(parse_json_file((dir / name).string()));
+      nlohmann::json now = summary_without_costs(parse_json_file((again / name).string()));
+      if (before.value("versions", nlohmann::json()) != now.value("versions", nlohmann::json())) {
+        versions = fmt::format("; library versions differ (recorded {}, now {})",
+                               before.value("versions", nlohmann::json()).dump(),
+                               now.value("versions", nlohmann::json()).dump());
+      }
+      before.erase("versions");
+      now.erase("versions");
+      same = before == now;
     } else if (!fs::exists(dir / name)) {
       same = file_sha256(again / name) == digest;
       regenerated += same ? 1 : 0;
@@ -104,8 +115,9 @@ ClaimVerdict rerun(const fs::path& dir, const RunManifest& m, const fs::path& ag
                         regenerated > 0
                             ? fmt::format(" ({} absent from the directory, regenerated with the manifest's SHA-256)",
                                           regenerated)
-                            : "")
-          : "re-run differs: " + differs};
+                            : "") +
+                versions
+          : "re-run differs: " + differs + versions};
 }
 
 // `dir` with the files it lacks taken from the re-run `again`, whose digests rerun() found to be the

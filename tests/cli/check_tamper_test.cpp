@@ -346,6 +346,23 @@ TEST_F(CheckTamper, ARerunReproducesEveryByteAndAnEditedTraceDoesNot) {
   EXPECT_NE(edited.output.find("re-run differs: trace.csv"), std::string::npos) << edited.output;
 }
 
+// A run written from Python reports no versions.tbb (only the command line links TBB): the re-run, from the
+// command line, holds and names the versions that differ instead of failing on summary.json.
+TEST_F(CheckTamper, ARerunSetsTheLibraryVersionsApart) {
+  TempDir copy;
+  const fs::path dir = copy.path() / "run";
+  fs::copy(genuine_->path() / "run", dir, fs::copy_options::recursive);
+  nlohmann::json summary = nlohmann::json::parse(read_text(dir / "summary.json"));
+  ASSERT_TRUE(summary.at("versions").contains("tbb"));
+  summary["versions"].erase("tbb");
+  std::ofstream(dir / "summary.json") << summary.dump(2) << "\n";
+  rehash(dir);
+  const auto r = run_certnav({"check", "--rerun", dir.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("re-run: every one of"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("library versions differ"), std::string::npos) << r.output;
+}
+
 TEST_F(CheckTamper, AnEditedByteIsCaughtByTheManifestToo) {
   TempDir copy;
   const fs::path dir = copy.path() / "run";
