@@ -5,8 +5,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 namespace certnav {
 namespace {
@@ -31,6 +33,71 @@ std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::si
   }
   return {line, column};
 }
+
+// The parser callback that refuses a key repeated in its object, at any depth. JSON leaves a repeated
+// name's meaning open and nlohmann keeps the last one, so a summary saying "status" twice would be read as
+// whichever came last; every document certnav reads comes through parse_json_text and so through this.
+// It follows the parse's nesting to name the key by its path (robots[2].name).
+class UniqueKeys {
+ public:
+  explicit UniqueKeys(const std::string& source) : source_(source) {}
+
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        element();
+        frames_.push_back({event == Event::object_start, 0, {}, {}});
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        frames_.pop_back();
+        break;
+      case Event::key: {
+        Frame& object = frames_.back();
+        object.key = parsed.get<std::string>();
+        if (!object.keys.insert(object.key).second) {
+          throw InputError(source_, path(), "each key once in its object", "\"" + object.key + "\" a second time");
+        }
+        break;
+      }
+      case Event::value:
+        element();
+        break;
+    }
+    return true;  // keep everything: the document is the parse's, unchanged
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::size_t elements;  // an array's elements begun so far
+    std::string key;       // an object's current key
+    std::set<std::string> keys;
+  };
+
+  // A value (or a nested object or array) begins: the next element of an enclosing array.
+  void element() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().elements;
+  }
+
+  // The path of the current key: each enclosing object's key and array's index, outermost first.
+  [[nodiscard]] std::string path() const {
+    std::string out;
+    for (const Frame& f : frames_) {
+      if (f.object) {
+        out += (out.empty() ? "" : ".") + f.key;
+      } else {
+        out += "[" + std::to_string(f.elements - 1) + "]";
+      }
+    }
+    return out;
+  }
+
+  const std::string& source_;
+  std::vector<Frame> frames_;
+};
 
 }  // namespace
 
@@ -68,7 +135,8 @@ void check_nesting(std::string_view text, const std::string& source, std::size_t
 nlohmann::json parse_json_text(std::string_view text, const std::string& source, std::size_t max_bytes) {
   check_nesting(text, source, max_bytes);
   try {
-    return nlohmann::json::parse(text);
+    UniqueKeys keys(source);
+    return nlohmann::json::parse(text, std::ref(keys));
   } catch (const nlohmann::json::parse_error& e) {
     const auto [line, column] = line_column(std::string(text), e.byte == 0 ? 0 : e.byte - 1);
     throw InputError(source, "(syntax) line " + std::to_string(line) + " column " + std::to_string(column),

@@ -10,6 +10,7 @@
 #include "certnav/analysis/trajectory_export.hpp"
 #include "certnav/lib/gzip_file.hpp"
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
 #include "certnav/sim/simulate_run.hpp"
 
 #include <pybind11/functional.h>
@@ -169,7 +170,7 @@ std::string summary_from_python(const std::filesystem::path& dir) { return to_js
 
 // summary.json's text without its costs (summary_keys()), as JSON text.
 std::string summary_without_costs_from_python(const std::string& summary_text) {
-  return summary_without_costs(nlohmann::json::parse(summary_text)).dump();
+  return summary_without_costs(parse_json_text(summary_text, "(summary)")).dump();
 }
 
 // Every summary key with its role: (path, "schema" | "claim" | "measurement" | "cost", the check's verdict).

@@ -1,0 +1,58 @@
+// The one JSON parse point: a key repeated in its object is refused at any depth, named by its path,
+// while the same key in different objects is not.
+#include "certnav/lib/json_reader.hpp"
+#include "certnav/lib/input_error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace certnav {
+namespace {
+
+// The InputError parse_json_text throws for `text` (fails the test when it parses).
+std::string refusal(const std::string& text, const std::string& source = "doc.json") {
+  try {
+    (void)parse_json_text(text, source);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return {};
+}
+
+TEST(JsonReader, RefusesAKeyRepeatedAtTheTop) {
+  const std::string what = refusal(R"({"name": "b", "name": "c"})");
+  EXPECT_NE(what.find("doc.json: name: expected each key once in its object"), std::string::npos) << what;
+  EXPECT_NE(what.find("\"name\" a second time"), std::string::npos) << what;
+}
+
+TEST(JsonReader, NamesARepeatedKeyByItsPath) {
+  EXPECT_NE(refusal(R"({"robots": [{"label": "a"}, {"label": "b"}, {"label": "c", "label": "d"}]})")
+                .find(": robots[2].label: "),
+            std::string::npos);
+  EXPECT_NE(refusal(R"({"parameters": {"field": {"k_goal": 1, "k_goal": 2}}})").find(": parameters.field.k_goal: "),
+            std::string::npos);
+  // Arrays within arrays, values and objects mixed, and a document that is an array.
+  EXPECT_NE(refusal(R"({"a": [1, [2, {"x": 1}], [3, [4, {"y": 1, "y": 2}]]]})").find(": a[2][1][1].y: "),
+            std::string::npos);
+  EXPECT_NE(refusal(R"([{"k": 1}, {"k": 1, "k": 1}])").find(": [1].k: "), std::string::npos);
+  // The key after a nested object that holds the same key is still the outer object's second.
+  EXPECT_NE(refusal(R"({"s": {"s": 1}, "t": 2, "s": 3})").find(": s: "), std::string::npos);
+}
+
+TEST(JsonReader, NamesTheLineOfAJsonLinesDocument) {
+  EXPECT_NE(refusal(R"({"status": "success", "status": "timeout"})", "runs.jsonl:7").find("runs.jsonl:7: status: "),
+            std::string::npos);
+}
+
+TEST(JsonReader, KeepsTheSameKeyInDifferentObjects) {
+  const std::string text = R"({"robots": [{"radius_m": 0.2, "start": [0, 0]}, {"radius_m": 0.3, "start": [1, 1]}],)"
+                           R"( "a": {"radius_m": {"radius_m": 1}}, "b": [[{"k": 1}], [{"k": 2}]]})";
+  const nlohmann::json parsed = parse_json_text(text, "doc.json");
+  EXPECT_EQ(parsed, nlohmann::json::parse(text));  // the document is unchanged by the check
+  EXPECT_EQ(parsed["robots"][1]["radius_m"], 0.3);
+}
+
+}  // namespace
+}  // namespace certnav
