@@ -231,28 +231,48 @@ double free_area_lost_estimate(const ObstacleGeometry& geometry, const DiscCover
   if (cover.discs.size() == cover.exact_circle_count) return 0.0;  // exact circles lose nothing
   const Box bounds = geometry.bounds();
   const Vec2 lo = bounds.min.array() - 1.0;
-  const auto nx = static_cast<std::size_t>(std::ceil((bounds.max.x() + 1.0 - lo.x()) / spacing_m)) + 1;
-  const auto ny = static_cast<std::size_t>(std::ceil((bounds.max.y() + 1.0 - lo.y()) / spacing_m)) + 1;
-  std::vector<bool> counted(nx * ny, false);
+  const auto nx = static_cast<long>(std::ceil((bounds.max.x() + 1.0 - lo.x()) / spacing_m)) + 1;
+  const auto ny = static_cast<long>(std::ceil((bounds.max.y() + 1.0 - lo.y()) / spacing_m)) + 1;
+  // The lattice rows and columns of disc k that lie within the nx × ny lattice.
+  struct Span {
+    long i0, i1, j0, j1;
+  };
+  const auto span = [&](const Disc& d) {
+    return Span{std::max(0L, static_cast<long>(std::ceil((d.center.x() - d.radius_m - lo.x()) / spacing_m))),
+                std::min(nx - 1, static_cast<long>(std::floor((d.center.x() + d.radius_m - lo.x()) / spacing_m))),
+                std::max(0L, static_cast<long>(std::ceil((d.center.y() - d.radius_m - lo.y()) / spacing_m))),
+                std::min(ny - 1, static_cast<long>(std::floor((d.center.y() + d.radius_m - lo.y()) / spacing_m)))};
+  };
+  // Only the part of the lattice the discs reach is stored: the 1 m margin around the bounds is 10⁷
+  // spacings on a map of 1e-6 m cells, whose discs reach a few of them.
+  Span window{nx, -1, ny, -1};
+  for (std::size_t k = cover.exact_circle_count; k < cover.discs.size(); ++k) {
+    const Span s = span(cover.discs[k]);
+    window = {std::min(window.i0, s.i0), std::max(window.i1, s.i1), std::min(window.j0, s.j0),
+              std::max(window.j1, s.j1)};
+  }
+  if (window.i1 < window.i0 || window.j1 < window.j0) return 0.0;
+  const auto width = static_cast<std::size_t>(window.i1 - window.i0 + 1);
+  std::vector<bool> counted(width * static_cast<std::size_t>(window.j1 - window.j0 + 1), false);
   long lost = 0;
   for (std::size_t k = cover.exact_circle_count; k < cover.discs.size(); ++k) {
     const Disc& d = cover.discs[k];
     // Points nearer to c than its depth lie in O; skip that inner disc (less a margin).
     const double inner =
         geometry.contains(d.center) ? std::max(0.0, geometry.approx_boundary_distance(d.center) - spacing_m) : 0.0;
-    const auto j0 = static_cast<long>(std::ceil((d.center.y() - d.radius_m - lo.y()) / spacing_m));
-    const auto j1 = static_cast<long>(std::floor((d.center.y() + d.radius_m - lo.y()) / spacing_m));
-    for (long j = std::max(0L, j0); j <= j1 && j < static_cast<long>(ny); ++j) {
+    const Span rows = span(d);
+    for (long j = rows.j0; j <= rows.j1; ++j) {
       const double y = lo.y() + static_cast<double>(j) * spacing_m;
       const double dy2 = (y - d.center.y()) * (y - d.center.y());
       const double half = std::sqrt(std::max(0.0, d.radius_m * d.radius_m - dy2));
       const double hole = inner * inner > dy2 ? std::sqrt(inner * inner - dy2) : -1.0;
       const auto i0 = static_cast<long>(std::ceil((d.center.x() - half - lo.x()) / spacing_m));
       const auto i1 = static_cast<long>(std::floor((d.center.x() + half - lo.x()) / spacing_m));
-      for (long i = std::max(0L, i0); i <= i1 && i < static_cast<long>(nx); ++i) {
+      for (long i = std::max(rows.i0, i0); i <= std::min(rows.i1, i1); ++i) {
         const double x = lo.x() + static_cast<double>(i) * spacing_m;
         if (hole >= 0.0 && std::fabs(x - d.center.x()) < hole) continue;
-        const std::size_t cell = static_cast<std::size_t>(j) * nx + static_cast<std::size_t>(i);
+        const std::size_t cell =
+            static_cast<std::size_t>(j - window.j0) * width + static_cast<std::size_t>(i - window.i0);
         if (counted[cell]) continue;
         counted[cell] = true;
         if (!geometry.contains({x, y})) ++lost;

@@ -173,5 +173,26 @@ TEST(DiscCover, WideDiscsSwallowNotchesAndAreProvenBySubdivision) {
   EXPECT_LT(wide.discs.size(), narrow.discs.size());
 }
 
+// The free-area estimate's lattice spans a metre around the obstacles but is stored only where the discs
+// reach: for a square of 10 µm at a spacing of 0.13 µm it once asked for (1.5·10⁷)² bits, a bad_alloc.
+// It must count what a plain walk over the lattice points near the square counts.
+TEST(DiscCover, FreeAreaEstimateOfAMicrometreObstacle) {
+  const double side = 1e-5, spacing = side / 77.7;
+  const ObstacleGeometry square({Polygon{{{0, 0}, {side, 0}, {side, side}, {0, side}}, {}}}, {}, std::nullopt);
+  const DiscCover cover = build_disc_cover(square, {side / 10, side, true});
+  const double lost = free_area_lost_estimate(square, cover, spacing);
+  long points = 0;
+  const double lo = -1.0;  // the lattice's corner: a metre below the square's bounds
+  const auto first = static_cast<long>(std::floor((-side - lo) / spacing));
+  for (long j = first; lo + static_cast<double>(j) * spacing < 2 * side; ++j) {
+    for (long i = first; lo + static_cast<double>(i) * spacing < 2 * side; ++i) {
+      const Vec2 p{lo + static_cast<double>(i) * spacing, lo + static_cast<double>(j) * spacing};
+      if (in_union(cover.discs, p) && !square.contains(p)) ++points;
+    }
+  }
+  EXPECT_GT(points, 100);
+  EXPECT_NEAR(lost, static_cast<double>(points) * spacing * spacing, 0.01 * lost);
+}
+
 }  // namespace
 }  // namespace certnav
