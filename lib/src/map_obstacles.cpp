@@ -24,10 +24,14 @@ Window window_of(const OccupancyMap& map, const std::optional<Box>& crop, const 
   if (!crop) return {0, 0, map.width, map.height};
   const auto& h = map.header;
   const auto cell = [&](double v, double origin) { return (v - origin) / h.resolution_m; };
-  const int c0 = static_cast<int>(std::max(0.0, std::floor(cell(crop->min.x(), h.origin.x()))));
-  const int r0 = static_cast<int>(std::max(0.0, std::floor(cell(crop->min.y(), h.origin.y()))));
-  const int c1 = static_cast<int>(std::min<double>(map.width, std::ceil(cell(crop->max.x(), h.origin.x()))));
-  const int r1 = static_cast<int>(std::min<double>(map.height, std::ceil(cell(crop->max.y(), h.origin.y()))));
+  // Clamped to the map before the conversion: a crop a kilometre off a fine map is 10⁹ cells away, past int.
+  const auto within = [](double cells, int size) {
+    return static_cast<int>(std::clamp(cells, 0.0, static_cast<double>(size)));
+  };
+  const int c0 = within(std::floor(cell(crop->min.x(), h.origin.x())), map.width);
+  const int r0 = within(std::floor(cell(crop->min.y(), h.origin.y())), map.height);
+  const int c1 = within(std::ceil(cell(crop->max.x(), h.origin.x())), map.width);
+  const int r1 = within(std::ceil(cell(crop->max.y(), h.origin.y())), map.height);
   if (c1 - c0 < 3 || r1 - r0 < 3) {
     throw InputError(scene_file, "map.crop", "a window overlapping the map by at least 3 x 3 cells",
                      fmt::format("{} x {} cells", std::max(0, c1 - c0), std::max(0, r1 - r0)));
@@ -207,9 +211,14 @@ class WindowFlood {
 void queue_seeds(const OccupancyMap& map, const Window& w, const std::vector<MapSeed>& seeds,
                  const std::string& scene_file, RasterMask& mask, CellQueue& queue) {
   const auto& h = map.header;
+  // The map column or row of a coordinate, clamped to one cell beyond the map before the conversion (a point
+  // a kilometre off a fine map is 10⁹ cells away, past int): outside the window either way.
+  const auto cell = [&](double v, double origin, int size) {
+    return static_cast<int>(std::clamp(std::floor((v - origin) / h.resolution_m), -1.0, static_cast<double>(size)));
+  };
   for (const MapSeed& seed : seeds) {
-    const int i = static_cast<int>(std::floor((seed.point.x() - h.origin.x()) / h.resolution_m)) - w.col0;
-    const int j = static_cast<int>(std::floor((seed.point.y() - h.origin.y()) / h.resolution_m)) - w.row0;
+    const int i = cell(seed.point.x(), h.origin.x(), map.width) - w.col0;
+    const int j = cell(seed.point.y(), h.origin.y(), map.height) - w.row0;
     if (i < 1 || j < 1 || i >= w.width - 1 || j >= w.height - 1) {
       throw InputError(scene_file, seed.field, "a point inside the map's crop window",
                        fmt::format("[{}, {}] lies outside it", seed.point.x(), seed.point.y()));

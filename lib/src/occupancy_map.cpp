@@ -2,6 +2,7 @@
 
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
+#include "certnav/lib/map_ranges.hpp"
 
 #include <fmt/format.h>
 #include <stb/stb_image.h>
@@ -328,6 +329,7 @@ RosMapHeader read_ros_map_header(const std::string& yaml_path) {
   h.resolution_m = yaml_number(required(root, "resolution", yaml_path), yaml_path, "resolution");
   if (!(h.resolution_m > 0.0)) throw InputError(yaml_path, "resolution", "a number > 0 (metres per cell)");
   read_origin(root, yaml_path, h);
+  check_map_header_ranges(h);
   if (root["negate"]) h.negate = read_negate(root["negate"], yaml_path);
   read_thresholds(root, yaml_path, h);
   if (root["mode"]) h.mode = read_mode(root["mode"], yaml_path);
@@ -347,6 +349,7 @@ OccupancyMap load_ros_map(const std::string& yaml_path, const MapLimits& limits)
                          (error ? "cannot be opened: " + error.message() : "does not exist"));
   }
   const MapImage image = read_map_image(map.header.image_file, limits);
+  check_map_extent(map.header, image.width, image.height);
   const MapMode mode = map_mode(map.header.mode);
   map.width = image.width;
   map.height = image.height;

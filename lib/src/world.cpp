@@ -1,6 +1,7 @@
 #include "certnav/lib/world.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/map_ranges.hpp"
 #include "certnav/lib/reachability.hpp"
 
 #include <fmt/format.h>
@@ -101,6 +102,8 @@ World build_world(const Scene& scene, const MapLimits& limits, const WarningSink
   Box workspace;
   if (scene.map) {
     const OccupancyMap map = load_ros_map(scene.map->yaml_path, limits);
+    // (before any pixel reaches the cover: outside this range its work per pixel is unbounded)
+    check_map_cell_for_cover(map.header, scene.parameters.approx.epsilon_m);
     header = map.header;
     if (warn) {
       for (const std::string& warning : header->warnings) warn(warning);

@@ -1,9 +1,14 @@
 // Fuzz target: the ROS map importer (map_server YAML + PGM or PNG image). The input is the YAML text,
 // a NUL byte, then the image bytes; both go to files in a private scratch folder (the importer reads
-// files), the image under the name "img" that the seed corpus's YAML refers to.
+// files), the image under the name "img" that the seed corpus's YAML refers to. An accepted map goes on
+// as a bare map does in `certnav approx`: its cell checked against the default ε, its free region and
+// boundary extracted (the cover itself, exact and slow, is left to the tests).
 #include "fuzz_target.hpp"
 
+#include "certnav/lib/disc_cover.hpp"
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/map_obstacles.hpp"
+#include "certnav/lib/map_ranges.hpp"
 #include "certnav/lib/occupancy_map.hpp"
 
 #include <unistd.h>
@@ -11,6 +16,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 namespace {
@@ -37,8 +43,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     // Small limits: the fuzzer must not spend its time (or memory) on legitimately huge images.
     const certnav::OccupancyMap map = certnav::load_ros_map((scratch() / "map.yaml").string(), {512, 65536});
-    (void)map;
-    ++g_accepted_inputs;
+    ++g_accepted_inputs;  // (the importer's verdict: a map too small for a window is still a map)
+    certnav::check_map_cell_for_cover(map.header, certnav::DiscCoverOptions{}.epsilon_m);
+    (void)certnav::extract_map_obstacles(map, std::nullopt, {}, "fuzz.json");
   } catch (const certnav::InputError&) {
   }
   return 0;
