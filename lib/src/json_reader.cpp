@@ -1,6 +1,9 @@
 #include "certnav/lib/json_reader.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/world_limits.hpp"
+
+#include <fmt/format.h>
 
 #include <cmath>
 #include <filesystem>
@@ -260,7 +263,18 @@ Vec2 JsonObjectReader::to_point(const nlohmann::json& value, const std::string& 
   return p;
 }
 
+Vec2 JsonObjectReader::to_position(const nlohmann::json& value, const std::string& file, const std::string& field) {
+  const Vec2 p = to_point(value, file, field);
+  constexpr double kMax = WorldLimits::kMaxCoordinate_m;
+  if (std::fabs(p.x()) > kMax || std::fabs(p.y()) > kMax) {
+    throw InputError(file, field, fmt::format("coordinates within ±{} m", kMax), describe(value));
+  }
+  return p;
+}
+
 Vec2 JsonObjectReader::point(const std::string& key) { return to_point(required(key), file_, field(key)); }
+
+Vec2 JsonObjectReader::position(const std::string& key) { return to_position(required(key), file_, field(key)); }
 
 Ring JsonObjectReader::ring(const std::string& key) {
   const auto& v = required(key);
@@ -269,14 +283,14 @@ Ring JsonObjectReader::ring(const std::string& key) {
   }
   Ring ring;
   ring.reserve(v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) ring.push_back(to_point(v[i], file_, element_path(key, i)));
+  for (std::size_t i = 0; i < v.size(); ++i) ring.push_back(to_position(v[i], file_, element_path(key, i)));
   return ring;
 }
 
 Box JsonObjectReader::box(const std::string& key) { return object(key).as_box(); }
 
 Box JsonObjectReader::as_box() {
-  const Box b{point("min"), point("max")};
+  const Box b{position("min"), position("max")};
   finish();
   if (!(b.min.x() < b.max.x() && b.min.y() < b.max.y()))
     throw InputError(file_, path_, "min < max in both coordinates");

@@ -3,6 +3,7 @@
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
 #include "certnav/lib/obstacle_geometry.hpp"
+#include "certnav/lib/world_limits.hpp"
 
 #include <fmt/format.h>
 
@@ -45,7 +46,7 @@ void read_obstacles(JsonObjectReader& reader, Scene& scene) {
           Ring ring;
           for (std::size_t k = 0; k < holes[h].size(); ++k) {
             ring.push_back(
-                JsonObjectReader::to_point(holes[h][k], reader.file(), field + "[" + std::to_string(k) + "]"));
+                JsonObjectReader::to_position(holes[h][k], reader.file(), field + "[" + std::to_string(k) + "]"));
           }
           if (!ring_is_simple(ring)) throw InputError(reader.file(), field, "a simple polygon ring");
           polygon.holes.push_back(std::move(ring));
@@ -59,7 +60,13 @@ void read_obstacles(JsonObjectReader& reader, Scene& scene) {
     const auto& circles = reader.array("circles");
     for (std::size_t i = 0; i < circles.size(); ++i) {
       JsonObjectReader c(circles[i], reader.file(), reader.element_path("circles", i));
-      Disc disc{c.point("center"), c.positive("radius_m")};
+      // (the radius within the coordinates' range too: the disc's squared margins stay finite)
+      Disc disc{c.position("center"), c.positive("radius_m")};
+      if (disc.radius_m > WorldLimits::kMaxCoordinate_m) {
+        throw InputError(reader.file(), c.field("radius_m"),
+                         fmt::format("a radius of at most {} m", WorldLimits::kMaxCoordinate_m),
+                         fmt::format("{}", disc.radius_m));
+      }
       c.finish();
       scene.circles.push_back(disc);
     }
@@ -106,7 +113,7 @@ Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
     const std::filesystem::path yaml(ref.yaml);
     ref.yaml_path = yaml.is_absolute() ? yaml.string() : (std::filesystem::path(file).parent_path() / yaml).string();
     if (m.has("crop")) ref.crop = m.box("crop");
-    if (m.has("seed_point")) ref.seed_point = m.point("seed_point");
+    if (m.has("seed_point")) ref.seed_point = m.position("seed_point");
     m.finish();
     scene.map = ref;
   }
@@ -119,8 +126,8 @@ Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
       JsonObjectReader r(robots[i], file, root.element_path("robots", i));
       RobotSpec robot;
       robot.radius_m = r.positive("radius_m");
-      robot.start = r.point("start");
-      robot.goal = r.point("goal");
+      robot.start = r.position("start");
+      robot.goal = r.position("goal");
       if (r.has("label")) robot.label = r.string("label");
       r.finish();
       scene.robots.push_back(robot);

@@ -1,7 +1,7 @@
 // Numbers outside the world's range (lib/include/certnav/lib/world_limits.hpp) through the command line:
 // a map of nanometre cells that hung the disc placement, an origin at 1e308 that ended as an internal
-// error — each refused with exit 2 naming the file and the field, nothing written; and maps at the edges
-// of the range imported and covered.
+// error, scene coordinates at 1e308 — each refused with exit 2 naming the file and the field, nothing
+// written; and maps at the edges of the range imported and covered.
 #include "test_utilities/run_certnav.hpp"
 #include "test_utilities/temp_dir.hpp"
 
@@ -75,6 +75,55 @@ TEST(RangeInput, MapsAtTheEdgesOfTheRangeAreCovered) {
         {"approx", room_map(dir, resolution, origin).string(), "--epsilon", epsilon, "--out", out.string()});
     EXPECT_EQ(r.exit_code, 0) << resolution << ": " << r.output;
     EXPECT_TRUE(fs::exists(out / "approx.json")) << r.output;
+  }
+}
+
+// Every coordinate of a scene at 1e308, one at a time, through the commands that read scenes.
+TEST(RangeInput, SceneCoordinatesAt1e308AreRefusedNamingTheField) {
+  const std::string room = R"({
+    "workspace": {"min": [WS_MIN, 0], "max": [10, 10]},
+    "obstacles": {"polygons": [{"outer": [[4, 4], [POLY, 4], [6, 6], [4, 6]], "holes": [[[4.5, 4.5], [4.5, HOLE], [5, 5]]]}],
+                  "circles": [{"center": [CIRCLE, 2], "radius_m": RADIUS}]},
+    "robots": [{"radius_m": 0.3, "start": [START, 1], "goal": [GOAL, 9]}]
+  })";
+  const std::vector<std::array<std::string, 3>> cases{{"WS_MIN", "0", "workspace.min"},
+                                                      {"POLY", "6", "obstacles.polygons[0].outer[1]"},
+                                                      {"HOLE", "5.5", "obstacles.polygons[0].holes[0][1]"},
+                                                      {"CIRCLE", "2", "obstacles.circles[0].center"},
+                                                      {"RADIUS", "0.5", "obstacles.circles[0].radius_m"},
+                                                      {"START", "1", "robots[0].start"},
+                                                      {"GOAL", "9", "robots[0].goal"}};
+  const auto scene_with = [&](const std::string& extreme) {
+    std::string text = room;
+    for (const auto& [marker, fine, field] : cases) {
+      text.replace(text.find(marker), marker.size(), marker == extreme ? "1e308" : fine);
+    }
+    return text;
+  };
+  {
+    TempDir dir;  // the scene itself is sound
+    EXPECT_EQ(run_certnav({"scene", "check", dir.write("s.json", scene_with("")).string()}).exit_code, 0);
+  }
+  for (const auto& [marker, fine, field] : cases) {
+    TempDir dir;
+    const auto scene = dir.write("s.json", scene_with(marker)).string();
+    const auto out = dir / "out";
+    const std::vector<std::string> needles{"s.json: " + field + ": expected ", "1e+308"};
+    expect_refused({"approx", scene, "--out", out.string()}, out, needles);
+    expect_refused({"simulate", scene, "--timeout", "1", "--out", out.string()}, out, needles);
+    expect_refused({"scene", "check", scene, "--out", out.string()}, out, needles);
+  }
+}
+
+TEST(RangeInput, AMapsCropAndSeedPointAt1e308AreRefusedNamingTheField) {
+  TempDir dir;
+  room_map(dir, "0.05", "[0, 0, 0]");
+  for (const auto& [member, field] :
+       std::vector<std::array<std::string, 2>>{{R"("crop": {"min": [0, 0], "max": [1e308, 0.5]})", "map.crop.max"},
+                                               {R"("seed_point": [0.2, 1e308])", "map.seed_point"}}) {
+    const auto scene = dir.write("s.json", R"({"map": {"yaml": "m.yaml", )" + member + "}}").string();
+    expect_refused({"approx", scene, "--out", (dir / "out").string()}, dir / "out",
+                   {"s.json: " + field + ": expected coordinates within ±1000000 m"});
   }
 }
 

@@ -2,9 +2,9 @@
 # them). Always: a replay test per target that runs its corpus (seeds and past findings) in ctest.
 set(CERTNAV_FUZZ_TARGETS scene certificate ros_map run_record)
 # How many files of each corpus/<target> the parser must at least accept (its valid seeds, with
-# origin-at-edge.bin at the edge of the world's range; every duplicate-key and extreme-number document
-# is refused).
-set(CERTNAV_FUZZ_VALID_scene 3)
+# edge-workspace.json and origin-at-edge.bin at the edge of the world's range; every duplicate-key and
+# extreme-number document is refused).
+set(CERTNAV_FUZZ_VALID_scene 4)
 set(CERTNAV_FUZZ_VALID_certificate 2)
 set(CERTNAV_FUZZ_VALID_ros_map 4)
 set(CERTNAV_FUZZ_VALID_run_record 5)

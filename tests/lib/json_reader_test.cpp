@@ -1,7 +1,8 @@
 // The one JSON parse point: a key repeated in its object is refused at any depth, named by its path,
-// while the same key in different objects is not.
+// while the same key in different objects is not; and world positions are bounded where they are read.
 #include "certnav/lib/json_reader.hpp"
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/world_limits.hpp"
 
 #include <gtest/gtest.h>
 
@@ -52,6 +53,25 @@ TEST(JsonReader, KeepsTheSameKeyInDifferentObjects) {
   const nlohmann::json parsed = parse_json_text(text, "doc.json");
   EXPECT_EQ(parsed, nlohmann::json::parse(text));  // the document is unchanged by the check
   EXPECT_EQ(parsed["robots"][1]["radius_m"], 0.3);
+}
+
+TEST(JsonReader, RefusesPositionsBeyondTheWorldsRange) {
+  const double max = WorldLimits::kMaxCoordinate_m;
+  const nlohmann::json doc = {{"edge", {-max, max}}, {"far", {1e308, 0.0}}, {"near_far", {0.0, -max * 1.0000001}}};
+  JsonObjectReader reader(doc, "doc.json", "");
+  EXPECT_EQ(reader.position("edge"), Vec2(-max, max));
+  EXPECT_EQ(reader.point("far"), Vec2(1e308, 0.0));  // a point that is no position (a coefficient) is not bounded
+  for (const char* key : {"far", "near_far"}) {
+    try {
+      (void)reader.position(key);
+      ADD_FAILURE() << key << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(
+          std::string(e.what()).find(std::string("doc.json: ") + key + ": expected coordinates within ±1000000 m"),
+          std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 }  // namespace

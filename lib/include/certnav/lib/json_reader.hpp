@@ -60,9 +60,11 @@ class JsonObjectReader {
   std::string string(const std::string& key);
   /// \brief A point given as [x, y] with finite coordinates.
   Vec2 point(const std::string& key);
-  /// \brief A ring: an array of at least three points.
+  /// \brief A position in the world: a point whose coordinates lie within ±WorldLimits::kMaxCoordinate_m.
+  Vec2 position(const std::string& key);
+  /// \brief A ring: an array of at least three positions.
   Ring ring(const std::string& key);
-  /// \brief A box given as {"min": [x, y], "max": [x, y]} with min < max componentwise.
+  /// \brief A box given as {"min": [x, y], "max": [x, y]} (positions) with min < max componentwise.
   Box box(const std::string& key);
   /// \brief This object as such a box: its "min" and "max", then finish() (so the caller reads any other
   /// member it allows first).
@@ -84,6 +86,8 @@ class JsonObjectReader {
 
   /// \brief Checks a JSON value is a finite [x, y] pair (shared by point() and ring()).
   static Vec2 to_point(const nlohmann::json& value, const std::string& file, const std::string& field);
+  /// \brief to_point, within ±WorldLimits::kMaxCoordinate_m (shared by position(), ring() and box()).
+  static Vec2 to_position(const nlohmann::json& value, const std::string& file, const std::string& field);
 
  private:
   const nlohmann::json& required(const std::string& key);

@@ -3,8 +3,9 @@
 // "Ranges"). Inputs outside it are refused when they are read, naming the field, instead of hanging
 // the disc cover or overflowing a squared distance later.
 //
-// Coordinates: every grid line origin + i·resolution of a map lies within ±kMaxCoordinate_m (1000 km:
-// beyond any floor plan or site map). Two reasons:
+// Coordinates: every point a scene gives (workspace, polygon vertices, circle centres, robot starts and
+// goals, crop, seed point) and every grid line origin + i·resolution of a map lies within ±kMaxCoordinate_m
+// (1000 km: beyond any floor plan or site map). Two reasons:
 //  * finite: a squared distance is then at most about (2·10⁶ m)² = 4·10¹² m², and the potential's sums over
 //    robots and discs stay hundreds of orders of magnitude below DBL_MAX; at 1e308 the first (x − y)²
 //    overflows.
