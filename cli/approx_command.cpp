@@ -47,8 +47,10 @@ nlohmann::json rings_json(const std::vector<Polygon>& polygons) {
 // that a bad flag is an InputError naming it rather than a silent nonsense cover.
 void apply_overrides(const ApproxRequest& request, Scene& scene) {
   if (request.epsilon_m) {
-    if (!(*request.epsilon_m > 0.0) || *request.epsilon_m > 10.0) {
-      throw InputError("(command line)", "--epsilon", "a number in (0, 10] metres",
+    // (the scene's own range: ε = 1e-300 overflowed the count of an edge's pieces, an int)
+    constexpr double kMin = ApproxParameters::kMinEpsilon_m, kMax = ApproxParameters::kMaxEpsilon_m;
+    if (!(*request.epsilon_m >= kMin && *request.epsilon_m <= kMax)) {
+      throw InputError("(command line)", "--epsilon", fmt::format("a number in [{}, {}] metres", kMin, kMax),
                        fmt::format("{}", *request.epsilon_m));
     }
     scene.parameters.approx.epsilon_m = *request.epsilon_m;

@@ -1,6 +1,7 @@
 #include "certnav/lib/map_ranges.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/parameters.hpp"
 #include "certnav/lib/world_limits.hpp"
 
 #include <fmt/format.h>
@@ -13,6 +14,8 @@ namespace certnav {
 namespace {
 
 constexpr double kMax = WorldLimits::kMaxCoordinate_m;
+static_assert(WorldLimits::kMinResolution_m == ApproxParameters::kMinEpsilon_m,
+              "the finest cell is the finest epsilon");
 
 void check_origin(const RosMapHeader& h, double origin, double extent, const char* field) {
   // The first grid line is the origin, the last origin + extent: both within ±kMax.

@@ -109,7 +109,7 @@ const std::vector<NumberSpec<ExecutiveParameters>>& executive_specs() {
 
 const std::vector<NumberSpec<ApproxParameters>>& approx_specs() {
   static const std::vector<NumberSpec<ApproxParameters>> specs{
-      {"epsilon_m", &ApproxParameters::epsilon_m, 1e-6, 10.0},
+      {"epsilon_m", &ApproxParameters::epsilon_m, ApproxParameters::kMinEpsilon_m, ApproxParameters::kMaxEpsilon_m},
       {"max_disc_depth_m", &ApproxParameters::max_disc_depth_m, kTiny, kInf}};
   return specs;
 }

@@ -62,6 +62,8 @@ TEST(RangeInput, ACellTheCoversEpsilonCannotWorkWithIsRefusedNamingBoth) {
     expect_refused({"approx", yaml.string(), "--epsilon", epsilon, "--out", (dir / "out").string()}, dir / "out",
                    {"m.yaml: resolution: expected a cell from epsilon/32", "epsilon = " + printed + " m", "got 0.05"});
   }
+  expect_refused({"approx", yaml.string(), "--epsilon", "1e-300", "--out", (dir / "out").string()}, dir / "out",
+                 {"--epsilon: expected a number in [1e-06, 10] metres"});
 }
 
 TEST(RangeInput, MapsAtTheEdgesOfTheRangeAreCovered) {

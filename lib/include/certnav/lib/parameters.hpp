@@ -109,6 +109,9 @@ struct ExecutiveParameters {
 
 /// \brief Certified disc approximation of the obstacles (DESIGN §1.5).
 struct ApproxParameters {
+  /// The range of ε, the scene's and the command line's alike.
+  static constexpr double kMinEpsilon_m = 1e-6;
+  static constexpr double kMaxEpsilon_m = 10.0;
   double epsilon_m = 0.05;        ///< target one-sided Hausdorff error ε of the disc cover.
   double max_disc_depth_m = 1.0;  ///< deepest disc centre tried inside an obstacle [m] (caps r_k, keeps σ̃_o up).
 };
