@@ -1,12 +1,17 @@
 #include "certnav/lib/json_reader.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/world_limits.hpp"
+
+#include <fmt/format.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 namespace certnav {
 namespace {
@@ -31,6 +36,71 @@ std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::si
   }
   return {line, column};
 }
+
+// The parser callback that refuses a key repeated in its object, at any depth. JSON leaves a repeated
+// name's meaning open and nlohmann keeps the last one, so a summary saying "status" twice would be read as
+// whichever came last; every document certnav reads comes through parse_json_text and so through this.
+// It follows the parse's nesting to name the key by its path (robots[2].name).
+class UniqueKeys {
+ public:
+  explicit UniqueKeys(const std::string& source) : source_(source) {}
+
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        element();
+        frames_.push_back({event == Event::object_start, 0, {}, {}});
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        frames_.pop_back();
+        break;
+      case Event::key: {
+        Frame& object = frames_.back();
+        object.key = parsed.get<std::string>();
+        if (!object.keys.insert(object.key).second) {
+          throw InputError(source_, path(), "each key once in its object", "\"" + object.key + "\" a second time");
+        }
+        break;
+      }
+      case Event::value:
+        element();
+        break;
+    }
+    return true;  // keep everything: the document is the parse's, unchanged
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::size_t elements;  // an array's elements begun so far
+    std::string key;       // an object's current key
+    std::set<std::string> keys;
+  };
+
+  // A value (or a nested object or array) begins: the next element of an enclosing array.
+  void element() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().elements;
+  }
+
+  // The path of the current key: each enclosing object's key and array's index, outermost first.
+  [[nodiscard]] std::string path() const {
+    std::string out;
+    for (const Frame& f : frames_) {
+      if (f.object) {
+        out += (out.empty() ? "" : ".") + f.key;
+      } else {
+        out += "[" + std::to_string(f.elements - 1) + "]";
+      }
+    }
+    return out;
+  }
+
+  const std::string& source_;
+  std::vector<Frame> frames_;
+};
 
 }  // namespace
 
@@ -68,7 +138,8 @@ void check_nesting(std::string_view text, const std::string& source, std::size_t
 nlohmann::json parse_json_text(std::string_view text, const std::string& source, std::size_t max_bytes) {
   check_nesting(text, source, max_bytes);
   try {
-    return nlohmann::json::parse(text);
+    UniqueKeys keys(source);
+    return nlohmann::json::parse(text, std::ref(keys));
   } catch (const nlohmann::json::parse_error& e) {
     const auto [line, column] = line_column(std::string(text), e.byte == 0 ? 0 : e.byte - 1);
     throw InputError(source, "(syntax) line " + std::to_string(line) + " column " + std::to_string(column),
@@ -192,7 +263,18 @@ Vec2 JsonObjectReader::to_point(const nlohmann::json& value, const std::string& 
   return p;
 }
 
+Vec2 JsonObjectReader::to_position(const nlohmann::json& value, const std::string& file, const std::string& field) {
+  const Vec2 p = to_point(value, file, field);
+  constexpr double kMax = WorldLimits::kMaxCoordinate_m;
+  if (std::fabs(p.x()) > kMax || std::fabs(p.y()) > kMax) {
+    throw InputError(file, field, fmt::format("coordinates within ±{} m", kMax), describe(value));
+  }
+  return p;
+}
+
 Vec2 JsonObjectReader::point(const std::string& key) { return to_point(required(key), file_, field(key)); }
+
+Vec2 JsonObjectReader::position(const std::string& key) { return to_position(required(key), file_, field(key)); }
 
 Ring JsonObjectReader::ring(const std::string& key) {
   const auto& v = required(key);
@@ -201,14 +283,14 @@ Ring JsonObjectReader::ring(const std::string& key) {
   }
   Ring ring;
   ring.reserve(v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) ring.push_back(to_point(v[i], file_, element_path(key, i)));
+  for (std::size_t i = 0; i < v.size(); ++i) ring.push_back(to_position(v[i], file_, element_path(key, i)));
   return ring;
 }
 
 Box JsonObjectReader::box(const std::string& key) { return object(key).as_box(); }
 
 Box JsonObjectReader::as_box() {
-  const Box b{point("min"), point("max")};
+  const Box b{position("min"), position("max")};
   finish();
   if (!(b.min.x() < b.max.x() && b.min.y() < b.max.y()))
     throw InputError(file_, path_, "min < max in both coordinates");
