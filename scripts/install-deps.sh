@@ -12,6 +12,7 @@ packages=(
   libyaml-cpp-dev libstb-dev libssl-dev zlib1g-dev
   python3 ompl-demos gnuplot-nox chromium parallel clang-format
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
+  slurm-wlm munge  # tests/slurm/ starts daemons of its own; the packaged services are not used
 )
 
 missing=()

@@ -77,3 +77,14 @@ if(CERTNAV_PACKAGE_TEST AND CERTNAV_PYTHON AND NOT CERTNAV_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CERTNAV_PYTHON_EXECUTABLE})
   set_tests_properties(package.install_and_use PROPERTIES LABELS package TIMEOUT 900)
 endif()
+
+# bench/slurm/ on a real Slurm: the script starts Debian's munged, slurmctld and slurmd as root for one
+# node on localhost, submits a small sharded sweep, requeues a shard mid-sweep and compares the merge
+# with the same sweep in one process; exit 77, a skip, where the daemons cannot start. Not under the
+# sanitizers: what it tests is the scripts and the scheduler's requeue, not certnav's code, which the
+# bench tests above already run sanitized.
+if(NOT CERTNAV_SANITIZE)
+  add_test(NAME slurm.sweep
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep_test.sh $<TARGET_FILE:certnav> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(slurm.sweep PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
