@@ -10,8 +10,8 @@
 #   local_slurm_stop        # cancels the jobs, stops the daemons, kills whatever carries the marker
 #
 # proctrack/linuxproc and task/none: no cgroups needed; cons_tres with CR_CPU: one task per CPU.
-# KillWait=5: a requeued or cancelled task is killed within seconds. MinJobAge=600: finished jobs stay
-# visible to scontrol (there is no accounting database) for ten minutes.
+# KillWait=5: a requeued or cancelled task is killed within seconds. MinJobAge=86400: finished jobs stay
+# visible to scontrol (there is no accounting database) for a day, as long as a measured sweep may last.
 
 LOCAL_SLURM_DIR="" LOCAL_SLURM_MARKER="" LOCAL_SLURM_PIDS=()
 
@@ -90,7 +90,7 @@ JobAcctGatherType=jobacct_gather/none
 JobCompType=jobcomp/none
 ReturnToService=2
 KillWait=5
-MinJobAge=600
+MinJobAge=86400
 NodeName=certnav-node NodeHostname=localhost NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
 PartitionName=local Nodes=certnav-node Default=YES MaxTime=INFINITE State=UP
 EOF

@@ -46,9 +46,12 @@ t1="$(now)"
 load1="$(load)"
 shard_times=()
 for ((k = 1; k <= shards; ++k)); do
-  start="$(date -d "$(local_slurm_field "${ARRAY_JOB}_$k" StartTime)" +%s)"
-  end="$(date -d "$(local_slurm_field "${ARRAY_JOB}_$k" EndTime)" +%s)"
-  shard_times+=("$((end - start))")
+  start="$(local_slurm_field "${ARRAY_JOB}_$k" StartTime)" end="$(local_slurm_field "${ARRAY_JOB}_$k" EndTime)"
+  if [ -n "$start" ] && [ -n "$end" ]; then
+    shard_times+=("$(($(date -d "$end" +%s) - $(date -d "$start" +%s)))")
+  else
+    shard_times+=("?")
+  fi
 done
 "$certnav" -q bench "$@" --jobs "$(nproc)" --out "$work/one-process" > /dev/null
 t2="$(now)"
@@ -62,6 +65,19 @@ compared="$(python3 "$here/compare_sweeps.py" "$work/slurm-sweep/merged" "$work/
     printf "slurm, %d shards: %.0f s wall (submission to the merge job'"'"'s end)\n", n, b - a
     printf "one process, --jobs %d: %.0f s wall\n", j, c - b }'
   echo "shards (Slurm's start to end, s): ${shard_times[*]}"
+  # What the runs themselves took (each record's wall_time_s + verification_time_s), summed: against
+  # the wall time and the CPUs it tells how well the runs were packed, whatever else loads the machine.
+  python3 - "$work" << 'PY'
+import json, sys
+from pathlib import Path
+work = Path(sys.argv[1])
+def busy(d):
+    return sum(r["wall_time_s"] + r["verification_time_s"]
+               for r in map(json.loads, (d / "runs.jsonl").read_text().split("\n")[:-1]))
+shards = sorted((work / "slurm-sweep").glob("shard-*"), key=lambda d: int(d.name.split("-")[1]))
+print("runs' own time per shard (s):", " ".join(f"{busy(d):.0f}" for d in shards))
+print(f"runs' own time in all (s): slurm {sum(busy(d) for d in shards):.0f}, one process {busy(work / 'one-process'):.0f}")
+PY
   echo "load average (1, 5, 15 min) at the start, between, at the end: $load0 / $load1 / $load2"
   echo "compared: $compared"
 } | tee "$work/measure.txt"
