@@ -38,7 +38,8 @@ local_slurm_start() {
   LOCAL_SLURM_MARKER="CERTNAV_LOCAL_SLURM=$dir"
   export SLURM_CONF="$dir/slurm.conf"
 
-  mkdir -p -m 755 "$dir/munge"
+  mkdir -p "$dir/munge"
+  chmod 755 "$dir/munge"
   mungekey --create --force --keyfile="$dir/munge/munge.key" || return 1
   env "$LOCAL_SLURM_MARKER" munged --foreground --key-file="$dir/munge/munge.key" --socket="$dir/munge/socket" \
     --pid-file="$dir/munge/munged.pid" --log-file="$dir/munge/munged.log" --seed-file="$dir/munge/munged.seed" \
