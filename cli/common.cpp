@@ -63,7 +63,8 @@ std::filesystem::path scene_argument(const std::string& argument) {
   }
   std::string names;
   for (const std::string& n : bundled_scene_names()) names += (names.empty() ? "" : ", ") + n;
-  throw InputError(argument, "(file)", fmt::format("a scene .json file or a bundled scene's name ({})", names));
+  throw InputError(argument, "(file)", fmt::format("a scene .json file or a bundled scene's name ({})", names),
+                   "no such file");
 }
 
 bool is_map_yaml(const std::string& path) {

@@ -231,7 +231,7 @@ TEST(BadInput, AbsurdPngHeader) {
 
 TEST(BadInput, MissingScene) {
   TempDir dir;
-  expect_bad_input(dir, dir / "absent.json", {"absent.json", "cannot be opened"});
+  expect_bad_input(dir, dir / "absent.json", {"absent.json", "no such file", "a bundled scene's name"});
 }
 
 TEST(BadUsage, UnknownOptionAndBadEpsilon) {
