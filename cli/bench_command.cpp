@@ -298,10 +298,7 @@ int merge_benches(const BenchOptions& o) {
 // name would share their records.
 void check_scenes(BenchOptions& o) {
   for (const std::string& s : o.scenes) {
-    std::error_code error;  // a name the file system refuses is bad input too
-    const fs::path file = scene_argument(s);
-    if (!fs::exists(file, error))
-      throw InputError("(command line)", "--scene", "a bundled scene name or a scene .json file", s);
+    const fs::path file = scene_argument(s);        // (an existing file, or an InputError naming the bundled scenes)
     const Scene scene = load_scene(file.string());  // InputError naming the file and the field
     const std::string name = file.stem().string();
     o.scene_robots[name] = scene.robots.size();
