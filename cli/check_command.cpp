@@ -184,9 +184,16 @@ Runner add_check_command(CLI::App& app) {
          "the recorded path's trailing parts under DIR, accepted only with the recorded SHA-256 and only for an "
          "input whose recorded path no longer exists")
       ->check(CLI::ExistingDirectory);
-  return [dir, again, scenes, pinned]() -> int {
+  auto prove = std::make_shared<bool>(false);
+  cmd->add_flag(
+      "--prove", *prove,
+      "Also measure the interval-arithmetic proof that the trajectory solves the recorded closed loop (DESIGN "
+      "4): the share of simulated time where the quintic through the rows is proven within 1e-4 m/s^2 of the "
+      "seed's disturbance at every instant. Not yet a claim: it does not change the verdict");
+  return [dir, again, scenes, pinned, prove]() -> int {
     refuse_other_outputs(*dir);
     CheckOptions options;
+    options.prove_closed_loop = *prove;
     if (!scenes->empty()) options.inputs_root = fs::path(*scenes);
     if (!pinned->empty()) options.pinned_scene = fs::path(*pinned);
     Scratch scratch;
@@ -210,6 +217,7 @@ Runner add_check_command(CLI::App& app) {
       failing += v.checked && !v.holds ? 1 : 0;
       unchecked += v.checked ? 0 : 1;
     }
+    for (const std::string& line : report.measurements) std::cout << "measured (not a claim): " << line << "\n";
     const std::string status = report.status ? std::string(to_string(*report.status)) : "unknown";
     if (report.passed()) {
       std::cout << fmt::format("check: every claim holds, all {} recomputed; status success\n", report.verdicts.size());

@@ -27,6 +27,7 @@ add_executable(certnav_tests
   lib/map_import_test.cpp
   lib/map_mutation_test.cpp
   lib/deadlock_detector_test.cpp
+  lib/defect_enclosure_test.cpp
   lib/field_policy_test.cpp
   lib/gzip_file_test.cpp
   lib/json_reader_test.cpp

@@ -8,6 +8,7 @@
 #include "escape_claims.hpp"
 #include "event_claims.hpp"
 #include "executive_claims.hpp"
+#include "trace_faithfulness.hpp"
 #include "trace_replay.hpp"
 
 #include <fmt/format.h>
@@ -33,6 +34,7 @@ class Checker {
   }
   void check_trace_shape(const PreparedScene& prepared);
   void check_replay(const ReplayFindings& f, std::size_t robots);
+  void measure_faithful(const FaithfulnessFindings& f);
   void check_status(const PreparedScene& prepared, const ReplayFindings& f);
   void check_summary_facts(const PreparedScene& prepared, const ReplayFindings& f);
   /// \brief Robot i within the goal tolerance at the last row: what "arrived" means to the status and the summary.
@@ -67,6 +69,26 @@ void Checker::check_trace_shape(const PreparedScene& prepared) {
   add("trace.phases", bad == 0 && (trace_.phase.empty() || trace_.phase[0] == trace_columns::kField),
       bad == 0 ? "every row is field or escape; row 0 is field"
                : fmt::format("{} rows with a phase that is neither field nor escape", bad));
+}
+
+// The closed-loop proof of DESIGN §4 as far as it reaches (not yet a claim: genuine runs are not proven
+// everywhere, see DESIGN §4 "What a pass proves"): how much of the simulated time X is proven a solution of
+// the recorded closed loop with a disturbance within δ of the seed's.
+void Checker::measure_faithful(const FaithfulnessFindings& f) {
+  using B = FaithfulnessBounds;
+  const auto line = [&](const char* name, const PhaseProof& p) {
+    if (p.intervals == 0) return;
+    report_.measurements.push_back(fmt::format(
+        "closed loop, {}: {:.4g}% of {:.6g} s proven within {:g} m/s^2 of the seed's disturbance at every instant "
+        "({} of {} knot intervals, {} pieces); {} of the others where the law switches branch; largest proven defect "
+        "over an interval of {:g} s or more {:.3g} m/s^2 (t = {:.6g})",
+        name, p.span_s > 0.0 ? 100.0 * p.proven_s / p.span_s : 100.0, p.span_s, B::kDefect_m_s2, p.proven, p.intervals,
+        p.pieces, p.switching, B::kKnotSpacing_s, p.largest_lower, p.largest_lower_t));
+  };
+  line("field phases", f.field);
+  line("escapes", f.escape);
+  report_.measurements.push_back(
+      fmt::format("rows between knots within {:.3g} m and {:.3g} m/s of X", f.row_deviation_m, f.row_deviation_m_s));
 }
 
 void Checker::check_replay(const ReplayFindings& f, std::size_t robots) {
@@ -325,6 +347,8 @@ RunCheckReport Checker::run() {
   add_all(escapes.verdicts);
   ReplayFindings findings = replay_trace(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes);
   check_replay(findings, prepared->scene.robots.size());
+  if (options_.prove_closed_loop)
+    measure_faithful(prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes));
   check_status(*prepared, findings);
   add_all(check_executive(prepared->scene, summary_, trace_, events_));
   report_.verdicts.push_back(check_events(prepared->scene, summary_, trace_, events_));

@@ -184,6 +184,31 @@ FieldPolicy& FieldPolicy::operator=(FieldPolicy&&) noexcept = default;
 
 std::size_t FieldPolicy::size() const { return impl_->radii.size(); }
 const FieldParameters& FieldPolicy::parameters() const { return impl_->p; }
+const std::vector<double>& FieldPolicy::radii() const { return impl_->radii; }
+const std::vector<Vec2>& FieldPolicy::goals() const { return impl_->goals; }
+const std::vector<Disc>& FieldPolicy::obstacle_discs() const { return impl_->discs; }
+
+void FieldPolicy::discs_near_box(const Vec2& lo, const Vec2& hi, std::vector<int>& out) const {
+  const Impl& m = *impl_;
+  out.clear();
+  if (m.disc_cells.empty()) return;
+  // (a box reaching past the grid: its cells outside list nothing, as discs_near finds nothing there)
+  const auto cell_of = [&](double value, double origin, long count) {
+    return std::clamp(static_cast<long>(std::floor((value - origin) / m.cell)), -1L, count);
+  };
+  const long i0 = std::max(0L, cell_of(lo.x(), m.grid_origin.x(), m.nx));
+  const long i1 = std::min(m.nx - 1, cell_of(hi.x(), m.grid_origin.x(), m.nx));
+  const long j0 = std::max(0L, cell_of(lo.y(), m.grid_origin.y(), m.ny));
+  const long j1 = std::min(m.ny - 1, cell_of(hi.y(), m.grid_origin.y(), m.ny));
+  for (long j = j0; j <= j1; ++j) {
+    for (long i = i0; i <= i1; ++i) {
+      const auto& listed = m.disc_cells[static_cast<std::size_t>(j * m.nx + i)];
+      out.insert(out.end(), listed.begin(), listed.end());
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
 
 void FieldPolicy::reference_velocity(const std::vector<Vec2>& x, const std::vector<Vec2>& v, std::vector<Vec2>& v_ref,
                                      std::vector<Vec2>& v_ref_dot) const {

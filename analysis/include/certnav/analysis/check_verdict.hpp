@@ -38,6 +38,8 @@ struct CheckOptions {
   std::optional<std::filesystem::path> pinned_scene;
   /// The bundled scenes' folder, to say whether the run's scene is one of them (by name and bytes).
   std::optional<std::filesystem::path> bundled_scenes;
+  /// `certnav check --prove`: also measure the closed-loop proof of DESIGN §4 (RunCheckReport::measurements).
+  bool prove_closed_loop = false;
 };
 
 }  // namespace certnav

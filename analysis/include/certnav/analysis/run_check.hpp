@@ -33,6 +33,8 @@ struct RunCheckReport {
   std::shared_ptr<const RunTrace> trace;
   /// V and its bound at every field row, when the replay ran (the report plots these).
   std::vector<LyapunovPoint> lyapunov;
+  /// What the check measured without claiming it (`--prove`: the closed-loop proof's coverage), for a person.
+  std::vector<std::string> measurements;
   /// \brief Every claim recomputed and holding.
   [[nodiscard]] bool all_hold() const;
   /// \brief all_hold() and the run succeeded: exit code 0 of `certnav check`.

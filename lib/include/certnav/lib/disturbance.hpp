@@ -26,6 +26,9 @@ class Disturbance {
   };
   [[nodiscard]] const std::vector<Constants>& constants() const { return constants_; }
   [[nodiscard]] bool active() const { return active_; }
+  [[nodiscard]] bool harmonic() const { return harmonic_; }
+  [[nodiscard]] double amplitude_max() const { return amplitude_max_; }
+  [[nodiscard]] const std::vector<std::vector<DisturbanceHarmonic>>& harmonics() const { return harmonics_; }
 
  private:
   bool active_;

@@ -85,6 +85,13 @@ class FieldPolicy {
   void min_margins(const std::vector<Vec2>& x, std::vector<double>& margin) const;
 
   [[nodiscard]] const FieldParameters& parameters() const;
+  [[nodiscard]] const std::vector<double>& radii() const;
+  [[nodiscard]] const std::vector<Vec2>& goals() const;
+  [[nodiscard]] const std::vector<Disc>& obstacle_discs() const;
+
+  /// \brief Every obstacle disc whose sensing range a robot anywhere in the box [lo, hi] can reach (a superset,
+  /// from the grid the law looks its discs up in), sorted and without repeats.
+  void discs_near_box(const Vec2& lo, const Vec2& hi, std::vector<int>& out) const;
 
  private:
   struct Impl;

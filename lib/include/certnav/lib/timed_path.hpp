@@ -21,6 +21,8 @@ class TimedPath {
   [[nodiscard]] double duration_s() const { return times_.back(); }
   [[nodiscard]] std::size_t robots() const { return waypoints_.front().size(); }
   [[nodiscard]] const std::vector<std::vector<Vec2>>& waypoints() const { return waypoints_; }
+  /// \brief The segments' boundaries in time: segment k spans [times[k], times[k + 1]], times[0] = 0.
+  [[nodiscard]] const std::vector<double>& segment_times() const { return times_; }
   /// \brief x_d, ẋ_d, ẍ_d of robot r at time t ∈ [0, duration] (clamped outside).
   [[nodiscard]] PpcReference at(std::size_t robot, double t) const;
 

@@ -1,0 +1,52 @@
+#pragma once
+// `certnav check`'s proof that the trajectory is a solution of the recorded closed loop (DESIGN §4):
+// knots are chosen among the rows by their times alone, X is the quintic Hermite interpolant through
+// the knots (positions and velocities of the rows, accelerations recomputed from the scene's closed
+// loop), and over every knot interval lib's DefectProver bounds, with interval arithmetic at every
+// instant, the defect e = Ẍ − g·u(X, Ẋ, t) − f_seed(t, Ẋ): X is an exact solution of paper eq. (1) with
+// the disturbance f* = f_seed + e. The rows between knots must lie on X.
+
+#include "certnav/analysis/run_trace.hpp"
+#include "certnav/lib/closed_loop.hpp"
+#include "certnav/lib/prepared_scene.hpp"
+#include "trace_replay.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace certnav {
+
+/// \brief The checker's constants (never read from the scene or the run).
+struct FaithfulnessBounds {
+  /// δ [m/s²]: the defect to prove everywhere, ‖f* − f_seed‖_∞ ≤ δ.
+  static constexpr double kDefect_m_s2 = 1e-4;
+  /// Knots are rows at least this far apart in time, except where a phase begins or ends [s].
+  static constexpr double kKnotSpacing_s = 0.05;
+  /// An interval not proven is cut at its middle row while it is at least this long [s]: shorter ones
+  /// carry too much of the rows' rounding (a row's error ε is about 6ε/h² of acceleration over h).
+  static constexpr double kShortestCut_s = 0.01;
+};
+
+/// \brief What the proof found over the field phases or over the escapes.
+struct PhaseProof {
+  std::size_t intervals = 0;   ///< knot intervals
+  std::size_t proven = 0;      ///< intervals with the defect proven ≤ δ
+  double span_s = 0.0;         ///< time the knot intervals span
+  double proven_s = 0.0;       ///< time of the intervals proven
+  std::size_t switching = 0;   ///< intervals not proven where the law switches branch (sensing range, waypoint)
+  double largest_lower = 0.0;  ///< the largest proven lower bound of an interval at least kKnotSpacing_s long
+  double largest_lower_t = 0.0;
+  std::size_t pieces = 0;  ///< pieces the proof cut the intervals into
+};
+
+struct FaithfulnessFindings {
+  PhaseProof field, escape;
+  double row_deviation_m = 0.0;    ///< the largest distance of a row between knots from X
+  double row_deviation_m_s = 0.0;  ///< the largest speed difference of such a row
+};
+
+FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law,
+                                    std::uint64_t seed, const RunTrace& trace,
+                                    const std::vector<ReplayEscape>& escapes);
+
+}  // namespace certnav

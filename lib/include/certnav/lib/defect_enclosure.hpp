@@ -1,0 +1,84 @@
+#pragma once
+// The defect proof of DESIGN §4: how far a trajectory is, at every instant, from a solution of the
+// recorded closed loop, proven with interval arithmetic over whole time intervals.
+//
+// Between two knots a, b (times t_a < t_b; positions, velocities and accelerations of every robot) X is
+// the quintic Hermite interpolant: X, Ẋ, Ẍ equal the knots' at both ends, so a chain of such pieces is C²
+// where the knots' accelerations agree. Along X the closed loop of paper eq. (1) needs the disturbance
+//   f*_i(t) = Ẍ_i(t) − g_i u_i(X(t), Ẋ(t), t)
+// to be met exactly (u the field law, or PPC on an escape's timed path; g_i the plant's input gain, 1
+// unless given). The defect e_i(t) = f*_i(t) − f_i(t, Ẋ_i(t)) compares it with the disturbance f drawn from
+// the run's seed. `DefectProver` bounds max_i,ℓ |e_iℓ(t)| over [t_a, t_b] by the mean-value form
+//   e(t) ∈ e(t_c) + e'(T)·(T − t_c)   on a piece T ∋ t_c,
+// e(t_c) enclosed at the point and e'(T) over the piece, both in Taylor arithmetic of order 2 with interval
+// coefficients (lib/src/interval_taylor.hpp), cutting [t_a, t_b] in halves until the bound meets the
+// target. Where the law switches branch inside a piece (a neighbour or disc crossing the sensing range,
+// an escape's waypoint) the piece's series is the hull of both branches': e is Lipschitz there, and the
+// mean-value form holds for it. Nothing is sampled: the bound holds at every instant of the interval.
+
+#include "certnav/lib/closed_loop.hpp"
+#include "certnav/lib/disturbance.hpp"
+#include "certnav/lib/field_policy.hpp"
+#include "certnav/lib/parameters.hpp"
+#include "certnav/lib/types.hpp"
+
+#include <cstddef>
+#include <vector>
+
+namespace certnav {
+
+/// \brief X, Ẋ, Ẍ of every robot at one knot.
+struct Knot {
+  double t = 0.0;
+  std::vector<Vec2> x, v, a;
+};
+
+/// \brief What the proof found over one knot interval.
+struct DefectEnclosure {
+  /// A rigorous upper bound of max over t, robots and components of |e_iℓ(t)| [m/s²]; +inf where the law is
+  /// not defined on X (a tracking error outside its funnel, a barrier margin at zero).
+  double bound = 0.0;
+  /// A proven lower bound of the same maximum (0 when nothing is proven): above a target, X is proven to
+  /// need more than that much force beyond the seed's somewhere in the interval.
+  double lower = 0.0;
+  std::size_t pieces = 0;  ///< pieces the interval was cut into
+  /// The largest bound above the target on pieces where the law switches branch (a neighbour or disc crossing
+  /// the sensing range, an escape's waypoint, the disturbance's saturation; or the law undefined), and on
+  /// pieces where it does not: 0 when there are none.
+  double kink_bound = 0.0;
+  double smooth_bound = 0.0;
+  double kink_s = 0.0;        ///< time of the pieces where the law switches branch and the bound exceeds the target
+  double kink_impulse = 0.0;  ///< Σ bound × duration over them [m/s]: the most velocity the excess can carry
+};
+
+/// \brief The quintic Hermite interpolant of two knots, evaluated in plain double arithmetic (for the
+/// consistency of rows between knots and for tests): positions and velocities at time t ∈ [a.t, b.t].
+struct QuinticState {
+  std::vector<Vec2> x, v;
+};
+QuinticState quintic_hermite(const Knot& a, const Knot& b, double t);
+
+class DefectProver {
+ public:
+  /// \param policy the field law of the scene; \param rho_m the funnel half-width ρ (the law's is
+  /// ρ × stress_funnel_factor, as in ClosedLoop).
+  DefectProver(const FieldPolicy& policy, ControlLaw law, const Disturbance& disturbance, const Parameters& parameters,
+               double rho_m);
+
+  /// \brief The defect of the field phase over [a.t, b.t], cut until the bound is at most `target`
+  /// (or `max_depth` halvings, or proven above it).
+  [[nodiscard]] DefectEnclosure field(const Knot& a, const Knot& b, double target, int max_depth = 10) const;
+
+  /// \brief The same for an escape: PPC tracking `motion`'s timed path (the stationary robots hold).
+  [[nodiscard]] DefectEnclosure escape(const Knot& a, const Knot& b, const EscapeMotion& motion, double target,
+                                       int max_depth = 10) const;
+
+ private:
+  const FieldPolicy& policy_;
+  ControlLaw law_;
+  const Disturbance& disturbance_;
+  const Parameters& parameters_;
+  double law_rho_m_;
+};
+
+}  // namespace certnav

@@ -1,0 +1,238 @@
+// The defect proof: genuine closed-loop trajectories (integrated far more finely than the knots) are proven
+// within 1e-4 m/s² of the seed's disturbance at every instant; a small extra force, another seed's
+// disturbance, no disturbance, another path are proven out of it.
+#include "certnav/lib/defect_enclosure.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace certnav {
+namespace {
+
+constexpr double kDelta = 1e-4;
+
+// Two robots passing each other beside an obstacle disc, their barriers in range on the way (robot 0
+// crosses the disc's sensing range), with the paper's sinusoidal disturbance: every term of the law acts.
+struct Crossing {
+  Parameters p = [] {
+    Parameters q;
+    q.field.k_goal = 0.2;
+    return q;
+  }();
+  std::vector<Vec2> goals{{2.0, 0.15}, {0.0, -0.15}};
+  FieldPolicy policy{p.field, {0.1, 0.1}, goals, {Disc{{1.0, 0.42}, 0.1}}};
+  std::vector<Vec2> starts{{0.0, 0.15}, {2.0, -0.15}};
+};
+
+using Force = std::function<Vec2(std::size_t, double)>;
+
+// RK4 with steps of 1e-4 s, rows every `row_step` seconds: the rows' errors are far below the proof's δ.
+std::vector<Knot> integrate(ClosedLoop& loop, const std::vector<Vec2>& x0, double t0, double t1, double row_step,
+                            const Force& extra = nullptr) {
+  const std::size_t n = x0.size();
+  std::vector<double> y(4 * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    y[4 * i] = x0[i].x();
+    y[4 * i + 1] = x0[i].y();
+  }
+  const auto f = [&](double t, const std::vector<double>& s) {
+    std::vector<double> d(s.size());
+    loop.derivative(t, s.data(), d.data());
+    if (extra) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 a = extra(i, t);
+        d[4 * i + 2] += a.x();
+        d[4 * i + 3] += a.y();
+      }
+    }
+    return d;
+  };
+  std::vector<Knot> rows;
+  const auto record = [&](double t) {
+    Knot k{t, std::vector<Vec2>(n), std::vector<Vec2>(n), std::vector<Vec2>(n)};
+    for (std::size_t i = 0; i < n; ++i) {
+      k.x[i] = {y[4 * i], y[4 * i + 1]};
+      k.v[i] = {y[4 * i + 2], y[4 * i + 3]};
+    }
+    rows.push_back(k);
+  };
+  const double h = 1e-4;
+  const auto per_row = static_cast<long>(std::lround(row_step / h));
+  const auto steps = static_cast<long>(std::lround((t1 - t0) / h));
+  record(t0);
+  for (long k = 0; k < steps; ++k) {
+    const double t = t0 + static_cast<double>(k) * h;
+    const auto add = [&](const std::vector<double>& a, const std::vector<double>& b, double c) {
+      std::vector<double> r(a.size());
+      for (std::size_t j = 0; j < a.size(); ++j) r[j] = a[j] + c * b[j];
+      return r;
+    };
+    const auto k1 = f(t, y), k2 = f(t + h / 2, add(y, k1, h / 2)), k3 = f(t + h / 2, add(y, k2, h / 2)),
+               k4 = f(t + h, add(y, k3, h));
+    for (std::size_t j = 0; j < y.size(); ++j) y[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+    if ((k + 1) % per_row == 0) record(t0 + static_cast<double>(k + 1) * h);
+  }
+  return rows;
+}
+
+// The knots' accelerations from the closed loop the proof is about (not the one that made the rows).
+void set_accelerations(ClosedLoop& loop, std::vector<Knot>& knots) {
+  for (Knot& k : knots) {
+    const std::size_t n = k.x.size();
+    std::vector<double> y(4 * n), d(4 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      y[4 * i] = k.x[i].x();
+      y[4 * i + 1] = k.x[i].y();
+      y[4 * i + 2] = k.v[i].x();
+      y[4 * i + 3] = k.v[i].y();
+    }
+    loop.derivative(k.t, y.data(), d.data());
+    k.a.resize(n);
+    for (std::size_t i = 0; i < n; ++i) k.a[i] = {d[4 * i + 2], d[4 * i + 3]};
+  }
+}
+
+// How the knot intervals of a trajectory fared: proven within δ, not proven but with a switch of the law's
+// branch inside (a sensing-range crossing: no polynomial follows its jerk jump), neither; and the share of
+// intervals proven to need more than a given force.
+struct Proof {
+  std::size_t intervals = 0, proven = 0, switching = 0, other = 0, above = 0;
+  std::vector<double> switching_t, other_t;  ///< where those intervals begin
+};
+
+Proof prove_field(const DefectProver& prover, const std::vector<Knot>& knots, double force = 5e-4) {
+  Proof out;
+  for (std::size_t k = 1; k < knots.size(); ++k) {
+    const DefectEnclosure e = prover.field(knots[k - 1], knots[k], kDelta);
+    ++out.intervals;
+    if (e.bound <= kDelta) {
+      ++out.proven;
+    } else if (e.kink_bound > 0.0) {
+      ++out.switching;
+      out.switching_t.push_back(knots[k - 1].t);
+    } else {
+      ++out.other;
+      out.other_t.push_back(knots[k - 1].t);
+    }
+    if (e.lower > force) ++out.above;
+  }
+  return out;
+}
+
+TEST(QuinticHermite, MeetsBothKnots) {
+  const Knot a{1.0, {{0.5, -1.0}}, {{0.2, 0.3}}, {{-1.0, 2.0}}};
+  const Knot b{1.25, {{0.56, -0.9}}, {{0.25, 0.5}}, {{0.5, 1.0}}};
+  for (const auto& [t, knot] : {std::pair<double, const Knot*>{a.t, &a}, {b.t, &b}}) {
+    const QuinticState q = quintic_hermite(a, b, t);
+    EXPECT_NEAR((q.x[0] - knot->x[0]).norm(), 0.0, 1e-14);
+    EXPECT_NEAR((q.v[0] - knot->v[0]).norm(), 0.0, 1e-13);
+  }
+}
+
+TEST(DefectProver, ProvesAGenuineFieldTrajectoryAndOnlyIt) {
+  Crossing s;
+  const Disturbance disturbance(s.p.disturbance, 2, 7);
+  ClosedLoop loop(s.policy, disturbance, ControlLaw::kCorrected, s.p, s.goals, 0.01);
+  std::vector<Knot> knots = integrate(loop, s.starts, 0.0, 6.0, 0.01);
+  set_accelerations(loop, knots);
+  const DefectProver prover(s.policy, ControlLaw::kCorrected, disturbance, s.p, 0.01);
+  const Proof genuine = prove_field(prover, knots);
+  EXPECT_EQ(genuine.other, 0U);
+  EXPECT_LE(genuine.switching, 2U);  // (robot 0 enters and leaves the disc's sensing range)
+  EXPECT_EQ(genuine.proven + genuine.switching, genuine.intervals);
+  EXPECT_LE(genuine.above, genuine.switching);  // (nothing proven to need an extra force but there)
+
+  // A force of 1 mm/s² on robot 0 the whole time: proven out of δ (the defect is that force).
+  std::vector<Knot> forced = integrate(loop, s.starts, 0.0, 6.0, 0.01,
+                                       [](std::size_t i, double) { return i == 0 ? Vec2(1e-3, 0.0) : Vec2::Zero(); });
+  set_accelerations(loop, forced);
+  const Proof pushed = prove_field(prover, forced);
+  EXPECT_EQ(pushed.proven, 0U);
+  EXPECT_GE(pushed.above, pushed.intervals * 99 / 100);
+
+  // The genuine rows claimed for another seed, or for no disturbance: proven out.
+  const Disturbance other(s.p.disturbance, 2, 8);
+  ClosedLoop other_loop(s.policy, other, ControlLaw::kCorrected, s.p, s.goals, 0.01);
+  std::vector<Knot> swapped = knots;
+  set_accelerations(other_loop, swapped);
+  EXPECT_GE(prove_field(DefectProver(s.policy, ControlLaw::kCorrected, other, s.p, 0.01), swapped, 1e-3).above,
+            genuine.intervals * 9 / 10);
+  Parameters calm = s.p;
+  calm.disturbance.model = "none";
+  const Disturbance none(calm.disturbance, 2, 7);
+  ClosedLoop calm_loop(s.policy, none, ControlLaw::kCorrected, calm, s.goals, 0.01);
+  std::vector<Knot> undisturbed = knots;
+  set_accelerations(calm_loop, undisturbed);
+  EXPECT_GE(prove_field(DefectProver(s.policy, ControlLaw::kCorrected, none, calm, 0.01), undisturbed, 1e-3).above,
+            genuine.intervals * 9 / 10);
+  // And the printed law's rows are not the corrected law's.
+  ClosedLoop printed_loop(s.policy, disturbance, ControlLaw::kPrinted, s.p, s.goals, 0.01);
+  std::vector<Knot> printed = knots;
+  set_accelerations(printed_loop, printed);
+  EXPECT_GE(prove_field(DefectProver(s.policy, ControlLaw::kPrinted, disturbance, s.p, 0.01), printed, 1e-3).above,
+            genuine.intervals * 9 / 10);
+}
+
+// Whatever the rows' spacing, the proof holds but next to the sensing-range crossings (where a step that
+// ends at a crossing still carries its jerk jump in its neighbour's polynomial).
+TEST(DefectProver, EveryRowLayoutOfTheSameTrajectoryProvesButAtTheSwitches) {
+  Crossing s;
+  const Disturbance disturbance(s.p.disturbance, 2, 3);
+  ClosedLoop loop(s.policy, disturbance, ControlLaw::kCorrected, s.p, s.goals, 0.01);
+  const DefectProver prover(s.policy, ControlLaw::kCorrected, disturbance, s.p, 0.01);
+  for (const double row_step : {0.0025, 0.005, 0.01}) {
+    std::vector<Knot> knots = integrate(loop, s.starts, 0.0, 4.0, row_step);
+    set_accelerations(loop, knots);
+    const Proof proof = prove_field(prover, knots);
+    EXPECT_GE(proof.proven, proof.intervals * 97 / 100) << "rows every " << row_step << " s";
+    EXPECT_LE(proof.switching, 4U) << "rows every " << row_step << " s";
+    for (const double t : proof.other_t) {
+      const bool near = std::any_of(proof.switching_t.begin(), proof.switching_t.end(),
+                                    [&](double u) { return std::fabs(u - t) <= 3.0 * row_step + 1e-9; });
+      EXPECT_TRUE(near) << "rows every " << row_step << " s: interval at t = " << t << " far from every switch";
+    }
+  }
+}
+
+TEST(DefectProver, ProvesAnEscapeOnItsPathAndNotOnAnother) {
+  Crossing s;
+  s.p.disturbance.model = "harmonic";
+  s.p.disturbance.amplitude_max = 0.3;
+  s.p.disturbance.harmonics = {{{1.5, 0.4, -0.2, 0.1, 0.3}}, {{0.7, -0.5, 0.2, 0.6, 0.1}}};
+  const Disturbance disturbance(s.p.disturbance, 2, 1);
+  const double rho = 0.01;
+  ClosedLoop loop(s.policy, disturbance, ControlLaw::kCorrected, s.p, s.goals, rho);
+  const std::vector<std::vector<Vec2>> path{{{0.0, 0.15}}, {{0.3, 0.25}}, {{0.5, -0.05}}};
+  const EscapeMotion motion = escape_motion(path, {0}, s.starts, 0.0, 0.5);
+  loop.begin_escape(motion);
+  std::vector<Knot> knots = integrate(loop, s.starts, 0.0, motion.end_s, 0.01);
+  set_accelerations(loop, knots);
+  const DefectProver prover(s.policy, ControlLaw::kCorrected, disturbance, s.p, rho);
+  // Proven everywhere but in the two steps where the path passes a waypoint (x_d's jerk jumps there).
+  std::size_t unproven = 0;
+  for (std::size_t k = 1; k < knots.size(); ++k) {
+    const DefectEnclosure e = prover.escape(knots[k - 1], knots[k], motion, kDelta);
+    if (!(e.bound <= kDelta)) {
+      ++unproven;
+      EXPECT_GT(e.kink_bound, 0.0) << "t = " << knots[k - 1].t;
+    }
+  }
+  EXPECT_LE(unproven, 2U);
+
+  // The same rows claimed to track a path moved by 1 mm.
+  const std::vector<std::vector<Vec2>> moved{{{0.0, 0.15}}, {{0.3, 0.251}}, {{0.5, -0.049}}};
+  const EscapeMotion other = escape_motion(moved, {0}, s.starts, 0.0, 0.5);
+  loop.begin_escape(other);
+  std::vector<Knot> claimed = knots;
+  set_accelerations(loop, claimed);
+  std::size_t above = 0;
+  for (std::size_t k = 1; k < claimed.size(); ++k)
+    above += prover.escape(claimed[k - 1], claimed[k], other, kDelta).lower > 1e-3 ? 1U : 0U;
+  EXPECT_GE(above, (claimed.size() - 1) * 9 / 10);
+}
+
+}  // namespace
+}  // namespace certnav
