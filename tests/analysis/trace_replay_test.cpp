@@ -5,9 +5,11 @@
 // steps than with its own seed; and a disc put outside the workspace at one row is counted once.
 #include "trace_replay.hpp"
 
+#include "certnav/lib/defect_enclosure.hpp"
 #include "escape_claims.hpp"
 #include "test_utilities/genuine_runs.hpp"
 #include "test_utilities/temp_dir.hpp"
+#include "trace_faithfulness.hpp"
 
 #include <gtest/gtest.h>
 
@@ -116,6 +118,79 @@ TEST_F(TraceReplay, ADiscOutsideTheWorkspaceAtOneRowIsAWorkspaceViolation) {
   EXPECT_EQ(f.workspace_violations, 1U);
   EXPECT_NE(f.first_workspace_violation.find("robot 2"), std::string::npos) << f.first_workspace_violation;
   EXPECT_NE(f.first_workspace_violation.find("leaves the workspace"), std::string::npos) << f.first_workspace_violation;
+}
+
+// The closed-loop proof (analysis/src/trace_faithfulness.hpp, `certnav check --prove`) on the same run: the
+// field phases are proven within δ on nearly all of their time; the same rows claimed for another seed, or
+// with a robot moved by 1 cm at one row, are proven to need forces far beyond the seed's; rows inserted on
+// the interpolant leave what is proven as it was.
+TEST_F(TraceReplay, TheClosedLoopProofCoversAGenuineRunsFieldAndNotAnotherSeeds) {
+  const auto share = [](const PhaseProof& p) { return p.proven_s / p.span_s; };
+  const FaithfulnessFindings genuine =
+      prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 1, run().trace, *escapes_);
+  EXPECT_GE(share(genuine.field), 0.99);
+  EXPECT_LT(genuine.field.largest_lower, 1e-3);
+  const FaithfulnessFindings other =
+      prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 2, run().trace, *escapes_);
+  EXPECT_LT(share(other.field), 0.2);
+  EXPECT_GT(other.field.largest_lower, 1e-2);
+
+  RunTrace moved = run().trace;
+  moved.x[field_row()][0].x() += 0.01;
+  const FaithfulnessFindings teleport =
+      prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 1, moved, *escapes_);
+  // (a row between knots off X by the move, or a knot whose interval needs a huge force)
+  EXPECT_TRUE(teleport.row_deviation_m > 5e-3 || teleport.field.largest_lower > 1.0)
+      << teleport.row_deviation_m << " m, " << teleport.field.largest_lower << " m/s^2";
+  EXPECT_LT(genuine.row_deviation_m, 1e-3);
+}
+
+TEST_F(TraceReplay, RowsInsertedOnTheInterpolantChangeNothingTheProofSays) {
+  // One row halfway through every step of the first field phase, on the quintic of its two rows (the
+  // accelerations recomputed as the proof does): knots stay where they were or move to equally good rows.
+  const FaithfulnessFindings genuine =
+      prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 1, run().trace, *escapes_);
+  const std::size_t end = field_row();
+  RunTrace dense;
+  const auto copy_row = [&](std::size_t k) {
+    dense.t.push_back(run().trace.t[k]);
+    dense.phase.push_back(run().trace.phase[k]);
+    dense.x.push_back(run().trace.x[k]);
+    dense.v.push_back(run().trace.v[k]);
+  };
+  const Parameters& p = run().prepared.scene.parameters;
+  const FieldPolicy policy(p.field, run().prepared.radii(), run().prepared.goals(), run().prepared.cover.discs);
+  const Disturbance disturbance(p.disturbance, run().trace.x[0].size(), 1);
+  ClosedLoop loop(policy, disturbance, ControlLaw::kCorrected, p, run().prepared.goals(), run().funnel.rho_m);
+  const auto knot = [&](std::size_t k) {
+    Knot out{run().trace.t[k], run().trace.x[k], run().trace.v[k], {}};
+    std::vector<double> y, ydot(4 * out.x.size());
+    for (std::size_t i = 0; i < out.x.size(); ++i)
+      y.insert(y.end(), {out.x[i].x(), out.x[i].y(), out.v[i].x(), out.v[i].y()});
+    loop.derivative(out.t, y.data(), ydot.data());
+    for (std::size_t i = 0; i < out.x.size(); ++i) out.a.emplace_back(ydot[4 * i + 2], ydot[4 * i + 3]);
+    return out;
+  };
+  for (std::size_t k = 0; k < end; ++k) {
+    copy_row(k);
+    const Knot a = knot(k), b = knot(k + 1);
+    const double t = 0.5 * (a.t + b.t);
+    const QuinticState on = quintic_hermite(a, b, t);
+    dense.t.push_back(t);
+    dense.phase.push_back(run().trace.phase[k]);
+    dense.x.push_back(on.x);
+    dense.v.push_back(on.v);
+  }
+  std::vector<ReplayEscape> shifted = *escapes_;
+  for (ReplayEscape& e : shifted) {
+    e.call_row += end;
+    e.last_row += end;
+  }
+  for (std::size_t k = end; k < run().trace.t.size(); ++k) copy_row(k);
+  const FaithfulnessFindings inserted =
+      prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 1, dense, shifted);
+  EXPECT_NEAR(inserted.field.proven_s / inserted.field.span_s, genuine.field.proven_s / genuine.field.span_s, 0.005);
+  EXPECT_NEAR(inserted.escape.proven_s, genuine.escape.proven_s, 1e-9);
 }
 
 }  // namespace
