@@ -188,8 +188,9 @@ Runner add_check_command(CLI::App& app) {
   cmd->add_flag(
       "--prove", *prove,
       "Also measure the interval-arithmetic proof that the trajectory solves the recorded closed loop (DESIGN "
-      "4): the share of simulated time where the quintic through the rows is proven within 1e-4 m/s^2 of the "
-      "seed's disturbance at every instant. Not yet a claim: it does not change the verdict");
+      "4): the share of simulated time where the quintic through the rows is proven within 1e-3 m/s^2 (field) or "
+      "1e-2 m/s^2 (escapes) of the seed's disturbance at every instant. Not yet a claim: it does not change the "
+      "verdict");
   return [dir, again, scenes, pinned, prove]() -> int {
     refuse_other_outputs(*dir);
     CheckOptions options;

@@ -76,17 +76,18 @@ void Checker::check_trace_shape(const PreparedScene& prepared) {
 // the recorded closed loop with a disturbance within δ of the seed's.
 void Checker::measure_faithful(const FaithfulnessFindings& f) {
   using B = FaithfulnessBounds;
-  const auto line = [&](const char* name, const PhaseProof& p) {
+  const auto line = [&](const char* name, const PhaseProof& p, double delta) {
     if (p.intervals == 0) return;
     report_.measurements.push_back(fmt::format(
-        "closed loop, {}: {:.4g}% of {:.6g} s proven within {:g} m/s^2 of the seed's disturbance at every instant "
-        "({} of {} knot intervals, {} pieces); {} of the others where the law switches branch; largest proven defect "
-        "over an interval of {:g} s or more {:.3g} m/s^2 (t = {:.6g})",
-        name, p.span_s > 0.0 ? 100.0 * p.proven_s / p.span_s : 100.0, p.span_s, B::kDefect_m_s2, p.proven, p.intervals,
-        p.pieces, p.switching, B::kKnotSpacing_s, p.largest_lower, p.largest_lower_t));
+        "closed loop, {}: {:.3f}% of {:.6g} s proven within {:g} m/s^2 of the seed's disturbance at every instant "
+        "({} of {} knot intervals, {} pieces); of the {} others, {} hold a switch of the law's branch, and the "
+        "largest defect proven in them is {:.3g} m/s^2; largest defect proven over an interval of {:g} s or more "
+        "{:.3g} m/s^2 (t = {:.6g})",
+        name, p.span_s > 0.0 ? 100.0 * p.proven_s / p.span_s : 100.0, p.span_s, delta, p.proven, p.intervals, p.pieces,
+        p.intervals - p.proven, p.switching, p.unproven_lower, B::kKnotSpacing_s, p.largest_lower, p.largest_lower_t));
   };
-  line("field phases", f.field);
-  line("escapes", f.escape);
+  line("field phases", f.field, B::kDefectField_m_s2);
+  line("escapes", f.escape, B::kDefectEscape_m_s2);
   report_.measurements.push_back(
       fmt::format("rows between knots within {:.3g} m and {:.3g} m/s of X", f.row_deviation_m, f.row_deviation_m_s));
 }

@@ -87,11 +87,12 @@ FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel&
       const auto [first, last] = todo.back();
       todo.pop_back();
       const Knot a = knot_at(first), b = knot_at(last);
-      const DefectEnclosure e = phase.escape
-                                    ? prover.escape(a, b, phase.escape->motion, FaithfulnessBounds::kDefect_m_s2)
-                                    : prover.field(a, b, FaithfulnessBounds::kDefect_m_s2);
+      const double delta =
+          phase.escape ? FaithfulnessBounds::kDefectEscape_m_s2 : FaithfulnessBounds::kDefectField_m_s2;
+      const DefectEnclosure e =
+          phase.escape ? prover.escape(a, b, phase.escape->motion, delta) : prover.field(a, b, delta);
       const double span = b.t - a.t;
-      const bool proven = e.bound <= FaithfulnessBounds::kDefect_m_s2;
+      const bool proven = e.bound <= delta;
       if (!proven && last > first + 1 && span >= 2.0 * FaithfulnessBounds::kShortestCut_s) {
         const std::size_t middle = first + (last - first) / 2;
         todo.emplace_back(middle, last);
@@ -104,8 +105,9 @@ FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel&
       if (proven) {
         ++proof.proven;
         proof.proven_s += span;
-      } else if (e.smooth_bound == 0.0) {
-        ++proof.switching;
+      } else {
+        proof.switching += e.kink_bound > 0.0 ? 1U : 0U;
+        proof.unproven_lower = std::max(proof.unproven_lower, e.lower);
       }
       if (span >= FaithfulnessBounds::kKnotSpacing_s && e.lower > proof.largest_lower) {
         proof.largest_lower = e.lower;

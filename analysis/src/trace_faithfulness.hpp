@@ -18,13 +18,19 @@ namespace certnav {
 
 /// \brief The checker's constants (never read from the scene or the run).
 struct FaithfulnessBounds {
-  /// δ [m/s²]: the defect to prove everywhere, ‖f* − f_seed‖_∞ ≤ δ.
-  static constexpr double kDefect_m_s2 = 1e-4;
+  /// δ [m/s²] to prove everywhere, ‖f* − f_seed‖_∞ ≤ δ, in field phases and in escapes. What the rows allow:
+  /// at the integrator's rtol of 1e-8 a row of a map 10–100 m from its origin is up to ~1e-7 m off the
+  /// true solution, ~6ε/h² ≈ 2e-4 m/s² of acceleration over a 0.05 s interval; PPC in millimetre funnels
+  /// moves on millisecond time scales, where the rows' error over a step is larger still. Both are far
+  /// below a seed's disturbance (A‖v‖: ~0.1 m/s² at walking speed) and below a shift of the certified path
+  /// (a 1 mm tracking error asks for ~1e2 m/s² of PPC).
+  static constexpr double kDefectField_m_s2 = 1e-3;
+  static constexpr double kDefectEscape_m_s2 = 1e-2;
   /// Knots are rows at least this far apart in time, except where a phase begins or ends [s].
   static constexpr double kKnotSpacing_s = 0.05;
-  /// An interval not proven is cut at its middle row while it is at least this long [s]: shorter ones
-  /// carry too much of the rows' rounding (a row's error ε is about 6ε/h² of acceleration over h).
-  static constexpr double kShortestCut_s = 0.01;
+  /// An interval not proven is cut at its middle row while it is at least twice this long [s]: shorter
+  /// ones carry too much of the rows' rounding (a row's error ε is about 6ε/h² of acceleration over h).
+  static constexpr double kShortestCut_s = 5e-4;
 };
 
 /// \brief What the proof found over the field phases or over the escapes.
@@ -36,7 +42,8 @@ struct PhaseProof {
   std::size_t switching = 0;   ///< intervals not proven where the law switches branch (sensing range, waypoint)
   double largest_lower = 0.0;  ///< the largest proven lower bound of an interval at least kKnotSpacing_s long
   double largest_lower_t = 0.0;
-  std::size_t pieces = 0;  ///< pieces the proof cut the intervals into
+  double unproven_lower = 0.0;  ///< the largest proven lower bound of an interval not proven
+  std::size_t pieces = 0;       ///< pieces the proof cut the intervals into
 };
 
 struct FaithfulnessFindings {

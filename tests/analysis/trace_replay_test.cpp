@@ -128,8 +128,9 @@ TEST_F(TraceReplay, TheClosedLoopProofCoversAGenuineRunsFieldAndNotAnotherSeeds)
   const auto share = [](const PhaseProof& p) { return p.proven_s / p.span_s; };
   const FaithfulnessFindings genuine =
       prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 1, run().trace, *escapes_);
-  EXPECT_GE(share(genuine.field), 0.99);
-  EXPECT_LT(genuine.field.largest_lower, 1e-3);
+  EXPECT_GE(share(genuine.field), 0.999);
+  EXPECT_GE(share(genuine.escape), 0.99);
+  EXPECT_LT(genuine.field.largest_lower, FaithfulnessBounds::kDefectField_m_s2);
   const FaithfulnessFindings other =
       prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 2, run().trace, *escapes_);
   EXPECT_LT(share(other.field), 0.2);

@@ -20,7 +20,7 @@ TEST(CheckProve, PrintsTheProofsCoverageAndKeepsTheVerdict) {
   EXPECT_EQ(proved.exit_code, plain.exit_code) << proved.output;
   EXPECT_NE(proved.output.find("measured (not a claim): closed loop, field phases: "), std::string::npos)
       << proved.output;
-  EXPECT_NE(proved.output.find("proven within 0.0001 m/s^2 of the seed's disturbance at every instant"),
+  EXPECT_NE(proved.output.find("proven within 0.001 m/s^2 of the seed's disturbance at every instant"),
             std::string::npos);
   EXPECT_EQ(plain.output.find("measured (not a claim)"), std::string::npos) << plain.output;
 }
