@@ -37,7 +37,7 @@ class KnotInterval {
  public:
   KnotInterval(const Knot& a, const Knot& b) : ta_(a.t), h_(Interval(b.t) - Interval(a.t)) {
     const std::size_t n = a.x.size();
-    coefficients_.resize(2 * n);
+    derivatives_.resize(2 * n);
     const Interval h2 = h_ * h_;
     for (std::size_t i = 0; i < n; ++i) {
       for (int l = 0; l < 2; ++l) {
@@ -46,38 +46,45 @@ class KnotInterval {
         const Interval d = xb - xa - va * h_ - aa * h2 / 2.0;
         const Interval v = (vb - va) * h_ - aa * h2;
         const Interval acc = (ab - aa) * h2;
-        coefficients_[2 * i + static_cast<std::size_t>(l)] = {xa,
-                                                              va * h_,
-                                                              aa * h2 / 2.0,
-                                                              10.0 * d - 4.0 * v + acc / 2.0,
-                                                              -15.0 * d + 7.0 * v - acc,
-                                                              6.0 * d - 3.0 * v + acc / 2.0};
+        const std::array<Interval, 6> c{xa,
+                                        va * h_,
+                                        aa * h2 / 2.0,
+                                        10.0 * d - 4.0 * v + acc / 2.0,
+                                        -15.0 * d + 7.0 * v - acc,
+                                        6.0 * d - 3.0 * v + acc / 2.0};
+        auto& out = derivatives_[2 * i + static_cast<std::size_t>(l)];
+        Interval scale(1.0);  // hᵐ
+        for (std::size_t m = 0; m < 5; ++m) {
+          for (std::size_t k = 0; k < 6; ++k) out[m][k] = Interval(0.0);
+          for (std::size_t k = m; k < 6; ++k) {
+            double falling = 1.0;  // k!/(k − m)!
+            for (std::size_t j = 0; j < m; ++j) falling *= static_cast<double>(k - j);
+            out[m][k - m] = falling * c[k] / scale;
+          }
+          scale *= h_;
+        }
       }
     }
   }
 
-  [[nodiscard]] std::size_t robots() const { return coefficients_.size() / 2; }
+  [[nodiscard]] std::size_t robots() const { return derivatives_.size() / 2; }
   [[nodiscard]] const Interval& h() const { return h_; }
   [[nodiscard]] Interval time(const Interval& s) const { return Interval(ta_) + s * h_; }
 
-  /// dᵐX/dtᵐ of robot i, component l, enclosed over s (Horner on the m-th derivative in s, over hᵐ).
+  /// dᵐX/dtᵐ of robot i, component l, enclosed over s (Horner on the m-th derivative's coefficients in s,
+  /// divided by hᵐ once, when the interval is made).
   [[nodiscard]] Interval derivative(std::size_t i, int l, int m, const Interval& s) const {
-    const auto& c = coefficients_[2 * i + static_cast<std::size_t>(l)];
+    const auto& c = derivatives_[2 * i + static_cast<std::size_t>(l)][static_cast<std::size_t>(m)];
     Interval sum(0.0);
-    for (int k = 5; k >= m; --k) {
-      double falling = 1.0;  // k!/(k − m)!
-      for (int j = 0; j < m; ++j) falling *= k - j;
-      sum = sum * s + falling * c[static_cast<std::size_t>(k)];
-    }
-    Interval scale(1.0);
-    for (int j = 0; j < m; ++j) scale *= h_;
-    return m == 0 ? sum : sum / scale;
+    for (std::size_t k = 6 - static_cast<std::size_t>(m); k-- > 0;) sum = sum * s + c[k];
+    return sum;
   }
 
  private:
   double ta_;
   Interval h_;
-  std::vector<std::array<Interval, 6>> coefficients_;  // [2i + l][power]
+  // [2i + l][m][power]: the coefficients of dᵐX/dtᵐ as a polynomial in s, c_k·k!/(k − m)!/hᵐ
+  std::vector<std::array<std::array<Interval, 6>, 5>> derivatives_;
 };
 
 // What the closed loop is evaluated on over a piece of s: every robot's X as a series of order 3 (X, Ẋ,
