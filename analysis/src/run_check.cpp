@@ -82,9 +82,11 @@ void Checker::measure_faithful(const FaithfulnessFindings& f) {
         "closed loop, {}: {:.3f}% of {:.6g} s proven within {:g} m/s^2 of the seed's disturbance at every instant "
         "({} of {} knot intervals, {} pieces); of the {} others, {} hold a switch of the law's branch, and the "
         "largest defect proven in them is {:.3g} m/s^2; largest defect proven over an interval of {:g} s or more "
-        "{:.3g} m/s^2 (t = {:.6g})",
+        "{:.3g} m/s^2 (t = {:.6g}); the disturbance that makes X exact is proven admissible, ||f*_i|| <= lambda "
+        "||v_i||, on {:.3f}% of the robot-time",
         name, p.span_s > 0.0 ? 100.0 * p.proven_s / p.span_s : 100.0, p.span_s, delta, p.proven, p.intervals, p.pieces,
-        p.intervals - p.proven, p.switching, p.unproven_lower, B::kKnotSpacing_s, p.largest_lower, p.largest_lower_t));
+        p.intervals - p.proven, p.switching, p.unproven_lower, B::kKnotSpacing_s, p.largest_lower, p.largest_lower_t,
+        100.0 * p.admissible_share));
   };
   line("field phases", f.field, B::kDefectField_m_s2);
   line("escapes", f.escape, B::kDefectEscape_m_s2);

@@ -69,6 +69,7 @@ FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel&
     for (std::size_t i = 0; i < n; ++i) knot.a[i] = {ydot[4 * i + 2], ydot[4 * i + 3]};
     return knot;
   };
+  double admissible_robot_s[2] = {0.0, 0.0};  // field, escapes
   for (const Phase& phase : phases_of(trace, escapes)) {
     if (phase.escape) {
       loop.begin_escape(phase.escape->motion);
@@ -102,6 +103,7 @@ FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel&
       ++proof.intervals;
       proof.pieces += e.pieces;
       proof.span_s += span;
+      admissible_robot_s[phase.escape ? 1 : 0] += e.admissible_robot_s;
       if (proven) {
         ++proof.proven;
         proof.proven_s += span;
@@ -121,6 +123,9 @@ FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel&
         }
       }
     }
+  }
+  for (auto [proof, robot_s] : {std::pair{&f.field, admissible_robot_s[0]}, {&f.escape, admissible_robot_s[1]}}) {
+    proof->admissible_share = proof->span_s > 0.0 ? robot_s / (static_cast<double>(n) * proof->span_s) : 1.0;
   }
   return f;
 }

@@ -42,8 +42,9 @@ struct PhaseProof {
   std::size_t switching = 0;   ///< intervals not proven where the law switches branch (sensing range, waypoint)
   double largest_lower = 0.0;  ///< the largest proven lower bound of an interval at least kKnotSpacing_s long
   double largest_lower_t = 0.0;
-  double unproven_lower = 0.0;  ///< the largest proven lower bound of an interval not proven
-  std::size_t pieces = 0;       ///< pieces the proof cut the intervals into
+  double admissible_share = 0.0;  ///< share of robot-time where ‖f*_i‖ ≤ λ‖Ẋ_i‖ is proven
+  double unproven_lower = 0.0;    ///< the largest proven lower bound of an interval not proven
+  std::size_t pieces = 0;         ///< pieces the proof cut the intervals into
 };
 
 struct FaithfulnessFindings {

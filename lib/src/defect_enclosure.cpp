@@ -127,6 +127,8 @@ struct ComponentDefect {
 struct Defects {
   std::vector<ComponentDefect> c;  // [2i + l]
   bool kink = false;               ///< the law switched branch inside the piece (a sensing range, a waypoint)
+  std::vector<double> force_hi;    ///< per robot: an upper bound of ‖f_seed‖ over the piece
+  std::vector<double> speed_lo;    ///< per robot: a lower bound of ‖Ẋ‖ over the piece
 };
 
 /// A series of order 2 and whether its second coefficient encloses anything (false: only c_0, c_1 do).
@@ -283,6 +285,13 @@ ComponentDefect defect_of(const T3& x, const Interval& snap, const std::array<In
   return out;
 }
 
+// ‖f_seed‖ and ‖Ẋ‖ of robot i over the piece, for the admissibility ‖f*‖ ≤ λ‖Ẋ‖.
+void add_admissibility(Defects& out, const std::array<Series2, 2>& f, const V3& x) {
+  const Interval fx(magnitude(f[0].value.c[0])), fy(magnitude(f[1].value.c[0]));
+  out.force_hi.push_back(CGAL::sqrt(CGAL::square(fx) + CGAL::square(fy)).sup());
+  out.speed_lo.push_back(CGAL::sqrt(CGAL::square(x.x.c[1]) + CGAL::square(x.y.c[1])).inf());
+}
+
 std::optional<Defects> field_defects(const FieldPolicy& policy, ControlLaw law, const Disturbance& disturbance,
                                      const Parameters& p, const Inputs& in) {
   Defects out;
@@ -293,6 +302,7 @@ std::optional<Defects> field_defects(const FieldPolicy& policy, ControlLaw law, 
   const double sign = law == ControlLaw::kCorrected ? 1.0 : -1.0;
   for (std::size_t i = 0; i < in.x.size(); ++i) {
     const auto f = disturbance_series(disturbance, i, in.t, in.x[i].x, in.x[i].y);
+    add_admissibility(out, f, in.x[i]);
     for (int l = 0; l < 2; ++l) {
       const T3& x = l == 0 ? in.x[i].x : in.x[i].y;
       const T3& r = l == 0 ? (*v_ref)[i].x : (*v_ref)[i].y;
@@ -387,6 +397,7 @@ std::optional<Defects> escape_defects(const EscapeMotion& motion, const Disturba
   const Interval centre_rel = in.centre_t - motion.start_s;
   for (std::size_t i = 0; i < in.x.size(); ++i) {
     const auto f = disturbance_series(disturbance, i, in.t, in.x[i].x, in.x[i].y);
+    add_admissibility(out, f, in.x[i]);
     for (int l = 0; l < 2; ++l) {
       const T3& x = l == 0 ? in.x[i].x : in.x[i].y;
       const PathSeries x_d = slot[i] < 0 ? PathSeries{detail::Taylor<4>(motion.hold[i][l]), true}
@@ -416,8 +427,8 @@ std::optional<Defects> escape_defects(const EscapeMotion& motion, const Disturba
 // Taylor's theorem with the remainder's derivative enclosed over T. `cuts` start the pieces (0, 1 and any
 // branch switch known in advance).
 DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
-                      const std::function<std::optional<Defects>(const Inputs&)>& defects, double target,
-                      int max_depth) {
+                      const std::function<std::optional<Defects>(const Inputs&)>& defects, double target, int max_depth,
+                      double lambda) {
   struct Piece {
     double s0, s1;
     int depth;
@@ -443,6 +454,7 @@ DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
     if (at_mid) {
       for (const ComponentDefect& c : at_mid->c) lower = std::max(lower, mignitude(c.e[0]));
     }
+    std::vector<double> component_bound;
     if (at_mid && over) {
       bound = 0.0;
       for (std::size_t c = 0; c < at_mid->c.size(); ++c) {
@@ -456,6 +468,7 @@ DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
         }
         if (std::isnan(b)) b = kInf;
         bound = std::max(bound, b);
+        component_bound.push_back(b);
       }
     }
     result.lower = std::max(result.lower, lower);
@@ -465,6 +478,17 @@ DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
     if (bound <= target || (lower > target && !kink) || piece.depth >= max_depth ||
         !(mid > piece.s0 && mid < piece.s1)) {
       result.bound = std::max(result.bound, bound);
+      // ‖f*_i‖ ≤ ‖f_seed,i‖ + ‖e_i‖ ≤ λ‖Ẋ_i‖ over the whole piece: X_i moves as a robot of the paper's
+      // uncertain system there
+      if (over && !component_bound.empty()) {
+        const double span = (q.h() * (Interval(piece.s1) - piece.s0)).inf();
+        for (std::size_t i = 0; i < over->speed_lo.size(); ++i) {
+          const Interval e_norm = CGAL::sqrt(CGAL::square(Interval(component_bound[2 * i])) +
+                                             CGAL::square(Interval(component_bound[2 * i + 1])));
+          if ((Interval(over->force_hi[i]) + e_norm).sup() <= (Interval(lambda) * over->speed_lo[i]).inf())
+            result.admissible_robot_s += span;
+        }
+      }
       if (!(bound <= target) && kink) {
         result.kink_bound = std::max(result.kink_bound, bound);
         const double span = (q.h() * (Interval(piece.s1) - piece.s0)).sup();
@@ -511,7 +535,7 @@ DefectEnclosure DefectProver::field(const Knot& a, const Knot& b, double target,
   const KnotInterval q(a, b);
   return prove(
       q, {0.0, 1.0}, [&](const Inputs& in) { return field_defects(policy_, law_, disturbance_, parameters_, in); },
-      target, max_depth);
+      target, max_depth, parameters_.disturbance.lambda);
 }
 
 DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeMotion& motion, double target,
@@ -529,7 +553,7 @@ DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeM
   return prove(
       q, std::move(cuts),
       [&](const Inputs& in) { return escape_defects(motion, disturbance_, parameters_, law_rho_m_, slot, in); }, target,
-      max_depth);
+      max_depth, parameters_.disturbance.lambda);
 }
 
 }  // namespace certnav

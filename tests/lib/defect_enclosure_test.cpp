@@ -234,5 +234,32 @@ TEST(DefectProver, ProvesAnEscapeOnItsPathAndNotOnAnother) {
   EXPECT_GE(above, (claimed.size() - 1) * 9 / 10);
 }
 
+// The disturbance that makes X exact is admissible (‖f*‖ ≤ λ‖Ẋ‖) where the robots move; at rest only if it is
+// zero: any defect there, however small, exceeds λ‖v‖ ≈ 0.
+TEST(DefectProver, AdmissibilityIsProvenWhileMovingAndAtRestOnlyWithoutADefect) {
+  Crossing s;
+  const Disturbance disturbance(s.p.disturbance, 2, 7);
+  ClosedLoop loop(s.policy, disturbance, ControlLaw::kCorrected, s.p, s.goals, 0.01);
+  const DefectProver prover(s.policy, ControlLaw::kCorrected, disturbance, s.p, 0.01);
+  std::vector<Knot> knots = integrate(loop, s.starts, 0.0, 3.0, 0.01);
+  set_accelerations(loop, knots);
+  double moving = 0.0;
+  for (std::size_t k = 10; k < knots.size(); ++k)
+    moving += prover.field(knots[k - 1], knots[k], kDelta).admissible_robot_s;
+  EXPECT_GE(moving, 0.5 * 2.0 * (knots.back().t - knots[9].t));
+  EXPECT_LE(moving, 2.0 * (knots.back().t - knots[9].t) + 1e-9);
+
+  // Both robots resting at their goals (the law and the disturbance are zero there: f* = 0 is admissible), then
+  // robot 0 claimed 1 nm off at one row: a defect of ~1e-4 m/s² at a speed of ~1e-7 m/s.
+  std::vector<Knot> resting = integrate(loop, s.goals, 0.0, 0.1, 0.01);
+  set_accelerations(loop, resting);
+  const double h = resting[1].t - resting[0].t;
+  EXPECT_NEAR(prover.field(resting[0], resting[1], kDelta).admissible_robot_s, 2.0 * h, 1e-12);
+  resting[5].x[0].x() += 1e-9;
+  set_accelerations(loop, resting);
+  EXPECT_NEAR(prover.field(resting[4], resting[5], kDelta).admissible_robot_s, h, 1e-12);  // robot 1 alone
+  EXPECT_NEAR(prover.field(resting[5], resting[6], kDelta).admissible_robot_s, h, 1e-12);
+}
+
 }  // namespace
 }  // namespace certnav

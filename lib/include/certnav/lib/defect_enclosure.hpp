@@ -49,6 +49,9 @@ struct DefectEnclosure {
   double smooth_bound = 0.0;
   double kink_s = 0.0;        ///< time of the pieces where the law switches branch and the bound exceeds the target
   double kink_impulse = 0.0;  ///< Σ bound × duration over them [m/s]: the most velocity the excess can carry
+  /// Σ over robots of the time of the pieces on which ‖f_seed,i‖ + ‖e_i‖ ≤ λ‖Ẋ_i‖ is proven: there X_i moves
+  /// with a disturbance f*_i admissible for paper eq. (1) (λ the scene's disturbance.lambda) [robot·s].
+  double admissible_robot_s = 0.0;
 };
 
 /// \brief The quintic Hermite interpolant of two knots, evaluated in plain double arithmetic (for the
