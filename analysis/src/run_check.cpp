@@ -80,12 +80,13 @@ void Checker::measure_faithful(const FaithfulnessFindings& f) {
     if (p.intervals == 0) return;
     report_.measurements.push_back(fmt::format(
         "closed loop, {}: {:.3f}% of {:.6g} s proven within {:g} m/s^2 of the seed's disturbance at every instant "
-        "({} of {} knot intervals, {} pieces); of the {} others, {} hold a switch of the law's branch, and the "
-        "largest defect proven in them is {:.3g} m/s^2; largest defect proven over an interval of {:g} s or more "
-        "{:.3g} m/s^2 (t = {:.6g}); the disturbance that makes X exact is proven admissible, ||f*_i|| <= lambda "
+        "({} of {} knot intervals, {} pieces); the {} others ({} with a switch of the law's branch) are windows of "
+        "{:.3g} s in all, the largest defect in them proven between {:.3g} and {:.3g} m/s^2, and at most {:.3g} m/s of "
+        "velocity "
+        "carried by them in all; the disturbance that makes X exact is proven admissible, ||f*_i|| <= lambda "
         "||v_i||, on {:.3f}% of the robot-time",
         name, p.span_s > 0.0 ? 100.0 * p.proven_s / p.span_s : 100.0, p.span_s, delta, p.proven, p.intervals, p.pieces,
-        p.intervals - p.proven, p.switching, p.unproven_lower, B::kKnotSpacing_s, p.largest_lower, p.largest_lower_t,
+        p.intervals - p.proven, p.switching, p.span_s - p.proven_s, p.unproven_lower, p.window_bound, p.window_impulse,
         100.0 * p.admissible_share));
   };
   line("field phases", f.field, B::kDefectField_m_s2);

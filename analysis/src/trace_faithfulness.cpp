@@ -108,8 +108,17 @@ FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel&
         ++proof.proven;
         proof.proven_s += span;
       } else {
-        proof.switching += e.kink_bound > 0.0 ? 1U : 0U;
-        proof.unproven_lower = std::max(proof.unproven_lower, e.lower);
+        // A window δ cannot be proven on: its own bound, tightened to within twice what is proven there (for the
+        // first kTightenedWindows of a phase kind: a forged trace has windows everywhere), and the most velocity
+        // that much force carries over it.
+        const bool tighten = proof.intervals - proof.proven <= FaithfulnessBounds::kTightenedWindows;
+        const DefectEnclosure w = !tighten       ? e
+                                  : phase.escape ? prover.escape(a, b, phase.escape->motion, delta, 14, true)
+                                                 : prover.field(a, b, delta, 14, true);
+        proof.switching += w.kink_bound > 0.0 ? 1U : 0U;
+        proof.unproven_lower = std::max(proof.unproven_lower, w.lower);
+        proof.window_bound = std::max(proof.window_bound, w.bound);
+        proof.window_impulse += w.bound * span;
       }
       if (span >= FaithfulnessBounds::kKnotSpacing_s && e.lower > proof.largest_lower) {
         proof.largest_lower = e.lower;

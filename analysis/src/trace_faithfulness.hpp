@@ -31,6 +31,8 @@ struct FaithfulnessBounds {
   /// An interval not proven is cut at its middle row while it is at least twice this long [s]: shorter
   /// ones carry too much of the rows' rounding (a row's error ε is about 6ε/h² of acceleration over h).
   static constexpr double kShortestCut_s = 5e-4;
+  /// Windows (intervals not proven) whose bound is tightened by further cutting, per phase kind.
+  static constexpr std::size_t kTightenedWindows = 200;
 };
 
 /// \brief What the proof found over the field phases or over the escapes.
@@ -44,6 +46,8 @@ struct PhaseProof {
   double largest_lower_t = 0.0;
   double admissible_share = 0.0;  ///< share of robot-time where ‖f*_i‖ ≤ λ‖Ẋ_i‖ is proven
   double unproven_lower = 0.0;    ///< the largest proven lower bound of an interval not proven
+  double window_bound = 0.0;      ///< the largest bound of a window (tightened: within 2× its lower bound)
+  double window_impulse = 0.0;    ///< Σ over the windows of bound × duration [m/s]
   std::size_t pieces = 0;         ///< pieces the proof cut the intervals into
 };
 

@@ -428,7 +428,7 @@ std::optional<Defects> escape_defects(const EscapeMotion& motion, const Disturba
 // branch switch known in advance).
 DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
                       const std::function<std::optional<Defects>(const Inputs&)>& defects, double target, int max_depth,
-                      double lambda) {
+                      bool tighten, double lambda) {
   struct Piece {
     double s0, s1;
     int depth;
@@ -475,8 +475,8 @@ DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
     const bool kink = !over || over->kink;
     // (a piece proven above the target is cut no further unless the law switches branch in it: there the
     // excess is confined to ever shorter pieces round the switch)
-    if (bound <= target || (lower > target && !kink) || piece.depth >= max_depth ||
-        !(mid > piece.s0 && mid < piece.s1)) {
+    if (bound <= target || (lower > target && !kink && (!tighten || bound <= 2.0 * lower)) ||
+        piece.depth >= max_depth || !(mid > piece.s0 && mid < piece.s1)) {
       result.bound = std::max(result.bound, bound);
       // ‖f*_i‖ ≤ ‖f_seed,i‖ + ‖e_i‖ ≤ λ‖Ẋ_i‖ over the whole piece: X_i moves as a robot of the paper's
       // uncertain system there
@@ -531,15 +531,15 @@ DefectProver::DefectProver(const FieldPolicy& policy, ControlLaw law, const Dist
       parameters_(parameters),
       law_rho_m_(rho_m * parameters.ppc.stress_funnel_factor) {}
 
-DefectEnclosure DefectProver::field(const Knot& a, const Knot& b, double target, int max_depth) const {
+DefectEnclosure DefectProver::field(const Knot& a, const Knot& b, double target, int max_depth, bool tighten) const {
   const KnotInterval q(a, b);
   return prove(
       q, {0.0, 1.0}, [&](const Inputs& in) { return field_defects(policy_, law_, disturbance_, parameters_, in); },
-      target, max_depth, parameters_.disturbance.lambda);
+      target, max_depth, tighten, parameters_.disturbance.lambda);
 }
 
 DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeMotion& motion, double target,
-                                     int max_depth) const {
+                                     int max_depth, bool tighten) const {
   const KnotInterval q(a, b);
   std::vector<int> slot(a.x.size(), -1);
   for (std::size_t m = 0; m < motion.moving.size(); ++m) slot[static_cast<std::size_t>(motion.moving[m])] = int(m);
@@ -553,7 +553,7 @@ DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeM
   return prove(
       q, std::move(cuts),
       [&](const Inputs& in) { return escape_defects(motion, disturbance_, parameters_, law_rho_m_, slot, in); }, target,
-      max_depth, parameters_.disturbance.lambda);
+      max_depth, tighten, parameters_.disturbance.lambda);
 }
 
 }  // namespace certnav

@@ -69,12 +69,14 @@ class DefectProver {
                double rho_m);
 
   /// \brief The defect of the field phase over [a.t, b.t], cut until the bound is at most `target`
-  /// (or `max_depth` halvings, or proven above it).
-  [[nodiscard]] DefectEnclosure field(const Knot& a, const Knot& b, double target, int max_depth = 10) const;
+  /// (or `max_depth` halvings, or proven above it; with `tighten`, cut on until the bound is within twice
+  /// what is proven: the bound of a window the target cannot be met on).
+  [[nodiscard]] DefectEnclosure field(const Knot& a, const Knot& b, double target, int max_depth = 10,
+                                      bool tighten = false) const;
 
   /// \brief The same for an escape: PPC tracking `motion`'s timed path (the stationary robots hold).
   [[nodiscard]] DefectEnclosure escape(const Knot& a, const Knot& b, const EscapeMotion& motion, double target,
-                                       int max_depth = 10) const;
+                                       int max_depth = 10, bool tighten = false) const;
 
  private:
   const FieldPolicy& policy_;
