@@ -1,8 +1,8 @@
 // certnav: safe multi-robot navigation with evidence. The command-line contract is DESIGN.md §5.
 #include "commands.hpp"
-#include "suggestions.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/nearest_name.hpp"
 #include "certnav/version.hpp"
 
 #include <fmt/format.h>
@@ -24,7 +24,7 @@ std::optional<std::string> unknown_command(const CLI::App& app, const std::vecto
     if (a.empty() || a[0] == '-') continue;  // (-q, --quiet, --version, --help)
     if (a == "help" && k == 0) continue;
     if (std::find(names.begin(), names.end(), a) != names.end()) return std::nullopt;
-    const auto near = certnav::cli::nearest_name(a, names);
+    const auto near = certnav::nearest_name(a, names);
     return fmt::format("unknown command '{}'{} (the commands: {}; certnav --help)", a,
                        near ? fmt::format("; did you mean '{}'?", *near) : std::string(), fmt::join(names, ", "));
   }
@@ -42,7 +42,7 @@ std::string option_suggestions(const CLI::App& command, const std::vector<std::s
     if (a.rfind("--", 0) != 0) continue;
     const std::string typed = a.substr(0, a.find('='));
     if (std::find(names.begin(), names.end(), typed) != names.end()) continue;
-    if (const auto near = certnav::cli::nearest_name(typed, names)) {
+    if (const auto near = certnav::nearest_name(typed, names)) {
       out += fmt::format("\ncertnav: {} is not an option of {}; did you mean {}?", typed, command.get_name(), *near);
     }
   }

@@ -17,6 +17,7 @@ add_library(certnav_lib SHARED
   src/json_reader.cpp
   src/map_obstacles.cpp
   src/map_ranges.cpp
+  src/nearest_name.cpp
   src/obstacle_clearance.cpp
   src/obstacle_geometry.cpp
   src/occupancy_map.cpp

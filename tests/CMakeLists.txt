@@ -32,6 +32,7 @@ add_executable(certnav_tests
   lib/gzip_file_test.cpp
   lib/json_reader_test.cpp
   lib/map_ranges_test.cpp
+  lib/nearest_name_test.cpp
   lib/ppc_law_test.cpp
   lib/sweep_order_test.cpp
   lib/reachability_test.cpp

@@ -1,6 +1,7 @@
 #include "certnav/lib/json_reader.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/nearest_name.hpp"
 #include "certnav/lib/world_limits.hpp"
 
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -182,9 +184,13 @@ std::string JsonObjectReader::element_path(const std::string& key, std::size_t i
   return field(key) + "[" + std::to_string(index) + "]";
 }
 
-bool JsonObjectReader::has(const std::string& key) const { return value_.contains(key); }
+bool JsonObjectReader::has(const std::string& key) const {
+  asked_.insert(key);
+  return value_.contains(key);
+}
 
 bool JsonObjectReader::null(const std::string& key) {
+  asked_.insert(key);
   if (!value_.contains(key) || !value_.at(key).is_null()) return false;
   read_.insert(key);
   return true;
@@ -192,8 +198,22 @@ bool JsonObjectReader::null(const std::string& key) {
 
 const nlohmann::json& JsonObjectReader::required(const std::string& key) {
   read_.insert(key);
-  if (!value_.contains(key)) throw InputError(file_, field(key), "a value (the field is missing)");
+  if (!value_.contains(key)) missing(key, "a value (the field is missing)");
   return value_.at(key);
+}
+
+void JsonObjectReader::missing(const std::string& key, const std::string& expected) const {
+  // A member no one has asked for that is near the missing key is that key misspelt: say so, rather than
+  // only that the key is missing (which would leave the misspelt one unexplained).
+  for (const auto& [member, unused] : value_.items()) {
+    if (read_.count(member) != 0 || asked_.count(member) != 0) continue;
+    if (nearest_name(member, {key})) {
+      throw InputError(
+          file_, field(member), "a known field",
+          fmt::format("unknown key \"{}\" (did you mean \"{}\"? it is required and missing)", member, key));
+    }
+  }
+  throw InputError(file_, field(key), expected);
 }
 
 double JsonObjectReader::number(const std::string& key) {
@@ -311,9 +331,19 @@ const nlohmann::json& JsonObjectReader::array(const std::string& key) {
 
 void JsonObjectReader::finish() const {
   for (const auto& [key, unused] : value_.items()) {
-    if (read_.count(key) == 0) {
-      throw InputError(file_, field(key), "no such field here (misspelt or misplaced?)");
+    if (read_.count(key) != 0) continue;
+    // (the known keys this object does not hold: a key it holds is no one's misspelling)
+    std::vector<std::string> known;
+    for (const std::string& name : asked_) {
+      if (!value_.contains(name)) known.push_back(name);
     }
+    for (const std::string& name : read_) {
+      if (!value_.contains(name) && asked_.count(name) == 0) known.push_back(name);
+    }
+    const std::optional<std::string> near = nearest_name(key, known);
+    throw InputError(file_, field(key), "a known field",
+                     fmt::format("unknown key \"{}\" ({})", key,
+                                 near ? fmt::format("did you mean \"{}\"?", *near) : "misspelt or misplaced?"));
   }
 }
 

@@ -118,7 +118,7 @@ Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
     scene.map = ref;
   }
   if (!scene.map && !scene.workspace) {
-    throw InputError(file, "workspace", "a workspace box {\"min\": [x, y], \"max\": [x, y]} (required without a map)");
+    root.missing("workspace", "a workspace box {\"min\": [x, y], \"max\": [x, y]} (required without a map)");
   }
   if (root.has("robots")) {
     const auto& robots = root.array("robots");

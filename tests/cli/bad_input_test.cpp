@@ -50,9 +50,14 @@ TEST(BadInput, MissingField) {
 
 TEST(BadInput, MisspeltField) {
   TempDir dir;
+  // (the misspelt key named, with the required one it stands for, not only "radius_m is missing")
+  expect_bad_input(dir, dir.write("s.json", room_with(R"({"raduis_m": 0.3, "start": [1, 1], "goal": [9, 9]})")),
+                   {"s.json: robots[0].raduis_m: expected a known field, got unknown key \"raduis_m\" (did you mean "
+                    "\"radius_m\"? it is required and missing)"});
+  // Beside the key it resembles, a key is only unknown.
   expect_bad_input(
-      dir, dir.write("s.json", room_with(R"({"raduis_m": 0.3, "radius_m": 0.3, "start": [1, 1], "goal": [9, 9]})")),
-      {"robots[0].raduis_m", "no such field"});
+      dir, dir.write("t.json", room_with(R"({"raduis_m": 0.3, "radius_m": 0.3, "start": [1, 1], "goal": [9, 9]})")),
+      {"t.json: robots[0].raduis_m: expected a known field, got unknown key \"raduis_m\" (misspelt or misplaced?)"});
 }
 
 TEST(BadInput, MistypedField) {
@@ -144,7 +149,14 @@ TEST(BadInput, UnknownParameter) {
   TempDir dir;
   expect_bad_input(dir, dir.write("s.json", R"({"workspace": {"min": [0, 0], "max": [10, 10]},
       "parameters": {"field": {"k_goal": 0.01, "k_gaol": 2}}})"),
-                   {"parameters.field.k_gaol", "no such field"});
+                   {"parameters.field.k_gaol", "unknown key \"k_gaol\""});
+  // An optional key misspelt: the nearest key its section has.
+  expect_bad_input(dir, dir.write("t.json", R"({"workspace": {"min": [0, 0], "max": [10, 10]},
+      "parameters": {"executive": {"timeout_sec": 30}}})"),
+                   {"t.json: parameters.executive.timeout_sec: expected a known field, got unknown key "
+                    "\"timeout_sec\" (did you mean \"timeout_s\"?)"});
+  expect_bad_input(dir, dir.write("u.json", R"({"workspace": {"min": [0, 0], "max": [10, 10]}, "paramters": {}})"),
+                   {"u.json: paramters: expected a known field", "did you mean \"parameters\"?"});
 }
 
 TEST(BadInput, ParameterOutOfRange) {

@@ -1,5 +1,6 @@
 // The one JSON parse point: a key repeated in its object is refused at any depth, named by its path,
-// while the same key in different objects is not; and world positions are bounded where they are read.
+// while the same key in different objects is not; world positions are bounded where they are read; and an
+// unknown key is named with the known key it most likely stands for.
 #include "certnav/lib/json_reader.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/world_limits.hpp"
@@ -7,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 namespace certnav {
 namespace {
@@ -72,6 +74,65 @@ TEST(JsonReader, RefusesPositionsBeyondTheWorldsRange) {
           << e.what();
     }
   }
+}
+
+// The InputError `read` throws on a reader of `document` (fails the test when it throws none).
+template <class Read>
+std::string reader_refusal(const nlohmann::json& document, Read read) {
+  try {
+    JsonObjectReader reader(document, "doc.json", "robots[0]");
+    read(reader);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted: " << document.dump();
+  return {};
+}
+
+TEST(JsonReader, NamesAMisspeltRequiredKeyAsTheKeyItStandsFor) {
+  const nlohmann::json robot = {{"raduis_m", 0.3}, {"start", {0, 0}}};
+  const std::string what = reader_refusal(robot, [](JsonObjectReader& r) { (void)r.positive("radius_m"); });
+  EXPECT_EQ(what,
+            "doc.json: robots[0].raduis_m: expected a known field, got unknown key \"raduis_m\" (did you mean "
+            "\"radius_m\"? it is required and missing)");
+  // A key already known (asked for, read) is never taken for a misspelling, nor a key far from it.
+  EXPECT_EQ(reader_refusal({{"radius", 0.3}},
+                           [](JsonObjectReader& r) {
+                             (void)r.has("radius");
+                             (void)r.positive("radius_m");
+                           }),
+            "doc.json: robots[0].radius_m: expected a value (the field is missing)");
+  EXPECT_EQ(reader_refusal({{"colour", "red"}}, [](JsonObjectReader& r) { (void)r.positive("radius_m"); }),
+            "doc.json: robots[0].radius_m: expected a value (the field is missing)");
+}
+
+TEST(JsonReader, NamesAnUnknownKeyWithTheNearestKeyTheObjectMayHold) {
+  const auto finish_after = [](std::vector<std::string> asked) {
+    return [asked](JsonObjectReader& r) {
+      for (const std::string& key : asked) (void)r.has(key);
+      r.finish();
+    };
+  };
+  EXPECT_EQ(reader_refusal({{"timeout_sec", 5}}, finish_after({"timeout_s", "planning_budget_s"})),
+            "doc.json: robots[0].timeout_sec: expected a known field, got unknown key \"timeout_sec\" (did you mean "
+            "\"timeout_s\"?)");
+  // Nothing near, or the near key present beside it: only unknown.
+  EXPECT_EQ(reader_refusal({{"colour", "red"}}, finish_after({"label"})),
+            "doc.json: robots[0].colour: expected a known field, got unknown key \"colour\" (misspelt or misplaced?)");
+  EXPECT_EQ(reader_refusal({{"labl", "a"}, {"label", "a"}},
+                           [](JsonObjectReader& r) {
+                             (void)r.string("label");
+                             r.finish();
+                           }),
+            "doc.json: robots[0].labl: expected a known field, got unknown key \"labl\" (misspelt or misplaced?)");
+  // A key read is known too.
+  EXPECT_EQ(reader_refusal({{"start", {0, 0}}, {"goall", {1, 1}}},
+                           [](JsonObjectReader& r) {
+                             (void)r.point("start");
+                             (void)r.null("goal");
+                             r.finish();
+                           }),
+            "doc.json: robots[0].goall: expected a known field, got unknown key \"goall\" (did you mean \"goal\"?)");
 }
 
 }  // namespace

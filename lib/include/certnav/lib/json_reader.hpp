@@ -37,7 +37,10 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& source,
 nlohmann::json parse_json_file(const std::string& path);
 
 /// \brief Reads the members of one JSON object. Every member read is remembered, and finish()
-/// rejects the ones never read, so a mistyped key is an error rather than silently ignored.
+/// rejects the ones never read, so a mistyped key is an error rather than silently ignored. Every key
+/// asked for (read, or tested with has() or null()) is a known one: an unknown key is named with the
+/// nearest known key (lib's nearest_name), and a required key that is missing beside an unknown key
+/// near it is reported as that key misspelt ("raduis_m" for "radius_m").
 class JsonObjectReader {
  public:
   /// \pre `value` outlives the reader.
@@ -79,6 +82,9 @@ class JsonObjectReader {
 
   /// \brief Fails on any member that was never read.
   void finish() const;
+  /// \brief Throws for `key`, which this object lacks: an InputError naming an unknown member near `key`
+  /// as its misspelling, else one naming `key` with `expected`.
+  [[noreturn]] void missing(const std::string& key, const std::string& expected) const;
 
   [[nodiscard]] const std::string& file() const { return file_; }
   [[nodiscard]] const std::string& path() const { return path_; }
@@ -96,6 +102,7 @@ class JsonObjectReader {
   std::string file_;
   std::string path_;
   std::set<std::string> read_;
+  mutable std::set<std::string> asked_;  ///< every key has() was asked of: the names this object may hold
 };
 
 }  // namespace certnav

@@ -1,11 +1,12 @@
 #pragma once
-// "Did you mean ...?" for a misspelt command or option: the nearest of the known names by edit distance.
+// "Did you mean ...?" for a misspelt name: the nearest of the known names by edit distance. The command
+// line asks it of a command or an option, JsonObjectReader of a key in a scene or any other document.
 
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace certnav::cli {
+namespace certnav {
 
 /// \brief The Levenshtein distance between a and b (insertions, deletions and substitutions of one character).
 std::size_t edit_distance(const std::string& a, const std::string& b);
@@ -14,4 +15,4 @@ std::size_t edit_distance(const std::string& a, const std::string& b);
 /// typed length away (at least 1, at most 3 edits), or a name `typed` is a prefix of or begins with.
 std::optional<std::string> nearest_name(const std::string& typed, const std::vector<std::string>& known);
 
-}  // namespace certnav::cli
+}  // namespace certnav

@@ -1,9 +1,9 @@
-#include "suggestions.hpp"
+#include "certnav/lib/nearest_name.hpp"
 
 #include <algorithm>
 #include <numeric>
 
-namespace certnav::cli {
+namespace certnav {
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   // One row of the dynamic programme at a time: row[j] = distance(a[0..i), b[0..j)).
@@ -37,4 +37,4 @@ std::optional<std::string> nearest_name(const std::string& typed, const std::vec
   return best;
 }
 
-}  // namespace certnav::cli
+}  // namespace certnav
