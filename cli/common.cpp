@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -85,8 +86,12 @@ void progress(const std::string& line) {
 void set_quiet(bool quiet) { g_quiet = quiet; }
 
 std::string read_text_file(const std::string& path) {
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "(file)", "a readable file");
+  if (!in) {
+    const int error = errno;
+    throw InputError(path, "(file)", "a readable file", "it " + cannot_be_opened(error));
+  }
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 

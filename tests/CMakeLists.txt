@@ -30,6 +30,7 @@ add_executable(certnav_tests
   lib/defect_enclosure_test.cpp
   lib/field_policy_test.cpp
   lib/gzip_file_test.cpp
+  lib/input_error_test.cpp
   lib/json_reader_test.cpp
   lib/map_ranges_test.cpp
   lib/nearest_name_test.cpp

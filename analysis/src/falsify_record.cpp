@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
 #include <fstream>
 
@@ -58,10 +59,14 @@ FalsifyRunRecord falsify_run_from_json(const nlohmann::json& line, const std::st
 }
 
 std::vector<FalsifyRunRecord> read_falsify_runs(const std::filesystem::path& file) {
+  errno = 0;
   std::ifstream in(file);
-  if (!in)
+  if (!in) {
+    const int error = errno;
     throw InputError(file.string(), "(file)",
-                     "the search's runs, one JSON object per line, as certnav falsify writes them");
+                     "the search's runs, one JSON object per line, as certnav falsify writes them",
+                     "it " + cannot_be_opened(error));
+  }
   std::vector<FalsifyRunRecord> runs;
   std::string line;
   for (std::size_t number = 1; std::getline(in, line); ++number) {

@@ -8,6 +8,7 @@
 #include <regex>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <fstream>
 #include <utility>
@@ -106,8 +107,12 @@ bool has_event(const std::vector<MonitorEvent>& events, EventType type, double t
 }
 
 std::vector<MonitorEvent> read_events(const std::filesystem::path& file) {
+  errno = 0;
   std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "(file)", "a readable events.jsonl");
+  if (!in) {
+    const int error = errno;
+    throw InputError(file.string(), "(file)", "a readable events.jsonl", "it " + cannot_be_opened(error));
+  }
   std::vector<MonitorEvent> events;
   std::string line;
   long line_number = 0;

@@ -5,6 +5,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -84,8 +85,12 @@ struct LineReader::File {
 };
 
 LineReader::LineReader(const std::filesystem::path& file) : file_(std::make_unique<File>()), path_(file.string()) {
+  errno = 0;
   file_->handle = gzopen(path_.c_str(), "rb");
-  if (file_->handle == nullptr) throw InputError(path_, "(file)", "a readable file");
+  if (file_->handle == nullptr) {
+    const int error = errno;  // (gzopen fails with open's errno, or 0 when it ran out of memory)
+    throw InputError(path_, "(file)", "a readable file", "it " + cannot_be_opened(error));
+  }
   gzbuffer(file_->handle, 1U << 17);
 }
 

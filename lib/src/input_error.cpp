@@ -1,5 +1,6 @@
 #include "certnav/lib/input_error.hpp"
 
+#include <system_error>
 #include <utility>
 
 namespace certnav {
@@ -17,5 +18,11 @@ InputError::InputError(std::string file, std::string field, std::string expected
       file_(std::move(file)),
       field_(std::move(field)),
       expected_(std::move(expected)) {}
+
+std::string cannot_be_opened(int error_number) {
+  if (error_number == 0) return "cannot be opened";
+  // (generic_category's message is strerror's text, without strerror's shared buffer)
+  return "cannot be opened: " + std::error_code(error_number, std::generic_category()).message();
+}
 
 }  // namespace certnav

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -164,8 +165,12 @@ nlohmann::json parse_json_file(const std::string& path) {
     throw InputError(path, "(size)", "at most " + std::to_string(DocumentLimits::kMaxFileBytes) + " bytes",
                      std::to_string(size) + " bytes");
   }
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "(file)", "a readable JSON file", "it cannot be opened");
+  if (!in) {
+    const int error = errno;
+    throw InputError(path, "(file)", "a readable JSON file", "it " + cannot_be_opened(error));
+  }
   std::stringstream buffer;
   buffer << in.rdbuf();
   return parse_json_text(buffer.str(), path);

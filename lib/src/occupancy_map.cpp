@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -18,11 +19,12 @@
 namespace certnav {
 namespace {
 
-std::vector<std::uint8_t> read_bytes(const std::string& path, const std::string& referrer, const std::string& field) {
+std::vector<std::uint8_t> read_bytes(const std::string& path) {
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    if (referrer.empty()) throw InputError(path, "(file)", "a readable image file", "it cannot be opened");
-    throw InputError(referrer, field, "an existing, readable image file", "'" + path + "' cannot be opened");
+    const int error = errno;
+    throw InputError(path, "(file)", "a readable image file", "it " + cannot_be_opened(error));
   }
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
@@ -241,8 +243,12 @@ std::vector<std::string> header_warnings(const RosMapHeader& h) {
 }
 
 YAML::Node parse_yaml_file(const std::string& yaml_path) {
+  errno = 0;
   std::ifstream in(yaml_path, std::ios::binary);
-  if (!in) throw InputError(yaml_path, "(file)", "a readable ROS map YAML file", "it cannot be opened");
+  if (!in) {
+    const int error = errno;
+    throw InputError(yaml_path, "(file)", "a readable ROS map YAML file", "it " + cannot_be_opened(error));
+  }
   std::error_code ec;
   const auto size = std::filesystem::file_size(yaml_path, ec);
   constexpr std::size_t kMaxYamlBytes = 1UL << 20;  // a map_server header is a few hundred bytes
@@ -307,7 +313,7 @@ CellState classify(const std::uint8_t* px, int channels, const RosMapHeader& h, 
 }  // namespace
 
 MapImage read_map_image(const std::string& path, const MapLimits& limits) {
-  const std::vector<std::uint8_t> bytes = read_bytes(path, {}, {});
+  const std::vector<std::uint8_t> bytes = read_bytes(path);
   if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2')) {
     return PgmParser(bytes, path).parse(limits);
   }

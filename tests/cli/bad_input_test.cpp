@@ -192,6 +192,14 @@ TEST(BadInput, MapYamlNamingAMissingImage) {
   expect_bad_input(dir, dir.write("m.yaml", test::map_yaml("nowhere.pgm")), {"m.yaml", "image", "nowhere.pgm"});
 }
 
+TEST(BadInput, SceneNamingAMissingMapYamlSaysWhyItCannotBeOpened) {
+  TempDir dir;
+  expect_bad_input(
+      dir, dir.write("s.json", R"({"map": {"yaml": "nowhere.yaml"}, "robots": []})"),
+      {"nowhere.yaml: (file): expected a readable ROS map YAML file, got it cannot be opened: No such file "
+       "or directory"});
+}
+
 TEST(BadInput, MapYamlWithoutResolution) {
   TempDir dir;
   dir.write("m.pgm", pgm_from_rows({"###", "#.#", "###"}));

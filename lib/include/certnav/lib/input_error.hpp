@@ -23,4 +23,9 @@ class InputError : public std::runtime_error {
   std::string expected_;
 };
 
+/// \brief "cannot be opened: REASON" for a file whose opening failed with `error_number`, the errno the
+/// failed open left ("No such file or directory", "Permission denied", "Not a directory"); "cannot be
+/// opened" alone for 0. Capture errno right after the open: any later call may change it.
+std::string cannot_be_opened(int error_number);
+
 }  // namespace certnav
