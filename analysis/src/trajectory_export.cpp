@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace certnav {
 namespace {
@@ -47,18 +48,55 @@ void push_sample(TrajectorySamples& s, double t, Vec2 x, Vec2 v) {
   s.vy.push_back(v.y());
 }
 
-RobotTrajectory trajectory_of(const RunTrace& trace, int robot, double radius_m, std::size_t every) {
+// One robot's position and velocity at time s in the step from row a to row b (t_a <= s <= t_b, t_a < t_b):
+// the cubic Hermite polynomial matching x and v at both rows, and its derivative (Python's
+// Trace.resample, the same basis in tau = (s - t_a) / h).
+std::pair<Vec2, Vec2> hermite(const RunTrace& trace, std::size_t a, std::size_t b, std::size_t i, double s) {
+  const double h = trace.t[b] - trace.t[a];
+  const double tau = (s - trace.t[a]) / h;
+  const Vec2 &xa = trace.x[a][i], &xb = trace.x[b][i], &va = trace.v[a][i], &vb = trace.v[b][i];
+  const Vec2 x = ((2 * tau - 3) * tau * tau + 1) * xa + ((tau - 2) * tau + 1) * tau * h * va +
+                 (3 - 2 * tau) * tau * tau * xb + (tau - 1) * tau * tau * h * vb;
+  const Vec2 v = (6 * tau * (tau - 1) / h) * (xa - xb) + ((3 * tau - 4) * tau + 1) * va + (3 * tau - 2) * tau * vb;
+  return {x, v};
+}
+
+RobotTrajectory trajectory_of(const RunTrace& trace, int robot, double radius_m, const ExportOptions& options) {
   const auto i = static_cast<std::size_t>(robot);
   TrajectorySamples all;
   for (std::size_t k = 0; k < trace.t.size(); ++k) push_sample(all, trace.t[k], trace.x[k][i], trace.v[k][i]);
   // (headings over every row, so decimation does not change the heading of a kept row)
   const std::vector<double> yaw = headings(all.vx, all.vy);
   RobotTrajectory out{robot, radius_m, {}, {}};
-  for (std::size_t k = 0; k < trace.t.size(); ++k) {
-    if (k % every != 0 && k + 1 != trace.t.size()) continue;
-    out.rows.push_back(k);
-    push_sample(out.samples, trace.t[k], trace.x[k][i], trace.v[k][i]);
-    out.samples.yaw.push_back(yaw[k]);
+  const std::size_t last = trace.t.size() - 1;
+  if (!options.rate_hz) {
+    for (std::size_t k = 0; k < trace.t.size(); ++k) {
+      if (k % options.every != 0 && k != last) continue;
+      out.rows.push_back(k);
+      push_sample(out.samples, trace.t[k], trace.x[k][i], trace.v[k][i]);
+      out.samples.yaw.push_back(yaw[k]);
+    }
+    return out;
+  }
+  // Resampled: t = k / rate up to the last row, then the last row; a sample at a row's time is that row.
+  std::size_t b = 0;  // the first row at or after the sample
+  for (std::size_t k = 0;; ++k) {
+    const double s = static_cast<double>(k) / *options.rate_hz;
+    const bool past = !(s < trace.t[last]);
+    const double at = past ? trace.t[last] : s;
+    while (trace.t[b] < at) ++b;
+    if (trace.t[b] == at) {
+      out.rows.push_back(b);
+      push_sample(out.samples, at, trace.x[b][i], trace.v[b][i]);
+      out.samples.yaw.push_back(yaw[b]);
+    } else {  // (t_{b-1} < at < t_b: row 0 is at t = 0, so b >= 1)
+      const auto [x, v] = hermite(trace, b - 1, b, i, at);
+      out.rows.push_back(b);
+      push_sample(out.samples, at, x, v);
+      // (at rest, the heading of the row before: the rule of headings())
+      out.samples.yaw.push_back(std::hypot(v.x(), v.y()) > kHeadingAtRest_m_s ? std::atan2(v.y(), v.x()) : yaw[b - 1]);
+    }
+    if (past) break;
   }
   return out;
 }
@@ -216,6 +254,10 @@ RunExport read_run_export(const fs::path& dir, const ExportOptions& options) {
                      "a complete run (certnav simulate writes manifest.json last)", "no such file");
   }
   if (options.every < 1) throw InputError("--every", "(option)", "a whole number >= 1", "0");
+  if (options.rate_hz && (!(*options.rate_hz > 0.0) || !std::isfinite(*options.rate_hz))) {
+    throw InputError("--rate", "(option)", "a finite number of samples per second > 0",
+                     fmt::format("{}", *options.rate_hz));
+  }
   if (!(options.reference_step_s > 0.0) || !std::isfinite(options.reference_step_s)) {
     throw InputError("--reference-step", "(option)", "a finite number > 0",
                      fmt::format("{}", options.reference_step_s));
@@ -239,8 +281,7 @@ RunExport read_run_export(const fs::path& dir, const ExportOptions& options) {
   const RunTrace trace = read_trace(run_files::trace_in(dir), out.robot_count);
   if (trace.t.empty()) throw InputError(run_files::trace_in(dir).string(), "row 1", "row 0 at t = 0", "no rows");
   for (std::size_t i = 0; i < out.robot_count; ++i) {
-    if (selected[i])
-      out.robots.push_back(trajectory_of(trace, static_cast<int>(i), scene.robots[i].radius_m, options.every));
+    if (selected[i]) out.robots.push_back(trajectory_of(trace, static_cast<int>(i), scene.robots[i].radius_m, options));
   }
   const std::vector<EscapeRows> runs = escape_rows(trace);
   const std::vector<ExecutedCall> calls = executed_calls(summary, summary_file.string());
@@ -266,6 +307,17 @@ std::string_view to_string(ExportFormat format) {
       return "yaml";
   }
   return "csv";
+}
+
+std::optional<double> default_rate_hz(ExportFormat format) {
+  if (format == ExportFormat::kYaml) return kYamlRate_Hz;
+  return std::nullopt;
+}
+
+std::optional<double> export_rate_hz(ExportFormat format, std::optional<double> rate_hz, bool rows_asked) {
+  if (rate_hz) return rate_hz;
+  if (rows_asked) return std::nullopt;
+  return default_rate_hz(format);
 }
 
 std::optional<ExportFormat> export_format_from_string(std::string_view text) {

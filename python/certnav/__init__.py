@@ -307,14 +307,20 @@ class Run:
         """:func:`check` of this run directory."""
         return check(self.path, scenes)
 
-    def export(self, format: str = "json", robots=(), every: int = 1) -> str:
+    def export(self, format: str = "json", robots=(), every: int | None = None, rate: float | None = None) -> str:
         """``certnav export RUN --format csv|json|yaml``'s text (docs/export-format.md): per robot the
         time-stamped poses and velocities, each executed escape as a timed path; every number re-reads
-        to the trace's double."""
+        to the trace's double. Which samples, as on the command line: ``rate`` (Hz) resamples the trace
+        at t = k / rate and its last row (the cubic Hermite interpolant of the rows, as
+        :meth:`Trace.resample`); ``every`` keeps rows 0, K, 2K, ... and the last (``every=1``: every row,
+        the full resolution); with neither, csv and json keep every row and yaml is resampled at 10 Hz."""
         format = _arguments.text(format, "format", "a format's name, one of csv, json, yaml")
         robots = _arguments.indices(robots, "robots")
-        every = _arguments.whole(every, "every", 1, what="a whole number of rows")
-        return _certnav._export(self.path, format, robots, every)
+        every = None if every is None else _arguments.whole(every, "every", 1, what="a whole number of rows")
+        rate = _arguments.optional_positive(rate, "rate", "samples per second")
+        if every is not None and rate is not None:
+            raise _arguments.bad_value("rate", "either every or rate, not both", rate)
+        return _certnav._export(self.path, format, robots, every, rate)
 
     def __repr__(self) -> str:
         return f"certnav.Run({str(self.path)!r})"

@@ -154,15 +154,19 @@ py::dict check_from_python(const std::filesystem::path& dir, const std::optional
   return out;
 }
 
-// `certnav export RUN --format F [--robots ...] [--every K]`'s text.
+// `certnav export RUN --format F [--robots ...] [--every K | --rate HZ]`'s text (every and rate as the
+// command line's: a rate given, else rows when `every` is, else the format's rate).
 std::string export_from_python(const std::filesystem::path& dir, const std::string& format,
-                               const std::vector<int>& robots, std::size_t every) {
+                               const std::vector<int>& robots, std::optional<std::size_t> every,
+                               std::optional<double> rate_hz) {
   const auto chosen = export_format_from_string(format);
   if (!chosen) throw InputError("(request)", "format", "csv, json or yaml, got \"" + format + "\"");
-  if (every < 1) throw InputError("(request)", "every", "a whole number >= 1");
+  if (every && *every < 1) throw InputError("(request)", "every", "a whole number >= 1");
+  if (every && rate_hz) throw InputError("(request)", "rate", "either every or rate, not both");
   ExportOptions options;
   options.robots = robots;
-  options.every = every;
+  options.every = every.value_or(1);
+  options.rate_hz = export_rate_hz(*chosen, rate_hz, every.has_value());
   py::gil_scoped_release unlocked;
   return export_text(read_run_export(dir, options), *chosen);
 }
@@ -194,7 +198,8 @@ void bind_runs(py::module_& m) {
   m.def("_read_summary", &summary_from_python, py::arg("run_dir"));
   m.def("_summary_without_costs", &summary_without_costs_from_python, py::arg("summary"));
   m.def("_summary_keys", &summary_keys_from_python);
-  m.def("_export", &export_from_python, py::arg("run_dir"), py::arg("format"), py::arg("robots"), py::arg("every"));
+  m.def("_export", &export_from_python, py::arg("run_dir"), py::arg("format"), py::arg("robots"), py::arg("every"),
+        py::arg("rate"));
   m.def("_simulate", &simulate_from_python, py::arg("scene"), py::arg("scene_value"), py::arg("out"), py::arg("method"),
         py::arg("robots"), py::arg("seed"), py::arg("timeout_s"), py::arg("planning_budget_s"), py::arg("law"),
         py::arg("planner"), py::arg("plain_trace"), py::arg("progress"), py::arg("warn"));

@@ -115,6 +115,13 @@ def test_bad_arguments_of_runs_are_named(tmp_path, scenes):
     with pytest.raises(ValueError) as caught:
         run.export("json", every=0)
     assert_names(caught.value, "every")
+    for rate in (0, -1.0, float("nan")):
+        with pytest.raises(ValueError) as caught:
+            run.export("yaml", rate=rate)
+        assert_names(caught.value, "rate")
+    with pytest.raises(ValueError) as caught:
+        run.export("yaml", every=2, rate=5.0)
+    assert_names(caught.value, "rate")
     with pytest.raises(TypeError) as caught:
         run.export(format=None)
     assert_names(caught.value, "format")

@@ -74,6 +74,15 @@ def test_trace_arrays_and_check(tmp_path, scenes):
     assert len(exported["escapes"]) == run.summary["escapes"]
     with pytest.raises(certnav.InputError, match="format"):
         run.export("xml")
+    # yaml is resampled at 10 Hz unless told otherwise (every=1: every row); the same as Trace.resample.
+    resampled = json.loads(run.export("json", rate=10.0))["robots"][2]["samples"]
+    fixed = trace.resample(0.1)
+    np.testing.assert_allclose(np.array(resampled["x"][:-1]), fixed.x[:, 2, 0], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(np.array(resampled["t"][:-1]), fixed.t, rtol=0, atol=1e-12)
+    assert resampled["t"][-1] == trace.t[-1]  # and the last row
+    poses = run.export("yaml").count("pose: ")
+    assert poses == run.export("yaml", rate=10.0).count("pose: ")
+    assert 2 * poses < run.export("yaml", every=1).count("pose: ")
     assert any(v.claim.startswith("summary.") for v in report.verdicts)
 
 

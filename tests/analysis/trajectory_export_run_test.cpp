@@ -92,7 +92,7 @@ TEST_F(ExportOfARun, EveryTraceRowIsExportedBitForBit) {
 }
 
 TEST_F(ExportOfARun, EachEscapeIsThePathTimedAsTheRunTimedIt) {
-  const RunExport run = read_run_export(run_dir(), {{}, 1, 0.01});
+  const RunExport run = read_run_export(run_dir(), {{}, 1, 0.01, {}});
   const RunTrace t = trace();
   const nlohmann::json summary = parse_json_file((run_dir() / run_files::kSummary).string());
   ASSERT_GE(run.escapes.size(), 1U) << "no escape: the test would show little";
@@ -144,7 +144,7 @@ TEST_F(ExportOfARun, EachEscapeIsThePathTimedAsTheRunTimedIt) {
 
 TEST_F(ExportOfARun, KeepsEveryKthRowAndTheLastAndOnlyTheChosenRobots) {
   const RunTrace t = trace();
-  const RunExport run = read_run_export(run_dir(), {{1}, 7, 0.05});
+  const RunExport run = read_run_export(run_dir(), {{1}, 7, 0.05, {}});
   ASSERT_EQ(run.robots.size(), 1U);
   EXPECT_EQ(run.robots[0].robot, 1);
   EXPECT_EQ(run.robot_count, 2U);
@@ -157,6 +157,79 @@ TEST_F(ExportOfARun, KeepsEveryKthRowAndTheLastAndOnlyTheChosenRobots) {
   for (const ExecutedEscape& e : run.escapes) {
     for (const EscapeRobotPath& p : e.robots) EXPECT_EQ(p.robot, 1);
   }
+}
+
+TEST_F(ExportOfARun, ResampledItHasASampleAtEveryKOverTheRateAndTheLastRow) {
+  const RunTrace t = trace();
+  const double rate = 10.0;
+  const RunExport run = read_run_export(run_dir(), {{}, 1, 0.05, rate});
+  const std::size_t last = t.t.size() - 1;
+  const double end = t.t[last];
+  ASSERT_GT(end, 1.0);
+  const auto grid = static_cast<std::size_t>(std::floor(end * rate)) + 1;  // k / rate <= end
+  const bool end_on_grid = static_cast<double>(grid - 1) / rate == end;
+  for (const RobotTrajectory& r : run.robots) {
+    const auto i = static_cast<std::size_t>(r.robot);
+    const TrajectorySamples& s = r.samples;
+    ASSERT_EQ(s.t.size(), end_on_grid ? grid : grid + 1);
+    for (std::size_t k = 0; k + 1 < s.t.size(); ++k) ASSERT_EQ(s.t[k], static_cast<double>(k) / rate);
+    EXPECT_EQ(s.t.back(), end);
+    EXPECT_EQ(r.rows.back(), last);
+    // At a row's time, the row itself (row 0, and the last row), bit for bit.
+    EXPECT_EQ(bits(s.x.front()), bits(t.x[0][i].x()));
+    EXPECT_EQ(bits(s.x.back()), bits(t.x[last][i].x()));
+    EXPECT_EQ(bits(s.vy.back()), bits(t.v[last][i].y()));
+    for (std::size_t k = 1; k + 1 < s.t.size(); ++k) {
+      // Between the rows a = b - 1 and b (rows[k] = b), the cubic matching x and v at both, written about
+      // the chord: x = chord + h tau (1 - tau) ((1 - tau) (v_a - m) - tau (v_b - m)), m the secant.
+      const std::size_t b = r.rows[k];
+      ASSERT_GE(b, 1U);
+      if (s.t[k] == t.t[b]) {  // (a sample at a row's time is the row)
+        ASSERT_EQ(bits(s.x[k]), bits(t.x[b][i].x()));
+        continue;
+      }
+      ASSERT_LT(t.t[b - 1], s.t[k]);
+      ASSERT_LT(s.t[k], t.t[b]);
+      const double h = t.t[b] - t.t[b - 1];
+      const double tau = (s.t[k] - t.t[b - 1]) / h;
+      const Vec2 m = (t.x[b][i] - t.x[b - 1][i]) / h;
+      const Vec2 da = t.v[b - 1][i] - m, db = t.v[b][i] - m;
+      const Vec2 x = (1 - tau) * t.x[b - 1][i] + tau * t.x[b][i] + h * tau * (1 - tau) * ((1 - tau) * da - tau * db);
+      const Vec2 v = m + (1 - tau) * (1 - 3 * tau) * da - tau * (2 - 3 * tau) * db;
+      ASSERT_NEAR(s.x[k], x.x(), 1e-9) << k;
+      ASSERT_NEAR(s.y[k], x.y(), 1e-9) << k;
+      ASSERT_NEAR(s.vx[k], v.x(), 1e-6) << k;
+      ASSERT_NEAR(s.vy[k], v.y(), 1e-6) << k;
+    }
+  }
+  // A sample inside an escape step belongs to that escape's rows; the escapes are the same.
+  const RunExport rows = read_run_export(run_dir());
+  ASSERT_EQ(run.escapes.size(), rows.escapes.size());
+  EXPECT_EQ(run.escapes.at(0).first_row, rows.escapes.at(0).first_row);
+}
+
+TEST_F(ExportOfARun, ResampledTwiceTheRateGivesEveryOtherSampleTheSame) {
+  // (the interpolant depends on the two rows around a sample only, not on the rate)
+  const RunExport slow = read_run_export(run_dir(), {{0}, 1, 0.05, 5.0});
+  const RunExport fast = read_run_export(run_dir(), {{0}, 1, 0.05, 10.0});
+  const TrajectorySamples &a = slow.robots[0].samples, &b = fast.robots[0].samples;
+  for (std::size_t k = 0; k + 1 < a.t.size(); ++k) {
+    ASSERT_EQ(a.t[k], b.t[2 * k]);
+    ASSERT_EQ(bits(a.x[k]), bits(b.x[2 * k]));
+    ASSERT_EQ(bits(a.vy[k]), bits(b.vy[2 * k]));
+    ASSERT_EQ(bits(a.yaw[k]), bits(b.yaw[2 * k]));
+  }
+}
+
+TEST(ExportRate, NavMsgsYamlIsResampledAtTenHzByDefaultCsvAndJsonKeepEveryRow) {
+  EXPECT_EQ(default_rate_hz(ExportFormat::kYaml), 10.0);
+  EXPECT_EQ(default_rate_hz(ExportFormat::kCsv), std::nullopt);
+  EXPECT_EQ(default_rate_hz(ExportFormat::kJson), std::nullopt);
+  // A rate given is the rate; rows asked for (--every, --full-resolution) are rows.
+  EXPECT_EQ(export_rate_hz(ExportFormat::kYaml, std::nullopt, false), 10.0);
+  EXPECT_EQ(export_rate_hz(ExportFormat::kYaml, std::nullopt, true), std::nullopt);
+  EXPECT_EQ(export_rate_hz(ExportFormat::kCsv, 2.0, false), 2.0);
+  EXPECT_EQ(export_rate_hz(ExportFormat::kJson, std::nullopt, false), std::nullopt);
 }
 
 // The InputError's message, or "" when none was thrown.
@@ -172,7 +245,9 @@ std::string refusal(const fs::path& dir, const ExportOptions& options = {}) {
 TEST_F(ExportOfARun, RefusesWhatIsNotAWholeRunNamingTheFile) {
   test::TempDir scratch;
   EXPECT_NE(refusal(scratch / "nothing").find("nothing"), std::string::npos);
-  EXPECT_NE(refusal(run_dir(), {{2}, 1, 0.05}).find("scene.resolved.json"), std::string::npos);
+  EXPECT_NE(refusal(run_dir(), {{2}, 1, 0.05, {}}).find("scene.resolved.json"), std::string::npos);
+  for (const double rate : {0.0, -1.0, std::nan("")})
+    EXPECT_NE(refusal(run_dir(), {{}, 1, 0.05, rate}).find("--rate"), std::string::npos) << rate;
   {
     const fs::path copy = copy_of_run(scratch);
     fs::remove(copy / run_files::kManifest);

@@ -154,6 +154,57 @@ TEST_F(ExportCommand, YamlPathsAndTheCsvTableReReadToTheTraceBitForBit) {
   EXPECT_GT(escape_rows, 0U);
 }
 
+// The stamps of a YAML export's first robot path, in seconds (sec + nanosec).
+std::vector<double> yaml_stamps(const std::string& text) {
+  const YAML::Node poses = YAML::Load(text)["robots"][0]["path"]["poses"];
+  std::vector<double> stamps;
+  for (const YAML::Node& pose : poses) {
+    const YAML::Node stamp = pose["header"]["stamp"];
+    stamps.push_back(stamp["sec"].as<double>() + stamp["nanosec"].as<double>() * 1e-9);
+  }
+  return stamps;
+}
+
+TEST_F(ExportCommand, YamlIsResampledAtTenHzUnlessToldOtherwise) {
+  const double end = number(trace_.back()[0]);
+  const auto stamps = [&](const std::vector<std::string>& options) {
+    std::vector<std::string> args{"-q", "export", run_dir().string(), "--format", "yaml", "--robots", "0"};
+    args.insert(args.end(), options.begin(), options.end());
+    const auto r = run_certnav(args);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return yaml_stamps(r.output);
+  };
+  for (const auto& [options, rate] :
+       std::vector<std::pair<std::vector<std::string>, double>>{{{}, 10.0}, {{"--rate", "2"}, 2.0}}) {
+    const std::vector<double> t = stamps(options);
+    ASSERT_GE(t.size(), 3U);
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) ASSERT_NEAR(t[k], static_cast<double>(k) / rate, 1e-9) << k;
+    EXPECT_NEAR(t.back(), end, 1e-9);  // and the last row
+    EXPECT_LT(t[t.size() - 2], end);
+    EXPECT_LE(end - t[t.size() - 2], 1.0 / rate + 1e-9);
+  }
+  // Every row on request: --full-resolution (or --every).
+  EXPECT_EQ(stamps({"--full-resolution"}).size(), trace_.size());
+  EXPECT_EQ(stamps({"--every", "1"}).size(), trace_.size());
+  // CSV and JSON keep every row unless --rate says otherwise.
+  const auto csv =
+      run_certnav({"-q", "export", run_dir().string(), "--format", "csv", "--robots", "0", "--rate", "10"});
+  ASSERT_EQ(csv.exit_code, 0) << csv.output;
+  std::istringstream in(csv.output);
+  std::size_t trace_lines = 0;
+  for (std::string line; std::getline(in, line);) trace_lines += line.rfind("trace,", 0) == 0 ? 1U : 0U;
+  EXPECT_EQ(trace_lines, stamps({}).size());
+  // A rate that is none, or beside --every: refused.
+  for (const std::vector<std::string>& bad : std::vector<std::vector<std::string>>{
+           {"--rate", "0"}, {"--rate", "-3"}, {"--rate", "2", "--every", "3"}, {"--rate", "2", "--full-resolution"}}) {
+    std::vector<std::string> args{"export", run_dir().string(), "--format", "yaml"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const auto r = run_certnav(args);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("--rate"), std::string::npos) << r.output;
+  }
+}
+
 TEST_F(ExportCommand, TheSameRunGivesTheSameBytesOnStdoutAndInAFile) {
   test::TempDir out;
   for (const char* format : {"csv", "json", "yaml"}) {
@@ -221,7 +272,8 @@ TEST_F(ExportCommand, ARunWithoutItsTraceNamesKeepTraces) {
 TEST(ExportHelp, ExplainsTheFormats) {
   const auto help = run_certnav({"export", "--help"});
   EXPECT_EQ(help.exit_code, 0);
-  for (const char* word : {"csv", "json", "yaml", "nav_msgs/Path", "--robots", "--every", "--reference-step"}) {
+  for (const char* word : {"csv", "json", "yaml", "nav_msgs/Path", "--robots", "--every", "--reference-step", "--rate",
+                           "--full-resolution", "resampled at 10 Hz"}) {
     EXPECT_NE(help.output.find(word), std::string::npos) << word;
   }
   // The list of commands gives export one line, not its formats.

@@ -28,11 +28,14 @@ struct TrajectorySamples {
 /// (before the first motion, the heading of the first motion; 0 for a robot that never moves).
 inline constexpr double kHeadingAtRest_m_s = 1e-6;
 
-/// \brief One robot's trace: the kept rows (their index in trace.csv) and its states at them.
+/// \brief One robot's trace: the kept rows (their index in trace.csv) and its states at them, or the
+/// trace resampled (ExportOptions::rate_hz).
 struct RobotTrajectory {
   int robot = 0;
   double radius_m = 0.0;
-  std::vector<std::size_t> rows;  ///< trace row of each sample (row 0 is t = 0)
+  /// trace row of each sample (row 0 is t = 0); resampled, the row a sample is at, else the row ending
+  /// the step it lies in (whose phase it has)
+  std::vector<std::size_t> rows;
   TrajectorySamples samples;
 };
 
@@ -76,6 +79,11 @@ struct ExportOptions {
   std::vector<int> robots;         ///< robot indices to export; empty: all
   std::size_t every = 1;           ///< keep trace rows 0, K, 2K, ... and the last row (K >= 1)
   double reference_step_s = 0.05;  ///< a reference sample every this many s from the start, and at the end
+  /// Resample the trace instead of keeping rows: samples at t = k / rate_hz (k = 0, 1, ...) up to the last
+  /// row, and the last row, each by the cubic Hermite interpolant of the two rows around it (positions
+  /// and velocities matched at both rows: the interpolant `certnav check` replays), a sample at a row's
+  /// time that row exactly. Unset: the rows of `every`.
+  std::optional<double> rate_hz;
 };
 
 /// \brief Reads a complete run directory (manifest.json, summary.json, scene.resolved.json, the trace,
@@ -87,6 +95,15 @@ enum class ExportFormat { kCsv, kJson, kYaml };
 std::string_view to_string(ExportFormat format);
 /// \brief "csv", "json" or "yaml" (also "yml").
 std::optional<ExportFormat> export_format_from_string(std::string_view text);
+
+/// \brief The rate a format is resampled at unless told otherwise (`certnav export` and the Python
+/// module's export): nav_msgs YAML at kYamlRate_Hz (a trace has a row per integrator step, some a few ns
+/// apart: megabytes of poses no player needs); CSV and JSON keep every row (none).
+inline constexpr double kYamlRate_Hz = 10.0;
+std::optional<double> default_rate_hz(ExportFormat format);
+/// \brief The rate of an export (ExportOptions::rate_hz): `rate_hz` when given; none when rows were asked
+/// for (`--every`, `--full-resolution`; Python's `every`); else the format's default_rate_hz.
+std::optional<double> export_rate_hz(ExportFormat format, std::optional<double> rate_hz, bool rows_asked);
 
 /// \brief One long table: kind,escape,robot,t,x,y,vx,vy,yaw (kind trace, reference or vertex).
 std::string export_csv(const RunExport& run);
