@@ -5,6 +5,7 @@
 // atomically, so a sweep killed at any moment resumes from the last finished run with nothing lost.
 #include "child_process.hpp"
 #include "commands.hpp"
+#include "warnings.hpp"
 
 #include "certnav/analysis/bench_stats.hpp"
 #include "certnav/analysis/run_check.hpp"
@@ -301,6 +302,7 @@ void check_scenes(BenchOptions& o) {
     const fs::path file = scene_argument(s);        // (an existing file, or an InputError naming the bundled scenes)
     const Scene scene = load_scene(file.string());  // InputError naming the file and the field
     const std::string name = file.stem().string();
+    if (o.scene_files.count(name) == 0) print_scene_warnings(scene);  // (the runs' own are not shown)
     o.scene_robots[name] = scene.robots.size();
     const auto [known, added] = o.scene_files.emplace(name, file);
     if (!added && known->second != file) {

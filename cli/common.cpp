@@ -1,6 +1,10 @@
 #include "commands.hpp"
+#include "warnings.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/occupancy_map.hpp"
+#include "certnav/lib/scene.hpp"
+#include "certnav/lib/world.hpp"
 
 #include <sys/prctl.h>
 #include <unistd.h>
@@ -84,6 +88,17 @@ void progress(const std::string& line) {
 }
 
 void set_quiet(bool quiet) { g_quiet = quiet; }
+
+void print_scene_warnings(const Scene& scene) {
+  if (scene.map) {
+    // (the header alone: importing the map's free space would need the robots' starts as its seeds)
+    for (const std::string& warning : read_ros_map_header(scene.map->yaml_path).warnings) print_warning(warning);
+    return;
+  }
+  Scene walls_only = scene;
+  walls_only.robots.clear();
+  (void)build_world(walls_only, {}, print_warning);
+}
 
 std::string read_text_file(const std::string& path) {
   errno = 0;

@@ -5,6 +5,7 @@
 // alone, and every line of OUT/runs.jsonl can be run again with `certnav simulate`.
 #include "child_process.hpp"
 #include "commands.hpp"
+#include "warnings.hpp"
 
 #include "certnav/analysis/falsify_record.hpp"
 #include "certnav/analysis/run_record.hpp"
@@ -297,6 +298,7 @@ int run_falsify(const FalsifyOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const Scene base = base_scene(o);
   check_options(o, base);
+  print_scene_warnings(base);  // (once: the points' runs are children, their warnings not shown)
   const FalsifyObjective objective = *objective_from_string(o.objective);  // CLI11 admits only the three names
   FalsifySpace space;
   space.robots = base.robots.size();

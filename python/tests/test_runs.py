@@ -2,6 +2,7 @@
 import hashlib
 import json
 import subprocess
+import warnings
 
 import numpy as np
 import pytest
@@ -168,3 +169,14 @@ def test_a_scene_objects_copy_replaces_only_its_runs(tmp_path, scenes):
     assert notes.read_text() == "{}\n" and not (tmp_path / "other").exists()
     with pytest.raises(TypeError, match="scene_file"):
         certnav.simulate(scenes / "scene1.json", tmp_path / "other", scene_file=notes)
+
+
+def test_scene_ones_open_edge_is_one_warning_of_one_line(tmp_path, scenes):
+    # Every warning shown (not only the first at a place): a run says it once, whatever its phases.
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        certnav.simulate(scenes / "scene1.json", tmp_path / "run", method="hybrid", robots=4, seed=1, timeout_s=60.0)
+    said = [w for w in caught if "free space reaches the workspace's edge" in str(w.message)]
+    assert len(said) == 1, [str(w.message) for w in caught]
+    assert said[0].category is UserWarning and "\n" not in str(said[0].message)
+    assert said[0].filename == __file__  # (at the caller's line)

@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
 
 namespace certnav {
 namespace {
@@ -88,6 +91,45 @@ TEST(CommandLine, SceneSampleOfAMapYamlSaysWhatItNeeds) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_TRUE(has(r, "expected a scene .json: scene sample adds robots to a scene")) << r.output;
   EXPECT_FALSE(has(r, "json.exception")) << r.output;
+}
+
+// The lines of `output` that say Scene 1's free space reaches the workspace's edge.
+std::vector<std::string> open_edge_lines(const std::string& output) {
+  std::vector<std::string> lines;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("free space reaches the workspace's edge") != std::string::npos) lines.push_back(line);
+  }
+  return lines;
+}
+
+TEST(CommandLine, ScenesOneOpenEdgeIsOneWarningLineOncePerCommand) {
+  test::TempDir dir;
+  const std::string out = (dir / "out").string();
+  const std::vector<std::vector<std::string>> commands{
+      {"scene", "check", "scene1"},
+      {"scene", "sample", "scene1", "--robots", "13", "--out", (dir / "sampled.json").string()},
+      {"approx", "scene1", "--out", (dir / "approx").string()},
+      {"simulate", "scene1", "--robots", "2", "--method", "field", "--timeout", "2", "--out", (dir / "run").string()},
+      // (the runs of bench and falsify are child processes: the command itself says it, once)
+      {"bench", "--scene", "scene1", "--robots", "2", "--seeds", "2", "--method", "field", "--jobs", "1", "--out",
+       (dir / "bench").string()},
+      {"falsify", "scene1", "--robots", "2", "--method", "field", "--budget-runs", "2", "--jobs", "1", "--timeout", "2",
+       "--out", (dir / "falsify").string()}};
+  for (std::vector<std::string> args : commands) {
+    args.insert(args.begin(), "-q");  // (a warning is no progress line: --quiet keeps it)
+    const auto r = run_certnav(args);
+    EXPECT_LE(r.exit_code, 1) << args[1] << ": " << r.output;
+    const std::vector<std::string> lines = open_edge_lines(r.output);
+    ASSERT_EQ(lines.size(), 1U) << args[1] << ": " << r.output;
+    EXPECT_EQ(lines[0].rfind("certnav: warning: ", 0), 0U) << lines[0];
+    EXPECT_TRUE(has(r, "\"workspace\": {\"walls\": true} makes the edges walls)\n")) << r.output;
+  }
+  // Reading a run again (check, report) says nothing of it: the run's command said it.
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"check", (dir / "run").string()}, {"report", (dir / "run").string(), "--out", (dir / "report").string()}}) {
+    EXPECT_TRUE(open_edge_lines(run_certnav(args).output).empty()) << args[0];
+  }
 }
 
 }  // namespace
