@@ -31,4 +31,8 @@ struct PlotSpec {
 /// \brief The SVG of the plot. \throws std::runtime_error when gnuplot is missing or fails.
 std::string gnuplot_svg(const PlotSpec& spec);
 
+/// \brief The SVG of several plots in one figure (gnuplot's multiplot), `columns` to a row, each
+/// panel the size its spec gives, under one title. \throws std::runtime_error as gnuplot_svg.
+std::string gnuplot_panels_svg(const std::string& title, const std::vector<PlotSpec>& panels, std::size_t columns);
+
 }  // namespace certnav

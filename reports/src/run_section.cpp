@@ -291,35 +291,40 @@ std::string clearance_figure(const RunView& view, Figures& figures) {
 }
 
 // Each robot's tracking error |e|_inf = |x_i - x_d,i|_inf over rho during the escapes, log scale: the
-// funnel holds while every curve stays below 1.
+// funnel holds while every curve stays below 1. One panel per escape, over the escape's own time: on the
+// run's axis a 5 s escape of a 500 s run would be a spike.
+constexpr std::size_t kMaxFunnelPanels = 12;
+
 std::string funnel_figure(const RunView& view, Figures& figures) {
   CERTNAV_RUN_VIEW;
   const double rho = summary.funnel ? summary.funnel->rho_m : 0.0;
   if (escapes.empty() || !(rho > 0.0)) return {};
   std::vector<TimedPath> timed;
   for (const Escape& e : escapes) timed.emplace_back(e.path, params.ppc.path_speed_m_s);
-  std::vector<PlotSeries> per_robot(n);
-  std::vector<bool> moved_ever(n, false);
-  for (std::size_t i = 0; i < n; ++i)
-    per_robot[i] = {fmt::format("robot {}", i), {}, fmt::format("lines lw 1.2 lc rgb '{}'", SvgWriter::palette(i))};
-  PlotSeries holding{"holding station (largest)", {}, "lines lw 1 lc rgb '#999999'"};
-  const auto break_lines = [&](double t) {
-    for (PlotSeries& s : per_robot) s.points.emplace_back(t, std::nan(""));
-    holding.points.emplace_back(t, std::nan(""));
+  // Per escape: each moving robot's curve and the largest ratio of the robots holding station.
+  struct Panel {
+    std::vector<PlotSeries> per_robot;
+    PlotSeries holding{"holding station (largest)", {}, "lines lw 1 lc rgb '#999999'"};
+    double t_first = std::numeric_limits<double>::infinity(), t_last = -std::numeric_limits<double>::infinity();
   };
-  std::size_t previous_escape = escapes.size();
-  for (std::size_t k : sample_rows(trace.t.size(), 6000)) {
-    if (trace.phase[k] != trace_columns::kEscape) {
-      if (k > 0 && trace.phase[k - 1] == trace_columns::kEscape) break_lines(trace.t[k]);
-      continue;
+  std::vector<Panel> panels(escapes.size());
+  for (std::size_t j = 0; j < escapes.size(); ++j) {
+    for (const int robot : escapes[j].moved) {
+      const auto i = static_cast<std::size_t>(robot);
+      panels[j].per_robot.push_back(
+          {fmt::format("robot {}", i), {}, fmt::format("lines lw 1.2 lc rgb '{}'", SvgWriter::palette(i))});
     }
+  }
+  for (std::size_t k : sample_rows(trace.t.size(), 6000)) {
+    if (trace.phase[k] != trace_columns::kEscape) continue;
     std::size_t active = 0;
     for (std::size_t j = 0; j < escapes.size(); ++j) {
       if (escapes[j].t_start <= trace.t[k]) active = j;
     }
-    if (active != previous_escape) break_lines(trace.t[k]);  // (one escape's curves do not join the next's)
-    previous_escape = active;
     const Escape& e = escapes[active];
+    Panel& panel = panels[active];
+    panel.t_first = std::min(panel.t_first, trace.t[k]);
+    panel.t_last = std::max(panel.t_last, trace.t[k]);
     double hold = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const auto it = std::find(e.moved.begin(), e.moved.end(), static_cast<int>(i));
@@ -329,41 +334,50 @@ std::string funnel_figure(const RunView& view, Figures& figures) {
                  : e.stationary.at(static_cast<int>(i));
       const double ratio = std::max((trace.x[k][i] - reference).cwiseAbs().maxCoeff() / rho, 1e-6);
       if (moving) {
-        per_robot[i].points.emplace_back(trace.t[k], ratio);
-        moved_ever[i] = true;
+        panel.per_robot[static_cast<std::size_t>(it - e.moved.begin())].points.emplace_back(trace.t[k], ratio);
       } else {
         hold = std::max(hold, ratio);
       }
     }
-    holding.points.emplace_back(trace.t[k], hold);
+    if (n > e.moved.size()) panel.holding.points.emplace_back(trace.t[k], hold);
   }
-  PlotSpec funnel{
-      "Tracking error relative to the funnel, during escapes",
-      "t [s]",
-      "|e|_inf / rho",
-      false,
-      true,
-      760,
-      320,
-      "set yrange [1e-6:10]\nset arrow from graph 0, first 1 to graph 1, first 1 nohead lw 2 lc rgb '#d62728'\n"
-      "set label 'funnel boundary' at graph 0.01, first 1.6 tc rgb '#d62728'\nset key outside right",
-      {}};
-  for (std::size_t i = 0; i < n; ++i) {
-    if (moved_ever[i]) funnel.series.push_back(std::move(per_robot[i]));
+  std::vector<PlotSpec> specs;
+  for (std::size_t j = 0; j < panels.size() && specs.size() < kMaxFunnelPanels; ++j) {
+    Panel& panel = panels[j];
+    if (!(panel.t_first <= panel.t_last)) continue;  // (an escape the trace has no row of)
+    const double pad = std::max(1e-3, 0.02 * (panel.t_last - panel.t_first));
+    PlotSpec spec{fmt::format("escape {}: t = {:.4g} to {:.4g} s", j, panel.t_first, panel.t_last),
+                  "t [s]",
+                  "|e|_inf / rho",
+                  false,
+                  true,
+                  380,
+                  290,
+                  fmt::format("set yrange [1e-6:10]\nset xrange [{:.17g}:{:.17g}]\nset xtics rotate by -30\n"
+                              "set arrow from graph 0, first 1 to graph 1, first 1 nohead lw 2 lc rgb '#d62728'\n"
+                              "set label 'funnel boundary' at graph 0.02, first 2.2 tc rgb '#d62728' font ',9'\n"
+                              "set key below horizontal maxcols 3 width -2 font ',9' samplen 1",
+                              panel.t_first - pad, panel.t_last + pad),
+                  std::move(panel.per_robot)};
+    if (!panel.holding.points.empty()) spec.series.push_back(std::move(panel.holding));
+    specs.push_back(std::move(spec));
   }
-  funnel.series.push_back(std::move(holding));
+  if (specs.empty()) return {};
   const auto verdict = std::find_if(check.verdicts.begin(), check.verdicts.end(),
                                     [](const ClaimVerdict& v) { return v.claim == "funnel"; });
   const std::string finding = verdict == check.verdicts.end() ? "certnav check did not recompute it (not checked)"
                               : verdict->holds
                                   ? "certnav check recomputed it at every row and it holds: " + verdict->detail
                                   : "certnav check recomputed it and it FAILS: " + verdict->detail;
-  return figures.add(prefix + "funnel", gnuplot_svg(funnel),
-                     fmt::format("|e|_inf / rho of each escaping robot and the largest of the robots holding station "
-                                 "(rho = {:.4g} m; the funnel "
-                                 "boundary is 1); ",
-                                 rho) +
-                         finding);
+  const std::string shown =
+      specs.size() < escapes.size() ? fmt::format(" (the first {} of {} escapes)", specs.size(), escapes.size()) : "";
+  return figures.add(
+      prefix + "funnel",
+      gnuplot_panels_svg("Tracking error relative to the funnel, one panel per escape" + shown, specs, 3),
+      fmt::format("|e|_inf / rho of each escaping robot and the largest of the robots holding station, one panel per "
+                  "executed escape over its own time{} (rho = {:.4g} m; the funnel boundary is 1); ",
+                  shown, rho) +
+          finding);
 }
 
 std::string check_table(const RunView& view) {

@@ -6,6 +6,7 @@
 #include "test_utilities/temp_dir.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <fstream>
@@ -70,6 +71,16 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
     EXPECT_NE(scene_svg.find(label), std::string::npos) << label;
   EXPECT_EQ(scene_svg.find(">g4</text>"), std::string::npos);  // only the run's 4 robots
   EXPECT_NE(page.find("<h2>Glossary</h2>"), std::string::npos);
+  // The funnel figure: one panel per executed escape, over the escape's own time (a 5 s escape of a
+  // 470 s run is no spike on the run's axis).
+  const nlohmann::json summary = nlohmann::json::parse(read_text(dir.path() / "run" / "summary.json"));
+  const auto escapes = summary["escapes"].get<std::size_t>();
+  ASSERT_GE(escapes, 2U);
+  const std::string funnel_svg = read_text(dir.path() / "report" / "figures" / "run0-funnel.svg");
+  for (std::size_t j = 0; j < escapes; ++j)
+    EXPECT_NE(funnel_svg.find(">escape " + std::to_string(j) + ": t = "), std::string::npos) << j;
+  EXPECT_EQ(funnel_svg.find(">escape " + std::to_string(escapes) + ": t = "), std::string::npos);
+  EXPECT_NE(page.find("one panel per executed escape over its own time"), std::string::npos);
   // The Lyapunov figure plots the check's own numbers and says what it found.
   EXPECT_NE(page.find("with the actual disturbance, as certnav check recomputed them"), std::string::npos);
   EXPECT_NE(page.find("; it holds: 0 steps where"), std::string::npos);
