@@ -52,10 +52,13 @@ add_executable(certnav_tests
   sim/falsify_space_test.cpp
   sim/simulation_test.cpp
   sim/trace_text_test.cpp
-  reports/report_test.cpp)
+  reports/report_test.cpp
+  reports/svg_writer_test.cpp)
 target_link_libraries(certnav_tests PRIVATE certnav_sim certnav_reports certnav_certificates certnav_planner certnav_lib certnav_stb yaml-cpp fmt::fmt GTest::gtest_main)
-# The tests of sim/'s rooms and of certnav check's rooms include their internal headers (sim/src, analysis/src).
-target_include_directories(certnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/sim/src ${PROJECT_SOURCE_DIR}/analysis/src)
+# The tests of sim/'s rooms, of certnav check's rooms and of the report's SVG writer include their internal headers
+# (sim/src, analysis/src, reports/src).
+target_include_directories(certnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/sim/src ${PROJECT_SOURCE_DIR}/analysis/src
+                                                 ${PROJECT_SOURCE_DIR}/reports/src)
 target_compile_definitions(certnav_tests PRIVATE CERTNAV_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
                                                  CERTNAV_RESULTS_DIR="${PROJECT_SOURCE_DIR}/results")
 certnav_warnings(certnav_tests)

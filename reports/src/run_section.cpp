@@ -205,12 +205,20 @@ std::string scene_figure(const RunView& view, Figures& figures) {
       if (has_trace) svg.circle({trace.x.back()[i], radii[i]}, SvgWriter::palette(i), 0.9, "#000000");
     }
     svg.end_world();
-    // Robot numbers at starts and goals, as certificates and events name them ("robot 3").
-    // (A goal is often another robot's start: its label sits above the star, marked g.)
+    // Robot numbers at starts and goals, as certificates and events name them ("robot 3"), a goal's
+    // marked g. Each on its own disc where it fits, else beside it, clear of the other labels and of the
+    // other robots' discs (a goal is often another robot's start; on a big map goals sit side by side).
+    std::vector<SvgWriter::PointLabel> labels;
+    std::vector<Disc> discs;
     for (std::size_t i = 0; i < n; ++i) {
-      svg.label(scene.robots[i].start, std::to_string(i), SvgWriter::palette(i));
-      svg.label(goals[i] + Vec2(0.0, 1.6 * radii[i]), "g" + std::to_string(i), SvgWriter::palette(i));
+      labels.push_back({{scene.robots[i].start, radii[i]}, std::to_string(i), SvgWriter::palette(i)});
+      discs.push_back({scene.robots[i].start, radii[i]});
+      discs.push_back({goals[i], radii[i]});
+      if (has_trace) discs.push_back({trace.x.back()[i], radii[i]});
     }
+    for (std::size_t i = 0; i < n; ++i)
+      labels.push_back({{goals[i], radii[i]}, "g" + std::to_string(i), SvgWriter::palette(i)});
+    (void)svg.labels(labels, discs);
     svg.metre_axes();
     svg.legend({{"#3b6fb6", "exact obstacles"},
                 {"#f28e2b", "cover discs"},

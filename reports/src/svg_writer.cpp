@@ -3,6 +3,7 @@
 #include <stb/stb_image_write.h>
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -222,6 +223,87 @@ void SvgWriter::label(const Vec2& at, const std::string& text, const std::string
              R"svg(font-size="{:.0f}" font-weight="bold" fill="{}" stroke="#ffffff" stroke-width="3" paint-order="stroke">{}</text>)svg",
              p.x(), p.y(), size_px, colour, escape(text))
       << '\n';
+}
+
+namespace {
+
+using ScreenBox = std::array<double, 4>;  // x, y (top left), width, height
+
+bool overlap(const ScreenBox& a, const ScreenBox& b) {
+  return a[0] < b[0] + b[2] && b[0] < a[0] + a[2] && a[1] < b[1] + b[3] && b[1] < a[1] + a[3];
+}
+
+// Whether a box and a disc (screen px: centre, radius) overlap.
+bool overlap(const ScreenBox& box, const Vec2& centre, double radius) {
+  const double dx = std::max({box[0] - centre.x(), 0.0, centre.x() - (box[0] + box[2])});
+  const double dy = std::max({box[1] - centre.y(), 0.0, centre.y() - (box[1] + box[3])});
+  return dx * dx + dy * dy < radius * radius;
+}
+
+}  // namespace
+
+std::vector<std::array<double, 4>> SvgWriter::labels(const std::vector<PointLabel>& labels,
+                                                     const std::vector<Disc>& avoid, double size_px) {
+  std::vector<ScreenBox> placed;
+  for (const PointLabel& l : labels) {
+    const Vec2 p = to_screen(l.own.center);
+    const double own_px = l.own.radius_m * scale_;
+    // (sans-serif bold digits and letters are about 0.62 of the font size wide; 2 px of halo around)
+    const double w = 0.62 * size_px * static_cast<double>(l.text.size()) + 4.0, h = size_px + 4.0;
+    const auto box_at = [&](const Vec2& c) { return ScreenBox{c.x() - w / 2.0, c.y() - h / 2.0, w, h}; };
+    const auto free = [&](const ScreenBox& b) {
+      for (const ScreenBox& other : placed) {
+        if (overlap(b, other)) return false;
+      }
+      for (const Disc& d : avoid) {
+        // (a disc at the label's own spot is its own: the robot arrived at the goal it names)
+        const bool own = (d.center - l.own.center).norm() < std::max(0.5 * l.own.radius_m, 1e-9);
+        if (!own && overlap(b, to_screen(d.center), d.radius_m * scale_)) return false;
+      }
+      return true;
+    };
+    Vec2 centre = p;
+    bool moved = false;
+    if (!free(box_at(p))) {
+      // Up, right, down, left, then the diagonals; a ring's distance clears the point's own disc.
+      static const std::array<Vec2, 8> kDirections{Vec2(0, -1), Vec2(1, 0), Vec2(0, 1),  Vec2(-1, 0),
+                                                   Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1), Vec2(-1, -1)};
+      for (int ring = 0; ring < 6 && !moved; ++ring) {
+        for (const Vec2& d : kDirections) {
+          const double reach = own_px + 2.0 + ring * h;
+          const Vec2 c = p + Vec2(d.x() * (reach + w / 2.0), d.y() * (reach + h / 2.0));
+          if (free(box_at(c))) {
+            centre = c;
+            moved = true;
+            break;
+          }
+        }
+      }
+    }
+    const ScreenBox box = box_at(centre);
+    if (moved) {
+      // A leader line from the point's disc towards the label, when the label is not touching it.
+      const Vec2 towards = centre - p;
+      const double gap = towards.norm();
+      if (gap > own_px + h) {
+        const Vec2 from = p + towards * (own_px / gap);
+        const Vec2 to = p + towards * ((gap - std::min(w, h) / 2.0) / gap);
+        body_
+            << fmt::format(
+                   R"svg(<line x1="{:.1f}" y1="{:.1f}" x2="{:.1f}" y2="{:.1f}" stroke="{}" stroke-width="0.8" stroke-opacity="0.8"/>)svg",
+                   from.x(), from.y(), to.x(), to.y(), l.colour)
+            << '\n';
+      }
+    }
+    body_
+        << fmt::format(
+               R"svg(<text x="{:.1f}" y="{:.1f}" text-anchor="middle" dominant-baseline="central" font-family="sans-serif" )svg"
+               R"svg(font-size="{:.0f}" font-weight="bold" fill="{}" stroke="#ffffff" stroke-width="3" paint-order="stroke">{}</text>)svg",
+               centre.x(), centre.y(), size_px, l.colour, escape(l.text))
+        << '\n';
+    placed.push_back(box);
+  }
+  return placed;
 }
 
 namespace {

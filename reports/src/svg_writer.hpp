@@ -5,6 +5,7 @@
 #include "certnav/lib/map_obstacles.hpp"
 #include "certnav/lib/types.hpp"
 
+#include <array>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -39,6 +40,20 @@ class SvgWriter {
   static constexpr const char* kRobotColours = "robots";
   /// \brief A text label centred on a world point, with a white halo (call after end_world()).
   void label(const Vec2& at, const std::string& text, const std::string& colour, double size_px = 11.0);
+  /// \brief A label of a point (a robot's start or goal) for labels(): its text and colour, and the disc
+  /// of the thing it names (world coordinates), which it may cover.
+  struct PointLabel {
+    Disc own;
+    std::string text;
+    std::string colour;
+  };
+  /// \brief The labels placed one after the other, each on its point if there it overlaps no label
+  /// placed before and no `avoid` disc but those at its spot, else at the first free place on rings around the
+  /// point (8 directions, rings a label's height apart), with a thin leader line to the point; a label
+  /// with no free place within the rings goes on its point. Returns the boxes (screen px: x, y of the
+  /// top left corner, width, height) where they went. (Call after end_world().)
+  std::vector<std::array<double, 4>> labels(const std::vector<PointLabel>& labels, const std::vector<Disc>& avoid,
+                                            double size_px = 11.0);
   /// \brief Metre ticks and numbers along the view's bottom and left edges and a scale bar (call after end_world()).
   void metre_axes();
   std::string finish();
