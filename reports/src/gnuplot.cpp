@@ -71,9 +71,13 @@ std::string plot_commands(const PlotSpec& spec, const fs::path& dir, std::size_t
     // (a point with y = NaN ends a line: gnuplot breaks lines at a blank line)
     for (const auto& [x, y] : s.points)
       out << (std::isnan(y) ? std::string("\n") : fmt::format("{:.17g} {:.17g}\n", x, y));
-    if (s.points.empty()) out << "NaN NaN\n";
-    plot += fmt::format("{}{} using 1:2 with {} title {}", plot.empty() ? "plot " : ", ", quoted(data.string()),
-                        s.style, quoted(s.title));
+    for (const std::vector<double>& row : s.rows) {
+      for (std::size_t c = 0; c < row.size(); ++c) out << fmt::format("{}{:.17g}", c == 0 ? "" : " ", row[c]);
+      out << '\n';
+    }
+    if (s.points.empty() && s.rows.empty()) out << "NaN NaN\n";
+    plot += fmt::format("{}{} using {} with {} {}", plot.empty() ? "plot " : ", ", quoted(data.string()), s.columns,
+                        s.style, s.title.empty() ? std::string("notitle") : "title " + quoted(s.title));
   }
   if (plot.empty()) plot = "plot NaN notitle";
   return script + plot + "\n";

@@ -14,6 +14,10 @@ struct PlotSeries {
   std::string title;
   std::vector<std::pair<double, double>> points;  ///< a point with y = NaN breaks the line there
   std::string style = "lines";  ///< gnuplot's `with` clause, e.g. "lines lw 2", "steps lw 2", "points pt 7 ps 0.4"
+  /// Rows of more columns, written instead of `points` when not empty (a box plot's candlesticks:
+  /// x, q1, min, max, q3), read by `columns` (gnuplot's `using`, "1:2" for points).
+  std::vector<std::vector<double>> rows = {};
+  std::string columns = "1:2";
 };
 
 struct PlotSpec {

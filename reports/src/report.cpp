@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -38,6 +39,74 @@ using report_parts::verdict_badge;
 
 using report_parts::Section;
 using report_parts::SectionVerdict;
+
+// The five numbers of a box plot: min, lower quartile, median, upper quartile, max (linear interpolation
+// between order statistics, as numpy's default).
+std::array<double, 5> five_numbers(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) {
+    const double position = q * static_cast<double>(v.size() - 1);
+    const auto below = static_cast<std::size_t>(std::floor(position));
+    const std::size_t above = std::min(below + 1, v.size() - 1);
+    return v[below] + (position - static_cast<double>(below)) * (v[above] - v[below]);
+  };
+  return {v.front(), at(0.25), at(0.5), at(0.75), v.back()};
+}
+
+// Per configuration (a scene × robot count), a box plot per method of each run's total planning time and
+// of its wall time, all runs of the sweep, solved or not (Planner Arena's per-planner box plots).
+std::string bench_box_figure(const std::vector<BenchRecord>& records, const std::string& scene, std::size_t robots,
+                             const std::string& name, Figures& figures) {
+  std::map<std::string, std::vector<const BenchRecord*>> by_method;
+  for (const BenchRecord& r : records) {
+    if (r.spec.scene == scene && r.spec.robots == robots) by_method[r.spec.method].push_back(&r);
+  }
+  if (by_method.empty()) return {};
+  std::string tics;
+  std::size_t x = 0;
+  for (const auto& [method, runs] : by_method)
+    tics += fmt::format("{}'{} ({})' {}", tics.empty() ? "" : ", ", method, runs.size(), ++x);
+  const auto panel = [&](const char* title, const char* y_label, double (*value)(const BenchRecord&)) {
+    PlotSpec spec{title,
+                  "",
+                  y_label,
+                  false,
+                  true,
+                  380,
+                  300,
+                  fmt::format("set xrange [0.4:{:.1f}]\nset xtics ({}) noenhanced\nset boxwidth 0.5\nset key off\n"
+                              "set format y '%g'",
+                              static_cast<double>(by_method.size()) + 0.6, tics),
+                  {}};
+    PlotSeries boxes{"", {}, "candlesticks whiskerbars 0.5 lw 1.5 lc rgb '#1f77b4' fs solid 0.25"};
+    boxes.columns = "1:3:2:6:5";  // x, q1, min, max, q3
+    PlotSeries medians{"", {}, "candlesticks lw 2.5 lc rgb '#d62728'"};
+    medians.columns = "1:4:4:4:4";
+    PlotSeries each{"", {}, "points pt 7 ps 0.45 lc rgb '#333333'"};
+    std::size_t k = 0;
+    for (const auto& [method, runs] : by_method) {
+      ++k;
+      std::vector<double> values;
+      for (const BenchRecord* r : runs) values.push_back(std::max(value(*r), 1e-4));
+      const auto f = five_numbers(values);
+      const auto xk = static_cast<double>(k);
+      boxes.rows.push_back({xk, f[0], f[1], f[2], f[3], f[4]});
+      medians.rows.push_back({xk, f[0], f[1], f[2], f[3], f[4]});
+      for (double v : values) each.points.emplace_back(xk, v);
+    }
+    spec.series = {boxes, medians, each};
+    return spec;
+  };
+  const std::vector<PlotSpec> panels{
+      panel("total planning time per run", "planning [s]", [](const BenchRecord& r) { return r.planning_time_s; }),
+      panel("wall time per run", "wall [s]", [](const BenchRecord& r) { return r.wall_time_s; })};
+  return figures.add(name,
+                     gnuplot_panels_svg(fmt::format("{}, {} robots: every run, per method", scene, robots), panels, 2),
+                     fmt::format("Box plots per method, {} with {} robots: every run of the sweep, solved or not (box: "
+                                 "quartiles, red: median, whiskers: min and max, dots: the runs; times below 1e-4 s "
+                                 "drawn at 1e-4 s)",
+                                 scene, robots));
+}
 
 Section bench_section(const fs::path& dir, std::size_t index, Figures& figures) {
   const std::vector<BenchRecord> records = read_bench_records(dir / "runs.jsonl");
@@ -83,6 +152,8 @@ Section bench_section(const fs::path& dir, std::size_t index, Figures& figures) 
     }
     out += figures.add(fmt::format("bench{}-cactus-{}-{}", index, key.first, key.second), gnuplot_svg(cactus),
                        fmt::format("Cactus plot: {} with {} robots", key.first, key.second));
+    out += bench_box_figure(records, key.first, key.second,
+                            fmt::format("bench{}-box-{}-{}", index, key.first, key.second), figures);
   }
   std::size_t runs = 0, solved = 0, check_failures = 0;
   for (const BenchRow& r : rows) {

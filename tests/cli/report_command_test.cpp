@@ -50,9 +50,9 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   const auto report = run_certnav({"-q", "report", (dir.path() / "run").string(), (dir.path() / "bench").string(),
                                    "--out", (dir.path() / "report").string()});
   ASSERT_EQ(report.exit_code, 0) << report.output;
-  EXPECT_NE(report.output.find("5 figures"), std::string::npos) << report.output;
-  for (const char* figure :
-       {"run0-scene", "run0-lyapunov", "run0-clearance", "run0-funnel", "bench1-cactus-scene1-4"}) {
+  EXPECT_NE(report.output.find("6 figures"), std::string::npos) << report.output;
+  for (const char* figure : {"run0-scene", "run0-lyapunov", "run0-clearance", "run0-funnel", "bench1-cactus-scene1-4",
+                             "bench1-box-scene1-4"}) {
     const auto file = dir.path() / "report" / "figures" / (std::string(figure) + ".svg");
     ASSERT_TRUE(std::filesystem::exists(file)) << file;
     EXPECT_NE(read_text(file).find("<svg"), std::string::npos) << file;
@@ -81,12 +81,19 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
     EXPECT_NE(funnel_svg.find(">escape " + std::to_string(j) + ": t = "), std::string::npos) << j;
   EXPECT_EQ(funnel_svg.find(">escape " + std::to_string(escapes) + ": t = "), std::string::npos);
   EXPECT_NE(page.find("one panel per executed escape over its own time"), std::string::npos);
+  // The bench: per configuration, a box plot per method of every run's planning and wall times, each
+  // method's tick naming its runs.
+  const std::string box_svg = read_text(dir.path() / "report" / "figures" / "bench1-box-scene1-4.svg");
+  for (const char* text : {">total planning time per run<", ">wall time per run<", ">hybrid-est (2)<",
+                           ">centralized (2)<", ">scene1, 4 robots: every run, per method<"})
+    EXPECT_NE(box_svg.find(text), std::string::npos) << text;
+  EXPECT_NE(page.find("Box plots per method, scene1 with 4 robots: every run of the sweep"), std::string::npos);
   // The Lyapunov figure plots the check's own numbers and says what it found.
   EXPECT_NE(page.find("with the actual disturbance, as certnav check recomputed them"), std::string::npos);
   EXPECT_NE(page.find("; it holds: 0 steps where"), std::string::npos);
 
   const auto [dom, log] = load_in_browser(dir.path() / "report" / "index.html", dir.path());
-  EXPECT_NE(dom.find(R"(data-figures="5")"), std::string::npos) << dom.substr(0, 400);
+  EXPECT_NE(dom.find(R"(data-figures="6")"), std::string::npos) << dom.substr(0, 400);
   // The page's verdict comes first, before any section, and says what check recomputed.
   const auto verdict = dom.find(R"(id="verdict")");
   ASSERT_NE(verdict, std::string::npos) << dom.substr(0, 400);
