@@ -1,6 +1,10 @@
 #include "commands.hpp"
+#include "warnings.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/occupancy_map.hpp"
+#include "certnav/lib/scene.hpp"
+#include "certnav/lib/world.hpp"
 
 #include <sys/prctl.h>
 #include <unistd.h>
@@ -8,6 +12,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -84,9 +89,24 @@ void progress(const std::string& line) {
 
 void set_quiet(bool quiet) { g_quiet = quiet; }
 
+void print_scene_warnings(const Scene& scene) {
+  if (scene.map) {
+    // (the header alone: importing the map's free space would need the robots' starts as its seeds)
+    for (const std::string& warning : read_ros_map_header(scene.map->yaml_path).warnings) print_warning(warning);
+    return;
+  }
+  Scene walls_only = scene;
+  walls_only.robots.clear();
+  (void)build_world(walls_only, {}, print_warning);
+}
+
 std::string read_text_file(const std::string& path) {
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "(file)", "a readable file");
+  if (!in) {
+    const int error = errno;
+    throw InputError(path, "(file)", "a readable file", "it " + cannot_be_opened(error));
+  }
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 

@@ -2,6 +2,7 @@
 import hashlib
 import json
 import subprocess
+import warnings
 
 import numpy as np
 import pytest
@@ -74,6 +75,15 @@ def test_trace_arrays_and_check(tmp_path, scenes):
     assert len(exported["escapes"]) == run.summary["escapes"]
     with pytest.raises(certnav.InputError, match="format"):
         run.export("xml")
+    # yaml is resampled at 10 Hz unless told otherwise (every=1: every row); the same as Trace.resample.
+    resampled = json.loads(run.export("json", rate=10.0))["robots"][2]["samples"]
+    fixed = trace.resample(0.1)
+    np.testing.assert_allclose(np.array(resampled["x"][:-1]), fixed.x[:, 2, 0], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(np.array(resampled["t"][:-1]), fixed.t, rtol=0, atol=1e-12)
+    assert resampled["t"][-1] == trace.t[-1]  # and the last row
+    poses = run.export("yaml").count("pose: ")
+    assert poses == run.export("yaml", rate=10.0).count("pose: ")
+    assert 2 * poses < run.export("yaml", every=1).count("pose: ")
     assert any(v.claim.startswith("summary.") for v in report.verdicts)
 
 
@@ -159,3 +169,14 @@ def test_a_scene_objects_copy_replaces_only_its_runs(tmp_path, scenes):
     assert notes.read_text() == "{}\n" and not (tmp_path / "other").exists()
     with pytest.raises(TypeError, match="scene_file"):
         certnav.simulate(scenes / "scene1.json", tmp_path / "other", scene_file=notes)
+
+
+def test_scene_ones_open_edge_is_one_warning_of_one_line(tmp_path, scenes):
+    # Every warning shown (not only the first at a place): a run says it once, whatever its phases.
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        certnav.simulate(scenes / "scene1.json", tmp_path / "run", method="hybrid", robots=4, seed=1, timeout_s=60.0)
+    said = [w for w in caught if "free space reaches the workspace's edge" in str(w.message)]
+    assert len(said) == 1, [str(w.message) for w in caught]
+    assert said[0].category is UserWarning and "\n" not in str(said[0].message)
+    assert said[0].filename == __file__  # (at the caller's line)

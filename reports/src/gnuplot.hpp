@@ -14,6 +14,10 @@ struct PlotSeries {
   std::string title;
   std::vector<std::pair<double, double>> points;  ///< a point with y = NaN breaks the line there
   std::string style = "lines";  ///< gnuplot's `with` clause, e.g. "lines lw 2", "steps lw 2", "points pt 7 ps 0.4"
+  /// Rows of more columns, written instead of `points` when not empty (a box plot's candlesticks:
+  /// x, q1, min, max, q3), read by `columns` (gnuplot's `using`, "1:2" for points).
+  std::vector<std::vector<double>> rows = {};
+  std::string columns = "1:2";
 };
 
 struct PlotSpec {
@@ -30,5 +34,9 @@ struct PlotSpec {
 
 /// \brief The SVG of the plot. \throws std::runtime_error when gnuplot is missing or fails.
 std::string gnuplot_svg(const PlotSpec& spec);
+
+/// \brief The SVG of several plots in one figure (gnuplot's multiplot), `columns` to a row, each
+/// panel the size its spec gives, under one title. \throws std::runtime_error as gnuplot_svg.
+std::string gnuplot_panels_svg(const std::string& title, const std::vector<PlotSpec>& panels, std::size_t columns);
 
 }  // namespace certnav
