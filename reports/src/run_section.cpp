@@ -199,11 +199,15 @@ std::string scene_figure(const RunView& view, Figures& figures) {
         svg.polyline(line, SvgWriter::palette(i), 1.4, 0.95);
       }
     }
-    for (std::size_t i = 0; i < n; ++i) {
+    // Starts (pale), where each robot ended (solid) and the goals' stars on top: an arrived robot's disc
+    // covers its goal, and the star stays visible on it.
+    for (std::size_t i = 0; i < n; ++i)
       svg.circle({scene.robots[i].start, radii[i]}, SvgWriter::palette(i), 0.35, "#000000");
-      svg.star(goals[i], radii[i], SvgWriter::palette(i));
-      if (has_trace) svg.circle({trace.x.back()[i], radii[i]}, SvgWriter::palette(i), 0.9, "#000000");
+    if (has_trace) {
+      for (std::size_t i = 0; i < n; ++i)
+        svg.circle({trace.x.back()[i], radii[i]}, SvgWriter::palette(i), 0.9, "#000000");
     }
+    for (std::size_t i = 0; i < n; ++i) svg.star(goals[i], radii[i], SvgWriter::palette(i));
     svg.end_world();
     // Robot numbers at starts and goals, as certificates and events name them ("robot 3"), a goal's
     // marked g. Each on its own disc where it fits, else beside it, clear of the other labels and of the
@@ -223,8 +227,8 @@ std::string scene_figure(const RunView& view, Figures& figures) {
     svg.legend({{"#3b6fb6", "exact obstacles"},
                 {"#f28e2b", "cover discs"},
                 {SvgWriter::kRobotColours,
-                 "robot i (its colour): trajectory, start circle labelled i, goal star labelled gi, escape tube 2(r + "
-                 "tau) wide (pale, dashed centre)"}});
+                 "robot i (its colour): trajectory, pale start disc labelled i, solid disc where it ended, goal star "
+                 "labelled gi (drawn on top), escape tube 2(r + tau) wide (pale, dashed centre)"}});
     out += figures.add(prefix + "scene", svg.finish(),
                        "The scene: exact obstacles, discs, trajectories, certified escape tubes");
   }

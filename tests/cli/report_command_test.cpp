@@ -70,6 +70,9 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   for (const char* label : {">0</text>", ">3</text>", ">g0</text>", ">g3</text>"})
     EXPECT_NE(scene_svg.find(label), std::string::npos) << label;
   EXPECT_EQ(scene_svg.find(">g4</text>"), std::string::npos);  // only the run's 4 robots
+  // The legend says what is drawn: goals are stars, drawn after (on top of) the discs where robots ended.
+  EXPECT_NE(scene_svg.find("solid disc where it ended, goal star labelled gi (drawn on top)"), std::string::npos);
+  EXPECT_LT(scene_svg.rfind("<circle", scene_svg.find("</g>")), scene_svg.find("Z\"/>"));
   EXPECT_NE(page.find("<h2>Glossary</h2>"), std::string::npos);
   // The funnel figure: one panel per executed escape, over the escape's own time (a 5 s escape of a
   // 470 s run is no spike on the run's axis).
