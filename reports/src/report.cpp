@@ -143,6 +143,13 @@ Section bench_section(const fs::path& dir, std::size_t index, Figures& figures) 
     // Whole runs on the y axis: a tick per run for a few runs, whole numbers otherwise.
     std::size_t most = 0;
     for (const BenchRow* r : group) most = std::max(most, r->solved_planning_s.size());
+    if (most == 0) {  // (nothing to draw: gnuplot refuses an empty range)
+      out +=
+          fmt::format("<p>No run of {} with {} robots was solved: no cactus plot.</p>\n", html(key.first), key.second);
+      out += bench_box_figure(records, key.first, key.second,
+                              fmt::format("bench{}-box-{}-{}", index, key.first, key.second), figures);
+      continue;
+    }
     cactus.extra += most <= 10 ? "\nset ytics 1" : "\nset format y '%.0f'";
     for (const BenchRow* r : group) {
       PlotSeries s{fmt::format("{} ({}/{})", r->method, r->solved, r->runs), {}, "steps lw 2"};

@@ -177,6 +177,23 @@ TEST(ReportCommand, ThePageVerdictSaysWhenARunDidNotSucceed) {
   EXPECT_EQ(page.find("every run succeeded"), std::string::npos);
 }
 
+// A bench none of whose runs was solved has no cactus plot to draw: the page says so, and gnuplot is not
+// handed an empty range (it printed "x range is invalid").
+TEST(ReportCommand, ABenchWithNoSolvedRunSaysSoInsteadOfACactusPlot) {
+  TempDir dir;
+  ASSERT_EQ(run_certnav({"-q", "bench", "--scene", "scene1", "--robots", "2", "--method", "field", "--seeds", "1",
+                         "--out", (dir.path() / "bench").string()})
+                .exit_code,
+            0);
+  const auto report =
+      run_certnav({"report", (dir.path() / "bench").string(), "--out", (dir.path() / "report").string()});
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  EXPECT_EQ(report.output.find("range is invalid"), std::string::npos) << report.output;
+  const std::string page = read_text(dir.path() / "report" / "index.html");
+  EXPECT_NE(page.find("No run of scene1 with 2 robots was solved: no cactus plot."), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "report" / "figures" / "bench0-cactus-scene1-2.svg"));
+}
+
 }  // namespace
 }  // namespace certnav
 
