@@ -60,7 +60,53 @@ std::string misplaced(const MonitorEvent& e, const Scene& scene, const RunSummar
   }
 }
 
+// The executive's arrival rule (sim/src/hybrid_executive.cpp, field_step): at every row whose step was a field
+// step (a field row after row 0), a robot not yet arrived arrives when its arrival root fired there (a row on
+// the tolerance circle, up to the root's rounding) or when it is within its goal tolerance. Without the
+// roots' flags the check brackets the row: not before the first field row within the loosened circle, not
+// after the first within the tolerance itself, and at a field row.
+std::string arrival_rule(const Scene& scene, const RunTrace& trace, const std::vector<MonitorEvent>& events) {
+  const double tolerance = scene.parameters.executive.goal_tolerance_m;
+  for (std::size_t i = 0; i < scene.robots.size(); ++i) {
+    std::optional<std::size_t> claimed;
+    for (const MonitorEvent& e : events) {
+      if (e.type == EventType::kArrival && e.robots.size() == 1 && e.robots[0] == static_cast<int>(i)) {
+        claimed = row_at(trace, e.t);
+        if (!claimed) return fmt::format("robot {}'s arrival is at no row", i);
+        break;
+      }
+    }
+    std::optional<std::size_t> within, loosely;
+    for (std::size_t k = 1; k < trace.t.size() && !within; ++k) {
+      if (trace.phase[k] != trace_columns::kField) continue;
+      const double distance = (trace.x[k][i] - scene.robots[i].goal).norm();
+      if (!loosely && distance <= tolerance * (1 + 1e-6) + 1e-9) loosely = k;
+      if (distance <= tolerance) within = k;
+    }
+    if (claimed && trace.phase[*claimed] != trace_columns::kField)
+      return fmt::format("robot {} arrives at an escape row (t = {}): the executive notes arrivals in field steps", i,
+                         trace.t[*claimed]);
+    if (within && !claimed)
+      return fmt::format("robot {} is within its goal at row {} (t = {}), and no arrival is declared", i, *within,
+                         trace.t[*within]);
+    if (claimed && within && *claimed > *within)
+      return fmt::format("robot {}'s arrival at t = {} is late: it is within its goal from row {} (t = {})", i,
+                         trace.t[*claimed], *within, trace.t[*within]);
+    if (claimed && (!loosely || *claimed < *loosely))
+      return fmt::format("robot {}'s arrival at t = {} precedes every field row at its goal", i, trace.t[*claimed]);
+  }
+  return "";
+}
+
 }  // namespace
+
+ClaimVerdict check_arrivals(const Scene& scene, const RunTrace& trace, const std::vector<MonitorEvent>& events) {
+  if (trace.t.empty()) return {"events.arrivals", false, "the trace has no row", false};
+  const std::string why = arrival_rule(scene, trace, events);
+  return {"events.arrivals", why.empty(),
+          why.empty() ? "the arrival rule replayed on the field rows: each robot's arrival where the executive notes it"
+                      : why};
+}
 
 ClaimVerdict check_events(const Scene& scene, const RunSummary& summary, const RunTrace& trace,
                           const std::vector<MonitorEvent>& events) {

@@ -20,4 +20,9 @@ namespace certnav {
 ClaimVerdict check_events(const Scene& scene, const RunSummary& summary, const RunTrace& trace,
                           const std::vector<MonitorEvent>& events);
 
+/// \brief The executive's arrival rule replayed on the field rows (claim events.arrivals): each robot's arrival
+/// at the first field row within its goal tolerance, or earlier at a row on the tolerance circle (where its
+/// root was located); none at an escape row; none missing for a robot that reaches its goal in the field.
+ClaimVerdict check_arrivals(const Scene& scene, const RunTrace& trace, const std::vector<MonitorEvent>& events);
+
 }  // namespace certnav
