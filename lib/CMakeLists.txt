@@ -1,10 +1,11 @@
 # lib/: scene model and I/O, map import, exact geometry (CGAL), disc covers. CGAL's kernels are included only by
 # src/obstacle_geometry.cpp and src/cover_certifier.cpp (slow to compile: keep it that way); its light
-# Interval_nt alone by src/defect_enclosure.cpp.
+# Interval_nt alone by src/defect_enclosure.cpp and src/closed_loop_series.cpp.
 add_library(certnav_lib SHARED
   src/atomic_file.cpp
   src/cover_certifier.cpp
   src/closed_loop.cpp
+  src/closed_loop_series.cpp
   src/deadlock_detector.cpp
   src/defect_enclosure.cpp
   src/disc_candidates.cpp

@@ -1,0 +1,61 @@
+#pragma once
+// The closed loop of paper eq. (1) evaluated along the quintic X of the defect proof
+// (lib/src/defect_enclosure.cpp), in Taylor arithmetic with interval coefficients (interval_taylor.hpp):
+// for each robot component the defect e = Ẍ − g u − f_seed and its first two time derivatives, enclosed over
+// a piece of a knot interval, for the field law (DESIGN §1.2) or PPC on an escape's timed path (§1.3), with
+// the disturbance drawn from the seed (sinusoidal, harmonic, none).
+
+#include "certnav/lib/closed_loop.hpp"
+#include "certnav/lib/disturbance.hpp"
+#include "certnav/lib/field_policy.hpp"
+#include "certnav/lib/parameters.hpp"
+#include "interval_taylor.hpp"
+
+#include <array>
+#include <optional>
+#include <vector>
+
+namespace certnav::detail {
+
+using T3 = Taylor<3>;
+using V3 = TaylorVec<3>;
+
+struct IVec {
+  Interval x{0.0}, y{0.0};
+};
+
+// What the closed loop is evaluated on over a piece of s: every robot's X as a series of order 3 (X, Ẋ,
+// Ẍ/2, X⃛/6), its fourth derivative, and the time.
+struct Inputs {
+  std::vector<V3> x;
+  std::vector<IVec> snap;
+  Interval t{0.0};
+  /// For a piece: X and the time at its centre and the reach max |t − t_c| (centred forms of differences).
+  std::vector<V3> centre;
+  Interval centre_t{0.0};
+  Interval reach{0.0};
+};
+
+/// e, e', e'' of one robot component over the piece; `smooth` false where e' is only Lipschitz there
+/// (e'' then bounds nothing and only the first-order form is used).
+struct ComponentDefect {
+  std::array<Interval, 3> e{Interval(0.0), Interval(0.0), Interval(0.0)};
+  bool smooth = true;
+};
+struct Defects {
+  std::vector<ComponentDefect> c;  // [2i + l]
+  bool kink = false;               ///< the law switched branch inside the piece (a sensing range, a waypoint)
+  std::vector<double> force_hi;    ///< per robot: an upper bound of ‖f_seed‖ over the piece
+  std::vector<double> speed_lo;    ///< per robot: a lower bound of ‖Ẋ‖ over the piece
+};
+
+/// \brief The field law's defects over a piece (nothing where a barrier margin may reach the run's clamp).
+std::optional<Defects> field_defects(const FieldPolicy& policy, ControlLaw law, const Disturbance& disturbance,
+                                     const Parameters& p, const Inputs& in);
+
+/// \brief PPC's on `motion` (`slot[i]`: robot i's place among the moving robots, −1 for one that holds; nothing
+/// where a tracking error may leave the law's funnel of half-width `law_rho`).
+std::optional<Defects> escape_defects(const EscapeMotion& motion, const Disturbance& disturbance, const Parameters& p,
+                                      double law_rho, const std::vector<int>& slot, const Inputs& in);
+
+}  // namespace certnav::detail
