@@ -41,102 +41,142 @@ std::vector<std::size_t> knots_of(const RunTrace& trace, const Phase& phase) {
   return knots;
 }
 
-}  // namespace
+// The proof over one trace: the closed loop (for the knots' accelerations) and the prover, one phase at a time.
+class TraceProof {
+ public:
+  TraceProof(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law, std::uint64_t seed,
+             const RunTrace& trace)
+      : trace_(trace),
+        n_(prepared.scene.robots.size()),
+        policy_(prepared.scene.parameters.field, prepared.radii(), prepared.goals(), prepared.cover.discs),
+        disturbance_(prepared.scene.parameters.disturbance, n_, seed),
+        loop_(policy_, disturbance_, law, prepared.scene.parameters, prepared.goals(), funnel.rho_m),
+        prover_(policy_, law, disturbance_, prepared.scene.parameters, funnel.rho_m),
+        y_(4 * n_),
+        ydot_(4 * n_) {}
 
-FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law,
-                                    std::uint64_t seed, const RunTrace& trace,
-                                    const std::vector<ReplayEscape>& escapes) {
-  FaithfulnessFindings f;
-  for (std::size_t k = 1; k < trace.t.size(); ++k) {
-    if (!(trace.t[k] > trace.t[k - 1])) return f;  // (a verdict of its own; nothing is proven of such a trace)
-  }
-  const Parameters& p = prepared.scene.parameters;
-  const std::size_t n = prepared.scene.robots.size();
-  const FieldPolicy policy(p.field, prepared.radii(), prepared.goals(), prepared.cover.discs);
-  const Disturbance disturbance(p.disturbance, n, seed);
-  ClosedLoop loop(policy, disturbance, law, p, prepared.goals(), funnel.rho_m);
-  const DefectProver prover(policy, law, disturbance, p, funnel.rho_m);
-  std::vector<double> y(4 * n), ydot(4 * n);
-  const auto knot_at = [&](std::size_t row) {
-    Knot knot{trace.t[row], trace.x[row], trace.v[row], std::vector<Vec2>(n)};
-    for (std::size_t i = 0; i < n; ++i) {
-      y[4 * i] = knot.x[i].x();
-      y[4 * i + 1] = knot.x[i].y();
-      y[4 * i + 2] = knot.v[i].x();
-      y[4 * i + 3] = knot.v[i].y();
-    }
-    loop.derivative(knot.t, y.data(), ydot.data());
-    for (std::size_t i = 0; i < n; ++i) knot.a[i] = {ydot[4 * i + 2], ydot[4 * i + 3]};
-    return knot;
-  };
-  double admissible_robot_s[2] = {0.0, 0.0};  // field, escapes
-  for (const Phase& phase : phases_of(trace, escapes)) {
+  // Knot intervals by time, each proven whole or, failing that, cut at its middle row while it is long
+  // enough: longer intervals carry less of the rows' rounding, shorter ones follow the law's fast
+  // transients. Cutting cannot help a forgery: X still meets the law's acceleration at every knot, and a
+  // trajectory off the closed loop needs the same force over however short an interval.
+  void prove(const Phase& phase) {
     if (phase.escape) {
-      loop.begin_escape(phase.escape->motion);
+      loop_.begin_escape(phase.escape->motion);
     } else {
-      loop.end_escape();
+      loop_.end_escape();
     }
-    PhaseProof& proof = phase.escape ? f.escape : f.field;
-    // Knot intervals by time, each proven whole or, failing that, cut at its middle row while it is long
-    // enough: longer intervals carry less of the rows' rounding, shorter ones follow the law's fast
-    // transients. Cutting cannot help a forgery: X still meets the law's acceleration at every knot, and a
-    // trajectory off the closed loop needs the same force over however short an interval.
-    const std::vector<std::size_t> coarse = knots_of(trace, phase);
+    const std::vector<std::size_t> coarse = knots_of(trace_, phase);
     std::vector<std::pair<std::size_t, std::size_t>> todo;
     for (std::size_t j = coarse.size() - 1; j > 0; --j) todo.emplace_back(coarse[j - 1], coarse[j]);
     while (!todo.empty()) {
       const auto [first, last] = todo.back();
       todo.pop_back();
       const Knot a = knot_at(first), b = knot_at(last);
-      const double delta =
-          phase.escape ? FaithfulnessBounds::kDefectEscape_m_s2 : FaithfulnessBounds::kDefectField_m_s2;
-      const DefectEnclosure e =
-          phase.escape ? prover.escape(a, b, phase.escape->motion, delta) : prover.field(a, b, delta);
+      const DefectEnclosure e = enclose(phase, a, b, false);
       const double span = b.t - a.t;
-      const bool proven = e.bound <= delta;
-      if (!proven && last > first + 1 && span >= 2.0 * FaithfulnessBounds::kShortestCut_s) {
+      if (!(e.bound <= delta(phase)) && last > first + 1 && span >= 2.0 * FaithfulnessBounds::kShortestCut_s) {
         const std::size_t middle = first + (last - first) / 2;
         todo.emplace_back(middle, last);
         todo.emplace_back(first, middle);
         continue;
       }
-      ++proof.intervals;
-      proof.pieces += e.pieces;
-      proof.span_s += span;
-      admissible_robot_s[phase.escape ? 1 : 0] += e.admissible_robot_s;
-      if (proven) {
-        ++proof.proven;
-        proof.proven_s += span;
-      } else {
-        // A window δ cannot be proven on: its own bound, tightened to within twice what is proven there (for the
-        // first kTightenedWindows of a phase kind: a forged trace has windows everywhere), and the most velocity
-        // that much force carries over it.
-        const bool tighten = proof.intervals - proof.proven <= FaithfulnessBounds::kTightenedWindows;
-        const DefectEnclosure w = !tighten       ? e
-                                  : phase.escape ? prover.escape(a, b, phase.escape->motion, delta, 14, true)
-                                                 : prover.field(a, b, delta, 14, true);
-        proof.switching += w.kink_bound > 0.0 ? 1U : 0U;
-        proof.unproven_lower = std::max(proof.unproven_lower, w.lower);
-        proof.window_bound = std::max(proof.window_bound, w.bound);
-        proof.window_impulse += w.bound * span;
-      }
-      if (span >= FaithfulnessBounds::kKnotSpacing_s && e.lower > proof.largest_lower) {
-        proof.largest_lower = e.lower;
-        proof.largest_lower_t = a.t;
-      }
-      for (std::size_t row = first + 1; row < last; ++row) {
-        const QuinticState on = quintic_hermite(a, b, trace.t[row]);
-        for (std::size_t i = 0; i < n; ++i) {
-          f.row_deviation_m = std::max(f.row_deviation_m, (trace.x[row][i] - on.x[i]).norm());
-          f.row_deviation_m_s = std::max(f.row_deviation_m_s, (trace.v[row][i] - on.v[i]).norm());
-        }
+      record(phase, a, b, e);
+      rows_on_x(first, last, a, b);
+    }
+  }
+
+  FaithfulnessFindings findings() {
+    for (auto [proof, robot_s] : {std::pair{&f_.field, admissible_robot_s_[0]}, {&f_.escape, admissible_robot_s_[1]}}) {
+      proof->admissible_share = proof->span_s > 0.0 ? robot_s / (static_cast<double>(n_) * proof->span_s) : 1.0;
+    }
+    return f_;
+  }
+
+ private:
+  static double delta(const Phase& phase) {
+    return phase.escape ? FaithfulnessBounds::kDefectEscape_m_s2 : FaithfulnessBounds::kDefectField_m_s2;
+  }
+
+  DefectEnclosure enclose(const Phase& phase, const Knot& a, const Knot& b, bool tighten) const {
+    const int depth = tighten ? 14 : 10;
+    return phase.escape ? prover_.escape(a, b, phase.escape->motion, delta(phase), depth, tighten)
+                        : prover_.field(a, b, delta(phase), depth, tighten);
+  }
+
+  // The row's positions and velocities, its accelerations from the closed loop of the phase.
+  Knot knot_at(std::size_t row) {
+    Knot knot{trace_.t[row], trace_.x[row], trace_.v[row], std::vector<Vec2>(n_)};
+    for (std::size_t i = 0; i < n_; ++i) {
+      y_[4 * i] = knot.x[i].x();
+      y_[4 * i + 1] = knot.x[i].y();
+      y_[4 * i + 2] = knot.v[i].x();
+      y_[4 * i + 3] = knot.v[i].y();
+    }
+    loop_.derivative(knot.t, y_.data(), ydot_.data());
+    for (std::size_t i = 0; i < n_; ++i) knot.a[i] = {ydot_[4 * i + 2], ydot_[4 * i + 3]};
+    return knot;
+  }
+
+  void record(const Phase& phase, const Knot& a, const Knot& b, const DefectEnclosure& e) {
+    PhaseProof& proof = phase.escape ? f_.escape : f_.field;
+    const double span = b.t - a.t;
+    ++proof.intervals;
+    proof.pieces += e.pieces;
+    proof.span_s += span;
+    admissible_robot_s_[phase.escape ? 1 : 0] += e.admissible_robot_s;
+    if (e.bound <= delta(phase)) {
+      ++proof.proven;
+      proof.proven_s += span;
+    } else {
+      // A window δ cannot be proven on: its own bound, tightened to within twice what is proven there (for the
+      // first kTightenedWindows of a phase kind: a forged trace has windows everywhere), and the most velocity
+      // that much force carries over it.
+      const bool tighten = proof.intervals - proof.proven <= FaithfulnessBounds::kTightenedWindows;
+      const DefectEnclosure w = tighten ? enclose(phase, a, b, true) : e;
+      proof.switching += w.kink_bound > 0.0 ? 1U : 0U;
+      proof.unproven_lower = std::max(proof.unproven_lower, w.lower);
+      proof.window_bound = std::max(proof.window_bound, w.bound);
+      proof.window_impulse += w.bound * span;
+    }
+    if (span >= FaithfulnessBounds::kKnotSpacing_s && e.lower > proof.largest_lower) {
+      proof.largest_lower = e.lower;
+      proof.largest_lower_t = a.t;
+    }
+  }
+
+  // The rows between two knots, against X.
+  void rows_on_x(std::size_t first, std::size_t last, const Knot& a, const Knot& b) {
+    for (std::size_t row = first + 1; row < last; ++row) {
+      const QuinticState on = quintic_hermite(a, b, trace_.t[row]);
+      for (std::size_t i = 0; i < n_; ++i) {
+        f_.row_deviation_m = std::max(f_.row_deviation_m, (trace_.x[row][i] - on.x[i]).norm());
+        f_.row_deviation_m_s = std::max(f_.row_deviation_m_s, (trace_.v[row][i] - on.v[i]).norm());
       }
     }
   }
-  for (auto [proof, robot_s] : {std::pair{&f.field, admissible_robot_s[0]}, {&f.escape, admissible_robot_s[1]}}) {
-    proof->admissible_share = proof->span_s > 0.0 ? robot_s / (static_cast<double>(n) * proof->span_s) : 1.0;
+
+  const RunTrace& trace_;
+  std::size_t n_;
+  FieldPolicy policy_;
+  Disturbance disturbance_;
+  ClosedLoop loop_;
+  DefectProver prover_;
+  std::vector<double> y_, ydot_;
+  FaithfulnessFindings f_;
+  double admissible_robot_s_[2] = {0.0, 0.0};  // field, escapes
+};
+
+}  // namespace
+
+FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law,
+                                    std::uint64_t seed, const RunTrace& trace,
+                                    const std::vector<ReplayEscape>& escapes) {
+  for (std::size_t k = 1; k < trace.t.size(); ++k) {
+    if (!(trace.t[k] > trace.t[k - 1])) return {};  // (a verdict of its own; nothing is proven of such a trace)
   }
-  return f;
+  TraceProof proof(prepared, funnel, law, seed, trace);
+  for (const Phase& phase : phases_of(trace, escapes)) proof.prove(phase);
+  return proof.findings();
 }
 
 }  // namespace certnav
