@@ -8,13 +8,15 @@
 //   f*_i(t) = Ẍ_i(t) − g_i u_i(X(t), Ẋ(t), t)
 // to be met exactly (u the field law, or PPC on an escape's timed path; g_i the plant's input gain, 1
 // unless given). The defect e_i(t) = f*_i(t) − f_i(t, Ẋ_i(t)) compares it with the disturbance f drawn from
-// the run's seed. `DefectProver` bounds max_i,ℓ |e_iℓ(t)| over [t_a, t_b] by the mean-value form
-//   e(t) ∈ e(t_c) + e'(T)·(T − t_c)   on a piece T ∋ t_c,
-// e(t_c) enclosed at the point and e'(T) over the piece, both in Taylor arithmetic of order 2 with interval
-// coefficients (lib/src/interval_taylor.hpp), cutting [t_a, t_b] in halves until the bound meets the
-// target. Where the law switches branch inside a piece (a neighbour or disc crossing the sensing range,
-// an escape's waypoint) the piece's series is the hull of both branches': e is Lipschitz there, and the
-// mean-value form holds for it. Nothing is sampled: the bound holds at every instant of the interval.
+// the run's seed. `DefectProver` bounds max_i,ℓ |e_iℓ(t)| over [t_a, t_b], on pieces T ∋ t_c of half-length
+// r, by the least of
+//   |e(T)|,   |e(t_c)| + |e'(T)| r,   |e(t_c)| + |e'(t_c)| r + ½|e''(T)| r²,
+// e, e', e'' enclosed at the point and over the piece in Taylor arithmetic of order 3 with interval
+// coefficients (lib/src/interval_taylor.hpp, the law in lib/src/closed_loop_series.cpp), cutting [t_a, t_b]
+// in halves until the bound meets the target. Where the law switches branch inside a piece (a neighbour or
+// disc crossing the sensing range, an escape's waypoint, the disturbance's saturation) the piece's series
+// is the hull of both branches' and only the forms the smoothness there allows are used (e is Lipschitz
+// there). Nothing is sampled: the bound holds at every instant of the interval.
 
 #include "certnav/lib/closed_loop.hpp"
 #include "certnav/lib/disturbance.hpp"
