@@ -93,9 +93,9 @@ std::array<Series2, 2> disturbance_series(const Disturbance& disturbance, std::s
 }
 
 // The barrier slope db/dd = −β'/β² of DESIGN §1.1 as a series in t, for margin d and range y: zero
-// beyond y; the hull of both branches where the piece's d straddles y (b is C² in d there, so e' is
-// Lipschitz and e'' jumps by a bounded amount, which the hull covers); nothing where d may reach the run's
-// clamp at 1e-12 (a collision).
+// beyond y; the hull of both branches where the piece's d straddles y (`kink`: the slope is C¹ in d there,
+// its second derivative jumps, so the law's u is continuous and u' jumps by a bounded amount, which the hull
+// covers); nothing where d may reach the run's clamp at 1e-12 (a collision).
 std::optional<T3> barrier_slope(const T3& d, double y, double beta_bar, bool& kink) {
   if (d.c[0].inf() >= y) return T3(0.0);
   if (!(d.c[0].inf() >= 1e-12)) return std::nullopt;
@@ -261,8 +261,11 @@ std::optional<Defects> field_defects(const FieldPolicy& policy, ControlLaw law, 
       const std::array<Interval, 3> u{r.c[1] + sign * r.c[0] - kv * (x.c[1] - r.c[0]),
                                       2.0 * r.c[2] + sign * r.c[1] - kv * (2.0 * x.c[2] - r.c[1]),
                                       6.0 * r.c[3] + sign * 2.0 * r.c[2] - kv * (6.0 * x.c[3] - 2.0 * r.c[2])};
-      out.c[2 * i + static_cast<std::size_t>(l)] =
-          defect_of(x, l == 0 ? in.snap[i].x : in.snap[i].y, u, input_gain(p, i), f[static_cast<std::size_t>(l)]);
+      ComponentDefect& d = out.c[2 * i + static_cast<std::size_t>(l)];
+      d = defect_of(x, l == 0 ? in.snap[i].x : in.snap[i].y, u, input_gain(p, i), f[static_cast<std::size_t>(l)]);
+      // Across a sensing range the barrier slope is C¹ in d only: u is continuous there but u' jumps, so e' is
+      // no longer continuous and the second-order form does not hold (the first-order one does: e is Lipschitz).
+      d.smooth = d.smooth && !out.kink;
     }
   }
   return out;

@@ -196,6 +196,7 @@ QuinticState quintic_hermite(const Knot& a, const Knot& b, double t) {
   QuinticState out;
   out.x.resize(a.x.size());
   out.v.resize(a.x.size());
+  out.a.resize(a.x.size());
   for (std::size_t i = 0; i < a.x.size(); ++i) {
     const Vec2 d = b.x[i] - a.x[i] - a.v[i] * h - a.a[i] * h * h / 2.0;
     const Vec2 v = (b.v[i] - a.v[i]) * h - a.a[i] * h * h;
@@ -203,6 +204,7 @@ QuinticState quintic_hermite(const Knot& a, const Knot& b, double t) {
     const Vec2 c3 = 10.0 * d - 4.0 * v + acc / 2.0, c4 = -15.0 * d + 7.0 * v - acc, c5 = 6.0 * d - 3.0 * v + acc / 2.0;
     out.x[i] = a.x[i] + s * (a.v[i] * h + s * (a.a[i] * h * h / 2.0 + s * (c3 + s * (c4 + s * c5))));
     out.v[i] = (a.v[i] * h + s * (a.a[i] * h * h + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)))) / h;
+    out.a[i] = (a.a[i] * h * h + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5))) / (h * h);
   }
   return out;
 }

@@ -129,6 +129,7 @@ TEST(QuinticHermite, MeetsBothKnots) {
     const QuinticState q = quintic_hermite(a, b, t);
     EXPECT_NEAR((q.x[0] - knot->x[0]).norm(), 0.0, 1e-14);
     EXPECT_NEAR((q.v[0] - knot->v[0]).norm(), 0.0, 1e-13);
+    EXPECT_NEAR((q.a[0] - knot->a[0]).norm(), 0.0, 1e-11);
   }
 }
 
@@ -259,6 +260,51 @@ TEST(DefectProver, AdmissibilityIsProvenWhileMovingAndAtRestOnlyWithoutADefect) 
   set_accelerations(loop, resting);
   EXPECT_NEAR(prover.field(resting[4], resting[5], kDelta).admissible_robot_s, h, 1e-12);  // robot 1 alone
   EXPECT_NEAR(prover.field(resting[5], resting[6], kDelta).admissible_robot_s, h, 1e-12);
+}
+
+// The bound holds at every instant: the defect evaluated in plain arithmetic at 64 instants of every interval
+// (the law at the quintic's state against its acceleration) never exceeds it, on the field trajectory that
+// crosses sensing ranges (where only the first-order form holds) and on the escape that passes waypoints.
+TEST(DefectProver, EveryBoundEnclosesTheDefectWhereverItIsSampled) {
+  Crossing s;
+  const Disturbance disturbance(s.p.disturbance, 2, 7);
+  ClosedLoop loop(s.policy, disturbance, ControlLaw::kCorrected, s.p, s.goals, 0.01);
+  const DefectProver prover(s.policy, ControlLaw::kCorrected, disturbance, s.p, 0.01);
+  const auto sampled_defect = [&](const Knot& a, const Knot& b, double t) {
+    const QuinticState q = quintic_hermite(a, b, t);
+    std::vector<double> y, ydot(8);
+    for (std::size_t i = 0; i < 2; ++i) y.insert(y.end(), {q.x[i].x(), q.x[i].y(), q.v[i].x(), q.v[i].y()});
+    loop.derivative(t, y.data(), ydot.data());
+    double e = 0.0;
+    for (std::size_t i = 0; i < 2; ++i) {
+      e = std::max({e, std::fabs(q.a[i].x() - ydot[4 * i + 2]), std::fabs(q.a[i].y() - ydot[4 * i + 3])});
+    }
+    return e;
+  };
+  const auto check = [&](const std::vector<Knot>& knots,
+                         const std::function<DefectEnclosure(const Knot&, const Knot&)>& bound) {
+    std::size_t switching = 0;
+    for (std::size_t k = 1; k < knots.size(); ++k) {
+      const DefectEnclosure e = bound(knots[k - 1], knots[k]);
+      switching += e.kink_bound > 0.0 ? 1U : 0U;
+      for (int j = 0; j <= 64; ++j) {
+        const double t = knots[k - 1].t + (knots[k].t - knots[k - 1].t) * j / 64.0;
+        EXPECT_LE(sampled_defect(knots[k - 1], knots[k], t), e.bound * (1 + 1e-9) + 1e-12) << "t = " << t;
+      }
+    }
+    return switching;
+  };
+  // Rows 0.05 s apart: the polynomial's own error is large enough to be seen, and the bounds are tested.
+  std::vector<Knot> field = integrate(loop, s.starts, 0.0, 6.0, 0.05);
+  set_accelerations(loop, field);
+  EXPECT_GT(check(field, [&](const Knot& a, const Knot& b) { return prover.field(a, b, kDelta); }), 0U);
+
+  const std::vector<std::vector<Vec2>> path{{{0.0, 0.15}}, {{0.3, 0.25}}, {{0.5, -0.05}}};
+  const EscapeMotion motion = escape_motion(path, {0}, s.starts, 0.0, 0.5);
+  loop.begin_escape(motion);
+  std::vector<Knot> escape = integrate(loop, s.starts, 0.0, motion.end_s, 0.02);
+  set_accelerations(loop, escape);
+  EXPECT_GT(check(escape, [&](const Knot& a, const Knot& b) { return prover.escape(a, b, motion, kDelta); }), 0U);
 }
 
 }  // namespace

@@ -57,9 +57,9 @@ struct DefectEnclosure {
 };
 
 /// \brief The quintic Hermite interpolant of two knots, evaluated in plain double arithmetic (for the
-/// consistency of rows between knots and for tests): positions and velocities at time t ∈ [a.t, b.t].
+/// consistency of rows between knots and for tests): positions, velocities, accelerations at t ∈ [a.t, b.t].
 struct QuinticState {
-  std::vector<Vec2> x, v;
+  std::vector<Vec2> x, v, a;
 };
 QuinticState quintic_hermite(const Knot& a, const Knot& b, double t);
 
