@@ -26,8 +26,11 @@ class Figures {
   std::string add(const std::string& name, const std::string& svg, const std::string& caption) {
     write_file_atomically(dir_ / (name + ".svg"), svg);
     ++count_;
-    return fmt::format(R"(<figure><img class="figure" alt="{0}" src="data:image/svg+xml;base64,{1}"><figcaption>{0} )"
-                       R"((<a href="figures/{2}.svg">{2}.svg</a>)</figcaption></figure>)",
+    // (the picture links to its vector file: opened alone, a browser zooms it without end, which a big map's
+    // labels and escapes ask for)
+    return fmt::format(R"(<figure><a href="figures/{2}.svg"><img class="figure" alt="{0}" )"
+                       R"(src="data:image/svg+xml;base64,{1}"></a><figcaption>{0} )"
+                       R"((<a href="figures/{2}.svg">{2}.svg</a>: open it to zoom)</figcaption></figure>)",
                        html(caption), SvgWriter::base64(svg), html(name));
   }
   [[nodiscard]] std::size_t count() const { return count_; }

@@ -62,6 +62,9 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   EXPECT_EQ(std::regex_search(page, std::regex(R"(src="(https?:|/|\.))")), false);
   EXPECT_NE(page.find("certnav check: every claim recomputed and holds"), std::string::npos);
   EXPECT_NE(page.find("certificates/escape-000.json"), std::string::npos);
+  // Every figure links to its vector file, which a browser zooms without end (a big map's labels).
+  EXPECT_NE(page.find(R"(<a href="figures/run0-scene.svg"><img class="figure")"), std::string::npos);
+  EXPECT_NE(page.find("run0-scene.svg</a>: open it to zoom"), std::string::npos);
   EXPECT_NE(page.find("<td>scene1</td><td>4</td><td>hybrid-est</td><td>2/2</td>"), std::string::npos);
   // The scene figure: metre axes with a scale bar, each robot numbered at its start and its goal.
   const std::string scene_svg = read_text(dir.path() / "report" / "figures" / "run0-scene.svg");
