@@ -34,7 +34,7 @@ class Checker {
   }
   void check_trace_shape(const PreparedScene& prepared);
   void check_replay(const ReplayFindings& f, std::size_t robots);
-  void measure_faithful(const FaithfulnessFindings& f);
+  void measure_faithful(const FaithfulnessFindings& f, double lambda);
   void check_status(const PreparedScene& prepared, const ReplayFindings& f);
   void check_summary_facts(const PreparedScene& prepared, const ReplayFindings& f);
   /// \brief Robot i within the goal tolerance at the last row: what "arrived" means to the status and the summary.
@@ -74,7 +74,7 @@ void Checker::check_trace_shape(const PreparedScene& prepared) {
 // The closed-loop proof of DESIGN §4 as far as it reaches (not yet a claim: genuine runs are not proven
 // everywhere, see DESIGN §4 "What a pass proves"): how much of the simulated time X is proven a solution of
 // the recorded closed loop with a disturbance within δ of the seed's.
-void Checker::measure_faithful(const FaithfulnessFindings& f) {
+void Checker::measure_faithful(const FaithfulnessFindings& f, double lambda) {
   using B = FaithfulnessBounds;
   const auto line = [&](const char* name, const PhaseProof& p, double delta) {
     if (p.intervals == 0) return;
@@ -82,12 +82,12 @@ void Checker::measure_faithful(const FaithfulnessFindings& f) {
         "closed loop, {}: {:.3f}% of {:.6g} s proven within {:g} m/s^2 of the seed's disturbance at every instant "
         "({} of {} knot intervals, {} pieces); the {} others ({} with a switch of the law's branch) are windows of "
         "{:.3g} s in all, the largest defect in them proven between {:.3g} and {:.3g} m/s^2, and at most {:.3g} m/s of "
-        "velocity "
-        "carried by them in all; the disturbance that makes X exact is proven admissible, ||f*_i|| <= lambda "
-        "||v_i||, on {:.3f}% of the robot-time",
+        "velocity carried by them in all; the disturbance that makes X exact is proven admissible, ||f*_i|| <= lambda "
+        "||v_i||, on {:.3f}% of the robot-time; lambda* = {:.3g} where a robot moves (at least the deadlock speed), "
+        "against lambda = {:g}",
         name, p.span_s > 0.0 ? 100.0 * p.proven_s / p.span_s : 100.0, p.span_s, delta, p.proven, p.intervals, p.pieces,
         p.intervals - p.proven, p.switching, p.span_s - p.proven_s, p.unproven_lower, p.window_bound, p.window_impulse,
-        100.0 * p.admissible_share));
+        100.0 * p.admissible_share, p.lambda_star, lambda));
   };
   line("field phases", f.field, B::kDefectField_m_s2);
   line("escapes", f.escape, B::kDefectEscape_m_s2);
@@ -352,7 +352,8 @@ RunCheckReport Checker::run() {
   ReplayFindings findings = replay_trace(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes);
   check_replay(findings, prepared->scene.robots.size());
   if (options_.prove_closed_loop)
-    measure_faithful(prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes));
+    measure_faithful(prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes),
+                     prepared->scene.parameters.disturbance.lambda);
   check_status(*prepared, findings);
   add_all(check_executive(prepared->scene, summary_, trace_, events_));
   report_.verdicts.push_back(check_events(prepared->scene, summary_, trace_, events_));

@@ -127,6 +127,7 @@ class TraceProof {
     if (e.bound <= delta(phase)) {
       ++proof.proven;
       proof.proven_s += span;
+      proof.lambda_star = std::max(proof.lambda_star, e.lambda_star);
     } else {
       // A window δ cannot be proven on: its own bound, tightened to within twice what is proven there (for the
       // first kTightenedWindows of a phase kind: a forged trace has windows everywhere), and the most velocity

@@ -45,6 +45,7 @@ struct PhaseProof {
   double largest_lower = 0.0;  ///< the largest proven lower bound of an interval at least kKnotSpacing_s long
   double largest_lower_t = 0.0;
   double admissible_share = 0.0;  ///< share of robot-time where ‖f*_i‖ ≤ λ‖Ẋ_i‖ is proven
+  double lambda_star = 0.0;       ///< λ* while moving (DefectEnclosure::lambda_star), over the proven intervals
   double unproven_lower = 0.0;    ///< the largest proven lower bound of an interval not proven
   double window_bound = 0.0;      ///< the largest bound of a window (tightened: within 2× its lower bound)
   double window_impulse = 0.0;    ///< Σ over the windows of bound × duration [m/s]

@@ -112,7 +112,7 @@ Inputs inputs_at(const KnotInterval& q, const Interval& s) {
 // branch switch known in advance).
 DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
                       const std::function<std::optional<Defects>(const Inputs&)>& defects, double target, int max_depth,
-                      bool tighten, double lambda) {
+                      bool tighten, double lambda, double moving_speed) {
   struct Piece {
     double s0, s1;
     int depth;
@@ -169,8 +169,11 @@ DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
         for (std::size_t i = 0; i < over->speed_lo.size(); ++i) {
           const Interval e_norm = CGAL::sqrt(CGAL::square(Interval(component_bound[2 * i])) +
                                              CGAL::square(Interval(component_bound[2 * i + 1])));
-          if ((Interval(over->force_hi[i]) + e_norm).sup() <= (Interval(lambda) * over->speed_lo[i]).inf())
-            result.admissible_robot_s += span;
+          const Interval force = Interval(over->force_hi[i]) + e_norm;
+          if (force.sup() <= (Interval(lambda) * over->speed_lo[i]).inf()) result.admissible_robot_s += span;
+          // λ* while moving: the least λ for which f*_i is admissible where ‖Ẋ_i‖ ≥ the moving speed
+          if (over->speed_lo[i] >= moving_speed)
+            result.lambda_star = std::max(result.lambda_star, (force / over->speed_lo[i]).sup());
         }
       }
       if (!(bound <= target) && kink) {
@@ -221,7 +224,7 @@ DefectEnclosure DefectProver::field(const Knot& a, const Knot& b, double target,
   const KnotInterval q(a, b);
   return prove(
       q, {0.0, 1.0}, [&](const Inputs& in) { return field_defects(policy_, law_, disturbance_, parameters_, in); },
-      target, max_depth, tighten, parameters_.disturbance.lambda);
+      target, max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s);
 }
 
 DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeMotion& motion, double target,
@@ -239,7 +242,7 @@ DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeM
   return prove(
       q, std::move(cuts),
       [&](const Inputs& in) { return escape_defects(motion, disturbance_, parameters_, law_rho_m_, slot, in); }, target,
-      max_depth, tighten, parameters_.disturbance.lambda);
+      max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s);
 }
 
 }  // namespace certnav

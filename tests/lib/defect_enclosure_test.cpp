@@ -244,9 +244,15 @@ TEST(DefectProver, AdmissibilityIsProvenWhileMovingAndAtRestOnlyWithoutADefect) 
   const DefectProver prover(s.policy, ControlLaw::kCorrected, disturbance, s.p, 0.01);
   std::vector<Knot> knots = integrate(loop, s.starts, 0.0, 3.0, 0.01);
   set_accelerations(loop, knots);
-  double moving = 0.0;
-  for (std::size_t k = 10; k < knots.size(); ++k)
-    moving += prover.field(knots[k - 1], knots[k], kDelta).admissible_robot_s;
+  double moving = 0.0, lambda_star = 0.0;
+  for (std::size_t k = 10; k < knots.size(); ++k) {
+    const DefectEnclosure e = prover.field(knots[k - 1], knots[k], kDelta);
+    moving += e.admissible_robot_s;
+    lambda_star = std::max(lambda_star, e.lambda_star);
+  }
+  // λ*: the seed's ‖f_i‖/‖v_i‖ ≤ A_i ≤ amplitude_max, plus a defect of at most 1e-4 at 0.01 m/s or more
+  EXPECT_GT(lambda_star, 0.0);
+  EXPECT_LE(lambda_star, s.p.disturbance.amplitude_max + 1e-2);
   EXPECT_GE(moving, 0.5 * 2.0 * (knots.back().t - knots[9].t));
   EXPECT_LE(moving, 2.0 * (knots.back().t - knots[9].t) + 1e-9);
 

@@ -54,6 +54,9 @@ struct DefectEnclosure {
   /// Σ over robots of the time of the pieces on which ‖f_seed,i‖ + ‖e_i‖ ≤ λ‖Ẋ_i‖ is proven: there X_i moves
   /// with a disturbance f*_i admissible for paper eq. (1) (λ the scene's disturbance.lambda) [robot·s].
   double admissible_robot_s = 0.0;
+  /// λ* while moving: an upper bound of ‖f*_i‖/‖Ẋ_i‖ over the pieces where ‖Ẋ_i‖ is at least the executive's
+  /// deadlock speed (below it a robot counts as at rest, and the ratio is unbounded as ‖Ẋ_i‖ → 0).
+  double lambda_star = 0.0;
 };
 
 /// \brief The quintic Hermite interpolant of two knots, evaluated in plain double arithmetic (for the
