@@ -15,6 +15,12 @@ bool has_call_at(const RunSummary& summary, double t) {
                      [&](const PlannerCallRecord& c) { return c.t == t; });
 }
 
+// Within the goal tolerance up to an arrival root's rounding (a root is located on the tolerance circle: a
+// relative 1e-6).
+bool within_goal_loosely(const Scene& scene, std::size_t i, const Vec2& x) {
+  return (x - scene.robots[i].goal).norm() <= scene.parameters.executive.goal_tolerance_m * (1 + 1e-6) + 1e-9;
+}
+
 // Why `e` is out of place; empty when it is where its type belongs.
 std::string misplaced(const MonitorEvent& e, const Scene& scene, const RunSummary& summary, const RunTrace& trace,
                       std::set<int>& arrived) {
@@ -31,9 +37,7 @@ std::string misplaced(const MonitorEvent& e, const Scene& scene, const RunSummar
     case EventType::kArrival: {
       if (e.robots.size() != 1) return "an arrival of other than one robot";
       const auto i = static_cast<std::size_t>(e.robots[0]);
-      // (an arrival root is located on the tolerance circle: a relative 1e-6 for its rounding)
-      const double tolerance = scene.parameters.executive.goal_tolerance_m;
-      if ((trace.x[*row][i] - scene.robots[i].goal).norm() > tolerance * (1 + 1e-6) + 1e-9) {
+      if (!within_goal_loosely(scene, i, trace.x[*row][i])) {
         return fmt::format("robot {} is not within its goal tolerance there", i);
       }
       if (!arrived.insert(e.robots[0]).second) return fmt::format("robot {} arrives a second time", i);
@@ -79,9 +83,8 @@ std::string arrival_rule(const Scene& scene, const RunTrace& trace, const std::v
     std::optional<std::size_t> within, loosely;
     for (std::size_t k = 1; k < trace.t.size() && !within; ++k) {
       if (trace.phase[k] != trace_columns::kField) continue;
-      const double distance = (trace.x[k][i] - scene.robots[i].goal).norm();
-      if (!loosely && distance <= tolerance * (1 + 1e-6) + 1e-9) loosely = k;
-      if (distance <= tolerance) within = k;
+      if (!loosely && within_goal_loosely(scene, i, trace.x[k][i])) loosely = k;
+      if ((trace.x[k][i] - scene.robots[i].goal).norm() <= tolerance) within = k;
     }
     if (claimed && trace.phase[*claimed] != trace_columns::kField)
       return fmt::format("robot {} arrives at an escape row (t = {}): the executive notes arrivals in field steps", i,

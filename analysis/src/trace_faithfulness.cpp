@@ -51,9 +51,7 @@ class TraceProof {
         policy_(prepared.scene.parameters.field, prepared.radii(), prepared.goals(), prepared.cover.discs),
         disturbance_(prepared.scene.parameters.disturbance, n_, seed),
         loop_(policy_, disturbance_, law, prepared.scene.parameters, prepared.goals(), funnel.rho_m),
-        prover_(policy_, law, disturbance_, prepared.scene.parameters, funnel.rho_m),
-        y_(4 * n_),
-        ydot_(4 * n_) {}
+        prover_(policy_, law, disturbance_, prepared.scene.parameters, funnel.rho_m) {}
 
   // Knot intervals by time, each proven whole or, failing that, cut at its middle row while it is long
   // enough: longer intervals carry less of the rows' rounding, shorter ones follow the law's fast
@@ -105,16 +103,8 @@ class TraceProof {
 
   // The row's positions and velocities, its accelerations from the closed loop of the phase.
   Knot knot_at(std::size_t row) {
-    Knot knot{trace_.t[row], trace_.x[row], trace_.v[row], std::vector<Vec2>(n_)};
-    for (std::size_t i = 0; i < n_; ++i) {
-      y_[4 * i] = knot.x[i].x();
-      y_[4 * i + 1] = knot.x[i].y();
-      y_[4 * i + 2] = knot.v[i].x();
-      y_[4 * i + 3] = knot.v[i].y();
-    }
-    loop_.derivative(knot.t, y_.data(), ydot_.data());
-    for (std::size_t i = 0; i < n_; ++i) knot.a[i] = {ydot_[4 * i + 2], ydot_[4 * i + 3]};
-    return knot;
+    return {trace_.t[row], trace_.x[row], trace_.v[row],
+            loop_.accelerations(trace_.t[row], trace_.x[row], trace_.v[row])};
   }
 
   void record(const Phase& phase, const Knot& a, const Knot& b, const DefectEnclosure& e) {
@@ -141,7 +131,6 @@ class TraceProof {
     }
     if (span >= FaithfulnessBounds::kKnotSpacing_s && e.lower > proof.largest_lower) {
       proof.largest_lower = e.lower;
-      proof.largest_lower_t = a.t;
     }
   }
 
@@ -162,7 +151,6 @@ class TraceProof {
   Disturbance disturbance_;
   ClosedLoop loop_;
   DefectProver prover_;
-  std::vector<double> y_, ydot_;
   FaithfulnessFindings f_;
   double admissible_robot_s_[2] = {0.0, 0.0};  // field, escapes
 };

@@ -37,13 +37,12 @@ struct FaithfulnessBounds {
 
 /// \brief What the proof found over the field phases or over the escapes.
 struct PhaseProof {
-  std::size_t intervals = 0;   ///< knot intervals
-  std::size_t proven = 0;      ///< intervals with the defect proven ≤ δ
-  double span_s = 0.0;         ///< time the knot intervals span
-  double proven_s = 0.0;       ///< time of the intervals proven
-  std::size_t switching = 0;   ///< intervals not proven where the law switches branch (sensing range, waypoint)
-  double largest_lower = 0.0;  ///< the largest proven lower bound of an interval at least kKnotSpacing_s long
-  double largest_lower_t = 0.0;
+  std::size_t intervals = 0;      ///< knot intervals
+  std::size_t proven = 0;         ///< intervals with the defect proven ≤ δ
+  double span_s = 0.0;            ///< time the knot intervals span
+  double proven_s = 0.0;          ///< time of the intervals proven
+  std::size_t switching = 0;      ///< intervals not proven where the law switches branch (sensing range, waypoint)
+  double largest_lower = 0.0;     ///< the largest proven lower bound of an interval at least kKnotSpacing_s long
   double admissible_share = 0.0;  ///< share of robot-time where ‖f*_i‖ ≤ λ‖Ẋ_i‖ is proven
   double lambda_star = 0.0;       ///< λ* while moving (DefectEnclosure::lambda_star), over the proven intervals
   double unproven_lower = 0.0;    ///< the largest proven lower bound of an interval not proven

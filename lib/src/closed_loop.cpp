@@ -77,6 +77,16 @@ bool ClosedLoop::derivative(double t, const double* y, double* ydot) {
   return true;
 }
 
+std::vector<Vec2> ClosedLoop::accelerations(double t, const std::vector<Vec2>& x, const std::vector<Vec2>& v) {
+  std::vector<double> y, ydot(4 * x.size());
+  y.reserve(4 * x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) y.insert(y.end(), {x[i].x(), x[i].y(), v[i].x(), v[i].y()});
+  derivative(t, y.data(), ydot.data());
+  std::vector<Vec2> a(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) a[i] = {ydot[4 * i + 2], ydot[4 * i + 3]};
+  return a;
+}
+
 double ClosedLoop::quadrature(double /*t*/, const double* y) {
   if (escape_) return 0.0;  // the field's Lyapunov monitor covers field phases only
   unpack(y);

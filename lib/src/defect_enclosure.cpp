@@ -176,13 +176,7 @@ DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
             result.lambda_star = std::max(result.lambda_star, (force / over->speed_lo[i]).sup());
         }
       }
-      if (!(bound <= target) && kink) {
-        result.kink_bound = std::max(result.kink_bound, bound);
-        const double span = (q.h() * (Interval(piece.s1) - piece.s0)).sup();
-        result.kink_s += span;
-        result.kink_impulse += (Interval(bound) * span).sup();
-      }
-      if (!(bound <= target) && !kink) result.smooth_bound = std::max(result.smooth_bound, bound);
+      if (!(bound <= target) && kink) result.kink_bound = std::max(result.kink_bound, bound);
       ++result.pieces;
       continue;
     }

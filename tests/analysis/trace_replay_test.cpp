@@ -195,13 +195,8 @@ TEST_F(TraceReplay, RowsInsertedOnTheInterpolantChangeNothingTheProofSays) {
   const Disturbance disturbance(p.disturbance, base.trace.x[0].size(), 1);
   ClosedLoop loop(policy, disturbance, ControlLaw::kCorrected, p, run().prepared.goals(), run().funnel.rho_m);
   const auto knot = [&](std::size_t k) {
-    Knot out{base.trace.t[k], base.trace.x[k], base.trace.v[k], {}};
-    std::vector<double> y, ydot(4 * out.x.size());
-    for (std::size_t i = 0; i < out.x.size(); ++i)
-      y.insert(y.end(), {out.x[i].x(), out.x[i].y(), out.v[i].x(), out.v[i].y()});
-    loop.derivative(out.t, y.data(), ydot.data());
-    for (std::size_t i = 0; i < out.x.size(); ++i) out.a.emplace_back(ydot[4 * i + 2], ydot[4 * i + 3]);
-    return out;
+    return Knot{base.trace.t[k], base.trace.x[k], base.trace.v[k],
+                loop.accelerations(base.trace.t[k], base.trace.x[k], base.trace.v[k])};
   };
   for (std::size_t k = 0; k < end; ++k) {
     copy_row(k);

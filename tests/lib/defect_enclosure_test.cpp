@@ -80,19 +80,7 @@ std::vector<Knot> integrate(ClosedLoop& loop, const std::vector<Vec2>& x0, doubl
 
 // The knots' accelerations from the closed loop the proof is about (not the one that made the rows).
 void set_accelerations(ClosedLoop& loop, std::vector<Knot>& knots) {
-  for (Knot& k : knots) {
-    const std::size_t n = k.x.size();
-    std::vector<double> y(4 * n), d(4 * n);
-    for (std::size_t i = 0; i < n; ++i) {
-      y[4 * i] = k.x[i].x();
-      y[4 * i + 1] = k.x[i].y();
-      y[4 * i + 2] = k.v[i].x();
-      y[4 * i + 3] = k.v[i].y();
-    }
-    loop.derivative(k.t, y.data(), d.data());
-    k.a.resize(n);
-    for (std::size_t i = 0; i < n; ++i) k.a[i] = {d[4 * i + 2], d[4 * i + 3]};
-  }
+  for (Knot& k : knots) k.a = loop.accelerations(k.t, k.x, k.v);
 }
 
 // How the knot intervals of a trajectory fared: proven within δ, not proven but with a switch of the law's
@@ -278,13 +266,9 @@ TEST(DefectProver, EveryBoundEnclosesTheDefectWhereverItIsSampled) {
   const DefectProver prover(s.policy, ControlLaw::kCorrected, disturbance, s.p, 0.01);
   const auto sampled_defect = [&](const Knot& a, const Knot& b, double t) {
     const QuinticState q = quintic_hermite(a, b, t);
-    std::vector<double> y, ydot(8);
-    for (std::size_t i = 0; i < 2; ++i) y.insert(y.end(), {q.x[i].x(), q.x[i].y(), q.v[i].x(), q.v[i].y()});
-    loop.derivative(t, y.data(), ydot.data());
+    const std::vector<Vec2> law = loop.accelerations(t, q.x, q.v);
     double e = 0.0;
-    for (std::size_t i = 0; i < 2; ++i) {
-      e = std::max({e, std::fabs(q.a[i].x() - ydot[4 * i + 2]), std::fabs(q.a[i].y() - ydot[4 * i + 3])});
-    }
+    for (std::size_t i = 0; i < 2; ++i) e = std::max(e, (q.a[i] - law[i]).cwiseAbs().maxCoeff());
     return e;
   };
   const auto check = [&](const std::vector<Knot>& knots,

@@ -79,6 +79,8 @@ class ClosedLoop final : public OdeSystem {
   /// \brief x_d, ẋ_d, ẍ_d of robot i at time t of the current escape.
   [[nodiscard]] PpcReference reference(std::size_t i, double t) const;
 
+  /// \brief ẍ_i = g_i u_i + f_i of every robot at positions x and velocities v, under the current phase's law.
+  [[nodiscard]] std::vector<Vec2> accelerations(double t, const std::vector<Vec2>& x, const std::vector<Vec2>& v);
   /// \brief Evaluates the law at (t, y), keeping x, v and v_r for what follows.
   void evaluate(double t, const double* y, std::vector<double>& ydot) { derivative(t, y, ydot.data()); }
   /// \brief V = Φ + ½Σ‖e_v‖² at the state of the last evaluation (field phases).

@@ -45,12 +45,9 @@ struct DefectEnclosure {
   double lower = 0.0;
   std::size_t pieces = 0;  ///< pieces the interval was cut into
   /// The largest bound above the target on pieces where the law switches branch (a neighbour or disc crossing
-  /// the sensing range, an escape's waypoint, the disturbance's saturation; or the law undefined), and on
-  /// pieces where it does not: 0 when there are none.
+  /// the sensing range, an escape's waypoint, the disturbance's saturation; or the law undefined): 0 when
+  /// there are none.
   double kink_bound = 0.0;
-  double smooth_bound = 0.0;
-  double kink_s = 0.0;        ///< time of the pieces where the law switches branch and the bound exceeds the target
-  double kink_impulse = 0.0;  ///< Σ bound × duration over them [m/s]: the most velocity the excess can carry
   /// Σ over robots of the time of the pieces on which ‖f_seed,i‖ + ‖e_i‖ ≤ λ‖Ẋ_i‖ is proven: there X_i moves
   /// with a disturbance f*_i admissible for paper eq. (1) (λ the scene's disturbance.lambda) [robot·s].
   double admissible_robot_s = 0.0;
