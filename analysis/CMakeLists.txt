@@ -13,6 +13,7 @@ add_library(certnav_analysis SHARED
   src/funnel_monitor.cpp
   src/lyapunov_monitor.cpp
   src/monitors.cpp
+  src/reference_flow.cpp
   src/run_check.cpp
   src/run_record.cpp
   src/run_summary.cpp

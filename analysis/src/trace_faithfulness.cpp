@@ -1,10 +1,13 @@
 #include "trace_faithfulness.hpp"
 
+#include "reference_flow.hpp"
+
 #include "certnav/lib/defect_enclosure.hpp"
 #include "certnav/lib/disturbance.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace certnav {
 namespace {
@@ -41,7 +44,24 @@ std::vector<std::size_t> knots_of(const RunTrace& trace, const Phase& phase) {
   return knots;
 }
 
-// The proof over one trace: the closed loop (for the knots' accelerations) and the prover, one phase at a time.
+// One piece of X between two knots, with what the prover found over it.
+struct ProvenPiece {
+  Knot left, right;
+  DefectEnclosure enclosure;
+};
+
+// A chain of pieces from one knot to another, and how much of its time is not proven.
+struct Chain {
+  std::vector<ProvenPiece> pieces;
+  double unproven_s = 0.0;
+};
+
+// The proof over one trace: the closed loop (for the knots' accelerations and the reference flow) and the
+// prover, one phase at a time. X runs through the rows' knots wherever the quintic through two of them is
+// proven; where it is not, X follows the reference flow (reference_flow.hpp) from the knot before, either
+// re-anchored to the next row by a correction spread over the whole interval or, where even that costs more
+// than δ (the law is stiff there: a correction c needs about L·c of force), on its own, to be re-anchored at a
+// later row. The rows are compared with X wherever X leaves them.
 class TraceProof {
  public:
   TraceProof(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law, std::uint64_t seed,
@@ -51,35 +71,34 @@ class TraceProof {
         policy_(prepared.scene.parameters.field, prepared.radii(), prepared.goals(), prepared.cover.discs),
         disturbance_(prepared.scene.parameters.disturbance, n_, seed),
         loop_(policy_, disturbance_, law, prepared.scene.parameters, prepared.goals(), funnel.rho_m),
-        prover_(policy_, law, disturbance_, prepared.scene.parameters, funnel.rho_m) {}
+        prover_(policy_, law, disturbance_, prepared.scene.parameters, funnel.rho_m),
+        flow_(loop_) {}
 
-  // Knot intervals by time, each proven whole or, failing that, cut at its middle row while it is long
-  // enough: longer intervals carry less of the rows' rounding, shorter ones follow the law's fast
-  // transients. Cutting cannot help a forgery: X still meets the law's acceleration at every knot, and a
-  // trajectory off the closed loop needs the same force over however short an interval.
+  // Knot intervals by time. Cutting cannot help a forgery: X still meets the law's acceleration at every
+  // knot, the rows are compared with X, and a trajectory off the closed loop needs the same force over however
+  // short an interval.
   void prove(const Phase& phase) {
     if (phase.escape) {
       loop_.begin_escape(phase.escape->motion);
     } else {
       loop_.end_escape();
     }
-    const std::vector<std::size_t> coarse = knots_of(trace_, phase);
-    std::vector<std::pair<std::size_t, std::size_t>> todo;
-    for (std::size_t j = coarse.size() - 1; j > 0; --j) todo.emplace_back(coarse[j - 1], coarse[j]);
-    while (!todo.empty()) {
-      const auto [first, last] = todo.back();
-      todo.pop_back();
-      const Knot a = knot_at(first), b = knot_at(last);
-      const DefectEnclosure e = enclose(phase, a, b, false);
-      const double span = b.t - a.t;
-      if (!(e.bound <= delta(phase)) && last > first + 1 && span >= 2.0 * FaithfulnessBounds::kShortestCut_s) {
-        const std::size_t middle = first + (last - first) / 2;
-        todo.emplace_back(middle, last);
-        todo.emplace_back(first, middle);
-        continue;
+    const std::vector<std::size_t> knots = knots_of(trace_, phase);
+    // X's state at the phase's first row: the row itself, or the flow's carried across the phase switch
+    // (its acceleration under this phase's law).
+    Knot at = carried_ ? knot_of(trace_.t[knots[0]], *carried_) : knot_at(knots[0]);
+    for (std::size_t j = 1; j < knots.size(); ++j) {
+      const Knot row = knot_at(knots[j]);
+      Chain chain;
+      bool anchored = true;
+      if (!carried_) chain = {{{at, row, enclose(phase, at, row, false)}}, 0.0};
+      if (carried_ || !proven(phase, chain.pieces.front().enclosure)) {
+        chain = on_flow(phase, at, row, anchored);
       }
-      record(phase, a, b, e);
-      rows_on_x(first, last, a, b);
+      for (const ProvenPiece& piece : chain.pieces) record(phase, piece.left, piece.right, piece.enclosure);
+      rows_on_x(knots[j - 1], knots[j], chain.pieces);
+      at = chain.pieces.back().right;
+      carried_ = anchored ? std::nullopt : std::optional<FlowState>(FlowState{at.x, at.v});
     }
   }
 
@@ -94,6 +113,7 @@ class TraceProof {
   static double delta(const Phase& phase) {
     return phase.escape ? FaithfulnessBounds::kDefectEscape_m_s2 : FaithfulnessBounds::kDefectField_m_s2;
   }
+  static bool proven(const Phase& phase, const DefectEnclosure& e) { return e.bound <= delta(phase); }
 
   DefectEnclosure enclose(const Phase& phase, const Knot& a, const Knot& b, bool tighten) const {
     const int depth = tighten ? 14 : 10;
@@ -102,9 +122,140 @@ class TraceProof {
   }
 
   // The row's positions and velocities, its accelerations from the closed loop of the phase.
-  Knot knot_at(std::size_t row) {
-    return {trace_.t[row], trace_.x[row], trace_.v[row],
-            loop_.accelerations(trace_.t[row], trace_.x[row], trace_.v[row])};
+  Knot knot_at(std::size_t row) { return knot_of(trace_.t[row], {trace_.x[row], trace_.v[row]}); }
+  Knot knot_of(double t, const FlowState& s) { return {t, s.x, s.v, loop_.accelerations(t, s.x, s.v)}; }
+
+  // X from knot `at` to the next row's knot along the reference flow y from `at`: first re-anchored, X = y + c
+  // with the quintic c = 0 at t_a and c = row − y at t_b (the knot there is the row itself), so that the
+  // rows' error is spread over the whole interval, ~6ε/h², instead of over each piece; failing that (or
+  // where the flow cannot be followed), whichever of that and y alone leaves less time unproven, `anchored`
+  // telling which.
+  Chain on_flow(const Phase& phase, const Knot& at, const Knot& row, bool& anchored) {
+    const std::optional<FlowState> end = flow_.advance(at.t, {at.x, at.v}, row.t);
+    if (!end) {
+      anchored = true;
+      const DefectEnclosure e = enclose(phase, at, row, false);
+      return {{{at, row, e}}, proven(phase, e) ? 0.0 : row.t - at.t};
+    }
+    Knot gap_at{at.t, std::vector<Vec2>(n_, Vec2::Zero()), std::vector<Vec2>(n_, Vec2::Zero()),
+                std::vector<Vec2>(n_, Vec2::Zero())};
+    Knot gap_row{row.t, {}, {}, loop_.accelerations(row.t, end->x, end->v)};
+    for (std::size_t i = 0; i < n_; ++i) {
+      gap_row.x.push_back(row.x[i] - end->x[i]);
+      gap_row.v.push_back(row.v[i] - end->v[i]);
+      gap_row.a[i] = row.a[i] - gap_row.a[i];
+    }
+    Chain to_row = cut_on_flow(phase, at, row, *end, [&](double t, const FlowState& y) {
+      const QuinticState c = quintic_hermite(gap_at, gap_row, t);
+      FlowState s = y;
+      for (std::size_t i = 0; i < n_; ++i) {
+        s.x[i] += c.x[i];
+        s.v[i] += c.v[i];
+      }
+      return knot_of(t, s);
+    });
+    anchored = true;
+    if (to_row.unproven_s == 0.0) return to_row;
+    Chain alone =
+        cut_on_flow(phase, at, knot_of(row.t, *end), *end, [&](double t, const FlowState& y) { return knot_of(t, y); });
+    if (alone.unproven_s >= to_row.unproven_s) return to_row;
+    anchored = false;
+    return alone;
+  }
+
+  // The piece [left, right] of X cut in halves where it is not proven, down to kFlowDepth times (kKinkDepth
+  // where the law switches branch inside the piece), at the knots `knot` makes of the flow's states (y_right:
+  // the flow's state at right's time).
+  template <typename KnotOfFlow>
+  Chain cut_on_flow(const Phase& phase, const Knot& left, const Knot& right, const FlowState& y_right,
+                    const KnotOfFlow& knot) {
+    struct Piece {
+      Knot left, right;
+      FlowState y_left, y_right;
+      int depth;
+    };
+    Chain chain;
+    std::vector<Piece> todo{{left, right, {left.x, left.v}, y_right, 1}};
+    while (!todo.empty()) {
+      Piece p = std::move(todo.back());
+      todo.pop_back();
+      const DefectEnclosure e = enclose(phase, p.left, p.right, false);
+      std::optional<FlowState> y_middle;
+      double middle = 0.5 * (p.left.t + p.right.t);
+      if (!proven(phase, e) && p.depth < FaithfulnessBounds::kFlowDepth) {
+        if (e.kink_bound > 0.0) {
+          if (const auto at = crossing(p.left, p.right, p.y_left, knot)) {
+            middle = at->first;
+            y_middle = at->second;
+          }
+        }
+        if (!y_middle) y_middle = flow_.advance(p.left.t, p.y_left, middle);
+      }
+      if (!y_middle) {
+        chain.unproven_s += proven(phase, e) ? 0.0 : p.right.t - p.left.t;
+        chain.pieces.push_back({std::move(p.left), std::move(p.right), e});
+        continue;
+      }
+      Knot k = knot(middle, *y_middle);
+      todo.push_back({k, std::move(p.right), *y_middle, std::move(p.y_right), p.depth + 1});
+      todo.push_back({std::move(p.left), std::move(k), std::move(p.y_left), std::move(*y_middle), p.depth + 1});
+    }
+    return chain;
+  }
+
+  // Where a neighbour or a disc crosses its sensing range between two knots of X (the first such margin
+  // d − s̲ that changes sign), its time, found by bisection on `knot` of the flow, with the flow's state
+  // there: a knot at the crossing leaves each side smooth. None when no margin changes sign between them
+  // (or the flow cannot be followed).
+  template <typename KnotOfFlow>
+  std::optional<std::pair<double, FlowState>> crossing(const Knot& left, const Knot& right, const FlowState& y_left,
+                                                       const KnotOfFlow& knot) {
+    const std::vector<double> before = sensing_margins(left.x, left.x, right.x);
+    const std::vector<double> after = sensing_margins(right.x, left.x, right.x);
+    std::size_t which = before.size();
+    for (std::size_t k = 0; k < before.size() && which == before.size(); ++k) {
+      if ((before[k] < 0.0) != (after[k] < 0.0)) which = k;
+    }
+    if (which == before.size()) return std::nullopt;
+    const bool below_first = before[which] < 0.0;
+    double lo = left.t, hi = right.t;
+    std::optional<FlowState> at;
+    for (int k = 0; k < FaithfulnessBounds::kCrossingBisections && hi - lo > 1e-12; ++k) {
+      const double t = 0.5 * (lo + hi);
+      const std::optional<FlowState> y = flow_.advance(left.t, y_left, t);
+      if (!y) return std::nullopt;
+      const bool below = sensing_margins(knot(t, *y).x, left.x, right.x)[which] < 0.0;
+      (below == below_first ? lo : hi) = t;
+      at = y;
+    }
+    const double t = 0.5 * (lo + hi);
+    const double room = FaithfulnessBounds::kShortestFlowPiece_s;
+    if (!(t - left.t > room && right.t - t > room)) return std::nullopt;
+    const std::optional<FlowState> y = flow_.advance(left.t, y_left, t);
+    if (!y) return std::nullopt;
+    return std::pair{t, *y};
+  }
+
+  // d − s̲ of every robot pair and d_o − s̲_o of every robot and disc near the box of two states (in an order
+  // that depends on those two states alone, so that the margins at any state between them line up).
+  std::vector<double> sensing_margins(const std::vector<Vec2>& x, const std::vector<Vec2>& a,
+                                      const std::vector<Vec2>& b) const {
+    const FieldParameters& p = policy_.parameters();
+    const std::vector<double>& r = policy_.radii();
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n_; ++i) {
+      for (std::size_t j = i + 1; j < n_; ++j) {
+        out.push_back((x[i] - x[j]).squaredNorm() - (r[i] + r[j]) * (r[i] + r[j]) - p.sigma_m2 - p.sensing_m2);
+      }
+      std::vector<int> discs;
+      policy_.discs_near_box(a[i].cwiseMin(b[i]), a[i].cwiseMax(b[i]), discs);
+      for (int k : discs) {
+        const Disc& d = policy_.obstacle_discs()[static_cast<std::size_t>(k)];
+        out.push_back((x[i] - d.center).squaredNorm() - (r[i] + d.radius_m) * (r[i] + d.radius_m) - p.sigma_o_m2 -
+                      p.sensing_obstacle_m2);
+      }
+    }
+    return out;
   }
 
   void record(const Phase& phase, const Knot& a, const Knot& b, const DefectEnclosure& e) {
@@ -114,7 +265,7 @@ class TraceProof {
     proof.pieces += e.pieces;
     proof.span_s += span;
     admissible_robot_s_[phase.escape ? 1 : 0] += e.admissible_robot_s;
-    if (e.bound <= delta(phase)) {
+    if (proven(phase, e)) {
       ++proof.proven;
       proof.proven_s += span;
       proof.lambda_star = std::max(proof.lambda_star, e.lambda_star);
@@ -134,10 +285,12 @@ class TraceProof {
     }
   }
 
-  // The rows between two knots, against X.
-  void rows_on_x(std::size_t first, std::size_t last, const Knot& a, const Knot& b) {
-    for (std::size_t row = first + 1; row < last; ++row) {
-      const QuinticState on = quintic_hermite(a, b, trace_.t[row]);
+  // The rows after `first` up to `last` (whose knot X may have left), against X's pieces over them.
+  void rows_on_x(std::size_t first, std::size_t last, const std::vector<ProvenPiece>& pieces) {
+    std::size_t k = 0;
+    for (std::size_t row = first + 1; row <= last; ++row) {
+      while (k + 1 < pieces.size() && pieces[k].right.t < trace_.t[row]) ++k;
+      const QuinticState on = quintic_hermite(pieces[k].left, pieces[k].right, trace_.t[row]);
       for (std::size_t i = 0; i < n_; ++i) {
         f_.row_deviation_m = std::max(f_.row_deviation_m, (trace_.x[row][i] - on.x[i]).norm());
         f_.row_deviation_m_s = std::max(f_.row_deviation_m_s, (trace_.v[row][i] - on.v[i]).norm());
@@ -151,6 +304,8 @@ class TraceProof {
   Disturbance disturbance_;
   ClosedLoop loop_;
   DefectProver prover_;
+  ReferenceFlow flow_;
+  std::optional<FlowState> carried_;  // X's state at the last knot when X has left the rows there
   FaithfulnessFindings f_;
   double admissible_robot_s_[2] = {0.0, 0.0};  // field, escapes
 };

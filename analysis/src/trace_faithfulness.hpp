@@ -28,9 +28,17 @@ struct FaithfulnessBounds {
   static constexpr double kDefectEscape_m_s2 = 1e-2;
   /// Knots are rows at least this far apart in time, except where a phase begins or ends [s].
   static constexpr double kKnotSpacing_s = 0.05;
-  /// An interval not proven is cut at its middle row while it is at least twice this long [s]: shorter
-  /// ones carry too much of the rows' rounding (a row's error ε is about 6ε/h² of acceleration over h).
-  static constexpr double kShortestCut_s = 5e-4;
+  /// An interval not proven is halved, at most this many times, at knots the reference flow proposes
+  /// (reference_flow.hpp): 12 halvings cut 0.05 s into pieces of 12 µs.
+  static constexpr int kFlowDepth = 12;
+  /// Where the law switches branch inside a piece (a neighbour or disc crossing its sensing range: the
+  /// barrier's β is C², so u is only C⁰ in time there and a quintic misses the solution by about u''s jump ×
+  /// the piece), the piece is cut at the crossing instead of its middle, its time found by this many
+  /// bisections on the flow.
+  static constexpr int kCrossingBisections = 50;
+  /// A crossing this close to a knot is not cut at: a knot's doubles carry ~1e-16 m of rounding, ~1e-14/h² of
+  /// acceleration over a piece of h [s].
+  static constexpr double kShortestFlowPiece_s = 1e-5;
   /// Windows (intervals not proven) whose bound is tightened by further cutting, per phase kind.
   static constexpr std::size_t kTightenedWindows = 200;
 };

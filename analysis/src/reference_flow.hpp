@@ -1,0 +1,45 @@
+#pragma once
+// The checker's own solution of the closed loop over a short interval, from a knot's state: where the
+// quintic through two rows is not proven (a neighbour crossing the sensing range inside the interval, a
+// stiff approach of a disc), the proof cuts the interval at times of its own and needs X, Ẋ there. Rows
+// cannot give them: the integrator's error per step (rtol × the map's coordinates, ~1e-7 m) is, over a
+// millisecond, metres per second squared of acceleration. This flow proposes them instead, integrated with
+// Dormand–Prince 5(4) (Boost.Odeint) at an absolute tolerance far below the rows', in coordinates relative
+// to the interval's first knot so that the tolerance does not scale with the map's.
+//
+// A proposal only: nothing here is trusted. Whatever knots the flow gives, DefectProver bounds the defect of
+// the quintic through them at every instant, so an inaccurate flow can only leave an interval unproven.
+
+#include "certnav/lib/closed_loop.hpp"
+#include "certnav/lib/types.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace certnav {
+
+/// \brief Positions and velocities of every robot at one instant.
+struct FlowState {
+  std::vector<Vec2> x, v;
+};
+
+class ReferenceFlow {
+ public:
+  /// \param loop the closed loop of the phase being proven (its escape begun or ended by the caller).
+  explicit ReferenceFlow(ClosedLoop& loop) : loop_(loop) {}
+
+  /// \brief The state at t_b of the closed loop's solution through `from` at t_a; none where the law is
+  /// undefined on the way (a tracking error outside its funnel, a barrier margin at zero) or the step size
+  /// collapses.
+  [[nodiscard]] std::optional<FlowState> advance(double t_a, const FlowState& from, double t_b);
+
+  /// Absolute tolerance of a step [m, m/s]: rows are ~1e-7 m off; knots 1e-12 m off cost 6ε/h² ≈ 6e-6 m/s²
+  /// of defect over a 1 ms piece.
+  static constexpr double kAbsoluteTolerance = 1e-13;
+  static constexpr double kRelativeTolerance = 1e-12;
+
+ private:
+  ClosedLoop& loop_;
+};
+
+}  // namespace certnav
