@@ -217,23 +217,25 @@ class TraceProof {
       if ((before[k] < 0.0) != (after[k] < 0.0)) which = k;
     }
     if (which == before.size()) return std::nullopt;
+    // Bisection, each step integrating from the bracket's left end (so that all of them cost about two
+    // integrations of the piece).
     const bool below_first = before[which] < 0.0;
     double lo = left.t, hi = right.t;
-    std::optional<FlowState> at;
+    FlowState y_lo = y_left;
     for (int k = 0; k < FaithfulnessBounds::kCrossingBisections && hi - lo > 1e-12; ++k) {
       const double t = 0.5 * (lo + hi);
-      const std::optional<FlowState> y = flow_.advance(left.t, y_left, t);
+      std::optional<FlowState> y = flow_.advance(lo, y_lo, t);
       if (!y) return std::nullopt;
-      const bool below = sensing_margins(knot(t, *y).x, left.x, right.x)[which] < 0.0;
-      (below == below_first ? lo : hi) = t;
-      at = y;
+      if ((sensing_margins(knot(t, *y).x, left.x, right.x)[which] < 0.0) == below_first) {
+        lo = t;
+        y_lo = std::move(*y);
+      } else {
+        hi = t;
+      }
     }
-    const double t = 0.5 * (lo + hi);
     const double room = FaithfulnessBounds::kShortestFlowPiece_s;
-    if (!(t - left.t > room && right.t - t > room)) return std::nullopt;
-    const std::optional<FlowState> y = flow_.advance(left.t, y_left, t);
-    if (!y) return std::nullopt;
-    return std::pair{t, *y};
+    if (!(lo - left.t > room && right.t - lo > room)) return std::nullopt;
+    return std::pair{lo, y_lo};
   }
 
   // d − s̲ of every robot pair and d_o − s̲_o of every robot and disc near the box of two states (in an order
@@ -290,11 +292,10 @@ class TraceProof {
     std::size_t k = 0;
     for (std::size_t row = first + 1; row <= last; ++row) {
       while (k + 1 < pieces.size() && pieces[k].right.t < trace_.t[row]) ++k;
-      const QuinticState on = quintic_hermite(pieces[k].left, pieces[k].right, trace_.t[row]);
-      for (std::size_t i = 0; i < n_; ++i) {
-        f_.row_deviation_m = std::max(f_.row_deviation_m, (trace_.x[row][i] - on.x[i]).norm());
-        f_.row_deviation_m_s = std::max(f_.row_deviation_m_s, (trace_.v[row][i] - on.v[i]).norm());
-      }
+      const RowDeviation d =
+          deviation_from_quintic(pieces[k].left, pieces[k].right, trace_.t[row], trace_.x[row], trace_.v[row]);
+      f_.row_deviation_m = std::max(f_.row_deviation_m, d.position_m);
+      f_.row_deviation_m_s = std::max(f_.row_deviation_m_s, d.velocity_m_s);
     }
   }
 

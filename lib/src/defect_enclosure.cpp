@@ -211,6 +211,23 @@ QuinticState quintic_hermite(const Knot& a, const Knot& b, double t) {
   return out;
 }
 
+RowDeviation deviation_from_quintic(const Knot& a, const Knot& b, double t, const std::vector<Vec2>& x,
+                                    const std::vector<Vec2>& v) {
+  const KnotInterval q(a, b);
+  const Interval s = (Interval(t) - Interval(a.t)) / q.h();
+  RowDeviation out;
+  for (std::size_t i = 0; i < q.robots(); ++i) {
+    Interval dx2(0.0), dv2(0.0);
+    for (int l = 0; l < 2; ++l) {
+      dx2 += CGAL::square(Interval(x[i][l]) - q.derivative(i, l, 0, s));
+      dv2 += CGAL::square(Interval(v[i][l]) - q.derivative(i, l, 1, s));
+    }
+    out.position_m = std::max(out.position_m, CGAL::sqrt(dx2).sup());
+    out.velocity_m_s = std::max(out.velocity_m_s, CGAL::sqrt(dv2).sup());
+  }
+  return out;
+}
+
 DefectProver::DefectProver(const FieldPolicy& policy, ControlLaw law, const Disturbance& disturbance,
                            const Parameters& parameters, double rho_m)
     : policy_(policy),

@@ -63,6 +63,14 @@ struct QuinticState {
 };
 QuinticState quintic_hermite(const Knot& a, const Knot& b, double t);
 
+/// \brief Rigorous upper bounds of max_i ‖x_i − X_i(t)‖ and max_i ‖v_i − Ẋ_i(t)‖ at t ∈ [a.t, b.t], X the
+/// quintic through knots a and b (in interval arithmetic, as the prover encloses it): how far a row is from X.
+struct RowDeviation {
+  double position_m = 0.0, velocity_m_s = 0.0;
+};
+RowDeviation deviation_from_quintic(const Knot& a, const Knot& b, double t, const std::vector<Vec2>& x,
+                                    const std::vector<Vec2>& v);
+
 class DefectProver {
  public:
   /// \param policy the field law of the scene; \param rho_m the funnel half-width ρ (the law's is
