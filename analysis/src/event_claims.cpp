@@ -111,6 +111,46 @@ ClaimVerdict check_arrivals(const Scene& scene, const RunTrace& trace, const std
                       : why};
 }
 
+namespace {
+std::string seconds(const std::optional<double>& t) { return t ? fmt::format("{:.17g} s", *t) : "none"; }
+}  // namespace
+
+std::vector<ClaimVerdict> check_arrival_times(const RunSummary& summary, const RunTrace& trace,
+                                              const std::vector<MonitorEvent>& events) {
+  const std::size_t n = summary.robots.size();
+  const std::vector<std::optional<double>> arrivals = arrival_times(events, n);
+  std::string wrong;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (summary.robots[i].arrival_t_s == arrivals[i]) continue;
+    if (wrong.empty())
+      wrong = fmt::format("robot {} claims {}, its arrival event {}", i, seconds(summary.robots[i].arrival_t_s),
+                          seconds(arrivals[i]));
+  }
+  std::vector<ClaimVerdict> out;
+  out.push_back(
+      {"summary.arrival_t_s", wrong.empty(),
+       wrong.empty() ? fmt::format("each of the {} robots' arrival time that of its arrival event", n) : wrong});
+  if (trace.t.empty()) {
+    out.push_back({"summary.makespan_s", false, "the trace has no row", false});
+    out.push_back({"summary.flowtime_s", false, "the trace has no row", false});
+    return out;
+  }
+  const MakespanFlowtime recomputed = makespan_and_flowtime(summary.status, trace.t.back(), arrivals);
+  const bool success = summary.status == RunStatus::kSuccess;
+  out.push_back(
+      {"summary.makespan_s", summary.makespan_s == recomputed.makespan_s,
+       fmt::format(
+           "claimed {}, recomputed {} ({})", seconds(summary.makespan_s), seconds(recomputed.makespan_s),
+           success ? "the last row's t, where every robot is within its tolerance" : "none: the run did not succeed")});
+  out.push_back(
+      {"summary.flowtime_s", summary.flowtime_s == recomputed.flowtime_s,
+       fmt::format("claimed {}, recomputed {} ({})", seconds(summary.flowtime_s), seconds(recomputed.flowtime_s),
+                   !success                ? "none: the run did not succeed"
+                   : recomputed.flowtime_s ? "the sum of the arrival events' times"
+                                           : "none: a robot has no arrival event")});
+  return out;
+}
+
 ClaimVerdict check_events(const Scene& scene, const RunSummary& summary, const RunTrace& trace,
                           const std::vector<MonitorEvent>& events) {
   if (trace.t.empty()) return {"events.placed", false, "the trace has no row", false};

@@ -25,4 +25,12 @@ ClaimVerdict check_events(const Scene& scene, const RunSummary& summary, const R
 /// root was located); none at an escape row; none missing for a robot that reaches its goal in the field.
 ClaimVerdict check_arrivals(const Scene& scene, const RunTrace& trace, const std::vector<MonitorEvent>& events);
 
+/// \brief The summary's arrival times against the events that events.arrivals ties to the trace: each robot's
+/// arrival_t_s the time of its first arrival event, none without one (summary.arrival_t_s); makespan_s the last
+/// row's t for a success and none otherwise (summary.makespan_s); flowtime_s the sum of the events' arrival times
+/// for a success (summary.flowtime_s). Exact: the writer takes the same doubles. The status itself is the
+/// `status` claim's.
+std::vector<ClaimVerdict> check_arrival_times(const RunSummary& summary, const RunTrace& trace,
+                                              const std::vector<MonitorEvent>& events);
+
 }  // namespace certnav

@@ -358,6 +358,7 @@ RunCheckReport Checker::run() {
   add_all(check_executive(prepared->scene, summary_, trace_, events_));
   report_.verdicts.push_back(check_events(prepared->scene, summary_, trace_, events_));
   report_.verdicts.push_back(check_arrivals(prepared->scene, trace_, events_));
+  add_all(check_arrival_times(summary_, trace_, events_));
   check_summary_facts(*prepared, findings);
   report_.lyapunov = std::move(findings.lyapunov);
   report_.trace = std::make_shared<const RunTrace>(std::move(trace_));

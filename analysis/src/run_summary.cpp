@@ -20,6 +20,16 @@ double number_or_null(JsonObjectReader& r, const std::string& key, double if_nul
   return v.get<double>();
 }
 
+nlohmann::json optional_number(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+// A number or null, never absent (a summary written before the key existed is refused: no claim unread).
+std::optional<double> number_if_not_null(JsonObjectReader& r, const std::string& key) {
+  if (r.null(key)) return std::nullopt;
+  return r.number(key);
+}
+
 nlohmann::json none_as_null(double value) { return value < 1e299 ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
 long count(JsonObjectReader& r, const std::string& key) {
@@ -61,7 +71,8 @@ nlohmann::json robot_to_json(const RobotOutcome& r) {
   return {{"radius_m", r.radius_m},
           {"start", {r.start.x(), r.start.y()}},
           {"goal", {r.goal.x(), r.goal.y()}},
-          {"arrived", r.arrived}};
+          {"arrived", r.arrived},
+          {"arrival_t_s", optional_number(r.arrival_t_s)}};
 }
 
 RobotOutcome robot_from(JsonObjectReader r) {
@@ -70,6 +81,7 @@ RobotOutcome robot_from(JsonObjectReader r) {
   o.start = r.point("start");
   o.goal = r.point("goal");
   o.arrived = r.boolean("arrived");
+  o.arrival_t_s = number_if_not_null(r, "arrival_t_s");
   r.finish();
   return o;
 }
@@ -202,6 +214,8 @@ nlohmann::json to_json(const RunSummary& r) {
   for (const RobotOutcome& robot : r.robots) robots.push_back(robot_to_json(robot));
   s[f::kRobots] = robots;
   s[f::kSimTime] = r.sim_time_s;
+  s[f::kMakespan] = optional_number(r.makespan_s);
+  s[f::kFlowtime] = optional_number(r.flowtime_s);
   s[f::kWallTime] = r.wall_time_s;
   s[f::kIntegrationWallTime] = r.integration_wall_time_s;
   s[f::kRealTimeFactor] = r.real_time_factor;
@@ -262,6 +276,8 @@ RunSummary run_summary_from_json(const nlohmann::json& document, const std::stri
   for (std::size_t k = 0; k < robots.size(); ++k)
     r.robots.push_back(robot_from(JsonObjectReader(robots[k], file, s.element_path(f::kRobots, k))));
   r.sim_time_s = number_or_null(s, f::kSimTime);
+  r.makespan_s = number_if_not_null(s, f::kMakespan);
+  r.flowtime_s = number_if_not_null(s, f::kFlowtime);
   r.wall_time_s = s.number(f::kWallTime);
   r.integration_wall_time_s = s.number(f::kIntegrationWallTime);
   r.real_time_factor = number_or_null(s, f::kRealTimeFactor);
@@ -315,6 +331,30 @@ RunSummary read_run_summary(const std::filesystem::path& run_dir) {
   return run_summary_from_json(parse_json_file(file), file);
 }
 
+std::vector<std::optional<double>> arrival_times(const std::vector<MonitorEvent>& events, std::size_t robots) {
+  std::vector<std::optional<double>> out(robots);
+  for (const MonitorEvent& e : events) {
+    if (e.type != EventType::kArrival || e.robots.size() != 1 || e.robots[0] < 0) continue;
+    const auto i = static_cast<std::size_t>(e.robots[0]);
+    if (i < robots && !out[i]) out[i] = e.t;
+  }
+  return out;
+}
+
+MakespanFlowtime makespan_and_flowtime(RunStatus status, double end_t_s,
+                                       const std::vector<std::optional<double>>& arrivals) {
+  if (status != RunStatus::kSuccess) return {};
+  MakespanFlowtime out{end_t_s, 0.0};
+  for (const std::optional<double>& t : arrivals) {
+    if (!t) {
+      out.flowtime_s.reset();
+      break;
+    }
+    *out.flowtime_s += *t;
+  }
+  return out;
+}
+
 std::span<const SummaryKey> summary_keys() {
   using R = SummaryKeyRole;
   static constexpr SummaryKey kKeys[] = {
@@ -329,7 +369,10 @@ std::span<const SummaryKey> summary_keys() {
       {"robots[].start", R::kClaim, "summary.robots"},
       {"robots[].goal", R::kClaim, "summary.robots"},
       {"robots[].arrived", R::kClaim, "summary.robots"},
+      {"robots[].arrival_t_s", R::kClaim, "summary.arrival_t_s"},
       {"sim_time_s", R::kClaim, "summary.sim_time_s"},
+      {"makespan_s", R::kClaim, "summary.makespan_s"},
+      {"flowtime_s", R::kClaim, "summary.flowtime_s"},
       {"wall_time_s", R::kCost, ""},
       {"integration_wall_time_s", R::kCost, ""},
       {"real_time_factor", R::kCost, ""},

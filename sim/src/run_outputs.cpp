@@ -68,11 +68,16 @@ RunSummary run_summary(const Scene& scene, const World& world, const SimulationR
   s.method = run.method;
   s.planner = run.planner;
   s.seed = run.seed;
+  const std::vector<std::optional<double>> arrivals = arrival_times(r.events, scene.robots.size());
   for (std::size_t i = 0; i < scene.robots.size(); ++i) {
     const RobotSpec& robot = scene.robots[i];
-    s.robots.push_back({robot.radius_m, robot.start, robot.goal, static_cast<bool>(r.arrived[i])});
+    s.robots.push_back({robot.radius_m, robot.start, robot.goal, static_cast<bool>(r.arrived[i]), arrivals[i]});
   }
   s.sim_time_s = r.sim_time_s;
+  // (a success ends the run at the row where every robot is within its tolerance: sim_time_s is that row's t)
+  const MakespanFlowtime times = makespan_and_flowtime(r.status, r.sim_time_s, arrivals);
+  s.makespan_s = times.makespan_s;
+  s.flowtime_s = times.flowtime_s;
   s.wall_time_s = run.wall_time_s;
   s.integration_wall_time_s = r.integrator.integration_wall_s;
   s.real_time_factor = s.integration_wall_time_s > 0.0 ? r.sim_time_s / s.integration_wall_time_s : 0.0;

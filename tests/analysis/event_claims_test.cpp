@@ -1,6 +1,7 @@
 // events.jsonl held to its places: a genuine run's events all stand where their types belong, and a bogus
 // deadlock, arrival, escape end, budget event or an event between rows, each added alone (the manifest
-// rehashed), fails events.placed; an arrival left out or declared late fails events.arrivals.
+// rehashed), fails events.placed; an arrival left out or declared late fails events.arrivals; the summary's
+// arrival times, makespan and flowtime, each edited alone, fail the verdict of their own name.
 #include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "test_utilities/genuine_runs.hpp"
@@ -9,6 +10,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -124,6 +126,116 @@ TEST_F(ArrivalClaims, AnArrivalDeclaredLaterThanTheRuleFails) {
   });
   EXPECT_TRUE(test::fails(verdicts, "events.arrivals"));
   EXPECT_TRUE(test::verdict_of(verdicts, "events.placed").holds);
+}
+
+// The summary's arrival times (summary.arrival_t_s), makespan (summary.makespan_s) and flowtime
+// (summary.flowtime_s) against the arrival events and the last row: a genuine success and a genuine timeout
+// pass, and each of them edited alone in summary.json (the manifest rehashed) fails its own verdict.
+class ArrivalTimeClaims : public EventClaims {
+ protected:
+  static void SetUpTestSuite() {
+    EventClaims::SetUpTestSuite();
+    // A run stopped at 6 s of simulated time: a timeout, with robots that have not arrived.
+    RunRequest request;
+    request.scene = test::kScene1;
+    request.method = Method::kHybrid;
+    request.planner = PlannerChoice::kEst;
+    request.robots = 4;
+    request.timeout_s = 6.0;
+    request.out = timed_out().string();
+    simulate_run(request);
+  }
+  static fs::path timed_out() { return dir_->path() / "timeout"; }
+  // A copy of `run` with its summary.json edited by `edit`, rehashed; its check's verdicts.
+  static std::vector<ClaimVerdict> with_summary(const fs::path& run, const std::function<void(nlohmann::json&)>& edit) {
+    const fs::path dir = test::copy_run(run, dir_->path() / "forged");
+    nlohmann::json s = test::read_json(dir / run_files::kSummary);
+    edit(s);
+    test::write_json(dir / run_files::kSummary, s);
+    test::rehash_outputs(dir);
+    std::vector<ClaimVerdict> verdicts = check_run(dir).verdicts;
+    fs::remove_all(dir);
+    return verdicts;
+  }
+  static bool holds(const std::vector<ClaimVerdict>& verdicts, const std::string& claim) {
+    const ClaimVerdict v = test::verdict_of(verdicts, claim);
+    return v.holds && v.checked;
+  }
+};
+
+TEST_F(ArrivalTimeClaims, AGenuineSuccessAndAGenuineTimeoutPass) {
+  const RunCheckReport success = check_run(genuine());
+  EXPECT_TRUE(success.passed()) << test::verdicts_text(success.verdicts);
+  for (const char* claim : {"summary.arrival_t_s", "summary.makespan_s", "summary.flowtime_s"})
+    EXPECT_TRUE(holds(success.verdicts, claim)) << claim;
+  const RunSummary s = read_run_summary(genuine());
+  ASSERT_EQ(s.status, RunStatus::kSuccess);
+  EXPECT_EQ(s.makespan_s, s.sim_time_s);
+  ASSERT_TRUE(s.flowtime_s.has_value());
+  EXPECT_GT(*s.flowtime_s, 0.0);
+
+  const RunSummary t = read_run_summary(timed_out());
+  ASSERT_EQ(t.status, RunStatus::kTimeout);
+  EXPECT_FALSE(t.makespan_s || t.flowtime_s);
+  ASSERT_TRUE(std::any_of(t.robots.begin(), t.robots.end(), [](const RobotOutcome& r) { return !r.arrival_t_s; }));
+  const RunCheckReport timeout = check_run(timed_out());
+  for (const char* claim : {"summary.arrival_t_s", "summary.makespan_s", "summary.flowtime_s"})
+    EXPECT_TRUE(holds(timeout.verdicts, claim)) << claim << "\n" << test::verdicts_text(timeout.verdicts);
+}
+
+TEST_F(ArrivalTimeClaims, AnArrivalTimeThatIsNotItsEventsFails) {
+  // Moved to the run's start, to null, and for a robot that never arrived, invented.
+  EXPECT_TRUE(test::fails(with_summary(genuine(), [](nlohmann::json& s) { s["robots"][0]["arrival_t_s"] = 0.0; }),
+                          "summary.arrival_t_s"));
+  EXPECT_TRUE(test::fails(with_summary(genuine(), [](nlohmann::json& s) { s["robots"][2]["arrival_t_s"] = nullptr; }),
+                          "summary.arrival_t_s"));
+  const RunSummary t = read_run_summary(timed_out());
+  const auto late = static_cast<std::size_t>(
+      std::find_if(t.robots.begin(), t.robots.end(), [](const RobotOutcome& r) { return !r.arrival_t_s; }) -
+      t.robots.begin());
+  ASSERT_LT(late, t.robots.size());
+  EXPECT_TRUE(test::fails(with_summary(timed_out(), [&](nlohmann::json& s) { s["robots"][late]["arrival_t_s"] = 5.0; }),
+                          "summary.arrival_t_s"));
+}
+
+TEST_F(ArrivalTimeClaims, AMakespanThatIsNotTheSuccessTimeFails) {
+  // The largest first arrival instead of the success (earlier when a robot was pushed out; never later).
+  const RunSummary s = read_run_summary(genuine());
+  double last_arrival = 0.0;
+  for (const RobotOutcome& r : s.robots) last_arrival = std::max(last_arrival, r.arrival_t_s.value_or(0.0));
+  const double forged = last_arrival < s.sim_time_s ? last_arrival : s.sim_time_s - 1.0;
+  EXPECT_TRUE(
+      test::fails(with_summary(genuine(), [&](nlohmann::json& j) { j["makespan_s"] = forged; }), "summary.makespan_s"));
+  EXPECT_TRUE(
+      test::fails(with_summary(genuine(), [](nlohmann::json& j) { j["makespan_s"] = nullptr; }), "summary.makespan_s"));
+  // A run that did not succeed has none, not its end time.
+  EXPECT_TRUE(test::fails(with_summary(timed_out(), [](nlohmann::json& j) { j["makespan_s"] = j["sim_time_s"]; }),
+                          "summary.makespan_s"));
+}
+
+TEST_F(ArrivalTimeClaims, AFlowtimeThatIsNotTheSumOfTheArrivalsFails) {
+  EXPECT_TRUE(test::fails(
+      with_summary(genuine(), [](nlohmann::json& j) { j["flowtime_s"] = j["flowtime_s"].get<double>() - 1.0; }),
+      "summary.flowtime_s"));
+  EXPECT_TRUE(
+      test::fails(with_summary(genuine(), [](nlohmann::json& j) { j["flowtime_s"] = nullptr; }), "summary.flowtime_s"));
+  // The sum of the arrivals a timeout does have is no flowtime either.
+  EXPECT_TRUE(test::fails(with_summary(timed_out(),
+                                       [](nlohmann::json& j) {
+                                         double sum = 0.0;
+                                         for (const auto& r : j["robots"])
+                                           if (r["arrival_t_s"].is_number()) sum += r["arrival_t_s"].get<double>();
+                                         j["flowtime_s"] = sum;
+                                       }),
+                          "summary.flowtime_s"));
+  // A forger who edits an arrival time and the flowtime to match is caught at the arrival time.
+  const auto both = with_summary(genuine(), [](nlohmann::json& j) {
+    const double t0 = j["robots"][0]["arrival_t_s"].get<double>();
+    j["robots"][0]["arrival_t_s"] = t0 - 0.5;
+    j["flowtime_s"] = j["flowtime_s"].get<double>() - 0.5;
+  });
+  EXPECT_TRUE(test::fails(both, "summary.arrival_t_s"));
+  EXPECT_TRUE(test::fails(both, "summary.flowtime_s"));
 }
 
 }  // namespace

@@ -218,7 +218,78 @@ TEST_F(SummaryClaims, EveryClaimKeyEditedAloneFailsTheVerdictItNames) {
                                    [&](const ClaimVerdict& v) { return v.claim == key.checked_by && !v.holds; });
     EXPECT_TRUE(named) << key.path << " edited, and verdict " << key.checked_by << " still holds";
   }
-  EXPECT_GE(claims, 39U);  // (the summary's claim keys today: a guard against the list shrinking unnoticed)
+  EXPECT_GE(claims, 42U);  // (the summary's claim keys today: a guard against the list shrinking unnoticed)
+}
+
+// The arrival times, makespan and flowtime are claims like the others: the reader wants each, a number or null,
+// so a summary written without them (or with a string there) is refused rather than read as "unknown".
+TEST_F(SummaryClaims, TheReaderWantsTheArrivalTimesMakespanAndFlowtime) {
+  const nlohmann::json genuine = parse_json_file((runs_->path() / "run" / "summary.json").string());
+  const RunSummary read = run_summary_from_json(genuine, "summary.json");
+  ASSERT_TRUE(read.makespan_s.has_value());
+  EXPECT_EQ(*read.makespan_s, read.sim_time_s);
+  ASSERT_TRUE(read.flowtime_s.has_value());
+  double sum = 0.0;
+  for (const RobotOutcome& r : read.robots) {
+    ASSERT_TRUE(r.arrival_t_s.has_value());
+    EXPECT_LE(*r.arrival_t_s, *read.makespan_s);
+    sum += *r.arrival_t_s;
+  }
+  EXPECT_EQ(*read.flowtime_s, sum);
+  EXPECT_EQ(to_json(read), genuine);
+  const auto refused = [&](const std::function<void(nlohmann::json&)>& edit, const std::string& field) {
+    nlohmann::json j = genuine;
+    edit(j);
+    try {
+      (void)run_summary_from_json(j, "summary.json");
+    } catch (const InputError& e) {
+      return std::string(e.what()).find(field) != std::string::npos;
+    }
+    return false;
+  };
+  EXPECT_TRUE(refused([](nlohmann::json& j) { j.erase("makespan_s"); }, "makespan_s"));
+  EXPECT_TRUE(refused([](nlohmann::json& j) { j.erase("flowtime_s"); }, "flowtime_s"));
+  EXPECT_TRUE(refused([](nlohmann::json& j) { j["robots"][1].erase("arrival_t_s"); }, "robots[1].arrival_t_s"));
+  EXPECT_TRUE(refused([](nlohmann::json& j) { j["makespan_s"] = "12 s"; }, "makespan_s"));
+  EXPECT_TRUE(refused([](nlohmann::json& j) { j["robots"][0]["arrival_t_s"] = true; }, "robots[0].arrival_t_s"));
+  // null is a value the reader takes (a run that did not succeed, a robot that never arrived).
+  nlohmann::json nulls = genuine;
+  nulls["makespan_s"] = nullptr;
+  nulls["flowtime_s"] = nullptr;
+  nulls["robots"][0]["arrival_t_s"] = nullptr;
+  const RunSummary unknown = run_summary_from_json(nulls, "summary.json");
+  EXPECT_FALSE(unknown.makespan_s || unknown.flowtime_s || unknown.robots[0].arrival_t_s);
+  EXPECT_EQ(to_json(unknown), nulls);
+}
+
+TEST(MakespanFlowtime, OnlyASuccessHasThemAndTheFlowtimeWantsEveryArrival) {
+  const std::vector<std::optional<double>> all{2.5, 1.0, 4.0};
+  const MakespanFlowtime success = makespan_and_flowtime(RunStatus::kSuccess, 6.0, all);
+  EXPECT_EQ(success.makespan_s, 6.0);  // the success's time, not the last first arrival (4.0)
+  EXPECT_EQ(success.flowtime_s, 7.5);
+  const MakespanFlowtime missing = makespan_and_flowtime(RunStatus::kSuccess, 6.0, {2.5, std::nullopt, 4.0});
+  EXPECT_EQ(missing.makespan_s, 6.0);
+  EXPECT_FALSE(missing.flowtime_s);
+  for (const RunStatus status :
+       {RunStatus::kDeadlock, RunStatus::kTimeout, RunStatus::kUnsafe, RunStatus::kIntegratorFailure}) {
+    const MakespanFlowtime other = makespan_and_flowtime(status, 6.0, all);
+    EXPECT_FALSE(other.makespan_s || other.flowtime_s) << to_string(status);
+  }
+}
+
+TEST(ArrivalTimes, EachRobotsFirstArrivalEventAndNoneWithout) {
+  const std::vector<MonitorEvent> events{
+      {1.5, EventType::kArrival, {2}, 0.0, ""},
+      {2.0, EventType::kDeadlock, {0, 1}, 0.01, ""},
+      {3.0, EventType::kArrival, {0}, 0.0, ""},
+      {4.0, EventType::kArrival, {2}, 0.0, ""},  // (a second one, which check refuses, does not move the first)
+      {5.0, EventType::kMarginZero, {1}, 0.0, ""},
+  };
+  const std::vector<std::optional<double>> t = arrival_times(events, 3);
+  ASSERT_EQ(t.size(), 3U);
+  EXPECT_EQ(t[0], 3.0);
+  EXPECT_FALSE(t[1]);
+  EXPECT_EQ(t[2], 1.5);
 }
 
 }  // namespace

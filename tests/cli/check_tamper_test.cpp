@@ -396,6 +396,14 @@ TEST_F(CheckTamper, SummaryFactsEditedOneByOne) {
                 {"summary.sim_time_s"});
   expect_caught(edit_summary([](nlohmann::json& s) { s["robots"][0]["arrived"] = false; }), {"summary.robots"});
   expect_caught(edit_summary([](nlohmann::json& s) { s["robots"][1]["radius_m"] = 0.1; }), {"summary.robots"});
+  expect_caught(edit_summary([](nlohmann::json& s) {
+                  s["robots"][1]["arrival_t_s"] = s["robots"][1]["arrival_t_s"].get<double>() + 0.25;
+                }),
+                {"summary.arrival_t_s"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["makespan_s"] = s["makespan_s"].get<double>() - 1.0; }),
+                {"summary.makespan_s"});
+  expect_caught(edit_summary([](nlohmann::json& s) { s["flowtime_s"] = s["flowtime_s"].get<double>() * 0.9; }),
+                {"summary.flowtime_s"});
   expect_caught(edit_summary([](nlohmann::json& s) { s["disc_cover"]["hausdorff_bound_m"] = 1e-6; }),
                 {"summary.disc_cover"});
   expect_caught(edit_summary([](nlohmann::json& s) { s["parameters"]["field"]["k_goal"] = 99.0; }),

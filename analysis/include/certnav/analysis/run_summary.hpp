@@ -27,13 +27,16 @@
 
 namespace certnav {
 
-/// \brief One robot of the run: the scene's radius, start and goal, and whether it ended within the goal
-/// tolerance.
+/// \brief One robot of the run: the scene's radius, start and goal, whether it ended within the goal
+/// tolerance, and when it first came within it.
 struct RobotOutcome {
   double radius_m = 0.0;
   Vec2 start = Vec2::Zero();
   Vec2 goal = Vec2::Zero();
   bool arrived = false;
+  /// The simulated time of its `arrival` event (the first time within the tolerance); none when it never
+  /// arrived. A robot may be pushed out again afterwards: `arrived` is about the last row only.
+  std::optional<double> arrival_t_s;
 };
 
 /// \brief One call of the escape (or centralized) planner as summary.json's planner_calls[] records it.
@@ -90,6 +93,11 @@ struct RunSummary {
   std::uint64_t seed = 0;
   std::vector<RobotOutcome> robots;
   double sim_time_s = 0.0;
+  /// The time the run succeeded (every robot within its tolerance at once: the success's sim_time_s); none
+  /// unless the status is success. Not the last first arrival: a robot that arrived may be pushed out again.
+  std::optional<double> makespan_s;
+  /// The sum of the robots' arrival_t_s, in robot order; none unless the run succeeded (then every robot has one).
+  std::optional<double> flowtime_s;
   double wall_time_s = 0.0;
   double integration_wall_time_s = 0.0;
   double real_time_factor = 0.0;
@@ -117,6 +125,19 @@ nlohmann::json to_json(const RunSummary& summary);
 RunSummary run_summary_from_json(const nlohmann::json& document, const std::string& file);
 /// \brief DIR/summary.json, parsed and read strictly.
 RunSummary read_run_summary(const std::filesystem::path& run_dir);
+
+/// \brief Each robot's arrival_t_s: the time of its first `arrival` event in `events`, none without one.
+std::vector<std::optional<double>> arrival_times(const std::vector<MonitorEvent>& events, std::size_t robots);
+
+/// \brief makespan_s and flowtime_s as summary.json defines them: with status success, the time of the
+/// success (`end_t_s`, the last row's) and the sum of `arrivals` in robot order (none when one is missing);
+/// none for any other status. The run's writer and `certnav check` both apply it.
+struct MakespanFlowtime {
+  std::optional<double> makespan_s;
+  std::optional<double> flowtime_s;
+};
+MakespanFlowtime makespan_and_flowtime(RunStatus status, double end_t_s,
+                                       const std::vector<std::optional<double>>& arrivals);
 
 /// \brief What a summary key is to `certnav check` (see the header comment).
 enum class SummaryKeyRole {
