@@ -163,6 +163,8 @@ BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::p
   r.min_clearance_obstacle_m = s.monitors.min_clearance_obstacle_m;
   r.min_clearance_robot_m = s.robots.size() > 1 ? measured(s.monitors.min_clearance_robot_m) : std::nan("");
   r.min_funnel_margin_m = measured(s.monitors.min_funnel_margin_m);
+  r.makespan_s = s.makespan_s.value_or(std::nan(""));
+  r.flowtime_s = s.flowtime_s.value_or(std::nan(""));
   const auto c0 = std::chrono::steady_clock::now();
   try {
     r.check_holds = check_run(dir).all_hold();

@@ -7,6 +7,7 @@ add_subdirectory(fuzz)  # corpus replays
 find_package(GTest 1.12 REQUIRED CONFIG)
 include(GoogleTest)
 add_executable(certnav_tests
+  analysis/bench_stats_test.cpp
   analysis/check_inputs_test.cpp
   analysis/check_run_test.cpp
   analysis/clearance_test.cpp

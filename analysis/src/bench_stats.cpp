@@ -39,7 +39,9 @@ nlohmann::json record_to_json(const BenchRecord& r) {
           {"violations", r.violations},
           {"min_clearance_obstacle_m", number_or_null(r.min_clearance_obstacle_m)},
           {"min_clearance_robot_m", number_or_null(r.min_clearance_robot_m)},
-          {"min_funnel_margin_m", number_or_null(r.min_funnel_margin_m)}};
+          {"min_funnel_margin_m", number_or_null(r.min_funnel_margin_m)},
+          {"makespan_s", number_or_null(r.makespan_s)},
+          {"flowtime_s", number_or_null(r.flowtime_s)}};
 }
 
 BenchRecord record_from_json(const nlohmann::json& j, const std::string& source) {
@@ -64,6 +66,9 @@ BenchRecord record_from_json(const nlohmann::json& j, const std::string& source)
   r.min_clearance_obstacle_m = optional_number("min_clearance_obstacle_m");
   r.min_clearance_robot_m = optional_number("min_clearance_robot_m");
   r.min_funnel_margin_m = optional_number("min_funnel_margin_m");
+  // (absent from the records written before bench kept them, results/'s among them: unknown, as null)
+  r.makespan_s = in.has("makespan_s") ? optional_number("makespan_s") : kNaN;
+  r.flowtime_s = in.has("flowtime_s") ? optional_number("flowtime_s") : kNaN;
   in.finish();
   return r;
 }
@@ -90,6 +95,15 @@ double median(std::vector<double> values) {
   return values.size() % 2 == 1 ? values[k] : 0.5 * (values[k - 1] + values[k]);
 }
 
+namespace {
+// The median and the largest of `values`; both NaN when one is unknown (NaN) or there is none.
+std::pair<double, double> median_and_max(const std::vector<double>& values) {
+  if (values.empty() || std::any_of(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }))
+    return {kNaN, kNaN};
+  return {median(values), *std::max_element(values.begin(), values.end())};
+}
+}  // namespace
+
 std::vector<BenchRow> summarize(const std::vector<BenchRecord>& records) {
   std::set<std::string> ids;
   std::map<std::tuple<std::string, std::size_t, std::string>, std::vector<const BenchRecord*>> groups;
@@ -101,7 +115,7 @@ std::vector<BenchRow> summarize(const std::vector<BenchRecord>& records) {
   for (const auto& [key, group] : groups) {
     BenchRow row;
     std::tie(row.scene, row.robots, row.method) = key;
-    std::vector<double> walls;
+    std::vector<double> walls, makespans, flowtimes;
     for (const BenchRecord* r : group) {
       ++row.runs;
       row.violations += r->violations;
@@ -112,11 +126,15 @@ std::vector<BenchRow> summarize(const std::vector<BenchRecord>& records) {
         ++row.solved;
         row.solved_planning_s.push_back(r->planning_time_s);
         walls.push_back(r->wall_time_s);
+        makespans.push_back(r->makespan_s);
+        flowtimes.push_back(r->flowtime_s);
       }
     }
     std::sort(row.solved_planning_s.begin(), row.solved_planning_s.end());
     row.median_planning_s = median(row.solved_planning_s);
     row.median_wall_s = median(walls);
+    std::tie(row.median_makespan_s, row.max_makespan_s) = median_and_max(makespans);
+    std::tie(row.median_flowtime_s, row.max_flowtime_s) = median_and_max(flowtimes);
     rows.push_back(std::move(row));
   }
   return rows;
@@ -128,24 +146,28 @@ std::string seconds(double v) { return std::isfinite(v) ? fmt::format("{:.2f}", 
 
 std::string rows_to_markdown(const std::vector<BenchRow>& rows) {
   std::string out =
-      "| scene | robots | method | solved | capped | median planning [s] | median wall [s] | escapes | violations | "
-      "check failures |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n";
+      "| scene | robots | method | solved | capped | median planning [s] | median wall [s] | median makespan [s] | "
+      "max makespan [s] | median flowtime [s] | max flowtime [s] | escapes | violations | check failures |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const BenchRow& r : rows) {
-    out += fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} |\n", r.scene, r.robots, r.method,
-                       r.solved, r.runs, r.capped, seconds(r.median_planning_s), seconds(r.median_wall_s), r.escapes,
-                       r.violations, r.check_failures);
+    out +=
+        fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.scene, r.robots,
+                    r.method, r.solved, r.runs, r.capped, seconds(r.median_planning_s), seconds(r.median_wall_s),
+                    seconds(r.median_makespan_s), seconds(r.max_makespan_s), seconds(r.median_flowtime_s),
+                    seconds(r.max_flowtime_s), r.escapes, r.violations, r.check_failures);
   }
   return out;
 }
 
 std::string rows_to_csv(const std::vector<BenchRow>& rows) {
+  const auto real = [](double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string(); };
   std::string out =
-      "scene,robots,method,runs,solved,capped,median_planning_s,median_wall_s,escapes,violations,check_failures\n";
+      "scene,robots,method,runs,solved,capped,median_planning_s,median_wall_s,median_makespan_s,max_makespan_s,"
+      "median_flowtime_s,max_flowtime_s,escapes,violations,check_failures\n";
   for (const BenchRow& r : rows) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.scene, r.robots, r.method, r.runs, r.solved, r.capped,
-                       std::isfinite(r.median_planning_s) ? fmt::format("{:.17g}", r.median_planning_s) : "",
-                       std::isfinite(r.median_wall_s) ? fmt::format("{:.17g}", r.median_wall_s) : "", r.escapes,
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.scene, r.robots, r.method, r.runs, r.solved,
+                       r.capped, real(r.median_planning_s), real(r.median_wall_s), real(r.median_makespan_s),
+                       real(r.max_makespan_s), real(r.median_flowtime_s), real(r.max_flowtime_s), r.escapes,
                        r.violations, r.check_failures);
   }
   return out;
@@ -171,10 +193,10 @@ std::string ompl_benchmark_log(const OmplLogHeader& h, const std::vector<BenchRe
   for (const auto& [method, group] : by_method) {
     out += method + "\n0 common properties\n";
     out +=
-        "12 properties for each run\ntime REAL\nsolved BOOLEAN\nstatus ENUM\nseed INTEGER\nwall_time REAL\nsim_time "
+        "14 properties for each run\ntime REAL\nsolved BOOLEAN\nstatus ENUM\nseed INTEGER\nwall_time REAL\nsim_time "
         "REAL\n"
         "escapes INTEGER\nviolations INTEGER\ncertified_clearance_obstacle REAL\ncertified_clearance_robot REAL\n"
-        "funnel_margin REAL\nverification_time REAL\n";
+        "funnel_margin REAL\nverification_time REAL\nmakespan REAL\nflowtime REAL\n";
     std::vector<const BenchRecord*> sorted = group;
     std::sort(sorted.begin(), sorted.end(),
               [](const BenchRecord* a, const BenchRecord* b) { return a->spec.seed < b->spec.seed; });
@@ -182,10 +204,11 @@ std::string ompl_benchmark_log(const OmplLogHeader& h, const std::vector<BenchRe
     for (const BenchRecord* r : sorted) {
       const auto status = std::find(statuses.begin(), statuses.end(), r->status);
       out += fmt::format(
-          "{}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; \n", real(r->planning_time_s), r->solved ? 1 : 0,
+          "{}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; \n", real(r->planning_time_s), r->solved ? 1 : 0,
           status == statuses.end() ? std::string() : std::to_string(status - statuses.begin()), r->spec.seed,
           real(r->wall_time_s), real(r->sim_time_s), r->escapes, r->violations, real(r->min_clearance_obstacle_m),
-          real(r->min_clearance_robot_m), real(r->min_funnel_margin_m), real(r->verification_time_s));
+          real(r->min_clearance_robot_m), real(r->min_funnel_margin_m), real(r->verification_time_s),
+          real(r->makespan_s), real(r->flowtime_s));
     }
     out += ".\n";
   }

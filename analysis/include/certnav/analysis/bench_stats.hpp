@@ -1,15 +1,16 @@
 #pragma once
 // Experiment statistics for `certnav bench` (DESIGN §3: analysis/ owns them): one record per finished
 // run (a line of runs.jsonl), grouped by scene × robot count × method into the paper's tables — success
-// rate, median total planning time (the paper's Alg. 2 line 8 time), median wall time, violations —
-// and the cactus data (planning times of the solved runs, sorted). A run counts as solved only when it
-// reached `success` with zero violations of any monitor and `certnav check` accepted it; runs that hit
-// a cap count as failures, as in the paper.
+// rate, median total planning time (the paper's Alg. 2 line 8 time), median wall time, the median and
+// largest makespan and flowtime (summary.json's, simulated time), violations — and the cactus data (planning times of
+// the solved runs, sorted). A run counts as solved only when it reached `success` with zero violations of any monitor
+// and `certnav check` accepted it; runs that hit a cap count as failures, as in the paper.
 
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,10 @@ struct BenchRecord {
   double min_clearance_obstacle_m = 0.0;
   double min_clearance_robot_m = 0.0;
   double min_funnel_margin_m = 0.0;  ///< NaN when the run had no escape
+  /// summary.json's makespan_s and flowtime_s; NaN when it has none (no success) and in a record written before
+  /// bench recorded them (the key absent: unknown).
+  double makespan_s = std::numeric_limits<double>::quiet_NaN();
+  double flowtime_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 nlohmann::json record_to_json(const BenchRecord& record);
@@ -60,7 +65,13 @@ struct BenchRow {
   std::size_t capped = 0;
   double median_planning_s = 0.0;  ///< over solved runs (NaN when none)
   double median_wall_s = 0.0;      ///< over solved runs (NaN when none)
-  long violations = 0;             ///< summed over all runs
+  /// Over solved runs; NaN when none, or when a solved run's record does not have it (written before bench
+  /// recorded it: a median of some of the solved runs would not be the configuration's).
+  double median_makespan_s = 0.0;
+  double max_makespan_s = 0.0;
+  double median_flowtime_s = 0.0;
+  double max_flowtime_s = 0.0;
+  long violations = 0;  ///< summed over all runs
   std::size_t check_failures = 0;
   long escapes = 0;                       ///< executed escapes, summed over all runs
   std::vector<double> solved_planning_s;  ///< cactus data: sorted planning times of solved runs
@@ -89,7 +100,8 @@ struct OmplLogHeader {
 /// \brief One experiment (a scene × robot count) in OMPL's benchmark log format, one "planner" per
 /// method, one run per record: OMPL's `time` (total planning time) and `solved`, plus certnav's
 /// fields — status (enum), certified clearances, funnel margin, escapes, violations, verification
-/// time — so `ompl_benchmark_statistics` loads it into its database and Planner Arena plots it.
+/// time, makespan and flowtime (empty when unknown) — so `ompl_benchmark_statistics` loads it into its database and
+/// Planner Arena plots it.
 std::string ompl_benchmark_log(const OmplLogHeader& header, const std::vector<BenchRecord>& records);
 
 }  // namespace certnav
