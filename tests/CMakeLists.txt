@@ -88,6 +88,13 @@ if(CERTNAV_PACKAGE_TEST AND CERTNAV_PYTHON AND NOT CERTNAV_SANITIZE)
   set_tests_properties(package.install_and_use PROPERTIES LABELS package TIMEOUT 900)
 endif()
 
+# bench/four-methods.py on records with and without makespan and flowtime (tests/bench/four_methods_test.py).
+find_program(CERTNAV_TEST_PYTHON NAMES python3)
+if(CERTNAV_TEST_PYTHON)
+  add_test(NAME bench.four_methods COMMAND ${CERTNAV_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/four_methods_test.py
+                                           ${PROJECT_SOURCE_DIR})
+endif()
+
 # bench/slurm/ on a real Slurm: the script starts Debian's munged, slurmctld and slurmd as root for one
 # node on localhost, submits a small sharded sweep, requeues a shard mid-sweep and compares the merge
 # with the same sweep in one process; exit 77, a skip, where the daemons cannot start. Not under the
