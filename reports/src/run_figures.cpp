@@ -1,5 +1,6 @@
 // The figures of a run's section (run_view.hpp): the scene with trajectories and certified tubes, V and its
-// bound, the clearances, the funnels of the executed escapes.
+// bound, the clearances with each robot's arrival and the makespan (the run's timeline), the funnels of the executed
+// escapes.
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
@@ -151,11 +152,45 @@ std::string lyapunov_figure(const RunView& view, Figures& figures) {
           finding);
 }
 
+// The run's timeline marks: a dashed line in each robot's colour at its arrival (summary.json's arrival_t_s,
+// numbered at the top), a solid one at the makespan. Robots that arrive together share one number's place, so
+// only the first 24 are numbered; every one is drawn.
+std::string arrival_marks(const RunSummary& summary) {
+  std::string marks;
+  for (std::size_t i = 0; i < summary.robots.size(); ++i) {
+    const std::optional<double>& t = summary.robots[i].arrival_t_s;
+    if (!t) continue;
+    marks += fmt::format(
+        "set arrow from first {0:.17g}, graph 0 to first {0:.17g}, graph 1 nohead dt 2 lw 1.2 "
+        "lc rgb '{1}'\n",
+        *t, SvgWriter::palette(i));
+    if (i < 24)
+      marks += fmt::format("set label '{0}' at first {1:.17g}, graph {2:.2f} center tc rgb '{3}' font ',8'\n", i, *t,
+                           0.96 - 0.05 * static_cast<double>(i % 4), SvgWriter::palette(i));
+  }
+  if (summary.makespan_s) {
+    marks += fmt::format(
+        "set arrow from first {0:.17g}, graph 0 to first {0:.17g}, graph 1 nohead lw 2 lc rgb '#d62728'\n"
+        "set label 'makespan' at first {0:.17g}, graph 0.06 right offset -0.5, 0 tc rgb '#d62728' font ',9'\n",
+        *summary.makespan_s);
+  }
+  return marks;
+}
+
 std::string clearance_figure(const RunView& view, Figures& figures) {
   CERTNAV_RUN_VIEW;
   std::string out;
-  // Minimum clearance over time (exact geometry, sampled rows).
-  PlotSpec clearance{"Minimum clearance (exact geometry)", "t [s]", "clearance [m]", false, true, 760, 340, "", {}};
+  // Minimum clearance over time (exact geometry, sampled rows), with the run's arrivals and makespan: the
+  // run's timeline, where a clearance dip beside a robot's arrival shows it being pushed.
+  PlotSpec clearance{"Minimum clearance (exact geometry), arrivals marked",
+                     "t [s]",
+                     "clearance [m]",
+                     false,
+                     true,
+                     760,
+                     340,
+                     arrival_marks(summary),
+                     {}};
   PlotSeries co{"to obstacles", {}, "lines lw 2 lc rgb '#1d3f73'"},
       cr{"between robots", {}, "lines lw 1.5 lc rgb '#2ca02c'"};
   for (std::size_t k : sample_rows(trace.t.size(), 1500)) {
@@ -165,7 +200,9 @@ std::string clearance_figure(const RunView& view, Figures& figures) {
   }
   clearance.series = {co, cr};
   out += figures.add(prefix + "clearance", gnuplot_svg(clearance),
-                     "Minimum clearance at the trace rows (the check covers every row)");
+                     "Minimum clearance at the trace rows (the check covers every row); dashed, in each robot's "
+                     "colour and numbered: its arrival (first within its goal tolerance); solid red: the makespan "
+                     "(every robot within its tolerance at once)");
 
   return out;
 }

@@ -31,6 +31,9 @@
 namespace certnav::report_parts {
 namespace {
 
+// A simulated time of the summary, "–" when it has none (no arrival, no success).
+std::string seconds_or_dash(const std::optional<double>& t) { return t ? fmt::format("{:.3f} s", *t) : "–"; }
+
 double decimal(const nlohmann::json& j) { return j.is_string() ? std::stod(j.get<std::string>()) : j.get<double>(); }
 
 RunView load_run(const fs::path& dir, std::size_t index, const std::function<void(const std::string&)>& say) {
@@ -123,16 +126,38 @@ std::string run_header(const fs::path& dir, const RunView& view) {
       "<tr><th>escapes</th><td>{}</td><th>min clearance to obstacles</th><td>{:.4g} m</td><th>min clearance between "
       "robots</th><td>{}</td></tr>"
       "<tr><th>min funnel margin</th><td>{}</td><th>&rho; / &tau;</th><td>{}</td><th>integrator "
-      "steps</th><td>{}</td></tr></table>\n",
+      "steps</th><td>{}</td></tr>"
+      "<tr><th>makespan</th><td>{}</td><th>flowtime</th><td>{}</td><th>robots arrived</th><td>{} of {}</td></tr>"
+      "</table>\n",
       summary.sim_time_s, summary.wall_time_s, summary.planning_time_s, escapes.size(),
       summary.monitors.min_clearance_obstacle_m,
       n > 1 ? fmt::format("{:.4g} m", summary.monitors.min_clearance_robot_m) : "–",
       summary.monitors.min_funnel_margin_m < 1e299 ? fmt::format("{:.4g} m", summary.monitors.min_funnel_margin_m)
                                                    : "–",
       summary.funnel ? fmt::format("{:.4g} m / {:.4g} m", summary.funnel->rho_m, summary.funnel->tau_m) : "–",
-      summary.integrator.steps);
+      summary.integrator.steps, seconds_or_dash(summary.makespan_s), seconds_or_dash(summary.flowtime_s),
+      std::count_if(summary.robots.begin(), summary.robots.end(),
+                    [](const RobotOutcome& r) { return r.arrival_t_s.has_value(); }),
+      summary.robots.size());
 
   return out;
+}
+
+// Each robot's arrival as summary.json claims it (and certnav check recomputes it from the events): when it
+// first came within its goal tolerance, and whether it was within it at the end. Open for a few robots.
+std::string robots_table(const RunView& view) {
+  CERTNAV_RUN_VIEW;
+  std::string rows;
+  for (std::size_t i = 0; i < summary.robots.size(); ++i) {
+    const RobotOutcome& r = summary.robots[i];
+    rows += fmt::format("<tr><td>{}</td><td>{}</td><td>{:.4g} m</td><td>{}</td></tr>\n", i,
+                        seconds_or_dash(r.arrival_t_s), r.radius_m, r.arrived ? "yes" : "no");
+  }
+  return fmt::format(
+      "<details{}><summary>Robots: arrival times (makespan {}, flowtime {})</summary><table><tr><th>robot</th>"
+      "<th>arrival [s]</th><th>radius</th><th>within its goal at the end</th></tr>\n{}</table></details>\n",
+      summary.robots.size() <= 20 ? " open" : "", seconds_or_dash(summary.makespan_s),
+      seconds_or_dash(summary.flowtime_s), rows);
 }
 
 std::string check_table(const RunView& view) {
@@ -237,7 +262,7 @@ SectionVerdict run_verdict(const fs::path& dir, const RunView& view) {
 Section run_section(const fs::path& dir, std::size_t index, Figures& figures,
                     const std::function<void(const std::string&)>& say) {
   const RunView view = load_run(dir, index, say);
-  std::string out = run_header(dir, view) + scene_figure(view, figures);
+  std::string out = run_header(dir, view) + robots_table(view) + scene_figure(view, figures);
   if (view.has_trace) {
     out += lyapunov_figure(view, figures) + clearance_figure(view, figures);
     if (!view.escapes.empty()) out += funnel_figure(view, figures);

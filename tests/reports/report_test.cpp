@@ -3,8 +3,9 @@
 // every one of its check's verdicts, in the page-level verdict and in the check table; every certificate
 // file the run wrote, executed or not. A run whose claim fails the check (a clearance forged in the
 // summary, the manifest rehashed) turns the page's verdict red naming that claim, and a run without its
-// trace says it was not checked. (tests/cli/report_command_test.cpp covers the command: the figures in
-// a browser, benches, falsifications, a deadlocked run's banner.)
+// trace says it was not checked. Each robot's arrival time, the makespan and the flowtime are in the run's
+// tables, and the timeline figure (the clearance over time) marks the makespan. (tests/cli/report_command_test.cpp
+// covers the command: the figures in a browser, benches, falsifications, a deadlocked run's banner.)
 #include "certnav/reports/report.hpp"
 
 #include "certnav/analysis/run_check.hpp"
@@ -13,6 +14,7 @@
 #include "test_utilities/genuine_runs.hpp"
 #include "test_utilities/temp_dir.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -154,6 +156,47 @@ TEST_F(Report, ARunWithoutItsTraceSaysItWasNotChecked) {
   EXPECT_NE(page.find("its trace is not in the directory, so it was not checked"), std::string::npos);
   EXPECT_NE(page.find("trace not kept: offline check not re-run"), std::string::npos);
   EXPECT_EQ(page.find("Offline check (certnav check)"), std::string::npos);  // no verdict table without a check
+}
+
+TEST_F(Report, TheTablesHaveEachRobotsArrivalTheMakespanAndTheFlowtime) {
+  const RunSummary summary = read_run_summary(run_dir());
+  ASSERT_TRUE(summary.makespan_s && summary.flowtime_s);
+  EXPECT_NE(page().find(fmt::format("<th>makespan</th><td>{:.3f} s</td><th>flowtime</th><td>{:.3f} s</td>",
+                                    *summary.makespan_s, *summary.flowtime_s)),
+            std::string::npos);
+  EXPECT_NE(page().find("<th>robot</th><th>arrival [s]</th>"), std::string::npos);
+  for (std::size_t i = 0; i < summary.robots.size(); ++i) {
+    ASSERT_TRUE(summary.robots[i].arrival_t_s);
+    EXPECT_NE(page().find(fmt::format("<tr><td>{}</td><td>{:.3f} s</td><td>{:.4g} m</td><td>yes</td></tr>", i,
+                                      *summary.robots[i].arrival_t_s, summary.robots[i].radius_m)),
+              std::string::npos)
+        << "robot " << i;
+  }
+}
+
+// The figure of the clearance over time: its file, in the report written at `report`.
+std::string timeline_figure(const fs::path& report) {
+  for (const auto& entry : fs::directory_iterator(report / "figures")) {
+    if (entry.path().filename().string().ends_with("-clearance.svg")) return read_text(entry.path());
+  }
+  return {};
+}
+
+TEST_F(Report, TheTimelineMarksTheMakespanOnlyWhenTheRunHasOne) {
+  const std::string figure = timeline_figure(*dir_ / "report");
+  ASSERT_FALSE(figure.empty());
+  EXPECT_NE(figure.find("makespan"), std::string::npos);
+  EXPECT_NE(page().find("dashed, in each robot's colour and numbered: its arrival"), std::string::npos);
+  // The same run claiming no makespan (check refuses it, but the figure draws what the summary says).
+  test::TempDir scratch;
+  const fs::path copy = test::copy_run(run_dir(), scratch / "run");
+  nlohmann::json summary = test::read_json(copy / run_files::kSummary);
+  summary["makespan_s"] = nullptr;
+  test::write_json(copy / run_files::kSummary, summary);
+  write_report({copy}, scratch / "report");
+  const std::string without = timeline_figure(scratch / "report");
+  ASSERT_FALSE(without.empty());
+  EXPECT_EQ(without.find("makespan"), std::string::npos);
 }
 
 }  // namespace
