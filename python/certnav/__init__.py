@@ -294,6 +294,24 @@ class Run:
         (docs/run-format.md)."""
         return self.summary["status"]
 
+    @property
+    def arrival_times(self) -> list:
+        """Each robot's arrival_t_s, in robot order: the simulated time it first came within its goal tolerance
+        (its ``arrival`` event), ``None`` for a robot that never arrived (docs/run-format.md)."""
+        return [robot["arrival_t_s"] for robot in self.summary["robots"]]
+
+    @property
+    def makespan_s(self) -> float | None:
+        """The simulated time the run succeeded, every robot within its goal tolerance at once (summary.json's
+        makespan_s: not the last first arrival, since a robot may be pushed out again); ``None`` unless the
+        status is success."""
+        return self.summary["makespan_s"]
+
+    @property
+    def flowtime_s(self) -> float | None:
+        """The sum of the robots' arrival times (summary.json's flowtime_s); ``None`` unless the run succeeded."""
+        return self.summary["flowtime_s"]
+
     def events(self) -> list:
         """events.jsonl, one dict an event."""
         with open(self.path / "events.jsonl", encoding="utf-8") as f:

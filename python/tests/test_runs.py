@@ -180,3 +180,29 @@ def test_scene_ones_open_edge_is_one_warning_of_one_line(tmp_path, scenes):
     assert len(said) == 1, [str(w.message) for w in caught]
     assert said[0].category is UserWarning and "\n" not in str(said[0].message)
     assert said[0].filename == __file__  # (at the caller's line)
+
+
+def test_arrival_times_makespan_and_flowtime(tmp_path, scenes):
+    """A success's makespan is its end and its flowtime the sum of the first arrivals, each the time of the
+    robot's arrival event; a run that did not succeed has neither, and a robot that never arrived no time."""
+    run = certnav.simulate(scenes / "scene1.json", tmp_path / "run", method="hybrid", robots=4, seed=1)
+    assert run.status == "success"
+    first = {}
+    for e in run.events():
+        if e["type"] == "arrival":
+            first.setdefault(e["robots"][0], e["t"])
+    assert run.arrival_times == [first[i] for i in range(4)]
+    assert run.makespan_s == run.summary["sim_time_s"] >= max(run.arrival_times)
+    assert run.flowtime_s == sum(run.arrival_times)
+    assert run.check()
+
+    stopped = certnav.simulate(scenes / "scene1.json", tmp_path / "stopped", method="hybrid", robots=4, seed=1,
+                               timeout_s=6.0)
+    assert stopped.status == "timeout"
+    assert stopped.makespan_s is None and stopped.flowtime_s is None
+    assert None in stopped.arrival_times
+    arrived = {e["robots"][0]: e["t"] for e in stopped.events() if e["type"] == "arrival"}
+    assert stopped.arrival_times == [arrived.get(i) for i in range(4)]
+    verdicts = {v.claim: v for v in stopped.check().verdicts}
+    for claim in ("summary.arrival_t_s", "summary.makespan_s", "summary.flowtime_s"):
+        assert verdicts[claim].holds and verdicts[claim].checked, verdicts[claim]
