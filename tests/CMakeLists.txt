@@ -7,6 +7,7 @@ add_subdirectory(fuzz)  # corpus replays
 find_package(GTest 1.12 REQUIRED CONFIG)
 include(GoogleTest)
 add_executable(certnav_tests
+  analysis/bench_stats_test.cpp
   analysis/check_inputs_test.cpp
   analysis/check_run_test.cpp
   analysis/clearance_test.cpp
@@ -85,6 +86,13 @@ if(CERTNAV_PACKAGE_TEST AND CERTNAV_PYTHON AND NOT CERTNAV_SANITIZE)
   add_test(NAME package.install_and_use
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CERTNAV_PYTHON_EXECUTABLE})
   set_tests_properties(package.install_and_use PROPERTIES LABELS package TIMEOUT 900)
+endif()
+
+# bench/four-methods.py on records with and without makespan and flowtime (tests/bench/four_methods_test.py).
+find_program(CERTNAV_TEST_PYTHON NAMES python3)
+if(CERTNAV_TEST_PYTHON)
+  add_test(NAME bench.four_methods COMMAND ${CERTNAV_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/four_methods_test.py
+                                           ${PROJECT_SOURCE_DIR})
 endif()
 
 # bench/slurm/ on a real Slurm: the script starts Debian's munged, slurmctld and slurmd as root for one
