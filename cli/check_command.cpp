@@ -184,17 +184,15 @@ Runner add_check_command(CLI::App& app) {
          "the recorded path's trailing parts under DIR, accepted only with the recorded SHA-256 and only for an "
          "input whose recorded path no longer exists")
       ->check(CLI::ExistingDirectory);
-  auto prove = std::make_shared<bool>(false);
-  cmd->add_flag(
-      "--prove", *prove,
-      "Also measure the interval-arithmetic proof that the trajectory solves the recorded closed loop (DESIGN "
-      "4): the share of simulated time where the quintic through the rows is proven within 1e-3 m/s^2 (field) or "
-      "1e-2 m/s^2 (escapes) of the seed's disturbance at every instant. Not yet a claim: it does not change the "
-      "verdict");
-  return [dir, again, scenes, pinned, prove]() -> int {
+  auto skip_proof = std::make_shared<bool>(false);
+  cmd->add_flag("--skip-proof", *skip_proof,
+                "Leave out the interval-arithmetic proof that the trajectory solves the recorded closed loop (DESIGN "
+                "4, claim closed_loop.solution; it takes ~100x the run's wall time): every other claim is checked, "
+                "and the check cannot pass");
+  return [dir, again, scenes, pinned, skip_proof]() -> int {
     refuse_other_outputs(*dir);
     CheckOptions options;
-    options.prove_closed_loop = *prove;
+    options.prove_closed_loop = !*skip_proof;
     if (!scenes->empty()) options.inputs_root = fs::path(*scenes);
     if (!pinned->empty()) options.pinned_scene = fs::path(*pinned);
     Scratch scratch;

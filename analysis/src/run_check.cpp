@@ -34,7 +34,7 @@ class Checker {
   }
   void check_trace_shape(const PreparedScene& prepared);
   void check_replay(const ReplayFindings& f, std::size_t robots);
-  void measure_faithful(const FaithfulnessFindings& f, double lambda);
+  void check_solution(const FaithfulnessFindings& f, double lambda);
   void check_status(const PreparedScene& prepared, const ReplayFindings& f);
   void check_summary_facts(const PreparedScene& prepared, const ReplayFindings& f);
   /// \brief Robot i within the goal tolerance at the last row: what "arrived" means to the status and the summary.
@@ -71,10 +71,10 @@ void Checker::check_trace_shape(const PreparedScene& prepared) {
                : fmt::format("{} rows with a phase that is neither field nor escape", bad));
 }
 
-// The closed-loop proof of DESIGN §4 as far as it reaches (not yet a claim: genuine runs are not proven
-// everywhere, see DESIGN §4 "What a pass proves"): how much of the simulated time X is proven a solution of
-// the recorded closed loop with a disturbance within δ of the seed's.
-void Checker::measure_faithful(const FaithfulnessFindings& f, double lambda) {
+// The closed-loop proof of DESIGN §4: X is proven a solution of the recorded closed loop, with a disturbance
+// within δ of the seed's at every instant of every phase, and every row within the checker's distance of X
+// (claim closed_loop.solution); what it found, phase by phase, beside it as measurements.
+void Checker::check_solution(const FaithfulnessFindings& f, double lambda) {
   using B = FaithfulnessBounds;
   const auto line = [&](const char* name, const PhaseProof& p, double delta) {
     if (p.intervals == 0) return;
@@ -91,25 +91,41 @@ void Checker::measure_faithful(const FaithfulnessFindings& f, double lambda) {
   };
   line("field phases", f.field, B::kDefectField_m_s2);
   line("escapes", f.escape, B::kDefectEscape_m_s2);
-  report_.measurements.push_back(
-      fmt::format("rows between knots within {:.3g} m and {:.3g} m/s of X", f.row_deviation_m, f.row_deviation_m_s));
+  const auto unproven = [](const PhaseProof& p) { return p.span_s - p.proven_s; };
+  const bool whole = f.ran && f.field.proven == f.field.intervals && f.escape.proven == f.escape.intervals;
+  const bool near = f.row_deviation_m <= B::kRowDeviation_m && f.row_deviation_m_s <= B::kRowDeviation_m_s;
+  std::string detail;
+  if (!f.ran) {
+    detail = "nothing is proven of rows whose times do not increase";
+  } else {
+    detail = fmt::format(
+        "X (piecewise quintic, C2 within each phase) {} a solution of the recorded closed loop with a disturbance "
+        "within "
+        "{:g} m/s^2 (field) and {:g} m/s^2 (escapes) of the seed's at every instant{}; every row within {:.3g} m and "
+        "{:.3g} m/s of X (at most {:g} m and {:g} m/s)",
+        whole ? "is proven" : "is not proven", B::kDefectField_m_s2, B::kDefectEscape_m_s2,
+        whole ? fmt::format(" ({} pieces)", f.field.pieces + f.escape.pieces)
+              : fmt::format(": {:.3g} s of the field and {:.3g} s of the escapes are not proven, the largest defect "
+                            "there proven above {:.3g} m/s^2",
+                            unproven(f.field), unproven(f.escape),
+                            std::max(f.field.unproven_lower, f.escape.unproven_lower)),
+        f.row_deviation_m, f.row_deviation_m_s, B::kRowDeviation_m, B::kRowDeviation_m_s);
+  }
+  add("closed_loop.solution", whole && near, detail);
 }
 
 void Checker::check_replay(const ReplayFindings& f, std::size_t robots) {
   const MonitorSummary& m = f.monitors;
-  const auto defect = [&](const char* claim, const StepDefect& d, double p90_bound, double max_bound,
-                          const char* what) {
-    add(claim, d.quantile(0.9) <= p90_bound && d.max <= max_bound,
-        fmt::format(
-            "{} defect per step in tolerances: median {:.3g}, 90% {:.3g} (bound {:g}), largest {:.3g}{} at row {}",
-            what, d.quantile(0.5), d.quantile(0.9), p90_bound, d.max,
-            std::isinf(max_bound) ? std::string() : fmt::format(" (bound {:g})", max_bound), d.row));
+  // The cubic replay's defects per step, in tolerances: what the integrator left between two rows. A
+  // measurement: closed_loop.solution proves the trajectory, whatever the rows' layout.
+  const auto defect = [&](const char* what, const StepDefect& d) {
+    report_.measurements.push_back(
+        fmt::format("replay, {} defect per step in tolerances: median {:.3g}, 90% {:.3g}, largest {:.3g} at row {}",
+                    what, d.quantile(0.5), d.quantile(0.9), d.max, d.row));
   };
-  constexpr double kUnbounded = std::numeric_limits<double>::infinity();
-  defect("replay.positions", f.position, DefectBounds::kPositionP90, DefectBounds::kPositionMax, "position (x' = v)");
-  defect("replay.field_law", f.velocity_field, DefectBounds::kVelocityFieldP90, kUnbounded, "velocity, field steps,");
-  defect("replay.escape_law", f.velocity_escape, DefectBounds::kVelocityEscapeP90, kUnbounded,
-         "velocity, escape steps,");
+  defect("position (x' = v)", f.position);
+  defect("velocity, field steps,", f.velocity_field);
+  defect("velocity, escape steps,", f.velocity_escape);
   add("replay.defined", f.undefined_steps == 0,
       fmt::format("{} steps where the law is undefined (outside a funnel)", f.undefined_steps));
   add("safety.obstacles", m.min_clearance_obstacle_m > 0.0 && m.min_clearance_obstacle_between_m > 0.0,
@@ -351,9 +367,12 @@ RunCheckReport Checker::run() {
   add_all(escapes.verdicts);
   ReplayFindings findings = replay_trace(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes);
   check_replay(findings, prepared->scene.robots.size());
-  if (options_.prove_closed_loop)
-    measure_faithful(prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes),
-                     prepared->scene.parameters.disturbance.lambda);
+  if (options_.prove_closed_loop) {
+    check_solution(prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes),
+                   prepared->scene.parameters.disturbance.lambda);
+  } else {
+    add("closed_loop.solution", false, "not proven (check --skip-proof): a pass needs the proof", false);
+  }
   check_status(*prepared, findings);
   add_all(check_executive(prepared->scene, summary_, trace_, events_));
   report_.verdicts.push_back(check_events(prepared->scene, summary_, trace_, events_));

@@ -87,18 +87,28 @@ class TraceProof {
     // X's state at the phase's first row: the row itself, or the flow's carried across the phase switch
     // (its acceleration under this phase's law).
     Knot at = carried_ ? knot_of(trace_.t[knots[0]], *carried_) : knot_at(knots[0]);
-    for (std::size_t j = 1; j < knots.size(); ++j) {
-      const Knot row = knot_at(knots[j]);
+    for (std::size_t j = 1; j < knots.size();) {
+      // The row X meets next: the next knot's, or, where X has left the rows, the last knot within
+      // kAnchorSpan_s, so that the way back is spread over a longer time (its force ~6ε/H²).
+      std::size_t to = j;
+      while (carried_ && to + 1 < knots.size() && trace_.t[knots[to + 1]] - at.t <= FaithfulnessBounds::kAnchorSpan_s) {
+        ++to;
+      }
+      const Knot row = knot_at(knots[to]);
       Chain chain;
       bool anchored = true;
       if (!carried_) chain = {{{at, row, enclose(phase, at, row, false)}}, 0.0};
       if (carried_ || !proven(phase, chain.pieces.front().enclosure)) {
         chain = on_flow(phase, at, row, anchored);
+        if (!anchored || chain.unproven_s > 0.0) {
+          if (to != j) chain = on_flow(phase, at, knot_at(knots[to = j]), anchored);
+        }
       }
       for (const ProvenPiece& piece : chain.pieces) record(phase, piece.left, piece.right, piece.enclosure);
-      rows_on_x(knots[j - 1], knots[j], chain.pieces);
+      rows_on_x(knots[j - 1], knots[to], chain.pieces);
       at = chain.pieces.back().right;
       carried_ = anchored ? std::nullopt : std::optional<FlowState>(FlowState{at.x, at.v});
+      j = to + 1;
     }
   }
 
@@ -106,6 +116,7 @@ class TraceProof {
     for (auto [proof, robot_s] : {std::pair{&f_.field, admissible_robot_s_[0]}, {&f_.escape, admissible_robot_s_[1]}}) {
       proof->admissible_share = proof->span_s > 0.0 ? robot_s / (static_cast<double>(n_) * proof->span_s) : 1.0;
     }
+    f_.ran = true;
     return f_;
   }
 
@@ -184,9 +195,11 @@ class TraceProof {
       double middle = 0.5 * (p.left.t + p.right.t);
       if (!proven(phase, e) && p.depth < FaithfulnessBounds::kFlowDepth) {
         if (e.kink_bound > 0.0) {
-          if (const auto at = crossing(p.left, p.right, p.y_left, knot)) {
-            middle = at->first;
-            y_middle = at->second;
+          if (const auto at = waypoint_in(phase, p.left.t, p.right.t)) {
+            middle = *at;  // (an escape's waypoint: x_d's jerk jumps there)
+          } else if (const auto cross = crossing(p.left, p.right, p.y_left, knot)) {
+            middle = cross->first;
+            y_middle = cross->second;
           }
         }
         if (!y_middle) y_middle = flow_.advance(p.left.t, p.y_left, middle);
@@ -201,6 +214,19 @@ class TraceProof {
       todo.push_back({std::move(p.left), std::move(k), std::move(p.y_left), std::move(*y_middle), p.depth + 1});
     }
     return chain;
+  }
+
+  // The first of an escape's waypoint times (where x_d's jerk jumps, and PPC's u' with it) strictly inside
+  // (t_a, t_b), at least kShortestFlowPiece_s from both.
+  static std::optional<double> waypoint_in(const Phase& phase, double t_a, double t_b) {
+    if (!phase.escape) return std::nullopt;
+    const EscapeMotion& motion = phase.escape->motion;
+    const double room = FaithfulnessBounds::kShortestFlowPiece_s;
+    for (double boundary : motion.path.segment_times()) {
+      const double t = motion.start_s + boundary;
+      if (t - t_a > room && t_b - t > room) return t;
+    }
+    return std::nullopt;
   }
 
   // Where a neighbour or a disc crosses its sensing range between two knots of X (the first such margin

@@ -39,6 +39,17 @@ struct FaithfulnessBounds {
   /// A crossing this close to a knot is not cut at: a knot's doubles carry ~1e-16 m of rounding, ~1e-14/h² of
   /// acceleration over a piece of h [s].
   static constexpr double kShortestFlowPiece_s = 1e-5;
+  /// Where X has left the rows, it comes back to the last row within this time [s]: a correction of ε over H
+  /// needs ~6ε/H² of force, and where the rows are ~1e-6 m off (maps ~100 m from their origin) that is below
+  /// δ only over a few tenths of a second.
+  static constexpr double kAnchorSpan_s = 0.5;
+  /// Every row within this distance and this speed of X [m, m/s]. What genuine rows need: their integration
+  /// error is ~1e-7 m (rtol 1e-8 times coordinates of 10–100 m), and where the law is stiff X follows the
+  /// reference flow on its own and comes back to the rows from up to ~2e-6 m away. Far below the clearances a
+  /// run's claims rest on (millimetres), and far below what another seed, no disturbance or an extra force
+  /// moves a robot by over a run (centimetres to metres).
+  static constexpr double kRowDeviation_m = 1e-5;
+  static constexpr double kRowDeviation_m_s = 1e-3;
   /// Windows (intervals not proven) whose bound is tightened by further cutting, per phase kind.
   static constexpr std::size_t kTightenedWindows = 200;
 };
@@ -60,6 +71,7 @@ struct PhaseProof {
 };
 
 struct FaithfulnessFindings {
+  bool ran = false;  ///< false when the rows' times do not increase (nothing is proven of such a trace)
   PhaseProof field, escape;
   double row_deviation_m = 0.0;    ///< the largest distance of a row between knots from X
   double row_deviation_m_s = 0.0;  ///< the largest speed difference of such a row

@@ -59,22 +59,6 @@ struct ReplayFindings {
   std::vector<LyapunovPoint> lyapunov;    ///< V and V(t_a) + ∫ bound at every field row
 };
 
-/// \brief The normalized defects a genuine trace stays within (DESIGN §4), set against the defects of the
-/// study's runs (one seed of each of its 30 configurations, every method and scene):
-///  - positions (ẋ = v, smooth in every phase): the largest step ≤ 1e4 (measured ≤ 184) and 90% of the
-///    steps ≤ 10 (measured ≤ 0.62). A teleport, a dropped row or a forged velocity exceeds them.
-///  - velocities (the law and the disturbance): 90% of the steps ≤ 300 in field phases (measured ≤ 14)
-///    and ≤ 1e4 in escapes (measured ≤ 705). Single steps are not bounded: the field law is C² in the
-///    barrier margins only, so the acceleration has kinks where a neighbour enters or leaves the sensing
-///    range, and the cubic interpolates them badly (single field steps reached 6e6). Another law, another
-///    seed's disturbance or another run's trace moves the bulk of the steps, not a few.
-struct DefectBounds {
-  static constexpr double kPositionMax = 1e4;
-  static constexpr double kPositionP90 = 10.0;
-  static constexpr double kVelocityFieldP90 = 300.0;
-  static constexpr double kVelocityEscapeP90 = 1e4;
-};
-
 ReplayFindings replay_trace(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law, std::uint64_t seed,
                             const RunTrace& trace, const std::vector<ReplayEscape>& escapes);
 

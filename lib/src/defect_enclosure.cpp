@@ -24,10 +24,11 @@ using detail::mignitude;
 using detail::T3;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Pieces where the law switches branch are halved this much deeper: where the switch lies at a knot (the
-// proof puts one at each sensing-range crossing), the first-order form's bound over the piece touching it is
-// |e'|·r with |e'| as large as u''s jump there, and only r shrinks it; the quintic is the same however
-// finely its time is cut, so this costs evaluations, never accuracy.
+// Pieces at either end of the interval where the law switches branch are halved this much deeper: where the
+// switch lies at a knot (the proof puts one at each sensing-range crossing), the first-order form's bound over
+// the piece touching it is |e'|·r with |e'| as large as u''s jump there, and only r shrinks it; the quintic is
+// the same however finely its time is cut, so this costs evaluations, never accuracy. (Inside the interval
+// the pieces are not: a margin that stays near its sensing range would make every piece a switch.)
 constexpr int kKinkExtraDepth = 20;
 
 // The quintic Hermite interpolant of one knot interval in s = (t − t_a)/h ∈ [0, 1]:
@@ -165,7 +166,8 @@ DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
     // (a piece proven above the target is cut no further unless the law switches branch in it: there the
     // excess is confined to ever shorter pieces round the switch)
     if (bound <= target || (lower > target && !kink && (!tighten || bound <= 2.0 * lower)) ||
-        piece.depth >= (kink ? max_depth + kKinkExtraDepth : max_depth) || !(mid > piece.s0 && mid < piece.s1)) {
+        piece.depth >= (kink && (piece.s0 == 0.0 || piece.s1 == 1.0) ? max_depth + kKinkExtraDepth : max_depth) ||
+        !(mid > piece.s0 && mid < piece.s1)) {
       result.bound = std::max(result.bound, bound);
       // ‖f*_i‖ ≤ ‖f_seed,i‖ + ‖e_i‖ ≤ λ‖Ẋ_i‖ over the whole piece: X_i moves as a robot of the paper's
       // uncertain system there

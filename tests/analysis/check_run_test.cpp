@@ -47,9 +47,8 @@ TEST_F(CheckRun, AGenuineHybridRunPassesWithEveryClaimRecomputed) {
   EXPECT_TRUE(report.all_hold());
   EXPECT_EQ(report.status, RunStatus::kSuccess);
   // Every room had its say: the inputs, the escapes, the replay, the status.
-  for (const char* claim :
-       {"manifest.outputs", "inputs.scene", "inputs.resolved_scene", "trace.rows", "certificates.tied",
-        "escapes.executed", "replay.positions", "replay.field_law", "replay.escape_law", "workspace", "status"}) {
+  for (const char* claim : {"manifest.outputs", "inputs.scene", "inputs.resolved_scene", "trace.rows",
+                            "certificates.tied", "escapes.executed", "closed_loop.solution", "workspace", "status"}) {
     EXPECT_TRUE(verdict_of(report.verdicts, claim).holds) << claim << "\n" << verdicts_text(report.verdicts);
   }
   ASSERT_NE(report.prepared, nullptr);
@@ -86,7 +85,7 @@ TEST_F(CheckRun, ARunWithoutItsTraceLeavesTheTraceClaimsNotCheckedWhichFails) {
   }
   // Nothing that needs the trace is claimed to hold: it is simply absent.
   for (const char* claim :
-       {"trace.rows", "certificates.tied", "escapes.executed", "replay.positions", "workspace", "status"}) {
+       {"trace.rows", "certificates.tied", "escapes.executed", "closed_loop.solution", "workspace", "status"}) {
     EXPECT_FALSE(has_verdict(report, claim)) << claim;
   }
   EXPECT_FALSE(report.status.has_value());

@@ -1,6 +1,6 @@
 // The replay room of `certnav check` (analysis/src/trace_replay.hpp), in-process on a genuine hybrid run
-// of Scene 1 with escapes: the genuine trace replays with no violation and defects within DefectBounds;
-// a robot teleported by 0.5 m at one row leaves a position defect far above the bound at that step;
+// of Scene 1 with escapes: the genuine trace replays with no violation; a robot teleported by 0.5 m at one
+// row leaves a position defect far above a genuine step's at that step;
 // the trace replayed with another seed's disturbance has larger velocity defects in the bulk of its
 // steps than with its own seed; and a disc put outside the workspace at one row is counted once.
 #include "trace_replay.hpp"
@@ -62,7 +62,7 @@ std::unique_ptr<test::RunFiles> TraceReplay::files_;
 std::unique_ptr<std::vector<ReplayEscape>> TraceReplay::escapes_;
 std::unique_ptr<ReplayFindings> TraceReplay::genuine_;
 
-TEST_F(TraceReplay, AGenuineTraceReplaysWithNoViolationAndDefectsWithinTheirBounds) {
+TEST_F(TraceReplay, AGenuineTraceReplaysWithNoViolation) {
   ASSERT_FALSE(escapes_->empty()) << "the run is expected to have escapes, so that escape steps are replayed";
   const ReplayFindings& f = *genuine_;
   EXPECT_TRUE(f.monitors.clean()) << f.monitors.violations() << " monitor violations";
@@ -79,10 +79,6 @@ TEST_F(TraceReplay, AGenuineTraceReplaysWithNoViolationAndDefectsWithinTheirBoun
   EXPECT_EQ(f.position.steps.size(), steps);
   EXPECT_EQ(f.velocity_field.steps.size() + f.velocity_escape.steps.size(), steps);
   EXPECT_FALSE(f.velocity_escape.steps.empty());
-  EXPECT_LE(f.position.max, DefectBounds::kPositionMax);
-  EXPECT_LE(f.position.quantile(0.9), DefectBounds::kPositionP90);
-  EXPECT_LE(f.velocity_field.quantile(0.9), DefectBounds::kVelocityFieldP90);
-  EXPECT_LE(f.velocity_escape.quantile(0.9), DefectBounds::kVelocityEscapeP90);
   // The replay finds what the run's own monitors found (the summary's exact row minima).
   EXPECT_EQ(f.monitors.min_clearance_obstacle_m, run().summary.monitors.min_clearance_obstacle_m);
   EXPECT_EQ(f.monitors.min_clearance_robot_m, run().summary.monitors.min_clearance_robot_m);
@@ -95,7 +91,6 @@ TEST_F(TraceReplay, ATeleportedRobotLeavesAPositionDefectFarAboveAGenuineStep) {
   const std::size_t row = field_row();
   trace.x[row][1].x() += 0.5;
   const ReplayFindings f = replay(trace);
-  EXPECT_GT(f.position.max, DefectBounds::kPositionMax);
   EXPECT_GT(f.position.max, 1e3 * genuine_->position.max);
   EXPECT_TRUE(f.position.row == row || f.position.row == row + 1)
       << "largest at row " << f.position.row << ", teleport at " << row;
@@ -107,8 +102,6 @@ TEST_F(TraceReplay, AnotherSeedsDisturbanceLeavesLargerVelocityDefectsThanTheRun
   EXPECT_GT(other.velocity_field.quantile(0.5), 10.0 * genuine_->velocity_field.quantile(0.5));
   EXPECT_GT(other.velocity_field.quantile(0.9), 10.0 * genuine_->velocity_field.quantile(0.9));
   EXPECT_GT(other.velocity_escape.quantile(0.5), genuine_->velocity_escape.quantile(0.5));
-  // and far enough that the check's bound on the field steps catches it
-  EXPECT_GT(other.velocity_field.quantile(0.9), DefectBounds::kVelocityFieldP90);
 }
 
 TEST_F(TraceReplay, ADiscOutsideTheWorkspaceAtOneRowIsAWorkspaceViolation) {
@@ -156,8 +149,12 @@ TEST_F(TraceReplay, TheClosedLoopProofCoversAGenuineRunsFieldAndNotAnotherSeeds)
   const auto share = [](const PhaseProof& p) { return p.proven_s / p.span_s; };
   const FaithfulnessFindings genuine =
       prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 1, base.trace, base.escapes);
-  EXPECT_GE(share(genuine.field), 0.999);
-  EXPECT_GE(share(genuine.escape), 0.99);
+  EXPECT_TRUE(genuine.ran);
+  EXPECT_EQ(genuine.field.proven, genuine.field.intervals);  // every instant of every phase: the claim holds
+  EXPECT_EQ(genuine.escape.proven, genuine.escape.intervals);
+  EXPECT_GT(genuine.escape.intervals, 0U);
+  EXPECT_LE(genuine.row_deviation_m, FaithfulnessBounds::kRowDeviation_m);
+  EXPECT_LE(genuine.row_deviation_m_s, FaithfulnessBounds::kRowDeviation_m_s);
   EXPECT_LT(genuine.field.largest_lower, FaithfulnessBounds::kDefectField_m_s2);
   const FaithfulnessFindings other =
       prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 2, base.trace, base.escapes);

@@ -77,7 +77,8 @@ TEST_F(MovedRun, ATraceLeftOutIsNotCheckedUntilRerunRegeneratesItByItsDigest) {
       run_certnav({"check", (copy / "run").string(), "--scenes", (moved() / "scenes").string(), "--rerun"});
   EXPECT_EQ(rerun.exit_code, 0) << rerun.output;
   EXPECT_NE(rerun.output.find("regenerated with the manifest's SHA-256"), std::string::npos) << rerun.output;
-  EXPECT_NE(rerun.output.find("replay.positions"), std::string::npos) << rerun.output;  // the trace was checked whole
+  EXPECT_NE(rerun.output.find("closed_loop.solution"), std::string::npos)
+      << rerun.output;                                      // the trace was checked whole
   EXPECT_FALSE(fs::exists(copy / "run" / "trace.csv.gz"));  // (the directory is left as it was)
 }
 

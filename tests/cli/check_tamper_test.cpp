@@ -196,7 +196,7 @@ TEST_F(CheckTamper, ARobotJumpsThroughAnObstacleAndBack) {
         lines[200] = join(cells);
         write_lines(dir / "trace.csv.gz", lines);
       },
-      {"replay.positions", "safety.obstacles"});
+      {"closed_loop.solution", "safety.obstacles"});
 }
 
 TEST_F(CheckTamper, ATraceWithEvery200thRowKept) {
@@ -210,7 +210,7 @@ TEST_F(CheckTamper, ATraceWithEvery200thRowKept) {
         write_lines(dir / "trace.csv.gz", kept);
         set_trace_rows(dir);
       },
-      {"replay.positions", "safety.steps", "escape 0"});
+      {"closed_loop.solution", "safety.steps", "escape 0"});
 }
 
 TEST_F(CheckTamper, AShiftedStart) {
@@ -238,7 +238,7 @@ TEST_F(CheckTamper, ForgedVelocities) {
         }
         write_lines(dir / "trace.csv.gz", lines);
       },
-      {"replay.positions"});
+      {"closed_loop.solution"});
 }
 
 TEST_F(CheckTamper, ATruncatedTrace) {
@@ -330,7 +330,7 @@ TEST_F(CheckTamper, TheTraceOfAnotherSeed) {
         fs::copy_file(other() / "trace.csv.gz", dir / "trace.csv.gz", fs::copy_options::overwrite_existing);
         set_trace_rows(dir);
       },
-      {"replay.field_law", "replay.escape_law", "escape 0", "escapes.executed", "summary.min_clearance_obstacle_m"});
+      {"closed_loop.solution"});
 }
 
 TEST_F(CheckTamper, ARerunReproducesEveryByteAndAnEditedTraceDoesNot) {

@@ -39,11 +39,15 @@ TEST(StudySample, RecordsAreTheStudysSeedOneRecords) {
   const auto study = records(kSample.parent_path() / "runs.jsonl");
   ASSERT_EQ(sample.size(), 30U);
   for (const auto& [id, r] : sample) {
-    ASSERT_TRUE(study.contains(id)) << id;
+    // (the study's records name the paper's hybrid `hybrid`, which `certnav bench` now calls `hybrid-est`:
+    // results/paper-study/README.md)
+    std::string study_id = id;
+    if (const auto at = study_id.find("-hybrid-est-"); at != std::string::npos) study_id.replace(at, 12, "-hybrid-");
+    ASSERT_TRUE(study.contains(study_id)) << id;
     EXPECT_TRUE(fs::is_directory(kSample / id)) << id;
     for (const char* field : {"status", "escapes", "min_clearance_obstacle_m", "min_clearance_robot_m",
                               "min_funnel_margin_m", "sim_time_s", "violations", "solved", "check_holds"}) {
-      EXPECT_EQ(r[field], study.at(id)[field]) << id << " " << field;
+      EXPECT_EQ(r[field], study.at(study_id)[field]) << id << " " << field;
     }
   }
 }
@@ -62,7 +66,7 @@ TEST(StudySample, EveryRunThatKeptItsTraceChecksWhole) {
 }
 
 TEST(StudySample, ARunWithoutItsTraceChecksWithRerun) {
-  const fs::path run = kSample / "scene1-4-hybrid-s1";
+  const fs::path run = kSample / "scene1-4-hybrid-est-s1";
   ASSERT_FALSE(fs::exists(run / "trace.csv.gz")) << "the sample should leave this trace out; pick another run";
   const auto plain = run_certnav({"check", run.string(), "--scenes", CERTNAV_SCENES_DIR});
   EXPECT_EQ(plain.exit_code, 1) << plain.output;

@@ -38,8 +38,9 @@ struct CheckOptions {
   std::optional<std::filesystem::path> pinned_scene;
   /// The bundled scenes' folder, to say whether the run's scene is one of them (by name and bytes).
   std::optional<std::filesystem::path> bundled_scenes;
-  /// `certnav check --prove`: also measure the closed-loop proof of DESIGN §4 (RunCheckReport::measurements).
-  bool prove_closed_loop = false;
+  /// The closed-loop proof of DESIGN §4 (claim closed_loop.solution); `certnav check --skip-proof` leaves it
+  /// unchecked, and the check cannot pass then.
+  bool prove_closed_loop = true;
 };
 
 }  // namespace certnav
