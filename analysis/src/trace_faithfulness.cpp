@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 namespace certnav {
@@ -88,6 +89,10 @@ class TraceProof {
     // (its acceleration under this phase's law).
     Knot at = carried_ ? knot_of(trace_.t[knots[0]], *carried_) : knot_at(knots[0]);
     for (std::size_t j = 1; j < knots.size();) {
+      if (refuted_ && carried_) {  // (measured from here on the rows' quintics: X is not continued)
+        carried_.reset();
+        at = knot_at(knots[j - 1]);
+      }
       // The row X meets next: the next knot's, or, where X has left the rows, the last knot within
       // kAnchorSpan_s, so that the way back is spread over a longer time (its force ~6ε/H²).
       std::size_t to = j;
@@ -98,7 +103,7 @@ class TraceProof {
       Chain chain;
       bool anchored = true;
       if (!carried_) chain = {{{at, row, enclose(phase, at, row, false)}}, 0.0};
-      if (carried_ || !proven(phase, chain.pieces.front().enclosure)) {
+      if (!refuted_ && (carried_ || !proven(phase, chain.pieces.front().enclosure))) {
         chain = on_flow(phase, at, row, anchored);
         if (!anchored || chain.unproven_s > 0.0) {
           if (to != j) chain = on_flow(phase, at, knot_at(knots[to = j]), anchored);
@@ -156,30 +161,35 @@ class TraceProof {
       gap_row.v.push_back(row.v[i] - end->v[i]);
       gap_row.a[i] = row.a[i] - gap_row.a[i];
     }
-    Chain to_row = cut_on_flow(phase, at, row, *end, [&](double t, const FlowState& y) {
-      const QuinticState c = quintic_hermite(gap_at, gap_row, t);
-      FlowState s = y;
-      for (std::size_t i = 0; i < n_; ++i) {
-        s.x[i] += c.x[i];
-        s.v[i] += c.v[i];
-      }
-      return knot_of(t, s);
-    });
+    Chain to_row = cut_on_flow(
+        phase, at, row, *end,
+        [&](double t, const FlowState& y) {
+          const QuinticState c = quintic_hermite(gap_at, gap_row, t);
+          FlowState s = y;
+          for (std::size_t i = 0; i < n_; ++i) {
+            s.x[i] += c.x[i];
+            s.v[i] += c.v[i];
+          }
+          return knot_of(t, s);
+        },
+        true);
     anchored = true;
     if (to_row.unproven_s == 0.0) return to_row;
-    Chain alone =
-        cut_on_flow(phase, at, knot_of(row.t, *end), *end, [&](double t, const FlowState& y) { return knot_of(t, y); });
+    Chain alone = cut_on_flow(
+        phase, at, knot_of(row.t, *end), *end, [&](double t, const FlowState& y) { return knot_of(t, y); }, false);
     if (alone.unproven_s >= to_row.unproven_s) return to_row;
     anchored = false;
     return alone;
   }
 
-  // The piece [left, right] of X cut in halves where it is not proven, down to kFlowDepth times (kKinkDepth
-  // where the law switches branch inside the piece), at the knots `knot` makes of the flow's states (y_right:
-  // the flow's state at right's time).
+  // The piece [left, right] of X cut in halves where it is not proven, down to kFlowDepth times, at the knots
+  // `knot` makes of the flow's states (y_right: the flow's state at right's time): at a sensing-range
+  // crossing or an escape's waypoint where the law switches branch inside a piece, else at its middle. With
+  // `stop_when_proven_above` it is given up, unfinished and infinitely unproven, at the first piece proven to
+  // need more than δ without a switch: a re-anchoring's correction is smooth, and no cut removes its force.
   template <typename KnotOfFlow>
   Chain cut_on_flow(const Phase& phase, const Knot& left, const Knot& right, const FlowState& y_right,
-                    const KnotOfFlow& knot) {
+                    const KnotOfFlow& knot, bool stop_when_proven_above) {
     struct Piece {
       Knot left, right;
       FlowState y_left, y_right;
@@ -193,6 +203,12 @@ class TraceProof {
       const DefectEnclosure e = enclose(phase, p.left, p.right, false);
       std::optional<FlowState> y_middle;
       double middle = 0.5 * (p.left.t + p.right.t);
+      // (a re-anchored piece proven to need more than δ without a switch of the law's branch is a real force:
+      // the correction's, spread smoothly over the interval, which no cut removes)
+      if (stop_when_proven_above && e.lower > delta(phase) && e.kink_bound == 0.0) {
+        chain.unproven_s = std::numeric_limits<double>::infinity();  // (the chain is not finished: never taken)
+        return chain;
+      }
       if (!proven(phase, e) && p.depth < FaithfulnessBounds::kFlowDepth) {
         if (e.kink_bound > 0.0) {
           if (const auto at = waypoint_in(phase, p.left.t, p.right.t)) {
@@ -293,6 +309,7 @@ class TraceProof {
     proof.pieces += e.pieces;
     proof.span_s += span;
     admissible_robot_s_[phase.escape ? 1 : 0] += e.admissible_robot_s;
+    refuted_ = refuted_ || !proven(phase, e);
     if (proven(phase, e)) {
       ++proof.proven;
       proof.proven_s += span;
@@ -322,6 +339,8 @@ class TraceProof {
           deviation_from_quintic(pieces[k].left, pieces[k].right, trace_.t[row], trace_.x[row], trace_.v[row]);
       f_.row_deviation_m = std::max(f_.row_deviation_m, d.position_m);
       f_.row_deviation_m_s = std::max(f_.row_deviation_m_s, d.velocity_m_s);
+      refuted_ = refuted_ || f_.row_deviation_m > FaithfulnessBounds::kRowDeviation_m ||
+                 f_.row_deviation_m_s > FaithfulnessBounds::kRowDeviation_m_s;
     }
   }
 
@@ -333,6 +352,9 @@ class TraceProof {
   DefectProver prover_;
   ReferenceFlow flow_;
   std::optional<FlowState> carried_;  // X's state at the last knot when X has left the rows there
+  // The claim has failed (a piece not proven, a row off X): what follows is measured on the rows' quintics
+  // alone, without the flow, so that a forged trace costs no more than a genuine one.
+  bool refuted_ = false;
   FaithfulnessFindings f_;
   double admissible_robot_s_[2] = {0.0, 0.0};  // field, escapes
 };

@@ -1,10 +1,11 @@
 #pragma once
-// `certnav check --prove`: the proof that the trajectory is a solution of the recorded closed loop (DESIGN
-// §4), measured, not yet a claim. Knots are chosen among the rows by their times alone, X is the quintic
-// Hermite interpolant through the knots (positions and velocities of the rows, accelerations recomputed
-// from the scene's closed loop), and over every knot interval lib's DefectProver bounds, with interval
-// arithmetic at every instant, the defect e = Ẍ − g·u(X, Ẋ, t) − f_seed(t, Ẋ): X is an exact solution of
-// paper eq. (1) with the disturbance f* = f_seed + e. The rows between knots are compared with X.
+// `certnav check`'s claim closed_loop.solution: the proof that the trajectory is a solution of the recorded
+// closed loop (DESIGN §4). Knots are chosen among the rows by their times alone, X is the quintic Hermite
+// through the knots (positions and velocities, accelerations recomputed from the scene's closed loop), and
+// over every piece lib's DefectProver bounds, with interval arithmetic at every instant, the defect
+// e = Ẍ − g·u(X, Ẋ, t) − f_seed(t, Ẋ): X is an exact solution of paper eq. (1) with the disturbance
+// f* = f_seed + e. Where the quintic through two rows is not proven, X follows the checker's own reference
+// flow (reference_flow.hpp) instead. The rows are compared with X.
 
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/closed_loop.hpp"

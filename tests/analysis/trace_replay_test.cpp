@@ -144,6 +144,13 @@ Prefix prefix_of(const RunTrace& trace, const std::vector<ReplayEscape>& escapes
 
 Prefix TraceReplay::prefix() { return prefix_of(run().trace, *escapes_); }
 
+// What closed_loop.solution asks of the findings (analysis/src/run_check.cpp, check_solution).
+bool proven_solution(const FaithfulnessFindings& f) {
+  return f.ran && f.field.proven == f.field.intervals && f.escape.proven == f.escape.intervals &&
+         f.row_deviation_m <= FaithfulnessBounds::kRowDeviation_m &&
+         f.row_deviation_m_s <= FaithfulnessBounds::kRowDeviation_m_s;
+}
+
 TEST_F(TraceReplay, TheClosedLoopProofCoversAGenuineRunsFieldAndNotAnotherSeeds) {
   const Prefix base = prefix();
   const auto share = [](const PhaseProof& p) { return p.proven_s / p.span_s; };
@@ -161,6 +168,8 @@ TEST_F(TraceReplay, TheClosedLoopProofCoversAGenuineRunsFieldAndNotAnotherSeeds)
   // (the seeds' disturbances differ by about A‖v‖: below δ where the robots crawl, so the swap is refuted where
   // they move; over the whole run under 20% of the field time is proven with the other seed)
   EXPECT_LT(share(other.field), share(genuine.field) - 0.2);
+  EXPECT_TRUE(proven_solution(genuine));
+  EXPECT_FALSE(proven_solution(other));
   EXPECT_GT(other.field.largest_lower, 1e-2);
 
   RunTrace moved = base.trace;
@@ -171,6 +180,51 @@ TEST_F(TraceReplay, TheClosedLoopProofCoversAGenuineRunsFieldAndNotAnotherSeeds)
   EXPECT_TRUE(teleport.row_deviation_m > 5e-3 || teleport.field.largest_lower > 1.0)
       << teleport.row_deviation_m << " m, " << teleport.field.largest_lower << " m/s^2";
   EXPECT_LT(genuine.row_deviation_m, 1e-3);
+  EXPECT_FALSE(proven_solution(teleport));
+}
+
+// The first field phase alone (the rows before the first planner call), robot 0 pushed from a field row on by
+// a constant force of `force` m/s² along x, every row after the push's start followed by ten rows 1e-9 s apart
+// on its own line (fillers that would shrink any per-step defect toward zero).
+RunTrace pushed_and_diluted(const RunTrace& trace, std::size_t from, std::size_t end, double force) {
+  RunTrace out;
+  for (std::size_t k = 0; k < end; ++k) {
+    std::vector<Vec2> x = trace.x[k], v = trace.v[k];
+    if (k >= from) {
+      const double tau = trace.t[k] - trace.t[from];
+      x[0].x() += 0.5 * force * tau * tau;
+      v[0].x() += force * tau;
+    }
+    out.t.push_back(trace.t[k]);
+    out.phase.push_back(trace.phase[k]);
+    out.x.push_back(x);
+    out.v.push_back(v);
+    for (int m = 1; k >= from && k + 1 < end && m <= 10; ++m) {
+      std::vector<Vec2> xm = x;
+      for (std::size_t i = 0; i < xm.size(); ++i) xm[i] += v[i] * (1e-9 * m);
+      out.t.push_back(trace.t[k] + 1e-9 * m);
+      out.phase.push_back(trace.phase[k]);
+      out.x.push_back(xm);
+      out.v.push_back(v);
+    }
+  }
+  return out;
+}
+
+TEST_F(TraceReplay, AForceAboveTheBoundFailsTheProofHoweverTheRowsAreDiluted) {
+  ASSERT_FALSE(escapes_->empty());
+  const std::size_t end = escapes_->front().call_row;
+  const auto prove = [&](const RunTrace& trace) {
+    return prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 1, trace, {});
+  };
+  const RunTrace genuine = pushed_and_diluted(run().trace, end, end, 0.0);  // (the rows as they are)
+  EXPECT_TRUE(proven_solution(prove(genuine)));
+  // 3 mm/s² (three times the field's δ) for the rest of the phase, diluted; and 1.3 mm/s², not diluted
+  const FaithfulnessFindings strong = prove(pushed_and_diluted(run().trace, field_row(), end, 3e-3));
+  EXPECT_FALSE(proven_solution(strong));
+  EXPECT_GT(strong.field.unproven_lower + strong.row_deviation_m, 0.0);
+  RunTrace drift = pushed_and_diluted(run().trace, field_row(), end, 1.3e-3);
+  EXPECT_FALSE(proven_solution(prove(drift)));
 }
 
 TEST_F(TraceReplay, RowsInsertedOnTheInterpolantChangeNothingTheProofSays) {

@@ -33,7 +33,8 @@ struct RunCheckReport {
   std::shared_ptr<const RunTrace> trace;
   /// V and its bound at every field row, when the replay ran (the report plots these).
   std::vector<LyapunovPoint> lyapunov;
-  /// What the check measured without claiming it (`--prove`: the closed-loop proof's coverage), for a person.
+  /// What the check measured without claiming it (the closed-loop proof's findings per phase kind, the cubic replay's
+  /// defects), for a person.
   std::vector<std::string> measurements;
   /// \brief Every claim recomputed and holding.
   [[nodiscard]] bool all_hold() const;
