@@ -51,6 +51,7 @@ struct BenchOptions {
   double rrt_connect_budget_s = 60.0;  // the tuned centralized RRT-Connect's cap
   double wall_cap_s = 600.0;
   bool keep_traces = false;
+  bool prove = false;  ///< check every run with the closed-loop proof (closed_loop.solution)
   std::vector<std::string> merge;
   std::map<std::string, fs::path> scene_files;      ///< each scene's file, by the name its records carry (check_scenes)
   std::map<std::string, std::size_t> scene_robots;  ///< each scene's robot count, by the same name
@@ -167,7 +168,15 @@ BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::p
   r.flowtime_s = s.flowtime_s.value_or(std::nan(""));
   const auto c0 = std::chrono::steady_clock::now();
   try {
-    r.check_holds = check_run(dir).all_hold();
+    CheckOptions options;
+    options.prove_closed_loop = o.prove;
+    const RunCheckReport report = check_run(dir, options);
+    r.check_holds = report.all_hold_but("closed_loop.solution");
+    if (o.prove) {
+      const ClaimVerdict* proof = report.verdict("closed_loop.solution");
+      r.proved = proof && proof->holds && proof->checked;
+      r.check_holds = r.check_holds && *r.proved;
+    }
   } catch (const std::exception&) {
     r.check_holds = false;
   }
@@ -273,6 +282,9 @@ void add_bench_options(CLI::App* cmd, BenchOptions& o) {
       ->check(positive_number())
       ->capture_default_str();
   cmd->add_flag("--keep-traces", o.keep_traces, "Keep every run's trace (trace.csv.gz, large) after its check");
+  cmd->add_flag("--prove", o.prove,
+                "Check every run with the closed-loop proof too (claim closed_loop.solution, ~100x a run's wall time; "
+                "records get \"proved\"); without it a run's check_holds is every other claim of certnav check");
   cmd->add_option("--merge", o.merge, "Merge these bench directories (e.g. shards) into --out instead of running");
   cmd->add_option("--out", o.out, "Bench directory (created if missing; an existing sweep resumes)")
       ->capture_default_str();

@@ -23,25 +23,27 @@ nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 }  // namespace
 
 nlohmann::json record_to_json(const BenchRecord& r) {
-  return {{"id", r.spec.id()},
-          {"scene", r.spec.scene},
-          {"robots", r.spec.robots},
-          {"method", r.spec.method},
-          {"seed", r.spec.seed},
-          {"status", r.status},
-          {"check_holds", r.check_holds},
-          {"solved", r.solved},
-          {"planning_time_s", r.planning_time_s},
-          {"wall_time_s", r.wall_time_s},
-          {"sim_time_s", r.sim_time_s},
-          {"verification_time_s", r.verification_time_s},
-          {"escapes", r.escapes},
-          {"violations", r.violations},
-          {"min_clearance_obstacle_m", number_or_null(r.min_clearance_obstacle_m)},
-          {"min_clearance_robot_m", number_or_null(r.min_clearance_robot_m)},
-          {"min_funnel_margin_m", number_or_null(r.min_funnel_margin_m)},
-          {"makespan_s", number_or_null(r.makespan_s)},
-          {"flowtime_s", number_or_null(r.flowtime_s)}};
+  nlohmann::json out = {{"id", r.spec.id()},
+                        {"scene", r.spec.scene},
+                        {"robots", r.spec.robots},
+                        {"method", r.spec.method},
+                        {"seed", r.spec.seed},
+                        {"status", r.status},
+                        {"check_holds", r.check_holds},
+                        {"solved", r.solved},
+                        {"planning_time_s", r.planning_time_s},
+                        {"wall_time_s", r.wall_time_s},
+                        {"sim_time_s", r.sim_time_s},
+                        {"verification_time_s", r.verification_time_s},
+                        {"escapes", r.escapes},
+                        {"violations", r.violations},
+                        {"min_clearance_obstacle_m", number_or_null(r.min_clearance_obstacle_m)},
+                        {"min_clearance_robot_m", number_or_null(r.min_clearance_robot_m)},
+                        {"min_funnel_margin_m", number_or_null(r.min_funnel_margin_m)},
+                        {"makespan_s", number_or_null(r.makespan_s)},
+                        {"flowtime_s", number_or_null(r.flowtime_s)}};
+  if (r.proved) out["proved"] = *r.proved;
+  return out;
 }
 
 BenchRecord record_from_json(const nlohmann::json& j, const std::string& source) {
@@ -69,6 +71,7 @@ BenchRecord record_from_json(const nlohmann::json& j, const std::string& source)
   // (absent from the records written before bench kept them, results/'s among them: unknown, as null)
   r.makespan_s = in.has("makespan_s") ? optional_number("makespan_s") : kNaN;
   r.flowtime_s = in.has("flowtime_s") ? optional_number("flowtime_s") : kNaN;
+  if (in.has("proved")) r.proved = in.boolean("proved");
   in.finish();
   return r;
 }

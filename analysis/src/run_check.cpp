@@ -390,6 +390,17 @@ bool RunCheckReport::all_hold() const {
   return std::all_of(verdicts.begin(), verdicts.end(), [](const ClaimVerdict& v) { return v.holds && v.checked; });
 }
 
+bool RunCheckReport::all_hold_but(std::string_view claim) const {
+  return std::all_of(verdicts.begin(), verdicts.end(),
+                     [&](const ClaimVerdict& v) { return v.claim == claim || (v.holds && v.checked); });
+}
+
+const ClaimVerdict* RunCheckReport::verdict(std::string_view claim) const {
+  const auto it =
+      std::find_if(verdicts.begin(), verdicts.end(), [&](const ClaimVerdict& v) { return v.claim == claim; });
+  return it == verdicts.end() ? nullptr : &*it;
+}
+
 RunCheckReport check_run(const std::filesystem::path& dir, const CheckOptions& options) {
   return Checker(dir, options).run();
 }

@@ -33,7 +33,7 @@ class EventClaims : public ::testing::Test {
     const fs::path dir = test::copy_run(genuine(), dir_->path() / "forged");
     std::ofstream(dir / "events.jsonl", std::ios::app) << line << "\n";
     test::rehash_outputs(dir);
-    std::vector<ClaimVerdict> verdicts = check_run(dir).verdicts;
+    std::vector<ClaimVerdict> verdicts = check_run(dir, test::without_proof()).verdicts;
     fs::remove_all(dir);
     return verdicts;
   }
@@ -88,7 +88,7 @@ class ArrivalClaims : public EventClaims {
       for (const std::string& line : edit(lines)) out << line << "\n";
     }
     test::rehash_outputs(dir);
-    std::vector<ClaimVerdict> verdicts = check_run(dir).verdicts;
+    std::vector<ClaimVerdict> verdicts = check_run(dir, test::without_proof()).verdicts;
     fs::remove_all(dir);
     return verdicts;
   }
@@ -153,7 +153,7 @@ class ArrivalTimeClaims : public EventClaims {
     edit(s);
     test::write_json(dir / run_files::kSummary, s);
     test::rehash_outputs(dir);
-    std::vector<ClaimVerdict> verdicts = check_run(dir).verdicts;
+    std::vector<ClaimVerdict> verdicts = check_run(dir, test::without_proof()).verdicts;
     fs::remove_all(dir);
     return verdicts;
   }

@@ -49,7 +49,7 @@ TEST_F(RunProvenance, TheGenuineRunPassesAndNamesItsScene) {
 TEST_F(RunProvenance, ASceneOtherThanThePinnedOneFails) {
   test::TempDir other;
   std::ofstream(other.path() / "scene.json") << test::read_json(scene_copy()).dump(1);  // the same scene, other bytes
-  CheckOptions options;
+  CheckOptions options = test::without_proof();
   options.pinned_scene = other.path() / "scene.json";
   EXPECT_TRUE(test::fails(check_run(genuine(), options).verdicts, "inputs.pinned_scene"));
 }
@@ -58,14 +58,14 @@ TEST_F(RunProvenance, ALinkAFifoOrAForeignFolderInTheRunDirectoryFails) {
   const fs::path linked = damaged("linked");
   fs::remove(linked / "events.jsonl");
   fs::create_symlink(genuine() / "events.jsonl", linked / "events.jsonl");  // the same bytes, through a link
-  EXPECT_TRUE(test::fails(check_run(linked).verdicts, "run_directory"));
+  EXPECT_TRUE(test::fails(check_run(linked, test::without_proof()).verdicts, "run_directory"));
   const fs::path fifo = damaged("fifo");
   ASSERT_EQ(mkfifo((fifo / "certificates" / "escape-999.json").c_str(), 0600), 0);
   test::rehash_outputs(fifo);  // (the forger cannot hash a FIFO: the check must neither hang nor pass)
-  EXPECT_TRUE(test::fails(check_run(fifo).verdicts, "run_directory"));
+  EXPECT_TRUE(test::fails(check_run(fifo, test::without_proof()).verdicts, "run_directory"));
   const fs::path folder = damaged("folder");
   fs::create_directories(folder / "extra");
-  EXPECT_TRUE(test::fails(check_run(folder).verdicts, "run_directory"));
+  EXPECT_TRUE(test::fails(check_run(folder, test::without_proof()).verdicts, "run_directory"));
 }
 
 TEST_F(RunProvenance, ACertificateNamedOutsideTheRunIsRefusedNamingTheField) {
@@ -77,7 +77,7 @@ TEST_F(RunProvenance, ACertificateNamedOutsideTheRunIsRefusedNamingTheField) {
     test::write_json(dir / "summary.json", s);
     test::rehash_outputs(dir);
     try {
-      (void)check_run(dir);
+      (void)check_run(dir, test::without_proof());
       ADD_FAILURE() << name << " was read";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("planner_calls[0].certificate"), std::string::npos) << e.what();
@@ -96,7 +96,7 @@ TEST_F(RunProvenance, ASceneInsideTheRunDirectoryIsNoInput) {
     }
   }
   test::write_json(dir / "manifest.json", m);
-  EXPECT_TRUE(test::fails(check_run(dir).verdicts, "inputs.scene"));
+  EXPECT_TRUE(test::fails(check_run(dir, test::without_proof()).verdicts, "inputs.scene"));
 }
 
 // --scenes DIR finds a moved input; it does not stand in for an input whose recorded path still exists
@@ -105,7 +105,7 @@ TEST_F(RunProvenance, TheScenesFolderStandsInOnlyForAnInputWhoseRecordedPathIsGo
   test::TempDir elsewhere;
   const fs::path copy = elsewhere.path() / scene_copy().filename();
   fs::copy_file(scene_copy(), copy);
-  CheckOptions options;
+  CheckOptions options = test::without_proof();
   options.inputs_root = elsewhere.path();
   const fs::path recorded = scene_copy();
   {

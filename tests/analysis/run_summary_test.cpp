@@ -7,6 +7,7 @@
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
 #include "certnav/sim/simulate_run.hpp"
+#include "test_utilities/genuine_runs.hpp"
 #include "test_utilities/temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -212,8 +213,8 @@ TEST_F(SummaryClaims, EveryClaimKeyEditedAloneFailsTheVerdictItNames) {
     forge(s, key.path);
     std::ofstream(dir / "summary.json") << s.dump(2) << "\n";
     rehash(dir);
-    const RunCheckReport report = check_run(dir);
-    EXPECT_FALSE(report.passed()) << key.path << " edited, and check passes";
+    const RunCheckReport report = check_run(dir, test::without_proof());
+    EXPECT_FALSE(report.all_hold_but("closed_loop.solution")) << key.path << " edited, and check passes";
     const bool named = std::any_of(report.verdicts.begin(), report.verdicts.end(),
                                    [&](const ClaimVerdict& v) { return v.claim == key.checked_by && !v.holds; });
     EXPECT_TRUE(named) << key.path << " edited, and verdict " << key.checked_by << " still holds";

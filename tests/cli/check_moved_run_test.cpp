@@ -41,7 +41,7 @@ class MovedRun : public ::testing::Test {
 TempDir* MovedRun::dir_ = nullptr;
 
 TEST_F(MovedRun, WithoutItsInputsNothingThatNeedsThemHolds) {
-  const auto r = run_certnav({"check", (moved() / "run").string()});
+  const auto r = run_certnav({"check", "--skip-proof", (moved() / "run").string()});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("not found"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("every claim holds"), std::string::npos) << r.output;
@@ -59,7 +59,8 @@ TEST_F(MovedRun, ScenesDirWithAnEditedMapIsNotTheRunsMap) {
   for (const auto& entry : fs::directory_iterator(other.path() / "scenes" / "maps" / "mit-building31")) {
     if (entry.path().extension() == ".yaml") std::ofstream(entry.path(), std::ios::app) << "# edited\n";
   }
-  const auto r = run_certnav({"check", (moved() / "run").string(), "--scenes", (other.path() / "scenes").string()});
+  const auto r = run_certnav(
+      {"check", "--skip-proof", (moved() / "run").string(), "--scenes", (other.path() / "scenes").string()});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("inputs.map_yaml"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("every claim holds"), std::string::npos) << r.output;

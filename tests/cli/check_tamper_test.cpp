@@ -7,6 +7,8 @@
 #include "test_utilities/trace_text.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -86,7 +88,10 @@ class CheckTamper : public ::testing::Test {
     fs::copy(genuine_->path() / "run", dir, fs::copy_options::recursive);
     edit(dir);
     rehash(dir);
-    const auto r = run_certnav({"check", dir.string()});
+    // (the proof only where a claim of the trajectory is expected to fail: it costs ~100× the run, and the
+    // other claims are what these edits are aimed at)
+    const bool prove = std::find(claims.begin(), claims.end(), "closed_loop.solution") != claims.end();
+    const auto r = prove ? run_certnav({"check", dir.string()}) : run_certnav({"check", "--skip-proof", dir.string()});
     EXPECT_EQ(r.exit_code, 1) << r.output;
     bool named = false;
     std::istringstream out(r.output);
@@ -341,7 +346,7 @@ TEST_F(CheckTamper, ARerunReproducesEveryByteAndAnEditedTraceDoesNot) {
   const fs::path dir = copy.path() / "run";
   fs::copy(genuine_->path() / "run", dir, fs::copy_options::recursive);
   fs::copy_file(other() / "trace.csv.gz", dir / "trace.csv.gz", fs::copy_options::overwrite_existing);
-  const auto edited = run_certnav({"check", "--rerun", dir.string()});
+  const auto edited = run_certnav({"check", "--skip-proof", "--rerun", dir.string()});
   EXPECT_EQ(edited.exit_code, 1);
   EXPECT_NE(edited.output.find("re-run differs: trace.csv"), std::string::npos) << edited.output;
 }
@@ -372,7 +377,7 @@ TEST_F(CheckTamper, AnEditedByteIsCaughtByTheManifestToo) {
   first["detail"] = "edited";  // a field nothing else recomputes
   lines[0] = first.dump();
   write_lines(dir / "events.jsonl", lines);
-  const auto r = run_certnav({"check", dir.string()});
+  const auto r = run_certnav({"check", "--skip-proof", dir.string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("manifest.outputs"), std::string::npos) << r.output;
 }

@@ -67,7 +67,7 @@ TEST_P(DeepInput, RunDirectoryReadersRefuseIt) {
     const auto damaged = copy.path() / "run";
     fs::copy(run, damaged, fs::copy_options::recursive);
     copy.write(std::string("run/") + file, document() + "\n");
-    const auto checked = run_certnav({"check", damaged.string()});
+    const auto checked = run_certnav({"check", "--skip-proof", damaged.string()});
     EXPECT_EQ(checked.exit_code, 2) << file << ": " << checked.output;
     EXPECT_NE(checked.output.find("nested"), std::string::npos) << checked.output;
     expect_refused({"-q", "report", damaged.string(), "--out", (copy.path() / "report").string()},

@@ -91,7 +91,7 @@ TEST(DuplicateKey, RunDirectoryReadersRefuseIt) {
     }
     copy.write("run/" + file, text);
     const std::string where = file == "events.jsonl" ? file + ":1" : file;
-    const auto checked = run_certnav({"check", damaged.string()});
+    const auto checked = run_certnav({"check", "--skip-proof", damaged.string()});
     EXPECT_EQ(checked.exit_code, 2) << file << ": " << checked.output;
     EXPECT_NE(checked.output.find(where + ": " + key + ": expected each key once"), std::string::npos)
         << checked.output;

@@ -24,6 +24,14 @@
 
 namespace certnav::test {
 
+/// \brief The check's options without the closed-loop proof (claim closed_loop.solution not checked), for
+/// tests of the other claims: the proof has its own must-pass and must-fail tests
+/// (tests/analysis/trace_replay_test.cpp, tests/cli/check_prove_test.cpp), and it costs ~100× a run.
+inline CheckOptions without_proof(CheckOptions options = {}) {
+  options.prove_closed_loop = false;
+  return options;
+}
+
 inline const std::string kScene1 = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
 
 /// \brief Simulates Scene 1's first four robots (or `scene`'s) with `method`, `planner` (none: the method's

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
+
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -30,7 +32,10 @@ struct BenchRunSpec {
 struct BenchRecord {
   BenchRunSpec spec;
   std::string status;  ///< summary.json's status, or "cap" (wall cap hit) or "crash" (no summary)
+  /// `certnav check`'s verdict: every claim holds; unless the sweep proves its runs (`bench --prove`), every claim
+  /// but closed_loop.solution, the proof (~100× a run's wall time), and `proved` is absent.
   bool check_holds = false;
+  std::optional<bool> proved;  ///< closed_loop.solution's verdict where the sweep ran the proof
   bool solved = false;
   double planning_time_s = 0.0;
   double wall_time_s = 0.0;

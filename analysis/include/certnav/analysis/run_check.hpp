@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace certnav {
@@ -38,6 +39,10 @@ struct RunCheckReport {
   std::vector<std::string> measurements;
   /// \brief Every claim recomputed and holding.
   [[nodiscard]] bool all_hold() const;
+  /// \brief Every claim but `claim` recomputed and holding (a sweep's check without the proof).
+  [[nodiscard]] bool all_hold_but(std::string_view claim) const;
+  /// \brief The verdict of `claim`, if the check has one.
+  [[nodiscard]] const ClaimVerdict* verdict(std::string_view claim) const;
   /// \brief all_hold() and the run succeeded: exit code 0 of `certnav check`.
   [[nodiscard]] bool passed() const { return all_hold() && status == RunStatus::kSuccess; }
 };
