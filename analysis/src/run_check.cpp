@@ -103,7 +103,7 @@ void Checker::check_solution(const FaithfulnessFindings& f, double lambda) {
         "within "
         "{:g} m/s^2 (field) and {:g} m/s^2 (escapes) of the seed's at every instant{}; every row within {:.3g} m and "
         "{:.3g} m/s of X (at most {:g} m and {:g} m/s)",
-        whole ? "is proven" : "is not proven", B::kDefectField_m_s2, B::kDefectEscape_m_s2,
+        whole && near ? "is proven" : "is not proven", B::kDefectField_m_s2, B::kDefectEscape_m_s2,
         whole ? fmt::format(" ({} pieces)", f.field.pieces + f.escape.pieces)
               : fmt::format(": {:.3g} s of the field and {:.3g} s of the escapes are not proven, the largest defect "
                             "there proven above {:.3g} m/s^2",
@@ -111,6 +111,8 @@ void Checker::check_solution(const FaithfulnessFindings& f, double lambda) {
                             std::max(f.field.unproven_lower, f.escape.unproven_lower)),
         f.row_deviation_m, f.row_deviation_m_s, B::kRowDeviation_m, B::kRowDeviation_m_s);
   }
+  if (std::isfinite(f.refuted_at_s))
+    detail += fmt::format("; the proof stopped there, at t = {:.6g} s", f.refuted_at_s);
   add("closed_loop.solution", whole && near, detail);
 }
 

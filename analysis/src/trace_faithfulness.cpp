@@ -89,9 +89,9 @@ class TraceProof {
     // (its acceleration under this phase's law).
     Knot at = carried_ ? knot_of(trace_.t[knots[0]], *carried_) : knot_at(knots[0]);
     for (std::size_t j = 1; j < knots.size();) {
-      if (refuted_ && carried_) {  // (measured from here on the rows' quintics: X is not continued)
-        carried_.reset();
-        at = knot_at(knots[j - 1]);
+      if (refuted_) {  // (the claim has failed: a forged trace costs no more than the proof of its first lie)
+        f_.refuted_at_s = std::min(f_.refuted_at_s, at.t);
+        return;
       }
       // The row X meets next: the next knot's, or, where X has left the rows, the last knot within
       // kAnchorSpan_s, so that the way back is spread over a longer time (its force ~6ε/H²).
@@ -103,7 +103,7 @@ class TraceProof {
       Chain chain;
       bool anchored = true;
       if (!carried_) chain = {{{at, row, enclose(phase, at, row, false)}}, 0.0};
-      if (!refuted_ && (carried_ || !proven(phase, chain.pieces.front().enclosure))) {
+      if (carried_ || !proven(phase, chain.pieces.front().enclosure)) {
         chain = on_flow(phase, at, row, anchored);
         if (!anchored || chain.unproven_s > 0.0) {
           if (to != j) chain = on_flow(phase, at, knot_at(knots[to = j]), anchored);
@@ -352,8 +352,7 @@ class TraceProof {
   DefectProver prover_;
   ReferenceFlow flow_;
   std::optional<FlowState> carried_;  // X's state at the last knot when X has left the rows there
-  // The claim has failed (a piece not proven, a row off X): what follows is measured on the rows' quintics
-  // alone, without the flow, so that a forged trace costs no more than a genuine one.
+  // The claim has failed (a piece not proven, a row off X): the proof stops at the next knot.
   bool refuted_ = false;
   FaithfulnessFindings f_;
   double admissible_robot_s_[2] = {0.0, 0.0};  // field, escapes

@@ -13,6 +13,7 @@
 #include "trace_replay.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace certnav {
@@ -74,6 +75,9 @@ struct PhaseProof {
 struct FaithfulnessFindings {
   bool ran = false;  ///< false when the rows' times do not increase (nothing is proven of such a trace)
   PhaseProof field, escape;
+  /// Where the proof stopped, its claim failed (a piece not proven, a row off X): the knot it had reached [s];
+  /// infinite when it went through. What follows is not examined.
+  double refuted_at_s = std::numeric_limits<double>::infinity();
   double row_deviation_m = 0.0;    ///< the largest distance of a row between knots from X
   double row_deviation_m_s = 0.0;  ///< the largest speed difference of such a row
 };

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 
 namespace certnav {
@@ -165,12 +166,14 @@ TEST_F(TraceReplay, TheClosedLoopProofCoversAGenuineRunsFieldAndNotAnotherSeeds)
   EXPECT_LT(genuine.field.largest_lower, FaithfulnessBounds::kDefectField_m_s2);
   const FaithfulnessFindings other =
       prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 2, base.trace, base.escapes);
-  // (the seeds' disturbances differ by about A‖v‖: below δ where the robots crawl, so the swap is refuted where
-  // they move; over the whole run under 20% of the field time is proven with the other seed)
-  EXPECT_LT(share(other.field), share(genuine.field) - 0.2);
+  // (the seeds' disturbances differ by about A‖v‖ ≈ 0.1 m/s² at walking speed: the swap is refuted once the
+  // robots move, and the proof stops there)
   EXPECT_TRUE(proven_solution(genuine));
+  EXPECT_TRUE(std::isinf(genuine.refuted_at_s));
   EXPECT_FALSE(proven_solution(other));
-  EXPECT_GT(other.field.largest_lower, 1e-2);
+  EXPECT_LT(other.refuted_at_s, base.trace.t.back());
+  // (refuted by a piece not proven or by rows off X, which follows the seed's own closed loop)
+  EXPECT_TRUE(share(other.field) < 1.0 || other.row_deviation_m > FaithfulnessBounds::kRowDeviation_m);
 
   RunTrace moved = base.trace;
   moved.x[field_row()][0].x() += 0.01;

@@ -339,8 +339,9 @@ TEST_F(CheckTamper, TheTraceOfAnotherSeed) {
 }
 
 TEST_F(CheckTamper, ARerunReproducesEveryByteAndAnEditedTraceDoesNot) {
-  const auto r = run_certnav({"check", "--rerun", (genuine_->path() / "run").string()});
-  EXPECT_EQ(r.exit_code, 0) << r.output;
+  // (without the proof, which TheUntouchedRunPasses runs on the same run)
+  const auto r = run_certnav({"check", "--skip-proof", "--rerun", (genuine_->path() / "run").string()});
+  EXPECT_TRUE(test::holds_but_the_proof(r)) << r.output;
   EXPECT_NE(r.output.find("re-run: every one of"), std::string::npos) << r.output;
   TempDir copy;
   const fs::path dir = copy.path() / "run";
@@ -362,8 +363,8 @@ TEST_F(CheckTamper, ARerunSetsTheLibraryVersionsApart) {
   summary["versions"].erase("tbb");
   std::ofstream(dir / "summary.json") << summary.dump(2) << "\n";
   rehash(dir);
-  const auto r = run_certnav({"check", "--rerun", dir.string()});
-  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto r = run_certnav({"check", "--skip-proof", "--rerun", dir.string()});
+  EXPECT_TRUE(test::holds_but_the_proof(r)) << r.output;
   EXPECT_NE(r.output.find("re-run: every one of"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("library versions differ"), std::string::npos) << r.output;
 }

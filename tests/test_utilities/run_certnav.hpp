@@ -35,9 +35,14 @@ inline RunResult run_certnav(const std::vector<std::string>& args) {
   return result;
 }
 
-}  // namespace certnav::test
-
-namespace certnav::test {
+/// \brief `certnav check --skip-proof DIR`'s verdict on a genuine run: every claim recomputed and holding but
+/// the closed-loop proof, which is not checked (so the check exits 1). For tests of long runs whose point is
+/// elsewhere: the proof costs ~100× a run's wall time and has tests of its own.
+inline bool holds_but_the_proof(const RunResult& check) {
+  return check.exit_code == 1 &&
+         check.output.find("check: FAILED: 0 claims fail, 1 not checked") != std::string::npos &&
+         check.output.find("closed_loop.solution                     NOT CHECKED") != std::string::npos;
+}
 
 /// \brief `certnav check DIR` on a genuine run: every claim recomputed and holding; exit 0 when the run
 /// succeeded, 1 otherwise (a run that did not succeed is not evidence of success, however sound).
