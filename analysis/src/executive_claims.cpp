@@ -50,14 +50,16 @@ std::optional<std::string> row_against_rules(const std::optional<Deadlock>& fire
 }
 
 // DESIGN §2's deadlock rules (lib's DeadlockDetector, which reads rows only) replayed on the trace as the
-// executive applies them: restarted at the first row and wherever an escape hands back to the field (its
-// last row), fed every field row but one that ends the run as a success. The run must declare a deadlock at
+// executive applies them — the rules of the summary's method and planner (`deadlock_rules_of`; the
+// invocation claim ties both to the manifest): restarted at the first row and wherever an escape hands back to the
+// field (its last row), fed every field row but one that ends the run as a success. The run must declare a deadlock at
 // exactly the rows where a rule fires, with the robots, the reason and the speed the rule gives, and the
 // field must not go on past one.
-ClaimVerdict deadlock_verdict(const Scene& scene, const RunTrace& trace, const std::vector<MonitorEvent>& events) {
+ClaimVerdict deadlock_verdict(const Scene& scene, const RunSummary& summary, const RunTrace& trace,
+                              const std::vector<MonitorEvent>& events) {
   std::vector<Vec2> goals;
   for (const RobotSpec& robot : scene.robots) goals.push_back(robot.goal);
-  DeadlockDetector rules(scene.parameters.executive, goals);
+  DeadlockDetector rules(scene.parameters.executive, goals, deadlock_rules_of(summary.method, summary.planner));
   rules.restart(trace.t[0], trace.x[0], trace.v[0]);
   std::size_t declared = 0;
   for (std::size_t k = 1; k < trace.t.size(); ++k) {
@@ -108,7 +110,7 @@ std::vector<ClaimVerdict> check_executive(const Scene& scene, const RunSummary& 
            : fmt::format("every robot is within its goal tolerance at field row {} (t = {}), where the run ends as a "
                          "success, yet it goes on to t = {}",
                          first_success, trace.t[first_success], t_last)});
-  out.push_back(deadlock_verdict(scene, trace, events));
+  out.push_back(deadlock_verdict(scene, summary, trace, events));
   // Every planner call answers a deadlock declared at its time (the centralized plan: the start).
   if (summary.planner_calls) {
     std::size_t unanswered = 0;

@@ -85,6 +85,11 @@ std::optional<PlannerChoice> default_planner(Method method) {
   return std::nullopt;
 }
 
+DeadlockRules deadlock_rules_of(Method method, std::optional<PlannerChoice> planner) {
+  const bool portfolio = method == Method::kHybrid && planner == PlannerChoice::kPortfolio;
+  return portfolio ? DeadlockRules::kWithStallPrediction : DeadlockRules::kSpeedAndProgress;
+}
+
 std::optional<PlannerChoice> Invocation::planner_that_ran() const {
   if (method == Method::kField) return std::nullopt;
   return planner.value_or(PlannerChoice::kEst);

@@ -8,8 +8,11 @@
 
 namespace certnav {
 
-DeadlockDetector::DeadlockDetector(const ExecutiveParameters& parameters, std::vector<Vec2> goals)
-    : p_(parameters), goals_(std::move(goals)), slow_since_(std::numeric_limits<double>::quiet_NaN()) {}
+DeadlockDetector::DeadlockDetector(const ExecutiveParameters& parameters, std::vector<Vec2> goals, DeadlockRules rules)
+    : p_(parameters),
+      goals_(std::move(goals)),
+      predict_(rules == DeadlockRules::kWithStallPrediction && parameters.stall_window_s > 0.0),
+      slow_since_(std::numeric_limits<double>::quiet_NaN()) {}
 
 std::vector<double> DeadlockDetector::goal_distances(const std::vector<Vec2>& x) const {
   std::vector<double> d(goals_.size());
@@ -29,11 +32,50 @@ double DeadlockDetector::max_speed(const std::vector<Vec2>& v) {
   return fastest;
 }
 
+// Σ_{j=1..m} q^j = q (1 − q^m) / (1 − q), written q · expm1(m ln q) / expm1(ln q) so that it keeps its
+// digits as q → 1 (where it tends to m, the approach continued linearly).
+double DeadlockDetector::predicted_approach(double delta1, double delta2, double half_windows) {
+  if (!(delta2 > 0.0)) return 0.0;
+  const double q = delta1 > 0.0 ? std::min(1.0, delta2 / delta1) : 1.0;
+  if (q == 1.0) return delta2 * half_windows;
+  if (q == 0.0) return 0.0;
+  const double log_q = std::log(q);
+  return delta2 * q * (std::expm1(half_windows * log_q) / std::expm1(log_q));
+}
+
+// Rule (c) at the row (t, now): the distances at t − W and t − W/2 interpolated linearly between the
+// samples (and the current row after the last of them); every unarrived robot's P below progress_min_m.
+bool DeadlockDetector::stall_predicted(double t, const std::vector<double>& now) const {
+  const double window = p_.stall_window_s;
+  if (stall_.empty() || t - stall_.front().first < window) return false;  // (a phase shorter than W)
+  const auto distance_at = [&](double tau, std::size_t i) {
+    std::size_t k = 0;
+    while (k + 1 < stall_.size() && stall_[k + 1].first <= tau) ++k;
+    const double t0 = stall_[k].first;
+    const double d0 = stall_[k].second[i];
+    const bool last = k + 1 == stall_.size();
+    const double t1 = last ? t : stall_[k + 1].first;
+    const double d1 = last ? now[i] : stall_[k + 1].second[i];
+    if (!(t1 > t0)) return d0;
+    return d0 + (d1 - d0) * ((tau - t0) / (t1 - t0));
+  };
+  const double half_windows = 2.0 * p_.progress_window_s / window;
+  for (std::size_t i = 0; i < goals_.size(); ++i) {
+    if (now[i] <= p_.goal_tolerance_m) continue;
+    const double start = distance_at(t - window, i);
+    const double middle = distance_at(t - 0.5 * window, i);
+    if (predicted_approach(start - middle, middle - now[i], half_windows) >= p_.progress_min_m) return false;
+  }
+  return true;
+}
+
 void DeadlockDetector::restart(double t, const std::vector<Vec2>& x, const std::vector<Vec2>& v) {
   slow_since_ = std::numeric_limits<double>::quiet_NaN();
   above_ = low_speed_root(v, p_.deadlock_speed_m_s) > 0.0;
   progress_.clear();
   progress_.emplace_back(t, goal_distances(x));
+  stall_.clear();
+  if (predict_) stall_.emplace_back(progress_.back());
 }
 
 std::optional<Deadlock> DeadlockDetector::observe(double t, const std::vector<Vec2>& x, const std::vector<Vec2>& v) {
@@ -55,16 +97,31 @@ std::optional<Deadlock> DeadlockDetector::observe(double t, const std::vector<Ve
       stalled = !unarrived || progress_.front().second[i] - now[i] < p_.progress_min_m;
     }
   }
+  // Rule (c): rule (b) predicted from the last W (its samples kept from the latest W or more before t).
+  bool predicted = false;
+  if (predict_) {
+    const std::vector<double> now = goal_distances(x);
+    predicted = stall_predicted(t, now);
+    if (t - stall_.back().first >= 0.5) stall_.emplace_back(t, now);
+    while (stall_.size() > 1 && t - stall_[1].first >= p_.stall_window_s) stall_.pop_front();
+  }
   // Rule (a): every speed below δ for the dwell time.
   const bool slow = !std::isnan(slow_since_) && t - slow_since_ >= p_.deadlock_dwell_s;
-  if (!slow && !stalled) return std::nullopt;
+  if (!slow && !stalled && !predicted) return std::nullopt;
   Deadlock d;
   for (std::size_t i = 0; i < n; ++i) {
     if ((x[i] - goals_[i]).norm() > p_.goal_tolerance_m) d.stuck.push_back(static_cast<int>(i));
   }
-  d.reason = slow ? fmt::format("every speed below {} m/s since t = {}", p_.deadlock_speed_m_s, slow_since_)
-                  : fmt::format("no unarrived robot got {} m closer to its goal in {} s", p_.progress_min_m,
-                                p_.progress_window_s);
+  if (slow) {
+    d.reason = fmt::format("every speed below {} m/s since t = {}", p_.deadlock_speed_m_s, slow_since_);
+  } else if (stalled) {
+    d.reason =
+        fmt::format("no unarrived robot got {} m closer to its goal in {} s", p_.progress_min_m, p_.progress_window_s);
+  } else {
+    d.reason = fmt::format(
+        "no unarrived robot's approach to its goal over the last {} s, continued geometrically, reaches {} m in {} s",
+        p_.stall_window_s, p_.progress_min_m, p_.progress_window_s);
+  }
   return d;
 }
 

@@ -97,6 +97,9 @@ const std::vector<NumberSpec<ExecutiveParameters>>& executive_specs() {
       {"deadlock_dwell_s", &ExecutiveParameters::deadlock_dwell_s, kTiny, kInf},
       {"progress_window_s", &ExecutiveParameters::progress_window_s, kTiny, kInf},
       {"progress_min_m", &ExecutiveParameters::progress_min_m, 0.0, kInf},
+      // (omitted at its default, so that the records written before it, the paper's configuration's
+      // among them, keep their bytes)
+      {"stall_window_s", &ExecutiveParameters::stall_window_s, 0.0, kInf, 4.0},
       {"timeout_s", &ExecutiveParameters::timeout_s, kTiny, kInf},
       {"planner_initial_robots", &ExecutiveParameters::planner_initial_robots, 1.0, 1e6},
       {"planner_initial_timeout_s", &ExecutiveParameters::planner_initial_timeout_s, kTiny, kInf},

@@ -50,7 +50,7 @@ HybridExecutive::HybridExecutive(const PreparedScene& prepared, const Simulation
       loop_(policy_, disturbance_, options.law, params_, goals_, funnel_.rho_m),
       stepper_(loop_, start_at_rest(prepared.scene), params_.integrator, field_phase(params_)),
       monitors_(make_run_monitors(prepared.world, radii_, policy_, params_, funnel_.rho_m)),
-      deadlock_(params_.executive, goals_),
+      deadlock_(params_.executive, goals_, options.deadlock_rules),
       ydot_(4 * n_) {}
 
 std::vector<Vec2> HybridExecutive::positions() const {

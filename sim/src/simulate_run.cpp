@@ -56,6 +56,7 @@ SimulationOptions options_of(const RunRequest& request) {
   }
   options.planner = sampling_planner(planner.value_or(PlannerChoice::kEst));
   options.clusters_first = planner == PlannerChoice::kPortfolio;
+  options.deadlock_rules = deadlock_rules_of(options.method, planner);
   options.seed = request.seed;
   return options;
 }

@@ -1,13 +1,20 @@
 // The executive's rules re-derived from the rows: a run that goes past its timeout, one that goes on past a
 // field row where every robot is within its goal tolerance (where the run ends as a success), a planner
 // call that answers no declared deadlock, and a deadlock declared where the rules do not fire (or not
-// declared where they do, or the field going on past it) each fail; the run that keeps them passes.
+// declared where they do, or the field going on past it) each fail; the run that keeps them passes. The
+// rules are the run's: the portfolio's prediction (rule (c)) is replayed where its summary says so, and a
+// run directory whose rule-(c) deadlock is moved later or removed fails.
 #include "executive_claims.hpp"
+#include "certnav/analysis/run_check.hpp"
 #include "certnav/lib/deadlock_detector.hpp"
 #include "test_utilities/genuine_runs.hpp"
 #include "test_utilities/temp_dir.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <string>
 
 namespace certnav {
 namespace {
@@ -131,6 +138,130 @@ TEST(ExecutiveClaims, GenuineDeadlocksReplayAndAFieldRunContinuedPastItsDeadlock
     EXPECT_TRUE(
         test::fails(check_executive(run.prepared.scene, run.summary, continued, run.events), "executive.deadlocks"));
   }
+}
+
+TEST(ExecutiveClaims, TheRulesAreTheRunsMethodAndPlanners) {
+  EXPECT_EQ(deadlock_rules_of(Method::kHybrid, PlannerChoice::kPortfolio), DeadlockRules::kWithStallPrediction);
+  EXPECT_EQ(deadlock_rules_of(Method::kHybrid, PlannerChoice::kEst), DeadlockRules::kSpeedAndProgress);
+  EXPECT_EQ(deadlock_rules_of(Method::kHybrid, PlannerChoice::kRrtConnect), DeadlockRules::kSpeedAndProgress);
+  EXPECT_EQ(deadlock_rules_of(Method::kHybrid, std::nullopt), DeadlockRules::kSpeedAndProgress);  // (EST's records)
+  EXPECT_EQ(deadlock_rules_of(Method::kField, std::nullopt), DeadlockRules::kSpeedAndProgress);
+  EXPECT_EQ(deadlock_rules_of(Method::kCentralized, PlannerChoice::kRrtConnect), DeadlockRules::kSpeedAndProgress);
+}
+
+// A robot that stands still 1.5 m from its goal from t = 0 (rows every 0.5 s to t = 6): rule (c) fires at
+// t = 4 (W after the start), (a) and (b) not before t = 20. Declared there, the portfolio's run passes and
+// the same rows as a run with EST fail; declared nowhere, the other way round.
+TEST(ExecutiveClaims, TheStallPredictionIsReplayedForThePortfolioAlone) {
+  OneRobot run;
+  run.scene.robots.front().goal = Vec2(1.5, 0);
+  run.scene.parameters.executive = ExecutiveParameters{};
+  run.trace = {};
+  for (int k = 0; k <= 12; ++k) {
+    run.trace.t.push_back(0.5 * k);
+    run.trace.phase.emplace_back(k <= 8 ? trace_columns::kField : trace_columns::kEscape);
+    run.trace.x.push_back({Vec2(0, 0)});
+    run.trace.v.push_back({Vec2(0, 0)});
+  }
+  DeadlockDetector rules(run.scene.parameters.executive, {run.scene.robots[0].goal},
+                         DeadlockRules::kWithStallPrediction);
+  rules.restart(0.0, run.trace.x[0], run.trace.v[0]);
+  std::optional<Deadlock> fired;
+  for (std::size_t k = 1; k <= 8 && !fired; ++k) fired = rules.observe(run.trace.t[k], run.trace.x[k], run.trace.v[k]);
+  ASSERT_TRUE(fired);
+  RunSummary portfolio = run.summary;
+  portfolio.planner = PlannerChoice::kPortfolio;
+  RunSummary est = run.summary;
+  est.planner = PlannerChoice::kEst;
+  std::vector<MonitorEvent> declared{{4.0, EventType::kDeadlock, fired->stuck, 0.0, fired->reason}};
+  portfolio.planner_calls->push_back(call_at(4.0));
+  est.planner_calls->push_back(call_at(4.0));
+  const auto verdicts = check_executive(run.scene, portfolio, run.trace, declared);
+  for (const ClaimVerdict& v : verdicts) EXPECT_TRUE(v.holds) << v.claim << ": " << v.detail;
+  EXPECT_TRUE(test::fails(check_executive(run.scene, est, run.trace, declared), "executive.deadlocks"));
+  // No deadlock declared and the field going on to t = 6: the paper's rules hold, the portfolio's do not.
+  for (std::size_t k = 9; k < run.trace.t.size(); ++k) run.trace.phase[k] = trace_columns::kField;
+  est.planner_calls->clear();
+  portfolio.planner_calls->clear();
+  EXPECT_FALSE(test::fails(check_executive(run.scene, est, run.trace, {}), "executive.deadlocks"));
+  EXPECT_TRUE(test::fails(check_executive(run.scene, portfolio, run.trace, {}), "executive.deadlocks"));
+}
+
+// A genuine run of the hybrid's default, the portfolio, on Scene 1's first four robots: some of its
+// deadlocks are rule (c)'s, and `certnav check` replays them; the run directory with the first of them moved
+// to a later row (the end of its escape) or removed, its manifest rehashed, fails executive.deadlocks.
+class PredictedDeadlocks : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir();
+    test::make_run(genuine(), Method::kHybrid);
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::filesystem::path genuine() { return dir_->path() / "run"; }
+  static bool predicted(const MonitorEvent& e) {
+    return e.type == EventType::kDeadlock && e.detail.find("continued geometrically") != std::string::npos;
+  }
+  // A copy of the genuine run with its events edited, rehashed; its check's verdicts.
+  static std::vector<ClaimVerdict> with_events(
+      const std::function<void(std::vector<std::string>&, const std::vector<MonitorEvent>&)>& edit) {
+    const std::filesystem::path dir = test::copy_run(genuine(), dir_->path() / "forged");
+    std::vector<std::string> lines;
+    {
+      std::ifstream in(dir / run_files::kEvents);
+      for (std::string line; std::getline(in, line);) lines.push_back(line);
+    }
+    edit(lines, read_events(dir / run_files::kEvents));
+    {
+      std::ofstream out(dir / run_files::kEvents, std::ios::trunc);
+      for (const std::string& line : lines) out << line << "\n";
+    }
+    test::rehash_outputs(dir);
+    std::vector<ClaimVerdict> verdicts = check_run(dir).verdicts;
+    std::filesystem::remove_all(dir);
+    return verdicts;
+  }
+  static std::size_t first_predicted(const std::vector<MonitorEvent>& events) {
+    return static_cast<std::size_t>(std::find_if(events.begin(), events.end(), predicted) - events.begin());
+  }
+  static test::TempDir* dir_;
+};
+test::TempDir* PredictedDeadlocks::dir_ = nullptr;
+
+TEST_F(PredictedDeadlocks, AGenuinePortfolioRunsPredictedDeadlocksReplay) {
+  const test::RunFiles run = test::read_run_files(genuine());
+  ASSERT_EQ(run.summary.planner, PlannerChoice::kPortfolio);
+  ASSERT_LT(first_predicted(run.events), run.events.size()) << "no deadlock of rule (c) in the run";
+  const RunCheckReport report = check_run(genuine());
+  EXPECT_TRUE(report.passed()) << test::verdicts_text(report.verdicts);
+  EXPECT_TRUE(test::verdict_of(report.verdicts, "executive.deadlocks").holds);
+  // The same rows under the paper's rules alone are another run: its deadlocks are not where they fire.
+  RunSummary as_est = run.summary;
+  as_est.planner = PlannerChoice::kEst;
+  EXPECT_TRUE(test::fails(check_executive(run.prepared.scene, as_est, run.trace, run.events), "executive.deadlocks"));
+}
+
+TEST_F(PredictedDeadlocks, APredictedDeadlockMovedLaterFails) {
+  EXPECT_TRUE(test::fails(with_events([](std::vector<std::string>& lines, const std::vector<MonitorEvent>& events) {
+                            const std::size_t k = first_predicted(events);
+                            const auto end =
+                                std::find_if(events.begin() + static_cast<std::ptrdiff_t>(k), events.end(),
+                                             [](const MonitorEvent& e) { return e.type == EventType::kEscapeEnd; });
+                            ASSERT_NE(end, events.end());
+                            MonitorEvent later = events[k];
+                            later.t = end->t;
+                            lines[k] = event_to_json(later).dump();
+                          }),
+                          "executive.deadlocks"));
+}
+
+TEST_F(PredictedDeadlocks, APredictedDeadlockRemovedFails) {
+  EXPECT_TRUE(test::fails(with_events([](std::vector<std::string>& lines, const std::vector<MonitorEvent>& events) {
+                            lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(first_predicted(events)));
+                          }),
+                          "executive.deadlocks"));
 }
 
 }  // namespace

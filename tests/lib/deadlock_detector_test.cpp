@@ -1,10 +1,17 @@
-// DESIGN §2's two deadlock rules, each alone, on rows of positions and velocities as the executive feeds
-// them and `certnav check` replays them.
+// DESIGN §2's deadlock rules, each alone, on rows of positions and velocities as the executive feeds
+// them and `certnav check` replays them: (a) and (b), the paper's, and (c), the portfolio's prediction of
+// (b) — where it must fire long before (a) and (b) would, and where it must not fire at all.
 #include "certnav/lib/deadlock_detector.hpp"
+#include "certnav/lib/input_error.hpp"
+#include "certnav/lib/json_reader.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <functional>
+#include <string>
+#include <utility>
 
 namespace certnav {
 namespace {
@@ -100,6 +107,130 @@ TEST(DeadlockDetector, SteadyProgressIsNoDeadlockAndARestartClearsTheWindow) {
   d.restart(30.0, {{3.0, 0.0}}, at_speed(0.1));
   EXPECT_FALSE(d.observe(39.0, {{3.0, 0.0}}, at_speed(0.1)));  // 9 s of no progress: inside the window
   EXPECT_TRUE(d.observe(41.0, {{3.0, 0.0}}, at_speed(0.1)));
+}
+
+// Rule (c) with the executive's defaults: δ = 0.01 m/s for 1 s, 0.05 m in 20 s, W = 4 s.
+ExecutiveParameters defaults() { return ExecutiveParameters{}; }
+
+// The rows of one robot from t = 0 to t_end every 0.25 s (the executive's rows are at most 0.5 s apart), at
+// goal distance d(t) from its goal (10, 0), and a velocity of its own; the first row at rest is the restart.
+struct Rows {
+  std::function<double(double)> distance;
+  std::function<Vec2(double)> velocity;
+  // At distance d(t) on the circle round the goal, at the angle θ(t) (0: on the x axis, left of the goal).
+  std::function<double(double)> angle = [](double) { return 0.0; };
+  [[nodiscard]] std::vector<Vec2> x(double t) const {
+    const double d = distance(t), a = angle(t);
+    return {Vec2(10.0 - d * std::cos(a), -d * std::sin(a))};
+  }
+  // The first time a detector with `rules` fires on the rows (NaN: none up to t_end), and its reason.
+  [[nodiscard]] std::pair<double, std::string> first_deadlock(DeadlockRules rules, double t_end,
+                                                              ExecutiveParameters p = defaults()) const {
+    DeadlockDetector d(p, {Vec2(10.0, 0.0)}, rules);
+    d.restart(0.0, x(0.0), {Vec2(0.0, 0.0)});
+    for (int k = 1; 0.25 * k <= t_end; ++k) {
+      const double t = 0.25 * k;
+      if (const auto fired = d.observe(t, x(t), {velocity(t)})) return {t, fired->reason};
+    }
+    return {std::nan(""), ""};
+  }
+};
+
+TEST(StallPrediction, TheApproachContinuedGeometricallyIsTheSumOfItsHalfWindows) {
+  // q = 0.5: 0.04 (0.5 + 0.25 + ... + 0.5^10) over m = 10 half windows.
+  EXPECT_NEAR(DeadlockDetector::predicted_approach(0.08, 0.04, 10.0), 0.04 * (1.0 - std::pow(0.5, 10)), 1e-15);
+  EXPECT_DOUBLE_EQ(DeadlockDetector::predicted_approach(0.0, 0.01, 10.0), 0.1);           // no decay known: linear
+  EXPECT_DOUBLE_EQ(DeadlockDetector::predicted_approach(0.005, 0.01, 10.0), 0.1);         // speeding up: linear
+  EXPECT_DOUBLE_EQ(DeadlockDetector::predicted_approach(0.08, -0.01, 10.0), 0.0);         // receding: none
+  EXPECT_NEAR(DeadlockDetector::predicted_approach(1.0, 1.0 - 1e-12, 10.0), 10.0, 1e-9);  // q → 1: m
+  // A free approach d = d0 e^{−kt} (q = e^{−kW/2}) predicts d (1 − e^{−kT}): what rule (b) then measures.
+  const double k = 0.011, d0 = 0.3;
+  const double d1 = d0 * std::exp(-2.0 * k), d2 = d1 * std::exp(-2.0 * k);
+  EXPECT_NEAR(DeadlockDetector::predicted_approach(d0 - d1, d1 - d2, 10.0), d2 * (1.0 - std::exp(-20.0 * k)), 1e-12);
+}
+
+TEST(StallPrediction, ACreepIntoALocalMinimumAtSpeedsAboveDeltaIsDeclaredLongBeforeTheOldRules) {
+  // The goal distance decays to 2 m (d = 2 + 0.3 e^{−t/2}) while the robot slides round the goal at
+  // 0.2 rad/s, 0.4 m/s along a wall: every speed above δ, so rule (a) never fires and rule (b) waits its 20 s.
+  Rows creep{[](double t) { return 2.0 + 0.3 * std::exp(-0.5 * t); },
+             [](double t) { return Vec2(0.0, 0.2 * (2.0 + 0.3 * std::exp(-0.5 * t))); }};
+  creep.angle = [](double t) { return 0.2 * t; };
+  const auto [predicted, reason] = creep.first_deadlock(DeadlockRules::kWithStallPrediction, 60.0);
+  const auto [old, old_reason] = creep.first_deadlock(DeadlockRules::kSpeedAndProgress, 60.0);
+  // P < 0.05 m from about t = 3.6 s on; rule (c) needs a whole window W = 4 s since the phase began.
+  EXPECT_GE(predicted, 4.0);
+  EXPECT_LE(predicted, 5.0);
+  EXPECT_NE(reason.find("continued geometrically"), std::string::npos) << reason;
+  EXPECT_GE(old, 20.0);
+  EXPECT_NE(old_reason.find("closer to its goal in 20 s"), std::string::npos) << old_reason;
+  EXPECT_GE(old - predicted, 15.0);
+}
+
+TEST(StallPrediction, ARobotLeftAtRestInALocalMinimumIsDeclaredAWindowAfterThePhaseStarts) {
+  // After an escape a robot holds still 1.5 m from its goal: no fall below δ starts rule (a)'s spell, rule
+  // (b) needs its whole window; rule (c) needs W.
+  const Rows still{[](double) { return 1.5; }, [](double) { return Vec2(0.0, 0.0); }};
+  EXPECT_DOUBLE_EQ(still.first_deadlock(DeadlockRules::kWithStallPrediction, 60.0).first, 4.0);
+  EXPECT_DOUBLE_EQ(still.first_deadlock(DeadlockRules::kSpeedAndProgress, 60.0).first, 20.0);
+  ExecutiveParameters off = defaults();  // stall_window_s = 0: the portfolio's run keeps (a) and (b) alone
+  off.stall_window_s = 0.0;
+  EXPECT_DOUBLE_EQ(still.first_deadlock(DeadlockRules::kWithStallPrediction, 60.0, off).first, 20.0);
+}
+
+TEST(StallPrediction, SlowButSteadyProgressIsNotInterrupted) {
+  // A constant 3 mm/s straight at the goal (0.06 m in 20 s, below δ all along): no rule, old or new, fires.
+  const Rows constant{[](double t) { return 2.0 - 0.003 * t; }, [](double) { return Vec2(0.003, 0.0); }};
+  EXPECT_TRUE(std::isnan(constant.first_deadlock(DeadlockRules::kWithStallPrediction, 300.0).first));
+  EXPECT_TRUE(std::isnan(constant.first_deadlock(DeadlockRules::kSpeedAndProgress, 300.0).first));
+  // The goals' own pull, d = 3 e^{−0.011 t} (k_goal with the law's 1 + 1/k_v), with the wobble the
+  // disturbance leaves on it (0.1 % of d at 0.5 rad/s), from 3 m to 1.1 m in 90 s.
+  const auto free = [](double t) { return 3.0 * std::exp(-0.011 * t) * (1.0 + 1e-3 * std::sin(0.5 * t)); };
+  const Rows approach{free, [&](double t) { return Vec2(0.011 * free(t), 0.0); }};
+  EXPECT_TRUE(std::isnan(approach.first_deadlock(DeadlockRules::kWithStallPrediction, 90.0).first));
+  EXPECT_TRUE(std::isnan(approach.first_deadlock(DeadlockRules::kSpeedAndProgress, 90.0).first));
+}
+
+TEST(StallPrediction, AFreeApproachIsDeclaredWhereRuleBWouldBeAndNotFarther) {
+  // The same approach from 0.6 m: rule (b) fires once 20 s bring less than 0.05 m (d ≲ 0.25 m, then 20 s
+  // on), rule (c) as d comes to that, and never while d is above 0.3 m.
+  const Rows approach{[](double t) { return 0.6 * std::exp(-0.011 * t); },
+                      [](double t) { return Vec2(0.011 * 0.6 * std::exp(-0.011 * t), 0.0); }};
+  const double predicted = approach.first_deadlock(DeadlockRules::kWithStallPrediction, 300.0).first;
+  const double old = approach.first_deadlock(DeadlockRules::kSpeedAndProgress, 300.0).first;
+  EXPECT_LT(0.6 * std::exp(-0.011 * predicted), 0.3);
+  EXPECT_GT(0.6 * std::exp(-0.011 * predicted), 0.2);
+  EXPECT_NEAR(old - predicted, 20.0, 1.0);
+}
+
+TEST(StallPrediction, OneRobotStillApproachingKeepsTheOthersFromBeingDeclared) {
+  // Robot 0 at rest 1.5 m from its goal, robot 1 on its way (0.05 m/s): as rule (b), every unarrived robot
+  // must be predicted stalled; robot 2 at its goal does not count.
+  DeadlockDetector d(defaults(), {Vec2(10.0, 0.0), Vec2(0.0, 10.0), Vec2(5.0, 5.0)},
+                     DeadlockRules::kWithStallPrediction);
+  const auto x = [](double t) { return std::vector<Vec2>{Vec2(8.5, 0.0), Vec2(0.0, 0.05 * t), Vec2(5.0, 5.0)}; };
+  const std::vector<Vec2> v{Vec2(0.0, 0.0), Vec2(0.0, 0.05), Vec2(0.0, 0.0)};
+  d.restart(0.0, x(0.0), v);
+  for (double t = 0.25; t <= 19.0; t += 0.25) EXPECT_FALSE(d.observe(t, x(t), v)) << t;
+}
+
+// executive.stall_window_s is written only away from its default, so that every record written before it
+// (the paper's configuration's among them) keeps its bytes; it reads back, and a negative one is refused.
+TEST(StallPrediction, TheWindowIsWrittenOnlyAwayFromItsDefaultAndReadBack) {
+  Parameters p;
+  EXPECT_FALSE(parameters_to_json(p).at("executive").contains("stall_window_s"));
+  p.executive.stall_window_s = 3.0;
+  const nlohmann::json written = parameters_to_json(p);
+  EXPECT_EQ(written.at("executive").at("stall_window_s"), 3.0);
+  JsonObjectReader reader(written, "(test)", "parameters");
+  EXPECT_EQ(parameters_from_json(reader).executive.stall_window_s, 3.0);
+  const nlohmann::json negative = nlohmann::json::parse(R"({"executive": {"stall_window_s": -1}})");
+  JsonObjectReader bad(negative, "s.json", "parameters");
+  try {
+    (void)parameters_from_json(bad);
+    FAIL() << "a negative window was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("stall_window_s"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <tuple>
 
 namespace certnav {
 namespace {
@@ -142,6 +144,64 @@ TEST(FieldSimulation, SameSeedSameTrajectory) {
   }
   const SimulationResult c = run(scene, ControlLaw::kCorrected, 8);
   EXPECT_NE(a.trace.back().state, c.trace.back().state);  // the seed matters
+}
+
+// The first deadlock event at or after t (none: nullptr).
+const MonitorEvent* deadlock_after(const SimulationResult& r, double t) {
+  for (const MonitorEvent& e : r.events) {
+    if (e.type == EventType::kDeadlock && e.t >= t) return &e;
+  }
+  return nullptr;
+}
+
+// The goals' own pull with the run's disturbance, k_goal = 0.01: one robot 3 m from its goal for 100 s,
+// every accepted step under the portfolio's rules. No rule may interrupt it: it still gets 0.2 m closer
+// every 20 s, and the stall prediction sees as much.
+TEST(DeadlockRules, TheStallPredictionLeavesAFreeApproachUnderTheRealLawAndDisturbanceAlone) {
+  Scene scene = open_scene({{0.3, {3.0, 0.0}, {0.0, 0.0}, ""}});
+  scene.parameters.disturbance.model = "sinusoidal";
+  scene.parameters.executive.timeout_s = 100.0;
+  const PreparedScene prepared = prepare_scene(std::move(scene));
+  SimulationOptions options;
+  options.deadlock_rules = DeadlockRules::kWithStallPrediction;
+  const SimulationResult r = simulate(prepared, options);
+  EXPECT_EQ(r.status, RunStatus::kTimeout);
+  EXPECT_EQ(deadlock_after(r, 0.0), nullptr);
+  EXPECT_LT(r.trace.back().state[0], 1.2);  // (it did move: 3 e^{−1.1} ≈ 1.0 m)
+}
+
+// The hybrid's portfolio on door-swap-3: after an escape, the robots left in the field's local minimum are
+// at rest, so no fall below δ starts rule (a)'s spell and rule (b) waits its 20 s; the stall prediction
+// declares the deadlock W = 4 s (and a row) after the escape's end. Both runs succeed, the predicting one
+// sooner.
+TEST(DeadlockRules, ThePortfolioDeclaresTheDeadlockLeftAfterAnEscapeAWindowLater) {
+  const PreparedScene prepared = prepare_scene(load_scene(std::string(CERTNAV_SCENES_DIR) + "/tight/door-swap-3.json"));
+  SimulationOptions options;
+  options.method = Method::kHybrid;
+  options.clusters_first = true;
+  // The first escape's end, and the time from it to the next deadlock.
+  const auto after_first_escape = [&](DeadlockRules rules) {
+    options.deadlock_rules = rules;
+    SimulationResult r = simulate(prepared, options);
+    const auto end = std::find_if(r.events.begin(), r.events.end(),
+                                  [](const MonitorEvent& e) { return e.type == EventType::kEscapeEnd; });
+    EXPECT_NE(end, r.events.end());
+    const MonitorEvent* next = end == r.events.end() ? nullptr : deadlock_after(r, end->t);
+    EXPECT_NE(next, nullptr);
+    const double gap = next ? next->t - end->t : std::nan("");
+    return std::make_tuple(r.status, r.sim_time_s, gap, next ? next->detail : std::string());
+  };
+  const auto [predicting, predicting_s, predicting_gap, predicting_reason] =
+      after_first_escape(DeadlockRules::kWithStallPrediction);
+  const auto [paper, paper_s, paper_gap, paper_reason] = after_first_escape(DeadlockRules::kSpeedAndProgress);
+  EXPECT_EQ(predicting, RunStatus::kSuccess);
+  EXPECT_EQ(paper, RunStatus::kSuccess);
+  EXPECT_GE(predicting_gap, 4.0);
+  EXPECT_LE(predicting_gap, 5.0);
+  EXPECT_NE(predicting_reason.find("continued geometrically"), std::string::npos) << predicting_reason;
+  EXPECT_GE(paper_gap, 20.0);
+  EXPECT_NE(paper_reason.find("closer to its goal in 20 s"), std::string::npos) << paper_reason;
+  EXPECT_LT(predicting_s, paper_s);
 }
 
 }  // namespace

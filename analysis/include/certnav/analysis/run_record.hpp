@@ -3,6 +3,7 @@
 // (`certnav check`, `report`, `bench`) share, so they cannot drift: file names, the run status and
 // method, the event types of events.jsonl, the trace's columns and phases, the summary's field names.
 
+#include "certnav/lib/deadlock_detector.hpp"
 #include "certnav/lib/field_policy.hpp"
 #include "certnav/lib/name_table.hpp"
 #include "certnav/lib/scene.hpp"
@@ -43,6 +44,10 @@ std::optional<PlannerChoice> planner_choice_from_string(std::string_view text);
 /// \brief The planner a method runs when none is named: the portfolio for the hybrid, EST for the centralized
 /// baseline, none for the field.
 std::optional<PlannerChoice> default_planner(Method method);
+/// \brief The deadlock rules a run of `method` with `planner` applies (DESIGN §2 step 1): the hybrid's
+/// portfolio predicts rule (b) as well; every other run keeps the paper's two rules. The executive takes
+/// them from here and `certnav check` from the summary's method and planner, so both apply the same.
+DeadlockRules deadlock_rules_of(Method method, std::optional<PlannerChoice> planner);
 
 /// \brief The "type" of an events.jsonl line.
 enum class EventType {

@@ -87,6 +87,8 @@ struct ExecutiveParameters {
   double deadlock_dwell_s = 1.0;     ///< ... for this long (so the start at rest is not a deadlock).
   double progress_window_s = 20.0;   ///< or: no unarrived robot got closer to its goal ...
   double progress_min_m = 0.05;      ///< ... by this much within the window (robots creeping along walls).
+  double stall_window_s = 4.0;       ///< the hybrid's portfolio only: rule (b) predicted from this last stretch of
+                                     ///< the goal distances (DESIGN §2; deadlock_detector.hpp); 0 = not predicted.
   double timeout_s = 3000.0;         ///< total simulated-time budget of a run (k_goal = 0.01 is a 100 s time constant).
   double planner_initial_robots = 1;       ///< NRobMP at the first call (paper: 1).
   double planner_initial_timeout_s = 2.0;  ///< MPTimeout at the first call (paper: 2 s).

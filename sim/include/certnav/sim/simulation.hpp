@@ -31,6 +31,9 @@ struct SimulationOptions {
   /// The hybrid's portfolio (`--planner portfolio`): at each deadlock, RRT-Connect first on the clusters of
   /// robots in each other's way (planner/deadlock_cluster.hpp), then Alg. 2 with `planner`.
   bool clusters_first = false;
+  /// The deadlock rules (lib/deadlock_detector.hpp): `deadlock_rules_of` the run's method and planner, so
+  /// that `certnav check` replays the same ones from the summary (the portfolio: with the stall prediction).
+  DeadlockRules deadlock_rules = DeadlockRules::kSpeedAndProgress;
   /// Progress lines for a person watching (deadlocks, escapes, every 100 s simulated); may be empty.
   std::function<void(const std::string&)> progress;
   /// Called with the trace so far every kRowsPerHandOver rows (its rows stay the run's; the callee copies
