@@ -32,19 +32,28 @@ double DeadlockDetector::max_speed(const std::vector<Vec2>& v) {
   return fastest;
 }
 
-// Σ_{j=1..m} q^j = q (1 − q^m) / (1 − q), written q · expm1(m ln q) / expm1(ln q) so that it keeps its
-// digits as q → 1 (where it tends to m, the approach continued linearly).
-double DeadlockDetector::predicted_approach(double delta1, double delta2, double half_windows) {
-  if (!(delta2 > 0.0)) return 0.0;
-  const double q = delta1 > 0.0 ? std::min(1.0, delta2 / delta1) : 1.0;
-  if (q == 1.0) return delta2 * half_windows;
+namespace {
+
+// The ratio of one third's approach to the one before it: a decay seen once (1 when the earlier third
+// did not approach: no decay is known).
+double third_ratio(double earlier, double later) { return earlier > 0.0 ? later / earlier : 1.0; }
+
+}  // namespace
+
+// q = the slower of the two decays seen in a row, within [0, 1]; Σ_{j=1..m} q^j = q (1 − q^m) / (1 − q),
+// written q · expm1(m ln q) / expm1(ln q) so that it keeps its digits as q → 1 (where it tends to m: the
+// last third's approach continued linearly).
+double DeadlockDetector::predicted_approach(double delta1, double delta2, double delta3, double thirds) {
+  if (!(delta3 > 0.0)) return 0.0;
+  const double q = std::clamp(std::max(third_ratio(delta1, delta2), third_ratio(delta2, delta3)), 0.0, 1.0);
+  if (q == 1.0) return delta3 * thirds;
   if (q == 0.0) return 0.0;
   const double log_q = std::log(q);
-  return delta2 * q * (std::expm1(half_windows * log_q) / std::expm1(log_q));
+  return delta3 * q * (std::expm1(thirds * log_q) / std::expm1(log_q));
 }
 
-// Rule (c) at the row (t, now): the distances at t − W and t − W/2 interpolated linearly between the
-// samples (and the current row after the last of them); every unarrived robot's P below progress_min_m.
+// Rule (c) at the row (t, now): the distances at t − W, t − 2W/3 and t − W/3 interpolated linearly between
+// the samples (and the current row after the last of them); every unarrived robot's P below progress_min_m.
 bool DeadlockDetector::stall_predicted(double t, const std::vector<double>& now) const {
   const double window = p_.stall_window_s;
   if (stall_.empty() || t - stall_.front().first < window) return false;  // (a phase shorter than W)
@@ -59,12 +68,13 @@ bool DeadlockDetector::stall_predicted(double t, const std::vector<double>& now)
     if (!(t1 > t0)) return d0;
     return d0 + (d1 - d0) * ((tau - t0) / (t1 - t0));
   };
-  const double half_windows = 2.0 * p_.progress_window_s / window;
+  const double thirds = 3.0 * p_.progress_window_s / window;
   for (std::size_t i = 0; i < goals_.size(); ++i) {
     if (now[i] <= p_.goal_tolerance_m) continue;
-    const double start = distance_at(t - window, i);
-    const double middle = distance_at(t - 0.5 * window, i);
-    if (predicted_approach(start - middle, middle - now[i], half_windows) >= p_.progress_min_m) return false;
+    const double d0 = distance_at(t - window, i);
+    const double d1 = distance_at(t - window * (2.0 / 3.0), i);
+    const double d2 = distance_at(t - window / 3.0, i);
+    if (predicted_approach(d0 - d1, d1 - d2, d2 - now[i], thirds) >= p_.progress_min_m) return false;
   }
   return true;
 }

@@ -136,17 +136,22 @@ struct Rows {
   }
 };
 
-TEST(StallPrediction, TheApproachContinuedGeometricallyIsTheSumOfItsHalfWindows) {
-  // q = 0.5: 0.04 (0.5 + 0.25 + ... + 0.5^10) over m = 10 half windows.
-  EXPECT_NEAR(DeadlockDetector::predicted_approach(0.08, 0.04, 10.0), 0.04 * (1.0 - std::pow(0.5, 10)), 1e-15);
-  EXPECT_DOUBLE_EQ(DeadlockDetector::predicted_approach(0.0, 0.01, 10.0), 0.1);           // no decay known: linear
-  EXPECT_DOUBLE_EQ(DeadlockDetector::predicted_approach(0.005, 0.01, 10.0), 0.1);         // speeding up: linear
-  EXPECT_DOUBLE_EQ(DeadlockDetector::predicted_approach(0.08, -0.01, 10.0), 0.0);         // receding: none
-  EXPECT_NEAR(DeadlockDetector::predicted_approach(1.0, 1.0 - 1e-12, 10.0), 10.0, 1e-9);  // q → 1: m
-  // A free approach d = d0 e^{−kt} (q = e^{−kW/2}) predicts d (1 − e^{−kT}): what rule (b) then measures.
-  const double k = 0.011, d0 = 0.3;
-  const double d1 = d0 * std::exp(-2.0 * k), d2 = d1 * std::exp(-2.0 * k);
-  EXPECT_NEAR(DeadlockDetector::predicted_approach(d0 - d1, d1 - d2, 10.0), d2 * (1.0 - std::exp(-20.0 * k)), 1e-12);
+TEST(StallPrediction, TheApproachContinuedGeometricallyIsTheSumOfItsThirds) {
+  // Both decays 0.5: 0.04 (0.5 + 0.25 + ... + 0.5^15) over m = 15 thirds.
+  EXPECT_NEAR(DeadlockDetector::predicted_approach(0.16, 0.08, 0.04, 15.0), 0.04 * (1.0 - std::pow(0.5, 15)), 1e-15);
+  // The slower of the two decays counts: a robot turned aside once (0.1, 0.1, 0.01) is continued linearly.
+  EXPECT_DOUBLE_EQ(DeadlockDetector::predicted_approach(0.1, 0.1, 0.01, 15.0), 0.15);
+  EXPECT_NEAR(DeadlockDetector::predicted_approach(0.1, 0.02, 0.01, 15.0), 0.01 * (1.0 - std::pow(0.5, 15)), 1e-15);
+  EXPECT_DOUBLE_EQ(DeadlockDetector::predicted_approach(0.0, 0.0, 0.01, 15.0), 0.15);      // no decay known
+  EXPECT_DOUBLE_EQ(DeadlockDetector::predicted_approach(0.002, 0.005, 0.01, 15.0), 0.15);  // speeding up: linear
+  EXPECT_DOUBLE_EQ(DeadlockDetector::predicted_approach(0.08, 0.04, -0.01, 15.0), 0.0);    // receding: none
+  EXPECT_DOUBLE_EQ(DeadlockDetector::predicted_approach(0.08, -0.04, 0.01, 15.0), 0.15);  // (−0.04 approached nothing)
+  EXPECT_NEAR(DeadlockDetector::predicted_approach(1.0, 1.0, 1.0 - 1e-12, 15.0), 15.0, 1e-9);  // q → 1: m
+  // A free approach d = d0 e^{−kt} (q = e^{−kW/3}) predicts d (1 − e^{−kT}): what rule (b) then measures.
+  const double k = 0.011, h = 4.0 / 3.0, d0 = 0.3;
+  const double d1 = d0 * std::exp(-k * h), d2 = d1 * std::exp(-k * h), d3 = d2 * std::exp(-k * h);
+  EXPECT_NEAR(DeadlockDetector::predicted_approach(d0 - d1, d1 - d2, d2 - d3, 15.0), d3 * (1.0 - std::exp(-20.0 * k)),
+              1e-12);
 }
 
 TEST(StallPrediction, ACreepIntoALocalMinimumAtSpeedsAboveDeltaIsDeclaredLongBeforeTheOldRules) {

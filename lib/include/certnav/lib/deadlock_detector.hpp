@@ -5,16 +5,18 @@
 //      distances are sampled every half second), which catches robots kept moving just above δ, or —
 //      with `DeadlockRules::kWithStallPrediction`, the hybrid's portfolio — when
 //  (c) rule (b) is predicted from the last stall_window_s = W alone: for every unarrived robot, with its
-//      goal distance d at t − W, t − W/2 and t (linear between the half-second samples) and its approaches
-//      over the two halves Δ₁ = d(t − W) − d(t − W/2), Δ₂ = d(t − W/2) − d(t), the approach continued
-//      geometrically, each half window q = min(1, Δ₂/Δ₁) times the one before (q = 1 when Δ₁ ≤ 0; a
-//      field converging to an equilibrium, d = d∞ + A e^{−λt}, gives q = e^{−λW/2} exactly), reaches less
-//      than progress_min_m within the next progress_window_s = T:
-//          P = max(Δ₂, 0) · Σ_{j=1..m} q^j = max(Δ₂, 0) · q (1 − q^m) / (1 − q) < progress_min_m,  m = 2T/W.
+//      goal distance d at t − W, t − 2W/3, t − W/3 and t (linear between the half-second samples) and its
+//      approaches over the three thirds Δ₁, Δ₂, Δ₃ (Δ₁ = d(t − W) − d(t − 2W/3), ...), the last third's
+//      approach continued geometrically, each third q times the one before, q the slower of the two decays
+//      seen in a row, q = min(1, max(Δ₂/Δ₁, Δ₃/Δ₂)) (a ratio is 1 when its earlier third did not approach;
+//      a field converging to an equilibrium, d = d∞ + A e^{−λt}, gives both ratios e^{−λW/3} exactly, while
+//      a robot turned aside for a moment — a post it slides round — shows its decay once), reaches less than
+//      progress_min_m within the next progress_window_s = T:
+//          P = max(Δ₃, 0) · Σ_{j=1..m} q^j = max(Δ₃, 0) · q (1 − q^m) / (1 − q) < progress_min_m,  m = 3T/W.
 //      A robot at rest in a local minimum after an escape (P ≈ 0) is declared W after the escape instead of
 //      T; a creep into an equilibrium once what is left of it is under progress_min_m, however fast the
 //      robots still move. The goals' own pull, d = d₀ e^{−k t}, predicts d (1 − e^{−kT}), which is what
-//      rule (b) then measures: (c) fires on a free approach only where (b) fires too, T sooner.
+//      rule (b) then measures: (c) declares a free approach where (b) will, T sooner.
 // Every rule reads the states of the field rows alone, so that `certnav check` replays them on the trace
 // exactly as the run applied them; which rules a run applies follows from its method and planner
 // (analysis' `deadlock_rules_of`), as its summary records them. Rule (a)'s spell starts at the row where the low-speed
@@ -58,9 +60,10 @@ class DeadlockDetector {
   [[nodiscard]] static double low_speed_root(const std::vector<Vec2>& v, double delta);
   /// \brief max_i ‖v_i‖, the speed the rules compare with δ and the deadlock event carries.
   [[nodiscard]] static double max_speed(const std::vector<Vec2>& v);
-  /// \brief Rule (c)'s P for one robot: its approach Δ₂ over the last half window continued geometrically,
-  /// at q = min(1, Δ₂/Δ₁) (1 when Δ₁ ≤ 0) a half window, over m = 2T/W half windows.
-  [[nodiscard]] static double predicted_approach(double delta1, double delta2, double half_windows);
+  /// \brief Rule (c)'s P for one robot: the approach Δ₃ over the last third of the window continued
+  /// geometrically at q = min(1, max(Δ₂/Δ₁, Δ₃/Δ₂)) a third (a ratio 1 where its earlier third did not
+  /// approach), over m = 3T/W thirds.
+  [[nodiscard]] static double predicted_approach(double delta1, double delta2, double delta3, double thirds);
 
  private:
   using Samples = std::deque<std::pair<double, std::vector<double>>>;  // (t, goal distances)
