@@ -32,7 +32,9 @@ class Report : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = std::make_unique<test::TempDir>();
-    test::make_run(run_dir(), Method::kHybrid);
+    // Seed 3: a run whose escapes include a concurrent one, whose parts are certified and not run (with
+    // the portfolio's stall prediction, seed 1's escapes run one robot at a time).
+    test::make_run(run_dir(), Method::kHybrid, std::nullopt, 3);
     write_report({run_dir()}, *dir_ / "report");
     page_ = std::make_unique<std::string>(read_text(*dir_ / "report/index.html"));
   }
