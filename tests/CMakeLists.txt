@@ -76,6 +76,10 @@ target_include_directories(certnav_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_definitions(certnav_cli_tests PRIVATE CERTNAV_BINARY="$<TARGET_FILE:certnav>"
                                                      CERTNAV_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
                                                      CERTNAV_RESULTS_DIR="${PROJECT_SOURCE_DIR}/results")
+if(CERTNAV_SANITIZE)
+  # (whole-run checks there leave the closed-loop proof out: test_utilities/run_certnav.hpp)
+  target_compile_definitions(certnav_cli_tests PRIVATE CERTNAV_TESTS_SANITIZED=1)
+endif()
 add_dependencies(certnav_cli_tests certnav)
 certnav_warnings(certnav_cli_tests)
 gtest_discover_tests(certnav_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)

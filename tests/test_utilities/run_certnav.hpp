@@ -47,6 +47,13 @@ inline bool holds_but_the_proof(const RunResult& check) {
 /// \brief `certnav check DIR` on a genuine run: every claim recomputed and holding; exit 0 when the run
 /// succeeded, 1 otherwise (a run that did not succeed is not evidence of success, however sound).
 inline RunResult expect_check_sound(const std::string& dir, bool succeeded) {
+#ifdef CERTNAV_TESTS_SANITIZED
+  // Sanitized, the proof of a whole run costs ~300× the run: these checks leave it out there (the proof's code
+  // runs sanitized in TraceReplay.*, CheckProve.* and DefectProver.*, and whole in the Release pass).
+  RunResult quick = run_certnav({"check", "--skip-proof", dir});
+  quick.exit_code = holds_but_the_proof(quick) ? (succeeded ? 0 : 1) : -100;
+  return quick;
+#endif
   RunResult check = run_certnav({"check", dir});
   const std::string verdict = succeeded ? "; status success" : "; the run did not reach its goals (status ";
   if (check.output.find("check: every claim holds, all ") == std::string::npos) check.exit_code = -100;
