@@ -104,10 +104,9 @@ class TraceProof {
       bool anchored = true;
       if (!carried_) chain = {{{at, row, enclose(phase, at, row, false)}}, 0.0};
       if (carried_ || !proven(phase, chain.pieces.front().enclosure)) {
-        chain = on_flow(phase, at, row, anchored);
-        if (!anchored || chain.unproven_s > 0.0) {
-          if (to != j) chain = on_flow(phase, at, knot_at(knots[to = j]), anchored);
-        }
+        // (towards a farther row X only comes back: on its own it goes to the next knot alone)
+        chain = on_flow(phase, at, row, anchored, to == j);
+        if (to != j && chain.unproven_s > 0.0) chain = on_flow(phase, at, knot_at(knots[to = j]), anchored, true);
       }
       for (const ProvenPiece& piece : chain.pieces) record(phase, piece.left, piece.right, piece.enclosure);
       rows_on_x(knots[j - 1], knots[to], chain.pieces);
@@ -144,9 +143,9 @@ class TraceProof {
   // X from knot `at` to the next row's knot along the reference flow y from `at`: first re-anchored, X = y + c
   // with the quintic c = 0 at t_a and c = row − y at t_b (the knot there is the row itself), so that the
   // rows' error is spread over the whole interval, ~6ε/h², instead of over each piece; failing that (or
-  // where the flow cannot be followed), whichever of that and y alone leaves less time unproven, `anchored`
-  // telling which.
-  Chain on_flow(const Phase& phase, const Knot& at, const Knot& row, bool& anchored) {
+  // where the flow cannot be followed), whichever of that and y alone (with `alone_too`) leaves less time
+  // unproven, `anchored` telling which.
+  Chain on_flow(const Phase& phase, const Knot& at, const Knot& row, bool& anchored, bool alone_too) {
     const std::optional<FlowState> end = flow_.advance(at.t, {at.x, at.v}, row.t);
     if (!end) {
       anchored = true;
@@ -174,7 +173,7 @@ class TraceProof {
         },
         true);
     anchored = true;
-    if (to_row.unproven_s == 0.0) return to_row;
+    if (to_row.unproven_s == 0.0 || !alone_too) return to_row;
     Chain alone = cut_on_flow(
         phase, at, knot_of(row.t, *end), *end, [&](double t, const FlowState& y) { return knot_of(t, y); }, false);
     if (alone.unproven_s >= to_row.unproven_s) return to_row;
@@ -252,23 +251,21 @@ class TraceProof {
   template <typename KnotOfFlow>
   std::optional<std::pair<double, FlowState>> crossing(const Knot& left, const Knot& right, const FlowState& y_left,
                                                        const KnotOfFlow& knot) {
-    const std::vector<double> before = sensing_margins(left.x, left.x, right.x);
-    const std::vector<double> after = sensing_margins(right.x, left.x, right.x);
-    std::size_t which = before.size();
-    for (std::size_t k = 0; k < before.size() && which == before.size(); ++k) {
-      if ((before[k] < 0.0) != (after[k] < 0.0)) which = k;
-    }
-    if (which == before.size()) return std::nullopt;
+    const std::vector<SensingPair> pairs = sensing_pairs(left.x, right.x);
+    const auto switching = std::find_if(pairs.begin(), pairs.end(), [&](const SensingPair& pair) {
+      return (sensing_margin(pair, left.x) < 0.0) != (sensing_margin(pair, right.x) < 0.0);
+    });
+    if (switching == pairs.end()) return std::nullopt;
     // Bisection, each step integrating from the bracket's left end (so that all of them cost about two
     // integrations of the piece).
-    const bool below_first = before[which] < 0.0;
+    const bool below_first = sensing_margin(*switching, left.x) < 0.0;
     double lo = left.t, hi = right.t;
     FlowState y_lo = y_left;
     for (int k = 0; k < FaithfulnessBounds::kCrossingBisections && hi - lo > 1e-12; ++k) {
       const double t = 0.5 * (lo + hi);
       std::optional<FlowState> y = flow_.advance(lo, y_lo, t);
       if (!y) return std::nullopt;
-      if ((sensing_margins(knot(t, *y).x, left.x, right.x)[which] < 0.0) == below_first) {
+      if ((sensing_margin(*switching, knot(t, *y).x) < 0.0) == below_first) {
         lo = t;
         y_lo = std::move(*y);
       } else {
@@ -280,26 +277,37 @@ class TraceProof {
     return std::pair{lo, y_lo};
   }
 
-  // d − s̲ of every robot pair and d_o − s̲_o of every robot and disc near the box of two states (in an order
-  // that depends on those two states alone, so that the margins at any state between them line up).
-  std::vector<double> sensing_margins(const std::vector<Vec2>& x, const std::vector<Vec2>& a,
-                                      const std::vector<Vec2>& b) const {
-    const FieldParameters& p = policy_.parameters();
-    const std::vector<double>& r = policy_.radii();
-    std::vector<double> out;
+  // One sensing margin: robot i against robot j (disc < 0) or against obstacle disc `disc`.
+  struct SensingPair {
+    std::size_t i, j;
+    int disc;
+  };
+
+  // Every robot pair, and every robot with each disc near the box of its positions in two states, in an order
+  // that depends on those two states alone.
+  std::vector<SensingPair> sensing_pairs(const std::vector<Vec2>& a, const std::vector<Vec2>& b) const {
+    std::vector<SensingPair> out;
+    std::vector<int> discs;
     for (std::size_t i = 0; i < n_; ++i) {
-      for (std::size_t j = i + 1; j < n_; ++j) {
-        out.push_back((x[i] - x[j]).squaredNorm() - (r[i] + r[j]) * (r[i] + r[j]) - p.sigma_m2 - p.sensing_m2);
-      }
-      std::vector<int> discs;
+      for (std::size_t j = i + 1; j < n_; ++j) out.push_back({i, j, -1});
       policy_.discs_near_box(a[i].cwiseMin(b[i]), a[i].cwiseMax(b[i]), discs);
-      for (int k : discs) {
-        const Disc& d = policy_.obstacle_discs()[static_cast<std::size_t>(k)];
-        out.push_back((x[i] - d.center).squaredNorm() - (r[i] + d.radius_m) * (r[i] + d.radius_m) - p.sigma_o_m2 -
-                      p.sensing_obstacle_m2);
-      }
+      for (int k : discs) out.push_back({i, 0, k});
     }
     return out;
+  }
+
+  // d − s̲ (robots) or d_o − s̲_o (a disc) of one pair at positions x.
+  double sensing_margin(const SensingPair& pair, const std::vector<Vec2>& x) const {
+    const FieldParameters& p = policy_.parameters();
+    const std::vector<double>& r = policy_.radii();
+    const std::size_t i = pair.i;
+    if (pair.disc < 0) {
+      const std::size_t j = pair.j;
+      return (x[i] - x[j]).squaredNorm() - (r[i] + r[j]) * (r[i] + r[j]) - p.sigma_m2 - p.sensing_m2;
+    }
+    const Disc& d = policy_.obstacle_discs()[static_cast<std::size_t>(pair.disc)];
+    return (x[i] - d.center).squaredNorm() - (r[i] + d.radius_m) * (r[i] + d.radius_m) - p.sigma_o_m2 -
+           p.sensing_obstacle_m2;
   }
 
   void record(const Phase& phase, const Knot& a, const Knot& b, const DefectEnclosure& e) {
