@@ -117,12 +117,11 @@ TEST_F(TraceReplay, ADiscOutsideTheWorkspaceAtOneRowIsAWorkspaceViolation) {
   EXPECT_NE(f.first_workspace_violation.find("leaves the workspace"), std::string::npos) << f.first_workspace_violation;
 }
 
-// The closed-loop proof (analysis/src/trace_faithfulness.hpp, `certnav check --prove`) on the same run: the
-// field phases are proven within δ on nearly all of their time; the same rows claimed for another seed, or
-// with a robot moved by 1 cm at one row, are proven to need forces far beyond the seed's; rows inserted on
-// the interpolant leave what is proven as it was.
-// The trace's rows through its first escape and 1500 field rows after it, with the escapes among them: the
-// proof of the whole run takes minutes under the sanitizers.
+// The closed-loop proof (analysis/src/trace_faithfulness.hpp, claim closed_loop.solution of `certnav check`) on the
+// same run: the field phases are proven within δ on nearly all of their time; the same rows claimed for another seed,
+// or with a robot moved by 1 cm at one row, are proven to need forces far beyond the seed's; rows inserted on the
+// interpolant leave what is proven as it was. The trace's rows through its first escape and 1500 field rows after it,
+// with the escapes among them: the proof of the whole run takes minutes under the sanitizers.
 struct Prefix {
   RunTrace trace;
   std::vector<ReplayEscape> escapes;
