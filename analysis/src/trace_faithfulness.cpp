@@ -186,6 +186,11 @@ class TraceProof {
   // crossing or an escape's waypoint where the law switches branch inside a piece, else at its middle. With
   // `stop_when_proven_above` it is given up, unfinished and infinitely unproven, at the first piece proven to
   // need more than δ without a switch: a re-anchoring's correction is smooth, and no cut removes its force.
+  //
+  // The pieces are proven in time order, each from the state the one before ended in and to a state
+  // integrated from its own start. Two integrations of the same flow agree only to the integrator's
+  // tolerance ε, and a quintic through states that far apart needs ~6ε/h² of force over a piece of length h:
+  // a kilonewton per kilogram at ε = 1e-13 m and h = 40 ns, where two sensing crossings lie close together.
   template <typename KnotOfFlow>
   Chain cut_on_flow(const Phase& phase, const Knot& left, const Knot& right, const FlowState& y_right,
                     const KnotOfFlow& knot, bool stop_when_proven_above) {
@@ -193,14 +198,27 @@ class TraceProof {
       Knot left, right;
       FlowState y_left, y_right;
       int depth;
+      bool integrated;  // y_right was integrated from y_left
     };
     Chain chain;
-    std::vector<Piece> todo{{left, right, {left.x, left.v}, y_right, 1}};
+    std::vector<Piece> todo{{left, right, {left.x, left.v}, y_right, 1, true}};
+    FlowState y_last;  // the flow's state where the last piece taken ends
     while (!todo.empty()) {
       Piece p = std::move(todo.back());
       todo.pop_back();
+      if (!chain.pieces.empty()) {  // (the same time: the pieces tile [left, right] in order)
+        p.left = chain.pieces.back().right;
+        p.y_left = y_last;
+      }
+      if (!p.integrated) {
+        if (std::optional<FlowState> y = flow_.advance(p.left.t, p.y_left, p.right.t)) {
+          p.right = knot(p.right.t, *y);
+          p.y_right = std::move(*y);
+        }
+      }
       const DefectEnclosure e = enclose(phase, p.left, p.right, false);
       std::optional<FlowState> y_middle;
+      bool crossed = false;
       double middle = 0.5 * (p.left.t + p.right.t);
       // (a re-anchored piece proven to need more than δ without a switch of the law's branch is a real force:
       // the correction's, spread smoothly over the interval, which no cut removes)
@@ -215,6 +233,7 @@ class TraceProof {
           } else if (const auto cross = crossing(p.left, p.right, p.y_left, knot)) {
             middle = cross->first;
             y_middle = cross->second;
+            crossed = true;  // (integrated from the bisection's bracket, not from the piece's start)
           }
         }
         if (!y_middle) y_middle = flow_.advance(p.left.t, p.y_left, middle);
@@ -222,11 +241,13 @@ class TraceProof {
       if (!y_middle) {
         chain.unproven_s += proven(phase, e) ? 0.0 : p.right.t - p.left.t;
         chain.pieces.push_back({std::move(p.left), std::move(p.right), e});
+        y_last = std::move(p.y_right);
         continue;
       }
       Knot k = knot(middle, *y_middle);
-      todo.push_back({k, std::move(p.right), *y_middle, std::move(p.y_right), p.depth + 1});
-      todo.push_back({std::move(p.left), std::move(k), std::move(p.y_left), std::move(*y_middle), p.depth + 1});
+      todo.push_back({k, std::move(p.right), *y_middle, std::move(p.y_right), p.depth + 1, false});
+      todo.push_back(
+          {std::move(p.left), std::move(k), std::move(p.y_left), std::move(*y_middle), p.depth + 1, !crossed});
     }
     return chain;
   }

@@ -70,10 +70,9 @@ TEST(Faults, ThePlannerRunningOutOfBudgetEndsTheRunAsATimeoutThatCheckAccepts) {
   EXPECT_EQ(s["status"], "timeout");
   EXPECT_EQ(s["escapes"], 0);
   EXPECT_NE(read_text(out / "events.jsonl").find("\"planning_budget\""), std::string::npos);
-  // Consistent, and not a success. (Without the proof: on this run it stops at t = 153.43 s, a window of
-  // 2.5 µs where robot 7 is nearly at rest proven to need ~7e3 m/s² — an open defect of the proof, DESIGN §4.)
-  const auto check = run_certnav({"check", "--skip-proof", out.string()});
-  EXPECT_TRUE(test::holds_but_the_proof(check)) << check.output;
+  // Consistent, proven, and not a success. (The proof once refused this run at t = 153.43 s, where two sensing
+  // crossings lie 40 µs apart and its pieces met states of two integrations of the flow.)
+  test::expect_check_sound(out.string(), false);
 }
 
 TEST(Faults, TheEscapeCapEndsTheRunAsATimeoutWithItsEventNotAsADeadlock) {
@@ -92,9 +91,7 @@ TEST(Faults, TheEscapeCapEndsTheRunAsATimeoutWithItsEventNotAsADeadlock) {
   EXPECT_EQ(s["status"], "timeout");
   EXPECT_EQ(s["escapes"], 2);
   EXPECT_NE(read_text(out / "events.jsonl").find("\"escape_cap\""), std::string::npos);
-  // (without the proof, which fails on this run's first field phase as on the planning-budget one above)
-  const auto check = run_certnav({"check", "--skip-proof", out.string()});
-  EXPECT_TRUE(test::holds_but_the_proof(check)) << check.output;
+  test::expect_check_sound(out.string(), false);
 }
 
 TEST(Faults, AnIntegratorFailureIsReportedWithExitCode3AndAReadableRun) {
