@@ -43,13 +43,34 @@ class RelativeSystem {
   State y_, ydot_;
 };
 
+// a + b = sum + error exactly, sum = fl(a + b) (Knuth's two-sum, in round-to-nearest).
+double two_sum(double a, double b, double& error) {
+  const double sum = a + b;
+  const double b_virtual = sum - a;
+  error = (a - (sum - b_virtual)) + (b - b_virtual);
+  return sum;
+}
+
 }  // namespace
+
+void add_to_position(FlowState& s, std::size_t i, const Vec2& d) {
+  if (s.x_lo.empty()) s.x_lo.assign(s.x.size(), Vec2::Zero());
+  for (int l = 0; l < 2; ++l) {
+    double error = 0.0;
+    s.x[i][l] = two_sum(s.x[i][l], d[l] + s.x_lo[i][l], error);
+    s.x_lo[i][l] = error;
+  }
+}
 
 std::optional<FlowState> ReferenceFlow::advance(double t_a, const FlowState& from, double t_b) {
   namespace odeint = boost::numeric::odeint;
   const std::size_t n = from.x.size();
   State z(4 * n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
+    if (!from.x_lo.empty()) {  // (the low parts of the positions start the offset from the high parts)
+      z[4 * i] = from.x_lo[i].x();
+      z[4 * i + 1] = from.x_lo[i].y();
+    }
     z[4 * i + 2] = from.v[i].x();
     z[4 * i + 3] = from.v[i].y();
   }
@@ -67,9 +88,9 @@ std::optional<FlowState> ReferenceFlow::advance(double t_a, const FlowState& fro
   } catch (const Undefined&) {
     return std::nullopt;
   }
-  FlowState out{std::vector<Vec2>(n), std::vector<Vec2>(n)};
+  FlowState out{from.x, std::vector<Vec2>(n), std::vector<Vec2>(n, Vec2::Zero())};
   for (std::size_t i = 0; i < n; ++i) {
-    out.x[i] = from.x[i] + Vec2(z[4 * i], z[4 * i + 1]);
+    add_to_position(out, i, Vec2(z[4 * i], z[4 * i + 1]));
     out.v[i] = {z[4 * i + 2], z[4 * i + 3]};
   }
   return out;

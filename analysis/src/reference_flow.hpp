@@ -18,10 +18,15 @@
 
 namespace certnav {
 
-/// \brief Positions and velocities of every robot at one instant.
+/// \brief Positions and velocities of every robot at one instant; the positions are x + x_lo exactly (x_lo
+/// empty: zero), as in Knot.
 struct FlowState {
   std::vector<Vec2> x, v;
+  std::vector<Vec2> x_lo;
 };
+
+/// \brief s.x_i + s.x_lo_i + d, split again exactly into a double and its low part (Knuth's two-sum).
+void add_to_position(FlowState& s, std::size_t i, const Vec2& d);
 
 class ReferenceFlow {
  public:

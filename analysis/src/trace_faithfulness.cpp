@@ -111,7 +111,7 @@ class TraceProof {
       for (const ProvenPiece& piece : chain.pieces) record(phase, piece.left, piece.right, piece.enclosure);
       rows_on_x(knots[j - 1], knots[to], chain.pieces);
       at = chain.pieces.back().right;
-      carried_ = anchored ? std::nullopt : std::optional<FlowState>(FlowState{at.x, at.v});
+      carried_ = anchored ? std::nullopt : std::optional<FlowState>(FlowState{at.x, at.v, at.x_lo});
       j = to + 1;
     }
   }
@@ -137,8 +137,8 @@ class TraceProof {
   }
 
   // The row's positions and velocities, its accelerations from the closed loop of the phase.
-  Knot knot_at(std::size_t row) { return knot_of(trace_.t[row], {trace_.x[row], trace_.v[row]}); }
-  Knot knot_of(double t, const FlowState& s) { return {t, s.x, s.v, loop_.accelerations(t, s.x, s.v)}; }
+  Knot knot_at(std::size_t row) { return knot_of(trace_.t[row], {trace_.x[row], trace_.v[row], {}}); }
+  Knot knot_of(double t, const FlowState& s) { return {t, s.x, s.v, loop_.accelerations(t, s.x, s.v), s.x_lo}; }
 
   // X from knot `at` to the next row's knot along the reference flow y from `at`: first re-anchored, X = y + c
   // with the quintic c = 0 at t_a and c = row − y at t_b (the knot there is the row itself), so that the
@@ -146,17 +146,20 @@ class TraceProof {
   // where the flow cannot be followed), whichever of that and y alone (with `alone_too`) leaves less time
   // unproven, `anchored` telling which.
   Chain on_flow(const Phase& phase, const Knot& at, const Knot& row, bool& anchored, bool alone_too) {
-    const std::optional<FlowState> end = flow_.advance(at.t, {at.x, at.v}, row.t);
+    const std::optional<FlowState> end = flow_.advance(at.t, {at.x, at.v, at.x_lo}, row.t);
     if (!end) {
       anchored = true;
       const DefectEnclosure e = enclose(phase, at, row, false);
       return {{{at, row, e}}, proven(phase, e) ? 0.0 : row.t - at.t};
     }
-    Knot gap_at{at.t, std::vector<Vec2>(n_, Vec2::Zero()), std::vector<Vec2>(n_, Vec2::Zero()),
-                std::vector<Vec2>(n_, Vec2::Zero())};
-    Knot gap_row{row.t, {}, {}, loop_.accelerations(row.t, end->x, end->v)};
+    Knot gap_at{at.t,
+                std::vector<Vec2>(n_, Vec2::Zero()),
+                std::vector<Vec2>(n_, Vec2::Zero()),
+                std::vector<Vec2>(n_, Vec2::Zero()),
+                {}};
+    Knot gap_row{row.t, {}, {}, loop_.accelerations(row.t, end->x, end->v), {}};
     for (std::size_t i = 0; i < n_; ++i) {
-      gap_row.x.push_back(row.x[i] - end->x[i]);
+      gap_row.x.push_back(row.x[i] - end->x[i] - (end->x_lo.empty() ? Vec2::Zero() : end->x_lo[i]));
       gap_row.v.push_back(row.v[i] - end->v[i]);
       gap_row.a[i] = row.a[i] - gap_row.a[i];
     }
@@ -166,7 +169,7 @@ class TraceProof {
           const QuinticState c = quintic_hermite(gap_at, gap_row, t);
           FlowState s = y;
           for (std::size_t i = 0; i < n_; ++i) {
-            s.x[i] += c.x[i];
+            add_to_position(s, i, c.x[i]);
             s.v[i] += c.v[i];
           }
           return knot_of(t, s);
@@ -201,7 +204,7 @@ class TraceProof {
       bool integrated;  // y_right was integrated from y_left
     };
     Chain chain;
-    std::vector<Piece> todo{{left, right, {left.x, left.v}, y_right, 1, true}};
+    std::vector<Piece> todo{{left, right, {left.x, left.v, left.x_lo}, y_right, 1, true}};
     FlowState y_last;  // the flow's state where the last piece taken ends
     while (!todo.empty()) {
       Piece p = std::move(todo.back());

@@ -38,9 +38,9 @@ struct FaithfulnessBounds {
   /// the piece), the piece is cut at the crossing instead of its middle, its time found by this many
   /// bisections on the flow.
   static constexpr int kCrossingBisections = 50;
-  /// A crossing this close to a knot is not cut at: a knot's doubles carry ~1e-16 m of rounding, ~1e-14/h² of
-  /// acceleration over a piece of h [s].
-  static constexpr double kShortestFlowPiece_s = 1e-5;
+  /// A crossing this close to a knot is not cut at [s]. The knots the flow gives are not rounded to doubles
+  /// (Knot::x_lo), but their velocities are: ~1e-16 m/s, ~1e-16/h of acceleration over a piece of h.
+  static constexpr double kShortestFlowPiece_s = 1e-9;
   /// Where X has left the rows, it comes back to the last row within this time [s]: a correction of ε over H
   /// needs ~6ε/H² of force, and where the rows are ~1e-6 m off (maps ~100 m from their origin) that is below
   /// δ only over a few tenths of a second.

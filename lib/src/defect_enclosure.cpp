@@ -44,11 +44,14 @@ class KnotInterval {
     const std::size_t n = a.x.size();
     derivatives_.resize(2 * n);
     const Interval h2 = h_ * h_;
+    const auto low = [](const Knot& k, std::size_t i, int l) { return k.x_lo.empty() ? 0.0 : k.x_lo[i][l]; };
     for (std::size_t i = 0; i < n; ++i) {
       for (int l = 0; l < 2; ++l) {
-        const Interval xa(a.x[i][l]), va(a.v[i][l]), aa(a.a[i][l]);
-        const Interval xb(b.x[i][l]), vb(b.v[i][l]), ab(b.a[i][l]);
-        const Interval d = xb - xa - va * h_ - aa * h2 / 2.0;
+        const Interval xa = Interval(a.x[i][l]) + low(a, i, l), va(a.v[i][l]), aa(a.a[i][l]);
+        const Interval vb(b.v[i][l]), ab(b.a[i][l]);
+        // x_b − x_a by parts (the high parts' difference is exact where they are close)
+        const Interval dx = (Interval(b.x[i][l]) - a.x[i][l]) + (Interval(low(b, i, l)) - low(a, i, l));
+        const Interval d = dx - va * h_ - aa * h2 / 2.0;
         const Interval v = (vb - va) * h_ - aa * h2;
         const Interval acc = (ab - aa) * h2;
         const std::array<Interval, 6> c{xa,

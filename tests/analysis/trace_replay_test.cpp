@@ -248,8 +248,11 @@ TEST_F(TraceReplay, RowsInsertedOnTheInterpolantChangeNothingTheProofSays) {
   const Disturbance disturbance(p.disturbance, base.trace.x[0].size(), 1);
   ClosedLoop loop(policy, disturbance, ControlLaw::kCorrected, p, run().prepared.goals(), run().funnel.rho_m);
   const auto knot = [&](std::size_t k) {
-    return Knot{base.trace.t[k], base.trace.x[k], base.trace.v[k],
-                loop.accelerations(base.trace.t[k], base.trace.x[k], base.trace.v[k])};
+    return Knot{base.trace.t[k],
+                base.trace.x[k],
+                base.trace.v[k],
+                loop.accelerations(base.trace.t[k], base.trace.x[k], base.trace.v[k]),
+                {}};
   };
   for (std::size_t k = 0; k < end; ++k) {
     copy_row(k);

@@ -52,7 +52,7 @@ std::vector<Knot> integrate(ClosedLoop& loop, const std::vector<Vec2>& x0, doubl
   };
   std::vector<Knot> rows;
   const auto record = [&](double t) {
-    Knot k{t, std::vector<Vec2>(n), std::vector<Vec2>(n), std::vector<Vec2>(n)};
+    Knot k{t, std::vector<Vec2>(n), std::vector<Vec2>(n), std::vector<Vec2>(n), {}};
     for (std::size_t i = 0; i < n; ++i) {
       k.x[i] = {y[4 * i], y[4 * i + 1]};
       k.v[i] = {y[4 * i + 2], y[4 * i + 3]};
@@ -111,8 +111,8 @@ Proof prove_field(const DefectProver& prover, const std::vector<Knot>& knots, do
 }
 
 TEST(QuinticHermite, MeetsBothKnots) {
-  const Knot a{1.0, {{0.5, -1.0}}, {{0.2, 0.3}}, {{-1.0, 2.0}}};
-  const Knot b{1.25, {{0.56, -0.9}}, {{0.25, 0.5}}, {{0.5, 1.0}}};
+  const Knot a{1.0, {{0.5, -1.0}}, {{0.2, 0.3}}, {{-1.0, 2.0}}, {}};
+  const Knot b{1.25, {{0.56, -0.9}}, {{0.25, 0.5}}, {{0.5, 1.0}}, {}};
   for (const auto& [t, knot] : {std::pair<double, const Knot*>{a.t, &a}, {b.t, &b}}) {
     const QuinticState q = quintic_hermite(a, b, t);
     EXPECT_NEAR((q.x[0] - knot->x[0]).norm(), 0.0, 1e-14);

@@ -29,10 +29,13 @@
 
 namespace certnav {
 
-/// \brief X, Ẋ, Ẍ of every robot at one knot.
+/// \brief X, Ẋ, Ẍ of every robot at one knot. X is x + x_lo exactly (x_lo empty: zero), so that a knot the
+/// checker integrates to is not rounded to doubles: over a piece of length h a knot ε off the flow costs
+/// ~6ε/h² of force, and a double's rounding, ~1e-15 m on a 10 m map, is δ over ten microseconds.
 struct Knot {
   double t = 0.0;
   std::vector<Vec2> x, v, a;
+  std::vector<Vec2> x_lo;
 };
 
 /// \brief What the proof found over one knot interval.
