@@ -109,6 +109,13 @@ std::optional<T3> barrier_slope(const T3& d, double y, double beta_bar, bool& ki
   return slope;
 }
 
+// Whether the margin d = ‖Δ‖² − offset is proven at least the sensing range y over the box of the offset Δ
+// (dx, dy): the barrier is zero there, so its series need not be formed (most discs near a robot, and most
+// pairs, are out of range).
+bool beyond_range(const Interval& dx, const Interval& dy, const Interval& offset, double y) {
+  return (CGAL::square(dx) + CGAL::square(dy) - offset).inf() >= y;
+}
+
 // v_r = −∇Φ along X, as a series (DESIGN §1.2): −k(x_i − g_i) − Σ_k 2 b'(d_ik)(x_i − o_k) − Σ_j ±2 b'(d_ij)(x_i − x_j).
 std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const std::vector<V3>& x, bool& kink) {
   const FieldParameters& p = policy.parameters();
@@ -123,9 +130,13 @@ std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const
     policy.discs_near_box({x[i].x.c[0].inf(), x[i].y.c[0].inf()}, {x[i].x.c[0].sup(), x[i].y.c[0].sup()}, near);
     for (int k : near) {
       const Disc& disc = discs[static_cast<std::size_t>(k)];
-      const V3 diff{x[i].x + (-disc.center.x()), x[i].y + (-disc.center.y())};
       const Interval s = Interval(radii[i]) + disc.radius_m;
-      const T3 d = detail::squared_norm(diff) - T3(s * s + p.sigma_o_m2);
+      const Interval offset = s * s + p.sigma_o_m2;
+      if (beyond_range(x[i].x.c[0] - disc.center.x(), x[i].y.c[0] - disc.center.y(), offset, p.sensing_obstacle_m2)) {
+        continue;
+      }
+      const V3 diff{x[i].x + (-disc.center.x()), x[i].y + (-disc.center.y())};
+      const T3 d = detail::squared_norm(diff) - T3(offset);
       if (d.c[0].inf() >= p.sensing_obstacle_m2) continue;
       const auto slope = barrier_slope(d, p.sensing_obstacle_m2, p.beta_bar, kink);
       if (!slope) return std::nullopt;
@@ -134,9 +145,11 @@ std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const
   }
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      const V3 diff = x[i] - x[j];
       const Interval s = Interval(radii[i]) + radii[j];
-      const T3 d = detail::squared_norm(diff) - T3(s * s + p.sigma_m2);
+      const Interval offset = s * s + p.sigma_m2;
+      if (beyond_range(x[i].x.c[0] - x[j].x.c[0], x[i].y.c[0] - x[j].y.c[0], offset, p.sensing_m2)) continue;
+      const V3 diff = x[i] - x[j];
+      const T3 d = detail::squared_norm(diff) - T3(offset);
       if (d.c[0].inf() >= p.sensing_m2) continue;
       const auto slope = barrier_slope(d, p.sensing_m2, p.beta_bar, kink);
       if (!slope) return std::nullopt;
