@@ -20,8 +20,8 @@ struct Undefined : std::runtime_error {
 // (x, y, vx, vy per robot), its positions offset by the interval's first knot.
 class RelativeSystem {
  public:
-  RelativeSystem(ClosedLoop& loop, const std::vector<Vec2>& origin)
-      : loop_(loop), origin_(origin), y_(4 * origin.size()), ydot_(4 * origin.size()) {}
+  RelativeSystem(ClosedLoop& loop, const std::vector<Vec2>& origin, const RowPull& pull)
+      : loop_(loop), origin_(origin), pull_(pull), y_(4 * origin.size()), ydot_(4 * origin.size()) {}
 
   void operator()(const State& z, State& dz, double t) {
     for (std::size_t i = 0; i < origin_.size(); ++i) {
@@ -31,6 +31,7 @@ class RelativeSystem {
       y_[4 * i + 3] = z[4 * i + 3];
     }
     if (!loop_.derivative(t, y_.data(), ydot_.data())) throw Undefined();
+    if (pull_.rows != nullptr && pull_.cap_m_s2 > 0.0) add_pull(t);
     for (std::size_t k = 0; k < ydot_.size(); ++k) {
       if (!std::isfinite(ydot_[k])) throw Undefined();
     }
@@ -38,8 +39,33 @@ class RelativeSystem {
   }
 
  private:
+  // ẍ_i += sat(ω²(r_i − x_i) + 2ω(ṙ_i − v_i)) with r the cubic Hermite through the two rows round t.
+  void add_pull(double t) {
+    const RunTrace& rows = *pull_.rows;
+    const auto after = std::upper_bound(rows.t.begin(), rows.t.end(), t);
+    if (after == rows.t.begin() || after == rows.t.end()) return;
+    const auto k = static_cast<std::size_t>(after - rows.t.begin()) - 1;
+    const double h = rows.t[k + 1] - rows.t[k], s = (t - rows.t[k]) / h;
+    const double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s), h01 = s * s * (3 - 2 * s),
+                 h11 = s * s * (s - 1);
+    const double d00 = 6 * s * (s - 1), d10 = (1 - s) * (1 - 3 * s), d01 = -d00, d11 = s * (3 * s - 2);
+    const double w = pull_.omega_rad_s;
+    for (std::size_t i = 0; i < origin_.size(); ++i) {
+      const Vec2 &xa = rows.x[k][i], &xb = rows.x[k + 1][i], &va = rows.v[k][i], &vb = rows.v[k + 1][i];
+      const Vec2 r = h00 * xa + h10 * h * va + h01 * xb + h11 * h * vb;
+      const Vec2 r_dot = (d00 * xa + d01 * xb) / h + d10 * va + d11 * vb;
+      Vec2 force =
+          w * w * (r - Vec2(y_[4 * i], y_[4 * i + 1])) + 2.0 * w * (r_dot - Vec2(y_[4 * i + 2], y_[4 * i + 3]));
+      const double norm = force.norm();
+      if (norm > pull_.cap_m_s2) force *= pull_.cap_m_s2 / norm;
+      ydot_[4 * i + 2] += force.x();
+      ydot_[4 * i + 3] += force.y();
+    }
+  }
+
   ClosedLoop& loop_;
   const std::vector<Vec2>& origin_;
+  const RowPull& pull_;
   State y_, ydot_;
 };
 
@@ -74,7 +100,7 @@ std::optional<FlowState> ReferenceFlow::advance(double t_a, const FlowState& fro
     z[4 * i + 2] = from.v[i].x();
     z[4 * i + 3] = from.v[i].y();
   }
-  RelativeSystem system(loop_, from.x);
+  RelativeSystem system(loop_, from.x, pull_);
   auto stepper = odeint::make_controlled(kAbsoluteTolerance, kRelativeTolerance, odeint::runge_kutta_dopri5<State>());
   double t = t_a;
   double dt = (t_b - t_a) / 16.0;

@@ -10,6 +10,7 @@
 // A proposal only: nothing here is trusted. Whatever knots the flow gives, DefectProver bounds the defect of
 // the quintic through them at every instant, so an inaccurate flow can only leave an interval unproven.
 
+#include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/closed_loop.hpp"
 #include "certnav/lib/types.hpp"
 
@@ -28,10 +29,24 @@ struct FlowState {
 /// \brief s.x_i + s.x_lo_i + d, split again exactly into a double and its low part (Knuth's two-sum).
 void add_to_position(FlowState& s, std::size_t i, const Vec2& d);
 
+/// \brief A pull of the flow towards the rows, so that it shadows them: ẍ_i += sat(ω²(r_i − x_i) + 2ω(ṙ_i − v_i)),
+/// r the cubic Hermite through the rows' positions and velocities, the force saturated at `cap` [m/s²]. Where
+/// the law is stiff or unstable along the way (a robot pressed against a barrier), the unpulled flow from one
+/// row parts from the next by more than the rows' own error, and a correction back costs ~L·c of force; pulled
+/// by a force well below δ, the flow is a solution of the law up to that force and stays on the rows.
+struct RowPull {
+  const RunTrace* rows = nullptr;
+  double omega_rad_s = 0.0;
+  double cap_m_s2 = 0.0;
+};
+
 class ReferenceFlow {
  public:
   /// \param loop the closed loop of the phase being proven (its escape begun or ended by the caller).
   explicit ReferenceFlow(ClosedLoop& loop) : loop_(loop) {}
+
+  /// \brief Pull the flow towards the rows from now on (a cap of 0: no pull).
+  void pull(const RowPull& pull) { pull_ = pull; }
 
   /// \brief The state at t_b of the closed loop's solution through `from` at t_a; none where the law is
   /// undefined on the way (a tracking error outside its funnel, a barrier margin at zero) or the step size
@@ -45,6 +60,7 @@ class ReferenceFlow {
 
  private:
   ClosedLoop& loop_;
+  RowPull pull_;
 };
 
 }  // namespace certnav

@@ -84,6 +84,7 @@ class TraceProof {
     } else {
       loop_.end_escape();
     }
+    flow_.pull({&trace_, kPullRate_rad_s, kPullShare * delta(phase)});
     const std::vector<std::size_t> knots = knots_of(trace_, phase);
     // X's state at the phase's first row: the row itself, or the flow's carried across the phase switch
     // (its acceleration under this phase's law).
@@ -125,6 +126,11 @@ class TraceProof {
   }
 
  private:
+  // The flow's pull towards the rows (RowPull): critically damped at this rate, and saturated at this share
+  // of δ, so that the rest of δ is left to the quintic's own misfit.
+  static constexpr double kPullRate_rad_s = 100.0;
+  static constexpr double kPullShare = 0.25;
+
   static double delta(const Phase& phase) {
     return phase.escape ? FaithfulnessBounds::kDefectEscape_m_s2 : FaithfulnessBounds::kDefectField_m_s2;
   }

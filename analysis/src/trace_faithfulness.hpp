@@ -31,8 +31,10 @@ struct FaithfulnessBounds {
   /// Knots are rows at least this far apart in time, except where a phase begins or ends [s].
   static constexpr double kKnotSpacing_s = 0.05;
   /// An interval not proven is halved, at most this many times, at knots the reference flow proposes
-  /// (reference_flow.hpp): 12 halvings cut 0.05 s into pieces of 12 µs.
-  static constexpr int kFlowDepth = 12;
+  /// (reference_flow.hpp): 16 halvings cut 0.05 s into pieces of 0.8 µs. Where a robot is pressed against a
+  /// barrier (Stata's basement, 15 robots) the solution turns within ~50 µs, and a quintic through flow
+  /// states that far apart still misses it by ~1e-3 m/s²; its defect falls as h⁴, so deeper halving is cheap.
+  static constexpr int kFlowDepth = 16;
   /// Where the law switches branch inside a piece (a neighbour or disc crossing its sensing range: the
   /// barrier's β is C², so u is only C⁰ in time there and a quintic misses the solution by about u''s jump ×
   /// the piece), the piece is cut at the crossing instead of its middle, its time found by this many
