@@ -127,7 +127,10 @@ std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2& goal = policy.goals()[i];
     v_ref[i] = {-p.k_goal * (x[i].x + (-goal.x())), -p.k_goal * (x[i].y + (-goal.y()))};
-    policy.discs_near_box({x[i].x.c[0].inf(), x[i].y.c[0].inf()}, {x[i].x.c[0].sup(), x[i].y.c[0].sup()}, near);
+    {
+      const ToNearest nearest;  // (the grid's cells by floor, as the policy finds them in the run)
+      policy.discs_near_box({x[i].x.c[0].inf(), x[i].y.c[0].inf()}, {x[i].x.c[0].sup(), x[i].y.c[0].sup()}, near);
+    }
     for (int k : near) {
       const Disc& disc = discs[static_cast<std::size_t>(k)];
       const Interval s = Interval(radii[i]) + disc.radius_m;

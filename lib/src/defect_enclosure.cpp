@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 namespace certnav {
 namespace {
@@ -126,6 +127,8 @@ DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
     double s0, s1;
     int depth;
   };
+  // (Interval is sound only while the FPU rounds upward: the entry points below hold UpwardRounding)
+  if (CGAL::FPU_get_cw() != CGAL_FE_UPWARD) throw std::logic_error("the defect proof runs without upward rounding");
   std::sort(cuts.begin(), cuts.end());
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
   std::vector<Piece> stack;
@@ -218,6 +221,7 @@ QuinticState quintic_hermite(const Knot& a, const Knot& b, double t) {
 
 RowDeviation deviation_from_quintic(const Knot& a, const Knot& b, double t, const std::vector<Vec2>& x,
                                     const std::vector<Vec2>& v) {
+  const detail::UpwardRounding upward;
   const KnotInterval q(a, b);
   const Interval s = (Interval(t) - Interval(a.t)) / q.h();
   RowDeviation out;
@@ -242,6 +246,7 @@ DefectProver::DefectProver(const FieldPolicy& policy, ControlLaw law, const Dist
       law_rho_m_(rho_m * parameters.ppc.stress_funnel_factor) {}
 
 DefectEnclosure DefectProver::field(const Knot& a, const Knot& b, double target, int max_depth, bool tighten) const {
+  const detail::UpwardRounding upward;
   const KnotInterval q(a, b);
   return prove(
       q, {0.0, 1.0}, [&](const Inputs& in) { return field_defects(policy_, law_, disturbance_, parameters_, in); },
@@ -250,6 +255,7 @@ DefectEnclosure DefectProver::field(const Knot& a, const Knot& b, double target,
 
 DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeMotion& motion, double target,
                                      int max_depth, bool tighten) const {
+  const detail::UpwardRounding upward;
   const KnotInterval q(a, b);
   std::vector<int> slot(a.x.size(), -1);
   for (std::size_t m = 0; m < motion.moving.size(); ++m) slot[static_cast<std::size_t>(motion.moving[m])] = int(m);

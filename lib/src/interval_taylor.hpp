@@ -4,8 +4,11 @@
 // a time box: c_k ⊇ f⁽ᵏ⁾(t)/k! for every t in the box. The rules below (Leibniz for products, its
 // recurrence for quotients and logarithms) are polynomial or rational in the coefficients, so evaluating
 // them in interval arithmetic encloses the series of the result at every t of the box (inclusion
-// isotonicity). CGAL's Interval_nt<true> rounds outward itself, so the libm calls around it (sin, log)
-// run in the default rounding mode, where their documented accuracy holds.
+// isotonicity). The intervals are CGAL's Interval_nt<false>: they round outward only with the FPU rounding
+// upward, so every entry point of the proof (DefectProver, deviation_from_quintic) holds an UpwardRounding
+// for its whole extent (one mode switch per call instead of two per operation: the proof ran ~2× slower with
+// Interval_nt<true>); the libm calls (sin, log) and the disc grid's floor switch back to nearest around
+// themselves (ToNearest), where their documented accuracy holds.
 
 #include <CGAL/Interval_nt.h>
 
@@ -17,7 +20,13 @@
 
 namespace certnav::detail {
 
-using Interval = CGAL::Interval_nt<true>;
+using Interval = CGAL::Interval_nt<false>;
+/// \brief Rounding upward for the extent of a proof's entry point (what Interval needs).
+using UpwardRounding = CGAL::Protect_FPU_rounding<true>;
+/// \brief Rounding to nearest for the extent of a libm call or a double computation inside one.
+struct ToNearest {
+  CGAL::Protect_FPU_rounding<true> scope{CGAL_FE_TONEAREST};
+};
 
 inline Interval hull(const Interval& a, const Interval& b) {
   return {std::min(a.inf(), b.inf()), std::max(a.sup(), b.sup())};
@@ -39,7 +48,11 @@ inline Interval sin_enclosure(const Interval& z) {
   if (!(z.sup() - z.inf() < 6.0)) return {-1.0, 1.0};
   const double m = 0.5 * (z.inf() + z.sup());
   const double r = std::max((Interval(z.sup()) - m).sup(), (Interval(m) - z.inf()).sup());
-  const Interval s = widened(Interval(std::sin(m)), 1e-15 + r);
+  const double sin_m = [m] {
+    const ToNearest nearest;
+    return std::sin(m);
+  }();
+  const Interval s = widened(Interval(sin_m), 1e-15 + r);
   return {std::max(-1.0, s.inf()), std::min(1.0, s.sup())};
 }
 inline Interval cos_enclosure(const Interval& z) {
@@ -57,6 +70,7 @@ inline Interval log_enclosure(const Interval& g) {
     for (int i = 0; i < n; ++i) x = std::nextafter(x, std::numeric_limits<double>::infinity());
     return x;
   };
+  const ToNearest nearest;
   return {down(std::log(g.inf()), 4), up(std::log(g.sup()), 4)};
 }
 
