@@ -286,21 +286,34 @@ class TraceProof {
       return (sensing_margin(pair, left.x) < 0.0) != (sensing_margin(pair, right.x) < 0.0);
     });
     if (switching == pairs.end()) return std::nullopt;
-    // Bisection, each step integrating from the bracket's left end (so that all of them cost about two
-    // integrations of the piece).
-    const bool below_first = sensing_margin(*switching, left.x) < 0.0;
+    // Regula falsi with the Illinois rule (the end kept twice running has its margin halved, so that both ends
+    // close in), each step integrating from the bracket's left end: a few integrations where bisection took
+    // fifty.
+    const auto margin = [&](double t, const FlowState& y) { return sensing_margin(*switching, knot(t, y).x); };
     double lo = left.t, hi = right.t;
+    double m_lo = sensing_margin(*switching, left.x), m_hi = sensing_margin(*switching, right.x);
+    const bool below_first = m_lo < 0.0;
     FlowState y_lo = y_left;
-    for (int k = 0; k < FaithfulnessBounds::kCrossingBisections && hi - lo > 1e-12; ++k) {
-      const double t = 0.5 * (lo + hi);
+    int kept = 0;  // > 0: lo kept that many steps running; < 0: hi
+    for (int k = 0; k < FaithfulnessBounds::kCrossingSteps && hi - lo > 1e-12; ++k) {
+      double t = hi - m_hi * (hi - lo) / (m_hi - m_lo);
+      if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
       std::optional<FlowState> y = flow_.advance(lo, y_lo, t);
       if (!y) return std::nullopt;
-      if ((sensing_margin(*switching, knot(t, *y).x) < 0.0) == below_first) {
+      const double m = margin(t, *y);
+      if ((m < 0.0) == below_first) {
         lo = t;
+        m_lo = m;
         y_lo = std::move(*y);
+        kept = kept < 0 ? kept - 1 : -1;
+        if (kept <= -2) m_hi /= 2.0;
       } else {
         hi = t;
+        m_hi = m;
+        kept = kept > 0 ? kept + 1 : 1;
+        if (kept >= 2) m_lo /= 2.0;
       }
+      if (m == 0.0) break;
     }
     const double room = FaithfulnessBounds::kShortestFlowPiece_s;
     if (!(lo - left.t > room && right.t - lo > room)) return std::nullopt;

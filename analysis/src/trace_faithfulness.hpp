@@ -38,8 +38,8 @@ struct FaithfulnessBounds {
   /// Where the law switches branch inside a piece (a neighbour or disc crossing its sensing range: the
   /// barrier's β is C², so u is only C⁰ in time there and a quintic misses the solution by about u''s jump ×
   /// the piece), the piece is cut at the crossing instead of its middle, its time found by this many
-  /// bisections on the flow.
-  static constexpr int kCrossingBisections = 50;
+  /// steps of regula falsi on the flow (at most; it stops where the bracket is 1e-12 s wide).
+  static constexpr int kCrossingSteps = 50;
   /// A crossing this close to a knot is not cut at [s]. The knots the flow gives are not rounded to doubles
   /// (Knot::x_lo), but their velocities are: ~1e-16 m/s, ~1e-16/h of acceleration over a piece of h.
   static constexpr double kShortestFlowPiece_s = 1e-9;
