@@ -20,10 +20,17 @@ struct Undefined : std::runtime_error {
 // (x, y, vx, vy per robot), its positions offset by the interval's first knot.
 class RelativeSystem {
  public:
-  RelativeSystem(ClosedLoop& loop, const std::vector<Vec2>& origin, const RowPull& pull)
-      : loop_(loop), origin_(origin), pull_(pull), y_(4 * origin.size()), ydot_(4 * origin.size()) {}
+  RelativeSystem(ClosedLoop& loop, const std::vector<Vec2>& origin, double t_origin, const RowPull& pull)
+      : loop_(loop),
+        origin_(origin),
+        t_origin_(t_origin),
+        pull_(pull),
+        y_(4 * origin.size()),
+        ydot_(4 * origin.size()) {}
 
-  void operator()(const State& z, State& dz, double t) {
+  // (τ: the time since t_origin)
+  void operator()(const State& z, State& dz, double tau) {
+    const double t = t_origin_ + tau;
     for (std::size_t i = 0; i < origin_.size(); ++i) {
       y_[4 * i] = origin_[i].x() + z[4 * i];
       y_[4 * i + 1] = origin_[i].y() + z[4 * i + 1];
@@ -65,6 +72,7 @@ class RelativeSystem {
 
   ClosedLoop& loop_;
   const std::vector<Vec2>& origin_;
+  double t_origin_;
   const RowPull& pull_;
   State y_, ydot_;
 };
@@ -100,16 +108,20 @@ std::optional<FlowState> ReferenceFlow::advance(double t_a, const FlowState& fro
     z[4 * i + 2] = from.v[i].x();
     z[4 * i + 3] = from.v[i].y();
   }
-  RelativeSystem system(loop_, from.x, pull_);
+  RelativeSystem system(loop_, from.x, t_a, pull_);
   auto stepper = odeint::make_controlled(kAbsoluteTolerance, kRelativeTolerance, odeint::runge_kutta_dopri5<State>());
-  double t = t_a;
-  double dt = (t_b - t_a) / 16.0;
+  // In time relative to t_a too, so that the last step lands on t_b within a rounding of the span, not of t:
+  // a state ~1e-14 s late at t = 65 s is ~1e-15 m off for a robot at 0.1 m/s, ~6e-15/h² of force over a
+  // piece of h.
+  const double span = t_b - t_a;
+  double tau = 0.0;
+  double dt = span / 16.0;
   try {
     // (at most 1e6 tries: a span of 0.05 s in steps of 50 ns; more is a collapsing step size)
-    for (long tries = 0; t < t_b; ++tries) {
+    for (long tries = 0; tau < span; ++tries) {
       if (tries > 1000000 || !(dt > 0.0)) return std::nullopt;
-      dt = std::min(dt, t_b - t);
-      stepper.try_step(system, z, t, dt);  // on success t advances by the step, and dt is the next step's
+      dt = std::min(dt, span - tau);
+      stepper.try_step(system, z, tau, dt);  // on success τ advances by the step, and dt is the next step's
     }
   } catch (const Undefined&) {
     return std::nullopt;
