@@ -283,7 +283,7 @@ void add_bench_options(CLI::App* cmd, BenchOptions& o) {
       ->capture_default_str();
   cmd->add_flag("--keep-traces", o.keep_traces, "Keep every run's trace (trace.csv.gz, large) after its check");
   cmd->add_flag("--prove", o.prove,
-                "Check every run with the closed-loop proof too (claim closed_loop.solution, 6-20x a run's wall time; "
+                "Check every run with the closed-loop proof too (claim closed_loop.solution, 2-15x a run's wall time; "
                 "records get \"proved\"); without it a run's check_holds is every other claim of certnav check");
   cmd->add_option("--merge", o.merge, "Merge these bench directories (e.g. shards) into --out instead of running");
   cmd->add_option("--out", o.out, "Bench directory (created if missing; an existing sweep resumes)")

@@ -187,7 +187,7 @@ Runner add_check_command(CLI::App& app) {
   auto skip_proof = std::make_shared<bool>(false);
   cmd->add_flag("--skip-proof", *skip_proof,
                 "Leave out the interval-arithmetic proof that the trajectory solves the recorded closed loop (DESIGN "
-                "4, claim closed_loop.solution; it takes 6-20x the run's wall time): every other claim is checked, "
+                "4, claim closed_loop.solution; it takes 2-15x the run's wall time): every other claim is checked, "
                 "and the check cannot pass");
   return [dir, again, scenes, pinned, skip_proof]() -> int {
     refuse_other_outputs(*dir);

@@ -96,8 +96,10 @@ void add_to_position(FlowState& s, std::size_t i, const Vec2& d) {
   }
 }
 
-std::optional<FlowState> ReferenceFlow::advance(double t_a, const FlowState& from, double t_b) {
-  namespace odeint = boost::numeric::odeint;
+namespace {
+
+// z of a state relative to its own high parts: the low parts of the positions, and the velocities.
+State relative_state(const FlowState& from) {
   const std::size_t n = from.x.size();
   State z(4 * n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -108,6 +110,24 @@ std::optional<FlowState> ReferenceFlow::advance(double t_a, const FlowState& fro
     z[4 * i + 2] = from.v[i].x();
     z[4 * i + 3] = from.v[i].y();
   }
+  return z;
+}
+
+FlowState absolute_state(const std::vector<Vec2>& origin, const State& z) {
+  const std::size_t n = origin.size();
+  FlowState out{origin, std::vector<Vec2>(n), std::vector<Vec2>(n, Vec2::Zero())};
+  for (std::size_t i = 0; i < n; ++i) {
+    add_to_position(out, i, Vec2(z[4 * i], z[4 * i + 1]));
+    out.v[i] = {z[4 * i + 2], z[4 * i + 3]};
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<FlowState> ReferenceFlow::advance(double t_a, const FlowState& from, double t_b) {
+  namespace odeint = boost::numeric::odeint;
+  State z = relative_state(from);
   RelativeSystem system(loop_, from.x, t_a, pull_);
   auto stepper = odeint::make_controlled(kAbsoluteTolerance, kRelativeTolerance, odeint::runge_kutta_dopri5<State>());
   // In time relative to t_a too, so that the last step lands on t_b within a rounding of the span, not of t:
@@ -126,12 +146,59 @@ std::optional<FlowState> ReferenceFlow::advance(double t_a, const FlowState& fro
   } catch (const Undefined&) {
     return std::nullopt;
   }
-  FlowState out{from.x, std::vector<Vec2>(n), std::vector<Vec2>(n, Vec2::Zero())};
-  for (std::size_t i = 0; i < n; ++i) {
-    add_to_position(out, i, Vec2(z[4 * i], z[4 * i + 1]));
-    out.v[i] = {z[4 * i + 2], z[4 * i + 3]};
+  return absolute_state(from.x, z);
+}
+
+std::optional<std::pair<double, FlowState>> ReferenceFlow::sign_change(double t_a, const FlowState& from, double t_b,
+                                                                       const Margin& margin, int steps) {
+  namespace odeint = boost::numeric::odeint;
+  RelativeSystem system(loop_, from.x, t_a, pull_);
+  auto stepper = odeint::make_dense_output(kAbsoluteTolerance, kRelativeTolerance, odeint::runge_kutta_dopri5<State>());
+  const double span = t_b - t_a;
+  const bool below_first = margin(t_a, from) < 0.0;
+  State z(relative_state(from).size());
+  const auto margin_at = [&](double tau) {
+    stepper.calc_state(tau, z);
+    return margin(t_a + tau, absolute_state(from.x, z));
+  };
+  try {
+    stepper.initialize(relative_state(from), 0.0, span / 16.0);
+    for (long tries = 0; stepper.current_time() < span; ++tries) {
+      if (tries > 1000000) return std::nullopt;
+      if (stepper.current_time() + stepper.current_time_step() > span) {  // (never past t_b: the law may end there)
+        stepper.initialize(stepper.current_state(), stepper.current_time(), span - stepper.current_time());
+      }
+      const auto [tau0, tau1] = stepper.do_step(system);
+      double m_hi = margin_at(tau1);
+      if ((m_hi < 0.0) == below_first) continue;
+      // Regula falsi with the Illinois rule on the step's dense output (the end kept twice running has its
+      // margin halved, so that both ends close in).
+      double lo = tau0, hi = tau1, m_lo = margin_at(tau0);
+      int kept = 0;  // > 0: lo kept that many steps running; < 0: hi
+      for (int k = 0; k < steps && hi - lo > 1e-12; ++k) {
+        double tau = hi - m_hi * (hi - lo) / (m_hi - m_lo);
+        if (!(tau > lo && tau < hi)) tau = 0.5 * (lo + hi);
+        const double m = margin_at(tau);
+        if ((m < 0.0) == below_first) {
+          lo = tau;
+          m_lo = m;
+          kept = kept < 0 ? kept - 1 : -1;
+          if (kept <= -2) m_hi /= 2.0;
+        } else {
+          hi = tau;
+          m_hi = m;
+          kept = kept > 0 ? kept + 1 : 1;
+          if (kept >= 2) m_lo /= 2.0;
+        }
+        if (m == 0.0) break;
+      }
+      stepper.calc_state(lo, z);
+      return std::pair{t_a + lo, absolute_state(from.x, z)};
+    }
+  } catch (const Undefined&) {
+    return std::nullopt;
   }
-  return out;
+  return std::nullopt;
 }
 
 }  // namespace certnav

@@ -14,7 +14,9 @@
 #include "certnav/lib/closed_loop.hpp"
 #include "certnav/lib/types.hpp"
 
+#include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace certnav {
@@ -52,6 +54,16 @@ class ReferenceFlow {
   /// undefined on the way (a tracking error outside its funnel, a barrier margin at zero) or the step size
   /// collapses.
   [[nodiscard]] std::optional<FlowState> advance(double t_a, const FlowState& from, double t_b);
+
+  /// A margin along the flow: its value at time t in state y.
+  using Margin = std::function<double(double t, const FlowState& y)>;
+
+  /// \brief Where `margin` first changes sign along the flow from `from` at t_a, before t_b: the last time
+  /// found on the side of its sign at t_a (by regula falsi on the step's dense output, at most `steps` times or
+  /// to a bracket of 1e-12 s) and the flow's interpolated state there. None where it keeps its sign, or the
+  /// law is undefined on the way. One integration of [t_a, t_b], however many evaluations.
+  [[nodiscard]] std::optional<std::pair<double, FlowState>> sign_change(double t_a, const FlowState& from, double t_b,
+                                                                        const Margin& margin, int steps);
 
   /// Absolute tolerance of a step [m, m/s]: rows are ~1e-7 m off; knots 1e-12 m off cost 6ε/h² ≈ 6e-6 m/s²
   /// of defect over a 1 ms piece.

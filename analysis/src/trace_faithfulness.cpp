@@ -286,38 +286,15 @@ class TraceProof {
       return (sensing_margin(pair, left.x) < 0.0) != (sensing_margin(pair, right.x) < 0.0);
     });
     if (switching == pairs.end()) return std::nullopt;
-    // Regula falsi with the Illinois rule (the end kept twice running has its margin halved, so that both ends
-    // close in), each step integrating from the bracket's left end: a few integrations where bisection took
-    // fifty.
-    const auto margin = [&](double t, const FlowState& y) { return sensing_margin(*switching, knot(t, y).x); };
-    double lo = left.t, hi = right.t;
-    double m_lo = sensing_margin(*switching, left.x), m_hi = sensing_margin(*switching, right.x);
-    const bool below_first = m_lo < 0.0;
-    FlowState y_lo = y_left;
-    int kept = 0;  // > 0: lo kept that many steps running; < 0: hi
-    for (int k = 0; k < FaithfulnessBounds::kCrossingSteps && hi - lo > 1e-12; ++k) {
-      double t = hi - m_hi * (hi - lo) / (m_hi - m_lo);
-      if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
-      std::optional<FlowState> y = flow_.advance(lo, y_lo, t);
-      if (!y) return std::nullopt;
-      const double m = margin(t, *y);
-      if ((m < 0.0) == below_first) {
-        lo = t;
-        m_lo = m;
-        y_lo = std::move(*y);
-        kept = kept < 0 ? kept - 1 : -1;
-        if (kept <= -2) m_hi /= 2.0;
-      } else {
-        hi = t;
-        m_hi = m;
-        kept = kept > 0 ? kept + 1 : 1;
-        if (kept >= 2) m_lo /= 2.0;
-      }
-      if (m == 0.0) break;
-    }
+    // (only the time is kept: the pieces on either side are integrated again from their own starts)
+    const auto found = flow_.sign_change(
+        left.t, y_left, right.t, [&](double t, const FlowState& y) { return sensing_margin(*switching, knot(t, y).x); },
+        FaithfulnessBounds::kCrossingSteps);
+    if (!found) return std::nullopt;
+    const double lo = found->first;
     const double room = FaithfulnessBounds::kShortestFlowPiece_s;
     if (!(lo - left.t > room && right.t - lo > room)) return std::nullopt;
-    return std::pair{lo, y_lo};
+    return found;
   }
 
   // One sensing margin: robot i against robot j (disc < 0) or against obstacle disc `disc`.

@@ -26,7 +26,7 @@ namespace certnav::test {
 
 /// \brief The check's options without the closed-loop proof (claim closed_loop.solution not checked), for
 /// tests of the other claims: the proof has its own must-pass and must-fail tests
-/// (tests/analysis/trace_replay_test.cpp, tests/cli/check_prove_test.cpp), and it costs 6–20× a run.
+/// (tests/analysis/trace_replay_test.cpp, tests/cli/check_prove_test.cpp), and it costs 2–15× a run.
 inline CheckOptions without_proof(CheckOptions options = {}) {
   options.prove_closed_loop = false;
   return options;

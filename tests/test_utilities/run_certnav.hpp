@@ -37,7 +37,7 @@ inline RunResult run_certnav(const std::vector<std::string>& args) {
 
 /// \brief `certnav check --skip-proof DIR`'s verdict on a genuine run: every claim recomputed and holding but
 /// the closed-loop proof, which is not checked (so the check exits 1). For tests of long runs whose point is
-/// elsewhere: the proof costs 6–20× a run's wall time and has tests of its own.
+/// elsewhere: the proof costs 2–15× a run's wall time and has tests of its own.
 inline bool holds_but_the_proof(const RunResult& check) {
   return check.exit_code == 1 &&
          check.output.find("check: FAILED: 0 claims fail, 1 not checked") != std::string::npos &&
