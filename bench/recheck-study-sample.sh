@@ -17,16 +17,21 @@ ls -d "$sample"/*/ | xargs -P "${JOBS:-2}" -I{} sh -c \
   echo
   echo "\`bash bench/recheck-study-sample.sh\` at certnav $(git rev-parse --short HEAD), $(date -u +%Y-%m-%d): \`certnav check RUN --scenes scenes --rerun\`."
   echo
-  echo "| run | exit | claims | failing | not checked | re-run | wall [s] |"
-  echo "|---|---|---|---|---|---|---|"
+  echo "| run | exit | claims | failing | not checked | closed-loop proof | re-run | wall [s] |"
+  echo "|---|---|---|---|---|---|---|---|"
   for f in "$logs"/*.txt; do
     id=$(basename "$f" .txt)
     claims=$(grep -cE '  (holds|FAILS|NOT CHECKED)  ' "$f" || true)
     failing=$(grep -cE '  FAILS  ' "$f" || true)
     unchecked=$(grep -cE '  NOT CHECKED  ' "$f" || true)
     rerun=$(grep -E '^rerun ' "$f" | sed -E 's/^rerun +//' | cut -c1-90)
+    # the proof's verdict, the rows' largest distance from X, and where a refused proof stopped
+    proof=$(grep -E '^closed_loop.solution ' "$f" | sed -E 's/^closed_loop.solution +//' | grep -oE '^(holds|FAILS|NOT CHECKED)' || true)
+    rows=$(grep -oE 'every row within [0-9.e+-]+ m' "$f" | head -1 | sed 's/every row within /rows within /' || true)
+    stopped=$(grep -oE 'the proof stopped there, at t = [0-9.]+ s' "$f" | head -1 | sed 's/the proof stopped there, //' || true)
+    proof="$proof${rows:+, $rows}${stopped:+, stopped $stopped}"
     wall=$(awk '{printf "%.1f", $2 - $1}' "$logs/$id.time")
-    echo "| $id | $(cat "$logs/$id.rc") | $claims | $failing | $unchecked | $rerun | $wall |"
+    echo "| $id | $(cat "$logs/$id.rc") | $claims | $failing | $unchecked | $proof | $rerun | $wall |"
   done
 } > "$sample/recheck.md"
 cat "$sample/recheck.md"
