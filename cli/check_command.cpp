@@ -189,10 +189,18 @@ Runner add_check_command(CLI::App& app) {
                 "Leave out the interval-arithmetic proof that the trajectory solves the recorded closed loop (DESIGN "
                 "4, claim closed_loop.solution; it takes 2-15x the run's wall time): every other claim is checked, "
                 "and the check cannot pass");
-  return [dir, again, scenes, pinned, skip_proof]() -> int {
+  auto proof_from = std::make_shared<double>(-1.0);
+  cmd->add_option("--proof-from", *proof_from,
+                  "A diagnostic: start the closed-loop proof at the first knot at or after T seconds, from the row "
+                  "there, so that a refusal late in a long run is reached quickly; the claim is then NOT CHECKED "
+                  "and the check cannot pass")
+      ->check(CLI::NonNegativeNumber)
+      ->excludes("--skip-proof");
+  return [dir, again, scenes, pinned, skip_proof, proof_from]() -> int {
     refuse_other_outputs(*dir);
     CheckOptions options;
     options.prove_closed_loop = !*skip_proof;
+    if (*proof_from >= 0.0) options.proof_from_s = *proof_from;
     if (!scenes->empty()) options.inputs_root = fs::path(*scenes);
     if (!pinned->empty()) options.pinned_scene = fs::path(*pinned);
     Scratch scratch;

@@ -370,8 +370,15 @@ RunCheckReport Checker::run() {
   ReplayFindings findings = replay_trace(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes);
   check_replay(findings, prepared->scene.robots.size());
   if (options_.prove_closed_loop) {
-    check_solution(prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes),
+    const double from_s = options_.proof_from_s.value_or(0.0);
+    check_solution(prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes, from_s),
                    prepared->scene.parameters.disturbance.lambda);
+    if (options_.proof_from_s) {  // (a diagnostic: what lies before is not proven)
+      ClaimVerdict& v = report_.verdicts.back();
+      v.detail = fmt::format("from t = {:g} s only (check --proof-from, a diagnostic): {}", from_s, v.detail);
+      v.holds = false;
+      v.checked = false;
+    }
   } else {
     add("closed_loop.solution", false, "not proven (check --skip-proof): a pass needs the proof", false);
   }

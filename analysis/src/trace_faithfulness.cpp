@@ -78,14 +78,22 @@ class TraceProof {
   // Knot intervals by time. Cutting cannot help a forgery: X still meets the law's acceleration at every
   // knot, the rows are compared with X, and a trajectory off the closed loop needs the same force over however
   // short an interval.
-  void prove(const Phase& phase) {
+  // (from_s: the phase's knots before the last one at or before it are left out, the proof starting at that
+  // knot's row)
+  void prove(const Phase& phase, double from_s) {
     if (phase.escape) {
       loop_.begin_escape(phase.escape->motion);
     } else {
       loop_.end_escape();
     }
     flow_.pull({&trace_, kPullRate_rad_s, kPullShare * delta(phase)});
-    const std::vector<std::size_t> knots = knots_of(trace_, phase);
+    std::vector<std::size_t> knots = knots_of(trace_, phase);
+    const auto first =
+        std::find_if(knots.begin(), knots.end() - 1, [&](std::size_t k) { return trace_.t[k] >= from_s; });
+    if (first != knots.begin()) {
+      knots.erase(knots.begin(), first);
+      carried_.reset();
+    }
     // X's state at the phase's first row: the row itself, or the flow's carried across the phase switch
     // (its acceleration under this phase's law).
     Knot at = carried_ ? knot_of(trace_.t[knots[0]], *carried_) : knot_at(knots[0]);
@@ -389,13 +397,16 @@ class TraceProof {
 }  // namespace
 
 FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law,
-                                    std::uint64_t seed, const RunTrace& trace,
-                                    const std::vector<ReplayEscape>& escapes) {
+                                    std::uint64_t seed, const RunTrace& trace, const std::vector<ReplayEscape>& escapes,
+                                    double from_s) {
   for (std::size_t k = 1; k < trace.t.size(); ++k) {
     if (!(trace.t[k] > trace.t[k - 1])) return {};  // (a verdict of its own; nothing is proven of such a trace)
   }
   TraceProof proof(prepared, funnel, law, seed, trace);
-  for (const Phase& phase : phases_of(trace, escapes)) proof.prove(phase);
+  for (const Phase& phase : phases_of(trace, escapes)) {
+    if (trace.t[phase.last] < from_s) continue;
+    proof.prove(phase, from_s);
+  }
   return proof.findings();
 }
 

@@ -84,8 +84,10 @@ struct FaithfulnessFindings {
   double row_deviation_m_s = 0.0;  ///< the largest speed difference of such a row
 };
 
+/// \param from_s where the proof starts (0: at the first row): at the first knot at or after it, from the row
+/// there; what lies before is not examined.
 FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law,
-                                    std::uint64_t seed, const RunTrace& trace,
-                                    const std::vector<ReplayEscape>& escapes);
+                                    std::uint64_t seed, const RunTrace& trace, const std::vector<ReplayEscape>& escapes,
+                                    double from_s = 0.0);
 
 }  // namespace certnav

@@ -1,6 +1,7 @@
 // `certnav check`'s closed-loop proof (claim closed_loop.solution, DESIGN §4): a genuine run's trajectory is
 // proven a solution of its recorded closed loop and the check passes; the same rows claimed for another seed
-// fail the claim; with --skip-proof the claim is not checked and the check cannot pass.
+// fail the claim; with --skip-proof the claim is not checked and the check cannot pass, nor with --proof-from,
+// the diagnostic that starts the proof later.
 #include "test_utilities/run_certnav.hpp"
 #include "test_utilities/temp_dir.hpp"
 
@@ -29,6 +30,33 @@ TEST(CheckProve, AGenuineRunIsProvenAndWithoutTheProofTheCheckCannotPass) {
   EXPECT_EQ(skipped.exit_code, 1) << skipped.output;
   EXPECT_NE(skipped.output.find("NOT CHECKED"), std::string::npos) << skipped.output;
   EXPECT_NE(skipped.output.find("closed_loop.solution"), std::string::npos) << skipped.output;
+}
+
+// `--proof-from T` starts the proof at the first knot at or after T: it proves less of the trajectory, says so,
+// and leaves the claim not checked, so that a diagnostic run of the proof is never a pass.
+TEST(CheckProve, AProofFromALaterTimeIsADiagnosticThatCannotPass) {
+  const test::TempDir dir;
+  const std::string run = (dir.path() / "run").string();
+  const auto simulated = run_certnav({"-q", "simulate", "scene1", "--robots", "2", "--timeout", "20", "--out", run});
+  ASSERT_TRUE(simulated.exit_code == 0 || simulated.exit_code == 1) << simulated.output;
+  const auto whole = run_certnav({"check", run});
+  const auto later = run_certnav({"check", "--proof-from", "2", run});
+  EXPECT_EQ(later.exit_code, 1) << later.output;
+  EXPECT_NE(later.output.find("closed_loop.solution                     NOT CHECKED  from t = 2 s only"),
+            std::string::npos)
+      << later.output;
+  EXPECT_NE(later.output.find("check: FAILED: 0 claims fail, 1 not checked"), std::string::npos) << later.output;
+  // (the field time it proved: the run's after t = 2 s only, from the first knot there, 0.05 s apart at most
+  // where the rows allow)
+  const auto proven_span = [](const std::string& out) {
+    const std::string key = "closed loop, field phases: 100.000% of ";
+    const auto at = out.find(key);
+    return at == std::string::npos ? -1.0 : std::stod(out.substr(at + key.size()));
+  };
+  ASSERT_GT(proven_span(whole.output), 3.0) << whole.output;
+  EXPECT_NEAR(proven_span(later.output), proven_span(whole.output) - 2.0, 0.1) << later.output;
+  const auto both = run_certnav({"check", "--proof-from", "2", "--skip-proof", run});
+  EXPECT_EQ(both.exit_code, 2) << both.output;
 }
 
 }  // namespace

@@ -41,6 +41,10 @@ struct CheckOptions {
   /// The closed-loop proof of DESIGN §4 (claim closed_loop.solution); `certnav check --skip-proof` leaves it
   /// unchecked, and the check cannot pass then.
   bool prove_closed_loop = true;
+  /// `certnav check --proof-from T`, a diagnostic: the proof starts at the first knot at or after T [s], from
+  /// the row there, so that a refusal late in a long run is reached in seconds. What it finds is printed, and
+  /// the claim is NOT CHECKED (nothing before T is proven), so the check cannot pass.
+  std::optional<double> proof_from_s;
 };
 
 }  // namespace certnav
