@@ -14,6 +14,7 @@ add_library(certnav_analysis SHARED
   src/lyapunov_monitor.cpp
   src/monitors.cpp
   src/reference_flow.cpp
+  src/sensing_margins.cpp
   src/run_check.cpp
   src/run_record.cpp
   src/run_summary.cpp

@@ -1,6 +1,7 @@
 #include "trace_faithfulness.hpp"
 
 #include "reference_flow.hpp"
+#include "sensing_margins.hpp"
 
 #include "certnav/lib/defect_enclosure.hpp"
 #include "certnav/lib/disturbance.hpp"
@@ -70,6 +71,7 @@ class TraceProof {
       : trace_(trace),
         n_(prepared.scene.robots.size()),
         policy_(prepared.scene.parameters.field, prepared.radii(), prepared.goals(), prepared.cover.discs),
+        sensing_(policy_),
         disturbance_(prepared.scene.parameters.disturbance, n_, seed),
         loop_(policy_, disturbance_, law, prepared.scene.parameters, prepared.goals(), funnel.rho_m),
         prover_(policy_, law, disturbance_, prepared.scene.parameters, funnel.rho_m),
@@ -289,53 +291,21 @@ class TraceProof {
   template <typename KnotOfFlow>
   std::optional<std::pair<double, FlowState>> crossing(const Knot& left, const Knot& right, const FlowState& y_left,
                                                        const KnotOfFlow& knot) {
-    const std::vector<SensingPair> pairs = sensing_pairs(left.x, right.x);
+    const std::vector<SensingPair> pairs = sensing_.pairs(left.x, right.x);
     const auto switching = std::find_if(pairs.begin(), pairs.end(), [&](const SensingPair& pair) {
-      return (sensing_margin(pair, left.x) < 0.0) != (sensing_margin(pair, right.x) < 0.0);
+      return (sensing_.margin(pair, left.x) < 0.0) != (sensing_.margin(pair, right.x) < 0.0);
     });
     if (switching == pairs.end()) return std::nullopt;
     // (only the time is kept: the pieces on either side are integrated again from their own starts)
     const auto found = flow_.sign_change(
-        left.t, y_left, right.t, [&](double t, const FlowState& y) { return sensing_margin(*switching, knot(t, y).x); },
+        left.t, y_left, right.t,
+        [&](double t, const FlowState& y) { return sensing_.margin(*switching, knot(t, y).x); },
         FaithfulnessBounds::kCrossingSteps);
     if (!found) return std::nullopt;
     const double lo = found->first;
     const double room = FaithfulnessBounds::kShortestFlowPiece_s;
     if (!(lo - left.t > room && right.t - lo > room)) return std::nullopt;
     return found;
-  }
-
-  // One sensing margin: robot i against robot j (disc < 0) or against obstacle disc `disc`.
-  struct SensingPair {
-    std::size_t i, j;
-    int disc;
-  };
-
-  // Every robot pair, and every robot with each disc near the box of its positions in two states, in an order
-  // that depends on those two states alone.
-  std::vector<SensingPair> sensing_pairs(const std::vector<Vec2>& a, const std::vector<Vec2>& b) const {
-    std::vector<SensingPair> out;
-    std::vector<int> discs;
-    for (std::size_t i = 0; i < n_; ++i) {
-      for (std::size_t j = i + 1; j < n_; ++j) out.push_back({i, j, -1});
-      policy_.discs_near_box(a[i].cwiseMin(b[i]), a[i].cwiseMax(b[i]), discs);
-      for (int k : discs) out.push_back({i, 0, k});
-    }
-    return out;
-  }
-
-  // d − s̲ (robots) or d_o − s̲_o (a disc) of one pair at positions x.
-  double sensing_margin(const SensingPair& pair, const std::vector<Vec2>& x) const {
-    const FieldParameters& p = policy_.parameters();
-    const std::vector<double>& r = policy_.radii();
-    const std::size_t i = pair.i;
-    if (pair.disc < 0) {
-      const std::size_t j = pair.j;
-      return (x[i] - x[j]).squaredNorm() - (r[i] + r[j]) * (r[i] + r[j]) - p.sigma_m2 - p.sensing_m2;
-    }
-    const Disc& d = policy_.obstacle_discs()[static_cast<std::size_t>(pair.disc)];
-    return (x[i] - d.center).squaredNorm() - (r[i] + d.radius_m) * (r[i] + d.radius_m) - p.sigma_o_m2 -
-           p.sensing_obstacle_m2;
   }
 
   void record(const Phase& phase, const Knot& a, const Knot& b, const DefectEnclosure& e) {
@@ -383,6 +353,7 @@ class TraceProof {
   const RunTrace& trace_;
   std::size_t n_;
   FieldPolicy policy_;
+  SensingMargins sensing_;
   Disturbance disturbance_;
   ClosedLoop loop_;
   DefectProver prover_;
