@@ -16,6 +16,7 @@ add_executable(certnav_tests
   analysis/executive_claims_test.cpp
   analysis/falsify_record_test.cpp
   analysis/monitors_test.cpp
+  analysis/reference_flow_test.cpp
   analysis/run_provenance_test.cpp
   analysis/run_record_test.cpp
   analysis/run_summary_test.cpp

@@ -90,9 +90,11 @@ double two_sum(double a, double b, double& error) {
 void add_to_position(FlowState& s, std::size_t i, const Vec2& d) {
   if (s.x_lo.empty()) s.x_lo.assign(s.x.size(), Vec2::Zero());
   for (int l = 0; l < 2; ++l) {
-    double error = 0.0;
-    s.x[i][l] = two_sum(s.x[i][l], d[l] + s.x_lo[i][l], error);
-    s.x_lo[i][l] = error;
+    // hi + e = x + d exactly; then the low parts, which are small, summed, and split again
+    double e = 0.0, lo = 0.0;
+    const double hi = two_sum(s.x[i][l], d[l], e);
+    s.x[i][l] = two_sum(hi, e + s.x_lo[i][l], lo);
+    s.x_lo[i][l] = lo;
   }
 }
 

@@ -28,7 +28,8 @@ struct FlowState {
   std::vector<Vec2> x_lo;
 };
 
-/// \brief s.x_i + s.x_lo_i + d, split again exactly into a double and its low part (Knuth's two-sum).
+/// \brief s.x_i + s.x_lo_i + d, split again into a double and its low part (Knuth's two-sum): exact but for
+/// the rounding of the two low parts' sum, ~1e-30 m.
 void add_to_position(FlowState& s, std::size_t i, const Vec2& d);
 
 /// \brief A pull of the flow towards the rows, so that it shadows them: ẍ_i += sat(ω²(r_i − x_i) + 2ω(ṙ_i − v_i)),
