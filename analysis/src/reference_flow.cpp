@@ -158,13 +158,14 @@ std::optional<std::pair<double, FlowState>> ReferenceFlow::sign_change(double t_
   auto stepper = odeint::make_dense_output(kAbsoluteTolerance, kRelativeTolerance, odeint::runge_kutta_dopri5<State>());
   const double span = t_b - t_a;
   const bool below_first = margin(t_a, from) < 0.0;
-  State z(relative_state(from).size());
+  const State z0 = relative_state(from);
+  State z(z0.size());
   const auto margin_at = [&](double tau) {
     stepper.calc_state(tau, z);
     return margin(t_a + tau, absolute_state(from.x, z));
   };
   try {
-    stepper.initialize(relative_state(from), 0.0, span / 16.0);
+    stepper.initialize(z0, 0.0, span / 16.0);
     for (long tries = 0; stepper.current_time() < span; ++tries) {
       if (tries > 1000000) return std::nullopt;
       if (stepper.current_time() + stepper.current_time_step() > span) {  // (never past t_b: the law may end there)
