@@ -5,8 +5,8 @@
 namespace certnav {
 
 RunMonitors make_run_monitors(const World& world, const std::vector<double>& radii, const FieldPolicy& policy,
-                              const Parameters& params, double funnel_rho_m) {
-  return RunMonitors{SafetyMonitor(world.geometry, radii), LyapunovMonitor(policy, params.integrator),
+                              const Parameters& params, double funnel_rho_m, double between_share) {
+  return RunMonitors{SafetyMonitor(world.geometry, radii, between_share), LyapunovMonitor(policy, params.integrator),
                      FunnelMonitor(funnel_rho_m), DisturbanceMonitor(params.disturbance.lambda),
                      WorkspaceMonitor(world.workspace, radii)};
 }

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace certnav {
 namespace {
@@ -33,7 +34,7 @@ class Checker {
     report_.verdicts.insert(report_.verdicts.end(), verdicts.begin(), verdicts.end());
   }
   void check_trace_shape(const PreparedScene& prepared);
-  void check_replay(const ReplayFindings& f, std::size_t robots);
+  void check_replay(const ReplayFindings& f, std::size_t robots, const FaithfulnessFindings* proof);
   void check_solution(const FaithfulnessFindings& f, double lambda);
   void check_status(const PreparedScene& prepared, const ReplayFindings& f);
   void check_summary_facts(const PreparedScene& prepared, const ReplayFindings& f);
@@ -116,7 +117,7 @@ void Checker::check_solution(const FaithfulnessFindings& f, double lambda) {
   add("closed_loop.solution", whole && near, detail);
 }
 
-void Checker::check_replay(const ReplayFindings& f, std::size_t robots) {
+void Checker::check_replay(const ReplayFindings& f, std::size_t robots, const FaithfulnessFindings* proof) {
   const MonitorSummary& m = f.monitors;
   // The cubic replay's defects per step, in tolerances: what the integrator left between two rows. A
   // measurement: closed_loop.solution proves the trajectory, whatever the rows' layout.
@@ -130,13 +131,27 @@ void Checker::check_replay(const ReplayFindings& f, std::size_t robots) {
   defect("velocity, escape steps,", f.velocity_escape);
   add("replay.defined", f.undefined_steps == 0,
       fmt::format("{} steps where the law is undefined (outside a funnel)", f.undefined_steps));
-  add("safety.obstacles", m.min_clearance_obstacle_m > 0.0 && m.min_clearance_obstacle_between_m > 0.0,
-      fmt::format("min exact clearance {:.6g} m at the rows, {:.6g} m proven between them (robot {})",
-                  m.min_clearance_obstacle_m, m.min_clearance_obstacle_between_m, m.min_clearance_obstacle_robot));
+  // On X, the trajectory closed_loop.solution is about: clearance is 1-Lipschitz in a robot's centre, so X's is
+  // at least the cubic's less E = sup ‖X − H‖ (twice that for a pair), H's proven at and between the rows.
+  const auto on_x = [&](double rows, double between, double share) {
+    if (proof == nullptr) return std::pair{true, std::string("; on X not proven (check --skip-proof)")};
+    const double lower = std::min(rows, between) - share * proof->cubic_distance_m;
+    return std::pair{
+        lower > 0.0,
+        fmt::format("; {:.6g} m on X, the proven solution{} (the cubic within {:.3g} m of X)", lower,
+                    std::isfinite(proof->refuted_at_s) ? ", as far as it is examined" : "", proof->cubic_distance_m)};
+  };
+  const auto obstacles_on_x = on_x(m.min_clearance_obstacle_m, m.min_clearance_obstacle_between_m, 1.0);
+  add("safety.obstacles",
+      m.min_clearance_obstacle_m > 0.0 && m.min_clearance_obstacle_between_m > 0.0 && obstacles_on_x.first,
+      fmt::format("min exact clearance {:.6g} m at the rows, {:.6g} m proven between them on the cubic (robot {}){}",
+                  m.min_clearance_obstacle_m, m.min_clearance_obstacle_between_m, m.min_clearance_obstacle_robot,
+                  obstacles_on_x.second));
   if (robots > 1) {
-    add("safety.robots", m.min_clearance_robot_m > 0.0 && m.min_clearance_robot_between_m > 0.0,
-        fmt::format("min clearance {:.6g} m at the rows, {:.6g} m proven between them", m.min_clearance_robot_m,
-                    m.min_clearance_robot_between_m));
+    const auto robots_on_x = on_x(m.min_clearance_robot_m, m.min_clearance_robot_between_m, 2.0);
+    add("safety.robots", m.min_clearance_robot_m > 0.0 && m.min_clearance_robot_between_m > 0.0 && robots_on_x.first,
+        fmt::format("min clearance {:.6g} m at the rows, {:.6g} m proven between them on the cubic{}",
+                    m.min_clearance_robot_m, m.min_clearance_robot_between_m, robots_on_x.second));
   }
   add("safety.steps", m.safety_violations == 0,
       fmt::format("{} safety findings (clearance, steps longer than the integrator's cap)", m.safety_violations));
@@ -368,11 +383,15 @@ RunCheckReport Checker::run() {
   const EscapeClaims escapes = check_escapes(dir_, summary_, *prepared, funnel, trace_, events_);
   add_all(escapes.verdicts);
   ReplayFindings findings = replay_trace(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes);
-  check_replay(findings, prepared->scene.robots.size());
+  std::optional<FaithfulnessFindings> proof;
   if (options_.prove_closed_loop) {
+    proof = prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes,
+                           options_.proof_from_s.value_or(0.0));
+  }
+  check_replay(findings, prepared->scene.robots.size(), proof ? &*proof : nullptr);
+  if (proof) {
     const double from_s = options_.proof_from_s.value_or(0.0);
-    check_solution(prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes, from_s),
-                   prepared->scene.parameters.disturbance.lambda);
+    check_solution(*proof, prepared->scene.parameters.disturbance.lambda);
     if (options_.proof_from_s) {  // (a diagnostic: what lies before is not proven)
       ClaimVerdict& v = report_.verdicts.back();
       v.detail = fmt::format("from t = {:g} s only (check --proof-from, a diagnostic): {}", from_s, v.detail);

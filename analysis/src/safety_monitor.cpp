@@ -5,9 +5,10 @@
 
 namespace certnav {
 
-SafetyMonitor::SafetyMonitor(const ObstacleGeometry& geometry, std::vector<double> radii)
+SafetyMonitor::SafetyMonitor(const ObstacleGeometry& geometry, std::vector<double> radii, double between_share)
     : geometry_(geometry),
       radii_(std::move(radii)),
+      between_share_(between_share),
       cache_(geometry, radii_.size()),
       reach_(radii_.size()),
       derivatives_(radii_.size()) {}
@@ -83,7 +84,8 @@ void SafetyMonitor::margin_reached_zero(double t, int robot, std::vector<Monitor
 }
 
 // Lower bounds over [ta, tb] from the ends and the polynomial's reach (its derivatives at tb); where
-// that is inconclusive, bisect on the same polynomial (exact clearances at the midpoint) up to `depth` times.
+// that is inconclusive (not above between_share_ of the ends' clearance), bisect on the same polynomial (exact
+// clearances at the midpoint) up to `depth` times.
 BetweenSteps SafetyMonitor::prove_between(double ta, double tb, const ClearanceSnapshot& ca,
                                           const ClearanceSnapshot& cb, const std::vector<Vec2>& xa,
                                           const std::vector<Vec2>& xb, const StepPolynomial& polynomial, int depth) {
@@ -96,7 +98,9 @@ BetweenSteps SafetyMonitor::prove_between(double ta, double tb, const ClearanceS
   }
   for (std::size_t i = 0; i < n; ++i) reach_[i] = polynomial_reach(derivatives_[i], tb - ta);
   const BetweenSteps whole = clearance_between(ca, cb, reach_, xa, xb, radii_, pair_sweep_);
-  if ((whole.obstacle_m > 0.0 && (n < 2 || whole.robot_m > 0.0)) || depth == 0) return whole;
+  const auto target = [&](double a, double b) { return between_share_ > 0.0 ? between_share_ * std::min(a, b) : 0.0; };
+  const bool obstacles = whole.obstacle_m > target(ca.min_obstacle(), cb.min_obstacle());
+  if ((obstacles && (n < 2 || whole.robot_m > target(ca.robot_m, cb.robot_m))) || depth == 0) return whole;
   const double tm = 0.5 * (ta + tb);
   std::vector<Vec2> xm;
   polynomial.position_derivative(tm, 0, xm);

@@ -336,10 +336,20 @@ class TraceProof {
     }
   }
 
-  // The rows after `first` up to `last` (whose knot X may have left), against X's pieces over them.
+  // The rows after `first` up to `last` (whose knot X may have left), against X's pieces over them; and the
+  // cubic through each step's rows against the pieces over the step.
   void rows_on_x(std::size_t first, std::size_t last, const std::vector<ProvenPiece>& pieces) {
     std::size_t k = 0;
     for (std::size_t row = first + 1; row <= last; ++row) {
+      const double t0 = trace_.t[row - 1], t1 = trace_.t[row];
+      const StepCubic cubic = step_cubic(t0, trace_.x[row - 1], trace_.v[row - 1], t1, trace_.x[row], trace_.v[row]);
+      for (std::size_t p = k; p < pieces.size() && pieces[p].left.t < t1; ++p) {
+        const double from = std::max(t0, pieces[p].left.t), to = std::min(t1, pieces[p].right.t);
+        if (from < to) {
+          f_.cubic_distance_m =
+              std::max(f_.cubic_distance_m, distance_to_cubic(pieces[p].left, pieces[p].right, from, to, cubic));
+        }
+      }
       while (k + 1 < pieces.size() && pieces[k].right.t < trace_.t[row]) ++k;
       const RowDeviation d =
           deviation_from_quintic(pieces[k].left, pieces[k].right, trace_.t[row], trace_.x[row], trace_.v[row]);

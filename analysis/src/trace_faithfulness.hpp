@@ -82,6 +82,10 @@ struct FaithfulnessFindings {
   double refuted_at_s = std::numeric_limits<double>::infinity();
   double row_deviation_m = 0.0;    ///< the largest distance of a row between knots from X
   double row_deviation_m_s = 0.0;  ///< the largest speed difference of such a row
+  /// A rigorous upper bound of ‖X_i(t) − H_i(t)‖ over every robot and every instant of the steps examined, H
+  /// the cubic through each step's rows that the replay proves the clearances on (lib's StepCubic): X's
+  /// clearance to the obstacles is at least H's less this, and to another robot at least H's less twice this.
+  double cubic_distance_m = 0.0;
 };
 
 /// \param from_s where the proof starts (0: at the first row): at the first knot at or after it, from the row

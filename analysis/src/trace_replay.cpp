@@ -1,5 +1,6 @@
 #include "trace_replay.hpp"
 
+#include "certnav/lib/defect_enclosure.hpp"
 #include "certnav/lib/disturbance.hpp"
 
 #include <fmt/format.h>
@@ -26,32 +27,24 @@ class HermitePositions final : public StepPolynomial {
  public:
   HermitePositions(double ta, double tb, const std::vector<Vec2>& xa, const std::vector<Vec2>& va,
                    const std::vector<Vec2>& xb, const std::vector<Vec2>& vb)
-      : tb_(tb), xb_(xb), vb_(vb), c2_(xa.size()), c3_(xa.size()) {
-    const double h = tb - ta;
-    for (std::size_t i = 0; i < xa.size(); ++i) {
-      const Vec2 d = xa[i] - xb[i] + vb[i] * h;  // c₂h² − c₃h³
-      const Vec2 e = va[i] - vb[i];              // −2c₂h + 3c₃h²
-      c3_[i] = (e + 2.0 * d / h) / (h * h);
-      c2_[i] = d / (h * h) + c3_[i] * h;
-    }
-  }
+      : p_(step_cubic(ta, xa, va, tb, xb, vb)) {}
   [[nodiscard]] int order() const override { return 3; }
   void position_derivative(double t, int k, std::vector<Vec2>& out) const override {
-    const double s = t - tb_;
-    out.resize(xb_.size());
-    for (std::size_t i = 0; i < xb_.size(); ++i) {
+    const double s = t - p_.tb;
+    out.resize(p_.x.size());
+    for (std::size_t i = 0; i < p_.x.size(); ++i) {
       switch (k) {
         case 0:
-          out[i] = xb_[i] + s * (vb_[i] + s * (c2_[i] + s * c3_[i]));
+          out[i] = p_.x[i] + s * (p_.v[i] + s * (p_.c2[i] + s * p_.c3[i]));
           break;
         case 1:
-          out[i] = vb_[i] + s * (2.0 * c2_[i] + 3.0 * s * c3_[i]);
+          out[i] = p_.v[i] + s * (2.0 * p_.c2[i] + 3.0 * s * p_.c3[i]);
           break;
         case 2:
-          out[i] = 2.0 * c2_[i] + 6.0 * s * c3_[i];
+          out[i] = 2.0 * p_.c2[i] + 6.0 * s * p_.c3[i];
           break;
         case 3:
-          out[i] = 6.0 * c3_[i];
+          out[i] = 6.0 * p_.c3[i];
           break;
         default:
           out[i] = Vec2::Zero();
@@ -60,10 +53,7 @@ class HermitePositions final : public StepPolynomial {
   }
 
  private:
-  double tb_;
-  const std::vector<Vec2>& xb_;
-  const std::vector<Vec2>& vb_;
-  std::vector<Vec2> c2_, c3_;
+  StepCubic p_;  // (lib's defect_enclosure.hpp: the proof bounds X's distance from the same polynomial)
 };
 
 // The closed loop evaluated at one state: ẏ, and in field phases the Lyapunov bound with the actual
@@ -87,11 +77,16 @@ class Replay {
         policy_(p_.field, prepared.radii(), prepared.goals(), prepared.cover.discs),
         disturbance_(p_.disturbance, n_, seed),
         loop_(policy_, disturbance_, law, p_, prepared.goals(), funnel.rho_m),
-        monitors_(make_run_monitors(prepared.world, prepared.radii(), policy_, p_, funnel.rho_m)) {}
+        monitors_(make_run_monitors(prepared.world, prepared.radii(), policy_, p_, funnel.rho_m, kBetweenShare)) {}
 
   ReplayFindings run();
 
  private:
+  // Between rows, the clearance of the cubic is proven above half the lesser clearance at the step's ends
+  // (bisected up to ten times): the proof's solution X lies within a few micrometres of the cubic, and its
+  // clearance is the cubic's less that distance (run_check.cpp), which a bound merely positive would not cover.
+  static constexpr double kBetweenShare = 0.5;
+
   std::optional<std::size_t> escape_of_step(std::size_t k) const;
   void enter_phase(std::optional<std::size_t> escape);
   Evaluation evaluate(double t, const std::vector<double>& y, bool with_lyapunov = false);

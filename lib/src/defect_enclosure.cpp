@@ -63,7 +63,7 @@ class KnotInterval {
                                         6.0 * d - 3.0 * v + acc / 2.0};
         auto& out = derivatives_[2 * i + static_cast<std::size_t>(l)];
         Interval scale(1.0);  // hᵐ
-        for (std::size_t m = 0; m < 5; ++m) {
+        for (std::size_t m = 0; m < 6; ++m) {
           for (std::size_t k = 0; k < 6; ++k) out[m][k] = Interval(0.0);
           for (std::size_t k = m; k < 6; ++k) {
             double falling = 1.0;  // k!/(k − m)!
@@ -93,7 +93,7 @@ class KnotInterval {
   double ta_;
   Interval h_;
   // [2i + l][m][power]: the coefficients of dᵐX/dtᵐ as a polynomial in s, c_k·k!/(k − m)!/hᵐ
-  std::vector<std::array<std::array<Interval, 6>, 5>> derivatives_;
+  std::vector<std::array<std::array<Interval, 6>, 6>> derivatives_;
 };
 
 Inputs inputs_at(const KnotInterval& q, const Interval& s) {
@@ -233,6 +233,68 @@ RowDeviation deviation_from_quintic(const Knot& a, const Knot& b, double t, cons
     }
     out.position_m = std::max(out.position_m, CGAL::sqrt(dx2).sup());
     out.velocity_m_s = std::max(out.velocity_m_s, CGAL::sqrt(dv2).sup());
+  }
+  return out;
+}
+
+StepCubic step_cubic(double ta, const std::vector<Vec2>& xa, const std::vector<Vec2>& va, double tb,
+                     const std::vector<Vec2>& xb, const std::vector<Vec2>& vb) {
+  StepCubic p{tb, xb, vb, std::vector<Vec2>(xa.size()), std::vector<Vec2>(xa.size())};
+  const double h = tb - ta;
+  for (std::size_t i = 0; i < xa.size(); ++i) {
+    const Vec2 d = xa[i] - xb[i] + vb[i] * h;  // c₂h² − c₃h³
+    const Vec2 e = va[i] - vb[i];              // −2c₂h + 3c₃h²
+    p.c3[i] = (e + 2.0 * d / h) / (h * h);
+    p.c2[i] = d / (h * h) + p.c3[i] * h;
+  }
+  return p;
+}
+
+double distance_to_cubic(const Knot& a, const Knot& b, double t0, double t1, const StepCubic& p) {
+  const detail::UpwardRounding upward;
+  const KnotInterval q(a, b);
+  const Interval w = Interval(t1) - Interval(t0);
+  const Interval s0 = (Interval(t0) - Interval(a.t)) / q.h();
+  const Interval tau = Interval(t0) - Interval(p.tb);  // p's variable at t0
+  double out = 0.0;
+  for (std::size_t i = 0; i < q.robots(); ++i) {
+    Interval d2(0.0);
+    for (int l = 0; l < 2; ++l) {
+      const Interval x(p.x[i][l]), v(p.v[i][l]), c2(p.c2[i][l]), c3(p.c3[i][l]);
+      // p(t0 + u·w) = Σ P_m u^m, P_m = p⁽ᵐ⁾(t0)·w^m/m!; X the same with its quintic; D_m = X_m − P_m
+      const std::array<Interval, 4> cubic{x + tau * (v + tau * (c2 + tau * c3)),
+                                          (v + tau * (2.0 * c2 + 3.0 * tau * c3)), c2 + 3.0 * tau * c3, c3};
+      std::array<Interval, 6> d;
+      Interval wm(1.0), factorial(1.0);
+      for (std::size_t m = 0; m < 6; ++m) {
+        d[m] = (q.derivative(i, l, static_cast<int>(m), s0) / factorial - (m < 4 ? cubic[m] : Interval(0.0))) * wm;
+        wm *= w;
+        factorial *= static_cast<double>(m + 1);
+      }
+      // |D| over eighths U of [0, 1] by the lesser of Horner over U and the mean-value form about U's centre
+      // (the ends' D is ~0 where the rows lie on X, and Horner alone over [0, 1] would not see it cancel)
+      const auto value = [&](const Interval& u) {
+        Interval sum(0.0);
+        for (std::size_t m = 6; m-- > 0;) sum = sum * u + d[m];
+        return sum;
+      };
+      const auto slope = [&](const Interval& u) {
+        Interval sum(0.0);
+        for (std::size_t m = 6; m-- > 1;) sum = sum * u + static_cast<double>(m) * d[m];
+        return sum;
+      };
+      double largest = 0.0;
+      constexpr double kPieces = 8.0;
+      for (double k = 0.0; k < kPieces; k += 1.0) {
+        const Interval u = Interval(k, k + 1.0) / kPieces;
+        const double centre = (k + 0.5) / kPieces, r = 0.5 / kPieces;
+        const double horner = CGAL::abs(value(u)).sup();
+        const double mean_value = (CGAL::abs(value(Interval(centre))) + CGAL::abs(slope(u)) * r).sup();
+        largest = std::max(largest, std::min(horner, mean_value));
+      }
+      d2 += CGAL::square(Interval(largest));
+    }
+    out = std::max(out, CGAL::sqrt(d2).sup());
   }
   return out;
 }

@@ -185,6 +185,44 @@ TEST_F(TraceReplay, TheClosedLoopProofCoversAGenuineRunsFieldAndNotAnotherSeeds)
   EXPECT_FALSE(proven_solution(teleport));
 }
 
+// The safety claims hold of X through E, a bound of X's distance from the cubic through each step's rows
+// (run_check.cpp): at a row the cubic is the row, so E is at least the rows' distance from X; and a velocity
+// forged at one row, within the rows' bound, bends the cubics beside it, which E must see (or the proof fails).
+TEST_F(TraceReplay, TheCubicsDistanceFromXCoversTheRowsAndSeesAForgedVelocity) {
+  const Prefix base = prefix();
+  const FaithfulnessFindings genuine =
+      prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 1, base.trace, base.escapes);
+  ASSERT_TRUE(proven_solution(genuine));
+  EXPECT_GE(genuine.cubic_distance_m, genuine.row_deviation_m);
+  EXPECT_LT(genuine.cubic_distance_m, 1e-4);
+  // (the row that ends the longest step of the first field phase: the bend grows with the step)
+  std::size_t row = 1;
+  for (std::size_t k = 2; k < field_row(); ++k) {
+    if (base.trace.t[k] - base.trace.t[k - 1] > base.trace.t[row] - base.trace.t[row - 1]) row = k;
+  }
+  RunTrace forged = base.trace;
+  forged.v[row][0] += Vec2(8e-4, 0.0);
+  const FaithfulnessFindings f =
+      prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 1, forged, base.escapes);
+  // How far the forged cubics beside the row lie from the genuine ones (sampled: a lower bound of it).
+  double bent = 0.0;
+  for (std::size_t k : {row, row + 1}) {
+    const StepCubic g = step_cubic(base.trace.t[k - 1], base.trace.x[k - 1], base.trace.v[k - 1], base.trace.t[k],
+                                   base.trace.x[k], base.trace.v[k]);
+    const StepCubic h =
+        step_cubic(forged.t[k - 1], forged.x[k - 1], forged.v[k - 1], forged.t[k], forged.x[k], forged.v[k]);
+    for (int j = 0; j <= 100; ++j) {
+      const double s = (base.trace.t[k - 1] - base.trace.t[k]) * (1.0 - j / 100.0);
+      const auto at = [&](const StepCubic& c) { return c.x[0] + s * (c.v[0] + s * (c.c2[0] + s * c.c3[0])); };
+      bent = std::max(bent, (at(h) - at(g)).norm());
+    }
+  }
+  ASSERT_GT(bent, 10.0 * genuine.cubic_distance_m) << "the forgery must bend the cubic more than E";
+  if (proven_solution(f)) {
+    EXPECT_GE(f.cubic_distance_m, bent - genuine.cubic_distance_m);
+  }
+}
+
 // The first field phase alone (the rows before the first planner call), robot 0 pushed from a field row on by
 // a constant force of `force` m/s² along x, every row after the push's start followed by ten rows 1e-9 s apart
 // on its own line (fillers that would shrink any per-step defect toward zero).

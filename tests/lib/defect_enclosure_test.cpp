@@ -121,6 +121,49 @@ TEST(QuinticHermite, MeetsBothKnots) {
   }
 }
 
+// X's distance from the cubic through a step's rows: never below what sampling finds, and close to it.
+struct StepOnQuintic {
+  Knot a{10.0, {{50.5, -81.0}, {3.0, 2.0}}, {{0.2, 0.3}, {-0.4, 0.0}}, {{-1.0, 2.0}, {0.3, -0.2}}, {}};
+  Knot b{10.25, {{50.56, -80.9}, {2.9, 2.02}}, {{0.25, 0.5}, {-0.35, 0.1}}, {{0.5, 1.0}, {0.1, 0.4}}, {}};
+  double t0 = 10.05, t1 = 10.12;
+  // the rows: X's own positions and velocities at t0 and t1, moved by dx and dv at t1
+  StepCubic cubic(const Vec2& dx = Vec2::Zero(), const Vec2& dv = Vec2::Zero()) const {
+    const QuinticState x0 = quintic_hermite(a, b, t0), x1 = quintic_hermite(a, b, t1);
+    std::vector<Vec2> xb = x1.x, vb = x1.v;
+    xb[1] += dx;
+    vb[1] += dv;
+    return step_cubic(t0, x0.x, x0.v, t1, xb, vb);
+  }
+  double sampled(const StepCubic& p) const {
+    double out = 0.0;
+    for (int k = 0; k <= 2000; ++k) {
+      const double t = t0 + (t1 - t0) * k / 2000.0, s = t - p.tb;
+      const QuinticState x = quintic_hermite(a, b, t);
+      for (std::size_t i = 0; i < 2; ++i) {
+        const Vec2 h = p.x[i] + s * (p.v[i] + s * (p.c2[i] + s * p.c3[i]));
+        out = std::max(out, (x.x[i] - h).norm());
+      }
+    }
+    return out;
+  }
+};
+
+TEST(DistanceToCubic, EnclosesWhatSamplingFindsAndStaysCloseToIt) {
+  const StepOnQuintic q;
+  for (const auto& [dx, dv] : {std::pair{Vec2(0.0, 0.0), Vec2(0.0, 0.0)},
+                               {Vec2(3e-6, -1e-6), Vec2(0.0, 0.0)},
+                               {Vec2(0.0, 0.0), Vec2(1e-3, 5e-4)}}) {
+    const StepCubic p = q.cubic(dx, dv);
+    const double bound = distance_to_cubic(q.a, q.b, q.t0, q.t1, p), seen = q.sampled(p);
+    EXPECT_GE(bound, seen);
+    EXPECT_LE(bound, 1.5 * seen + 1e-12) << "dx " << dx.transpose() << ", dv " << dv.transpose();
+  }
+  // A row a millimetre off X: the cubic through it is at least that far from X there.
+  EXPECT_GE(distance_to_cubic(q.a, q.b, q.t0, q.t1, q.cubic(Vec2(1e-3, 0.0))), 1e-3);
+  // Over part of the step only, and at its left row (where the cubic meets X) only a rounding.
+  EXPECT_LE(distance_to_cubic(q.a, q.b, q.t0, q.t0 + 1e-9, q.cubic(Vec2(1e-3, 0.0))), 1e-9);
+}
+
 TEST(DefectProver, ProvesAGenuineFieldTrajectoryAndOnlyIt) {
   Crossing s;
   const Disturbance disturbance(s.p.disturbance, 2, 7);

@@ -83,7 +83,8 @@ struct RunMonitors {
 /// `radii` under the field `policy` (V, v_r) and `params` (the integrator's tolerances, the assumed
 /// disturbance bound λ), escapes tracked within the funnel ρ = `funnel_rho_m`. The one place they are
 /// built: the run and the replay both call it. `world` and `policy` must outlive the monitors.
+/// `between_share`: SafetyMonitor's (the check's replay asks for more than the run).
 RunMonitors make_run_monitors(const World& world, const std::vector<double>& radii, const FieldPolicy& policy,
-                              const Parameters& params, double funnel_rho_m);
+                              const Parameters& params, double funnel_rho_m, double between_share = 0.0);
 
 }  // namespace certnav

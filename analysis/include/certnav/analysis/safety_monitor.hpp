@@ -26,7 +26,10 @@ class StepPolynomial {
 
 class SafetyMonitor {
  public:
-  SafetyMonitor(const ObstacleGeometry& geometry, std::vector<double> radii);
+  /// \param between_share between steps, bisect until the bound exceeds this share of the lesser clearance at
+  /// the step's ends (0: until it is positive). The check asks for more than the run (half): its bound on the
+  /// cubic through the rows must leave room for the distance of the proven solution X from that cubic.
+  SafetyMonitor(const ObstacleGeometry& geometry, std::vector<double> radii, double between_share = 0.0);
 
   /// \brief The first state (t = 0).
   void start(const std::vector<Vec2>& x, std::vector<MonitorEvent>& events);
@@ -55,6 +58,7 @@ class SafetyMonitor {
 
   const ObstacleGeometry& geometry_;
   std::vector<double> radii_;
+  double between_share_;
   ClearanceCache cache_;
   // the last two steps
   std::vector<Vec2> x_prev_, x_now_;

@@ -74,6 +74,22 @@ struct RowDeviation {
 RowDeviation deviation_from_quintic(const Knot& a, const Knot& b, double t, const std::vector<Vec2>& x,
                                     const std::vector<Vec2>& v);
 
+/// \brief The cubic Hermite interpolant of one step's positions, in τ = t − t_b:
+/// p_i(τ) = x_b + v_b τ + c₂τ² + c₃τ³, matching x and v at both rows. Its coefficients are doubles, and p is the
+/// exact real polynomial of them: the one the check's replay proves clearance on between rows.
+struct StepCubic {
+  double tb = 0.0;
+  std::vector<Vec2> x, v, c2, c3;
+};
+StepCubic step_cubic(double ta, const std::vector<Vec2>& xa, const std::vector<Vec2>& va, double tb,
+                     const std::vector<Vec2>& xb, const std::vector<Vec2>& vb);
+
+/// \brief A rigorous upper bound of max_i sup over t ∈ [t0, t1] of ‖X_i(t) − p_i(t)‖, X the quintic through
+/// knots a and b and [t0, t1] ⊆ [a.t, b.t]: how far the trajectory the proof is about lies from the cubic the
+/// clearances are proven on. Both are re-expanded about t0 in u = (t − t0)/(t1 − t0) ∈ [0, 1] in interval
+/// arithmetic, and |Σ_m D_m u^m| ≤ Σ_m |D_m| on their difference's coefficients D_m.
+double distance_to_cubic(const Knot& a, const Knot& b, double t0, double t1, const StepCubic& p);
+
 class DefectProver {
  public:
   /// \param policy the field law of the scene; \param rho_m the funnel half-width ρ (the law's is
