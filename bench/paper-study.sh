@@ -14,9 +14,12 @@ work=${1:-study}
 certnav="$build/cli/certnav"
 mkdir -p "$work"
 t0=$(date +%s)
-"$certnav" bench --method hybrid-est --jobs 2 --out "$work/hybrid"
+# The committed records were made with edition 1 of the parameters' defaults (integrator.rtol 1e-8); set
+# DEFAULTS=2 for today's (rtol 1e-9, whose rows `certnav check` proves on every floor plan).
+defaults=${DEFAULTS:-1}
+"$certnav" bench --method hybrid-est --jobs 2 --parameter-defaults "$defaults" --out "$work/hybrid"
 t1=$(date +%s)
-"$certnav" bench --method centralized --jobs 2 --out "$work/centralized"
+"$certnav" bench --method centralized --jobs 2 --parameter-defaults "$defaults" --out "$work/centralized"
 t2=$(date +%s)
 echo "$((t1 - t0)) $((t2 - t1))" > "$work/wall-seconds.txt"
 WALL="$((t1 - t0)) $((t2 - t1))" bash bench/publish-study.sh "$work/hybrid" "$work/centralized"

@@ -13,7 +13,8 @@ work=${1:-study-sample}
 keep=${KEEP_TRACE_BYTES:-1000000}
 certnav="$build/cli/certnav"
 dest=results/paper-study/sample
-"$certnav" bench --seeds 1 --jobs 2 --keep-traces --out "$work"
+# (edition 1 of the parameters' defaults, as the committed study's records: bench/paper-study.sh)
+"$certnav" bench --seeds 1 --jobs 2 --keep-traces --parameter-defaults "${DEFAULTS:-1}" --out "$work"
 rm -rf "$dest"
 mkdir -p "$dest"
 {

@@ -51,7 +51,8 @@ struct BenchOptions {
   double rrt_connect_budget_s = 60.0;  // the tuned centralized RRT-Connect's cap
   double wall_cap_s = 600.0;
   bool keep_traces = false;
-  bool prove = false;  ///< check every run with the closed-loop proof (closed_loop.solution)
+  bool prove = false;                           ///< check every run with the closed-loop proof (closed_loop.solution)
+  int parameter_defaults = kParameterDefaults;  ///< the runs' edition of the parameters' defaults
   std::vector<std::string> merge;
   std::map<std::string, fs::path> scene_files;      ///< each scene's file, by the name its records carry (check_scenes)
   std::map<std::string, std::size_t> scene_robots;  ///< each scene's robot count, by the same name
@@ -101,16 +102,19 @@ std::vector<BenchRunSpec> sweep(const BenchOptions& o) {
 nlohmann::json sweep_description(const BenchOptions& o) {
   nlohmann::json scenes = nlohmann::json::array();
   for (const std::string& s : o.scenes) scenes.push_back(scene_argument(s).string());
-  return {{"format", "certnav-bench/1"},
-          {"scenes", scenes},
-          {"robots", o.robots},
-          {"methods", o.methods},
-          {"seeds", o.seeds},
-          {"first_seed", o.first_seed},
-          {"shard", o.shard},
-          {"centralized_planning_budget_s", o.centralized_budget_s},
-          {"rrt_connect_planning_budget_s", o.rrt_connect_budget_s},
-          {"wall_cap_s", o.wall_cap_s}};
+  nlohmann::json d = {{"format", "certnav-bench/1"},
+                      {"scenes", scenes},
+                      {"robots", o.robots},
+                      {"methods", o.methods},
+                      {"seeds", o.seeds},
+                      {"first_seed", o.first_seed},
+                      {"shard", o.shard},
+                      {"centralized_planning_budget_s", o.centralized_budget_s},
+                      {"rrt_connect_planning_budget_s", o.rrt_connect_budget_s},
+                      {"wall_cap_s", o.wall_cap_s}};
+  // (sweeps pinned before editions were recorded ran edition 1 and name none)
+  if (o.parameter_defaults != 1) d["parameter_defaults"] = o.parameter_defaults;
+  return d;
 }
 
 // A bench method is a configuration of `certnav simulate`: the hybrid with its default planner (the
@@ -137,11 +141,18 @@ BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::p
   // The children execute a copy of this program and its libraries taken when the sweep began
   // (ProgramSnapshot): one sweep, one build, whatever is rebuilt or reinstalled meanwhile. The very
   // scene file the sweep was given (a record keeps only its name).
-  std::vector<std::string> args{program.program(), "-q",
-                                "simulate",        o.scene_files.at(spec.scene).string(),
-                                "--robots",        std::to_string(spec.robots),
-                                "--seed",          std::to_string(spec.seed),
-                                "--out",           dir.string()};
+  std::vector<std::string> args{program.program(),
+                                "-q",
+                                "simulate",
+                                o.scene_files.at(spec.scene).string(),
+                                "--robots",
+                                std::to_string(spec.robots),
+                                "--seed",
+                                std::to_string(spec.seed),
+                                "--out",
+                                dir.string(),
+                                "--parameter-defaults",
+                                std::to_string(o.parameter_defaults)};
   for (const std::string& arg : method_arguments(spec.method, o)) args.push_back(arg);
   const auto t0 = std::chrono::steady_clock::now();
   const int code = run_child(args, fs::path(dir.string() + ".log"), o.wall_cap_s, program.environment());
@@ -285,6 +296,10 @@ void add_bench_options(CLI::App* cmd, BenchOptions& o) {
   cmd->add_flag("--prove", o.prove,
                 "Check every run with the closed-loop proof too (claim closed_loop.solution, 2-15x a run's wall time; "
                 "records get \"proved\"); without it a run's check_holds is every other claim of certnav check");
+  cmd->add_option("--parameter-defaults", o.parameter_defaults,
+                  "Edition of the parameters' defaults the runs take (simulate --parameter-defaults): 1 reproduces "
+                  "the committed study's records")
+      ->capture_default_str();
   cmd->add_option("--merge", o.merge, "Merge these bench directories (e.g. shards) into --out instead of running");
   cmd->add_option("--out", o.out, "Bench directory (created if missing; an existing sweep resumes)")
       ->capture_default_str();
@@ -312,9 +327,14 @@ int merge_benches(const BenchOptions& o) {
 // Every scene must exist and read before a sweep of hours starts, not fail run by run; two files of one
 // name would share their records.
 void check_scenes(BenchOptions& o) {
+  if (!is_parameter_defaults(o.parameter_defaults)) {
+    throw InputError("(command line)", "--parameter-defaults",
+                     fmt::format("an edition of the parameters' defaults, 1 to {}", kParameterDefaults),
+                     std::to_string(o.parameter_defaults));
+  }
   for (const std::string& s : o.scenes) {
-    const fs::path file = scene_argument(s);        // (an existing file, or an InputError naming the bundled scenes)
-    const Scene scene = load_scene(file.string());  // InputError naming the file and the field
+    const fs::path file = scene_argument(s);  // (an existing file, or an InputError naming the bundled scenes)
+    const Scene scene = load_scene(file.string(), o.parameter_defaults);  // InputError naming the file and the field
     const std::string name = file.stem().string();
     if (o.scene_files.count(name) == 0) print_scene_warnings(scene);  // (the runs' own are not shown)
     o.scene_robots[name] = scene.robots.size();

@@ -70,6 +70,7 @@ ClaimVerdict rerun(const fs::path& dir, const RunManifest& m, const fs::path& ag
   request.robots = call.robots;
   request.timeout_s = call.timeout_s;
   request.planning_budget_s = call.planning_budget_s;
+  request.parameter_defaults = call.parameter_defaults;
   request.plain_trace =
       std::any_of(m.outputs.begin(), m.outputs.end(), [](const auto& o) { return o.first == run_files::kPlainTrace; });
   request.out = again.string();

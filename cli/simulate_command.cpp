@@ -74,6 +74,11 @@ Runner add_simulate_command(CLI::App& app) {
   cmd->add_option("--out", opt->out,
                   "Run directory: created if missing; a previous run in it is replaced, anything else refused")
       ->capture_default_str();
+  cmd->add_option("--parameter-defaults", opt->parameter_defaults,
+                  "Edition of the parameters' defaults that the scene's absent fields take: 2 (the current: "
+                  "integrator.rtol 1e-9) or 1 (rtol 1e-8: how runs before editions were made, the committed study's "
+                  "among them)")
+      ->capture_default_str();
   cmd->add_flag("--plain-trace", opt->plain_trace, "Write trace.csv uncompressed (default: trace.csv.gz, gzip)");
   add_named_option<ControlLaw>(cmd, "--law", opt->law, kControlLawNames,
                                "corrected (DESIGN 1.2) or printed (the paper's eq. 3, to see it flagged)")

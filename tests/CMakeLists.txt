@@ -70,7 +70,7 @@ gtest_discover_tests(certnav_tests DISCOVERY_TIMEOUT 60)
 add_executable(certnav_cli_tests cli/bad_input_test.cpp cli/approx_command_test.cpp cli/simulate_command_test.cpp cli/check_tamper_test.cpp cli/check_moved_run_test.cpp cli/study_sample_test.cpp cli/deep_input_test.cpp
   cli/bench_command_test.cpp cli/report_command_test.cpp cli/fault_test.cpp cli/falsify_command_test.cpp cli/export_command_test.cpp
   cli/unreachable_goal_test.cpp cli/escape_planner_choice_test.cpp cli/falsify_options_test.cpp cli/range_input_test.cpp
-  cli/duplicate_key_test.cpp cli/command_line_test.cpp cli/check_prove_test.cpp)
+  cli/duplicate_key_test.cpp cli/command_line_test.cpp cli/check_prove_test.cpp cli/parameter_defaults_test.cpp)
 # (certnav_lib for file_sha256: the tamper test rehashes the manifests it edits)
 target_link_libraries(certnav_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json certnav_lib yaml-cpp)
 target_include_directories(certnav_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

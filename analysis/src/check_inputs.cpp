@@ -17,7 +17,7 @@ namespace {
 // The scene file re-read and resolved as the run resolved it: its first N robots, the command line's limits.
 std::optional<std::string> reresolve_mismatch(const RunManifest& m, const std::string& scene_file,
                                               const Scene& resolved) {
-  Scene scene = load_scene(scene_file);
+  Scene scene = load_scene(scene_file, m.invocation.parameter_defaults);
   if (m.invocation.robots > 0) keep_first_robots(scene, m.invocation.robots);
   if (m.invocation.timeout_s) scene.parameters.executive.timeout_s = *m.invocation.timeout_s;
   if (m.invocation.planning_budget_s) scene.parameters.executive.planning_budget_s = *m.invocation.planning_budget_s;
@@ -216,10 +216,14 @@ std::string describe_scene(const InputClaims& inputs, const Scene& resolved, con
     }
     out += bundled ? ", a bundled scene" : ", not a bundled scene";
   }
+  // (against the defaults the run was resolved with: its manifest's edition)
+  const int edition = inputs.manifest ? inputs.manifest->invocation.parameter_defaults : kParameterDefaults;
   std::vector<std::string> changed;
-  differences(parameters_to_json(resolved.parameters), parameters_to_json(Parameters{}), "", changed);
+  differences(parameters_to_json(resolved.parameters), parameters_to_json(default_parameters(edition)), "", changed);
   out += changed.empty() ? "; every parameter at its default"
                          : fmt::format("; parameters other than their defaults: {}", fmt::join(changed, ", "));
+  if (edition != kParameterDefaults)
+    out += fmt::format(" (the defaults of edition {}, which the run recorded)", edition);
   return out;
 }
 

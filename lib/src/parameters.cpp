@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 namespace certnav {
@@ -203,8 +204,15 @@ void read_plant(JsonObjectReader& reader, PlantParameters& plant) {
 
 }  // namespace
 
-Parameters parameters_from_json(JsonObjectReader& reader) {
+Parameters default_parameters(int edition) {
+  if (!is_parameter_defaults(edition)) throw std::invalid_argument("no such edition of the parameters' defaults");
   Parameters p;
+  if (edition == 1) p.integrator.rtol = 1e-8;
+  return p;
+}
+
+Parameters parameters_from_json(JsonObjectReader& reader, const Parameters& defaults) {
+  Parameters p = defaults;
   read_group(reader, "field", p.field, field_specs());
   read_group(reader, "ppc", p.ppc, ppc_specs());
   if (!(p.ppc.rho_safety_factor < 1.0)) {  // at 1 the funnel would reach MinClearance (DESIGN 1.4 needs τ < σ̃_o)

@@ -84,10 +84,11 @@ Polygon workspace_walls(const Box& workspace) {
                  {{{lo.x(), lo.y()}, {lo.x(), hi.y()}, {hi.x(), hi.y()}, {hi.x(), lo.y()}}}};
 }
 
-Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
+Scene scene_from_json(const nlohmann::json& document, const std::string& file, int parameter_defaults) {
   JsonObjectReader root(document, file, "");
   Scene scene;
   scene.file = file;
+  scene.parameters = default_parameters(parameter_defaults);
   if (root.has("format")) {
     const std::string format = root.string("format");
     if (format != "certnav-scene/1") throw InputError(file, "format", "\"certnav-scene/1\"", "\"" + format + "\"");
@@ -135,7 +136,7 @@ Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
   }
   if (root.has("parameters")) {
     JsonObjectReader p = root.object("parameters");
-    scene.parameters = parameters_from_json(p);
+    scene.parameters = parameters_from_json(p, default_parameters(parameter_defaults));
   }
   // A goal tolerance as large as a robot would let a robot "arrive" without reaching its goal's disc, which
   // empties the claim of success: refused.
@@ -155,7 +156,9 @@ Scene scene_from_json(const nlohmann::json& document, const std::string& file) {
   return scene;
 }
 
-Scene load_scene(const std::string& path) { return scene_from_json(parse_json_file(path), path); }
+Scene load_scene(const std::string& path, int parameter_defaults) {
+  return scene_from_json(parse_json_file(path), path, parameter_defaults);
+}
 
 Scene scene_from_ros_map(const std::string& yaml_path) {
   Scene scene;

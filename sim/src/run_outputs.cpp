@@ -131,6 +131,7 @@ RunManifest run_manifest(const Scene& scene, const World& world, const RunDescri
   call.robots = run.robots;
   call.timeout_s = run.timeout_s;
   call.planning_budget_s = run.planning_budget_s;
+  call.parameter_defaults = run.parameter_defaults;
   return m;
 }
 

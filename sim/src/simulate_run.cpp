@@ -99,7 +99,12 @@ std::string scene_copy(const RunRequest& request) {
 // path, as the copy names it), so that the run is the one `certnav simulate COPY` makes, byte for byte; its
 // messages name the file the scene in memory came from (the copy is written only with the outputs).
 Scene requested_scene(const RunRequest& request) {
-  if (!request.scene_value) return load_scene(request.scene);
+  if (!is_parameter_defaults(request.parameter_defaults)) {
+    throw InputError("(command line)", "--parameter-defaults",
+                     fmt::format("an edition of the parameters' defaults, 1 to {}", kParameterDefaults),
+                     std::to_string(request.parameter_defaults));
+  }
+  if (!request.scene_value) return load_scene(request.scene, request.parameter_defaults);
   Scene scene = scene_from_json(resolved_scene_json(*request.scene_value), request.scene);
   scene.file = request.scene_value->file;
   return scene;
@@ -153,6 +158,7 @@ CompletedRun simulate_run(const RunRequest& request, const LineSink& progress, c
   run.robots = request.robots;
   run.timeout_s = request.timeout_s;
   run.planning_budget_s = request.planning_budget_s;
+  run.parameter_defaults = request.parameter_defaults;
   run.compress_trace = !request.plain_trace;
   run.caller_versions = request.caller_versions;
   run.trace_bytes = &trace_bytes;

@@ -127,6 +127,9 @@ struct Invocation {
   std::size_t robots = 0;  ///< the scene's first N robots (0: all)
   std::optional<double> timeout_s;
   std::optional<double> planning_budget_s;
+  /// The edition of the parameters' defaults the scene was resolved with (lib/parameters.hpp); manifests
+  /// without it were written before editions were recorded, and are edition 1.
+  int parameter_defaults = kParameterDefaults;
   /// \brief The planner that ran: the recorded one, else EST for a planning method (see `planner`), none for
   /// the field.
   [[nodiscard]] std::optional<PlannerChoice> planner_that_ran() const;

@@ -73,8 +73,10 @@ struct PlantParameters {
 struct IntegratorParameters {
   std::string solver =
       "bdf-spgmr";          ///< "bdf-spgmr" (matrix-free, stiff-capable, scales to 100 robots), "bdf-dense" or "adams".
-  double rtol = 1e-8;       ///< relative tolerance (1e-6 let ~1e-4 m of error per step on maps 100 m from
-                            ///< their origin: Lyapunov violations near steep barriers; bench/simulate.sh uses 1e-6).
+  double rtol = 1e-9;       ///< relative tolerance: rows ~1e-7 m off a solution on maps 100 m from their origin,
+                            ///< which `certnav check` can prove (at 1e-8 a slow robot's rows drifted 1e-5 m there:
+                            ///< Stata's basement; 1e-6 let ~1e-4 m of error per step and Lyapunov violations near
+                            ///< steep barriers). The defaults' edition 1 has 1e-8 (default_parameters).
   double atol = 1e-8;       ///< absolute tolerance (10 nm, 10 nm/s): 1e-6 let V rise ~1e-4 near steep barriers.
   double max_step_s = 0.5;  ///< largest internal step [s].
   double max_steps = 5e6;   ///< more accepted steps than this ends the run as integrator_failure.
@@ -136,8 +138,19 @@ struct Parameters {
   AssumptionParameters assumptions;
 };
 
-/// \brief Reads the "parameters" object; absent fields keep their defaults, unknown ones are errors.
-Parameters parameters_from_json(JsonObjectReader& reader);
+/// \brief The defaults' editions: the values a scene's absent fields take. A run records the edition it was
+/// resolved with (manifest.json's invocation.parameter_defaults), so that `certnav check` re-resolves its scene,
+/// and `--rerun` runs it again, with the defaults it was made with.
+///   1: integrator.rtol = 1e-8 (every run recorded before edition 2; manifests without the field);
+///   2: integrator.rtol = 1e-9 (the members' initial values above).
+constexpr int kParameterDefaults = 2;
+/// \brief The defaults of `edition` (1 or 2; std::invalid_argument otherwise).
+Parameters default_parameters(int edition = kParameterDefaults);
+/// \brief Whether `edition` is one default_parameters knows.
+constexpr bool is_parameter_defaults(int edition) { return edition >= 1 && edition <= kParameterDefaults; }
+
+/// \brief Reads the "parameters" object; absent fields keep `defaults`, unknown ones are errors.
+Parameters parameters_from_json(JsonObjectReader& reader, const Parameters& defaults = default_parameters());
 
 /// \brief Every parameter value, grouped as in the scene file.
 nlohmann::json parameters_to_json(const Parameters& parameters);

@@ -45,12 +45,14 @@ struct Scene {
 constexpr double kWorkspaceWall_m = 0.2;
 Polygon workspace_walls(const Box& workspace);
 
-/// \brief Reads and checks a scene JSON file (exit code 2 material on any problem).
-Scene load_scene(const std::string& path);
+/// \brief Reads and checks a scene JSON file (exit code 2 material on any problem); absent parameters take
+/// the defaults of edition `parameter_defaults` (parameters.hpp).
+Scene load_scene(const std::string& path, int parameter_defaults = kParameterDefaults);
 
 /// \brief Parses a scene from JSON already in memory; `file` names it in messages and anchors
 /// relative map paths.
-Scene scene_from_json(const nlohmann::json& document, const std::string& file);
+Scene scene_from_json(const nlohmann::json& document, const std::string& file,
+                      int parameter_defaults = kParameterDefaults);
 
 /// \brief A scene that is just a ROS map (for `certnav approx map.yaml`): no robots, no crop.
 Scene scene_from_ros_map(const std::string& yaml_path);

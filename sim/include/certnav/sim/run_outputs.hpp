@@ -31,6 +31,7 @@ struct RunDescription {
   std::size_t robots = 0;
   std::optional<double> timeout_s;
   std::optional<double> planning_budget_s;
+  int parameter_defaults = kParameterDefaults;  ///< the defaults' edition the scene was resolved with
   /// trace.csv(.gz)'s bytes as built while the run went (sim's TraceText); null: formatted from the rows.
   const std::string* trace_bytes = nullptr;
   bool compress_trace = true;  ///< trace.csv.gz (default) or trace.csv

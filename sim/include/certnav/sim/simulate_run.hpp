@@ -30,7 +30,10 @@ struct RunRequest {
   std::uint64_t seed = 1;
   std::optional<double> timeout_s;          ///< replaces executive.timeout_s
   std::optional<double> planning_budget_s;  ///< replaces executive.planning_budget_s
-  std::string out = "certnav-run";          ///< the run directory
+  /// The edition of the parameters' defaults the scene file's absent fields take (lib/parameters.hpp): an
+  /// earlier one reproduces runs recorded with it (`certnav check --rerun` passes the manifest's).
+  int parameter_defaults = kParameterDefaults;
+  std::string out = "certnav-run";  ///< the run directory
   ControlLaw law = ControlLaw::kCorrected;
   /// None: the method's default (default_planner: the hybrid's portfolio, the centralized baseline's EST).
   /// The hybrid with EST is the paper's Alg. 2; the portfolio is the hybrid's only.
