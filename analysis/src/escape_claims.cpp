@@ -163,15 +163,19 @@ EscapeClaims check_escapes(const std::filesystem::path& dir, const RunSummary& s
     ReplayEscape e{call_row, s.last,
                    escape_motion(certificate.request.path, certificate.request.moving, trace.x[call_row], t_call,
                                  prepared.scene.parameters.ppc.path_speed_m_s)};
-    // It ends where the run ends escapes: at the path's end plus the settling time (or where the run ended).
-    const double end = std::min(e.motion.end_s, prepared.scene.parameters.executive.timeout_s);
+    // It ends where the run ends escapes: at the path's end plus the settling time, with its escape_end event;
+    // or earlier with the run (its timeout, its last row), with none.
+    const double end = e.motion.end_s;
     const bool completed = std::fabs(trace.t[s.last] - end) <= 1e-9 * (1.0 + end);
-    const bool cut_short = s.last + 1 == trace.t.size() && trace.t[s.last] < end;
+    const bool last = s.last + 1 == trace.t.size();
+    const bool cut_short = last && trace.t[s.last] < end;
     if (!completed && !cut_short) {
       add(claim, false, fmt::format("its escape rows end at t = {}, its timed path at t = {}", trace.t[s.last], end));
       continue;
     }
-    if (completed && !has_event(events, EventType::kEscapeEnd, trace.t[s.last])) {
+    const double timeout = prepared.scene.parameters.executive.timeout_s;
+    const bool at_timeout = last && trace.t[s.last] >= timeout - 1e-9 * (1.0 + timeout);
+    if (completed && !at_timeout && !has_event(events, EventType::kEscapeEnd, trace.t[s.last])) {
       add(claim, false, fmt::format("no escape_end event at t = {}", trace.t[s.last]));
       continue;
     }

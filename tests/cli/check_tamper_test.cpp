@@ -307,6 +307,21 @@ TEST_F(CheckTamper, AClaimedViolation) {
       {"workspace"});
 }
 
+// An escape's end is its event's: without it, an escape that ran its whole path (and not into the run's
+// timeout) is not an executed escape.
+TEST_F(CheckTamper, AnEscapeEndEventRemoved) {
+  expect_caught(
+      [](const fs::path& dir) {
+        std::vector<std::string> kept;
+        std::istringstream in(read_text(dir / "events.jsonl"));
+        for (std::string line; std::getline(in, line);) {
+          if (line.find(R"("type":"escape_end")") == std::string::npos) kept.push_back(line);
+        }
+        write_lines(dir / "events.jsonl", kept);
+      },
+      {"escape 0", "escape 1"});
+}
+
 TEST_F(CheckTamper, AClaimedUnsafeOrFailedStatus) {
   for (const char* status : {"unsafe", "integrator_failure", "deadlock"}) {
     expect_caught(

@@ -72,7 +72,24 @@ TEST(Faults, ThePlannerRunningOutOfBudgetEndsTheRunAsATimeoutThatCheckAccepts) {
   EXPECT_NE(read_text(out / "events.jsonl").find("\"planning_budget\""), std::string::npos);
   // Consistent, proven, and not a success. (The proof once refused this run at t = 153.43 s, where two sensing
   // crossings lie 40 µs apart and its pieces met states of two integrations of the flow.)
-  test::expect_check_sound(out.string(), false);
+  const auto check = test::expect_check_sound(out.string(), false);
+  EXPECT_EQ(check.exit_code, 1) << check.output;
+}
+
+// The simulated-time budget running out while an escape runs: the escape ends with the run, without an
+// escape_end event (its path is not done), and the check accepts that (the last row is the timeout's).
+TEST(Faults, ATimeoutInsideAnEscapeEndsTheEscapeWithTheRunThatCheckAccepts) {
+  TempDir dir;
+  const auto out = dir.path() / "run";
+  const auto run = run_certnav(
+      {"-q", "simulate", scene1(), "--robots", "4", "--method", "hybrid", "--timeout", "6", "--out", out.string()});
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(s["status"], "timeout");
+  ASSERT_EQ(s["escapes"], 1) << "the timeout should fall inside the first escape; pick another";
+  EXPECT_EQ(read_text(out / "events.jsonl").find("escape_end"), std::string::npos);
+  const auto check = test::expect_check_sound(out.string(), false);
+  EXPECT_EQ(check.exit_code, 1) << check.output;
 }
 
 TEST(Faults, TheEscapeCapEndsTheRunAsATimeoutWithItsEventNotAsADeadlock) {
@@ -91,7 +108,8 @@ TEST(Faults, TheEscapeCapEndsTheRunAsATimeoutWithItsEventNotAsADeadlock) {
   EXPECT_EQ(s["status"], "timeout");
   EXPECT_EQ(s["escapes"], 2);
   EXPECT_NE(read_text(out / "events.jsonl").find("\"escape_cap\""), std::string::npos);
-  test::expect_check_sound(out.string(), false);
+  const auto check = test::expect_check_sound(out.string(), false);
+  EXPECT_EQ(check.exit_code, 1) << check.output;
 }
 
 TEST(Faults, AnIntegratorFailureIsReportedWithExitCode3AndAReadableRun) {

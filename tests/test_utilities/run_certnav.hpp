@@ -46,7 +46,7 @@ inline bool holds_but_the_proof(const RunResult& check) {
 
 /// \brief `certnav check DIR` on a genuine run: every claim recomputed and holding; exit 0 when the run
 /// succeeded, 1 otherwise (a run that did not succeed is not evidence of success, however sound).
-inline RunResult expect_check_sound(const std::string& dir, bool succeeded) {
+[[nodiscard]] inline RunResult expect_check_sound(const std::string& dir, bool succeeded) {
 #ifdef CERTNAV_TESTS_SANITIZED
   // Sanitized, the proof of a whole run costs ~300× the run: these checks leave it out there (the proof's code
   // runs sanitized in TraceReplay.*, CheckProve.* and DefectProver.*, and whole in the Release pass).
