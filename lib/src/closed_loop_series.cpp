@@ -126,7 +126,14 @@ std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const
   std::vector<int> near;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2& goal = policy.goals()[i];
-    v_ref[i] = {-p.k_goal * (x[i].x + (-goal.x())), -p.k_goal * (x[i].y + (-goal.y()))};
+    const T3 gx = x[i].x + (-goal.x()), gy = x[i].y + (-goal.y());
+    if (p.goal_speed_m_s > 0.0) {  // −kγ/√(1 + q²‖γ‖²), q = k/c (FieldParameters::goal_speed_m_s)
+      const double q = p.k_goal / p.goal_speed_m_s;
+      const T3 root = sqrt(1.0 + (q * q) * (gx * gx + gy * gy));
+      v_ref[i] = {(-p.k_goal * gx) / root, (-p.k_goal * gy) / root};
+    } else {
+      v_ref[i] = {-p.k_goal * gx, -p.k_goal * gy};
+    }
     {
       const ToNearest nearest;  // (the grid's cells by floor, as the policy finds them in the run)
       policy.discs_near_box({x[i].x.c[0].inf(), x[i].y.c[0].inf()}, {x[i].x.c[0].sup(), x[i].y.c[0].sup()}, near);

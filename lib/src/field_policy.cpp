@@ -134,13 +134,33 @@ struct FieldPolicy::Impl {
     }
   }
 
+  // The goal's pull −∇ of the goal term of Φ at γ = x − g: −kγ, or −kγ/√(1 + (k‖γ‖/c)²) with the speed bound
+  // c = goal_speed_m_s (parameters.hpp).
+  template <class T>
+  P2<T> goal_pull(const P2<T>& gamma) const {
+    if (!(p.goal_speed_m_s > 0.0)) return -p.k_goal * gamma;
+    using std::sqrt;
+    const double q = p.k_goal / p.goal_speed_m_s;
+    const T scale = T(-p.k_goal) / sqrt(T(1.0) + q * q * gamma.squaredNorm());
+    return scale * gamma;
+  }
+
+  // The goal term of Φ: (k/2)‖γ‖², or (c²/k)(√(1 + q²‖γ‖²) − 1) = k‖γ‖²/(1 + √(1 + q²‖γ‖²)), q = k/c (the second
+  // form without the cancellation near the goal).
+  double goal_potential(const Vec2& gamma) const {
+    const double r2 = gamma.squaredNorm();
+    if (!(p.goal_speed_m_s > 0.0)) return 0.5 * p.k_goal * r2;
+    const double q = p.k_goal / p.goal_speed_m_s;
+    return p.k_goal * r2 / (1.0 + std::sqrt(1.0 + q * q * r2));
+  }
+
   // v_r for all robots, with T = double or Jet (positions carry their velocity as derivative).
   template <class T>
   void v_ref(const std::vector<P2<T>>& x, const std::vector<Vec2>& x_value, std::vector<P2<T>>& out) const {
     const std::size_t n = x.size();
     out.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      out[i] = -p.k_goal * (x[i] - goals[i].cast<T>());
+      out[i] = goal_pull<T>(x[i] - goals[i].cast<T>());
       if (const auto* near = discs_near(x_value[i])) {
         for (int k : *near) {
           const Disc& disc = discs[static_cast<std::size_t>(k)];
@@ -276,7 +296,7 @@ double FieldPolicy::potential(const std::vector<Vec2>& x) const {
   const double far = 1.0 / m.p.beta_bar;
   double phi = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    phi += 0.5 * m.p.k_goal * (x[i] - m.goals[i]).squaredNorm();
+    phi += m.goal_potential(x[i] - m.goals[i]);
     if (const auto* near = m.discs_near(x[i])) {
       for (int k : *near) {
         const double d = m.disc_margin(x[i], m.radii[i], m.discs[static_cast<std::size_t>(k)]);

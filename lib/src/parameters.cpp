@@ -48,6 +48,7 @@ nlohmann::json write_group(const Group& group, const std::vector<NumberSpec<Grou
 const std::vector<NumberSpec<FieldParameters>>& field_specs() {
   static const std::vector<NumberSpec<FieldParameters>> specs{
       {"k_goal", &FieldParameters::k_goal, kTiny, kInf},
+      {"goal_speed_m_s", &FieldParameters::goal_speed_m_s, 0.0, kInf, 0.0},
       {"k_velocity", &FieldParameters::k_velocity, kTiny, kInf},
       {"beta_bar", &FieldParameters::beta_bar, kTiny, kInf},
       {"sigma_m2", &FieldParameters::sigma_m2, kTiny, kInf},

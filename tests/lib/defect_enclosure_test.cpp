@@ -208,6 +208,29 @@ TEST(DefectProver, ProvesAGenuineFieldTrajectoryAndOnlyIt) {
             genuine.intervals * 9 / 10);
 }
 
+// The goal pull bounded (FieldParameters::goal_speed_m_s, the root's series in the proof): the genuine
+// trajectory is proven, and the rows of the unbounded pull are proven out of it.
+TEST(DefectProver, ProvesTheBoundedGoalPullAndTellsItFromTheUnbounded) {
+  Crossing s;
+  s.p.field.goal_speed_m_s = 0.1;  // (k = 0.2: robots 2 m from their goals pulled at 0.1 m/s, not 0.4)
+  const FieldPolicy bounded(s.p.field, {0.1, 0.1}, s.goals, {Disc{{1.0, 0.42}, 0.1}});
+  const Disturbance disturbance(s.p.disturbance, 2, 7);
+  ClosedLoop loop(bounded, disturbance, ControlLaw::kCorrected, s.p, s.goals, 0.01);
+  std::vector<Knot> knots = integrate(loop, s.starts, 0.0, 6.0, 0.01);
+  set_accelerations(loop, knots);
+  const Proof genuine = prove_field(DefectProver(bounded, ControlLaw::kCorrected, disturbance, s.p, 0.01), knots);
+  EXPECT_EQ(genuine.other, 0U);
+  EXPECT_EQ(genuine.proven + genuine.switching, genuine.intervals);
+  Parameters unbounded = s.p;
+  unbounded.field.goal_speed_m_s = 0.0;
+  const FieldPolicy plain(unbounded.field, {0.1, 0.1}, s.goals, {Disc{{1.0, 0.42}, 0.1}});
+  ClosedLoop plain_loop(plain, disturbance, ControlLaw::kCorrected, unbounded, s.goals, 0.01);
+  std::vector<Knot> claimed = knots;
+  set_accelerations(plain_loop, claimed);
+  EXPECT_GE(prove_field(DefectProver(plain, ControlLaw::kCorrected, disturbance, unbounded, 0.01), claimed, 1e-3).above,
+            genuine.intervals * 9 / 10);
+}
+
 // Whatever the rows' spacing, the proof holds but next to the sensing-range crossings (where a step that
 // ends at a crossing still carries its jerk jump in its neighbour's polynomial).
 TEST(DefectProver, EveryRowLayoutOfTheSameTrajectoryProvesButAtTheSwitches) {

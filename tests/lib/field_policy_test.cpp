@@ -94,6 +94,45 @@ TEST(FieldPolicy, OneFreeRobotFollowsTheGoalTerm) {
   EXPECT_DOUBLE_EQ(vr_dot[0].x(), -p.k_goal * 0.5);
 }
 
+// The goal pull bounded by c (FieldParameters::goal_speed_m_s): still −∇Φ with its exact directional
+// derivative among active barriers, −kγ near the goal, and below c however far the goal is.
+TEST(FieldPolicy, TheBoundedGoalPullIsMinusTheGradientAndStaysBelowItsBound) {
+  Cluster c;
+  c.p.k_goal = 0.3;
+  c.p.goal_speed_m_s = 0.5;
+  const FieldPolicy policy(c.p, {0.3, 0.3, 0.2}, {{5, 0}, {-5, 1}, {0, 6}}, {{{0.95, 0.0}, 0.5}, {{-0.5, 1.1}, 0.4}});
+  std::vector<Vec2> vr, vr_dot, vr_plus, vr_minus, unused;
+  policy.reference_velocity(c.x, c.v, vr, vr_dot);
+  const double h = 1e-6;
+  std::vector<Vec2> along_plus = c.x, along_minus = c.x;
+  for (std::size_t i = 0; i < c.x.size(); ++i) {
+    for (int k = 0; k < 2; ++k) {
+      std::vector<Vec2> plus = c.x, minus = c.x;
+      plus[i][k] += h;
+      minus[i][k] -= h;
+      const double gradient = (policy.potential(plus) - policy.potential(minus)) / (2 * h);
+      EXPECT_NEAR(vr[i][k], -gradient, 1e-5 * (1.0 + std::fabs(gradient))) << "robot " << i << " axis " << k;
+    }
+    along_plus[i] += h * c.v[i];
+    along_minus[i] -= h * c.v[i];
+  }
+  policy.reference_velocity(along_plus, c.v, vr_plus, unused);
+  policy.reference_velocity(along_minus, c.v, vr_minus, unused);
+  for (std::size_t i = 0; i < c.x.size(); ++i) {
+    const Vec2 fd = (vr_plus[i] - vr_minus[i]) / (2 * h);
+    EXPECT_NEAR((fd - vr_dot[i]).norm(), 0.0, 1e-5 * (1.0 + fd.norm())) << "robot " << i;
+  }
+  // One free robot: 1 mm from its goal the pull is kγ within 1e-6 of it; 100 m away it is just below c
+  // (the unbounded pull would be 30 m/s).
+  FieldParameters free = c.p;
+  const FieldPolicy alone(free, {0.3}, {{0.0, 0.0}}, {});
+  alone.reference_velocity({{1e-3, 0.0}}, {{0.0, 0.0}}, vr, vr_dot);
+  EXPECT_NEAR(vr[0].x(), -0.3e-3, 1e-9);
+  alone.reference_velocity({{100.0, 0.0}}, {{0.0, 0.0}}, vr, vr_dot);
+  EXPECT_LT(vr[0].norm(), 0.5);
+  EXPECT_GT(vr[0].norm(), 0.499);
+}
+
 TEST(FieldPolicy, MarginsAreTheSmallestActiveBarrierArgument) {
   Cluster c;
   std::vector<double> m;

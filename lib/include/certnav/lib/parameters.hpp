@@ -14,7 +14,12 @@ class JsonObjectReader;
 
 /// \brief Potential-field policy of DESIGN §1.1–1.2 (paper §II-A1). Margins are on squared distances.
 struct FieldParameters {
-  double k_goal = 0.01;      ///< k_i [1/s]: goal attraction gain (paper default 0.01).
+  double k_goal = 0.01;  ///< k_i [1/s]: goal attraction gain (paper default 0.01).
+  /// c [m/s]: the goal pull's speed bound, 0 for none (the paper's). With c > 0 the goal term of Φ is
+  /// (c²/k)(√(1 + (k‖γ‖/c)²) − 1): (k/2)‖γ‖² near the goal, so the goal is the same equilibrium with the same
+  /// gain, and its pull k‖γ‖/√(1 + (k‖γ‖/c)²) < c far from it, so that a large k brings robots in without
+  /// driving them across a floor plan at k × its size.
+  double goal_speed_m_s = 0.0;
   double k_velocity = 10.0;  ///< k_vi [1/s]: velocity-error gain (paper default 10).
   double beta_bar = 1.0;     ///< β̄ [m²]: saturation value of the switch ϑ.
   // The paper gives no values for σ, σ_o, s̲, s̲_o. These keep the goals of scenes that satisfy the
