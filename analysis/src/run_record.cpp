@@ -154,7 +154,7 @@ Scene load_resolved_scene(const std::filesystem::path& run_dir) {
   const std::string file = (run_dir / run_files::kResolvedScene).string();
   nlohmann::json resolved = parse_json_file(file);
   if (resolved.is_object()) resolved.erase("resolved");  // import figures, written for readers, not read back
-  return scene_from_json(resolved, file);
+  return scene_from_json(resolved, file, kRecordDefaults);
 }
 
 nlohmann::json resolved_scene_json(const Scene& scene) {

@@ -319,7 +319,7 @@ RunSummary run_summary_from_json(const nlohmann::json& document, const std::stri
   }
   {
     JsonObjectReader p = s.object(f::kParameters);
-    r.parameters = parameters_from_json(p);
+    r.parameters = parameters_from_json(p, record_defaults());
   }
   if (s.has(f::kWarnings)) r.warnings = strings(s, f::kWarnings);
   s.finish();

@@ -208,6 +208,10 @@ void read_plant(JsonObjectReader& reader, PlantParameters& plant) {
 Parameters default_parameters(int edition) {
   if (!is_parameter_defaults(edition)) throw std::invalid_argument("no such edition of the parameters' defaults");
   Parameters p;
+  if (edition <= 2) {  // the paper's gains
+    p.field.k_goal = 0.01;
+    p.field.goal_speed_m_s = 0.0;
+  }
   if (edition == 1) p.integrator.rtol = 1e-8;
   return p;
 }

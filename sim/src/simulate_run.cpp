@@ -105,7 +105,7 @@ Scene requested_scene(const RunRequest& request) {
                      std::to_string(request.parameter_defaults));
   }
   if (!request.scene_value) return load_scene(request.scene, request.parameter_defaults);
-  Scene scene = scene_from_json(resolved_scene_json(*request.scene_value), request.scene);
+  Scene scene = scene_from_json(resolved_scene_json(*request.scene_value), request.scene, kRecordDefaults);
   scene.file = request.scene_value->file;
   return scene;
 }

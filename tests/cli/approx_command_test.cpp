@@ -61,7 +61,7 @@ TEST(ApproxCommand, ResolvedSceneRecordsEveryParameter) {
   const auto scene = dir.write("s.json", kScene);
   ASSERT_EQ(run_certnav({"approx", scene.string(), "--out", (dir / "out").string()}).exit_code, 0);
   const nlohmann::json r = read_json(dir / "out" / "scene.resolved.json");
-  EXPECT_EQ(r["parameters"]["field"]["k_goal"], 0.01);
+  EXPECT_EQ(r["parameters"]["field"]["k_goal"], 0.3);  // (edition 3 of the defaults)
   EXPECT_EQ(r["parameters"]["field"]["k_velocity"], 10.0);
   EXPECT_EQ(r["parameters"]["ppc"]["k"], 0.5);
   EXPECT_EQ(r["parameters"]["ppc"]["k_v"], 0.5);

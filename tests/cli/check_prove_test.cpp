@@ -18,7 +18,8 @@ using test::run_certnav;
 TEST(CheckProve, AGenuineRunIsProvenAndWithoutTheProofTheCheckCannotPass) {
   const test::TempDir dir;
   const std::string run = (dir.path() / "run").string();
-  const auto simulated = run_certnav({"-q", "simulate", "scene1", "--robots", "2", "--timeout", "20", "--out", run});
+  const auto simulated = run_certnav(
+      {"-q", "simulate", "--parameter-defaults", "2", "scene1", "--robots", "2", "--timeout", "20", "--out", run});
   ASSERT_TRUE(simulated.exit_code == 0 || simulated.exit_code == 1) << simulated.output;  // (1: a safe deadlock)
   const auto proved = run_certnav({"check", run});
   EXPECT_NE(proved.output.find("closed_loop.solution"), std::string::npos) << proved.output;
@@ -37,7 +38,8 @@ TEST(CheckProve, AGenuineRunIsProvenAndWithoutTheProofTheCheckCannotPass) {
 TEST(CheckProve, AProofFromALaterTimeIsADiagnosticThatCannotPass) {
   const test::TempDir dir;
   const std::string run = (dir.path() / "run").string();
-  const auto simulated = run_certnav({"-q", "simulate", "scene1", "--robots", "2", "--timeout", "20", "--out", run});
+  const auto simulated = run_certnav(
+      {"-q", "simulate", "--parameter-defaults", "2", "scene1", "--robots", "2", "--timeout", "20", "--out", run});
   ASSERT_TRUE(simulated.exit_code == 0 || simulated.exit_code == 1) << simulated.output;
   const auto whole = run_certnav({"check", run});
   const auto later = run_certnav({"check", "--proof-from", "2", run});

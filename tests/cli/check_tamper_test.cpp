@@ -72,9 +72,9 @@ class CheckTamper : public ::testing::Test {
   static void SetUpTestSuite() {
     genuine_ = new TempDir;
     for (const auto& [seed, name] : {std::pair{"3", "run"}, std::pair{"4", "other"}}) {
-      const auto r =
-          run_certnav({"--quiet", "simulate", std::string(CERTNAV_SCENES_DIR) + "/scene1.json", "--robots", "8",
-                       "--method", "hybrid", "--seed", seed, "--out", (genuine_->path() / name).string()});
+      const auto r = run_certnav({"--quiet", "simulate", "--parameter-defaults", "2",
+                                  std::string(CERTNAV_SCENES_DIR) + "/scene1.json", "--robots", "8", "--method",
+                                  "hybrid", "--seed", seed, "--out", (genuine_->path() / name).string()});
       ASSERT_EQ(r.exit_code, 0) << r.output;
     }
   }

@@ -50,12 +50,13 @@ TEST(EscapePlannerChoice, ThePortfolioUntiesAJunctionsKnotByMakingWayForOneRobot
 TEST(EscapePlannerChoice, InALaneWithNoPlaceAsideTheRobotsInTheWaySideStepAndThePasserGoesRoundThem) {
   // zigzag-6: robots parked in 1 m lanes (their goals) and others crossing: where no place off a passer's
   // route by the whole clearance is within reach, the robots in the way squeeze towards a wall and the
-  // passer goes round them. (Seed 2: whether the robots meet where no place is aside depends on the run's
-  // disturbance and its integration; of seeds 1-7 at rtol 1e-9, 2 and 4 do, and the others are untied by the
-  // portfolio's other plans.)
+  // passer goes round them. (Seed 2 and the paper's gains, edition 2 of the defaults: whether the robots meet
+  // where no place is aside depends on the run's disturbance, its integration and the goals' pull; of seeds 1-7
+  // at rtol 1e-9, 2 and 4 do, and the others are untied by the portfolio's other plans. Under today's gains
+  // the field brings them past one another sooner, and none of seeds 1-8 needs a side-step.)
   TempDir dir;
-  const auto run = run_certnav({"-q", "simulate", kTight + "zigzag-6.json", "--method", "hybrid", "--seed", "2",
-                                "--out", (dir / "run").string()});
+  const auto run = run_certnav({"-q", "simulate", "--parameter-defaults", "2", kTight + "zigzag-6.json", "--method",
+                                "hybrid", "--seed", "2", "--out", (dir / "run").string()});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json s = read_json(dir / "run" / "summary.json");
   std::size_t side_steps = 0;

@@ -75,7 +75,18 @@ TEST(FalsifyCommand, FindsARobotPushedOutOfTheOpenWorkspaceSoonerThanRandomSearc
   // λ = 9.5 < k_v = 10, admissible: the field does not see Scene 1's box (no walls), and a push near full
   // strength in some directions carries a robot across its edge, which check's workspace claim fails. The
   // extremal half of the exploration puts its pushes there; uniform random search finds none in 20 runs.
+  // (Scene 1 with the paper's gains, k_goal = 0.01 unbounded: under today's stronger goal pull a robot pushed
+  // towards the box's edge leaves it so readily that uniform random search finds it at once too.)
   TempDir dir;
+  nlohmann::json paper = read_json(kFalsifyScene);
+  paper["parameters"]["field"]["k_goal"] = 0.01;
+  paper["parameters"]["field"]["goal_speed_m_s"] = 0.0;
+  write_json(dir.path() / "paper.json", paper);
+  const auto falsify = [&](const std::string& out, const std::vector<std::string>& more) {
+    std::vector<std::string> all{"-q", "falsify", (dir.path() / "paper.json").string(), "--out", out};
+    all.insert(all.end(), more.begin(), more.end());
+    return run_certnav(all);
+  };
   const std::vector<std::string> args{"--robots",    "2", "--method",      "field", "--lambda",  "9.5",
                                       "--harmonics", "0", "--budget-runs", "20",    "--timeout", "60",
                                       "--seed",      "1"};
@@ -97,7 +108,7 @@ TEST(FalsifyCommand, FindsARobotPushedOutOfTheOpenWorkspaceSoonerThanRandomSearc
   EXPECT_LT(runs_to_violation(dir.path() / "f"), runs_to_violation(dir.path() / "r"));
 
   // the same search on Scene 1 with walls round its box: the barriers keep every robot inside
-  nlohmann::json walled = read_json(kFalsifyScene);
+  nlohmann::json walled = paper;
   walled["workspace"]["walls"] = true;
   write_json(dir.path() / "walled.json", walled);
   std::vector<std::string> on_walled{"-q", "falsify", (dir.path() / "walled.json").string(), "--out",

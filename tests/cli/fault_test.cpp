@@ -63,8 +63,8 @@ TEST(Faults, ADiskThatFillsUpGivesAClearErrorAndNoHalfFile) {
 TEST(Faults, ThePlannerRunningOutOfBudgetEndsTheRunAsATimeoutThatCheckAccepts) {
   TempDir dir;
   const auto out = dir.path() / "run";
-  const auto run = run_certnav({"-q", "simulate", scene1(), "--robots", "8", "--method", "hybrid", "--planning-budget",
-                                "1e-7", "--out", out.string()});
+  const auto run = run_certnav({"-q", "simulate", "--parameter-defaults", "2", scene1(), "--robots", "8", "--method",
+                                "hybrid", "--planning-budget", "1e-7", "--out", out.string()});
   EXPECT_EQ(run.exit_code, 1) << run.output;
   const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
   EXPECT_EQ(s["status"], "timeout");
@@ -101,8 +101,8 @@ TEST(Faults, TheEscapeCapEndsTheRunAsATimeoutWithItsEventNotAsADeadlock) {
   scene["parameters"]["executive"]["concurrent_escapes"] = 1;  // one at a time (joined, one escape would do)
   const auto file = dir.write("scene1-capped.json", scene.dump());
   const auto out = dir.path() / "run";
-  const auto run =
-      run_certnav({"-q", "simulate", file.string(), "--robots", "8", "--method", "hybrid", "--out", out.string()});
+  const auto run = run_certnav({"-q", "simulate", "--parameter-defaults", "2", file.string(), "--robots", "8",
+                                "--method", "hybrid", "--out", out.string()});
   EXPECT_EQ(run.exit_code, 1) << run.output;
   const nlohmann::json s = nlohmann::json::parse(read_text(out / "summary.json"));
   EXPECT_EQ(s["status"], "timeout");

@@ -31,10 +31,16 @@ TEST(ParameterDefaults, ARunRecordsItsEditionAndChecksAndRerunsWithIt) {
   TempDir dir;
   ASSERT_NE(simulate(dir / "new").exit_code, 2);
   ASSERT_NE(simulate(dir / "old", {"--parameter-defaults", "1"}).exit_code, 2);
-  EXPECT_EQ(read_json(dir / "new" / "manifest.json")["invocation"]["parameter_defaults"], 2);
+  EXPECT_EQ(read_json(dir / "new" / "manifest.json")["invocation"]["parameter_defaults"], 3);
   EXPECT_EQ(read_json(dir / "old" / "manifest.json")["invocation"]["parameter_defaults"], 1);
-  EXPECT_EQ(read_json(dir / "new" / "scene.resolved.json")["parameters"]["integrator"]["rtol"], 1e-9);
-  EXPECT_EQ(read_json(dir / "old" / "scene.resolved.json")["parameters"]["integrator"]["rtol"], 1e-8);
+  const nlohmann::json now = read_json(dir / "new" / "scene.resolved.json")["parameters"];
+  const nlohmann::json then = read_json(dir / "old" / "scene.resolved.json")["parameters"];
+  EXPECT_EQ(now["integrator"]["rtol"], 1e-9);
+  EXPECT_EQ(now["field"]["k_goal"], 0.3);
+  EXPECT_EQ(now["field"]["goal_speed_m_s"], 1.0);
+  EXPECT_EQ(then["integrator"]["rtol"], 1e-8);
+  EXPECT_EQ(then["field"]["k_goal"], 0.01);
+  EXPECT_FALSE(then["field"].contains("goal_speed_m_s"));  // (none: the paper's quadratic, as runs wrote before)
   for (const char* run : {"new", "old"}) {
     const auto check = run_certnav({"check", "--skip-proof", "--rerun", (dir / run).string()});
     EXPECT_NE(check.output.find("inputs.resolved_scene                    holds"), std::string::npos) << check.output;
@@ -62,7 +68,7 @@ TEST(ParameterDefaults, AManifestClaimingAnotherEditionFailsTheResolvedScene) {
   EXPECT_EQ(claimed.exit_code, 1) << claimed.output;
   EXPECT_NE(claimed.output.find("inputs.resolved_scene                    FAILS"), std::string::npos) << claimed.output;
   // An edition that does not exist: bad input, naming the field.
-  m["invocation"]["parameter_defaults"] = 3;
+  m["invocation"]["parameter_defaults"] = 4;
   write_json(dir / "old" / "manifest.json", m);
   const auto unknown = run_certnav({"check", "--skip-proof", (dir / "old").string()});
   EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
@@ -71,7 +77,7 @@ TEST(ParameterDefaults, AManifestClaimingAnotherEditionFailsTheResolvedScene) {
 
 TEST(ParameterDefaults, SimulateRefusesAnEditionThatDoesNotExist) {
   TempDir dir;
-  const auto r = simulate(dir / "run", {"--parameter-defaults", "3"});
+  const auto r = simulate(dir / "run", {"--parameter-defaults", "4"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--parameter-defaults"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "run" / "summary.json"));

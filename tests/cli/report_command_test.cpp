@@ -39,8 +39,8 @@ std::pair<std::string, std::string> load_in_browser(const std::filesystem::path&
 TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   TempDir dir;
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
-  ASSERT_EQ(run_certnav({"-q", "simulate", scene, "--robots", "4", "--method", "hybrid", "--out",
-                         (dir.path() / "run").string()})
+  ASSERT_EQ(run_certnav({"-q", "simulate", "--parameter-defaults", "2", scene, "--robots", "4", "--method", "hybrid",
+                         "--out", (dir.path() / "run").string()})
                 .exit_code,
             0);
   ASSERT_EQ(run_certnav({"-q", "bench", "--scene", "scene1", "--robots", "4", "--seeds", "2", "--jobs", "2", "--out",

@@ -106,8 +106,8 @@ TEST(SimulateCommand, AHybridRunWithEscapesIsByteForByteRepeatable) {
   TempDir dir;
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
   for (const char* out : {"a", "b"}) {
-    const auto run = run_certnav(
-        {"-q", "simulate", scene, "--method", "hybrid", "--robots", "4", "--seed", "3", "--out", (dir / out).string()});
+    const auto run = run_certnav({"-q", "simulate", "--parameter-defaults", "2", scene, "--method", "hybrid",
+                                  "--robots", "4", "--seed", "3", "--out", (dir / out).string()});
     ASSERT_EQ(run.exit_code, 0) << run.output;
   }
   ASSERT_TRUE(std::filesystem::exists(dir / "a" / "certificates" / "escape-000.json"))
@@ -371,12 +371,13 @@ TEST(SimulateCommand, AFieldRunOverAHybridRunLeavesNothingOfTheHybridRun) {
   TempDir dir;
   const std::string scene = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
   const std::string out = (dir / "run").string();
-  ASSERT_EQ(run_certnav({"-q", "simulate", scene, "--method", "hybrid", "--robots", "4", "--seed", "3", "--out", out})
+  ASSERT_EQ(run_certnav({"-q", "simulate", "--parameter-defaults", "2", scene, "--method", "hybrid", "--robots", "4",
+                         "--seed", "3", "--out", out})
                 .exit_code,
             0);
   ASSERT_TRUE(std::filesystem::exists(dir / "run" / "certificates" / "escape-000.json"));
-  const auto field =
-      run_certnav({"-q", "simulate", scene, "--method", "field", "--robots", "4", "--out", out, "--plain-trace"});
+  const auto field = run_certnav({"-q", "simulate", "--parameter-defaults", "2", scene, "--method", "field", "--robots",
+                                  "4", "--out", out, "--plain-trace"});
   ASSERT_TRUE(field.exit_code == 0 || field.exit_code == 1) << field.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "run" / "certificates"));
   EXPECT_FALSE(std::filesystem::exists(dir / "run" / "trace.csv.gz"));

@@ -20,6 +20,7 @@ struct Crossing {
   Parameters p = [] {
     Parameters q;
     q.field.k_goal = 0.2;
+    q.field.goal_speed_m_s = 0.0;  // (the paper's quadratic goal term)
     return q;
   }();
   std::vector<Vec2> goals{{2.0, 0.15}, {0.0, -0.15}};

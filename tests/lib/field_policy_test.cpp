@@ -86,6 +86,7 @@ TEST(FieldPolicy, AutomaticDirectionalDerivativeMatchesFiniteDifferences) {
 
 TEST(FieldPolicy, OneFreeRobotFollowsTheGoalTerm) {
   FieldParameters p;
+  p.goal_speed_m_s = 0.0;  // (the paper's quadratic: the pull is −kγ everywhere)
   const FieldPolicy policy(p, {0.3}, {{1.0, 2.0}}, {});
   std::vector<Vec2> vr, vr_dot;
   policy.reference_velocity({{4.0, -2.0}}, {{0.5, 0.25}}, vr, vr_dot);

@@ -20,6 +20,7 @@ Scene open_scene(std::vector<RobotSpec> robots) {
   s.name = "open";
   s.workspace = Box{{-50, -50}, {50, 50}};
   s.robots = std::move(robots);
+  s.parameters = default_parameters(2);  // (the paper's gains, k_goal = 0.01, which these tests are about)
   s.parameters.disturbance.model = "none";
   return s;
 }

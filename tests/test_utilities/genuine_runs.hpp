@@ -34,6 +34,11 @@ inline CheckOptions without_proof(CheckOptions options = {}) {
 
 inline const std::string kScene1 = std::string(CERTNAV_SCENES_DIR) + "/scene1.json";
 
+/// The edition of the parameters' defaults whose runs the tests' scenarios were built on: the paper's gains
+/// (k_goal 0.01), under which Scene 1's robots meet in the field's local minima and escape. Today's gains
+/// (edition 3) bring most of them home without one.
+constexpr int kPaperGains = 2;
+
 /// \brief Simulates Scene 1's first four robots (or `scene`'s) with `method`, `planner` (none: the method's
 /// default) and `seed`, and writes the run directory at `out` (which must not hold other files).
 inline std::filesystem::path make_run(const std::filesystem::path& out, Method method,
@@ -46,6 +51,7 @@ inline std::filesystem::path make_run(const std::filesystem::path& out, Method m
   request.seed = seed;
   request.robots = 4;
   request.out = out.string();
+  request.parameter_defaults = kPaperGains;
   simulate_run(request);
   return out;
 }

@@ -14,12 +14,17 @@ class JsonObjectReader;
 
 /// \brief Potential-field policy of DESIGN §1.1–1.2 (paper §II-A1). Margins are on squared distances.
 struct FieldParameters {
-  double k_goal = 0.01;  ///< k_i [1/s]: goal attraction gain (paper default 0.01).
-  /// c [m/s]: the goal pull's speed bound, 0 for none (the paper's). With c > 0 the goal term of Φ is
-  /// (c²/k)(√(1 + (k‖γ‖/c)²) − 1): (k/2)‖γ‖² near the goal, so the goal is the same equilibrium with the same
-  /// gain, and its pull k‖γ‖/√(1 + (k‖γ‖/c)²) < c far from it, so that a large k brings robots in without
-  /// driving them across a floor plan at k × its size.
-  double goal_speed_m_s = 0.0;
+  /// k_i [1/s]: goal attraction gain. The paper's 0.01 (editions 1 and 2 of the defaults) is a 100 s time
+  /// constant: a robot 3 m from its goal closes 3 cm/s, and the makespan of the tight scenes was ~3× the
+  /// centralized plan's. 0.3 (edition 3) is still 33× below k_velocity (the velocity loop stays the faster),
+  /// and the Lyapunov bound of DESIGN §1.2 does not depend on k.
+  double k_goal = 0.3;
+  /// c [m/s]: the goal pull's speed bound, 0 for none (the paper's; editions 1 and 2). With c > 0 the goal term
+  /// of Φ is (c²/k)(√(1 + (k‖γ‖/c)²) − 1): (k/2)‖γ‖² near the goal, so the goal is the same equilibrium with
+  /// the same gain, and its pull k‖γ‖/√(1 + (k‖γ‖/c)²) < c far from it, so that a large k brings robots in
+  /// without driving them across a floor plan at k × its size. 1 m/s (edition 3): an indoor robot's top
+  /// speed, twice the escapes' peak (ppc.path_speed_m_s).
+  double goal_speed_m_s = 1.0;
   double k_velocity = 10.0;  ///< k_vi [1/s]: velocity-error gain (paper default 10).
   double beta_bar = 1.0;     ///< β̄ [m²]: saturation value of the switch ϑ.
   // The paper gives no values for σ, σ_o, s̲, s̲_o. These keep the goals of scenes that satisfy the
@@ -146,11 +151,18 @@ struct Parameters {
 /// \brief The defaults' editions: the values a scene's absent fields take. A run records the edition it was
 /// resolved with (manifest.json's invocation.parameter_defaults), so that `certnav check` re-resolves its scene,
 /// and `--rerun` runs it again, with the defaults it was made with.
-///   1: integrator.rtol = 1e-8 (every run recorded before edition 2; manifests without the field);
-///   2: integrator.rtol = 1e-9 (the members' initial values above).
-constexpr int kParameterDefaults = 2;
-/// \brief The defaults of `edition` (1 or 2; std::invalid_argument otherwise).
+///   1: integrator.rtol = 1e-8, field.k_goal = 0.01, no goal speed bound: the paper's gains (every run
+///      recorded before edition 2; manifests without the field);
+///   2: as 1 with integrator.rtol = 1e-9;
+///   3: as 2 with field.k_goal = 0.3 and field.goal_speed_m_s = 1 (the members' initial values above).
+constexpr int kParameterDefaults = 3;
+/// \brief The defaults of `edition` (1 to kParameterDefaults; std::invalid_argument otherwise).
 Parameters default_parameters(int edition = kParameterDefaults);
+/// \brief The edition a record's parameters (scene.resolved.json, summary.json) are read with: a record writes
+/// every value but those at their neutral value (parameters.cpp's `omitted_at`: a field added after records
+/// were written, such as field.goal_speed_m_s = 0), and edition 1 has each of those at it.
+constexpr int kRecordDefaults = 1;
+inline Parameters record_defaults() { return default_parameters(kRecordDefaults); }
 /// \brief Whether `edition` is one default_parameters knows.
 constexpr bool is_parameter_defaults(int edition) { return edition >= 1 && edition <= kParameterDefaults; }
 
