@@ -7,7 +7,8 @@
 # RRT-Connect as well (METHODS default then "hybrid centralized-rrt-connect"). Choose map seeds you have
 # not looked at before (MAPS). Tables in WORK_DIR/tables.md.
 # Usage: bash bench/heldout-maps.sh [WORK_DIR]   (default heldout-bench/; BUILD=build, JOBS=2, SEEDS=10,
-#        MAPS="office:1 office:2 office:3 warehouse:4 warehouse:5", COUNTS="5 10 15", METHODS="hybrid")
+#        MAPS="office:1 office:2 office:3 warehouse:4 warehouse:5", COUNTS="5 10 15", METHODS="hybrid",
+#        DEFAULTS=3: the edition of the parameters' defaults, 2 for the paper's gains)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD:-build}
@@ -35,4 +36,4 @@ default_methods=hybrid
 if [ -n "${SWAP:-}" ]; then default_methods="hybrid centralized-rrt-connect"; fi
 for m in ${METHODS:-$default_methods}; do methods+=(--method "$m"); done
 "$build/cli/certnav" bench "${scenes[@]}" "${robots[@]}" "${methods[@]}" --seeds "${SEEDS:-10}" \
-  --jobs "${JOBS:-2}" --out "$work"
+  --jobs "${JOBS:-2}" --parameter-defaults "${DEFAULTS:-3}" --out "$work"
