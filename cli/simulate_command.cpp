@@ -76,7 +76,7 @@ Runner add_simulate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--parameter-defaults", opt->parameter_defaults,
                   "Edition of the parameters' defaults that the scene's absent fields take: 3 (the current: "
-                  "integrator.rtol 1e-9, field.k_goal 0.3 with the goal pull bounded at 1 m/s), 2 (rtol 1e-9, the "
+                  "integrator.rtol 1e-9, field.k_goal 0.3 with the goal pull bounded at 0.5 m/s), 2 (rtol 1e-9, the "
                   "paper's k_goal 0.01, unbounded) or 1 (rtol 1e-8 and the paper's gains: how runs before editions "
                   "were made, the committed study's among them)")
       ->capture_default_str();

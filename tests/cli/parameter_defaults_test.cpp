@@ -37,7 +37,7 @@ TEST(ParameterDefaults, ARunRecordsItsEditionAndChecksAndRerunsWithIt) {
   const nlohmann::json then = read_json(dir / "old" / "scene.resolved.json")["parameters"];
   EXPECT_EQ(now["integrator"]["rtol"], 1e-9);
   EXPECT_EQ(now["field"]["k_goal"], 0.3);
-  EXPECT_EQ(now["field"]["goal_speed_m_s"], 1.0);
+  EXPECT_EQ(now["field"]["goal_speed_m_s"], 0.5);
   EXPECT_EQ(then["integrator"]["rtol"], 1e-8);
   EXPECT_EQ(then["field"]["k_goal"], 0.01);
   EXPECT_FALSE(then["field"].contains("goal_speed_m_s"));  // (none: the paper's quadratic, as runs wrote before)

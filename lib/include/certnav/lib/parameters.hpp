@@ -22,9 +22,10 @@ struct FieldParameters {
   /// c [m/s]: the goal pull's speed bound, 0 for none (the paper's; editions 1 and 2). With c > 0 the goal term
   /// of Φ is (c²/k)(√(1 + (k‖γ‖/c)²) − 1): (k/2)‖γ‖² near the goal, so the goal is the same equilibrium with
   /// the same gain, and its pull k‖γ‖/√(1 + (k‖γ‖/c)²) < c far from it, so that a large k brings robots in
-  /// without driving them across a floor plan at k × its size. 1 m/s (edition 3): an indoor robot's top
-  /// speed, twice the escapes' peak (ppc.path_speed_m_s).
-  double goal_speed_m_s = 1.0;
+  /// without driving them across a floor plan at k × its size. 0.5 m/s (edition 3): the certified escapes'
+  /// own peak speed (ppc.path_speed_m_s). At 1 m/s the tight scenes' makespan was 1.03× the centralized plan's
+  /// (1.22× here), but robots meeting barriers that fast left rows `certnav check` could not prove (Stata, 15).
+  double goal_speed_m_s = 0.5;
   double k_velocity = 10.0;  ///< k_vi [1/s]: velocity-error gain (paper default 10).
   double beta_bar = 1.0;     ///< β̄ [m²]: saturation value of the switch ϑ.
   // The paper gives no values for σ, σ_o, s̲, s̲_o. These keep the goals of scenes that satisfy the
@@ -154,7 +155,7 @@ struct Parameters {
 ///   1: integrator.rtol = 1e-8, field.k_goal = 0.01, no goal speed bound: the paper's gains (every run
 ///      recorded before edition 2; manifests without the field);
 ///   2: as 1 with integrator.rtol = 1e-9;
-///   3: as 2 with field.k_goal = 0.3 and field.goal_speed_m_s = 1 (the members' initial values above).
+///   3: as 2 with field.k_goal = 0.3 and field.goal_speed_m_s = 0.5 (the members' initial values above).
 constexpr int kParameterDefaults = 3;
 /// \brief The defaults of `edition` (1 to kParameterDefaults; std::invalid_argument otherwise).
 Parameters default_parameters(int edition = kParameterDefaults);
