@@ -220,10 +220,11 @@ void bind_scene(py::module_& m) {
           "to_json", [](const Scene& s) { return to_python(scene_to_json(s)); },
           "Every value explicit, as scene.resolved.json")
       .def("__repr__", &scene_repr);
-  m.def("load_scene", &load_scene, py::arg("path"), py::arg("parameter_defaults") = kParameterDefaults,
-        "Reads and checks a scene file (InputError naming the field); absent parameters take the defaults of that "
-        "edition (3: integrator.rtol 1e-9, k_goal 0.3, goal pull bounded at 0.5 m/s; 2: the paper's gains; 1: also rtol "
-        "1e-8, as runs before editions were made)");
+  m.def(
+      "load_scene", &load_scene, py::arg("path"), py::arg("parameter_defaults") = kParameterDefaults,
+      "Reads and checks a scene file (InputError naming the field); absent parameters take the defaults of that "
+      "edition (3: integrator.rtol 1e-9, k_goal 0.3, goal pull bounded at 0.5 m/s; 2: the paper's gains; 1: also rtol "
+      "1e-8, as runs before editions were made)");
   m.def("scene_from_map", &scene_from_ros_map, py::arg("yaml"),
         "A scene that is just a ROS map_server map: no robots, no crop");
 }
