@@ -327,11 +327,7 @@ int merge_benches(const BenchOptions& o) {
 // Every scene must exist and read before a sweep of hours starts, not fail run by run; two files of one
 // name would share their records.
 void check_scenes(BenchOptions& o) {
-  if (!is_parameter_defaults(o.parameter_defaults)) {
-    throw InputError("(command line)", "--parameter-defaults",
-                     fmt::format("an edition of the parameters' defaults, 1 to {}", kParameterDefaults),
-                     std::to_string(o.parameter_defaults));
-  }
+  checked_parameter_defaults(o.parameter_defaults, "(command line)", "--parameter-defaults");
   for (const std::string& s : o.scenes) {
     const fs::path file = scene_argument(s);  // (an existing file, or an InputError naming the bundled scenes)
     const Scene scene = load_scene(file.string(), o.parameter_defaults);  // InputError naming the file and the field

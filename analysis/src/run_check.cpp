@@ -384,13 +384,11 @@ RunCheckReport Checker::run() {
   add_all(escapes.verdicts);
   ReplayFindings findings = replay_trace(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes);
   std::optional<FaithfulnessFindings> proof;
-  if (options_.prove_closed_loop) {
-    proof = prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes,
-                           options_.proof_from_s.value_or(0.0));
-  }
+  const double from_s = options_.proof_from_s.value_or(0.0);
+  if (options_.prove_closed_loop)
+    proof = prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes, from_s);
   check_replay(findings, prepared->scene.robots.size(), proof ? &*proof : nullptr);
   if (proof) {
-    const double from_s = options_.proof_from_s.value_or(0.0);
     check_solution(*proof, prepared->scene.parameters.disturbance.lambda);
     if (options_.proof_from_s) {  // (a diagnostic: what lies before is not proven)
       ClaimVerdict& v = report_.verdicts.back();

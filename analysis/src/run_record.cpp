@@ -221,12 +221,9 @@ RunManifest manifest_from_json(const nlohmann::json& j, const std::string& file)
     };
     run.timeout_s = optional("timeout_s");
     run.planning_budget_s = optional("planning_budget_s");
-    run.parameter_defaults = call.contains("parameter_defaults") ? call["parameter_defaults"].get<int>() : 1;
-    if (!is_parameter_defaults(run.parameter_defaults)) {
-      throw InputError(file, "invocation.parameter_defaults",
-                       fmt::format("an edition of the parameters' defaults, 1 to {}", kParameterDefaults),
-                       call["parameter_defaults"].dump());
-    }
+    run.parameter_defaults =
+        checked_parameter_defaults(call.contains("parameter_defaults") ? call["parameter_defaults"].get<int>() : 1,
+                                   file, "invocation.parameter_defaults");
     for (const auto& [name, digest] : field(j, "outputs", "").items())
       m.outputs.emplace_back(name, digest.get<std::string>());
   } catch (const nlohmann::json::exception& e) {

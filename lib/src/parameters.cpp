@@ -216,6 +216,14 @@ Parameters default_parameters(int edition) {
   return p;
 }
 
+int checked_parameter_defaults(int edition, const std::string& file, const std::string& field) {
+  if (!is_parameter_defaults(edition)) {
+    throw InputError(file, field, "an edition of the parameters' defaults, 1 to " + std::to_string(kParameterDefaults),
+                     std::to_string(edition));
+  }
+  return edition;
+}
+
 Parameters parameters_from_json(JsonObjectReader& reader, const Parameters& defaults) {
   Parameters p = defaults;
   read_group(reader, "field", p.field, field_specs());

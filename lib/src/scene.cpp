@@ -136,7 +136,7 @@ Scene scene_from_json(const nlohmann::json& document, const std::string& file, i
   }
   if (root.has("parameters")) {
     JsonObjectReader p = root.object("parameters");
-    scene.parameters = parameters_from_json(p, default_parameters(parameter_defaults));
+    scene.parameters = parameters_from_json(p, scene.parameters);
   }
   // A goal tolerance as large as a robot would let a robot "arrive" without reaching its goal's disc, which
   // empties the claim of success: refused.

@@ -99,12 +99,8 @@ std::string scene_copy(const RunRequest& request) {
 // path, as the copy names it), so that the run is the one `certnav simulate COPY` makes, byte for byte; its
 // messages name the file the scene in memory came from (the copy is written only with the outputs).
 Scene requested_scene(const RunRequest& request) {
-  if (!is_parameter_defaults(request.parameter_defaults)) {
-    throw InputError("(command line)", "--parameter-defaults",
-                     fmt::format("an edition of the parameters' defaults, 1 to {}", kParameterDefaults),
-                     std::to_string(request.parameter_defaults));
-  }
-  if (!request.scene_value) return load_scene(request.scene, request.parameter_defaults);
+  const int edition = checked_parameter_defaults(request.parameter_defaults, "(command line)", "--parameter-defaults");
+  if (!request.scene_value) return load_scene(request.scene, edition);
   Scene scene = scene_from_json(resolved_scene_json(*request.scene_value), request.scene, kRecordDefaults);
   scene.file = request.scene_value->file;
   return scene;

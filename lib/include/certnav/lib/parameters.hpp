@@ -166,6 +166,9 @@ constexpr int kRecordDefaults = 1;
 inline Parameters record_defaults() { return default_parameters(kRecordDefaults); }
 /// \brief Whether `edition` is one default_parameters knows.
 constexpr bool is_parameter_defaults(int edition) { return edition >= 1 && edition <= kParameterDefaults; }
+/// \brief `edition` when default_parameters knows it; else an InputError naming `file` and `field` (the one
+/// message of the command line's --parameter-defaults and the manifest's invocation.parameter_defaults).
+int checked_parameter_defaults(int edition, const std::string& file, const std::string& field);
 
 /// \brief Reads the "parameters" object; absent fields keep `defaults`, unknown ones are errors.
 Parameters parameters_from_json(JsonObjectReader& reader, const Parameters& defaults = default_parameters());
