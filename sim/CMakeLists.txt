@@ -4,6 +4,7 @@ find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvodes)
 find_package(Threads REQUIRED)  # (the trace written while the run goes: src/trace_text.cpp)
 add_library(certnav_sim SHARED
   src/cvode_stepper.cpp
+  src/escape_concurrent.cpp
   src/escape_context.cpp
   src/escape_make_way_attempts.cpp
   src/escape_portfolio.cpp

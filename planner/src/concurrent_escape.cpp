@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 
 namespace certnav {
 namespace {
@@ -12,7 +13,7 @@ namespace {
 // A part's clock (timed_path.hpp: segment k lasts 15/8 · L_k / v, L_k its longest displacement), in metres
 // of that longest displacement, so the same for every speed: clock[k] is when waypoint k is reached.
 std::vector<double> clock_of(const EscapePart& p) {
-  std::vector<double> clock{0.0};
+  std::vector<double> clock{p.start};
   for (std::size_t k = 1; k < p.path.size(); ++k) {
     double longest = 0.0;
     for (std::size_t m = 0; m < p.moving.size(); ++m)
@@ -22,7 +23,8 @@ std::vector<double> clock_of(const EscapePart& p) {
   return clock;
 }
 
-// The part's robots at clock time c: a waypoint itself where c is (within eps) one of its own times, else
+// The part's robots at clock time c: a waypoint itself where c is (within eps) one of its own times (the
+// first before the part starts, the last after it has ended), else
 // the point the same fraction along the segment (a piece of a segment of length f·L takes f·T: splitting
 // a segment keeps its robots' timing, and the path's points are the same straight lines).
 void append_at(const EscapePart& p, const std::vector<double>& clock, double c, double eps, std::vector<Vec2>& out) {
@@ -93,6 +95,19 @@ bool parts_keep_apart(const std::vector<EscapePart>& parts, const EscapePart& jo
     }
   }
   return true;
+}
+
+std::optional<EscapePart> start_apart(const std::vector<EscapePart>& parts, EscapePart part,
+                                      const std::vector<double>& radii, double tau_m, double slack_m) {
+  std::vector<EscapePart> with = parts;
+  with.push_back(std::move(part));
+  // at once, then the others' waypoint times in order (their joint path's own clock)
+  const std::vector<double> starts = parts.empty() ? std::vector<double>{0.0} : clock_of(join(parts));
+  for (double s : starts) {
+    with.back().start = s;
+    if (parts_keep_apart(with, join(with), radii, tau_m, slack_m)) return with.back();
+  }
+  return std::nullopt;
 }
 
 bool joint_end_accepted(const EscapeProblem& problem, const EscapePart& joint) {

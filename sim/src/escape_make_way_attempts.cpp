@@ -71,12 +71,13 @@ MakeWayRoutes make_way_routes(EscapeContext& context, const std::vector<Vec2>& x
   return routes;
 }
 
+}  // namespace
+
 // The make-way plans of make_way_routes for the orders of the robots in the way — every order of up to
 // kMakeWayMaxInTheWay (sorted, then std::next_permutation), else the route's and its reverse — rung by
-// rung of the side-steps (`side_step`) or once with the whole clearance, until one is found; that plan
-// alone is certified.
-void make_way(const DeadlockView& deadlock, EscapeContext& context, int passer, std::vector<int> in_the_way,
-              bool side_step, AttemptResult& result) {
+// rung of the side-steps (`side_step`) or once with the whole clearance, until one is found.
+EscapePlan make_way_plan(const DeadlockView& deadlock, EscapeContext& context, int passer, std::vector<int> in_the_way,
+                         bool side_step, std::vector<int>& moving) {
   const std::vector<Vec2>& x = deadlock.x;
   const auto t0 = std::chrono::steady_clock::now();
   const auto u = static_cast<std::size_t>(passer);
@@ -94,7 +95,6 @@ void make_way(const DeadlockView& deadlock, EscapeContext& context, int passer, 
   };
   std::vector<double> rungs{0.0};  // (0: the places off the route by the whole clearance)
   if (side_step) rungs.assign(std::begin(kSideStepFractions), std::end(kSideStepFractions));
-  std::vector<int> moving;
   EscapePlan plan;
   for (const double side_fraction : rungs) {
     in_the_way = along_the_route;
@@ -112,9 +112,19 @@ void make_way(const DeadlockView& deadlock, EscapeContext& context, int passer, 
   plan.planning_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // the routes' searches too
   if (side_step) plan.status = "side-steps: " + plan.status;
-  const std::string name(route_planner_name(RoutePlanner::kMakeWay));
-  context.adopt(x, {.t = deadlock.t, .robots = moving, .planner = name}, name, plan,
+  return plan;
+}
+
+namespace {
+
+// A make-way plan (make_way_plan) certified; the escape, with those that run beside it, when it is.
+void make_way(DeadlockView& deadlock, EscapeContext& context, int passer, const std::vector<int>& in_the_way,
+              bool side_step, AttemptResult& result) {
+  std::vector<int> moving;
+  const EscapePlan plan = make_way_plan(deadlock, context, passer, in_the_way, side_step, moving);
+  context.adopt(deadlock.x, route_call(deadlock.t, moving, RoutePlanner::kMakeWay), shown(RoutePlanner::kMakeWay), plan,
                 EscapeContext::PlanChecks::kTimeLeft, result);
+  if (result.escape) result.escape = run_beside(deadlock, context, *result.escape, result);
 }
 
 // Every unarrived robot, nearest goal first, whose route passes robots `fits` takes: a make-way plan

@@ -151,6 +151,70 @@ TEST(EscapePlannerChoice, EscapesFarApartRunAtOnceAsOneCertifiedJointPath) {
   EXPECT_LT(together["sim_time_s"].get<double>(), in_turn["sim_time_s"].get<double>());
 }
 
+// The executed call of a run's summary, and the calls that run in it as parts of a concurrent escape.
+std::pair<nlohmann::json, std::vector<nlohmann::json>> executed_and_parts(const nlohmann::json& s) {
+  nlohmann::json executed;
+  std::vector<nlohmann::json> parts;
+  for (const auto& call : s["planner_calls"]) {
+    if (call["executed"].get<bool>() && executed.is_null()) executed = call;
+    if (call["status"] == "certified; runs in the concurrent escape") parts.push_back(call);
+  }
+  return {executed, parts};
+}
+
+// Three robots swapping sides through one door: each one's route escape alone is certified, but at once
+// they would meet in the door. Each goes when the one before it has reached a waypoint past the door, in
+// one joint escape certified as a whole (and proven by check); one escape at a time, they take three, a
+// deadlock after each, and arrive later.
+TEST(EscapePlannerChoice, RobotsThroughOneDoorGoInOneJointEscapeEachStartingWhenTheOneBeforeHasPassed) {
+  TempDir dir;
+  nlohmann::json scene = read_json(kTight + "door-swap-3.json");
+  nlohmann::json summaries[2];
+  for (int k = 0; k < 2; ++k) {
+    if (k == 1) scene["parameters"]["executive"]["concurrent_escapes"] = 1;
+    const auto file = dir.write(k == 0 ? "together.json" : "in-turn.json", scene.dump());
+    const auto out = dir / (k == 0 ? "together" : "in-turn");
+    const auto run = run_certnav({"-q", "simulate", file.string(), "--method", "hybrid", "--out", out.string()});
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    summaries[k] = read_json(out / "summary.json");
+    EXPECT_EQ(summaries[k]["status"], "success");
+  }
+  const auto check = run_certnav({"check", (dir / "together").string()});
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  const auto [executed, parts] = executed_and_parts(summaries[0]);
+  EXPECT_EQ(summaries[0]["escapes"], 1);
+  ASSERT_FALSE(executed.is_null());
+  EXPECT_EQ(executed["planner"], "concurrent");
+  EXPECT_EQ(executed["robots"].size(), 3U);
+  EXPECT_EQ(parts.size(), 3U);
+  // In the joint path a robot holds its start while the one before it goes (a later start).
+  const nlohmann::json joint = read_json(dir / "together" / executed["certificate"].get<std::string>());
+  const auto& path = joint["path"];
+  ASSERT_GE(path.size(), 2U);
+  bool holds_its_start = false;
+  for (std::size_t m = 0; m < path[0].size(); ++m) holds_its_start = holds_its_start || path[1][m] == path[0][m];
+  EXPECT_TRUE(holds_its_start);
+  EXPECT_EQ(summaries[1]["escapes"], 3);
+  EXPECT_LT(summaries[0]["makespan_s"].get<double>(), summaries[1]["makespan_s"].get<double>());
+}
+
+// In the S-shaped corridor, after the first two have gone, two robots are held up by one arrived robot
+// each, at the two ends of the corridor: their make-way plans run together.
+TEST(EscapePlannerChoice, MakeWayPlansFarApartRunTogether) {
+  TempDir dir;
+  const auto out = dir / "run";
+  const auto run =
+      run_certnav({"-q", "simulate", kTight + "zigzag-4.json", "--method", "hybrid", "--out", out.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json s = read_json(out / "summary.json");
+  EXPECT_EQ(s["status"], "success");
+  std::size_t make_way_parts = 0;
+  for (const auto& part : executed_and_parts(s).second) make_way_parts += part["planner"] == "make-way" ? 1U : 0U;
+  EXPECT_EQ(make_way_parts, 2U);
+  const auto check = run_certnav({"check", "--skip-proof", out.string(), "--rerun"});
+  EXPECT_TRUE(test::holds_but_the_proof(check)) << check.output;
+}
+
 TEST(EscapePlannerChoice, ThePapersEstWritesWhatItWroteBeforeTheChoiceAndRerunsToTheSameBytes) {
   TempDir dir;
   const auto run = run_certnav({"-q", "simulate", kTight + "door-swap-3.json", "--method", "hybrid", "--planner", "est",

@@ -78,6 +78,34 @@ TEST(ConcurrentEscape, WaypointsAtTheSameTimeAreOneJointWaypoint) {
   EXPECT_EQ(joint.path[1][1], Vec2(5, 1));
 }
 
+TEST(ConcurrentEscape, APartThatWouldMeetAnotherAtOnceStartsWhenTheOtherHasPassedAndHoldsItsStartTillThen) {
+  // Both through the door at (0, 0) at clock 3: robot 0 from the west, on to (0, 3); robot 1 from the
+  // south, on to (3, 0).
+  const EscapePart first{{0}, {{{-3, 0}}, {{0, 0}}, {{0, 3}}}};  // waypoints at clock 0, 3, 6
+  const EscapePart second{{1}, {{{0, -3}}, {{0, 0}}, {{3, 0}}}};
+  EXPECT_FALSE(keep_apart({first, second}, kRadii, kTau, 1e-6));
+  const std::optional<EscapePart> placed = start_apart({first}, second, kRadii, kTau, 1e-6);
+  ASSERT_TRUE(placed.has_value());
+  // Not at once; from clock 3, when robot 0 is in the door, robot 1 comes up 3 m behind it.
+  EXPECT_EQ(placed->start, 3.0);
+  EXPECT_TRUE(keep_apart({first, *placed}, kRadii, kTau, 1e-6));
+  const EscapePart joint = join({first, *placed});  // clock 0, 3, 6, 9
+  ASSERT_EQ(joint.path.size(), 4U);
+  EXPECT_EQ(joint.path[0][1], Vec2(0, -3));  // holding its start till clock 3
+  EXPECT_EQ(joint.path[1][1], Vec2(0, -3));
+  EXPECT_EQ(joint.path[1][0], Vec2(0, 0));
+  EXPECT_EQ(joint.path[2][1], Vec2(0, 0));
+  EXPECT_EQ(joint.path[3][0], Vec2(0, 3));  // robot 0 holding its end while robot 1 goes on
+  EXPECT_EQ(joint.path[3][1], Vec2(3, 0));
+  EXPECT_NEAR(duration(joint.path), 3.0 + duration(second.path), 1e-12);
+  // A part apart from the first starts at once; one that ends where the first ends meets it however late
+  // it starts.
+  const EscapePart far{{1}, {{{9, 0}}, {{9, 3}}}};
+  EXPECT_EQ(start_apart({first}, far, kRadii, kTau, 1e-6)->start, 0.0);
+  const EscapePart to_its_end{{1}, {{{5, 3}}, {{0.3, 3}}}};
+  EXPECT_FALSE(start_apart({first}, to_its_end, kRadii, kTau, 1e-6).has_value());
+}
+
 TEST(ConcurrentEscape, AJointEndTheFieldCannotTakeOverIsRefusedThoughEachPartAloneWouldDo) {
   // Two robots from far apart to goals 0.45 m apart (sensing reach √(0.4² + σ + s̲) = 0.47 m): each part's end, the
   // other robot still at its start, is clear of every barrier; together, their ends are inside each other's sensing

@@ -174,9 +174,12 @@ TEST(DeadlockRules, TheStallPredictionLeavesAFreeApproachUnderTheRealLawAndDistu
 // The hybrid's portfolio on door-swap-3: after an escape, the robots left in the field's local minimum are
 // at rest, so no fall below δ starts rule (a)'s spell and rule (b) waits its 20 s; the stall prediction
 // declares the deadlock W = 4 s (and a row) after the escape's end. Both runs succeed, the predicting one
-// sooner.
+// sooner. One escape at a time (executive.concurrent_escapes = 1): else the three go through the door in
+// one joint escape, the second after the first, and no deadlock is left after it.
 TEST(DeadlockRules, ThePortfolioDeclaresTheDeadlockLeftAfterAnEscapeAWindowLater) {
-  const PreparedScene prepared = prepare_scene(load_scene(std::string(CERTNAV_SCENES_DIR) + "/tight/door-swap-3.json"));
+  Scene scene = load_scene(std::string(CERTNAV_SCENES_DIR) + "/tight/door-swap-3.json");
+  scene.parameters.executive.concurrent_escapes = 1.0;
+  const PreparedScene prepared = prepare_scene(scene);
   SimulationOptions options;
   options.method = Method::kHybrid;
   options.clusters_first = true;

@@ -11,24 +11,28 @@
 #include "certnav/lib/types.hpp"
 #include "certnav/planner/escape_planner.hpp"
 
+#include <optional>
 #include <vector>
 
 namespace certnav {
 
-/// \brief An escape's robots and their joint path (path[k][m]: robot moving[m] at waypoint k).
+/// \brief An escape's robots and their joint path (path[k][m]: robot moving[m] at waypoint k), and when it
+/// starts on the joint clock (`start`, in metres of the longest displacement: timed_path.hpp), its robots
+/// holding their first waypoint until then: one robot through a door after another has gone through it.
 struct EscapePart {
   std::vector<int> moving;
   std::vector<std::vector<Vec2>> path;
+  double start = 0.0;
 };
 
 /// \brief The parts as one joint path, all moving at once, each on its own timing: the joint waypoints are
 /// every part's waypoints in time (timed_path.hpp: a segment lasts in proportion to its longest
 /// displacement), a part's segment split where another part has a waypoint (the piece f of the way along
 /// it, which its quintic then takes f of the segment's time: the part reaches its own waypoints when it
-/// would alone, coming to rest at the split points too), a part that has ended holding its last
-/// waypoint. The joint path lasts as long as the longest part, and every robot sweeps its part's straight
-/// segments (split points interpolated in floating point: the joint certificate is of the joint path). \pre the parts'
-/// robots are distinct and every path is non-empty.
+/// would alone, coming to rest at the split points too), a part that has not started holding its first
+/// waypoint and one that has ended its last. The joint path lasts as long as the longest part, and every robot sweeps
+/// its part's straight segments (split points interpolated in floating point: the joint certificate is of the joint
+/// path). \pre the parts' robots are distinct and every path is non-empty.
 EscapePart join(const std::vector<EscapePart>& parts);
 
 /// \brief Whether on `joint`, the joint path of `parts` (join), every robot of one part keeps its radius, the
@@ -38,6 +42,14 @@ EscapePart join(const std::vector<EscapePart>& parts);
 /// own plan's.
 bool parts_keep_apart(const std::vector<EscapePart>& parts, const EscapePart& joint, const std::vector<double>& radii,
                       double tau_m, double slack_m);
+
+/// \brief `part` with the earliest start at which it keeps apart (parts_keep_apart) from `parts` beside it:
+/// at once, else the first of the joint path's waypoint times (when one of the others reaches a waypoint:
+/// through a door, past a junction), up to their end; nothing when it meets them however late it starts.
+/// A later start lengthens the joint path by no more than the delay, and saves the deadlock that running
+/// the part alone after the others would wait for.
+std::optional<EscapePart> start_apart(const std::vector<EscapePart>& parts, EscapePart part,
+                                      const std::vector<double>& radii, double tau_m, double slack_m);
 
 /// \brief Whether the joint path's end is one the field can take over from, as every route plan's end must
 /// be (progress, and clear of every barrier) — with the other parts' robots where they end, not where they

@@ -1,0 +1,150 @@
+// Concurrent escapes (concurrent_escape.hpp, escape_attempts.hpp's run_beside): while everyone else holds
+// station, the other stuck robots whose own route or make-way plans keep apart from the escape found first
+// go with it, at once or starting when one of the joined robots reaches a waypoint (through the door
+// first, then the next). The joint path is certified as a whole, like every plan.
+#include "escape_attempts.hpp"
+
+#include "certnav/planner/concurrent_escape.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+
+namespace certnav {
+namespace {
+
+// Escapes run beside each other only with this much more than the pair clearance between them (floating
+// point picks them; the joint certificate decides exactly), and a joint path not certified loses a part
+// and is tried again at most this many times in all.
+constexpr double kApartSlack_m = 1e-6;
+constexpr int kJointAttempts = 3;
+// A make-way plan joins only for a robot whose route passes at most this many others (as make_way_for_a_few).
+constexpr std::size_t kBesideMaxInTheWay = 3;
+
+// The path of the certified call `call` of `result` as one part of a joint escape, starting at `start`.
+EscapePart part_of(const AttemptResult& result, std::size_t call, double start) {
+  const EscapeRequest& r = result.certificates[static_cast<std::size_t>(result.calls[call].certificate)].request;
+  return EscapePart{r.moving, r.path, start};
+}
+
+bool holds_any(const std::vector<EscapePart>& parts, int robot) {
+  return std::any_of(parts.begin(), parts.end(), [robot](const EscapePart& p) {
+    return std::find(p.moving.begin(), p.moving.end(), robot) != p.moving.end();
+  });
+}
+
+// Why the plan of `moving` may not join the escapes `parts`; nothing when it may, and then `start` is the
+// earliest start at which it keeps apart from them (start_apart).
+EscapeContext::Refusal meets_the_joined(const DeadlockView& deadlock, EscapeContext& context,
+                                        const std::vector<EscapePart>& parts, std::vector<int> moving,
+                                        double& start) {
+  return [&deadlock, &context, &parts, moving = std::move(moving), &start](
+             const EscapePlan& plan) -> std::optional<std::string> {
+    const std::optional<EscapePart> placed =
+        start_apart(parts, {moving, plan.path}, context.radii(), context.funnel().tau_m, kApartSlack_m);
+    if (!placed) return std::string("its path meets an escape it would run beside, however late it starts");
+    std::vector<EscapePart> with = parts;
+    with.push_back(*placed);
+    const EscapePart joint = join(with);
+    if (!joint_end_accepted(context.problem_for(deadlock.x, joint.moving), joint)) {
+      return std::string("beside the escapes it would join, its end is not one the field can take over from");
+    }
+    start = placed->start;
+    return std::nullopt;
+  };
+}
+
+// The joint path of `parts` (the calls `joined` of `result`) certified as a whole; when it is not, the
+// part of the certificate's witness is left out (never the first; else the last one joined) and the rest
+// tried again. The joint call when certified.
+std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeContext& context,
+                                         std::vector<EscapePart>& parts, std::vector<std::size_t>& joined,
+                                         AttemptResult& result) {
+  const char* const left_out = "certified; left out of the concurrent escape (its joint path was not certified)";
+  for (int attempt = 0; attempt < kJointAttempts && joined.size() > 1; ++attempt) {
+    const auto t0 = std::chrono::steady_clock::now();
+    EscapePart joint = join(parts);
+    EscapePlan plan;
+    plan.found = true;
+    plan.status = shown(RoutePlanner::kConcurrent);
+    plan.path = std::move(joint.path);
+    plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::size_t certified_before = result.certificates.size();
+    if (const auto call =
+            context.certify(deadlock.x, route_call(deadlock.t, joint.moving, RoutePlanner::kConcurrent),
+                            shown(RoutePlanner::kConcurrent), plan, EscapeContext::PlanChecks::kTimeLeft, result)) {
+      for (std::size_t k : joined) result.calls[k].status = "certified; runs in the concurrent escape";
+      const auto later = std::count_if(parts.begin(), parts.end(), [](const EscapePart& p) { return p.start > 0.0; });
+      context.say(fmt::format("  {} escapes run together, keeping apart ({} of them starting later): robots {}",
+                              joined.size(), later, fmt::join(joint.moving, ",")));
+      return call;
+    }
+    if (result.certificates.size() == certified_before)
+      break;  // refused before its certificate (out of time): so would the rest be
+    const MarginWitness& worst = result.certificates.back().worst;
+    const auto holds = [&](const EscapePart& p, int robot) {
+      return std::find(p.moving.begin(), p.moving.end(), robot) != p.moving.end();
+    };
+    std::size_t drop = parts.size() - 1;
+    for (std::size_t q = 1; q < parts.size(); ++q) {
+      if (holds(parts[q], worst.robot) || (worst.kind == "moving_robot" && holds(parts[q], worst.other))) drop = q;
+    }
+    result.calls[joined[drop]].status = left_out;
+    parts.erase(parts.begin() + static_cast<std::ptrdiff_t>(drop));
+    joined.erase(joined.begin() + static_cast<std::ptrdiff_t>(drop));
+  }
+  for (std::size_t k = 1; k < joined.size(); ++k) result.calls[joined[k]].status = left_out;
+  return std::nullopt;
+}
+
+// Robot j's own escape beside `parts`, certified (each plan alone against the walls and the robots holding
+// station; the joint certificate decides the rest): its route plan, else, when its route passes a few
+// robots none of which is in the escape, their make-way plan. Its call and start when one is.
+std::optional<std::pair<std::size_t, double>> beside(DeadlockView& deadlock, EscapeContext& context,
+                                                     const std::vector<EscapePart>& parts, int j,
+                                                     AttemptResult& result) {
+  double start = 0.0;
+  if (auto call = context.certify(deadlock.x, route_call(deadlock.t, {j}, RoutePlanner::kRoute),
+                                  shown(RoutePlanner::kRoute), context.route_plan(deadlock.x, j, false),
+                                  EscapeContext::PlanChecks::kTimeLeft, result,
+                                  meets_the_joined(deadlock, context, parts, {j}, start))) {
+    return std::pair{*call, start};
+  }
+  if (!context.routes() || context.budget().spent()) return std::nullopt;
+  const std::vector<int>& passed = context.route_passes(deadlock, static_cast<std::size_t>(j));
+  if (passed.empty() || passed.size() > kBesideMaxInTheWay ||
+      std::any_of(passed.begin(), passed.end(), [&](int b) { return holds_any(parts, b); }) ||
+      context.budget().spent()) {
+    return std::nullopt;
+  }
+  std::vector<int> moving;
+  const EscapePlan plan = make_way_plan(deadlock, context, j, passed, false, moving);
+  if (auto call = context.certify(deadlock.x, route_call(deadlock.t, moving, RoutePlanner::kMakeWay),
+                                  shown(RoutePlanner::kMakeWay), plan, EscapeContext::PlanChecks::kTimeLeft, result,
+                                  meets_the_joined(deadlock, context, parts, moving, start))) {
+    return std::pair{*call, start};
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::size_t run_beside(DeadlockView& deadlock, EscapeContext& context, std::size_t first, AttemptResult& result) {
+  std::vector<EscapePart> parts{part_of(result, first, 0.0)};
+  std::vector<std::size_t> joined{first};
+  for (int j : deadlock.unarrived) {
+    if (static_cast<double>(joined.size()) >= context.params().executive.concurrent_escapes) break;
+    if (context.budget().spent()) break;
+    if (holds_any(parts, j)) continue;
+    if (const auto call = beside(deadlock, context, parts, j, result)) {
+      parts.push_back(part_of(result, call->first, call->second));
+      joined.push_back(call->first);
+    }
+  }
+  return certify_joint(deadlock, context, parts, joined, result).value_or(first);
+}
+
+}  // namespace certnav
