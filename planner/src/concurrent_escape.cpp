@@ -97,6 +97,12 @@ bool parts_keep_apart(const std::vector<EscapePart>& parts, const EscapePart& jo
   return true;
 }
 
+double clock_end(const std::vector<EscapePart>& parts) {
+  double end = 0.0;
+  for (const EscapePart& p : parts) end = std::max(end, clock_of(p).back());
+  return end;
+}
+
 std::optional<EscapePart> start_apart(const std::vector<EscapePart>& parts, EscapePart part,
                                       const std::vector<double>& radii, double tau_m, double slack_m) {
   std::vector<EscapePart> with = parts;

@@ -45,7 +45,8 @@ AttemptResult route_escape(DeadlockView& deadlock, EscapeContext& context);
 /// one of them reaches a waypoint), as one joint path certified as a whole; `first` alone when none joins
 /// or the joint path is not certified.
 std::size_t run_beside(DeadlockView& deadlock, EscapeContext& context, std::size_t first, AttemptResult& result);
-/// \brief Each robot's route passing the others with only the planner's clearance.
+/// \brief Each robot's route passing the others with only the planner's clearance, with the escapes beside
+/// the first certified one (run_beside).
 AttemptResult tight_route(DeadlockView& deadlock, EscapeContext& context);
 /// \brief A robot whose route passes one robot alone: that one steps aside, the robot passes, it comes back.
 AttemptResult make_way_for_one(DeadlockView& deadlock, EscapeContext& context);

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <optional>
+#include <string>
 
 namespace certnav {
 namespace {
@@ -39,10 +40,9 @@ bool holds_any(const std::vector<EscapePart>& parts, int robot) {
 // Why the plan of `moving` may not join the escapes `parts`; nothing when it may, and then `start` is the
 // earliest start at which it keeps apart from them (start_apart).
 EscapeContext::Refusal meets_the_joined(const DeadlockView& deadlock, EscapeContext& context,
-                                        const std::vector<EscapePart>& parts, std::vector<int> moving,
-                                        double& start) {
-  return [&deadlock, &context, &parts, moving = std::move(moving), &start](
-             const EscapePlan& plan) -> std::optional<std::string> {
+                                        const std::vector<EscapePart>& parts, std::vector<int> moving, double& start) {
+  return [&deadlock, &context, &parts, moving = std::move(moving),
+          &start](const EscapePlan& plan) -> std::optional<std::string> {
     const std::optional<EscapePart> placed =
         start_apart(parts, {moving, plan.path}, context.radii(), context.funnel().tau_m, kApartSlack_m);
     if (!placed) return std::string("its path meets an escape it would run beside, however late it starts");
@@ -78,8 +78,9 @@ std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeCon
                             shown(RoutePlanner::kConcurrent), plan, EscapeContext::PlanChecks::kTimeLeft, result)) {
       for (std::size_t k : joined) result.calls[k].status = "certified; runs in the concurrent escape";
       const auto later = std::count_if(parts.begin(), parts.end(), [](const EscapePart& p) { return p.start > 0.0; });
-      context.say(fmt::format("  {} escapes run together, keeping apart ({} of them starting later): robots {}",
-                              joined.size(), later, fmt::join(joint.moving, ",")));
+      context.say(fmt::format("  {} escapes run together, keeping apart{}: robots {}", joined.size(),
+                              later > 0 ? fmt::format(" ({} of them starting later)", later) : std::string(),
+                              fmt::join(joint.moving, ",")));
       return call;
     }
     if (result.certificates.size() == certified_before)
@@ -101,22 +102,30 @@ std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeCon
 }
 
 // Robot j's own escape beside `parts`, certified (each plan alone against the walls and the robots holding
-// station; the joint certificate decides the rest): its route plan, else, when its route passes a few
-// robots none of which is in the escape, their make-way plan. Its call and start when one is.
+// station; the joint certificate decides the rest): its route plan, else its tight route plan (passing the
+// others with only the planner's clearance), else, when its route passes a few
+// robots that have arrived and none of which is in the escape, their make-way plan (they step aside and
+// come back to their goals; an unarrived robot in the way would come back to where it was stuck, where
+// the field, once the escape has gone, might have carried it on). Its call and start when one is.
 std::optional<std::pair<std::size_t, double>> beside(DeadlockView& deadlock, EscapeContext& context,
                                                      const std::vector<EscapePart>& parts, int j,
                                                      AttemptResult& result) {
   double start = 0.0;
-  if (auto call = context.certify(deadlock.x, route_call(deadlock.t, {j}, RoutePlanner::kRoute),
-                                  shown(RoutePlanner::kRoute), context.route_plan(deadlock.x, j, false),
-                                  EscapeContext::PlanChecks::kTimeLeft, result,
-                                  meets_the_joined(deadlock, context, parts, {j}, start))) {
-    return std::pair{*call, start};
+  for (const bool tight : {false, true}) {
+    const EscapePlan plan = context.route_plan(deadlock.x, j, tight);
+    if (tight && !plan.found) break;  // (the tight route's failure is the other's, said once)
+    if (auto call = context.certify(deadlock.x, route_call(deadlock.t, {j}, RoutePlanner::kRoute),
+                                    shown(RoutePlanner::kRoute), plan, EscapeContext::PlanChecks::kTimeLeft, result,
+                                    meets_the_joined(deadlock, context, parts, {j}, start))) {
+      return std::pair{*call, start};
+    }
+    if (plan.found || context.budget().spent()) break;  // (refused or not certified: so would the tight one be)
   }
   if (!context.routes() || context.budget().spent()) return std::nullopt;
   const std::vector<int>& passed = context.route_passes(deadlock, static_cast<std::size_t>(j));
   if (passed.empty() || passed.size() > kBesideMaxInTheWay ||
-      std::any_of(passed.begin(), passed.end(), [&](int b) { return holds_any(parts, b); }) ||
+      std::any_of(passed.begin(), passed.end(),
+                  [&](int b) { return !deadlock.arrived[static_cast<std::size_t>(b)] || holds_any(parts, b); }) ||
       context.budget().spent()) {
     return std::nullopt;
   }
@@ -130,19 +139,70 @@ std::optional<std::pair<std::size_t, double>> beside(DeadlockView& deadlock, Esc
   return std::nullopt;
 }
 
+// The calls `waiting` (each keeping apart from `parts` only starting later) placed in turn beside `parts`
+// (start_apart), their calls appended to `joined`: all of them, or with `within` only those that end within
+// the joint path of `parts` as it was. Each left out gets its reason as its status.
+void place_later(const DeadlockView& deadlock, EscapeContext& context, const std::vector<std::size_t>& waiting,
+                 bool within, std::vector<EscapePart>& parts, std::vector<std::size_t>& joined, AttemptResult& result) {
+  const double end = clock_end(parts);
+  for (std::size_t call : waiting) {
+    std::string why = "certified; left out of the concurrent escape (it meets the others however late it starts)";
+    if (auto placed =
+            start_apart(parts, part_of(result, call, 0.0), context.radii(), context.funnel().tau_m, kApartSlack_m)) {
+      std::vector<EscapePart> with = parts;
+      with.push_back(*placed);
+      const EscapePart joint = join(with);
+      if (within && clock_end({*placed}) > end * (1.0 + 1e-12)) {
+        why = "certified; left out of the concurrent escape (starting later, it would hold up the robots outside it)";
+      } else if (!joint_end_accepted(context.problem_for(deadlock.x, joint.moving), joint)) {
+        why =
+            "certified; left out of the concurrent escape (beside the others, its end is not one the field can take "
+            "over from)";
+      } else {
+        parts = std::move(with);
+        joined.push_back(call);
+        continue;
+      }
+    }
+    result.calls[call].status = why;
+  }
+}
+
 }  // namespace
 
+// The escapes that keep apart at once join as they come; those that must start later wait for the rest,
+// then are placed beside them in turn (taken as they came, they would hold a place and a time that parts
+// going at once then could not have: pillar-6, 55 s → 75 s). A later start that lengthens the joint path
+// holds up every robot outside it, which the field might have carried on once a shorter escape had gone
+// (posts-8, seed 11: 54 s → 70 s), so the later ones may lengthen it only when every robot still to
+// arrive is in it; else only those that end within it join.
 std::size_t run_beside(DeadlockView& deadlock, EscapeContext& context, std::size_t first, AttemptResult& result) {
   std::vector<EscapePart> parts{part_of(result, first, 0.0)};
   std::vector<std::size_t> joined{first};
+  std::vector<std::size_t> waiting;  // certified calls that keep apart only starting later
+  const auto in = [&](const std::vector<std::size_t>& calls, int j) {
+    return std::any_of(calls.begin(), calls.end(),
+                       [&](std::size_t call) { return holds_any({part_of(result, call, 0.0)}, j); });
+  };
   for (int j : deadlock.unarrived) {
-    if (static_cast<double>(joined.size()) >= context.params().executive.concurrent_escapes) break;
+    if (static_cast<double>(joined.size() + waiting.size()) >= context.params().executive.concurrent_escapes) break;
     if (context.budget().spent()) break;
-    if (holds_any(parts, j)) continue;
+    if (in(joined, j) || in(waiting, j)) continue;
     if (const auto call = beside(deadlock, context, parts, j, result)) {
-      parts.push_back(part_of(result, call->first, call->second));
-      joined.push_back(call->first);
+      (call->second > 0.0 ? waiting : joined).push_back(call->first);
+      if (call->second == 0.0) parts.push_back(part_of(result, call->first, 0.0));
     }
+  }
+  std::vector<EscapePart> all = parts;
+  std::vector<std::size_t> all_joined = joined;
+  place_later(deadlock, context, waiting, false, all, all_joined, result);
+  const bool everyone =
+      std::all_of(deadlock.unarrived.begin(), deadlock.unarrived.end(), [&](int j) { return in(all_joined, j); });
+  if (everyone) {
+    parts = std::move(all);
+    joined = std::move(all_joined);
+  } else {
+    place_later(deadlock, context, waiting, true, parts, joined, result);
   }
   return certify_joint(deadlock, context, parts, joined, result).value_or(first);
 }

@@ -47,7 +47,10 @@ AttemptResult tight_route(DeadlockView& deadlock, EscapeContext& context) {
     if (!context.routes() || context.budget().spent()) break;
     context.adopt(deadlock.x, route_call(deadlock.t, {i}, RoutePlanner::kRoute), shown(RoutePlanner::kRoute),
                   context.route_plan(deadlock.x, i, true), EscapeContext::PlanChecks::kTimeLeft, result);
-    if (result.status == AttemptStatus::kEscape) return result;
+    if (result.status == AttemptStatus::kEscape) {
+      result.escape = run_beside(deadlock, context, *result.escape, result);
+      return result;
+    }
   }
   return result;
 }

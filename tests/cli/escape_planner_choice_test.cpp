@@ -198,6 +198,26 @@ TEST(EscapePlannerChoice, RobotsThroughOneDoorGoInOneJointEscapeEachStartingWhen
   EXPECT_LT(summaries[0]["makespan_s"].get<double>(), summaries[1]["makespan_s"].get<double>());
 }
 
+// In the field of posts (seed 11) two robots' escapes keep apart from the first only starting later, and
+// so would lengthen it while four stuck robots outside it hold station: they are left out, the escape runs
+// as long as the parts that go at once, and the field carries the rest on.
+TEST(EscapePlannerChoice, ALaterStartThatWouldHoldUpTheRobotsOutsideTheEscapeIsLeftOut) {
+  TempDir dir;
+  const auto out = dir / "run";
+  const auto run = run_certnav(
+      {"-q", "simulate", kTight + "posts-8.json", "--seed", "11", "--method", "hybrid", "--out", out.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json s = read_json(out / "summary.json");
+  EXPECT_EQ(s["status"], "success");
+  std::size_t held_back = 0;
+  for (const auto& call : s["planner_calls"]) {
+    held_back += call["status"].get<std::string>().find("would hold up the robots outside it") != std::string::npos;
+  }
+  EXPECT_GE(held_back, 1U);
+  const auto check = run_certnav({"check", "--skip-proof", out.string(), "--rerun"});
+  EXPECT_TRUE(test::holds_but_the_proof(check)) << check.output;
+}
+
 // In the S-shaped corridor, after the first two have gone, two robots are held up by one arrived robot
 // each, at the two ends of the corridor: their make-way plans run together.
 TEST(EscapePlannerChoice, MakeWayPlansFarApartRunTogether) {

@@ -43,6 +43,10 @@ EscapePart join(const std::vector<EscapePart>& parts);
 bool parts_keep_apart(const std::vector<EscapePart>& parts, const EscapePart& joint, const std::vector<double>& radii,
                       double tau_m, double slack_m);
 
+/// \brief When the last of `parts` ends, on the joint clock (its start and its own segments' longest
+/// displacements): the joint path's duration is 15/8 of it over the speed (timed_path.hpp).
+double clock_end(const std::vector<EscapePart>& parts);
+
 /// \brief `part` with the earliest start at which it keeps apart (parts_keep_apart) from `parts` beside it:
 /// at once, else the first of the joint path's waypoint times (when one of the others reaches a waypoint:
 /// through a door, past a junction), up to their end; nothing when it meets them however late it starts.
