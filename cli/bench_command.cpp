@@ -5,6 +5,7 @@
 // atomically, so a sweep killed at any moment resumes from the last finished run with nothing lost.
 #include "child_process.hpp"
 #include "commands.hpp"
+#include "makespan_bound.hpp"
 #include "warnings.hpp"
 
 #include "certnav/analysis/bench_stats.hpp"
@@ -134,7 +135,7 @@ std::vector<std::string> method_arguments(const std::string& method, const Bench
 }
 
 BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::path& runs_dir,
-                    const ProgramSnapshot& program) {
+                    const ProgramSnapshot& program, MakespanBounds& bounds) {
   const fs::path dir = runs_dir / spec.id();
   fs::remove_all(dir);  // what a killed sweep left of this run
   fs::create_directories(dir);
@@ -177,6 +178,12 @@ BenchRecord execute(const BenchRunSpec& spec, const BenchOptions& o, const fs::p
   r.min_funnel_margin_m = measured(s.monitors.min_funnel_margin_m);
   r.makespan_s = s.makespan_s.value_or(std::nan(""));
   r.flowtime_s = s.flowtime_s.value_or(std::nan(""));
+  if (s.makespan_s) {
+    try {
+      r.makespan_bound_s = bounds.of(o.scene_files.at(spec.scene), spec.robots, dir);
+    } catch (const std::exception&) {  // (a trace check will refuse too: the record says so there)
+    }
+  }
   const auto c0 = std::chrono::steady_clock::now();
   try {
     CheckOptions options;
@@ -384,12 +391,13 @@ void run_all(const std::vector<BenchRunSpec>& todo, const BenchOptions& o, const
              Progress& bar, std::vector<BenchRecord>& records) {
   std::mutex mutex;
   const ProgramSnapshot program;
+  MakespanBounds bounds(o.parameter_defaults);
   tbb::task_arena arena(static_cast<int>(jobs));
   arena.execute([&] {
     tbb::task_group group;
     for (const BenchRunSpec& spec : todo) {
       group.run([&, spec] {
-        const BenchRecord r = execute(spec, o, out / "runs", program);
+        const BenchRecord r = execute(spec, o, out / "runs", program, bounds);
         const std::lock_guard<std::mutex> lock(mutex);
         records.push_back(r);
         write_file_atomically(out / "runs.jsonl", records_text(records));

@@ -46,6 +46,7 @@ add_executable(certnav_tests
   planner/deadlock_cluster_test.cpp
   planner/route_escape_test.cpp
   planner/concurrent_escape_test.cpp
+  planner/route_bound_test.cpp
   certificates/tube_certificate_test.cpp
   sim/cvode_stepper_test.cpp
   sim/escape_attempts_test.cpp

@@ -43,6 +43,7 @@ nlohmann::json record_to_json(const BenchRecord& r) {
                         {"makespan_s", number_or_null(r.makespan_s)},
                         {"flowtime_s", number_or_null(r.flowtime_s)}};
   if (r.proved) out["proved"] = *r.proved;
+  if (std::isfinite(r.makespan_bound_s)) out["makespan_bound_s"] = r.makespan_bound_s;
   return out;
 }
 
@@ -72,6 +73,7 @@ BenchRecord record_from_json(const nlohmann::json& j, const std::string& source)
   r.makespan_s = in.has("makespan_s") ? optional_number("makespan_s") : kNaN;
   r.flowtime_s = in.has("flowtime_s") ? optional_number("flowtime_s") : kNaN;
   if (in.has("proved")) r.proved = in.boolean("proved");
+  if (in.has("makespan_bound_s")) r.makespan_bound_s = in.number("makespan_bound_s");
   in.finish();
   return r;
 }
@@ -118,7 +120,7 @@ std::vector<BenchRow> summarize(const std::vector<BenchRecord>& records) {
   for (const auto& [key, group] : groups) {
     BenchRow row;
     std::tie(row.scene, row.robots, row.method) = key;
-    std::vector<double> walls, makespans, flowtimes;
+    std::vector<double> walls, makespans, flowtimes, bounds;
     for (const BenchRecord* r : group) {
       ++row.runs;
       row.violations += r->violations;
@@ -131,6 +133,7 @@ std::vector<BenchRow> summarize(const std::vector<BenchRecord>& records) {
         walls.push_back(r->wall_time_s);
         makespans.push_back(r->makespan_s);
         flowtimes.push_back(r->flowtime_s);
+        bounds.push_back(r->makespan_bound_s);
       }
     }
     std::sort(row.solved_planning_s.begin(), row.solved_planning_s.end());
@@ -138,6 +141,7 @@ std::vector<BenchRow> summarize(const std::vector<BenchRecord>& records) {
     row.median_wall_s = median(walls);
     std::tie(row.median_makespan_s, row.max_makespan_s) = median_and_max(makespans);
     std::tie(row.median_flowtime_s, row.max_flowtime_s) = median_and_max(flowtimes);
+    row.median_makespan_bound_s = median_and_max(bounds).first;
     rows.push_back(std::move(row));
   }
   return rows;
@@ -150,14 +154,15 @@ std::string seconds(double v) { return std::isfinite(v) ? fmt::format("{:.2f}", 
 std::string rows_to_markdown(const std::vector<BenchRow>& rows) {
   std::string out =
       "| scene | robots | method | solved | capped | median planning [s] | median wall [s] | median makespan [s] | "
-      "max makespan [s] | median flowtime [s] | max flowtime [s] | escapes | violations | check failures |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "max makespan [s] | median flowtime [s] | max flowtime [s] | median makespan bound [s] | escapes | violations | "
+      "check failures |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const BenchRow& r : rows) {
-    out +=
-        fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.scene, r.robots,
-                    r.method, r.solved, r.runs, r.capped, seconds(r.median_planning_s), seconds(r.median_wall_s),
-                    seconds(r.median_makespan_s), seconds(r.max_makespan_s), seconds(r.median_flowtime_s),
-                    seconds(r.max_flowtime_s), r.escapes, r.violations, r.check_failures);
+    out += fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.scene,
+                       r.robots, r.method, r.solved, r.runs, r.capped, seconds(r.median_planning_s),
+                       seconds(r.median_wall_s), seconds(r.median_makespan_s), seconds(r.max_makespan_s),
+                       seconds(r.median_flowtime_s), seconds(r.max_flowtime_s), seconds(r.median_makespan_bound_s),
+                       r.escapes, r.violations, r.check_failures);
   }
   return out;
 }
@@ -166,12 +171,12 @@ std::string rows_to_csv(const std::vector<BenchRow>& rows) {
   const auto real = [](double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string(); };
   std::string out =
       "scene,robots,method,runs,solved,capped,median_planning_s,median_wall_s,median_makespan_s,max_makespan_s,"
-      "median_flowtime_s,max_flowtime_s,escapes,violations,check_failures\n";
+      "median_flowtime_s,max_flowtime_s,median_makespan_bound_s,escapes,violations,check_failures\n";
   for (const BenchRow& r : rows) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.scene, r.robots, r.method, r.runs, r.solved,
-                       r.capped, real(r.median_planning_s), real(r.median_wall_s), real(r.median_makespan_s),
-                       real(r.max_makespan_s), real(r.median_flowtime_s), real(r.max_flowtime_s), r.escapes,
-                       r.violations, r.check_failures);
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.scene, r.robots, r.method, r.runs,
+                       r.solved, r.capped, real(r.median_planning_s), real(r.median_wall_s), real(r.median_makespan_s),
+                       real(r.max_makespan_s), real(r.median_flowtime_s), real(r.max_flowtime_s),
+                       real(r.median_makespan_bound_s), r.escapes, r.violations, r.check_failures);
   }
   return out;
 }

@@ -61,6 +61,10 @@ TEST(BenchCommand, WritesRecordsAndTablesAndJobsDoNotChangeResults) {
   for (const auto& [id, r] : a) {
     EXPECT_TRUE(r["solved"].get<bool>()) << id;
     EXPECT_TRUE(r["check_holds"].get<bool>()) << id;
+    // Every solved run has its makespan bound (each robot's route over its top speed), below its makespan.
+    ASSERT_TRUE(r.contains("makespan_bound_s")) << id;
+    EXPECT_GT(r["makespan_bound_s"].get<double>(), 0.0) << id;
+    EXPECT_LT(r["makespan_bound_s"].get<double>(), r["makespan_s"].get<double>()) << id;
   }
   EXPECT_NE(one.output.find("| scene1 | 4 | hybrid | 3/3 |"), std::string::npos) << one.output;
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "j1" / "tables.csv"));

@@ -50,6 +50,9 @@ struct BenchRecord {
   /// bench recorded them (the key absent: unknown).
   double makespan_s = std::numeric_limits<double>::quiet_NaN();
   double flowtime_s = std::numeric_limits<double>::quiet_NaN();
+  /// A bound below on the makespan where there is one (planner/route_bound.hpp: each robot's route length
+  /// over its top speed in the run, the largest); NaN when unknown (no success; the key absent).
+  double makespan_bound_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 nlohmann::json record_to_json(const BenchRecord& record);
@@ -76,7 +79,8 @@ struct BenchRow {
   double max_makespan_s = 0.0;
   double median_flowtime_s = 0.0;
   double max_flowtime_s = 0.0;
-  long violations = 0;  ///< summed over all runs
+  double median_makespan_bound_s = 0.0;  ///< over solved runs, as the makespan's
+  long violations = 0;                   ///< summed over all runs
   std::size_t check_failures = 0;
   long escapes = 0;                       ///< executed escapes, summed over all runs
   std::vector<double> solved_planning_s;  ///< cactus data: sorted planning times of solved runs

@@ -1,0 +1,50 @@
+#include "makespan_bound.hpp"
+
+#include "certnav/analysis/run_record.hpp"
+#include "certnav/analysis/run_trace.hpp"
+#include "certnav/lib/scene.hpp"
+#include "certnav/lib/world.hpp"
+#include "certnav/planner/route_bound.hpp"
+
+#include <algorithm>
+
+namespace certnav::cli {
+
+const std::vector<double>& MakespanBounds::route_lengths(const std::filesystem::path& scene_file,
+                                                         std::size_t robots) {
+  const std::lock_guard<std::mutex> lock(mutex_);  // (a floor plan's grid routes: a second, once)
+  const auto key = std::make_pair(scene_file, robots);
+  auto it = lengths_.find(key);
+  if (it == lengths_.end()) {
+    Scene scene = load_scene(scene_file.string(), parameter_defaults_);
+    scene.robots.resize(std::min(robots, scene.robots.size()));
+    const World world = build_world(scene);
+    // (the scene's route cell; one of 0.1 m where the hybrid keeps no route grid)
+    const double cell_m = scene.parameters.executive.route_cell_m > 0.0 ? scene.parameters.executive.route_cell_m : 0.1;
+    std::vector<double> radii;
+    std::vector<Vec2> starts, goals;
+    for (const RobotSpec& r : scene.robots) {
+      radii.push_back(r.radius_m);
+      starts.push_back(r.start);
+      goals.push_back(r.goal);
+    }
+    it = lengths_
+             .emplace(key, route_length_bounds(world.geometry, world.workspace, radii, starts, goals,
+                                               cell_m))
+             .first;
+  }
+  return it->second;
+}
+
+double MakespanBounds::of(const std::filesystem::path& scene_file, std::size_t robots,
+                          const std::filesystem::path& run_dir) {
+  const std::vector<double>& lengths = route_lengths(scene_file, robots);
+  const RunTrace trace = read_trace(run_files::trace_in(run_dir), lengths.size());
+  std::vector<double> top(lengths.size(), 0.0);
+  for (const std::vector<Vec2>& row : trace.v) {
+    for (std::size_t i = 0; i < top.size(); ++i) top[i] = std::max(top[i], row[i].norm());
+  }
+  return makespan_bound(lengths, top);
+}
+
+}  // namespace certnav::cli

@@ -1,0 +1,45 @@
+#include "certnav/planner/route_bound.hpp"
+
+#include "certnav/planner/route_blockers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+
+namespace certnav {
+
+std::vector<double> route_length_bounds(const ObstacleGeometry& geometry, const Box& workspace,
+                                        const std::vector<double>& radii, const std::vector<Vec2>& starts,
+                                        const std::vector<Vec2>& goals, double cell_m) {
+  // cos(π/8): a straight line of length L has an octile length of at most L / cos(π/8) on the grid.
+  const double octile_excess = 1.0 / std::cos(std::numbers::pi / 8.0);
+  std::map<double, RouteGrid> grids;  // one per radius
+  std::vector<double> lengths;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    auto grid = grids.find(radii[i]);
+    if (grid == grids.end())
+      grid = grids.try_emplace(radii[i], geometry, workspace, radii[i], cell_m, RouteSearch::kAStar).first;
+    const std::vector<Vec2> route = grid->second.route(starts[i], goals[i], RouteObstacles{});
+    if (route.empty()) {
+      lengths.push_back(std::numeric_limits<double>::infinity());
+      continue;
+    }
+    double length = 0.0;
+    for (std::size_t k = 1; k < route.size(); ++k) length += (route[k] - route[k - 1]).norm();
+    lengths.push_back(length / octile_excess);
+  }
+  return lengths;
+}
+
+double makespan_bound(const std::vector<double>& route_lengths, const std::vector<double>& top_speeds) {
+  double bound = 0.0;
+  for (std::size_t i = 0; i < route_lengths.size(); ++i) {
+    if (!(top_speeds[i] > 0.0) || !std::isfinite(route_lengths[i])) return std::numeric_limits<double>::quiet_NaN();
+    bound = std::max(bound, route_lengths[i] / top_speeds[i]);
+  }
+  return bound;
+}
+
+}  // namespace certnav
