@@ -10,8 +10,7 @@
 
 namespace certnav::cli {
 
-const std::vector<double>& MakespanBounds::route_lengths(const std::filesystem::path& scene_file,
-                                                         std::size_t robots) {
+const std::vector<double>& MakespanBounds::route_lengths(const std::filesystem::path& scene_file, std::size_t robots) {
   const std::lock_guard<std::mutex> lock(mutex_);  // (a floor plan's grid routes: a second, once)
   const auto key = std::make_pair(scene_file, robots);
   auto it = lengths_.find(key);
@@ -28,10 +27,8 @@ const std::vector<double>& MakespanBounds::route_lengths(const std::filesystem::
       starts.push_back(r.start);
       goals.push_back(r.goal);
     }
-    it = lengths_
-             .emplace(key, route_length_bounds(world.geometry, world.workspace, radii, starts, goals,
-                                               cell_m))
-             .first;
+    it =
+        lengths_.emplace(key, route_length_bounds(world.geometry, world.workspace, radii, starts, goals, cell_m)).first;
   }
   return it->second;
 }
