@@ -157,11 +157,15 @@ void Checker::check_replay(const ReplayFindings& f, std::size_t robots, const Fa
       fmt::format("{} safety findings (clearance, steps longer than the integrator's cap)", m.safety_violations));
   const bool left_claimed = std::any_of(events_.begin(), events_.end(),
                                         [](const MonitorEvent& e) { return e.type == EventType::kLeftWorkspace; });
-  add("workspace", f.workspace_violations == 0 && !left_claimed,
+  // Between the rows too: the margin is 1-Lipschitz in a robot's centre, so X's is at least the cubic's less E.
+  const auto inside_on_x = on_x(f.min_workspace_margin_m, f.min_workspace_margin_m, 1.0);
+  add("workspace", f.workspace_violations == 0 && !left_claimed && f.min_workspace_margin_m > 0.0 && inside_on_x.first,
       f.workspace_violations > 0 ? f.first_workspace_violation
       : left_claimed
           ? std::string("events.jsonl has a left_workspace event, but every disc is inside the workspace at every row")
-          : std::string("every disc inside the workspace at every row"));
+          : fmt::format("every disc inside the workspace at every row; its margin proven at least {:.6g} m between "
+                        "them on the cubic (the step ending at row {}){}",
+                        f.min_workspace_margin_m, f.min_workspace_row, inside_on_x.second));
   add("barrier_margins", f.min_barrier_margin > 0.0,
       fmt::format("min d_ij, d_ik {:.6g} over the field rows and phase switches (row {})", f.min_barrier_margin,
                   f.min_barrier_row));

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <utility>
 
 namespace certnav {
 namespace {
@@ -25,9 +26,7 @@ std::vector<double> state_of(const RunTrace& trace, std::size_t k) {
 // polynomial: p(τ) = x_b + v_b τ + c₂τ² + c₃τ³ with τ = t − t_b, matching x and v at both rows.
 class HermitePositions final : public StepPolynomial {
  public:
-  HermitePositions(double ta, double tb, const std::vector<Vec2>& xa, const std::vector<Vec2>& va,
-                   const std::vector<Vec2>& xb, const std::vector<Vec2>& vb)
-      : p_(step_cubic(ta, xa, va, tb, xb, vb)) {}
+  explicit HermitePositions(StepCubic p) : p_(std::move(p)) {}
   [[nodiscard]] int order() const override { return 3; }
   void position_derivative(double t, int k, std::vector<Vec2>& out) const override {
     const double s = t - p_.tb;
@@ -77,7 +76,9 @@ class Replay {
         policy_(p_.field, prepared.radii(), prepared.goals(), prepared.cover.discs),
         disturbance_(p_.disturbance, n_, seed),
         loop_(policy_, disturbance_, law, p_, prepared.goals(), funnel.rho_m),
-        monitors_(make_run_monitors(prepared.world, prepared.radii(), policy_, p_, funnel.rho_m, kBetweenShare)) {}
+        monitors_(make_run_monitors(prepared.world, prepared.radii(), policy_, p_, funnel.rho_m, kBetweenShare)),
+        workspace_(prepared.world.workspace),
+        radii_(prepared.radii()) {}
 
   ReplayFindings run();
 
@@ -114,6 +115,8 @@ class Replay {
   double q_ = 0.0;                    // ∫ bound over the current field phase
   double v_start_ = 0.0;              // V where the current field phase began
   std::vector<double> margins_;
+  Box workspace_;
+  std::vector<double> radii_;
 };
 
 std::optional<std::size_t> Replay::escape_of_step(std::size_t k) const {
@@ -218,13 +221,21 @@ void Replay::step(std::size_t k) {
   }
   std::vector<double> speed(n_);
   for (std::size_t i = 0; i < n_; ++i) speed[i] = std::hypot(vb[i].x(), vb[i].y());
+  // The cubic between the rows, which the safety monitor proves clear of the obstacles and the workspace
+  // margin is bounded on (run_check.cpp carries both to X).
+  StepCubic cubic = step_cubic(ta, trace_.x[k - 1], trace_.v[k - 1], tb, xb, vb);
+  const double inside = workspace_margin_on_cubic(cubic, ta, workspace_, radii_);
+  if (inside < f_.min_workspace_margin_m) {
+    f_.min_workspace_margin_m = inside;
+    f_.min_workspace_row = k;
+  }
   const double cap = phase_ ? std::min(p_.ppc.max_step_s, p_.integrator.max_step_s) : p_.integrator.max_step_s;
   monitors_.observe({.t_before = ta,
                      .t = tb,
                      .phase = phase_ ? StepPhase::kEscape : StepPhase::kField,
                      .x = xb,
                      .velocity = vb,
-                     .polynomial = HermitePositions(ta, tb, trace_.x[k - 1], trace_.v[k - 1], xb, vb),
+                     .polynomial = HermitePositions(std::move(cubic)),
                      .step_cap_s = cap,
                      .lyapunov = lyapunov,
                      .force = forces(tb, vb),

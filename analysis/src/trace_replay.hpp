@@ -56,7 +56,11 @@ struct ReplayFindings {
   std::size_t min_barrier_row = 0;
   long workspace_violations = 0;          ///< (row, robot) with the disc outside the workspace box
   std::string first_workspace_violation;  ///< the first of them, for a person
-  std::vector<LyapunovPoint> lyapunov;    ///< V and V(t_a) + ∫ bound at every field row
+  /// A proven lower bound of every disc's margin to the workspace box's sides along the cubic between the
+  /// rows (lib's workspace_margin_on_cubic), the least over the steps, and the row ending that step.
+  double min_workspace_margin_m = 1e300;
+  std::size_t min_workspace_row = 0;
+  std::vector<LyapunovPoint> lyapunov;  ///< V and V(t_a) + ∫ bound at every field row
 };
 
 ReplayFindings replay_trace(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law, std::uint64_t seed,

@@ -299,6 +299,34 @@ double distance_to_cubic(const Knot& a, const Knot& b, double t0, double t1, con
   return out;
 }
 
+double workspace_margin_on_cubic(const StepCubic& p, double ta, const Box& box, const std::vector<double>& radii) {
+  const detail::UpwardRounding upward;
+  const Interval h = Interval(ta) - Interval(p.tb);  // p's variable runs over [h, 0]
+  constexpr double kPieces = 8.0;
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    for (int l = 0; l < 2; ++l) {
+      const Interval x(p.x[i][l]), v(p.v[i][l]), c2(p.c2[i][l]), c3(p.c3[i][l]);
+      const auto value = [&](const Interval& s) { return x + s * (v + s * (c2 + s * c3)); };
+      const Interval r(radii[i]), lo(box.min[l]), hi(box.max[l]);
+      for (double k = 0.0; k < kPieces; k += 1.0) {
+        // s over the piece [h (1 − k/8), h (1 − (k+1)/8)] (h < 0); the cubic there by Horner, and by its
+        // Taylor expansion about the piece's centre c in δ ∈ [−w, w] (tight where the step is smooth):
+        // p(c) + δ (p'(c) + δ (p''(c)/2 + δ c₃))
+        const Interval a = h * Interval(1.0 - k / kPieces), b = h * Interval(1.0 - (k + 1.0) / kPieces);
+        const Interval s(a.inf(), b.sup());
+        const Interval c = (a + b) / 2.0, w = (b - a) / 2.0, delta(-w.sup(), w.sup());
+        const Interval centred =
+            value(c) + delta * ((v + c * (2.0 * c2 + 3.0 * c * c3)) + delta * ((c2 + 3.0 * c * c3) + delta * c3));
+        const Interval horner = value(s);
+        const double x_lo = std::max(horner.inf(), centred.inf()), x_hi = std::min(horner.sup(), centred.sup());
+        least = std::min({least, (Interval(x_lo) - lo - r).inf(), (hi - r - Interval(x_hi)).inf()});
+      }
+    }
+  }
+  return least;
+}
+
 DefectProver::DefectProver(const FieldPolicy& policy, ControlLaw law, const Disturbance& disturbance,
                            const Parameters& parameters, double rho_m)
     : policy_(policy),

@@ -165,6 +165,34 @@ TEST(DistanceToCubic, EnclosesWhatSamplingFindsAndStaysCloseToIt) {
   EXPECT_LE(distance_to_cubic(q.a, q.b, q.t0, q.t0 + 1e-9, q.cubic(Vec2(1e-3, 0.0))), 1e-9);
 }
 
+// The least margin of a disc of 0.2 m in the box [0, 10]² along the cubic of a step of 1 s, sampled.
+double sampled_margin(const StepCubic& p, double ta) {
+  double least = 1e300;
+  for (int k = 0; k <= 4000; ++k) {
+    const double s = (ta - p.tb) * (1.0 - k / 4000.0);
+    const Vec2 x = p.x[0] + s * (p.v[0] + s * (p.c2[0] + s * p.c3[0]));
+    least = std::min({least, x.x() - 0.2, 9.8 - x.x(), x.y() - 0.2, 9.8 - x.y()});
+  }
+  return least;
+}
+
+TEST(WorkspaceMarginOnCubic, IsBelowWhatSamplingFindsCloseToItAndSeesADiscLeaveBetweenTheRows) {
+  const Box box{{0, 0}, {10, 10}};
+  // From (1, 5) to (2, 5) in a second at rest at both ends: the least margin is 0.8 m, at the start; the
+  // bound within 3% of the step's travel (a step of the runs moves millimetres).
+  const StepCubic along = step_cubic(3.0, {{1, 5}}, {{0, 0}}, 4.0, {{2, 5}}, {{0, 0}});
+  const double bound = workspace_margin_on_cubic(along, 3.0, box, {0.2});
+  EXPECT_LE(bound, sampled_margin(along, 3.0));
+  EXPECT_GE(bound, sampled_margin(along, 3.0) - 0.03);
+  // Both rows 0.1 m inside the margin (x = 0.3), each velocity 2 m/s towards the wall at the first row and
+  // away from it at the second: the cubic swings to x = 0.3 − 0.25 = 0.05 between them, the disc 0.15 m
+  // over the side; the rows alone would not show it.
+  const StepCubic swing = step_cubic(0.0, {{0.3, 5}}, {{-2, 0}}, 1.0, {{0.3, 5}}, {{2, 0}});
+  const double seen = sampled_margin(swing, 0.0);
+  ASSERT_LT(seen, -0.1);
+  EXPECT_LE(workspace_margin_on_cubic(swing, 0.0, box, {0.2}), seen);
+}
+
 TEST(DefectProver, ProvesAGenuineFieldTrajectoryAndOnlyIt) {
   Crossing s;
   const Disturbance disturbance(s.p.disturbance, 2, 7);

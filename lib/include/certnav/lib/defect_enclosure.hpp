@@ -90,6 +90,12 @@ StepCubic step_cubic(double ta, const std::vector<Vec2>& xa, const std::vector<V
 /// arithmetic, and |Σ_m D_m u^m| ≤ Σ_m |D_m| on their difference's coefficients D_m.
 double distance_to_cubic(const Knot& a, const Knot& b, double t0, double t1, const StepCubic& p);
 
+/// \brief A rigorous lower bound of the least margin, over the step [ta, p.tb] and the robots, of robot i's
+/// disc (radius radii[i]) to the sides of `box` along the cubic p: min(x − lo_x − r, hi_x − r − x, and in y);
+/// negative where a disc may leave the box. Each coordinate's range over eighths of the step, in interval
+/// arithmetic, by the tighter of Horner and the Taylor form about the eighth's centre.
+double workspace_margin_on_cubic(const StepCubic& p, double ta, const Box& box, const std::vector<double>& radii);
+
 class DefectProver {
  public:
   /// \param policy the field law of the scene; \param rho_m the funnel half-width ρ (the law's is
