@@ -137,7 +137,8 @@ class ChildRuns {
  private:
   void write_scene(std::size_t k, const std::vector<double>& z) {
     const Scene scene = space_.apply(z, base_);
-    write_file_atomically(out_ / "scenes" / (run_name(k) + ".json"), scene_to_json(scene).dump(2) + "\n");
+    write_file_atomically(out_ / "scenes" / (run_name(k) + ".json"),
+                          scene_to_json(scene, NeutralValues::kWritten).dump(2) + "\n");
   }
 
   MarginReading run(std::size_t k) const {

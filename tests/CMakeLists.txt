@@ -40,6 +40,7 @@ add_executable(certnav_tests
   lib/sweep_order_test.cpp
   lib/reachability_test.cpp
   lib/timed_path_test.cpp
+  lib/scene_json_test.cpp
   planner/escape_planner_test.cpp
   planner/planner_contract_test.cpp
   planner/route_blockers_test.cpp

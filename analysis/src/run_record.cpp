@@ -157,8 +157,8 @@ Scene load_resolved_scene(const std::filesystem::path& run_dir) {
   return scene_from_json(resolved, file, kRecordDefaults);
 }
 
-nlohmann::json resolved_scene_json(const Scene& scene) {
-  nlohmann::json j = scene_to_json(scene);
+nlohmann::json resolved_scene_json(const Scene& scene, NeutralValues neutral) {
+  nlohmann::json j = scene_to_json(scene, neutral);
   if (scene.map) j["map"]["yaml"] = std::filesystem::absolute(scene.map->yaml_path).lexically_normal().string();
   return j;
 }

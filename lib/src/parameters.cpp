@@ -37,10 +37,11 @@ void read_group(JsonObjectReader& parent, const char* key, Group& group, const s
 }
 
 template <class Group>
-nlohmann::json write_group(const Group& group, const std::vector<NumberSpec<Group>>& specs) {
+nlohmann::json write_group(const Group& group, const std::vector<NumberSpec<Group>>& specs, NeutralValues neutral) {
   nlohmann::json out = nlohmann::json::object();
   for (const auto& spec : specs) {
-    if (group.*spec.member != spec.omitted_at) out[spec.name] = group.*spec.member;
+    if (neutral == NeutralValues::kWritten || group.*spec.member != spec.omitted_at)
+      out[spec.name] = group.*spec.member;
   }
   return out;
 }
@@ -255,20 +256,20 @@ Parameters parameters_from_json(JsonObjectReader& reader, const Parameters& defa
   return p;
 }
 
-nlohmann::json parameters_to_json(const Parameters& p) {
+nlohmann::json parameters_to_json(const Parameters& p, NeutralValues neutral) {
   nlohmann::json out;
-  out["field"] = write_group(p.field, field_specs());
-  out["ppc"] = write_group(p.ppc, ppc_specs());
-  out["disturbance"] = write_group(p.disturbance, disturbance_specs());
+  out["field"] = write_group(p.field, field_specs(), neutral);
+  out["ppc"] = write_group(p.ppc, ppc_specs(), neutral);
+  out["disturbance"] = write_group(p.disturbance, disturbance_specs(), neutral);
   out["disturbance"]["model"] = p.disturbance.model;
   // (only for the model that reads them: every other scene's resolved parameters keep their bytes)
   if (p.disturbance.model == "harmonic") out["disturbance"]["harmonics"] = harmonics_to_json(p.disturbance.harmonics);
   if (!p.plant.input_gain.empty()) out["plant"] = {{"input_gain", p.plant.input_gain}};  // (only when given, as above)
-  out["integrator"] = write_group(p.integrator, integrator_specs());
+  out["integrator"] = write_group(p.integrator, integrator_specs(), neutral);
   out["integrator"]["solver"] = p.integrator.solver;
-  out["executive"] = write_group(p.executive, executive_specs());
-  out["approx"] = write_group(p.approx, approx_specs());
-  out["assumptions"] = write_group(p.assumptions, assumption_specs());
+  out["executive"] = write_group(p.executive, executive_specs(), neutral);
+  out["approx"] = write_group(p.approx, approx_specs(), neutral);
+  out["assumptions"] = write_group(p.assumptions, assumption_specs(), neutral);
   return out;
 }
 

@@ -171,7 +171,7 @@ Scene scene_from_ros_map(const std::string& yaml_path) {
   return scene;
 }
 
-nlohmann::json scene_to_json(const Scene& scene) {
+nlohmann::json scene_to_json(const Scene& scene, NeutralValues neutral) {
   nlohmann::json out;
   out["format"] = "certnav-scene/1";
   out["name"] = scene.name;
@@ -193,7 +193,7 @@ nlohmann::json scene_to_json(const Scene& scene) {
     out["map"] = m;
   }
   out["robots"] = robots_to_json(scene.robots);
-  out["parameters"] = parameters_to_json(scene.parameters);
+  out["parameters"] = parameters_to_json(scene.parameters, neutral);
   return out;
 }
 

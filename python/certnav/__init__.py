@@ -64,9 +64,15 @@ LAWS = ("corrected", "printed")
 PLANNERS = ("portfolio", "est", "rrt-connect")
 
 
-def load_scene(path) -> Scene:
-    """Reads and checks a scene file (docs/scene-format.md); :class:`InputError` names the file and the field."""
-    return _certnav.load_scene(_arguments.path(path, "path"))
+def load_scene(path, parameter_defaults: int | None = None) -> Scene:
+    """Reads and checks a scene file (docs/scene-format.md); :class:`InputError` names the file and the field.
+    The parameters the file leaves out take the defaults of edition ``parameter_defaults`` (1 to today's, the
+    default; the command line's ``--parameter-defaults``)."""
+    if parameter_defaults is None:
+        return _certnav.load_scene(_arguments.path(path, "path"))
+    edition = _arguments.whole(parameter_defaults, "parameter_defaults", 1, _certnav._parameter_defaults,
+                               "an edition of the parameters' defaults")
+    return _certnav.load_scene(_arguments.path(path, "path"), edition)
 
 
 def scene_from_map(yaml) -> Scene:

@@ -217,7 +217,7 @@ void bind_scene(py::module_& m) {
       .def("keep_first_robots", &keep_first_robots_from_python, py::arg("n"),
            "Keeps the first n robots (the command line's --robots N)")
       .def(
-          "to_json", [](const Scene& s) { return to_python(scene_to_json(s)); },
+          "to_json", [](const Scene& s) { return to_python(scene_to_json(s, NeutralValues::kWritten)); },
           "Every value explicit, as scene.resolved.json")
       .def("__repr__", &scene_repr);
   m.def(

@@ -1,6 +1,7 @@
 #include "bindings.hpp"
 
 #include "certnav/lib/input_error.hpp"
+#include "certnav/lib/parameters.hpp"
 #include "certnav/version.hpp"
 
 namespace py = pybind11;
@@ -41,6 +42,7 @@ void bind_errors(py::module_& m) {
 PYBIND11_MODULE(_certnav, m) {
   m.doc() = "certnav: certified multi-robot navigation (the C++ library's Python binding)";
   m.attr("__version__") = certnav::kVersion;
+  m.attr("_parameter_defaults") = certnav::kParameterDefaults;  // (load_scene's editions: 1 to this)
   m.attr("_source_scenes_dir") = CERTNAV_DEFAULT_SCENES_DIR;  // (the package's scenes_dir() prefers an installed copy)
   certnav::python::bind_errors(m);
   certnav::python::bind_geometry(m);

@@ -112,6 +112,10 @@ def test_bad_arguments_of_runs_are_named(tmp_path, scenes):
     with pytest.raises(TypeError) as caught:
         certnav.load_scene(None)
     assert_names(caught.value, "path")
+    for edition in (0, 99):  # (an edition of the defaults that does not exist)
+        with pytest.raises(ValueError) as caught:
+            certnav.load_scene(scenes / "scene1.json", parameter_defaults=edition)
+        assert_names(caught.value, "parameter_defaults")
     with pytest.raises(ValueError) as caught:
         run.export("json", every=0)
     assert_names(caught.value, "every")

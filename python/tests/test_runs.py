@@ -150,6 +150,21 @@ def test_a_scene_object_runs_as_its_copy(tmp_path, scenes, binary):
         assert digest(run.path / name) == digest(tmp_path / "cli" / name), name
 
 
+def test_a_scene_objects_copy_holds_every_value_so_it_reads_back_the_same_at_any_edition(tmp_path, scenes, binary):
+    # The paper's gains (edition 2): the goal pull unbounded, goal_speed_m_s at its neutral value 0, which
+    # today's edition would read as its bound of 0.5 m/s were the copy to leave it out.
+    scene = certnav.load_scene(str(scenes / "scene1.json"), parameter_defaults=2)
+    scene.keep_first_robots(2)
+    run = certnav.simulate(scene, tmp_path / "run", method="field", timeout_s=2.0)
+    copy = certnav.scene_copy_path(run.path)
+    assert json.loads(copy.read_text())["parameters"]["field"]["goal_speed_m_s"] == 0.0
+    assert certnav.check(run.path).all_hold  # (the copy re-read at the run's edition is the resolved scene)
+    cli = subprocess.run([binary, "-q", "simulate", str(copy), "--method", "field", "--timeout", "2",
+                          "--out", str(tmp_path / "cli")], capture_output=True, text=True)
+    assert cli.returncode == run.exit_code, cli.stderr  # (1: a timeout, as the Python run's)
+    assert digest(run.path / "trace.csv.gz") == digest(tmp_path / "cli" / "trace.csv.gz")
+
+
 def test_a_scene_objects_copy_replaces_only_its_runs(tmp_path, scenes):
     scene = certnav.load_scene(str(scenes / "scene1.json"))
     scene.keep_first_robots(2)

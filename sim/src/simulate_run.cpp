@@ -67,7 +67,8 @@ SimulationOptions options_of(const RunRequest& request) {
 // holding other files; a copy inside the run directory would be a file a run does not write.
 std::string scene_copy(const RunRequest& request) {
   namespace fs = std::filesystem;
-  const std::string bytes = resolved_scene_json(*request.scene_value).dump(2) + "\n";
+  // (every value written: the copy is an input, read again at the edition the run, or its re-run, asks for)
+  const std::string bytes = resolved_scene_json(*request.scene_value, NeutralValues::kWritten).dump(2) + "\n";
   const fs::path copy = fs::absolute(request.scene).lexically_normal();
   const fs::path out = fs::absolute(request.out).lexically_normal();
   if (std::mismatch(out.begin(), out.end(), copy.begin(), copy.end()).first == out.end()) {
@@ -101,7 +102,8 @@ std::string scene_copy(const RunRequest& request) {
 Scene requested_scene(const RunRequest& request) {
   const int edition = checked_parameter_defaults(request.parameter_defaults, "(command line)", "--parameter-defaults");
   if (!request.scene_value) return load_scene(request.scene, edition);
-  Scene scene = scene_from_json(resolved_scene_json(*request.scene_value), request.scene, kRecordDefaults);
+  Scene scene = scene_from_json(resolved_scene_json(*request.scene_value, NeutralValues::kWritten), request.scene,
+                                kRecordDefaults);
   scene.file = request.scene_value->file;
   return scene;
 }

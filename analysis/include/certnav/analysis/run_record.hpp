@@ -113,7 +113,7 @@ Scene load_resolved_scene(const std::filesystem::path& run_dir);
 
 /// \brief The scene as scene.resolved.json holds it (without its "resolved" import figures): every
 /// value explicit, the map by its absolute path, so that the scene a run names can be compared with it.
-nlohmann::json resolved_scene_json(const Scene& scene);
+nlohmann::json resolved_scene_json(const Scene& scene, NeutralValues neutral = NeutralValues::kOmitted);
 
 /// \brief manifest.json's invocation: with the scene file, enough to run it again.
 struct Invocation {

@@ -174,6 +174,12 @@ int checked_parameter_defaults(int edition, const std::string& file, const std::
 Parameters parameters_from_json(JsonObjectReader& reader, const Parameters& defaults = default_parameters());
 
 /// \brief Every parameter value, grouped as in the scene file.
-nlohmann::json parameters_to_json(const Parameters& parameters);
+/// \brief How a writer treats a knob at its neutral value (parameters.cpp's `omitted_at`).
+enum class NeutralValues {
+  kOmitted,  ///< records (scene.resolved.json, summary.json): read with record_defaults(), which has each
+  kWritten,  ///< scene files to be read again as input, at the edition a run asks for, whose default may
+             ///< differ (field.goal_speed_m_s is 0.5 at edition 3, its neutral value 0)
+};
+nlohmann::json parameters_to_json(const Parameters& parameters, NeutralValues neutral = NeutralValues::kOmitted);
 
 }  // namespace certnav

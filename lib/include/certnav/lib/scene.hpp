@@ -58,7 +58,7 @@ Scene scene_from_json(const nlohmann::json& document, const std::string& file,
 Scene scene_from_ros_map(const std::string& yaml_path);
 
 /// \brief The scene as JSON, every value explicit (the body of scene.resolved.json).
-nlohmann::json scene_to_json(const Scene& scene);
+nlohmann::json scene_to_json(const Scene& scene, NeutralValues neutral = NeutralValues::kOmitted);
 
 /// \brief The "robots" array of a scene file.
 nlohmann::json robots_to_json(const std::vector<RobotSpec>& robots);
