@@ -117,15 +117,17 @@ Section bench_section(const fs::path& dir, std::size_t index, Figures& figures) 
       "<table><tr><th>scene</th><th>robots</th><th>method</th><th>solved</th><th>capped</th><th>median planning "
       "[s]</th>"
       "<th>median wall [s]</th><th>median makespan [s]</th><th>max makespan [s]</th><th>median flowtime [s]</th>"
-      "<th>max flowtime [s]</th><th>escapes</th><th>violations</th><th>check failures</th></tr>\n";
+      "<th>max flowtime [s]</th><th>median makespan bound [s]</th><th>escapes</th><th>violations</th><th>check "
+      "failures</th></tr>\n";
   const auto seconds = [](double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v) : std::string("–"); };
   for (const BenchRow& r : rows) {
     out += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}/{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</"
-        "td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+        "td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
         html(r.scene), r.robots, html(r.method), r.solved, r.runs, r.capped, seconds(r.median_planning_s),
         seconds(r.median_wall_s), seconds(r.median_makespan_s), seconds(r.max_makespan_s), seconds(r.median_flowtime_s),
-        seconds(r.max_flowtime_s), r.escapes, verdict_badge(r.violations == 0, "0", std::to_string(r.violations)),
+        seconds(r.max_flowtime_s), seconds(r.median_makespan_bound_s), r.escapes,
+        verdict_badge(r.violations == 0, "0", std::to_string(r.violations)),
         verdict_badge(r.check_failures == 0, "0", std::to_string(r.check_failures)));
   }
   out += "</table>\n";

@@ -66,6 +66,7 @@ TEST(ReportCommand, ARunAndABenchBecomeOnePageEveryFigureLoadsInChromium) {
   EXPECT_NE(page.find(R"(<a href="figures/run0-scene.svg"><img class="figure")"), std::string::npos);
   EXPECT_NE(page.find("run0-scene.svg</a>: open it to zoom"), std::string::npos);
   EXPECT_NE(page.find("<td>scene1</td><td>4</td><td>hybrid-est</td><td>2/2</td>"), std::string::npos);
+  EXPECT_NE(page.find("<th>median makespan bound [s]</th>"), std::string::npos);  // (bench's, beside the makespan)
   // The scene figure: metre axes with a scale bar, each robot numbered at its start and its goal.
   const std::string scene_svg = read_text(dir.path() / "report" / "figures" / "run0-scene.svg");
   EXPECT_NE(scene_svg.find("x, y in metres"), std::string::npos);
