@@ -104,12 +104,12 @@ std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeCon
 // Robot j's own escape beside `parts`, certified (each plan alone against the walls and the robots holding
 // station; the joint certificate decides the rest): its route plan, else its tight route plan (passing the
 // others with only the planner's clearance), else, when its route passes a few
-// robots that have arrived and none of which is in the escape, their make-way plan (they step aside and
-// come back to their goals; an unarrived robot in the way would come back to where it was stuck, where
-// the field, once the escape has gone, might have carried it on). Its call and start when one is.
+// robots that have arrived and none of which is `taken` (in a part joined or waiting), their make-way plan (they step
+// aside and come back to their goals; an unarrived robot in the way would come back to where it was stuck, where the
+// field, once the escape has gone, might have carried it on). Its call and start when one is.
 std::optional<std::pair<std::size_t, double>> beside(DeadlockView& deadlock, EscapeContext& context,
-                                                     const std::vector<EscapePart>& parts, int j,
-                                                     AttemptResult& result) {
+                                                     const std::vector<EscapePart>& parts,
+                                                     const std::vector<int>& taken, int j, AttemptResult& result) {
   double start = 0.0;
   for (const bool tight : {false, true}) {
     const EscapePlan plan = context.route_plan(deadlock.x, j, tight);
@@ -125,7 +125,10 @@ std::optional<std::pair<std::size_t, double>> beside(DeadlockView& deadlock, Esc
   const std::vector<int>& passed = context.route_passes(deadlock, static_cast<std::size_t>(j));
   if (passed.empty() || passed.size() > kBesideMaxInTheWay ||
       std::any_of(passed.begin(), passed.end(),
-                  [&](int b) { return !deadlock.arrived[static_cast<std::size_t>(b)] || holds_any(parts, b); }) ||
+                  [&](int b) {
+                    return !deadlock.arrived[static_cast<std::size_t>(b)] ||
+                           std::find(taken.begin(), taken.end(), b) != taken.end();
+                  }) ||
       context.budget().spent()) {
     return std::nullopt;
   }
@@ -184,13 +187,16 @@ std::size_t run_beside(DeadlockView& deadlock, EscapeContext& context, std::size
     return std::any_of(calls.begin(), calls.end(),
                        [&](std::size_t call) { return holds_any({part_of(result, call, 0.0)}, j); });
   };
+  std::vector<int> taken = parts.front().moving;  // every robot of a part joined or waiting: in one part only
   for (int j : deadlock.unarrived) {
     if (static_cast<double>(joined.size() + waiting.size()) >= context.params().executive.concurrent_escapes) break;
     if (context.budget().spent()) break;
-    if (in(joined, j) || in(waiting, j)) continue;
-    if (const auto call = beside(deadlock, context, parts, j, result)) {
+    if (std::find(taken.begin(), taken.end(), j) != taken.end()) continue;
+    if (const auto call = beside(deadlock, context, parts, taken, j, result)) {
+      const EscapePart part = part_of(result, call->first, 0.0);
+      taken.insert(taken.end(), part.moving.begin(), part.moving.end());
       (call->second > 0.0 ? waiting : joined).push_back(call->first);
-      if (call->second == 0.0) parts.push_back(part_of(result, call->first, 0.0));
+      if (call->second == 0.0) parts.push_back(part);
     }
   }
   std::vector<EscapePart> all = parts;
