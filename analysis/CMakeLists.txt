@@ -18,6 +18,7 @@ add_library(certnav_analysis SHARED
   src/run_check.cpp
   src/run_record.cpp
   src/run_summary.cpp
+  src/summary_keys.cpp
   src/run_trace.cpp
   src/safety_monitor.cpp
   src/trajectory_export.cpp
