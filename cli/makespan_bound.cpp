@@ -7,14 +7,15 @@
 #include "certnav/planner/route_bound.hpp"
 
 #include <algorithm>
+#include <utility>
 
 namespace certnav::cli {
 
-const std::vector<double>& MakespanBounds::route_lengths(const std::filesystem::path& scene_file, std::size_t robots) {
+const MakespanBounds::Ways& MakespanBounds::ways(const std::filesystem::path& scene_file, std::size_t robots) {
   const std::lock_guard<std::mutex> lock(mutex_);  // (a floor plan's grid routes: a second, once)
   const auto key = std::make_pair(scene_file, robots);
-  auto it = lengths_.find(key);
-  if (it == lengths_.end()) {
+  auto it = ways_.find(key);
+  if (it == ways_.end()) {
     Scene scene = load_scene(scene_file.string(), parameter_defaults_);
     scene.robots.resize(std::min(robots, scene.robots.size()));
     const World world = build_world(scene);
@@ -27,21 +28,22 @@ const std::vector<double>& MakespanBounds::route_lengths(const std::filesystem::
       starts.push_back(r.start);
       goals.push_back(r.goal);
     }
-    it =
-        lengths_.emplace(key, route_length_bounds(world.geometry, world.workspace, radii, starts, goals, cell_m)).first;
+    Ways ways{route_length_bounds(world.geometry, world.workspace, radii, starts, goals, cell_m),
+              scene.parameters.executive.goal_tolerance_m};
+    it = ways_.emplace(key, std::move(ways)).first;
   }
   return it->second;
 }
 
 double MakespanBounds::of(const std::filesystem::path& scene_file, std::size_t robots,
                           const std::filesystem::path& run_dir) {
-  const std::vector<double>& lengths = route_lengths(scene_file, robots);
-  const RunTrace trace = read_trace(run_files::trace_in(run_dir), lengths.size());
-  std::vector<double> top(lengths.size(), 0.0);
+  const Ways& w = ways(scene_file, robots);
+  const RunTrace trace = read_trace(run_files::trace_in(run_dir), w.lengths.size());
+  std::vector<double> top(w.lengths.size(), 0.0);
   for (const std::vector<Vec2>& row : trace.v) {
     for (std::size_t i = 0; i < top.size(); ++i) top[i] = std::max(top[i], row[i].norm());
   }
-  return makespan_bound(lengths, top);
+  return makespan_bound(w.lengths, top, w.goal_tolerance_m);
 }
 
 }  // namespace certnav::cli

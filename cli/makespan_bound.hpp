@@ -19,11 +19,16 @@ class MakespanBounds {
   double of(const std::filesystem::path& scene_file, std::size_t robots, const std::filesystem::path& run_dir);
 
  private:
-  const std::vector<double>& route_lengths(const std::filesystem::path& scene_file, std::size_t robots);
+  /// The route length bounds of the scene's first `robots` robots, and the scene's goal tolerance.
+  struct Ways {
+    std::vector<double> lengths;
+    double goal_tolerance_m = 0.0;
+  };
+  const Ways& ways(const std::filesystem::path& scene_file, std::size_t robots);
 
   int parameter_defaults_;
   std::mutex mutex_;
-  std::map<std::pair<std::filesystem::path, std::size_t>, std::vector<double>> lengths_;
+  std::map<std::pair<std::filesystem::path, std::size_t>, Ways> ways_;
 };
 
 }  // namespace certnav::cli

@@ -320,7 +320,10 @@ double workspace_margin_on_cubic(const StepCubic& p, double ta, const Box& box, 
             value(c) + delta * ((v + c * (2.0 * c2 + 3.0 * c * c3)) + delta * ((c2 + 3.0 * c * c3) + delta * c3));
         const Interval horner = value(s);
         const double x_lo = std::max(horner.inf(), centred.inf()), x_hi = std::min(horner.sup(), centred.sup());
-        least = std::min({least, (Interval(x_lo) - lo - r).inf(), (hi - r - Interval(x_hi)).inf()});
+        const double margin = std::min((Interval(x_lo) - lo - r).inf(), (hi - r - Interval(x_hi)).inf());
+        // (a coefficient that overflowed, a NaN: nothing is proven of the step)
+        if (!std::isfinite(margin)) return -std::numeric_limits<double>::infinity();
+        least = std::min(least, margin);
       }
     }
   }

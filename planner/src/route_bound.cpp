@@ -33,11 +33,14 @@ std::vector<double> route_length_bounds(const ObstacleGeometry& geometry, const 
   return lengths;
 }
 
-double makespan_bound(const std::vector<double>& route_lengths, const std::vector<double>& top_speeds) {
+double makespan_bound(const std::vector<double>& route_lengths, const std::vector<double>& top_speeds,
+                      double goal_tolerance_m) {
   double bound = 0.0;
   for (std::size_t i = 0; i < route_lengths.size(); ++i) {
-    if (!(top_speeds[i] > 0.0) || !std::isfinite(route_lengths[i])) return std::numeric_limits<double>::quiet_NaN();
-    bound = std::max(bound, route_lengths[i] / top_speeds[i]);
+    const double way = route_lengths[i] - goal_tolerance_m;
+    if (!(way > 0.0)) continue;  // (within the tolerance of its goal from the start)
+    if (!(top_speeds[i] > 0.0) || !std::isfinite(way)) return std::numeric_limits<double>::quiet_NaN();
+    bound = std::max(bound, way / top_speeds[i]);
   }
   return bound;
 }

@@ -218,7 +218,7 @@ void bind_scene(py::module_& m) {
            "Keeps the first n robots (the command line's --robots N)")
       .def(
           "to_json", [](const Scene& s) { return to_python(scene_to_json(s, NeutralValues::kWritten)); },
-          "Every value explicit, as scene.resolved.json")
+          "Every value explicit, also those at their neutral value (a scene file to read again as input)")
       .def("__repr__", &scene_repr);
   m.def(
       "load_scene", &load_scene, py::arg("path"), py::arg("parameter_defaults") = kParameterDefaults,

@@ -58,8 +58,9 @@ EscapeContext::Refusal meets_the_joined(const DeadlockView& deadlock, EscapeCont
 }
 
 // The joint path of `parts` (the calls `joined` of `result`) certified as a whole; when it is not, the
-// part of the certificate's witness is left out (never the first; else the last one joined) and the rest
-// tried again. The joint call when certified.
+// part of the certificate's witness is left out (never the first; else the last one joined), with every
+// part that starts later, and the rest tried again if its end is one the field can take over from. The
+// joint call when certified.
 std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeContext& context,
                                          std::vector<EscapePart>& parts, std::vector<std::size_t>& joined,
                                          AttemptResult& result) {
@@ -96,6 +97,17 @@ std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeCon
     result.calls[joined[drop]].status = left_out;
     parts.erase(parts.begin() + static_cast<std::ptrdiff_t>(drop));
     joined.erase(joined.begin() + static_cast<std::ptrdiff_t>(drop));
+    // The later starts were placed beside the part left out, and so was the joint end: without it they
+    // may lengthen the escape for robots outside it, so they go too, and the end is judged again.
+    for (std::size_t q = parts.size(); q-- > 1;) {
+      if (parts[q].start > 0.0) {
+        result.calls[joined[q]].status = left_out;
+        parts.erase(parts.begin() + static_cast<std::ptrdiff_t>(q));
+        joined.erase(joined.begin() + static_cast<std::ptrdiff_t>(q));
+      }
+    }
+    const EscapePart rest = join(parts);
+    if (!joint_end_accepted(context.problem_for(deadlock.x, rest.moving), rest)) break;
   }
   for (std::size_t k = 1; k < joined.size(); ++k) result.calls[joined[k]].status = left_out;
   return std::nullopt;

@@ -36,9 +36,13 @@ TEST(RouteBound, TheRouteLengthIsBelowTheShortestWayAndCloseToIt) {
 }
 
 TEST(RouteBound, TheMakespanBoundIsTheSlowestRobotsAndUnknownForOneThatNeverMoved) {
-  EXPECT_DOUBLE_EQ(makespan_bound({10.0, 3.0}, {0.5, 0.1}), 30.0);
-  EXPECT_TRUE(std::isnan(makespan_bound({10.0, 3.0}, {0.5, 0.0})));
-  EXPECT_TRUE(std::isnan(makespan_bound({10.0, INFINITY}, {0.5, 0.5})));
+  EXPECT_DOUBLE_EQ(makespan_bound({10.0, 3.0}, {0.5, 0.1}, 0.0), 30.0);
+  // Arriving is coming within the goal tolerance: 3 m less 0.05 m at 0.1 m/s.
+  EXPECT_DOUBLE_EQ(makespan_bound({10.0, 3.0}, {0.5, 0.1}, 0.05), 29.5);
+  EXPECT_TRUE(std::isnan(makespan_bound({10.0, 3.0}, {0.5, 0.0}, 0.05)));
+  EXPECT_TRUE(std::isnan(makespan_bound({10.0, INFINITY}, {0.5, 0.5}, 0.05)));
+  // A robot within the tolerance of its goal from the start need not move: it counts 0.
+  EXPECT_DOUBLE_EQ(makespan_bound({10.0, 0.03}, {0.5, 0.0}, 0.05), 19.9);
 }
 
 }  // namespace

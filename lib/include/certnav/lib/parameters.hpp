@@ -173,13 +173,14 @@ int checked_parameter_defaults(int edition, const std::string& file, const std::
 /// \brief Reads the "parameters" object; absent fields keep `defaults`, unknown ones are errors.
 Parameters parameters_from_json(JsonObjectReader& reader, const Parameters& defaults = default_parameters());
 
-/// \brief Every parameter value, grouped as in the scene file.
 /// \brief How a writer treats a knob at its neutral value (parameters.cpp's `omitted_at`).
 enum class NeutralValues {
-  kOmitted,  ///< records (scene.resolved.json, summary.json): read with record_defaults(), which has each
-  kWritten,  ///< scene files to be read again as input, at the edition a run asks for, whose default may
-             ///< differ (field.goal_speed_m_s is 0.5 at edition 3, its neutral value 0)
+  kOmitted,  ///< left out: records (scene.resolved.json, summary.json), read with record_defaults(), which
+             ///< has each at its neutral value
+  kWritten,  ///< written: scene files to be read again as input, at the edition a run asks for, whose
+             ///< default may differ (field.goal_speed_m_s is 0.5 at edition 3, its neutral value 0)
 };
+/// \brief Every parameter value, grouped as in the scene file (neutral values as `neutral` says).
 nlohmann::json parameters_to_json(const Parameters& parameters, NeutralValues neutral = NeutralValues::kOmitted);
 
 }  // namespace certnav

@@ -19,8 +19,11 @@ std::vector<double> route_length_bounds(const ObstacleGeometry& geometry, const 
                                         const std::vector<double>& radii, const std::vector<Vec2>& starts,
                                         const std::vector<Vec2>& goals, double cell_m);
 
-/// \brief The makespan bound: the largest over the robots of route_length_bounds[i] / top_speeds[i]; NaN when
-/// a robot never moved (top speed 0) or has no route.
-double makespan_bound(const std::vector<double>& route_lengths, const std::vector<double>& top_speeds);
+/// \brief The makespan bound: the largest over the robots of (route_lengths[i] − goal_tolerance_m) /
+/// top_speeds[i] (a robot arrives within the tolerance; one already there counts 0); NaN when a robot that
+/// must move never did (top speed 0) or has no route. The top speeds are the run's, as measured (bench: at
+/// the trace's rows), so the bound is as good as they are.
+double makespan_bound(const std::vector<double>& route_lengths, const std::vector<double>& top_speeds,
+                      double goal_tolerance_m);
 
 }  // namespace certnav
