@@ -1,7 +1,8 @@
 #pragma once
 // A yardstick for makespans where no plan of all robots exists to compare with (DESIGN §2): no robot can
-// arrive sooner than its shortest way to its goal at the highest speed it reaches, so the largest of
-// those times over the robots is a bound below on the makespan. The way's length is taken on the route
+// arrive (come within the goal tolerance) sooner than its shortest way there at the highest speed it
+// reaches, so the largest of those times over the robots is a bound below on the makespan — as good as
+// the top speed measured (bench takes it at the trace's rows; between them a robot may be a little faster). The way's length is taken on the route
 // grid (route_blockers.hpp), no other robot in the way: its cheapest route's octile length, divided by
 // 1/cos(π/8), the most an 8-neighbour grid overstates a straight line. It is a grid's length, so a bound
 // below only up to the cells the grid's conservative blocking takes from a narrow passage.
