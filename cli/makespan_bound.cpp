@@ -17,18 +17,11 @@ const MakespanBounds::Ways& MakespanBounds::ways(const std::filesystem::path& sc
   auto it = ways_.find(key);
   if (it == ways_.end()) {
     Scene scene = load_scene(scene_file.string(), parameter_defaults_);
-    scene.robots.resize(std::min(robots, scene.robots.size()));
+    keep_first_robots(scene, robots);  // (the sweep's counts are the scene's, checked before it ran)
     const World world = build_world(scene);
     // (the scene's route cell; one of 0.1 m where the hybrid keeps no route grid)
     const double cell_m = scene.parameters.executive.route_cell_m > 0.0 ? scene.parameters.executive.route_cell_m : 0.1;
-    std::vector<double> radii;
-    std::vector<Vec2> starts, goals;
-    for (const RobotSpec& r : scene.robots) {
-      radii.push_back(r.radius_m);
-      starts.push_back(r.start);
-      goals.push_back(r.goal);
-    }
-    Ways ways{route_length_bounds(world.geometry, world.workspace, radii, starts, goals, cell_m),
+    Ways ways{route_length_bounds(world.geometry, world.workspace, scene.robots, cell_m),
               scene.parameters.executive.goal_tolerance_m};
     it = ways_.emplace(key, std::move(ways)).first;
   }

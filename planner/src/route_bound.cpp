@@ -11,17 +11,17 @@
 namespace certnav {
 
 std::vector<double> route_length_bounds(const ObstacleGeometry& geometry, const Box& workspace,
-                                        const std::vector<double>& radii, const std::vector<Vec2>& starts,
-                                        const std::vector<Vec2>& goals, double cell_m) {
+                                        const std::vector<RobotSpec>& robots, double cell_m) {
   // cos(π/8): a straight line of length L has an octile length of at most L / cos(π/8) on the grid.
   const double octile_excess = 1.0 / std::cos(std::numbers::pi / 8.0);
   std::map<double, RouteGrid> grids;  // one per radius
   std::vector<double> lengths;
-  for (std::size_t i = 0; i < starts.size(); ++i) {
-    auto grid = grids.find(radii[i]);
-    if (grid == grids.end())
-      grid = grids.try_emplace(radii[i], geometry, workspace, radii[i], cell_m, RouteSearch::kAStar).first;
-    const std::vector<Vec2> route = grid->second.route(starts[i], goals[i], RouteObstacles{});
+  for (const RobotSpec& robot : robots) {
+    auto grid = grids.find(robot.radius_m);
+    if (grid == grids.end()) {
+      grid = grids.try_emplace(robot.radius_m, geometry, workspace, robot.radius_m, cell_m, RouteSearch::kAStar).first;
+    }
+    const std::vector<Vec2> route = grid->second.route(robot.start, robot.goal, RouteObstacles{});
     if (route.empty()) {
       lengths.push_back(std::numeric_limits<double>::infinity());
       continue;

@@ -31,10 +31,15 @@ EscapePart part_of(const AttemptResult& result, std::size_t call, double start) 
   return EscapePart{r.moving, r.path, start};
 }
 
-bool holds_any(const std::vector<EscapePart>& parts, int robot) {
-  return std::any_of(parts.begin(), parts.end(), [robot](const EscapePart& p) {
-    return std::find(p.moving.begin(), p.moving.end(), robot) != p.moving.end();
-  });
+bool holds(const EscapePart& part, int robot) {
+  return std::find(part.moving.begin(), part.moving.end(), robot) != part.moving.end();
+}
+
+// Whether the joint path of `parts` ends where the field can take over (joint_end_accepted).
+bool ends_where_the_field_takes_over(const DeadlockView& deadlock, EscapeContext& context,
+                                     const std::vector<EscapePart>& parts) {
+  const EscapePart joint = join(parts);
+  return joint_end_accepted(context.problem_for(deadlock.x, joint.moving), joint);
 }
 
 // Why the plan of `moving` may not join the escapes `parts`; nothing when it may, and then `start` is the
@@ -48,8 +53,7 @@ EscapeContext::Refusal meets_the_joined(const DeadlockView& deadlock, EscapeCont
     if (!placed) return std::string("its path meets an escape it would run beside, however late it starts");
     std::vector<EscapePart> with = parts;
     with.push_back(*placed);
-    const EscapePart joint = join(with);
-    if (!joint_end_accepted(context.problem_for(deadlock.x, joint.moving), joint)) {
+    if (!ends_where_the_field_takes_over(deadlock, context, with)) {
       return std::string("beside the escapes it would join, its end is not one the field can take over from");
     }
     start = placed->start;
@@ -87,9 +91,6 @@ std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeCon
     if (result.certificates.size() == certified_before)
       break;  // refused before its certificate (out of time): so would the rest be
     const MarginWitness& worst = result.certificates.back().worst;
-    const auto holds = [&](const EscapePart& p, int robot) {
-      return std::find(p.moving.begin(), p.moving.end(), robot) != p.moving.end();
-    };
     std::size_t drop = parts.size() - 1;
     for (std::size_t q = 1; q < parts.size(); ++q) {
       if (holds(parts[q], worst.robot) || (worst.kind == "moving_robot" && holds(parts[q], worst.other))) drop = q;
@@ -106,8 +107,7 @@ std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeCon
         joined.erase(joined.begin() + static_cast<std::ptrdiff_t>(q));
       }
     }
-    const EscapePart rest = join(parts);
-    if (!joint_end_accepted(context.problem_for(deadlock.x, rest.moving), rest)) break;
+    if (!ends_where_the_field_takes_over(deadlock, context, parts)) break;
   }
   for (std::size_t k = 1; k < joined.size(); ++k) result.calls[joined[k]].status = left_out;
   return std::nullopt;
@@ -166,10 +166,9 @@ void place_later(const DeadlockView& deadlock, EscapeContext& context, const std
             start_apart(parts, part_of(result, call, 0.0), context.radii(), context.funnel().tau_m, kApartSlack_m)) {
       std::vector<EscapePart> with = parts;
       with.push_back(*placed);
-      const EscapePart joint = join(with);
       if (within && clock_end({*placed}) > end * (1.0 + 1e-12)) {
         why = "certified; left out of the concurrent escape (starting later, it would hold up the robots outside it)";
-      } else if (!joint_end_accepted(context.problem_for(deadlock.x, joint.moving), joint)) {
+      } else if (!ends_where_the_field_takes_over(deadlock, context, with)) {
         why =
             "certified; left out of the concurrent escape (beside the others, its end is not one the field can take "
             "over from)";
@@ -194,11 +193,7 @@ void place_later(const DeadlockView& deadlock, EscapeContext& context, const std
 std::size_t run_beside(DeadlockView& deadlock, EscapeContext& context, std::size_t first, AttemptResult& result) {
   std::vector<EscapePart> parts{part_of(result, first, 0.0)};
   std::vector<std::size_t> joined{first};
-  std::vector<std::size_t> waiting;  // certified calls that keep apart only starting later
-  const auto in = [&](const std::vector<std::size_t>& calls, int j) {
-    return std::any_of(calls.begin(), calls.end(),
-                       [&](std::size_t call) { return holds_any({part_of(result, call, 0.0)}, j); });
-  };
+  std::vector<std::size_t> waiting;               // certified calls that keep apart only starting later
   std::vector<int> taken = parts.front().moving;  // every robot of a part joined or waiting: in one part only
   for (int j : deadlock.unarrived) {
     if (static_cast<double>(joined.size() + waiting.size()) >= context.params().executive.concurrent_escapes) break;
@@ -214,8 +209,9 @@ std::size_t run_beside(DeadlockView& deadlock, EscapeContext& context, std::size
   std::vector<EscapePart> all = parts;
   std::vector<std::size_t> all_joined = joined;
   place_later(deadlock, context, waiting, false, all, all_joined, result);
-  const bool everyone =
-      std::all_of(deadlock.unarrived.begin(), deadlock.unarrived.end(), [&](int j) { return in(all_joined, j); });
+  const bool everyone = std::all_of(deadlock.unarrived.begin(), deadlock.unarrived.end(), [&](int j) {
+    return std::any_of(all.begin(), all.end(), [j](const EscapePart& p) { return holds(p, j); });
+  });
   if (everyone) {
     parts = std::move(all);
     joined = std::move(all_joined);

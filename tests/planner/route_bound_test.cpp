@@ -12,12 +12,19 @@ namespace {
 
 const Box kWorkspace{{0, 0}, {20, 10}};
 
+std::vector<RobotSpec> robots(const std::vector<std::pair<Vec2, Vec2>>& ways, double radius_m = 0.2) {
+  std::vector<RobotSpec> out;
+  for (const auto& [start, goal] : ways)
+    out.push_back({.radius_m = radius_m, .start = start, .goal = goal, .label = ""});
+  return out;
+}
+
 TEST(RouteBound, TheRouteLengthIsBelowTheShortestWayAndCloseToIt) {
   const ObstacleGeometry open({}, {}, std::nullopt);
   // In the open: the straight line, of 12.37 m; the bound is below it, by at most the octile excess.
   const Vec2 s{2, 2}, g{14, 5};
   const double straight = (g - s).norm();
-  const std::vector<double> open_bound = route_length_bounds(open, kWorkspace, {0.2}, {s}, {g}, 0.1);
+  const std::vector<double> open_bound = route_length_bounds(open, kWorkspace, robots({{s, g}}), 0.1);
   EXPECT_LE(open_bound[0], straight);
   EXPECT_GE(open_bound[0], straight * std::cos(std::numbers::pi / 8.0) - 0.2);
   // A wall x ∈ [9, 11] from y = 0 to y = 8 between them: the shortest way for a robot of 0.2 m goes over
@@ -26,13 +33,13 @@ TEST(RouteBound, TheRouteLengthIsBelowTheShortestWayAndCloseToIt) {
   const ObstacleGeometry wall({Polygon{{{9, 0}, {11, 0}, {11, 8}, {9, 8}}, {}}}, {}, std::nullopt);
   const Vec2 a{2, 2}, b{18, 2}, c1{9, 8.2}, c2{11, 8.2};
   const double around = (c1 - a).norm() + (c2 - c1).norm() + (b - c2).norm();
-  const std::vector<double> bound = route_length_bounds(wall, kWorkspace, {0.2, 0.2}, {a, a}, {b, {2, 4}}, 0.1);
+  const std::vector<double> bound = route_length_bounds(wall, kWorkspace, robots({{a, b}, {a, {2, 4}}}), 0.1);
   EXPECT_LE(bound[0], around);
   EXPECT_GT(bound[0], 17.5);
   EXPECT_LE(bound[1], 2.0);  // (a second robot, its own way)
   // No way through: a wall across the whole height.
   const ObstacleGeometry closed({Polygon{{{9, 0}, {11, 0}, {11, 10}, {9, 10}}, {}}}, {}, std::nullopt);
-  EXPECT_TRUE(std::isinf(route_length_bounds(closed, kWorkspace, {0.2}, {a}, {b}, 0.1)[0]));
+  EXPECT_TRUE(std::isinf(route_length_bounds(closed, kWorkspace, robots({{a, b}}), 0.1)[0]));
 }
 
 TEST(RouteBound, TheMakespanBoundIsTheSlowestRobotsAndUnknownForOneThatNeverMoved) {
