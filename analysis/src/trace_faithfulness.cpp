@@ -104,24 +104,17 @@ class TraceProof {
         f_.refuted_at_s = std::min(f_.refuted_at_s, at.t);
         return;
       }
-      // The row X meets next: the next knot's, or, where X has left the rows, the last knot within
-      // kAnchorSpan_s, so that the way back is spread over a longer time (its force ~6ε/H²).
+      const Knot next = knot_at(knots[j]);
       std::size_t to = j;
-      while (carried_ && to + 1 < knots.size() && trace_.t[knots[to + 1]] - at.t <= FaithfulnessBounds::kAnchorSpan_s) {
-        ++to;
-      }
-      const Knot row = knot_at(knots[to]);
       Chain chain;
       bool anchored = true;
-      if (!carried_) chain = {{{at, row, enclose(phase, at, row, false)}}, 0.0};
-      if (carried_ || !proven(phase, chain.pieces.front().enclosure)) {
-        // (towards a farther row X only comes back: on its own it goes to the next knot alone)
-        chain = on_flow(phase, at, row, anchored, to == j);
-        if (to != j && chain.unproven_s > 0.0) chain = on_flow(phase, at, knot_at(knots[to = j]), anchored, true);
-      }
+      if (!carried_) chain = {{{at, next, enclose(phase, at, next, false)}}, 0.0};
+      if (carried_ || !proven(phase, chain.pieces.front().enclosure))
+        chain = on_flow(phase, knots, j, at, next, anchored, to);
       for (const ProvenPiece& piece : chain.pieces) record(phase, piece.left, piece.right, piece.enclosure);
       rows_on_x(knots[j - 1], knots[to], chain.pieces);
       at = chain.pieces.back().right;
+      if (anchored || !carried_) far_wait_ = far_backoff_ = 0;  // (a stretch off the rows begins or ends)
       carried_ = anchored ? std::nullopt : std::optional<FlowState>(FlowState{at.x, at.v, at.x_lo});
       j = to + 1;
     }
@@ -156,31 +149,63 @@ class TraceProof {
   Knot knot_at(std::size_t row) { return knot_of(trace_.t[row], {trace_.x[row], trace_.v[row], {}}); }
   Knot knot_of(double t, const FlowState& s) { return {t, s.x, s.v, loop_.accelerations(t, s.x, s.v), s.x_lo}; }
 
-  // X from knot `at` to the next row's knot along the reference flow y from `at`: first re-anchored, X = y + c
-  // with the quintic c = 0 at t_a and c = row − y at t_b (the knot there is the row itself), so that the
-  // rows' error is spread over the whole interval, ~6ε/h², instead of over each piece; failing that (or
-  // where the flow cannot be followed), whichever of that and y alone (with `alone_too`) leaves less time
-  // unproven, `anchored` telling which.
-  Chain on_flow(const Phase& phase, const Knot& at, const Knot& row, bool& anchored, bool alone_too) {
+  // X from knot `at` to the next knot's row along the reference flow y from `at`. First re-anchored there:
+  // X = y + c with the quintic c = 0 at t_a and c = row − y at t_b (the knot there is the row itself), so
+  // that the rows' error is spread over the whole interval, ~6ε/h², instead of over each piece. Where X has
+  // already left the rows and that fails, re-anchored to the last knot within kAnchorSpan_s instead (`to`),
+  // so that the way back is spread over a longer time (~6ε/H²): an integration of up to ten intervals that
+  // seldom succeeds where the near one failed, so after each failure it waits twice as many knots as before.
+  // Failing both (or where the flow cannot be followed), whichever of the near re-anchoring and y alone
+  // leaves less time unproven, `anchored` telling which.
+  Chain on_flow(const Phase& phase, const std::vector<std::size_t>& knots, std::size_t j, const Knot& at,
+                const Knot& row, bool& anchored, std::size_t& to) {
+    anchored = true;
     const std::optional<FlowState> end = flow_.advance(at.t, {at.x, at.v, at.x_lo}, row.t);
     if (!end) {
-      anchored = true;
       const DefectEnclosure e = enclose(phase, at, row, false);
       return {{{at, row, e}}, proven(phase, e) ? 0.0 : row.t - at.t};
     }
+    Chain to_row = anchored_on_flow(phase, at, row, *end);
+    if (to_row.unproven_s == 0.0) return to_row;
+    if (carried_ && far_wait_-- == 0) {
+      std::size_t far = j;
+      while (far + 1 < knots.size() && trace_.t[knots[far + 1]] - at.t <= FaithfulnessBounds::kAnchorSpan_s) ++far;
+      if (far != j) {
+        const Knot far_row = knot_at(knots[far]);
+        if (const std::optional<FlowState> far_end = flow_.advance(at.t, {at.x, at.v, at.x_lo}, far_row.t)) {
+          Chain back = anchored_on_flow(phase, at, far_row, *far_end);
+          if (back.unproven_s == 0.0) {
+            to = far;
+            return back;
+          }
+        }
+      }
+      far_backoff_ = std::max<std::size_t>(1, 2 * far_backoff_);
+      far_wait_ = far_backoff_;
+    }
+    Chain alone = cut_on_flow(
+        phase, at, knot_of(row.t, *end), *end, [&](double t, const FlowState& y) { return knot_of(t, y); }, false);
+    if (alone.unproven_s >= to_row.unproven_s) return to_row;
+    anchored = false;
+    return alone;
+  }
+
+  // X = y + c from `at` to `row`, y the flow from `at` (`end` its state at row's time) and c the quintic
+  // from 0 at t_a to row − y at t_b.
+  Chain anchored_on_flow(const Phase& phase, const Knot& at, const Knot& row, const FlowState& end) {
     Knot gap_at{at.t,
                 std::vector<Vec2>(n_, Vec2::Zero()),
                 std::vector<Vec2>(n_, Vec2::Zero()),
                 std::vector<Vec2>(n_, Vec2::Zero()),
                 {}};
-    Knot gap_row{row.t, {}, {}, loop_.accelerations(row.t, end->x, end->v), {}};
+    Knot gap_row{row.t, {}, {}, loop_.accelerations(row.t, end.x, end.v), {}};
     for (std::size_t i = 0; i < n_; ++i) {
-      gap_row.x.push_back(row.x[i] - end->x[i] - (end->x_lo.empty() ? Vec2::Zero() : end->x_lo[i]));
-      gap_row.v.push_back(row.v[i] - end->v[i]);
+      gap_row.x.push_back(row.x[i] - end.x[i] - (end.x_lo.empty() ? Vec2::Zero() : end.x_lo[i]));
+      gap_row.v.push_back(row.v[i] - end.v[i]);
       gap_row.a[i] = row.a[i] - gap_row.a[i];
     }
-    Chain to_row = cut_on_flow(
-        phase, at, row, *end,
+    return cut_on_flow(
+        phase, at, row, end,
         [&](double t, const FlowState& y) {
           const QuinticState c = quintic_hermite(gap_at, gap_row, t);
           FlowState s = y;
@@ -191,13 +216,6 @@ class TraceProof {
           return knot_of(t, s);
         },
         true);
-    anchored = true;
-    if (to_row.unproven_s == 0.0 || !alone_too) return to_row;
-    Chain alone = cut_on_flow(
-        phase, at, knot_of(row.t, *end), *end, [&](double t, const FlowState& y) { return knot_of(t, y); }, false);
-    if (alone.unproven_s >= to_row.unproven_s) return to_row;
-    anchored = false;
-    return alone;
   }
 
   // The piece [left, right] of X cut in halves where it is not proven, down to kFlowDepth times, at the knots
@@ -369,6 +387,9 @@ class TraceProof {
   DefectProver prover_;
   ReferenceFlow flow_;
   std::optional<FlowState> carried_;  // X's state at the last knot when X has left the rows there
+  // While X is off the rows: knots to wait before re-anchoring to a far row is tried again, and the wait set
+  // after the last failure.
+  std::size_t far_wait_ = 0, far_backoff_ = 0;
   // The claim has failed (a piece not proven, a row off X): the proof stops at the next knot.
   bool refuted_ = false;
   FaithfulnessFindings f_;
