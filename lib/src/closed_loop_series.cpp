@@ -116,30 +116,32 @@ bool beyond_range(const Interval& dx, const Interval& dy, const Interval& offset
   return (CGAL::square(dx) + CGAL::square(dy) - offset).inf() >= y;
 }
 
-// v_r = −∇Φ along X, as a series (DESIGN §1.2): −k(x_i − g_i) − Σ_k 2 b'(d_ik)(x_i − o_k) − Σ_j ±2 b'(d_ij)(x_i − x_j).
-std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const std::vector<V3>& x, bool& kink) {
+// v_ri = −∇_{x_i}Φ along X for each robot i of `robots`, as a series (DESIGN §1.2):
+// −k(x_i − g_i) − Σ_k 2 b'(d_ik)(x_i − o_k) − Σ_j 2 b'(d_ij)(x_i − x_j), over every other robot j.
+std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const std::vector<V3>& x,
+                                                const std::vector<std::size_t>& robots, bool& kink) {
   const FieldParameters& p = policy.parameters();
   const std::vector<double>& radii = policy.radii();
   const std::vector<Disc>& discs = policy.obstacle_discs();
-  const std::size_t n = x.size();
-  std::vector<V3> v_ref(n);
+  std::vector<V3> v_ref(robots.size());
   std::vector<int> near;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t k = 0; k < robots.size(); ++k) {
+    const std::size_t i = robots[k];
     const Vec2& goal = policy.goals()[i];
     const T3 gx = x[i].x + (-goal.x()), gy = x[i].y + (-goal.y());
     if (p.goal_speed_m_s > 0.0) {  // −kγ/√(1 + q²‖γ‖²), q = k/c (FieldParameters::goal_speed_m_s)
       const double q = p.k_goal / p.goal_speed_m_s;
       const T3 root = sqrt(1.0 + (q * q) * (gx * gx + gy * gy));
-      v_ref[i] = {(-p.k_goal * gx) / root, (-p.k_goal * gy) / root};
+      v_ref[k] = {(-p.k_goal * gx) / root, (-p.k_goal * gy) / root};
     } else {
-      v_ref[i] = {-p.k_goal * gx, -p.k_goal * gy};
+      v_ref[k] = {-p.k_goal * gx, -p.k_goal * gy};
     }
     {
       const ToNearest nearest;  // (the grid's cells by floor, as the policy finds them in the run)
       policy.discs_near_box({x[i].x.c[0].inf(), x[i].y.c[0].inf()}, {x[i].x.c[0].sup(), x[i].y.c[0].sup()}, near);
     }
-    for (int k : near) {
-      const Disc& disc = discs[static_cast<std::size_t>(k)];
+    for (int o : near) {
+      const Disc& disc = discs[static_cast<std::size_t>(o)];
       const Interval s = Interval(radii[i]) + disc.radius_m;
       const Interval offset = s * s + p.sigma_o_m2;
       if (beyond_range(x[i].x.c[0] - disc.center.x(), x[i].y.c[0] - disc.center.y(), offset, p.sensing_obstacle_m2)) {
@@ -150,11 +152,10 @@ std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const
       if (d.c[0].inf() >= p.sensing_obstacle_m2) continue;
       const auto slope = barrier_slope(d, p.sensing_obstacle_m2, p.beta_bar, kink);
       if (!slope) return std::nullopt;
-      v_ref[i] -= (2.0 * *slope) * diff;
+      v_ref[k] -= (2.0 * *slope) * diff;
     }
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      if (j == i) continue;
       const Interval s = Interval(radii[i]) + radii[j];
       const Interval offset = s * s + p.sigma_m2;
       if (beyond_range(x[i].x.c[0] - x[j].x.c[0], x[i].y.c[0] - x[j].y.c[0], offset, p.sensing_m2)) continue;
@@ -163,9 +164,7 @@ std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const
       if (d.c[0].inf() >= p.sensing_m2) continue;
       const auto slope = barrier_slope(d, p.sensing_m2, p.beta_bar, kink);
       if (!slope) return std::nullopt;
-      const V3 push = (2.0 * *slope) * diff;
-      v_ref[i] -= push;
-      v_ref[j] += push;
+      v_ref[k] -= (2.0 * *slope) * diff;
     }
   }
   return v_ref;
@@ -269,22 +268,23 @@ std::optional<std::array<Interval, 3>> ppc_series(double k, double kv, double rh
 std::optional<Defects> field_defects(const FieldPolicy& policy, ControlLaw law, const Disturbance& disturbance,
                                      const Parameters& p, const Inputs& in) {
   Defects out;
-  out.c.resize(2 * in.x.size());
-  const auto v_ref = reference_series(policy, in.x, out.kink);
+  out.c.resize(2 * in.robots.size());
+  const auto v_ref = reference_series(policy, in.x, in.robots, out.kink);
   if (!v_ref) return std::nullopt;
   const double kv = policy.parameters().k_velocity;
   const double sign = law == ControlLaw::kCorrected ? 1.0 : -1.0;
-  for (std::size_t i = 0; i < in.x.size(); ++i) {
+  for (std::size_t k = 0; k < in.robots.size(); ++k) {
+    const std::size_t i = in.robots[k];
     const auto f = disturbance_series(disturbance, i, in.t, in.x[i].x, in.x[i].y);
     add_admissibility(out, f, in.x[i]);
     for (int l = 0; l < 2; ++l) {
       const T3& x = l == 0 ? in.x[i].x : in.x[i].y;
-      const T3& r = l == 0 ? (*v_ref)[i].x : (*v_ref)[i].y;
+      const T3& r = l == 0 ? (*v_ref)[k].x : (*v_ref)[k].y;
       // u = v̇_r ± v_r − k_v(ẋ − v_r) and its first two derivatives, from v_r's series (v_r⁽ᵏ⁾ = k! r_k)
       const std::array<Interval, 3> u{r.c[1] + sign * r.c[0] - kv * (x.c[1] - r.c[0]),
                                       2.0 * r.c[2] + sign * r.c[1] - kv * (2.0 * x.c[2] - r.c[1]),
                                       6.0 * r.c[3] + sign * 2.0 * r.c[2] - kv * (6.0 * x.c[3] - 2.0 * r.c[2])};
-      ComponentDefect& d = out.c[2 * i + static_cast<std::size_t>(l)];
+      ComponentDefect& d = out.c[2 * k + static_cast<std::size_t>(l)];
       d = defect_of(x, l == 0 ? in.snap[i].x : in.snap[i].y, u, input_gain(p, i), f[static_cast<std::size_t>(l)]);
       // Across a sensing range the barrier slope is C¹ in d only: u is continuous there but u' jumps, so e' is
       // no longer continuous and the second-order form does not hold (the first-order one does: e is Lipschitz).
@@ -297,10 +297,11 @@ std::optional<Defects> field_defects(const FieldPolicy& policy, ControlLaw law, 
 std::optional<Defects> escape_defects(const EscapeMotion& motion, const Disturbance& disturbance, const Parameters& p,
                                       double law_rho, const std::vector<int>& slot, const Inputs& in) {
   Defects out;
-  out.c.resize(2 * in.x.size());
+  out.c.resize(2 * in.robots.size());
   const Interval t_rel = in.t - motion.start_s;
   const Interval centre_rel = in.centre_t - motion.start_s;
-  for (std::size_t i = 0; i < in.x.size(); ++i) {
+  for (std::size_t k = 0; k < in.robots.size(); ++k) {
+    const std::size_t i = in.robots[k];
     const auto f = disturbance_series(disturbance, i, in.t, in.x[i].x, in.x[i].y);
     add_admissibility(out, f, in.x[i]);
     for (int l = 0; l < 2; ++l) {
@@ -317,7 +318,7 @@ std::optional<Defects> escape_defects(const EscapeMotion& motion, const Disturba
       }
       const auto u = ppc_series(p.ppc.k, p.ppc.k_v, law_rho, x, x_d.x, e_centred);
       if (!u) return std::nullopt;
-      ComponentDefect& d = out.c[2 * i + static_cast<std::size_t>(l)];
+      ComponentDefect& d = out.c[2 * k + static_cast<std::size_t>(l)];
       d = defect_of(x, l == 0 ? in.snap[i].x : in.snap[i].y, *u, input_gain(p, i), f[static_cast<std::size_t>(l)]);
       d.smooth = d.smooth && x_d.smooth;
       out.kink = out.kink || !x_d.smooth;

@@ -24,9 +24,12 @@ struct IVec {
   Interval x{0.0}, y{0.0};
 };
 
-// What the closed loop is evaluated on over a piece of s: every robot's X as a series of order 3 (X, Ẋ,
-// Ẍ/2, X⃛/6), its fourth derivative, and the time.
+// What the closed loop is evaluated on over a piece of s: the robots whose defects are wanted, X as a series
+// of order 3 (X, Ẋ, Ẍ/2, X⃛/6) of every robot their laws read (in a field phase every robot, whose barriers
+// may reach them; in an escape, whose robots are decoupled, those robots alone), its fourth derivative
+// (of the wanted robots), and the time.
 struct Inputs {
+  std::vector<std::size_t> robots;
   std::vector<V3> x;
   std::vector<IVec> snap;
   Interval t{0.0};
@@ -42,8 +45,9 @@ struct ComponentDefect {
   std::array<Interval, 3> e{Interval(0.0), Interval(0.0), Interval(0.0)};
   bool smooth = true;
 };
+// Of the robots of Inputs::robots, the k-th of them at [k] (and its components at [2k + l]).
 struct Defects {
-  std::vector<ComponentDefect> c;  // [2i + l]
+  std::vector<ComponentDefect> c;  // [2k + l]
   bool kink = false;               ///< the law switched branch inside the piece (a sensing range, a waypoint)
   std::vector<double> force_hi;    ///< per robot: an upper bound of ‖f_seed‖ over the piece
   std::vector<double> speed_lo;    ///< per robot: a lower bound of ‖Ẋ‖ over the piece

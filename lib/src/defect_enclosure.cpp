@@ -96,33 +96,51 @@ class KnotInterval {
   std::vector<std::array<std::array<Interval, 6>, 6>> derivatives_;
 };
 
-Inputs inputs_at(const KnotInterval& q, const Interval& s) {
+// The inputs over s for the defects of `robots`: X's series of every robot with `every_robot` (the field's
+// barriers may reach any), else of those robots alone.
+Inputs inputs_at(const KnotInterval& q, const Interval& s, const std::vector<std::size_t>& robots, bool every_robot) {
   Inputs in;
   const std::size_t n = q.robots();
+  in.robots = robots;
   in.x.resize(n);
   in.snap.resize(n);
   in.t = q.time(s);
-  for (std::size_t i = 0; i < n; ++i) {
+  const auto fill = [&](std::size_t i, bool snap) {
     for (int l = 0; l < 2; ++l) {
       T3& c = l == 0 ? in.x[i].x : in.x[i].y;
       c.c[0] = q.derivative(i, l, 0, s);
       c.c[1] = q.derivative(i, l, 1, s);
       c.c[2] = q.derivative(i, l, 2, s) / 2.0;
       c.c[3] = q.derivative(i, l, 3, s) / 6.0;
-      (l == 0 ? in.snap[i].x : in.snap[i].y) = q.derivative(i, l, 4, s);
+      if (snap) (l == 0 ? in.snap[i].x : in.snap[i].y) = q.derivative(i, l, 4, s);
     }
+  };
+  if (every_robot) {
+    for (std::size_t i = 0; i < n; ++i) fill(i, false);
   }
+  for (std::size_t i : robots) fill(i, true);
   return in;
+}
+
+// The bounds of several proofs of one knot interval, each of other robots, as one.
+void merge(DefectEnclosure& into, const DefectEnclosure& e) {
+  into.bound = std::max(into.bound, e.bound);
+  into.lower = std::max(into.lower, e.lower);
+  into.pieces += e.pieces;
+  into.kink_bound = std::max(into.kink_bound, e.kink_bound);
+  into.admissible_robot_s += e.admissible_robot_s;
+  into.lambda_star = std::max(into.lambda_star, e.lambda_star);
 }
 
 // Bounds on pieces of [0, 1] in s, halved until each meets the target (or is proven above it, or max_depth
 // is reached). On a piece T with centre t_c and reach r = max |t − t_c| each component's bound is the least of
 //   |e(T)|,   |e(t_c)| + |e'(T)| r,   |e(t_c)| + |e'(t_c)| r + ½|e''(T)| r²   (the last where e' is smooth on T):
 // Taylor's theorem with the remainder's derivative enclosed over T. `cuts` start the pieces (0, 1 and any
-// branch switch known in advance).
-DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
-                      const std::function<std::optional<Defects>(const Inputs&)>& defects, double target, int max_depth,
-                      bool tighten, double lambda, double moving_speed) {
+// branch switch known in advance). The defects are those of `robots`, cut apart from the other robots': a
+// robot's defect is a function of the fixed polynomials X of all, so each robot's pieces may be its own.
+DefectEnclosure prove(const KnotInterval& q, const std::vector<std::size_t>& robots, bool every_robot,
+                      std::vector<double> cuts, const std::function<std::optional<Defects>(const Inputs&)>& defects,
+                      double target, int max_depth, bool tighten, double lambda, double moving_speed) {
   struct Piece {
     double s0, s1;
     int depth;
@@ -138,9 +156,9 @@ DefectEnclosure prove(const KnotInterval& q, std::vector<double> cuts,
     const Piece piece = stack.back();
     stack.pop_back();
     const double mid = 0.5 * (piece.s0 + piece.s1);
-    const Inputs centre = inputs_at(q, Interval(mid));
+    const Inputs centre = inputs_at(q, Interval(mid), robots, every_robot);
     const auto at_mid = defects(centre);
-    Inputs box = inputs_at(q, Interval(piece.s0, piece.s1));
+    Inputs box = inputs_at(q, Interval(piece.s0, piece.s1), robots, every_robot);
     const Interval r = q.h() * Interval(std::max((Interval(piece.s1) - mid).sup(), (Interval(mid) - piece.s0).sup()));
     box.centre = centre.x;
     box.centre_t = centre.t;
@@ -338,12 +356,21 @@ DefectProver::DefectProver(const FieldPolicy& policy, ControlLaw law, const Dist
       parameters_(parameters),
       law_rho_m_(rho_m * parameters.ppc.stress_funnel_factor) {}
 
+// Each robot's defect is proven on pieces of its own (DefectEnclosure::pieces counts them all): where one
+// robot needs fine pieces (a barrier's sensing range crossed, a tracking error moving fast), the others are
+// not cut with it.
 DefectEnclosure DefectProver::field(const Knot& a, const Knot& b, double target, int max_depth, bool tighten) const {
   const detail::UpwardRounding upward;
   const KnotInterval q(a, b);
-  return prove(
-      q, {0.0, 1.0}, [&](const Inputs& in) { return field_defects(policy_, law_, disturbance_, parameters_, in); },
-      target, max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s);
+  DefectEnclosure out;
+  for (std::size_t i = 0; i < q.robots(); ++i) {
+    merge(out,
+          prove(
+              q, {i}, true, {0.0, 1.0},
+              [&](const Inputs& in) { return field_defects(policy_, law_, disturbance_, parameters_, in); }, target,
+              max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s));
+  }
+  return out;
 }
 
 DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeMotion& motion, double target,
@@ -359,10 +386,15 @@ DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeM
     const double s = (motion.start_s + boundary - a.t) / h;
     if (s > 0.0 && s < 1.0) cuts.push_back(s);
   }
-  return prove(
-      q, std::move(cuts),
-      [&](const Inputs& in) { return escape_defects(motion, disturbance_, parameters_, law_rho_m_, slot, in); }, target,
-      max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s);
+  DefectEnclosure out;
+  for (std::size_t i = 0; i < q.robots(); ++i) {
+    merge(out,
+          prove(
+              q, {i}, false, cuts,
+              [&](const Inputs& in) { return escape_defects(motion, disturbance_, parameters_, law_rho_m_, slot, in); },
+              target, max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s));
+  }
+  return out;
 }
 
 }  // namespace certnav

@@ -46,7 +46,7 @@ struct DefectEnclosure {
   /// A proven lower bound of the same maximum (0 when nothing is proven): above a target, X is proven to
   /// need more than that much force beyond the seed's somewhere in the interval.
   double lower = 0.0;
-  std::size_t pieces = 0;  ///< pieces the interval was cut into
+  std::size_t pieces = 0;  ///< pieces proven, summed over the robots (each robot's defect is cut on its own)
   /// The largest bound above the target on pieces where the law switches branch (a neighbour or disc crossing
   /// the sensing range, an escape's waypoint, the disturbance's saturation; or the law undefined): 0 when
   /// there are none.
