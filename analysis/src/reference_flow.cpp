@@ -3,6 +3,7 @@
 #include <boost/numeric/odeint.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -16,33 +17,127 @@ struct Undefined : std::runtime_error {
   Undefined() : std::runtime_error("the closed loop is undefined on the flow") {}
 };
 
-// ż = (v, ẍ) with z = (x − x_origin, v) per robot: the closed loop's state packing of ClosedLoop::derivative
-// (x, y, vx, vy per robot), its positions offset by the interval's first knot.
+// Where the robots outside a FlowGroup are: on each knot interval the quintic through its knots, in positions
+// relative to the left knot (X(s) − x_a = c₁s + c₂s² + c₃s³ + c₄s⁴ + c₅s⁵, defect_enclosure.cpp's
+// KnotInterval), added to it by two-sum.
+class OthersOnQuintic {
+ public:
+  OthersOnQuintic(const std::optional<FlowGroup>& group, std::size_t n) {
+    if (!group) return;
+    std::vector<bool> integrated(n, false);
+    for (std::size_t i : group->robots) integrated[i] = true;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!integrated[j]) others_.push_back(j);
+    }
+    const auto low = [](const Knot& k, std::size_t i) { return k.x_lo.empty() ? Vec2::Zero().eval() : k.x_lo[i]; };
+    for (std::size_t k = 1; k < group->knots.size(); ++k) {
+      const Knot &a = group->knots[k - 1], &b = group->knots[k];
+      Interval piece{a.t, b.t - a.t, {}};
+      for (std::size_t j : others_) {
+        const double h = piece.h, h2 = h * h;
+        const Vec2 dx = (b.x[j] - a.x[j]) + (low(b, j) - low(a, j));
+        const Vec2 d = dx - a.v[j] * h - a.a[j] * h2 / 2.0;
+        const Vec2 v = (b.v[j] - a.v[j]) * h - a.a[j] * h2;
+        const Vec2 acc = (b.a[j] - a.a[j]) * h2;
+        piece.on.push_back({a.x[j],
+                            low(a, j),
+                            {a.v[j] * h, a.a[j] * h2 / 2.0, 10.0 * d - 4.0 * v + acc / 2.0, -15.0 * d + 7.0 * v - acc,
+                             6.0 * d - 3.0 * v + acc / 2.0}});
+      }
+      intervals_.push_back(std::move(piece));
+    }
+  }
+
+  // The others' positions (high and low parts) and velocities at time t into s (on the knot interval t lies in,
+  // the first or the last beyond them).
+  void place(double t, FlowState& s) const {
+    if (others_.empty() || intervals_.empty()) return;
+    if (s.x_lo.empty()) s.x_lo.assign(s.x.size(), Vec2::Zero());
+    std::size_t k = 0;
+    while (k + 1 < intervals_.size() && t >= intervals_[k + 1].t_a) ++k;
+    const Interval& piece = intervals_[k];
+    const double u = (t - piece.t_a) / piece.h;
+    for (std::size_t m = 0; m < others_.size(); ++m) {
+      const std::size_t j = others_[m];
+      const auto& c = piece.on[m].c;
+      const Vec2 shift = u * (c[0] + u * (c[1] + u * (c[2] + u * (c[3] + u * c[4]))));
+      s.x[j] = piece.on[m].x;
+      s.x_lo[j] = piece.on[m].x_lo;
+      add_to_position(s, j, shift);
+      s.v[j] = (c[0] + u * (2.0 * c[1] + u * (3.0 * c[2] + u * (4.0 * c[3] + u * 5.0 * c[4])))) / piece.h;
+    }
+  }
+
+ private:
+  struct Quintic {
+    Vec2 x, x_lo;           // at the left knot
+    std::array<Vec2, 5> c;  // c₁ … c₅
+  };
+  struct Interval {
+    double t_a, h;
+    std::vector<Quintic> on;  // per robot of others_
+  };
+  std::vector<std::size_t> others_;
+  std::vector<Interval> intervals_;
+};
+
+// The robots integrated: the group's, or every robot.
+std::vector<std::size_t> integrated_robots(const std::optional<FlowGroup>& group, std::size_t n) {
+  if (group) return group->robots;
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  return all;
+}
+
+// ż = (v, ẍ) with z = (x − x_origin, v) per integrated robot: the closed loop's state packing of
+// ClosedLoop::derivative (x, y, vx, vy per robot), its positions offset by the interval's first knot; the
+// other robots where OthersOnQuintic puts them.
 class RelativeSystem {
  public:
-  RelativeSystem(ClosedLoop& loop, const std::vector<Vec2>& origin, double t_origin, const RowPull& pull)
+  RelativeSystem(ClosedLoop& loop, const FlowState& origin, double t_origin, const RowPull& pull,
+                 const std::vector<std::size_t>& robots, const OthersOnQuintic& others)
       : loop_(loop),
-        origin_(origin),
+        origin_(origin.x),
         t_origin_(t_origin),
         pull_(pull),
-        y_(4 * origin.size()),
-        ydot_(4 * origin.size()) {}
+        robots_(robots),
+        others_(others),
+        every_robot_(robots.size() == origin.x.size()),
+        placed_(origin),
+        y_(4 * origin.x.size()),
+        ydot_(4 * origin.x.size()) {}
 
   // (τ: the time since t_origin)
   void operator()(const State& z, State& dz, double tau) {
     const double t = t_origin_ + tau;
-    for (std::size_t i = 0; i < origin_.size(); ++i) {
-      y_[4 * i] = origin_[i].x() + z[4 * i];
-      y_[4 * i + 1] = origin_[i].y() + z[4 * i + 1];
-      y_[4 * i + 2] = z[4 * i + 2];
-      y_[4 * i + 3] = z[4 * i + 3];
+    if (!every_robot_) {  // (the others first: the integrated robots' entries are written over them)
+      others_.place(t, placed_);
+      for (std::size_t i = 0; i < origin_.size(); ++i) {
+        y_[4 * i] = placed_.x[i].x() + placed_.x_lo[i].x();
+        y_[4 * i + 1] = placed_.x[i].y() + placed_.x_lo[i].y();
+        y_[4 * i + 2] = placed_.v[i].x();
+        y_[4 * i + 3] = placed_.v[i].y();
+      }
     }
-    if (!loop_.derivative(t, y_.data(), ydot_.data())) throw Undefined();
+    for (std::size_t k = 0; k < robots_.size(); ++k) {
+      const std::size_t i = robots_[k];
+      y_[4 * i] = origin_[i].x() + z[4 * k];
+      y_[4 * i + 1] = origin_[i].y() + z[4 * k + 1];
+      y_[4 * i + 2] = z[4 * k + 2];
+      y_[4 * i + 3] = z[4 * k + 3];
+    }
+    const bool defined = every_robot_ ? loop_.derivative(t, y_.data(), ydot_.data())
+                                      : loop_.derivative_of(robots_, t, y_.data(), ydot_.data());
+    if (!defined) throw Undefined();
     if (pull_.rows != nullptr && pull_.cap_m_s2 > 0.0) add_pull(t);
-    for (std::size_t k = 0; k < ydot_.size(); ++k) {
-      if (!std::isfinite(ydot_[k])) throw Undefined();
+    dz.resize(4 * robots_.size());
+    for (std::size_t k = 0; k < robots_.size(); ++k) {
+      for (std::size_t l = 0; l < 4; ++l) {
+        const double value = ydot_[4 * robots_[k] + l];
+        if (!std::isfinite(value)) throw Undefined();
+        dz[4 * k + l] = value;
+      }
     }
-    dz = ydot_;
   }
 
  private:
@@ -57,7 +152,7 @@ class RelativeSystem {
                  h11 = s * s * (s - 1);
     const double d00 = 6 * s * (s - 1), d10 = (1 - s) * (1 - 3 * s), d01 = -d00, d11 = s * (3 * s - 2);
     const double w = pull_.omega_rad_s;
-    for (std::size_t i = 0; i < origin_.size(); ++i) {
+    for (std::size_t i : robots_) {
       const Vec2 &xa = rows.x[k][i], &xb = rows.x[k + 1][i], &va = rows.v[k][i], &vb = rows.v[k + 1][i];
       const Vec2 r = h00 * xa + h10 * h * va + h01 * xb + h11 * h * vb;
       const Vec2 r_dot = (d00 * xa + d01 * xb) / h + d10 * va + d11 * vb;
@@ -74,6 +169,10 @@ class RelativeSystem {
   const std::vector<Vec2>& origin_;
   double t_origin_;
   const RowPull& pull_;
+  const std::vector<std::size_t>& robots_;
+  const OthersOnQuintic& others_;
+  bool every_robot_;
+  FlowState placed_;  // (scratch: the others' states at the last evaluation)
   State y_, ydot_;
 };
 
@@ -100,28 +199,33 @@ void add_to_position(FlowState& s, std::size_t i, const Vec2& d) {
 
 namespace {
 
-// z of a state relative to its own high parts: the low parts of the positions, and the velocities.
-State relative_state(const FlowState& from) {
-  const std::size_t n = from.x.size();
-  State z(4 * n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
+// z of a state relative to its own high parts, for the integrated robots: the low parts of the positions,
+// and the velocities.
+State relative_state(const FlowState& from, const std::vector<std::size_t>& robots) {
+  State z(4 * robots.size(), 0.0);
+  for (std::size_t k = 0; k < robots.size(); ++k) {
+    const std::size_t i = robots[k];
     if (!from.x_lo.empty()) {  // (the low parts of the positions start the offset from the high parts)
-      z[4 * i] = from.x_lo[i].x();
-      z[4 * i + 1] = from.x_lo[i].y();
+      z[4 * k] = from.x_lo[i].x();
+      z[4 * k + 1] = from.x_lo[i].y();
     }
-    z[4 * i + 2] = from.v[i].x();
-    z[4 * i + 3] = from.v[i].y();
+    z[4 * k + 2] = from.v[i].x();
+    z[4 * k + 3] = from.v[i].y();
   }
   return z;
 }
 
-FlowState absolute_state(const std::vector<Vec2>& origin, const State& z) {
+// The state at time t of the integrated robots at z relative to `origin`, the others where `others` puts them.
+FlowState absolute_state(const std::vector<Vec2>& origin, const State& z, const std::vector<std::size_t>& robots,
+                         const OthersOnQuintic& others, double t) {
   const std::size_t n = origin.size();
-  FlowState out{origin, std::vector<Vec2>(n), std::vector<Vec2>(n, Vec2::Zero())};
-  for (std::size_t i = 0; i < n; ++i) {
-    add_to_position(out, i, Vec2(z[4 * i], z[4 * i + 1]));
-    out.v[i] = {z[4 * i + 2], z[4 * i + 3]};
+  FlowState out{origin, std::vector<Vec2>(n, Vec2::Zero()), std::vector<Vec2>(n, Vec2::Zero())};
+  for (std::size_t k = 0; k < robots.size(); ++k) {
+    const std::size_t i = robots[k];
+    add_to_position(out, i, Vec2(z[4 * k], z[4 * k + 1]));
+    out.v[i] = {z[4 * k + 2], z[4 * k + 3]};
   }
+  others.place(t, out);
   return out;
 }
 
@@ -129,8 +233,10 @@ FlowState absolute_state(const std::vector<Vec2>& origin, const State& z) {
 
 std::optional<FlowState> ReferenceFlow::advance(double t_a, const FlowState& from, double t_b) {
   namespace odeint = boost::numeric::odeint;
-  State z = relative_state(from);
-  RelativeSystem system(loop_, from.x, t_a, pull_);
+  const std::vector<std::size_t> robots = integrated_robots(group_, from.x.size());
+  const OthersOnQuintic others(group_, from.x.size());
+  State z = relative_state(from, robots);
+  RelativeSystem system(loop_, from, t_a, pull_, robots, others);
   auto stepper = odeint::make_controlled(kAbsoluteTolerance, kRelativeTolerance, odeint::runge_kutta_dopri5<State>());
   // In time relative to t_a too, so that the last step lands on t_b within a rounding of the span, not of t:
   // a state ~1e-14 s late at t = 65 s is ~1e-15 m off for a robot at 0.1 m/s, ~6e-15/h² of force over a
@@ -148,21 +254,23 @@ std::optional<FlowState> ReferenceFlow::advance(double t_a, const FlowState& fro
   } catch (const Undefined&) {
     return std::nullopt;
   }
-  return absolute_state(from.x, z);
+  return absolute_state(from.x, z, robots, others, t_b);
 }
 
 std::optional<std::pair<double, FlowState>> ReferenceFlow::sign_change(double t_a, const FlowState& from, double t_b,
                                                                        const Margin& margin, int steps) {
   namespace odeint = boost::numeric::odeint;
-  RelativeSystem system(loop_, from.x, t_a, pull_);
+  const std::vector<std::size_t> robots = integrated_robots(group_, from.x.size());
+  const OthersOnQuintic others(group_, from.x.size());
+  RelativeSystem system(loop_, from, t_a, pull_, robots, others);
   auto stepper = odeint::make_dense_output(kAbsoluteTolerance, kRelativeTolerance, odeint::runge_kutta_dopri5<State>());
   const double span = t_b - t_a;
   const bool below_first = margin(t_a, from) < 0.0;
-  const State z0 = relative_state(from);
+  const State z0 = relative_state(from, robots);
   State z(z0.size());
   const auto margin_at = [&](double tau) {
     stepper.calc_state(tau, z);
-    return margin(t_a + tau, absolute_state(from.x, z));
+    return margin(t_a + tau, absolute_state(from.x, z, robots, others, t_a + tau));
   };
   try {
     stepper.initialize(z0, 0.0, span / 16.0);
@@ -196,7 +304,7 @@ std::optional<std::pair<double, FlowState>> ReferenceFlow::sign_change(double t_
         if (m == 0.0) break;
       }
       stepper.calc_state(lo, z);
-      return std::pair{t_a + lo, absolute_state(from.x, z)};
+      return std::pair{t_a + lo, absolute_state(from.x, z, robots, others, t_a + lo)};
     }
   } catch (const Undefined&) {
     return std::nullopt;

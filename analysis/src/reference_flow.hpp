@@ -12,6 +12,7 @@
 
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/lib/closed_loop.hpp"
+#include "certnav/lib/defect_enclosure.hpp"
 #include "certnav/lib/types.hpp"
 
 #include <functional>
@@ -43,6 +44,15 @@ struct RowPull {
   double cap_m_s2 = 0.0;
 };
 
+/// \brief The robots the flow integrates, while the others keep to X's quintics through a chain of knots (the
+/// rows', where theirs are proven): the flow of a few robots among many costs their share of the law, at the
+/// step they need. The others' positions are each quintic's relative to its left knot, added to it by
+/// two-sum, so that their state at an instant is the same however the flow is cut.
+struct FlowGroup {
+  std::vector<std::size_t> robots;  ///< integrated, ascending
+  std::vector<Knot> knots;          ///< the others follow the quintics through these, in time order
+};
+
 class ReferenceFlow {
  public:
   /// \param loop the closed loop of the phase being proven (its escape begun or ended by the caller).
@@ -50,6 +60,9 @@ class ReferenceFlow {
 
   /// \brief Pull the flow towards the rows from now on (a cap of 0: no pull).
   void pull(const RowPull& pull) { pull_ = pull; }
+  /// \brief Integrate the group's robots alone from now on (none: every robot).
+  void group(std::optional<FlowGroup> group) { group_ = std::move(group); }
+  [[nodiscard]] const std::optional<FlowGroup>& grouped() const { return group_; }
 
   /// \brief The state at t_b of the closed loop's solution through `from` at t_a; none where the law is
   /// undefined on the way (a tracking error outside its funnel, a barrier margin at zero) or the step size
@@ -74,6 +87,7 @@ class ReferenceFlow {
  private:
   ClosedLoop& loop_;
   RowPull pull_;
+  std::optional<FlowGroup> group_;
 };
 
 }  // namespace certnav

@@ -95,6 +95,7 @@ class TraceProof {
     if (first != knots.begin()) {
       knots.erase(knots.begin(), first);
       carried_.reset();
+      off_rows_.clear();
     }
     // X's state at the phase's first row: the row itself, or the flow's carried across the phase switch
     // (its acceleration under this phase's law).
@@ -104,18 +105,21 @@ class TraceProof {
         f_.refuted_at_s = std::min(f_.refuted_at_s, at.t);
         return;
       }
+      // X's quintic through `at` and the next row for every robot; where that is not proven for some robots
+      // (or X has left the rows with some), the flow for those, the others keeping to the quintic.
       const Knot next = knot_at(knots[j]);
       std::size_t to = j;
-      Chain chain;
       bool anchored = true;
-      if (!carried_) chain = {{{at, next, enclose(phase, at, next, false)}}, 0.0};
-      if (carried_ || !proven(phase, chain.pieces.front().enclosure))
-        chain = on_flow(phase, knots, j, at, next, anchored, to);
+      Chain chain{{{at, next, enclose(phase, at, next, false)}}, 0.0};
+      std::vector<std::size_t> group = off_rows_;
+      add_unproven(phase, chain, group);
+      if (!group.empty()) chain = on_flow_of(phase, knots, j, at, next, group, anchored, to);
       for (const ProvenPiece& piece : chain.pieces) record(phase, piece.left, piece.right, piece.enclosure);
       rows_on_x(knots[j - 1], knots[to], chain.pieces);
       at = chain.pieces.back().right;
       if (anchored || !carried_) far_wait_ = far_backoff_ = 0;  // (a stretch off the rows begins or ends)
       carried_ = anchored ? std::nullopt : std::optional<FlowState>(FlowState{at.x, at.v, at.x_lo});
+      off_rows_ = anchored ? std::vector<std::size_t>{} : group;
       j = to + 1;
     }
   }
@@ -147,7 +151,40 @@ class TraceProof {
 
   // The row's positions and velocities, its accelerations from the closed loop of the phase.
   Knot knot_at(std::size_t row) { return knot_of(trace_.t[row], {trace_.x[row], trace_.v[row], {}}); }
-  Knot knot_of(double t, const FlowState& s) { return {t, s.x, s.v, loop_.accelerations(t, s.x, s.v), s.x_lo}; }
+  // (without `accelerations`, the knot's positions and velocities alone: where only a margin is wanted)
+  Knot knot_of(double t, const FlowState& s, bool accelerations = true) {
+    return {t, s.x, s.v, accelerations ? loop_.accelerations(t, s.x, s.v) : std::vector<Vec2>{}, s.x_lo};
+  }
+
+  // The robots of a chain's pieces whose defects are not proven, added to `group` (ascending).
+  void add_unproven(const Phase& phase, const Chain& chain, std::vector<std::size_t>& group) const {
+    for (const ProvenPiece& piece : chain.pieces) {
+      const std::vector<double>& bound = piece.enclosure.robot_bound;
+      for (std::size_t i = 0; i < bound.size(); ++i) {
+        if (!(bound[i] <= delta(phase)) && std::find(group.begin(), group.end(), i) == group.end()) group.push_back(i);
+      }
+    }
+    std::sort(group.begin(), group.end());
+  }
+
+  // on_flow with the flow integrating `group` alone, the other robots on the quintic through `at` and `row`:
+  // where time is left unproven, again with the robots left unproven outside the group added to it, and
+  // last with every robot (a robot of the group may be held by another's quintic).
+  Chain on_flow_of(const Phase& phase, const std::vector<std::size_t>& knots, std::size_t j, const Knot& at,
+                   const Knot& row, std::vector<std::size_t>& group, bool& anchored, std::size_t& to) {
+    for (;;) {
+      flow_.group(group.size() < n_ ? std::optional<FlowGroup>(FlowGroup{group, {at, row}}) : std::nullopt);
+      Chain chain = on_flow(phase, knots, j, at, row, anchored, to);
+      flow_.group(std::nullopt);
+      if (chain.unproven_s == 0.0 || group.size() == n_) return chain;
+      const std::size_t before = group.size();
+      add_unproven(phase, chain, group);
+      if (group.size() == before) {
+        group.resize(n_);
+        for (std::size_t i = 0; i < n_; ++i) group[i] = i;
+      }
+    }
+  }
 
   // X from knot `at` to the next knot's row along the reference flow y from `at`. First re-anchored there:
   // X = y + c with the quintic c = 0 at t_a and c = row − y at t_b (the knot there is the row itself), so
@@ -171,20 +208,30 @@ class TraceProof {
       std::size_t far = j;
       while (far + 1 < knots.size() && trace_.t[knots[far + 1]] - at.t <= FaithfulnessBounds::kAnchorSpan_s) ++far;
       if (far != j) {
+        // (the others on the rows' quintics up to the far row)
+        const std::optional<FlowGroup> near_group = flow_.grouped();
+        if (near_group) {
+          FlowGroup far_group{near_group->robots, {at}};
+          for (std::size_t k = j; k <= far; ++k) far_group.knots.push_back(knot_at(knots[k]));
+          flow_.group(std::move(far_group));
+        }
         const Knot far_row = knot_at(knots[far]);
+        std::optional<Chain> back;
         if (const std::optional<FlowState> far_end = flow_.advance(at.t, {at.x, at.v, at.x_lo}, far_row.t)) {
-          Chain back = anchored_on_flow(phase, at, far_row, *far_end);
-          if (back.unproven_s == 0.0) {
-            to = far;
-            return back;
-          }
+          back = anchored_on_flow(phase, at, far_row, *far_end);
+        }
+        flow_.group(near_group);
+        if (back && back->unproven_s == 0.0) {
+          to = far;
+          return *back;
         }
       }
       far_backoff_ = std::max<std::size_t>(1, 2 * far_backoff_);
       far_wait_ = far_backoff_;
     }
     Chain alone = cut_on_flow(
-        phase, at, knot_of(row.t, *end), *end, [&](double t, const FlowState& y) { return knot_of(t, y); }, false);
+        phase, at, knot_of(row.t, *end), *end, [&](double t, const FlowState& y, bool a) { return knot_of(t, y, a); },
+        false);
     if (alone.unproven_s >= to_row.unproven_s) return to_row;
     anchored = false;
     return alone;
@@ -206,14 +253,14 @@ class TraceProof {
     }
     return cut_on_flow(
         phase, at, row, end,
-        [&](double t, const FlowState& y) {
+        [&](double t, const FlowState& y, bool accelerations) {
           const QuinticState c = quintic_hermite(gap_at, gap_row, t);
           FlowState s = y;
           for (std::size_t i = 0; i < n_; ++i) {
             add_to_position(s, i, c.x[i]);
             s.v[i] += c.v[i];
           }
-          return knot_of(t, s);
+          return knot_of(t, s, accelerations);
         },
         true);
   }
@@ -249,7 +296,7 @@ class TraceProof {
       }
       if (!p.integrated) {
         if (std::optional<FlowState> y = flow_.advance(p.left.t, p.y_left, p.right.t)) {
-          p.right = knot(p.right.t, *y);
+          p.right = knot(p.right.t, *y, true);
           p.y_right = std::move(*y);
         }
       }
@@ -281,7 +328,7 @@ class TraceProof {
         y_last = std::move(p.y_right);
         continue;
       }
-      Knot k = knot(middle, *y_middle);
+      Knot k = knot(middle, *y_middle, true);
       todo.push_back({k, std::move(p.right), *y_middle, std::move(p.y_right), p.depth + 1, false});
       todo.push_back(
           {std::move(p.left), std::move(k), std::move(p.y_left), std::move(*y_middle), p.depth + 1, !crossed});
@@ -317,7 +364,7 @@ class TraceProof {
     // (only the time is kept: the pieces on either side are integrated again from their own starts)
     const auto found = flow_.sign_change(
         left.t, y_left, right.t,
-        [&](double t, const FlowState& y) { return sensing_.margin(*switching, knot(t, y).x); },
+        [&](double t, const FlowState& y) { return sensing_.margin(*switching, knot(t, y, false).x); },
         FaithfulnessBounds::kCrossingSteps);
     if (!found) return std::nullopt;
     const double lo = found->first;
@@ -390,6 +437,8 @@ class TraceProof {
   // While X is off the rows: knots to wait before re-anchoring to a far row is tried again, and the wait set
   // after the last failure.
   std::size_t far_wait_ = 0, far_backoff_ = 0;
+  // The robots X has left the rows with at the last knot (those the flow integrated on its own).
+  std::vector<std::size_t> off_rows_;
   // The claim has failed (a piece not proven, a row off X): the proof stops at the next knot.
   bool refuted_ = false;
   FaithfulnessFindings f_;

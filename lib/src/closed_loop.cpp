@@ -54,15 +54,18 @@ PpcReference ClosedLoop::reference(std::size_t i, double t) const {
 // ẏ = [v, g u + f] (g = 1 unless the plant's input gain is given). Returns false where the law is undefined (a tracking
 // error outside its funnel): CVODE then retries the step smaller (a recoverable failure), so the numerical solution
 // never jumps across.
+// ẋ_i = v_i, v̇_i = g_i u_i + f_i(t, v_i) into ydot.
+void ClosedLoop::write_acceleration(std::size_t i, double t, const Vec2& u, double* ydot) const {
+  const Vec2 a = (i < input_gain_.size() ? Vec2(input_gain_[i] * u) : u) + disturbance_.force(i, t, v_[i]);
+  ydot[4 * i] = v_[i].x();
+  ydot[4 * i + 1] = v_[i].y();
+  ydot[4 * i + 2] = a.x();
+  ydot[4 * i + 3] = a.y();
+}
+
 bool ClosedLoop::derivative(double t, const double* y, double* ydot) {
   unpack(y);
-  const auto write = [&](std::size_t i, const Vec2& u) {
-    const Vec2 a = (i < input_gain_.size() ? Vec2(input_gain_[i] * u) : u) + disturbance_.force(i, t, v_[i]);
-    ydot[4 * i] = v_[i].x();
-    ydot[4 * i + 1] = v_[i].y();
-    ydot[4 * i + 2] = a.x();
-    ydot[4 * i + 3] = a.y();
-  };
+  const auto write = [&](std::size_t i, const Vec2& u) { write_acceleration(i, t, u, ydot); };
   if (escape_) {
     bool inside = true;
     for (std::size_t i = 0; i < x_.size(); ++i) {
@@ -74,6 +77,23 @@ bool ClosedLoop::derivative(double t, const double* y, double* ydot) {
   }
   policy_.control(law_, x_, v_, control_);
   for (std::size_t i = 0; i < x_.size(); ++i) write(i, control_.u[i]);
+  return true;
+}
+
+bool ClosedLoop::derivative_of(const std::vector<std::size_t>& robots, double t, const double* y, double* ydot) {
+  unpack(y);
+  const auto write = [&](std::size_t i, const Vec2& u) { write_acceleration(i, t, u, ydot); };
+  if (escape_) {
+    bool inside = true;
+    for (std::size_t i : robots) {
+      const PpcOutput out = ppc_control(ppc_k_, ppc_kv_, law_rho_m_, x_[i], v_[i], reference(i, t));
+      inside = inside && out.funnel_margin_m > 0.0;
+      write(i, out.u);
+    }
+    return inside;
+  }
+  policy_.control_of(law_, robots, x_, v_, control_);
+  for (std::size_t i : robots) write(i, control_.u[i]);
   return true;
 }
 

@@ -118,8 +118,10 @@ bool beyond_range(const Interval& dx, const Interval& dy, const Interval& offset
 
 // v_ri = −∇_{x_i}Φ along X for each robot i of `robots`, as a series (DESIGN §1.2):
 // −k(x_i − g_i) − Σ_k 2 b'(d_ik)(x_i − o_k) − Σ_j 2 b'(d_ij)(x_i − x_j), over every other robot j.
+// (`reads`: every robot whose barrier may reach them, and they)
 std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const std::vector<V3>& x,
-                                                const std::vector<std::size_t>& robots, bool& kink) {
+                                                const std::vector<std::size_t>& robots,
+                                                const std::vector<std::size_t>& reads, bool& kink) {
   const FieldParameters& p = policy.parameters();
   const std::vector<double>& radii = policy.radii();
   const std::vector<Disc>& discs = policy.obstacle_discs();
@@ -154,7 +156,7 @@ std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const
       if (!slope) return std::nullopt;
       v_ref[k] -= (2.0 * *slope) * diff;
     }
-    for (std::size_t j = 0; j < x.size(); ++j) {
+    for (std::size_t j : reads) {
       if (j == i) continue;
       const Interval s = Interval(radii[i]) + radii[j];
       const Interval offset = s * s + p.sigma_m2;
@@ -265,11 +267,17 @@ std::optional<std::array<Interval, 3>> ppc_series(double k, double kv, double rh
 
 }  // namespace
 
+bool beyond_sensing(const FieldPolicy& policy, std::size_t i, std::size_t j, const IVec& box_i, const IVec& box_j) {
+  const FieldParameters& p = policy.parameters();
+  const Interval s = Interval(policy.radii()[i]) + policy.radii()[j];
+  return beyond_range(box_i.x - box_j.x, box_i.y - box_j.y, s * s + p.sigma_m2, p.sensing_m2);
+}
+
 std::optional<Defects> field_defects(const FieldPolicy& policy, ControlLaw law, const Disturbance& disturbance,
                                      const Parameters& p, const Inputs& in) {
   Defects out;
   out.c.resize(2 * in.robots.size());
-  const auto v_ref = reference_series(policy, in.x, in.robots, out.kink);
+  const auto v_ref = reference_series(policy, in.x, in.robots, in.reads, out.kink);
   if (!v_ref) return std::nullopt;
   const double kv = policy.parameters().k_velocity;
   const double sign = law == ControlLaw::kCorrected ? 1.0 : -1.0;

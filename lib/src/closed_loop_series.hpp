@@ -25,11 +25,11 @@ struct IVec {
 };
 
 // What the closed loop is evaluated on over a piece of s: the robots whose defects are wanted, X as a series
-// of order 3 (X, Ẋ, Ẍ/2, X⃛/6) of every robot their laws read (in a field phase every robot, whose barriers
-// may reach them; in an escape, whose robots are decoupled, those robots alone), its fourth derivative
-// (of the wanted robots), and the time.
+// of order 3 (X, Ẋ, Ẍ/2, X⃛/6) of every robot their laws read (`reads`: in a field phase they and every robot
+// whose barrier may reach them; in an escape, whose robots are decoupled, they alone), its fourth derivative
+// (of the wanted robots), and the time. x is indexed by robot; only the robots read are filled.
 struct Inputs {
-  std::vector<std::size_t> robots;
+  std::vector<std::size_t> robots, reads;
   std::vector<V3> x;
   std::vector<IVec> snap;
   Interval t{0.0};
@@ -52,6 +52,10 @@ struct Defects {
   std::vector<double> force_hi;    ///< per robot: an upper bound of ‖f_seed‖ over the piece
   std::vector<double> speed_lo;    ///< per robot: a lower bound of ‖Ẋ‖ over the piece
 };
+
+/// \brief Whether robots i and j, with positions in the boxes (xi, yi) and (xj, yj), are proven beyond each
+/// other's sensing range: neither's barrier reaches the other there.
+bool beyond_sensing(const FieldPolicy& policy, std::size_t i, std::size_t j, const IVec& box_i, const IVec& box_j);
 
 /// \brief The field law's defects over a piece (nothing where a barrier margin may reach the run's clamp).
 std::optional<Defects> field_defects(const FieldPolicy& policy, ControlLaw law, const Disturbance& disturbance,

@@ -96,12 +96,13 @@ class KnotInterval {
   std::vector<std::array<std::array<Interval, 6>, 6>> derivatives_;
 };
 
-// The inputs over s for the defects of `robots`: X's series of every robot with `every_robot` (the field's
-// barriers may reach any), else of those robots alone.
-Inputs inputs_at(const KnotInterval& q, const Interval& s, const std::vector<std::size_t>& robots, bool every_robot) {
+// The inputs over s for the defects of `robots`, with X's series of the robots their laws read.
+Inputs inputs_at(const KnotInterval& q, const Interval& s, const std::vector<std::size_t>& robots,
+                 const std::vector<std::size_t>& reads) {
   Inputs in;
   const std::size_t n = q.robots();
   in.robots = robots;
+  in.reads = reads;
   in.x.resize(n);
   in.snap.resize(n);
   in.t = q.time(s);
@@ -115,15 +116,13 @@ Inputs inputs_at(const KnotInterval& q, const Interval& s, const std::vector<std
       if (snap) (l == 0 ? in.snap[i].x : in.snap[i].y) = q.derivative(i, l, 4, s);
     }
   };
-  if (every_robot) {
-    for (std::size_t i = 0; i < n; ++i) fill(i, false);
-  }
-  for (std::size_t i : robots) fill(i, true);
+  for (std::size_t i : reads) fill(i, std::find(robots.begin(), robots.end(), i) != robots.end());
   return in;
 }
 
-// The bounds of several proofs of one knot interval, each of other robots, as one.
-void merge(DefectEnclosure& into, const DefectEnclosure& e) {
+// The bounds of several proofs of one knot interval, each of one robot (`robot`), as one.
+void merge(DefectEnclosure& into, std::size_t robot, const DefectEnclosure& e) {
+  into.robot_bound[robot] = e.bound;
   into.bound = std::max(into.bound, e.bound);
   into.lower = std::max(into.lower, e.lower);
   into.pieces += e.pieces;
@@ -138,9 +137,10 @@ void merge(DefectEnclosure& into, const DefectEnclosure& e) {
 // Taylor's theorem with the remainder's derivative enclosed over T. `cuts` start the pieces (0, 1 and any
 // branch switch known in advance). The defects are those of `robots`, cut apart from the other robots': a
 // robot's defect is a function of the fixed polynomials X of all, so each robot's pieces may be its own.
-DefectEnclosure prove(const KnotInterval& q, const std::vector<std::size_t>& robots, bool every_robot,
-                      std::vector<double> cuts, const std::function<std::optional<Defects>(const Inputs&)>& defects,
-                      double target, int max_depth, bool tighten, double lambda, double moving_speed) {
+DefectEnclosure prove(const KnotInterval& q, const std::vector<std::size_t>& robots,
+                      const std::vector<std::size_t>& reads, std::vector<double> cuts,
+                      const std::function<std::optional<Defects>(const Inputs&)>& defects, double target, int max_depth,
+                      bool tighten, double lambda, double moving_speed) {
   struct Piece {
     double s0, s1;
     int depth;
@@ -156,9 +156,9 @@ DefectEnclosure prove(const KnotInterval& q, const std::vector<std::size_t>& rob
     const Piece piece = stack.back();
     stack.pop_back();
     const double mid = 0.5 * (piece.s0 + piece.s1);
-    const Inputs centre = inputs_at(q, Interval(mid), robots, every_robot);
+    const Inputs centre = inputs_at(q, Interval(mid), robots, reads);
     const auto at_mid = defects(centre);
-    Inputs box = inputs_at(q, Interval(piece.s0, piece.s1), robots, every_robot);
+    Inputs box = inputs_at(q, Interval(piece.s0, piece.s1), robots, reads);
     const Interval r = q.h() * Interval(std::max((Interval(piece.s1) - mid).sup(), (Interval(mid) - piece.s0).sup()));
     box.centre = centre.x;
     box.centre_t = centre.t;
@@ -362,11 +362,23 @@ DefectProver::DefectProver(const FieldPolicy& policy, ControlLaw law, const Dist
 DefectEnclosure DefectProver::field(const Knot& a, const Knot& b, double target, int max_depth, bool tighten) const {
   const detail::UpwardRounding upward;
   const KnotInterval q(a, b);
-  DefectEnclosure out;
+  // Which robots' barriers may reach robot i over the whole interval: the others are beyond its sensing range
+  // on every piece, whose positions lie in the interval's boxes.
+  std::vector<detail::IVec> boxes(q.robots());
   for (std::size_t i = 0; i < q.robots(); ++i) {
-    merge(out,
+    boxes[i] = {q.derivative(i, 0, 0, Interval(0.0, 1.0)), q.derivative(i, 1, 0, Interval(0.0, 1.0))};
+  }
+  DefectEnclosure out;
+  out.robot_bound.assign(q.robots(), 0.0);
+  std::vector<std::size_t> reads;
+  for (std::size_t i = 0; i < q.robots(); ++i) {
+    reads.clear();
+    for (std::size_t j = 0; j < q.robots(); ++j) {
+      if (j == i || !detail::beyond_sensing(policy_, i, j, boxes[i], boxes[j])) reads.push_back(j);
+    }
+    merge(out, i,
           prove(
-              q, {i}, true, {0.0, 1.0},
+              q, {i}, reads, {0.0, 1.0},
               [&](const Inputs& in) { return field_defects(policy_, law_, disturbance_, parameters_, in); }, target,
               max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s));
   }
@@ -387,10 +399,11 @@ DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeM
     if (s > 0.0 && s < 1.0) cuts.push_back(s);
   }
   DefectEnclosure out;
+  out.robot_bound.assign(q.robots(), 0.0);
   for (std::size_t i = 0; i < q.robots(); ++i) {
-    merge(out,
+    merge(out, i,
           prove(
-              q, {i}, false, cuts,
+              q, {i}, {i}, cuts,
               [&](const Inputs& in) { return escape_defects(motion, disturbance_, parameters_, law_rho_m_, slot, in); },
               target, max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s));
   }

@@ -183,6 +183,30 @@ struct FieldPolicy::Impl {
       out[b] += push;  // −∂b_ij/∂x_j = +∂b_ij/∂x_i
     }
   }
+
+  // v_r of robot i alone, with T = Jet (positions carry their velocity as derivative): its goal, its discs, and
+  // every other robot in range, each pair's margin tested as find_pairs does.
+  P2<Jet> v_ref_of(std::size_t i, const std::vector<P2<Jet>>& x, const std::vector<Vec2>& x_value) const {
+    P2<Jet> out = goal_pull<Jet>(x[i] - goals[i].cast<Jet>());
+    if (const auto* near = discs_near(x_value[i])) {
+      for (int k : *near) {
+        const Disc& disc = discs[static_cast<std::size_t>(k)];
+        if (disc_margin(x_value[i], radii[i], disc) >= p.sensing_obstacle_m2) continue;
+        const P2<Jet> diff = x[i] - disc.center.cast<Jet>();
+        const double s = radii[i] + disc.radius_m;
+        const Jet d = diff.squaredNorm() - Jet(s * s + p.sigma_o_m2);
+        out -= Jet(2.0) * barrier_slope(d, p.sensing_obstacle_m2, p.beta_bar) * diff;
+      }
+    }
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      if (j == i || pair_margin(x_value, static_cast<int>(i), static_cast<int>(j)) >= p.sensing_m2) continue;
+      const P2<Jet> diff = x[i] - x[j];
+      const double s = radii[i] + radii[j];
+      const Jet d = diff.squaredNorm() - Jet(s * s + p.sigma_m2);
+      out -= Jet(2.0) * barrier_slope(d, p.sensing_m2, p.beta_bar) * diff;
+    }
+    return out;
+  }
 };
 
 FieldPolicy::FieldPolicy(const FieldParameters& parameters, std::vector<double> radii, std::vector<Vec2> goals,
@@ -256,6 +280,30 @@ void FieldPolicy::control(ControlLaw law, const std::vector<Vec2>& x, const std:
   out.u.resize(x.size());
   const double kv = impl_->p.k_velocity;
   for (std::size_t i = 0; i < x.size(); ++i) {
+    const Vec2 ev = v[i] - out.v_ref[i];
+    out.u[i] = law == ControlLaw::kCorrected ? Vec2(out.v_ref_dot[i] + out.v_ref[i] - kv * ev)
+                                             : Vec2(out.v_ref_dot[i] - out.v_ref[i] - kv * ev);
+  }
+}
+
+void FieldPolicy::control_of(ControlLaw law, const std::vector<std::size_t>& robots, const std::vector<Vec2>& x,
+                             const std::vector<Vec2>& v, Control& out) const {
+  const Impl& m = *impl_;
+  std::vector<P2<Jet>>& xj = m.x_jet;
+  xj.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    xj[i] = P2<Jet>(Jet(x[i].x(), 0), Jet(x[i].y(), 0));
+    xj[i].x().v[0] = v[i].x();
+    xj[i].y().v[0] = v[i].y();
+  }
+  out.u.resize(x.size());
+  out.v_ref.resize(x.size());
+  out.v_ref_dot.resize(x.size());
+  const double kv = m.p.k_velocity;
+  for (std::size_t i : robots) {
+    const P2<Jet> r = m.v_ref_of(i, xj, x);
+    out.v_ref[i] = {r.x().a, r.y().a};
+    out.v_ref_dot[i] = {r.x().v[0], r.y().v[0]};
     const Vec2 ev = v[i] - out.v_ref[i];
     out.u[i] = law == ControlLaw::kCorrected ? Vec2(out.v_ref_dot[i] + out.v_ref[i] - kv * ev)
                                              : Vec2(out.v_ref_dot[i] - out.v_ref[i] - kv * ev);

@@ -66,6 +66,9 @@ class ClosedLoop final : public OdeSystem {
              std::vector<Vec2> goals, double rho_m);
 
   bool derivative(double t, const double* y, double* ydot) override;
+  /// \brief The same for the robots of `robots` alone (y holds every robot; the others' entries of ydot are
+  /// left as they were): the closed loop of a few robots among many others whose motion is given.
+  bool derivative_of(const std::vector<std::size_t>& robots, double t, const double* y, double* ydot);
   /// \brief B of DESIGN §1.2 (field phases; 0 in escapes, whose monitor is the funnel).
   double quadrature(double t, const double* y) override;
   [[nodiscard]] int root_count() const override;
@@ -91,6 +94,7 @@ class ClosedLoop final : public OdeSystem {
 
  private:
   void unpack(const double* y);
+  void write_acceleration(std::size_t i, double t, const Vec2& u, double* ydot) const;
 
   const FieldPolicy& policy_;
   const Disturbance& disturbance_;

@@ -57,6 +57,8 @@ struct DefectEnclosure {
   /// λ* while moving: an upper bound of ‖f*_i‖/‖Ẋ_i‖ over the pieces where ‖Ẋ_i‖ is at least the executive's
   /// deadlock speed (below it a robot counts as at rest, and the ratio is unbounded as ‖Ẋ_i‖ → 0).
   double lambda_star = 0.0;
+  /// Per robot: the bound of its own defect's components (`bound` is their largest).
+  std::vector<double> robot_bound;
 };
 
 /// \brief The quintic Hermite interpolant of two knots, evaluated in plain double arithmetic (for the

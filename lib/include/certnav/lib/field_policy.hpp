@@ -63,6 +63,11 @@ class FieldPolicy {
   };
   /// \brief u_i = v̇_ri + v_ri − k_vi e_vi (kPrinted: v̇_ri − v_ri − k_vi e_vi) for positions x and velocities v.
   void control(ControlLaw law, const std::vector<Vec2>& x, const std::vector<Vec2>& v, Control& out) const;
+  /// \brief The same for the robots of `robots` alone (every robot's x and v given; the others' entries of
+  /// `out` are left as they were): the law of a few robots among many, at O(robots × N). Up to the order in
+  /// which a robot's barrier terms are summed, the same values as control().
+  void control_of(ControlLaw law, const std::vector<std::size_t>& robots, const std::vector<Vec2>& x,
+                  const std::vector<Vec2>& v, Control& out) const;
 
   /// \brief V = Φ(x) + ½ Σ_i ‖v_i − v_ri‖² (DESIGN §1.2), given v_r at x.
   [[nodiscard]] double lyapunov(const std::vector<Vec2>& x, const std::vector<Vec2>& v,
