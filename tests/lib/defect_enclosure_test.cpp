@@ -213,6 +213,18 @@ TEST(DefectProver, ProvesAGenuineFieldTrajectoryAndOnlyIt) {
   const Proof pushed = prove_field(prover, forced);
   EXPECT_EQ(pushed.proven, 0U);
   EXPECT_GE(pushed.above, pushed.intervals * 99 / 100);
+  // Each robot's bound is its own: robot 1 moves as the law has it beside the forced robot 0 (its rows were
+  // integrated with robot 0's), and is proven within δ wherever the law keeps its branch.
+  std::size_t robot_1_proven = 0, robot_0_proven = 0;
+  for (std::size_t k = 1; k < forced.size(); ++k) {
+    const DefectEnclosure e = prover.field(forced[k - 1], forced[k], kDelta);
+    ASSERT_EQ(e.robot_bound.size(), 2U);
+    EXPECT_EQ(e.bound, std::max(e.robot_bound[0], e.robot_bound[1]));
+    robot_0_proven += e.robot_bound[0] <= kDelta ? 1U : 0U;
+    robot_1_proven += e.robot_bound[1] <= kDelta ? 1U : 0U;
+  }
+  EXPECT_EQ(robot_0_proven, 0U);
+  EXPECT_GE(robot_1_proven + genuine.switching, pushed.intervals);
 
   // The genuine rows claimed for another seed, or for no disturbance: proven out.
   const Disturbance other(s.p.disturbance, 2, 8);

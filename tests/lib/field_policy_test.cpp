@@ -84,6 +84,31 @@ TEST(FieldPolicy, AutomaticDirectionalDerivativeMatchesFiniteDifferences) {
   EXPECT_GT(vr_dot[0].norm(), 1e-3);
 }
 
+TEST(FieldPolicy, TheLawOfSomeRobotsIsTheirsInTheLawOfAll) {
+  // control_of sums a robot's barrier terms in the order control does (its discs, then the others by index),
+  // so the values agree to the bit; the entries of the robots left out are not touched.
+  Cluster c;
+  FieldPolicy::Control all, some;
+  c.policy.control(ControlLaw::kCorrected, c.x, c.v, all);
+  some.u.assign(3, Vec2(7.0, 7.0));
+  c.policy.control_of(ControlLaw::kCorrected, {0, 2}, c.x, c.v, some);
+  for (std::size_t i : {0U, 2U}) {
+    EXPECT_EQ(some.u[i], all.u[i]) << "robot " << i;
+    EXPECT_EQ(some.v_ref[i], all.v_ref[i]);
+    EXPECT_EQ(some.v_ref_dot[i], all.v_ref_dot[i]);
+  }
+  EXPECT_EQ(some.u[1], Vec2(7.0, 7.0));
+  // Robot 1's neighbours are both in range: its law alone is not its goal term, and moving robot 0 changes it.
+  c.policy.control_of(ControlLaw::kPrinted, {1}, c.x, c.v, some);
+  c.policy.control(ControlLaw::kPrinted, c.x, c.v, all);
+  EXPECT_EQ(some.u[1], all.u[1]);
+  std::vector<Vec2> moved = c.x;
+  moved[0].x() += 0.05;
+  FieldPolicy::Control other;
+  c.policy.control_of(ControlLaw::kPrinted, {1}, moved, c.v, other);
+  EXPECT_GT((other.u[1] - some.u[1]).norm(), 1e-6);
+}
+
 TEST(FieldPolicy, OneFreeRobotFollowsTheGoalTerm) {
   FieldParameters p;
   p.goal_speed_m_s = 0.0;  // (the paper's quadratic: the pull is −kγ everywhere)
