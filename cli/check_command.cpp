@@ -18,6 +18,7 @@
 #include <iterator>
 #include <memory>
 #include <random>
+#include <thread>
 
 namespace certnav::cli {
 namespace {
@@ -197,10 +198,17 @@ Runner add_check_command(CLI::App& app) {
                   "and the check cannot pass")
       ->check(CLI::NonNegativeNumber)
       ->excludes("--skip-proof");
-  return [dir, again, scenes, pinned, skip_proof, proof_from]() -> int {
+  auto jobs = std::make_shared<unsigned>(std::max(1U, std::thread::hardware_concurrency()));
+  cmd->add_option("--jobs", *jobs,
+                  "Threads the closed-loop proof runs on (default: the machine's cores; the verdict is the same for "
+                  "any number)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  return [dir, again, scenes, pinned, skip_proof, proof_from, jobs]() -> int {
     refuse_other_outputs(*dir);
     CheckOptions options;
     options.prove_closed_loop = !*skip_proof;
+    options.proof_threads = *jobs;
     if (*proof_from >= 0.0) options.proof_from_s = *proof_from;
     if (!scenes->empty()) options.inputs_root = fs::path(*scenes);
     if (!pinned->empty()) options.pinned_scene = fs::path(*pinned);

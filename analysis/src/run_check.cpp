@@ -390,7 +390,8 @@ RunCheckReport Checker::run() {
   std::optional<FaithfulnessFindings> proof;
   const double from_s = options_.proof_from_s.value_or(0.0);
   if (options_.prove_closed_loop)
-    proof = prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes, from_s);
+    proof = prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes, from_s,
+                           std::max(1U, options_.proof_threads));
   check_replay(findings, prepared->scene.robots.size(), proof ? &*proof : nullptr);
   if (proof) {
     check_solution(*proof, prepared->scene.parameters.disturbance.lambda);

@@ -7,9 +7,12 @@
 #include "certnav/lib/disturbance.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <optional>
+#include <thread>
 
 namespace certnav {
 namespace {
@@ -58,6 +61,29 @@ struct Chain {
   double unproven_s = 0.0;
 };
 
+// Where a chunk of a phase's knots begins: at its first knot's row (no state), or where X was at the end of the
+// chunk before, off the rows (with those robots).
+struct ChunkStart {
+  std::optional<FlowState> carried;
+  std::vector<std::size_t> off_rows;
+};
+
+// What the proof found from a knot where X is on the rows to the next such knot (or the chunk's end).
+struct ProofSegment {
+  std::size_t knot = 0;  // where it begins
+  FaithfulnessFindings f;
+  double admissible_robot_s[2] = {0.0, 0.0};  // field, escapes
+};
+
+// What the proof of one chunk found, segment by segment, and where it left X; `resumed_at`: the knot where it
+// stopped, X on the rows there, to be followed by what a proof from that knot's row found.
+struct ChunkProof {
+  std::vector<ProofSegment> segments;
+  bool refuted = false;
+  ChunkStart end;
+  std::optional<std::size_t> resumed_at;
+};
+
 // The proof over one trace: the closed loop (for the knots' accelerations and the reference flow) and the
 // prover, one phase at a time. X runs through the rows' knots wherever the quintic through two of them is
 // proven; where it is not, X follows the reference flow (reference_flow.hpp) from the knot before, either
@@ -77,33 +103,33 @@ class TraceProof {
         prover_(policy_, law, disturbance_, prepared.scene.parameters, funnel.rho_m),
         flow_(loop_) {}
 
-  // Knot intervals by time. Cutting cannot help a forgery: X still meets the law's acceleration at every
-  // knot, the rows are compared with X, and a trajectory off the closed loop needs the same force over however
-  // short an interval.
-  // (from_s: the phase's knots before the last one at or before it are left out, the proof starting at that
-  // knot's row)
-  void prove(const Phase& phase, double from_s) {
-    if (phase.escape) {
-      loop_.begin_escape(phase.escape->motion);
-    } else {
-      loop_.end_escape();
-    }
-    flow_.pull({&trace_, kPullRate_rad_s, kPullShare * delta(phase)});
-    std::vector<std::size_t> knots = knots_of(trace_, phase);
-    const auto first =
-        std::find_if(knots.begin(), knots.end() - 1, [&](std::size_t k) { return trace_.t[k] >= from_s; });
-    if (first != knots.begin()) {
-      knots.erase(knots.begin(), first);
-      carried_.reset();
-      off_rows_.clear();
-    }
-    // X's state at the phase's first row: the row itself, or the flow's carried across the phase switch
-    // (its acceleration under this phase's law).
-    Knot at = carried_ ? knot_of(trace_.t[knots[0]], *carried_) : knot_at(knots[0]);
-    for (std::size_t j = 1; j < knots.size();) {
-      if (refuted_) {  // (the claim has failed: a forged trace costs no more than the proof of its first lie)
-        f_.refuted_at_s = std::min(f_.refuted_at_s, at.t);
-        return;
+  // Knot intervals by time, from knot `first` to knot `last` of a phase, X starting at the row there or where
+  // `start` left it. Cutting cannot help a forgery: X still meets the law's acceleration at every knot, the rows
+  // are compared with X, and a trajectory off the closed loop needs the same force over however short an
+  // interval.
+  // `resume`: knots where the proof stops once X is on the rows there (a proof from that row is known).
+  template <typename Resume>
+  ChunkProof prove(const Phase& phase, const std::vector<std::size_t>& knots, std::size_t first, std::size_t last,
+                   const ChunkStart& start, const Resume& resume) {
+    enter(phase);
+    ChunkProof out;
+    segments_ = &out.segments;
+    out.segments.push_back({first, {}, {0.0, 0.0}});
+    refuted_ = false;
+    far_wait_ = far_backoff_ = 0;
+    last_knot_ = last;
+    carried_ = start.carried;
+    off_rows_ = start.off_rows;
+    // X's state at the first row: the row itself, or the flow's carried across from the chunk before (its
+    // acceleration under this phase's law).
+    Knot at = carried_ ? knot_of(trace_.t[knots[first]], *carried_) : knot_at(knots[first]);
+    for (std::size_t j = first + 1; j <= last && !refuted_;) {
+      if (!carried_ && j - 1 > first) {  // (X on the rows at knot j − 1: a segment begins)
+        if (resume(j - 1)) {
+          out.resumed_at = j - 1;
+          break;
+        }
+        out.segments.push_back({j - 1, {}, {0.0, 0.0}});
       }
       // X's quintic through `at` and the next row for every robot; where that is not proven for some robots
       // (or X has left the rows with some), the flow for those, the others keeping to the quintic.
@@ -122,17 +148,27 @@ class TraceProof {
       off_rows_ = anchored ? std::vector<std::size_t>{} : group;
       j = to + 1;
     }
-  }
-
-  FaithfulnessFindings findings() {
-    for (auto [proof, robot_s] : {std::pair{&f_.field, admissible_robot_s_[0]}, {&f_.escape, admissible_robot_s_[1]}}) {
-      proof->admissible_share = proof->span_s > 0.0 ? robot_s / (static_cast<double>(n_) * proof->span_s) : 1.0;
-    }
-    f_.ran = true;
-    return f_;
+    out.refuted = refuted_;
+    out.end = {carried_, off_rows_};
+    // (the claim has failed: a forged trace costs no more than the proof of its first lie)
+    if (refuted_) out.segments.back().f.refuted_at_s = at.t;
+    segments_ = nullptr;
+    return out;
   }
 
  private:
+  // The closed loop and the flow's pull of the phase (once per phase: an escape's path is copied).
+  void enter(const Phase& phase) {
+    if (entered_ == &phase) return;
+    entered_ = &phase;
+    if (phase.escape) {
+      loop_.begin_escape(phase.escape->motion);
+    } else {
+      loop_.end_escape();
+    }
+    flow_.pull({&trace_, kPullRate_rad_s, kPullShare * delta(phase)});
+  }
+
   // The flow's pull towards the rows (RowPull): critically damped at this rate, and saturated at this share
   // of δ, so that the rest of δ is left to the quintic's own misfit.
   static constexpr double kPullRate_rad_s = 100.0;
@@ -206,7 +242,7 @@ class TraceProof {
     if (to_row.unproven_s == 0.0) return to_row;
     if (carried_ && far_wait_-- == 0) {
       std::size_t far = j;
-      while (far + 1 < knots.size() && trace_.t[knots[far + 1]] - at.t <= FaithfulnessBounds::kAnchorSpan_s) ++far;
+      while (far + 1 <= last_knot_ && trace_.t[knots[far + 1]] - at.t <= FaithfulnessBounds::kAnchorSpan_s) ++far;
       if (far != j) {
         // (the others on the rows' quintics up to the far row)
         const std::optional<FlowGroup> near_group = flow_.grouped();
@@ -374,12 +410,13 @@ class TraceProof {
   }
 
   void record(const Phase& phase, const Knot& a, const Knot& b, const DefectEnclosure& e) {
-    PhaseProof& proof = phase.escape ? f_.escape : f_.field;
+    ProofSegment& segment = segments_->back();
+    PhaseProof& proof = phase.escape ? segment.f.escape : segment.f.field;
     const double span = b.t - a.t;
     ++proof.intervals;
     proof.pieces += e.pieces;
     proof.span_s += span;
-    admissible_robot_s_[phase.escape ? 1 : 0] += e.admissible_robot_s;
+    segment.admissible_robot_s[phase.escape ? 1 : 0] += e.admissible_robot_s;
     refuted_ = refuted_ || !proven(phase, e);
     if (proven(phase, e)) {
       ++proof.proven;
@@ -404,6 +441,7 @@ class TraceProof {
   // The rows after `first` up to `last` (whose knot X may have left), against X's pieces over them; and the
   // cubic through each step's rows against the pieces over the step.
   void rows_on_x(std::size_t first, std::size_t last, const std::vector<ProvenPiece>& pieces) {
+    FaithfulnessFindings& f = segments_->back().f;
     std::size_t k = 0;
     for (std::size_t row = first + 1; row <= last; ++row) {
       const double t0 = trace_.t[row - 1], t1 = trace_.t[row];
@@ -411,17 +449,17 @@ class TraceProof {
       for (std::size_t p = k; p < pieces.size() && pieces[p].left.t < t1; ++p) {
         const double from = std::max(t0, pieces[p].left.t), to = std::min(t1, pieces[p].right.t);
         if (from < to) {
-          f_.cubic_distance_m =
-              std::max(f_.cubic_distance_m, distance_to_cubic(pieces[p].left, pieces[p].right, from, to, cubic));
+          f.cubic_distance_m =
+              std::max(f.cubic_distance_m, distance_to_cubic(pieces[p].left, pieces[p].right, from, to, cubic));
         }
       }
       while (k + 1 < pieces.size() && pieces[k].right.t < trace_.t[row]) ++k;
       const RowDeviation d =
           deviation_from_quintic(pieces[k].left, pieces[k].right, trace_.t[row], trace_.x[row], trace_.v[row]);
-      f_.row_deviation_m = std::max(f_.row_deviation_m, d.position_m);
-      f_.row_deviation_m_s = std::max(f_.row_deviation_m_s, d.velocity_m_s);
-      refuted_ = refuted_ || f_.row_deviation_m > FaithfulnessBounds::kRowDeviation_m ||
-                 f_.row_deviation_m_s > FaithfulnessBounds::kRowDeviation_m_s;
+      f.row_deviation_m = std::max(f.row_deviation_m, d.position_m);
+      f.row_deviation_m_s = std::max(f.row_deviation_m_s, d.velocity_m_s);
+      refuted_ = refuted_ || d.position_m > FaithfulnessBounds::kRowDeviation_m ||
+                 d.velocity_m_s > FaithfulnessBounds::kRowDeviation_m_s;
     }
   }
 
@@ -439,26 +477,158 @@ class TraceProof {
   std::size_t far_wait_ = 0, far_backoff_ = 0;
   // The robots X has left the rows with at the last knot (those the flow integrated on its own).
   std::vector<std::size_t> off_rows_;
+  std::size_t last_knot_ = 0;       // the chunk's last knot: a far row lies no farther
+  const Phase* entered_ = nullptr;  // the phase the closed loop is set for
   // The claim has failed (a piece not proven, a row off X): the proof stops at the next knot.
   bool refuted_ = false;
-  FaithfulnessFindings f_;
-  double admissible_robot_s_[2] = {0.0, 0.0};  // field, escapes
+  std::vector<ProofSegment>* segments_ = nullptr;  // of the chunk being proven: its findings go to the last
 };
+
+// A segment's findings added to the trace's: counts and times summed, bounds the largest, the first refutation.
+void add_segment(FaithfulnessFindings& into, double admissible[2], const ProofSegment& segment) {
+  const FaithfulnessFindings& f = segment.f;
+  for (auto [to, from] : {std::pair{&into.field, &f.field}, {&into.escape, &f.escape}}) {
+    to->intervals += from->intervals;
+    to->proven += from->proven;
+    to->span_s += from->span_s;
+    to->proven_s += from->proven_s;
+    to->switching += from->switching;
+    to->largest_lower = std::max(to->largest_lower, from->largest_lower);
+    to->lambda_star = std::max(to->lambda_star, from->lambda_star);
+    to->unproven_lower = std::max(to->unproven_lower, from->unproven_lower);
+    to->window_bound = std::max(to->window_bound, from->window_bound);
+    to->window_impulse += from->window_impulse;
+    to->pieces += from->pieces;
+  }
+  admissible[0] += segment.admissible_robot_s[0];
+  admissible[1] += segment.admissible_robot_s[1];
+  into.refuted_at_s = std::min(into.refuted_at_s, f.refuted_at_s);
+  into.row_deviation_m = std::max(into.row_deviation_m, f.row_deviation_m);
+  into.row_deviation_m_s = std::max(into.row_deviation_m_s, f.row_deviation_m_s);
+  into.cubic_distance_m = std::max(into.cubic_distance_m, f.cubic_distance_m);
+}
 
 }  // namespace
 
+// The knots are proven in chunks of kChunkKnots intervals, each from its first knot's row, on `threads`
+// threads at once; then, in time order, a chunk whose predecessor left X off the rows is proven again from
+// where it left X, up to the first knot where X is on the rows in both proofs, and the rest taken from the
+// proof from the rows. The chunks, and the order their segments' findings are added in, are the same however
+// many threads there are: so are the findings.
 FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law,
                                     std::uint64_t seed, const RunTrace& trace, const std::vector<ReplayEscape>& escapes,
-                                    double from_s) {
+                                    double from_s, unsigned threads, std::size_t chunk_knots) {
+  threads = std::max(1U, threads);
+  chunk_knots = std::max<std::size_t>(1, chunk_knots);
   for (std::size_t k = 1; k < trace.t.size(); ++k) {
     if (!(trace.t[k] > trace.t[k - 1])) return {};  // (a verdict of its own; nothing is proven of such a trace)
   }
-  TraceProof proof(prepared, funnel, law, seed, trace);
+  struct Chunk {
+    std::size_t phase, first, last;
+    bool fresh;  // the proof starts here, at the row: the phase's knots before from_s are left out
+  };
+  std::vector<Phase> phases;
+  std::vector<std::vector<std::size_t>> knots;
+  std::vector<Chunk> chunks;
   for (const Phase& phase : phases_of(trace, escapes)) {
     if (trace.t[phase.last] < from_s) continue;
-    proof.prove(phase, from_s);
+    std::vector<std::size_t> k = knots_of(trace, phase);
+    // (the knots before the last one at or before from_s are left out, the proof starting at that knot's row)
+    const auto first = std::find_if(k.begin(), k.end() - 1, [&](std::size_t row) { return trace.t[row] >= from_s; });
+    const bool fresh = first != k.begin();
+    k.erase(k.begin(), first);
+    for (std::size_t c = 0; c + 1 < k.size(); c += chunk_knots) {
+      chunks.push_back({phases.size(), c, std::min(c + chunk_knots, k.size() - 1), fresh && c == 0});
+    }
+    phases.push_back(phase);
+    knots.push_back(std::move(k));
   }
-  return proof.findings();
+  const auto never = [](std::size_t) { return false; };
+  // Each chunk from its row, taken in order by the helper threads and, when it needs one no helper has
+  // begun, by this thread, which meanwhile goes through them in time order (below).
+  std::vector<std::optional<ChunkProof>> from_rows(chunks.size());
+  std::vector<std::atomic<int>> state(chunks.size());  // 0: not begun, 1: being proven, 2: proven
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::vector<std::exception_ptr> failures(threads);
+  const auto prove_from_rows = [&](TraceProof& proof, std::size_t c) {
+    const Chunk& chunk = chunks[c];
+    try {
+      from_rows[c] = proof.prove(phases[chunk.phase], knots[chunk.phase], chunk.first, chunk.last, {}, never);
+    } catch (...) {
+      stop = true;
+      state[c] = 2;
+      state[c].notify_all();
+      throw;
+    }
+    state[c] = 2;
+    state[c].notify_all();
+  };
+  const auto claim = [&](std::size_t c) {
+    int free = 0;
+    return state[c].compare_exchange_strong(free, 1);
+  };
+  const auto help = [&](std::size_t worker) {
+    try {
+      TraceProof proof(prepared, funnel, law, seed, trace);
+      for (std::size_t c; !stop && (c = next++) < chunks.size();) {
+        if (claim(c)) prove_from_rows(proof, c);
+      }
+    } catch (...) {
+      failures[worker] = std::current_exception();
+    }
+  };
+  FaithfulnessFindings out;
+  double admissible[2] = {0.0, 0.0};
+  {
+    std::vector<std::jthread> helpers;
+    for (unsigned w = 1; w < threads; ++w) helpers.emplace_back(help, w);
+    // In time order: a chunk whose predecessor left X off the rows again from there.
+    TraceProof proof(prepared, funnel, law, seed, trace);
+    ChunkStart at;
+    for (std::size_t c = 0; c < chunks.size() && !stop; ++c) {
+      if (claim(c)) prove_from_rows(proof, c);
+      // (while a helper proves it, a later chunk)
+      for (std::size_t d; state[c].load() != 2 && (d = next++) < chunks.size();) {
+        if (claim(d)) prove_from_rows(proof, d);
+      }
+      while (state[c].load() != 2) state[c].wait(1);
+      if (!from_rows[c]) break;  // (a helper failed: its exception is thrown below)
+      const Chunk& chunk = chunks[c];
+      const Phase& phase = phases[chunk.phase];
+      if (chunk.fresh) at = {};
+      const ChunkProof& rows = *from_rows[c];
+      ChunkProof result;
+      if (!at.carried) {
+        result = rows;
+      } else {
+        result = proof.prove(phase, knots[chunk.phase], chunk.first, chunk.last, at, [&](std::size_t knot) {
+          return std::any_of(rows.segments.begin(), rows.segments.end(),
+                             [&](const ProofSegment& segment) { return segment.knot == knot; });
+        });
+        if (result.resumed_at) {
+          for (const ProofSegment& segment : rows.segments) {
+            if (segment.knot >= *result.resumed_at) result.segments.push_back(segment);
+          }
+          result.refuted = rows.refuted;
+          result.end = rows.end;
+        }
+      }
+      for (const ProofSegment& segment : result.segments) add_segment(out, admissible, segment);
+      if (result.refuted) break;
+      at = result.end;
+    }
+    stop = true;
+  }
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
+  }
+  for (auto [phase, robot_s] : {std::pair{&out.field, admissible[0]}, {&out.escape, admissible[1]}}) {
+    phase->admissible_share =
+        phase->span_s > 0.0 ? robot_s / (static_cast<double>(prepared.scene.robots.size()) * phase->span_s) : 1.0;
+  }
+  out.ran = true;
+  return out;
 }
 
 }  // namespace certnav

@@ -54,8 +54,10 @@ struct FaithfulnessBounds {
   /// moves a robot by over a run (centimetres to metres).
   static constexpr double kRowDeviation_m = 1e-5;
   static constexpr double kRowDeviation_m_s = 1e-3;
-  /// Windows (intervals not proven) whose bound is tightened by further cutting, per phase kind.
+  /// Windows (intervals not proven) whose bound is tightened by further cutting, per phase kind (per chunk).
   static constexpr std::size_t kTightenedWindows = 200;
+  /// Knot intervals proven as one chunk, each chunk from its first row and on a thread of its own (~2 s).
+  static constexpr std::size_t kChunkKnots = 40;
 };
 
 /// \brief What the proof found over the field phases or over the escapes.
@@ -89,9 +91,11 @@ struct FaithfulnessFindings {
 };
 
 /// \param from_s where the proof starts (0: at the first row): at the first knot at or after it, from the row
-/// there; what lies before is not examined.
+/// there; what lies before is not examined. \param threads how many threads prove at once (the findings are
+/// the same for any number). \param chunk_knots knot intervals per chunk (FaithfulnessBounds::kChunkKnots).
 FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel& funnel, ControlLaw law,
                                     std::uint64_t seed, const RunTrace& trace, const std::vector<ReplayEscape>& escapes,
-                                    double from_s = 0.0);
+                                    double from_s = 0.0, unsigned threads = 1,
+                                    std::size_t chunk_knots = FaithfulnessBounds::kChunkKnots);
 
 }  // namespace certnav

@@ -185,6 +185,43 @@ TEST_F(TraceReplay, TheClosedLoopProofCoversAGenuineRunsFieldAndNotAnotherSeeds)
   EXPECT_FALSE(proven_solution(teleport));
 }
 
+// The proof in chunks, on one thread or several: the same findings to the bit; and in shorter chunks (some
+// begin where X is off the rows, and are proven again from there), the same verdict.
+TEST_F(TraceReplay, TheClosedLoopProofFindsTheSameOnAnyNumberOfThreads) {
+  const Prefix base = prefix();
+  const auto same = [](const FaithfulnessFindings& a, const FaithfulnessFindings& b) {
+    for (auto [p, q] : {std::pair{&a.field, &b.field}, {&a.escape, &b.escape}}) {
+      EXPECT_EQ(p->intervals, q->intervals);
+      EXPECT_EQ(p->proven, q->proven);
+      EXPECT_EQ(p->span_s, q->span_s);
+      EXPECT_EQ(p->proven_s, q->proven_s);
+      EXPECT_EQ(p->pieces, q->pieces);
+      EXPECT_EQ(p->admissible_share, q->admissible_share);
+      EXPECT_EQ(p->lambda_star, q->lambda_star);
+      EXPECT_EQ(p->largest_lower, q->largest_lower);
+    }
+    EXPECT_EQ(a.row_deviation_m, b.row_deviation_m);
+    EXPECT_EQ(a.row_deviation_m_s, b.row_deviation_m_s);
+    EXPECT_EQ(a.cubic_distance_m, b.cubic_distance_m);
+  };
+  const auto prove = [&](unsigned threads, std::size_t chunk) {
+    return prove_faithful(run().prepared, run().funnel, ControlLaw::kCorrected, 1, base.trace, base.escapes, 0.0,
+                          threads, chunk);
+  };
+  const FaithfulnessFindings one = prove(1, FaithfulnessBounds::kChunkKnots);
+  same(one, prove(3, FaithfulnessBounds::kChunkKnots));
+  EXPECT_TRUE(proven_solution(one));
+  // (chunks of 1: some begin off the rows and are proven again whole; of 3: some are resumed, on the rows again,
+  // from the proof from the rows)
+  for (const std::size_t chunk : {1U, 3U}) {
+    const FaithfulnessFindings fine = prove(1, chunk);
+    same(fine, prove(2, chunk));
+    EXPECT_TRUE(proven_solution(fine));
+    EXPECT_EQ(fine.field.intervals, one.field.intervals);
+    EXPECT_NEAR(fine.field.span_s, one.field.span_s, 1e-9);
+  }
+}
+
 // The safety claims hold of X through E, a bound of X's distance from the cubic through each step's rows
 // (run_check.cpp): at a row the cubic is the row, so E is at least the rows' distance from X; and a velocity
 // forged at one row, within the rows' bound, bends the cubics beside it, which E must see (or the proof fails).

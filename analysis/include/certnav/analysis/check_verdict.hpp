@@ -45,6 +45,8 @@ struct CheckOptions {
   /// the row there, so that a refusal late in a long run is reached in seconds. What it finds is printed, and
   /// the claim is NOT CHECKED (nothing before T is proven), so the check cannot pass.
   std::optional<double> proof_from_s;
+  /// Threads the closed-loop proof runs on (`certnav check --jobs`; its findings are the same for any number).
+  unsigned proof_threads = 1;
 };
 
 }  // namespace certnav
