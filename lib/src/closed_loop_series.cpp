@@ -118,15 +118,14 @@ bool beyond_range(const Interval& dx, const Interval& dy, const Interval& offset
 
 // v_ri = −∇_{x_i}Φ along X for each robot i of `robots`, as a series (DESIGN §1.2):
 // −k(x_i − g_i) − Σ_k 2 b'(d_ik)(x_i − o_k) − Σ_j 2 b'(d_ij)(x_i − x_j), over every other robot j.
-// (`reads`: every robot whose barrier may reach them, and they)
-std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const std::vector<V3>& x,
-                                                const std::vector<std::size_t>& robots,
-                                                const std::vector<std::size_t>& reads, bool& kink) {
+// (`reads`: every robot whose barrier may reach them, and they; false where a margin may reach the clamp)
+bool reference_series(const FieldPolicy& policy, const std::vector<V3>& x, const std::vector<std::size_t>& robots,
+                      const std::vector<std::size_t>& reads, bool& kink, std::vector<V3>& v_ref) {
   const FieldParameters& p = policy.parameters();
   const std::vector<double>& radii = policy.radii();
   const std::vector<Disc>& discs = policy.obstacle_discs();
-  std::vector<V3> v_ref(robots.size());
-  std::vector<int> near;
+  v_ref.resize(robots.size());
+  thread_local std::vector<int> near;
   for (std::size_t k = 0; k < robots.size(); ++k) {
     const std::size_t i = robots[k];
     const Vec2& goal = policy.goals()[i];
@@ -153,7 +152,7 @@ std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const
       const T3 d = detail::squared_norm(diff) - T3(offset);
       if (d.c[0].inf() >= p.sensing_obstacle_m2) continue;
       const auto slope = barrier_slope(d, p.sensing_obstacle_m2, p.beta_bar, kink);
-      if (!slope) return std::nullopt;
+      if (!slope) return false;
       v_ref[k] -= (2.0 * *slope) * diff;
     }
     for (std::size_t j : reads) {
@@ -165,11 +164,11 @@ std::optional<std::vector<V3>> reference_series(const FieldPolicy& policy, const
       const T3 d = detail::squared_norm(diff) - T3(offset);
       if (d.c[0].inf() >= p.sensing_m2) continue;
       const auto slope = barrier_slope(d, p.sensing_m2, p.beta_bar, kink);
-      if (!slope) return std::nullopt;
+      if (!slope) return false;
       v_ref[k] -= (2.0 * *slope) * diff;
     }
   }
-  return v_ref;
+  return true;
 }
 
 double input_gain(const Parameters& p, std::size_t i) {
@@ -273,12 +272,21 @@ bool beyond_sensing(const FieldPolicy& policy, std::size_t i, std::size_t j, con
   return beyond_range(box_i.x - box_j.x, box_i.y - box_j.y, s * s + p.sigma_m2, p.sensing_m2);
 }
 
-std::optional<Defects> field_defects(const FieldPolicy& policy, ControlLaw law, const Disturbance& disturbance,
-                                     const Parameters& p, const Inputs& in) {
-  Defects out;
-  out.c.resize(2 * in.robots.size());
-  const auto v_ref = reference_series(policy, in.x, in.robots, in.reads, out.kink);
-  if (!v_ref) return std::nullopt;
+namespace {
+// (a Defects made empty for the robots of `in`, its vectors' storage kept)
+void reset(Defects& out, const Inputs& in) {
+  out.c.assign(2 * in.robots.size(), ComponentDefect{});
+  out.kink = false;
+  out.force_hi.clear();
+  out.speed_lo.clear();
+}
+}  // namespace
+
+bool field_defects(const FieldPolicy& policy, ControlLaw law, const Disturbance& disturbance, const Parameters& p,
+                   const Inputs& in, Defects& out) {
+  reset(out, in);
+  thread_local std::vector<V3> v_ref;
+  if (!reference_series(policy, in.x, in.robots, in.reads, out.kink, v_ref)) return false;
   const double kv = policy.parameters().k_velocity;
   const double sign = law == ControlLaw::kCorrected ? 1.0 : -1.0;
   for (std::size_t k = 0; k < in.robots.size(); ++k) {
@@ -287,7 +295,7 @@ std::optional<Defects> field_defects(const FieldPolicy& policy, ControlLaw law, 
     add_admissibility(out, f, in.x[i]);
     for (int l = 0; l < 2; ++l) {
       const T3& x = l == 0 ? in.x[i].x : in.x[i].y;
-      const T3& r = l == 0 ? (*v_ref)[k].x : (*v_ref)[k].y;
+      const T3& r = l == 0 ? v_ref[k].x : v_ref[k].y;
       // u = v̇_r ± v_r − k_v(ẋ − v_r) and its first two derivatives, from v_r's series (v_r⁽ᵏ⁾ = k! r_k)
       const std::array<Interval, 3> u{r.c[1] + sign * r.c[0] - kv * (x.c[1] - r.c[0]),
                                       2.0 * r.c[2] + sign * r.c[1] - kv * (2.0 * x.c[2] - r.c[1]),
@@ -299,13 +307,12 @@ std::optional<Defects> field_defects(const FieldPolicy& policy, ControlLaw law, 
       d.smooth = d.smooth && !out.kink;
     }
   }
-  return out;
+  return true;
 }
 
-std::optional<Defects> escape_defects(const EscapeMotion& motion, const Disturbance& disturbance, const Parameters& p,
-                                      double law_rho, const std::vector<int>& slot, const Inputs& in) {
-  Defects out;
-  out.c.resize(2 * in.robots.size());
+bool escape_defects(const EscapeMotion& motion, const Disturbance& disturbance, const Parameters& p, double law_rho,
+                    const std::vector<int>& slot, const Inputs& in, Defects& out) {
+  reset(out, in);
   const Interval t_rel = in.t - motion.start_s;
   const Interval centre_rel = in.centre_t - motion.start_s;
   for (std::size_t k = 0; k < in.robots.size(); ++k) {
@@ -325,14 +332,14 @@ std::optional<Defects> escape_defects(const EscapeMotion& motion, const Disturba
         e_centred = xc.c[0] - xd_c + (x.c[1] - x_d.x.c[1]) * Interval(-in.reach.sup(), in.reach.sup());
       }
       const auto u = ppc_series(p.ppc.k, p.ppc.k_v, law_rho, x, x_d.x, e_centred);
-      if (!u) return std::nullopt;
+      if (!u) return false;
       ComponentDefect& d = out.c[2 * k + static_cast<std::size_t>(l)];
       d = defect_of(x, l == 0 ? in.snap[i].x : in.snap[i].y, *u, input_gain(p, i), f[static_cast<std::size_t>(l)]);
       d.smooth = d.smooth && x_d.smooth;
       out.kink = out.kink || !x_d.smooth;
     }
   }
-  return out;
+  return true;
 }
 
 }  // namespace certnav::detail

@@ -57,13 +57,14 @@ struct Defects {
 /// other's sensing range: neither's barrier reaches the other there.
 bool beyond_sensing(const FieldPolicy& policy, std::size_t i, std::size_t j, const IVec& box_i, const IVec& box_j);
 
-/// \brief The field law's defects over a piece (nothing where a barrier margin may reach the run's clamp).
-std::optional<Defects> field_defects(const FieldPolicy& policy, ControlLaw law, const Disturbance& disturbance,
-                                     const Parameters& p, const Inputs& in);
+/// \brief The field law's defects over a piece into `out` (its vectors reused); false where a barrier margin may
+/// reach the run's clamp.
+bool field_defects(const FieldPolicy& policy, ControlLaw law, const Disturbance& disturbance, const Parameters& p,
+                   const Inputs& in, Defects& out);
 
-/// \brief PPC's on `motion` (`slot[i]`: robot i's place among the moving robots, −1 for one that holds; nothing
-/// where a tracking error may leave the law's funnel of half-width `law_rho`).
-std::optional<Defects> escape_defects(const EscapeMotion& motion, const Disturbance& disturbance, const Parameters& p,
-                                      double law_rho, const std::vector<int>& slot, const Inputs& in);
+/// \brief PPC's on `motion` (`slot[i]`: robot i's place among the moving robots, −1 for one that holds); false
+/// where a tracking error may leave the law's funnel of half-width `law_rho`.
+bool escape_defects(const EscapeMotion& motion, const Disturbance& disturbance, const Parameters& p, double law_rho,
+                    const std::vector<int>& slot, const Inputs& in, Defects& out);
 
 }  // namespace certnav::detail

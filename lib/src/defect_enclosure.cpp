@@ -96,13 +96,10 @@ class KnotInterval {
   std::vector<std::array<std::array<Interval, 6>, 6>> derivatives_;
 };
 
-// The inputs over s for the defects of `robots`, with X's series of the robots their laws read.
-Inputs inputs_at(const KnotInterval& q, const Interval& s, const std::vector<std::size_t>& robots,
-                 const std::vector<std::size_t>& reads) {
-  Inputs in;
+// The inputs over s for the defects of `in.robots`, with X's series of the robots their laws read (`in.reads`),
+// into `in` (its vectors' storage kept).
+void inputs_at(const KnotInterval& q, const Interval& s, Inputs& in) {
   const std::size_t n = q.robots();
-  in.robots = robots;
-  in.reads = reads;
   in.x.resize(n);
   in.snap.resize(n);
   in.t = q.time(s);
@@ -116,8 +113,7 @@ Inputs inputs_at(const KnotInterval& q, const Interval& s, const std::vector<std
       if (snap) (l == 0 ? in.snap[i].x : in.snap[i].y) = q.derivative(i, l, 4, s);
     }
   };
-  for (std::size_t i : reads) fill(i, std::find(robots.begin(), robots.end(), i) != robots.end());
-  return in;
+  for (std::size_t i : in.reads) fill(i, std::find(in.robots.begin(), in.robots.end(), i) != in.robots.end());
 }
 
 // The bounds of several proofs of one knot interval, each of one robot (`robot`), as one.
@@ -139,7 +135,7 @@ void merge(DefectEnclosure& into, std::size_t robot, const DefectEnclosure& e) {
 // robot's defect is a function of the fixed polynomials X of all, so each robot's pieces may be its own.
 DefectEnclosure prove(const KnotInterval& q, const std::vector<std::size_t>& robots,
                       const std::vector<std::size_t>& reads, std::vector<double> cuts,
-                      const std::function<std::optional<Defects>(const Inputs&)>& defects, double target, int max_depth,
+                      const std::function<bool(const Inputs&, Defects&)>& defects, double target, int max_depth,
                       bool tighten, double lambda, double moving_speed) {
   struct Piece {
     double s0, s1;
@@ -152,23 +148,29 @@ DefectEnclosure prove(const KnotInterval& q, const std::vector<std::size_t>& rob
   std::vector<Piece> stack;
   for (std::size_t k = cuts.size() - 1; k > 0; --k) stack.push_back({cuts[k - 1], cuts[k], 0});
   DefectEnclosure result;
+  // (the evaluations' inputs and defects, their storage reused from piece to piece)
+  Inputs centre, box;
+  centre.robots = box.robots = robots;
+  centre.reads = box.reads = reads;
+  Defects mid_defects, over_defects;
+  std::vector<double> component_bound;
   while (!stack.empty()) {
     const Piece piece = stack.back();
     stack.pop_back();
     const double mid = 0.5 * (piece.s0 + piece.s1);
-    const Inputs centre = inputs_at(q, Interval(mid), robots, reads);
-    const auto at_mid = defects(centre);
-    Inputs box = inputs_at(q, Interval(piece.s0, piece.s1), robots, reads);
+    inputs_at(q, Interval(mid), centre);
+    const Defects* at_mid = defects(centre, mid_defects) ? &mid_defects : nullptr;
+    inputs_at(q, Interval(piece.s0, piece.s1), box);
     const Interval r = q.h() * Interval(std::max((Interval(piece.s1) - mid).sup(), (Interval(mid) - piece.s0).sup()));
     box.centre = centre.x;
     box.centre_t = centre.t;
     box.reach = r;
-    const auto over = defects(box);
+    const Defects* over = defects(box, over_defects) ? &over_defects : nullptr;
     double bound = kInf, lower = 0.0;
     if (at_mid) {
       for (const ComponentDefect& c : at_mid->c) lower = std::max(lower, mignitude(c.e[0]));
     }
-    std::vector<double> component_bound;
+    component_bound.clear();
     if (at_mid && over) {
       bound = 0.0;
       for (std::size_t c = 0; c < at_mid->c.size(); ++c) {
@@ -379,7 +381,7 @@ DefectEnclosure DefectProver::field(const Knot& a, const Knot& b, double target,
     merge(out, i,
           prove(
               q, {i}, reads, {0.0, 1.0},
-              [&](const Inputs& in) { return field_defects(policy_, law_, disturbance_, parameters_, in); }, target,
+              [&](const Inputs& in, Defects& d) { return field_defects(policy_, law_, disturbance_, parameters_, in, d); }, target,
               max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s));
   }
   return out;
@@ -404,7 +406,9 @@ DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeM
     merge(out, i,
           prove(
               q, {i}, {i}, cuts,
-              [&](const Inputs& in) { return escape_defects(motion, disturbance_, parameters_, law_rho_m_, slot, in); },
+              [&](const Inputs& in, Defects& d) {
+                return escape_defects(motion, disturbance_, parameters_, law_rho_m_, slot, in, d);
+              },
               target, max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s));
   }
   return out;
