@@ -237,7 +237,8 @@ std::optional<FlowState> ReferenceFlow::advance(double t_a, const FlowState& fro
   const OthersOnQuintic others(group_, from.x.size());
   State z = relative_state(from, robots);
   RelativeSystem system(loop_, from, t_a, pull_, robots, others);
-  auto stepper = odeint::make_controlled(kAbsoluteTolerance, kRelativeTolerance, odeint::runge_kutta_dopri5<State>());
+  auto stepper =
+      odeint::make_controlled(kAbsoluteTolerance, kRelativeTolerance, odeint::runge_kutta_fehlberg78<State>());
   // In time relative to t_a too, so that the last step lands on t_b within a rounding of the span, not of t:
   // a state ~1e-14 s late at t = 65 s is ~1e-15 m off for a robot at 0.1 m/s, ~6e-15/h² of force over a
   // piece of h.

@@ -4,8 +4,9 @@
 // stiff approach of a disc), the proof cuts the interval at times of its own and needs X, Ẋ there. Rows
 // cannot give them: the integrator's error per step (rtol × the map's coordinates, ~1e-7 m) is, over a
 // millisecond, metres per second squared of acceleration. This flow proposes them instead, integrated with
-// Dormand–Prince 5(4) (Boost.Odeint) at an absolute tolerance far below the rows', in coordinates relative
-// to the interval's first knot so that the tolerance does not scale with the map's.
+// Runge–Kutta–Fehlberg 7(8) (Boost.Odeint: at tolerances this tight it evaluates the law less often than
+// Dormand–Prince 5(4), whose dense output finds the crossings) at an absolute tolerance far below the rows', in
+// coordinates relative to the interval's first knot so that the tolerance does not scale with the map's.
 //
 // A proposal only: nothing here is trusted. Whatever knots the flow gives, DefectProver bounds the defect of
 // the quintic through them at every instant, so an inaccurate flow can only leave an interval unproven.
