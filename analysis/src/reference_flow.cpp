@@ -53,19 +53,24 @@ class OthersOnQuintic {
   void place(double t, FlowState& s) const {
     if (others_.empty() || intervals_.empty()) return;
     if (s.x_lo.empty()) s.x_lo.assign(s.x.size(), Vec2::Zero());
-    std::size_t k = 0;
-    while (k + 1 < intervals_.size() && t >= intervals_[k + 1].t_a) ++k;
-    const Interval& piece = intervals_[k];
-    const double u = (t - piece.t_a) / piece.h;
-    for (std::size_t m = 0; m < others_.size(); ++m) {
-      const std::size_t j = others_[m];
-      const auto& c = piece.on[m].c;
-      const Vec2 shift = u * (c[0] + u * (c[1] + u * (c[2] + u * (c[3] + u * c[4]))));
-      s.x[j] = piece.on[m].x;
-      s.x_lo[j] = piece.on[m].x_lo;
+    each(t, [&](std::size_t j, const Quintic& q, const Vec2& shift, const Vec2& v) {
+      s.x[j] = q.x;
+      s.x_lo[j] = q.x_lo;
       add_to_position(s, j, shift);
-      s.v[j] = (c[0] + u * (2.0 * c[1] + u * (3.0 * c[2] + u * (4.0 * c[3] + u * 5.0 * c[4])))) / piece.h;
-    }
+      s.v[j] = v;
+    });
+  }
+
+  // The same as the closed loop's state y (x, y, vx, vy per robot) in plain doubles, for the law's evaluation.
+  void place(double t, std::vector<double>& y) const {
+    if (intervals_.empty()) return;
+    each(t, [&](std::size_t j, const Quintic& q, const Vec2& shift, const Vec2& v) {
+      const Vec2 x = q.x + (q.x_lo + shift);
+      y[4 * j] = x.x();
+      y[4 * j + 1] = x.y();
+      y[4 * j + 2] = v.x();
+      y[4 * j + 3] = v.y();
+    });
   }
 
  private:
@@ -77,6 +82,22 @@ class OthersOnQuintic {
     double t_a, h;
     std::vector<Quintic> on;  // per robot of others_
   };
+
+  // f(robot, its quintic, X − x_a, Ẋ) for each of the others at t.
+  template <typename F>
+  void each(double t, const F& f) const {
+    std::size_t k = 0;
+    while (k + 1 < intervals_.size() && t >= intervals_[k + 1].t_a) ++k;
+    const Interval& piece = intervals_[k];
+    const double u = (t - piece.t_a) / piece.h;
+    for (std::size_t m = 0; m < others_.size(); ++m) {
+      const auto& c = piece.on[m].c;
+      const Vec2 shift = u * (c[0] + u * (c[1] + u * (c[2] + u * (c[3] + u * c[4]))));
+      f(others_[m], piece.on[m], shift,
+        Vec2((c[0] + u * (2.0 * c[1] + u * (3.0 * c[2] + u * (4.0 * c[3] + u * 5.0 * c[4])))) / piece.h));
+    }
+  }
+
   std::vector<std::size_t> others_;
   std::vector<Interval> intervals_;
 };
@@ -103,22 +124,13 @@ class RelativeSystem {
         robots_(robots),
         others_(others),
         every_robot_(robots.size() == origin.x.size()),
-        placed_(origin),
         y_(4 * origin.x.size()),
         ydot_(4 * origin.x.size()) {}
 
   // (τ: the time since t_origin)
   void operator()(const State& z, State& dz, double tau) {
     const double t = t_origin_ + tau;
-    if (!every_robot_) {  // (the others first: the integrated robots' entries are written over them)
-      others_.place(t, placed_);
-      for (std::size_t i = 0; i < origin_.size(); ++i) {
-        y_[4 * i] = placed_.x[i].x() + placed_.x_lo[i].x();
-        y_[4 * i + 1] = placed_.x[i].y() + placed_.x_lo[i].y();
-        y_[4 * i + 2] = placed_.v[i].x();
-        y_[4 * i + 3] = placed_.v[i].y();
-      }
-    }
+    if (!every_robot_) others_.place(t, y_);
     for (std::size_t k = 0; k < robots_.size(); ++k) {
       const std::size_t i = robots_[k];
       y_[4 * i] = origin_[i].x() + z[4 * k];
@@ -172,7 +184,6 @@ class RelativeSystem {
   const std::vector<std::size_t>& robots_;
   const OthersOnQuintic& others_;
   bool every_robot_;
-  FlowState placed_;  // (scratch: the others' states at the last evaluation)
   State y_, ydot_;
 };
 
