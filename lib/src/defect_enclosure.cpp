@@ -381,8 +381,10 @@ DefectEnclosure DefectProver::field(const Knot& a, const Knot& b, double target,
     merge(out, i,
           prove(
               q, {i}, reads, {0.0, 1.0},
-              [&](const Inputs& in, Defects& d) { return field_defects(policy_, law_, disturbance_, parameters_, in, d); }, target,
-              max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s));
+              [&](const Inputs& in, Defects& d) {
+                return field_defects(policy_, law_, disturbance_, parameters_, in, d);
+              },
+              target, max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s));
   }
   return out;
 }
@@ -405,7 +407,7 @@ DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeM
   for (std::size_t i = 0; i < q.robots(); ++i) {
     merge(out, i,
           prove(
-              q, {i}, {i}, cuts,
+              q, {i}, {i}, slot[i] < 0 ? std::vector<double>{0.0, 1.0} : cuts,  // (one that holds: x_d constant)
               [&](const Inputs& in, Defects& d) {
                 return escape_defects(motion, disturbance_, parameters_, law_rho_m_, slot, in, d);
               },
