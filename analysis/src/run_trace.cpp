@@ -9,8 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <sstream>
+#include <charconv>
+#include <string_view>
+#include <system_error>
 
 namespace certnav {
 
@@ -24,7 +25,7 @@ RunTrace read_trace(const std::filesystem::path& path, std::size_t robots) {
   }
   RunTrace trace;
   std::size_t row = 0;
-  std::vector<std::string> cells;
+  std::vector<std::string_view> cells;
   // A row holds 2 + 4N cells of at most a %.17g number each: anything far longer is not a trace row.
   const std::size_t max_line = 64 * (2 + 4 * robots);
   for (LineReader::Next next; (next = in.next(line, max_line)) != LineReader::Next::kEnd;) {
@@ -33,24 +34,28 @@ RunTrace read_trace(const std::filesystem::path& path, std::size_t robots) {
       throw InputError(path.string(), fmt::format("row {}", row),
                        fmt::format("at most {} characters for {} robots", max_line, robots), "a longer row");
     }
-    std::stringstream ss(line);
-    std::string cell;
+    // (cells split in place: a trace has 10^5–10^6 rows)
     cells.clear();
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    for (std::size_t from = 0;;) {
+      const std::size_t comma = line.find(',', from);
+      cells.emplace_back(std::string_view(line).substr(from, comma == std::string::npos ? comma : comma - from));
+      if (comma == std::string::npos) break;
+      from = comma + 1;
+    }
     if (cells.size() != 2 + 4 * robots) {
       throw InputError(path.string(), fmt::format("row {}", row), fmt::format("{} columns", 2 + 4 * robots),
                        std::to_string(cells.size()));
     }
-    const auto number = [&](const std::string& text) {
-      char* end = nullptr;
-      const double value = std::strtod(text.c_str(), &end);
-      if (end == text.c_str() || *end != '\0' || !std::isfinite(value)) {
-        throw InputError(path.string(), fmt::format("row {}", row), "finite numbers", text);
+    const auto number = [&](std::string_view text) {
+      double value = 0.0;
+      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+      if (error != std::errc() || end != text.data() + text.size() || text.empty() || !std::isfinite(value)) {
+        throw InputError(path.string(), fmt::format("row {}", row), "finite numbers", std::string(text));
       }
       return value;
     };
     trace.t.push_back(number(cells[0]));
-    trace.phase.push_back(cells[1]);
+    trace.phase.emplace_back(cells[1]);
     std::vector<Vec2> x(robots), v(robots);
     for (std::size_t i = 0; i < robots; ++i) {
       x[i] = {number(cells[2 + 4 * i]), number(cells[3 + 4 * i])};
