@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <future>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -386,12 +387,16 @@ RunCheckReport Checker::run() {
   check_trace_shape(*prepared);
   const EscapeClaims escapes = check_escapes(dir_, summary_, *prepared, funnel, trace_, events_);
   add_all(escapes.verdicts);
-  ReplayFindings findings = replay_trace(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes);
+  // The replay and the proof, which only read the scene and the trace: side by side when the proof has threads.
+  const auto replay = [&] { return replay_trace(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes); };
+  std::future<ReplayFindings> beside;
+  if (options_.prove_closed_loop && options_.proof_threads > 1) beside = std::async(std::launch::async, replay);
   std::optional<FaithfulnessFindings> proof;
   const double from_s = options_.proof_from_s.value_or(0.0);
   if (options_.prove_closed_loop)
     proof = prove_faithful(*prepared, funnel, law, summary_.seed, trace_, escapes.escapes, from_s,
                            std::max(1U, options_.proof_threads));
+  ReplayFindings findings = beside.valid() ? beside.get() : replay();
   check_replay(findings, prepared->scene.robots.size(), proof ? &*proof : nullptr);
   if (proof) {
     check_solution(*proof, prepared->scene.parameters.disturbance.lambda);
