@@ -14,8 +14,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <future>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <optional>
 
@@ -345,6 +345,13 @@ RunCheckReport Checker::run() {
     scene.map->yaml_path = inputs.moved.at(scene.map->yaml_path);
   report_.verdicts.push_back(check_resolved_scene(inputs, scene));
   report_.scene = describe_scene(inputs, scene, options_);
+  // (the trace read beside the scene's preparation, its disc cover, when the proof has threads)
+  const std::filesystem::path trace_file = run_files::trace_in(dir_);
+  std::future<RunTrace> trace_read;
+  if (options_.prove_closed_loop && options_.proof_threads > 1 && std::filesystem::exists(trace_file)) {
+    trace_read = std::async(std::launch::async,
+                            [&trace_file, robots = scene.robots.size()] { return read_trace(trace_file, robots); });
+  }
   std::shared_ptr<const PreparedScene> prepared;
   try {
     prepared = std::make_shared<const PreparedScene>(prepare_scene(scene));
@@ -374,7 +381,6 @@ RunCheckReport Checker::run() {
     add("funnel.size", !summary_.funnel && !summary_.planner_calls,
         "the field alone claims no funnel and no planner call");
   }
-  const std::filesystem::path trace_file = run_files::trace_in(dir_);
   if (!std::filesystem::exists(trace_file)) {
     add("trace", false,
         "no trace in the directory: the trace, the escapes, the replay and the status are not checked (check --rerun "
@@ -382,7 +388,9 @@ RunCheckReport Checker::run() {
         false);
     return report_;
   }
-  trace_ = read_trace(trace_file, prepared->scene.robots.size());
+  trace_ = trace_read.valid() && prepared->scene.robots.size() == scene.robots.size()
+               ? trace_read.get()
+               : read_trace(trace_file, prepared->scene.robots.size());
   events_ = read_events(dir_ / run_files::kEvents);
   check_trace_shape(*prepared);
   const EscapeClaims escapes = check_escapes(dir_, summary_, *prepared, funnel, trace_, events_);
