@@ -167,9 +167,21 @@ void Checker::check_replay(const ReplayFindings& f, std::size_t robots, const Fa
           : fmt::format("every disc inside the workspace at every row; its margin proven at least {:.6g} m between "
                         "them on the cubic (the step ending at row {}){}",
                         f.min_workspace_margin_m, f.min_workspace_row, inside_on_x.second));
-  add("barrier_margins", f.min_barrier_margin > 0.0,
-      fmt::format("min d_ij, d_ik {:.6g} over the field rows and phase switches (row {})", f.min_barrier_margin,
-                  f.min_barrier_row));
+  // On X: the proof bounds a field piece only where every barrier margin in sensing range is proven at least
+  // 1e-12 m² over it (lib's closed_loop_series forms a barrier's series nowhere else), so field phases proven
+  // whole, from the first row to the last, keep every d_ij, d_ik of X positive at every instant.
+  // (with --skip-proof or the diagnostic --proof-from the check cannot pass: the rows' margins alone decide)
+  const bool diagnostic = proof == nullptr || options_.proof_from_s.has_value();
+  const bool field_on_x =
+      !diagnostic && proof->ran && !std::isfinite(proof->refuted_at_s) && proof->field.proven == proof->field.intervals;
+  add("barrier_margins", f.min_barrier_margin > 0.0 && (diagnostic || field_on_x),
+      fmt::format("min d_ij, d_ik {:.6g} over the field rows and phase switches (row {}){}", f.min_barrier_margin,
+                  f.min_barrier_row,
+                  proof == nullptr ? "; on X not proven (check --skip-proof)"
+                  : diagnostic     ? "; on X not proven (check --proof-from, a diagnostic)"
+                  : field_on_x     ? "; at least 1e-12 m^2 on X at every instant of the field phases (with "
+                                     "closed_loop.solution)"
+                               : "; on X not proven (closed_loop.solution does not hold over the whole field phases)"));
   add("lyapunov", m.lyapunov_violations == 0,
       fmt::format("{} steps where V(t_b) - V(t_a) exceeds the integral of its bound with the actual disturbance "
                   "(largest excess {:.3g})",

@@ -14,6 +14,7 @@ namespace certnav {
 namespace {
 
 using test::run_certnav;
+namespace fs = std::filesystem;
 
 TEST(CheckProve, AGenuineRunIsProvenAndWithoutTheProofTheCheckCannotPass) {
   const test::TempDir dir;
@@ -27,10 +28,41 @@ TEST(CheckProve, AGenuineRunIsProvenAndWithoutTheProofTheCheckCannotPass) {
   EXPECT_EQ(proved.output.find("FAILS"), std::string::npos) << proved.output;
   EXPECT_NE(proved.output.find("measured (not a claim): closed loop, field phases: 100.000%"), std::string::npos)
       << proved.output;
+  // (the barrier margins on X between the rows: proven with the field phases)
+  EXPECT_NE(proved.output.find("at least 1e-12 m^2 on X at every instant of the field phases"), std::string::npos)
+      << proved.output;
   const auto skipped = run_certnav({"check", "--skip-proof", run});
   EXPECT_EQ(skipped.exit_code, 1) << skipped.output;
   EXPECT_NE(skipped.output.find("NOT CHECKED"), std::string::npos) << skipped.output;
   EXPECT_NE(skipped.output.find("closed_loop.solution"), std::string::npos) << skipped.output;
+  EXPECT_NE(skipped.output.find("on X not proven (check --skip-proof)"), std::string::npos) << skipped.output;
+}
+
+// Where the field phases are not proven whole, neither are the barrier margins on X: the rows claimed for
+// another seed fail closed_loop.solution, and barrier_margins with it, though every row's margins are positive.
+TEST(CheckProve, TheBarrierMarginsOnXFailWithTheFieldsProof) {
+  const test::TempDir dir;
+  const std::string run = (dir.path() / "run").string();
+  const auto simulated = run_certnav(
+      {"-q", "simulate", "--parameter-defaults", "2", "scene1", "--robots", "2", "--timeout", "20", "--out", run});
+  ASSERT_TRUE(simulated.exit_code == 0 || simulated.exit_code == 1) << simulated.output;
+  // (a proof from a later time, a diagnostic, proves nothing of the barrier margins on X)
+  const auto later = run_certnav({"check", "--proof-from", "2", run});
+  EXPECT_NE(later.output.find("on X not proven (check --proof-from, a diagnostic)"), std::string::npos) << later.output;
+  // Another seed claimed in the summary and the manifest: the disturbance the proof compares with is not the
+  // rows', so the field is not proven and the barrier margins on X are not either.
+  for (const char* file : {"summary.json", "manifest.json"}) {
+    std::ifstream in(fs::path(run) / file);
+    nlohmann::json j = nlohmann::json::parse(in);
+    if (j.contains("seed")) j["seed"] = 2;
+    if (j.contains("invocation")) j["invocation"]["seed"] = 2;
+    std::ofstream(fs::path(run) / file) << j.dump(2);
+  }
+  const auto swapped = run_certnav({"check", run});
+  EXPECT_EQ(swapped.exit_code, 1) << swapped.output;
+  EXPECT_NE(swapped.output.find("on X not proven (closed_loop.solution does not hold over the whole field phases)"),
+            std::string::npos)
+      << swapped.output;
 }
 
 // `--proof-from T` starts the proof at the first knot at or after T: it proves less of the trajectory, says so,

@@ -293,6 +293,35 @@ TEST(DefectProver, EveryRowLayoutOfTheSameTrajectoryProvesButAtTheSwitches) {
   }
 }
 
+// A field piece is bounded only where every barrier margin is proven positive over it: X that dips into a
+// disc's barrier between two knots whose own margins are positive is never proven, however finely it is cut
+// (so a field phase proven whole keeps every d_ik and d_ij of X positive: claim barrier_margins on X).
+TEST(DefectProver, NoPieceIsProvenWhereABarrierMarginMayReachZero) {
+  Crossing s;
+  const Disturbance disturbance(s.p.disturbance, 2, 3);
+  const DefectProver prover(s.policy, ControlLaw::kCorrected, disturbance, s.p, 0.01);
+  // Robot 0 straight through the disc at (1, 0.42) in 0.2 s: d_ik > 0 at both knots, < 0 at the middle.
+  Knot a{1.0, {{0.6, 0.42}, {0.0, -0.15}}, {{4.0, 0.0}, {0.0, 0.0}}, {{0.0, 0.0}, {0.0, 0.0}}, {}};
+  Knot b{1.2, {{1.4, 0.42}, {0.0, -0.15}}, {{4.0, 0.0}, {0.0, 0.0}}, {{0.0, 0.0}, {0.0, 0.0}}, {}};
+  const QuinticState mid = quintic_hermite(a, b, 1.1);
+  const auto margin = [&](const Vec2& x) {
+    const double r = 0.1 + 0.1;
+    return (x - Vec2(1.0, 0.42)).squaredNorm() - r * r - s.p.field.sigma_o_m2;
+  };
+  ASSERT_GT(margin(a.x[0]), 0.0);
+  ASSERT_GT(margin(b.x[0]), 0.0);
+  ASSERT_LT(margin(mid.x[0]), 0.0);
+  const DefectEnclosure e = prover.field(a, b, 1e6, 16);
+  EXPECT_TRUE(std::isinf(e.bound)) << e.bound;
+  EXPECT_TRUE(std::isinf(e.robot_bound[0]));
+  // (robot 1 far from both: its own bound is finite, the blame is robot 0's)
+  EXPECT_TRUE(std::isfinite(e.robot_bound[1]));
+  // The same motion beside the disc, its margin positive throughout: bounded (not proven: it is no solution).
+  for (Knot* k : {&a, &b}) k->x[0].y() = 0.0;
+  EXPECT_GT(margin(quintic_hermite(a, b, 1.1).x[0]), 0.0);
+  EXPECT_TRUE(std::isfinite(prover.field(a, b, 1e6, 16).robot_bound[0]));
+}
+
 TEST(DefectProver, ProvesAnEscapeOnItsPathAndNotOnAnother) {
   Crossing s;
   s.p.disturbance.model = "harmonic";
