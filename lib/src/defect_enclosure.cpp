@@ -145,15 +145,17 @@ DefectEnclosure prove(const KnotInterval& q, const std::vector<std::size_t>& rob
   if (CGAL::FPU_get_cw() != CGAL_FE_UPWARD) throw std::logic_error("the defect proof runs without upward rounding");
   std::sort(cuts.begin(), cuts.end());
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
-  std::vector<Piece> stack;
+  // (the pieces to prove, the evaluations' inputs and defects: their storage reused from piece to piece and
+  // call to call, one set per thread)
+  thread_local std::vector<Piece> stack;
+  thread_local Inputs centre, box;
+  thread_local Defects mid_defects, over_defects;
+  thread_local std::vector<double> component_bound;
+  stack.clear();
   for (std::size_t k = cuts.size() - 1; k > 0; --k) stack.push_back({cuts[k - 1], cuts[k], 0});
   DefectEnclosure result;
-  // (the evaluations' inputs and defects, their storage reused from piece to piece)
-  Inputs centre, box;
   centre.robots = box.robots = robots;
   centre.reads = box.reads = reads;
-  Defects mid_defects, over_defects;
-  std::vector<double> component_bound;
   while (!stack.empty()) {
     const Piece piece = stack.back();
     stack.pop_back();
