@@ -11,6 +11,7 @@ out=${1:-$(mktemp -d)}
 mkdir -p "$out"
 configs=(
   "scene1 4 hybrid"
+  "scene1 12 hybrid"
   "willow-garage 5 field"
   "mit-building31 5 hybrid"
   "mit-stata-basement 5 hybrid"
