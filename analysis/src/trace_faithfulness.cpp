@@ -583,6 +583,11 @@ FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel&
   {
     std::vector<std::jthread> helpers;
     for (unsigned w = 1; w < threads; ++w) helpers.emplace_back(help, w);
+    // (the helpers stop at their next chunk however this thread leaves, a failure's exception too)
+    struct StopOnExit {
+      std::atomic<bool>& stop;
+      ~StopOnExit() { stop = true; }
+    } stop_on_exit{stop};
     // In time order: a chunk whose predecessor left X off the rows again from there.
     TraceProof proof(prepared, funnel, law, seed, trace);
     ChunkStart at;
@@ -618,7 +623,6 @@ FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel&
       if (result.refuted) break;
       at = result.end;
     }
-    stop = true;
   }
   for (const std::exception_ptr& failure : failures) {
     if (failure) std::rethrow_exception(failure);
