@@ -187,10 +187,11 @@ Runner add_check_command(CLI::App& app) {
          "input whose recorded path no longer exists")
       ->check(CLI::ExistingDirectory);
   auto skip_proof = std::make_shared<bool>(false);
-  cmd->add_flag("--skip-proof", *skip_proof,
-                "Leave out the interval-arithmetic proof that the trajectory solves the recorded closed loop (DESIGN "
-                "4, claim closed_loop.solution; it takes 1-3x the run's wall time on two cores): every other claim is checked, "
-                "and the check cannot pass");
+  cmd->add_flag(
+      "--skip-proof", *skip_proof,
+      "Leave out the interval-arithmetic proof that the trajectory solves the recorded closed loop (DESIGN "
+      "4, claim closed_loop.solution; it takes 1-3x the run's wall time on two cores): every other claim is checked, "
+      "and the check cannot pass");
   auto proof_from = std::make_shared<double>(-1.0);
   cmd->add_option("--proof-from", *proof_from,
                   "A diagnostic: start the closed-loop proof at the first knot at or after T seconds, from the row "
