@@ -54,7 +54,8 @@ struct FaithfulnessBounds {
   /// moves a robot by over a run (centimetres to metres).
   static constexpr double kRowDeviation_m = 1e-5;
   static constexpr double kRowDeviation_m_s = 1e-3;
-  /// Windows (intervals not proven) whose bound is tightened by further cutting, per phase kind (per chunk).
+  /// Windows (intervals not proven) whose bound is tightened by further cutting, per phase kind and proof segment
+  /// (the proof stops at the next knot after a window: what it tightens is the first refutation's).
   static constexpr std::size_t kTightenedWindows = 200;
   /// Knot intervals proven as one chunk, each chunk from its first row and on a thread of its own (~2 s).
   static constexpr std::size_t kChunkKnots = 40;
