@@ -20,6 +20,7 @@ add_executable(certnav_tests
   analysis/run_provenance_test.cpp
   analysis/run_record_test.cpp
   analysis/run_summary_test.cpp
+  analysis/run_trace_test.cpp
   analysis/trajectory_export_test.cpp
   analysis/trajectory_export_run_test.cpp
   analysis/trace_replay_test.cpp
