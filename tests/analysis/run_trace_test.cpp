@@ -1,8 +1,8 @@
 // The trace reader (analysis/include/certnav/analysis/run_trace.hpp): the numbers as certnav writes them read
 // back exactly; anything else in a cell (a sign, hexadecimal, text after the number, an overflow, a NaN, an
 // empty cell) or a row with another number of cells is an InputError naming the file and the row.
-#include "certnav/analysis/run_record.hpp"
 #include "certnav/analysis/run_trace.hpp"
+#include "certnav/analysis/run_record.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "test_utilities/temp_dir.hpp"
 
