@@ -301,7 +301,8 @@ void add_bench_options(CLI::App* cmd, BenchOptions& o) {
       ->capture_default_str();
   cmd->add_flag("--keep-traces", o.keep_traces, "Keep every run's trace (trace.csv.gz, large) after its check");
   cmd->add_flag("--prove", o.prove,
-                "Check every run with the closed-loop proof too (claim closed_loop.solution, one thread per run: 1-6x a run's wall time on the floor plans; "
+                "Check every run with the closed-loop proof too (claim closed_loop.solution, one thread per run: 1-6x "
+                "a run's wall time on the floor plans; "
                 "records get \"proved\"); without it a run's check_holds is every other claim of certnav check");
   cmd->add_option("--parameter-defaults", o.parameter_defaults,
                   "Edition of the parameters' defaults the runs take (simulate --parameter-defaults): 1 reproduces "
