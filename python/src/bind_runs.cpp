@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <memory>
 #include <optional>
+#include <thread>
 #include <tuple>
 
 namespace py = pybind11;
@@ -132,6 +133,8 @@ py::dict trace_from_python(const std::filesystem::path& dir) {
 py::dict check_from_python(const std::filesystem::path& dir, const std::optional<std::filesystem::path>& scenes) {
   CheckOptions options;
   options.inputs_root = scenes;
+  // (as `certnav check` by default: the proof on every core, its verdict the same for any number)
+  options.proof_threads = std::max(1U, std::thread::hardware_concurrency());
   RunCheckReport report;
   {
     py::gil_scoped_release unlocked;
