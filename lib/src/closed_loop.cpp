@@ -63,37 +63,34 @@ void ClosedLoop::write_acceleration(std::size_t i, double t, const Vec2& u, doub
   ydot[4 * i + 3] = a.y();
 }
 
+// Robot i tracking its escape's reference with PPC, into ydot; whether its error is inside the law's funnel.
+bool ClosedLoop::track(std::size_t i, double t, double* ydot) const {
+  const PpcOutput out = ppc_control(ppc_k_, ppc_kv_, law_rho_m_, x_[i], v_[i], reference(i, t));
+  write_acceleration(i, t, out.u, ydot);
+  return out.funnel_margin_m > 0.0;
+}
+
 bool ClosedLoop::derivative(double t, const double* y, double* ydot) {
   unpack(y);
-  const auto write = [&](std::size_t i, const Vec2& u) { write_acceleration(i, t, u, ydot); };
   if (escape_) {
     bool inside = true;
-    for (std::size_t i = 0; i < x_.size(); ++i) {
-      const PpcOutput out = ppc_control(ppc_k_, ppc_kv_, law_rho_m_, x_[i], v_[i], reference(i, t));
-      inside = inside && out.funnel_margin_m > 0.0;
-      write(i, out.u);
-    }
+    for (std::size_t i = 0; i < x_.size(); ++i) inside = track(i, t, ydot) && inside;
     return inside;
   }
   policy_.control(law_, x_, v_, control_);
-  for (std::size_t i = 0; i < x_.size(); ++i) write(i, control_.u[i]);
+  for (std::size_t i = 0; i < x_.size(); ++i) write_acceleration(i, t, control_.u[i], ydot);
   return true;
 }
 
 bool ClosedLoop::derivative_of(const std::vector<std::size_t>& robots, double t, const double* y, double* ydot) {
   unpack(y);
-  const auto write = [&](std::size_t i, const Vec2& u) { write_acceleration(i, t, u, ydot); };
   if (escape_) {
     bool inside = true;
-    for (std::size_t i : robots) {
-      const PpcOutput out = ppc_control(ppc_k_, ppc_kv_, law_rho_m_, x_[i], v_[i], reference(i, t));
-      inside = inside && out.funnel_margin_m > 0.0;
-      write(i, out.u);
-    }
+    for (std::size_t i : robots) inside = track(i, t, ydot) && inside;
     return inside;
   }
   policy_.control_of(law_, robots, x_, v_, control_);
-  for (std::size_t i : robots) write(i, control_.u[i]);
+  for (std::size_t i : robots) write_acceleration(i, t, control_.u[i], ydot);
   return true;
 }
 

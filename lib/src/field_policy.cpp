@@ -154,24 +154,41 @@ struct FieldPolicy::Impl {
     return p.k_goal * r2 / (1.0 + std::sqrt(1.0 + q * q * r2));
   }
 
+  // Robot i's terms of v_ri that no other robot enters: its goal's pull and its discs' barriers (in the order
+  // both v_ref and v_ref_of sum them, so that they agree to the bit).
+  template <class T>
+  P2<T> own_terms(std::size_t i, const std::vector<P2<T>>& x, const std::vector<Vec2>& x_value) const {
+    P2<T> out = goal_pull<T>(x[i] - goals[i].cast<T>());
+    if (const auto* near = discs_near(x_value[i])) {
+      for (int k : *near) {
+        const Disc& disc = discs[static_cast<std::size_t>(k)];
+        if (disc_margin(x_value[i], radii[i], disc) >= p.sensing_obstacle_m2) continue;
+        const P2<T> diff = x[i] - disc.center.cast<T>();
+        const double s = radii[i] + disc.radius_m;
+        const T d = diff.squaredNorm() - T(s * s + p.sigma_o_m2);
+        out -= T(2.0) * barrier_slope(d, p.sensing_obstacle_m2, p.beta_bar) * diff;
+      }
+    }
+    return out;
+  }
+
+  // Positions as jets x_j + ẋ_j·δ (their derivative part the velocity), into x_jet.
+  const std::vector<P2<Jet>>& jets_of(const std::vector<Vec2>& x, const std::vector<Vec2>& v) const {
+    x_jet.resize(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      x_jet[i] = P2<Jet>(Jet(x[i].x(), 0), Jet(x[i].y(), 0));
+      x_jet[i].x().v[0] = v[i].x();
+      x_jet[i].y().v[0] = v[i].y();
+    }
+    return x_jet;
+  }
+
   // v_r for all robots, with T = double or Jet (positions carry their velocity as derivative).
   template <class T>
   void v_ref(const std::vector<P2<T>>& x, const std::vector<Vec2>& x_value, std::vector<P2<T>>& out) const {
     const std::size_t n = x.size();
     out.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      out[i] = goal_pull<T>(x[i] - goals[i].cast<T>());
-      if (const auto* near = discs_near(x_value[i])) {
-        for (int k : *near) {
-          const Disc& disc = discs[static_cast<std::size_t>(k)];
-          if (disc_margin(x_value[i], radii[i], disc) >= p.sensing_obstacle_m2) continue;
-          const P2<T> diff = x[i] - disc.center.cast<T>();
-          const double s = radii[i] + disc.radius_m;
-          const T d = diff.squaredNorm() - T(s * s + p.sigma_o_m2);
-          out[i] -= T(2.0) * barrier_slope(d, p.sensing_obstacle_m2, p.beta_bar) * diff;
-        }
-      }
-    }
+    for (std::size_t i = 0; i < n; ++i) out[i] = own_terms(i, x, x_value);
     for (const auto& [i, j] : pairs) {
       const auto a = static_cast<std::size_t>(i);
       const auto b = static_cast<std::size_t>(j);
@@ -187,17 +204,7 @@ struct FieldPolicy::Impl {
   // v_r of robot i alone, with T = Jet (positions carry their velocity as derivative): its goal, its discs, and
   // every other robot in range, each pair's margin tested as find_pairs does.
   P2<Jet> v_ref_of(std::size_t i, const std::vector<P2<Jet>>& x, const std::vector<Vec2>& x_value) const {
-    P2<Jet> out = goal_pull<Jet>(x[i] - goals[i].cast<Jet>());
-    if (const auto* near = discs_near(x_value[i])) {
-      for (int k : *near) {
-        const Disc& disc = discs[static_cast<std::size_t>(k)];
-        if (disc_margin(x_value[i], radii[i], disc) >= p.sensing_obstacle_m2) continue;
-        const P2<Jet> diff = x[i] - disc.center.cast<Jet>();
-        const double s = radii[i] + disc.radius_m;
-        const Jet d = diff.squaredNorm() - Jet(s * s + p.sigma_o_m2);
-        out -= Jet(2.0) * barrier_slope(d, p.sensing_obstacle_m2, p.beta_bar) * diff;
-      }
-    }
+    P2<Jet> out = own_terms(i, x, x_value);
     for (std::size_t j = 0; j < x.size(); ++j) {
       if (j == i || pair_margin(x_value, static_cast<int>(i), static_cast<int>(j)) >= p.sensing_m2) continue;
       const P2<Jet> diff = x[i] - x[j];
@@ -258,15 +265,8 @@ void FieldPolicy::reference_velocity(const std::vector<Vec2>& x, const std::vect
                                      std::vector<Vec2>& v_ref_dot) const {
   const Impl& m = *impl_;
   m.find_pairs(x);
-  std::vector<P2<Jet>>& xj = m.x_jet;
-  xj.resize(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    xj[i] = P2<Jet>(Jet(x[i].x(), 0), Jet(x[i].y(), 0));
-    xj[i].x().v[0] = v[i].x();
-    xj[i].y().v[0] = v[i].y();
-  }
   std::vector<P2<Jet>>& out = m.v_ref_jet;
-  m.v_ref(xj, x, out);
+  m.v_ref(m.jets_of(x, v), x, out);
   v_ref.resize(x.size());
   v_ref_dot.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -275,38 +275,33 @@ void FieldPolicy::reference_velocity(const std::vector<Vec2>& x, const std::vect
   }
 }
 
+namespace {
+// u_i = v̇_ri + v_ri − k_v e_vi, or the printed law's v̇_ri − v_ri − k_v e_vi.
+Vec2 law_input(ControlLaw law, double kv, const Vec2& v, const Vec2& v_ref, const Vec2& v_ref_dot) {
+  const Vec2 ev = v - v_ref;
+  return law == ControlLaw::kCorrected ? Vec2(v_ref_dot + v_ref - kv * ev) : Vec2(v_ref_dot - v_ref - kv * ev);
+}
+}  // namespace
+
 void FieldPolicy::control(ControlLaw law, const std::vector<Vec2>& x, const std::vector<Vec2>& v, Control& out) const {
   reference_velocity(x, v, out.v_ref, out.v_ref_dot);
   out.u.resize(x.size());
   const double kv = impl_->p.k_velocity;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const Vec2 ev = v[i] - out.v_ref[i];
-    out.u[i] = law == ControlLaw::kCorrected ? Vec2(out.v_ref_dot[i] + out.v_ref[i] - kv * ev)
-                                             : Vec2(out.v_ref_dot[i] - out.v_ref[i] - kv * ev);
-  }
+  for (std::size_t i = 0; i < x.size(); ++i) out.u[i] = law_input(law, kv, v[i], out.v_ref[i], out.v_ref_dot[i]);
 }
 
 void FieldPolicy::control_of(ControlLaw law, const std::vector<std::size_t>& robots, const std::vector<Vec2>& x,
                              const std::vector<Vec2>& v, Control& out) const {
   const Impl& m = *impl_;
-  std::vector<P2<Jet>>& xj = m.x_jet;
-  xj.resize(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    xj[i] = P2<Jet>(Jet(x[i].x(), 0), Jet(x[i].y(), 0));
-    xj[i].x().v[0] = v[i].x();
-    xj[i].y().v[0] = v[i].y();
-  }
+  const std::vector<P2<Jet>>& xj = m.jets_of(x, v);
   out.u.resize(x.size());
   out.v_ref.resize(x.size());
   out.v_ref_dot.resize(x.size());
-  const double kv = m.p.k_velocity;
   for (std::size_t i : robots) {
     const P2<Jet> r = m.v_ref_of(i, xj, x);
     out.v_ref[i] = {r.x().a, r.y().a};
     out.v_ref_dot[i] = {r.x().v[0], r.y().v[0]};
-    const Vec2 ev = v[i] - out.v_ref[i];
-    out.u[i] = law == ControlLaw::kCorrected ? Vec2(out.v_ref_dot[i] + out.v_ref[i] - kv * ev)
-                                             : Vec2(out.v_ref_dot[i] - out.v_ref[i] - kv * ev);
+    out.u[i] = law_input(law, m.p.k_velocity, v[i], out.v_ref[i], out.v_ref_dot[i]);
   }
 }
 

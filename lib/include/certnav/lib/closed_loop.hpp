@@ -95,6 +95,7 @@ class ClosedLoop final : public OdeSystem {
  private:
   void unpack(const double* y);
   void write_acceleration(std::size_t i, double t, const Vec2& u, double* ydot) const;
+  bool track(std::size_t i, double t, double* ydot) const;
 
   const FieldPolicy& policy_;
   const Disturbance& disturbance_;
