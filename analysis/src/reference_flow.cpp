@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 namespace certnav {
@@ -18,8 +19,7 @@ struct Undefined : std::runtime_error {
 };
 
 // Where the robots outside a FlowGroup are: on each knot interval the quintic through its knots, in positions
-// relative to the left knot (X(s) − x_a = c₁s + c₂s² + c₃s³ + c₄s⁴ + c₅s⁵, defect_enclosure.cpp's
-// KnotInterval), added to it by two-sum.
+// relative to the left knot (lib's quintic_shift), added to it by two-sum.
 class OthersOnQuintic {
  public:
   OthersOnQuintic(const std::optional<FlowGroup>& group, std::size_t n) {
@@ -29,20 +29,11 @@ class OthersOnQuintic {
     for (std::size_t j = 0; j < n; ++j) {
       if (!integrated[j]) others_.push_back(j);
     }
-    const auto low = [](const Knot& k, std::size_t i) { return k.x_lo.empty() ? Vec2::Zero().eval() : k.x_lo[i]; };
     for (std::size_t k = 1; k < group->knots.size(); ++k) {
       const Knot &a = group->knots[k - 1], &b = group->knots[k];
       Interval piece{a.t, b.t - a.t, {}};
       for (std::size_t j : others_) {
-        const double h = piece.h, h2 = h * h;
-        const Vec2 dx = (b.x[j] - a.x[j]) + (low(b, j) - low(a, j));
-        const Vec2 d = dx - a.v[j] * h - a.a[j] * h2 / 2.0;
-        const Vec2 v = (b.v[j] - a.v[j]) * h - a.a[j] * h2;
-        const Vec2 acc = (b.a[j] - a.a[j]) * h2;
-        piece.on.push_back({a.x[j],
-                            low(a, j),
-                            {a.v[j] * h, a.a[j] * h2 / 2.0, 10.0 * d - 4.0 * v + acc / 2.0, -15.0 * d + 7.0 * v - acc,
-                             6.0 * d - 3.0 * v + acc / 2.0}});
+        piece.on.push_back({a.x[j], a.x_lo.empty() ? Vec2::Zero().eval() : a.x_lo[j], quintic_shift(a, b, j)});
       }
       intervals_.push_back(std::move(piece));
     }
@@ -106,7 +97,7 @@ class OthersOnQuintic {
 std::vector<std::size_t> integrated_robots(const std::optional<FlowGroup>& group, std::size_t n) {
   if (group) return group->robots;
   std::vector<std::size_t> all(n);
-  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  std::iota(all.begin(), all.end(), std::size_t{0});
   return all;
 }
 

@@ -156,10 +156,9 @@ bool reference_series(const FieldPolicy& policy, const std::vector<V3>& x, const
       v_ref[k] -= (2.0 * *slope) * diff;
     }
     for (std::size_t j : reads) {
-      if (j == i) continue;
+      if (j == i || beyond_sensing(policy, i, j, {x[i].x.c[0], x[i].y.c[0]}, {x[j].x.c[0], x[j].y.c[0]})) continue;
       const Interval s = Interval(radii[i]) + radii[j];
       const Interval offset = s * s + p.sigma_m2;
-      if (beyond_range(x[i].x.c[0] - x[j].x.c[0], x[i].y.c[0] - x[j].y.c[0], offset, p.sensing_m2)) continue;
       const V3 diff = x[i] - x[j];
       const T3 d = detail::squared_norm(diff) - T3(offset);
       if (d.c[0].inf() >= p.sensing_m2) continue;

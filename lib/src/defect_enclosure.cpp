@@ -116,15 +116,22 @@ void inputs_at(const KnotInterval& q, const Interval& s, Inputs& in) {
   for (std::size_t i : in.reads) fill(i, std::find(in.robots.begin(), in.robots.end(), i) != in.robots.end());
 }
 
-// The bounds of several proofs of one knot interval, each of one robot (`robot`), as one.
-void merge(DefectEnclosure& into, std::size_t robot, const DefectEnclosure& e) {
-  into.robot_bound[robot] = e.bound;
-  into.bound = std::max(into.bound, e.bound);
-  into.lower = std::max(into.lower, e.lower);
-  into.pieces += e.pieces;
-  into.kink_bound = std::max(into.kink_bound, e.kink_bound);
-  into.admissible_robot_s += e.admissible_robot_s;
-  into.lambda_star = std::max(into.lambda_star, e.lambda_star);
+// The proofs of each robot's defect over one knot interval (`prove_robot(i)`) as one enclosure of it.
+template <typename ProveRobot>
+DefectEnclosure each_robot(std::size_t robots, const ProveRobot& prove_robot) {
+  DefectEnclosure out;
+  out.robot_bound.assign(robots, 0.0);
+  for (std::size_t i = 0; i < robots; ++i) {
+    const DefectEnclosure e = prove_robot(i);
+    out.robot_bound[i] = e.bound;
+    out.bound = std::max(out.bound, e.bound);
+    out.lower = std::max(out.lower, e.lower);
+    out.pieces += e.pieces;
+    out.kink_bound = std::max(out.kink_bound, e.kink_bound);
+    out.admissible_robot_s += e.admissible_robot_s;
+    out.lambda_star = std::max(out.lambda_star, e.lambda_star);
+  }
+  return out;
 }
 
 // Bounds on pieces of [0, 1] in s, halved until each meets the target (or is proven above it, or max_depth
@@ -223,6 +230,17 @@ DefectEnclosure prove(const KnotInterval& q, const std::vector<std::size_t>& rob
 
 }  // namespace
 
+std::array<Vec2, 5> quintic_shift(const Knot& a, const Knot& b, std::size_t i) {
+  const double h = b.t - a.t, h2 = h * h;
+  const auto low = [i](const Knot& k) { return k.x_lo.empty() ? Vec2::Zero().eval() : k.x_lo[i]; };
+  const Vec2 dx = (b.x[i] - a.x[i]) + (low(b) - low(a));
+  const Vec2 d = dx - a.v[i] * h - a.a[i] * h2 / 2.0;
+  const Vec2 v = (b.v[i] - a.v[i]) * h - a.a[i] * h2;
+  const Vec2 acc = (b.a[i] - a.a[i]) * h2;
+  return {a.v[i] * h, a.a[i] * h2 / 2.0, 10.0 * d - 4.0 * v + acc / 2.0, -15.0 * d + 7.0 * v - acc,
+          6.0 * d - 3.0 * v + acc / 2.0};
+}
+
 QuinticState quintic_hermite(const Knot& a, const Knot& b, double t) {
   const double h = b.t - a.t, s = (t - a.t) / h;
   QuinticState out;
@@ -230,13 +248,10 @@ QuinticState quintic_hermite(const Knot& a, const Knot& b, double t) {
   out.v.resize(a.x.size());
   out.a.resize(a.x.size());
   for (std::size_t i = 0; i < a.x.size(); ++i) {
-    const Vec2 d = b.x[i] - a.x[i] - a.v[i] * h - a.a[i] * h * h / 2.0;
-    const Vec2 v = (b.v[i] - a.v[i]) * h - a.a[i] * h * h;
-    const Vec2 acc = (b.a[i] - a.a[i]) * h * h;
-    const Vec2 c3 = 10.0 * d - 4.0 * v + acc / 2.0, c4 = -15.0 * d + 7.0 * v - acc, c5 = 6.0 * d - 3.0 * v + acc / 2.0;
-    out.x[i] = a.x[i] + s * (a.v[i] * h + s * (a.a[i] * h * h / 2.0 + s * (c3 + s * (c4 + s * c5))));
-    out.v[i] = (a.v[i] * h + s * (a.a[i] * h * h + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)))) / h;
-    out.a[i] = (a.a[i] * h * h + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5))) / (h * h);
+    const std::array<Vec2, 5> c = quintic_shift(a, b, i);
+    out.x[i] = a.x[i] + s * (c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * c[4]))));
+    out.v[i] = (c[0] + s * (2.0 * c[1] + s * (3.0 * c[2] + s * (4.0 * c[3] + s * 5.0 * c[4])))) / h;
+    out.a[i] = (2.0 * c[1] + s * (6.0 * c[2] + s * (12.0 * c[3] + s * 20.0 * c[4]))) / (h * h);
   }
   return out;
 }
@@ -372,23 +387,17 @@ DefectEnclosure DefectProver::field(const Knot& a, const Knot& b, double target,
   for (std::size_t i = 0; i < q.robots(); ++i) {
     boxes[i] = {q.derivative(i, 0, 0, Interval(0.0, 1.0)), q.derivative(i, 1, 0, Interval(0.0, 1.0))};
   }
-  DefectEnclosure out;
-  out.robot_bound.assign(q.robots(), 0.0);
   std::vector<std::size_t> reads;
-  for (std::size_t i = 0; i < q.robots(); ++i) {
+  return each_robot(q.robots(), [&](std::size_t i) {
     reads.clear();
     for (std::size_t j = 0; j < q.robots(); ++j) {
       if (j == i || !detail::beyond_sensing(policy_, i, j, boxes[i], boxes[j])) reads.push_back(j);
     }
-    merge(out, i,
-          prove(
-              q, {i}, reads, {0.0, 1.0},
-              [&](const Inputs& in, Defects& d) {
-                return field_defects(policy_, law_, disturbance_, parameters_, in, d);
-              },
-              target, max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s));
-  }
-  return out;
+    return prove(
+        q, {i}, reads, {0.0, 1.0},
+        [&](const Inputs& in, Defects& d) { return field_defects(policy_, law_, disturbance_, parameters_, in, d); },
+        target, max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s);
+  });
 }
 
 DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeMotion& motion, double target,
@@ -404,18 +413,14 @@ DefectEnclosure DefectProver::escape(const Knot& a, const Knot& b, const EscapeM
     const double s = (motion.start_s + boundary - a.t) / h;
     if (s > 0.0 && s < 1.0) cuts.push_back(s);
   }
-  DefectEnclosure out;
-  out.robot_bound.assign(q.robots(), 0.0);
-  for (std::size_t i = 0; i < q.robots(); ++i) {
-    merge(out, i,
-          prove(
-              q, {i}, {i}, slot[i] < 0 ? std::vector<double>{0.0, 1.0} : cuts,  // (one that holds: x_d constant)
-              [&](const Inputs& in, Defects& d) {
-                return escape_defects(motion, disturbance_, parameters_, law_rho_m_, slot, in, d);
-              },
-              target, max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s));
-  }
-  return out;
+  return each_robot(q.robots(), [&](std::size_t i) {
+    return prove(
+        q, {i}, {i}, slot[i] < 0 ? std::vector<double>{0.0, 1.0} : cuts,  // (one that holds: x_d constant)
+        [&](const Inputs& in, Defects& d) {
+          return escape_defects(motion, disturbance_, parameters_, law_rho_m_, slot, in, d);
+        },
+        target, max_depth, tighten, parameters_.disturbance.lambda, parameters_.executive.deadlock_speed_m_s);
+  });
 }
 
 }  // namespace certnav

@@ -24,6 +24,7 @@
 #include "certnav/lib/parameters.hpp"
 #include "certnav/lib/types.hpp"
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -67,6 +68,11 @@ struct QuinticState {
   std::vector<Vec2> x, v, a;
 };
 QuinticState quintic_hermite(const Knot& a, const Knot& b, double t);
+
+/// \brief Robot i's quintic Hermite interpolant between knots a and b relative to a's position, in
+/// s = (t − a.t)/(b.t − a.t): X(s) − x_a = c₁s + c₂s² + c₃s³ + c₄s⁴ + c₅s⁵ (c₁ … c₅ here), x_b − x_a taken by
+/// parts, high and low, so that it is exact for knots close together on a large map.
+std::array<Vec2, 5> quintic_shift(const Knot& a, const Knot& b, std::size_t i);
 
 /// \brief Rigorous upper bounds of max_i ‖x_i − X_i(t)‖ and max_i ‖v_i − Ẋ_i(t)‖ at t ∈ [a.t, b.t], X the
 /// quintic through knots a and b (in interval arithmetic, as the prover encloses it): how far a row is from X.
