@@ -400,9 +400,7 @@ RunCheckReport Checker::run() {
         false);
     return report_;
   }
-  trace_ = trace_read.valid() && prepared->scene.robots.size() == scene.robots.size()
-               ? trace_read.get()
-               : read_trace(trace_file, prepared->scene.robots.size());
+  trace_ = trace_read.valid() ? trace_read.get() : read_trace(trace_file, scene.robots.size());
   events_ = read_events(dir_ / run_files::kEvents);
   check_trace_shape(*prepared);
   const EscapeClaims escapes = check_escapes(dir_, summary_, *prepared, funnel, trace_, events_);

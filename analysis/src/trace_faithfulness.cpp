@@ -130,22 +130,21 @@ FaithfulnessFindings prove_faithful(const PreparedScene& prepared, const Funnel&
       const Phase& phase = phases[chunk.phase];
       if (chunk.fresh) at = {};
       const ChunkProof& rows = *from_rows[c];
-      ChunkProof result;
-      if (!at.carried) {
-        result = rows;
-      } else {
-        result = proof.prove(phase, knots[chunk.phase], chunk.first, chunk.last, at, [&](std::size_t knot) {
+      ChunkProof again;  // (the chunk from where the one before left X off the rows)
+      if (at.carried) {
+        again = proof.prove(phase, knots[chunk.phase], chunk.first, chunk.last, at, [&](std::size_t knot) {
           return std::any_of(rows.segments.begin(), rows.segments.end(),
                              [&](const ProofSegment& segment) { return segment.knot == knot; });
         });
-        if (result.resumed_at) {
+        if (again.resumed_at) {
           for (const ProofSegment& segment : rows.segments) {
-            if (segment.knot >= *result.resumed_at) result.segments.push_back(segment);
+            if (segment.knot >= *again.resumed_at) again.segments.push_back(segment);
           }
-          result.refuted = rows.refuted;
-          result.end = rows.end;
+          again.refuted = rows.refuted;
+          again.end = rows.end;
         }
       }
+      const ChunkProof& result = at.carried ? again : rows;
       for (const ProofSegment& segment : result.segments) add_segment(out, admissible, segment);
       if (result.refuted) break;
       at = result.end;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <optional>
 
 namespace certnav {
@@ -86,13 +87,12 @@ class TraceProof {
     refuted_ = false;
     far_wait_ = far_backoff_ = 0;
     last_knot_ = last;
-    carried_ = start.carried;
     off_rows_ = start.off_rows;
     // X's state at the first row: the row itself, or the flow's carried across from the chunk before (its
     // acceleration under this phase's law).
-    Knot at = carried_ ? knot_of(trace_.t[knots[first]], *carried_) : knot_at(knots[first]);
+    Knot at = start.carried ? knot_of(trace_.t[knots[first]], *start.carried) : knot_at(knots[first]);
     for (std::size_t j = first + 1; j <= last && !refuted_;) {
-      if (!carried_ && j - 1 > first) {  // (X on the rows at knot j − 1: a segment begins)
+      if (off_rows_.empty() && j - 1 > first) {  // (X on the rows at knot j − 1: a segment begins)
         if (resume(j - 1)) {
           out.resumed_at = j - 1;
           break;
@@ -111,13 +111,12 @@ class TraceProof {
       for (const ProvenPiece& piece : chain.pieces) record(phase, piece.left, piece.right, piece.enclosure);
       rows_on_x(knots[j - 1], knots[to], chain.pieces);
       at = chain.pieces.back().right;
-      if (anchored || !carried_) far_wait_ = far_backoff_ = 0;  // (a stretch off the rows begins or ends)
-      carried_ = anchored ? std::nullopt : std::optional<FlowState>(FlowState{at.x, at.v, at.x_lo});
+      if (anchored || off_rows_.empty()) far_wait_ = far_backoff_ = 0;  // (a stretch off the rows begins or ends)
       off_rows_ = anchored ? std::vector<std::size_t>{} : group;
       j = to + 1;
     }
     out.refuted = refuted_;
-    out.end = {carried_, off_rows_};
+    out.end = {off_rows_.empty() ? std::nullopt : std::optional<FlowState>(FlowState{at.x, at.v, at.x_lo}), off_rows_};
     // (the claim has failed: a forged trace costs no more than the proof of its first lie)
     if (refuted_) out.segments.back().f.refuted_at_s = at.t;
     segments_ = nullptr;
@@ -185,7 +184,7 @@ class TraceProof {
       add_unproven(phase, chain, group);
       if (group.size() == before) {
         group.resize(n_);
-        for (std::size_t i = 0; i < n_; ++i) group[i] = i;
+        std::iota(group.begin(), group.end(), std::size_t{0});
       }
     }
   }
@@ -208,18 +207,19 @@ class TraceProof {
     }
     Chain to_row = anchored_on_flow(phase, at, row, *end);
     if (to_row.unproven_s == 0.0) return to_row;
-    if (carried_ && far_wait_-- == 0) {
+    if (!off_rows_.empty() && far_wait_-- == 0) {
       std::size_t far = j;
       while (far + 1 <= last_knot_ && trace_.t[knots[far + 1]] - at.t <= FaithfulnessBounds::kAnchorSpan_s) ++far;
       if (far != j) {
+        const Knot far_row = knot_at(knots[far]);
         // (the others on the rows' quintics up to the far row)
         const std::optional<FlowGroup> near_group = flow_.grouped();
         if (near_group) {
-          FlowGroup far_group{near_group->robots, {at}};
-          for (std::size_t k = j; k <= far; ++k) far_group.knots.push_back(knot_at(knots[k]));
+          FlowGroup far_group{near_group->robots, {at, row}};
+          for (std::size_t k = j + 1; k < far; ++k) far_group.knots.push_back(knot_at(knots[k]));
+          far_group.knots.push_back(far_row);
           flow_.group(std::move(far_group));
         }
-        const Knot far_row = knot_at(knots[far]);
         std::optional<Chain> back;
         if (const std::optional<FlowState> far_end = flow_.advance(at.t, {at.x, at.v, at.x_lo}, far_row.t)) {
           back = anchored_on_flow(phase, at, far_row, *far_end);
@@ -439,11 +439,11 @@ class TraceProof {
   ClosedLoop loop_;
   DefectProver prover_;
   ReferenceFlow flow_;
-  std::optional<FlowState> carried_;  // X's state at the last knot when X has left the rows there
   // While X is off the rows: knots to wait before re-anchoring to a far row is tried again, and the wait set
   // after the last failure.
   std::size_t far_wait_ = 0, far_backoff_ = 0;
-  // The robots X has left the rows with at the last knot (those the flow integrated on its own).
+  // The robots X has left the rows with at the last knot (those the flow integrated on its own); none where X is
+  // on the rows there.
   std::vector<std::size_t> off_rows_;
   std::size_t last_knot_ = 0;       // the chunk's last knot: a far row lies no farther
   const Phase* entered_ = nullptr;  // the phase the closed loop is set for
