@@ -69,6 +69,11 @@ std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeCon
                                          std::vector<EscapePart>& parts, std::vector<std::size_t>& joined,
                                          AttemptResult& result) {
   const char* const left_out = "certified; left out of the concurrent escape (its joint path was not certified)";
+  const auto leave_out = [&](std::size_t q) {
+    result.calls[joined[q]].status = left_out;
+    parts.erase(parts.begin() + static_cast<std::ptrdiff_t>(q));
+    joined.erase(joined.begin() + static_cast<std::ptrdiff_t>(q));
+  };
   for (int attempt = 0; attempt < kJointAttempts && joined.size() > 1; ++attempt) {
     const auto t0 = std::chrono::steady_clock::now();
     EscapePart joint = join(parts);
@@ -95,17 +100,11 @@ std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeCon
     for (std::size_t q = 1; q < parts.size(); ++q) {
       if (holds(parts[q], worst.robot) || (worst.kind == "moving_robot" && holds(parts[q], worst.other))) drop = q;
     }
-    result.calls[joined[drop]].status = left_out;
-    parts.erase(parts.begin() + static_cast<std::ptrdiff_t>(drop));
-    joined.erase(joined.begin() + static_cast<std::ptrdiff_t>(drop));
+    leave_out(drop);
     // The later starts were placed beside the part left out, and so was the joint end: without it they
     // may lengthen the escape for robots outside it, so they go too, and the end is judged again.
     for (std::size_t q = parts.size(); q-- > 1;) {
-      if (parts[q].start > 0.0) {
-        result.calls[joined[q]].status = left_out;
-        parts.erase(parts.begin() + static_cast<std::ptrdiff_t>(q));
-        joined.erase(joined.begin() + static_cast<std::ptrdiff_t>(q));
-      }
+      if (parts[q].start > 0.0) leave_out(q);
     }
     if (!ends_where_the_field_takes_over(deadlock, context, parts)) break;
   }
