@@ -16,12 +16,20 @@ namespace {
 using test::run_certnav;
 namespace fs = std::filesystem;
 
-TEST(CheckProve, AGenuineRunIsProvenAndWithoutTheProofTheCheckCannotPass) {
+// Each test's own run of Scene 1 with two robots (the edition-2 defaults, 20 s at most).
+class CheckProve : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto simulated = run_certnav(
+        {"-q", "simulate", "--parameter-defaults", "2", "scene1", "--robots", "2", "--timeout", "20", "--out", run});
+    ASSERT_TRUE(simulated.exit_code == 0 || simulated.exit_code == 1) << simulated.output;  // (1: a safe deadlock)
+  }
+
   const test::TempDir dir;
   const std::string run = (dir.path() / "run").string();
-  const auto simulated = run_certnav(
-      {"-q", "simulate", "--parameter-defaults", "2", "scene1", "--robots", "2", "--timeout", "20", "--out", run});
-  ASSERT_TRUE(simulated.exit_code == 0 || simulated.exit_code == 1) << simulated.output;  // (1: a safe deadlock)
+};
+
+TEST_F(CheckProve, AGenuineRunIsProvenAndWithoutTheProofTheCheckCannotPass) {
   const auto proved = run_certnav({"check", run});
   EXPECT_NE(proved.output.find("closed_loop.solution"), std::string::npos) << proved.output;
   EXPECT_NE(proved.output.find("is proven a solution of the recorded closed loop"), std::string::npos) << proved.output;
@@ -40,12 +48,7 @@ TEST(CheckProve, AGenuineRunIsProvenAndWithoutTheProofTheCheckCannotPass) {
 
 // Where the field phases are not proven whole, neither are the barrier margins on X: the rows claimed for
 // another seed fail closed_loop.solution, and barrier_margins with it, though every row's margins are positive.
-TEST(CheckProve, TheBarrierMarginsOnXFailWithTheFieldsProof) {
-  const test::TempDir dir;
-  const std::string run = (dir.path() / "run").string();
-  const auto simulated = run_certnav(
-      {"-q", "simulate", "--parameter-defaults", "2", "scene1", "--robots", "2", "--timeout", "20", "--out", run});
-  ASSERT_TRUE(simulated.exit_code == 0 || simulated.exit_code == 1) << simulated.output;
+TEST_F(CheckProve, TheBarrierMarginsOnXFailWithTheFieldsProof) {
   // (a proof from a later time, a diagnostic, proves nothing of the barrier margins on X)
   const auto later = run_certnav({"check", "--proof-from", "2", run});
   EXPECT_NE(later.output.find("on X not proven (check --proof-from, a diagnostic)"), std::string::npos) << later.output;
@@ -67,12 +70,7 @@ TEST(CheckProve, TheBarrierMarginsOnXFailWithTheFieldsProof) {
 
 // `--proof-from T` starts the proof at the first knot at or after T: it proves less of the trajectory, says so,
 // and leaves the claim not checked, so that a diagnostic run of the proof is never a pass.
-TEST(CheckProve, AProofFromALaterTimeIsADiagnosticThatCannotPass) {
-  const test::TempDir dir;
-  const std::string run = (dir.path() / "run").string();
-  const auto simulated = run_certnav(
-      {"-q", "simulate", "--parameter-defaults", "2", "scene1", "--robots", "2", "--timeout", "20", "--out", run});
-  ASSERT_TRUE(simulated.exit_code == 0 || simulated.exit_code == 1) << simulated.output;
+TEST_F(CheckProve, AProofFromALaterTimeIsADiagnosticThatCannotPass) {
   const auto whole = run_certnav({"check", run});
   const auto later = run_certnav({"check", "--proof-from", "2", run});
   EXPECT_EQ(later.exit_code, 1) << later.output;
