@@ -24,6 +24,7 @@ add_library(certnav_analysis SHARED
   src/trajectory_export.cpp
   src/trace_faithfulness.cpp
   src/trace_proof.cpp
+  src/trace_proof_flow.cpp
   src/trace_replay.cpp
   src/workspace_monitor.cpp)
 target_link_libraries(certnav_analysis PUBLIC certnav_certificates certnav_lib PRIVATE fmt::fmt yaml-cpp)
