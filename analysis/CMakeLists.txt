@@ -16,6 +16,7 @@ add_library(certnav_analysis SHARED
   src/reference_flow.cpp
   src/sensing_margins.cpp
   src/run_check.cpp
+  src/replay_claims.cpp
   src/run_record.cpp
   src/run_summary.cpp
   src/summary_keys.cpp
