@@ -13,6 +13,7 @@
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/analysis/run_summary.hpp"
 #include "certnav/lib/atomic_file.hpp"
+#include "certnav/lib/cores.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
 #include "certnav/lib/scene.hpp"
@@ -33,7 +34,6 @@
 #include <memory>
 #include <mutex>
 #include <set>
-#include <thread>
 
 namespace certnav::cli {
 namespace fs = std::filesystem;
@@ -415,7 +415,7 @@ int run_sweep(BenchOptions& o) {
   const fs::path out(o.out);
   if (o.scenes.empty()) o.scenes = kPaperScenes;
   check_scenes(o);
-  const std::size_t jobs = o.jobs > 0 ? o.jobs : std::max(1U, std::thread::hardware_concurrency());
+  const std::size_t jobs = o.jobs > 0 ? o.jobs : available_cores();
   const std::vector<BenchRunSpec> runs = sweep(o);
   fs::create_directories(out / "runs");
   const DirectoryLock lock(out, "--out");  // one sweep at a time per directory

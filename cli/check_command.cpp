@@ -5,6 +5,7 @@
 
 #include "certnav/analysis/run_check.hpp"
 #include "certnav/analysis/run_summary.hpp"
+#include "certnav/lib/cores.hpp"
 #include "certnav/lib/file_digest.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
@@ -18,7 +19,6 @@
 #include <iterator>
 #include <memory>
 #include <random>
-#include <thread>
 
 namespace certnav::cli {
 namespace {
@@ -199,7 +199,7 @@ Runner add_check_command(CLI::App& app) {
                   "and the check cannot pass")
       ->check(CLI::NonNegativeNumber)
       ->excludes("--skip-proof");
-  auto jobs = std::make_shared<unsigned>(std::max(1U, std::thread::hardware_concurrency()));
+  auto jobs = std::make_shared<unsigned>(available_cores());
   cmd->add_option("--jobs", *jobs,
                   "Threads the closed-loop proof runs on (default: the machine's cores; the verdict is the same for "
                   "any number)")

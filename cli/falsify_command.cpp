@@ -10,6 +10,7 @@
 #include "certnav/analysis/falsify_record.hpp"
 #include "certnav/analysis/run_record.hpp"
 #include "certnav/lib/atomic_file.hpp"
+#include "certnav/lib/cores.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
 #include "certnav/lib/prepared_scene.hpp"
@@ -27,7 +28,6 @@
 #include <iostream>
 #include <memory>
 #include <stdexcept>
-#include <thread>
 
 namespace certnav::cli {
 namespace fs = std::filesystem;
@@ -313,7 +313,7 @@ int run_falsify(const FalsifyOptions& o) {
   }
   const fs::path out(o.out);
   prepare_output(out);
-  const std::size_t jobs = o.jobs > 0 ? o.jobs : std::max(1U, std::thread::hardware_concurrency());
+  const std::size_t jobs = o.jobs > 0 ? o.jobs : available_cores();
   progress(fmt::format(
       "falsify {} ({} robots, {}, {} law): minimise the {} margin over {} disturbance coefficients, {} runs, {} jobs",
       base.name, base.robots.size(), to_string(o.method), to_string(o.law), o.objective, space.dimension(), o.budget,

@@ -8,6 +8,7 @@
 #include "certnav/analysis/run_summary.hpp"
 #include "certnav/analysis/run_trace.hpp"
 #include "certnav/analysis/trajectory_export.hpp"
+#include "certnav/lib/cores.hpp"
 #include "certnav/lib/gzip_file.hpp"
 #include "certnav/lib/input_error.hpp"
 #include "certnav/lib/json_reader.hpp"
@@ -21,7 +22,6 @@
 #include <algorithm>
 #include <memory>
 #include <optional>
-#include <thread>
 #include <tuple>
 
 namespace py = pybind11;
@@ -134,7 +134,7 @@ py::dict check_from_python(const std::filesystem::path& dir, const std::optional
   CheckOptions options;
   options.inputs_root = scenes;
   // (as `certnav check` by default: the proof on every core, its verdict the same for any number)
-  options.proof_threads = std::max(1U, std::thread::hardware_concurrency());
+  options.proof_threads = available_cores();
   RunCheckReport report;
   {
     py::gil_scoped_release unlocked;
