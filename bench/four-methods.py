@@ -13,7 +13,7 @@ counted, so a column never compares other seeds.
 Usage:
   python3 bench/four-methods.py \\
     "hybrid (portfolio)=results/escape-portfolio/study-hybrid-concurrent-runs.jsonl" \\
-    "hybrid (EST, paper)=results/paper-study/runs.jsonl:hybrid" \\
+    "hybrid (EST, paper)=results/paper-study/runs.jsonl:hybrid-est" \\
     "centralized EST (paper)=results/paper-study/runs.jsonl:centralized" \\
     "centralized RRT-Connect 60 s=results/escape-portfolio/study-centralized-rrt-connect-runs.jsonl"
 Results: results/escape-portfolio/README.md, docs/benchmarks.md.

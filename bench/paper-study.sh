@@ -14,9 +14,10 @@ work=${1:-study}
 certnav="$build/cli/certnav"
 mkdir -p "$work"
 t0=$(date +%s)
-# The committed records were made with edition 1 of the parameters' defaults (integrator.rtol 1e-8); set
-# DEFAULTS=2 for today's (rtol 1e-9, whose rows `certnav check` proves on every floor plan).
-defaults=${DEFAULTS:-1}
+# Edition 2 of the parameters' defaults, as the committed records: the paper's gains (k_goal 0.01, no bound on
+# the goal pull) at integrator.rtol 1e-9, whose rows `certnav check` proves on every floor plan (at edition 1's
+# 1e-8 it refused three Stata runs of the sample); DEFAULTS=1 for the first edition, DEFAULTS=3 for today's.
+defaults=${DEFAULTS:-2}
 "$certnav" bench --method hybrid-est --jobs 2 --parameter-defaults "$defaults" --out "$work/hybrid"
 t1=$(date +%s)
 "$certnav" bench --method centralized --jobs 2 --parameter-defaults "$defaults" --out "$work/centralized"

@@ -44,6 +44,10 @@ cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
   echo "  Runs that hit a cap count as failures. \"solved\" = status success, zero monitor violations, and"
   echo "  \`certnav check\` accepting the run and every certificate."
   echo
+  echo "Re-checkable sample: \`sample/\` holds one seed of each configuration as complete run directories (large"
+  echo "traces left out, their SHA-256 kept; \`bash bench/study-sample.sh\`); \`certnav check sample/RUN --scenes scenes --rerun\`"
+  echo "re-runs and re-checks any of them with the closed-loop proof, \`bash bench/recheck-study-sample.sh\` all 30 (\`sample/recheck.md\`)."
+  echo
   echo "## Tables"
   echo
   cat "$scratch/all/tables.md"

@@ -17,8 +17,8 @@ ls -d "$sample"/*/ | xargs -P "${JOBS:-2}" -I{} sh -c \
   echo
   echo "\`bash bench/recheck-study-sample.sh\` at certnav $(git rev-parse --short HEAD), $(date -u +%Y-%m-%d): \`certnav check RUN --scenes scenes --rerun\`."
   echo
-  echo "| run | exit | claims | failing | not checked | closed-loop proof | re-run | wall [s] |"
-  echo "|---|---|---|---|---|---|---|---|"
+  echo "| run | exit | claims | failing | not checked | closed-loop proof | f* admissible, field / escapes [% of robot-time] | λ* where moving, field / escapes (the scenes' λ: 0.5) | re-run | wall [s] |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
   for f in "$logs"/*.txt; do
     id=$(basename "$f" .txt)
     claims=$(grep -cE '  (holds|FAILS|NOT CHECKED)  ' "$f" || true)
@@ -30,8 +30,13 @@ ls -d "$sample"/*/ | xargs -P "${JOBS:-2}" -I{} sh -c \
     rows=$(grep -oE 'every row within [0-9.e+-]+ m' "$f" | head -1 | sed 's/every row within /rows within /' || true)
     stopped=$(grep -oE 'the proof stopped there, at t = [0-9.]+ s' "$f" | head -1 | sed 's/the proof stopped there, //' || true)
     proof="$proof${rows:+, $rows}${stopped:+, stopped $stopped}"
+    # the share of robot-time on which f* = f_seed + e is proven admissible (||f*_i|| <= lambda ||v_i||), and lambda*
+    share() { grep -E "closed loop, $1:" "$f" | grep -oE 'on [0-9.]+% of the robot-time' | grep -oE '[0-9.]+' || echo "–"; }
+    star() { grep -E "closed loop, $1:" "$f" | grep -oE 'lambda\* = [0-9.e+-]+' | grep -oE '[0-9.e+-]+$' || echo "–"; }
+    admissible="$(share 'field phases') / $(share escapes)"
+    lambda_star="$(star 'field phases') / $(star escapes)"
     wall=$(awk '{printf "%.1f", $2 - $1}' "$logs/$id.time")
-    echo "| $id | $(cat "$logs/$id.rc") | $claims | $failing | $unchecked | $proof | $rerun | $wall |"
+    echo "| $id | $(cat "$logs/$id.rc") | $claims | $failing | $unchecked | $proof | $admissible | $lambda_star | $rerun | $wall |"
   done
 } > "$sample/recheck.md"
 cat "$sample/recheck.md"

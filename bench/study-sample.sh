@@ -13,8 +13,8 @@ work=${1:-study-sample}
 keep=${KEEP_TRACE_BYTES:-1000000}
 certnav="$build/cli/certnav"
 dest=results/paper-study/sample
-# (edition 1 of the parameters' defaults, as the committed study's records: bench/paper-study.sh)
-"$certnav" bench --seeds 1 --jobs 2 --keep-traces --parameter-defaults "${DEFAULTS:-1}" --out "$work"
+# (edition 2 of the parameters' defaults, as the committed study's records: bench/paper-study.sh)
+"$certnav" bench --seeds 1 --jobs 2 --keep-traces --parameter-defaults "${DEFAULTS:-2}" --out "$work"
 rm -rf "$dest"
 mkdir -p "$dest"
 {

@@ -39,15 +39,12 @@ TEST(StudySample, RecordsAreTheStudysSeedOneRecords) {
   const auto study = records(kSample.parent_path() / "runs.jsonl");
   ASSERT_EQ(sample.size(), 30U);
   for (const auto& [id, r] : sample) {
-    // (the study's records name the paper's hybrid `hybrid`, which `certnav bench` now calls `hybrid-est`:
-    // results/paper-study/README.md)
-    std::string study_id = id;
-    if (const auto at = study_id.find("-hybrid-est-"); at != std::string::npos) study_id.replace(at, 12, "-hybrid-");
-    ASSERT_TRUE(study.contains(study_id)) << id;
+    ASSERT_TRUE(study.contains(id)) << id;
     EXPECT_TRUE(fs::is_directory(kSample / id)) << id;
-    for (const char* field : {"status", "escapes", "min_clearance_obstacle_m", "min_clearance_robot_m",
-                              "min_funnel_margin_m", "sim_time_s", "violations", "solved", "check_holds"}) {
-      EXPECT_EQ(r[field], study.at(study_id)[field]) << id << " " << field;
+    for (const char* field :
+         {"status", "escapes", "min_clearance_obstacle_m", "min_clearance_robot_m", "min_funnel_margin_m", "sim_time_s",
+          "makespan_s", "flowtime_s", "violations", "solved", "check_holds"}) {
+      EXPECT_EQ(r[field], study.at(id)[field]) << id << " " << field;
     }
   }
 }
