@@ -35,6 +35,22 @@ bool holds(const EscapePart& part, int robot) {
   return std::find(part.moving.begin(), part.moving.end(), robot) != part.moving.end();
 }
 
+// The robots' positions x with those of `parts` where their paths end.
+std::vector<Vec2> where_they_end(const std::vector<Vec2>& x, const std::vector<EscapePart>& parts) {
+  std::vector<Vec2> out = x;
+  for (const EscapePart& part : parts) {
+    for (std::size_t m = 0; m < part.moving.size(); ++m)
+      out[static_cast<std::size_t>(part.moving[m])] = part.path.back()[m];
+  }
+  return out;
+}
+
+// A joined or waiting call's status: `what` after "certified; " where the call has a certificate of its own,
+// else after "planned; " (a plan with the joined robots where they end).
+std::string status_of(const AttemptResult& result, std::size_t call, const std::string& what) {
+  return (result.calls[call].certificate >= 0 ? "certified; " : "planned; ") + what;
+}
+
 // Whether the joint path of `parts` ends where the field can take over (joint_end_accepted).
 bool ends_where_the_field_takes_over(const DeadlockView& deadlock, EscapeContext& context,
                                      const std::vector<EscapePart>& parts) {
@@ -68,9 +84,9 @@ EscapeContext::Refusal meets_the_joined(const DeadlockView& deadlock, EscapeCont
 std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeContext& context,
                                          std::vector<EscapePart>& parts, std::vector<std::size_t>& joined,
                                          AttemptResult& result) {
-  const char* const left_out = "certified; left out of the concurrent escape (its joint path was not certified)";
+  const std::string left_out = "left out of the concurrent escape (its joint path was not certified)";
   const auto leave_out = [&](std::size_t q) {
-    result.calls[joined[q]].status = left_out;
+    result.calls[joined[q]].status = status_of(result, joined[q], left_out);
     parts.erase(parts.begin() + static_cast<std::ptrdiff_t>(q));
     joined.erase(joined.begin() + static_cast<std::ptrdiff_t>(q));
   };
@@ -86,7 +102,7 @@ std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeCon
     if (const auto call =
             context.certify(deadlock.x, route_call(deadlock.t, joint.moving, RoutePlanner::kConcurrent),
                             shown(RoutePlanner::kConcurrent), plan, EscapeContext::PlanChecks::kTimeLeft, result)) {
-      for (std::size_t k : joined) result.calls[k].status = "certified; runs in the concurrent escape";
+      for (std::size_t k : joined) result.calls[k].status = status_of(result, k, "runs in the concurrent escape");
       const auto later = std::count_if(parts.begin(), parts.end(), [](const EscapePart& p) { return p.start > 0.0; });
       context.say(fmt::format("  {} escapes run together, keeping apart{}: robots {}", joined.size(),
                               later > 0 ? fmt::format(" ({} of them starting later)", later) : std::string(),
@@ -108,68 +124,112 @@ std::optional<std::size_t> certify_joint(const DeadlockView& deadlock, EscapeCon
     }
     if (!ends_where_the_field_takes_over(deadlock, context, parts)) break;
   }
-  for (std::size_t k = 1; k < joined.size(); ++k) result.calls[joined[k]].status = left_out;
+  for (std::size_t k = 1; k < joined.size(); ++k)
+    result.calls[joined[k]].status = status_of(result, joined[k], left_out);
   return std::nullopt;
 }
+
+// A plan to run beside the escapes joined: its call, its part and its start on the joint clock.
+struct Beside {
+  std::size_t call;
+  EscapePart part;
+  double start;
+};
 
 // Robot j's own escape beside `parts`, certified (each plan alone against the walls and the robots holding
 // station; the joint certificate decides the rest): its route plan, else its tight route plan (passing the
 // others with only the planner's clearance), else, when its route passes a few
 // robots that have arrived and none of which is `taken` (in a part joined or waiting), their make-way plan (they step
 // aside and come back to their goals; an unarrived robot in the way would come back to where it was stuck, where the
-// field, once the escape has gone, might have carried it on). Its call and start when one is.
-std::optional<std::pair<std::size_t, double>> beside(DeadlockView& deadlock, EscapeContext& context,
-                                                     const std::vector<EscapePart>& parts,
-                                                     const std::vector<int>& taken, int j, AttemptResult& result) {
+// field, once the escape has gone, might have carried it on).
+std::optional<Beside> beside(DeadlockView& deadlock, EscapeContext& context, const std::vector<EscapePart>& parts,
+                             const std::vector<int>& taken, int j, AttemptResult& result) {
   double start = 0.0;
+  const auto certified = [&](std::size_t call) { return Beside{call, part_of(result, call, 0.0), start}; };
   for (const bool tight : {false, true}) {
     const EscapePlan plan = context.route_plan(deadlock.x, j, tight);
     if (tight && !plan.found) break;  // (the tight route's failure is the other's, said once)
     if (auto call = context.certify(deadlock.x, route_call(deadlock.t, {j}, RoutePlanner::kRoute),
                                     shown(RoutePlanner::kRoute), plan, EscapeContext::PlanChecks::kTimeLeft, result,
                                     meets_the_joined(deadlock, context, parts, {j}, start))) {
-      return std::pair{*call, start};
+      return certified(*call);
     }
     if (plan.found || context.budget().spent()) break;  // (refused or not certified: so would the tight one be)
   }
   if (!context.routes() || context.budget().spent()) return std::nullopt;
   const std::vector<int>& passed = context.route_passes(deadlock, static_cast<std::size_t>(j));
+  if (!passed.empty() && passed.size() <= kBesideMaxInTheWay &&
+      std::none_of(passed.begin(), passed.end(),
+                   [&](int b) {
+                     return !deadlock.arrived[static_cast<std::size_t>(b)] ||
+                            std::find(taken.begin(), taken.end(), b) != taken.end();
+                   }) &&
+      !context.budget().spent()) {
+    std::vector<int> moving;
+    const EscapePlan plan = make_way_plan(deadlock, context, j, passed, false, moving);
+    if (auto call = context.certify(deadlock.x, route_call(deadlock.t, moving, RoutePlanner::kMakeWay),
+                                    shown(RoutePlanner::kMakeWay), plan, EscapeContext::PlanChecks::kTimeLeft, result,
+                                    meets_the_joined(deadlock, context, parts, moving, start))) {
+      return certified(*call);
+    }
+  }
+  return std::nullopt;
+}
+
+// Robot j's route with the robots of `parts` (joined or waiting) where they end, starting once they are out of
+// its way; else, where that route passes a few arrived robots in no part (not `taken`), their make-way plan with
+// the robots of `parts` where they end (t-junction-6: the robot in the way of one stuck robot is itself in the
+// first escape's make-way plan, and then another stands in it). Such a plan passes where the joined robots stood,
+// so no certificate of its own can vouch for it: it is recorded without one and certified only in the joint path
+// (pillar-10: robots whose ways pass where the first escape's robots stand).
+std::optional<Beside> after_them(DeadlockView& deadlock, EscapeContext& context, const std::vector<EscapePart>& parts,
+                                 const std::vector<int>& taken, int j, AttemptResult& result) {
+  double start = 0.0;
+  const std::vector<Vec2> ends = where_they_end(deadlock.x, parts);
+  const auto recorded = [&](const EscapePlan& plan, std::vector<int> moving,
+                            RoutePlanner planner) -> std::optional<Beside> {
+    if (auto call = context.record_for_joint(deadlock.x, route_call(deadlock.t, moving, planner), shown(planner), plan,
+                                             EscapeContext::PlanChecks::kTimeLeft, result,
+                                             meets_the_joined(deadlock, context, parts, moving, start))) {
+      return Beside{*call, EscapePart{std::move(moving), plan.path, 0.0}, start};
+    }
+    return std::nullopt;
+  };
+  if (auto route = recorded(context.route_plan(ends, j, false), {j}, RoutePlanner::kRoute)) return route;
+  if (!context.routes() || context.budget().spent()) return std::nullopt;
+  DeadlockView at_ends = context.deadlock_at(deadlock.t, ends);
+  const std::vector<int>& passed = context.route_passes(at_ends, static_cast<std::size_t>(j));
   if (passed.empty() || passed.size() > kBesideMaxInTheWay ||
       std::any_of(passed.begin(), passed.end(),
                   [&](int b) {
-                    return !deadlock.arrived[static_cast<std::size_t>(b)] ||
+                    return !at_ends.arrived[static_cast<std::size_t>(b)] ||
                            std::find(taken.begin(), taken.end(), b) != taken.end();
                   }) ||
       context.budget().spent()) {
     return std::nullopt;
   }
   std::vector<int> moving;
-  const EscapePlan plan = make_way_plan(deadlock, context, j, passed, false, moving);
-  if (auto call = context.certify(deadlock.x, route_call(deadlock.t, moving, RoutePlanner::kMakeWay),
-                                  shown(RoutePlanner::kMakeWay), plan, EscapeContext::PlanChecks::kTimeLeft, result,
-                                  meets_the_joined(deadlock, context, parts, moving, start))) {
-    return std::pair{*call, start};
-  }
-  return std::nullopt;
+  const EscapePlan plan = make_way_plan(at_ends, context, j, passed, false, moving);
+  return recorded(plan, moving, RoutePlanner::kMakeWay);
 }
 
 // The calls `waiting` (each keeping apart from `parts` only starting later) placed in turn beside `parts`
 // (start_apart), their calls appended to `joined`: all of them, or with `within` only those that end within
 // the joint path of `parts` as it was. Each left out gets its reason as its status.
-void place_later(const DeadlockView& deadlock, EscapeContext& context, const std::vector<std::size_t>& waiting,
-                 bool within, std::vector<EscapePart>& parts, std::vector<std::size_t>& joined, AttemptResult& result) {
+void place_later(const DeadlockView& deadlock, EscapeContext& context, const std::vector<Beside>& waiting, bool within,
+                 std::vector<EscapePart>& parts, std::vector<std::size_t>& joined, AttemptResult& result) {
   const double end = clock_end(parts);
-  for (std::size_t call : waiting) {
-    std::string why = "certified; left out of the concurrent escape (it meets the others however late it starts)";
-    if (auto placed =
-            start_apart(parts, part_of(result, call, 0.0), context.radii(), context.funnel().tau_m, kApartSlack_m)) {
+  for (const Beside& w : waiting) {
+    const std::size_t call = w.call;
+    std::string why = "left out of the concurrent escape (it meets the others however late it starts)";
+    if (auto placed = start_apart(parts, w.part, context.radii(), context.funnel().tau_m, kApartSlack_m)) {
       std::vector<EscapePart> with = parts;
       with.push_back(*placed);
       if (within && clock_end({*placed}) > end * (1.0 + 1e-12)) {
-        why = "certified; left out of the concurrent escape (starting later, it would hold up the robots outside it)";
+        why = "left out of the concurrent escape (starting later, it would hold up the robots outside it)";
       } else if (!ends_where_the_field_takes_over(deadlock, context, with)) {
         why =
-            "certified; left out of the concurrent escape (beside the others, its end is not one the field can take "
+            "left out of the concurrent escape (beside the others, its end is not one the field can take "
             "over from)";
       } else {
         parts = std::move(with);
@@ -177,7 +237,7 @@ void place_later(const DeadlockView& deadlock, EscapeContext& context, const std
         continue;
       }
     }
-    result.calls[call].status = why;
+    result.calls[call].status = status_of(result, call, why);
   }
 }
 
@@ -192,17 +252,32 @@ void place_later(const DeadlockView& deadlock, EscapeContext& context, const std
 std::size_t run_beside(DeadlockView& deadlock, EscapeContext& context, std::size_t first, AttemptResult& result) {
   std::vector<EscapePart> parts{part_of(result, first, 0.0)};
   std::vector<std::size_t> joined{first};
-  std::vector<std::size_t> waiting;               // certified calls that keep apart only starting later
+  std::vector<Beside> waiting;                    // plans that keep apart only starting later
   std::vector<int> taken = parts.front().moving;  // every robot of a part joined or waiting: in one part only
   for (int j : deadlock.unarrived) {
     if (static_cast<double>(joined.size() + waiting.size()) >= context.params().executive.concurrent_escapes) break;
     if (context.budget().spent()) break;
     if (std::find(taken.begin(), taken.end(), j) != taken.end()) continue;
-    if (const auto call = beside(deadlock, context, parts, taken, j, result)) {
-      const EscapePart part = part_of(result, call->first, 0.0);
-      taken.insert(taken.end(), part.moving.begin(), part.moving.end());
-      (call->second > 0.0 ? waiting : joined).push_back(call->first);
-      if (call->second == 0.0) parts.push_back(part);
+    if (auto b = beside(deadlock, context, parts, taken, j, result)) {
+      taken.insert(taken.end(), b->part.moving.begin(), b->part.moving.end());
+      if (b->start > 0.0) {
+        waiting.push_back(std::move(*b));
+      } else {
+        joined.push_back(b->call);
+        parts.push_back(std::move(b->part));
+      }
+    }
+  }
+  // Then the robots left, each along its route with every robot joined or waiting where it ends.
+  for (int j : deadlock.unarrived) {
+    if (static_cast<double>(joined.size() + waiting.size()) >= context.params().executive.concurrent_escapes) break;
+    if (context.budget().spent()) break;
+    if (std::find(taken.begin(), taken.end(), j) != taken.end()) continue;
+    std::vector<EscapePart> before = parts;
+    for (const Beside& w : waiting) before.push_back(w.part);
+    if (auto b = after_them(deadlock, context, before, taken, j, result)) {
+      taken.insert(taken.end(), b->part.moving.begin(), b->part.moving.end());
+      waiting.push_back(std::move(*b));
     }
   }
   std::vector<EscapePart> all = parts;

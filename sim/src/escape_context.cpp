@@ -229,9 +229,11 @@ AttemptResult& EscapeContext::adopt(const std::vector<Vec2>& x, PlannerCall call
   return result;
 }
 
-std::optional<std::size_t> EscapeContext::certify(const std::vector<Vec2>& x, PlannerCall call,
-                                                  const std::string& shown, const EscapePlan& plan, PlanChecks checks,
-                                                  AttemptResult& result, const Refusal& also) {
+// The checks a plan passes before any certificate: found, the simulated time left (kTimeLeft), `also`, and a path
+// from where its robots stand. A refused plan's call is recorded in `result` (false).
+bool EscapeContext::passes_checks(const std::vector<Vec2>& x, PlannerCall& call, const std::string& shown,
+                                  const EscapePlan& plan, PlanChecks checks, AttemptResult& result,
+                                  const Refusal& also) {
   const double t = call.t;
   const std::vector<int>& subset = call.robots;
   budget_.charge(plan.planning_time_s);
@@ -241,7 +243,7 @@ std::optional<std::size_t> EscapeContext::certify(const std::vector<Vec2>& x, Pl
     say(fmt::format("  {} on robots {} ({:g} s budget): {} after {:.2f} s", shown, fmt::join(subset, ","),
                     call.time_limit_s, plan.status, plan.planning_time_s));
     result.calls.push_back(call);
-    return std::nullopt;
+    return false;
   }
   std::optional<std::string> refusal;
   if (checks == PlanChecks::kTimeLeft)
@@ -251,7 +253,7 @@ std::optional<std::size_t> EscapeContext::certify(const std::vector<Vec2>& x, Pl
     call.status = *refusal;
     say(fmt::format("  {} on robots {}: {}", shown, fmt::join(subset, ","), *refusal));
     result.calls.push_back(call);
-    return std::nullopt;
+    return false;
   }
   // A path runs from where its robots stand, or the funnel starts around the wrong point: refused
   // (the planner guarantees it; the certificate is of the path alone, so the executive makes sure).
@@ -259,20 +261,37 @@ std::optional<std::size_t> EscapeContext::certify(const std::vector<Vec2>& x, Pl
     if (plan.path.front()[m] != x[static_cast<std::size_t>(subset[m])]) {
       call.status = "the plan does not start where its robots stand";
       result.calls.push_back(call);
-      return std::nullopt;
+      return false;
     }
   }
+  return true;
+}
+
+std::optional<std::size_t> EscapeContext::certify(const std::vector<Vec2>& x, PlannerCall call,
+                                                  const std::string& shown, const EscapePlan& plan, PlanChecks checks,
+                                                  AttemptResult& result, const Refusal& also) {
+  if (!passes_checks(x, call, shown, plan, checks, result, also)) return std::nullopt;
   // Certify before execution (DESIGN §2 step 3); an uncertified path is never run.
-  TubeCertificate certificate = certify_tube(prepared_.world.geometry, certification_request(x, subset, plan));
+  TubeCertificate certificate = certify_tube(prepared_.world.geometry, certification_request(x, call.robots, plan));
   call.certificate = static_cast<int>(result.certificates.size());
-  events_.push_back({t, certificate.certified ? EventType::kEscapeCertified : EventType::kEscapeRejected, subset,
-                     certificate.min_margin_m,
+  events_.push_back({call.t, certificate.certified ? EventType::kEscapeCertified : EventType::kEscapeRejected,
+                     call.robots, certificate.min_margin_m,
                      fmt::format("{} waypoints, witness {} robot {} other {}", plan.path.size(), certificate.worst.kind,
                                  certificate.worst.robot, certificate.worst.other)});
   const bool certified = certificate.certified;
   result.certificates.push_back(std::move(certificate));
   result.calls.push_back(call);
   if (!certified) return std::nullopt;
+  return result.calls.size() - 1;
+}
+
+std::optional<std::size_t> EscapeContext::record_for_joint(const std::vector<Vec2>& x, PlannerCall call,
+                                                           const std::string& shown, const EscapePlan& plan,
+                                                           PlanChecks checks, AttemptResult& result,
+                                                           const Refusal& also) {
+  if (!passes_checks(x, call, shown, plan, checks, result, also)) return std::nullopt;
+  call.status = "planned with the robots it would join where they end; only the joint path is certified";
+  result.calls.push_back(call);
   return result.calls.size() - 1;
 }
 

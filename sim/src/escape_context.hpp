@@ -148,6 +148,12 @@ class EscapeContext {
   std::optional<std::size_t> certify(const std::vector<Vec2>& x, PlannerCall call, const std::string& shown,
                                      const EscapePlan& plan, PlanChecks checks, AttemptResult& result,
                                      const Refusal& also = {});
+  /// \brief certify's record and checks without a certificate of its own: a part of a joint escape planned with
+  /// the robots it joins where they end (x is still where everyone stands), which only the joint path's
+  /// certificate can vouch for. The index of its call there when every check passes.
+  std::optional<std::size_t> record_for_joint(const std::vector<Vec2>& x, PlannerCall call, const std::string& shown,
+                                              const EscapePlan& plan, PlanChecks checks, AttemptResult& result,
+                                              const Refusal& also = {});
   /// \brief certify, and on a certified plan `result` ends with it as the escape.
   AttemptResult& adopt(const std::vector<Vec2>& x, PlannerCall call, const std::string& shown, const EscapePlan& plan,
                        PlanChecks checks, AttemptResult& result);
@@ -156,6 +162,8 @@ class EscapeContext {
   [[nodiscard]] std::optional<std::string> out_of_time(double t, double duration_s) const;
 
  private:
+  bool passes_checks(const std::vector<Vec2>& x, PlannerCall& call, const std::string& shown, const EscapePlan& plan,
+                     PlanChecks checks, AttemptResult& result, const Refusal& also);
   [[nodiscard]] EscapeRequest certification_request(const std::vector<Vec2>& x, const std::vector<int>& subset,
                                                     const EscapePlan& plan) const;
   [[nodiscard]] std::vector<int> unarrived_nearest_first(const std::vector<Vec2>& x,

@@ -157,7 +157,7 @@ std::pair<nlohmann::json, std::vector<nlohmann::json>> executed_and_parts(const 
   std::vector<nlohmann::json> parts;
   for (const auto& call : s["planner_calls"]) {
     if (call["executed"].get<bool>() && executed.is_null()) executed = call;
-    if (call["status"] == "certified; runs in the concurrent escape") parts.push_back(call);
+    if (call["status"].get<std::string>().ends_with("; runs in the concurrent escape")) parts.push_back(call);
   }
   return {executed, parts};
 }
@@ -214,6 +214,65 @@ TEST(EscapePlannerChoice, ALaterStartThatWouldHoldUpTheRobotsOutsideTheEscapeIsL
     held_back += call["status"].get<std::string>().find("would hold up the robots outside it") != std::string::npos;
   }
   EXPECT_GE(held_back, 1U);
+  const auto check = run_certnav({"check", "--skip-proof", out.string(), "--rerun"});
+  EXPECT_TRUE(test::holds_but_the_proof(check)) << check.output;
+}
+
+// Ten robots round a pillar going to the antipodal points: after the first joint escape's robots have
+// joined, robot 6's route passes where some of them stand, so no start keeps its own route plan apart from
+// theirs. Planned again with every joined robot where it ends, it joins, starting once they are out of its way;
+// it passes where they stood, so no certificate of its own vouches for it (none is issued: every
+// certificate is tied to the robots where they stand at the call), and only the joint path is certified,
+// which check re-verifies with the closed-loop proof. Without it robot 6 waited for a third escape (88.6 s).
+TEST(EscapePlannerChoice, ARobotWhoseWayPassesWhereTheJoinedStandGoesOnceTheyHaveGoneCertifiedOnlyInTheJointPath) {
+  TempDir dir;
+  const auto out = dir / "run";
+  const auto run =
+      run_certnav({"-q", "simulate", kTight + "pillar-10.json", "--method", "hybrid", "--out", out.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json s = read_json(out / "summary.json");
+  EXPECT_EQ(s["status"], "success");
+  std::size_t joint_only = 0;
+  for (const auto& call : s["planner_calls"]) {
+    if (call["status"] != "planned; runs in the concurrent escape") continue;
+    ++joint_only;
+    EXPECT_TRUE(call["certificate"].is_null()) << call;
+    EXPECT_FALSE(call["executed"].get<bool>()) << call;
+    // the executed joint call of the same deadlock holds its robot
+    bool in_a_joint_escape = false;
+    for (const auto& joint : s["planner_calls"]) {
+      if (joint["t"] != call["t"] || !joint["executed"].get<bool>()) continue;
+      EXPECT_EQ(joint["planner"], "concurrent");
+      for (const auto& robot : joint["robots"]) in_a_joint_escape = in_a_joint_escape || robot == call["robots"][0];
+    }
+    EXPECT_TRUE(in_a_joint_escape) << call;
+  }
+  EXPECT_GE(joint_only, 1U);
+  EXPECT_LT(s["makespan_s"].get<double>(), 80.0);
+  const auto check = run_certnav({"check", out.string()});
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+}
+
+// In the T-junction with six robots, robot 1's way passes robot 5, which is itself in the first escape (it
+// makes way for robot 2), and then robot 4: planned with robot 5 where it comes back, robot 4 makes way for
+// robot 1 in the same joint escape, once the first make-way has passed. One escape instead of two (88.7 s).
+TEST(EscapePlannerChoice, AMakeWayPlanPlannedWithTheJoinedRobotsWhereTheyEndRunsInTheFirstEscape) {
+  TempDir dir;
+  const auto out = dir / "run";
+  const auto run =
+      run_certnav({"-q", "simulate", kTight + "t-junction-6.json", "--method", "hybrid", "--out", out.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json s = read_json(out / "summary.json");
+  EXPECT_EQ(s["status"], "success");
+  EXPECT_EQ(s["escapes"], 1);
+  const auto [executed, parts] = executed_and_parts(s);
+  ASSERT_EQ(parts.size(), 2U);
+  EXPECT_EQ(parts[0]["status"], "certified; runs in the concurrent escape");
+  EXPECT_EQ(parts[1]["status"], "planned; runs in the concurrent escape");
+  EXPECT_EQ(parts[1]["planner"], "make-way");
+  EXPECT_TRUE(parts[1]["certificate"].is_null());
+  EXPECT_EQ(executed["robots"].size(), 4U);
+  EXPECT_LT(s["makespan_s"].get<double>(), 80.0);
   const auto check = run_certnav({"check", "--skip-proof", out.string(), "--rerun"});
   EXPECT_TRUE(test::holds_but_the_proof(check)) << check.output;
 }
