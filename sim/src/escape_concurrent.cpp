@@ -24,6 +24,8 @@ constexpr double kApartSlack_m = 1e-6;
 constexpr int kJointAttempts = 3;
 // A make-way plan joins only for a robot whose route passes at most this many others (as make_way_for_a_few).
 constexpr std::size_t kBesideMaxInTheWay = 3;
+// Why a plan that meets the joined escapes at every start is refused.
+constexpr const char* kMeetsTheJoined = "its path meets an escape it would run beside, however late it starts";
 
 // The path of the certified call `call` of `result` as one part of a joint escape, starting at `start`.
 EscapePart part_of(const AttemptResult& result, std::size_t call, double start) {
@@ -66,7 +68,7 @@ EscapeContext::Refusal meets_the_joined(const DeadlockView& deadlock, EscapeCont
           &start](const EscapePlan& plan) -> std::optional<std::string> {
     const std::optional<EscapePart> placed =
         start_apart(parts, {moving, plan.path}, context.radii(), context.funnel().tau_m, kApartSlack_m);
-    if (!placed) return std::string("its path meets an escape it would run beside, however late it starts");
+    if (!placed) return std::string(kMeetsTheJoined);
     std::vector<EscapePart> with = parts;
     with.push_back(*placed);
     if (!ends_where_the_field_takes_over(deadlock, context, with)) {
@@ -176,16 +178,21 @@ std::optional<Beside> beside(DeadlockView& deadlock, EscapeContext& context, con
   return std::nullopt;
 }
 
-// Robot j's route with the robots of `parts` (joined or waiting) where they end, starting once they are out of
-// its way; else, where that route passes a few arrived robots in no part (not `taken`), their make-way plan with
+// Robot j's route with the robots of `parts` and `waiting` where they end, starting once those of `parts` are out
+// of its way; else, where that route passes a few arrived robots in no part (not `taken`), their make-way plan with
 // the robots of `parts` where they end (t-junction-6: the robot in the way of one stuck robot is itself in the
 // first escape's make-way plan, and then another stands in it). Such a plan passes where the joined robots stood,
 // so no certificate of its own can vouch for it: it is recorded without one and certified only in the joint path
 // (pillar-10: robots whose ways pass where the first escape's robots stand).
 std::optional<Beside> after_them(DeadlockView& deadlock, EscapeContext& context, const std::vector<EscapePart>& parts,
-                                 const std::vector<int>& taken, int j, AttemptResult& result) {
+                                 const std::vector<Beside>& waiting, const std::vector<int>& taken, int j,
+                                 AttemptResult& result) {
   double start = 0.0;
-  const std::vector<Vec2> ends = where_they_end(deadlock.x, parts);
+  // (planned with the waiting parts where they end too, but placed beside the parts that go at once alone: a
+  // waiting part has no start yet, place_later gives each one in turn)
+  std::vector<EscapePart> all = parts;
+  for (const Beside& w : waiting) all.push_back(w.part);
+  const std::vector<Vec2> ends = where_they_end(deadlock.x, all);
   const auto recorded = [&](const EscapePlan& plan, std::vector<int> moving,
                             RoutePlanner planner) -> std::optional<Beside> {
     if (auto call = context.record_for_joint(deadlock.x, route_call(deadlock.t, moving, planner), shown(planner), plan,
@@ -268,14 +275,25 @@ std::size_t run_beside(DeadlockView& deadlock, EscapeContext& context, std::size
       }
     }
   }
-  // Then the robots left, each along its route with every robot joined or waiting where it ends.
+  // Then the robots left that the joined ones are in the way of (a plan of theirs met them at every start, or
+  // their route passes one), each with every robot joined or waiting where it ends. (Trying every robot left
+  // costs a route search each: Willow Garage with 10 robots, 0.22 s → 0.35 s of planning, for nothing.)
+  const auto held_up_by_the_joined = [&](int j) {
+    const auto passes = deadlock.passes.find(static_cast<std::size_t>(j));
+    return std::any_of(result.calls.begin(), result.calls.end(),
+                       [&](const PlannerCall& call) {
+                         return call.status == kMeetsTheJoined &&
+                                std::find(call.robots.begin(), call.robots.end(), j) != call.robots.end();
+                       }) ||
+           (passes != deadlock.passes.end() && std::any_of(passes->second.begin(), passes->second.end(), [&](int b) {
+              return std::find(taken.begin(), taken.end(), b) != taken.end();
+            }));
+  };
   for (int j : deadlock.unarrived) {
     if (static_cast<double>(joined.size() + waiting.size()) >= context.params().executive.concurrent_escapes) break;
     if (context.budget().spent()) break;
-    if (std::find(taken.begin(), taken.end(), j) != taken.end()) continue;
-    std::vector<EscapePart> before = parts;
-    for (const Beside& w : waiting) before.push_back(w.part);
-    if (auto b = after_them(deadlock, context, before, taken, j, result)) {
+    if (std::find(taken.begin(), taken.end(), j) != taken.end() || !held_up_by_the_joined(j)) continue;
+    if (auto b = after_them(deadlock, context, parts, waiting, taken, j, result)) {
       taken.insert(taken.end(), b->part.moving.begin(), b->part.moving.end());
       waiting.push_back(std::move(*b));
     }
