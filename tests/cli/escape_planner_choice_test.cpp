@@ -219,11 +219,12 @@ TEST(EscapePlannerChoice, ALaterStartThatWouldHoldUpTheRobotsOutsideTheEscapeIsL
 }
 
 // Ten robots round a pillar going to the antipodal points: after the first joint escape's robots have
-// joined, robot 6's route passes where some of them stand, so no start keeps its own route plan apart from
-// theirs. Planned again with every joined robot where it ends, it joins, starting once they are out of its way;
-// it passes where they stood, so no certificate of its own vouches for it (none is issued: every
-// certificate is tied to the robots where they stand at the call), and only the joint path is certified,
-// which check re-verifies with the closed-loop proof. Without it robot 6 waited for a third escape (88.6 s).
+// joined, the routes of robots 5, 6 and 1 pass where some of them stand, so no start keeps their own route
+// plans apart from theirs. Planned again with every joined robot where it ends, each joins, starting once they
+// are out of its way; each passes where they stood, so no certificate of its own vouches for it (none is
+// issued: every certificate is tied to the robots where they stand at the call), and only the joint path is
+// certified, which check re-verifies with the closed-loop proof. One escape for all ten (47 s); without them the
+// three waited for two more escapes (88.6 s).
 TEST(EscapePlannerChoice, ARobotWhoseWayPassesWhereTheJoinedStandGoesOnceTheyHaveGoneCertifiedOnlyInTheJointPath) {
   TempDir dir;
   const auto out = dir / "run";
