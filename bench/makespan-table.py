@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The makespan table of results/makespan/README.md from two `certnav bench` record files (runs.jsonl lines).
 
-Per scene: runs solved by each method, the median makespan of each over its solved runs (simulated s, the
+Per scene and robot count: runs solved by each method, the median makespan of each over its solved runs (simulated s, the
 last arrival), and over the seeds both solve the median per-seed ratio of the makespans (and its largest) and
 of the flowtimes; last, the median of the hybrid's makespan over its makespan bound (`makespan_bound_s`: no
 robot arrives sooner than its grid route at its top speed), "–" where a record has none.
@@ -19,7 +19,7 @@ def load(path):
     runs = {}
     for line in open(path):
         r = json.loads(line)
-        runs[(r["scene"], r["seed"])] = r
+        runs[(r["scene"], r["robots"], r["seed"])] = r
     return runs
 
 
@@ -29,22 +29,23 @@ def median(values, digits):
 
 def main(hybrid_path, centralized_path):
     hybrid, centralized = load(hybrid_path), load(centralized_path)
-    print("| scene | hybrid solved | centralized solved | hybrid median makespan [s] | centralized [s] "
+    print("| scene | robots | hybrid solved | centralized solved | hybrid median makespan [s] | centralized [s] "
           "| hybrid / centralized (median, largest) | flowtime ratio | hybrid / bound |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     every = []
-    for scene in sorted({s for s, _ in hybrid}):
-        seeds = sorted(seed for s, seed in hybrid if s == scene)
-        h = [hybrid[(scene, seed)] for seed in seeds]
-        c = [centralized[(scene, seed)] for seed in seeds if (scene, seed) in centralized]
-        both = [(hybrid[(scene, seed)], centralized[(scene, seed)]) for seed in seeds
-                if (scene, seed) in centralized and hybrid[(scene, seed)]["solved"] and centralized[(scene, seed)]["solved"]]
+    for scene, robots in sorted({(s, n) for s, n, _ in hybrid}):
+        keys = sorted(k for k in hybrid if k[:2] == (scene, robots))
+        h = [hybrid[k] for k in keys]
+        c = [centralized[k] for k in keys if k in centralized]
+        both = [(hybrid[k], centralized[k]) for k in keys
+                if k in centralized and hybrid[k]["solved"] and centralized[k]["solved"]]
         ratios = [a["makespan_s"] / b["makespan_s"] for a, b in both]
         every += ratios
         flow = [a["flowtime_s"] / b["flowtime_s"] for a, b in both]
         bound = [r["makespan_s"] / r["makespan_bound_s"] for r in h if r["solved"] and r.get("makespan_bound_s")]
         ratio = f"{median(ratios, 2)}, {max(ratios):.2f} ({len(ratios)} seeds)" if ratios else "–"
-        print(f"| {scene} | {sum(r['solved'] for r in h)}/{len(h)} | {sum(r['solved'] for r in c)}/{len(c)} "
+        solved_c = f"{sum(r['solved'] for r in c)}/{len(c)}" if c else "–"
+        print(f"| {scene} | {robots} | {sum(r['solved'] for r in h)}/{len(h)} | {solved_c} "
               f"| {median([r['makespan_s'] for r in h if r['solved']], 0)} "
               f"| {median([r['makespan_s'] for r in c if r['solved']], 0)} | {ratio} | {median(flow, 2)} "
               f"| {median(bound, 1)} |")
