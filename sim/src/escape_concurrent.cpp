@@ -301,9 +301,21 @@ std::size_t run_beside(DeadlockView& deadlock, EscapeContext& context, std::size
   std::vector<EscapePart> all = parts;
   std::vector<std::size_t> all_joined = joined;
   place_later(deadlock, context, waiting, false, all, all_joined, result);
-  const bool everyone = std::all_of(deadlock.unarrived.begin(), deadlock.unarrived.end(), [&](int j) {
-    return std::any_of(all.begin(), all.end(), [j](const EscapePart& p) { return holds(p, j); });
-  });
+  // (and every robot of it ends at its goal: a robot in the way that stays aside would need an escape of its own
+  // after the joint path, which the later parts then only lengthen: door-swap-6, seed 1, 60 s → 74 s)
+  const std::vector<Vec2> ends = where_they_end(deadlock.x, all);
+  const double tolerance = context.params().executive.goal_tolerance_m;
+  const bool everyone =
+      std::all_of(deadlock.unarrived.begin(), deadlock.unarrived.end(),
+                  [&](int j) {
+                    return std::any_of(all.begin(), all.end(), [j](const EscapePart& p) { return holds(p, j); });
+                  }) &&
+      std::all_of(all.begin(), all.end(), [&](const EscapePart& p) {
+        return std::all_of(p.moving.begin(), p.moving.end(), [&](int j) {
+          const auto i = static_cast<std::size_t>(j);
+          return (ends[i] - context.goals()[i]).norm() <= tolerance;
+        });
+      });
   if (everyone) {
     parts = std::move(all);
     joined = std::move(all_joined);
