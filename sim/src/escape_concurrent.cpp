@@ -47,6 +47,20 @@ std::vector<Vec2> where_they_end(const std::vector<Vec2>& x, const std::vector<E
   return out;
 }
 
+bool is_taken(const std::vector<int>& taken, int robot) {
+  return std::find(taken.begin(), taken.end(), robot) != taken.end();
+}
+
+// Whether a make-way plan for the robots `passed` on a stuck robot's route (at `deadlock`) may join: one to
+// kBesideMaxInTheWay of them, all arrived and none `taken` (in a part joined or waiting), and budget left.
+bool make_way_may_join(const DeadlockView& deadlock, EscapeContext& context, const std::vector<int>& passed,
+                       const std::vector<int>& taken) {
+  return !passed.empty() && passed.size() <= kBesideMaxInTheWay &&
+         std::none_of(passed.begin(), passed.end(),
+                      [&](int b) { return !deadlock.arrived[static_cast<std::size_t>(b)] || is_taken(taken, b); }) &&
+         !context.budget().spent();
+}
+
 // A joined or waiting call's status: `what` after "certified; " where the call has a certificate of its own,
 // else after "planned; " (a plan with the joined robots where they end).
 std::string status_of(const AttemptResult& result, std::size_t call, const std::string& what) {
@@ -160,13 +174,7 @@ std::optional<Beside> beside(DeadlockView& deadlock, EscapeContext& context, con
   }
   if (!context.routes() || context.budget().spent()) return std::nullopt;
   const std::vector<int>& passed = context.route_passes(deadlock, static_cast<std::size_t>(j));
-  if (!passed.empty() && passed.size() <= kBesideMaxInTheWay &&
-      std::none_of(passed.begin(), passed.end(),
-                   [&](int b) {
-                     return !deadlock.arrived[static_cast<std::size_t>(b)] ||
-                            std::find(taken.begin(), taken.end(), b) != taken.end();
-                   }) &&
-      !context.budget().spent()) {
+  if (make_way_may_join(deadlock, context, passed, taken)) {
     std::vector<int> moving;
     const EscapePlan plan = make_way_plan(deadlock, context, j, passed, false, moving);
     if (auto call = context.certify(deadlock.x, route_call(deadlock.t, moving, RoutePlanner::kMakeWay),
@@ -206,15 +214,7 @@ std::optional<Beside> after_them(DeadlockView& deadlock, EscapeContext& context,
   if (!context.routes() || context.budget().spent()) return std::nullopt;
   DeadlockView at_ends = context.deadlock_at(deadlock.t, ends);
   const std::vector<int>& passed = context.route_passes(at_ends, static_cast<std::size_t>(j));
-  if (passed.empty() || passed.size() > kBesideMaxInTheWay ||
-      std::any_of(passed.begin(), passed.end(),
-                  [&](int b) {
-                    return !at_ends.arrived[static_cast<std::size_t>(b)] ||
-                           std::find(taken.begin(), taken.end(), b) != taken.end();
-                  }) ||
-      context.budget().spent()) {
-    return std::nullopt;
-  }
+  if (!make_way_may_join(at_ends, context, passed, taken)) return std::nullopt;
   std::vector<int> moving;
   const EscapePlan plan = make_way_plan(at_ends, context, j, passed, false, moving);
   return recorded(plan, moving, RoutePlanner::kMakeWay);
@@ -261,10 +261,14 @@ std::size_t run_beside(DeadlockView& deadlock, EscapeContext& context, std::size
   std::vector<std::size_t> joined{first};
   std::vector<Beside> waiting;                    // plans that keep apart only starting later
   std::vector<int> taken = parts.front().moving;  // every robot of a part joined or waiting: in one part only
+  // (no more parts: executive.concurrent_escapes of them, or the budget spent)
+  const auto full = [&] {
+    return static_cast<double>(joined.size() + waiting.size()) >= context.params().executive.concurrent_escapes ||
+           context.budget().spent();
+  };
   for (int j : deadlock.unarrived) {
-    if (static_cast<double>(joined.size() + waiting.size()) >= context.params().executive.concurrent_escapes) break;
-    if (context.budget().spent()) break;
-    if (std::find(taken.begin(), taken.end(), j) != taken.end()) continue;
+    if (full()) break;
+    if (is_taken(taken, j)) continue;
     if (auto b = beside(deadlock, context, parts, taken, j, result)) {
       taken.insert(taken.end(), b->part.moving.begin(), b->part.moving.end());
       if (b->start > 0.0) {
@@ -285,14 +289,12 @@ std::size_t run_beside(DeadlockView& deadlock, EscapeContext& context, std::size
                          return call.status == kMeetsTheJoined &&
                                 std::find(call.robots.begin(), call.robots.end(), j) != call.robots.end();
                        }) ||
-           (passes != deadlock.passes.end() && std::any_of(passes->second.begin(), passes->second.end(), [&](int b) {
-              return std::find(taken.begin(), taken.end(), b) != taken.end();
-            }));
+           (passes != deadlock.passes.end() &&
+            std::any_of(passes->second.begin(), passes->second.end(), [&](int b) { return is_taken(taken, b); }));
   };
   for (int j : deadlock.unarrived) {
-    if (static_cast<double>(joined.size() + waiting.size()) >= context.params().executive.concurrent_escapes) break;
-    if (context.budget().spent()) break;
-    if (std::find(taken.begin(), taken.end(), j) != taken.end() || !held_up_by_the_joined(j)) continue;
+    if (full()) break;
+    if (is_taken(taken, j) || !held_up_by_the_joined(j)) continue;
     if (auto b = after_them(deadlock, context, parts, waiting, taken, j, result)) {
       taken.insert(taken.end(), b->part.moving.begin(), b->part.moving.end());
       waiting.push_back(std::move(*b));
