@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <vector>
 
 namespace certnav {
 namespace {
@@ -21,6 +22,20 @@ using test::TempDir;
 nlohmann::json read_json(const std::filesystem::path& path) { return nlohmann::json::parse(test::read_text(path)); }
 
 const std::string kTight = std::string(CERTNAV_SCENES_DIR) + "/tight/";
+
+// The hybrid's run of the tight scene `scene` (with `more` options) into `out`, which must succeed: its summary,
+// null where the run itself failed.
+nlohmann::json successful_hybrid_run(const std::filesystem::path& out, const std::string& scene,
+                                     std::vector<std::string> more = {}) {
+  std::vector<std::string> args{"-q", "simulate", kTight + scene, "--method", "hybrid", "--out", out.string()};
+  args.insert(args.end(), more.begin(), more.end());
+  const auto run = run_certnav(args);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  if (run.exit_code != 0) return nullptr;
+  nlohmann::json s = read_json(out / "summary.json");
+  EXPECT_EQ(s["status"], "success");
+  return s;
+}
 
 TEST(EscapePlannerChoice, ThePortfolioUntiesAJunctionsKnotByMakingWayForOneRobot) {
   TempDir dir;
@@ -204,11 +219,8 @@ TEST(EscapePlannerChoice, RobotsThroughOneDoorGoInOneJointEscapeEachStartingWhen
 TEST(EscapePlannerChoice, ALaterStartThatWouldHoldUpTheRobotsOutsideTheEscapeIsLeftOut) {
   TempDir dir;
   const auto out = dir / "run";
-  const auto run = run_certnav(
-      {"-q", "simulate", kTight + "posts-8.json", "--seed", "11", "--method", "hybrid", "--out", out.string()});
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  const nlohmann::json s = read_json(out / "summary.json");
-  EXPECT_EQ(s["status"], "success");
+  const nlohmann::json s = successful_hybrid_run(out, "posts-8.json", {"--seed", "11"});
+  ASSERT_FALSE(s.is_null());
   std::size_t held_back = 0;
   for (const auto& call : s["planner_calls"]) {
     held_back += call["status"].get<std::string>().find("would hold up the robots outside it") != std::string::npos;
@@ -228,11 +240,8 @@ TEST(EscapePlannerChoice, ALaterStartThatWouldHoldUpTheRobotsOutsideTheEscapeIsL
 TEST(EscapePlannerChoice, ARobotWhoseWayPassesWhereTheJoinedStandGoesOnceTheyHaveGoneCertifiedOnlyInTheJointPath) {
   TempDir dir;
   const auto out = dir / "run";
-  const auto run =
-      run_certnav({"-q", "simulate", kTight + "pillar-10.json", "--method", "hybrid", "--out", out.string()});
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  const nlohmann::json s = read_json(out / "summary.json");
-  EXPECT_EQ(s["status"], "success");
+  const nlohmann::json s = successful_hybrid_run(out, "pillar-10.json");
+  ASSERT_FALSE(s.is_null());
   std::size_t joint_only = 0;
   for (const auto& call : s["planner_calls"]) {
     if (call["status"] != "planned; runs in the concurrent escape") continue;
@@ -260,11 +269,8 @@ TEST(EscapePlannerChoice, ARobotWhoseWayPassesWhereTheJoinedStandGoesOnceTheyHav
 TEST(EscapePlannerChoice, AMakeWayPlanPlannedWithTheJoinedRobotsWhereTheyEndRunsInTheFirstEscape) {
   TempDir dir;
   const auto out = dir / "run";
-  const auto run =
-      run_certnav({"-q", "simulate", kTight + "t-junction-6.json", "--method", "hybrid", "--out", out.string()});
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  const nlohmann::json s = read_json(out / "summary.json");
-  EXPECT_EQ(s["status"], "success");
+  const nlohmann::json s = successful_hybrid_run(out, "t-junction-6.json");
+  ASSERT_FALSE(s.is_null());
   EXPECT_EQ(s["escapes"], 1);
   const auto [executed, parts] = executed_and_parts(s);
   ASSERT_EQ(parts.size(), 2U);
@@ -283,11 +289,8 @@ TEST(EscapePlannerChoice, AMakeWayPlanPlannedWithTheJoinedRobotsWhereTheyEndRuns
 TEST(EscapePlannerChoice, MakeWayPlansFarApartRunTogether) {
   TempDir dir;
   const auto out = dir / "run";
-  const auto run =
-      run_certnav({"-q", "simulate", kTight + "zigzag-4.json", "--method", "hybrid", "--out", out.string()});
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  const nlohmann::json s = read_json(out / "summary.json");
-  EXPECT_EQ(s["status"], "success");
+  const nlohmann::json s = successful_hybrid_run(out, "zigzag-4.json");
+  ASSERT_FALSE(s.is_null());
   std::size_t make_way_parts = 0;
   for (const auto& part : executed_and_parts(s).second) make_way_parts += part["planner"] == "make-way" ? 1U : 0U;
   EXPECT_EQ(make_way_parts, 2U);
